@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.20)
+project(nctd LANGUAGES CXX VERSION 0.1.0)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(NCTD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(NCTD_WERROR "Treat warnings as errors" OFF)
+option(NCTD_BUILD_TESTS "Build the test suite" ON)
+option(NCTD_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(NCTD_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(NCTD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The binary lands directly in build/ so the README can say ./build/nctd.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
+find_package(Threads REQUIRED)
+
+# Where the bundled data (town centroids) lives; NCTD_DATA_DIR in the
+# environment overrides it at run time.
+add_compile_definitions(NCTD_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+
+# One static library per layer (ARCHITECTURE.md); sources are globbed so a new
+# file in a layer needs no CMake edit.
+function(nctd_layer name)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
+  if(srcs)
+    add_library(nctd_${name} STATIC ${srcs})
+    target_include_directories(nctd_${name} PUBLIC ${CMAKE_SOURCE_DIR}/src)
+    target_link_libraries(nctd_${name} PUBLIC ${ARGN})
+  else()  # a layer not written yet
+    add_library(nctd_${name} INTERFACE)
+    target_include_directories(nctd_${name} INTERFACE ${CMAKE_SOURCE_DIR}/src)
+    target_link_libraries(nctd_${name} INTERFACE ${ARGN})
+  endif()
+endfunction()
+
+nctd_layer(core ${GeographicLib_LIBRARIES})
+target_include_directories(nctd_core PUBLIC ${GeographicLib_INCLUDE_DIRS})
+nctd_layer(io nctd_core nlohmann_json::nlohmann_json)
+nctd_layer(search nctd_core)
+nctd_layer(gen nctd_core nctd_search)
+nctd_layer(milp nctd_core nctd_search PkgConfig::CBC)
+
+file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/apps/*.cpp)
+add_executable(nctd ${app_srcs})
+target_link_libraries(nctd PRIVATE nctd_io nctd_gen nctd_search nctd_milp CLI11::CLI11 fmt::fmt)
+
+if(NCTD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(NCTD_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

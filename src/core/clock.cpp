@@ -1,0 +1,41 @@
+#include "core/clock.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace nctd {
+
+std::optional<double> parse_clock(std::string_view text) {
+  auto colon = text.find(':');
+  if (colon == std::string_view::npos || colon == 0 || colon > 2) return std::nullopt;
+  auto hours = text.substr(0, colon);
+  auto mins = text.substr(colon + 1);
+  if (mins.size() != 2) return std::nullopt;
+  auto digits = [](std::string_view s) {
+    int v = 0;
+    for (char c : s) {
+      if (c < '0' || c > '9') return -1;
+      v = v * 10 + (c - '0');
+    }
+    return v;
+  };
+  int h = digits(hours), m = digits(mins);
+  if (h < 0 || m < 0 || h > 47 || m > 59) return std::nullopt;
+  return h * 60.0 + m;
+}
+
+std::string format_clock(double minutes, bool with_seconds) {
+  const char* sign = minutes < 0 ? "-" : "";
+  double a = std::fabs(minutes);
+  char buf[32];
+  if (with_seconds) {
+    long total = std::lround(a * 60.0);
+    std::snprintf(buf, sizeof buf, "%s%02ld:%02ld:%02ld", sign, total / 3600, (total / 60) % 60, total % 60);
+  } else {
+    long total = std::lround(a);
+    std::snprintf(buf, sizeof buf, "%s%02ld:%02ld", sign, total / 60, total % 60);
+  }
+  return buf;
+}
+
+}  // namespace nctd

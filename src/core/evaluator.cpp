@@ -1,0 +1,195 @@
+#include "core/evaluator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/clock.h"
+#include "core/tolerance.h"
+#include "core/errors.h"
+#include "core/fmt_detail.h"
+
+namespace nctd {
+
+RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users) {
+  RouteSchedule s;
+  const size_t m = users.size();
+  if (m == 0) return s;
+  s.pickups.resize(m);
+  // Forward pass: earliest possible pickups.
+  double t = inst.earliest(users[0]);
+  for (size_t p = 0; p < m; ++p) {
+    const int u = users[p];
+    if (p > 0) t = std::max(inst.earliest(u), t + inst.task(users[p - 1]) + inst.travel(users[p - 1], u));
+    s.pickups[p] = t;
+    s.window_excess += std::max(0.0, t - inst.latest(u));
+  }
+  // Backward pass: latest pickups that still end at the earliest last pickup.
+  if (s.window_excess <= kTimeEps) {
+    for (size_t p = m - 1; p-- > 0;) {
+      const int u = users[p];
+      s.pickups[p] = std::min(inst.latest(u), s.pickups[p + 1] - inst.task(u) - inst.travel(u, users[p + 1]));
+    }
+  }
+  s.travel = inst.travel(0, users[0]) + inst.travel(users[m - 1], 0);
+  s.stay = inst.task(users[0]);
+  for (size_t p = 1; p < m; ++p) {
+    const int a = users[p - 1], b = users[p];
+    s.travel += inst.travel(a, b);
+    const double wait = s.pickups[p] - (s.pickups[p - 1] + inst.task(a) + inst.travel(a, b));
+    s.waiting += std::max(0.0, wait);
+    s.stay += std::max(0.0, wait) + inst.task(b);
+  }
+  s.return_time = s.pickups[m - 1] + inst.task(users[m - 1]) + inst.travel(users[m - 1], 0);
+  return s;
+}
+
+double operating_time(const Instance& inst, const RouteSchedule& s) {
+  return inst.params().w_travel * s.travel + inst.params().w_stay * s.stay;
+}
+
+const char* to_string(ViolationKind kind) {
+  switch (kind) {
+    case ViolationKind::Window: return "window";
+    case ViolationKind::Arrival: return "arrival";
+    case ViolationKind::Visiting: return "visiting";
+    case ViolationKind::CapacityWheelchair: return "capacity_wheelchair";
+    case ViolationKind::CapacityNormal: return "capacity_normal";
+    case ViolationKind::Incompatible: return "incompatible";
+    case ViolationKind::Uncovered: return "uncovered";
+    case ViolationKind::Duplicate: return "duplicate";
+    case ViolationKind::VehicleNumber: return "vehicle_number";
+  }
+  return "unknown";
+}
+
+namespace {
+
+using detail::fmtnum;
+
+// Route-level checks (SPEC §2). Appends to out when given; returns whether the
+// route is feasible. With out == nullptr it stops at the first violation.
+bool check_route(const Instance& inst, int vehicle, std::span<const int> users, const RouteSchedule& s,
+                 std::vector<Violation>* out) {
+  bool ok = true;
+  auto report = [&](Violation v) {
+    ok = false;
+    if (out) out->push_back(std::move(v));
+    return out == nullptr;  // stop early when nobody listens
+  };
+  const size_t m = users.size();
+  if (m == 0) return true;
+  const std::string vname = vehicle == kNoVehicle ? "(no vehicle)" : inst.vehicle_id(vehicle);
+
+  // Window (reported per user, from the forward pass).
+  for (size_t p = 0; p < m; ++p) {
+    const double late = s.pickups[p] - inst.latest(users[p]);
+    if (late > kTimeEps &&
+        report({ViolationKind::Window, vehicle, users[p], late,
+                "earliest possible pickup " + format_clock(s.pickups[p], true) + " is " + fmtnum(late) +
+                    " min after the window closes at " + format_clock(inst.latest(users[p]), true)}))
+      return false;
+  }
+  // Arrival.
+  double deadline = std::numeric_limits<double>::infinity();
+  int tightest = 0;
+  for (int u : users)
+    if (inst.arrive_by(u) - inst.params().beta < deadline) {
+      deadline = inst.arrive_by(u) - inst.params().beta;
+      tightest = u;
+    }
+  if (s.return_time > deadline + kTimeEps &&
+      report({ViolationKind::Arrival, vehicle, tightest, s.return_time - deadline,
+              "returns at " + format_clock(s.return_time, true) + ", " + fmtnum(s.return_time - deadline) +
+                  " min after " + format_clock(deadline, true) + " (arrive_by of " + inst.user_id(tightest) +
+                  " minus beta)"}))
+    return false;
+  // Visiting restriction.
+  for (size_t p = 1; p < m; ++p) {
+    const int a = users[p - 1], b = users[p];
+    if (!inst.arc_allowed(a, b)) {
+      const double gap = std::fabs(inst.requested(b) - inst.requested(a));
+      const double limit = inst.task(a) + inst.travel(a, b) + inst.params().gamma;
+      if (report({ViolationKind::Visiting, vehicle, b, gap - limit,
+                  inst.user_id(a) + " -> " + inst.user_id(b) + ": requested times " + fmtnum(gap) +
+                      " min apart, more than task + travel + gamma = " + fmtnum(limit)}))
+        return false;
+    }
+  }
+  // Capacity (a route without vehicle has no seats to check against).
+  if (vehicle != kNoVehicle) {
+    int wheel = 0, normal = 0;
+    for (int u : users) (inst.wheelchair(u) ? wheel : normal) += inst.seats(u);
+    if (wheel > inst.wheelchair_seats(vehicle) &&
+        report({ViolationKind::CapacityWheelchair, vehicle, 0, double(wheel - inst.wheelchair_seats(vehicle)),
+                std::to_string(wheel) + " wheelchair seats needed, " + vname + " has " +
+                    std::to_string(inst.wheelchair_seats(vehicle))}))
+      return false;
+    if (normal > inst.normal_seats(vehicle) &&
+        report({ViolationKind::CapacityNormal, vehicle, 0, double(normal - inst.normal_seats(vehicle)),
+                std::to_string(normal) + " normal seats needed, " + vname + " has " +
+                    std::to_string(inst.normal_seats(vehicle))}))
+      return false;
+  }
+  // Incompatibility, once per pair.
+  for (size_t p = 0; p < m; ++p)
+    for (size_t q = p + 1; q < m; ++q)
+      if (inst.incompatible(users[p], users[q]) &&
+          report({ViolationKind::Incompatible, vehicle, users[q], 1,
+                  inst.user_id(users[p]) + " and " + inst.user_id(users[q]) + " must not ride together"}))
+        return false;
+  return ok;
+}
+
+}  // namespace
+
+bool route_feasible(const Instance& inst, int vehicle, std::span<const int> users) {
+  if (vehicle == kNoVehicle && !users.empty()) return false;
+  return check_route(inst, vehicle, users, min_wait_schedule(inst, users), nullptr);
+}
+
+Evaluation evaluate(const Instance& inst, const Solution& sol) {
+  Evaluation ev;
+  const int n = inst.num_users();
+  std::vector<int> seen(n + 1, 0);
+  std::vector<int> routes_of_vehicle(inst.num_vehicles(), 0);
+  double sum_ot = 0;
+  for (const Route& r : sol.routes) {
+    for (int u : r.users)
+      if (u < 1 || u > n) throw InternalError("route holds node " + std::to_string(u) + ", not a user index");
+    if (r.vehicle != kNoVehicle && (r.vehicle < 0 || r.vehicle >= inst.num_vehicles()))
+      throw InternalError("route names vehicle index " + std::to_string(r.vehicle));
+    RouteResult rr;
+    rr.vehicle = r.vehicle;
+    rr.users = r.users;
+    rr.schedule = min_wait_schedule(inst, r.users);
+    rr.ot = r.users.empty() ? 0.0 : operating_time(inst, rr.schedule);
+    check_route(inst, r.vehicle, r.users, rr.schedule, &ev.violations);
+    if (!r.users.empty()) {
+      ++ev.vehicles_used;
+      if (r.vehicle == kNoVehicle)
+        ev.violations.push_back({ViolationKind::VehicleNumber, kNoVehicle, 0, 1,
+                                 "a route with " + std::to_string(r.users.size()) +
+                                     " users has no vehicle (the fleet has " + std::to_string(inst.num_vehicles()) + ")"});
+    }
+    if (r.vehicle != kNoVehicle && ++routes_of_vehicle[r.vehicle] == 2)
+      ev.violations.push_back({ViolationKind::VehicleNumber, r.vehicle, 0, 1,
+                               "vehicle " + inst.vehicle_id(r.vehicle) + " is given more than one route"});
+    for (int u : r.users)
+      if (++seen[u] == 2)
+        ev.violations.push_back({ViolationKind::Duplicate, r.vehicle, u, 1, "user " + inst.user_id(u) + " is visited more than once"});
+    sum_ot += rr.ot;
+    ev.max_ot = std::max(ev.max_ot, rr.ot);
+    ev.routes.push_back(std::move(rr));
+  }
+  for (int u = 1; u <= n; ++u)
+    if (seen[u] == 0)
+      ev.violations.push_back({ViolationKind::Uncovered, kNoVehicle, u, 1, "user " + inst.user_id(u) + " is in no route"});
+  ev.mean_ot = sum_ot / inst.num_vehicles();
+  ev.ot = ev.mean_ot + ev.max_ot;
+  ev.objective = inst.params().w_mean * ev.mean_ot + inst.params().w_max * ev.max_ot;
+  ev.feasible = ev.violations.empty();
+  return ev;
+}
+
+}  // namespace nctd

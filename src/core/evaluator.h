@@ -1,0 +1,75 @@
+#pragma once
+// The single source of truth for cost and feasibility (SPEC §2–3). Every
+// solver's output is scored here; no self-reported cost is trusted.
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/instance.h"
+#include "core/solution.h"
+
+namespace nctd {
+
+// The min-waiting schedule of one user sequence (SPEC §3): earliest feasible
+// last pickup (forward pass), then each pickup as late as that end allows
+// (backward pass), which keeps the first users' ride short. When a window
+// cannot be met, pickups are the forward (earliest possible, late) times.
+struct RouteSchedule {
+  std::vector<double> pickups;
+  double return_time = 0;  // arrival back at the facility
+  double travel = 0;       // facility legs included
+  double waiting = 0;      // sum of waiting before pickups (first user: 0)
+  double stay = 0;         // waiting + tasks
+  double window_excess = 0;  // sum over users of lateness past the window
+};
+RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users);
+
+// OT_k = w_t * travel + w_s * stay.
+double operating_time(const Instance& inst, const RouteSchedule& s);
+
+enum class ViolationKind {
+  Window,              // pickup cannot be inside the window
+  Arrival,             // return later than min TG - beta on board
+  Visiting,            // consecutive users break the visiting restriction
+  CapacityWheelchair,  // more wheelchair seats needed than the vehicle has
+  CapacityNormal,      // more normal seats needed than the vehicle has
+  Incompatible,        // an incompatible pair shares the route
+  Uncovered,           // a user is in no route
+  Duplicate,           // a user appears more than once
+  VehicleNumber,       // a route has no vehicle, or a vehicle has two routes
+};
+const char* to_string(ViolationKind kind);
+
+struct Violation {
+  ViolationKind kind;
+  int vehicle = kNoVehicle;  // vehicle index, or kNoVehicle
+  int user = 0;              // node index, 0 when not about one user
+  double amount = 0;         // minutes late / seats over / count
+  std::string detail;        // human-readable, with the numbers
+};
+
+struct RouteResult {
+  int vehicle = kNoVehicle;
+  std::vector<int> users;
+  RouteSchedule schedule;
+  double ot = 0;
+};
+
+struct Evaluation {
+  std::vector<RouteResult> routes;  // in the solution's order
+  double mean_ot = 0;   // (1/NV) sum OT_k over all NV vehicles
+  double max_ot = 0;
+  double ot = 0;        // mean_ot + max_ot (the paper's reported OT)
+  double objective = 0; // w_mean * mean_ot + w_max * max_ot (what solvers minimise)
+  int vehicles_used = 0;
+  bool feasible = true;
+  std::vector<Violation> violations;
+};
+
+Evaluation evaluate(const Instance& inst, const Solution& sol);
+
+// True when the route alone satisfies window, arrival, visiting, capacity and
+// incompatibility (cover and vehicle number are plan-level). For heuristics.
+bool route_feasible(const Instance& inst, int vehicle, std::span<const int> users);
+
+}  // namespace nctd

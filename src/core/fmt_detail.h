@@ -1,0 +1,16 @@
+#pragma once
+// Number formatting for messages inside core (no fmt dependency in core).
+#include <cstdio>
+#include <string>
+
+namespace nctd::detail {
+// Up to 3 decimals, trailing zeros dropped: 2.5 -> "2.5", 3 -> "3".
+inline std::string fmtnum(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  std::string s = buf;
+  while (!s.empty() && s.back() == '0') s.pop_back();
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  return s == "-0" ? "0" : s;
+}
+}  // namespace nctd::detail

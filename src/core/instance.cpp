@@ -1,0 +1,211 @@
+#include "core/instance.h"
+
+#include <GeographicLib/Geodesic.hpp>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/clock.h"
+#include "core/errors.h"
+#include "core/tolerance.h"
+
+namespace nctd {
+
+namespace {
+
+std::string at(const char* list, size_t i, const char* field = nullptr) {
+  std::string s = std::string(list) + "[" + std::to_string(i) + "]";
+  if (field) s += std::string(".") + field;
+  return s;
+}
+
+std::string num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+void require_finite_nonneg(double v, const std::string& path) {
+  if (!std::isfinite(v)) throw InputError(path, "must be a finite number, got " + num(v));
+  if (v < 0) throw InputError(path, "must be >= 0, got " + num(v));
+}
+
+void validate_point(CoordKind kind, const Point& p, const std::string& path) {
+  if (kind == CoordKind::LatLng) {
+    if (!std::isfinite(p.a) || p.a < -90 || p.a > 90)
+      throw InputError(path + ".lat", "must be a latitude in [-90, 90], got " + num(p.a));
+    if (!std::isfinite(p.b) || p.b < -180 || p.b > 180)
+      throw InputError(path + ".lng", "must be a longitude in [-180, 180], got " + num(p.b));
+  } else {
+    if (!std::isfinite(p.a)) throw InputError(path + ".x", "must be a finite number (km), got " + num(p.a));
+    if (!std::isfinite(p.b)) throw InputError(path + ".y", "must be a finite number (km), got " + num(p.b));
+  }
+}
+
+void validate_params(const Params& p) {
+  require_finite_nonneg(p.alpha, "params.alpha");
+  require_finite_nonneg(p.beta, "params.beta");
+  require_finite_nonneg(p.gamma, "params.gamma");
+  if (!std::isfinite(p.speed_kmh) || p.speed_kmh <= 0)
+    throw InputError("params.speed_kmh", "must be a positive finite speed, got " + num(p.speed_kmh));
+  require_finite_nonneg(p.w_travel, "params.w_travel");
+  require_finite_nonneg(p.w_stay, "params.w_stay");
+  require_finite_nonneg(p.w_mean, "params.w_mean");
+  require_finite_nonneg(p.w_max, "params.w_max");
+}
+
+}  // namespace
+
+double point_distance_km(CoordKind kind, const Point& p, const Point& q) {
+  if (kind == CoordKind::LatLng) {
+    double meters = 0;
+    GeographicLib::Geodesic::WGS84().Inverse(p.a, p.b, q.a, q.b, meters);
+    return meters / 1000.0;
+  }
+  return std::hypot(p.a - q.a, p.b - q.b);
+}
+
+double point_travel_minutes(CoordKind kind, const Point& p, const Point& q, double speed_kmh) {
+  return point_distance_km(kind, p, q) / speed_kmh * 60.0;
+}
+
+Instance::Instance(InstanceSpec spec) : spec_(std::move(spec)) {
+  const auto& s = spec_;
+  n_ = static_cast<int>(s.users.size());
+  if (n_ == 0) throw InputError("users", "must list at least one user");
+  if (s.vehicles.empty()) throw InputError("vehicles", "must list at least one vehicle");
+  validate_params(s.params);
+  const Params& prm = s.params;
+
+  // Locations are needed unless an explicit matrix gives every travel time.
+  const bool need_locations = !s.travel_minutes.has_value();
+  if (need_locations && s.coords == CoordKind::None)
+    throw InputError("facility", "locations are required (lat/lng or x/y) when travel_minutes is absent");
+  if (s.coords != CoordKind::None) {
+    if (!s.facility) throw InputError("facility", "missing location");
+    validate_point(s.coords, *s.facility, "facility");
+  }
+
+  earliest_.assign(n_ + 1, 0);
+  latest_.assign(n_ + 1, 0);
+  requested_.assign(n_ + 1, 0);
+  task_.assign(n_ + 1, 0);
+  for (size_t u = 0; u < s.users.size(); ++u) {
+    const UserSpec& us = s.users[u];
+    const int i = static_cast<int>(u) + 1;
+    if (us.id.empty()) throw InputError(at("users", u, "id"), "must be a non-empty string");
+    auto [it, fresh] = user_index_.emplace(us.id, i);
+    if (!fresh)
+      throw InputError(at("users", u, "id"),
+                       "duplicate id \"" + us.id + "\" (first used by users[" + std::to_string(it->second - 1) + "])");
+    if (s.coords != CoordKind::None) {
+      if (!us.location) throw InputError(at("users", u), "missing location (every user needs one, like the facility)");
+      validate_point(s.coords, *us.location, at("users", u));
+    } else if (us.location) {
+      throw InputError(at("users", u), "has a location but the facility has none");
+    }
+    if (us.window) {
+      auto [e, l] = *us.window;
+      if (!std::isfinite(e) || !std::isfinite(l))
+        throw InputError(at("users", u, "window"), "bounds must be finite numbers");
+      if (e < 0) throw InputError(at("users", u, "window"), "earliest must be >= 0, got " + num(e));
+      if (l < e) throw InputError(at("users", u, "window"), "latest " + format_clock(l) + " is before earliest " + format_clock(e));
+    } else if (!us.pickup) {
+      throw InputError(at("users", u, "pickup"), "required (or give a window)");
+    }
+    if (us.pickup) require_finite_nonneg(*us.pickup, at("users", u, "pickup"));
+    require_finite_nonneg(us.arrive_by, at("users", u, "arrive_by"));
+    require_finite_nonneg(us.task, at("users", u, "task"));
+    if (us.seats < 1) throw InputError(at("users", u, "seats"), "must be an integer >= 1, got " + std::to_string(us.seats));
+
+    earliest_[i] = us.window ? us.window->first : *us.pickup - prm.alpha;
+    latest_[i] = us.window ? us.window->second : *us.pickup + prm.alpha;
+    requested_[i] = us.pickup ? *us.pickup : 0.5 * (us.window->first + us.window->second);
+    task_[i] = us.task;
+    const double start = us.pickup ? *us.pickup : earliest_[i];
+    if (us.arrive_by < start)
+      throw InputError(at("users", u, "arrive_by"), format_clock(us.arrive_by) + " is before " +
+                                                        (us.pickup ? "pickup " : "window opening ") + format_clock(start));
+  }
+
+  for (size_t k = 0; k < s.vehicles.size(); ++k) {
+    const VehicleSpec& v = s.vehicles[k];
+    if (v.id.empty()) throw InputError(at("vehicles", k, "id"), "must be a non-empty string");
+    auto [it, fresh] = vehicle_index_.emplace(v.id, static_cast<int>(k));
+    if (!fresh)
+      throw InputError(at("vehicles", k, "id"),
+                       "duplicate id \"" + v.id + "\" (first used by vehicles[" + std::to_string(it->second) + "])");
+    if (v.wheelchair_seats < 0)
+      throw InputError(at("vehicles", k, "wheelchair_seats"), "must be an integer >= 0, got " + std::to_string(v.wheelchair_seats));
+    if (v.normal_seats < 0)
+      throw InputError(at("vehicles", k, "normal_seats"), "must be an integer >= 0, got " + std::to_string(v.normal_seats));
+  }
+
+  const size_t nodes = static_cast<size_t>(n_) + 1;
+  incompatible_.assign(nodes * nodes, 0);
+  incompatible_list_.assign(nodes, {});
+  for (size_t p = 0; p < s.incompatible.size(); ++p) {
+    const auto& [a, b] = s.incompatible[p];
+    auto ia = find_user(a);
+    if (!ia) throw InputError("incompatible[" + std::to_string(p) + "][0]", "unknown user id \"" + a + "\"");
+    auto ib = find_user(b);
+    if (!ib) throw InputError("incompatible[" + std::to_string(p) + "][1]", "unknown user id \"" + b + "\"");
+    if (*ia == *ib) throw InputError("incompatible[" + std::to_string(p) + "]", "a user cannot be incompatible with itself (\"" + a + "\")");
+    if (!incompatible_[*ia * nodes + *ib]) {  // a repeated pair is harmless
+      incompatible_[*ia * nodes + *ib] = incompatible_[*ib * nodes + *ia] = 1;
+      incompatible_list_[*ia].push_back(*ib);
+      incompatible_list_[*ib].push_back(*ia);
+    }
+  }
+
+  travel_.assign(nodes * nodes, 0);
+  if (s.travel_minutes) {
+    const auto& m = *s.travel_minutes;
+    if (m.size() != nodes)
+      throw InputError("travel_minutes", "has " + std::to_string(m.size()) + " rows, expected " + std::to_string(nodes) +
+                                             " (the facility, then " + std::to_string(n_) + " users)");
+    for (size_t r = 0; r < nodes; ++r) {
+      if (m[r].size() != nodes)
+        throw InputError("travel_minutes[" + std::to_string(r) + "]",
+                         "has " + std::to_string(m[r].size()) + " columns, expected " + std::to_string(nodes));
+      for (size_t c = 0; c < nodes; ++c) {
+        require_finite_nonneg(m[r][c], "travel_minutes[" + std::to_string(r) + "][" + std::to_string(c) + "]");
+        travel_[r * nodes + c] = r == c ? 0.0 : m[r][c];
+      }
+    }
+  } else {
+    auto loc = [&](size_t node) { return node == 0 ? *s.facility : *s.users[node - 1].location; };
+    for (size_t r = 0; r < nodes; ++r)
+      for (size_t c = r + 1; c < nodes; ++c)
+        travel_[r * nodes + c] = travel_[c * nodes + r] = point_travel_minutes(s.coords, loc(r), loc(c), prm.speed_kmh);
+  }
+
+  arc_allowed_.assign(nodes * nodes, 1);
+  for (int i = 1; i <= n_; ++i) {
+    arc_allowed_[i * nodes + i] = 0;
+    for (int j = 1; j <= n_; ++j)
+      if (i != j && std::fabs(requested_[j] - requested_[i]) > task_[i] + travel(i, j) + prm.gamma + kTimeEps)
+        arc_allowed_[i * nodes + j] = 0;
+  }
+
+  day_start_ = std::numeric_limits<double>::infinity();
+  day_end_ = -std::numeric_limits<double>::infinity();
+  for (int i = 1; i <= n_; ++i) {
+    day_start_ = std::min(day_start_, earliest_[i]);
+    day_end_ = std::max(day_end_, arrive_by(i));
+  }
+}
+
+std::optional<int> Instance::find_user(const std::string& id) const {
+  auto it = user_index_.find(id);
+  if (it == user_index_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::optional<int> Instance::find_vehicle(const std::string& id) const {
+  auto it = vehicle_index_.find(id);
+  if (it == vehicle_index_.end()) return std::nullopt;
+  return it->second;
+}
+
+}  // namespace nctd

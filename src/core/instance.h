@@ -1,0 +1,126 @@
+#pragma once
+// The day's problem (SPEC §1), immutable and validated on construction
+// (ARCHITECTURE.md point 1). Node 0 is the facility, nodes 1..N the users in
+// listed order; vehicles are 0..K-1 in listed order.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "core/params.h"
+
+namespace nctd {
+
+enum class CoordKind { None, LatLng, Planar };
+
+// A location: (lat, lng) in degrees for LatLng, (x, y) in km for Planar.
+struct Point {
+  double a = 0;  // lat or x
+  double b = 0;  // lng or y
+  bool operator==(const Point&) const = default;
+};
+
+// Raw description of an instance as a reader or generator produces it, before
+// validation. Field names follow SPEC §7; every time is in minutes.
+struct UserSpec {
+  std::string id;
+  std::string name;                // optional, may be empty
+  std::optional<Point> location;   // absent only when travel_minutes is given
+  std::optional<double> pickup;    // TS; may be omitted when window is given
+  double arrive_by = 0;            // TG
+  double task = 0;
+  bool wheelchair = false;
+  std::optional<std::pair<double, double>> window;  // overrides TS ± alpha
+  int seats = 1;                   // seats of the user's kind taken (companions)
+  bool operator==(const UserSpec&) const = default;
+};
+
+struct VehicleSpec {
+  std::string id;
+  int wheelchair_seats = 0;
+  int normal_seats = 0;
+  bool operator==(const VehicleSpec&) const = default;
+};
+
+struct InstanceSpec {
+  std::string name;
+  CoordKind coords = CoordKind::None;
+  std::optional<Point> facility;
+  std::vector<UserSpec> users;
+  std::vector<VehicleSpec> vehicles;
+  std::vector<std::pair<std::string, std::string>> incompatible;
+  Params params;
+  std::optional<std::vector<std::vector<double>>> travel_minutes;
+  bool operator==(const InstanceSpec&) const = default;
+};
+
+class Instance {
+ public:
+  // Validates spec and precomputes travel times, windows, the visiting
+  // restriction and incompatibilities. Throws InputError naming the JSON path
+  // (e.g. "users[3].arrive_by") of the first broken rule.
+  explicit Instance(InstanceSpec spec);
+
+  const InstanceSpec& spec() const { return spec_; }
+  const std::string& name() const { return spec_.name; }
+  const Params& params() const { return spec_.params; }
+  CoordKind coords() const { return spec_.coords; }
+
+  int num_users() const { return n_; }
+  int num_nodes() const { return n_ + 1; }
+  int num_vehicles() const { return static_cast<int>(spec_.vehicles.size()); }
+
+  // Travel time in minutes between nodes (0 = facility).
+  double travel(int from, int to) const { return travel_[static_cast<size_t>(from) * (n_ + 1) + to]; }
+
+  // Per user i in 1..N.
+  const UserSpec& user(int i) const { return spec_.users[i - 1]; }
+  const std::string& user_id(int i) const { return spec_.users[i - 1].id; }
+  double earliest(int i) const { return earliest_[i]; }
+  double latest(int i) const { return latest_[i]; }
+  double requested(int i) const { return requested_[i]; }  // TS (window midpoint if no pickup)
+  double arrive_by(int i) const { return spec_.users[i - 1].arrive_by; }  // TG
+  double task(int i) const { return task_[i]; }
+  bool wheelchair(int i) const { return spec_.users[i - 1].wheelchair; }
+  int seats(int i) const { return spec_.users[i - 1].seats; }
+
+  // Visiting restriction (SPEC §2): whether user j may directly follow user i.
+  // Arcs from and to the facility are always allowed.
+  bool arc_allowed(int from, int to) const { return arc_allowed_[static_cast<size_t>(from) * (n_ + 1) + to] != 0; }
+  bool incompatible(int i, int j) const { return incompatible_[static_cast<size_t>(i) * (n_ + 1) + j] != 0; }
+  const std::vector<int>& incompatible_with(int i) const { return incompatible_list_[i]; }
+
+  // Per vehicle k in 0..K-1.
+  const VehicleSpec& vehicle(int k) const { return spec_.vehicles[k]; }
+  const std::string& vehicle_id(int k) const { return spec_.vehicles[k].id; }
+  int wheelchair_seats(int k) const { return spec_.vehicles[k].wheelchair_seats; }
+  int normal_seats(int k) const { return spec_.vehicles[k].normal_seats; }
+
+  std::optional<int> find_user(const std::string& id) const;     // node index
+  std::optional<int> find_vehicle(const std::string& id) const;  // vehicle index
+
+  // Earliest window opening over all users (the paper's operation start, t=0
+  // for the MILP) and the latest arrive_by (end of the horizon).
+  double day_start() const { return day_start_; }
+  double day_end() const { return day_end_; }
+
+ private:
+  InstanceSpec spec_;
+  int n_ = 0;
+  std::vector<double> travel_;
+  std::vector<double> earliest_, latest_, requested_, task_;
+  std::vector<uint8_t> arc_allowed_, incompatible_;
+  std::vector<std::vector<int>> incompatible_list_;
+  std::unordered_map<std::string, int> user_index_, vehicle_index_;
+  double day_start_ = 0, day_end_ = 0;
+};
+
+// Travel time in minutes between two points of the given kind at speed_kmh:
+// Karney geodesic (GeographicLib, WGS84) for LatLng, Euclidean for Planar.
+double point_travel_minutes(CoordKind kind, const Point& p, const Point& q, double speed_kmh);
+// Distance in km between two points (as above).
+double point_distance_km(CoordKind kind, const Point& p, const Point& q);
+
+}  // namespace nctd

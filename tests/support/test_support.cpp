@@ -1,0 +1,82 @@
+#include "support/test_support.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace nctd::testing {
+
+InstanceSpec worked_example_spec() {
+  InstanceSpec s;
+  s.name = "worked-example";
+  auto user = [](std::string id, double pickup, double task, bool wheel) {
+    UserSpec u;
+    u.id = std::move(id);
+    u.pickup = pickup;
+    u.arrive_by = 540;
+    u.task = task;
+    u.wheelchair = wheel;
+    return u;
+  };
+  s.users = {user("a", 480, 2, false), user("b", 490, 3, true), user("c", 485, 2, false), user("d", 520, 1, false)};
+  s.vehicles = {{"v1", 1, 2}, {"v2", 0, 3}, {"v3", 0, 2}};
+  s.travel_minutes = std::vector<std::vector<double>>{
+      {0, 5, 8, 6, 10}, {5, 0, 4, 9, 12}, {8, 4, 0, 7, 6}, {6, 9, 7, 0, 5}, {10, 12, 6, 5, 0}};
+  return s;
+}
+
+Instance worked_example() { return Instance(worked_example_spec()); }
+
+InstanceSpec random_instance_spec(uint64_t seed, const RandomInstanceOptions& opt) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> coord(0, opt.side_km), when(480, 480 + opt.horizon), unit(0, 1);
+  std::uniform_int_distribution<int> task(0, 5);
+  InstanceSpec s;
+  s.name = "random-" + std::to_string(seed);
+  s.coords = CoordKind::Planar;
+  s.facility = Point{opt.side_km / 2, opt.side_km / 2};
+  for (int i = 0; i < opt.users; ++i) {
+    UserSpec u;
+    u.id = "u" + std::to_string(i + 1);
+    u.location = Point{coord(rng), coord(rng)};
+    u.pickup = std::round(when(rng));
+    u.arrive_by = *u.pickup + 40 + std::round(unit(rng) * 40);
+    u.task = task(rng);
+    u.wheelchair = unit(rng) < opt.wheelchair_share;
+    s.users.push_back(std::move(u));
+  }
+  for (int k = 0; k < opt.vehicles; ++k)
+    s.vehicles.push_back({"car" + std::to_string(k + 1),
+                          std::uniform_int_distribution<int>(0, opt.max_wheelchair_seats)(rng),
+                          std::uniform_int_distribution<int>(1, opt.max_normal_seats)(rng)});
+  std::uniform_int_distribution<int> pick(0, opt.users - 1);
+  for (int p = 0; p < opt.incompatible_pairs && opt.users > 1; ++p) {
+    int a = pick(rng), b = pick(rng);
+    if (a != b) s.incompatible.emplace_back(s.users[a].id, s.users[b].id);
+  }
+  return s;
+}
+
+Solution random_solution(const Instance& inst, std::mt19937_64& rng) {
+  std::vector<int> users(inst.num_users());
+  for (int i = 0; i < inst.num_users(); ++i) users[i] = i + 1;
+  std::shuffle(users.begin(), users.end(), rng);
+  Solution sol;
+  const int k = inst.num_vehicles();
+  std::uniform_int_distribution<int> which(0, k - 1);
+  for (int v = 0; v < k; ++v) sol.routes.push_back({v, {}});
+  for (int u : users) sol.routes[which(rng)].users.push_back(u);
+  return sol;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+}  // namespace nctd::testing

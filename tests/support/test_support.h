@@ -1,0 +1,40 @@
+#pragma once
+// Shared fixtures for the tests: the SPEC §3 worked example ("OkSmall") and
+// small random instances for property tests.
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/instance.h"
+#include "core/solution.h"
+
+namespace nctd::testing {
+
+// SPEC §3 worked example: users a, b (wheelchair), c, d; vehicles v1 (1W,2N),
+// v2 (0W,3N), v3 (0W,2N); explicit travel matrix; all arrive_by 09:00.
+InstanceSpec worked_example_spec();
+Instance worked_example();
+
+// A random planar instance: n users in a side_km square, requested times over
+// [480, 480 + horizon], tasks 0..5, some wheelchairs and incompatible pairs,
+// k vehicles with random seats. Not guaranteed feasible.
+struct RandomInstanceOptions {
+  int users = 6;
+  int vehicles = 3;
+  double side_km = 8;
+  double horizon = 90;
+  double wheelchair_share = 0.2;
+  int incompatible_pairs = 2;
+  int max_wheelchair_seats = 2;
+  int max_normal_seats = 4;
+};
+InstanceSpec random_instance_spec(uint64_t seed, const RandomInstanceOptions& opt = {});
+
+// Splits a random permutation of all users into up to num_vehicles routes.
+Solution random_solution(const Instance& inst, std::mt19937_64& rng);
+
+// Reads a whole file (throws std::runtime_error when it cannot).
+std::string read_file(const std::string& path);
+
+}  // namespace nctd::testing
