@@ -14,6 +14,10 @@ option(NCTD_BUILD_TESTS "Build the test suite" ON)
 option(NCTD_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports a false -Wrestrict inside std::string concatenation (GCC PR 105651).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(NCTD_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -1,17 +1,31 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test executable per layer, mirroring src/ (tests/<layer>/*.cpp).
+# One test executable per layer, mirroring src/ (tests/<layer>/*.cpp), linked
+# only against that layer so a layer's tests build without the layers above.
 set(NCTD_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
-foreach(layer core io gen search milp)
+add_library(nctd_test_support STATIC support/test_support.cpp)
+target_include_directories(nctd_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nctd_test_support PUBLIC nctd_core GTest::gtest GTest::gmock)
+
+set(deps_core nctd_core)
+set(deps_io nctd_io)
+set(deps_search nctd_search)
+set(deps_gen nctd_gen)
+set(deps_milp nctd_milp)
+set(deps_apps nctd_io nctd_gen)
+foreach(layer core io search gen milp apps)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(srcs)
-    add_executable(test_${layer} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
-    target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(test_${layer} PRIVATE nctd_io nctd_gen nctd_search nctd_milp GTest::gtest_main GTest::gmock)
+    add_executable(test_${layer} ${srcs})
+    set_target_properties(test_${layer} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+    target_link_libraries(test_${layer} PRIVATE ${deps_${layer}} nctd_test_support GTest::gtest_main)
     target_compile_definitions(test_${layer} PRIVATE NCTD_TEST_DATA="${NCTD_TEST_DATA}"
-      NCTD_BINARY="$<TARGET_FILE:nctd>" NCTD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-    add_dependencies(test_${layer} nctd)
+      NCTD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" NCTD_BINARY="$<TARGET_FILE:nctd>")
     gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
   endif()
 endforeach()
+# The CLI tests run the nctd binary itself.
+if(TARGET test_apps)
+  add_dependencies(test_apps nctd)
+endif()
