@@ -1,1 +1,45 @@
-int main() { return 0; }
+// nctd: plans the daily pick-up runs of nursing-care facilities.
+#include <fmt/core.h>
+
+#include <exception>
+#include <map>
+
+#include "apps/commands.h"
+#include "core/errors.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "nctd - nursing-care transport dispatch: plans which vehicle fetches which user, in what order and when.\n"
+      "Exit codes: 0 ok / feasible, 1 infeasible plan, 2 bad input (nothing written), 3 internal error,\n"
+      "4 no feasible plan found."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "nctd 0.1.0");
+  std::map<CLI::App*, nctd::cli::Action> actions;
+  auto add = [&](nctd::cli::Action (*adder)(CLI::App&)) {
+    const size_t before = app.get_subcommands({}).size();
+    nctd::cli::Action act = adder(app);
+    actions[app.get_subcommands({}).at(before)] = std::move(act);
+  };
+  add(nctd::cli::add_generate_command);
+  add(nctd::cli::add_check_command);
+  add(nctd::cli::add_evaluate_command);
+  add(nctd::cli::add_solve_command);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : nctd::kExitInputError;
+  }
+  try {
+    for (auto& [sub, action] : actions)
+      if (sub->parsed()) return action();
+    return nctd::kExitInputError;
+  } catch (const nctd::InputError& e) {
+    fmt::print(stderr, "nctd: error: {}\n", e.what());
+    return nctd::kExitInputError;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "nctd: internal error: {}\n", e.what());
+    return nctd::kExitInternal;
+  }
+}

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs every Debian package nctd needs to build and test. Idempotent: only
+# missing packages are installed, and apt-get update runs only when needed.
+set -euo pipefail
+
+packages=(
+  cmake g++ make pkg-config
+  coinor-libcbc-dev       # MILP (COIN-OR CBC)
+  libgeographiclib-dev    # Karney geodesics
+  nlohmann-json3-dev libcli11-dev libfmt-dev
+  googletest libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

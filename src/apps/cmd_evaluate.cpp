@@ -1,0 +1,34 @@
+// nctd evaluate DAY PLAN: scores a (minimal or full) solution with the shared evaluator.
+#include "apps/commands.h"
+#include "apps/plan_output.h"
+#include "core/evaluator.h"
+#include "io/instance_json.h"
+#include "io/solution_json.h"
+
+namespace nctd::cli {
+
+Action add_evaluate_command(CLI::App& app) {
+  struct Args {
+    std::string instance, solution, output;
+    bool quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "evaluate",
+      "Score a plan against its day with the shared evaluator (SPEC §2-3): recomputes the min-waiting schedule,\n"
+      "per-vehicle travel/stay/OT, MeanOT, MaxOT, OT and every violation. The plan may be minimal (vehicle + user\n"
+      "ids per route). Exit 0 feasible, 1 infeasible, 2 bad input.");
+  cmd->add_option("instance", args->instance, "day file (nctd-instance/1 JSON)")->required();
+  cmd->add_option("solution", args->solution, "plan file (nctd-solution/1 JSON)")->required();
+  cmd->add_option("-o,--output", args->output, "write the full scored solution JSON here ('-' for stdout)");
+  cmd->add_flag("-q,--quiet", args->quiet, "do not print the schedule");
+  return [args] {
+    const Instance inst = io::load_instance(args->instance);
+    const Solution sol = io::load_solution(args->solution, inst);
+    const Evaluation ev = evaluate(inst, sol);
+    emit_plan(inst, sol, ev, args->output, args->quiet);
+    return plan_exit_code(ev);
+  };
+}
+
+}  // namespace nctd::cli

@@ -1,0 +1,18 @@
+#pragma once
+// Subcommands of the nctd CLI. Each add_* registers its CLI11 subcommand and
+// returns the action to run when that subcommand was chosen; the action
+// returns the process exit code (core/errors.h). Errors are thrown and mapped
+// to exit codes once, in main.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace nctd::cli {
+
+using Action = std::function<int()>;
+
+Action add_generate_command(CLI::App& app);
+Action add_check_command(CLI::App& app);
+Action add_evaluate_command(CLI::App& app);
+Action add_solve_command(CLI::App& app);
+
+}  // namespace nctd::cli

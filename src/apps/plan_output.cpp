@@ -1,0 +1,77 @@
+#include "apps/plan_output.h"
+
+#include <fmt/core.h>
+
+#include <vector>
+
+#include "core/clock.h"
+#include "core/errors.h"
+#include "io/files.h"
+#include "io/solution_json.h"
+
+namespace nctd::cli {
+
+void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const Evaluation& ev) {
+  fmt::print(out, "Plan for {}{}: {}\n", inst.name().empty() ? "(unnamed day)" : inst.name(),
+             sol.method.empty() ? "" : fmt::format(" (method {}, {:.0f} ms)", sol.method, sol.runtime_ms),
+             ev.feasible ? "feasible" : "INFEASIBLE");
+  std::vector<bool> listed(inst.num_vehicles(), false);
+  for (const RouteResult& r : ev.routes) {
+    const std::string vname = r.vehicle == kNoVehicle ? "(no vehicle)" : inst.vehicle_id(r.vehicle);
+    if (r.vehicle != kNoVehicle) listed[r.vehicle] = true;
+    if (r.users.empty()) continue;
+    const std::string seats = r.vehicle == kNoVehicle ? std::string("-")
+                                                      : fmt::format("{}W+{}N", inst.wheelchair_seats(r.vehicle),
+                                                                    inst.normal_seats(r.vehicle));
+    const auto& s = r.schedule;
+    fmt::print(out, "\n  {} ({}): {} user{}, leaves {}, returns {}, OT {:.2f} (travel {:.2f}, stay {:.2f})\n", vname,
+               seats, r.users.size(), r.users.size() == 1 ? "" : "s",
+               format_clock(s.pickups[0] - inst.travel(0, r.users[0])), format_clock(s.return_time), r.ot, s.travel,
+               s.stay);
+    for (size_t p = 0; p < r.users.size(); ++p) {
+      const int u = r.users[p];
+      std::string wait;
+      if (p > 0) {
+        const int prev = r.users[p - 1];
+        const double w = s.pickups[p] - (s.pickups[p - 1] + inst.task(prev) + inst.travel(prev, u));
+        if (w > 0.05) wait = fmt::format("  waits {:.1f} min", w);
+      }
+      fmt::print(out, "    {}  {:<12} {}  requested {}{}\n", format_clock(s.pickups[p]), inst.user_id(u),
+                 inst.wheelchair(u) ? "[wheelchair]" : "            ", format_clock(inst.requested(u)), wait);
+    }
+  }
+  std::vector<std::string> unused;
+  for (int k = 0; k < inst.num_vehicles(); ++k) {
+    bool used = false;
+    for (const RouteResult& r : ev.routes) used |= r.vehicle == k && !r.users.empty();
+    if (!used) unused.push_back(inst.vehicle_id(k));
+  }
+  if (!unused.empty()) {
+    std::string names;
+    for (const auto& n : unused) names += (names.empty() ? "" : ", ") + n;
+    fmt::print(out, "\n  unused: {}\n", names);
+  }
+  fmt::print(out, "\nMeanOT {:.3f}  MaxOT {:.3f}  OT {:.3f}  (vehicles used {}/{})\n", ev.mean_ot, ev.max_ot, ev.ot,
+             ev.vehicles_used, inst.num_vehicles());
+  if (!ev.violations.empty()) {
+    fmt::print(out, "{} violation{}:\n", ev.violations.size(), ev.violations.size() == 1 ? "" : "s");
+    for (const Violation& v : ev.violations)
+      fmt::print(out, "  {:<20} {}\n", to_string(v.kind), v.detail);
+  }
+}
+
+void emit_plan(const Instance& inst, const Solution& sol, const Evaluation& ev, const std::string& json_path,
+               bool quiet) {
+  if (!json_path.empty()) {
+    const std::string text = io::solution_to_json(inst, sol, ev).dump(2) + "\n";
+    if (json_path == "-")
+      fmt::print(stdout, "{}", text);
+    else
+      io::write_text_file_atomic(json_path, text);
+  }
+  if (!quiet) print_plan(json_path == "-" ? stderr : stdout, inst, sol, ev);
+}
+
+int plan_exit_code(const Evaluation& ev) { return ev.feasible ? kExitOk : kExitInfeasible; }
+
+}  // namespace nctd::cli

@@ -1,0 +1,26 @@
+#pragma once
+// Shared output of the commands that produce a plan (solve, evaluate): the
+// full solution JSON (to a file, atomically, or to stdout with "-") and the
+// human-readable schedule on the terminal.
+#include <cstdio>
+#include <string>
+
+#include "core/evaluator.h"
+#include "core/instance.h"
+#include "core/solution.h"
+
+namespace nctd::cli {
+
+// Prints the per-vehicle schedule: HH:MM pickups, wheelchair marks, waits,
+// return times, per-vehicle OT, the objective and every violation.
+void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const Evaluation& ev);
+
+// Writes the JSON (if json_path is non-empty) and prints the plan (to stderr
+// when the JSON goes to stdout, or not at all when quiet).
+void emit_plan(const Instance& inst, const Solution& sol, const Evaluation& ev, const std::string& json_path,
+               bool quiet);
+
+// Exit code for a scored plan: 0 feasible, 1 infeasible.
+int plan_exit_code(const Evaluation& ev);
+
+}  // namespace nctd::cli

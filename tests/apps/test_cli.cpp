@@ -1,0 +1,156 @@
+// End-to-end tests of the nctd binary: exit codes, messages, files written.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int code;
+  std::string out;  // stdout and stderr together
+};
+
+Run run(const std::string& args) {
+  const std::string cmd = std::string(NCTD_BINARY) + " " + args + " 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  if (!p) throw std::runtime_error("popen failed");
+  std::string out;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("nctd-cli-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string worked_example() {
+    return write("day.json", R"({"format": "nctd-instance/1", "name": "worked-example",
+      "users": [
+        {"id": "a", "pickup": "08:00", "arrive_by": "09:00", "task": 2, "wheelchair": false},
+        {"id": "b", "pickup": "08:10", "arrive_by": "09:00", "task": 3, "wheelchair": true},
+        {"id": "c", "pickup": "08:05", "arrive_by": "09:00", "task": 2, "wheelchair": false},
+        {"id": "d", "pickup": "08:40", "arrive_by": "09:00", "task": 1, "wheelchair": false}],
+      "vehicles": [{"id": "v1", "wheelchair_seats": 1, "normal_seats": 2},
+                   {"id": "v2", "wheelchair_seats": 0, "normal_seats": 3},
+                   {"id": "v3", "wheelchair_seats": 0, "normal_seats": 2}],
+      "travel_minutes": [[0,5,8,6,10],[5,0,4,9,12],[8,4,0,7,6],[6,9,7,0,5],[10,12,6,5,0]]})");
+  }
+  fs::path dir_;
+};
+
+TEST_F(Cli, EvaluateFeasiblePlanExitsZeroAndWritesFullSolution) {
+  const std::string day = worked_example();
+  const std::string plan = write("plan.json", R"({"format": "nctd-solution/1", "instance": "worked-example",
+    "routes": [{"vehicle": "v1", "users": ["a", "b"]}, {"vehicle": "v2", "users": ["c", "d"]}]})");
+  Run r = run("evaluate " + day + " " + plan + " -o " + path("scored.json"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("07:54"), std::string::npos) << r.out;  // a's pickup
+  EXPECT_NE(r.out.find("OT 31.933"), std::string::npos) << r.out;
+  auto j = nlohmann::json::parse(nctd::testing::read_file(path("scored.json")));
+  EXPECT_NEAR(j["objective"]["ot"].get<double>(), 31.9333333, 1e-6);
+  EXPECT_TRUE(j["feasible"].get<bool>());
+}
+
+TEST_F(Cli, EvaluateInfeasiblePlanExitsOneAndNamesTheViolation) {
+  const std::string day = worked_example();
+  const std::string plan = write("plan.json", R"({"format": "nctd-solution/1", "instance": "worked-example",
+    "routes": [{"vehicle": "v2", "users": ["a", "b"]}, {"vehicle": "v1", "users": ["c", "d"]}]})");
+  Run r = run("evaluate " + day + " " + plan);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("capacity_wheelchair"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, BadInputExitsTwoNamesThePathAndWritesNothing) {
+  const std::string day = write("bad.json", R"({"format": "nctd-instance/1", "name": "x",
+      "facility": {"x": 0, "y": 0},
+      "users": [{"id": "u1", "x": 1, "y": 1, "pickup": "8:7", "arrive_by": "09:00", "task": 1, "wheelchair": false}],
+      "vehicles": [{"id": "v", "wheelchair_seats": 0, "normal_seats": 1}]})");
+  Run r = run("solve " + day + " -o " + path("out.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("users[0].pickup"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("out.json")));
+  r = run("evaluate " + path("missing.json") + " " + path("also-missing.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+}
+
+TEST_F(Cli, SolveInsertionPrintsScheduleAndWritesPlan) {
+  const std::string day = worked_example();
+  Run r = run("solve " + day + " --method insertion -o " + path("plan.json"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("[wheelchair]"), std::string::npos) << r.out;
+  auto j = nlohmann::json::parse(nctd::testing::read_file(path("plan.json")));
+  EXPECT_TRUE(j["feasible"].get<bool>());
+  EXPECT_EQ(j["method"], "insertion");
+  // The written plan re-evaluates to the same objective.
+  Run again = run("evaluate " + day + " " + path("plan.json") + " -o " + path("re.json"));
+  EXPECT_EQ(again.code, 0) << again.out;
+  auto k = nlohmann::json::parse(nctd::testing::read_file(path("re.json")));
+  EXPECT_NEAR(j["objective"]["ot"].get<double>(), k["objective"]["ot"].get<double>(), 1e-9);
+}
+
+TEST_F(Cli, UnknownMethodIsAnInputError) {
+  Run r = run("solve " + worked_example() + " --method nope");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--method"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, CheckExplainsUnservableUsers) {
+  const std::string day = write("day.json", R"({"format": "nctd-instance/1", "name": "x",
+      "facility": {"x": 0, "y": 0},
+      "users": [{"id": "u1", "x": 1, "y": 1, "pickup": "08:00", "arrive_by": "09:00", "task": 1, "wheelchair": true},
+                {"id": "far", "x": 60, "y": 0, "pickup": "08:00", "arrive_by": "08:30", "task": 1, "wheelchair": false}],
+      "vehicles": [{"id": "v", "wheelchair_seats": 0, "normal_seats": 3}]})");
+  Run r = run("check " + day);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("u1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("far"), std::string::npos) << r.out;
+  EXPECT_EQ(run("check " + worked_example()).code, 0);
+}
+
+TEST_F(Cli, GenerateIsDeterministicAndSolvable) {
+  ASSERT_EQ(run("generate --family maebashi-sim -n 20 --seed 5 -o " + path("a.json")).code, 0);
+  ASSERT_EQ(run("generate --family maebashi-sim -n 20 --seed 5 -o " + path("b.json")).code, 0);
+  EXPECT_EQ(nctd::testing::read_file(path("a.json")), nctd::testing::read_file(path("b.json")));
+  Run r = run("generate --family sakai-sim -n 30 --seed 1 --count 3 --dir " + path("set"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(path("set"))) {
+    ++files;
+    EXPECT_EQ(run("solve " + e.path().string() + " --method insertion -q").code, 0);
+  }
+  EXPECT_EQ(files, 3);
+  EXPECT_EQ(run("generate --family nope -o " + path("c.json")).code, 2);
+}
+
+TEST_F(Cli, EverySubcommandHasHelp) {
+  for (const char* sub : {"generate", "check", "evaluate", "solve"}) {
+    Run r = run(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << r.out;
+  }
+}
+
+}  // namespace
