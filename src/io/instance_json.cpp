@@ -1,0 +1,204 @@
+#include "io/instance_json.h"
+
+#include "core/errors.h"
+#include "io/files.h"
+#include "io/json_fields.h"
+#include "io/json_text.h"
+
+namespace nctd::io {
+
+using nlohmann::json;
+
+namespace {
+
+const char* coord_words(CoordKind kind) { return kind == CoordKind::LatLng ? "lat/lng" : "x/y"; }
+
+// The location keys of a facility or user object, if any.
+std::optional<std::pair<CoordKind, Point>> read_location(const ObjectReader& obj) {
+  const bool geo = obj.has("lat") || obj.has("lng");
+  const bool planar = obj.has("x") || obj.has("y");
+  if (geo && planar) throw InputError(obj.path(), "mixes lat/lng with x/y (use one kind of coordinates)");
+  if (!geo && !planar) return std::nullopt;
+  const CoordKind kind = geo ? CoordKind::LatLng : CoordKind::Planar;
+  const char* a = geo ? "lat" : "x";
+  const char* b = geo ? "lng" : "y";
+  auto coordinate = [&](const char* key, const char* other) {
+    if (!obj.has(key)) throw InputError(obj.path_of(key), std::string("required together with ") + other);
+    return read_number(obj.require(key), obj.path_of(key));
+  };
+  const double va = coordinate(a, b);
+  const double vb = coordinate(b, a);
+  return std::make_pair(kind, Point{va, vb});
+}
+
+// All locations must be of the kind the first one has (SPEC §7).
+class CoordKindCheck {
+ public:
+  void see(CoordKind kind, const std::string& path) {
+    if (kind_ == CoordKind::None) {
+      kind_ = kind;
+      first_ = path;
+    } else if (kind != kind_) {
+      throw InputError(path, std::string("has ") + coord_words(kind) + " but " + first_ + " has " +
+                                 coord_words(kind_) + " (all locations must be one kind)");
+    }
+  }
+  CoordKind kind() const { return kind_; }
+
+ private:
+  CoordKind kind_ = CoordKind::None;
+  std::string first_;
+};
+
+UserSpec read_user(const json& j, const std::string& path, CoordKindCheck& coords) {
+  ObjectReader obj(j, path,
+                   {"id", "name", "lat", "lng", "x", "y", "pickup", "arrive_by", "task", "wheelchair", "window", "seats"});
+  UserSpec u;
+  u.id = read_string(obj.require("id"), obj.path_of("id"));
+  if (auto* v = obj.find("name")) u.name = read_string(*v, obj.path_of("name"));
+  if (auto loc = read_location(obj)) {
+    coords.see(loc->first, path);
+    u.location = loc->second;
+  }
+  if (auto* v = obj.find("pickup")) u.pickup = read_time(*v, obj.path_of("pickup"));
+  u.arrive_by = read_time(obj.require("arrive_by"), obj.path_of("arrive_by"));
+  u.task = read_number(obj.require("task"), obj.path_of("task"));
+  if (auto* v = obj.find("wheelchair")) u.wheelchair = read_bool(*v, obj.path_of("wheelchair"));
+  if (auto* v = obj.find("window")) {
+    const std::string wpath = obj.path_of("window");
+    if (!v->is_array() || v->size() != 2)
+      throw InputError(wpath, "expected [earliest, latest], got " + describe(*v));
+    u.window = std::make_pair(read_time((*v)[0], path_index(wpath, 0)), read_time((*v)[1], path_index(wpath, 1)));
+  }
+  if (auto* v = obj.find("seats")) u.seats = read_int(*v, obj.path_of("seats"));
+  return u;
+}
+
+VehicleSpec read_vehicle(const json& j, const std::string& path) {
+  ObjectReader obj(j, path, {"id", "wheelchair_seats", "normal_seats"});
+  VehicleSpec v;
+  v.id = read_string(obj.require("id"), obj.path_of("id"));
+  v.wheelchair_seats = read_int(obj.require("wheelchair_seats"), obj.path_of("wheelchair_seats"));
+  v.normal_seats = read_int(obj.require("normal_seats"), obj.path_of("normal_seats"));
+  return v;
+}
+
+// Each parameter by name, so reading and writing share one list.
+struct ParamField {
+  const char* key;
+  double Params::*field;
+};
+constexpr ParamField kParamFields[] = {
+    {"alpha", &Params::alpha},       {"beta", &Params::beta},         {"gamma", &Params::gamma},
+    {"speed_kmh", &Params::speed_kmh}, {"w_travel", &Params::w_travel}, {"w_stay", &Params::w_stay},
+    {"w_mean", &Params::w_mean},     {"w_max", &Params::w_max},
+};
+
+Params read_params(const json& j) {
+  ObjectReader obj(j, "params", {"alpha", "beta", "gamma", "speed_kmh", "w_travel", "w_stay", "w_mean", "w_max"});
+  Params p;  // keys left out keep the SPEC §1 defaults
+  for (const ParamField& f : kParamFields)
+    if (auto* v = obj.find(f.key)) p.*f.field = read_number(*v, obj.path_of(f.key));
+  return p;
+}
+
+std::pair<std::string, std::string> read_pair(const json& j, const std::string& path) {
+  if (!j.is_array() || j.size() != 2) throw InputError(path, "expected a pair of user ids [\"a\", \"b\"], got " + describe(j));
+  return {read_string(j[0], path_index(path, 0)), read_string(j[1], path_index(path, 1))};
+}
+
+std::vector<std::vector<double>> read_matrix(const json& j) {
+  const std::string path = "travel_minutes";
+  std::vector<std::vector<double>> m;
+  for (size_t r = 0; r < expect_array(j, path).size(); ++r) {
+    const std::string rpath = path_index(path, r);
+    const json& row = expect_array(j[r], rpath);
+    std::vector<double> values;
+    for (size_t c = 0; c < row.size(); ++c) values.push_back(read_number(row[c], path_index(rpath, c)));
+    m.push_back(std::move(values));
+  }
+  return m;
+}
+
+json location_json(CoordKind kind, const Point& p) {
+  if (kind == CoordKind::LatLng) return {{"lat", number_value(p.a)}, {"lng", number_value(p.b)}};
+  return {{"x", number_value(p.a)}, {"y", number_value(p.b)}};
+}
+
+}  // namespace
+
+InstanceSpec parse_instance(const json& j) {
+  check_format(j, kInstanceFormat);
+  ObjectReader top(j, "", {"format", "name", "facility", "users", "vehicles", "incompatible", "params", "travel_minutes"});
+  InstanceSpec s;
+  s.name = read_string(top.require("name"), "name");
+  CoordKindCheck coords;
+  if (auto* f = top.find("facility")) {
+    ObjectReader fac(*f, "facility", {"lat", "lng", "x", "y"});
+    auto loc = read_location(fac);
+    if (!loc) throw InputError("facility", "needs lat/lng or x/y");
+    coords.see(loc->first, "facility");
+    s.facility = loc->second;
+  }  // a missing facility is the Instance constructor's to judge (fine with travel_minutes)
+  const json& users = expect_array(top.require("users"), "users");
+  for (size_t i = 0; i < users.size(); ++i) s.users.push_back(read_user(users[i], path_index("users", i), coords));
+  const json& vehicles = expect_array(top.require("vehicles"), "vehicles");
+  for (size_t k = 0; k < vehicles.size(); ++k) s.vehicles.push_back(read_vehicle(vehicles[k], path_index("vehicles", k)));
+  if (auto* inc = top.find("incompatible"))
+    for (size_t p = 0; p < expect_array(*inc, "incompatible").size(); ++p)
+      s.incompatible.push_back(read_pair((*inc)[p], path_index("incompatible", p)));
+  if (auto* p = top.find("params")) s.params = read_params(*p);
+  if (auto* m = top.find("travel_minutes")) s.travel_minutes = read_matrix(*m);
+  s.coords = coords.kind();
+  return s;
+}
+
+Instance load_instance(const std::string& path) {
+  const std::string text = read_text_file(path);
+  try {
+    return Instance(parse_instance(parse_json_text(text)));
+  } catch (const InputError& e) {
+    throw in_file(e, path);
+  }
+}
+
+json instance_to_json(const InstanceSpec& s) {
+  json j = {{"format", kInstanceFormat}, {"name", s.name}};
+  if (s.facility && s.coords != CoordKind::None) j["facility"] = location_json(s.coords, *s.facility);
+  json users = json::array();
+  for (const UserSpec& u : s.users) {
+    json ju = {{"id", u.id}};
+    if (!u.name.empty()) ju["name"] = u.name;
+    if (u.location && s.coords != CoordKind::None) ju.update(location_json(s.coords, *u.location));
+    if (u.pickup) ju["pickup"] = time_value(*u.pickup);
+    if (u.window) ju["window"] = {time_value(u.window->first), time_value(u.window->second)};
+    ju["arrive_by"] = time_value(u.arrive_by);
+    ju["task"] = number_value(u.task);
+    ju["wheelchair"] = u.wheelchair;
+    if (u.seats != 1) ju["seats"] = u.seats;
+    users.push_back(std::move(ju));
+  }
+  j["users"] = std::move(users);
+  json vehicles = json::array();
+  for (const VehicleSpec& v : s.vehicles)
+    vehicles.push_back({{"id", v.id}, {"wheelchair_seats", v.wheelchair_seats}, {"normal_seats", v.normal_seats}});
+  j["vehicles"] = std::move(vehicles);
+  json inc = json::array();
+  for (const auto& [a, b] : s.incompatible) inc.push_back({a, b});
+  j["incompatible"] = std::move(inc);
+  json params = json::object();
+  for (const ParamField& f : kParamFields) params[f.key] = number_value(s.params.*f.field);
+  j["params"] = std::move(params);
+  if (s.travel_minutes) {
+    json m = json::array();
+    for (const auto& row : *s.travel_minutes) {
+      json r = json::array();
+      for (double v : row) r.push_back(number_value(v));
+      m.push_back(std::move(r));
+    }
+    j["travel_minutes"] = std::move(m);
+  }
+  return j;
+}
+
+}  // namespace nctd::io

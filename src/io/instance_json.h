@@ -1,0 +1,32 @@
+#pragma once
+// The instance file of SPEC §7 ("format": "nctd-instance/1"), both ways.
+//
+// Reading checks the JSON itself — structure, types, unknown keys (at every
+// level), "HH:MM" times, one coordinate kind — and leaves the semantic rules
+// (duplicate ids, negative times, matrix size, ...) to the Instance
+// constructor, which reports them with the same JSON-path convention.
+//
+// Per user, required: id, arrive_by, task; pickup unless window is given.
+// Optional: name, wheelchair (default false), window [earliest, latest],
+// seats (default 1), and lat/lng or x/y (absent only with travel_minutes).
+// Per vehicle, required: id, wheelchair_seats, normal_seats.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/instance.h"
+
+namespace nctd::io {
+
+inline constexpr const char* kInstanceFormat = "nctd-instance/1";
+
+// Throws InputError(path, rule) for any rejected input.
+InstanceSpec parse_instance(const nlohmann::json& j);
+
+// Reads, parses and validates the file; errors name the file and the JSON
+// path (malformed JSON: the line and column).
+Instance load_instance(const std::string& path);
+
+// SPEC §7 form; parse_instance(instance_to_json(s)) == s exactly.
+nlohmann::json instance_to_json(const InstanceSpec& spec);
+
+}  // namespace nctd::io

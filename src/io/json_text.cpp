@@ -1,0 +1,146 @@
+#include "io/json_text.h"
+
+#include <optional>
+#include <vector>
+
+#include "core/errors.h"
+#include "io/json_fields.h"
+
+namespace nctd::io {
+
+using nlohmann::json;
+
+namespace {
+
+// "line L, column C" of the character at byte offset `position` (1-based, as
+// nlohmann's SAX reports how many characters it had read).
+std::string line_column(const std::string& text, size_t position) {
+  size_t line = 1, column = 0;
+  for (size_t i = 0; i < position && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 0;
+    } else {
+      ++column;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+// nlohmann's messages start "[json.exception.parse_error.101] parse error at
+// line 1, column 9: "; keep only the reason, we add the position ourselves.
+std::string reason_of(const std::string& what) {
+  std::string s = what;
+  if (auto p = s.find("] "); s.rfind("[json.exception.", 0) == 0 && p != std::string::npos) s = s.substr(p + 2);
+  if (s.rfind("parse error", 0) == 0)
+    if (auto p = s.find(": "); p != std::string::npos) s = s.substr(p + 2);
+  return s;
+}
+
+// Builds the DOM like nlohmann's own parser, and keeps the path of the value
+// being read so that errors after tokenising can name it.
+class StrictDomBuilder : public nlohmann::json_sax<json> {
+ public:
+  explicit StrictDomBuilder(const std::string& text) : text_(text) {}
+
+  json& result() { return root_; }
+  const std::optional<InputError>& error() const { return error_; }
+
+  bool null() override { return add(json(nullptr)); }
+  bool boolean(bool v) override { return add(json(v)); }
+  bool number_integer(number_integer_t v) override { return add(json(v)); }
+  bool number_unsigned(number_unsigned_t v) override { return add(json(v)); }
+  bool number_float(number_float_t v, const string_t&) override { return add(json(v)); }
+  bool string(string_t& v) override { return add(json(std::move(v))); }
+  bool binary(binary_t& v) override { return add(json::binary(std::move(v))); }
+  bool start_object(std::size_t) override { return open(json::object()); }
+  bool start_array(std::size_t) override { return open(json::array()); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+
+  bool key(string_t& k) override {
+    Frame& top = stack_.back();
+    if (top.container->contains(k)) {
+      error_.emplace(current_path(false), "duplicate key \"" + k + "\"");
+      return false;
+    }
+    top.key = k;
+    return true;
+  }
+
+  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& ex) override {
+    const std::string where = line_column(text_, position);
+    if (dynamic_cast<const nlohmann::detail::out_of_range*>(&ex))  // number overflow: the lexer read a whole value
+      error_.emplace(current_path(true), reason_of(ex.what()) + " (" + where + "); numbers must be finite");
+    else
+      error_.emplace("", "malformed JSON at " + where + ": " + reason_of(ex.what()));
+    return false;
+  }
+
+ private:
+  struct Frame {
+    json* container;
+    std::string key;  // objects: the key of the value being read
+  };
+
+  // The path of the open container (with_pending = false) or of the value
+  // about to be added to it (with_pending = true).
+  std::string current_path(bool with_pending) const {
+    std::string path;
+    for (size_t f = 0; f < stack_.size(); ++f) {
+      const Frame& fr = stack_[f];
+      const bool last = f + 1 == stack_.size();
+      if (last && !with_pending) break;
+      if (fr.container->is_object()) {
+        path = path_key(path, fr.key);
+      } else {  // an open child is already appended; a pending value is not
+        const size_t n = fr.container->size();
+        path = path_index(path, last ? n : n - 1);
+      }
+    }
+    return path;
+  }
+
+  json* insert(json&& v) {
+    if (stack_.empty()) {
+      root_ = std::move(v);
+      return &root_;
+    }
+    json& c = *stack_.back().container;
+    if (c.is_array()) {
+      c.push_back(std::move(v));
+      return &c.back();
+    }
+    return &(c[stack_.back().key] = std::move(v));
+  }
+  bool add(json&& v) {
+    insert(std::move(v));
+    return true;
+  }
+  bool open(json&& empty) {
+    // Pointers stay valid: a parent grows only after this child is closed.
+    stack_.push_back({insert(std::move(empty)), {}});
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return true;
+  }
+
+  const std::string& text_;
+  json root_;
+  std::vector<Frame> stack_;
+  std::optional<InputError> error_;
+};
+
+}  // namespace
+
+json parse_json_text(const std::string& text) {
+  StrictDomBuilder builder(text);
+  const bool ok = json::sax_parse(text, &builder);
+  if (builder.error()) throw *builder.error();
+  if (!ok) throw InputError("", "malformed JSON");  // defensive: every failure reports above
+  return std::move(builder.result());
+}
+
+}  // namespace nctd::io

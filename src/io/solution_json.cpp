@@ -1,0 +1,127 @@
+#include "io/solution_json.h"
+
+#include "core/errors.h"
+#include "io/files.h"
+#include "io/json_fields.h"
+#include "io/json_text.h"
+
+namespace nctd::io {
+
+using nlohmann::json;
+
+namespace {
+
+Route read_route(const json& j, const std::string& path, const Instance& inst) {
+  ObjectReader obj(j, path, {"vehicle", "users", "pickups", "return", "travel", "stay", "ot"});
+  Route r;
+  const json& vehicle = obj.require("vehicle");
+  if (!vehicle.is_null()) {
+    const std::string id = read_string(vehicle, obj.path_of("vehicle"));
+    auto k = inst.find_vehicle(id);
+    if (!k) throw InputError(obj.path_of("vehicle"), "unknown vehicle id \"" + id + "\"");
+    r.vehicle = *k;
+  }
+  const std::string upath = obj.path_of("users");
+  const json& users = expect_array(obj.require("users"), upath);
+  for (size_t p = 0; p < users.size(); ++p) {
+    const std::string id = read_string(users[p], path_index(upath, p));
+    auto node = inst.find_user(id);
+    if (!node) throw InputError(path_index(upath, p), "unknown user id \"" + id + "\"");
+    r.users.push_back(*node);
+  }
+  return r;
+}
+
+uint64_t read_seed(const json& j) {
+  if (!j.is_number_unsigned() && !(j.is_number_integer() && j.get<int64_t>() >= 0))
+    throw InputError("seed", "expected a non-negative integer or null, got " + describe(j));
+  return j.get<uint64_t>();
+}
+
+json id_or_null(bool present, const std::string& id) { return present ? json(id) : json(nullptr); }
+
+json route_json(const Instance& inst, const RouteResult& r) {
+  json users = json::array(), pickups = json::array();
+  for (int u : r.users) users.push_back(inst.user_id(u));
+  for (double t : r.schedule.pickups) pickups.push_back(number_value(t));
+  const bool used = !r.users.empty();
+  return {{"vehicle", id_or_null(r.vehicle != kNoVehicle, r.vehicle != kNoVehicle ? inst.vehicle_id(r.vehicle) : "")},
+          {"users", std::move(users)},
+          {"pickups", std::move(pickups)},
+          {"return", used ? number_value(r.schedule.return_time) : json(nullptr)},
+          {"travel", number_value(r.schedule.travel)},
+          {"stay", number_value(r.schedule.stay)},
+          {"ot", number_value(r.ot)}};
+}
+
+json violation_json(const Instance& inst, const Violation& v) {
+  return {{"kind", to_string(v.kind)},
+          {"vehicle", id_or_null(v.vehicle != kNoVehicle, v.vehicle != kNoVehicle ? inst.vehicle_id(v.vehicle) : "")},
+          {"user", id_or_null(v.user != 0, v.user != 0 ? inst.user_id(v.user) : "")},
+          {"amount", number_value(v.amount)},
+          {"detail", v.detail}};
+}
+
+}  // namespace
+
+Solution parse_solution(const json& j, const Instance& inst) {
+  check_format(j, kSolutionFormat);
+  ObjectReader top(j, "", {"format", "instance", "routes", "objective", "feasible", "violations", "method", "seed",
+                           "runtime_ms", "status", "stats"});
+  const std::string name = read_string(top.require("instance"), "instance");
+  if (name != inst.name())
+    throw InputError("instance", "the solution is for instance \"" + name + "\", not \"" + inst.name() + "\"");
+  Solution sol;
+  const json& routes = expect_array(top.require("routes"), "routes");
+  for (size_t r = 0; r < routes.size(); ++r) sol.routes.push_back(read_route(routes[r], path_index("routes", r), inst));
+  if (auto* v = top.find("method")) sol.method = read_string(*v, "method");
+  if (auto* v = top.find("seed"); v && !v->is_null()) sol.seed = read_seed(*v);
+  if (auto* v = top.find("runtime_ms")) sol.runtime_ms = read_number(*v, "runtime_ms");
+  if (auto* v = top.find("status")) sol.status = read_string(*v, "status");
+  if (auto* v = top.find("stats")) {
+    if (!v->is_object()) throw InputError("stats", "expected an object of numbers, got " + describe(*v));
+    for (const auto& [key, value] : v->items()) sol.stats[key] = read_number(value, path_key("stats", key));
+  }
+  return sol;
+}
+
+Solution load_solution(const std::string& path, const Instance& inst) {
+  const std::string text = read_text_file(path);
+  try {
+    return parse_solution(parse_json_text(text), inst);
+  } catch (const InputError& e) {
+    throw in_file(e, path);
+  }
+}
+
+json solution_to_json(const Instance& inst, const Solution& sol, const Evaluation& ev) {
+  if (ev.routes.size() != sol.routes.size())
+    throw InternalError("solution_to_json: the evaluation has " + std::to_string(ev.routes.size()) +
+                        " routes, the solution " + std::to_string(sol.routes.size()));
+  json routes = json::array();
+  for (const RouteResult& r : ev.routes) routes.push_back(route_json(inst, r));
+  json violations = json::array();
+  for (const Violation& v : ev.violations) violations.push_back(violation_json(inst, v));
+  json j = {{"format", kSolutionFormat},
+            {"instance", inst.name()},
+            {"routes", std::move(routes)},
+            {"objective",
+             {{"mean_ot", number_value(ev.mean_ot)},
+              {"max_ot", number_value(ev.max_ot)},
+              {"ot", number_value(ev.ot)},
+              {"weighted", number_value(ev.objective)}}},
+            {"feasible", ev.feasible},
+            {"violations", std::move(violations)},
+            {"method", sol.method},
+            {"seed", sol.seed ? json(*sol.seed) : json(nullptr)},
+            {"runtime_ms", number_value(sol.runtime_ms)}};
+  if (!sol.status.empty()) j["status"] = sol.status;
+  if (!sol.stats.empty()) {
+    json stats = json::object();
+    for (const auto& [key, value] : sol.stats) stats[key] = number_value(value);
+    j["stats"] = std::move(stats);
+  }
+  return j;
+}
+
+}  // namespace nctd::io
