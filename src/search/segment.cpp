@@ -1,0 +1,91 @@
+#include "search/segment.h"
+
+#include <algorithm>
+#include <bit>
+
+#include "core/tolerance.h"
+
+namespace nctd {
+
+namespace {
+
+int count_cross_conflicts(const Segment& a, const Segment& b) {
+  int n = 0;
+  for (int w = 0; w < kPairWords; ++w)
+    n += std::popcount((a.side_a[w] & b.side_b[w]) | (a.side_b[w] & b.side_a[w]));
+  return n;
+}
+
+}  // namespace
+
+SegmentModel::SegmentModel(const Instance& inst) : inst_(inst), nodes_(inst.num_nodes()) {
+  for (int u = 1; u <= inst.num_users(); ++u) {
+    Segment& s = nodes_[u];
+    s.first = s.last = u;
+    s.size = 1;
+    s.duration = inst.task(u);
+    s.earliest_start = inst.earliest(u);
+    s.latest_start = inst.latest(u);
+    s.min_arrive_by = inst.arrive_by(u);
+    (inst.wheelchair(u) ? s.wheelchair_seats : s.normal_seats) = inst.seats(u);
+  }
+  // Number each incompatible pair {i < j} once; i sets side_a, j sets side_b.
+  int pair = 0;
+  for (int i = 1; i <= inst.num_users(); ++i)
+    for (int j : inst.incompatible_with(i)) {
+      if (j <= i) continue;
+      const int bit = pair++ % kPairBits;
+      nodes_[i].side_a[bit / 64] |= uint64_t{1} << (bit % 64);
+      nodes_[j].side_b[bit / 64] |= uint64_t{1} << (bit % 64);
+    }
+}
+
+Segment SegmentModel::merge(const Segment& a, const Segment& b) const {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  Segment s;
+  s.first = a.first;
+  s.last = b.last;
+  s.size = a.size + b.size;
+  const double edge = inst_.travel(a.last, b.first);
+  s.travel = a.travel + edge + b.travel;
+  // PyVRP's DurationSegment::merge, with service (task) inside the duration.
+  const double at_second = a.duration - a.time_warp + edge;
+  const double diff_wait = std::max(b.earliest_start - at_second - a.latest_start, 0.0);
+  const double diff_warp = std::max(a.earliest_start + at_second - b.latest_start, 0.0);
+  s.duration = a.duration + b.duration + edge + diff_wait;
+  s.time_warp = a.time_warp + b.time_warp + diff_warp;
+  s.earliest_start = std::max(b.earliest_start - at_second, a.earliest_start) - diff_wait;
+  s.latest_start = std::min(b.latest_start - at_second, a.latest_start) + diff_warp;
+  s.min_arrive_by = std::min(a.min_arrive_by, b.min_arrive_by);
+  s.wheelchair_seats = a.wheelchair_seats + b.wheelchair_seats;
+  s.normal_seats = a.normal_seats + b.normal_seats;
+  s.forbidden_arcs = a.forbidden_arcs + b.forbidden_arcs + (inst_.arc_allowed(a.last, b.first) ? 0 : 1);
+  s.conflicts = a.conflicts + b.conflicts + count_cross_conflicts(a, b);
+  for (int w = 0; w < kPairWords; ++w) {
+    s.side_a[w] = a.side_a[w] | b.side_a[w];
+    s.side_b[w] = a.side_b[w] | b.side_b[w];
+  }
+  return s;
+}
+
+Segment SegmentModel::of(const int* users, size_t count) const {
+  Segment s;
+  for (size_t i = 0; i < count; ++i) s = merge(s, nodes_[users[i]]);
+  return s;
+}
+
+RouteFigures SegmentModel::figures(const Segment& s) const {
+  RouteFigures f;
+  if (s.empty()) return f;
+  const Params& p = inst_.params();
+  f.travel = inst_.travel(0, s.first) + s.travel + inst_.travel(s.last, 0);
+  f.stay = s.duration - s.travel;
+  f.ot = p.w_travel * f.travel + p.w_stay * f.stay;
+  f.return_time = s.earliest_start + s.duration + inst_.travel(s.last, 0);
+  f.feasible = s.time_warp <= kTimeEps && f.return_time <= s.min_arrive_by - p.beta + kTimeEps &&
+               s.forbidden_arcs == 0 && s.conflicts == 0;
+  return f;
+}
+
+}  // namespace nctd

@@ -1,0 +1,93 @@
+#pragma once
+// Route segments that merge in O(1) (ARCHITECTURE.md point 2, after PyVRP's
+// DurationSegment / LoadSegment). A Segment summarises a run of consecutive
+// users so that any insertion, removal or exchange is scored by merging
+// before(i) + [new nodes] + after(j) without touching the route.
+//
+// Time semantics (SPEC §3): the vehicle leaves the facility in time, so a
+// route's schedule starts at its first pickup. A segment covers the span from
+// its first pickup to the end of its last task:
+//   duration        minimal length of that span (tasks + inner travel + the
+//                   least waiting the windows force);
+//   earliest_start  earliest first pickup that needs no extra waiting;
+//   latest_start    latest first pickup that makes no user late;
+//   time_warp       PyVRP's time warp: 0 exactly when the windows can all be
+//                   met (core's window_excess is then 0 too); otherwise a
+//                   positive measure of lateness (not equal to window_excess).
+// For a feasible route this gives, exactly as core's min_wait_schedule:
+//   stay   = duration - inner travel   (tasks + minimal waiting)
+//   return = earliest_start + duration + c(last, 0)   (earliest return)
+// The rest is additive: seats of each kind, forbidden consecutive arcs
+// (visiting restriction, Instance::arc_allowed), the minimum arrive_by on board,
+// and incompatible pairs on board (pair-side bitsets, see PairIndex).
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "core/instance.h"
+
+namespace nctd {
+
+// Bitset words per pair side: pairs 0..255 are tracked exactly. Instances
+// with more incompatible pairs fold pair p onto bit p % 256, which can only
+// report a conflict that is not there (never miss one): moves get rejected
+// conservatively, and nctd::evaluate still judges every final plan.
+inline constexpr int kPairWords = 4;
+inline constexpr int kPairBits = 64 * kPairWords;
+
+struct Segment {
+  int first = 0;  // first user (0: empty segment)
+  int last = 0;   // last user
+  int size = 0;   // number of users
+  double travel = 0;  // sum of travel between consecutive users inside
+  double duration = 0;
+  double time_warp = 0;
+  double earliest_start = 0;
+  double latest_start = 0;
+  double min_arrive_by = std::numeric_limits<double>::infinity();
+  int wheelchair_seats = 0;  // seats taken by wheelchair users
+  int normal_seats = 0;      // seats taken by walking users
+  int forbidden_arcs = 0;    // consecutive pairs that break the visiting restriction
+  int conflicts = 0;         // incompatible pairs riding together
+  std::array<uint64_t, kPairWords> side_a{}, side_b{};  // pair p: bit p set where its first/second user rides
+
+  bool empty() const { return size == 0; }
+};
+
+// A route's figures derived from the segment of all its users.
+struct RouteFigures {
+  double travel = 0;       // facility legs included
+  double stay = 0;         // tasks + minimal waiting
+  double ot = 0;           // w_t * travel + w_s * stay; 0 for an empty route
+  double return_time = 0;  // earliest return to the facility
+  bool feasible = true;    // window, arrival, visiting, incompatibility (not capacity)
+};
+
+// Builds and merges segments for one instance.
+class SegmentModel {
+ public:
+  explicit SegmentModel(const Instance& inst);
+
+  const Instance& instance() const { return inst_; }
+  const Segment& node(int user) const { return nodes_[user]; }
+
+  // The segment of a followed by b (a's last user drives straight to b's first).
+  Segment merge(const Segment& a, const Segment& b) const;
+  // Convenience: the segment of a sequence of users, merged left to right.
+  Segment of(const int* users, size_t count) const;
+  template <class Range>
+  Segment of(const Range& users) const { return of(users.data(), users.size()); }
+
+  RouteFigures figures(const Segment& s) const;
+  // Seats of the segment fit vehicle k.
+  bool fits(const Segment& s, int vehicle) const {
+    return s.wheelchair_seats <= inst_.wheelchair_seats(vehicle) && s.normal_seats <= inst_.normal_seats(vehicle);
+  }
+
+ private:
+  const Instance& inst_;
+  std::vector<Segment> nodes_;  // index 0 unused (the facility)
+};
+
+}  // namespace nctd
