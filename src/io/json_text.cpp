@@ -1,5 +1,6 @@
 #include "io/json_text.h"
 
+#include <algorithm>
 #include <optional>
 #include <vector>
 
@@ -24,7 +25,7 @@ std::string line_column(const std::string& text, size_t position) {
       ++column;
     }
   }
-  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+  return "line " + std::to_string(line) + ", column " + std::to_string(std::max<size_t>(column, 1));
 }
 
 // nlohmann's messages start "[json.exception.parse_error.101] parse error at
