@@ -1,0 +1,37 @@
+#pragma once
+// One CBC branch-and-cut run on a LinearProgram, with CBC's codes mapped
+// once to our MilpStatus (ARCHITECTURE.md point 8).
+#include <functional>
+#include <vector>
+
+#include "milp/linear_program.h"
+#include "milp/milp.h"
+
+namespace nctd::milp {
+
+struct CbcSettings {
+  double time_limit_s = 60;
+  int threads = 1;
+  int seed = 0;
+  int log_level = 0;
+  const std::vector<double>* warm_start = nullptr;  // column values, or none
+  std::function<void(const MilpProgress&)> on_progress;
+};
+
+struct CbcOutcome {
+  MilpStatus status = MilpStatus::Error;
+  std::vector<double> values;  // best solution's columns (empty without one)
+  double objective = kInf;
+  double best_bound = -kInf;
+  double lp_bound = -kInf;
+  long nodes = 0;
+  bool warm_start_accepted = false;
+  std::string error;
+};
+
+CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings);
+
+// (objective - bound) / max(|objective|, 1e-9); +inf without an incumbent.
+double relative_gap(double objective, double bound);
+
+}  // namespace nctd::milp

@@ -1,0 +1,78 @@
+#pragma once
+// Public API of the MILP method (paper sec. 3, SPEC §4): build the model,
+// solve it with COIN-OR CBC, export it as MPS/LP. No COIN header leaks here.
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/instance.h"
+#include "core/solution.h"
+
+namespace nctd {
+
+enum class MilpStatus {
+  Optimal,              // proven optimal
+  Feasible,             // stopped (time limit) with an incumbent
+  Infeasible,           // proven: no plan satisfies the constraints
+  TimeLimitNoSolution,  // stopped before any incumbent was found
+  Error,                // CBC failed, or its answer could not be read as a plan
+};
+const char* to_string(MilpStatus status);
+
+// A progress report during the run (new incumbent, or at most once a second).
+struct MilpProgress {
+  double seconds = 0;
+  double incumbent = 0;  // +inf until the first solution
+  double best_bound = 0;
+  double gap = 0;        // relative, as MilpResult::gap; +inf without incumbent
+  long nodes = 0;
+  bool new_incumbent = false;
+};
+
+struct MilpOptions {
+  double time_limit_s = 60;
+  int threads = 1;
+  int seed = 0;
+  int log_level = 0;  // 0 silent; 1 CBC's own log on stdout; 2 adds Clp's
+  bool use_all_vehicles = false;  // the paper's fac_in/fac_out equalities (SPEC §2)
+  bool tight_big_m = false;       // smallest valid M per constraint instead of one M
+  double big_m = 300;             // the paper's M; raised when too small for the instance
+  // First incumbent: this plan if given, else (warm_start_heuristic)
+  // construct_cheapest_insertion(inst). Must be feasible per evaluate.
+  std::optional<Solution> warm_start;
+  bool warm_start_heuristic = true;
+  std::string export_mps, export_lp;  // file paths; empty = no export
+  std::function<void(const MilpProgress&)> on_progress;
+};
+
+struct MilpResult {
+  MilpStatus status = MilpStatus::Error;
+  std::optional<Solution> solution;  // routes from x, vehicle = k; method "milp"
+  double objective = 0;              // CBC's incumbent value (+inf without one)
+  double evaluated_objective = 0;    // nctd::evaluate of `solution` (+inf without one)
+  double best_bound = 0;             // CBC's best possible objective
+  double gap = 0;                    // (objective - best_bound) / max(|objective|, 1e-9)
+  double lp_bound = 0;               // root LP relaxation, before cuts
+  double seconds = 0;                // wall clock of solve_milp
+  long nodes = 0;
+  bool warm_start_given = false;     // a warm start was offered to CBC
+  bool warm_start_used = false;      // CBC accepted it as its first incumbent
+  double warm_start_objective = 0;   // its objective per evaluate
+  double big_m_used = 0;             // largest M in the model
+  double big_m_required = 0;         // least M valid for this instance
+  bool big_m_raised = false;         // options.big_m was too small and was raised
+  int num_columns = 0, num_rows = 0, num_integer = 0;
+  std::vector<std::string> notes;    // human-readable remarks (M raised, warm start rejected, ...)
+  std::string error;                 // why, when status == Error
+};
+
+MilpResult solve_milp(const Instance& inst, const MilpOptions& options);
+
+// Writes the model of `options` (use_all_vehicles, big-M choices) without
+// solving; an empty path skips that format. Throws std::runtime_error when a
+// file cannot be written.
+void export_milp(const Instance& inst, const MilpOptions& options, const std::string& mps_path,
+                 const std::string& lp_path);
+
+}  // namespace nctd

@@ -1,0 +1,65 @@
+#pragma once
+// The paper's MILP (sec. 3) as a LinearProgram: 3-index arcs x^k_ij, pickup
+// times t_i, return times t0_k, the s+/s- linearisation of staying time and z
+// for MaxOT. See docs in model.cpp for each constraint family.
+#include <string>
+#include <vector>
+
+#include "core/instance.h"
+#include "milp/linear_program.h"
+
+namespace nctd::milp {
+
+struct ModelOptions {
+  // SPEC §2 (deviation): a vehicle may stay unused. true = the paper's
+  // fac_in/fac_out equalities (every vehicle leaves the facility once).
+  bool use_all_vehicles = false;
+  // false: one M for every big-M constraint (the paper's M = 300), raised to
+  // the smallest valid value when the instance needs more. true: each
+  // constraint gets the smallest M valid for the variables' bounds.
+  bool tight_big_m = false;
+  double big_m = 300;
+};
+
+class Model {
+ public:
+  Model(const Instance& inst, const ModelOptions& opt);
+
+  const Instance& instance() const { return inst_; }
+  const LinearProgram& lp() const { return lp_; }
+
+  // Column indices; x() is -1 for arcs without a variable (i == j, or the
+  // visiting restriction forbids i -> j).
+  int x(int k, int i, int j) const { return x_[(static_cast<size_t>(k) * nodes_ + i) * nodes_ + j]; }
+  int t(int i) const { return t_[i]; }
+  int t0(int k) const { return t0_[k]; }
+  int s_plus(int j, int k) const { return sp_[static_cast<size_t>(k) * nodes_ + j]; }
+  int s_minus(int i, int k) const { return sm_[static_cast<size_t>(k) * nodes_ + i]; }
+  int z() const { return z_; }
+
+  // Model time = clock minutes - time_shift() (SPEC §4: the day's earliest
+  // window opens at 0).
+  double time_shift() const { return shift_; }
+
+  // Largest M any constraint needs to be valid for this instance's bounds,
+  // the largest M actually written, and whether the requested global M was
+  // too small and had to be raised.
+  double big_m_required() const { return big_m_required_; }
+  double big_m_used() const { return big_m_used_; }
+  bool big_m_raised() const { return big_m_raised_; }
+
+ private:
+  void build(double global_m);
+
+  const Instance& inst_;
+  ModelOptions opt_;
+  int nodes_ = 0;
+  double shift_ = 0;
+  LinearProgram lp_;
+  std::vector<int> x_, t_, t0_, sp_, sm_;
+  int z_ = -1;
+  double big_m_required_ = 0, big_m_used_ = 0;
+  bool big_m_raised_ = false;
+};
+
+}  // namespace nctd::milp

@@ -1,0 +1,83 @@
+#include "milp/osi_problem.h"
+
+#include <CoinPackedMatrix.hpp>
+#include <OsiClpSolverInterface.hpp>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+#include <vector>
+
+namespace nctd::milp {
+
+namespace {
+
+// Osi's infinity for our +-inf bounds.
+double osi_bound(const OsiSolverInterface& s, double v) {
+  if (std::isinf(v)) return v > 0 ? s.getInfinity() : -s.getInfinity();
+  return v;
+}
+
+// Coin's writers report an unwritable path only on stderr; check first.
+void require_writable(const std::string& path, const char* what) {
+  std::ofstream probe(path);
+  if (!probe) throw std::runtime_error(std::string("cannot write ") + what + " file " + path);
+}
+
+struct Names {
+  std::vector<const char*> rows, cols;
+  explicit Names(const LinearProgram& lp) {
+    for (const Row& r : lp.rows) rows.push_back(r.name.c_str());
+    rows.push_back("obj");  // writeMpsNative/writeLpNative take the objective's name last
+    for (const std::string& c : lp.col_names) cols.push_back(c.c_str());
+  }
+};
+
+}  // namespace
+
+void load_problem(const LinearProgram& lp, OsiSolverInterface& solver) {
+  CoinPackedMatrix m(false, 0, 0);  // row-ordered
+  m.setDimensions(0, lp.num_cols());
+  std::vector<double> rlb, rub;
+  for (const Row& r : lp.rows) {
+    std::vector<int> idx;
+    std::vector<double> val;
+    for (const Term& t : r.terms) {
+      idx.push_back(t.col);
+      val.push_back(t.coef);
+    }
+    m.appendRow(static_cast<int>(idx.size()), idx.data(), val.data());
+    rlb.push_back(osi_bound(solver, r.lb));
+    rub.push_back(osi_bound(solver, r.ub));
+  }
+  std::vector<double> clb(lp.col_lb), cub(lp.col_ub);
+  for (double& v : clb) v = osi_bound(solver, v);
+  for (double& v : cub) v = osi_bound(solver, v);
+  solver.loadProblem(m, clb.data(), cub.data(), lp.obj.data(), rlb.data(), rub.data());
+  for (int c = 0; c < lp.num_cols(); ++c) {
+    if (lp.integer[c]) solver.setInteger(c);
+    solver.setColName(c, lp.col_names[c]);
+  }
+  for (int r = 0; r < lp.num_rows(); ++r) solver.setRowName(r, lp.rows[r].name);
+  solver.setObjSense(1.0);  // minimise
+}
+
+void write_mps(const LinearProgram& lp, const std::string& path) {
+  require_writable(path, "MPS");
+  OsiClpSolverInterface s;
+  load_problem(lp, s);
+  Names names(lp);
+  if (s.writeMpsNative(path.c_str(), names.rows.data(), names.cols.data(), /*formatType=*/1, /*numberAcross=*/1) != 0)
+    throw std::runtime_error("cannot write MPS file " + path);
+}
+
+void write_lp(const LinearProgram& lp, const std::string& path) {
+  require_writable(path, "LP");
+  OsiClpSolverInterface s;
+  load_problem(lp, s);
+  Names names(lp);
+  if (s.writeLpNative(path.c_str(), names.rows.data(), names.cols.data(), /*epsilon=*/1e-12, /*numberAcross=*/10,
+                      /*decimals=*/12) != 0)
+    throw std::runtime_error("cannot write LP file " + path);
+}
+
+}  // namespace nctd::milp
