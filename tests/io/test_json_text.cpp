@@ -1,0 +1,49 @@
+// Strict JSON text parsing: positions of syntax errors, paths of duplicate
+// keys and out-of-range numbers, and a faithful DOM otherwise.
+#include <gtest/gtest.h>
+
+#include "core/errors.h"
+#include "io/json_text.h"
+
+namespace nctd::io {
+namespace {
+
+using nlohmann::json;
+
+InputError error_of(const std::string& text) {
+  try {
+    parse_json_text(text);
+  } catch (const InputError& e) {
+    return e;
+  }
+  return InputError("", "(accepted)");
+}
+
+TEST(JsonText, SameDomAsNlohmann) {
+  const std::string text = R"({"a": [1, -2, 3.5, "x", true, null, {"b": [[], {}]}], "c": {"d": 18446744073709551615}})";
+  EXPECT_EQ(parse_json_text(text), json::parse(text));
+  EXPECT_EQ(parse_json_text("42"), json(42));
+}
+
+TEST(JsonText, SyntaxErrorGivesLineAndColumn) {
+  const InputError e = error_of("{\n  \"a\": 1,,\n}");
+  EXPECT_EQ(e.path(), "");
+  EXPECT_NE(std::string(e.what()).find("malformed JSON at line 2, column 10"), std::string::npos) << e.what();
+}
+
+TEST(JsonText, DuplicateKeyNamesTheObject) {
+  EXPECT_EQ(error_of(R"({"a": 1, "a": 2})").what(), std::string("duplicate key \"a\""));
+  const InputError e = error_of(R"({"users": [{"id": "x"}, {"id": "y", "task": 1, "task": 2}]})");
+  EXPECT_EQ(e.path(), "users[1]");
+  // The same key in sibling objects is fine.
+  EXPECT_NO_THROW(parse_json_text(R"([{"id": 1}, {"id": 2}])"));
+}
+
+TEST(JsonText, OverflowingNumberNamesItsPath) {
+  EXPECT_EQ(error_of(R"({"m": [[0, 1], [2, 1e999]]})").path(), "m[1][1]");
+  EXPECT_EQ(error_of(R"({"users": [{"task": -1e400}]})").path(), "users[0].task");
+  EXPECT_EQ(error_of("[1e999]").path(), "[0]");
+}
+
+}  // namespace
+}  // namespace nctd::io
