@@ -1,0 +1,235 @@
+// The Instance constructor's rules (each names its JSON path) and the
+// travel-time functions, on hand-made specs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "core/errors.h"
+#include "core/instance.h"
+#include "support/test_support.h"
+
+namespace nctd {
+namespace {
+
+using testing::worked_example_spec;
+
+// Expects Instance(s) to throw an InputError at `path` whose message contains `rule`.
+void expect_rejected(const InstanceSpec& s, const std::string& path, const std::string& rule) {
+  try {
+    Instance inst(s);
+    ADD_FAILURE() << "accepted; expected " << path << ": " << rule;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), path) << e.what();
+    EXPECT_NE(std::string(e.what()).find(rule), std::string::npos) << e.what();
+  }
+}
+
+// A planar spec: facility at the origin, users at the given points.
+InstanceSpec planar(std::vector<Point> homes) {
+  InstanceSpec s;
+  s.name = "planar";
+  s.coords = CoordKind::Planar;
+  s.facility = Point{0, 0};
+  for (size_t i = 0; i < homes.size(); ++i) {
+    UserSpec u;
+    u.id = "u" + std::to_string(i + 1);
+    u.location = homes[i];
+    u.pickup = 480;
+    u.arrive_by = 560;
+    s.users.push_back(u);
+  }
+  s.vehicles = {{"car", 1, 4}};
+  return s;
+}
+
+TEST(Instance, WorkedExampleIsValid) {
+  const Instance inst = testing::worked_example();
+  EXPECT_EQ(inst.num_users(), 4);
+  EXPECT_EQ(inst.num_nodes(), 5);
+  EXPECT_EQ(inst.num_vehicles(), 3);
+  EXPECT_EQ(inst.find_user("c"), 3);
+  EXPECT_EQ(inst.find_vehicle("v2"), 1);
+  EXPECT_FALSE(inst.find_user("v2").has_value());
+  EXPECT_DOUBLE_EQ(inst.travel(2, 4), 6);
+  EXPECT_DOUBLE_EQ(inst.earliest(1), 470);
+  EXPECT_DOUBLE_EQ(inst.latest(1), 490);
+  EXPECT_DOUBLE_EQ(inst.day_start(), 470);  // a's window opens first
+  EXPECT_DOUBLE_EQ(inst.day_end(), 540);
+}
+
+TEST(Instance, DuplicateUserId) {
+  InstanceSpec s = worked_example_spec();
+  s.users[3].id = "b";
+  expect_rejected(s, "users[3].id", "duplicate id \"b\" (first used by users[1])");
+}
+
+TEST(Instance, DuplicateVehicleId) {
+  InstanceSpec s = worked_example_spec();
+  s.vehicles[2].id = "v1";
+  expect_rejected(s, "vehicles[2].id", "duplicate id \"v1\"");
+}
+
+TEST(Instance, ArriveByBeforePickup) {
+  InstanceSpec s = worked_example_spec();
+  s.users[3].arrive_by = 515;  // d is picked up at 08:40
+  expect_rejected(s, "users[3].arrive_by", "08:35 is before pickup 08:40");
+}
+
+TEST(Instance, ArriveByBeforeWindowOpening) {
+  InstanceSpec s = worked_example_spec();
+  s.users[0].pickup.reset();
+  s.users[0].window = {{545, 560}};
+  expect_rejected(s, "users[0].arrive_by", "09:00 is before window opening 09:05");
+}
+
+TEST(Instance, NegativeTask) {
+  InstanceSpec s = worked_example_spec();
+  s.users[2].task = -1;
+  expect_rejected(s, "users[2].task", "must be >= 0");
+}
+
+TEST(Instance, NaNAndInfinityAreRejected) {
+  InstanceSpec s = worked_example_spec();
+  s.users[1].task = std::nan("");
+  expect_rejected(s, "users[1].task", "must be a finite number");
+  s = worked_example_spec();
+  s.users[0].pickup = std::numeric_limits<double>::infinity();
+  expect_rejected(s, "users[0].pickup", "must be a finite number");
+  s = worked_example_spec();
+  (*s.travel_minutes)[2][3] = std::nan("");
+  expect_rejected(s, "travel_minutes[2][3]", "must be a finite number");
+  s = worked_example_spec();
+  s.params.gamma = std::nan("");
+  expect_rejected(s, "params.gamma", "must be a finite number");
+}
+
+TEST(Instance, MatrixOfWrongSize) {
+  InstanceSpec s = worked_example_spec();
+  s.travel_minutes->pop_back();
+  expect_rejected(s, "travel_minutes", "has 4 rows, expected 5");
+  s = worked_example_spec();
+  (*s.travel_minutes)[1].push_back(3);
+  expect_rejected(s, "travel_minutes[1]", "has 6 columns, expected 5");
+}
+
+TEST(Instance, MatrixDiagonalIsIgnoredAndAsymmetryKept) {
+  InstanceSpec s = worked_example_spec();
+  (*s.travel_minutes)[2][2] = 9;
+  (*s.travel_minutes)[1][2] = 11;  // a->b 11, b->a still 4
+  const Instance inst(s);
+  EXPECT_EQ(inst.travel(2, 2), 0);
+  EXPECT_EQ(inst.travel(1, 2), 11);
+  EXPECT_EQ(inst.travel(2, 1), 4);
+}
+
+TEST(Instance, IncompatiblePairs) {
+  InstanceSpec s = worked_example_spec();
+  s.incompatible = {{"c", "c"}};
+  expect_rejected(s, "incompatible[0]", "cannot be incompatible with itself");
+  s.incompatible = {{"a", "b"}, {"a", "zz"}};
+  expect_rejected(s, "incompatible[1][1]", "unknown user id \"zz\"");
+  s.incompatible = {{"a", "b"}, {"b", "a"}};  // the same pair twice is harmless
+  const Instance inst(s);
+  EXPECT_TRUE(inst.incompatible(1, 2));
+  EXPECT_TRUE(inst.incompatible(2, 1));
+  EXPECT_FALSE(inst.incompatible(1, 3));
+  EXPECT_EQ(inst.incompatible_with(1), std::vector<int>{2});
+}
+
+TEST(Instance, PickupOrWindowRequired) {
+  InstanceSpec s = worked_example_spec();
+  s.users[1].pickup.reset();
+  expect_rejected(s, "users[1].pickup", "required (or give a window)");
+}
+
+TEST(Instance, WindowRules) {
+  InstanceSpec s = worked_example_spec();
+  s.users[0].window = {{490, 480}};
+  expect_rejected(s, "users[0].window", "latest 08:00 is before earliest 08:10");
+  s.users[0].window = {{-5, 480}};
+  expect_rejected(s, "users[0].window", "earliest must be >= 0");
+  s.users[0].window = {{470, 500}};
+  s.users[0].pickup.reset();
+  const Instance inst(s);
+  EXPECT_DOUBLE_EQ(inst.earliest(1), 470);
+  EXPECT_DOUBLE_EQ(inst.latest(1), 500);
+  EXPECT_DOUBLE_EQ(inst.requested(1), 485);  // the midpoint stands in for TS
+}
+
+TEST(Instance, SeatsAndFleet) {
+  InstanceSpec s = worked_example_spec();
+  s.users[0].seats = 0;
+  expect_rejected(s, "users[0].seats", "must be an integer >= 1");
+  s = worked_example_spec();
+  s.vehicles[1].wheelchair_seats = -1;
+  expect_rejected(s, "vehicles[1].wheelchair_seats", "must be an integer >= 0");
+  s = worked_example_spec();
+  s.vehicles.clear();
+  expect_rejected(s, "vehicles", "at least one vehicle");
+  s = worked_example_spec();
+  s.users.clear();
+  s.travel_minutes.reset();
+  expect_rejected(s, "users", "at least one user");
+}
+
+TEST(Instance, LocationRules) {
+  InstanceSpec s = planar({{3, 4}, {1, 1}});
+  s.users[1].location.reset();
+  expect_rejected(s, "users[1]", "missing location");
+  s = planar({{3, 4}});
+  s.facility.reset();
+  expect_rejected(s, "facility", "missing location");
+  s = planar({{3, 4}});
+  s.coords = CoordKind::None;
+  s.facility.reset();
+  expect_rejected(s, "facility", "locations are required");
+  s = planar({{3, 4}});
+  s.coords = CoordKind::LatLng;
+  s.users[0].location = Point{91, 139};
+  expect_rejected(s, "users[0].lat", "must be a latitude in [-90, 90]");
+}
+
+TEST(Instance, PlanarThreeFourFive) {
+  const Instance inst(planar({{3, 4}, {6, 8}}));
+  EXPECT_DOUBLE_EQ(point_distance_km(CoordKind::Planar, {0, 0}, {3, 4}), 5);
+  EXPECT_DOUBLE_EQ(inst.travel(0, 1), 7.5);  // 5 km at 40 km/h
+  EXPECT_DOUBLE_EQ(inst.travel(1, 2), 7.5);
+  EXPECT_DOUBLE_EQ(inst.travel(2, 0), 15);
+}
+
+TEST(Instance, GeodesicSanity) {
+  // 0.01 deg of latitude at 36N: the WGS84 meridian arc is ~110.96 km/deg.
+  const Point p{36.0, 139.0}, q{36.01, 139.0};
+  EXPECT_NEAR(point_distance_km(CoordKind::LatLng, p, q), 1.1096, 0.001);
+  EXPECT_NEAR(point_travel_minutes(CoordKind::LatLng, p, q, 40), 1.664, 0.002);
+  // Along a parallel the degree shrinks with cos(latitude): ~90.2 km/deg at 36N.
+  EXPECT_NEAR(point_distance_km(CoordKind::LatLng, p, {36.0, 139.01}), 0.902, 0.002);
+  // Symmetric and zero on the same point.
+  EXPECT_DOUBLE_EQ(point_distance_km(CoordKind::LatLng, p, q), point_distance_km(CoordKind::LatLng, q, p));
+  EXPECT_DOUBLE_EQ(point_distance_km(CoordKind::LatLng, p, p), 0);
+}
+
+TEST(Instance, SpeedScalesTravelTimes) {
+  InstanceSpec s = planar({{3, 4}});
+  s.params.speed_kmh = 20;
+  EXPECT_DOUBLE_EQ(Instance(s).travel(0, 1), 15);
+  s.params.speed_kmh = 0;
+  expect_rejected(s, "params.speed_kmh", "positive");
+}
+
+TEST(Instance, VisitingRestrictionIsPrecomputed) {
+  // SPEC §3: c -> d allowed since |520 - 485| = 35 <= 2 + 5 + 30.
+  InstanceSpec s = worked_example_spec();
+  EXPECT_TRUE(Instance(s).arc_allowed(3, 4));
+  s.users[3].pickup = 523;  // 38 > 37: forbidden c -> d; d -> c: 38 <= 1 + 5 + 30? no
+  const Instance inst(s);
+  EXPECT_FALSE(inst.arc_allowed(3, 4));
+  EXPECT_FALSE(inst.arc_allowed(4, 3));
+  EXPECT_TRUE(inst.arc_allowed(0, 4));  // facility arcs are always allowed
+  EXPECT_TRUE(inst.arc_allowed(4, 0));
+  EXPECT_FALSE(inst.arc_allowed(2, 2));
+}
+
+}  // namespace
+}  // namespace nctd
