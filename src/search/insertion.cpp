@@ -1,10 +1,13 @@
 #include "search/insertion.h"
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <random>
 #include <tuple>
+#include <utility>
 
 #include "core/evaluator.h"
 #include "core/tolerance.h"
@@ -67,6 +70,33 @@ int pick_new_vehicle(const Instance& inst, const std::vector<Route>& routes, int
   return best;
 }
 
+double new_route_cost(const Instance& inst, int u) { return inst.travel(0, u) + inst.travel(u, 0); }
+
+struct Placement {
+  double cost;
+  int pos;
+};
+
+// The cheapest feasible position of u in route, among those cheaper than
+// bound by more than kTimeEps (so ties keep the earlier position); nullopt if
+// none. trial is a reused buffer.
+std::optional<Placement> cheapest_in_route(const Instance& inst, const Route& route, int u, double bound,
+                                           std::vector<int>& trial) {
+  if (route.vehicle == kNoVehicle || route.users.empty()) return std::nullopt;
+  if (!could_take(inst, route.vehicle, route.users, u)) return std::nullopt;
+  std::optional<Placement> best;
+  for (size_t pos = 0; pos <= route.users.size(); ++pos) {
+    const double cost = insertion_cost(inst, route.users, pos, u);
+    if (cost >= bound - kTimeEps) continue;  // cannot win: skip the feasibility check
+    trial = route.users;
+    trial.insert(trial.begin() + static_cast<std::ptrdiff_t>(pos), u);
+    if (!route_feasible(inst, route.vehicle, trial)) continue;
+    best = Placement{cost, static_cast<int>(pos)};
+    bound = cost;
+  }
+  return best;
+}
+
 void apply(std::vector<Route>& routes, const Candidate& c, int u) {
   if (c.route >= 0) {
     auto& users = routes[c.route].users;
@@ -85,22 +115,12 @@ void apply(std::vector<Route>& routes, const Candidate& c, int u) {
 
 bool insert_cheapest(const Instance& inst, std::vector<Route>& routes, int user, const InsertionOptions& opt) {
   Candidate best;
-  std::vector<int> trial;  // reused buffer for the candidate sequence
-  for (size_t r = 0; r < routes.size(); ++r) {
-    const Route& route = routes[r];
-    if (route.vehicle == kNoVehicle || route.users.empty()) continue;
-    if (!could_take(inst, route.vehicle, route.users, user)) continue;
-    for (size_t pos = 0; pos <= route.users.size(); ++pos) {
-      const double cost = insertion_cost(inst, route.users, pos, user);
-      if (cost >= best.cost - kTimeEps) continue;  // cannot beat the best: skip the check
-      trial = route.users;
-      trial.insert(trial.begin() + static_cast<std::ptrdiff_t>(pos), user);
-      if (!route_feasible(inst, route.vehicle, trial)) continue;
-      best = {cost, static_cast<int>(r), static_cast<int>(pos), kNoVehicle};
-    }
-  }
+  std::vector<int> trial;
+  for (size_t r = 0; r < routes.size(); ++r)
+    if (const auto p = cheapest_in_route(inst, routes[r], user, best.cost, trial))
+      best = {p->cost, static_cast<int>(r), p->pos, kNoVehicle};
   if (opt.allow_new_route) {
-    const double cost = inst.travel(0, user) + inst.travel(user, 0);
+    const double cost = new_route_cost(inst, user);
     if (cost < best.cost - kTimeEps) {
       const int k = pick_new_vehicle(inst, routes, user);
       if (k != kNoVehicle) best = {cost, -1, 0, k};
@@ -154,12 +174,78 @@ std::optional<std::vector<Route>> insert_all(const Instance& inst, const Order& 
   return routes;
 }
 
+// Regret-2 insertion: repeatedly insert the user whose best option (a route,
+// or a new route when a free vehicle fits) is most ahead of its second best
+// (a user with a single option first), at that best option; ties by TS, then
+// node index. Per-route costs are cached and recomputed only for the route
+// that changed.
+std::optional<std::vector<Route>> insert_by_regret(const Instance& inst) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const int n = inst.num_users();
+  std::vector<std::vector<bool>> fits_alone(n + 1, std::vector<bool>(inst.num_vehicles()));
+  for (int u = 1; u <= n; ++u)
+    for (int k = 0; k < inst.num_vehicles(); ++k) {
+      const int single[] = {u};
+      fits_alone[u][k] = route_feasible(inst, k, single);
+    }
+  std::vector<Route> routes;
+  std::vector<bool> vehicle_used(inst.num_vehicles(), false), pending(n + 1, true);
+  std::vector<std::vector<std::optional<Placement>>> in_route(n + 1);  // [user][route]
+  std::vector<int> trial;
+  int dirty = -1;  // route changed by the last insertion
+  for (int step = 0; step < n; ++step) {
+    int chosen = 0;
+    double chosen_regret = -1;
+    for (int u = 1; u <= n; ++u) {
+      if (!pending[u]) continue;
+      auto& cache = in_route[u];
+      while (cache.size() < routes.size()) cache.push_back(cheapest_in_route(inst, routes[cache.size()], u, kInf, trial));
+      if (dirty >= 0) cache[dirty] = cheapest_in_route(inst, routes[dirty], u, kInf, trial);
+      double best = kInf, second = kInf;
+      auto consider = [&](double c) {
+        if (c < best) second = std::exchange(best, c);
+        else if (c < second) second = c;
+      };
+      for (const auto& p : cache)
+        if (p) consider(p->cost);
+      for (int k = 0; k < inst.num_vehicles(); ++k)
+        if (!vehicle_used[k] && fits_alone[u][k]) {
+          consider(new_route_cost(inst, u));
+          break;
+        }
+      if (best == kInf) return std::nullopt;  // u fits nowhere any more
+      const double regret = second - best;  // kInf when u has a single option
+      const bool tie = regret == chosen_regret || std::fabs(regret - chosen_regret) <= kTimeEps;
+      if ((!tie && regret > chosen_regret) || (tie && inst.requested(u) < inst.requested(chosen))) {
+        chosen = u;
+        chosen_regret = regret;
+      }
+    }
+    // Apply the chosen user's best option exactly as insert_cheapest would.
+    const size_t before = routes.size();
+    if (!insert_cheapest(inst, routes, chosen)) return std::nullopt;
+    pending[chosen] = false;
+    const auto r = static_cast<size_t>(std::ranges::find_if(routes, [&](const Route& route) {
+                                         return std::ranges::count(route.users, chosen) == 1;
+                                       }) - routes.begin());
+    vehicle_used[routes[r].vehicle] = true;
+    dirty = r < before ? static_cast<int>(r) : -1;  // a new route is cached lazily above
+  }
+  return routes;
+}
+
 }  // namespace
 
 std::optional<Solution> construct_cheapest_insertion(const Instance& inst) {
+  // Strategies in the order tried (insertion.h): a user order each, with the
+  // regret insertion second.
   const std::vector<Order> orders = insertion_orders(inst);
-  for (size_t i = 0; i < orders.size(); ++i) {
-    auto routes = insert_all(inst, orders[i]);
+  std::vector<std::function<std::optional<std::vector<Route>>()>> strategies;
+  strategies.emplace_back([&] { return insert_all(inst, orders[0]); });
+  strategies.emplace_back([&] { return insert_by_regret(inst); });
+  for (size_t i = 1; i < orders.size(); ++i) strategies.emplace_back([&, i] { return insert_all(inst, orders[i]); });
+  for (size_t i = 0; i < strategies.size(); ++i) {
+    auto routes = strategies[i]();
     if (!routes) continue;
     std::erase_if(*routes, [](const Route& r) { return r.users.empty(); });
     std::sort(routes->begin(), routes->end(), [](const Route& a, const Route& b) { return a.vehicle < b.vehicle; });
@@ -167,7 +253,7 @@ std::optional<Solution> construct_cheapest_insertion(const Instance& inst) {
     sol.routes = std::move(*routes);
     sol.method = "insertion";
     sol.status = "feasible";
-    sol.stats["order"] = static_cast<double>(i + 1);
+    sol.stats["strategy"] = static_cast<double>(i + 1);
     // Route feasibility was checked per insertion; cover and vehicle number
     // hold by construction. The evaluator has the last word all the same.
     if (evaluate(inst, sol).feasible) return sol;

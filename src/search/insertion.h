@@ -42,18 +42,21 @@ struct InsertionOptions {
 bool insert_cheapest(const Instance& inst, std::vector<Route>& routes, int user, const InsertionOptions& opt = {});
 
 // Builds a plan by inserting every user with insert_cheapest (new routes
-// allowed). Orders tried, in turn, until one covers everybody:
-//   1. requested time TS ascending;
-//   2. "hard" users first (wheelchair users and members of incompatible
-//      pairs), each group by TS ascending;
-//   3. arrive_by TG ascending, then TS;
-//   4. TS descending;
-//   5. a few fixed-seed random permutations.
+// allowed). Strategies tried, in turn, until one covers everybody:
+//   1. order by requested time TS ascending;
+//   2. regret-2: repeatedly the user whose best option is furthest ahead of
+//      its second best (a user with one option left goes first; ties by TS,
+//      then node index), inserted at that best option;
+//   3. order: "hard" users first (wheelchair users and members of
+//      incompatible pairs), each group by TS ascending;
+//   4. order: arrive_by TG ascending, then TS;
+//   5. order: TS descending;
+//   6-9. four fixed-seed random orders.
 // Ties within an order are broken by node index. The returned plan has its
 // routes sorted by vehicle index (empty ones dropped), method "insertion",
-// stats["order"] = the 1-based number of the order that succeeded, and is
-// feasible per nctd::evaluate (checked; never returned otherwise). nullopt
-// when no order succeeds.
+// stats["strategy"] = the 1-based number of the strategy that succeeded, and
+// is feasible per nctd::evaluate (checked; never returned otherwise). nullopt
+// when no strategy succeeds.
 std::optional<Solution> construct_cheapest_insertion(const Instance& inst);
 
 }  // namespace nctd
