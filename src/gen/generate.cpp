@@ -1,0 +1,138 @@
+#include "gen/generate.h"
+
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+#include "core/errors.h"
+#include "core/evaluator.h"
+#include "gen/attributes.h"
+#include "gen/random.h"
+#include "gen/region.h"
+#include "search/insertion.h"
+
+namespace nctd::gen {
+
+namespace {
+
+std::string user_id(int i, int n) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "u%0*d", n < 100 ? 2 : n < 1000 ? 3 : 6, i);
+  return buf;
+}
+
+std::string instance_name(Family family, int users, uint64_t seed) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "-%d-%04llu", users, static_cast<unsigned long long>(seed));
+  return std::string(family_name(family)) + buf;
+}
+
+const RegionPool& pool_of(Family family) { return family == Family::MaebashiSim ? maebashi_pool() : sakai_pool(); }
+
+// Locations and times of the uniform family.
+void place_uniform(Rng& rng, const GenerateOptions& opt, InstanceSpec& spec) {
+  spec.coords = CoordKind::Planar;
+  spec.facility = Point{uniform_real(rng, 0, opt.side_km), uniform_real(rng, 0, opt.side_km)};
+  for (UserSpec& u : spec.users) {
+    u.location = Point{uniform_real(rng, 0, opt.side_km), uniform_real(rng, 0, opt.side_km)};
+    u.pickup = std::round(uniform_real(rng, opt.day_start, opt.day_start + opt.horizon));
+    u.arrive_by = *u.pickup + uniform_int(rng, 40, 90);
+  }
+}
+
+// Locations and times of a region preset: N distinct homes of the pool.
+void place_region(Rng& rng, const RegionPool& pool, InstanceSpec& spec) {
+  spec.coords = CoordKind::LatLng;
+  spec.facility = pool.preset->facility;
+  std::vector<int> homes(pool.homes.size());
+  std::iota(homes.begin(), homes.end(), 0);
+  for (size_t i = 0; i < spec.users.size(); ++i) {  // partial Fisher-Yates
+    std::swap(homes[i], homes[static_cast<size_t>(uniform_int(rng, static_cast<int>(i), static_cast<int>(homes.size()) - 1))]);
+    const Home& h = pool.homes[homes[i]];
+    spec.users[i].location = h.location;
+    spec.users[i].pickup = h.habitual_pickup;
+    spec.users[i].arrive_by = h.arrival_slot;
+  }
+}
+
+void check_options(const GenerateOptions& opt) {
+  if (opt.users < 1) throw InputError("users", "must be at least 1");
+  if (opt.vehicles && *opt.vehicles < 1) throw InputError("vehicles", "must be at least 1");
+  if (opt.max_attempts < 1) throw InputError("max_attempts", "must be at least 1");
+  if (opt.family == Family::Uniform) {
+    if (!(opt.side_km > 0)) throw InputError("side_km", "must be positive");
+    if (!(opt.horizon > 0)) throw InputError("horizon", "must be positive");
+  } else {
+    const size_t pool = pool_of(opt.family).homes.size();
+    if (static_cast<size_t>(opt.users) > pool)
+      throw InputError("users", std::string(family_name(opt.family)) + " has a pool of " + std::to_string(pool) +
+                                    " homes; asked for " + std::to_string(opt.users) + " users");
+  }
+}
+
+}  // namespace
+
+std::optional<Family> parse_family(std::string_view name) {
+  if (name == "uniform") return Family::Uniform;
+  if (name == "maebashi-sim") return Family::MaebashiSim;
+  if (name == "sakai-sim") return Family::SakaiSim;
+  return std::nullopt;
+}
+
+std::string_view family_name(Family family) {
+  switch (family) {
+    case Family::Uniform: return "uniform";
+    case Family::MaebashiSim: return "maebashi-sim";
+    case Family::SakaiSim: return "sakai-sim";
+  }
+  return "unknown";
+}
+
+InstanceSpec generate_unchecked(const GenerateOptions& opt, uint64_t attempt_seed) {
+  check_options(opt);
+  Rng rng(attempt_seed);
+  const AttributeLimits limits = attribute_limits(opt.users);
+  InstanceSpec spec;
+  spec.name = instance_name(opt.family, opt.users, opt.seed);
+  spec.users.resize(static_cast<size_t>(opt.users));
+  for (int i = 0; i < opt.users; ++i) spec.users[i].id = user_id(i + 1, opt.users);
+  if (opt.family == Family::Uniform)
+    place_uniform(rng, opt, spec);
+  else
+    place_region(rng, pool_of(opt.family), spec);
+  assign_wheelchairs_and_tasks(rng, spec.users, limits.max_wheelchair);
+  spec.incompatible = draw_incompatible_pairs(rng, spec.users, limits.max_pairs);
+  spec.vehicles = draw_fleet(rng, opt.vehicles.value_or(limits.vehicles), spec.users);
+  return spec;
+}
+
+bool proven_feasible(const InstanceSpec& spec) {
+  const Instance inst(spec);
+  const auto plan = construct_cheapest_insertion(inst);
+  return plan && evaluate(inst, *plan).feasible;
+}
+
+InstanceSpec generate(const GenerateOptions& opt) {
+  for (int attempt = 0; attempt < opt.max_attempts; ++attempt) {
+    const uint64_t seed = attempt == 0 ? opt.seed : derived_seed(opt.seed, static_cast<uint64_t>(attempt));
+    InstanceSpec spec = generate_unchecked(opt, seed);
+    if (proven_feasible(spec)) return spec;
+  }
+  throw InputError("generate", instance_name(opt.family, opt.users, opt.seed) + ": no feasible instance in " +
+                                   std::to_string(opt.max_attempts) +
+                                   " attempts (cheapest insertion found no plan); try more vehicles");
+}
+
+std::vector<InstanceSpec> generate_set(Family family, int users, int count, uint64_t first_seed) {
+  std::vector<InstanceSpec> set;
+  GenerateOptions opt;
+  opt.family = family;
+  opt.users = users;
+  for (int i = 0; i < count; ++i) {
+    opt.seed = first_seed + static_cast<uint64_t>(i);
+    set.push_back(generate(opt));
+  }
+  return set;
+}
+
+}  // namespace nctd::gen

@@ -1,0 +1,59 @@
+#pragma once
+// Reproducible instance generators (SPEC §5). Every generated instance is
+// feasible: construct_cheapest_insertion finds a plan that nctd::evaluate
+// calls feasible, or the instance is regenerated (see generate()).
+//
+// Families (attribute choices in gen/attributes.h and docs/GENERATORS.md):
+//   uniform       planar x/y km; facility and homes uniform in a side_km
+//                 square; requested times uniform over [day_start,
+//                 day_start + horizon] (whole minutes); arrive_by = TS + a
+//                 uniform whole-minute slack in [40, 90].
+//   maebashi-sim  lat/lng; N homes sampled without replacement from the fixed
+//   sakai-sim     pool of the region (gen/region.h); TS and arrive_by are the
+//                 home's habitual pickup time and arrival slot.
+// Names: "<family>-<N>-<seed, 4 digits>", e.g. maebashi-sim-20-0001 (the
+// requested seed, also when a derived seed produced the instance).
+#include <cstdint>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "core/instance.h"
+
+namespace nctd::gen {
+
+enum class Family { Uniform, MaebashiSim, SakaiSim };
+
+// "uniform", "maebashi-sim", "sakai-sim".
+std::optional<Family> parse_family(std::string_view name);
+std::string_view family_name(Family family);
+
+struct GenerateOptions {
+  Family family = Family::Uniform;
+  int users = 20;
+  uint64_t seed = 1;
+  std::optional<int> vehicles;  // default: attribute_limits(users).vehicles
+  double side_km = 12;          // uniform only
+  double day_start = 480;       // uniform only: 08:00
+  double horizon = 120;         // uniform only: requested times up to 10:00
+  // Attempts (the seed, then derived seeds) before generate() gives up.
+  int max_attempts = 100;
+};
+
+// Deterministic by options. Attempt a uses the seed itself (a = 0) or
+// derived_seed(seed, a); the first instance whose cheapest-insertion plan is
+// feasible is returned. Throws InputError for bad options (users < 1, more
+// users than a region's pool, vehicles < 1, side_km or horizon <= 0) and when
+// max_attempts instances in a row are infeasible (too few vehicles).
+InstanceSpec generate(const GenerateOptions& options);
+
+// count instances; instance i uses seed first_seed + i.
+std::vector<InstanceSpec> generate_set(Family family, int users, int count, uint64_t first_seed);
+
+// One attempt, without the feasibility check (for tests and measurements).
+InstanceSpec generate_unchecked(const GenerateOptions& options, uint64_t attempt_seed);
+
+// Whether construct_cheapest_insertion finds a feasible plan.
+bool proven_feasible(const InstanceSpec& spec);
+
+}  // namespace nctd::gen

@@ -1,0 +1,156 @@
+#include "gen/region.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/params.h"
+#include "gen/random.h"
+#include "gen/town_centroids.h"
+
+namespace nctd::gen {
+
+namespace {
+
+// Equirectangular frame around the facility, scaled by the true (Karney)
+// length of a degree there; exact enough over 20 km for placing homes.
+struct LocalFrame {
+  Point origin;
+  double km_per_deg_lat, km_per_deg_lng;
+  explicit LocalFrame(Point o)
+      : origin(o),
+        km_per_deg_lat(point_distance_km(CoordKind::LatLng, {o.a - 0.5, o.b}, {o.a + 0.5, o.b})),
+        km_per_deg_lng(point_distance_km(CoordKind::LatLng, {o.a, o.b - 0.5}, {o.a, o.b + 0.5})) {}
+  double x(Point p) const { return (p.b - origin.b) * km_per_deg_lng; }
+  double y(Point p) const { return (p.a - origin.a) * km_per_deg_lat; }
+  Point at(double x_km, double y_km) const {
+    return {origin.a + y_km / km_per_deg_lat, origin.b + x_km / km_per_deg_lng};
+  }
+};
+
+bool in_box(const RegionPreset& p, double x, double y) {
+  return x >= -p.west_km && x <= p.east_km && y >= -p.south_km && y <= p.north_km;
+}
+
+bool in_gap(const RegionPreset& p, const LocalFrame& frame, double x, double y) {
+  return std::ranges::any_of(p.gaps, [&](const Gap& g) {
+    const Point c{g.lat, g.lng};
+    return std::hypot(x - frame.x(c), y - frame.y(c)) < g.radius_km;
+  });
+}
+
+bool habitable(const RegionPreset& p, const LocalFrame& frame, double x, double y) {
+  return in_box(p, x, y) && !in_gap(p, frame, x, y);
+}
+
+// Maebashi: density falls with distance from the facility but rises towards
+// the east and the south (the paper: more users east and south).
+double maebashi_density(double x, double y) {
+  return std::exp(-std::hypot(x, y) / 6.0) * (1 + 0.25 * std::max(0.0, x)) * (1 + 0.25 * std::max(0.0, -y));
+}
+
+// Sakai: concentric around the facility.
+double sakai_density(double x, double y) { return std::exp(-std::hypot(x, y) / 9.0); }
+
+Home make_home(const RegionPreset& p, const LocalFrame& frame, const TownCentroid& town, Rng& rng) {
+  const Point centroid{town.lat, town.lng};
+  double x = frame.x(centroid), y = frame.y(centroid);
+  for (int tries = 0; tries < 20; ++tries) {  // jitter, but stay habitable
+    const double jx = x + normal(rng, 0, p.jitter_km), jy = y + normal(rng, 0, p.jitter_km);
+    if (habitable(p, frame, jx, jy)) {
+      x = jx;
+      y = jy;
+      break;
+    }
+  }
+  Home h;
+  h.location = frame.at(x, y);
+  h.x_km = x;
+  h.y_km = y;
+  h.town = town.town;
+  // Arrival slot, then the pickup time that lets a run reach it (header).
+  std::vector<double> weights;
+  for (const ArrivalSlot& s : p.slots) weights.push_back(s.weight);
+  const size_t slot = std::discrete_distribution<size_t>(weights.begin(), weights.end())(rng);
+  h.arrival_slot = p.slots[slot].time;
+  const Params defaults;
+  const double drive = point_travel_minutes(CoordKind::LatLng, h.location, p.facility, defaults.speed_kmh);
+  const double slack = uniform_real(rng, p.ride_slack_min, p.ride_slack_max);
+  h.habitual_pickup = 5 * std::floor((h.arrival_slot - defaults.beta - drive - slack) / 5);
+  return h;
+}
+
+}  // namespace
+
+const RegionPreset& maebashi_preset() {
+  // Facility near Maebashi city hall; box 12.3 km E-W x 12.1 km N-S reaching
+  // further east and south (the paper's extents and skew).
+  static const RegionPreset preset{
+      .name = "maebashi-sim",
+      .city = "Maebashi",
+      .facility = {36.3895, 139.0634},
+      .west_km = 4.6, .east_km = 7.7, .south_km = 7.2, .north_km = 4.9,
+      .pool_size = 153,
+      .pool_seed = 153001,
+      .jitter_km = 0.15,
+      .density = maebashi_density,
+      .gaps = {},
+      // Two programmes (09:00, 09:30); pickups ~08:00-09:20.
+      .slots = {{540, 0.6}, {570, 0.4}},
+      .ride_slack_min = 0, .ride_slack_max = 35,
+  };
+  return preset;
+}
+
+const RegionPreset& sakai_preset() {
+  // Facility near the geometric centre of Sakai (Naka/Nishi ward border); box
+  // 18.5 km E-W x 19.9 km N-S centred on it. Gaps: approximate discs at the
+  // Mozu kofun group / Daisen park, Oizumi ryokuchi, the coastal industrial
+  // belt and the Harvest-no-oka area (simulation, not survey data).
+  static const RegionPreset preset{
+      .name = "sakai-sim",
+      .city = "Sakai",
+      .facility = {34.5230, 135.4970},
+      .west_km = 9.25, .east_km = 9.25, .south_km = 9.95, .north_km = 9.95,
+      .pool_size = 730,
+      .pool_seed = 730001,
+      .jitter_km = 0.2,
+      .density = sakai_density,
+      .gaps = {{34.5640, 135.4870, 1.0}, {34.5660, 135.5370, 0.8}, {34.5550, 135.4300, 1.8}, {34.4380, 135.5330, 0.9}},
+      // Three programmes (08:45, 09:30, 10:15): a wider day with several peaks.
+      .slots = {{540, 0.5}, {600, 0.5}},
+      .ride_slack_min = 0, .ride_slack_max = 50,
+  };
+  return preset;
+}
+
+RegionPool build_pool(const RegionPreset& preset) {
+  const LocalFrame frame(preset.facility);
+  Rng rng(preset.pool_seed);
+  std::vector<TownCentroid> towns;
+  std::vector<double> weights;
+  for (TownCentroid& t : load_town_centroids(preset.city)) {
+    const Point c{t.lat, t.lng};
+    const double x = frame.x(c), y = frame.y(c);
+    if (!habitable(preset, frame, x, y)) continue;
+    // Lognormal town factor: neighbouring towns differ, as real ones do.
+    weights.push_back(preset.density(x, y) * std::exp(normal(rng, 0, 0.5)));
+    towns.push_back(std::move(t));
+  }
+  std::discrete_distribution<size_t> pick(weights.begin(), weights.end());
+  RegionPool pool{&preset, {}};
+  pool.homes.reserve(static_cast<size_t>(preset.pool_size));
+  for (int i = 0; i < preset.pool_size; ++i) pool.homes.push_back(make_home(preset, frame, towns[pick(rng)], rng));
+  return pool;
+}
+
+const RegionPool& maebashi_pool() {
+  static const RegionPool pool = build_pool(maebashi_preset());
+  return pool;
+}
+
+const RegionPool& sakai_pool() {
+  static const RegionPool pool = build_pool(sakai_preset());
+  return pool;
+}
+
+}  // namespace nctd::gen

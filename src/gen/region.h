@@ -1,0 +1,74 @@
+#pragma once
+// Region presets (SPEC §5): a fixed, seeded pool of simulated homes around a
+// facility, standing in for the paper's private Gunma (Maebashi) and Osaka
+// (Sakai) records. Each home is a town centroid from the bundled CSV plus a
+// small jitter; towns are weighted by a density of the preset so that homes
+// are uneven (Maebashi: more users east and south of the facility; Sakai:
+// concentric around the facility, with gaps at large parks).
+//
+// Pickup times follow the way a facility plans its runs: each home belongs to
+// one of the facility's arrival slots (its habitual programme start; a peaked
+// choice), and its habitual pickup time is the slot minus beta, minus the
+// drive to the facility, minus a ride slack (time spent collecting others
+// after this home), floored to 5 minutes. So times are peaked around each
+// slot, spread by distance, and far homes are picked up earlier, as in real
+// schedules. The slot is the home's arrive_by.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/instance.h"
+
+namespace nctd::gen {
+
+struct ArrivalSlot {
+  double time;    // minutes since midnight
+  double weight;  // share of homes
+};
+
+// A disc (centre lat/lng, radius km) where nobody lives, e.g. a large park.
+struct Gap {
+  double lat, lng, radius_km;
+};
+
+struct RegionPreset {
+  std::string name;  // instance name prefix, e.g. "maebashi-sim"
+  std::string city;  // rows of the centroid CSV
+  Point facility;    // lat, lng
+  // Box of homes, km from the facility (east = +x, north = +y).
+  double west_km, east_km, south_km, north_km;
+  int pool_size;
+  uint64_t pool_seed;
+  double jitter_km;  // standard deviation of the jitter around a centroid
+  // Relative density of homes at (x, y) km from the facility (before gaps).
+  double (*density)(double x_km, double y_km);
+  std::vector<Gap> gaps;
+  std::vector<ArrivalSlot> slots;
+  double ride_slack_min, ride_slack_max;  // minutes, see the header comment
+};
+
+struct Home {
+  Point location;  // lat, lng
+  double x_km = 0, y_km = 0;  // east / north of the facility (local frame)
+  double habitual_pickup = 0;  // TS, minutes since midnight
+  double arrival_slot = 0;     // TG, minutes since midnight
+  std::string town;
+};
+
+struct RegionPool {
+  const RegionPreset* preset = nullptr;
+  std::vector<Home> homes;
+};
+
+const RegionPreset& maebashi_preset();
+const RegionPreset& sakai_preset();
+
+// Builds the pool of a preset (deterministic: preset.pool_seed). Reads the
+// centroid CSV; throws InputError when it cannot.
+RegionPool build_pool(const RegionPreset& preset);
+
+// The pool of each preset, built once per process on first use.
+const RegionPool& maebashi_pool();
+const RegionPool& sakai_pool();
+
+}  // namespace nctd::gen
