@@ -1,5 +1,7 @@
 #include "io/solution_json.h"
 
+#include <cmath>
+
 #include "core/errors.h"
 #include "io/files.h"
 #include "io/json_fields.h"
@@ -80,7 +82,8 @@ Solution parse_solution(const json& j, const Instance& inst) {
   if (auto* v = top.find("status")) sol.status = read_string(*v, "status");
   if (auto* v = top.find("stats")) {
     if (!v->is_object()) throw InputError("stats", "expected an object of numbers, got " + describe(*v));
-    for (const auto& [key, value] : v->items()) sol.stats[key] = read_number(value, path_key("stats", key));
+    for (const auto& [key, value] : v->items())  // null: a non-finite figure (JSON has no inf/NaN)
+      sol.stats[key] = value.is_null() ? std::nan("") : read_number(value, path_key("stats", key));
   }
   return sol;
 }
@@ -118,7 +121,7 @@ json solution_to_json(const Instance& inst, const Solution& sol, const Evaluatio
   if (!sol.status.empty()) j["status"] = sol.status;
   if (!sol.stats.empty()) {
     json stats = json::object();
-    for (const auto& [key, value] : sol.stats) stats[key] = number_value(value);
+    for (const auto& [key, value] : sol.stats) stats[key] = std::isfinite(value) ? number_value(value) : json(nullptr);
     j["stats"] = std::move(stats);
   }
   return j;

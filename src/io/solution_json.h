@@ -27,7 +27,8 @@ Solution load_solution(const std::string& path, const Instance& inst);
 
 // The full form: one entry per route of sol (its order), with the schedule
 // and costs of ev = evaluate(inst, sol), the objective, feasibility,
-// violations and provenance ("status"/"stats" only when non-empty).
+// violations and provenance ("status"/"stats" only when non-empty; a
+// non-finite stat, e.g. an infinite gap, is written as null and read back as NaN).
 nlohmann::json solution_to_json(const Instance& inst, const Solution& sol, const Evaluation& ev);
 
 }  // namespace nctd::io

@@ -2,6 +2,8 @@
 // the round trip, and the worked example's OT through the JSON path.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "core/errors.h"
@@ -139,6 +141,18 @@ TEST(SolutionJson, DuplicatesArePlanViolationsNotInputErrors) {
   }
   EXPECT_TRUE(duplicate);
   EXPECT_TRUE(vehicle_twice);
+}
+
+TEST(SolutionJson, NonFiniteStatsSurviveAsNull) {
+  Instance inst = testing::worked_example();
+  Solution sol;
+  sol.routes = {{0, {1, 2, 3, 4}}};
+  sol.stats = {{"gap", std::numeric_limits<double>::infinity()}, {"nodes", 3}};
+  const json j = solution_to_json(inst, sol, evaluate(inst, sol));
+  EXPECT_TRUE(j["stats"]["gap"].is_null());
+  const Solution back = parse_solution(parse_json_text(j.dump()), inst);
+  EXPECT_TRUE(std::isnan(back.stats.at("gap")));
+  EXPECT_EQ(back.stats.at("nodes"), 3);
 }
 
 TEST(SolutionJson, EmptyRouteReturnIsNull) {
