@@ -1,0 +1,39 @@
+// Cross exchange: swap the string of 1..3 users starting at u with the string
+// of 1..3 users starting at its neighbour v in another route (lengths (1,1)
+// are left to swap). Variant = 3 * (la - 1) + (lb - 1).
+#include "search/operators.h"
+
+namespace nctd {
+
+namespace {
+
+class Cross final : public PlanOperator {
+ public:
+  const char* name() const override { return "cross"; }
+
+ protected:
+  int variants() const override { return 9; }
+  bool plan(const SearchState& s, int u, int v, int variant, Plan& p) const override {
+    const int la = 1 + variant / 3, lb = 1 + variant % 3;
+    if (la == 1 && lb == 1) return false;
+    const int a = s.slot_of(u), b = v > 0 ? s.slot_of(v) : -1;
+    if (a < 0 || b < 0 || a == b) return false;
+    const int i = s.pos_of(u), j = s.pos_of(v), ma = s.size(a), mb = s.size(b);
+    if (i + la > ma || j + lb > mb) return false;
+    p.from_a = a;
+    p.from_b = b;
+    p.a.piece(a, 0, i);
+    p.a.piece(b, j, j + lb);
+    p.a.piece(a, i + la, ma);
+    p.b.piece(b, 0, j);
+    p.b.piece(a, i, i + la);
+    p.b.piece(b, j + lb, mb);
+    return true;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Operator> make_cross() { return std::make_unique<Cross>(); }
+
+}  // namespace nctd

@@ -1,0 +1,44 @@
+// Swap: exchange the positions of user u and its neighbour v (same route or two).
+#include "search/operators.h"
+
+namespace nctd {
+
+namespace {
+
+class Swap final : public PlanOperator {
+ public:
+  const char* name() const override { return "swap"; }
+
+ protected:
+  int variants() const override { return 1; }
+  bool plan(const SearchState& s, int u, int v, int, Plan& p) const override {
+    const int a = s.slot_of(u), b = v > 0 ? s.slot_of(v) : -1;
+    if (a < 0 || b < 0 || u == v) return false;
+    const int i = s.pos_of(u), j = s.pos_of(v);
+    p.from_a = a;
+    if (a != b) {
+      p.from_b = b;
+      p.a.piece(a, 0, i);
+      p.a.user(v);
+      p.a.piece(a, i + 1, s.size(a));
+      p.b.piece(b, 0, j);
+      p.b.user(u);
+      p.b.piece(b, j + 1, s.size(b));
+      return true;
+    }
+    const int lo = std::min(i, j), hi = std::max(i, j);
+    const auto& users = s.users(a);
+    p.a.piece(a, 0, lo);
+    p.a.user(users[hi]);
+    p.a.piece(a, lo + 1, hi);
+    p.a.user(users[lo]);
+    p.a.piece(a, hi + 1, s.size(a));
+    return true;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Operator> make_swap() { return std::make_unique<Swap>(); }
+
+}  // namespace nctd

@@ -1,0 +1,41 @@
+// 2-opt*: exchange the tails of two routes so that u and its neighbour v
+// become consecutive: variant 0 joins ...u with v..., variant 1 joins ...v
+// with u.... With u last and v first this merges two routes into one.
+#include "search/operators.h"
+
+namespace nctd {
+
+namespace {
+
+class TwoOptStar final : public PlanOperator {
+ public:
+  const char* name() const override { return "2-opt*"; }
+
+ protected:
+  int variants() const override { return 2; }
+  bool plan(const SearchState& s, int u, int v, int variant, Plan& p) const override {
+    const int a = s.slot_of(u), b = v > 0 ? s.slot_of(v) : -1;
+    if (a < 0 || b < 0 || a == b) return false;
+    const int i = s.pos_of(u), j = s.pos_of(v), ma = s.size(a), mb = s.size(b);
+    p.from_a = a;
+    p.from_b = b;
+    if (variant == 0) {
+      p.a.piece(a, 0, i + 1);
+      p.a.piece(b, j, mb);
+      p.b.piece(b, 0, j);
+      p.b.piece(a, i + 1, ma);
+    } else {
+      p.a.piece(b, 0, j + 1);
+      p.a.piece(a, i, ma);
+      p.b.piece(a, 0, i);
+      p.b.piece(b, j + 1, mb);
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Operator> make_two_opt_star() { return std::make_unique<TwoOptStar>(); }
+
+}  // namespace nctd

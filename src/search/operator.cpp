@@ -1,0 +1,69 @@
+#include "search/operator.h"
+
+#include "search/operators.h"
+
+namespace nctd {
+
+namespace {
+
+Segment segment_of(const SearchState& s, const RoutePlan& r) {
+  Segment seg;
+  for (int p = 0; p < r.count; ++p) {
+    const Part& part = r.parts[p];
+    seg = s.merge(seg, part.user > 0 ? s.node(part.user) : s.piece(part.slot, part.i, part.j));
+  }
+  return seg;
+}
+
+std::vector<int> sequence_of(const SearchState& s, const RoutePlan& r) {
+  std::vector<int> seq;
+  for (int p = 0; p < r.count; ++p) {
+    const Part& part = r.parts[p];
+    if (part.user > 0) {
+      seq.push_back(part.user);
+    } else {
+      const auto& users = s.users(part.slot);
+      seq.insert(seq.end(), users.begin() + part.i, users.begin() + part.j);
+    }
+  }
+  return seq;
+}
+
+}  // namespace
+
+Move PlanOperator::evaluate(const SearchState& s, int u, int v) {
+  Move best;
+  Plan plan_buf;
+  for (int variant = 0; variant < variants(); ++variant) {
+    plan_buf = Plan{};
+    if (!plan(s, u, v, variant, plan_buf)) continue;
+    ++counters.evaluated;
+    Move m = s.score(plan_buf.from_a, segment_of(s, plan_buf.a), plan_buf.from_b, segment_of(s, plan_buf.b));
+    m.u = u;
+    m.v = v;
+    m.variant = variant;
+    if (better(m, best)) best = m;
+  }
+  return best;
+}
+
+void PlanOperator::apply(SearchState& s, const Move& m) {
+  Plan p;
+  plan(s, m.u, m.v, m.variant, p);
+  std::vector<int> a = sequence_of(s, p.a), b = sequence_of(s, p.b);
+  s.apply(m, std::move(a), std::move(b));
+  ++counters.applied;
+}
+
+std::vector<std::unique_ptr<Operator>> make_operators(const Neighbours& neighbours) {
+  std::vector<std::unique_ptr<Operator>> ops;
+  ops.push_back(make_relocate());
+  ops.push_back(make_swap());
+  ops.push_back(make_two_opt_star());
+  ops.push_back(make_or_opt());
+  ops.push_back(make_cross());
+  ops.push_back(make_route_elimination(neighbours));
+  return ops;
+}
+
+}  // namespace nctd

@@ -1,0 +1,73 @@
+#pragma once
+// The small interface every local-search operator implements (ARCHITECTURE.md
+// point 3, after PyVRP's LocalSearchOperator): evaluate, apply, name,
+// counters. One operator per file (op_*.cpp).
+//
+// Most operators rewrite at most two routes as concatenations of pieces of
+// the current routes and single users; they describe a move as such a Plan
+// and the shared code below scores it with segments (O(1) per prefix/suffix
+// piece) and applies it, so the scored and the applied sequences cannot
+// differ.
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "search/neighbours.h"
+#include "search/search_state.h"
+
+namespace nctd {
+
+class Operator {
+ public:
+  struct Counters {
+    long evaluated = 0;  // moves scored
+    long applied = 0;    // moves applied
+  };
+
+  virtual ~Operator() = default;
+  virtual const char* name() const = 0;
+  // The best variant of the move defined by user u and its neighbour v (v = 0:
+  // "onto a free vehicle", where opens_routes()); invalid when no variant is
+  // feasible. Route operators (per_route()) act on u's route and ignore v.
+  virtual Move evaluate(const SearchState& s, int u, int v) = 0;
+  // Applies a move that evaluate returned on the unchanged state.
+  virtual void apply(SearchState& s, const Move& m) = 0;
+  virtual bool opens_routes() const { return false; }
+  virtual bool per_route() const { return false; }
+
+  Counters counters;
+};
+
+// users[i..j) of a slot, or one user (user > 0).
+struct Part {
+  int slot = -1, i = 0, j = 0;
+  int user = 0;
+};
+struct RoutePlan {
+  std::array<Part, 5> parts{};
+  int count = 0;
+  void piece(int slot, int i, int j) {
+    if (i < j) parts[count++] = {slot, i, j, 0};
+  }
+  void user(int u) { parts[count++] = {-1, 0, 0, u}; }
+};
+// New contents for slots from_a and from_b (see SearchState::score).
+struct Plan {
+  RoutePlan a, b;
+  int from_a = -1, from_b = -1;
+};
+
+// Operators whose moves are Plans: variants 0..variants()-1 of each (u, v).
+class PlanOperator : public Operator {
+ public:
+  Move evaluate(const SearchState& s, int u, int v) override;
+  void apply(SearchState& s, const Move& m) override;
+
+ protected:
+  virtual int variants() const = 0;
+  // Fills plan for the variant; false when the variant does not apply.
+  virtual bool plan(const SearchState& s, int u, int v, int variant, Plan& out) const = 0;
+};
+
+
+}  // namespace nctd

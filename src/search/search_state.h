@@ -1,0 +1,132 @@
+#pragma once
+// The fast, unguarded plan the search works on (ARCHITECTURE.md point 4): one
+// slot per vehicle (slot k is vehicle k; an empty slot is an unused vehicle),
+// with prefix/suffix segments per route so that moves are scored in O(1), the
+// objective's parts (sum and max of OT over all NV vehicles), and the users
+// not yet routed. Routes in a slot are always feasible on their own (window,
+// arrival, visiting, capacity, incompatibility): the search never penalises,
+// it leaves users unassigned instead. load()/to_routes() convert from and to
+// the checked core types; nctd::evaluate judges everything that leaves.
+#include <array>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "core/solution.h"
+#include "search/segment.h"
+
+namespace nctd {
+
+// A scored move: new contents for up to two slots. Operators fill u, v and
+// variant so that apply() can rebuild the same sequences; the state fills the
+// rest in score().
+struct Move {
+  bool valid = false;
+  double delta = 0;    // exact change of w_mean * MeanOT + w_max * MaxOT
+  double balance = 0;  // change of sum OT^2 (min-max-aware tie-breaker)
+  int u = 0, v = 0, variant = 0;
+  int from_a = -1, from_b = -1;  // slots whose contents are replaced (-1: none / a new route)
+  int to_a = -1, to_b = -1;      // slots receiving the new contents A and B (-1: content empty)
+};
+
+// Lexicographic improvement (objective first, then balance).
+inline bool improves(const Move& m) {
+  constexpr double kEps = 1e-9;
+  return m.valid && (m.delta < -kEps || (m.delta <= kEps && m.balance < -kEps));
+}
+// a is better than b (both valid).
+inline bool better(const Move& a, const Move& b) {
+  if (!b.valid) return a.valid;
+  if (!a.valid) return false;
+  constexpr double kEps = 1e-9;
+  if (a.delta < b.delta - kEps) return true;
+  if (a.delta > b.delta + kEps) return false;
+  return a.balance < b.balance - kEps;
+}
+
+class SearchState {
+ public:
+  explicit SearchState(const SegmentModel& model);
+
+  const SegmentModel& model() const { return *model_; }
+  const Instance& instance() const { return model_->instance(); }
+
+  // Routes with a valid vehicle whose route is feasible on its own are taken;
+  // users of other routes (and users in no route) become unassigned.
+  void load(const std::vector<Route>& routes);
+  std::vector<Route> to_routes() const;  // non-empty slots, in vehicle order
+
+  int num_slots() const { return static_cast<int>(slots_.size()); }
+  const std::vector<int>& users(int slot) const { return slots_[slot].users; }
+  int size(int slot) const { return static_cast<int>(slots_[slot].users.size()); }
+  int slot_of(int user) const { return slot_of_[user]; }  // -1: unassigned
+  int pos_of(int user) const { return pos_of_[user]; }
+  const std::vector<int>& unassigned() const { return unassigned_; }
+  bool has_free_slot() const { return !free_slots_.empty(); }
+
+  // Segment of users[i..j) of a slot: O(1) when it is a prefix or suffix,
+  // otherwise merged node by node (routes are short: bounded by seats).
+  Segment piece(int slot, int i, int j) const;
+  const Segment& node(int user) const { return model_->node(user); }
+  Segment merge(const Segment& a, const Segment& b) const { return model_->merge(a, b); }
+
+  double ot(int slot) const { return slots_[slot].ot; }
+  double sum_ot() const { return sum_ot_; }
+  double max_ot() const { return top_[0].ot; }
+  double objective() const;
+  double balance() const;  // sum of OT^2
+
+  // Scores replacing the contents of slot from_a by A and of from_b by B
+  // (from_b = -1: B, when not empty, opens a route on a free vehicle). Picks
+  // vehicles among the two slots and the free ones (vehicle swap), see .cpp.
+  // Invalid when a new route is infeasible or no vehicle seats it.
+  Move score(int from_a, const Segment& a, int from_b, const Segment& b) const;
+  // Puts the sequences of a scored move in place (A into m.to_a, B into m.to_b).
+  void apply(const Move& m, std::vector<int> a, std::vector<int> b);
+
+  // Sets the users of several slots at once (each route must be feasible on
+  // its vehicle; the caller scored it).
+  void set_routes(const std::vector<std::pair<int, std::vector<int>>>& changes);
+
+  // Ruin and recreate.
+  // Takes the user out of its route (the whole route when the rest would be
+  // infeasible: no triangle inequality, visiting restriction).
+  void unassign(int user);
+  // Best insertion of an unassigned user next to one of the given users (before
+  // or after) or, when allowed, on a free vehicle; invalid when none is feasible.
+  Move best_insertion(int user, std::span<const int> near, bool allow_new_route) const;
+  Move best_insertion_anywhere(int user, bool allow_new_route) const;  // every position of every route
+  void insert(const Move& m);               // applies a best_insertion move (v = slot, variant = position)
+
+  // The state stays consistent after apply/insert/unassign; this recomputes
+  // every figure from scratch and throws InternalError on a mismatch (tests).
+  void check_consistency() const;
+
+ private:
+  struct Slot {
+    std::vector<int> users;
+    std::vector<Segment> prefix, suffix;  // prefix[p] = users[0..p], suffix[p] = users[p..]
+    double ot = 0;
+  };
+  struct Top {
+    double ot = 0;
+    int slot = -1;
+  };
+
+  void set_slot(int slot, std::vector<int> users);
+  void refresh_totals();
+  double max_excluding(int s1, int s2) const;
+  bool fits(const Segment& s, int slot) const { return s.empty() || model_->fits(s, slot); }
+  int best_free_slot(const Segment& s, int exclude) const;
+  Move score_insertion(int user, int slot, int pos) const;
+
+  const SegmentModel* model_;
+  std::vector<Slot> slots_;
+  std::vector<int> slot_of_, pos_of_;
+  std::vector<int> unassigned_;
+  std::vector<int> free_slots_;  // empty slots, fewest seats first
+  double sum_ot_ = 0;
+  std::array<Top, 3> top_{};  // the three largest OTs (enough for moves touching two slots)
+};
+
+}  // namespace nctd

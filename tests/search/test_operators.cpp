@@ -1,0 +1,88 @@
+// Every operator's delta equals the evaluator's objective difference after
+// applying the move, and applied moves keep every route feasible (property
+// test over random instances and random (u, v) pairs).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/evaluator.h"
+#include "search/insertion.h"
+#include "search/operators.h"
+#include "search/search_state.h"
+#include "support/test_support.h"
+
+namespace nctd {
+namespace {
+
+double objective_of(const Instance& inst, const SearchState& s) {
+  Solution sol;
+  sol.routes = s.to_routes();
+  return evaluate(inst, sol).objective;
+}
+
+// Loads a random plan: cheapest insertion when it covers everybody, else the
+// routes of a random split that happen to be feasible.
+void load_random_plan(const Instance& inst, SearchState& s, std::mt19937_64& rng) {
+  if (auto sol = construct_cheapest_insertion(inst); sol && rng() % 2 == 0) {
+    s.load(sol->routes);
+    return;
+  }
+  s.load(testing::random_solution(inst, rng).routes);
+  // Put the left-over users back where they fit (exercises free vehicles).
+  const std::vector<int> left = s.unassigned();
+  for (int u : left)
+    if (Move m = s.best_insertion_anywhere(u, true); m.valid) s.insert(m);
+}
+
+TEST(Operators, DeltaEqualsEvaluatorDifference) {
+  std::mt19937_64 rng(11);
+  std::map<std::string, int> applied;
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    testing::RandomInstanceOptions opt;
+    opt.users = 10;
+    opt.vehicles = 5;
+    opt.incompatible_pairs = 3;
+    opt.horizon = 60;
+    const Instance inst(testing::random_instance_spec(seed, opt));
+    const SegmentModel model(inst);
+    const Neighbours nb(inst, 6);
+    auto ops = make_operators(nb);
+    SearchState s(model);
+    load_random_plan(inst, s, rng);
+    std::uniform_int_distribution<int> user(1, inst.num_users()), coin(0, 4);
+    for (int trial = 0; trial < 300; ++trial) {
+      Operator& op = *ops[trial % ops.size()];
+      const int u = user(rng);
+      int v = user(rng);
+      if (op.opens_routes() && coin(rng) == 0) v = 0;
+      const Move m = op.evaluate(s, u, v);
+      if (!m.valid) continue;
+      const double before = objective_of(inst, s);
+      op.apply(s, m);
+      const double after = objective_of(inst, s);
+      ASSERT_NEAR(after - before, m.delta, 1e-9) << op.name() << " seed " << seed << " trial " << trial;
+      ASSERT_NEAR(after, s.objective(), 1e-9);
+      ASSERT_NO_THROW(s.check_consistency()) << op.name();
+      ++applied[op.name()];
+      // Occasionally ruin a little so that moves also see partial plans.
+      if (coin(rng) == 0) s.unassign(user(rng));
+      if (coin(rng) == 0 && !s.unassigned().empty())
+        if (Move ins = s.best_insertion_anywhere(s.unassigned().front(), true); ins.valid) {
+          const double b = objective_of(inst, s);
+          s.insert(ins);
+          ASSERT_NEAR(objective_of(inst, s) - b, ins.delta, 1e-9) << "insertion";
+        }
+    }
+    // Whatever the moves did, routes are feasible per the evaluator.
+    Solution sol;
+    sol.routes = s.to_routes();
+    for (const Violation& v : evaluate(inst, sol).violations)
+      EXPECT_TRUE(v.kind == ViolationKind::Uncovered) << to_string(v.kind) << ": " << v.detail;
+  }
+  // The test must not pass vacuously: every operator was applied many times.
+  for (const char* name : {"relocate", "swap", "2-opt*", "or-opt", "cross", "route-elimination"})
+    EXPECT_GT(applied[name], 20) << name;
+}
+
+}  // namespace
+}  // namespace nctd
