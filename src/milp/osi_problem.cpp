@@ -1,5 +1,6 @@
 #include "milp/osi_problem.h"
 
+#include <CoinMpsIO.hpp>
 #include <CoinPackedMatrix.hpp>
 #include <OsiClpSolverInterface.hpp>
 #include <cmath>
@@ -23,11 +24,12 @@ void require_writable(const std::string& path, const char* what) {
   if (!probe) throw std::runtime_error(std::string("cannot write ") + what + " file " + path);
 }
 
+// Row names (objective last) and column names as writeLpNative wants them.
 struct Names {
   std::vector<const char*> rows, cols;
   explicit Names(const LinearProgram& lp) {
     for (const Row& r : lp.rows) rows.push_back(r.name.c_str());
-    rows.push_back("obj");  // writeMpsNative/writeLpNative take the objective's name last
+    rows.push_back("obj");  // writeLpNative takes the objective's name last
     for (const std::string& c : lp.col_names) cols.push_back(c.c_str());
   }
 };
@@ -65,8 +67,17 @@ void write_mps(const LinearProgram& lp, const std::string& path) {
   require_writable(path, "MPS");
   OsiClpSolverInterface s;
   load_problem(lp, s);
-  Names names(lp);
-  if (s.writeMpsNative(path.c_str(), names.rows.data(), names.cols.data(), /*formatType=*/1, /*numberAcross=*/1) != 0)
+  // CoinMpsIO directly: Osi's writeMpsNative always gzips (and renames) the file.
+  std::vector<char> integrality(lp.integer.begin(), lp.integer.end());
+  std::vector<std::string> rows;
+  for (const Row& r : lp.rows) rows.push_back(r.name);
+  CoinMpsIO writer;
+  writer.setMpsData(*s.getMatrixByCol(), s.getInfinity(), s.getColLower(), s.getColUpper(), s.getObjCoefficients(),
+                    integrality.data(), s.getRowLower(), s.getRowUpper(), lp.col_names, rows);
+  writer.setProblemName("nctd");
+  writer.setObjectiveName("obj");
+  writer.messageHandler()->setLogLevel(0);
+  if (writer.writeMps(path.c_str(), /*compression=*/0, /*formatType=*/1 /* extra accuracy */, /*numberAcross=*/1) != 0)
     throw std::runtime_error("cannot write MPS file " + path);
 }
 

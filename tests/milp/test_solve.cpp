@@ -1,0 +1,200 @@
+// solve_milp against hand-computed optima and the exhaustive solver.
+#include <gtest/gtest.h>
+
+#include "core/evaluator.h"
+#include "milp/milp.h"
+#include "milp_fixtures.h"
+#include "support/exhaustive.h"
+#include "support/test_support.h"
+
+namespace nctd {
+namespace {
+
+using testing::exact_options;
+using testing::matrix_instance;
+using testing::solve_exhaustive;
+
+// The MILP's optimum is the exhaustive optimum, and CBC's objective is
+// evaluate() of the plan it returns.
+void expect_milp_matches_exhaustive(const Instance& inst, const MilpOptions& opt = exact_options(),
+                                    bool use_all = false) {
+  const auto ex = solve_exhaustive(inst, use_all);
+  const MilpResult r = solve_milp(inst, opt);
+  if (!ex.best) {
+    EXPECT_EQ(r.status, MilpStatus::Infeasible) << inst.name() << ": " << r.error;
+    return;
+  }
+  ASSERT_EQ(r.status, MilpStatus::Optimal) << inst.name() << ": " << to_string(r.status) << " " << r.error;
+  ASSERT_TRUE(r.solution.has_value());
+  const Evaluation ev = evaluate(inst, *r.solution);
+  EXPECT_TRUE(ev.feasible) << inst.name();
+  EXPECT_NEAR(ev.objective, ex.objective, 1e-6) << inst.name();
+  EXPECT_NEAR(r.objective, ev.objective, 1e-6) << inst.name();
+  EXPECT_DOUBLE_EQ(r.evaluated_objective, ev.objective);
+  EXPECT_LE(r.lp_bound, r.objective + 1e-6);
+  EXPECT_LE(r.best_bound, r.objective + 1e-6);
+  if (use_all) {
+    for (int k = 0; k < inst.num_vehicles(); ++k) {
+      bool used = false;
+      for (const Route& rt : r.solution->routes) used |= rt.vehicle == k && !rt.users.empty();
+      EXPECT_TRUE(used) << "vehicle " << k << " unused under use_all_vehicles";
+    }
+  }
+}
+
+TEST(MilpSolve, WorkedExampleOptimumIs31_9333) {
+  const Instance inst = testing::worked_example();
+  const MilpResult r = solve_milp(inst, exact_options());
+  ASSERT_EQ(r.status, MilpStatus::Optimal) << r.error;
+  EXPECT_NEAR(r.objective, 31.933333333, 1e-6);
+  const Evaluation ev = evaluate(inst, *r.solution);
+  EXPECT_NEAR(ev.ot, 31.933333333, 1e-6);
+  EXPECT_NEAR(ev.mean_ot, 35.8 / 3, 1e-6);
+  EXPECT_NEAR(ev.max_ot, 20.0, 1e-6);
+  EXPECT_NEAR(r.gap, 0, 1e-9);
+  EXPECT_EQ(r.solution->method, "milp");
+  EXPECT_EQ(r.solution->status, "optimal");
+  expect_milp_matches_exhaustive(inst);
+}
+
+TEST(MilpSolve, RandomTinyInstancesMatchTheExhaustiveOptimum) {
+  int feasible = 0, infeasible = 0;
+  for (uint64_t seed = 1; feasible < 32 && seed <= 150; ++seed) {
+    testing::RandomInstanceOptions ro;
+    ro.users = 3 + static_cast<int>(seed % 4);
+    ro.vehicles = 2 + static_cast<int>(seed % 2);
+    const Instance inst(testing::random_instance_spec(seed, ro));
+    (solve_exhaustive(inst).best ? feasible : infeasible)++;
+    expect_milp_matches_exhaustive(inst);
+  }
+  EXPECT_GE(feasible, 30);
+  RecordProperty("feasible", feasible);
+  RecordProperty("infeasible", infeasible);
+}
+
+TEST(MilpSolve, PapersAllVehiclesFormMatchesExhaustive) {
+  MilpOptions o = exact_options();
+  o.use_all_vehicles = true;
+  int feasible = 0;
+  for (uint64_t seed = 200; seed < 212; ++seed) {
+    testing::RandomInstanceOptions ro;
+    ro.users = 4 + static_cast<int>(seed % 3);
+    ro.vehicles = 2;
+    const Instance inst(testing::random_instance_spec(seed, ro));
+    feasible += solve_exhaustive(inst, true).best.has_value();
+    expect_milp_matches_exhaustive(inst, o, true);
+  }
+  EXPECT_GE(feasible, 4);
+}
+
+TEST(MilpSolve, TightBigMAndRaisedBigMKeepTheOptimum) {
+  MilpOptions tight = exact_options();
+  tight.tight_big_m = true;
+  for (uint64_t seed = 300; seed < 306; ++seed) {
+    testing::RandomInstanceOptions ro;
+    ro.users = 5;
+    expect_milp_matches_exhaustive(Instance(testing::random_instance_spec(seed, ro)), tight);
+  }
+  // A day longer than M = 300: a user at 08:00 and two at 14:00 on one
+  // vehicle. With M = 300 unraised, the arc a -> b would be forced off.
+  const Instance longday(matrix_instance({{0, 5, 6, 7}, {5, 0, 4, 4}, {6, 4, 0, 2}, {7, 4, 2, 0}},
+                                         {{480}, {840}, {845}}, {{"v1", 0, 4}, {"v2", 0, 4}}));
+  const MilpResult r = solve_milp(longday, exact_options());
+  EXPECT_TRUE(r.big_m_raised);
+  EXPECT_GT(r.big_m_used, 300);
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes[0].find("raised"), std::string::npos);
+  expect_milp_matches_exhaustive(longday);
+  expect_milp_matches_exhaustive(longday, tight);
+}
+
+// --- each constraint deciding the optimum: the relaxed instance's optimum
+// differs, and the MILP finds the constrained one ---
+
+double exhaustive_optimum(const InstanceSpec& s) { return solve_exhaustive(Instance(s)).objective; }
+
+TEST(MilpSolve, IncompatibilityDecidesTheOptimum) {
+  // a, b next to each other, far from the facility; together is cheapest.
+  InstanceSpec s = matrix_instance({{0, 20, 21}, {20, 0, 1}, {21, 1, 0}}, {{480}, {485}},
+                                   {{"v1", 0, 3}, {"v2", 0, 3}});
+  const double free = exhaustive_optimum(s);
+  s.incompatible = {{"u1", "u2"}};
+  EXPECT_GT(exhaustive_optimum(s), free + 1);
+  expect_milp_matches_exhaustive(Instance(s));
+}
+
+TEST(MilpSolve, WheelchairSeatsDecideTheOptimum) {
+  // Two wheelchair users together would be cheapest, but each vehicle has one
+  // wheelchair seat.
+  InstanceSpec s = matrix_instance({{0, 20, 21}, {20, 0, 1}, {21, 1, 0}}, {{480, 0, true}, {485, 0, true}},
+                                   {{"v1", 1, 3}, {"v2", 1, 3}});
+  InstanceSpec relaxed = s;
+  relaxed.vehicles[0].wheelchair_seats = 2;
+  EXPECT_LT(exhaustive_optimum(relaxed), exhaustive_optimum(s) - 1);
+  expect_milp_matches_exhaustive(Instance(s));
+}
+
+TEST(MilpSolve, CompanionSeatsDecideTheOptimum) {
+  // Walking users: one with two companions (3 seats) and one alone; both
+  // vehicles have 3 normal seats, so the two must split.
+  InstanceSpec s = matrix_instance({{0, 20, 21}, {20, 0, 1}, {21, 1, 0}}, {{480, 0, false, 3}, {485}},
+                                   {{"v1", 0, 3}, {"v2", 0, 3}});
+  InstanceSpec relaxed = s;
+  relaxed.users[0].seats = 1;
+  EXPECT_LT(exhaustive_optimum(relaxed), exhaustive_optimum(s) - 1);
+  expect_milp_matches_exhaustive(Instance(s));
+}
+
+TEST(MilpSolve, VisitingRestrictionDecidesTheOptimum) {
+  // b requested 45 min after a: |45| > task + c + gamma = 0 + 2 + 30 forbids
+  // a -> b although the windows allow it (waiting 23 min).
+  InstanceSpec s = matrix_instance({{0, 20, 20}, {20, 0, 2}, {20, 2, 0}}, {{480}, {525}},
+                                   {{"v1", 0, 3}, {"v2", 0, 3}});
+  InstanceSpec relaxed = s;
+  relaxed.params.gamma = 1000;
+  const double with = exhaustive_optimum(s), without = exhaustive_optimum(relaxed);
+  EXPECT_NEAR(with, 72.0, 1e-9);       // two single routes of OT 36
+  EXPECT_NEAR(without, 60.15, 1e-9);   // one route: 0.9*42 + 0.1*23 = 40.1
+  expect_milp_matches_exhaustive(Instance(s));
+  expect_milp_matches_exhaustive(Instance(relaxed));
+}
+
+TEST(MilpSolve, WaitingDecidesTheOptimum) {
+  // a pairs with b (c = 2, no waiting) or with c (c = 1, but 9 min waiting).
+  // Counting travel only, {a,c} wins; with waiting (w_stay 0.5) {a,b} does.
+  InstanceSpec s = matrix_instance({{0, 10, 10, 10}, {10, 0, 2, 1}, {10, 2, 0, 12}, {10, 1, 12, 0}},
+                                   {{480}, {480}, {510}}, {{"v1", 0, 2}, {"v2", 0, 2}});  // 2 seats: no 3-user route
+  s.params.w_stay = 0.5;
+  InstanceSpec travel_only = s;
+  travel_only.params.w_stay = 0;
+  const Instance inst(s), blind(travel_only);
+  const auto best = solve_exhaustive(inst), best_blind = solve_exhaustive(blind);
+  ASSERT_TRUE(best.best && best_blind.best);
+  // The plan that ignores waiting is worse once waiting is counted.
+  EXPECT_GT(evaluate(inst, *best_blind.best).objective, best.objective + 1);
+  double waiting = 0;
+  for (const auto& rr : evaluate(inst, *best_blind.best).routes) waiting += rr.schedule.waiting;
+  EXPECT_NEAR(waiting, 9, 1e-9);
+  expect_milp_matches_exhaustive(inst);
+  expect_milp_matches_exhaustive(blind);
+}
+
+TEST(MilpSolve, InfeasibleInstanceIsReportedInfeasible) {
+  // Both users need a wheelchair seat; the only vehicle has one.
+  const Instance inst(matrix_instance({{0, 5, 5}, {5, 0, 1}, {5, 1, 0}}, {{480, 0, true}, {485, 0, true}},
+                                      {{"v1", 1, 3}}));
+  const MilpResult r = solve_milp(inst, exact_options());
+  EXPECT_EQ(r.status, MilpStatus::Infeasible);
+  EXPECT_FALSE(r.solution.has_value());
+}
+
+TEST(MilpSolve, StatusNames) {
+  EXPECT_STREQ(to_string(MilpStatus::Optimal), "optimal");
+  EXPECT_STREQ(to_string(MilpStatus::Feasible), "feasible");
+  EXPECT_STREQ(to_string(MilpStatus::Infeasible), "infeasible");
+  EXPECT_STREQ(to_string(MilpStatus::TimeLimitNoSolution), "time_limit_no_solution");
+  EXPECT_STREQ(to_string(MilpStatus::Error), "error");
+}
+
+}  // namespace
+}  // namespace nctd

@@ -1,0 +1,114 @@
+// Warm starts: a given plan or the insertion heuristic becomes CBC's first
+// incumbent; infeasible plans are refused with a note. Plus progress reports.
+#include <gtest/gtest.h>
+
+#include "core/evaluator.h"
+#include "milp/milp.h"
+#include "milp_fixtures.h"
+#include "search/insertion.h"
+#include "support/exhaustive.h"
+#include "support/test_support.h"
+
+namespace nctd {
+namespace {
+
+using testing::exact_options;
+
+TEST(MilpWarmStart, OptimalPlanIsAcceptedAndKept) {
+  const Instance inst = testing::worked_example();
+  MilpOptions o = exact_options();
+  o.warm_start = testing::solve_exhaustive(inst).best;
+  const MilpResult r = solve_milp(inst, o);
+  EXPECT_TRUE(r.warm_start_given);
+  EXPECT_TRUE(r.warm_start_used);
+  EXPECT_NEAR(r.warm_start_objective, 31.933333333, 1e-6);
+  ASSERT_EQ(r.status, MilpStatus::Optimal);
+  EXPECT_NEAR(r.objective, 31.933333333, 1e-6);
+}
+
+TEST(MilpWarmStart, NonOptimalFeasiblePlanIsAcceptedThenImproved) {
+  const Instance inst = testing::worked_example();
+  Solution plan;  // every user alone would exceed the fleet; a,b on v1, c on v2, d on v3
+  plan.routes = {{0, {1, 2}}, {1, {3}}, {2, {4}}};
+  ASSERT_TRUE(evaluate(inst, plan).feasible);
+  MilpOptions o = exact_options();
+  o.warm_start = plan;
+  const MilpResult r = solve_milp(inst, o);
+  EXPECT_TRUE(r.warm_start_used);
+  EXPECT_GT(r.warm_start_objective, 31.933333333 + 1e-3);
+  ASSERT_EQ(r.status, MilpStatus::Optimal);
+  EXPECT_NEAR(r.objective, 31.933333333, 1e-6);
+}
+
+TEST(MilpWarmStart, InfeasiblePlanIsRefusedWithANote) {
+  const Instance inst = testing::worked_example();
+  Solution plan;  // b (wheelchair) on v2, which has no wheelchair seat
+  plan.routes = {{0, {1}}, {1, {2, 3}}, {2, {4}}};
+  ASSERT_FALSE(evaluate(inst, plan).feasible);
+  MilpOptions o = exact_options();
+  o.warm_start = plan;
+  const MilpResult r = solve_milp(inst, o);
+  EXPECT_FALSE(r.warm_start_given);
+  EXPECT_FALSE(r.warm_start_used);
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes[0].find("infeasible"), std::string::npos) << r.notes[0];
+  EXPECT_EQ(r.status, MilpStatus::Optimal);
+}
+
+TEST(MilpWarmStart, HeuristicIsTheDefault) {
+  const Instance inst = testing::worked_example();
+  MilpOptions o;  // warm_start_heuristic = true
+  const MilpResult r = solve_milp(inst, o);
+  const auto h = construct_cheapest_insertion(inst);
+  ASSERT_TRUE(h.has_value());
+  EXPECT_TRUE(r.warm_start_used);
+  EXPECT_NEAR(r.warm_start_objective, evaluate(inst, *h).objective, 1e-9);
+  EXPECT_EQ(r.status, MilpStatus::Optimal);
+  EXPECT_NEAR(r.objective, 31.933333333, 1e-6);
+}
+
+TEST(MilpWarmStart, IncumbentSurvivesAnImmediateTimeLimit) {
+  // N = 12: not solved within a millisecond, so what CBC returns is at least
+  // as good as the heuristic's plan it was given.
+  testing::RandomInstanceOptions ro;
+  ro.users = 12;
+  ro.vehicles = 6;
+  ro.incompatible_pairs = 1;
+  ro.max_normal_seats = 5;
+  for (uint64_t seed = 1; seed < 40; ++seed) {
+    const Instance inst(testing::random_instance_spec(seed, ro));
+    if (!construct_cheapest_insertion(inst)) continue;
+    MilpOptions o;
+    o.time_limit_s = 0.001;
+    const MilpResult r = solve_milp(inst, o);
+    ASSERT_TRUE(r.warm_start_used) << inst.name();
+    ASSERT_TRUE(r.status == MilpStatus::Feasible || r.status == MilpStatus::Optimal) << to_string(r.status);
+    ASSERT_TRUE(r.solution.has_value());
+    EXPECT_LE(r.objective, r.warm_start_objective + 1e-6);
+    EXPECT_LE(r.evaluated_objective, r.objective + 1e-6);  // evaluate's min-wait schedule is never worse
+    EXPECT_TRUE(evaluate(inst, *r.solution).feasible);
+    return;
+  }
+  FAIL() << "no random N=12 instance with a heuristic plan";
+}
+
+TEST(MilpProgress, ReportsIncumbentsAndBounds) {
+  const Instance inst = testing::worked_example();
+  MilpOptions o = exact_options();
+  std::vector<MilpProgress> seen;
+  o.on_progress = [&](const MilpProgress& p) { seen.push_back(p); };
+  const MilpResult r = solve_milp(inst, o);
+  ASSERT_EQ(r.status, MilpStatus::Optimal);
+  ASSERT_FALSE(seen.empty());
+  bool any_incumbent = false;
+  for (const MilpProgress& p : seen) {
+    if (!std::isfinite(p.incumbent)) continue;
+    any_incumbent = true;
+    EXPECT_GE(p.incumbent, r.objective - 1e-6);
+    EXPECT_LE(p.best_bound, p.incumbent + 1e-6);
+  }
+  EXPECT_TRUE(any_incumbent);
+}
+
+}  // namespace
+}  // namespace nctd
