@@ -45,7 +45,7 @@ bool habitable(const RegionPreset& p, const LocalFrame& frame, double x, double 
 // Maebashi: density falls with distance from the facility but rises towards
 // the east and the south (the paper: more users east and south).
 double maebashi_density(double x, double y) {
-  return std::exp(-std::hypot(x, y) / 6.0) * (1 + 0.25 * std::max(0.0, x)) * (1 + 0.25 * std::max(0.0, -y));
+  return std::exp(-std::hypot(x, y) / 12.0) * (1 + 0.25 * std::max(0.0, x)) * (1 + 0.4 * std::max(0.0, -y));
 }
 
 // Sakai: concentric around the facility.

@@ -1,0 +1,249 @@
+// Generators (SPEC §5): determinism, the paper's attribute ranges, region
+// pools, and feasibility of every generated instance.
+#include "gen/generate.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <set>
+
+#include "core/errors.h"
+#include "core/evaluator.h"
+#include "gen/attributes.h"
+#include "gen/region.h"
+#include "gen/town_centroids.h"
+#include "search/insertion.h"
+
+namespace nctd::gen {
+namespace {
+
+constexpr Family kFamilies[] = {Family::Uniform, Family::MaebashiSim, Family::SakaiSim};
+
+GenerateOptions options(Family f, int users, uint64_t seed) {
+  GenerateOptions o;
+  o.family = f;
+  o.users = users;
+  o.seed = seed;
+  return o;
+}
+
+TEST(ParseFamily, KnownNamesRoundTripAndUnknownIsRejected) {
+  for (Family f : kFamilies) EXPECT_EQ(parse_family(family_name(f)), f);
+  EXPECT_EQ(parse_family("gunma"), std::nullopt);
+  EXPECT_EQ(parse_family("Uniform"), std::nullopt);
+}
+
+TEST(AttributeLimits, PaperTableAndTheGeneralRule) {
+  EXPECT_EQ(attribute_limits(20).vehicles, 5);
+  EXPECT_EQ(attribute_limits(30).vehicles, 7);
+  EXPECT_EQ(attribute_limits(50).vehicles, 12);
+  EXPECT_EQ(attribute_limits(50).max_wheelchair, 10);
+  EXPECT_EQ(attribute_limits(30).max_pairs, 6);
+  EXPECT_EQ(attribute_limits(10).max_wheelchair, 2);
+  EXPECT_EQ(attribute_limits(10).vehicles, 3);  // ceil(10/4)
+  EXPECT_EQ(attribute_limits(3).max_pairs, 1);
+  EXPECT_EQ(attribute_limits(1).max_pairs, 0);  // no pair among one user
+  EXPECT_EQ(attribute_limits(1).vehicles, 1);
+}
+
+TEST(Generate, SameSeedSameInstanceDifferentSeedDifferentInstance) {
+  for (Family f : kFamilies) {
+    const InstanceSpec a = generate(options(f, 20, 7)), b = generate(options(f, 20, 7));
+    const InstanceSpec c = generate(options(f, 20, 8));
+    EXPECT_EQ(a, b) << family_name(f);
+    EXPECT_NE(a.users, c.users) << family_name(f);
+  }
+}
+
+TEST(Generate, NamesFollowFamilySizeAndSeed) {
+  EXPECT_EQ(generate(options(Family::MaebashiSim, 20, 1)).name, "maebashi-sim-20-0001");
+  EXPECT_EQ(generate(options(Family::SakaiSim, 30, 42)).name, "sakai-sim-30-0042");
+  EXPECT_EQ(generate(options(Family::Uniform, 50, 12345)).name, "uniform-50-12345");
+  for (Family f : {Family::MaebashiSim, Family::SakaiSim})
+    EXPECT_TRUE(generate(options(f, 20, 3)).name.find("-sim-") != std::string::npos);
+}
+
+// Every attribute within the table's ranges, and every instance feasible by
+// the evaluator's verdict on the cheapest-insertion plan.
+TEST(Generate, AttributeRangesAndFeasibilityForThePaperSizes) {
+  for (Family f : kFamilies)
+    for (int n : {20, 30, 50}) {
+      const AttributeLimits lim = attribute_limits(n);
+      for (const InstanceSpec& spec : generate_set(f, n, 5, 100)) {
+        SCOPED_TRACE(spec.name);
+        ASSERT_EQ(static_cast<int>(spec.users.size()), n);
+        EXPECT_EQ(static_cast<int>(spec.vehicles.size()), lim.vehicles);
+        EXPECT_EQ(spec.coords, f == Family::Uniform ? CoordKind::Planar : CoordKind::LatLng);
+        const int wheel = static_cast<int>(std::ranges::count_if(spec.users, [](const UserSpec& u) { return u.wheelchair; }));
+        EXPECT_GE(wheel, 1);
+        EXPECT_LE(wheel, lim.max_wheelchair);
+        EXPECT_GE(static_cast<int>(spec.incompatible.size()), 1);
+        EXPECT_LE(static_cast<int>(spec.incompatible.size()), lim.max_pairs);
+        std::set<std::pair<std::string, std::string>> pairs(spec.incompatible.begin(), spec.incompatible.end());
+        EXPECT_EQ(pairs.size(), spec.incompatible.size());
+        int wheel_seats = 0;
+        for (const VehicleSpec& v : spec.vehicles) {
+          EXPECT_TRUE((v.wheelchair_seats == 0 && v.normal_seats == 5) || (v.wheelchair_seats == 1 && v.normal_seats == 4) ||
+                      (v.wheelchair_seats == 2 && v.normal_seats == 4));
+          wheel_seats += v.wheelchair_seats;
+        }
+        EXPECT_GE(wheel_seats, wheel);
+        for (const UserSpec& u : spec.users) {
+          ASSERT_TRUE(u.pickup.has_value());
+          EXPECT_GE(u.task, u.wheelchair ? 4 : 1);
+          EXPECT_LE(u.task, u.wheelchair ? 8 : 5);
+          EXPECT_GE(u.arrive_by - *u.pickup, f == Family::Uniform ? 40 : 5);
+          if (f == Family::Uniform) {
+            EXPECT_LE(u.arrive_by - *u.pickup, 90);
+          }
+        }
+        const Instance inst(spec);
+        const auto plan = construct_cheapest_insertion(inst);
+        ASSERT_TRUE(plan.has_value());
+        EXPECT_TRUE(evaluate(inst, *plan).feasible);
+      }
+    }
+}
+
+TEST(Generate, UniformHomesAndTimesStayInTheSquareAndHorizon) {
+  GenerateOptions o = options(Family::Uniform, 50, 5);
+  o.side_km = 7;
+  const InstanceSpec spec = generate(o);
+  for (const UserSpec& u : spec.users) {
+    EXPECT_GE(u.location->a, 0);
+    EXPECT_LE(u.location->a, 7);
+    EXPECT_GE(u.location->b, 0);
+    EXPECT_LE(u.location->b, 7);
+    EXPECT_GE(*u.pickup, o.day_start);
+    EXPECT_LE(*u.pickup, o.day_start + o.horizon);
+  }
+}
+
+TEST(Generate, OtherSizesUseTheGeneralRuleAndAVehicleOverride) {
+  GenerateOptions o = options(Family::MaebashiSim, 12, 2);
+  const InstanceSpec spec = generate(o);
+  EXPECT_EQ(spec.vehicles.size(), 3u);
+  o.vehicles = 6;
+  EXPECT_EQ(generate(o).vehicles.size(), 6u);
+}
+
+TEST(Generate, RejectsBadOptionsAndGivesUpClearlyWhenNothingIsFeasible) {
+  EXPECT_THROW(generate(options(Family::Uniform, 0, 1)), InputError);
+  EXPECT_THROW(generate(options(Family::MaebashiSim, 154, 1)), InputError);  // pool holds 153
+  GenerateOptions o = options(Family::Uniform, 40, 1);
+  o.vehicles = 1;  // 40 users cannot share one 5-seat vehicle
+  o.max_attempts = 3;
+  try {
+    generate(o);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no feasible instance in 3 attempts"), std::string::npos) << e.what();
+  }
+}
+
+// Instances of a region share homes: the pool is fixed.
+TEST(RegionPool, InstancesDrawTheirHomesFromTheFixedPool) {
+  const RegionPool& pool = maebashi_pool();
+  std::set<std::pair<double, double>> homes;
+  for (const Home& h : pool.homes) homes.insert({h.location.a, h.location.b});
+  for (uint64_t seed : {1, 2, 3})
+    for (const UserSpec& u : generate(options(Family::MaebashiSim, 30, seed)).users)
+      EXPECT_TRUE(homes.count({u.location->a, u.location->b})) << u.id;
+  EXPECT_EQ(build_pool(maebashi_preset()).homes.size(), pool.homes.size());
+  EXPECT_EQ(build_pool(maebashi_preset()).homes[17].location, pool.homes[17].location);
+}
+
+struct Extent {
+  double west = 0, east = 0, south = 0, north = 0;  // km from the facility, by Karney distances
+  int east_of = 0, south_of = 0;
+};
+
+Extent measure(const RegionPool& pool) {
+  Extent e;
+  const Point f = pool.preset->facility;
+  for (const Home& h : pool.homes) {
+    const double dx = point_distance_km(CoordKind::LatLng, {f.a, f.b}, {f.a, h.location.b});
+    const double dy = point_distance_km(CoordKind::LatLng, {f.a, f.b}, {h.location.a, f.b});
+    const bool is_east = h.location.b > f.b, is_south = h.location.a < f.a;
+    (is_east ? e.east : e.west) = std::max(is_east ? e.east : e.west, dx);
+    (is_south ? e.south : e.north) = std::max(is_south ? e.south : e.north, dy);
+    e.east_of += is_east;
+    e.south_of += is_south;
+  }
+  return e;
+}
+
+TEST(RegionPool, MaebashiHas153HomesInAbout12By12KmSkewedEastAndSouth) {
+  const RegionPool& pool = maebashi_pool();
+  ASSERT_EQ(pool.homes.size(), 153u);
+  const Extent e = measure(pool);
+  const RegionPreset& p = *pool.preset;
+  const double slack = 0.05;  // km; the box is enforced in a local frame
+  EXPECT_LE(e.west, p.west_km + slack);
+  EXPECT_LE(e.east, p.east_km + slack);
+  EXPECT_LE(e.south, p.south_km + slack);
+  EXPECT_LE(e.north, p.north_km + slack);
+  EXPECT_NEAR(e.west + e.east, 12.3, 2.0);
+  EXPECT_NEAR(e.south + e.north, 12.1, 2.0);
+  EXPECT_GT(e.east_of, 153 * 6 / 10);   // more users east ...
+  EXPECT_GT(e.south_of, 153 / 2);       // ... and south of the facility
+}
+
+TEST(RegionPool, SakaiHas730HomesWithinAbout18By20Km) {
+  const RegionPool& pool = sakai_pool();
+  ASSERT_EQ(pool.homes.size(), 730u);
+  const Extent e = measure(pool);
+  const RegionPreset& p = *pool.preset;
+  EXPECT_LE(e.west + e.east, p.west_km + p.east_km + 0.1);
+  EXPECT_LE(e.south + e.north, p.south_km + p.north_km + 0.1);
+  // Sakai's own towns span about 15.8 x 17.5 km, so the pool is narrower than the box.
+  EXPECT_GT(e.west + e.east, 11.0);
+  EXPECT_GT(e.south + e.north, 15.0);
+  // Concentric: more homes near the facility than far out, per unit area.
+  int inner = 0, outer = 0;
+  for (const Home& h : pool.homes) {
+    const double d = std::hypot(h.x_km, h.y_km);
+    inner += d < 4;
+    outer += d >= 4 && d < 8;
+  }
+  EXPECT_GT(inner / (16.0), outer / (64.0 - 16.0));  // densities per pi km^2
+  // Nobody lives in a gap.
+  for (const Home& h : pool.homes)
+    for (const Gap& g : p.gaps)
+      EXPECT_GE(point_distance_km(CoordKind::LatLng, h.location, {g.lat, g.lng}), g.radius_km * 0.95);
+}
+
+TEST(RegionPool, SakaiPickupsSpreadWiderThanMaebashi) {
+  auto span = [](const RegionPool& pool) {
+    auto [lo, hi] = std::ranges::minmax_element(pool.homes, {}, &Home::habitual_pickup);
+    return hi->habitual_pickup - lo->habitual_pickup;
+  };
+  EXPECT_GT(span(sakai_pool()), span(maebashi_pool()));
+  for (const Home& h : sakai_pool().homes) EXPECT_EQ(std::fmod(h.habitual_pickup, 5.0), 0.0);
+}
+
+TEST(TownCentroids, EnvironmentVariableOverridesTheDataDir) {
+  const std::string compiled = data_dir();
+  ::setenv("NCTD_DATA_DIR", "/nonexistent-nctd-data", 1);
+  EXPECT_EQ(data_dir(), "/nonexistent-nctd-data");
+  EXPECT_THROW(load_town_centroids("Maebashi"), InputError);
+  ::unsetenv("NCTD_DATA_DIR");
+  EXPECT_EQ(data_dir(), compiled);
+  EXPECT_EQ(load_town_centroids("Maebashi").size(), 278u);
+  EXPECT_EQ(load_town_centroids("Sakai").size(), 947u);
+}
+
+TEST(Generate, HundredInstancesOfFiftyUsersTakeAFewSeconds) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto set = generate_set(Family::SakaiSim, 50, 100, 1);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(set.size(), 100u);
+  EXPECT_LT(seconds, 10.0);
+  std::set<std::string> names;
+  for (const auto& s : set) names.insert(s.name);
+  EXPECT_EQ(names.size(), 100u);
+}
+
+}  // namespace
+}  // namespace nctd::gen
