@@ -1,0 +1,156 @@
+#include "search/search.h"
+
+#include <algorithm>
+#include <chrono>
+#include <random>
+
+#include "core/evaluator.h"
+#include "search/insertion.h"
+#include "search/local_search.h"
+#include "search/neighbours.h"
+#include "search/repair.h"
+#include "search/ruin_recreate.h"
+#include "search/search_state.h"
+
+namespace nctd {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// (unassigned users, objective), compared lexicographically.
+struct Score {
+  int unassigned = 0;
+  double objective = 0;
+  static Score of(const SearchState& s) { return {static_cast<int>(s.unassigned().size()), s.objective()}; }
+  bool better_than(const Score& o) const {
+    if (unassigned != o.unassigned) return unassigned < o.unassigned;
+    return objective < o.objective - 1e-9;
+  }
+};
+
+std::vector<int> by_requested_time(const Instance& inst, std::vector<int> users) {
+  std::stable_sort(users.begin(), users.end(), [&](int a, int b) { return inst.requested(a) < inst.requested(b); });
+  return users;
+}
+
+// The starting plan: the given one (through Algorithm 3 when it has too many
+// routes or routes without vehicle; infeasible routes are dropped by load),
+// else the search's own recreate from empty, else, for small N where it is
+// cheap, the cheapest-insertion construction when that covers more users.
+void load_initial(const Instance& inst, const SearchOptions& opt, const Neighbours& nb, SearchState& s) {
+  if (opt.initial) {
+    std::vector<Route> routes = opt.initial->routes;
+    const bool needs_repair = std::any_of(routes.begin(), routes.end(), [](const Route& r) {
+      return r.vehicle == kNoVehicle && !r.users.empty();
+    });
+    if (needs_repair || static_cast<int>(routes.size()) > inst.num_vehicles())
+      routes = repair_vehicle_number(inst, std::move(routes)).routes;
+    s.load(routes);
+  } else {
+    s.load({});
+  }
+  recreate(s, nb, by_requested_time(inst, s.unassigned()));
+  constexpr int kConstructUpTo = 300;  // construct_cheapest_insertion is O(N^2) route checks per order
+  if (!s.unassigned().empty() && !opt.initial && inst.num_users() <= kConstructUpTo)
+    if (auto sol = construct_cheapest_insertion(inst)) s.load(sol->routes);
+}
+
+}  // namespace
+
+SearchResult solve_search(const Instance& inst, const SearchOptions& opt) {
+  const auto start = Clock::now();
+  const auto deadline = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.time_limit_s));
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  auto out_of_time = [&] { return Clock::now() >= deadline; };
+
+  SearchResult result;
+  const int n = inst.num_users();
+  std::mt19937_64 rng(opt.seed);
+  const SegmentModel model(inst);
+  const Neighbours nb(inst, opt.neighbours);
+  LocalSearch ls(nb);
+
+  SearchState current(model);
+  load_initial(inst, opt, nb, current);
+  ls.run(current, {}, out_of_time);
+
+  SearchState best = current;
+  Score best_score = Score::of(best), current_score = best_score;
+  std::optional<Solution> best_feasible;
+  auto record_best = [&](long iteration) {
+    if (best_score.unassigned == 0) {
+      Solution sol;
+      sol.routes = best.to_routes();
+      if (evaluate(inst, sol).feasible) best_feasible = std::move(sol);  // the evaluator has the last word
+    }
+    if (opt.on_progress) opt.on_progress({iteration, elapsed(), best_score.objective, best_score.unassigned});
+  };
+  record_best(0);
+
+  const int max_ruin = opt.max_ruin > 0 ? opt.max_ruin : std::min(n, std::max(3, std::min(40, n / 10)));
+  long iteration = 0, last_improvement = 0;
+  while (n > 0 && !out_of_time() && (opt.max_iterations < 0 || iteration < opt.max_iterations)) {
+    ++iteration;
+    const double progress = opt.max_iterations > 0 ? double(iteration) / opt.max_iterations
+                                                   : std::min(1.0, elapsed() / std::max(opt.time_limit_s, 1e-9));
+    SearchState cand = current;
+    const int pick = std::uniform_int_distribution<int>(0, 3)(rng);
+    const RuinKind kind = pick < 2 ? RuinKind::Neighbourhood : pick == 2 ? RuinKind::Random : RuinKind::Route;
+    const int q = std::uniform_int_distribution<int>(1, max_ruin)(rng);
+    std::vector<int> removed = ruin(cand, nb, kind, q, rng);
+    std::vector<int> order = cand.unassigned();
+    if (rng() % 2 == 0) {
+      order = by_requested_time(inst, std::move(order));
+    } else {
+      std::shuffle(order.begin(), order.end(), rng);
+    }
+    std::vector<int> touched = recreate(cand, nb, order);
+    for (int u : removed)
+      for (int v : nb.of(u))
+        if (cand.slot_of(v) >= 0) touched.push_back(v);
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    ls.run(cand, touched, out_of_time);
+
+    const Score cand_score = Score::of(cand);
+    const double threshold = opt.start_threshold * (1 - progress) * std::abs(best_score.objective);
+    const bool accept = cand_score.unassigned < current_score.unassigned ||
+                        (cand_score.unassigned == current_score.unassigned &&
+                         cand_score.objective < current_score.objective + threshold);
+    if (accept) {
+      current = std::move(cand);
+      current_score = cand_score;
+    }
+    if (current_score.better_than(best_score)) {
+      best = current;
+      best_score = current_score;
+      last_improvement = iteration;
+      record_best(iteration);
+    } else if (iteration - last_improvement > opt.restart_after) {
+      current = best;
+      current_score = best_score;
+      last_improvement = iteration;
+    }
+  }
+
+  result.iterations = iteration;
+  for (const auto& op : ls.operators()) result.moves_applied[op->name()] = op->counters.applied;
+  result.unassigned = best_score.unassigned;
+  if (best_feasible) {
+    best_feasible->method = "search";
+    best_feasible->seed = opt.seed;
+    best_feasible->status = "feasible";
+    best_feasible->stats["iterations"] = static_cast<double>(iteration);
+    result.objective = evaluate(inst, *best_feasible).objective;
+    result.status = "feasible";
+  } else {
+    result.status = "no_solution";
+  }
+  result.seconds = elapsed();
+  if (best_feasible) best_feasible->runtime_ms = result.seconds * 1000;
+  result.best = std::move(best_feasible);
+  return result;
+}
+
+}  // namespace nctd

@@ -1,0 +1,127 @@
+// The metaheuristic end to end: the worked example's optimum, determinism per
+// seed and iteration budget, the time limit, feasibility of what it returns,
+// and a clear "no solution" when none exists.
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "core/evaluator.h"
+#include "search/search.h"
+#include "support/test_support.h"
+
+namespace nctd {
+namespace {
+
+TEST(Search, FindsWorkedExampleOptimum) {
+  const Instance inst = testing::worked_example();
+  SearchOptions opt;
+  opt.max_iterations = 200;
+  opt.time_limit_s = 10;
+  const SearchResult r = solve_search(inst, opt);
+  ASSERT_TRUE(r.best);
+  const Evaluation ev = evaluate(inst, *r.best);
+  EXPECT_TRUE(ev.feasible);
+  EXPECT_NEAR(ev.ot, 31.9333333333, 1e-6);
+  EXPECT_NEAR(r.objective, ev.objective, 1e-12);
+  EXPECT_EQ(r.status, "feasible");
+  EXPECT_EQ(r.best->method, "search");
+}
+
+TEST(Search, SameSeedSameBudgetSameSolution) {
+  testing::RandomInstanceOptions ro;
+  ro.users = 16;
+  ro.vehicles = 8;
+  ro.horizon = 120;
+  const Instance inst(testing::random_instance_spec(5, ro));
+  SearchOptions opt;
+  opt.max_iterations = 150;
+  opt.time_limit_s = 30;
+  opt.seed = 42;
+  const SearchResult a = solve_search(inst, opt), b = solve_search(inst, opt);
+  ASSERT_EQ(a.best.has_value(), b.best.has_value());
+  ASSERT_TRUE(a.best);
+  EXPECT_EQ(a.best->routes, b.best->routes);
+  EXPECT_EQ(a.iterations, 150);
+  EXPECT_EQ(b.iterations, 150);
+}
+
+TEST(Search, HonoursTimeLimit) {
+  testing::RandomInstanceOptions ro;
+  ro.users = 60;
+  ro.vehicles = 25;
+  ro.horizon = 180;
+  const Instance inst(testing::random_instance_spec(9, ro));
+  SearchOptions opt;
+  opt.time_limit_s = 0.3;
+  const auto t0 = std::chrono::steady_clock::now();
+  const SearchResult r = solve_search(inst, opt);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(wall, 0.3 + 0.1);
+  EXPECT_GT(r.iterations, 0);
+  if (r.best) {
+    EXPECT_TRUE(evaluate(inst, *r.best).feasible);
+  }
+}
+
+TEST(Search, ReturnedPlansAreFeasibleAndNoWorseThanTheStart) {
+  int solved = 0;
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    testing::RandomInstanceOptions ro;
+    ro.users = 12;
+    ro.vehicles = 6;
+    ro.incompatible_pairs = 3;
+    const Instance inst(testing::random_instance_spec(seed, ro));
+    SearchOptions opt;
+    opt.max_iterations = 60;
+    opt.seed = seed;
+    int progress_calls = 0;
+    double last_best = 1e300;
+    opt.on_progress = [&](const SearchProgress& p) {
+      ++progress_calls;
+      if (p.best_unassigned == 0) {
+        EXPECT_LE(p.best_objective, last_best + 1e-9);  // the best only improves
+        last_best = p.best_objective;
+      }
+    };
+    const SearchResult r = solve_search(inst, opt);
+    EXPECT_GE(progress_calls, 1);
+    if (!r.best) {
+      EXPECT_EQ(r.status, "no_solution");
+      EXPECT_GT(r.unassigned, 0);
+      continue;
+    }
+    ++solved;
+    const Evaluation ev = evaluate(inst, *r.best);
+    EXPECT_TRUE(ev.feasible);
+    EXPECT_NEAR(ev.objective, r.objective, 1e-12);
+    EXPECT_LE(r.objective, last_best + 1e-9);
+  }
+  EXPECT_GE(solved, 6);
+}
+
+TEST(Search, StartsFromAGivenPlanWithTooManyRoutes) {
+  const Instance inst = testing::worked_example();
+  SearchOptions opt;
+  opt.max_iterations = 50;
+  Solution start;
+  start.routes = {{kNoVehicle, {1}}, {kNoVehicle, {2}}, {kNoVehicle, {3}}, {kNoVehicle, {4}}};
+  opt.initial = start;
+  const SearchResult r = solve_search(inst, opt);
+  ASSERT_TRUE(r.best);
+  EXPECT_NEAR(evaluate(inst, *r.best).ot, 31.9333333333, 1e-6);
+}
+
+TEST(Search, SaysClearlyWhenNoPlanExists) {
+  InstanceSpec spec = testing::worked_example_spec();
+  spec.vehicles = {{"v1", 1, 2}};  // three walking users, two normal seats, one trip
+  const Instance inst(spec);
+  SearchOptions opt;
+  opt.max_iterations = 30;
+  const SearchResult r = solve_search(inst, opt);
+  EXPECT_FALSE(r.best);
+  EXPECT_EQ(r.status, "no_solution");
+  EXPECT_GT(r.unassigned, 0);
+}
+
+}  // namespace
+}  // namespace nctd
