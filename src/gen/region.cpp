@@ -94,7 +94,7 @@ const RegionPreset& maebashi_preset() {
       .jitter_km = 0.15,
       .density = maebashi_density,
       .gaps = {},
-      // Two programmes (09:00, 09:30); pickups ~08:00-09:20.
+      // Two programmes (09:00, 09:30); pickups 08:05-09:20.
       .slots = {{540, 0.6}, {570, 0.4}},
       .ride_slack_min = 0, .ride_slack_max = 35,
   };
@@ -116,7 +116,8 @@ const RegionPreset& sakai_preset() {
       .jitter_km = 0.2,
       .density = sakai_density,
       .gaps = {{34.5640, 135.4870, 1.0}, {34.5660, 135.5370, 0.8}, {34.5550, 135.4300, 1.8}, {34.4380, 135.5330, 0.9}},
-      // Three programmes (08:45, 09:30, 10:15): a wider day with several peaks.
+      // Two programmes an hour apart (09:00, 10:00) and a longer ride slack:
+      // a wider day (pickups 07:50-09:50) with two broad peaks.
       .slots = {{540, 0.5}, {600, 0.5}},
       .ride_slack_min = 0, .ride_slack_max = 50,
   };
