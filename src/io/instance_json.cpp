@@ -110,9 +110,10 @@ std::pair<std::string, std::string> read_pair(const json& j, const std::string& 
 std::vector<std::vector<double>> read_matrix(const json& j) {
   const std::string path = "travel_minutes";
   std::vector<std::vector<double>> m;
-  for (size_t r = 0; r < expect_array(j, path).size(); ++r) {
+  const json& rows = expect_array(j, path);
+  for (size_t r = 0; r < rows.size(); ++r) {
     const std::string rpath = path_index(path, r);
-    const json& row = expect_array(j[r], rpath);
+    const json& row = expect_array(rows[r], rpath);
     std::vector<double> values;
     for (size_t c = 0; c < row.size(); ++c) values.push_back(read_number(row[c], path_index(rpath, c)));
     m.push_back(std::move(values));
@@ -144,9 +145,10 @@ InstanceSpec parse_instance(const json& j) {
   for (size_t i = 0; i < users.size(); ++i) s.users.push_back(read_user(users[i], path_index("users", i), coords));
   const json& vehicles = expect_array(top.require("vehicles"), "vehicles");
   for (size_t k = 0; k < vehicles.size(); ++k) s.vehicles.push_back(read_vehicle(vehicles[k], path_index("vehicles", k)));
-  if (auto* inc = top.find("incompatible"))
-    for (size_t p = 0; p < expect_array(*inc, "incompatible").size(); ++p)
-      s.incompatible.push_back(read_pair((*inc)[p], path_index("incompatible", p)));
+  if (auto* inc = top.find("incompatible")) {
+    const json& pairs = expect_array(*inc, "incompatible");
+    for (size_t p = 0; p < pairs.size(); ++p) s.incompatible.push_back(read_pair(pairs[p], path_index("incompatible", p)));
+  }
   if (auto* p = top.find("params")) s.params = read_params(*p);
   if (auto* m = top.find("travel_minutes")) s.travel_minutes = read_matrix(*m);
   s.coords = coords.kind();
