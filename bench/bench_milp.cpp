@@ -1,0 +1,128 @@
+// MILP benchmark (issue 3): CBC on generated days, with and without the
+// insertion warm start. For each instance and warm-start setting one run up
+// to the last checkpoint; a CSV row per checkpoint gives the state then
+// (proven optimum and its time, or incumbent / bound / gap), plus the root LP
+// bound. Run by bench/milp/run_benchmark.sh; usage: bench_milp --help.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/evaluator.h"
+#include "gen/generate.h"
+#include "milp/milp.h"
+
+namespace {
+
+struct Args {
+  std::string family = "maebashi-sim";
+  int users = 10;
+  int instances = 1;
+  uint64_t first_seed = 1;
+  std::vector<double> checkpoints{60};
+  std::vector<bool> warm{false, true};
+  int threads = 1;
+  bool tight_big_m = false;
+};
+
+[[noreturn]] void usage(int code) {
+  std::cerr << "bench_milp [--family maebashi-sim] [--users 10] [--instances 1] [--first-seed 1]\n"
+               "           [--checkpoints 60[,300]] [--warm off|on|both] [--threads 1] [--tight-big-m 0|1]\n"
+               "CSV on stdout, one row per instance x warm start x checkpoint; progress on stderr.\n";
+  std::exit(code);
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    if (k == "--help") usage(0);
+    if (i + 1 >= argc) usage(2);
+    const std::string v = argv[++i];
+    if (k == "--family") a.family = v;
+    else if (k == "--users") a.users = std::stoi(v);
+    else if (k == "--instances") a.instances = std::stoi(v);
+    else if (k == "--first-seed") a.first_seed = std::stoull(v);
+    else if (k == "--threads") a.threads = std::stoi(v);
+    else if (k == "--tight-big-m") a.tight_big_m = v == "1";
+    else if (k == "--warm") {
+      if (v == "off") a.warm = {false};
+      else if (v == "on") a.warm = {true};
+      else if (v == "both") a.warm = {false, true};
+      else usage(2);
+    } else if (k == "--checkpoints") {
+      a.checkpoints.clear();
+      std::stringstream ss(v);
+      for (std::string c; std::getline(ss, c, ',');) a.checkpoints.push_back(std::stod(c));
+    } else usage(2);
+  }
+  return a;
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6f", v);
+  return b;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args a = parse(argc, argv);
+  const auto family = nctd::gen::parse_family(a.family);
+  if (!family) usage(2);
+  std::cout << "instance,users,vehicles,warm_start,checkpoint_s,status,seconds,objective,best_bound,gap,lp_bound,"
+               "nodes,warm_start_used,warm_start_objective,evaluated_objective,columns,rows,big_m_used\n";
+  for (int inst_no = 0; inst_no < a.instances; ++inst_no) {
+    nctd::gen::GenerateOptions g;
+    g.family = *family;
+    g.users = a.users;
+    g.seed = a.first_seed + inst_no;
+    const nctd::Instance inst(nctd::gen::generate(g));
+    for (bool warm : a.warm) {
+      nctd::MilpOptions o;
+      o.time_limit_s = a.checkpoints.back();
+      o.threads = a.threads;
+      o.warm_start_heuristic = warm;
+      o.tight_big_m = a.tight_big_m;
+      std::vector<nctd::MilpProgress> trace;
+      o.on_progress = [&](const nctd::MilpProgress& p) {
+        trace.push_back(p);
+        if (p.new_incumbent)
+          std::fprintf(stderr, "  %s warm=%d t=%.1fs incumbent %.4f bound %.4f gap %.2f%%\n", inst.name().c_str(),
+                       int(warm), p.seconds, p.incumbent, p.best_bound, 100 * p.gap);
+      };
+      const nctd::MilpResult r = nctd::solve_milp(inst, o);
+      for (double cp : a.checkpoints) {
+        // Finished before the checkpoint: the final result; else the last
+        // progress report up to it.
+        std::string status = nctd::to_string(r.status);
+        double sec = r.seconds, obj = r.objective, bound = r.best_bound, gap = r.gap, nodes = double(r.nodes);
+        double evaluated = r.evaluated_objective;
+        if (r.seconds > cp + 0.5 && cp < a.checkpoints.back()) {
+          const nctd::MilpProgress* last = nullptr;
+          for (const auto& p : trace)
+            if (p.seconds <= cp) last = &p;
+          status = last && std::isfinite(last->incumbent) ? "feasible" : "time_limit_no_solution";
+          sec = cp;
+          obj = last ? last->incumbent : INFINITY;
+          bound = last ? last->best_bound : r.lp_bound;
+          gap = last ? last->gap : INFINITY;
+          nodes = last ? double(last->nodes) : 0;
+          evaluated = NAN;
+        }
+        std::cout << inst.name() << ',' << inst.num_users() << ',' << inst.num_vehicles() << ',' << (warm ? 1 : 0)
+                  << ',' << cp << ',' << status << ',' << num(sec) << ',' << num(obj) << ',' << num(bound) << ','
+                  << num(gap) << ',' << num(r.lp_bound) << ',' << nodes << ',' << (r.warm_start_used ? 1 : 0) << ','
+                  << (r.warm_start_given ? num(r.warm_start_objective) : "") << ',' << num(evaluated) << ','
+                  << r.num_columns << ',' << r.num_rows << ',' << r.big_m_used << std::endl;
+      }
+      for (const std::string& note : r.notes) std::fprintf(stderr, "  note: %s\n", note.c_str());
+    }
+  }
+  return 0;
+}
