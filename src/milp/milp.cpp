@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "core/evaluator.h"
@@ -105,6 +106,9 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options) {
   milp::CbcOutcome out = milp::run_cbc(model.lp(), cs);
   r.warm_start_used = out.warm_start_accepted;
   if (r.warm_start_given && !r.warm_start_used) r.notes.push_back("warm start rejected by CBC");
+  if (options.log_level >= 1 && r.warm_start_given)
+    std::fprintf(stderr, "nctd milp: warm start (objective %.6f) %s by CBC\n", r.warm_start_objective,
+                 r.warm_start_used ? "accepted" : "rejected");
   r.status = out.status;
   r.error = out.error;
   r.objective = out.objective;

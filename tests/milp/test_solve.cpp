@@ -188,6 +188,15 @@ TEST(MilpSolve, InfeasibleInstanceIsReportedInfeasible) {
   EXPECT_FALSE(r.solution.has_value());
 }
 
+TEST(MilpSolve, TwoThreadsFindTheSameOptimum) {
+  MilpOptions o = exact_options();
+  o.threads = 2;
+  expect_milp_matches_exhaustive(testing::worked_example(), o);
+  testing::RandomInstanceOptions ro;
+  ro.users = 6;
+  expect_milp_matches_exhaustive(Instance(testing::random_instance_spec(7, ro)), o);
+}
+
 TEST(MilpSolve, StatusNames) {
   EXPECT_STREQ(to_string(MilpStatus::Optimal), "optimal");
   EXPECT_STREQ(to_string(MilpStatus::Feasible), "feasible");
