@@ -7,6 +7,7 @@
 
 #include "core/evaluator.h"
 #include "search/search.h"
+#include "support/exhaustive.h"
 #include "support/test_support.h"
 
 namespace nctd {
@@ -121,6 +122,39 @@ TEST(Search, SaysClearlyWhenNoPlanExists) {
   EXPECT_FALSE(r.best);
   EXPECT_EQ(r.status, "no_solution");
   EXPECT_GT(r.unassigned, 0);
+}
+
+}  // namespace
+}  // namespace nctd
+
+namespace nctd {
+namespace {
+
+// Against the exhaustive solver on tiny random instances: the search finds the
+// optimum (these are small enough that 200 iterations must get there) and says
+// "no solution" exactly when none exists.
+TEST(Search, MatchesExhaustiveOptimumOnTinyInstances) {
+  int feasible = 0, infeasible = 0;
+  for (uint64_t seed = 1; seed <= 30; ++seed) {
+    testing::RandomInstanceOptions ro;
+    ro.users = 3 + static_cast<int>(seed % 4);  // 3..6
+    ro.vehicles = 2 + static_cast<int>(seed % 2);
+    const Instance inst(testing::random_instance_spec(seed, ro));
+    const testing::ExhaustiveResult exact = testing::solve_exhaustive(inst);
+    SearchOptions opt;
+    opt.max_iterations = 200;
+    opt.seed = seed;
+    const SearchResult r = solve_search(inst, opt);
+    ASSERT_EQ(r.best.has_value(), exact.best.has_value()) << "seed " << seed;
+    if (!exact.best) {
+      ++infeasible;
+      continue;
+    }
+    ++feasible;
+    EXPECT_NEAR(r.objective, exact.objective, 1e-6) << "seed " << seed;
+  }
+  EXPECT_GE(feasible, 10);
+  EXPECT_GE(infeasible, 1);
 }
 
 }  // namespace

@@ -1,0 +1,48 @@
+// Smoke run of solve_search on one generated instance, to check scaling.
+// Usage: ./build/bench_search_smoke [users=200] [seconds=1] [vehicles=users/4] [seed=1]
+// Prints N, vehicles, iterations, seconds, objective (MeanOT+MaxOT via
+// nctd::evaluate), the initial plan's objective and the moves applied.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+
+#include "core/evaluator.h"
+#include "gen/generate.h"
+#include "search/search.h"
+
+int main(int argc, char** argv) {
+  using namespace nctd;
+  const int users = argc > 1 ? std::atoi(argv[1]) : 200;
+  const double seconds = argc > 2 ? std::atof(argv[2]) : 1.0;
+  gen::GenerateOptions g;
+  g.users = users;
+  g.vehicles = argc > 3 ? std::atoi(argv[3]) : std::max(1, users / 4);
+  g.seed = argc > 4 ? std::strtoull(argv[4], nullptr, 10) : 1;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Instance inst(gen::generate_unchecked(g, g.seed));
+  const double gen_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  SearchOptions opt;
+  opt.time_limit_s = seconds;
+  double first = -1;
+  int first_unassigned = -1;
+  opt.on_progress = [&](const SearchProgress& p) {
+    if (first_unassigned < 0) {
+      first = p.best_objective;
+      first_unassigned = p.best_unassigned;
+    }
+  };
+  const SearchResult r = solve_search(inst, opt);
+  std::printf("N=%d vehicles=%d instance_build_s=%.3f limit_s=%.2f\n", users, inst.num_vehicles(), gen_s, seconds);
+  std::printf("status=%s iterations=%ld seconds=%.3f unassigned=%d\n", r.status.c_str(), r.iterations, r.seconds,
+              r.unassigned);
+  std::printf("initial: objective=%.4f unassigned=%d\n", first, first_unassigned);
+  if (r.best) {
+    const Evaluation ev = evaluate(inst, *r.best);
+    std::printf("best: feasible=%d mean_ot=%.4f max_ot=%.4f ot=%.4f objective=%.4f vehicles_used=%d\n", ev.feasible,
+                ev.mean_ot, ev.max_ot, ev.ot, ev.objective, ev.vehicles_used);
+  }
+  for (const auto& [name, count] : r.moves_applied) std::printf("  %s: %ld\n", name.c_str(), count);
+  return r.best ? 0 : 4;
+}
