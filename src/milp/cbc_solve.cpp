@@ -65,7 +65,10 @@ class ProgressHandler : public CbcEventHandler {
   Shared* shared_;
 };
 
+// CBC's log goes to stderr so that stdout stays free for the plan (the CLI).
 void set_log_levels(CbcModel& model, int log_level) {
+  model.messageHandler()->setFilePointer(stderr);
+  model.solver()->messageHandler()->setFilePointer(stderr);
   model.setLogLevel(log_level >= 1 ? 1 : 0);
   model.messageHandler()->setLogLevel(log_level >= 1 ? 1 : 0);
   model.solver()->messageHandler()->setLogLevel(log_level >= 2 ? 1 : 0);

@@ -34,7 +34,7 @@ struct MilpOptions {
   double time_limit_s = 60;
   int threads = 1;
   int seed = 0;
-  int log_level = 0;  // 0 silent; 1 CBC's own log on stdout; 2 adds Clp's
+  int log_level = 0;  // 0 silent; 1 CBC's own log on stderr; 2 adds Clp's
   bool use_all_vehicles = false;  // the paper's fac_in/fac_out equalities (SPEC §2)
   bool tight_big_m = false;       // smallest valid M per constraint instead of one M
   double big_m = 300;             // the paper's M; raised when too small for the instance
