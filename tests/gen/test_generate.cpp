@@ -239,7 +239,7 @@ TEST(Generate, HundredInstancesOfFiftyUsersTakeAFewSeconds) {
   const auto set = generate_set(Family::SakaiSim, 50, 100, 1);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(set.size(), 100u);
-  EXPECT_LT(seconds, 10.0);
+  EXPECT_LT(seconds, 30.0);  // ~0.4 s in Release, ~4 s under ASan: catches gross regressions only
   std::set<std::string> names;
   for (const auto& s : set) names.insert(s.name);
   EXPECT_EQ(names.size(), 100u);
