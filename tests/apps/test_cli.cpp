@@ -14,12 +14,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
+struct CliRun {
   int code;
   std::string out;  // stdout and stderr together
 };
 
-Run run(const std::string& args) {
+CliRun run(const std::string& args) {
   const std::string cmd = std::string(NCTD_BINARY) + " " + args + " 2>&1";
   std::FILE* p = popen(cmd.c_str(), "r");
   if (!p) throw std::runtime_error("popen failed");
@@ -65,7 +65,7 @@ TEST_F(Cli, EvaluateFeasiblePlanExitsZeroAndWritesFullSolution) {
   const std::string day = worked_example();
   const std::string plan = write("plan.json", R"({"format": "nctd-solution/1", "instance": "worked-example",
     "routes": [{"vehicle": "v1", "users": ["a", "b"]}, {"vehicle": "v2", "users": ["c", "d"]}]})");
-  Run r = run("evaluate " + day + " " + plan + " -o " + path("scored.json"));
+  CliRun r = run("evaluate " + day + " " + plan + " -o " + path("scored.json"));
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("07:54"), std::string::npos) << r.out;  // a's pickup
   EXPECT_NE(r.out.find("OT 31.933"), std::string::npos) << r.out;
@@ -78,7 +78,7 @@ TEST_F(Cli, EvaluateInfeasiblePlanExitsOneAndNamesTheViolation) {
   const std::string day = worked_example();
   const std::string plan = write("plan.json", R"({"format": "nctd-solution/1", "instance": "worked-example",
     "routes": [{"vehicle": "v2", "users": ["a", "b"]}, {"vehicle": "v1", "users": ["c", "d"]}]})");
-  Run r = run("evaluate " + day + " " + plan);
+  CliRun r = run("evaluate " + day + " " + plan);
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("capacity_wheelchair"), std::string::npos) << r.out;
 }
@@ -88,7 +88,7 @@ TEST_F(Cli, BadInputExitsTwoNamesThePathAndWritesNothing) {
       "facility": {"x": 0, "y": 0},
       "users": [{"id": "u1", "x": 1, "y": 1, "pickup": "8:7", "arrive_by": "09:00", "task": 1, "wheelchair": false}],
       "vehicles": [{"id": "v", "wheelchair_seats": 0, "normal_seats": 1}]})");
-  Run r = run("solve " + day + " -o " + path("out.json"));
+  CliRun r = run("solve " + day + " -o " + path("out.json"));
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("users[0].pickup"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(path("out.json")));
@@ -98,21 +98,21 @@ TEST_F(Cli, BadInputExitsTwoNamesThePathAndWritesNothing) {
 
 TEST_F(Cli, SolveInsertionPrintsScheduleAndWritesPlan) {
   const std::string day = worked_example();
-  Run r = run("solve " + day + " --method insertion -o " + path("plan.json"));
+  CliRun r = run("solve " + day + " --method insertion -o " + path("plan.json"));
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("[wheelchair]"), std::string::npos) << r.out;
   auto j = nlohmann::json::parse(nctd::testing::read_file(path("plan.json")));
   EXPECT_TRUE(j["feasible"].get<bool>());
   EXPECT_EQ(j["method"], "insertion");
   // The written plan re-evaluates to the same objective.
-  Run again = run("evaluate " + day + " " + path("plan.json") + " -o " + path("re.json"));
+  CliRun again = run("evaluate " + day + " " + path("plan.json") + " -o " + path("re.json"));
   EXPECT_EQ(again.code, 0) << again.out;
   auto k = nlohmann::json::parse(nctd::testing::read_file(path("re.json")));
   EXPECT_NEAR(j["objective"]["ot"].get<double>(), k["objective"]["ot"].get<double>(), 1e-9);
 }
 
 TEST_F(Cli, UnknownMethodIsAnInputError) {
-  Run r = run("solve " + worked_example() + " --method nope");
+  CliRun r = run("solve " + worked_example() + " --method nope");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--method"), std::string::npos) << r.out;
 }
@@ -123,7 +123,7 @@ TEST_F(Cli, CheckExplainsUnservableUsers) {
       "users": [{"id": "u1", "x": 1, "y": 1, "pickup": "08:00", "arrive_by": "09:00", "task": 1, "wheelchair": true},
                 {"id": "far", "x": 60, "y": 0, "pickup": "08:00", "arrive_by": "08:30", "task": 1, "wheelchair": false}],
       "vehicles": [{"id": "v", "wheelchair_seats": 0, "normal_seats": 3}]})");
-  Run r = run("check " + day);
+  CliRun r = run("check " + day);
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("u1"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("far"), std::string::npos) << r.out;
@@ -134,7 +134,7 @@ TEST_F(Cli, GenerateIsDeterministicAndSolvable) {
   ASSERT_EQ(run("generate --family maebashi-sim -n 20 --seed 5 -o " + path("a.json")).code, 0);
   ASSERT_EQ(run("generate --family maebashi-sim -n 20 --seed 5 -o " + path("b.json")).code, 0);
   EXPECT_EQ(nctd::testing::read_file(path("a.json")), nctd::testing::read_file(path("b.json")));
-  Run r = run("generate --family sakai-sim -n 30 --seed 1 --count 3 --dir " + path("set"));
+  CliRun r = run("generate --family sakai-sim -n 30 --seed 1 --count 3 --dir " + path("set"));
   EXPECT_EQ(r.code, 0) << r.out;
   int files = 0;
   for (const auto& e : fs::directory_iterator(path("set"))) {
@@ -147,7 +147,7 @@ TEST_F(Cli, GenerateIsDeterministicAndSolvable) {
 
 TEST_F(Cli, EverySubcommandHasHelp) {
   for (const char* sub : {"generate", "check", "evaluate", "solve"}) {
-    Run r = run(std::string(sub) + " --help");
+    CliRun r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << r.out;
   }
