@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "core/clock.h"
@@ -24,10 +25,12 @@ void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const
                                                       : fmt::format("{}W+{}N", inst.wheelchair_seats(r.vehicle),
                                                                     inst.normal_seats(r.vehicle));
     const auto& s = r.schedule;
-    fmt::print(out, "\n  {} ({}): {} user{}, leaves {}, returns {}, OT {:.2f} (travel {:.2f}, stay {:.2f})\n", vname,
-               seats, r.users.size(), r.users.size() == 1 ? "" : "s",
-               format_clock(s.pickups[0] - inst.travel(0, r.users[0])), format_clock(s.return_time), r.ot, s.travel,
-               s.stay);
+    double due = inst.arrive_by(r.users[0]);
+    for (int u : r.users) due = std::min(due, inst.arrive_by(u));
+    fmt::print(out, "\n  {} ({}): {} user{}, leaves {}, returns {} (due {}), OT {:.2f} (travel {:.2f}, stay {:.2f})\n",
+               vname, seats, r.users.size(), r.users.size() == 1 ? "" : "s",
+               format_clock(s.pickups[0] - inst.travel(0, r.users[0])), format_clock(s.return_time),
+               format_clock(due - inst.params().beta), r.ot, s.travel, s.stay);
     for (size_t p = 0; p < r.users.size(); ++p) {
       const int u = r.users[p];
       std::string wait;
