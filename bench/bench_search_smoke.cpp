@@ -1,12 +1,16 @@
 // Smoke run of solve_search on one generated instance, to check scaling.
-// Usage: ./build/bench_search_smoke [users=200] [seconds=1] [vehicles=users/4] [seed=1]
+// Usage: ./build/bench/bench_search_smoke [users=200] [seconds=1] [vehicles=users/4] [seed=1]
 // Prints N, vehicles, iterations, seconds, objective (MeanOT+MaxOT via
-// nctd::evaluate), the initial plan's objective and the moves applied.
+// nctd::evaluate), the initial plan's objective, the moves applied, and the
+// objective-against-time curve (one "curve" line per new best; the issue 4
+// scale runs use it with a 60 s limit).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <vector>
 
 #include "core/evaluator.h"
 #include "gen/generate.h"
@@ -27,7 +31,9 @@ int main(int argc, char** argv) {
   opt.time_limit_s = seconds;
   double first = -1;
   int first_unassigned = -1;
+  std::vector<SearchProgress> curve;
   opt.on_progress = [&](const SearchProgress& p) {
+    curve.push_back(p);
     if (first_unassigned < 0) {
       first = p.best_objective;
       first_unassigned = p.best_unassigned;
@@ -44,5 +50,13 @@ int main(int argc, char** argv) {
                 ev.mean_ot, ev.max_ot, ev.ot, ev.objective, ev.vehicles_used);
   }
   for (const auto& [name, count] : r.moves_applied) std::printf("  %s: %ld\n", name.c_str(), count);
+  for (const auto& p : curve)
+    std::printf("curve t=%.3f iteration=%ld objective=%.4f unassigned=%d\n", p.seconds, p.iteration, p.best_objective,
+                p.best_unassigned);
+  // Peak resident memory of the whole process (Linux).
+  std::FILE* status = std::fopen("/proc/self/status", "r");
+  for (char line[256]; status && std::fgets(line, sizeof line, status);)
+    if (std::strncmp(line, "VmHWM:", 6) == 0) std::printf("peak_rss:%s", line + 6);
+  if (status) std::fclose(status);
   return r.best ? 0 : 4;
 }
