@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/clock.h"
 #include "core/fmt_detail.h"
@@ -52,13 +53,36 @@ void diagnose_seats(const Instance& inst, const SeatKind& sk, std::vector<Diagno
                        std::to_string(fleet) + " (each vehicle makes one trip)"});
 }
 
+// Least time from each node back to the facility over allowed arcs, with the
+// task times of homes passed on the way (Dijkstra towards node 0, dense). An
+// explicit matrix need not obey the triangle inequality, so the direct leg
+// is not always the fastest way home.
+std::vector<double> least_time_home(const Instance& inst) {
+  const int nodes = inst.num_nodes();
+  std::vector<double> d(nodes, std::numeric_limits<double>::infinity());
+  std::vector<bool> done(nodes, false);
+  d[0] = 0;
+  for (int round = 0; round < nodes; ++round) {
+    int k = -1;
+    for (int v = 0; v < nodes; ++v)
+      if (!done[v] && (k < 0 || d[v] < d[k])) k = v;
+    if (k < 0 || !std::isfinite(d[k])) break;
+    done[k] = true;
+    const double via = k == 0 ? 0.0 : inst.task(k) + d[k];  // reaching k means serving it
+    for (int j = 1; j < nodes; ++j)
+      if (!done[j] && j != k && inst.arc_allowed(j, k)) d[j] = std::min(d[j], inst.travel(j, k) + via);
+  }
+  return d;
+}
+
 void diagnose_distance(const Instance& inst, std::vector<Diagnosis>& out) {
   const double beta = inst.params().beta;
+  const std::vector<double> home = least_time_home(inst);
   for (int i = 1; i <= inst.num_users(); ++i) {
-    // Alone in a vehicle, the earliest return is from a pickup at the window
-    // opening; every other plan returns later.
+    // No plan picks i up before the window opens or gets back faster than the
+    // least time home; sharing a vehicle only tightens the deadline.
     const double pickup = inst.earliest(i);
-    const double back = inst.travel(i, 0);
+    const double back = home[i];
     const double arrival = pickup + inst.task(i) + back;
     const double deadline = inst.arrive_by(i) - beta;
     if (arrival > deadline + kTimeEps)

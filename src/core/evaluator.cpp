@@ -172,7 +172,8 @@ Evaluation evaluate(const Instance& inst, const Solution& sol) {
                                  "a route with " + std::to_string(r.users.size()) +
                                      " users has no vehicle (the fleet has " + std::to_string(inst.num_vehicles()) + ")"});
     }
-    if (r.vehicle != kNoVehicle && ++routes_of_vehicle[r.vehicle] == 2)
+    // An empty route is an unused vehicle (SPEC §2), so it never clashes.
+    if (r.vehicle != kNoVehicle && !r.users.empty() && ++routes_of_vehicle[r.vehicle] == 2)
       ev.violations.push_back({ViolationKind::VehicleNumber, r.vehicle, 0, 1,
                                "vehicle " + inst.vehicle_id(r.vehicle) + " is given more than one route"});
     for (int u : r.users)

@@ -122,10 +122,12 @@ Instance::Instance(InstanceSpec spec) : spec_(std::move(spec)) {
     latest_[i] = us.window ? us.window->second : *us.pickup + prm.alpha;
     requested_[i] = us.pickup ? *us.pickup : 0.5 * (us.window->first + us.window->second);
     task_[i] = us.task;
-    const double start = us.pickup ? *us.pickup : earliest_[i];
+    // Served at the earliest when the window opens; with an explicit window the
+    // requested pickup may lie outside it, so the window decides.
+    const double start = us.window ? us.window->first : *us.pickup;
     if (us.arrive_by < start)
       throw InputError(at("users", u, "arrive_by"), format_clock(us.arrive_by) + " is before " +
-                                                        (us.pickup ? "pickup " : "window opening ") + format_clock(start));
+                                                        (us.window ? "the window opens at " : "pickup ") + format_clock(start));
   }
 
   for (size_t k = 0; k < s.vehicles.size(); ++k) {

@@ -35,6 +35,7 @@ void Model::build(double global_m) {
   t0_.assign(K, -1);
   sp_.assign(static_cast<size_t>(K) * nodes_, -1);
   sm_.assign(static_cast<size_t>(K) * nodes_, -1);
+  order_.clear();
   big_m_required_ = 0;
   big_m_used_ = 0;
 
@@ -162,6 +163,27 @@ void Model::build(double global_m) {
       std::vector<Term> ts{{t(i), 1.0}, {t(j), -1.0}};
       for (int k = 0; k < K; ++k) ts.push_back({x(k, i, j), m});
       lp_.add_row("time_" + node_name(i) + "_" + node_name(j), ts, -kInf, m - lag);
+    }
+  // --- zero-lag arcs: when task_i + c_ij is (close to) 0 the time rows allow
+  // t_i = t_j, so a cycle of such arcs (two users at one address, task 0)
+  // would pass as a subtour. MTZ position rows on those arcs alone close the
+  // gap: a cycle with any positive-lag arc already breaks the time order.
+  constexpr double kZeroLag = 1e-3;
+  auto zero_lag = [&](int i, int j) { return in.task(i) + in.travel(i, j) <= kZeroLag; };
+  for (int i = 1; i <= n; ++i)
+    for (int j = 1; j <= n; ++j) {
+      if (i == j || !in.arc_allowed(i, j) || !zero_lag(i, j)) continue;
+      if (order_.empty()) order_.assign(nodes_, -1);
+      for (int u : {i, j})
+        if (order_[u] < 0) order_[u] = lp_.add_col("u_" + node_name(u), 1, n, 0, false);
+    }
+  for (int i = 1; i <= n && !order_.empty(); ++i)
+    for (int j = 1; j <= n; ++j) {
+      if (i == j || !in.arc_allowed(i, j) || !zero_lag(i, j)) continue;
+      // u_i - u_j + n * sum_k x^k_ij <= n - 1
+      std::vector<Term> ts{{order_[i], 1.0}, {order_[j], -1.0}};
+      for (int k = 0; k < K; ++k) ts.push_back({x(k, i, j), double(n)});
+      lp_.add_row("mtz_" + node_name(i) + "_" + node_name(j), ts, -kInf, n - 1);
     }
   for (int k = 0; k < K; ++k) {
     const std::string kk = ks + std::to_string(k);

@@ -36,6 +36,9 @@ class Model {
   int s_plus(int j, int k) const { return sp_[static_cast<size_t>(k) * nodes_ + j]; }
   int s_minus(int i, int k) const { return sm_[static_cast<size_t>(k) * nodes_ + i]; }
   int z() const { return z_; }
+  // MTZ position column of user i, or -1: only users on a zero-lag arc
+  // (task_i + c_ij ~ 0) get one, see model.cpp.
+  int order(int i) const { return order_.empty() ? -1 : order_[i]; }
 
   // Model time = clock minutes - time_shift() (SPEC §4: the day's earliest
   // window opens at 0).
@@ -56,7 +59,7 @@ class Model {
   int nodes_ = 0;
   double shift_ = 0;
   LinearProgram lp_;
-  std::vector<int> x_, t_, t0_, sp_, sm_;
+  std::vector<int> x_, t_, t0_, sp_, sm_, order_;
   int z_ = -1;
   double big_m_required_ = 0, big_m_used_ = 0;
   bool big_m_raised_ = false;

@@ -12,7 +12,10 @@ std::vector<double> encode_solution(const Model& model, const Solution& sol) {
   std::vector<double> v(lp.num_cols(), 0.0);
   // Columns not set below (x of unused arcs, s of unlinked users) stay 0;
   // t of users of no route (an incomplete plan) sit at their window opening.
-  for (int i = 1; i <= in.num_users(); ++i) v[model.t(i)] = lp.col_lb[model.t(i)];
+  for (int i = 1; i <= in.num_users(); ++i) {
+    v[model.t(i)] = lp.col_lb[model.t(i)];
+    if (model.order(i) >= 0) v[model.order(i)] = lp.col_lb[model.order(i)];
+  }
   auto set = [&](int col, double value) {
     if (col >= 0) v[col] = value;
   };
@@ -27,6 +30,7 @@ std::vector<double> encode_solution(const Model& model, const Solution& sol) {
     for (size_t p = 0; p < m; ++p) {
       const int u = r.users[p];
       set(model.t(u), s.pickups[p] - model.time_shift());
+      set(model.order(u), double(p + 1));
       if (p > 0) set(model.s_plus(u, k), s.pickups[p] - model.time_shift());
       if (p + 1 < m) {
         set(model.x(k, u, r.users[p + 1]), 1);

@@ -82,20 +82,29 @@ RepairResult repair_vehicle_number(const Instance& inst, std::vector<Route> rout
     result.dropped_routes = excess;
   }
 
-  // Seat the survivors; dissolve any that cannot be seated.
+  // Seat the survivors; dissolve any that cannot be seated (beyond the paper).
   const std::vector<int> unseated = assign_vehicles(inst, routes);
-  for (int r : unseated) removed_users.insert(removed_users.end(), routes[r].users.begin(), routes[r].users.end());
+  std::vector<int> unseated_users;
+  for (int r : unseated) unseated_users.insert(unseated_users.end(), routes[r].users.begin(), routes[r].users.end());
   result.dropped_routes += static_cast<int>(unseated.size());
   std::erase_if(routes, [](const Route& r) { return r.vehicle == kNoVehicle; });
 
-  // Inserting users, one at a time, into the kept routes only.
-  for (int u : removed_users) {
-    if (!insert_cheapest(inst, routes, u, {.allow_new_route = false})) {
-      result.failed_user = u;
-      result.routes = std::move(routes);
-      return result;
+  // Inserting users, one at a time: those of the deleted paths into the kept
+  // routes only (Algorithm 3); those of dissolved routes may also open the
+  // vehicles the dissolving freed.
+  auto reinsert = [&](const std::vector<int>& users, bool allow_new_route) {
+    for (int u : users) {
+      if (!insert_cheapest(inst, routes, u, {.allow_new_route = allow_new_route})) {
+        result.failed_user = u;
+        return false;
+      }
+      ++result.reinserted_users;
     }
-    ++result.reinserted_users;
+    return true;
+  };
+  if (!reinsert(removed_users, false) || !reinsert(unseated_users, true)) {
+    result.routes = std::move(routes);
+    return result;
   }
   result.ok = true;
   result.routes = std::move(routes);

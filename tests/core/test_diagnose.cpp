@@ -123,6 +123,33 @@ TEST(Diagnose, SeveralFindingsAtOnce) {
 
 // A user has a per-user finding exactly when no vehicle can serve them alone,
 // as the evaluator judges a one-user route.
+// An explicit matrix may break the triangle inequality: riding home via j is
+// faster than the direct leg, so i is servable (found by review).
+TEST(Diagnose, TooFarAllowsFasterPathsViaOtherHomes) {
+  InstanceSpec s;
+  s.name = "triangle";
+  UserSpec i, j;
+  i.id = "i";
+  i.pickup = 480;
+  i.arrive_by = 520;  // deadline 08:35; direct home 60 min, via j 1 + 1 min
+  j.id = "j";
+  j.pickup = 480;
+  j.arrive_by = 580;
+  s.users = {i, j};
+  s.vehicles = {{"car", 0, 3}};
+  s.travel_minutes = std::vector<std::vector<double>>{{0, 1, 1}, {60, 0, 1}, {1, 1, 0}};
+  EXPECT_TRUE(diagnose(Instance(s)).empty());
+  // Via j costs its task too: with task_j = 40, i -> j -> 0 returns 07:50 + 1 + 40 + 1 = 08:32, still on time;
+  // with task_j = 50 it is 08:42, too late both ways.
+  s.users[1].task = 40;
+  EXPECT_TRUE(diagnose(Instance(s)).empty());
+  s.users[1].task = 50;
+  const auto ds = diagnose(Instance(s));
+  ASSERT_EQ(ds.size(), 1u);
+  EXPECT_EQ(ds[0].kind, "too_far");
+  EXPECT_TRUE(has_text(ds[0], "52 min back")) << ds[0].message;
+}
+
 TEST(Diagnose, UserFindingsMatchSingleUserRoutes) {
   int flagged = 0, clear = 0;
   for (uint64_t seed = 1; seed <= 200; ++seed) {

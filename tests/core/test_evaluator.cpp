@@ -145,6 +145,14 @@ TEST(Evaluator, CoverAndDuplicateAndVehicleNumber) {
   EXPECT_FALSE(ev.feasible);
 }
 
+TEST(Evaluator, EmptyRoutesAreUnusedVehiclesAndNeverClash) {
+  Instance inst = worked_example();
+  Evaluation ev = evaluate(inst, plan({{0, {A, B}}, {1, {C, D}}, {2, {}}, {2, {}}, {0, {}}}));
+  EXPECT_TRUE(ev.feasible);
+  EXPECT_EQ(ev.vehicles_used, 2);
+  EXPECT_NEAR(ev.ot, 31.933333333, 1e-6);
+}
+
 TEST(Evaluator, ForcedWaitingScheduleByHand) {
   // Three users on one route, windows force a wait before the last one.
   InstanceSpec s;

@@ -80,7 +80,7 @@ TEST(Instance, ArriveByBeforeWindowOpening) {
   InstanceSpec s = worked_example_spec();
   s.users[0].pickup.reset();
   s.users[0].window = {{545, 560}};
-  expect_rejected(s, "users[0].arrive_by", "09:00 is before window opening 09:05");
+  expect_rejected(s, "users[0].arrive_by", "09:00 is before the window opens at 09:05");
 }
 
 TEST(Instance, NegativeTask) {

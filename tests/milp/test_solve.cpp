@@ -207,3 +207,27 @@ TEST(MilpSolve, StatusNames) {
 
 }  // namespace
 }  // namespace nctd
+
+namespace nctd {
+namespace {
+
+// Two (or three) users at one address with task 0: every arc between them has
+// zero lag, so only the MTZ rows keep a cycle among them from passing as a
+// subtour (found by review: CBC returned a 0-cost cycle).
+TEST(MilpSolve, ZeroLagArcsCannotFormSubtours) {
+  using testing::SmallUser;
+  const InstanceSpec two = testing::matrix_instance({{0, 10, 10}, {10, 0, 0}, {10, 0, 0}},
+                                                    {SmallUser{480, 0}, SmallUser{480, 0}}, {{"v", 0, 3}});
+  expect_milp_matches_exhaustive(Instance(two));
+  MilpOptions warm = testing::exact_options();
+  warm.warm_start_heuristic = true;
+  expect_milp_matches_exhaustive(Instance(two), warm);
+  const InstanceSpec three = testing::matrix_instance(
+      {{0, 10, 10, 10}, {10, 0, 0, 0}, {10, 0, 0, 0}, {10, 0, 0, 0}},
+      {SmallUser{480, 0}, SmallUser{485, 0}, SmallUser{480, 0}}, {{"v", 0, 3}, {"w", 0, 1}});
+  expect_milp_matches_exhaustive(Instance(three));
+  expect_milp_matches_exhaustive(Instance(three), warm);
+}
+
+}  // namespace
+}  // namespace nctd

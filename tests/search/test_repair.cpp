@@ -54,5 +54,20 @@ TEST(Repair, FailsWhenARemovedUserFitsNowhere) {
   EXPECT_EQ(r.reinserted_users, 0);
 }
 
+// A route no vehicle can seat is dissolved; its users may open the vehicles
+// left free (found by review: they were limited to the kept routes).
+TEST(Repair, DissolvedRouteUsersMayOpenFreeVehicles) {
+  InstanceSpec spec = testing::worked_example_spec();
+  spec.vehicles = {{"n3", 0, 3}, {"w1", 1, 0}};
+  const Instance inst(spec);
+  // [a, b]: a walks, b needs a wheelchair seat; neither vehicle seats both.
+  const RepairResult r = repair_vehicle_number(inst, {{kNoVehicle, {a, b}}, {0, {c, d}}});
+  ASSERT_TRUE(r.ok) << "failed user " << r.failed_user;
+  Solution sol;
+  sol.routes = r.routes;
+  const Evaluation ev = evaluate(inst, sol);
+  EXPECT_TRUE(ev.feasible);
+}
+
 }  // namespace
 }  // namespace nctd
