@@ -1,0 +1,82 @@
+// Issue 4: the search against CBC on the paper's MILP. Per instance
+// (maebashi-sim, seeds first_seed..): the search at --search-seconds (seed 1),
+// then CBC for --milp-seconds either warm-started from the search's plan
+// ("warm") or from nothing ("cold", no heuristic either). Reports the search's
+// OT, CBC's final incumbent (re-scored by nctd::evaluate), its best bound, the
+// improvement CBC made over the search, and the search's gap to CBC's bound.
+// One CSV row per instance on stdout; progress on stderr.
+//
+// Usage: bench_search_vs_milp --mode warm|cold [--users 20,30,50] [--count 5]
+//        [--first-seed 1] [--search-seconds 1] [--milp-seconds 300]
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/evaluator.h"
+#include "gen/generate.h"
+#include "milp/milp.h"
+#include "search/search.h"
+
+int main(int argc, char** argv) {
+  using namespace nctd;
+  std::string mode = "warm", users = "20,30,50";
+  int count = 5;
+  uint64_t first_seed = 1;
+  double search_s = 1, milp_s = 300;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string k = argv[i], v = argv[i + 1];
+    if (k == "--mode") mode = v;
+    else if (k == "--users") users = v;
+    else if (k == "--count") count = std::stoi(v);
+    else if (k == "--first-seed") first_seed = std::stoull(v);
+    else if (k == "--search-seconds") search_s = std::stod(v);
+    else if (k == "--milp-seconds") milp_s = std::stod(v);
+    else {
+      std::cerr << "unknown option " << k << "\n";
+      return 2;
+    }
+  }
+  if (mode != "warm" && mode != "cold") {
+    std::cerr << "--mode warm|cold\n";
+    return 2;
+  }
+  std::printf("instance,users,vehicles,mode,search_ot,search_iterations,milp_status,milp_seconds,milp_ot,best_bound,"
+              "lp_bound,nodes,warm_start_used,improvement_pct,search_gap_to_bound_pct\n");
+  std::stringstream ss(users);
+  for (std::string n; std::getline(ss, n, ',');) {
+    for (int i = 0; i < count; ++i) {
+      gen::GenerateOptions g;
+      g.family = gen::Family::MaebashiSim;
+      g.users = std::stoi(n);
+      g.seed = first_seed + i;
+      const Instance inst(gen::generate(g));
+      SearchOptions so;
+      so.time_limit_s = search_s;
+      const SearchResult sr = solve_search(inst, so);
+      if (!sr.best) {
+        std::fprintf(stderr, "%s: search found no plan\n", inst.name().c_str());
+        continue;
+      }
+      const double search_ot = evaluate(inst, *sr.best).objective;
+      MilpOptions mo;
+      mo.time_limit_s = milp_s;
+      mo.threads = 1;
+      mo.warm_start_heuristic = false;
+      if (mode == "warm") mo.warm_start = *sr.best;
+      const MilpResult mr = solve_milp(inst, mo);
+      const double milp_ot = mr.solution ? evaluate(inst, *mr.solution).objective : NAN;
+      const double improvement = std::isfinite(milp_ot) ? 100 * (search_ot - milp_ot) / search_ot : NAN;
+      const double gap = 100 * (search_ot - mr.best_bound) / search_ot;
+      std::printf("%s,%s,%d,%s,%.6f,%ld,%s,%.1f,%.6f,%.6f,%.6f,%ld,%d,%.4f,%.2f\n", inst.name().c_str(), n.c_str(),
+                  inst.num_vehicles(), mode.c_str(), search_ot, sr.iterations, to_string(mr.status), mr.seconds,
+                  milp_ot, mr.best_bound, mr.lp_bound, mr.nodes, mr.warm_start_used, improvement, gap);
+      std::fflush(stdout);
+      std::fprintf(stderr, "%s %s: search %.4f, cbc %s %.4f (bound %.4f) after %.0f s\n", inst.name().c_str(),
+                   mode.c_str(), search_ot, to_string(mr.status), milp_ot, mr.best_bound, mr.seconds);
+    }
+  }
+  return 0;
+}
