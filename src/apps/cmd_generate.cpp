@@ -32,9 +32,11 @@ Action add_generate_command(CLI::App& app) {
   cmd->add_option("--side-km", args->side_km, "square side for 'uniform'")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("-o,--output", args->output, "write one instance here ('-' for stdout)");
   cmd->add_option("--dir", args->dir, "write --count instances into this directory as <name>.json");
-  return [args] {
+  return [args, cmd] {
     const auto family = gen::parse_family(args->family);
     if (!family) throw InputError("--family", "unknown family \"" + args->family + "\" (uniform, maebashi-sim, sakai-sim)");
+    if (cmd->count("--side-km") && *family != gen::Family::Uniform)
+      throw InputError("--side-km", "applies to --family uniform only (the region presets have fixed extents)");
     if (args->output.empty() == args->dir.empty()) throw InputError("generate", "give exactly one of -o FILE or --dir DIR");
     if (!args->output.empty() && args->count != 1) throw InputError("--count", "needs --dir (one file holds one instance)");
     gen::GenerateOptions opt;
@@ -42,7 +44,11 @@ Action add_generate_command(CLI::App& app) {
     opt.users = args->users;
     if (args->vehicles > 0) opt.vehicles = args->vehicles;
     opt.side_km = args->side_km;
-    if (!args->dir.empty()) std::filesystem::create_directories(args->dir);
+    if (!args->dir.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(args->dir, ec);
+      if (ec) throw InputError(args->dir, "cannot create the directory: " + ec.message());
+    }
     for (int i = 0; i < args->count; ++i) {
       opt.seed = args->seed + static_cast<uint64_t>(i);
       const InstanceSpec spec = gen::generate(opt);

@@ -1,6 +1,7 @@
 // nctd solve DAY --method M: plans the day and reports through the shared evaluator.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -65,7 +66,7 @@ std::optional<Solution> run_milp(const Instance& inst, const SolveArgs& a) {
   MilpOptions opt;
   opt.time_limit_s = limit_or(a, kDefaultMilpSeconds);
   opt.threads = a.threads;
-  opt.seed = static_cast<int>(a.seed);
+  opt.seed = a.seed;
   opt.log_level = a.log_level;
   opt.use_all_vehicles = a.use_all_vehicles;
   opt.tight_big_m = a.tight_big_m;
@@ -104,6 +105,32 @@ std::optional<Solution> run_milp(const Instance& inst, const SolveArgs& a) {
     r.solution->stats["milp_objective"] = r.objective;
   }
   return r.solution;
+}
+
+// Options that only some methods read; giving one to another method is an
+// error rather than silently ignored.
+struct MethodOption {
+  const char* name;
+  std::vector<std::string> methods;
+};
+const std::vector<MethodOption>& method_options() {
+  static const std::vector<MethodOption> table{
+      {"--time-limit", {"search", "milp"}}, {"--seed", {"search", "milp"}},     {"--warm-start", {"search", "milp"}},
+      {"--max-iterations", {"search"}},     {"--no-warm-start", {"milp"}},       {"--threads", {"milp"}},
+      {"--log-level", {"milp"}},            {"--export", {"milp"}},              {"--export-lp", {"milp"}},
+      {"--use-all-vehicles", {"milp"}},     {"--tight-big-m", {"milp"}},         {"--big-m", {"milp"}},
+  };
+  return table;
+}
+
+void check_options_fit_method(const CLI::App& cmd, const std::string& method) {
+  for (const MethodOption& o : method_options()) {
+    if (cmd.count(o.name) == 0) continue;
+    if (std::find(o.methods.begin(), o.methods.end(), method) != o.methods.end()) continue;
+    std::string list;
+    for (const auto& m : o.methods) list += (list.empty() ? "" : " or ") + m;
+    throw InputError(o.name, "applies to --method " + list + ", not " + method);
+  }
 }
 
 std::optional<Solution> run_method(const Instance& inst, const SolveArgs& a) {
@@ -145,7 +172,9 @@ Action add_solve_command(CLI::App& app) {
   cmd->add_flag("--use-all-vehicles", args->use_all_vehicles, "milp: the paper's form, every vehicle used exactly once");
   cmd->add_flag("--tight-big-m", args->tight_big_m, "milp: smallest valid big-M per constraint");
   cmd->add_option("--big-m", args->big_m, "milp: the big-M constant (raised when invalid)")->capture_default_str();
-  return [args] {
+  return [args, cmd] {
+    if (args->method == "insertion" || args->method == "search" || args->method == "milp")
+      check_options_fit_method(*cmd, args->method);
     const Instance inst = io::load_instance(args->instance);
     const auto start = std::chrono::steady_clock::now();
     std::optional<Solution> sol = run_method(inst, *args);

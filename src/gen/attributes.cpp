@@ -13,9 +13,9 @@ AttributeLimits attribute_limits(int users) {
     case 50: return {10, 10, 12};
     default: break;
   }
-  const int pairs_possible = users * (users - 1) / 2;
+  const long long pairs_possible = static_cast<long long>(users) * (users - 1) / 2;
   const int fifth = std::max(1, users / 5);
-  return {std::min(fifth, users), std::min(fifth, pairs_possible), std::max(1, (users + 3) / 4)};
+  return {std::min(fifth, users), static_cast<int>(std::min<long long>(fifth, pairs_possible)), std::max(1, (users + 3) / 4)};
 }
 
 void assign_wheelchairs_and_tasks(Rng& rng, std::vector<UserSpec>& users, int max_wheelchair) {

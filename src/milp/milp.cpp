@@ -99,7 +99,7 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options) {
   milp::CbcSettings cs;
   cs.time_limit_s = options.time_limit_s;
   cs.threads = options.threads;
-  cs.seed = options.seed;
+  cs.seed = static_cast<int>(options.seed % 2147483647u);
   cs.log_level = options.log_level;
   cs.warm_start = warm ? &*warm : nullptr;
   cs.on_progress = options.on_progress;
@@ -138,7 +138,7 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options) {
   if (r.solution) {
     Solution& s = *r.solution;
     s.method = "milp";
-    s.seed = static_cast<uint64_t>(options.seed);
+    s.seed = options.seed;
     s.runtime_ms = r.seconds * 1000.0;
     s.status = to_string(r.status);
     s.stats = {{"best_bound", r.best_bound}, {"gap", r.gap}, {"lp_bound", r.lp_bound},

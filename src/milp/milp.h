@@ -33,7 +33,7 @@ struct MilpProgress {
 struct MilpOptions {
   double time_limit_s = 60;
   int threads = 1;
-  int seed = 0;
+  uint64_t seed = 0;  // CBC takes an int: narrowed there, recorded in full
   int log_level = 0;  // 0 silent; 1 CBC's own log on stderr; 2 adds Clp's
   bool use_all_vehicles = false;  // the paper's fac_in/fac_out equalities (SPEC §2)
   bool tight_big_m = false;       // smallest valid M per constraint instead of one M
@@ -70,7 +70,7 @@ struct MilpResult {
 MilpResult solve_milp(const Instance& inst, const MilpOptions& options);
 
 // Writes the model of `options` (use_all_vehicles, big-M choices) without
-// solving; an empty path skips that format. Throws std::runtime_error when a
+// solving; an empty path skips that format. Throws InputError (naming the path) when a
 // file cannot be written.
 void export_milp(const Instance& inst, const MilpOptions& options, const std::string& mps_path,
                  const std::string& lp_path);

@@ -3,10 +3,14 @@
 #include <CoinMpsIO.hpp>
 #include <CoinPackedMatrix.hpp>
 #include <OsiClpSolverInterface.hpp>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 #include <vector>
+
+#include "core/errors.h"
 
 namespace nctd::milp {
 
@@ -21,7 +25,7 @@ double osi_bound(const OsiSolverInterface& s, double v) {
 // Coin's writers report an unwritable path only on stderr; check first.
 void require_writable(const std::string& path, const char* what) {
   std::ofstream probe(path);
-  if (!probe) throw std::runtime_error(std::string("cannot write ") + what + " file " + path);
+  if (!probe) throw InputError(path, std::string("cannot write the ") + what + " file: " + std::strerror(errno));
 }
 
 // Row names (objective last) and column names as writeLpNative wants them.
@@ -78,7 +82,7 @@ void write_mps(const LinearProgram& lp, const std::string& path) {
   writer.setObjectiveName("obj");
   writer.messageHandler()->setLogLevel(0);
   if (writer.writeMps(path.c_str(), /*compression=*/0, /*formatType=*/1 /* extra accuracy */, /*numberAcross=*/1) != 0)
-    throw std::runtime_error("cannot write MPS file " + path);
+    throw InputError(path, "cannot write the MPS file");
 }
 
 void write_lp(const LinearProgram& lp, const std::string& path) {
@@ -88,7 +92,7 @@ void write_lp(const LinearProgram& lp, const std::string& path) {
   Names names(lp);
   if (s.writeLpNative(path.c_str(), names.rows.data(), names.cols.data(), /*epsilon=*/1e-12, /*numberAcross=*/10,
                       /*decimals=*/12) != 0)
-    throw std::runtime_error("cannot write LP file " + path);
+    throw InputError(path, "cannot write the LP file");
 }
 
 }  // namespace nctd::milp

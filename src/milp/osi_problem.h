@@ -13,7 +13,7 @@ namespace nctd::milp {
 void load_problem(const LinearProgram& lp, OsiSolverInterface& solver);
 
 // Full-precision MPS ("extra accuracy") and LP (12 decimals) with our names;
-// throw std::runtime_error when the file cannot be written.
+// throw InputError (naming the path) when the file cannot be written.
 void write_mps(const LinearProgram& lp, const std::string& path);
 void write_lp(const LinearProgram& lp, const std::string& path);
 

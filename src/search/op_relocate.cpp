@@ -14,8 +14,9 @@ class Relocate final : public PlanOperator {
  protected:
   int variants() const override { return 2; }
   bool plan(const SearchState& s, int u, int v, int variant, Plan& p) const override {
-    const int a = s.slot_of(u), i = s.pos_of(u), ma = s.size(a);
+    const int a = s.slot_of(u);
     if (a < 0) return false;
+    const int i = s.pos_of(u), ma = s.size(a);
     if (v == 0) {  // a route of its own
       if (variant != 0 || !s.has_free_slot()) return false;
       p.from_a = a;

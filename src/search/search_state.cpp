@@ -30,8 +30,9 @@ void SearchState::load(const std::vector<Route>& routes) {
       fresh = u >= 1 && u <= inst.num_users() && slot_of_[u] < 0 &&
               std::count(r.users.begin(), r.users.end(), u) == 1;
     }
+    if (!fresh) continue;
     const Segment seg = model_->of(r.users);
-    if (!fresh || !model_->figures(seg).feasible || !model_->fits(seg, r.vehicle)) continue;
+    if (!model_->figures(seg).feasible || !model_->fits(seg, r.vehicle)) continue;
     set_slot(r.vehicle, r.users);
   }
   unassigned_.clear();
@@ -179,20 +180,22 @@ Move SearchState::best_insertion(int user, std::span<const int> near, bool allow
       if (better(m, best)) best = m;
     }
   }
-  if (allow_new_route && has_free_slot()) {
-    const Move m = score_insertion(user, -1, 0);
-    if (better(m, best)) best = m;
-  }
-  return best;
+  return consider_new_route(user, allow_new_route, best);
 }
 
 Move SearchState::best_insertion_anywhere(int user, bool allow_new_route) const {
   Move best;
-  for (int slot = 0; slot < num_slots(); ++slot)
-    for (int pos = 0; pos <= size(slot) && size(slot) > 0; ++pos) {
+  for (int slot = 0; slot < num_slots(); ++slot) {
+    if (size(slot) == 0) continue;
+    for (int pos = 0; pos <= size(slot); ++pos) {
       const Move m = score_insertion(user, slot, pos);
       if (better(m, best)) best = m;
     }
+  }
+  return consider_new_route(user, allow_new_route, best);
+}
+
+Move SearchState::consider_new_route(int user, bool allow_new_route, Move best) const {
   if (allow_new_route && has_free_slot()) {
     const Move m = score_insertion(user, -1, 0);
     if (better(m, best)) best = m;

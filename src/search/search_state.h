@@ -103,6 +103,8 @@ class SearchState {
   void check_consistency() const;
 
  private:
+  // best, or a route of its own on a free vehicle when allowed and better.
+  Move consider_new_route(int user, bool allow_new_route, Move best) const;
   struct Slot {
     std::vector<int> users;
     std::vector<Segment> prefix, suffix;  // prefix[p] = users[0..p], suffix[p] = users[p..]

@@ -117,6 +117,31 @@ TEST_F(Cli, UnknownMethodIsAnInputError) {
   EXPECT_NE(r.out.find("--method"), std::string::npos) << r.out;
 }
 
+TEST_F(Cli, OptionsOfAnotherMethodAreRejected) {
+  const std::string day = worked_example();
+  CliRun r = run("solve " + day + " --method search --threads 2");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--threads: applies to --method milp"), std::string::npos) << r.out;
+  EXPECT_EQ(run("solve " + day + " --method insertion -t 5").code, 2);
+  EXPECT_EQ(run("generate --family maebashi-sim --side-km 5 -o " + path("x.json")).code, 2);
+  EXPECT_FALSE(fs::exists(path("x.json")));
+}
+
+TEST_F(Cli, MilpExportsTheModelAndReportsAnUnwritablePathAsInputError) {
+  const std::string day = worked_example();
+  CliRun r = run("solve " + day + " --method milp -t 20 --no-progress --export " + path("m.mps") + " --export-lp " +
+                 path("m.lp") + " -o " + path("plan.json"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("OT 31.933"), std::string::npos) << r.out;
+  EXPECT_NE(nctd::testing::read_file(path("m.mps")).find("ROWS"), std::string::npos);
+  EXPECT_TRUE(fs::exists(path("m.lp")));
+  auto j = nlohmann::json::parse(nctd::testing::read_file(path("plan.json")));
+  EXPECT_EQ(j["status"], "optimal");
+  r = run("solve " + day + " --method milp -t 5 --export /nonexistent-dir/m.mps");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("/nonexistent-dir/m.mps"), std::string::npos) << r.out;
+}
+
 TEST_F(Cli, CheckExplainsUnservableUsers) {
   const std::string day = write("day.json", R"({"format": "nctd-instance/1", "name": "x",
       "facility": {"x": 0, "y": 0},

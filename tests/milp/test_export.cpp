@@ -1,6 +1,8 @@
 // MPS / LP export: the written model, re-read by CBC, has the same optimum.
 #include <gtest/gtest.h>
 
+#include "core/errors.h"
+
 #include <CbcModel.hpp>
 #include <OsiClpSolverInterface.hpp>
 #include <filesystem>
@@ -76,7 +78,7 @@ TEST(MilpExport, NamesTheVariablesLikeThePaper) {
 }
 
 TEST(MilpExport, UnwritablePathThrows) {
-  EXPECT_THROW(export_milp(testing::worked_example(), {}, "/nonexistent-dir/x.mps", ""), std::runtime_error);
+  EXPECT_THROW(export_milp(testing::worked_example(), {}, "/nonexistent-dir/x.mps", ""), InputError);
 }
 
 }  // namespace
