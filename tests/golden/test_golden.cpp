@@ -1,0 +1,71 @@
+// Golden runs (ARCHITECTURE.md point 10, after HGS-CVRP's TestExecutable):
+// fixed days (committed files, so a generator change cannot move them), a
+// fixed seed and iteration budget, and the plan each run produced when it was
+// recorded. A change to the search or the objective that alters any plan
+// fails here, and must be explained plan by plan (docs/RESULTS.md) before the
+// expected plans are re-recorded with tests/data/golden/record.sh.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "core/evaluator.h"
+#include "io/instance_json.h"
+#include "io/solution_json.h"
+#include "search/insertion.h"
+#include "search/search.h"
+
+namespace nctd {
+namespace {
+
+const std::string kDir = std::string(NCTD_TEST_DATA) + "/golden/";
+
+struct Golden {
+  const char* day;
+  const char* method;  // "search" or "insertion"
+  uint64_t seed;
+};
+
+class GoldenRun : public ::testing::TestWithParam<Golden> {};
+
+TEST_P(GoldenRun, ReproducesRecordedPlan) {
+  const Golden g = GetParam();
+  const Instance inst = io::load_instance(kDir + g.day + ".json");
+  const std::string plan_file = kDir + g.day + "." + g.method + (std::string(g.method) == "search" ? "-seed" + std::to_string(g.seed) : "") + ".plan.json";
+  const Solution expected = io::load_solution(plan_file, inst);
+  Solution got;
+  if (std::string(g.method) == "search") {
+    SearchOptions opt;
+    opt.seed = g.seed;
+    opt.max_iterations = 400;
+    opt.time_limit_s = 600;  // the iteration budget decides, not the clock
+    const SearchResult r = solve_search(inst, opt);
+    ASSERT_TRUE(r.best);
+    EXPECT_EQ(r.iterations, 400);
+    got = *r.best;
+  } else {
+    auto sol = construct_cheapest_insertion(inst);
+    ASSERT_TRUE(sol);
+    got = *sol;
+  }
+  const Evaluation ev_got = evaluate(inst, got), ev_expected = evaluate(inst, expected);
+  EXPECT_TRUE(ev_got.feasible);
+  EXPECT_NEAR(ev_got.objective, ev_expected.objective, 1e-9) << plan_file;
+  EXPECT_EQ(got.routes, expected.routes) << plan_file;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Days, GoldenRun,
+    ::testing::Values(Golden{"maebashi-sim-20-0007", "search", 1}, Golden{"maebashi-sim-20-0007", "search", 2},
+                      Golden{"maebashi-sim-20-0007", "insertion", 0}, Golden{"sakai-sim-30-0003", "search", 1},
+                      Golden{"sakai-sim-30-0003", "search", 2}, Golden{"sakai-sim-30-0003", "insertion", 0},
+                      Golden{"uniform-50-0005", "search", 1}, Golden{"uniform-50-0005", "search", 2},
+                      Golden{"uniform-50-0005", "insertion", 0}),
+    [](const auto& info) {
+      std::string s = std::string(info.param.day) + "_" + info.param.method + std::to_string(info.param.seed);
+      for (char& c : s)
+        if (c == '-') c = '_';
+      return s;
+    });
+
+}  // namespace
+}  // namespace nctd
