@@ -13,6 +13,7 @@
 
 #include "core/evaluator.h"
 #include "gen/generate.h"
+#include "milp/cbc_solve.h"
 #include "milp/milp.h"
 
 namespace {
@@ -85,18 +86,18 @@ int main(int argc, char** argv) {
     const nctd::Instance inst(nctd::gen::generate(g));
     for (bool warm : a.warm) {
       nctd::MilpOptions o;
-      o.time_limit_s = a.checkpoints.back();
       o.threads = a.threads;
       o.warm_start_heuristic = warm;
       o.tight_big_m = a.tight_big_m;
-      std::vector<nctd::MilpProgress> trace;
-      o.on_progress = [&](const nctd::MilpProgress& p) {
+      std::vector<nctd::ProgressEvent> trace;
+      o.on_progress = [&](const nctd::ProgressEvent& p) {
         trace.push_back(p);
-        if (p.new_incumbent)
+        if (p.improved)
           std::fprintf(stderr, "  %s warm=%d t=%.1fs incumbent %.4f bound %.4f gap %.2f%%\n", inst.name().c_str(),
-                       int(warm), p.seconds, p.incumbent, p.best_bound, 100 * p.gap);
+                       int(warm), p.seconds, p.objective, p.bound, 100 * nctd::milp::relative_gap(p.objective, p.bound));
       };
-      const nctd::MilpResult r = nctd::solve_milp(inst, o);
+      nctd::StopToken stop({.time_limit_s = a.checkpoints.back()});
+      const nctd::MilpResult r = nctd::solve_milp(inst, o, stop);
       for (double cp : a.checkpoints) {
         // Finished before the checkpoint: the final result; else the last
         // progress report up to it.
@@ -104,15 +105,15 @@ int main(int argc, char** argv) {
         double sec = r.seconds, obj = r.objective, bound = r.best_bound, gap = r.gap, nodes = double(r.nodes);
         double evaluated = r.evaluated_objective;
         if (r.seconds > cp + 0.5 && cp < a.checkpoints.back()) {
-          const nctd::MilpProgress* last = nullptr;
+          const nctd::ProgressEvent* last = nullptr;
           for (const auto& p : trace)
             if (p.seconds <= cp) last = &p;
-          status = last && std::isfinite(last->incumbent) ? "feasible" : "time_limit_no_solution";
+          status = last && std::isfinite(last->objective) ? "feasible" : "time_limit_no_solution";
           sec = cp;
-          obj = last ? last->incumbent : INFINITY;
-          bound = last ? last->best_bound : r.lp_bound;
-          gap = last ? last->gap : INFINITY;
-          nodes = last ? double(last->nodes) : 0;
+          obj = last ? last->objective : INFINITY;
+          bound = last ? last->bound : r.lp_bound;
+          gap = last ? nctd::milp::relative_gap(last->objective, last->bound) : INFINITY;
+          nodes = last ? double(last->iteration) : 0;
           evaluated = NAN;
         }
         std::cout << inst.name() << ',' << inst.num_users() << ',' << inst.num_vehicles() << ',' << (warm ? 1 : 0)

@@ -19,6 +19,7 @@
 #include "gen/generate.h"
 #include "search/insertion.h"
 #include "search/search.h"
+#include "solve/solve.h"
 
 namespace {
 
@@ -97,13 +98,13 @@ int main(int argc, char** argv) {
         Solution empty;
         const Evaluation ins_ev = evaluate(inst, start ? *start : empty);
         ins.add(ins_ev, ins_s);
-        SearchOptions opt;
-        opt.time_limit_s = seconds;
-        opt.seed = search_seed;
-        t0 = std::chrono::steady_clock::now();
-        const SearchResult r = solve_search(inst, opt);
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const Evaluation ev = evaluate(inst, r.best ? *r.best : empty);
+        SolveRequest request;
+        request.method = "search";
+        request.options.set("time-limit", seconds);
+        request.options.set("seed", uint64_t{search_seed});
+        const SolveReport r = solve(inst, request);
+        const double s = r.seconds;
+        const Evaluation ev = r.evaluation ? *r.evaluation : evaluate(inst, empty);
         srch.add(ev, s);
         if (csv.is_open()) {
           auto row = [&](const char* method, const Evaluation& e, double sec, long it) {
@@ -114,7 +115,7 @@ int main(int argc, char** argv) {
           row("search", ev, s, r.iterations);
         }
         std::fprintf(stderr, "%s N=%s %d/%d: insertion %.3f search %.3f (%s)\n", fam.c_str(), n.c_str(), i + 1, count,
-                     ins_ev.feasible ? ins_ev.ot : -1.0, ev.feasible ? ev.ot : -1.0, r.status.c_str());
+                     ins_ev.feasible ? ins_ev.ot : -1.0, ev.feasible ? ev.ot : -1.0, to_string(r.status));
       }
       for (auto [name, t] : {std::pair{"insertion", ins}, std::pair{"search", srch}}) {
         const double f = t.feasible ? t.feasible : 1;

@@ -54,19 +54,19 @@ int main(int argc, char** argv) {
       g.seed = first_seed + i;
       const Instance inst(gen::generate(g));
       SearchOptions so;
-      so.time_limit_s = search_s;
-      const SearchResult sr = solve_search(inst, so);
+      StopToken search_stop({.time_limit_s = search_s});
+      const SearchResult sr = solve_search(inst, so, search_stop);
       if (!sr.best) {
         std::fprintf(stderr, "%s: search found no plan\n", inst.name().c_str());
         continue;
       }
       const double search_ot = evaluate(inst, *sr.best).objective;
       MilpOptions mo;
-      mo.time_limit_s = milp_s;
       mo.threads = 1;
       mo.warm_start_heuristic = false;
       if (mode == "warm") mo.warm_start = *sr.best;
-      const MilpResult mr = solve_milp(inst, mo);
+      StopToken milp_stop({.time_limit_s = milp_s});
+      const MilpResult mr = solve_milp(inst, mo, milp_stop);
       const double milp_ot = mr.solution ? evaluate(inst, *mr.solution).objective : NAN;
       const double improvement = std::isfinite(milp_ot) ? 100 * (search_ot - milp_ot) / search_ot : NAN;
       const double gap = 100 * (search_ot - mr.best_bound) / search_ot;

@@ -37,7 +37,10 @@ int main(int argc, char** argv) {
     return nctd::kExitInputError;
   } catch (const nctd::InputError& e) {
     fmt::print(stderr, "nctd: error: {}\n", e.what());
-    return nctd::kExitInputError;
+    return e.exit_code();
+  } catch (const nctd::Error& e) {
+    fmt::print(stderr, "nctd: internal error: {}\n", e.what());
+    return e.exit_code();
   } catch (const std::exception& e) {
     fmt::print(stderr, "nctd: internal error: {}\n", e.what());
     return nctd::kExitInternal;

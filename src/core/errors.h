@@ -1,6 +1,7 @@
 #pragma once
-// The project's small error taxonomy (ARCHITECTURE.md point 6). Each kind maps
-// to one process exit code, in one place (exit_code_for).
+// The project's small error taxonomy (ARCHITECTURE.md point 6, after VROOM's
+// utils/exception.h). Each error carries its process exit code and its HTTP
+// status, so the CLI and the service map them the same way, in one place.
 #include <stdexcept>
 #include <string>
 
@@ -8,29 +9,41 @@ namespace nctd {
 
 // Exit codes shared by every command.
 enum ExitCode : int {
-  kExitOk = 0,          // success / feasible plan
-  kExitInfeasible = 1,  // the plan (or result) violates a constraint
-  kExitInputError = 2,  // the input was rejected; nothing was written
-  kExitInternal = 3,    // a bug or an unexpected failure inside nctd
-  kExitNoSolution = 4,  // a solver ran correctly but found no feasible plan
+  kExitOk = 0,           // success / feasible plan
+  kExitInfeasible = 1,   // the plan (or result) violates a constraint
+  kExitInputError = 2,   // the input was rejected; nothing was written
+  kExitInternal = 3,     // a bug or an unexpected failure inside nctd
+  kExitNoSolution = 4,   // a solver ran correctly but found no feasible plan
+  kExitInterrupted = 5,  // a signal stopped the run; the best plan found so far was written
 };
 
-// Bad input: names the location (a JSON path such as "users[3].pickup", or a
-// file name) and the rule that was broken.
-class InputError : public std::runtime_error {
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+  virtual int exit_code() const = 0;
+  virtual int http_status() const = 0;
+};
+
+// Bad input: names the location (a JSON path such as "users[3].pickup", an
+// option such as "--time-limit", or a file name) and the rule that was broken.
+class InputError : public Error {
  public:
   InputError(std::string path, const std::string& rule)
-      : std::runtime_error(path.empty() ? rule : path + ": " + rule), path_(std::move(path)) {}
+      : Error(path.empty() ? rule : path + ": " + rule), path_(std::move(path)) {}
   const std::string& path() const { return path_; }
+  int exit_code() const override { return kExitInputError; }
+  int http_status() const override { return 400; }
 
  private:
   std::string path_;
 };
 
 // An invariant of nctd itself broke.
-class InternalError : public std::logic_error {
+class InternalError : public Error {
  public:
-  using std::logic_error::logic_error;
+  using Error::Error;
+  int exit_code() const override { return kExitInternal; }
+  int http_status() const override { return 500; }
 };
 
 }  // namespace nctd

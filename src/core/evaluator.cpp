@@ -44,8 +44,8 @@ RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users
   return s;
 }
 
-double operating_time(const Instance& inst, const RouteSchedule& s) {
-  return inst.params().w_travel * s.travel + inst.params().w_stay * s.stay;
+double operating_time(const Objective& objective, const RouteSchedule& s) {
+  return objective.route_cost(s.travel, s.stay);
 }
 
 const char* to_string(ViolationKind kind) {
@@ -148,8 +148,11 @@ bool route_feasible(const Instance& inst, int vehicle, std::span<const int> user
   return check_route(inst, vehicle, users, min_wait_schedule(inst, users), nullptr);
 }
 
-Evaluation evaluate(const Instance& inst, const Solution& sol) {
+Evaluation evaluate(const Instance& inst, const Solution& sol) { return evaluate(inst, sol, Objective::of(inst)); }
+
+Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& objective) {
   Evaluation ev;
+  ev.weights = objective.weights();
   const int n = inst.num_users();
   std::vector<int> seen(n + 1, 0);
   std::vector<int> routes_of_vehicle(inst.num_vehicles(), 0);
@@ -163,7 +166,7 @@ Evaluation evaluate(const Instance& inst, const Solution& sol) {
     rr.vehicle = r.vehicle;
     rr.users = r.users;
     rr.schedule = min_wait_schedule(inst, r.users);
-    rr.ot = r.users.empty() ? 0.0 : operating_time(inst, rr.schedule);
+    rr.ot = r.users.empty() ? 0.0 : operating_time(objective, rr.schedule);
     check_route(inst, r.vehicle, r.users, rr.schedule, &ev.violations);
     if (!r.users.empty()) {
       ++ev.vehicles_used;
@@ -188,7 +191,7 @@ Evaluation evaluate(const Instance& inst, const Solution& sol) {
       ev.violations.push_back({ViolationKind::Uncovered, kNoVehicle, u, 1, "user " + inst.user_id(u) + " is in no route"});
   ev.mean_ot = sum_ot / inst.num_vehicles();
   ev.ot = ev.mean_ot + ev.max_ot;
-  ev.objective = inst.params().w_mean * ev.mean_ot + inst.params().w_max * ev.max_ot;
+  ev.objective = objective.plan_cost(sum_ot, ev.max_ot, inst.num_vehicles());
   ev.feasible = ev.violations.empty();
   return ev;
 }

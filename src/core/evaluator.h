@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/instance.h"
+#include "core/objective.h"
 #include "core/solution.h"
 
 namespace nctd {
@@ -25,7 +26,7 @@ struct RouteSchedule {
 RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users);
 
 // OT_k = w_t * travel + w_s * stay.
-double operating_time(const Instance& inst, const RouteSchedule& s);
+double operating_time(const Objective& objective, const RouteSchedule& s);
 
 enum class ViolationKind {
   Window,              // pickup cannot be inside the window
@@ -61,12 +62,15 @@ struct Evaluation {
   double max_ot = 0;
   double ot = 0;        // mean_ot + max_ot (the paper's reported OT)
   double objective = 0; // w_mean * mean_ot + w_max * max_ot (what solvers minimise)
+  Weights weights;      // the weights it was scored with
   int vehicles_used = 0;
   bool feasible = true;
   std::vector<Violation> violations;
 };
 
+// Scored with the instance's own weights, or with the given objective.
 Evaluation evaluate(const Instance& inst, const Solution& sol);
+Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& objective);
 
 // True when the route alone satisfies window, arrival, visiting, capacity and
 // incompatibility (cover and vehicle number are plan-level). For heuristics.

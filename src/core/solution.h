@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/status.h"
+
 namespace nctd {
 
 // Vehicle index for a route that no vehicle can take (e.g. a learned policy
@@ -25,9 +27,9 @@ struct Solution {
   std::string method;
   std::optional<uint64_t> seed;
   double runtime_ms = 0;
-  // Solver-specific figures (e.g. MILP "best_bound", "gap", "nodes") and a
-  // status word ("optimal", "feasible", ...); empty when not applicable.
-  std::string status;
+  // How the producing run ended (absent for a hand-written plan) and
+  // solver-specific figures (e.g. MILP "best_bound", "gap", "nodes").
+  std::optional<Status> status;
   std::map<std::string, double> stats;
 };
 

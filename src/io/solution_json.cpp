@@ -79,7 +79,13 @@ Solution parse_solution(const json& j, const Instance& inst) {
   if (auto* v = top.find("method")) sol.method = read_string(*v, "method");
   if (auto* v = top.find("seed"); v && !v->is_null()) sol.seed = read_seed(*v);
   if (auto* v = top.find("runtime_ms")) sol.runtime_ms = read_number(*v, "runtime_ms");
-  if (auto* v = top.find("status")) sol.status = read_string(*v, "status");
+  if (auto* v = top.find("status")) {
+    const std::string text = read_string(*v, "status");
+    sol.status = parse_status(text);
+    if (!sol.status)
+      throw InputError("status", "unknown status \"" + text +
+                                     "\" (optimal, feasible, interrupted, partial, infeasible, no_solution)");
+  }
   if (auto* v = top.find("stats")) {
     if (!v->is_object()) throw InputError("stats", "expected an object of numbers, got " + describe(*v));
     for (const auto& [key, value] : v->items())  // null: a non-finite figure (JSON has no inf/NaN)
@@ -112,13 +118,18 @@ json solution_to_json(const Instance& inst, const Solution& sol, const Evaluatio
              {{"mean_ot", number_value(ev.mean_ot)},
               {"max_ot", number_value(ev.max_ot)},
               {"ot", number_value(ev.ot)},
-              {"weighted", number_value(ev.objective)}}},
+              {"weighted", number_value(ev.objective)},
+              {"weights",
+               {{"travel", number_value(ev.weights.travel)},
+                {"stay", number_value(ev.weights.stay)},
+                {"mean", number_value(ev.weights.mean)},
+                {"max", number_value(ev.weights.max)}}}}},
             {"feasible", ev.feasible},
             {"violations", std::move(violations)},
             {"method", sol.method},
             {"seed", sol.seed ? json(*sol.seed) : json(nullptr)},
             {"runtime_ms", number_value(sol.runtime_ms)}};
-  if (!sol.status.empty()) j["status"] = sol.status;
+  if (sol.status) j["status"] = to_string(*sol.status);
   if (!sol.stats.empty()) {
     json stats = json::object();
     for (const auto& [key, value] : sol.stats) stats[key] = std::isfinite(value) ? number_value(value) : json(nullptr);

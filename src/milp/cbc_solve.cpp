@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <thread>
 
 #include "milp/osi_problem.h"
 
@@ -28,13 +29,15 @@ double cbc_objective(const CbcModel& m) {
   return m.bestSolution() ? m.getObjValue() : kInf;
 }
 
-// Forwards new incumbents, and the bound at most once a second, to the
-// caller's on_progress. CBC clones the handler (per thread too), so shared
-// state lives behind pointers and a mutex.
+// Stops CBC when the token trips (time limit, interrupt), and forwards new
+// incumbents, and the bound at most once a second, to the caller's
+// on_progress. CBC clones the handler (per thread too), so shared state lives
+// behind pointers and a mutex.
 class ProgressHandler : public CbcEventHandler {
  public:
   struct Shared {
-    std::function<void(const MilpProgress&)> callback;
+    StopToken* stop = nullptr;
+    ProgressFn callback;
     Clock::time_point start;
     double last_report_s = -1;
     double last_incumbent = kInf;
@@ -44,21 +47,23 @@ class ProgressHandler : public CbcEventHandler {
   CbcEventHandler* clone() const override { return new ProgressHandler(*this); }
 
   CbcAction event(CbcEvent which) override {
-    if (!model_ || !shared_->callback) return noAction;
-    if (which != solution && which != heuristicSolution && which != node && which != treeStatus) return noAction;
+    if (!model_) return noAction;
+    const bool stopping = shared_->stop->stop_requested();
+    if (!shared_->callback) return stopping ? stop : noAction;
+    if (which != solution && which != heuristicSolution && which != node && which != treeStatus)
+      return stopping ? stop : noAction;
     std::lock_guard<std::mutex> lock(shared_->mutex);
-    MilpProgress p;
-    p.seconds = std::chrono::duration<double>(Clock::now() - shared_->start).count();
-    p.incumbent = cbc_objective(*model_);
-    p.best_bound = model_->getBestPossibleObjValue();
-    p.gap = relative_gap(p.incumbent, p.best_bound);
-    p.nodes = model_->getNodeCount();
-    p.new_incumbent = p.incumbent < shared_->last_incumbent - 1e-9;
-    if (!p.new_incumbent && p.seconds - shared_->last_report_s < 1.0) return noAction;
+    ProgressEvent p;
+    p.seconds = shared_->stop->elapsed_s();
+    p.objective = cbc_objective(*model_);
+    p.bound = model_->getBestPossibleObjValue();
+    p.iteration = model_->getNodeCount();
+    p.improved = p.objective < shared_->last_incumbent - 1e-9;
+    if (!p.improved && p.seconds - shared_->last_report_s < 1.0) return stopping ? stop : noAction;
     shared_->last_report_s = p.seconds;
-    shared_->last_incumbent = std::min(shared_->last_incumbent, p.incumbent);
+    shared_->last_incumbent = std::min(shared_->last_incumbent, p.objective);
     shared_->callback(p);
-    return noAction;
+    return stopping ? stop : noAction;
   }
 
  private:
@@ -85,7 +90,6 @@ CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
   CbcModel model(solver);  // CbcModel works on its own clone
   set_log_levels(model, settings.log_level);
   model.setUseElapsedTime(true);  // the time limit is wall clock, not CPU
-  model.setMaximumSeconds(settings.time_limit_s);
   model.setRandomSeed(settings.seed);
   if (settings.threads > 1) model.setNumberThreads(settings.threads);
   // Prove optimality to our tolerance: CBC's default cutoff increment (1e-5)
@@ -115,17 +119,36 @@ CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
   }
 
   ProgressHandler::Shared shared;
+  shared.stop = settings.stop;
   shared.callback = settings.on_progress;
   shared.start = Clock::now();
-  if (settings.on_progress) {
-    ProgressHandler handler(&shared);
-    model.passInEventHandler(&handler);  // cloned by CbcModel
-  }
+  ProgressHandler handler(&shared);
+  model.passInEventHandler(&handler);  // cloned by CbcModel
   // Standard cut generators and heuristics, no preprocessing (which would
   // need the warm start mapped into the presolved space).
   CbcStrategyDefault strategy(1, 5, 5);
   model.setStrategy(strategy);
+  // CBC counts its limit from here; model building, the warm start and the
+  // root LP above already used part of ours.
+  model.setMaximumSeconds(std::min(settings.stop->remaining_s(), 1e9));
+  // CBC calls the event handler only between nodes and at solutions, and
+  // its root cut loop and heuristics can run for many seconds without one;
+  // they all check the maximum time, though. So a watchdog turns an
+  // interrupt into "time is up" for CBC. (A double store racing with CBC's
+  // reads of the limit: benign on the platforms we build for.)
+  std::atomic<bool> finished{false};
+  std::thread watchdog([&] {
+    while (!finished.load()) {
+      if (settings.stop->stop_requested()) {
+        model.setMaximumSeconds(0);
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
   model.branchAndBound();
+  finished.store(true);
+  watchdog.join();
 
   out.nodes = model.getNodeCount();
   out.objective = cbc_objective(model);
@@ -140,7 +163,7 @@ CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
     out.best_bound = std::min(out.best_bound, out.objective);
   } else if (model.status() == 0 && (model.isProvenInfeasible() || !has_solution)) {
     out.status = MilpStatus::Infeasible;
-  } else if (model.status() == 1) {
+  } else if (model.status() == 1 || settings.stop->stop_requested()) {
     out.status = has_solution ? MilpStatus::Feasible : MilpStatus::TimeLimitNoSolution;
   } else {
     out.status = MilpStatus::Error;

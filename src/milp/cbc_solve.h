@@ -10,12 +10,12 @@
 namespace nctd::milp {
 
 struct CbcSettings {
-  double time_limit_s = 60;
+  StopToken* stop = nullptr;  // required: CBC's time limit is its remaining time; polled at CBC's events
   int threads = 1;
   int seed = 0;
   int log_level = 0;
   const std::vector<double>* warm_start = nullptr;  // column values, or none
-  std::function<void(const MilpProgress&)> on_progress;
+  ProgressFn on_progress;
 };
 
 struct CbcOutcome {

@@ -34,6 +34,10 @@ milp::ModelOptions model_options(const MilpOptions& o) {
   return {o.use_all_vehicles, o.tight_big_m, o.big_m};
 }
 
+Objective objective_of(const Instance& inst, const MilpOptions& o) {
+  return o.objective ? *o.objective : Objective::of(inst);
+}
+
 std::string fmt(double v) {
   std::ostringstream os;
   os << v;
@@ -50,7 +54,7 @@ std::optional<Solution> pick_warm_start(const Instance& inst, const MilpOptions&
 // Encodes the warm start and checks it against our own rows first, so a
 // rejection by CBC can be told apart from a bug in the encoding.
 std::optional<std::vector<double>> warm_start_values(const Model& model, const Solution& plan, MilpResult& r) {
-  const Evaluation ev = evaluate(model.instance(), plan);
+  const Evaluation ev = evaluate(model.instance(), plan, model.objective());
   r.warm_start_objective = ev.objective;
   if (!ev.feasible) {
     r.notes.push_back("warm start ignored: the plan is infeasible (" + std::string(to_string(ev.violations[0].kind)) +
@@ -70,21 +74,23 @@ std::optional<std::vector<double>> warm_start_values(const Model& model, const S
 
 void export_milp(const Instance& inst, const MilpOptions& options, const std::string& mps_path,
                  const std::string& lp_path) {
-  const Model model(inst, model_options(options));
+  const Model model(inst, model_options(options), objective_of(inst, options));
   if (!mps_path.empty()) milp::write_mps(model.lp(), mps_path);
   if (!lp_path.empty()) milp::write_lp(model.lp(), lp_path);
 }
 
-MilpResult solve_milp(const Instance& inst, const MilpOptions& options) {
+MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToken& stop) {
   const auto start = std::chrono::steady_clock::now();
   MilpResult r;
-  const Model model(inst, model_options(options));
+  const Model model(inst, model_options(options), objective_of(inst, options));
   r.big_m_used = model.big_m_used();
   r.big_m_required = model.big_m_required();
   r.big_m_raised = model.big_m_raised();
   if (r.big_m_raised)
     r.notes.push_back("big-M " + fmt(options.big_m) + " is too small for this instance (needs " +
                       fmt(model.big_m_required()) + "); raised to " + fmt(model.big_m_used()));
+  auto since_start = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  r.build_seconds = since_start();
   r.num_columns = model.lp().num_cols();
   r.num_rows = model.lp().num_rows();
   for (bool b : model.lp().integer) r.num_integer += b;
@@ -95,9 +101,10 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options) {
   if (std::optional<Solution> plan = pick_warm_start(inst, options)) warm = warm_start_values(model, *plan, r);
   else if (options.warm_start_heuristic) r.notes.push_back("warm start: the insertion heuristic found no feasible plan");
   r.warm_start_given = warm.has_value();
+  r.warm_start_seconds = since_start() - r.build_seconds;
 
   milp::CbcSettings cs;
-  cs.time_limit_s = options.time_limit_s;
+  cs.stop = &stop;
   cs.threads = options.threads;
   cs.seed = static_cast<int>(options.seed % 2147483647u);
   cs.log_level = options.log_level;
@@ -121,7 +128,7 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options) {
   if (!out.values.empty()) {
     std::string why;
     if (std::optional<Solution> sol = milp::decode_solution(model, out.values, &why)) {
-      const Evaluation ev = evaluate(inst, *sol);
+      const Evaluation ev = evaluate(inst, *sol, model.objective());
       r.evaluated_objective = ev.objective;
       if (!ev.feasible) {
         r.status = MilpStatus::Error;
@@ -140,7 +147,7 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options) {
     s.method = "milp";
     s.seed = options.seed;
     s.runtime_ms = r.seconds * 1000.0;
-    s.status = to_string(r.status);
+    s.status = r.status == MilpStatus::Optimal ? Status::Optimal : Status::Feasible;
     s.stats = {{"best_bound", r.best_bound}, {"gap", r.gap}, {"lp_bound", r.lp_bound},
                {"nodes", static_cast<double>(r.nodes)}, {"big_m", r.big_m_used},
                {"warm_start_used", r.warm_start_used ? 1.0 : 0.0}};

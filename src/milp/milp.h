@@ -7,7 +7,10 @@
 #include <vector>
 
 #include "core/instance.h"
+#include "core/objective.h"
+#include "core/progress.h"
 #include "core/solution.h"
+#include "core/stop.h"
 
 namespace nctd {
 
@@ -20,18 +23,7 @@ enum class MilpStatus {
 };
 const char* to_string(MilpStatus status);
 
-// A progress report during the run (new incumbent, or at most once a second).
-struct MilpProgress {
-  double seconds = 0;
-  double incumbent = 0;  // +inf until the first solution
-  double best_bound = 0;
-  double gap = 0;        // relative, as MilpResult::gap; +inf without incumbent
-  long nodes = 0;
-  bool new_incumbent = false;
-};
-
 struct MilpOptions {
-  double time_limit_s = 60;
   int threads = 1;
   uint64_t seed = 0;  // CBC takes an int: narrowed there, recorded in full
   int log_level = 0;  // 0 silent; 1 CBC's own log on stderr; 2 adds Clp's
@@ -43,7 +35,9 @@ struct MilpOptions {
   std::optional<Solution> warm_start;
   bool warm_start_heuristic = true;
   std::string export_mps, export_lp;  // file paths; empty = no export
-  std::function<void(const MilpProgress&)> on_progress;
+  std::optional<Objective> objective;  // default: the instance's weights
+  // New incumbents, and the bound at most once a second (iteration = nodes).
+  ProgressFn on_progress;
 };
 
 struct MilpResult {
@@ -63,11 +57,15 @@ struct MilpResult {
   double big_m_required = 0;         // least M valid for this instance
   bool big_m_raised = false;         // options.big_m was too small and was raised
   int num_columns = 0, num_rows = 0, num_integer = 0;
+  double build_seconds = 0;       // model building (and export)
+  double warm_start_seconds = 0;  // finding and encoding the warm start
   std::vector<std::string> notes;    // human-readable remarks (M raised, warm start rejected, ...)
   std::string error;                 // why, when status == Error
 };
 
-MilpResult solve_milp(const Instance& inst, const MilpOptions& options);
+// The time limit and interrupts come from stop: model building and the warm
+// start count against it, and CBC is stopped through its event handler.
+MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToken& stop);
 
 // Writes the model of `options` (use_all_vehicles, big-M choices) without
 // solving; an empty path skips that format. Throws InputError (naming the path) when a

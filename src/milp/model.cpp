@@ -11,7 +11,8 @@ std::string node_name(int i) { return std::to_string(i); }
 
 }  // namespace
 
-Model::Model(const Instance& inst, const ModelOptions& opt) : inst_(inst), opt_(opt) {
+Model::Model(const Instance& inst, const ModelOptions& opt, const Objective& objective)
+    : inst_(inst), opt_(opt), objective_(objective) {
   nodes_ = inst.num_nodes();
   shift_ = inst.day_start();
   build(opt.big_m);
@@ -28,6 +29,7 @@ Model::Model(const Instance& inst, const ModelOptions& opt) : inst_(inst), opt_(
 void Model::build(double global_m) {
   const Instance& in = inst_;
   const Params& p = in.params();
+  const Weights& w = objective_.weights();
   const int n = in.num_users(), K = in.num_vehicles();
   lp_ = LinearProgram{};
   x_.assign(static_cast<size_t>(K) * nodes_ * nodes_, -1);
@@ -56,13 +58,13 @@ void Model::build(double global_m) {
   for (int j = 1; j <= n; ++j) return_ub = std::max(return_ub, G(j));
 
   // --- columns ---
-  const double mean_w = p.w_mean / K;
+  const double mean_w = w.mean / K;
   // OT_k's coefficient on x^k_ij: travel plus the arc's constant part of stay.
   auto arc_ot = [&](int i, int j) {
     double stay = 0;
     if (i == 0 && j != 0) stay = in.task(j);
     if (i != 0 && j != 0) stay = in.task(j) - in.task(i) - in.travel(i, j);
-    return p.w_travel * in.travel(i, j) + p.w_stay * stay;
+    return w.travel * in.travel(i, j) + w.stay * stay;
   };
   for (int k = 0; k < K; ++k)
     for (int i = 0; i < nodes_; ++i)
@@ -79,11 +81,11 @@ void Model::build(double global_m) {
   for (int k = 0; k < K; ++k)
     for (int j = 1; j <= n; ++j) {
       sp_[static_cast<size_t>(k) * nodes_ + j] =
-          lp_.add_col("sp_" + node_name(j) + "_k" + std::to_string(k), 0, L(j), mean_w * p.w_stay, false);
+          lp_.add_col("sp_" + node_name(j) + "_k" + std::to_string(k), 0, L(j), mean_w * w.stay, false);
       sm_[static_cast<size_t>(k) * nodes_ + j] =
-          lp_.add_col("sm_" + node_name(j) + "_k" + std::to_string(k), -L(j), 0, mean_w * p.w_stay, false);
+          lp_.add_col("sm_" + node_name(j) + "_k" + std::to_string(k), -L(j), 0, mean_w * w.stay, false);
     }
-  z_ = lp_.add_col("z", 0, kInf, p.w_max, false);
+  z_ = lp_.add_col("z", 0, kInf, w.max, false);
 
   // --- helpers for sums of arcs ---
   auto arcs_into = [&](int k, int j, bool users_only) {  // x^k_ij over i
@@ -219,8 +221,8 @@ void Model::build(double global_m) {
       for (int j = 0; j < nodes_; ++j)
         if (int c = x(k, i, j); c >= 0) ot.push_back({c, -arc_ot(i, j)});
     for (int j = 1; j <= n; ++j) {
-      ot.push_back({s_plus(j, k), -p.w_stay});
-      ot.push_back({s_minus(j, k), -p.w_stay});
+      ot.push_back({s_plus(j, k), -w.stay});
+      ot.push_back({s_minus(j, k), -w.stay});
     }
     lp_.add_row("maxot" + kk, ot, 0, kInf);
   }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/instance.h"
+#include "core/objective.h"
 #include "milp/linear_program.h"
 
 namespace nctd::milp {
@@ -23,9 +24,12 @@ struct ModelOptions {
 
 class Model {
  public:
-  Model(const Instance& inst, const ModelOptions& opt);
+  Model(const Instance& inst, const ModelOptions& opt, const Objective& objective);
+  // With the instance's own weights.
+  Model(const Instance& inst, const ModelOptions& opt) : Model(inst, opt, Objective::of(inst)) {}
 
   const Instance& instance() const { return inst_; }
+  const Objective& objective() const { return objective_; }
   const LinearProgram& lp() const { return lp_; }
 
   // Column indices; x() is -1 for arcs without a variable (i == j, or the
@@ -56,6 +60,7 @@ class Model {
 
   const Instance& inst_;
   ModelOptions opt_;
+  Objective objective_;
   int nodes_ = 0;
   double shift_ = 0;
   LinearProgram lp_;

@@ -41,20 +41,25 @@ struct Names {
 }  // namespace
 
 void load_problem(const LinearProgram& lp, OsiSolverInterface& solver) {
-  CoinPackedMatrix m(false, 0, 0);  // row-ordered
-  m.setDimensions(0, lp.num_cols());
+  // One matrix from all triplets at once: appending rows one by one
+  // reallocates the matrix each time (quadratic; 28 s for a 50-user day).
+  std::vector<int> row_idx, col_idx;
+  std::vector<double> val;
   std::vector<double> rlb, rub;
-  for (const Row& r : lp.rows) {
-    std::vector<int> idx;
-    std::vector<double> val;
-    for (const Term& t : r.terms) {
-      idx.push_back(t.col);
+  rlb.reserve(lp.rows.size());
+  rub.reserve(lp.rows.size());
+  for (size_t r = 0; r < lp.rows.size(); ++r) {
+    for (const Term& t : lp.rows[r].terms) {
+      row_idx.push_back(static_cast<int>(r));
+      col_idx.push_back(t.col);
       val.push_back(t.coef);
     }
-    m.appendRow(static_cast<int>(idx.size()), idx.data(), val.data());
-    rlb.push_back(osi_bound(solver, r.lb));
-    rub.push_back(osi_bound(solver, r.ub));
+    rlb.push_back(osi_bound(solver, lp.rows[r].lb));
+    rub.push_back(osi_bound(solver, lp.rows[r].ub));
   }
+  CoinPackedMatrix m(/*colordered=*/false, row_idx.data(), col_idx.data(), val.data(),
+                     static_cast<CoinBigIndex>(val.size()));
+  m.setDimensions(lp.num_rows(), lp.num_cols());
   std::vector<double> clb(lp.col_lb), cub(lp.col_ub);
   for (double& v : clb) v = osi_bound(solver, v);
   for (double& v : cub) v = osi_bound(solver, v);

@@ -38,7 +38,7 @@ std::vector<double> encode_solution(const Model& model, const Solution& sol) {
       }
     }
     set(model.t0(k), s.return_time - model.time_shift());
-    max_ot = std::max(max_ot, operating_time(in, s));
+    max_ot = std::max(max_ot, operating_time(model.objective(), s));
   }
   v[model.z()] = max_ot;
   return v;

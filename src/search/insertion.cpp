@@ -252,7 +252,7 @@ std::optional<Solution> construct_cheapest_insertion(const Instance& inst) {
     Solution sol;
     sol.routes = std::move(*routes);
     sol.method = "insertion";
-    sol.status = "feasible";
+    sol.status = Status::Feasible;
     sol.stats["strategy"] = static_cast<double>(i + 1);
     // Route feasibility was checked per insertion; cover and vehicle number
     // hold by construction. The evaluator has the last word all the same.

@@ -37,9 +37,8 @@ class RouteElimination final : public Operator {
       ot[slot] = now;
     }
     for (double x : ot) max = std::max(max, x);
-    const Params& p = s.instance().params();
     m.valid = true;
-    m.delta = p.w_mean * (sum - s.sum_ot()) / s.num_slots() + p.w_max * (max - s.max_ot());
+    m.delta = s.model().objective().delta(s.sum_ot(), s.max_ot(), sum, max, s.num_slots());
     m.balance = balance;
     m.u = u;
     return m;
@@ -83,7 +82,7 @@ class RouteElimination final : public Operator {
           const Segment seg = model.of(trial);
           const RouteFigures f = model.figures(seg);
           if (!f.feasible || !model.fits(seg, slot)) continue;
-          if (best_slot < 0 || f.ot - before < best_increase - 1e-9) {
+          if (best_slot < 0 || f.ot - before < best_increase - Objective::kCostEps) {
             best_slot = slot;
             best_pos = pos;
             best_increase = f.ot - before;

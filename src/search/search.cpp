@@ -1,7 +1,6 @@
 #include "search/search.h"
 
 #include <algorithm>
-#include <chrono>
 #include <random>
 
 #include "core/evaluator.h"
@@ -16,8 +15,6 @@ namespace nctd {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 // (unassigned users, objective), compared lexicographically.
 struct Score {
   int unassigned = 0;
@@ -25,7 +22,7 @@ struct Score {
   static Score of(const SearchState& s) { return {static_cast<int>(s.unassigned().size()), s.objective()}; }
   bool better_than(const Score& o) const {
     if (unassigned != o.unassigned) return unassigned < o.unassigned;
-    return objective < o.objective - 1e-9;
+    return objective < o.objective - Objective::kCostEps;
   }
 };
 
@@ -58,16 +55,13 @@ void load_initial(const Instance& inst, const SearchOptions& opt, const Neighbou
 
 }  // namespace
 
-SearchResult solve_search(const Instance& inst, const SearchOptions& opt) {
-  const auto start = Clock::now();
-  const auto deadline = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.time_limit_s));
-  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
-  auto out_of_time = [&] { return Clock::now() >= deadline; };
+SearchResult solve_search(const Instance& inst, const SearchOptions& opt, StopToken& stop) {
+  auto out_of_time = [&] { return stop.stop_requested(); };
 
   SearchResult result;
   const int n = inst.num_users();
   std::mt19937_64 rng(opt.seed);
-  const SegmentModel model(inst);
+  const SegmentModel model(inst, opt.objective ? *opt.objective : Objective::of(inst));
   const Neighbours nb(inst, opt.neighbours);
   LocalSearch ls(nb);
 
@@ -78,22 +72,34 @@ SearchResult solve_search(const Instance& inst, const SearchOptions& opt) {
   SearchState best = current;
   Score best_score = Score::of(best), current_score = best_score;
   std::optional<Solution> best_feasible;
-  auto record_best = [&](long iteration) {
+  auto record_best = [&] {
     if (best_score.unassigned == 0) {
       Solution sol;
       sol.routes = best.to_routes();
       if (evaluate(inst, sol).feasible) best_feasible = std::move(sol);  // the evaluator has the last word
     }
-    if (opt.on_progress) opt.on_progress({iteration, elapsed(), best_score.objective, best_score.unassigned});
   };
-  record_best(0);
+  auto report = [&](long iteration, bool improved) {
+    if (!opt.on_progress) return;
+    ProgressEvent e;
+    e.seconds = stop.elapsed_s();
+    e.iteration = iteration;
+    e.objective = best_score.objective;
+    e.unassigned = best_score.unassigned;
+    e.improved = improved;
+    opt.on_progress(e);
+  };
+  record_best();
+  report(0, true);
 
   const int max_ruin = opt.max_ruin > 0 ? opt.max_ruin : std::min(n, std::max(3, std::min(40, n / 10)));
   long iteration = 0, last_improvement = 0;
-  while (n > 0 && !out_of_time() && (opt.max_iterations < 0 || iteration < opt.max_iterations)) {
+  while (n > 0 && !out_of_time()) {
     ++iteration;
-    const double progress = opt.max_iterations > 0 ? double(iteration) / opt.max_iterations
-                                                   : std::min(1.0, elapsed() / std::max(opt.time_limit_s, 1e-9));
+    // Share of the budget used once this iteration counts (as iteration / max).
+    const double progress = stop.limits().max_iterations > 0
+                                ? std::min(1.0, double(iteration) / double(stop.limits().max_iterations))
+                                : stop.fraction_used();
     SearchState cand = current;
     const int pick = std::uniform_int_distribution<int>(0, 3)(rng);
     const RuinKind kind = pick < 2 ? RuinKind::Neighbourhood : pick == 2 ? RuinKind::Random : RuinKind::Route;
@@ -122,16 +128,19 @@ SearchResult solve_search(const Instance& inst, const SearchOptions& opt) {
       current = std::move(cand);
       current_score = cand_score;
     }
-    if (current_score.better_than(best_score)) {
+    const bool improved = current_score.better_than(best_score);
+    if (improved) {
       best = current;
       best_score = current_score;
       last_improvement = iteration;
-      record_best(iteration);
+      record_best();
     } else if (iteration - last_improvement > opt.restart_after) {
       current = best;
       current_score = best_score;
       last_improvement = iteration;
     }
+    report(iteration, improved);
+    if (stop.after_iteration(improved)) break;
   }
 
   result.iterations = iteration;
@@ -140,14 +149,12 @@ SearchResult solve_search(const Instance& inst, const SearchOptions& opt) {
   if (best_feasible) {
     best_feasible->method = "search";
     best_feasible->seed = opt.seed;
-    best_feasible->status = "feasible";
+    best_feasible->status = Status::Feasible;
     best_feasible->stats["iterations"] = static_cast<double>(iteration);
-    result.objective = evaluate(inst, *best_feasible).objective;
-    result.status = "feasible";
-  } else {
-    result.status = "no_solution";
+    result.objective = evaluate(inst, *best_feasible, model.objective()).objective;
+    result.status = Status::Feasible;
   }
-  result.seconds = elapsed();
+  result.seconds = stop.elapsed_s();
   if (best_feasible) best_feasible->runtime_ms = result.seconds * 1000;
   result.best = std::move(best_feasible);
   return result;

@@ -21,10 +21,12 @@
 // slot; a move may swap the two vehicles involved or move a route onto a free
 // vehicle when seats require it (heterogeneous fleet).
 //
+// Stopping: the caller's StopToken (time, iterations, no improvement,
+// interrupt). One ruin-and-recreate iteration counts as one iteration.
 // Deterministic per seed and iteration budget: with max_iterations set, the
 // acceptance schedule follows the iteration count, not the clock, so the same
 // seed and budget give the same plan on any machine (unless the time limit
-// stops the run first).
+// or an interrupt stops the run first).
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -32,23 +34,19 @@
 #include <string>
 
 #include "core/instance.h"
+#include "core/objective.h"
+#include "core/progress.h"
 #include "core/solution.h"
+#include "core/stop.h"
 
 namespace nctd {
 
-struct SearchProgress {
-  long iteration = 0;
-  double seconds = 0;
-  double best_objective = 0;  // of the best plan so far (partial plans count their routes only)
-  int best_unassigned = 0;    // users the best plan so far leaves out (0: feasible)
-};
-
 struct SearchOptions {
-  double time_limit_s = 2;  // wall clock, from the call; checked often
   uint64_t seed = 1;
+  std::optional<Objective> objective;  // default: the instance's weights
   std::optional<Solution> initial;  // a plan to start from (repaired / partly kept if infeasible)
-  std::function<void(const SearchProgress&)> on_progress;  // called on each new best
-  long max_iterations = -1;         // ruin-and-recreate iterations; < 0: until the time limit
+  // Called after every iteration (improved marks a new best); callers throttle.
+  ProgressFn on_progress;
   int neighbours = 20;              // granular neighbourhood size k
   int max_ruin = 0;                 // users removed per iteration at most; 0: min(N, max(3, min(40, N/10)))
   double start_threshold = 0.01;    // acceptance: worse by up to this share of the best objective, falling to 0
@@ -61,10 +59,10 @@ struct SearchResult {
   double seconds = 0;
   double objective = 0;          // of best, from nctd::evaluate (0 when none)
   int unassigned = 0;            // users the best plan found leaves out when best is nullopt
-  std::string status;            // "feasible" or "no_solution"
+  Status status = Status::NoSolution;  // Feasible, or NoSolution
   std::map<std::string, long> moves_applied;  // per operator
 };
 
-SearchResult solve_search(const Instance& inst, const SearchOptions& opt = {});
+SearchResult solve_search(const Instance& inst, const SearchOptions& opt, StopToken& stop);
 
 }  // namespace nctd

@@ -60,8 +60,7 @@ Segment SearchState::piece(int slot, int i, int j) const {
 }
 
 double SearchState::objective() const {
-  const Params& p = instance().params();
-  return p.w_mean * sum_ot_ / num_slots() + p.w_max * max_ot();
+  return model_->objective().plan_cost(sum_ot_, max_ot(), num_slots());
 }
 
 double SearchState::balance() const {
@@ -113,9 +112,8 @@ Move SearchState::score(int from_a, const Segment& a, int from_b, const Segment&
   const double new_a = a.empty() ? 0 : fa.ot, new_b = b.empty() ? 0 : fb.ot;
   const double new_sum = sum_ot_ - old_a - old_b + new_a + new_b;
   const double new_max = std::max({max_excluding(from_a, from_b), new_a, new_b});
-  const Params& p = instance().params();
   m.valid = true;
-  m.delta = p.w_mean * (new_sum - sum_ot_) / num_slots() + p.w_max * (new_max - max_ot());
+  m.delta = model_->objective().delta(sum_ot_, max_ot(), new_sum, new_max, num_slots());
   m.balance = new_a * new_a + new_b * new_b - old_a * old_a - old_b * old_b;
   m.from_a = from_a;
   m.from_b = from_b;

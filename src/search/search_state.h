@@ -31,14 +31,14 @@ struct Move {
 
 // Lexicographic improvement (objective first, then balance).
 inline bool improves(const Move& m) {
-  constexpr double kEps = 1e-9;
+  constexpr double kEps = Objective::kCostEps;
   return m.valid && (m.delta < -kEps || (m.delta <= kEps && m.balance < -kEps));
 }
 // a is better than b (both valid).
 inline bool better(const Move& a, const Move& b) {
   if (!b.valid) return a.valid;
   if (!a.valid) return false;
-  constexpr double kEps = 1e-9;
+  constexpr double kEps = Objective::kCostEps;
   if (a.delta < b.delta - kEps) return true;
   if (a.delta > b.delta + kEps) return false;
   return a.balance < b.balance - kEps;

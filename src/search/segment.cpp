@@ -18,7 +18,10 @@ int count_cross_conflicts(const Segment& a, const Segment& b) {
 
 }  // namespace
 
-SegmentModel::SegmentModel(const Instance& inst) : inst_(inst), nodes_(inst.num_nodes()) {
+SegmentModel::SegmentModel(const Instance& inst) : SegmentModel(inst, Objective::of(inst)) {}
+
+SegmentModel::SegmentModel(const Instance& inst, const Objective& objective)
+    : inst_(inst), objective_(objective), nodes_(inst.num_nodes()) {
   for (int u = 1; u <= inst.num_users(); ++u) {
     Segment& s = nodes_[u];
     s.first = s.last = u;
@@ -81,7 +84,7 @@ RouteFigures SegmentModel::figures(const Segment& s) const {
   const Params& p = inst_.params();
   f.travel = inst_.travel(0, s.first) + s.travel + inst_.travel(s.last, 0);
   f.stay = s.duration - s.travel;
-  f.ot = p.w_travel * f.travel + p.w_stay * f.stay;
+  f.ot = objective_.route_cost(f.travel, f.stay);
   f.return_time = s.earliest_start + s.duration + inst_.travel(s.last, 0);
   f.feasible = s.time_warp <= kTimeEps && f.return_time <= s.min_arrive_by - p.beta + kTimeEps &&
                s.forbidden_arcs == 0 && s.conflicts == 0;

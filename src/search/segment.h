@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "core/instance.h"
+#include "core/objective.h"
 
 namespace nctd {
 
@@ -67,9 +68,12 @@ struct RouteFigures {
 // Builds and merges segments for one instance.
 class SegmentModel {
  public:
+  // Route costs with the instance's own weights, or with the given objective.
   explicit SegmentModel(const Instance& inst);
+  SegmentModel(const Instance& inst, const Objective& objective);
 
   const Instance& instance() const { return inst_; }
+  const Objective& objective() const { return objective_; }
   const Segment& node(int user) const { return nodes_[user]; }
 
   // The segment of a followed by b (a's last user drives straight to b's first).
@@ -87,6 +91,7 @@ class SegmentModel {
 
  private:
   const Instance& inst_;
+  Objective objective_;
   std::vector<Segment> nodes_;  // index 0 unused (the facility)
 };
 

@@ -1,8 +1,12 @@
 // End-to-end tests of the nctd binary: exit codes, messages, files written.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <chrono>
+#include <thread>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -176,6 +180,53 @@ TEST_F(Cli, EverySubcommandHasHelp) {
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << r.out;
   }
+}
+
+}  // namespace
+
+namespace {
+
+// SIGINT to a running `nctd solve` (as Ctrl-C sends it): the run stops
+// promptly, writes the best plan found so far marked interrupted, exits 5.
+TEST_F(Cli, InterruptedSolveWritesTheBestPlanSoFar) {
+  const std::string day = std::string(NCTD_SOURCE_DIR) + "/tests/data/golden/uniform-50-0005.json";
+  const std::string out = path("plan.json");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    execl(NCTD_BINARY, NCTD_BINARY, "solve", day.c_str(), "--time-limit", "120", "-o", out.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const auto sent = std::chrono::steady_clock::now();
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  const double after = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  EXPECT_LT(after, 2.0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 5);
+  const nlohmann::json plan = nlohmann::json::parse(nctd::testing::read_file(out));
+  EXPECT_EQ(plan["status"], "interrupted");
+  EXPECT_EQ(plan["feasible"], true);
+}
+
+TEST_F(Cli, WeightsOptionRescoresWithoutChangingTheDay) {
+  const std::string day = worked_example();
+  const CliRun r = run("solve " + day + " --method milp --weights travel=1,stay=0,mean=0,max=1 -q -o " +
+                       path("p.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json plan = nlohmann::json::parse(nctd::testing::read_file(path("p.json")));
+  EXPECT_EQ(plan["objective"]["weights"]["travel"], 1.0);
+  EXPECT_EQ(plan["objective"]["weights"]["max"], 1.0);
+  EXPECT_EQ(plan["objective"]["weights"]["mean"], 0.0);
+  EXPECT_EQ(run("solve " + day + " --weights speed=2").code, 2);
+  EXPECT_EQ(run("solve " + day + " --time-limit nan").code, 2);
+  EXPECT_EQ(run("solve " + day + " --seed -1").code, 2);
+  EXPECT_EQ(run("solve " + day + " --max-iterations -5").code, 2);
 }
 
 }  // namespace

@@ -1,9 +1,10 @@
 // Golden runs (ARCHITECTURE.md point 10, after HGS-CVRP's TestExecutable):
 // fixed days (committed files, so a generator change cannot move them), a
-// fixed seed and iteration budget, and the plan each run produced when it was
-// recorded. A change to the search or the objective that alters any plan
-// fails here, and must be explained plan by plan (docs/RESULTS.md) before the
-// expected plans are re-recorded with tests/data/golden/record.sh.
+// fixed seed and iteration budget, through solve() and the method registry,
+// and the plan each run produced when it was recorded. A change to the search
+// or the objective that alters any plan fails here, and must be explained
+// plan by plan (docs/RESULTS.md) before the expected plans are re-recorded
+// with tests/data/golden/record.sh.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -11,8 +12,7 @@
 #include "core/evaluator.h"
 #include "io/instance_json.h"
 #include "io/solution_json.h"
-#include "search/insertion.h"
-#include "search/search.h"
+#include "solve/solve.h"
 
 namespace nctd {
 namespace {
@@ -29,28 +29,24 @@ class GoldenRun : public ::testing::TestWithParam<Golden> {};
 
 TEST_P(GoldenRun, ReproducesRecordedPlan) {
   const Golden g = GetParam();
+  const bool search = std::string(g.method) == "search";
   const Instance inst = io::load_instance(kDir + g.day + ".json");
-  const std::string plan_file = kDir + g.day + "." + g.method + (std::string(g.method) == "search" ? "-seed" + std::to_string(g.seed) : "") + ".plan.json";
+  const std::string plan_file =
+      kDir + g.day + "." + g.method + (search ? "-seed" + std::to_string(g.seed) : "") + ".plan.json";
   const Solution expected = io::load_solution(plan_file, inst);
-  Solution got;
-  if (std::string(g.method) == "search") {
-    SearchOptions opt;
-    opt.seed = g.seed;
-    opt.max_iterations = 400;
-    opt.time_limit_s = 600;  // the iteration budget decides, not the clock
-    const SearchResult r = solve_search(inst, opt);
-    ASSERT_TRUE(r.best);
-    EXPECT_EQ(r.iterations, 400);
-    got = *r.best;
-  } else {
-    auto sol = construct_cheapest_insertion(inst);
-    ASSERT_TRUE(sol);
-    got = *sol;
+  SolveRequest request;
+  request.method = g.method;
+  if (search) {
+    request.options.set("seed", uint64_t{g.seed});
+    request.options.set("max-iterations", int64_t{400});  // no time limit: the budget decides
   }
-  const Evaluation ev_got = evaluate(inst, got), ev_expected = evaluate(inst, expected);
-  EXPECT_TRUE(ev_got.feasible);
-  EXPECT_NEAR(ev_got.objective, ev_expected.objective, 1e-9) << plan_file;
-  EXPECT_EQ(got.routes, expected.routes) << plan_file;
+  const SolveReport report = solve(inst, request);
+  ASSERT_TRUE(report.solution);
+  if (search) EXPECT_EQ(report.iterations, 400);
+  const Evaluation ev_expected = evaluate(inst, expected);
+  EXPECT_TRUE(report.evaluation->feasible);
+  EXPECT_NEAR(report.evaluation->objective, ev_expected.objective, 1e-9) << plan_file;
+  EXPECT_EQ(report.solution->routes, expected.routes) << plan_file;
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -79,7 +79,7 @@ TEST(SolutionJson, FullFormRoundTrip) {
     if (seed % 3) sol.seed = seed * 1'000'003ULL;
     sol.runtime_ms = 12.5 * static_cast<double>(seed);
     if (seed % 4 == 0) {
-      sol.status = "feasible";
+      sol.status = Status::Feasible;
       sol.stats = {{"gap", 0.125}, {"nodes", 42}};
     }
     const Evaluation ev = evaluate(inst, sol);

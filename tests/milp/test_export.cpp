@@ -42,7 +42,7 @@ void expect_round_trip(const Instance& inst, const std::string& tag) {
   MilpOptions o = testing::exact_options();
   o.export_mps = (dir / (tag + ".mps")).string();
   o.export_lp = (dir / (tag + ".lp")).string();
-  const MilpResult r = solve_milp(inst, o);
+  const MilpResult r = testing::solve_milp_within(inst, o);
   ASSERT_EQ(r.status, MilpStatus::Optimal);
   ASSERT_TRUE(fs::exists(o.export_mps) && fs::exists(o.export_lp));
   EXPECT_NEAR(solve_file(o.export_mps, false), r.objective, 1e-6) << tag << " (MPS)";
@@ -62,7 +62,7 @@ TEST(MilpExport, RandomInstancesRoundTrip) {
     ro.users = 5;
     const Instance inst(testing::random_instance_spec(seed, ro));
     MilpOptions o = testing::exact_options();
-    if (solve_milp(inst, o).status != MilpStatus::Optimal) continue;
+    if (testing::solve_milp_within(inst, o).status != MilpStatus::Optimal) continue;
     expect_round_trip(inst, "random" + std::to_string(seed));
   }
 }

@@ -19,7 +19,7 @@ using testing::solve_exhaustive;
 void expect_milp_matches_exhaustive(const Instance& inst, const MilpOptions& opt = exact_options(),
                                     bool use_all = false) {
   const auto ex = solve_exhaustive(inst, use_all);
-  const MilpResult r = solve_milp(inst, opt);
+  const MilpResult r = testing::solve_milp_within(inst, opt);
   if (!ex.best) {
     EXPECT_EQ(r.status, MilpStatus::Infeasible) << inst.name() << ": " << r.error;
     return;
@@ -44,7 +44,7 @@ void expect_milp_matches_exhaustive(const Instance& inst, const MilpOptions& opt
 
 TEST(MilpSolve, WorkedExampleOptimumIs31_9333) {
   const Instance inst = testing::worked_example();
-  const MilpResult r = solve_milp(inst, exact_options());
+  const MilpResult r = testing::solve_milp_within(inst, exact_options());
   ASSERT_EQ(r.status, MilpStatus::Optimal) << r.error;
   EXPECT_NEAR(r.objective, 31.933333333, 1e-6);
   const Evaluation ev = evaluate(inst, *r.solution);
@@ -53,7 +53,7 @@ TEST(MilpSolve, WorkedExampleOptimumIs31_9333) {
   EXPECT_NEAR(ev.max_ot, 20.0, 1e-6);
   EXPECT_NEAR(r.gap, 0, 1e-9);
   EXPECT_EQ(r.solution->method, "milp");
-  EXPECT_EQ(r.solution->status, "optimal");
+  EXPECT_EQ(r.solution->status, Status::Optimal);
   expect_milp_matches_exhaustive(inst);
 }
 
@@ -99,7 +99,7 @@ TEST(MilpSolve, TightBigMAndRaisedBigMKeepTheOptimum) {
   // vehicle. With M = 300 unraised, the arc a -> b would be forced off.
   const Instance longday(matrix_instance({{0, 5, 6, 7}, {5, 0, 4, 4}, {6, 4, 0, 2}, {7, 4, 2, 0}},
                                          {{480}, {840}, {845}}, {{"v1", 0, 4}, {"v2", 0, 4}}));
-  const MilpResult r = solve_milp(longday, exact_options());
+  const MilpResult r = testing::solve_milp_within(longday, exact_options());
   EXPECT_TRUE(r.big_m_raised);
   EXPECT_GT(r.big_m_used, 300);
   ASSERT_FALSE(r.notes.empty());
@@ -183,7 +183,7 @@ TEST(MilpSolve, InfeasibleInstanceIsReportedInfeasible) {
   // Both users need a wheelchair seat; the only vehicle has one.
   const Instance inst(matrix_instance({{0, 5, 5}, {5, 0, 1}, {5, 1, 0}}, {{480, 0, true}, {485, 0, true}},
                                       {{"v1", 1, 3}}));
-  const MilpResult r = solve_milp(inst, exact_options());
+  const MilpResult r = testing::solve_milp_within(inst, exact_options());
   EXPECT_EQ(r.status, MilpStatus::Infeasible);
   EXPECT_FALSE(r.solution.has_value());
 }

@@ -18,7 +18,7 @@ TEST(MilpWarmStart, OptimalPlanIsAcceptedAndKept) {
   const Instance inst = testing::worked_example();
   MilpOptions o = exact_options();
   o.warm_start = testing::solve_exhaustive(inst).best;
-  const MilpResult r = solve_milp(inst, o);
+  const MilpResult r = testing::solve_milp_within(inst, o);
   EXPECT_TRUE(r.warm_start_given);
   EXPECT_TRUE(r.warm_start_used);
   EXPECT_NEAR(r.warm_start_objective, 31.933333333, 1e-6);
@@ -33,7 +33,7 @@ TEST(MilpWarmStart, NonOptimalFeasiblePlanIsAcceptedThenImproved) {
   ASSERT_TRUE(evaluate(inst, plan).feasible);
   MilpOptions o = exact_options();
   o.warm_start = plan;
-  const MilpResult r = solve_milp(inst, o);
+  const MilpResult r = testing::solve_milp_within(inst, o);
   EXPECT_TRUE(r.warm_start_used);
   EXPECT_GT(r.warm_start_objective, 31.933333333 + 1e-3);
   ASSERT_EQ(r.status, MilpStatus::Optimal);
@@ -47,7 +47,7 @@ TEST(MilpWarmStart, InfeasiblePlanIsRefusedWithANote) {
   ASSERT_FALSE(evaluate(inst, plan).feasible);
   MilpOptions o = exact_options();
   o.warm_start = plan;
-  const MilpResult r = solve_milp(inst, o);
+  const MilpResult r = testing::solve_milp_within(inst, o);
   EXPECT_FALSE(r.warm_start_given);
   EXPECT_FALSE(r.warm_start_used);
   ASSERT_FALSE(r.notes.empty());
@@ -58,7 +58,7 @@ TEST(MilpWarmStart, InfeasiblePlanIsRefusedWithANote) {
 TEST(MilpWarmStart, HeuristicIsTheDefault) {
   const Instance inst = testing::worked_example();
   MilpOptions o;  // warm_start_heuristic = true
-  const MilpResult r = solve_milp(inst, o);
+  const MilpResult r = testing::solve_milp_within(inst, o);
   const auto h = construct_cheapest_insertion(inst);
   ASSERT_TRUE(h.has_value());
   EXPECT_TRUE(r.warm_start_used);
@@ -79,8 +79,7 @@ TEST(MilpWarmStart, IncumbentSurvivesAnImmediateTimeLimit) {
     const Instance inst(testing::random_instance_spec(seed, ro));
     if (!construct_cheapest_insertion(inst)) continue;
     MilpOptions o;
-    o.time_limit_s = 0.001;
-    const MilpResult r = solve_milp(inst, o);
+    const MilpResult r = testing::solve_milp_within(inst, o, 0.001);
     ASSERT_TRUE(r.warm_start_used) << inst.name();
     ASSERT_TRUE(r.status == MilpStatus::Feasible || r.status == MilpStatus::Optimal) << to_string(r.status);
     ASSERT_TRUE(r.solution.has_value());
@@ -95,17 +94,17 @@ TEST(MilpWarmStart, IncumbentSurvivesAnImmediateTimeLimit) {
 TEST(MilpProgress, ReportsIncumbentsAndBounds) {
   const Instance inst = testing::worked_example();
   MilpOptions o = exact_options();
-  std::vector<MilpProgress> seen;
-  o.on_progress = [&](const MilpProgress& p) { seen.push_back(p); };
-  const MilpResult r = solve_milp(inst, o);
+  std::vector<ProgressEvent> seen;
+  o.on_progress = [&](const ProgressEvent& p) { seen.push_back(p); };
+  const MilpResult r = testing::solve_milp_within(inst, o);
   ASSERT_EQ(r.status, MilpStatus::Optimal);
   ASSERT_FALSE(seen.empty());
   bool any_incumbent = false;
-  for (const MilpProgress& p : seen) {
-    if (!std::isfinite(p.incumbent)) continue;
+  for (const ProgressEvent& p : seen) {
+    if (!std::isfinite(p.objective)) continue;
     any_incumbent = true;
-    EXPECT_GE(p.incumbent, r.objective - 1e-6);
-    EXPECT_LE(p.best_bound, p.incumbent + 1e-6);
+    EXPECT_GE(p.objective, r.objective - 1e-6);
+    EXPECT_LE(p.bound, p.objective + 1e-6);
   }
   EXPECT_TRUE(any_incumbent);
 }

@@ -13,18 +13,23 @@
 namespace nctd {
 namespace {
 
+// solve_search under the given limits (the tests' budgets are iterations;
+// the time limit is a guard).
+SearchResult run_search(const Instance& inst, const SearchOptions& opt, long iterations, double seconds = 60) {
+  StopToken stop({.time_limit_s = seconds, .max_iterations = iterations});
+  return solve_search(inst, opt, stop);
+}
+
 TEST(Search, FindsWorkedExampleOptimum) {
   const Instance inst = testing::worked_example();
   SearchOptions opt;
-  opt.max_iterations = 200;
-  opt.time_limit_s = 10;
-  const SearchResult r = solve_search(inst, opt);
+  const SearchResult r = run_search(inst, opt, 200, 10);
   ASSERT_TRUE(r.best);
   const Evaluation ev = evaluate(inst, *r.best);
   EXPECT_TRUE(ev.feasible);
   EXPECT_NEAR(ev.ot, 31.9333333333, 1e-6);
   EXPECT_NEAR(r.objective, ev.objective, 1e-12);
-  EXPECT_EQ(r.status, "feasible");
+  EXPECT_EQ(r.status, Status::Feasible);
   EXPECT_EQ(r.best->method, "search");
 }
 
@@ -35,10 +40,8 @@ TEST(Search, SameSeedSameBudgetSameSolution) {
   ro.horizon = 120;
   const Instance inst(testing::random_instance_spec(5, ro));
   SearchOptions opt;
-  opt.max_iterations = 150;
-  opt.time_limit_s = 30;
   opt.seed = 42;
-  const SearchResult a = solve_search(inst, opt), b = solve_search(inst, opt);
+  const SearchResult a = run_search(inst, opt, 150, 30), b = run_search(inst, opt, 150, 30);
   ASSERT_EQ(a.best.has_value(), b.best.has_value());
   ASSERT_TRUE(a.best);
   EXPECT_EQ(a.best->routes, b.best->routes);
@@ -53,9 +56,8 @@ TEST(Search, HonoursTimeLimit) {
   ro.horizon = 180;
   const Instance inst(testing::random_instance_spec(9, ro));
   SearchOptions opt;
-  opt.time_limit_s = 0.3;
   const auto t0 = std::chrono::steady_clock::now();
-  const SearchResult r = solve_search(inst, opt);
+  const SearchResult r = run_search(inst, opt, -1, 0.3);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(wall, 0.3 + 0.1);
   EXPECT_GT(r.iterations, 0);
@@ -73,21 +75,20 @@ TEST(Search, ReturnedPlansAreFeasibleAndNoWorseThanTheStart) {
     ro.incompatible_pairs = 3;
     const Instance inst(testing::random_instance_spec(seed, ro));
     SearchOptions opt;
-    opt.max_iterations = 60;
     opt.seed = seed;
     int progress_calls = 0;
     double last_best = 1e300;
-    opt.on_progress = [&](const SearchProgress& p) {
+    opt.on_progress = [&](const ProgressEvent& p) {
       ++progress_calls;
-      if (p.best_unassigned == 0) {
-        EXPECT_LE(p.best_objective, last_best + 1e-9);  // the best only improves
-        last_best = p.best_objective;
+      if (p.unassigned == 0) {
+        EXPECT_LE(p.objective, last_best + 1e-9);  // the best only improves
+        last_best = p.objective;
       }
     };
-    const SearchResult r = solve_search(inst, opt);
+    const SearchResult r = run_search(inst, opt, 60);
     EXPECT_GE(progress_calls, 1);
     if (!r.best) {
-      EXPECT_EQ(r.status, "no_solution");
+      EXPECT_EQ(r.status, Status::NoSolution);
       EXPECT_GT(r.unassigned, 0);
       continue;
     }
@@ -103,11 +104,10 @@ TEST(Search, ReturnedPlansAreFeasibleAndNoWorseThanTheStart) {
 TEST(Search, StartsFromAGivenPlanWithTooManyRoutes) {
   const Instance inst = testing::worked_example();
   SearchOptions opt;
-  opt.max_iterations = 50;
   Solution start;
   start.routes = {{kNoVehicle, {1}}, {kNoVehicle, {2}}, {kNoVehicle, {3}}, {kNoVehicle, {4}}};
   opt.initial = start;
-  const SearchResult r = solve_search(inst, opt);
+  const SearchResult r = run_search(inst, opt, 50);
   ASSERT_TRUE(r.best);
   EXPECT_NEAR(evaluate(inst, *r.best).ot, 31.9333333333, 1e-6);
 }
@@ -117,10 +117,9 @@ TEST(Search, SaysClearlyWhenNoPlanExists) {
   spec.vehicles = {{"v1", 1, 2}};  // three walking users, two normal seats, one trip
   const Instance inst(spec);
   SearchOptions opt;
-  opt.max_iterations = 30;
-  const SearchResult r = solve_search(inst, opt);
+  const SearchResult r = run_search(inst, opt, 30);
   EXPECT_FALSE(r.best);
-  EXPECT_EQ(r.status, "no_solution");
+  EXPECT_EQ(r.status, Status::NoSolution);
   EXPECT_GT(r.unassigned, 0);
 }
 
@@ -133,6 +132,7 @@ namespace {
 // Against the exhaustive solver on tiny random instances: the search finds the
 // optimum (these are small enough that 200 iterations must get there) and says
 // "no solution" exactly when none exists.
+
 TEST(Search, MatchesExhaustiveOptimumOnTinyInstances) {
   int feasible = 0, infeasible = 0;
   for (uint64_t seed = 1; seed <= 30; ++seed) {
@@ -142,9 +142,8 @@ TEST(Search, MatchesExhaustiveOptimumOnTinyInstances) {
     const Instance inst(testing::random_instance_spec(seed, ro));
     const testing::ExhaustiveResult exact = testing::solve_exhaustive(inst);
     SearchOptions opt;
-    opt.max_iterations = 200;
     opt.seed = seed;
-    const SearchResult r = solve_search(inst, opt);
+    const SearchResult r = run_search(inst, opt, 200);
     ASSERT_EQ(r.best.has_value(), exact.best.has_value()) << "seed " << seed;
     if (!exact.best) {
       ++infeasible;

@@ -29,7 +29,7 @@ void expect_matches_core(const Instance& inst, const SegmentModel& model, const 
   EXPECT_EQ(seg.time_warp <= 1e-6, s.window_excess <= 1e-6);
   if (s.window_excess <= 1e-6) {  // the schedule's figures are defined for on-time routes
     EXPECT_NEAR(f.stay, s.stay, 1e-9);
-    EXPECT_NEAR(f.ot, operating_time(inst, s), 1e-9);
+    EXPECT_NEAR(f.ot, operating_time(Objective::of(inst), s), 1e-9);
     EXPECT_NEAR(f.return_time, s.return_time, 1e-9);
   }
   int wheel = 0, normal = 0;

@@ -34,7 +34,7 @@ struct BestOrders {
       do {  // all orders, lexicographic from sorted: deterministic ties
         for (int v = 0; v < k; ++v) {
           if (!route_feasible(inst, v, users)) continue;
-          const double cost = operating_time(inst, min_wait_schedule(inst, users));
+          const double cost = operating_time(Objective::of(inst), min_wait_schedule(inst, users));
           if (cost < ot[mask * k + v] - kTimeEps) {
             ot[mask * k + v] = cost;
             order[mask * k + v] = users;

@@ -1,0 +1,69 @@
+#include "core/objective.h"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+
+#include "core/errors.h"
+#include "core/fmt_detail.h"
+#include "core/instance.h"
+
+namespace nctd {
+
+namespace {
+
+void require_weight(double v, const char* name) {
+  if (!std::isfinite(v) || v < 0)
+    throw InputError(std::string("weights.") + name, "must be a finite number >= 0, got " + detail::fmtnum(v));
+}
+
+}  // namespace
+
+Objective::Objective(const Weights& w) : w_(w) {
+  require_weight(w.travel, "travel");
+  require_weight(w.stay, "stay");
+  require_weight(w.mean, "mean");
+  require_weight(w.max, "max");
+}
+
+Weights Objective::weights_of(const Params& p) { return {p.w_travel, p.w_stay, p.w_mean, p.w_max}; }
+
+Objective Objective::of(const Instance& inst) { return Objective(weights_of(inst.params())); }
+
+Weights parse_weights(std::string_view text, const Weights& base, const std::string& option) {
+  Weights w = base;
+  if (text.empty()) throw InputError(option, "expected name=value pairs (travel, stay, mean, max), got nothing");
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = std::min(text.find(',', start), text.size());
+    const std::string_view item = text.substr(start, comma - start);
+    const size_t eq = item.find('=');
+    if (eq == std::string_view::npos)
+      throw InputError(option, "expected name=value, got \"" + std::string(item) + "\"");
+    const std::string name(item.substr(0, eq)), value(item.substr(eq + 1));
+    double* slot = name == "travel" ? &w.travel : name == "stay" ? &w.stay : name == "mean" ? &w.mean
+                 : name == "max"    ? &w.max : nullptr;
+    if (!slot) throw InputError(option, "unknown weight \"" + name + "\" (travel, stay, mean, max)");
+    char* end = nullptr;
+    errno = 0;
+    const double v = value.empty() ? NAN : std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v) || v < 0)
+      throw InputError(option, "weight " + name + " must be a finite number >= 0, got \"" + value + "\"");
+    *slot = v;
+    start = comma + 1;
+  }
+  return w;
+}
+
+std::string format_weights(const Weights& w) {
+  // Shortest text that reads back as the same double.
+  auto text = [](double v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+  };
+  return "travel=" + text(w.travel) + ",stay=" + text(w.stay) + ",mean=" + text(w.mean) + ",max=" + text(w.max);
+}
+
+}  // namespace nctd

@@ -1,0 +1,70 @@
+#pragma once
+// The one objective of SPEC §3, apart from the data (ARCHITECTURE.md, after
+// PyVRP's CostEvaluator): its weights, the cost of a route from its figures,
+// the cost of a plan from the sum and max of route costs, deltas, the
+// (MeanOT, MaxOT) vector for multi-objective methods, and the tolerance that
+// decides whether a cost change counts. The evaluator, the segments, the
+// search, the MILP builder and (later) the policy's reward all take one, so
+// a method can change the weights without rebuilding the Instance.
+//
+// The instance file's `params` weights are the default (Objective::of); a
+// solve may override them (SPEC §8), and the solution records the weights it
+// was scored with.
+#include <array>
+#include <string>
+#include <string_view>
+
+namespace nctd {
+
+class Instance;
+struct Params;
+
+struct Weights {
+  double travel = 0.9;  // w_t: on travel minutes
+  double stay = 0.1;    // w_s: on stay minutes (waiting + tasks)
+  double mean = 1;      // w_mean: on MeanOT = (1/NV) sum OT_k
+  double max = 1;       // w_max: on MaxOT
+  bool operator==(const Weights&) const = default;
+};
+
+class Objective {
+ public:
+  // Two plan costs closer than this are equal (search moves, tie-breaks).
+  // Times keep their own tolerance, kTimeEps (core/tolerance.h).
+  static constexpr double kCostEps = 1e-9;
+
+  // Throws InputError("weights.<name>", ...) for a weight that is not a
+  // finite number >= 0.
+  explicit Objective(const Weights& w = {});
+  // The instance's own weights (its params).
+  static Objective of(const Instance& inst);
+  static Weights weights_of(const Params& p);
+
+  const Weights& weights() const { return w_; }
+
+  // OT_k = w_t * travel + w_s * stay.
+  double route_cost(double travel, double stay) const { return w_.travel * travel + w_.stay * stay; }
+  // f = w_mean * sum_ot / NV + w_max * max_ot (NV: vehicles available).
+  double plan_cost(double sum_ot, double max_ot, int num_vehicles) const {
+    return w_.mean * sum_ot / num_vehicles + w_.max * max_ot;
+  }
+  // Change of f when (sum, max) of route costs go from before to after.
+  double delta(double sum_before, double max_before, double sum_after, double max_after, int num_vehicles) const {
+    return w_.mean * (sum_after - sum_before) / num_vehicles + w_.max * (max_after - max_before);
+  }
+  // (MeanOT, MaxOT): the two objectives of NSGA-II / MOEA/D, unweighted by
+  // w_mean / w_max (the route weights w_t, w_s are inside OT).
+  static std::array<double, 2> vector(double sum_ot, double max_ot, int num_vehicles) {
+    return {sum_ot / num_vehicles, max_ot};
+  }
+
+ private:
+  Weights w_;
+};
+
+// Parses "travel=0.9,stay=0.1,mean=1,max=1" (any subset, any order) on top of
+// base. Throws InputError(option, ...) naming the bad key or value.
+Weights parse_weights(std::string_view text, const Weights& base, const std::string& option = "--weights");
+std::string format_weights(const Weights& w);
+
+}  // namespace nctd

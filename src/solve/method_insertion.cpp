@@ -1,0 +1,20 @@
+// The cheapest-insertion construction (search/insertion.h) as a registered method.
+#include "search/insertion.h"
+#include "solve/registry.h"
+
+namespace nctd {
+
+MethodInfo insertion_method() {
+  MethodInfo m;
+  m.name = "insertion";
+  m.summary = "cheapest feasible insertion (the constructive heuristic the generators use; instant)";
+  m.run = [](const MethodContext& c) {
+    MethodOutcome out;
+    out.plan = construct_cheapest_insertion(c.instance);
+    out.status = out.plan ? Status::Feasible : Status::NoSolution;
+    return out;
+  };
+  return m;
+}
+
+}  // namespace nctd

@@ -1,0 +1,73 @@
+// The paper's MILP on CBC (milp/milp.h) as a registered method.
+#include <cmath>
+
+#include "core/errors.h"
+#include "core/fmt_detail.h"
+#include "milp/milp.h"
+#include "solve/registry.h"
+
+namespace nctd {
+
+namespace {
+
+std::string figure(double v) { return std::isfinite(v) ? detail::fmtnum(v) : std::string("-"); }
+
+}  // namespace
+
+MethodInfo milp_method() {
+  MethodInfo m;
+  m.name = "milp";
+  m.summary = "the paper's MILP (sec. 3) on COIN-OR CBC, warm-started from the insertion heuristic; bound and gap";
+  m.default_time_limit_s = 60;
+  m.options = {"time-limit", "seed",       "warm-start",       "no-warm-start", "threads", "log-level",
+               "export",     "export-lp",  "use-all-vehicles", "tight-big-m",   "big-m"};
+  m.run = [](const MethodContext& c) {
+    MilpOptions opt;
+    opt.threads = static_cast<int>(c.options.integer("threads", 1));
+    opt.seed = c.seed;
+    opt.log_level = static_cast<int>(c.options.integer("log-level", 0));
+    opt.use_all_vehicles = c.options.flag("use-all-vehicles");
+    opt.tight_big_m = c.options.flag("tight-big-m");
+    opt.big_m = c.options.number("big-m", opt.big_m);
+    opt.warm_start = c.initial;
+    opt.warm_start_heuristic = !c.options.flag("no-warm-start");
+    opt.export_mps = c.options.path("export");
+    opt.export_lp = c.options.path("export-lp");
+    opt.objective = c.objective;
+    opt.on_progress = c.progress;
+    MilpResult r = solve_milp(c.instance, opt, c.stop);
+    if (r.status == MilpStatus::Error) throw InternalError("CBC failed: " + r.error);
+    MethodOutcome out;
+    out.iterations = r.nodes;
+    out.notes = r.notes;
+    out.notes.insert(out.notes.begin(),
+                     std::string(to_string(r.status)) + "; objective " + figure(r.objective) + ", bound " +
+                         figure(r.best_bound) + ", gap " + (std::isfinite(r.gap) ? figure(100 * r.gap) + "%" : "-") +
+                         ", LP bound " + figure(r.lp_bound) + ", nodes " + std::to_string(r.nodes));
+    out.notes.push_back(std::to_string(r.num_columns) + " columns, " + std::to_string(r.num_rows) + " rows, M = " +
+                        figure(r.big_m_used) + "; warm start " +
+                        (!r.warm_start_given ? std::string("none")
+                         : r.warm_start_used ? "accepted (" + figure(r.warm_start_objective) + ")"
+                                             : std::string("offered but not used")) +
+                        "; built in " + figure(r.build_seconds) + " s, warm start in " +
+                        figure(r.warm_start_seconds) + " s");
+    switch (r.status) {
+      case MilpStatus::Optimal: out.status = Status::Optimal; break;
+      case MilpStatus::Feasible: out.status = Status::Feasible; break;
+      case MilpStatus::Infeasible: out.status = Status::Infeasible; break;
+      default: out.status = Status::NoSolution; break;
+    }
+    if (r.solution) {
+      r.solution->stats["best_bound"] = r.best_bound;
+      r.solution->stats["gap"] = r.gap;
+      r.solution->stats["lp_bound"] = r.lp_bound;
+      r.solution->stats["nodes"] = static_cast<double>(r.nodes);
+      r.solution->stats["milp_objective"] = r.objective;
+    }
+    out.plan = std::move(r.solution);
+    return out;
+  };
+  return m;
+}
+
+}  // namespace nctd

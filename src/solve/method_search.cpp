@@ -1,0 +1,32 @@
+// The route-search engine (search/search.h) as a registered method.
+#include "search/search.h"
+#include "solve/registry.h"
+
+namespace nctd {
+
+MethodInfo search_method() {
+  MethodInfo m;
+  m.name = "search";
+  m.summary = "iterated local search with ruin-and-recreate over exact O(1) segment moves";
+  m.default_time_limit_s = 2;
+  m.options = {"time-limit", "max-iterations", "max-no-improvement", "seed", "warm-start", "neighbours"};
+  m.run = [](const MethodContext& c) {
+    SearchOptions opt;
+    opt.seed = c.seed;
+    opt.objective = c.objective;
+    opt.initial = c.initial;
+    opt.neighbours = static_cast<int>(c.options.integer("neighbours", opt.neighbours));
+    opt.on_progress = c.progress;
+    SearchResult r = solve_search(c.instance, opt, c.stop);
+    MethodOutcome out;
+    out.iterations = r.iterations;
+    out.status = r.best ? Status::Feasible : Status::NoSolution;
+    if (!r.best && r.unassigned > 0)
+      out.notes.push_back("the best plan found leaves " + std::to_string(r.unassigned) + " users unassigned");
+    out.plan = std::move(r.best);
+    return out;
+  };
+  return m;
+}
+
+}  // namespace nctd

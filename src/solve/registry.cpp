@@ -1,0 +1,59 @@
+#include "solve/registry.h"
+
+#include <algorithm>
+
+#include "core/errors.h"
+
+namespace nctd {
+
+bool MethodInfo::reads(const std::string& option) const {
+  return std::find(options.begin(), options.end(), option) != options.end();
+}
+
+const std::vector<OptionSpec>& option_table() {
+  constexpr double kMaxSeconds = 1e9;  // about 31 years: "no limit" without infinities
+  constexpr double kMaxCount = 4.0e18;
+  static const std::vector<OptionSpec> table{
+      {"time-limit", OptionType::Number, "wall-clock limit in seconds (default: the method's)", "", 0, kMaxSeconds, 't'},
+      {"max-iterations", OptionType::Integer,
+       "stop after this many iterations (deterministic across machines; without --time-limit no time limit applies)",
+       "", 0, kMaxCount},
+      {"max-no-improvement", OptionType::Integer,
+       "stop after this many iterations without a new best (without --time-limit no time limit applies)", "", 1,
+       kMaxCount},
+      {"seed", OptionType::Seed, "random seed (0 .. 2^64-1)", "1"},
+      {"warm-start", OptionType::Path, "starting plan / first incumbent (solution JSON)", ""},
+      {"neighbours", OptionType::Integer, "granular neighbourhood size", "20", 1, 10000},
+      {"no-warm-start", OptionType::Flag, "do not start from the insertion heuristic", ""},
+      {"threads", OptionType::Integer, "CBC threads", "1", 1, 256},
+      {"log-level", OptionType::Integer, "0 silent, 1 CBC log, 2 with Clp", "0", 0, 2},
+      {"export", OptionType::Path, "write the model as MPS to this file", ""},
+      {"export-lp", OptionType::Path, "write the model as LP to this file", ""},
+      {"use-all-vehicles", OptionType::Flag, "the paper's form: every vehicle used exactly once", ""},
+      {"tight-big-m", OptionType::Flag, "smallest valid big-M per constraint", ""},
+      {"big-m", OptionType::Number, "the big-M constant (raised when too small for the day)", "300", 1e-9, 1e12},
+  };
+  return table;
+}
+
+const OptionSpec* find_option(const std::string& name) {
+  for (const OptionSpec& s : option_table())
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+const std::vector<MethodInfo>& methods() {
+  static const std::vector<MethodInfo> list{search_method(), milp_method(), insertion_method()};
+  return list;
+}
+
+const MethodInfo& find_method(const std::string& name) {
+  std::string known;
+  for (const MethodInfo& m : methods()) {
+    if (m.name == name) return m;
+    known += (known.empty() ? "" : ", ") + m.name;
+  }
+  throw InputError("--method", "unknown method \"" + name + "\" (" + known + ")");
+}
+
+}  // namespace nctd

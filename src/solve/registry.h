@@ -1,0 +1,68 @@
+#pragma once
+// The method registry (ARCHITECTURE.md, after VROOM's Input::solve): each
+// method is a name, a summary, the options it reads (declared once in
+// option_table()), its default time limit and a function. A new method plugs
+// in here (registry.cpp's list), not into the CLI, the benchmarks or the
+// service, which all go through solve() (solve/solve.h).
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/instance.h"
+#include "core/objective.h"
+#include "core/progress.h"
+#include "core/solution.h"
+#include "core/status.h"
+#include "core/stop.h"
+#include "solve/options.h"
+
+namespace nctd {
+
+// What a method gets: the day, the objective to minimise, its options, the
+// seed, a starting plan (only when it reads "warm-start"), the run's stop
+// token and a progress sink (already throttled by solve()).
+struct MethodContext {
+  const Instance& instance;
+  const Objective& objective;
+  const OptionValues& options;
+  uint64_t seed;
+  const std::optional<Solution>& initial;
+  StopToken& stop;
+  const ProgressFn& progress;
+};
+
+// What a method returns; solve() re-scores the plan with the evaluator and
+// stamps provenance, so a method sets neither.
+struct MethodOutcome {
+  std::optional<Solution> plan;  // routes and the method's figures in stats
+  Status status = Status::NoSolution;  // Optimal, Feasible, Infeasible or NoSolution
+  long iterations = 0;
+  std::vector<std::string> notes;  // human-readable remarks for the log
+};
+
+struct MethodInfo {
+  std::string name;
+  std::string summary;  // one line for --help
+  // Default wall-clock limit; +inf: the method runs to completion.
+  double default_time_limit_s = std::numeric_limits<double>::infinity();
+  std::vector<std::string> options;  // names from option_table() it reads
+  std::function<MethodOutcome(const MethodContext&)> run;
+
+  bool reads(const std::string& option) const;
+};
+
+// Every option any method reads, each declared once.
+const std::vector<OptionSpec>& option_table();
+const OptionSpec* find_option(const std::string& name);
+
+const std::vector<MethodInfo>& methods();
+// InputError("method", ...) listing the known methods when name is unknown.
+const MethodInfo& find_method(const std::string& name);
+
+// The methods (one file each).
+MethodInfo search_method();
+MethodInfo milp_method();
+MethodInfo insertion_method();
+
+}  // namespace nctd

@@ -1,0 +1,57 @@
+#pragma once
+// The one entry point for planning a day: solve(instance, request) -> report.
+// The CLI, bench/, and the coming experiment runner and service call it; it
+// validates the request against the method's declared options, builds the
+// objective and the stop token (time, iterations, no improvement, interrupt),
+// throttles progress to a steady rate, runs the method, re-scores its plan
+// with the evaluator and stamps provenance once.
+#include <atomic>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/evaluator.h"
+#include "core/instance.h"
+#include "core/objective.h"
+#include "core/progress.h"
+#include "core/solution.h"
+#include "core/status.h"
+#include "core/stop.h"
+#include "solve/options.h"
+
+namespace nctd {
+
+struct SolveRequest {
+  std::string method = "search";
+  OptionValues options;             // parsed values, names from option_table()
+  std::optional<Weights> weights;   // default: the instance's params weights
+  std::optional<Solution> initial;  // starting plan; only for methods that read "warm-start"
+  const std::atomic<bool>* interrupt = nullptr;  // set by a signal handler: stop with the best plan
+  ProgressFn on_progress;            // steady: at most one event per progress_interval_s
+  double progress_interval_s = 1;
+};
+
+struct SolveReport {
+  std::string method;
+  Status status = Status::NoSolution;
+  std::optional<Solution> solution;      // feasible, provenance stamped; absent when none
+  std::optional<Evaluation> evaluation;  // of solution, with the request's weights
+  StopReason stop_reason = StopReason::None;
+  double time_limit_s = 0;  // the limit the run had (+inf: none)
+  double seconds = 0;       // wall clock of solve(), the method's setup included
+  long iterations = 0;
+  Weights weights;
+  std::vector<std::string> notes;
+};
+
+// Throws InputError for a bad request (unknown method, an option the method
+// does not read, bad weights) and InternalError when a method's plan fails
+// the evaluator.
+SolveReport solve(const Instance& inst, const SolveRequest& request);
+
+// The time limit solve() applies: --time-limit when given; none when an
+// iteration or no-improvement limit is given without it (no hidden default
+// cuts an explicit budget); else the method's default.
+double effective_time_limit(const std::string& method, const OptionValues& options);
+
+}  // namespace nctd

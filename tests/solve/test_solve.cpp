@@ -1,0 +1,208 @@
+// The solve() seam: every method reachable through the registry with its
+// options declared once, option values checked by name, weights changed
+// without rebuilding the instance, stop limits and interrupts honoured, and
+// every plan re-scored by the evaluator.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <set>
+#include <thread>
+
+#include "core/errors.h"
+#include "core/evaluator.h"
+#include "core/stop.h"
+#include "solve/registry.h"
+#include "solve/solve.h"
+#include "support/test_support.h"
+
+namespace nctd {
+namespace {
+
+TEST(Registry, EveryMethodSolvesTheWorkedExampleWithItsDefaults) {
+  const Instance inst = testing::worked_example();
+  std::set<std::string> names;
+  for (const MethodInfo& m : methods()) {
+    names.insert(m.name);
+    SolveRequest r;
+    r.method = m.name;
+    const SolveReport rep = solve(inst, r);
+    ASSERT_TRUE(rep.solution) << m.name;
+    EXPECT_TRUE(rep.evaluation->feasible) << m.name;
+    EXPECT_EQ(rep.solution->method, m.name);
+    EXPECT_TRUE(rep.status == Status::Feasible || rep.status == Status::Optimal) << m.name;
+    EXPECT_EQ(rep.solution->status, rep.status);
+    EXPECT_EQ(rep.time_limit_s, m.default_time_limit_s) << m.name;
+  }
+  EXPECT_EQ(names, (std::set<std::string>{"search", "milp", "insertion"}));
+}
+
+TEST(Registry, OptionsAreDeclaredOnceAndEveryMethodOptionExists) {
+  std::set<std::string> seen;
+  for (const OptionSpec& s : option_table()) EXPECT_TRUE(seen.insert(s.name).second) << "declared twice: " << s.name;
+  for (const MethodInfo& m : methods())
+    for (const std::string& o : m.options) EXPECT_NE(find_option(o), nullptr) << m.name << " reads unknown " << o;
+}
+
+TEST(Registry, UnknownMethodAndForeignOptionsAreInputErrors) {
+  const Instance inst = testing::worked_example();
+  SolveRequest r;
+  r.method = "nope";
+  EXPECT_THROW(solve(inst, r), InputError);
+  r.method = "insertion";
+  r.options.set("seed", uint64_t{3});
+  try {
+    solve(inst, r);
+    FAIL() << "insertion took --seed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "--seed");
+    EXPECT_NE(std::string(e.what()).find("search or milp"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Options, ValuesAreParsedAndRangeCheckedByName) {
+  const OptionSpec& limit = *find_option("time-limit");
+  EXPECT_EQ(std::get<double>(parse_option(limit, "2.5")), 2.5);
+  for (const char* bad : {"nan", "inf", "-1", "", "3s", "1e400"}) {
+    try {
+      parse_option(limit, bad);
+      FAIL() << "accepted --time-limit " << bad;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), "--time-limit");
+    }
+  }
+  const OptionSpec& seed = *find_option("seed");
+  EXPECT_EQ(std::get<uint64_t>(parse_option(seed, "18446744073709551615")), UINT64_MAX);
+  EXPECT_THROW(parse_option(seed, "-1"), InputError);
+  EXPECT_THROW(parse_option(seed, "18446744073709551616"), InputError);
+  const OptionSpec& iters = *find_option("max-iterations");
+  EXPECT_THROW(parse_option(iters, "-5"), InputError);
+  EXPECT_EQ(std::get<int64_t>(parse_option(iters, "0")), 0);
+  EXPECT_THROW(parse_option(*find_option("threads"), "0"), InputError);
+  EXPECT_THROW(parse_option(*find_option("big-m"), "nan"), InputError);
+}
+
+TEST(Weights, ParseOverridesOnlyTheNamedWeights) {
+  const Weights w = parse_weights("max=0,travel=1", Weights{});
+  EXPECT_EQ(w, (Weights{1, 0.1, 1, 0}));
+  EXPECT_THROW(parse_weights("speed=1", Weights{}), InputError);
+  EXPECT_THROW(parse_weights("max=-1", Weights{}), InputError);
+  EXPECT_THROW(parse_weights("max=nan", Weights{}), InputError);
+  EXPECT_THROW(parse_weights("max", Weights{}), InputError);
+  EXPECT_EQ(parse_weights(format_weights({0.3, 0.7, 2, 0.125}), Weights{}), (Weights{0.3, 0.7, 2, 0.125}));
+}
+
+// The same Instance object, scored and solved under other weights: nothing
+// is rebuilt, and the evaluator's figures follow the weights by hand.
+TEST(Weights, ChangeWithoutRebuildingTheInstance) {
+  const Instance inst = testing::worked_example();
+  Solution plan;
+  plan.routes = {{0, {1, 2}}, {1, {3, 4}}};  // SPEC §3: OT 15.8 and 20.0
+  const Evaluation base = evaluate(inst, plan);
+  EXPECT_NEAR(base.objective, 35.8 / 3 + 20.0, 1e-9);
+  // travel only: v1 travel 17, v2 travel 21; max only.
+  const Evaluation travel_max = evaluate(inst, plan, Objective({1, 0, 0, 1}));
+  EXPECT_NEAR(travel_max.objective, 21.0, 1e-9);
+  EXPECT_EQ(travel_max.weights, (Weights{1, 0, 0, 1}));
+  // mean of stay only: (5 + 11) / 3.
+  EXPECT_NEAR(evaluate(inst, plan, Objective({0, 1, 1, 0})).objective, 16.0 / 3, 1e-9);
+
+  for (const char* method : {"search", "milp"}) {
+    SolveRequest r;
+    r.method = method;
+    r.weights = Weights{1, 0, 0, 1};  // minimise the longest route's travel
+    if (std::string(method) == "search") r.options.set("max-iterations", int64_t{200});
+    const SolveReport rep = solve(inst, r);
+    ASSERT_TRUE(rep.solution) << method;
+    EXPECT_EQ(rep.evaluation->weights, (Weights{1, 0, 0, 1}));
+    EXPECT_NEAR(rep.evaluation->objective, evaluate(inst, *rep.solution, Objective({1, 0, 0, 1})).objective, 1e-12);
+    EXPECT_LE(rep.evaluation->objective, 21.0 + 1e-9) << method;  // at least as good as the SPEC plan
+  }
+}
+
+TEST(Stop, IterationBudgetWithoutTimeLimitIsNotCut) {
+  testing::RandomInstanceOptions ro;
+  ro.users = 40;
+  ro.vehicles = 14;
+  ro.horizon = 180;
+  const Instance inst(testing::random_instance_spec(3, ro));
+  SolveRequest r;
+  r.options.set("max-iterations", int64_t{5000});  // well over the search's 2 s default on this machine
+  const SolveReport rep = solve(inst, r);
+  EXPECT_TRUE(std::isinf(rep.time_limit_s));
+  if (rep.solution) {
+    EXPECT_EQ(rep.iterations, 5000);
+    EXPECT_EQ(rep.stop_reason, StopReason::IterationLimit);
+  }
+}
+
+TEST(Stop, NoImprovementLimitStopsTheSearch) {
+  const Instance inst = testing::worked_example();
+  SolveRequest r;
+  r.options.set("max-no-improvement", int64_t{25});
+  const SolveReport rep = solve(inst, r);
+  ASSERT_TRUE(rep.solution);
+  EXPECT_EQ(rep.stop_reason, StopReason::NoImprovement);
+  EXPECT_LT(rep.iterations, 1000);
+  EXPECT_GE(rep.iterations, 25);
+}
+
+TEST(Stop, TokenTripsOnTimeAndKeepsTheFirstReason) {
+  StopToken t({.time_limit_s = 0.05});
+  EXPECT_FALSE(t.stop_requested());
+  std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  EXPECT_TRUE(t.stop_requested());
+  EXPECT_EQ(t.reason(), StopReason::TimeLimit);
+  t.request_stop();
+  EXPECT_EQ(t.reason(), StopReason::TimeLimit);
+  StopToken n({.max_iterations = 2});
+  EXPECT_FALSE(n.after_iteration(false));
+  EXPECT_TRUE(n.after_iteration(false));
+  EXPECT_EQ(n.reason(), StopReason::IterationLimit);
+}
+
+// An interrupt flag set from another thread (as a signal handler would)
+// ends every method promptly with its best plan, marked interrupted.
+TEST(Stop, InterruptReturnsTheBestPlanPromptly) {
+  testing::RandomInstanceOptions ro;
+  ro.users = 30;
+  ro.vehicles = 12;
+  ro.horizon = 150;
+  const Instance inst(testing::random_instance_spec(4, ro));
+  for (const char* method : {"search", "milp"}) {
+    std::atomic<bool> flag{false};
+    SolveRequest r;
+    r.method = method;
+    r.interrupt = &flag;
+    r.options.set("time-limit", 300.0);
+    std::thread trigger([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+      flag.store(true);
+    });
+    const SolveReport rep = solve(inst, r);
+    trigger.join();
+    EXPECT_EQ(rep.stop_reason, StopReason::Interrupted) << method;
+    EXPECT_LT(rep.seconds, 1.5 + 3.0) << method;
+    if (rep.solution) {
+      EXPECT_EQ(rep.status, Status::Interrupted) << method;
+      EXPECT_EQ(rep.solution->status, Status::Interrupted);
+      EXPECT_TRUE(rep.evaluation->feasible);
+    }
+  }
+}
+
+TEST(Progress, ArrivesAtASteadyRate) {
+  const Instance inst = testing::worked_example();
+  SolveRequest r;
+  r.options.set("time-limit", 2.5);
+  r.progress_interval_s = 0.5;
+  std::vector<double> at;
+  r.on_progress = [&](const ProgressEvent& e) { at.push_back(e.seconds); };
+  solve(inst, r);
+  ASSERT_GE(at.size(), 4u);
+  for (size_t i = 1; i < at.size(); ++i) EXPECT_GE(at[i] - at[i - 1], 0.5 - 1e-9);
+}
+
+}  // namespace
+}  // namespace nctd
