@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "core/clock.h"
@@ -32,13 +33,14 @@ struct SeatKind {
 };
 
 void diagnose_seats(const Instance& inst, const SeatKind& sk, std::vector<Diagnosis>& out) {
-  int largest = 0, fleet = 0;
+  int largest = 0;
+  int64_t fleet = 0;  // 64 bits: sums of validated seat counts cannot overflow
   for (int k = 0; k < inst.num_vehicles(); ++k) {
     const int s = (inst.*sk.seats_of_vehicle)(k);
     largest = std::max(largest, s);
     fleet += s;
   }
-  long needed = 0;
+  int64_t needed = 0;
   for (int i = 1; i <= inst.num_users(); ++i) {
     if (inst.wheelchair(i) != sk.wheelchair) continue;
     needed += inst.seats(i);

@@ -8,6 +8,7 @@
 #include "core/tolerance.h"
 #include "core/errors.h"
 #include "core/fmt_detail.h"
+#include "core/route_rules.h"
 
 namespace nctd {
 
@@ -118,8 +119,8 @@ bool check_route(const Instance& inst, int vehicle, std::span<const int> users, 
   }
   // Capacity (a route without vehicle has no seats to check against).
   if (vehicle != kNoVehicle) {
-    int wheel = 0, normal = 0;
-    for (int u : users) (inst.wheelchair(u) ? wheel : normal) += inst.seats(u);
+    const SeatCount need = seats_of(inst, users);
+    const int64_t wheel = need.wheelchair, normal = need.normal;
     if (wheel > inst.wheelchair_seats(vehicle) &&
         report({ViolationKind::CapacityWheelchair, vehicle, 0, double(wheel - inst.wheelchair_seats(vehicle)),
                 std::to_string(wheel) + " wheelchair seats needed, " + vname + " has " +

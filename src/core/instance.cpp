@@ -7,6 +7,7 @@
 
 #include "core/clock.h"
 #include "core/errors.h"
+#include "core/route_rules.h"
 #include "core/tolerance.h"
 
 namespace nctd {
@@ -116,7 +117,9 @@ Instance::Instance(InstanceSpec spec) : spec_(std::move(spec)) {
     if (us.pickup) require_finite_nonneg(*us.pickup, at("users", u, "pickup"));
     require_finite_nonneg(us.arrive_by, at("users", u, "arrive_by"));
     require_finite_nonneg(us.task, at("users", u, "task"));
-    if (us.seats < 1) throw InputError(at("users", u, "seats"), "must be an integer >= 1, got " + std::to_string(us.seats));
+    if (us.seats < 1 || us.seats > kMaxSeats)
+      throw InputError(at("users", u, "seats"), "must be an integer in [1, " + std::to_string(kMaxSeats) + "], got " +
+                                                    std::to_string(us.seats));
 
     earliest_[i] = us.window ? us.window->first : *us.pickup - prm.alpha;
     latest_[i] = us.window ? us.window->second : *us.pickup + prm.alpha;
@@ -137,10 +140,10 @@ Instance::Instance(InstanceSpec spec) : spec_(std::move(spec)) {
     if (!fresh)
       throw InputError(at("vehicles", k, "id"),
                        "duplicate id \"" + v.id + "\" (first used by vehicles[" + std::to_string(it->second) + "])");
-    if (v.wheelchair_seats < 0)
-      throw InputError(at("vehicles", k, "wheelchair_seats"), "must be an integer >= 0, got " + std::to_string(v.wheelchair_seats));
-    if (v.normal_seats < 0)
-      throw InputError(at("vehicles", k, "normal_seats"), "must be an integer >= 0, got " + std::to_string(v.normal_seats));
+    for (auto [seats, field] : {std::pair{v.wheelchair_seats, "wheelchair_seats"}, std::pair{v.normal_seats, "normal_seats"}})
+      if (seats < 0 || seats > kMaxSeats)
+        throw InputError(at("vehicles", k, field),
+                         "must be an integer in [0, " + std::to_string(kMaxSeats) + "], got " + std::to_string(seats));
   }
 
   const size_t nodes = static_cast<size_t>(n_) + 1;

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "core/evaluator.h"
+#include "core/route_rules.h"
 #include "core/tolerance.h"
 
 namespace nctd {
@@ -37,13 +38,9 @@ double insertion_cost(const Instance& inst, const std::vector<int>& users, size_
 // pre-filter that spares m+1 schedule computations for a route that can never
 // take u. route_feasible remains the judge of every candidate.
 bool could_take(const Instance& inst, int vehicle, const std::vector<int>& users, int u) {
-  int seats_needed = inst.seats(u);
-  for (int v : users) {
+  for (int v : users)
     if (inst.incompatible(u, v)) return false;
-    if (inst.wheelchair(v) == inst.wheelchair(u)) seats_needed += inst.seats(v);
-  }
-  const int seats = inst.wheelchair(u) ? inst.wheelchair_seats(vehicle) : inst.normal_seats(vehicle);
-  return seats_needed <= seats;
+  return seats_fit(inst, seats_of(inst, users) + seats_of(inst, u), vehicle);
 }
 
 // Vehicles serving nobody in `routes`, in index order.
@@ -57,17 +54,16 @@ std::vector<int> unused_vehicles(const Instance& inst, const std::vector<Route>&
   return out;
 }
 
-// The "smallest fitting" unused vehicle for a route [u] (see insertion.h).
+// The unused vehicle for a route [u]: the one free-vehicle rule
+// (core/route_rules.h). Timing does not depend on the vehicle, so [u] is
+// checked once, on the vehicle chosen.
 int pick_new_vehicle(const Instance& inst, const std::vector<Route>& routes, int u) {
-  int best = kNoVehicle;
-  auto key = [&](int k) {
-    const int spare_wheel = inst.wheelchair(u) ? 0 : inst.wheelchair_seats(k);
-    return std::make_tuple(spare_wheel, inst.wheelchair_seats(k) + inst.normal_seats(k), k);
-  };
+  const std::vector<int> unused = unused_vehicles(inst, routes);
+  std::vector<bool> free(inst.num_vehicles(), false);
+  for (int k : unused) free[k] = true;
+  const int k = pick_free_vehicle(inst, seats_of(inst, u), [&](int v) { return free[v]; });
   const int single[] = {u};
-  for (int k : unused_vehicles(inst, routes))
-    if (route_feasible(inst, k, single) && (best == kNoVehicle || key(k) < key(best))) best = k;
-  return best;
+  return k != kNoVehicle && route_feasible(inst, k, single) ? k : kNoVehicle;
 }
 
 double new_route_cost(const Instance& inst, int u) { return inst.travel(0, u) + inst.travel(u, 0); }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/route_rules.h"
 #include "search/insertion.h"
 
 namespace nctd {
@@ -9,9 +10,7 @@ namespace nctd {
 namespace {
 
 bool seats_fit(const Instance& inst, int vehicle, const std::vector<int>& users) {
-  int wheel = 0, normal = 0;
-  for (int u : users) (inst.wheelchair(u) ? wheel : normal) += inst.seats(u);
-  return wheel <= inst.wheelchair_seats(vehicle) && normal <= inst.normal_seats(vehicle);
+  return nctd::seats_fit(inst, seats_of(inst, users), vehicle);
 }
 
 // Kuhn's augmenting path from route r over vehicles with enough seats.

@@ -5,6 +5,7 @@
 
 #include "core/errors.h"
 #include "core/evaluator.h"
+#include "core/route_rules.h"
 #include "core/tolerance.h"
 #include "support/test_support.h"
 
@@ -282,6 +283,31 @@ TEST(EvaluatorProperty, ScheduleWaitingIsMinimalByGridSearch) {
       }
     }
   }
+}
+
+// Seats at the documented limit: sums are 64-bit, so many large companions
+// can never wrap around and "fit" (issue 8's overflow, at the largest legal
+// counts).
+TEST(Evaluator, SeatSumsAtTheLimitDoNotWrap) {
+  InstanceSpec s = testing::worked_example_spec();
+  for (UserSpec& u : s.users) {
+    u.seats = kMaxSeats;
+    u.wheelchair = false;
+  }
+  s.vehicles = {{"big", 0, kMaxSeats}};
+  const Instance inst(s);
+  Solution plan;
+  plan.routes = {{0, {1, 2, 3, 4}}};
+  const Evaluation ev = evaluate(inst, plan);
+  EXPECT_FALSE(ev.feasible);
+  bool capacity = false;
+  for (const Violation& v : ev.violations)
+    if (v.kind == ViolationKind::CapacityNormal) {
+      capacity = true;
+      EXPECT_DOUBLE_EQ(v.amount, 3.0 * kMaxSeats);
+    }
+  EXPECT_TRUE(capacity);
+  EXPECT_EQ(seats_of(inst, plan.routes[0].users).normal, 4 * int64_t{kMaxSeats});
 }
 
 }  // namespace

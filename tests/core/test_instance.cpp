@@ -160,10 +160,18 @@ TEST(Instance, WindowRules) {
 TEST(Instance, SeatsAndFleet) {
   InstanceSpec s = worked_example_spec();
   s.users[0].seats = 0;
-  expect_rejected(s, "users[0].seats", "must be an integer >= 1");
+  expect_rejected(s, "users[0].seats", "must be an integer in [1, 10000]");
   s = worked_example_spec();
   s.vehicles[1].wheelchair_seats = -1;
-  expect_rejected(s, "vehicles[1].wheelchair_seats", "must be an integer >= 0");
+  expect_rejected(s, "vehicles[1].wheelchair_seats", "must be an integer in [0, 10000]");
+  // Seat counts whose sums overflowed int (two users of 2^31-1 seats "fit" a
+  // 3-seat car) are refused at the documented limit.
+  s = worked_example_spec();
+  s.users[0].seats = 2147483647;
+  expect_rejected(s, "users[0].seats", "must be an integer in [1, 10000]");
+  s = worked_example_spec();
+  s.vehicles[0].normal_seats = 2147483647;
+  expect_rejected(s, "vehicles[0].normal_seats", "must be an integer in [0, 10000]");
   s = worked_example_spec();
   s.vehicles.clear();
   expect_rejected(s, "vehicles", "at least one vehicle");

@@ -91,11 +91,11 @@ const Broken kBroken[] = {
     {"window_bad_time", "users[0].window[1]: \"8h10\" is not HH:MM"},
     // integers and booleans
     {"seats_not_integer", "users[0].seats: expected an integer, got number 2.5"},
-    {"seats_zero", "users[1].seats: must be an integer >= 1, got 0"},
+    {"seats_zero", "users[1].seats: must be an integer in [1, 10000], got 0"},
     {"seats_string", "users[0].seats: expected an integer, got string \"2\""},
     {"seats_too_large", "users[0].seats: integer 10000000000 is out of range"},
     {"vehicle_seats_not_integer", "vehicles[1].wheelchair_seats: expected an integer, got number 1.5"},
-    {"vehicle_seats_negative", "vehicles[0].normal_seats: must be an integer >= 0, got -2"},
+    {"vehicle_seats_negative", "vehicles[0].normal_seats: must be an integer in [0, 10000], got -2"},
     {"vehicle_seats_missing", "vehicles[0].normal_seats: required"},
     {"wheelchair_not_bool", "users[0].wheelchair: expected true or false, got number 1"},
     // locations

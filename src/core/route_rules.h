@@ -1,0 +1,68 @@
+#pragma once
+// The order-free route rules of SPEC §2, in one place: seat counting (one
+// count for wheelchair seats and one for normal seats, in 64 bits so that no
+// sum of validated seats can overflow) and the one rule for which unused
+// vehicle takes a new route. The evaluator, the segments, insertion, repair
+// and diagnosis all use these; the timed rules (window, arrival, visiting)
+// live in the schedule and the segments.
+#include <cstdint>
+#include <span>
+#include <tuple>
+
+#include "core/instance.h"
+#include "core/solution.h"
+
+namespace nctd {
+
+// Largest seat count a user (with companions) or a vehicle (per kind) may
+// have; Instance rejects more. Far above any real minibus, and small enough
+// that int64 sums over any number of users stay exact.
+inline constexpr int kMaxSeats = 10000;
+
+struct SeatCount {
+  int64_t wheelchair = 0;  // seats taken by wheelchair users
+  int64_t normal = 0;      // seats taken by walking users
+  SeatCount& operator+=(const SeatCount& o) {
+    wheelchair += o.wheelchair;
+    normal += o.normal;
+    return *this;
+  }
+  friend SeatCount operator+(SeatCount a, const SeatCount& b) { return a += b; }
+  bool operator==(const SeatCount&) const = default;
+};
+
+// Seats user i takes: `seats` of its kind.
+inline SeatCount seats_of(const Instance& inst, int user) {
+  SeatCount s;
+  (inst.wheelchair(user) ? s.wheelchair : s.normal) = inst.seats(user);
+  return s;
+}
+SeatCount seats_of(const Instance& inst, std::span<const int> users);
+
+inline bool seats_fit(const Instance& inst, const SeatCount& need, int vehicle) {
+  return need.wheelchair <= inst.wheelchair_seats(vehicle) && need.normal <= inst.normal_seats(vehicle);
+}
+
+// Preference among unused vehicles for a new route needing `need` (smaller
+// is better): a route without wheelchair users takes the vehicle with the
+// fewest wheelchair seats (keeps them free for wheelchair users), then the
+// fewest seats in all, then the lowest index. Only vehicles where
+// seats_fit holds are candidates.
+inline std::tuple<int, int64_t, int> free_vehicle_preference(const Instance& inst, const SeatCount& need, int vehicle) {
+  const int spare_wheelchair = need.wheelchair == 0 ? inst.wheelchair_seats(vehicle) : 0;
+  return {spare_wheelchair, int64_t{inst.wheelchair_seats(vehicle)} + inst.normal_seats(vehicle), vehicle};
+}
+
+// The preferred vehicle among those is_free(k) says are unused that seat
+// `need`, or kNoVehicle.
+template <class IsFree>
+int pick_free_vehicle(const Instance& inst, const SeatCount& need, IsFree is_free) {
+  int best = kNoVehicle;
+  for (int k = 0; k < inst.num_vehicles(); ++k)
+    if (is_free(k) && seats_fit(inst, need, k) &&
+        (best == kNoVehicle || free_vehicle_preference(inst, need, k) < free_vehicle_preference(inst, need, best)))
+      best = k;
+  return best;
+}
+
+}  // namespace nctd
