@@ -11,6 +11,21 @@ std::string node_name(int i) { return std::to_string(i); }
 
 }  // namespace
 
+ModelSize estimate_model_size(const Instance& inst) {
+  const double n = inst.num_users(), k = inst.num_vehicles();
+  double arcs = 2 * n;  // facility legs
+  for (int i = 1; i <= inst.num_users(); ++i)
+    for (int j = 1; j <= inst.num_users(); ++j)
+      if (i != j && inst.arc_allowed(i, j)) ++arcs;
+  ModelSize s;
+  s.columns = k * arcs + n + k + 2 * k * n + 1 + n;  // x, t, t0, s+/s-, z, MTZ positions at most
+  s.rows = 2 * n + 2 * k + k * n + 2 * k + k * inst.spec().incompatible.size() + arcs + 8 * k * n + k + arcs;
+  // Each x^k_ij enters the cover, flow, facility, capacity, arrival, stay
+  // (3 + 3), time, MTZ, incompatibility and MaxOT rows: at most 16 times.
+  s.nonzeros = 16 * k * arcs + 12 * k * n + 3 * arcs;
+  return s;
+}
+
 Model::Model(const Instance& inst, const ModelOptions& opt, const Objective& objective)
     : inst_(inst), opt_(opt), objective_(objective) {
   nodes_ = inst.num_nodes();

@@ -22,6 +22,18 @@ struct ModelOptions {
   double big_m = 300;
 };
 
+// Upper bounds on the model's size, from the day's allowed arcs, in O(N^2)
+// without building anything: the MILP refuses days it could not even hold.
+struct ModelSize {
+  double columns = 0, rows = 0, nonzeros = 0;
+};
+ModelSize estimate_model_size(const Instance& inst);
+
+// Largest model built (about 50 bytes per nonzero across our rows, CBC's
+// copy and its working matrices: some 0.5 GB). The paper's formulation is
+// hopeless long before that (no N = 15 day proven in 300 s).
+inline constexpr double kMaxModelNonzeros = 10e6;
+
 class Model {
  public:
   Model(const Instance& inst, const ModelOptions& opt, const Objective& objective);

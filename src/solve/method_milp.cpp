@@ -4,6 +4,7 @@
 #include "core/errors.h"
 #include "core/fmt_detail.h"
 #include "milp/milp.h"
+#include "milp/model.h"
 #include "solve/registry.h"
 
 namespace nctd {
@@ -22,6 +23,14 @@ MethodInfo milp_method() {
   m.options = {"time-limit", "seed",       "warm-start",       "no-warm-start", "threads", "log-level",
                "export",     "export-lp",  "use-all-vehicles", "tight-big-m",   "big-m"};
   m.run = [](const MethodContext& c) {
+    // Refuse, in O(N^2) and before any allocation, a model too large to hold.
+    const milp::ModelSize size = milp::estimate_model_size(c.instance);
+    if (size.nonzeros > milp::kMaxModelNonzeros)
+      throw InputError("--method", "the MILP of this day (" + std::to_string(c.instance.num_users()) + " users, " +
+                                       std::to_string(c.instance.num_vehicles()) + " vehicles) would have about " +
+                                       figure(size.nonzeros / 1e6) + " million nonzeros, more than the limit of " +
+                                       figure(milp::kMaxModelNonzeros / 1e6) +
+                                       " million; use --method search for days this size");
     MilpOptions opt;
     opt.threads = static_cast<int>(c.options.integer("threads", 1));
     opt.seed = c.seed;

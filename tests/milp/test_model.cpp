@@ -132,3 +132,30 @@ TEST(MilpModel, DecodeRejectsASubtour) {
 
 }  // namespace
 }  // namespace nctd
+
+namespace nctd {
+namespace {
+
+// The size guard's estimate bounds the model actually built.
+TEST(MilpModel, SizeEstimateBoundsTheBuiltModel) {
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    testing::RandomInstanceOptions ro;
+    ro.users = 4 + static_cast<int>(seed) * 3;
+    ro.vehicles = 2 + static_cast<int>(seed % 3);
+    ro.incompatible_pairs = 3;
+    const Instance inst(testing::random_instance_spec(seed, ro));
+    for (bool all : {false, true}) {
+      const milp::Model model(inst, {.use_all_vehicles = all});
+      size_t nonzeros = 0;
+      for (const milp::Row& r : model.lp().rows) nonzeros += r.terms.size();
+      const milp::ModelSize est = milp::estimate_model_size(inst);
+      EXPECT_LE(model.lp().num_cols(), est.columns) << seed;
+      EXPECT_LE(model.lp().num_rows(), est.rows) << seed;
+      EXPECT_LE(double(nonzeros), est.nonzeros) << seed;
+      EXPECT_GE(double(nonzeros), est.nonzeros / 4) << seed;  // and is not wildly loose
+    }
+  }
+}
+
+}  // namespace
+}  // namespace nctd
