@@ -63,11 +63,11 @@ nctd_layer(io nctd_core nlohmann_json::nlohmann_json)
 nctd_layer(search nctd_core)
 nctd_layer(gen nctd_core nctd_search)
 nctd_layer(milp nctd_core nctd_search PkgConfig::CBC)
-nctd_layer(solve nctd_core nctd_search nctd_milp)
+nctd_layer(engine nctd_core nctd_search nctd_milp)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/apps/*.cpp)
 add_executable(nctd ${app_srcs})
-target_link_libraries(nctd PRIVATE nctd_io nctd_gen nctd_solve CLI11::CLI11 fmt::fmt)
+target_link_libraries(nctd PRIVATE nctd_io nctd_gen nctd_engine CLI11::CLI11 fmt::fmt)
 
 if(NCTD_BUILD_TESTS)
   enable_testing()

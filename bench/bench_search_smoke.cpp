@@ -14,10 +14,11 @@
 
 #include "core/evaluator.h"
 #include "gen/generate.h"
-#include "solve/solve.h"
+#include "engine/solve.h"
 
 int main(int argc, char** argv) {
   using namespace nctd;
+  using namespace nctd::engine;
   const int users = argc > 1 ? std::atoi(argv[1]) : 200;
   const double seconds = argc > 2 ? std::atof(argv[2]) : 1.0;
   gen::GenerateOptions g;

@@ -19,7 +19,7 @@
 #include "gen/generate.h"
 #include "search/insertion.h"
 #include "search/search.h"
-#include "solve/solve.h"
+#include "engine/solve.h"
 
 namespace {
 
@@ -48,6 +48,7 @@ struct Totals {
 
 int main(int argc, char** argv) {
   using namespace nctd;
+  using namespace nctd::engine;
   std::string families = "uniform,maebashi-sim,sakai-sim", users = "20,30,50", csv_path;
   int count = 100;
   uint64_t first_seed = 1, search_seed = 1;

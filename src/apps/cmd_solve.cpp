@@ -14,10 +14,12 @@
 #include "core/errors.h"
 #include "io/instance_json.h"
 #include "io/solution_json.h"
-#include "solve/registry.h"
-#include "solve/solve.h"
+#include "engine/registry.h"
+#include "engine/solve.h"
 
 namespace nctd::cli {
+
+using namespace nctd::engine;  // the engine layer: solve(), the registry, options
 
 namespace {
 

@@ -12,10 +12,12 @@
 #include "core/evaluator.h"
 #include "io/instance_json.h"
 #include "io/solution_json.h"
-#include "solve/solve.h"
+#include "engine/solve.h"
 
 namespace nctd {
 namespace {
+
+using namespace nctd::engine;  // the engine layer: solve(), the registry, options
 
 const std::string kDir = std::string(NCTD_TEST_DATA) + "/golden/";
 

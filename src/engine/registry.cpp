@@ -1,10 +1,10 @@
-#include "solve/registry.h"
+#include "engine/registry.h"
 
 #include <algorithm>
 
 #include "core/errors.h"
 
-namespace nctd {
+namespace nctd::engine {
 
 bool MethodInfo::reads(const std::string& option) const {
   return std::find(options.begin(), options.end(), option) != options.end();
@@ -56,4 +56,4 @@ const MethodInfo& find_method(const std::string& name) {
   throw InputError("--method", "unknown method \"" + name + "\" (" + known + ")");
 }
 
-}  // namespace nctd
+}  // namespace nctd::engine

@@ -1,8 +1,8 @@
 // The route-search engine (search/search.h) as a registered method.
 #include "search/search.h"
-#include "solve/registry.h"
+#include "engine/registry.h"
 
-namespace nctd {
+namespace nctd::engine {
 
 MethodInfo search_method() {
   MethodInfo m;
@@ -29,4 +29,4 @@ MethodInfo search_method() {
   return m;
 }
 
-}  // namespace nctd
+}  // namespace nctd::engine

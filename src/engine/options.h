@@ -11,7 +11,7 @@
 #include <variant>
 #include <vector>
 
-namespace nctd {
+namespace nctd::engine {
 
 enum class OptionType {
   Flag,     // present or not
@@ -54,4 +54,4 @@ class OptionValues {
   std::map<std::string, OptionValue> values_;
 };
 
-}  // namespace nctd
+}  // namespace nctd::engine

@@ -13,12 +13,14 @@
 #include "core/errors.h"
 #include "core/evaluator.h"
 #include "core/stop.h"
-#include "solve/registry.h"
-#include "solve/solve.h"
+#include "engine/registry.h"
+#include "engine/solve.h"
 #include "support/test_support.h"
 
 namespace nctd {
 namespace {
+
+using namespace nctd::engine;  // the engine layer: solve(), the registry, options
 
 TEST(Registry, EveryMethodSolvesTheWorkedExampleWithItsDefaults) {
   const Instance inst = testing::worked_example();

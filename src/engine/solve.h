@@ -17,9 +17,9 @@
 #include "core/solution.h"
 #include "core/status.h"
 #include "core/stop.h"
-#include "solve/options.h"
+#include "engine/options.h"
 
-namespace nctd {
+namespace nctd::engine {
 
 struct SolveRequest {
   std::string method = "search";
@@ -54,4 +54,4 @@ SolveReport solve(const Instance& inst, const SolveRequest& request);
 // cuts an explicit budget); else the method's default.
 double effective_time_limit(const std::string& method, const OptionValues& options);
 
-}  // namespace nctd
+}  // namespace nctd::engine

@@ -1,4 +1,4 @@
-#include "solve/options.h"
+#include "engine/options.h"
 
 #include <cerrno>
 #include <charconv>
@@ -8,7 +8,7 @@
 #include "core/errors.h"
 #include "core/fmt_detail.h"
 
-namespace nctd {
+namespace nctd::engine {
 
 namespace {
 
@@ -86,4 +86,4 @@ std::string OptionValues::path(const std::string& name, const std::string& fallb
   return v ? *v : fallback;
 }
 
-}  // namespace nctd
+}  // namespace nctd::engine

@@ -1,4 +1,4 @@
-#include "solve/solve.h"
+#include "engine/solve.h"
 
 #include <chrono>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <memory>
 
 #include "core/errors.h"
-#include "solve/registry.h"
+#include "engine/registry.h"
 
-namespace nctd {
+namespace nctd::engine {
 
 namespace {
 
@@ -95,4 +95,4 @@ SolveReport solve(const Instance& inst, const SolveRequest& request) {
   return report;
 }
 
-}  // namespace nctd
+}  // namespace nctd::engine

@@ -1,8 +1,8 @@
 // The cheapest-insertion construction (search/insertion.h) as a registered method.
 #include "search/insertion.h"
-#include "solve/registry.h"
+#include "engine/registry.h"
 
-namespace nctd {
+namespace nctd::engine {
 
 MethodInfo insertion_method() {
   MethodInfo m;
@@ -17,4 +17,4 @@ MethodInfo insertion_method() {
   return m;
 }
 
-}  // namespace nctd
+}  // namespace nctd::engine

@@ -5,9 +5,9 @@
 #include "core/fmt_detail.h"
 #include "milp/milp.h"
 #include "milp/model.h"
-#include "solve/registry.h"
+#include "engine/registry.h"
 
-namespace nctd {
+namespace nctd::engine {
 
 namespace {
 
@@ -79,4 +79,4 @@ MethodInfo milp_method() {
   return m;
 }
 
-}  // namespace nctd
+}  // namespace nctd::engine

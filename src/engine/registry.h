@@ -15,9 +15,9 @@
 #include "core/solution.h"
 #include "core/status.h"
 #include "core/stop.h"
-#include "solve/options.h"
+#include "engine/options.h"
 
-namespace nctd {
+namespace nctd::engine {
 
 // What a method gets: the day, the objective to minimise, its options, the
 // seed, a starting plan (only when it reads "warm-start"), the run's stop
@@ -65,4 +65,4 @@ MethodInfo search_method();
 MethodInfo milp_method();
 MethodInfo insertion_method();
 
-}  // namespace nctd
+}  // namespace nctd::engine
