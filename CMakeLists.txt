@@ -57,11 +57,13 @@ function(nctd_layer name)
   endif()
 endfunction()
 
-nctd_layer(core ${GeographicLib_LIBRARIES})
-target_include_directories(nctd_core PUBLIC ${GeographicLib_INCLUDE_DIRS})
-nctd_layer(io nctd_core nlohmann_json::nlohmann_json)
+nctd_layer(core)
+# Geodesic travel times are an io provider (io/travel_providers.h); core only
+# stores finished matrices, so only io sees GeographicLib.
+nctd_layer(io nctd_core nlohmann_json::nlohmann_json ${GeographicLib_LIBRARIES})
+target_include_directories(nctd_io PRIVATE ${GeographicLib_INCLUDE_DIRS})
 nctd_layer(search nctd_core)
-nctd_layer(gen nctd_core nctd_search)
+nctd_layer(gen nctd_core nctd_io nctd_search)
 nctd_layer(milp nctd_core nctd_search PkgConfig::CBC)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/apps/*.cpp)

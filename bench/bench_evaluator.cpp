@@ -5,6 +5,7 @@
 
 #include "core/evaluator.h"
 #include "gen/generate.h"
+#include "io/build_instance.h"
 #include "search/insertion.h"
 
 namespace {
@@ -19,7 +20,7 @@ Day make_day(int users) {
   opt.family = nctd::gen::Family::MaebashiSim;
   opt.users = users;
   opt.seed = 1;
-  nctd::Instance inst(nctd::gen::generate(opt));
+  nctd::Instance inst = nctd::io::build_instance(nctd::gen::generate(opt));
   auto plan = nctd::construct_cheapest_insertion(inst);
   if (!plan) throw std::runtime_error("no plan");
   return {std::move(inst), std::move(*plan)};

@@ -13,6 +13,7 @@
 
 #include "core/evaluator.h"
 #include "gen/generate.h"
+#include "io/build_instance.h"
 #include "milp/milp.h"
 
 namespace {
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
     g.family = *family;
     g.users = a.users;
     g.seed = a.first_seed + inst_no;
-    const nctd::Instance inst(nctd::gen::generate(g));
+    const nctd::Instance inst = nctd::io::build_instance(nctd::gen::generate(g));
     for (bool warm : a.warm) {
       nctd::MilpOptions o;
       o.time_limit_s = a.checkpoints.back();

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "gen/generate.h"
+#include "io/build_instance.h"
 #include "search/operators.h"
 #include "search/ruin_recreate.h"
 #include "search/search_state.h"
@@ -17,13 +18,13 @@ using namespace nctd;
 
 struct Fixture {
   explicit Fixture(int users)
-      : inst([&] {
+      : inst(io::build_instance([&] {
           gen::GenerateOptions g;
           g.users = users;
           g.seed = 1;
           if (users > 50) g.vehicles = users / 4;  // beyond the paper's sizes: enough vehicles
           return users > 50 ? gen::generate_unchecked(g, 1) : gen::generate(g);
-        }()),
+        }())),
         model(inst),
         nb(inst, 20),
         state(model) {

@@ -14,6 +14,7 @@
 
 #include "core/evaluator.h"
 #include "gen/generate.h"
+#include "io/build_instance.h"
 #include "search/search.h"
 
 int main(int argc, char** argv) {
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
   g.vehicles = argc > 3 ? std::atoi(argv[3]) : std::max(1, users / 4);
   g.seed = argc > 4 ? std::strtoull(argv[4], nullptr, 10) : 1;
   const auto t0 = std::chrono::steady_clock::now();
-  const Instance inst(gen::generate_unchecked(g, g.seed));
+  const Instance inst = io::build_instance(gen::generate_unchecked(g, g.seed));
   const double gen_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   SearchOptions opt;
   opt.time_limit_s = seconds;

@@ -17,6 +17,7 @@
 
 #include "core/evaluator.h"
 #include "gen/generate.h"
+#include "io/build_instance.h"
 #include "search/insertion.h"
 #include "search/search.h"
 
@@ -89,7 +90,7 @@ int main(int argc, char** argv) {
         g.family = *family;
         g.users = std::stoi(n);
         g.seed = first_seed + i;
-        const Instance inst(gen::generate(g));
+        const Instance inst = io::build_instance(gen::generate(g));
         vehicles = inst.num_vehicles();
         auto t0 = std::chrono::steady_clock::now();
         auto start = construct_cheapest_insertion(inst);

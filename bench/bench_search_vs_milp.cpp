@@ -17,6 +17,7 @@
 
 #include "core/evaluator.h"
 #include "gen/generate.h"
+#include "io/build_instance.h"
 #include "milp/milp.h"
 #include "search/search.h"
 
@@ -52,7 +53,7 @@ int main(int argc, char** argv) {
       g.family = gen::Family::MaebashiSim;
       g.users = std::stoi(n);
       g.seed = first_seed + i;
-      const Instance inst(gen::generate(g));
+      const Instance inst = io::build_instance(gen::generate(g));
       SearchOptions so;
       so.time_limit_s = search_s;
       const SearchResult sr = solve_search(inst, so);

@@ -5,11 +5,12 @@ include(GoogleTest)
 # only against that layer so a layer's tests build without the layers above.
 set(NCTD_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 # Shared fixtures and test-only solvers (e.g. an exhaustive solver), all of
-# tests/support/*.cpp; they may use core and search only.
+# tests/support/*.cpp; they may use core, io (to build an Instance with its
+# default travel-time provider) and search only.
 file(GLOB support_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(nctd_test_support STATIC ${support_srcs})
 target_include_directories(nctd_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nctd_test_support PUBLIC nctd_core GTest::gtest GTest::gmock)
+target_link_libraries(nctd_test_support PUBLIC nctd_core nctd_io GTest::gtest GTest::gmock)
 
 set(deps_core nctd_core)
 set(deps_io nctd_io)

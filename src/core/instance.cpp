@@ -1,6 +1,5 @@
 #include "core/instance.h"
 
-#include <GeographicLib/Geodesic.hpp>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -56,26 +55,11 @@ void validate_params(const Params& p) {
 
 }  // namespace
 
-double point_distance_km(CoordKind kind, const Point& p, const Point& q) {
-  if (kind == CoordKind::LatLng) {
-    double meters = 0;
-    GeographicLib::Geodesic::WGS84().Inverse(p.a, p.b, q.a, q.b, meters);
-    return meters / 1000.0;
-  }
-  return std::hypot(p.a - q.a, p.b - q.b);
-}
-
-double point_travel_minutes(CoordKind kind, const Point& p, const Point& q, double speed_kmh) {
-  return point_distance_km(kind, p, q) / speed_kmh * 60.0;
-}
-
-Instance::Instance(InstanceSpec spec) : spec_(std::move(spec)) {
-  const auto& s = spec_;
-  n_ = static_cast<int>(s.users.size());
-  if (n_ == 0) throw InputError("users", "must list at least one user");
+void validate_spec(const InstanceSpec& s) {
+  const size_t n = s.users.size();
+  if (n == 0) throw InputError("users", "must list at least one user");
   if (s.vehicles.empty()) throw InputError("vehicles", "must list at least one vehicle");
   validate_params(s.params);
-  const Params& prm = s.params;
 
   // Locations are needed unless an explicit matrix gives every travel time.
   const bool need_locations = !s.travel_minutes.has_value();
@@ -86,18 +70,14 @@ Instance::Instance(InstanceSpec spec) : spec_(std::move(spec)) {
     validate_point(s.coords, *s.facility, "facility");
   }
 
-  earliest_.assign(n_ + 1, 0);
-  latest_.assign(n_ + 1, 0);
-  requested_.assign(n_ + 1, 0);
-  task_.assign(n_ + 1, 0);
-  for (size_t u = 0; u < s.users.size(); ++u) {
+  std::unordered_map<std::string, size_t> user_index;
+  for (size_t u = 0; u < n; ++u) {
     const UserSpec& us = s.users[u];
-    const int i = static_cast<int>(u) + 1;
     if (us.id.empty()) throw InputError(at("users", u, "id"), "must be a non-empty string");
-    auto [it, fresh] = user_index_.emplace(us.id, i);
+    auto [it, fresh] = user_index.emplace(us.id, u);
     if (!fresh)
       throw InputError(at("users", u, "id"),
-                       "duplicate id \"" + us.id + "\" (first used by users[" + std::to_string(it->second - 1) + "])");
+                       "duplicate id \"" + us.id + "\" (first used by users[" + std::to_string(it->second) + "])");
     if (s.coords != CoordKind::None) {
       if (!us.location) throw InputError(at("users", u), "missing location (every user needs one, like the facility)");
       validate_point(s.coords, *us.location, at("users", u));
@@ -117,11 +97,6 @@ Instance::Instance(InstanceSpec spec) : spec_(std::move(spec)) {
     require_finite_nonneg(us.arrive_by, at("users", u, "arrive_by"));
     require_finite_nonneg(us.task, at("users", u, "task"));
     if (us.seats < 1) throw InputError(at("users", u, "seats"), "must be an integer >= 1, got " + std::to_string(us.seats));
-
-    earliest_[i] = us.window ? us.window->first : *us.pickup - prm.alpha;
-    latest_[i] = us.window ? us.window->second : *us.pickup + prm.alpha;
-    requested_[i] = us.pickup ? *us.pickup : 0.5 * (us.window->first + us.window->second);
-    task_[i] = us.task;
     // Served at the earliest when the window opens; with an explicit window the
     // requested pickup may lie outside it, so the window decides.
     const double start = us.window ? us.window->first : *us.pickup;
@@ -130,10 +105,11 @@ Instance::Instance(InstanceSpec spec) : spec_(std::move(spec)) {
                                                         (us.window ? "the window opens at " : "pickup ") + format_clock(start));
   }
 
+  std::unordered_map<std::string, size_t> vehicle_index;
   for (size_t k = 0; k < s.vehicles.size(); ++k) {
     const VehicleSpec& v = s.vehicles[k];
     if (v.id.empty()) throw InputError(at("vehicles", k, "id"), "must be a non-empty string");
-    auto [it, fresh] = vehicle_index_.emplace(v.id, static_cast<int>(k));
+    auto [it, fresh] = vehicle_index.emplace(v.id, k);
     if (!fresh)
       throw InputError(at("vehicles", k, "id"),
                        "duplicate id \"" + v.id + "\" (first used by vehicles[" + std::to_string(it->second) + "])");
@@ -143,43 +119,52 @@ Instance::Instance(InstanceSpec spec) : spec_(std::move(spec)) {
       throw InputError(at("vehicles", k, "normal_seats"), "must be an integer >= 0, got " + std::to_string(v.normal_seats));
   }
 
-  const size_t nodes = static_cast<size_t>(n_) + 1;
-  incompatible_.assign(nodes * nodes, 0);
-  incompatible_list_.assign(nodes, {});
   for (size_t p = 0; p < s.incompatible.size(); ++p) {
     const auto& [a, b] = s.incompatible[p];
-    auto ia = find_user(a);
-    if (!ia) throw InputError("incompatible[" + std::to_string(p) + "][0]", "unknown user id \"" + a + "\"");
-    auto ib = find_user(b);
-    if (!ib) throw InputError("incompatible[" + std::to_string(p) + "][1]", "unknown user id \"" + b + "\"");
-    if (*ia == *ib) throw InputError("incompatible[" + std::to_string(p) + "]", "a user cannot be incompatible with itself (\"" + a + "\")");
-    if (!incompatible_[*ia * nodes + *ib]) {  // a repeated pair is harmless
-      incompatible_[*ia * nodes + *ib] = incompatible_[*ib * nodes + *ia] = 1;
-      incompatible_list_[*ia].push_back(*ib);
-      incompatible_list_[*ib].push_back(*ia);
-    }
+    if (!user_index.count(a)) throw InputError("incompatible[" + std::to_string(p) + "][0]", "unknown user id \"" + a + "\"");
+    if (!user_index.count(b)) throw InputError("incompatible[" + std::to_string(p) + "][1]", "unknown user id \"" + b + "\"");
+    if (a == b) throw InputError("incompatible[" + std::to_string(p) + "]", "a user cannot be incompatible with itself (\"" + a + "\")");
   }
 
-  travel_.assign(nodes * nodes, 0);
-  if (s.travel_minutes) {
-    const auto& m = *s.travel_minutes;
-    if (m.size() != nodes)
-      throw InputError("travel_minutes", "has " + std::to_string(m.size()) + " rows, expected " + std::to_string(nodes) +
-                                             " (the facility, then " + std::to_string(n_) + " users)");
-    for (size_t r = 0; r < nodes; ++r) {
-      if (m[r].size() != nodes)
-        throw InputError("travel_minutes[" + std::to_string(r) + "]",
-                         "has " + std::to_string(m[r].size()) + " columns, expected " + std::to_string(nodes));
-      for (size_t c = 0; c < nodes; ++c) {
-        require_finite_nonneg(m[r][c], "travel_minutes[" + std::to_string(r) + "][" + std::to_string(c) + "]");
-        travel_[r * nodes + c] = r == c ? 0.0 : m[r][c];
-      }
+  if (s.travel_minutes) TravelMatrix::from_rows(*s.travel_minutes, n + 1, "travel_minutes");
+}
+
+Instance::Instance(InstanceSpec spec, TravelMatrix travel_times)
+    : spec_(std::move(spec)), travel_(std::move(travel_times)) {
+  validate_spec(spec_);
+  const auto& s = spec_;
+  n_ = static_cast<int>(s.users.size());
+  const size_t nodes = static_cast<size_t>(n_) + 1;
+  if (travel_.nodes() != nodes)
+    throw InputError("travel matrix", "has " + std::to_string(travel_.nodes()) + " nodes, expected " +
+                                          std::to_string(nodes) + " (the facility, then " + std::to_string(n_) +
+                                          " users)");
+  const Params& prm = s.params;
+
+  earliest_.assign(nodes, 0);
+  latest_.assign(nodes, 0);
+  requested_.assign(nodes, 0);
+  task_.assign(nodes, 0);
+  for (size_t u = 0; u < s.users.size(); ++u) {
+    const UserSpec& us = s.users[u];
+    const int i = static_cast<int>(u) + 1;
+    user_index_.emplace(us.id, i);
+    earliest_[i] = us.window ? us.window->first : *us.pickup - prm.alpha;
+    latest_[i] = us.window ? us.window->second : *us.pickup + prm.alpha;
+    requested_[i] = us.pickup ? *us.pickup : 0.5 * (us.window->first + us.window->second);
+    task_[i] = us.task;
+  }
+  for (size_t k = 0; k < s.vehicles.size(); ++k) vehicle_index_.emplace(s.vehicles[k].id, static_cast<int>(k));
+
+  incompatible_.assign(nodes * nodes, 0);
+  incompatible_list_.assign(nodes, {});
+  for (const auto& [a, b] : s.incompatible) {
+    const size_t ia = static_cast<size_t>(*find_user(a)), ib = static_cast<size_t>(*find_user(b));
+    if (!incompatible_[ia * nodes + ib]) {  // a repeated pair is harmless
+      incompatible_[ia * nodes + ib] = incompatible_[ib * nodes + ia] = 1;
+      incompatible_list_[ia].push_back(static_cast<int>(ib));
+      incompatible_list_[ib].push_back(static_cast<int>(ia));
     }
-  } else {
-    auto loc = [&](size_t node) { return node == 0 ? *s.facility : *s.users[node - 1].location; };
-    for (size_t r = 0; r < nodes; ++r)
-      for (size_t c = r + 1; c < nodes; ++c)
-        travel_[r * nodes + c] = travel_[c * nodes + r] = point_travel_minutes(s.coords, loc(r), loc(c), prm.speed_kmh);
   }
 
   arc_allowed_.assign(nodes * nodes, 1);

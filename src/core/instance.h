@@ -2,6 +2,15 @@
 // The day's problem (SPEC §1), immutable and validated on construction
 // (ARCHITECTURE.md point 1). Node 0 is the facility, nodes 1..N the users in
 // listed order; vehicles are 0..K-1 in listed order.
+//
+// An Instance is built from (InstanceSpec, TravelMatrix): the spec is the day
+// file as read or generated, the matrix the finished travel times a provider
+// computed (io/travel_providers.h; io::build_instance picks the SPEC §1
+// default). The spec does not carry the finished matrix because its
+// travel_minutes is the file's own optional content: it round-trips through
+// instance_to_json unchanged, so a computed geodesic matrix or a road table
+// never becomes part of a written day file, and a table can replace the
+// file's times without editing the spec.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -10,6 +19,7 @@
 #include <vector>
 
 #include "core/params.h"
+#include "core/travel_matrix.h"
 
 namespace nctd {
 
@@ -52,16 +62,27 @@ struct InstanceSpec {
   std::vector<VehicleSpec> vehicles;
   std::vector<std::pair<std::string, std::string>> incompatible;
   Params params;
+  // The file's explicit matrix (SPEC §1 precedence 1), as written; the
+  // Instance reads travel times only from its TravelMatrix.
   std::optional<std::vector<std::vector<double>>> travel_minutes;
   bool operator==(const InstanceSpec&) const = default;
 };
 
+// Checks every rule of SPEC §7 on the spec alone, the file's travel_minutes
+// included; throws InputError naming the JSON path (e.g. "users[3].arrive_by",
+// "travel_minutes[2][3]") of the first broken rule. Providers may rely on a
+// spec that passed: locations present and in range, matrix well formed. A
+// day is valid on its own or not at all: a road table given elsewhere
+// replaces its times but does not excuse missing locations.
+void validate_spec(const InstanceSpec& spec);
+
 class Instance {
  public:
-  // Validates spec and precomputes travel times, windows, the visiting
-  // restriction and incompatibilities. Throws InputError naming the JSON path
-  // (e.g. "users[3].arrive_by") of the first broken rule.
-  explicit Instance(InstanceSpec spec);
+  // Validates spec (validate_spec) and that travel_times has N+1 nodes,
+  // stores travel_times as they are (never recomputed, also not on copy), and
+  // precomputes windows, the visiting restriction and incompatibilities.
+  // Throws InputError naming the JSON path of the first broken rule.
+  Instance(InstanceSpec spec, TravelMatrix travel_times);
 
   const InstanceSpec& spec() const { return spec_; }
   const std::string& name() const { return spec_.name; }
@@ -73,7 +94,8 @@ class Instance {
   int num_vehicles() const { return static_cast<int>(spec_.vehicles.size()); }
 
   // Travel time in minutes between nodes (0 = facility).
-  double travel(int from, int to) const { return travel_[static_cast<size_t>(from) * (n_ + 1) + to]; }
+  double travel(int from, int to) const { return travel_(static_cast<size_t>(from), static_cast<size_t>(to)); }
+  const TravelMatrix& travel_matrix() const { return travel_; }
 
   // Per user i in 1..N.
   const UserSpec& user(int i) const { return spec_.users[i - 1]; }
@@ -109,18 +131,12 @@ class Instance {
  private:
   InstanceSpec spec_;
   int n_ = 0;
-  std::vector<double> travel_;
+  TravelMatrix travel_;
   std::vector<double> earliest_, latest_, requested_, task_;
   std::vector<uint8_t> arc_allowed_, incompatible_;
   std::vector<std::vector<int>> incompatible_list_;
   std::unordered_map<std::string, int> user_index_, vehicle_index_;
   double day_start_ = 0, day_end_ = 0;
 };
-
-// Travel time in minutes between two points of the given kind at speed_kmh:
-// Karney geodesic (GeographicLib, WGS84) for LatLng, Euclidean for Planar.
-double point_travel_minutes(CoordKind kind, const Point& p, const Point& q, double speed_kmh);
-// Distance in km between two points (as above).
-double point_distance_km(CoordKind kind, const Point& p, const Point& q);
 
 }  // namespace nctd

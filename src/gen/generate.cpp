@@ -9,6 +9,7 @@
 #include "gen/attributes.h"
 #include "gen/random.h"
 #include "gen/region.h"
+#include "io/build_instance.h"
 #include "search/insertion.h"
 
 namespace nctd::gen {
@@ -107,7 +108,7 @@ InstanceSpec generate_unchecked(const GenerateOptions& opt, uint64_t attempt_see
 }
 
 bool proven_feasible(const InstanceSpec& spec) {
-  const Instance inst(spec);
+  const Instance inst = io::build_instance(spec);
   const auto plan = construct_cheapest_insertion(inst);
   return plan && evaluate(inst, *plan).feasible;
 }

@@ -6,6 +6,7 @@
 #include "core/params.h"
 #include "gen/random.h"
 #include "gen/town_centroids.h"
+#include "io/travel_providers.h"
 
 namespace nctd::gen {
 
@@ -18,8 +19,8 @@ struct LocalFrame {
   double km_per_deg_lat, km_per_deg_lng;
   explicit LocalFrame(Point o)
       : origin(o),
-        km_per_deg_lat(point_distance_km(CoordKind::LatLng, {o.a - 0.5, o.b}, {o.a + 0.5, o.b})),
-        km_per_deg_lng(point_distance_km(CoordKind::LatLng, {o.a, o.b - 0.5}, {o.a, o.b + 0.5})) {}
+        km_per_deg_lat(io::point_distance_km(CoordKind::LatLng, {o.a - 0.5, o.b}, {o.a + 0.5, o.b})),
+        km_per_deg_lng(io::point_distance_km(CoordKind::LatLng, {o.a, o.b - 0.5}, {o.a, o.b + 0.5})) {}
   double x(Point p) const { return (p.b - origin.b) * km_per_deg_lng; }
   double y(Point p) const { return (p.a - origin.a) * km_per_deg_lat; }
   Point at(double x_km, double y_km) const {
@@ -73,7 +74,7 @@ Home make_home(const RegionPreset& p, const LocalFrame& frame, const TownCentroi
   const size_t slot = std::discrete_distribution<size_t>(weights.begin(), weights.end())(rng);
   h.arrival_slot = p.slots[slot].time;
   const Params defaults;
-  const double drive = point_travel_minutes(CoordKind::LatLng, h.location, p.facility, defaults.speed_kmh);
+  const double drive = io::point_travel_minutes(CoordKind::LatLng, h.location, p.facility, defaults.speed_kmh);
   const double slack = uniform_real(rng, p.ride_slack_min, p.ride_slack_max);
   h.habitual_pickup = 5 * std::floor((h.arrival_slot - defaults.beta - drive - slack) / 5);
   return h;

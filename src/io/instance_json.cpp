@@ -1,6 +1,7 @@
 #include "io/instance_json.h"
 
 #include "core/errors.h"
+#include "io/build_instance.h"
 #include "io/files.h"
 #include "io/json_fields.h"
 #include "io/json_text.h"
@@ -158,7 +159,7 @@ InstanceSpec parse_instance(const json& j) {
 Instance load_instance(const std::string& path) {
   const std::string text = read_text_file(path);
   try {
-    return Instance(parse_instance(parse_json_text(text)));
+    return build_instance(parse_instance(parse_json_text(text)));
   } catch (const InputError& e) {
     throw in_file(e, path);
   }

@@ -22,8 +22,9 @@ inline constexpr const char* kInstanceFormat = "nctd-instance/1";
 // Throws InputError(path, rule) for any rejected input.
 InstanceSpec parse_instance(const nlohmann::json& j);
 
-// Reads, parses and validates the file; errors name the file and the JSON
-// path (malformed JSON: the line and column).
+// Reads, parses and validates the file, then builds the Instance with the
+// SPEC §1 default provider (io::build_instance). Errors name the file and the
+// JSON path (malformed JSON: the line and column).
 Instance load_instance(const std::string& path);
 
 // SPEC §7 form; parse_instance(instance_to_json(s)) == s exactly.

@@ -7,6 +7,7 @@
 
 #include "core/diagnose.h"
 #include "core/evaluator.h"
+#include "io/build_instance.h"
 #include "support/test_support.h"
 
 namespace nctd {
@@ -43,7 +44,7 @@ TEST(Diagnose, WorkedExampleHasNoFinding) { EXPECT_TRUE(diagnose(testing::worked
 TEST(Diagnose, WheelchairUserWithoutWheelchairSeats) {
   InstanceSpec s = worked_example_spec();
   s.vehicles[0].wheelchair_seats = 0;  // b needs one; now nobody has any
-  const auto ds = diagnose(Instance(s));
+  const auto ds = diagnose(io::build_instance(s));
   ASSERT_EQ(kinds(ds), (std::vector<std::string>{"wheelchair_seats", "fleet_wheelchair_seats"}));
   EXPECT_EQ(ds[0].user, 2);
   EXPECT_TRUE(has_text(ds[0], "user b needs 1 wheelchair seat(s), but no vehicle has more than 0")) << ds[0].message;
@@ -55,7 +56,7 @@ TEST(Diagnose, CompanionNeedsMoreSeatsThanAnyVehicle) {
   InstanceSpec s = worked_example_spec();
   s.users[1].seats = 2;  // b + companion: 2 wheelchair seats; v1 has 1
   s.vehicles[1].wheelchair_seats = 1;  // fleet total 2: enough in all, not in one vehicle
-  const auto ds = diagnose(Instance(s));
+  const auto ds = diagnose(io::build_instance(s));
   ASSERT_EQ(kinds(ds), (std::vector<std::string>{"wheelchair_seats"}));
   EXPECT_EQ(ds[0].user, 2);
   EXPECT_TRUE(has_text(ds[0], "needs 2 wheelchair seat(s), but no vehicle has more than 1")) << ds[0].message;
@@ -64,7 +65,7 @@ TEST(Diagnose, CompanionNeedsMoreSeatsThanAnyVehicle) {
 TEST(Diagnose, WalkingUserNeedsMoreNormalSeats) {
   InstanceSpec s = worked_example_spec();
   s.users[3].seats = 4;  // d + 3 companions; the largest vehicle has 3 normal seats
-  const auto ds = diagnose(Instance(s));
+  const auto ds = diagnose(io::build_instance(s));
   ASSERT_EQ(kinds(ds), (std::vector<std::string>{"normal_seats"}));
   EXPECT_EQ(ds[0].user, 4);
   EXPECT_TRUE(has_text(ds[0], "needs 4 normal seat(s), but no vehicle has more than 3")) << ds[0].message;
@@ -74,7 +75,7 @@ TEST(Diagnose, FleetShortOfWheelchairSeats) {
   InstanceSpec s = worked_example_spec();
   s.users[0].wheelchair = s.users[2].wheelchair = true;  // a, b, c in wheelchairs
   s.vehicles[1].wheelchair_seats = 1;                    // 2 in the fleet
-  const auto ds = diagnose(Instance(s));
+  const auto ds = diagnose(io::build_instance(s));
   ASSERT_EQ(kinds(ds), (std::vector<std::string>{"fleet_wheelchair_seats"}));
   EXPECT_TRUE(has_text(ds[0], "need 3 wheelchair seats in all, but the fleet has 2")) << ds[0].message;
 }
@@ -82,14 +83,14 @@ TEST(Diagnose, FleetShortOfWheelchairSeats) {
 TEST(Diagnose, FleetShortOfNormalSeats) {
   InstanceSpec s = worked_example_spec();
   s.vehicles = {{"v1", 1, 1}, {"v2", 0, 1}};  // a, c, d walk: 3 normal seats needed, 2 available
-  const auto ds = diagnose(Instance(s));
+  const auto ds = diagnose(io::build_instance(s));
   ASSERT_EQ(kinds(ds), (std::vector<std::string>{"fleet_normal_seats"}));
   EXPECT_TRUE(has_text(ds[0], "need 3 normal seats in all, but the fleet has 2")) << ds[0].message;
 }
 
 TEST(Diagnose, HomeTooFar) {
   // Picked up at 07:50 (08:00 - alpha), task 2, 66 min back: 08:58 > 08:55.
-  const auto ds = diagnose(Instance(one_user(66)));
+  const auto ds = diagnose(io::build_instance(one_user(66)));
   ASSERT_EQ(kinds(ds), (std::vector<std::string>{"too_far"}));
   EXPECT_EQ(ds[0].user, 1);
   EXPECT_TRUE(has_text(ds[0], "07:50")) << ds[0].message;
@@ -98,8 +99,8 @@ TEST(Diagnose, HomeTooFar) {
 }
 
 TEST(Diagnose, HomeJustReachableIsNotReported) {
-  EXPECT_TRUE(diagnose(Instance(one_user(63))).empty());  // back at 08:55 exactly
-  const auto ds = diagnose(Instance(one_user(63.5)));     // half a minute late
+  EXPECT_TRUE(diagnose(io::build_instance(one_user(63))).empty());  // back at 08:55 exactly
+  const auto ds = diagnose(io::build_instance(one_user(63.5)));     // half a minute late
   ASSERT_EQ(kinds(ds), (std::vector<std::string>{"too_far"}));
   EXPECT_TRUE(has_text(ds[0], "08:55:30, after 08:55")) << ds[0].message;  // seconds shown, never two equal clocks
 }
@@ -108,7 +109,7 @@ TEST(Diagnose, TooFarUsesTheWindowOpening) {
   InstanceSpec s = one_user(40);
   s.users[0].pickup.reset();
   s.users[0].window = {{500, 520}};  // opens 08:20: 08:20 + 2 + 40 = 09:02 > 08:55
-  const auto ds = diagnose(Instance(s));
+  const auto ds = diagnose(io::build_instance(s));
   ASSERT_EQ(kinds(ds), (std::vector<std::string>{"too_far"}));
   EXPECT_TRUE(has_text(ds[0], "window opening 08:20")) << ds[0].message;
   EXPECT_TRUE(has_text(ds[0], "09:02")) << ds[0].message;
@@ -117,7 +118,7 @@ TEST(Diagnose, TooFarUsesTheWindowOpening) {
 TEST(Diagnose, SeveralFindingsAtOnce) {
   InstanceSpec s = one_user(70, {{"car", 0, 3}});
   s.users[0].wheelchair = true;
-  const auto ds = diagnose(Instance(s));
+  const auto ds = diagnose(io::build_instance(s));
   EXPECT_EQ(kinds(ds), (std::vector<std::string>{"wheelchair_seats", "fleet_wheelchair_seats", "too_far"}));
 }
 
@@ -138,13 +139,13 @@ TEST(Diagnose, TooFarAllowsFasterPathsViaOtherHomes) {
   s.users = {i, j};
   s.vehicles = {{"car", 0, 3}};
   s.travel_minutes = std::vector<std::vector<double>>{{0, 1, 1}, {60, 0, 1}, {1, 1, 0}};
-  EXPECT_TRUE(diagnose(Instance(s)).empty());
+  EXPECT_TRUE(diagnose(io::build_instance(s)).empty());
   // Via j costs its task too: with task_j = 40, i -> j -> 0 returns 07:50 + 1 + 40 + 1 = 08:32, still on time;
   // with task_j = 50 it is 08:42, too late both ways.
   s.users[1].task = 40;
-  EXPECT_TRUE(diagnose(Instance(s)).empty());
+  EXPECT_TRUE(diagnose(io::build_instance(s)).empty());
   s.users[1].task = 50;
-  const auto ds = diagnose(Instance(s));
+  const auto ds = diagnose(io::build_instance(s));
   ASSERT_EQ(ds.size(), 1u);
   EXPECT_EQ(ds[0].kind, "too_far");
   EXPECT_TRUE(has_text(ds[0], "52 min back")) << ds[0].message;
@@ -160,7 +161,7 @@ TEST(Diagnose, UserFindingsMatchSingleUserRoutes) {
     InstanceSpec s = testing::random_instance_spec(seed, opt);
     std::mt19937_64 rng(seed);
     for (UserSpec& u : s.users) u.seats = std::uniform_int_distribution<int>(1, 2)(rng);
-    const Instance inst(s);
+    const Instance inst = io::build_instance(s);
     std::vector<bool> found(inst.num_nodes(), false);
     for (const Diagnosis& d : diagnose(inst)) found[d.user] = true;
     for (int i = 1; i <= inst.num_users(); ++i) {

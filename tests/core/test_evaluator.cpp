@@ -6,6 +6,7 @@
 #include "core/errors.h"
 #include "core/evaluator.h"
 #include "core/tolerance.h"
+#include "io/build_instance.h"
 #include "support/test_support.h"
 
 namespace nctd {
@@ -87,7 +88,7 @@ TEST(Evaluator, NormalCapacityViolated) {
 TEST(Evaluator, WindowViolatedByLateArrival) {
   InstanceSpec s = worked_example_spec();
   (*s.travel_minutes)[1][2] = (*s.travel_minutes)[2][1] = 30;  // a -> b now 30 min
-  Instance inst(s);
+  Instance inst = io::build_instance(s);
   // a earliest 07:50 + task 2 + 30 = 08:22 > b's latest 08:20.
   Evaluation ev = evaluate(inst, plan({{0, {A, B}}, {1, {C, D}}}));
   ASSERT_EQ(count(ev, ViolationKind::Window), 1);
@@ -101,7 +102,7 @@ TEST(Evaluator, ArrivalViolated) {
   // a, b, d on v1: a 07:50 -> b max(08:00, 07:56) = 08:00 -> d max(08:10, 08:09) = 08:10;
   // return 08:10 + 1 + 10 = 08:21. d arrive_by 08:23 -> deadline 08:18: 3 min late.
   s.users[3].arrive_by = 503;
-  Instance tight(s);
+  Instance tight = io::build_instance(s);
   Evaluation ev = evaluate(tight, plan({{0, {A, B, D}}, {1, {C}}}));
   ASSERT_EQ(count(ev, ViolationKind::Arrival), 1);
   const Violation& v = *find(ev, ViolationKind::Arrival);
@@ -109,14 +110,14 @@ TEST(Evaluator, ArrivalViolated) {
   EXPECT_EQ(v.user, D);
   EXPECT_EQ(v.vehicle, 0);
   s.users[3].arrive_by = 506;  // deadline 08:21: exactly on time
-  EXPECT_TRUE(evaluate(Instance(s), plan({{0, {A, B, D}}, {1, {C}}})).feasible);
+  EXPECT_TRUE(evaluate(io::build_instance(s), plan({{0, {A, B, D}}, {1, {C}}})).feasible);
 }
 
 TEST(Evaluator, VisitingRestrictionViolated) {
   InstanceSpec s = worked_example_spec();
   s.users[3].pickup = 560;  // d at 09:20: |560-485| = 75 > 2 + 5 + 30
   for (auto& u : s.users) u.arrive_by = 600;
-  Instance inst(s);
+  Instance inst = io::build_instance(s);
   EXPECT_FALSE(inst.arc_allowed(C, D));
   EXPECT_TRUE(inst.arc_allowed(0, D));
   Evaluation ev = evaluate(inst, plan({{0, {A, B}}, {1, {C, D}}}));
@@ -128,7 +129,7 @@ TEST(Evaluator, VisitingRestrictionViolated) {
 TEST(Evaluator, IncompatiblePairViolated) {
   InstanceSpec s = worked_example_spec();
   s.incompatible = {{"c", "d"}};
-  Instance inst(s);
+  Instance inst = io::build_instance(s);
   Evaluation ev = evaluate(inst, plan({{0, {A, B}}, {1, {C, D}}}));
   ASSERT_EQ(count(ev, ViolationKind::Incompatible), 1);
   EXPECT_EQ(ev.violations[0].user, D);
@@ -169,7 +170,7 @@ TEST(Evaluator, ForcedWaitingScheduleByHand) {
   // p: window [470,490], q: [475,495], r: [510,530].
   s.users = {user("p", 480, 1), user("q", 485, 2), user("r", 520, 1)};
   s.vehicles = {{"v", 0, 3}};
-  Instance inst(s);
+  Instance inst = io::build_instance(s);
   Evaluation ev = evaluate(inst, plan({{0, {1, 2, 3}}}));
   ASSERT_TRUE(ev.feasible);
   // Forward: p 470, q max(475, 470+1+2)=475, r max(510, 475+2+3)=510.
@@ -196,7 +197,7 @@ TEST(EvaluatorProperty, ReportedPickupsSatisfyWhatIsClaimed) {
     testing::RandomInstanceOptions opt;
     opt.users = 3 + seed % 8;
     opt.vehicles = 1 + seed % 4;
-    Instance inst(testing::random_instance_spec(seed, opt));
+    Instance inst = io::build_instance(testing::random_instance_spec(seed, opt));
     Solution sol = testing::random_solution(inst, rng);
     Evaluation ev = evaluate(inst, sol);
     for (size_t r = 0; r < ev.routes.size(); ++r) {
@@ -262,7 +263,7 @@ TEST(EvaluatorProperty, ScheduleWaitingIsMinimalByGridSearch) {
     opt.users = 3;
     opt.vehicles = 1;
     opt.horizon = 30;
-    Instance inst(testing::random_instance_spec(seed, opt));
+    Instance inst = io::build_instance(testing::random_instance_spec(seed, opt));
     std::vector<int> seq{1, 2, 3};
     RouteSchedule s = min_wait_schedule(inst, seq);
     if (s.window_excess > kTimeEps) continue;

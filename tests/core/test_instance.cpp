@@ -1,8 +1,10 @@
-// The Instance constructor's rules (each names its JSON path) and the
-// travel-time functions, on hand-made specs.
+// The rules of validate_spec and the Instance constructor (each names its JSON
+// path), and the TravelMatrix value, on hand-made specs. Core computes no
+// travel time: the providers and their tests live in io/.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "core/errors.h"
@@ -14,15 +16,32 @@ namespace {
 
 using testing::worked_example_spec;
 
-// Expects Instance(s) to throw an InputError at `path` whose message contains `rule`.
-void expect_rejected(const InstanceSpec& s, const std::string& path, const std::string& rule) {
+// A valid matrix with every travel time 0, of the size s needs.
+TravelMatrix zero_matrix(const InstanceSpec& s) {
+  const size_t nodes = s.users.size() + 1;
+  return TravelMatrix(nodes, std::vector<double>(nodes * nodes, 0.0));
+}
+
+// The Instance of a spec with travel_minutes, built in core alone.
+Instance with_file_matrix(const InstanceSpec& s) {
+  return Instance(s, TravelMatrix::from_rows(*s.travel_minutes, s.users.size() + 1, "travel_minutes"));
+}
+
+void expect_error(const std::function<void()>& build, const std::string& path, const std::string& rule) {
   try {
-    Instance inst(s);
+    build();
     ADD_FAILURE() << "accepted; expected " << path << ": " << rule;
   } catch (const InputError& e) {
     EXPECT_EQ(e.path(), path) << e.what();
     EXPECT_NE(std::string(e.what()).find(rule), std::string::npos) << e.what();
   }
+}
+
+// Expects validate_spec(s), and so the Instance constructor, to throw an
+// InputError at `path` whose message contains `rule`.
+void expect_rejected(const InstanceSpec& s, const std::string& path, const std::string& rule) {
+  expect_error([&] { validate_spec(s); }, path, rule);
+  if (!s.users.empty()) expect_error([&] { Instance(s, zero_matrix(s)); }, path, rule);
 }
 
 // A planar spec: facility at the origin, users at the given points.
@@ -117,7 +136,7 @@ TEST(Instance, MatrixDiagonalIsIgnoredAndAsymmetryKept) {
   InstanceSpec s = worked_example_spec();
   (*s.travel_minutes)[2][2] = 9;
   (*s.travel_minutes)[1][2] = 11;  // a->b 11, b->a still 4
-  const Instance inst(s);
+  const Instance inst = with_file_matrix(s);
   EXPECT_EQ(inst.travel(2, 2), 0);
   EXPECT_EQ(inst.travel(1, 2), 11);
   EXPECT_EQ(inst.travel(2, 1), 4);
@@ -130,7 +149,7 @@ TEST(Instance, IncompatiblePairs) {
   s.incompatible = {{"a", "b"}, {"a", "zz"}};
   expect_rejected(s, "incompatible[1][1]", "unknown user id \"zz\"");
   s.incompatible = {{"a", "b"}, {"b", "a"}};  // the same pair twice is harmless
-  const Instance inst(s);
+  const Instance inst = with_file_matrix(s);
   EXPECT_TRUE(inst.incompatible(1, 2));
   EXPECT_TRUE(inst.incompatible(2, 1));
   EXPECT_FALSE(inst.incompatible(1, 3));
@@ -151,7 +170,7 @@ TEST(Instance, WindowRules) {
   expect_rejected(s, "users[0].window", "earliest must be >= 0");
   s.users[0].window = {{470, 500}};
   s.users[0].pickup.reset();
-  const Instance inst(s);
+  const Instance inst = with_file_matrix(s);
   EXPECT_DOUBLE_EQ(inst.earliest(1), 470);
   EXPECT_DOUBLE_EQ(inst.latest(1), 500);
   EXPECT_DOUBLE_EQ(inst.requested(1), 485);  // the midpoint stands in for TS
@@ -190,45 +209,71 @@ TEST(Instance, LocationRules) {
   expect_rejected(s, "users[0].lat", "must be a latitude in [-90, 90]");
 }
 
-TEST(Instance, PlanarThreeFourFive) {
-  const Instance inst(planar({{3, 4}, {6, 8}}));
-  EXPECT_DOUBLE_EQ(point_distance_km(CoordKind::Planar, {0, 0}, {3, 4}), 5);
-  EXPECT_DOUBLE_EQ(inst.travel(0, 1), 7.5);  // 5 km at 40 km/h
-  EXPECT_DOUBLE_EQ(inst.travel(1, 2), 7.5);
-  EXPECT_DOUBLE_EQ(inst.travel(2, 0), 15);
-}
-
-TEST(Instance, GeodesicSanity) {
-  // 0.01 deg of latitude at 36N: the WGS84 meridian arc is ~110.96 km/deg.
-  const Point p{36.0, 139.0}, q{36.01, 139.0};
-  EXPECT_NEAR(point_distance_km(CoordKind::LatLng, p, q), 1.1096, 0.001);
-  EXPECT_NEAR(point_travel_minutes(CoordKind::LatLng, p, q, 40), 1.664, 0.002);
-  // Along a parallel the degree shrinks with cos(latitude): ~90.2 km/deg at 36N.
-  EXPECT_NEAR(point_distance_km(CoordKind::LatLng, p, {36.0, 139.01}), 0.902, 0.002);
-  // Symmetric and zero on the same point.
-  EXPECT_DOUBLE_EQ(point_distance_km(CoordKind::LatLng, p, q), point_distance_km(CoordKind::LatLng, q, p));
-  EXPECT_DOUBLE_EQ(point_distance_km(CoordKind::LatLng, p, p), 0);
-}
-
-TEST(Instance, SpeedScalesTravelTimes) {
-  InstanceSpec s = planar({{3, 4}});
-  s.params.speed_kmh = 20;
-  EXPECT_DOUBLE_EQ(Instance(s).travel(0, 1), 15);
-  s.params.speed_kmh = 0;
-  expect_rejected(s, "params.speed_kmh", "positive");
-}
-
 TEST(Instance, VisitingRestrictionIsPrecomputed) {
   // SPEC §3: c -> d allowed since |520 - 485| = 35 <= 2 + 5 + 30.
   InstanceSpec s = worked_example_spec();
-  EXPECT_TRUE(Instance(s).arc_allowed(3, 4));
+  EXPECT_TRUE(with_file_matrix(s).arc_allowed(3, 4));
   s.users[3].pickup = 523;  // 38 > 37: forbidden c -> d; d -> c: 38 <= 1 + 5 + 30? no
-  const Instance inst(s);
+  const Instance inst = with_file_matrix(s);
   EXPECT_FALSE(inst.arc_allowed(3, 4));
   EXPECT_FALSE(inst.arc_allowed(4, 3));
   EXPECT_TRUE(inst.arc_allowed(0, 4));  // facility arcs are always allowed
   EXPECT_TRUE(inst.arc_allowed(4, 0));
   EXPECT_FALSE(inst.arc_allowed(2, 2));
+}
+
+TEST(Instance, RejectsAMatrixOfTheWrongSize) {
+  const InstanceSpec s = worked_example_spec();
+  expect_error([&] { Instance(s, TravelMatrix(4, std::vector<double>(16, 0.0))); }, "travel matrix",
+               "has 4 nodes, expected 5 (the facility, then 4 users)");
+}
+
+// The structural guarantee behind "a copy never recomputes": the Instance
+// takes its travel times only from the matrix it is given, never from the
+// spec's locations or travel_minutes, and a copy carries the same numbers.
+TEST(Instance, TravelTimesComeOnlyFromTheGivenMatrix) {
+  InstanceSpec s = planar({{3, 4}, {6, 8}});  // Euclidean would give 7.5, 7.5, 15
+  s.travel_minutes = std::vector<std::vector<double>>{{0, 1, 1}, {1, 0, 1}, {1, 1, 0}};
+  const TravelMatrix given(3, {0, 2, 9, 3, 0, 4, 5, 6, 0});
+  const Instance inst(s, given);
+  EXPECT_EQ(inst.travel(0, 1), 2);
+  EXPECT_EQ(inst.travel(1, 0), 3);
+  EXPECT_EQ(inst.travel(0, 2), 9);
+  EXPECT_EQ(inst.travel(2, 1), 6);
+  EXPECT_EQ(inst.travel_matrix(), given);
+  const Instance copy = inst;
+  EXPECT_EQ(copy.travel_matrix(), given);
+  EXPECT_EQ(copy.spec(), s);  // the spec keeps the file's own travel_minutes untouched
+}
+
+TEST(TravelMatrix, AcceptsAFinishedAsymmetricMatrix) {
+  const TravelMatrix m(2, {0, 1.5, 2.5, 0});
+  EXPECT_EQ(m.nodes(), 2u);
+  EXPECT_EQ(m(0, 1), 1.5);
+  EXPECT_EQ(m(1, 0), 2.5);
+  EXPECT_EQ(m.row_major(), (std::vector<double>{0, 1.5, 2.5, 0}));
+}
+
+TEST(TravelMatrix, RejectsBadCellsNamingThem) {
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  expect_error([&] { TravelMatrix(2, {0, nan, 1, 0}); }, "travel matrix[0][1]", "must be a finite number, got nan");
+  expect_error([&] { TravelMatrix(2, {0, 1, inf, 0}); }, "travel matrix[1][0]", "must be a finite number, got inf");
+  expect_error([&] { TravelMatrix(2, {0, 1, -2, 0}); }, "travel matrix[1][0]", "must be >= 0, got -2");
+  expect_error([&] { TravelMatrix(2, {0, 1, 2, 3}); }, "travel matrix[1][1]", "the diagonal must be 0, got 3");
+  expect_error([&] { TravelMatrix(2, {0, 1, 2}); }, "travel matrix", "has 3 entries, expected 2 x 2");
+  expect_error([&] { TravelMatrix(0, {}); }, "travel matrix", "at least the facility");
+}
+
+TEST(TravelMatrix, FromRowsChecksShapeAndTakesTheDiagonalAsZero) {
+  const TravelMatrix m = TravelMatrix::from_rows({{7, 1}, {2, 0}}, 2, "durations");
+  EXPECT_EQ(m, TravelMatrix(2, {0, 1, 2, 0}));
+  expect_error([] { TravelMatrix::from_rows({{0, 1}, {2}}, 2, "durations"); }, "durations[1]",
+               "has 1 columns, expected 2");
+  expect_error([] { TravelMatrix::from_rows({{0, 1}}, 2, "durations"); }, "durations", "has 1 rows, expected 2");
+  expect_error([] { TravelMatrix::from_rows({{0, -1}, {1, 0}}, 2, "durations"); }, "durations[0][1]",
+               "must be >= 0, got -1");
+  expect_error([] { TravelMatrix::from_rows({{std::nan(""), 1}, {1, 0}}, 2, "t"); }, "t[0][0]",
+               "must be a finite number");  // the diagonal is checked before it is dropped
 }
 
 }  // namespace

@@ -13,6 +13,8 @@
 #include "gen/attributes.h"
 #include "gen/region.h"
 #include "gen/town_centroids.h"
+#include "io/build_instance.h"
+#include "io/travel_providers.h"
 #include "search/insertion.h"
 
 namespace nctd::gen {
@@ -98,7 +100,7 @@ TEST(Generate, AttributeRangesAndFeasibilityForThePaperSizes) {
             EXPECT_LE(u.arrive_by - *u.pickup, 90);
           }
         }
-        const Instance inst(spec);
+        const Instance inst = io::build_instance(spec);
         const auto plan = construct_cheapest_insertion(inst);
         ASSERT_TRUE(plan.has_value());
         EXPECT_TRUE(evaluate(inst, *plan).feasible);
@@ -163,8 +165,8 @@ Extent measure(const RegionPool& pool) {
   Extent e;
   const Point f = pool.preset->facility;
   for (const Home& h : pool.homes) {
-    const double dx = point_distance_km(CoordKind::LatLng, {f.a, f.b}, {f.a, h.location.b});
-    const double dy = point_distance_km(CoordKind::LatLng, {f.a, f.b}, {h.location.a, f.b});
+    const double dx = io::point_distance_km(CoordKind::LatLng, {f.a, f.b}, {f.a, h.location.b});
+    const double dy = io::point_distance_km(CoordKind::LatLng, {f.a, f.b}, {h.location.a, f.b});
     const bool is_east = h.location.b > f.b, is_south = h.location.a < f.a;
     (is_east ? e.east : e.west) = std::max(is_east ? e.east : e.west, dx);
     (is_south ? e.south : e.north) = std::max(is_south ? e.south : e.north, dy);
@@ -211,7 +213,7 @@ TEST(RegionPool, SakaiHas730HomesWithinAbout18By20Km) {
   // Nobody lives in a gap.
   for (const Home& h : pool.homes)
     for (const Gap& g : p.gaps)
-      EXPECT_GE(point_distance_km(CoordKind::LatLng, h.location, {g.lat, g.lng}), g.radius_km * 0.95);
+      EXPECT_GE(io::point_distance_km(CoordKind::LatLng, h.location, {g.lat, g.lng}), g.radius_km * 0.95);
 }
 
 TEST(RegionPool, SakaiPickupsSpreadWiderThanMaebashi) {

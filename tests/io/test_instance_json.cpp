@@ -8,6 +8,7 @@
 
 #include "core/errors.h"
 #include "core/evaluator.h"
+#include "io/build_instance.h"
 #include "io/instance_json.h"
 #include "io/json_text.h"
 #include "support/test_support.h"
@@ -261,7 +262,7 @@ TEST(InstanceJson, RandomSpecsRoundTripExactly) {
 TEST(InstanceJson, RoundTripOfValidSpecsGivesEqualInstances) {
   for (uint64_t seed = 1; seed <= 30; ++seed) {
     const InstanceSpec s = varied_random_spec(seed);
-    const Instance a(s), b(parse_instance(instance_to_json(s)));
+    const Instance a = build_instance(s), b = build_instance(parse_instance(instance_to_json(s)));
     for (int i = 0; i < a.num_nodes(); ++i)
       for (int j = 0; j < a.num_nodes(); ++j) ASSERT_EQ(a.travel(i, j), b.travel(i, j));
   }

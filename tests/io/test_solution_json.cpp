@@ -8,6 +8,7 @@
 
 #include "core/errors.h"
 #include "core/evaluator.h"
+#include "io/build_instance.h"
 #include "io/instance_json.h"
 #include "io/json_text.h"
 #include "io/solution_json.h"
@@ -71,7 +72,7 @@ TEST(SolutionJson, LoadsFromFile) {
 
 TEST(SolutionJson, FullFormRoundTrip) {
   for (uint64_t seed = 1; seed <= 30; ++seed) {
-    Instance inst(testing::random_instance_spec(seed));
+    Instance inst = io::build_instance(testing::random_instance_spec(seed));
     std::mt19937_64 rng(seed);
     Solution sol = testing::random_solution(inst, rng);
     if (seed % 2) sol.routes.push_back({kNoVehicle, {}});  // a vehicle-less route

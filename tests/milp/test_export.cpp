@@ -7,6 +7,7 @@
 #include <OsiClpSolverInterface.hpp>
 #include <filesystem>
 
+#include "io/build_instance.h"
 #include "milp/milp.h"
 #include "milp_fixtures.h"
 #include "support/test_support.h"
@@ -60,7 +61,7 @@ TEST(MilpExport, RandomInstancesRoundTrip) {
   for (uint64_t seed = 400; seed < 406; ++seed) {
     testing::RandomInstanceOptions ro;
     ro.users = 5;
-    const Instance inst(testing::random_instance_spec(seed, ro));
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, ro));
     MilpOptions o = testing::exact_options();
     if (solve_milp(inst, o).status != MilpStatus::Optimal) continue;
     expect_round_trip(inst, "random" + std::to_string(seed));

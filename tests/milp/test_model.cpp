@@ -6,6 +6,7 @@
 #include <random>
 
 #include "core/evaluator.h"
+#include "io/build_instance.h"
 #include "milp/model.h"
 #include "milp/solution_mapping.h"
 #include "milp_fixtures.h"
@@ -35,8 +36,8 @@ TEST(MilpModel, WorkedExampleDimensions) {
 
 TEST(MilpModel, VisitingRestrictionRemovesTheArcVariable) {
   // 0 -> far users; b's request is 45 min after a's, more than 0 + 2 + 30.
-  const Instance inst(testing::matrix_instance({{0, 20, 20}, {20, 0, 2}, {20, 2, 0}}, {{480}, {525}},
-                                               {{"v1", 0, 3}, {"v2", 0, 3}}));
+  const Instance inst = io::build_instance(testing::matrix_instance(
+      {{0, 20, 20}, {20, 0, 2}, {20, 2, 0}}, {{480}, {525}}, {{"v1", 0, 3}, {"v2", 0, 3}}));
   ASSERT_FALSE(inst.arc_allowed(1, 2));
   const Model m(inst, {});
   for (int k = 0; k < 2; ++k) {
@@ -49,8 +50,8 @@ TEST(MilpModel, VisitingRestrictionRemovesTheArcVariable) {
 
 TEST(MilpModel, TooSmallBigMIsRaisedToAValidOne) {
   // Windows 6 hours apart: M = 300 cannot switch off t_a + c <= t_b.
-  const Instance inst(testing::matrix_instance({{0, 5, 5}, {5, 0, 5}, {5, 5, 0}}, {{480}, {840}},
-                                               {{"v1", 0, 3}}));
+  const Instance inst =
+      io::build_instance(testing::matrix_instance({{0, 5, 5}, {5, 0, 5}, {5, 5, 0}}, {{480}, {840}}, {{"v1", 0, 3}}));
   const Model paper(inst, {});
   EXPECT_TRUE(paper.big_m_raised());
   EXPECT_GT(paper.big_m_required(), 300);
@@ -104,7 +105,7 @@ TEST(MilpModel, RandomFeasiblePlansAreModelPoints) {
   for (uint64_t seed = 1; seed <= 60; ++seed) {
     testing::RandomInstanceOptions ro;
     ro.users = 3 + static_cast<int>(seed % 4);
-    const Instance inst(testing::random_instance_spec(seed, ro));
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, ro));
     std::mt19937_64 rng(seed);
     for (int tries = 0; tries < 50; ++tries) {
       const Solution plan = testing::random_solution(inst, rng);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "core/evaluator.h"
+#include "io/build_instance.h"
 #include "milp/milp.h"
 #include "milp_fixtures.h"
 #include "support/exhaustive.h"
@@ -63,7 +64,7 @@ TEST(MilpSolve, RandomTinyInstancesMatchTheExhaustiveOptimum) {
     testing::RandomInstanceOptions ro;
     ro.users = 3 + static_cast<int>(seed % 4);
     ro.vehicles = 2 + static_cast<int>(seed % 2);
-    const Instance inst(testing::random_instance_spec(seed, ro));
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, ro));
     (solve_exhaustive(inst).best ? feasible : infeasible)++;
     expect_milp_matches_exhaustive(inst);
   }
@@ -80,7 +81,7 @@ TEST(MilpSolve, PapersAllVehiclesFormMatchesExhaustive) {
     testing::RandomInstanceOptions ro;
     ro.users = 4 + static_cast<int>(seed % 3);
     ro.vehicles = 2;
-    const Instance inst(testing::random_instance_spec(seed, ro));
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, ro));
     feasible += solve_exhaustive(inst, true).best.has_value();
     expect_milp_matches_exhaustive(inst, o, true);
   }
@@ -93,12 +94,12 @@ TEST(MilpSolve, TightBigMAndRaisedBigMKeepTheOptimum) {
   for (uint64_t seed = 300; seed < 306; ++seed) {
     testing::RandomInstanceOptions ro;
     ro.users = 5;
-    expect_milp_matches_exhaustive(Instance(testing::random_instance_spec(seed, ro)), tight);
+    expect_milp_matches_exhaustive(io::build_instance(testing::random_instance_spec(seed, ro)), tight);
   }
   // A day longer than M = 300: a user at 08:00 and two at 14:00 on one
   // vehicle. With M = 300 unraised, the arc a -> b would be forced off.
-  const Instance longday(matrix_instance({{0, 5, 6, 7}, {5, 0, 4, 4}, {6, 4, 0, 2}, {7, 4, 2, 0}},
-                                         {{480}, {840}, {845}}, {{"v1", 0, 4}, {"v2", 0, 4}}));
+  const Instance longday = io::build_instance(matrix_instance({{0, 5, 6, 7}, {5, 0, 4, 4}, {6, 4, 0, 2}, {7, 4, 2, 0}},
+                                                              {{480}, {840}, {845}}, {{"v1", 0, 4}, {"v2", 0, 4}}));
   const MilpResult r = solve_milp(longday, exact_options());
   EXPECT_TRUE(r.big_m_raised);
   EXPECT_GT(r.big_m_used, 300);
@@ -111,7 +112,7 @@ TEST(MilpSolve, TightBigMAndRaisedBigMKeepTheOptimum) {
 // --- each constraint deciding the optimum: the relaxed instance's optimum
 // differs, and the MILP finds the constrained one ---
 
-double exhaustive_optimum(const InstanceSpec& s) { return solve_exhaustive(Instance(s)).objective; }
+double exhaustive_optimum(const InstanceSpec& s) { return solve_exhaustive(io::build_instance(s)).objective; }
 
 TEST(MilpSolve, IncompatibilityDecidesTheOptimum) {
   // a, b next to each other, far from the facility; together is cheapest.
@@ -120,7 +121,7 @@ TEST(MilpSolve, IncompatibilityDecidesTheOptimum) {
   const double free = exhaustive_optimum(s);
   s.incompatible = {{"u1", "u2"}};
   EXPECT_GT(exhaustive_optimum(s), free + 1);
-  expect_milp_matches_exhaustive(Instance(s));
+  expect_milp_matches_exhaustive(io::build_instance(s));
 }
 
 TEST(MilpSolve, WheelchairSeatsDecideTheOptimum) {
@@ -131,7 +132,7 @@ TEST(MilpSolve, WheelchairSeatsDecideTheOptimum) {
   InstanceSpec relaxed = s;
   relaxed.vehicles[0].wheelchair_seats = 2;
   EXPECT_LT(exhaustive_optimum(relaxed), exhaustive_optimum(s) - 1);
-  expect_milp_matches_exhaustive(Instance(s));
+  expect_milp_matches_exhaustive(io::build_instance(s));
 }
 
 TEST(MilpSolve, CompanionSeatsDecideTheOptimum) {
@@ -142,7 +143,7 @@ TEST(MilpSolve, CompanionSeatsDecideTheOptimum) {
   InstanceSpec relaxed = s;
   relaxed.users[0].seats = 1;
   EXPECT_LT(exhaustive_optimum(relaxed), exhaustive_optimum(s) - 1);
-  expect_milp_matches_exhaustive(Instance(s));
+  expect_milp_matches_exhaustive(io::build_instance(s));
 }
 
 TEST(MilpSolve, VisitingRestrictionDecidesTheOptimum) {
@@ -155,8 +156,8 @@ TEST(MilpSolve, VisitingRestrictionDecidesTheOptimum) {
   const double with = exhaustive_optimum(s), without = exhaustive_optimum(relaxed);
   EXPECT_NEAR(with, 72.0, 1e-9);       // two single routes of OT 36
   EXPECT_NEAR(without, 60.15, 1e-9);   // one route: 0.9*42 + 0.1*23 = 40.1
-  expect_milp_matches_exhaustive(Instance(s));
-  expect_milp_matches_exhaustive(Instance(relaxed));
+  expect_milp_matches_exhaustive(io::build_instance(s));
+  expect_milp_matches_exhaustive(io::build_instance(relaxed));
 }
 
 TEST(MilpSolve, WaitingDecidesTheOptimum) {
@@ -167,7 +168,7 @@ TEST(MilpSolve, WaitingDecidesTheOptimum) {
   s.params.w_stay = 0.5;
   InstanceSpec travel_only = s;
   travel_only.params.w_stay = 0;
-  const Instance inst(s), blind(travel_only);
+  const Instance inst = io::build_instance(s), blind = io::build_instance(travel_only);
   const auto best = solve_exhaustive(inst), best_blind = solve_exhaustive(blind);
   ASSERT_TRUE(best.best && best_blind.best);
   // The plan that ignores waiting is worse once waiting is counted.
@@ -181,8 +182,8 @@ TEST(MilpSolve, WaitingDecidesTheOptimum) {
 
 TEST(MilpSolve, InfeasibleInstanceIsReportedInfeasible) {
   // Both users need a wheelchair seat; the only vehicle has one.
-  const Instance inst(matrix_instance({{0, 5, 5}, {5, 0, 1}, {5, 1, 0}}, {{480, 0, true}, {485, 0, true}},
-                                      {{"v1", 1, 3}}));
+  const Instance inst = io::build_instance(
+      matrix_instance({{0, 5, 5}, {5, 0, 1}, {5, 1, 0}}, {{480, 0, true}, {485, 0, true}}, {{"v1", 1, 3}}));
   const MilpResult r = solve_milp(inst, exact_options());
   EXPECT_EQ(r.status, MilpStatus::Infeasible);
   EXPECT_FALSE(r.solution.has_value());
@@ -194,7 +195,7 @@ TEST(MilpSolve, TwoThreadsFindTheSameOptimum) {
   expect_milp_matches_exhaustive(testing::worked_example(), o);
   testing::RandomInstanceOptions ro;
   ro.users = 6;
-  expect_milp_matches_exhaustive(Instance(testing::random_instance_spec(7, ro)), o);
+  expect_milp_matches_exhaustive(io::build_instance(testing::random_instance_spec(7, ro)), o);
 }
 
 TEST(MilpSolve, StatusNames) {
@@ -218,15 +219,15 @@ TEST(MilpSolve, ZeroLagArcsCannotFormSubtours) {
   using testing::SmallUser;
   const InstanceSpec two = testing::matrix_instance({{0, 10, 10}, {10, 0, 0}, {10, 0, 0}},
                                                     {SmallUser{480, 0}, SmallUser{480, 0}}, {{"v", 0, 3}});
-  expect_milp_matches_exhaustive(Instance(two));
+  expect_milp_matches_exhaustive(io::build_instance(two));
   MilpOptions warm = testing::exact_options();
   warm.warm_start_heuristic = true;
-  expect_milp_matches_exhaustive(Instance(two), warm);
+  expect_milp_matches_exhaustive(io::build_instance(two), warm);
   const InstanceSpec three = testing::matrix_instance(
       {{0, 10, 10, 10}, {10, 0, 0, 0}, {10, 0, 0, 0}, {10, 0, 0, 0}},
       {SmallUser{480, 0}, SmallUser{485, 0}, SmallUser{480, 0}}, {{"v", 0, 3}, {"w", 0, 1}});
-  expect_milp_matches_exhaustive(Instance(three));
-  expect_milp_matches_exhaustive(Instance(three), warm);
+  expect_milp_matches_exhaustive(io::build_instance(three));
+  expect_milp_matches_exhaustive(io::build_instance(three), warm);
 }
 
 }  // namespace

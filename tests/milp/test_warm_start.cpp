@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/evaluator.h"
+#include "io/build_instance.h"
 #include "milp/milp.h"
 #include "milp_fixtures.h"
 #include "search/insertion.h"
@@ -76,7 +77,7 @@ TEST(MilpWarmStart, IncumbentSurvivesAnImmediateTimeLimit) {
   ro.incompatible_pairs = 1;
   ro.max_normal_seats = 5;
   for (uint64_t seed = 1; seed < 40; ++seed) {
-    const Instance inst(testing::random_instance_spec(seed, ro));
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, ro));
     if (!construct_cheapest_insertion(inst)) continue;
     MilpOptions o;
     o.time_limit_s = 0.001;

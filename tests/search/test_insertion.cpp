@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/evaluator.h"
+#include "io/build_instance.h"
 #include "support/test_support.h"
 
 namespace nctd {
@@ -53,7 +54,7 @@ TEST(InsertCheapest, TakesTheCheapestFeasiblePosition) {
 TEST(InsertCheapest, IncompatiblePairIsSplit) {
   InstanceSpec spec = testing::worked_example_spec();
   spec.incompatible = {{"a", "c"}};
-  const Instance inst(spec);
+  const Instance inst = io::build_instance(spec);
   std::vector<Route> routes{{v1, {a, b}}};
   ASSERT_TRUE(insert_cheapest(inst, routes, c));
   EXPECT_EQ(routes, (std::vector<Route>{{v1, {a, b}}, {v3, {c}}}));
@@ -74,7 +75,7 @@ TEST(InsertCheapest, FailsAndLeavesRoutesUnchangedWhenNothingFits) {
 TEST(InsertCheapest, FailsOnTimeWhenTheVisitingRestrictionForbidsTheOnlyOrder) {
   InstanceSpec spec = testing::worked_example_spec();
   spec.params.gamma = 20;  // a -> d: 40 min apart > 2 + 12 + 20
-  const Instance inst(spec);
+  const Instance inst = io::build_instance(spec);
   // d before a: d is picked 08:30 at the earliest, a's window closes 08:10.
   std::vector<Route> routes{{v2, {a}}};
   EXPECT_FALSE(insert_cheapest(inst, routes, d, {.allow_new_route = false}));
@@ -111,7 +112,7 @@ TEST(ConstructCheapestInsertion, WorkedExampleIsFeasibleAndCoversEveryone) {
 TEST(ConstructCheapestInsertion, ReturnsNulloptWhenNoPlanExists) {
   InstanceSpec spec = testing::worked_example_spec();
   spec.vehicles = {{"v2", 0, 3}};  // b needs a wheelchair seat nobody has
-  const Instance inst(spec);
+  const Instance inst = io::build_instance(spec);
   EXPECT_FALSE(construct_cheapest_insertion(inst).has_value());
 }
 
@@ -134,7 +135,7 @@ double total_travel(const Instance& inst, const std::vector<Route>& routes) {
 TEST(ConstructCheapestInsertion, PlansOnRandomInstancesAreFeasibleAndCoverEveryUserOnce) {
   int built = 0;
   for (uint64_t seed = 1; seed <= 300; ++seed) {
-    const Instance inst(testing::random_instance_spec(seed, random_options(seed)));
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, random_options(seed)));
     const auto sol = construct_cheapest_insertion(inst);
     if (!sol) continue;
     ++built;
@@ -156,7 +157,7 @@ TEST(ConstructCheapestInsertion, PlansOnRandomInstancesAreFeasibleAndCoverEveryU
 TEST(InsertCheapest, MatchesBruteForceOnRandomPartialPlans) {
   int inserted = 0, refused = 0;
   for (uint64_t seed = 1; seed <= 200; ++seed) {
-    const Instance inst(testing::random_instance_spec(seed, random_options(seed)));
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, random_options(seed)));
     std::mt19937_64 rng(seed);
     Solution partial = testing::random_solution(inst, rng);
     // Keep only feasible routes, then take one user out to re-insert.

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "core/evaluator.h"
+#include "io/build_instance.h"
 #include "search/insertion.h"
 #include "search/operators.h"
 #include "search/search_state.h"
@@ -43,7 +44,7 @@ TEST(Operators, DeltaEqualsEvaluatorDifference) {
     opt.vehicles = 5;
     opt.incompatible_pairs = 3;
     opt.horizon = 60;
-    const Instance inst(testing::random_instance_spec(seed, opt));
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, opt));
     const SegmentModel model(inst);
     const Neighbours nb(inst, 6);
     auto ops = make_operators(nb);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/evaluator.h"
+#include "io/build_instance.h"
 #include "search/repair.h"
 #include "support/test_support.h"
 
@@ -47,7 +48,7 @@ TEST(Repair, MatchingMovesVehiclesToSeatEveryRoute) {
 TEST(Repair, FailsWhenARemovedUserFitsNowhere) {
   InstanceSpec spec = testing::worked_example_spec();
   spec.incompatible = {{"b", "a"}, {"b", "c"}, {"b", "d"}};
-  const Instance inst(spec);
+  const Instance inst = io::build_instance(spec);
   const RepairResult r = repair_vehicle_number(inst, {{0, {b}}, {1, {a}}, {2, {c}}, {kNoVehicle, {d}}});
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.failed_user, b);
@@ -59,7 +60,7 @@ TEST(Repair, FailsWhenARemovedUserFitsNowhere) {
 TEST(Repair, DissolvedRouteUsersMayOpenFreeVehicles) {
   InstanceSpec spec = testing::worked_example_spec();
   spec.vehicles = {{"n3", 0, 3}, {"w1", 1, 0}};
-  const Instance inst(spec);
+  const Instance inst = io::build_instance(spec);
   // [a, b]: a walks, b needs a wheelchair seat; neither vehicle seats both.
   const RepairResult r = repair_vehicle_number(inst, {{kNoVehicle, {a, b}}, {0, {c, d}}});
   ASSERT_TRUE(r.ok) << "failed user " << r.failed_user;

@@ -6,6 +6,7 @@
 #include <chrono>
 
 #include "core/evaluator.h"
+#include "io/build_instance.h"
 #include "search/search.h"
 #include "support/exhaustive.h"
 #include "support/test_support.h"
@@ -33,7 +34,7 @@ TEST(Search, SameSeedSameBudgetSameSolution) {
   ro.users = 16;
   ro.vehicles = 8;
   ro.horizon = 120;
-  const Instance inst(testing::random_instance_spec(5, ro));
+  const Instance inst = io::build_instance(testing::random_instance_spec(5, ro));
   SearchOptions opt;
   opt.max_iterations = 150;
   opt.time_limit_s = 30;
@@ -51,7 +52,7 @@ TEST(Search, HonoursTimeLimit) {
   ro.users = 60;
   ro.vehicles = 25;
   ro.horizon = 180;
-  const Instance inst(testing::random_instance_spec(9, ro));
+  const Instance inst = io::build_instance(testing::random_instance_spec(9, ro));
   SearchOptions opt;
   opt.time_limit_s = 0.3;
   const auto t0 = std::chrono::steady_clock::now();
@@ -71,7 +72,7 @@ TEST(Search, ReturnedPlansAreFeasibleAndNoWorseThanTheStart) {
     ro.users = 12;
     ro.vehicles = 6;
     ro.incompatible_pairs = 3;
-    const Instance inst(testing::random_instance_spec(seed, ro));
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, ro));
     SearchOptions opt;
     opt.max_iterations = 60;
     opt.seed = seed;
@@ -115,7 +116,7 @@ TEST(Search, StartsFromAGivenPlanWithTooManyRoutes) {
 TEST(Search, SaysClearlyWhenNoPlanExists) {
   InstanceSpec spec = testing::worked_example_spec();
   spec.vehicles = {{"v1", 1, 2}};  // three walking users, two normal seats, one trip
-  const Instance inst(spec);
+  const Instance inst = io::build_instance(spec);
   SearchOptions opt;
   opt.max_iterations = 30;
   const SearchResult r = solve_search(inst, opt);
@@ -139,7 +140,7 @@ TEST(Search, MatchesExhaustiveOptimumOnTinyInstances) {
     testing::RandomInstanceOptions ro;
     ro.users = 3 + static_cast<int>(seed % 4);  // 3..6
     ro.vehicles = 2 + static_cast<int>(seed % 2);
-    const Instance inst(testing::random_instance_spec(seed, ro));
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, ro));
     const testing::ExhaustiveResult exact = testing::solve_exhaustive(inst);
     SearchOptions opt;
     opt.max_iterations = 200;

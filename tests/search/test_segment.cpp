@@ -6,6 +6,7 @@
 #include <random>
 
 #include "core/evaluator.h"
+#include "io/build_instance.h"
 #include "search/segment.h"
 #include "support/test_support.h"
 
@@ -66,7 +67,7 @@ TEST(Segment, IncompatibilityAndVisitingRestriction) {
   spec.incompatible = {{"a", "c"}};
   spec.users[3].pickup = 560;  // d: 08:40 -> 09:20, too far from c for c -> d
   spec.users[3].arrive_by = 600;
-  const Instance inst(spec);
+  const Instance inst = io::build_instance(spec);
   const SegmentModel model(inst);
   const Segment ac = model.merge(model.node(1), model.node(3));
   EXPECT_EQ(ac.conflicts, 1);
@@ -84,7 +85,7 @@ TEST(Segment, PropertyMergeTreesMatchEvaluator) {
     testing::RandomInstanceOptions opt;
     opt.users = 8;
     opt.incompatible_pairs = 3;
-    const Instance inst(testing::random_instance_spec(seed, opt));
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, opt));
     const SegmentModel model(inst);
     for (int trial = 0; trial < 40; ++trial) {
       std::vector<int> users(inst.num_users());

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/build_instance.h"
+
 namespace nctd::testing {
 
 InstanceSpec worked_example_spec() {
@@ -27,7 +29,7 @@ InstanceSpec worked_example_spec() {
   return s;
 }
 
-Instance worked_example() { return Instance(worked_example_spec()); }
+Instance worked_example() { return io::build_instance(worked_example_spec()); }
 
 InstanceSpec random_instance_spec(uint64_t seed, const RandomInstanceOptions& opt) {
   std::mt19937_64 rng(seed);

@@ -14,7 +14,7 @@ namespace nctd::testing {
 // SPEC §3 worked example: users a, b (wheelchair), c, d; vehicles v1 (1W,2N),
 // v2 (0W,3N), v3 (0W,2N); explicit travel matrix; all arrive_by 09:00.
 InstanceSpec worked_example_spec();
-Instance worked_example();
+Instance worked_example();  // built with io::build_instance
 
 // A random planar instance: n users in a side_km square, requested times over
 // [480, 480 + horizon], tasks 0..5, some wheelchairs and incompatible pairs,

@@ -1,0 +1,88 @@
+#include "io/travel_providers.h"
+
+#include <GeographicLib/Geodesic.hpp>
+#include <cmath>
+#include <sstream>
+
+#include "core/errors.h"
+
+namespace nctd::io {
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// Symmetric crow-flies matrix: each pair is computed once, from the lower
+// node index to the higher (the order the Instance used before providers, so
+// the times stay bit for bit the same).
+TravelMatrix crow_flies_matrix(const InstanceSpec& spec, CoordKind kind, double detour) {
+  if (spec.coords != kind)
+    throw InputError("facility", std::string("needs ") + (kind == CoordKind::LatLng ? "lat/lng" : "x/y") +
+                                     " locations for this travel-time provider");
+  check_detour(detour, "detour");
+  const size_t nodes = spec.users.size() + 1;
+  auto location = [&](size_t node) {
+    const std::optional<Point>& p = node == 0 ? spec.facility : spec.users[node - 1].location;
+    if (!p) throw InputError(node == 0 ? "facility" : "users[" + std::to_string(node - 1) + "]", "missing location");
+    return *p;
+  };
+  std::vector<Point> points;
+  for (size_t node = 0; node < nodes; ++node) points.push_back(location(node));
+  std::vector<double> minutes(nodes * nodes, 0.0);
+  for (size_t r = 0; r < nodes; ++r)
+    for (size_t c = r + 1; c < nodes; ++c)
+      minutes[r * nodes + c] = minutes[c * nodes + r] =
+          point_travel_minutes(kind, points[r], points[c], spec.params.speed_kmh) * detour;
+  return TravelMatrix(nodes, std::move(minutes));
+}
+
+}  // namespace
+
+double point_distance_km(CoordKind kind, const Point& p, const Point& q) {
+  if (kind == CoordKind::LatLng) {
+    double meters = 0;
+    GeographicLib::Geodesic::WGS84().Inverse(p.a, p.b, q.a, q.b, meters);
+    return meters / 1000.0;
+  }
+  return std::hypot(p.a - q.a, p.b - q.b);
+}
+
+double point_travel_minutes(CoordKind kind, const Point& p, const Point& q, double speed_kmh) {
+  return point_distance_km(kind, p, q) / speed_kmh * 60.0;
+}
+
+void check_detour(double detour, const std::string& path) {
+  if (!std::isfinite(detour) || detour < 1)
+    throw InputError(path, "must be a finite factor >= 1 (1 = straight line), got " + num(detour));
+}
+
+TravelMatrix explicit_travel_matrix(const InstanceSpec& spec) {
+  if (!spec.travel_minutes) throw InputError("travel_minutes", "required for the explicit-matrix provider");
+  return TravelMatrix::from_rows(*spec.travel_minutes, spec.users.size() + 1, "travel_minutes");
+}
+
+TravelMatrix geodesic_travel_matrix(const InstanceSpec& spec, double detour) {
+  return crow_flies_matrix(spec, CoordKind::LatLng, detour);
+}
+
+TravelMatrix planar_travel_matrix(const InstanceSpec& spec, double detour) {
+  return crow_flies_matrix(spec, CoordKind::Planar, detour);
+}
+
+TravelMatrix default_travel_matrix(const InstanceSpec& spec, double detour) {
+  check_detour(detour, "detour");
+  if (spec.travel_minutes) {
+    if (detour != 1)
+      throw InputError("detour", "applies to travel times computed from locations, not to this day's travel_minutes");
+    return explicit_travel_matrix(spec);
+  }
+  if (spec.coords == CoordKind::LatLng) return geodesic_travel_matrix(spec, detour);
+  if (spec.coords == CoordKind::Planar) return planar_travel_matrix(spec, detour);
+  throw InputError("facility", "locations are required (lat/lng or x/y) when travel_minutes is absent");
+}
+
+}  // namespace nctd::io

@@ -1,0 +1,192 @@
+// Travel-time providers (SPEC §1): the default provider reproduces bit for bit
+// the matrices the Instance computed itself before providers existed
+// (recorded at c4130ef), planar and geodesic times against hand-computed and
+// published values, the detour factor, the precedence and build_instance's
+// choice between the default and a road table.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "core/errors.h"
+#include "io/build_instance.h"
+#include "io/instance_json.h"
+#include "io/json_text.h"
+#include "io/travel_providers.h"
+#include "support/test_support.h"
+
+namespace nctd::io {
+namespace {
+
+using nlohmann::json;
+
+std::string source_file(const std::string& name) { return std::string(NCTD_SOURCE_DIR) + "/" + name; }
+std::string data(const std::string& name) { return std::string(NCTD_TEST_DATA) + "/" + name; }
+
+InstanceSpec read_spec(const std::string& path) { return parse_instance(parse_json_text(testing::read_file(path))); }
+
+void expect_error(const std::function<void()>& build, const std::string& path, const std::string& rule) {
+  try {
+    build();
+    ADD_FAILURE() << "accepted; expected " << path << ": " << rule;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), path) << e.what();
+    EXPECT_NE(std::string(e.what()).find(rule), std::string::npos) << e.what();
+  }
+}
+
+// A planar spec: facility at the origin, users at the given points (km).
+InstanceSpec planar(std::vector<Point> homes) {
+  InstanceSpec s;
+  s.name = "planar";
+  s.coords = CoordKind::Planar;
+  s.facility = Point{0, 0};
+  for (size_t i = 0; i < homes.size(); ++i) {
+    UserSpec u;
+    u.id = "u" + std::to_string(i + 1);
+    u.location = homes[i];
+    u.pickup = 480;
+    u.arrive_by = 560;
+    s.users.push_back(u);
+  }
+  s.vehicles = {{"car", 1, 4}};
+  return s;
+}
+
+// GeographicLib's own test GeodSolve0 (tests/geodtest.c): JFK to Paris CDG on
+// WGS84 is 5853226 m, to 0.5 m.
+const Point kJfk{40.6, -73.8}, kCdg{49.01666667, 2.55};
+constexpr double kJfkCdgKm = 5853.226;
+
+InstanceSpec jfk_to_cdg() {
+  InstanceSpec s = planar({kCdg});
+  s.coords = CoordKind::LatLng;
+  s.facility = kJfk;
+  return s;
+}
+
+TEST(TravelProviders, DefaultProviderReproducesTheRecordedMatricesBitForBit) {
+  const json recorded = parse_json_text(testing::read_file(data("travel_matrices_c4130ef.json")));
+  const json& matrices = recorded.at("matrices");
+  ASSERT_EQ(matrices.size(), 8u);  // tests/data, tests/data/golden and examples: every instance fixture
+  for (const auto& [file, rows] : matrices.items()) {
+    SCOPED_TRACE(file);
+    const InstanceSpec spec = read_spec(source_file(file));
+    validate_spec(spec);
+    const TravelMatrix got = default_travel_matrix(spec);
+    ASSERT_EQ(got.nodes(), rows.size());
+    size_t differing = 0;
+    for (size_t r = 0; r < rows.size(); ++r)
+      for (size_t c = 0; c < rows.size(); ++c) {
+        const double want = rows[r][c].get<double>();
+        if (std::bit_cast<uint64_t>(got(r, c)) != std::bit_cast<uint64_t>(want) && differing++ == 0)
+          ADD_FAILURE() << "first difference at [" << r << "][" << c << "]: " << got(r, c) << " vs " << want;
+      }
+    EXPECT_EQ(differing, 0u);
+    EXPECT_EQ(load_instance(source_file(file)).travel_matrix(), got);  // what every command uses
+  }
+}
+
+TEST(TravelProviders, PlanarIsEuclideanOverSpeed) {
+  InstanceSpec s = planar({{3, 4}, {6, 8}});
+  EXPECT_EQ(point_distance_km(CoordKind::Planar, {0, 0}, {3, 4}), 5);
+  const TravelMatrix m = planar_travel_matrix(s);
+  EXPECT_EQ(m, TravelMatrix(3, {0, 7.5, 15, 7.5, 0, 7.5, 15, 7.5, 0}));  // 5 and 10 km at 40 km/h
+  s.params.speed_kmh = 20;
+  EXPECT_EQ(planar_travel_matrix(s)(0, 1), 15);
+}
+
+TEST(TravelProviders, GeodesicMatchesKarneysPublishedDistance) {
+  EXPECT_NEAR(point_distance_km(CoordKind::LatLng, kJfk, kCdg), kJfkCdgKm, 0.0005);
+  const TravelMatrix m = geodesic_travel_matrix(jfk_to_cdg());
+  EXPECT_NEAR(m(0, 1), kJfkCdgKm / 40 * 60, 0.00075);  // 8779.839 minutes at 40 km/h
+  EXPECT_EQ(m(0, 1), m(1, 0));
+  EXPECT_EQ(m(0, 0), 0);
+}
+
+TEST(TravelProviders, GeodesicSanityAtMaebashiScale) {
+  // 0.01 deg of latitude at 36N: the WGS84 meridian arc is ~110.96 km/deg.
+  const Point p{36.0, 139.0}, q{36.01, 139.0};
+  EXPECT_NEAR(point_distance_km(CoordKind::LatLng, p, q), 1.1096, 0.001);
+  EXPECT_NEAR(point_travel_minutes(CoordKind::LatLng, p, q, 40), 1.664, 0.002);
+  // Along a parallel the degree shrinks with cos(latitude): ~90.2 km/deg at 36N.
+  EXPECT_NEAR(point_distance_km(CoordKind::LatLng, p, {36.0, 139.01}), 0.902, 0.002);
+  EXPECT_DOUBLE_EQ(point_distance_km(CoordKind::LatLng, p, q), point_distance_km(CoordKind::LatLng, q, p));
+  EXPECT_DOUBLE_EQ(point_distance_km(CoordKind::LatLng, p, p), 0);
+}
+
+TEST(TravelProviders, ProvidersRefuseTheWrongKindOfLocation) {
+  expect_error([] { geodesic_travel_matrix(planar({{3, 4}})); }, "facility", "needs lat/lng locations");
+  expect_error([] { planar_travel_matrix(jfk_to_cdg()); }, "facility", "needs x/y locations");
+  expect_error([] { explicit_travel_matrix(planar({{3, 4}})); }, "travel_minutes", "required");
+}
+
+TEST(TravelProviders, DetourFactorScalesCrowFliesTimes) {
+  const InstanceSpec flat = planar({{3, 4}, {6, 8}}), round = jfk_to_cdg();
+  for (const InstanceSpec* s : {&flat, &round}) {
+    const TravelMatrix straight = default_travel_matrix(*s), detoured = default_travel_matrix(*s, 1.3);
+    for (size_t r = 0; r < straight.nodes(); ++r)
+      for (size_t c = 0; c < straight.nodes(); ++c) EXPECT_EQ(detoured(r, c), straight(r, c) * 1.3);
+    EXPECT_GT(detoured(0, 1), straight(0, 1));
+    EXPECT_EQ(default_travel_matrix(*s, 1), straight);  // 1 changes nothing
+  }
+  EXPECT_EQ(planar_travel_matrix(flat, 2)(0, 2), 30);
+}
+
+TEST(TravelProviders, DetourFactorMustBeFiniteAndAtLeastOne) {
+  const InstanceSpec s = planar({{3, 4}});
+  expect_error([&] { default_travel_matrix(s, 0.9); }, "detour", "finite factor >= 1");
+  expect_error([&] { default_travel_matrix(s, std::nan("")); }, "detour", "finite factor >= 1");
+  expect_error([&] { planar_travel_matrix(s, std::numeric_limits<double>::infinity()); }, "detour", ">= 1");
+  // It corrects straight lines; a matrix already holds road times.
+  expect_error([] { default_travel_matrix(testing::worked_example_spec(), 1.2); }, "detour",
+               "not to this day's travel_minutes");
+}
+
+TEST(TravelProviders, PrecedenceIsMatrixThenGeodesicThenPlanar) {
+  InstanceSpec s = planar({{3, 4}});
+  EXPECT_EQ(default_travel_matrix(s), planar_travel_matrix(s));
+  s.travel_minutes = std::vector<std::vector<double>>{{4, 1}, {2, 0}};  // wins over the locations
+  EXPECT_EQ(default_travel_matrix(s), TravelMatrix(2, {0, 1, 2, 0}));
+  EXPECT_EQ(default_travel_matrix(jfk_to_cdg()), geodesic_travel_matrix(jfk_to_cdg()));
+  s = planar({{3, 4}});
+  s.coords = CoordKind::None;
+  expect_error([&] { default_travel_matrix(s); }, "facility", "locations are required");
+}
+
+TEST(BuildInstance, UsesTheDefaultProviderOrTheTable) {
+  const InstanceSpec s = testing::worked_example_spec();
+  EXPECT_EQ(build_instance(s).travel_matrix(), explicit_travel_matrix(s));
+  const TravelMatrix road(5, {0, 6, 9, 7, 11, 7, 0, 5, 10, 13, 10, 6, 0, 8, 7, 8, 11, 9, 0, 6, 12, 14, 8, 7, 0});
+  TravelOptions with_table;
+  with_table.table = road;
+  const Instance inst = build_instance(s, with_table);  // the table replaces even the file's matrix
+  EXPECT_EQ(inst.travel_matrix(), road);
+  EXPECT_EQ(inst.spec(), s);
+  EXPECT_EQ(build_instance(planar({{3, 4}}), {std::nullopt, 2}).travel(0, 1), 15);
+}
+
+TEST(BuildInstance, RejectsATableOfTheWrongSizeAndADetourWithATable) {
+  TravelOptions small;
+  small.table = TravelMatrix(2, {0, 1, 1, 0});
+  expect_error([&] { build_instance(testing::worked_example_spec(), small); }, "travel table",
+               "has 2 nodes, expected 5 (the facility, then 4 users in listed order)");
+  TravelOptions both;
+  both.table = TravelMatrix(2, {0, 1, 1, 0});
+  both.detour = 1.2;
+  expect_error([&] { build_instance(planar({{3, 4}}), both); }, "detour", "does not apply to a road-network table");
+}
+
+TEST(BuildInstance, ReportsTheSpecsOwnErrorsBeforeAnyProviderRuns) {
+  InstanceSpec s = planar({{3, 4}});
+  s.users[0].location = Point{3, std::nan("")};
+  expect_error([&] { build_instance(s); }, "users[0].y", "must be a finite number (km)");
+  s = testing::worked_example_spec();
+  (*s.travel_minutes)[2][3] = -1;
+  expect_error([&] { build_instance(s); }, "travel_minutes[2][3]", "must be >= 0, got -1");
+}
+
+}  // namespace
+}  // namespace nctd::io
