@@ -11,7 +11,7 @@
 namespace nctd::io {
 
 struct TravelOptions {
-  // Road-network times replacing the SPEC §1 default
+  // Road-network times (io/travel_table.h) replacing the SPEC §1 default
   // provider, the file's travel_minutes included; N+1 nodes in the spec's order.
   std::optional<TravelMatrix> table;
   // Crow-flies correction for lat/lng and x/y times (io/travel_providers.h);

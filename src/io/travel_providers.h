@@ -1,7 +1,8 @@
 #pragma once
 // Travel-time providers (SPEC §1): each turns a validated spec (validate_spec)
 // into the finished TravelMatrix an Instance stores. Row/column 0 is the
-// facility, then the users in listed order.
+// facility, then the users in listed order. Road-network tables read from a
+// file are the fifth provider, in io/travel_table.h.
 //
 // default_travel_matrix applies the SPEC §1 precedence: the file's
 // travel_minutes, else lat/lng geodesics, else planar Euclidean distances.
