@@ -2,6 +2,7 @@
 #include <fmt/core.h>
 
 #include "apps/commands.h"
+#include "apps/travel_options.h"
 #include "core/diagnose.h"
 #include "core/errors.h"
 #include "io/instance_json.h"
@@ -9,18 +10,23 @@
 namespace nctd::cli {
 
 Action add_check_command(CLI::App& app) {
-  auto path = std::make_shared<std::string>();
+  struct Args {
+    std::string instance;
+    io::LoadOptions travel;
+  };
+  auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "check",
       "Validate a day file (every rule of SPEC §7; errors name the JSON path) and diagnose users that no plan\n"
       "can serve (no fitting seat in the fleet, home too far to reach the facility in time, too few seats).\n"
       "Exit 0 when valid and nothing is provably unservable, 1 when a diagnosis was found, 2 bad input.");
-  cmd->add_option("instance", *path, "day file (nctd-instance/1 JSON)")->required();
-  return [path] {
-    const Instance inst = io::load_instance(*path);
+  cmd->add_option("instance", args->instance, "day file (nctd-instance/1 JSON)")->required();
+  add_travel_options(*cmd, args->travel);
+  return [args] {
+    const Instance inst = io::load_instance(args->instance, args->travel);
     int wheel = 0;
     for (int i = 1; i <= inst.num_users(); ++i) wheel += inst.wheelchair(i);
-    fmt::print("{}: valid; {} users ({} wheelchair), {} vehicles, {} incompatible pairs\n", *path, inst.num_users(),
+    fmt::print("{}: valid; {} users ({} wheelchair), {} vehicles, {} incompatible pairs\n", args->instance, inst.num_users(),
                wheel, inst.num_vehicles(), inst.spec().incompatible.size());
     const auto found = diagnose(inst);
     if (found.empty()) {

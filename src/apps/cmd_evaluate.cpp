@@ -1,6 +1,7 @@
 // nctd evaluate DAY PLAN: scores a (minimal or full) solution with the shared evaluator.
 #include "apps/commands.h"
 #include "apps/plan_output.h"
+#include "apps/travel_options.h"
 #include "core/evaluator.h"
 #include "io/instance_json.h"
 #include "io/solution_json.h"
@@ -11,6 +12,7 @@ Action add_evaluate_command(CLI::App& app) {
   struct Args {
     std::string instance, solution, output;
     bool quiet = false;
+    io::LoadOptions travel;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -22,8 +24,9 @@ Action add_evaluate_command(CLI::App& app) {
   cmd->add_option("solution", args->solution, "plan file (nctd-solution/1 JSON)")->required();
   cmd->add_option("-o,--output", args->output, "write the full scored solution JSON here ('-' for stdout)");
   cmd->add_flag("-q,--quiet", args->quiet, "do not print the schedule");
+  add_travel_options(*cmd, args->travel);
   return [args] {
-    const Instance inst = io::load_instance(args->instance);
+    const Instance inst = io::load_instance(args->instance, args->travel);
     const Solution sol = io::load_solution(args->solution, inst);
     const Evaluation ev = evaluate(inst, sol);
     emit_plan(inst, sol, ev, args->output, args->quiet);

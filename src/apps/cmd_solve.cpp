@@ -7,6 +7,7 @@
 
 #include "apps/commands.h"
 #include "apps/plan_output.h"
+#include "apps/travel_options.h"
 #include "core/errors.h"
 #include "core/evaluator.h"
 #include "io/instance_json.h"
@@ -24,6 +25,7 @@ struct SolveArgs {
   double time_limit = -1;  // < 0: the method's default
   uint64_t seed = 1;
   bool quiet = false, no_progress = false;
+  io::LoadOptions travel;
   // search
   long max_iterations = -1;
   // milp
@@ -161,6 +163,7 @@ Action add_solve_command(CLI::App& app) {
   cmd->add_option("-o,--output", args->output, "write the full solution JSON here ('-' for stdout)");
   cmd->add_flag("-q,--quiet", args->quiet, "print neither progress nor the schedule");
   cmd->add_flag("--no-progress", args->no_progress, "no progress lines while solving");
+  add_travel_options(*cmd, args->travel);
   cmd->add_option("--max-iterations", args->max_iterations,
                   "search: stop after this many iterations (deterministic across machines)");
   cmd->add_option("--warm-start", args->warm_start, "milp: first incumbent; search: starting plan (solution JSON)");
@@ -175,7 +178,7 @@ Action add_solve_command(CLI::App& app) {
   return [args, cmd] {
     if (args->method == "insertion" || args->method == "search" || args->method == "milp")
       check_options_fit_method(*cmd, args->method);
-    const Instance inst = io::load_instance(args->instance);
+    const Instance inst = io::load_instance(args->instance, args->travel);
     const auto start = std::chrono::steady_clock::now();
     std::optional<Solution> sol = run_method(inst, *args);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -5,6 +5,7 @@
 #include "io/files.h"
 #include "io/json_fields.h"
 #include "io/json_text.h"
+#include "io/travel_table.h"
 
 namespace nctd::io {
 
@@ -156,10 +157,22 @@ InstanceSpec parse_instance(const json& j) {
   return s;
 }
 
-Instance load_instance(const std::string& path) {
+Instance load_instance(const std::string& path, const LoadOptions& options) {
+  if (!options.travel_table.empty() && options.detour != 1)  // said before any file is read, naming neither
+    throw InputError("detour", "does not apply to a road-network table (its times already follow the roads)");
   const std::string text = read_text_file(path);
+  InstanceSpec spec;
   try {
-    return build_instance(parse_instance(parse_json_text(text)));
+    spec = parse_instance(parse_json_text(text));
+    validate_spec(spec);  // the day's own errors first, before a table is read
+  } catch (const InputError& e) {
+    throw in_file(e, path);
+  }
+  TravelOptions travel;
+  travel.detour = options.detour;
+  if (!options.travel_table.empty()) travel.table = load_travel_table(options.travel_table, spec.users.size() + 1);
+  try {
+    return build_instance(std::move(spec), std::move(travel));
   } catch (const InputError& e) {
     throw in_file(e, path);
   }

@@ -22,10 +22,18 @@ inline constexpr const char* kInstanceFormat = "nctd-instance/1";
 // Throws InputError(path, rule) for any rejected input.
 InstanceSpec parse_instance(const nlohmann::json& j);
 
-// Reads, parses and validates the file, then builds the Instance with the
-// SPEC §1 default provider (io::build_instance). Errors name the file and the
-// JSON path (malformed JSON: the line and column).
-Instance load_instance(const std::string& path);
+// Where a loaded day's travel times come from (the CLI's --travel-table and
+// --detour); the defaults give SPEC §1's own precedence.
+struct LoadOptions {
+  std::string travel_table;  // road table file (io/travel_table.h); empty: none
+  double detour = 1;         // crow-flies correction (io/travel_providers.h)
+};
+
+// Reads, parses and validates the file, then builds the Instance
+// (io::build_instance) with the table, if any, in place of the default
+// provider. Errors name the file and the JSON path (malformed JSON: the line
+// and column); a table's errors name the table file.
+Instance load_instance(const std::string& path, const LoadOptions& options = {});
 
 // SPEC §7 form; parse_instance(instance_to_json(s)) == s exactly.
 nlohmann::json instance_to_json(const InstanceSpec& spec);

@@ -175,7 +175,62 @@ TEST_F(Cli, EverySubcommandHasHelp) {
     CliRun r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << r.out;
+    if (std::string(sub) != "generate") {
+      EXPECT_NE(r.out.find("--travel-table"), std::string::npos) << r.out;
+      EXPECT_NE(r.out.find("--detour"), std::string::npos) << r.out;
+    }
   }
+}
+
+// --travel-table and --detour, on every command that loads a day.
+TEST_F(Cli, TravelTableReplacesTheDaysTimes) {
+  const std::string day = worked_example();
+  const std::string plan = write("plan.json", R"({"format": "nctd-solution/1", "instance": "worked-example",
+    "routes": [{"vehicle": "v1", "users": ["a", "b"]}, {"vehicle": "v2", "users": ["c", "d"]}]})");
+  const std::string osrm = std::string(NCTD_SOURCE_DIR) + "/examples/worked-example.osrm-table.json";
+  CliRun r = run("evaluate " + day + " " + plan + " --travel-table " + osrm);  // the SPEC times, in seconds
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("OT 31.933"), std::string::npos) << r.out;
+  const std::string csv = std::string(NCTD_TEST_DATA) + "/worked_example_travel.csv";  // slower, asymmetric roads
+  r = run("evaluate " + day + " " + plan + " --travel-table " + csv + " -o " + path("road.json"));
+  auto j = nlohmann::json::parse(nctd::testing::read_file(path("road.json")));
+  EXPECT_EQ(j["routes"][0]["travel"].get<double>(), 6 + 5 + 10) << r.out;  // facility -> a -> b -> facility
+  EXPECT_EQ(run("solve " + day + " --method insertion -q --travel-table " + csv).code, 0);
+  EXPECT_EQ(run("check " + day + " --travel-table " + osrm).code, 0);
+}
+
+TEST_F(Cli, BadTravelOptionsExitTwoNamingTheOption) {
+  const std::string day = worked_example();
+  const std::string csv = std::string(NCTD_TEST_DATA) + "/worked_example_travel.csv";
+  for (const char* bad : {"0.5", "abc", "nan", "inf", "1.2x"}) {
+    CliRun r = run("check " + day + " --detour " + bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find("--detour"), std::string::npos) << r.out;
+  }
+  CliRun r = run("solve " + day + " --travel-table " + path("missing.csv"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--travel-table"), std::string::npos) << r.out;
+  r = run("evaluate " + day + " " + path("p.json") + " --travel-table " + csv + " --detour 1.2");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--travel-table excludes --detour"), std::string::npos) << r.out;
+  r = run("check " + day + " --detour 1.2");  // the day's own matrix holds road times already
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("detour: applies to travel times computed from locations"), std::string::npos) << r.out;
+  const std::string small = write("small.csv", "0,1\n1,0\n");
+  r = run("solve " + day + " --travel-table " + small + " -o " + path("out.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(small + ": CSV travel table is 2 x 2; this day needs 5 x 5"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("out.json")));
+}
+
+TEST_F(Cli, DetourScalesCrowFliesTimes) {
+  const std::string day = write("flat.json", R"({"format": "nctd-instance/1", "name": "flat",
+      "facility": {"x": 0, "y": 0},
+      "users": [{"id": "u1", "x": 3, "y": 4, "pickup": "08:00", "arrive_by": "09:00", "task": 0, "wheelchair": false}],
+      "vehicles": [{"id": "v", "wheelchair_seats": 0, "normal_seats": 1}]})");
+  ASSERT_EQ(run("solve " + day + " --method insertion -q --detour 1.5 -o " + path("plan.json")).code, 0);
+  auto j = nlohmann::json::parse(nctd::testing::read_file(path("plan.json")));
+  EXPECT_EQ(j["routes"][0]["travel"].get<double>(), 2 * 7.5 * 1.5);  // 5 km each way at 40 km/h, times 1.5
 }
 
 }  // namespace

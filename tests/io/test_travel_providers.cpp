@@ -188,5 +188,29 @@ TEST(BuildInstance, ReportsTheSpecsOwnErrorsBeforeAnyProviderRuns) {
   expect_error([&] { build_instance(s); }, "travel_minutes[2][3]", "must be >= 0, got -1");
 }
 
+TEST(LoadInstance, TableAndDetourOptions) {
+  const std::string day = data("worked_example.json");
+  LoadOptions csv;
+  csv.travel_table = data("worked_example_travel.csv");
+  const Instance inst = load_instance(day, csv);
+  EXPECT_EQ(inst.travel(0, 1), 6);
+  EXPECT_EQ(inst.travel(1, 0), 7);
+  LoadOptions osrm;
+  osrm.travel_table = source_file("examples/worked-example.osrm-table.json");
+  EXPECT_EQ(load_instance(day, osrm).travel_matrix(), load_instance(day).travel_matrix());  // seconds / 60
+
+  LoadOptions wrong_size;
+  wrong_size.travel_table = osrm.travel_table;
+  expect_error([&] { load_instance(data("planar_small.json"), wrong_size); }, osrm.travel_table,
+               "OSRM travel table is 5 x 5; this day needs 4 x 4 (the facility, then its 3 users");
+  LoadOptions detour;
+  detour.detour = 1.25;
+  expect_error([&] { load_instance(day, detour); }, "detour", "not to this day's travel_minutes (in " + day + ")");
+  EXPECT_EQ(load_instance(data("planar_small.json"), detour).travel_matrix(),
+            default_travel_matrix(read_spec(data("planar_small.json")), 1.25));
+  detour.travel_table = csv.travel_table;
+  expect_error([&] { load_instance(day, detour); }, "detour", "does not apply to a road-network table");
+}
+
 }  // namespace
 }  // namespace nctd::io
