@@ -14,6 +14,7 @@
 #include "core/evaluator.h"
 #include "gen/generate.h"
 #include "milp/cbc_solve.h"
+#include "io/build_instance.h"
 #include "milp/milp.h"
 
 namespace {
@@ -83,7 +84,7 @@ int main(int argc, char** argv) {
     g.family = *family;
     g.users = a.users;
     g.seed = a.first_seed + inst_no;
-    const nctd::Instance inst(nctd::gen::generate(g));
+    const nctd::Instance inst = nctd::io::build_instance(nctd::gen::generate(g));
     for (bool warm : a.warm) {
       nctd::MilpOptions o;
       o.threads = a.threads;

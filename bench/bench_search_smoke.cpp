@@ -15,6 +15,7 @@
 #include "core/evaluator.h"
 #include "gen/generate.h"
 #include "engine/solve.h"
+#include "io/build_instance.h"
 
 int main(int argc, char** argv) {
   using namespace nctd;
@@ -26,7 +27,7 @@ int main(int argc, char** argv) {
   g.vehicles = argc > 3 ? std::atoi(argv[3]) : std::max(1, users / 4);
   g.seed = argc > 4 ? std::strtoull(argv[4], nullptr, 10) : 1;
   const auto t0 = std::chrono::steady_clock::now();
-  const Instance inst(gen::generate_unchecked(g, g.seed));
+  const Instance inst = io::build_instance(gen::generate_unchecked(g, g.seed));
   const double gen_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   SolveRequest request;
   request.method = "search";

@@ -11,6 +11,7 @@
 
 #include "apps/commands.h"
 #include "apps/plan_output.h"
+#include "apps/travel_options.h"
 #include "core/errors.h"
 #include "io/instance_json.h"
 #include "io/solution_json.h"
@@ -87,6 +88,7 @@ Action add_solve_command(CLI::App& app) {
   struct Args {
     std::string instance, output, method = "search", weights;
     bool quiet = false, no_progress = false;
+    io::LoadOptions travel;
     std::map<std::string, std::string> texts;  // option name -> text given
     std::map<std::string, bool> flags;         // flag option name -> given
   };
@@ -108,6 +110,7 @@ Action add_solve_command(CLI::App& app) {
                   "objective weights over the day's params, e.g. travel=1,stay=0,mean=1,max=0 (SPEC §8)");
   cmd->add_flag("-q,--quiet", args->quiet, "print neither progress nor the schedule");
   cmd->add_flag("--no-progress", args->no_progress, "no progress lines while solving");
+  add_travel_options(*cmd, args->travel);
   for (const OptionSpec& spec : option_table()) {
     std::string names = spec.short_name ? fmt::format("-{},--{}", spec.short_name, spec.name) : "--" + spec.name;
     std::string help = spec.help + " (" + readers_of(spec.name) + ")";
@@ -125,7 +128,7 @@ Action add_solve_command(CLI::App& app) {
       if (cmd->count("--" + spec.name) == 0 || spec.name == "warm-start") continue;
       request.options.set(spec.name, parse_option(spec, spec.type == OptionType::Flag ? "" : args->texts[spec.name]));
     }
-    const Instance inst = io::load_instance(args->instance);
+    const Instance inst = io::load_instance(args->instance, args->travel);
     if (!args->weights.empty()) request.weights = parse_weights(args->weights, Objective::weights_of(inst.params()));
     if (cmd->count("--warm-start")) {
       const std::string path = std::get<std::string>(parse_option(*find_option("warm-start"), args->texts["warm-start"]));

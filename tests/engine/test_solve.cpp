@@ -10,6 +10,7 @@
 #include <set>
 #include <thread>
 
+#include "io/build_instance.h"
 #include "core/errors.h"
 #include "core/evaluator.h"
 #include "core/stop.h"
@@ -128,7 +129,7 @@ TEST(Stop, IterationBudgetWithoutTimeLimitIsNotCut) {
   ro.users = 40;
   ro.vehicles = 14;
   ro.horizon = 180;
-  const Instance inst(testing::random_instance_spec(3, ro));
+  const Instance inst = io::build_instance(testing::random_instance_spec(3, ro));
   SolveRequest r;
   r.options.set("max-iterations", int64_t{5000});  // well over the search's 2 s default on this machine
   const SolveReport rep = solve(inst, r);
@@ -171,7 +172,7 @@ TEST(Stop, InterruptReturnsTheBestPlanPromptly) {
   ro.users = 30;
   ro.vehicles = 12;
   ro.horizon = 150;
-  const Instance inst(testing::random_instance_spec(4, ro));
+  const Instance inst = io::build_instance(testing::random_instance_spec(4, ro));
   for (const char* method : {"search", "milp"}) {
     std::atomic<bool> flag{false};
     SolveRequest r;
