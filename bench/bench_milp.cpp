@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     g.seed = a.first_seed + inst_no;
     const nctd::Instance inst = nctd::io::build_instance(nctd::gen::generate(g));
     for (bool warm : a.warm) {
-      nctd::MilpOptions o;
+      nctd::milp::MilpOptions o;
       o.threads = a.threads;
       o.warm_start_heuristic = warm;
       o.tight_big_m = a.tight_big_m;
@@ -98,11 +98,11 @@ int main(int argc, char** argv) {
                        int(warm), p.seconds, p.objective, p.bound, 100 * nctd::milp::relative_gap(p.objective, p.bound));
       };
       nctd::StopToken stop({.time_limit_s = a.checkpoints.back()});
-      const nctd::MilpResult r = nctd::solve_milp(inst, o, stop);
+      const nctd::milp::MilpResult r = nctd::milp::solve_milp(inst, o, stop);
       for (double cp : a.checkpoints) {
         // Finished before the checkpoint: the final result; else the last
         // progress report up to it.
-        std::string status = nctd::to_string(r.status);
+        std::string status = nctd::milp::to_string(r.status);
         double sec = r.seconds, obj = r.objective, bound = r.best_bound, gap = r.gap, nodes = double(r.nodes);
         double evaluated = r.evaluated_objective;
         if (r.seconds > cp + 0.5 && cp < a.checkpoints.back()) {

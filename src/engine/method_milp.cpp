@@ -31,7 +31,7 @@ MethodInfo milp_method() {
                                        figure(size.nonzeros / 1e6) + " million nonzeros, more than the limit of " +
                                        figure(milp::kMaxModelNonzeros / 1e6) +
                                        " million; use --method search for days this size");
-    MilpOptions opt;
+    milp::MilpOptions opt;
     opt.threads = static_cast<int>(c.options.integer("threads", 1));
     opt.seed = c.seed;
     opt.log_level = static_cast<int>(c.options.integer("log-level", 0));
@@ -44,13 +44,13 @@ MethodInfo milp_method() {
     opt.export_lp = c.options.path("export-lp");
     opt.objective = c.objective;
     opt.on_progress = c.progress;
-    MilpResult r = solve_milp(c.instance, opt, c.stop);
-    if (r.status == MilpStatus::Error) throw InternalError("CBC failed: " + r.error);
+    milp::MilpResult r = milp::solve_milp(c.instance, opt, c.stop);
+    if (r.status == milp::MilpStatus::Error) throw InternalError("CBC failed: " + r.error);
     MethodOutcome out;
     out.iterations = r.nodes;
     out.notes = r.notes;
     out.notes.insert(out.notes.begin(),
-                     std::string(to_string(r.status)) + "; objective " + figure(r.objective) + ", bound " +
+                     std::string(milp::to_string(r.status)) + "; objective " + figure(r.objective) + ", bound " +
                          figure(r.best_bound) + ", gap " + (std::isfinite(r.gap) ? figure(100 * r.gap) + "%" : "-") +
                          ", LP bound " + figure(r.lp_bound) + ", nodes " + std::to_string(r.nodes));
     out.notes.push_back(std::to_string(r.num_columns) + " columns, " + std::to_string(r.num_rows) + " rows, M = " +
@@ -61,9 +61,9 @@ MethodInfo milp_method() {
                         "; built in " + figure(r.build_seconds) + " s, warm start in " +
                         figure(r.warm_start_seconds) + " s");
     switch (r.status) {
-      case MilpStatus::Optimal: out.status = Status::Optimal; break;
-      case MilpStatus::Feasible: out.status = Status::Feasible; break;
-      case MilpStatus::Infeasible: out.status = Status::Infeasible; break;
+      case milp::MilpStatus::Optimal: out.status = Status::Optimal; break;
+      case milp::MilpStatus::Feasible: out.status = Status::Feasible; break;
+      case milp::MilpStatus::Infeasible: out.status = Status::Infeasible; break;
       default: out.status = Status::NoSolution; break;
     }
     if (r.solution) {

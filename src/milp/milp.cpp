@@ -13,7 +13,7 @@
 #include "milp/solution_mapping.h"
 #include "search/insertion.h"
 
-namespace nctd {
+namespace nctd::milp {
 
 const char* to_string(MilpStatus status) {
   switch (status) {
@@ -28,9 +28,8 @@ const char* to_string(MilpStatus status) {
 
 namespace {
 
-using milp::Model;
 
-milp::ModelOptions model_options(const MilpOptions& o) {
+ModelOptions model_options(const MilpOptions& o) {
   return {o.use_all_vehicles, o.tight_big_m, o.big_m};
 }
 
@@ -61,7 +60,7 @@ std::optional<std::vector<double>> warm_start_values(const Model& model, const S
                       ": " + ev.violations[0].detail + ")");
     return std::nullopt;
   }
-  std::vector<double> v = milp::encode_solution(model, plan);
+  std::vector<double> v = encode_solution(model, plan);
   std::string where;
   const double viol = model.lp().max_violation(v, &where);
   if (viol > 1e-6)
@@ -75,8 +74,8 @@ std::optional<std::vector<double>> warm_start_values(const Model& model, const S
 void export_milp(const Instance& inst, const MilpOptions& options, const std::string& mps_path,
                  const std::string& lp_path) {
   const Model model(inst, model_options(options), objective_of(inst, options));
-  if (!mps_path.empty()) milp::write_mps(model.lp(), mps_path);
-  if (!lp_path.empty()) milp::write_lp(model.lp(), lp_path);
+  if (!mps_path.empty()) write_mps(model.lp(), mps_path);
+  if (!lp_path.empty()) write_lp(model.lp(), lp_path);
 }
 
 MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToken& stop) {
@@ -94,8 +93,8 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToke
   r.num_columns = model.lp().num_cols();
   r.num_rows = model.lp().num_rows();
   for (bool b : model.lp().integer) r.num_integer += b;
-  if (!options.export_mps.empty()) milp::write_mps(model.lp(), options.export_mps);
-  if (!options.export_lp.empty()) milp::write_lp(model.lp(), options.export_lp);
+  if (!options.export_mps.empty()) write_mps(model.lp(), options.export_mps);
+  if (!options.export_lp.empty()) write_lp(model.lp(), options.export_lp);
 
   std::optional<std::vector<double>> warm;
   if (std::optional<Solution> plan = pick_warm_start(inst, options)) warm = warm_start_values(model, *plan, r);
@@ -103,14 +102,14 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToke
   r.warm_start_given = warm.has_value();
   r.warm_start_seconds = since_start() - r.build_seconds;
 
-  milp::CbcSettings cs;
+  CbcSettings cs;
   cs.stop = &stop;
   cs.threads = options.threads;
   cs.seed = static_cast<int>(options.seed % 2147483647u);
   cs.log_level = options.log_level;
   cs.warm_start = warm ? &*warm : nullptr;
   cs.on_progress = options.on_progress;
-  milp::CbcOutcome out = milp::run_cbc(model.lp(), cs);
+  CbcOutcome out = run_cbc(model.lp(), cs);
   r.warm_start_used = out.warm_start_accepted;
   if (r.warm_start_given && !r.warm_start_used) r.notes.push_back("warm start rejected by CBC");
   if (options.log_level >= 1 && r.warm_start_given)
@@ -122,12 +121,12 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToke
   r.best_bound = out.best_bound;
   r.lp_bound = out.lp_bound;
   r.nodes = out.nodes;
-  r.gap = milp::relative_gap(out.objective, out.best_bound);
-  r.evaluated_objective = milp::kInf;
+  r.gap = relative_gap(out.objective, out.best_bound);
+  r.evaluated_objective = kInf;
 
   if (!out.values.empty()) {
     std::string why;
-    if (std::optional<Solution> sol = milp::decode_solution(model, out.values, &why)) {
+    if (std::optional<Solution> sol = decode_solution(model, out.values, &why)) {
       const Evaluation ev = evaluate(inst, *sol, model.objective());
       r.evaluated_objective = ev.objective;
       if (!ev.feasible) {
@@ -155,4 +154,4 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToke
   return r;
 }
 
-}  // namespace nctd
+}  // namespace nctd::milp

@@ -12,7 +12,7 @@
 #include "core/solution.h"
 #include "core/stop.h"
 
-namespace nctd {
+namespace nctd::milp {
 
 enum class MilpStatus {
   Optimal,              // proven optimal
@@ -73,4 +73,4 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToke
 void export_milp(const Instance& inst, const MilpOptions& options, const std::string& mps_path,
                  const std::string& lp_path);
 
-}  // namespace nctd
+}  // namespace nctd::milp

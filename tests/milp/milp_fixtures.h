@@ -37,16 +37,16 @@ inline InstanceSpec matrix_instance(std::vector<std::vector<double>> travel, con
 }
 
 // Options for exact, quiet, deterministic test solves without a heuristic.
-inline MilpOptions exact_options() {
-  MilpOptions o;
+inline milp::MilpOptions exact_options() {
+  milp::MilpOptions o;
   o.warm_start_heuristic = false;
   return o;
 }
 
 // solve_milp with a time limit (60 s: the tests' instances are solved long before).
-inline MilpResult solve_milp_within(const Instance& inst, const MilpOptions& o, double seconds = 60) {
+inline milp::MilpResult solve_milp_within(const Instance& inst, const milp::MilpOptions& o, double seconds = 60) {
   StopToken stop({.time_limit_s = seconds});
-  return solve_milp(inst, o, stop);
+  return milp::solve_milp(inst, o, stop);
 }
 
 }  // namespace nctd::testing

@@ -15,6 +15,8 @@
 namespace nctd {
 namespace {
 
+using namespace nctd::milp;  // the layer under test
+
 namespace fs = std::filesystem;
 
 fs::path temp_dir() {

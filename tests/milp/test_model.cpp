@@ -16,6 +16,8 @@
 namespace nctd {
 namespace {
 
+using namespace nctd::milp;  // the layer under test
+
 using milp::Model;
 using milp::ModelOptions;
 
@@ -136,6 +138,8 @@ TEST(MilpModel, DecodeRejectsASubtour) {
 
 namespace nctd {
 namespace {
+
+using namespace nctd::milp;  // the layer under test
 
 // The size guard's estimate bounds the model actually built.
 TEST(MilpModel, SizeEstimateBoundsTheBuiltModel) {

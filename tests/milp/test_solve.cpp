@@ -11,6 +11,8 @@
 namespace nctd {
 namespace {
 
+using namespace nctd::milp;  // the layer under test
+
 using testing::exact_options;
 using testing::matrix_instance;
 using testing::solve_exhaustive;
@@ -211,6 +213,8 @@ TEST(MilpSolve, StatusNames) {
 
 namespace nctd {
 namespace {
+
+using namespace nctd::milp;  // the layer under test
 
 // Two (or three) users at one address with task 0: every arc between them has
 // zero lag, so only the MTZ rows keep a cycle among them from passing as a

@@ -13,6 +13,8 @@
 namespace nctd {
 namespace {
 
+using namespace nctd::milp;  // the layer under test
+
 using testing::exact_options;
 
 TEST(MilpWarmStart, OptimalPlanIsAcceptedAndKept) {
