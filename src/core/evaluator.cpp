@@ -9,6 +9,7 @@
 #include "core/errors.h"
 #include "core/fmt_detail.h"
 #include "core/route_rules.h"
+#include "core/route_segment.h"
 
 namespace nctd {
 
@@ -32,16 +33,13 @@ RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users
       s.pickups[p] = std::min(inst.latest(u), s.pickups[p + 1] - inst.task(u) - inst.travel(u, users[p + 1]));
     }
   }
-  s.travel = inst.travel(0, users[0]) + inst.travel(users[m - 1], 0);
-  s.stay = inst.task(users[0]);
-  for (size_t p = 1; p < m; ++p) {
-    const int a = users[p - 1], b = users[p];
-    s.travel += inst.travel(a, b);
-    const double wait = s.pickups[p] - (s.pickups[p - 1] + inst.task(a) + inst.travel(a, b));
-    s.waiting += std::max(0.0, wait);
-    s.stay += std::max(0.0, wait) + inst.task(b);
-  }
-  s.return_time = s.pickups[m - 1] + inst.task(users[m - 1]) + inst.travel(users[m - 1], 0);
+  const RouteFigures f = route_timing(inst, segment_of(inst, users));
+  s.travel = f.travel;
+  s.stay = f.stay;
+  s.return_time = f.return_time;
+  double tasks = 0;
+  for (int u : users) tasks += inst.task(u);
+  s.waiting = std::max(0.0, f.stay - tasks);
   return s;
 }
 
@@ -145,8 +143,16 @@ bool check_route(const Instance& inst, int vehicle, std::span<const int> users, 
 }  // namespace
 
 bool route_feasible(const Instance& inst, int vehicle, std::span<const int> users) {
-  if (vehicle == kNoVehicle && !users.empty()) return false;
-  return check_route(inst, vehicle, users, min_wait_schedule(inst, users), nullptr);
+  if (users.empty()) return true;
+  if (vehicle == kNoVehicle) return false;
+  // The segment fold decides timing exactly as the search does; seats and
+  // pairs are order-free.
+  const RouteSegment seg = segment_of(inst, users);
+  if (!route_timing(inst, seg).timing_feasible || !seats_fit(inst, seg.seats, vehicle)) return false;
+  for (size_t p = 0; p < users.size(); ++p)
+    for (int other : inst.incompatible_with(users[p]))
+      if (std::find(users.begin() + static_cast<std::ptrdiff_t>(p) + 1, users.end(), other) != users.end()) return false;
+  return true;
 }
 
 Evaluation evaluate(const Instance& inst, const Solution& sol) { return evaluate(inst, sol, Objective::of(inst)); }

@@ -11,17 +11,23 @@
 
 namespace nctd {
 
-// The min-waiting schedule of one user sequence (SPEC §3): earliest feasible
-// last pickup (forward pass), then each pickup as late as that end allows
-// (backward pass), which keeps the first users' ride short. When a window
-// cannot be met, pickups are the forward (earliest possible, late) times.
+// The min-waiting schedule of one user sequence (SPEC §3). The pickup times
+// come from two passes: earliest feasible last pickup (forward), then each
+// pickup as late as that end allows (backward), which keeps the first users'
+// ride short; when a window cannot be met, pickups are the forward (earliest
+// possible, late) times. The figures (travel, stay, return) come from the one
+// segment fold (core/route_segment.h) that the search scores moves with; for
+// a route whose windows can be met the two agree exactly (tested). For a route
+// that is late somewhere (a Window violation) the pickups are the forward
+// pass's and the figures the segment's, where lateness is time warp (PyVRP's
+// term) rather than waiting, so the pickups' gaps need not add up to stay.
 struct RouteSchedule {
   std::vector<double> pickups;
-  double return_time = 0;  // arrival back at the facility
+  double return_time = 0;  // arrival back at the facility (earliest, from the segment)
   double travel = 0;       // facility legs included
-  double waiting = 0;      // sum of waiting before pickups (first user: 0)
+  double waiting = 0;      // sum of minimal waiting before pickups (first user: 0)
   double stay = 0;         // waiting + tasks
-  double window_excess = 0;  // sum over users of lateness past the window
+  double window_excess = 0;  // sum over users of lateness past the window (forward pass)
 };
 RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users);
 

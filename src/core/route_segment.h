@@ -1,0 +1,88 @@
+#pragma once
+// The timed route rules of SPEC §2-3 as segments that merge in O(1)
+// (ARCHITECTURE.md point 2, after PyVRP's DurationSegment). One fold for the
+// whole project: the evaluator computes every route's figures with it, and
+// the search's SegmentModel (search/segment.h) merges the same segments when
+// it scores moves, so the two cannot disagree on cost or timing.
+//
+// A segment covers the span from its first pickup to the end of its last
+// task (the vehicle leaves the facility in time, SPEC §3):
+//   duration        minimal length of that span (tasks + inner travel + the
+//                   least waiting the windows force);
+//   earliest_start  earliest first pickup that needs no extra waiting;
+//   latest_start    latest first pickup that makes no user late;
+//   time_warp       0 exactly when every window can be met; otherwise a
+//                   positive measure of lateness.
+// For a route whose windows can be met this gives exactly the min-waiting
+// schedule's figures: stay = duration - inner travel (tasks + minimal
+// waiting), return = earliest_start + duration + c(last, 0).
+#include <algorithm>
+#include <limits>
+#include <span>
+
+#include "core/instance.h"
+#include "core/objective.h"
+#include "core/route_rules.h"
+
+namespace nctd {
+
+struct RouteSegment {
+  int first = 0;  // first user (0: empty segment)
+  int last = 0;   // last user
+  int size = 0;   // number of users
+  double travel = 0;  // travel between consecutive users inside
+  double duration = 0;
+  double time_warp = 0;
+  double earliest_start = 0;
+  double latest_start = 0;
+  double min_arrive_by = std::numeric_limits<double>::infinity();
+  SeatCount seats;
+  int forbidden_arcs = 0;  // consecutive pairs that break the visiting restriction
+
+  bool empty() const { return size == 0; }
+  bool operator==(const RouteSegment&) const = default;
+
+  // This segment followed by b, driving `edge` minutes from last to b.first;
+  // arc_allowed: whether that arc keeps the visiting restriction.
+  void append(const RouteSegment& b, double edge, bool arc_allowed) {
+    if (b.empty()) return;
+    if (empty()) {
+      *this = b;
+      return;
+    }
+    const double at_second = duration - time_warp + edge;
+    const double diff_wait = std::max(b.earliest_start - at_second - latest_start, 0.0);
+    const double diff_warp = std::max(earliest_start + at_second - b.latest_start, 0.0);
+    last = b.last;
+    size += b.size;
+    // Sums in the order a + edge + b (floating point: one order everywhere).
+    travel = travel + edge + b.travel;
+    duration = duration + b.duration + edge + diff_wait;
+    time_warp = time_warp + b.time_warp + diff_warp;
+    earliest_start = std::max(b.earliest_start - at_second, earliest_start) - diff_wait;
+    latest_start = std::min(b.latest_start - at_second, latest_start) + diff_warp;
+    min_arrive_by = std::min(min_arrive_by, b.min_arrive_by);
+    seats += b.seats;
+    forbidden_arcs = forbidden_arcs + b.forbidden_arcs + (arc_allowed ? 0 : 1);
+  }
+};
+
+// The segment of one user, and of a sequence merged left to right.
+RouteSegment segment_of(const Instance& inst, int user);
+RouteSegment segment_of(const Instance& inst, std::span<const int> users);
+
+// A route's figures from the segment of all its users.
+struct RouteFigures {
+  double travel = 0;       // facility legs included
+  double stay = 0;         // tasks + minimal waiting
+  double ot = 0;           // w_t * travel + w_s * stay; 0 for an empty route
+  double return_time = 0;  // earliest return to the facility
+  double deadline = std::numeric_limits<double>::infinity();  // min arrive_by on board - beta
+  // window, arrival and visiting (seats and pairs are checked apart)
+  bool timing_feasible = true;
+};
+RouteFigures route_figures(const Instance& inst, const Objective& objective, const RouteSegment& s);
+// The same without the cost (ot stays 0): times and travel only.
+RouteFigures route_timing(const Instance& inst, const RouteSegment& s);
+
+}  // namespace nctd
