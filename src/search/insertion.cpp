@@ -11,6 +11,7 @@
 
 #include "core/evaluator.h"
 #include "core/route_rules.h"
+#include "core/route_segment.h"
 #include "core/tolerance.h"
 
 namespace nctd {
@@ -36,7 +37,7 @@ double insertion_cost(const Instance& inst, const std::vector<int>& users, size_
 
 // Position-independent necessary conditions (seats, incompatibility): a cheap
 // pre-filter that spares m+1 schedule computations for a route that can never
-// take u. route_feasible remains the judge of every candidate.
+// take u; the segment fold decides each position.
 bool could_take(const Instance& inst, int vehicle, const std::vector<int>& users, int u) {
   for (int v : users)
     if (inst.incompatible(u, v)) return false;
@@ -73,20 +74,47 @@ struct Placement {
   int pos;
 };
 
+// Whether the route's own users include an incompatible pair (then no
+// insertion can make it feasible).
+bool has_conflict(const Instance& inst, const std::vector<int>& users) {
+  for (size_t p = 0; p < users.size(); ++p)
+    for (size_t q = p + 1; q < users.size(); ++q)
+      if (inst.incompatible(users[p], users[q])) return true;
+  return false;
+}
+
 // The cheapest feasible position of u in route, among those cheaper than
 // bound by more than kTimeEps (so ties keep the earlier position); nullopt if
-// none. trial is a reused buffer.
+// none. Each position is decided in O(1) by the segment fold
+// (core/route_segment.h) of prefix + u + suffix, the same merge the search
+// scores its moves with; seats and pairs are order-free and checked once.
 std::optional<Placement> cheapest_in_route(const Instance& inst, const Route& route, int u, double bound,
-                                           std::vector<int>& trial) {
+                                           std::vector<RouteSegment>& suffix) {
   if (route.vehicle == kNoVehicle || route.users.empty()) return std::nullopt;
-  if (!could_take(inst, route.vehicle, route.users, u)) return std::nullopt;
+  if (!could_take(inst, route.vehicle, route.users, u) || has_conflict(inst, route.users)) return std::nullopt;
+  const std::vector<int>& users = route.users;
+  const size_t m = users.size();
+  suffix.assign(m + 1, RouteSegment{});  // suffix[p] = users[p..m)
+  for (size_t p = m; p-- > 0;) {
+    RouteSegment s = segment_of(inst, users[p]);
+    if (p + 1 < m) s.append(suffix[p + 1], inst.travel(users[p], users[p + 1]), inst.arc_allowed(users[p], users[p + 1]));
+    suffix[p] = s;
+  }
+  const RouteSegment node = segment_of(inst, u);
   std::optional<Placement> best;
-  for (size_t pos = 0; pos <= route.users.size(); ++pos) {
-    const double cost = insertion_cost(inst, route.users, pos, u);
+  RouteSegment prefix;  // users[0..pos)
+  for (size_t pos = 0; pos <= m; ++pos) {
+    if (pos > 0) {
+      const int prev = users[pos - 1];
+      prefix.append(segment_of(inst, prev), pos > 1 ? inst.travel(users[pos - 2], prev) : 0.0,
+                    pos == 1 || inst.arc_allowed(users[pos - 2], prev));
+    }
+    const double cost = insertion_cost(inst, users, pos, u);
     if (cost >= bound - kTimeEps) continue;  // cannot win: skip the feasibility check
-    trial = route.users;
-    trial.insert(trial.begin() + static_cast<std::ptrdiff_t>(pos), u);
-    if (!route_feasible(inst, route.vehicle, trial)) continue;
+    RouteSegment trial = prefix;
+    trial.append(node, pos > 0 ? inst.travel(users[pos - 1], u) : 0.0, pos == 0 || inst.arc_allowed(users[pos - 1], u));
+    if (pos < m) trial.append(suffix[pos], inst.travel(u, users[pos]), inst.arc_allowed(u, users[pos]));
+    if (!route_timing(inst, trial).timing_feasible) continue;
     best = Placement{cost, static_cast<int>(pos)};
     bound = cost;
   }
@@ -111,9 +139,9 @@ void apply(std::vector<Route>& routes, const Candidate& c, int u) {
 
 bool insert_cheapest(const Instance& inst, std::vector<Route>& routes, int user, const InsertionOptions& opt) {
   Candidate best;
-  std::vector<int> trial;
+  std::vector<RouteSegment> suffix_buffer;
   for (size_t r = 0; r < routes.size(); ++r)
-    if (const auto p = cheapest_in_route(inst, routes[r], user, best.cost, trial))
+    if (const auto p = cheapest_in_route(inst, routes[r], user, best.cost, suffix_buffer))
       best = {p->cost, static_cast<int>(r), p->pos, kNoVehicle};
   if (opt.allow_new_route) {
     const double cost = new_route_cost(inst, user);
@@ -187,7 +215,7 @@ std::optional<std::vector<Route>> insert_by_regret(const Instance& inst) {
   std::vector<Route> routes;
   std::vector<bool> vehicle_used(inst.num_vehicles(), false), pending(n + 1, true);
   std::vector<std::vector<std::optional<Placement>>> in_route(n + 1);  // [user][route]
-  std::vector<int> trial;
+  std::vector<RouteSegment> suffix_buffer;
   int dirty = -1;  // route changed by the last insertion
   for (int step = 0; step < n; ++step) {
     int chosen = 0;
@@ -195,8 +223,8 @@ std::optional<std::vector<Route>> insert_by_regret(const Instance& inst) {
     for (int u = 1; u <= n; ++u) {
       if (!pending[u]) continue;
       auto& cache = in_route[u];
-      while (cache.size() < routes.size()) cache.push_back(cheapest_in_route(inst, routes[cache.size()], u, kInf, trial));
-      if (dirty >= 0) cache[dirty] = cheapest_in_route(inst, routes[dirty], u, kInf, trial);
+      while (cache.size() < routes.size()) cache.push_back(cheapest_in_route(inst, routes[cache.size()], u, kInf, suffix_buffer));
+      if (dirty >= 0) cache[dirty] = cheapest_in_route(inst, routes[dirty], u, kInf, suffix_buffer);
       double best = kInf, second = kInf;
       auto consider = [&](double c) {
         if (c < best) second = std::exchange(best, c);

@@ -5,8 +5,9 @@
 // Cost of inserting user u between a and b (a, b may be the facility, node 0)
 // is the travel increase c(a,u) + c(u,b) - c(a,b); opening a new route [u]
 // costs c(0,u) + c(u,0). Feasibility of every candidate route is decided by
-// nctd::route_feasible (window, arrival, visiting restriction, capacity,
-// incompatibility), so this module holds no constraint logic of its own.
+// the one segment fold (core/route_segment.h: window, arrival, visiting) and
+// the order-free rules (core/route_rules.h: seats; incompatible pairs), so
+// this module holds no constraint logic of its own.
 #include <optional>
 #include <vector>
 
