@@ -10,7 +10,7 @@ namespace nctd::cli {
 
 Action add_evaluate_command(CLI::App& app) {
   struct Args {
-    std::string instance, solution, output;
+    std::string instance, solution, output, weights;
     bool quiet = false;
     io::LoadOptions travel;
   };
@@ -24,11 +24,15 @@ Action add_evaluate_command(CLI::App& app) {
   cmd->add_option("solution", args->solution, "plan file (nctd-solution/1 JSON)")->required();
   cmd->add_option("-o,--output", args->output, "write the full scored solution JSON here ('-' for stdout)");
   cmd->add_flag("-q,--quiet", args->quiet, "do not print the schedule");
+  cmd->add_option("--weights", args->weights,
+                  "score with these objective weights over the day's params, e.g. travel=1,stay=0 (SPEC §8)");
   add_travel_options(*cmd, args->travel);
   return [args] {
     const Instance inst = io::load_instance(args->instance, args->travel);
     const Solution sol = io::load_solution(args->solution, inst);
-    const Evaluation ev = evaluate(inst, sol);
+    const Weights day = Objective::weights_of(inst.params());
+    const Objective objective(args->weights.empty() ? day : parse_weights(args->weights, day));
+    const Evaluation ev = evaluate(inst, sol, objective);
     emit_plan(inst, sol, ev, args->output, args->quiet);
     return plan_exit_code(ev);
   };

@@ -279,6 +279,13 @@ TEST_F(Cli, WeightsOptionRescoresWithoutChangingTheDay) {
   EXPECT_EQ(plan["objective"]["weights"]["max"], 1.0);
   EXPECT_EQ(plan["objective"]["weights"]["mean"], 0.0);
   EXPECT_EQ(run("solve " + day + " --weights speed=2").code, 2);
+  // evaluate scores the same plan with other weights: travel only, max only.
+  const CliRun e = run("evaluate " + day + " " + path("p.json") + " --weights travel=1,stay=0,mean=0,max=1 -q -o " +
+                       path("e.json"));
+  ASSERT_EQ(e.code, 0) << e.out;
+  const nlohmann::json scored = nlohmann::json::parse(nctd::testing::read_file(path("e.json")));
+  EXPECT_DOUBLE_EQ(scored["objective"]["weighted"].get<double>(), plan["objective"]["weighted"].get<double>());
+  EXPECT_EQ(run("evaluate " + day + " " + path("p.json") + " --weights max=-1").code, 2);
   EXPECT_EQ(run("solve " + day + " --time-limit nan").code, 2);
   EXPECT_EQ(run("solve " + day + " --seed -1").code, 2);
   EXPECT_EQ(run("solve " + day + " --max-iterations -5").code, 2);
