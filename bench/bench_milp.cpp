@@ -102,14 +102,14 @@ int main(int argc, char** argv) {
       for (double cp : a.checkpoints) {
         // Finished before the checkpoint: the final result; else the last
         // progress report up to it.
-        std::string status = nctd::milp::to_string(r.status);
+        std::string status = nctd::to_string(r.status);
         double sec = r.seconds, obj = r.objective, bound = r.best_bound, gap = r.gap, nodes = double(r.nodes);
         double evaluated = r.evaluated_objective;
         if (r.seconds > cp + 0.5 && cp < a.checkpoints.back()) {
           const nctd::ProgressEvent* last = nullptr;
           for (const auto& p : trace)
             if (p.seconds <= cp) last = &p;
-          status = last && std::isfinite(last->objective) ? "feasible" : "time_limit_no_solution";
+          status = last && std::isfinite(last->objective) ? "feasible" : "no_solution";
           sec = cp;
           obj = last ? last->objective : INFINITY;
           bound = last ? last->bound : r.lp_bound;

@@ -72,11 +72,11 @@ int main(int argc, char** argv) {
       const double improvement = std::isfinite(milp_ot) ? 100 * (search_ot - milp_ot) / search_ot : NAN;
       const double gap = 100 * (search_ot - mr.best_bound) / search_ot;
       std::printf("%s,%s,%d,%s,%.6f,%ld,%s,%.1f,%.6f,%.6f,%.6f,%ld,%d,%.4f,%.2f\n", inst.name().c_str(), n.c_str(),
-                  inst.num_vehicles(), mode.c_str(), search_ot, sr.iterations, milp::to_string(mr.status), mr.seconds,
+                  inst.num_vehicles(), mode.c_str(), search_ot, sr.iterations, to_string(mr.status), mr.seconds,
                   milp_ot, mr.best_bound, mr.lp_bound, mr.nodes, mr.warm_start_used, improvement, gap);
       std::fflush(stdout);
       std::fprintf(stderr, "%s %s: search %.4f, cbc %s %.4f (bound %.4f) after %.0f s\n", inst.name().c_str(),
-                   mode.c_str(), search_ot, milp::to_string(mr.status), milp_ot, mr.best_bound, mr.seconds);
+                   mode.c_str(), search_ot, to_string(mr.status), milp_ot, mr.best_bound, mr.seconds);
     }
   }
   return 0;

@@ -45,12 +45,12 @@ MethodInfo milp_method() {
     opt.objective = c.objective;
     opt.on_progress = c.progress;
     milp::MilpResult r = milp::solve_milp(c.instance, opt, c.stop);
-    if (r.status == milp::MilpStatus::Error) throw InternalError("CBC failed: " + r.error);
+    if (!r.error.empty()) throw InternalError("CBC failed: " + r.error);
     MethodOutcome out;
     out.iterations = r.nodes;
     out.notes = r.notes;
     out.notes.insert(out.notes.begin(),
-                     std::string(milp::to_string(r.status)) + "; objective " + figure(r.objective) + ", bound " +
+                     std::string(to_string(r.status)) + "; objective " + figure(r.objective) + ", bound " +
                          figure(r.best_bound) + ", gap " + (std::isfinite(r.gap) ? figure(100 * r.gap) + "%" : "-") +
                          ", LP bound " + figure(r.lp_bound) + ", nodes " + std::to_string(r.nodes));
     out.notes.push_back(std::to_string(r.num_columns) + " columns, " + std::to_string(r.num_rows) + " rows, M = " +
@@ -60,12 +60,7 @@ MethodInfo milp_method() {
                                              : std::string("offered but not used")) +
                         "; built in " + figure(r.build_seconds) + " s, warm start in " +
                         figure(r.warm_start_seconds) + " s");
-    switch (r.status) {
-      case milp::MilpStatus::Optimal: out.status = Status::Optimal; break;
-      case milp::MilpStatus::Feasible: out.status = Status::Feasible; break;
-      case milp::MilpStatus::Infeasible: out.status = Status::Infeasible; break;
-      default: out.status = Status::NoSolution; break;
-    }
+    out.status = r.status;
     if (r.solution) {
       r.solution->stats["best_bound"] = r.best_bound;
       r.solution->stats["gap"] = r.gap;

@@ -101,11 +101,10 @@ CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
   // Root LP relaxation (before cuts): the LP bound of the result.
   model.initialSolve();
   if (model.solver()->isProvenPrimalInfeasible()) {
-    out.status = MilpStatus::Infeasible;
+    out.status = Status::Infeasible;
     return out;
   }
   if (!model.solver()->isProvenOptimal()) {
-    out.status = MilpStatus::Error;
     out.error = "CBC could not solve the root LP relaxation";
     return out;
   }
@@ -159,14 +158,13 @@ CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
   // limit, 2 = abandoned; secondary 1 = LP infeasible.
   const bool has_solution = model.bestSolution() != nullptr;
   if (model.status() == 0 && model.isProvenOptimal() && has_solution) {
-    out.status = MilpStatus::Optimal;
+    out.status = Status::Optimal;
     out.best_bound = std::min(out.best_bound, out.objective);
   } else if (model.status() == 0 && (model.isProvenInfeasible() || !has_solution)) {
-    out.status = MilpStatus::Infeasible;
+    out.status = Status::Infeasible;
   } else if (model.status() == 1 || settings.stop->stop_requested()) {
-    out.status = has_solution ? MilpStatus::Feasible : MilpStatus::TimeLimitNoSolution;
+    out.status = has_solution ? Status::Feasible : Status::NoSolution;
   } else {
-    out.status = MilpStatus::Error;
     out.error = "CBC abandoned the search (status " + std::to_string(model.status()) + ", secondary " +
                 std::to_string(model.secondaryStatus()) + ")";
   }

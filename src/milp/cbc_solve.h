@@ -1,6 +1,6 @@
 #pragma once
 // One CBC branch-and-cut run on a LinearProgram, with CBC's codes mapped
-// once to our MilpStatus (ARCHITECTURE.md point 8).
+// once to our Status (ARCHITECTURE.md point 8).
 #include <functional>
 #include <vector>
 
@@ -19,14 +19,14 @@ struct CbcSettings {
 };
 
 struct CbcOutcome {
-  MilpStatus status = MilpStatus::Error;
+  Status status = Status::NoSolution;
   std::vector<double> values;  // best solution's columns (empty without one)
   double objective = kInf;
   double best_bound = -kInf;
   double lp_bound = -kInf;
   long nodes = 0;
   bool warm_start_accepted = false;
-  std::string error;
+  std::string error;  // non-empty: CBC failed (status is then meaningless)
 };
 
 CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings);

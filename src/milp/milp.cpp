@@ -15,17 +15,6 @@
 
 namespace nctd::milp {
 
-const char* to_string(MilpStatus status) {
-  switch (status) {
-    case MilpStatus::Optimal: return "optimal";
-    case MilpStatus::Feasible: return "feasible";
-    case MilpStatus::Infeasible: return "infeasible";
-    case MilpStatus::TimeLimitNoSolution: return "time_limit_no_solution";
-    case MilpStatus::Error: return "error";
-  }
-  return "unknown";
-}
-
 namespace {
 
 
@@ -129,16 +118,19 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToke
     if (std::optional<Solution> sol = decode_solution(model, out.values, &why)) {
       const Evaluation ev = evaluate(inst, *sol, model.objective());
       r.evaluated_objective = ev.objective;
-      if (!ev.feasible) {
-        r.status = MilpStatus::Error;
+      if (ev.feasible) {
+        r.solution = std::move(sol);
+      } else {
         r.error = "the MILP solution violates " + std::string(to_string(ev.violations[0].kind)) + ": " +
                   ev.violations[0].detail;
       }
-      r.solution = std::move(sol);
     } else {
-      r.status = MilpStatus::Error;
       r.error = why;
     }
+  }
+  if (!r.error.empty()) {
+    r.status = Status::NoSolution;
+    r.solution.reset();
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (r.solution) {
@@ -146,7 +138,7 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToke
     s.method = "milp";
     s.seed = options.seed;
     s.runtime_ms = r.seconds * 1000.0;
-    s.status = r.status == MilpStatus::Optimal ? Status::Optimal : Status::Feasible;
+    s.status = r.status;
     s.stats = {{"best_bound", r.best_bound}, {"gap", r.gap}, {"lp_bound", r.lp_bound},
                {"nodes", static_cast<double>(r.nodes)}, {"big_m", r.big_m_used},
                {"warm_start_used", r.warm_start_used ? 1.0 : 0.0}};

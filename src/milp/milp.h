@@ -14,14 +14,10 @@
 
 namespace nctd::milp {
 
-enum class MilpStatus {
-  Optimal,              // proven optimal
-  Feasible,             // stopped (time limit) with an incumbent
-  Infeasible,           // proven: no plan satisfies the constraints
-  TimeLimitNoSolution,  // stopped before any incumbent was found
-  Error,                // CBC failed, or its answer could not be read as a plan
-};
-const char* to_string(MilpStatus status);
+// Outcomes use the project's one Status (core/status.h): Optimal (proven),
+// Feasible (stopped with an incumbent), Infeasible (proven), NoSolution
+// (stopped before any incumbent). A failure of CBC, or an answer that cannot
+// be read as a plan, is not a status: MilpResult::error says what happened.
 
 struct MilpOptions {
   int threads = 1;
@@ -41,7 +37,7 @@ struct MilpOptions {
 };
 
 struct MilpResult {
-  MilpStatus status = MilpStatus::Error;
+  Status status = Status::NoSolution;
   std::optional<Solution> solution;  // routes from x, vehicle = k; method "milp"
   double objective = 0;              // CBC's incumbent value (+inf without one)
   double evaluated_objective = 0;    // nctd::evaluate of `solution` (+inf without one)
@@ -60,7 +56,7 @@ struct MilpResult {
   double build_seconds = 0;       // model building (and export)
   double warm_start_seconds = 0;  // finding and encoding the warm start
   std::vector<std::string> notes;    // human-readable remarks (M raised, warm start rejected, ...)
-  std::string error;                 // why, when status == Error
+  std::string error;                 // non-empty: CBC failed or its answer was unusable (then no solution)
 };
 
 // The time limit and interrupts come from stop: model building and the warm

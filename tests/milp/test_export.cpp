@@ -46,7 +46,7 @@ void expect_round_trip(const Instance& inst, const std::string& tag) {
   o.export_mps = (dir / (tag + ".mps")).string();
   o.export_lp = (dir / (tag + ".lp")).string();
   const MilpResult r = testing::solve_milp_within(inst, o);
-  ASSERT_EQ(r.status, MilpStatus::Optimal);
+  ASSERT_EQ(r.status, Status::Optimal);
   ASSERT_TRUE(fs::exists(o.export_mps) && fs::exists(o.export_lp));
   EXPECT_NEAR(solve_file(o.export_mps, false), r.objective, 1e-6) << tag << " (MPS)";
   EXPECT_NEAR(solve_file(o.export_lp, true), r.objective, 1e-6) << tag << " (LP)";
@@ -65,7 +65,7 @@ TEST(MilpExport, RandomInstancesRoundTrip) {
     ro.users = 5;
     const Instance inst = io::build_instance(testing::random_instance_spec(seed, ro));
     MilpOptions o = testing::exact_options();
-    if (testing::solve_milp_within(inst, o).status != MilpStatus::Optimal) continue;
+    if (testing::solve_milp_within(inst, o).status != Status::Optimal) continue;
     expect_round_trip(inst, "random" + std::to_string(seed));
   }
 }

@@ -24,10 +24,10 @@ void expect_milp_matches_exhaustive(const Instance& inst, const MilpOptions& opt
   const auto ex = solve_exhaustive(inst, use_all);
   const MilpResult r = testing::solve_milp_within(inst, opt);
   if (!ex.best) {
-    EXPECT_EQ(r.status, MilpStatus::Infeasible) << inst.name() << ": " << r.error;
+    EXPECT_EQ(r.status, Status::Infeasible) << inst.name() << ": " << r.error;
     return;
   }
-  ASSERT_EQ(r.status, MilpStatus::Optimal) << inst.name() << ": " << to_string(r.status) << " " << r.error;
+  ASSERT_EQ(r.status, Status::Optimal) << inst.name() << ": " << to_string(r.status) << " " << r.error;
   ASSERT_TRUE(r.solution.has_value());
   const Evaluation ev = evaluate(inst, *r.solution);
   EXPECT_TRUE(ev.feasible) << inst.name();
@@ -48,7 +48,7 @@ void expect_milp_matches_exhaustive(const Instance& inst, const MilpOptions& opt
 TEST(MilpSolve, WorkedExampleOptimumIs31_9333) {
   const Instance inst = testing::worked_example();
   const MilpResult r = testing::solve_milp_within(inst, exact_options());
-  ASSERT_EQ(r.status, MilpStatus::Optimal) << r.error;
+  ASSERT_EQ(r.status, Status::Optimal) << r.error;
   EXPECT_NEAR(r.objective, 31.933333333, 1e-6);
   const Evaluation ev = evaluate(inst, *r.solution);
   EXPECT_NEAR(ev.ot, 31.933333333, 1e-6);
@@ -187,7 +187,7 @@ TEST(MilpSolve, InfeasibleInstanceIsReportedInfeasible) {
   const Instance inst = io::build_instance(
       matrix_instance({{0, 5, 5}, {5, 0, 1}, {5, 1, 0}}, {{480, 0, true}, {485, 0, true}}, {{"v1", 1, 3}}));
   const MilpResult r = testing::solve_milp_within(inst, exact_options());
-  EXPECT_EQ(r.status, MilpStatus::Infeasible);
+  EXPECT_EQ(r.status, Status::Infeasible);
   EXPECT_FALSE(r.solution.has_value());
 }
 
@@ -200,12 +200,12 @@ TEST(MilpSolve, TwoThreadsFindTheSameOptimum) {
   expect_milp_matches_exhaustive(io::build_instance(testing::random_instance_spec(7, ro)), o);
 }
 
-TEST(MilpSolve, StatusNames) {
-  EXPECT_STREQ(to_string(MilpStatus::Optimal), "optimal");
-  EXPECT_STREQ(to_string(MilpStatus::Feasible), "feasible");
-  EXPECT_STREQ(to_string(MilpStatus::Infeasible), "infeasible");
-  EXPECT_STREQ(to_string(MilpStatus::TimeLimitNoSolution), "time_limit_no_solution");
-  EXPECT_STREQ(to_string(MilpStatus::Error), "error");
+TEST(Status, NamesRoundTrip) {
+  for (Status s : {Status::Optimal, Status::Feasible, Status::Interrupted, Status::Partial, Status::Infeasible,
+                   Status::NoSolution})
+    EXPECT_EQ(parse_status(to_string(s)), s);
+  EXPECT_STREQ(to_string(Status::NoSolution), "no_solution");
+  EXPECT_FALSE(parse_status("time_limit_no_solution"));
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ TEST(MilpWarmStart, OptimalPlanIsAcceptedAndKept) {
   EXPECT_TRUE(r.warm_start_given);
   EXPECT_TRUE(r.warm_start_used);
   EXPECT_NEAR(r.warm_start_objective, 31.933333333, 1e-6);
-  ASSERT_EQ(r.status, MilpStatus::Optimal);
+  ASSERT_EQ(r.status, Status::Optimal);
   EXPECT_NEAR(r.objective, 31.933333333, 1e-6);
 }
 
@@ -39,7 +39,7 @@ TEST(MilpWarmStart, NonOptimalFeasiblePlanIsAcceptedThenImproved) {
   const MilpResult r = testing::solve_milp_within(inst, o);
   EXPECT_TRUE(r.warm_start_used);
   EXPECT_GT(r.warm_start_objective, 31.933333333 + 1e-3);
-  ASSERT_EQ(r.status, MilpStatus::Optimal);
+  ASSERT_EQ(r.status, Status::Optimal);
   EXPECT_NEAR(r.objective, 31.933333333, 1e-6);
 }
 
@@ -55,7 +55,7 @@ TEST(MilpWarmStart, InfeasiblePlanIsRefusedWithANote) {
   EXPECT_FALSE(r.warm_start_used);
   ASSERT_FALSE(r.notes.empty());
   EXPECT_NE(r.notes[0].find("infeasible"), std::string::npos) << r.notes[0];
-  EXPECT_EQ(r.status, MilpStatus::Optimal);
+  EXPECT_EQ(r.status, Status::Optimal);
 }
 
 TEST(MilpWarmStart, HeuristicIsTheDefault) {
@@ -66,7 +66,7 @@ TEST(MilpWarmStart, HeuristicIsTheDefault) {
   ASSERT_TRUE(h.has_value());
   EXPECT_TRUE(r.warm_start_used);
   EXPECT_NEAR(r.warm_start_objective, evaluate(inst, *h).objective, 1e-9);
-  EXPECT_EQ(r.status, MilpStatus::Optimal);
+  EXPECT_EQ(r.status, Status::Optimal);
   EXPECT_NEAR(r.objective, 31.933333333, 1e-6);
 }
 
@@ -84,7 +84,7 @@ TEST(MilpWarmStart, IncumbentSurvivesAnImmediateTimeLimit) {
     MilpOptions o;
     const MilpResult r = testing::solve_milp_within(inst, o, 0.001);
     ASSERT_TRUE(r.warm_start_used) << inst.name();
-    ASSERT_TRUE(r.status == MilpStatus::Feasible || r.status == MilpStatus::Optimal) << to_string(r.status);
+    ASSERT_TRUE(r.status == Status::Feasible || r.status == Status::Optimal) << to_string(r.status);
     ASSERT_TRUE(r.solution.has_value());
     EXPECT_LE(r.objective, r.warm_start_objective + 1e-6);
     EXPECT_LE(r.evaluated_objective, r.objective + 1e-6);  // evaluate's min-wait schedule is never worse
@@ -100,7 +100,7 @@ TEST(MilpProgress, ReportsIncumbentsAndBounds) {
   std::vector<ProgressEvent> seen;
   o.on_progress = [&](const ProgressEvent& p) { seen.push_back(p); };
   const MilpResult r = testing::solve_milp_within(inst, o);
-  ASSERT_EQ(r.status, MilpStatus::Optimal);
+  ASSERT_EQ(r.status, Status::Optimal);
   ASSERT_FALSE(seen.empty());
   bool any_incumbent = false;
   for (const ProgressEvent& p : seen) {
