@@ -75,13 +75,16 @@ SearchResult solve_search(const Instance& inst, const SearchOptions& opt) {
   load_initial(inst, opt, nb, current);
   ls.run(current, {}, out_of_time);
 
-  SearchState best = current;
-  Score best_score = Score::of(best), current_score = best_score;
+  // The best plan is kept as a snapshot (users per slot), taken only when a
+  // new best is found; every iteration works on `current` in place and rolls
+  // back through its undo log when the candidate is rejected.
+  SearchState::Snapshot best = current.snapshot();
+  Score best_score = Score::of(current), current_score = best_score;
   std::optional<Solution> best_feasible;
   auto record_best = [&](long iteration) {
     if (best_score.unassigned == 0) {
       Solution sol;
-      sol.routes = best.to_routes();
+      sol.routes = current.to_routes();  // current is the best plan here
       if (evaluate(inst, sol).feasible) best_feasible = std::move(sol);  // the evaluator has the last word
     }
     if (opt.on_progress) opt.on_progress({iteration, elapsed(), best_score.objective, best_score.unassigned});
@@ -94,41 +97,43 @@ SearchResult solve_search(const Instance& inst, const SearchOptions& opt) {
     ++iteration;
     const double progress = opt.max_iterations > 0 ? double(iteration) / opt.max_iterations
                                                    : std::min(1.0, elapsed() / std::max(opt.time_limit_s, 1e-9));
-    SearchState cand = current;
+    current.checkpoint();  // changed in place below, rolled back if rejected
     const int pick = std::uniform_int_distribution<int>(0, 3)(rng);
     const RuinKind kind = pick < 2 ? RuinKind::Neighbourhood : pick == 2 ? RuinKind::Random : RuinKind::Route;
     const int q = std::uniform_int_distribution<int>(1, max_ruin)(rng);
-    std::vector<int> removed = ruin(cand, nb, kind, q, rng);
-    std::vector<int> order = cand.unassigned();
+    std::vector<int> removed = ruin(current, nb, kind, q, rng);
+    std::vector<int> order = current.unassigned();
     if (rng() % 2 == 0) {
       order = by_requested_time(inst, std::move(order));
     } else {
       std::shuffle(order.begin(), order.end(), rng);
     }
-    std::vector<int> touched = recreate(cand, nb, order);
+    std::vector<int> touched = recreate(current, nb, order);
     for (int u : removed)
       for (int v : nb.of(u))
-        if (cand.slot_of(v) >= 0) touched.push_back(v);
+        if (current.slot_of(v) >= 0) touched.push_back(v);
     std::sort(touched.begin(), touched.end());
     touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-    ls.run(cand, touched, out_of_time);
+    ls.run(current, touched, out_of_time);
 
-    const Score cand_score = Score::of(cand);
+    const Score cand_score = Score::of(current);
     const double threshold = opt.start_threshold * (1 - progress) * std::abs(best_score.objective);
     const bool accept = cand_score.unassigned < current_score.unassigned ||
                         (cand_score.unassigned == current_score.unassigned &&
                          cand_score.objective < current_score.objective + threshold);
     if (accept) {
-      current = std::move(cand);
+      current.commit();
       current_score = cand_score;
+    } else {
+      current.rollback();
     }
     if (current_score.better_than(best_score)) {
-      best = current;
+      best = current.snapshot();
       best_score = current_score;
       last_improvement = iteration;
       record_best(iteration);
     } else if (iteration - last_improvement > opt.restart_after) {
-      current = best;
+      current.restore(best);
       current_score = best_score;
       last_improvement = iteration;
     }

@@ -12,11 +12,13 @@ SearchState::SearchState(const SegmentModel& model)
     : model_(&model),
       slots_(model.instance().num_vehicles()),
       slot_of_(model.instance().num_nodes(), -1),
-      pos_of_(model.instance().num_nodes(), -1) {
+      pos_of_(model.instance().num_nodes(), -1),
+      saved_(model.instance().num_vehicles(), 0) {
   load({});
 }
 
 void SearchState::load(const std::vector<Route>& routes) {
+  end_trial();
   const Instance& inst = instance();
   for (Slot& s : slots_) s = Slot{};
   std::fill(slot_of_.begin(), slot_of_.end(), -1);
@@ -215,6 +217,7 @@ void SearchState::set_slot(int slot, std::vector<int> users) {
   Slot& s = slots_[slot];
   for (int u : s.users)
     if (slot_of_[u] == slot) slot_of_[u] = pos_of_[u] = -1;
+  remember(slot);
   s.users = std::move(users);
   const size_t m = s.users.size();
   s.prefix.resize(m);
@@ -250,6 +253,82 @@ void SearchState::refresh_totals() {
   });
 }
 
+void SearchState::checkpoint() {
+  end_trial();
+  logging_ = true;
+  saved_unassigned_ = unassigned_;
+  saved_free_slots_ = free_slots_;
+  saved_sum_ot_ = sum_ot_;
+  saved_top_ = top_;
+}
+
+void SearchState::remember(int slot) {
+  if (!logging_ || saved_[slot]) return;
+  saved_[slot] = 1;
+  if (saved_count_ == saved_slots_.size()) saved_slots_.emplace_back();
+  SavedSlot& entry = saved_slots_[saved_count_++];
+  entry.slot = slot;
+  // A swap, not a copy: set_slot overwrites every field of the slot next, so
+  // it may as well reuse the buffers of an old log entry.
+  std::swap(entry.content, slots_[slot]);
+}
+
+void SearchState::rollback() {
+  if (!logging_) return;
+  // Users of the contents being thrown away first (some of them may have
+  // been unassigned at the checkpoint), then the saved contents.
+  for (size_t e = 0; e < saved_count_; ++e) {
+    const int k = saved_slots_[e].slot;
+    for (int u : slots_[k].users)
+      if (slot_of_[u] == k) slot_of_[u] = pos_of_[u] = -1;
+  }
+  for (size_t e = 0; e < saved_count_; ++e) {
+    SavedSlot& entry = saved_slots_[e];
+    std::swap(slots_[entry.slot], entry.content);
+    const std::vector<int>& users = slots_[entry.slot].users;
+    for (size_t p = 0; p < users.size(); ++p) {
+      slot_of_[users[p]] = entry.slot;
+      pos_of_[users[p]] = static_cast<int>(p);
+    }
+  }
+  std::swap(unassigned_, saved_unassigned_);
+  std::swap(free_slots_, saved_free_slots_);
+  sum_ot_ = saved_sum_ot_;
+  top_ = saved_top_;
+  end_trial();
+}
+
+void SearchState::commit() { end_trial(); }
+
+void SearchState::end_trial() {
+  for (size_t e = 0; e < saved_count_; ++e) saved_[saved_slots_[e].slot] = 0;
+  saved_count_ = 0;
+  logging_ = false;
+}
+
+SearchState::Snapshot SearchState::snapshot() const {
+  Snapshot snap;
+  snap.slot_users.reserve(slots_.size());
+  for (const Slot& s : slots_) snap.slot_users.push_back(s.users);
+  snap.unassigned = unassigned_;
+  return snap;
+}
+
+void SearchState::restore(const Snapshot& snap) {
+  end_trial();
+  // Only the slots that differ are rebuilt; set_slot leaves a user that has
+  // moved to a slot rebuilt earlier where it now is.
+  for (int k = 0; k < num_slots(); ++k)
+    if (slots_[k].users != snap.slot_users[k]) set_slot(k, snap.slot_users[k]);
+  unassigned_ = snap.unassigned;
+  refresh_totals();
+}
+
+bool SearchState::identical_to(const SearchState& o) const {
+  return model_ == o.model_ && slots_ == o.slots_ && slot_of_ == o.slot_of_ && pos_of_ == o.pos_of_ &&
+         unassigned_ == o.unassigned_ && free_slots_ == o.free_slots_ && sum_ot_ == o.sum_ot_ && top_ == o.top_;
+}
+
 void SearchState::check_consistency() const {
   auto fail = [](const std::string& what) { throw InternalError("search state inconsistent: " + what); };
   std::vector<int> seen(instance().num_nodes(), 0);
@@ -268,6 +347,27 @@ void SearchState::check_consistency() const {
   for (int u : unassigned_) ++seen[u];
   for (int u = 1; u < instance().num_nodes(); ++u)
     if (seen[u] != 1) fail("user " + std::to_string(u) + " seen " + std::to_string(seen[u]) + " times");
+  // The totals, against a recomputation.
+  double sum = 0;
+  std::vector<int> free;
+  for (int k = 0; k < num_slots(); ++k) {
+    sum += slots_[k].ot;
+    if (slots_[k].users.empty()) free.push_back(k);
+  }
+  if (std::fabs(sum - sum_ot_) > 1e-9) fail("sum of OT");
+  std::vector<double> ots;
+  for (const Slot& s : slots_) ots.push_back(s.ot);
+  std::sort(ots.rbegin(), ots.rend());
+  for (size_t t = 0; t < top_.size(); ++t) {
+    const double expected = t < ots.size() ? ots[t] : 0;
+    const int slot = top_[t].slot;
+    if (std::fabs(top_[t].ot - expected) > 1e-9 || (t < ots.size() && (slot < 0 || slots_[slot].ot != top_[t].ot)))
+      fail("top OT " + std::to_string(t));
+  }
+  const Instance& inst = instance();
+  auto seats = [&](int k) { return inst.wheelchair_seats(k) + inst.normal_seats(k); };
+  std::stable_sort(free.begin(), free.end(), [&](int x, int y) { return seats(x) < seats(y); });
+  if (free != free_slots_) fail("free slots");
 }
 
 }  // namespace nctd

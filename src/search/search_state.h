@@ -98,6 +98,31 @@ class SearchState {
   Move best_insertion_anywhere(int user, bool allow_new_route) const;  // every position of every route
   void insert(const Move& m);               // applies a best_insertion move (v = slot, variant = position)
 
+  // Undo log. After checkpoint() every change records, before its first
+  // change, each slot it touches (and the unassigned list and totals once),
+  // so that rollback() restores exactly the state at the checkpoint (same
+  // order of the unassigned users and of the free slots, which later
+  // decisions depend on) in time proportional to what changed; commit()
+  // keeps the changes and empties the log. Changes without a checkpoint are
+  // not recorded. load() and restore() end an open trial (commit).
+  void checkpoint();
+  void rollback();
+  void commit();
+  bool in_trial() const { return logging_; }
+
+  // The plan only (slot contents and the unassigned list in its order):
+  // cheap to keep, and restore() rebuilds from it exactly the state it was
+  // taken from.
+  struct Snapshot {
+    std::vector<std::vector<int>> slot_users;
+    std::vector<int> unassigned;
+  };
+  Snapshot snapshot() const;
+  void restore(const Snapshot& snap);
+
+  // Every field equal, segments included (tests of the undo log).
+  bool identical_to(const SearchState& other) const;
+
   // The state stays consistent after apply/insert/unassign; this recomputes
   // every figure from scratch and throws InternalError on a mismatch (tests).
   void check_consistency() const;
@@ -109,13 +134,21 @@ class SearchState {
     std::vector<int> users;
     std::vector<Segment> prefix, suffix;  // prefix[p] = users[0..p], suffix[p] = users[p..]
     double ot = 0;
+    bool operator==(const Slot&) const = default;
   };
   struct Top {
     double ot = 0;
     int slot = -1;
+    bool operator==(const Top&) const = default;
+  };
+  struct SavedSlot {
+    int slot = -1;
+    Slot content;  // as it was at the checkpoint
   };
 
   void set_slot(int slot, std::vector<int> users);
+  void remember(int slot);  // saves the slot's content in the undo log before its first change
+  void end_trial();
   void refresh_totals();
   double max_excluding(int s1, int s2) const;
   bool fits(const Segment& s, int slot) const { return s.empty() || model_->fits(s, slot); }
@@ -129,6 +162,16 @@ class SearchState {
   std::vector<int> free_slots_;  // empty slots, fewest seats first
   double sum_ot_ = 0;
   std::array<Top, 3> top_{};  // the three largest OTs (enough for moves touching two slots)
+
+  // Undo log (see checkpoint()). Entries [0, saved_count_) of saved_slots_
+  // are in use; the rest keep their buffers for the next trial.
+  bool logging_ = false;
+  std::vector<char> saved_;  // per slot: in the log already
+  std::vector<SavedSlot> saved_slots_;
+  size_t saved_count_ = 0;
+  std::vector<int> saved_unassigned_, saved_free_slots_;
+  double saved_sum_ot_ = 0;
+  std::array<Top, 3> saved_top_{};
 };
 
 }  // namespace nctd

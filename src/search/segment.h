@@ -53,6 +53,7 @@ struct Segment {
   std::array<uint64_t, kPairWords> side_a{}, side_b{};  // pair p: bit p set where its first/second user rides
 
   bool empty() const { return size == 0; }
+  bool operator==(const Segment&) const = default;
 };
 
 // A route's figures derived from the segment of all its users.
