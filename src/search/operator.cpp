@@ -6,15 +6,6 @@ namespace nctd {
 
 namespace {
 
-Segment segment_of(const SearchState& s, const RoutePlan& r) {
-  Segment seg;
-  for (int p = 0; p < r.count; ++p) {
-    const Part& part = r.parts[p];
-    seg = s.merge(seg, part.user > 0 ? s.node(part.user) : s.piece(part.slot, part.i, part.j));
-  }
-  return seg;
-}
-
 std::vector<int> sequence_of(const SearchState& s, const RoutePlan& r) {
   std::vector<int> seq;
   for (int p = 0; p < r.count; ++p) {
@@ -38,7 +29,7 @@ Move PlanOperator::evaluate(const SearchState& s, int u, int v) {
     plan_buf = Plan{};
     if (!plan(s, u, v, variant, plan_buf)) continue;
     ++counters.evaluated;
-    Move m = s.score(plan_buf.from_a, segment_of(s, plan_buf.a), plan_buf.from_b, segment_of(s, plan_buf.b));
+    Move m = s.score(plan_buf);
     m.u = u;
     m.v = v;
     m.variant = variant;

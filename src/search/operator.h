@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "search/neighbours.h"
+#include "search/route_plan.h"
 #include "search/search_state.h"
 
 namespace nctd {
@@ -36,25 +37,6 @@ class Operator {
   virtual bool per_route() const { return false; }
 
   Counters counters;
-};
-
-// users[i..j) of a slot, or one user (user > 0).
-struct Part {
-  int slot = -1, i = 0, j = 0;
-  int user = 0;
-};
-struct RoutePlan {
-  std::array<Part, 5> parts{};
-  int count = 0;
-  void piece(int slot, int i, int j) {
-    if (i < j) parts[count++] = {slot, i, j, 0};
-  }
-  void user(int u) { parts[count++] = {-1, 0, 0, u}; }
-};
-// New contents for slots from_a and from_b (see SearchState::score).
-struct Plan {
-  RoutePlan a, b;
-  int from_a = -1, from_b = -1;
 };
 
 // Operators whose moves are Plans: variants 0..variants()-1 of each (u, v).

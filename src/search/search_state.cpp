@@ -14,6 +14,12 @@ SearchState::SearchState(const SegmentModel& model)
       slot_of_(model.instance().num_nodes(), -1),
       pos_of_(model.instance().num_nodes(), -1),
       saved_(model.instance().num_vehicles(), 0) {
+  const Instance& inst = instance();
+  by_seats_.resize(inst.num_vehicles());
+  for (int k = 0; k < inst.num_vehicles(); ++k) by_seats_[k] = k;
+  std::stable_sort(by_seats_.begin(), by_seats_.end(), [&](int x, int y) {
+    return inst.wheelchair_seats(x) + inst.normal_seats(x) < inst.wheelchair_seats(y) + inst.normal_seats(y);
+  });
   load({});
 }
 
@@ -72,60 +78,6 @@ double SearchState::balance() const {
   return b;
 }
 
-double SearchState::max_excluding(int s1, int s2) const {
-  for (const Top& t : top_) {
-    if (t.slot >= 0 && (t.slot == s1 || t.slot == s2)) continue;
-    return t.ot;  // an unfilled entry (fewer than three slots) holds 0
-  }
-  return 0;
-}
-
-int SearchState::best_free_slot(const Segment& s, int exclude) const {
-  for (int k : free_slots_)
-    if (k != exclude && model_->fits(s, k)) return k;
-  return -1;
-}
-
-// Vehicles for the new contents: keep the slots; else swap the two vehicles;
-// else move a content that does not fit to the smallest free vehicle that
-// seats it. OT does not depend on the vehicle, so this only decides validity.
-Move SearchState::score(int from_a, const Segment& a, int from_b, const Segment& b) const {
-  Move m;
-  const RouteFigures fa = model_->figures(a), fb = model_->figures(b);
-  if (!fa.feasible || !fb.feasible) return m;
-  int to_a = -1, to_b = -1;
-  const bool real_a = from_a >= 0, real_b = from_b >= 0;
-  if (real_a && fits(a, from_a) && (!real_b || fits(b, from_b)) && (real_b || b.empty())) {
-    to_a = a.empty() ? -1 : from_a;
-    to_b = b.empty() ? -1 : from_b;
-  } else if (real_a && real_b && fits(a, from_b) && fits(b, from_a)) {
-    to_a = a.empty() ? -1 : from_b;
-    to_b = b.empty() ? -1 : from_a;
-  } else {
-    if (!a.empty()) {
-      to_a = real_a && fits(a, from_a) ? from_a : best_free_slot(a, -1);
-      if (to_a < 0) return m;
-    }
-    if (!b.empty()) {
-      to_b = real_b && fits(b, from_b) && from_b != to_a ? from_b : best_free_slot(b, to_a);
-      if (to_b < 0) return m;
-    }
-  }
-  const double old_a = real_a ? slots_[from_a].ot : 0, old_b = real_b ? slots_[from_b].ot : 0;
-  const double new_a = a.empty() ? 0 : fa.ot, new_b = b.empty() ? 0 : fb.ot;
-  const double new_sum = sum_ot_ - old_a - old_b + new_a + new_b;
-  const double new_max = std::max({max_excluding(from_a, from_b), new_a, new_b});
-  const Params& p = instance().params();
-  m.valid = true;
-  m.delta = p.w_mean * (new_sum - sum_ot_) / num_slots() + p.w_max * (new_max - max_ot());
-  m.balance = new_a * new_a + new_b * new_b - old_a * old_a - old_b * old_b;
-  m.from_a = from_a;
-  m.from_b = from_b;
-  m.to_a = to_a;
-  m.to_b = to_b;
-  return m;
-}
-
 void SearchState::apply(const Move& m, std::vector<int> a, std::vector<int> b) {
   if (m.from_a >= 0) set_slot(m.from_a, {});
   if (m.from_b >= 0) set_slot(m.from_b, {});
@@ -156,53 +108,6 @@ void SearchState::unassign(int user) {
     unassigned_.push_back(user);
   }
   refresh_totals();
-}
-
-Move SearchState::score_insertion(int user, int slot, int pos) const {
-  Move m;
-  if (slot < 0) {
-    m = score(-1, model_->node(user), -1, {});
-  } else {
-    const Segment seg = merge(merge(piece(slot, 0, pos), model_->node(user)), piece(slot, pos, size(slot)));
-    m = score(slot, seg, -1, {});
-  }
-  m.u = user;
-  m.v = slot;
-  m.variant = pos;
-  return m;
-}
-
-Move SearchState::best_insertion(int user, std::span<const int> near, bool allow_new_route) const {
-  Move best;
-  for (int w : near) {
-    const int slot = slot_of_[w];
-    if (slot < 0) continue;
-    for (int pos : {pos_of_[w], pos_of_[w] + 1}) {
-      const Move m = score_insertion(user, slot, pos);
-      if (better(m, best)) best = m;
-    }
-  }
-  return consider_new_route(user, allow_new_route, best);
-}
-
-Move SearchState::best_insertion_anywhere(int user, bool allow_new_route) const {
-  Move best;
-  for (int slot = 0; slot < num_slots(); ++slot) {
-    if (size(slot) == 0) continue;
-    for (int pos = 0; pos <= size(slot); ++pos) {
-      const Move m = score_insertion(user, slot, pos);
-      if (better(m, best)) best = m;
-    }
-  }
-  return consider_new_route(user, allow_new_route, best);
-}
-
-Move SearchState::consider_new_route(int user, bool allow_new_route, Move best) const {
-  if (allow_new_route && has_free_slot()) {
-    const Move m = score_insertion(user, -1, 0);
-    if (better(m, best)) best = m;
-  }
-  return best;
 }
 
 void SearchState::insert(const Move& m) {
@@ -238,19 +143,17 @@ void SearchState::refresh_totals() {
   // are rare next to evaluations.
   sum_ot_ = 0;
   top_.fill(Top{});
-  free_slots_.clear();
   for (int k = 0; k < num_slots(); ++k) {
     const double ot = slots_[k].ot;
     sum_ot_ += ot;
-    if (slots_[k].users.empty()) free_slots_.push_back(k);
+    if (top_[2].slot >= 0 && ot <= top_[2].ot) continue;  // cannot enter the top three
     Top t{ot, k};
     for (Top& slot : top_)
       if (slot.slot < 0 || t.ot > slot.ot) std::swap(slot, t);
   }
-  const Instance& inst = instance();
-  std::stable_sort(free_slots_.begin(), free_slots_.end(), [&](int x, int y) {
-    return inst.wheelchair_seats(x) + inst.normal_seats(x) < inst.wheelchair_seats(y) + inst.normal_seats(y);
-  });
+  free_slots_.clear();  // in by_seats_ order: no sort needed
+  for (int k : by_seats_)
+    if (slots_[k].users.empty()) free_slots_.push_back(k);
 }
 
 void SearchState::checkpoint() {

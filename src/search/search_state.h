@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/solution.h"
+#include "search/route_plan.h"
 #include "search/segment.h"
 
 namespace nctd {
@@ -76,11 +77,12 @@ class SearchState {
   double objective() const;
   double balance() const;  // sum of OT^2
 
-  // Scores replacing the contents of slot from_a by A and of from_b by B
-  // (from_b = -1: B, when not empty, opens a route on a free vehicle). Picks
-  // vehicles among the two slots and the free ones (vehicle swap), see .cpp.
-  // Invalid when a new route is infeasible or no vehicle seats it.
-  Move score(int from_a, const Segment& a, int from_b, const Segment& b) const;
+  // Scores replacing the contents of slot plan.from_a by plan.a and of
+  // plan.from_b by plan.b (from_b = -1: b, when not empty, opens a route on a
+  // free vehicle). Picks vehicles among the two slots and the free ones
+  // (vehicle swap), see search_state_score.cpp. Invalid when a new route is
+  // infeasible or no vehicle seats it.
+  Move score(const Plan& plan) const;
   // Puts the sequences of a scored move in place (A into m.to_a, B into m.to_b).
   void apply(const Move& m, std::vector<int> a, std::vector<int> b);
 
@@ -130,6 +132,26 @@ class SearchState {
  private:
   // best, or a route of its own on a free vehicle when allowed and better.
   Move consider_new_route(int user, bool allow_new_route, Move best) const;
+  // Seats and size of new contents: all that choosing vehicles looks at.
+  struct Load {
+    int size = 0, wheelchair_seats = 0, normal_seats = 0;
+    bool empty() const { return size == 0; }
+  };
+  Load load_of(const RoutePlan& r) const;
+  bool fits(const Load& l, int slot) const {
+    const Instance& inst = instance();
+    return l.empty() || (l.wheelchair_seats <= inst.wheelchair_seats(slot) && l.normal_seats <= inst.normal_seats(slot));
+  }
+  int best_free_slot(const Load& l, int exclude) const;
+  bool choose_vehicles(int from_a, const Load& a, int from_b, const Load& b, int& to_a, int& to_b) const;
+  // A stored segment for users[i..j) of a slot (a prefix or a suffix), or
+  // nullptr for a piece in the middle, which callers fold node by node.
+  const Segment* stored_piece(int slot, int i, int j) const;
+  // The core of the plan's route, folded part by part exactly as merge()
+  // folds whole segments; false as soon as it is late (time warp) or uses a
+  // forbidden arc, which only grow while folding.
+  bool fold_core(const RoutePlan& r, SegmentCore& out) const;
+  bool pairs_free(const RoutePlan& r) const;  // no incompatible pair across its parts
   struct Slot {
     std::vector<int> users;
     std::vector<Segment> prefix, suffix;  // prefix[p] = users[0..p], suffix[p] = users[p..]
@@ -151,8 +173,6 @@ class SearchState {
   void end_trial();
   void refresh_totals();
   double max_excluding(int s1, int s2) const;
-  bool fits(const Segment& s, int slot) const { return s.empty() || model_->fits(s, slot); }
-  int best_free_slot(const Segment& s, int exclude) const;
   Move score_insertion(int user, int slot, int pos) const;
 
   const SegmentModel* model_;
@@ -160,6 +180,7 @@ class SearchState {
   std::vector<int> slot_of_, pos_of_;
   std::vector<int> unassigned_;
   std::vector<int> free_slots_;  // empty slots, fewest seats first
+  std::vector<int> by_seats_;    // every slot, fewest seats first (ties by index)
   double sum_ot_ = 0;
   std::array<Top, 3> top_{};  // the three largest OTs (enough for moves touching two slots)
 

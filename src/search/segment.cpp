@@ -7,16 +7,18 @@
 
 namespace nctd {
 
-namespace {
-
-int count_cross_conflicts(const Segment& a, const Segment& b) {
+int PairBits::cross_conflicts(const PairBits& o) const {
   int n = 0;
-  for (int w = 0; w < kPairWords; ++w)
-    n += std::popcount((a.side_a[w] & b.side_b[w]) | (a.side_b[w] & b.side_a[w]));
+  for (int w = 0; w < kPairWords; ++w)  // mostly zero words: skip the popcount
+    if (const uint64_t x = (side_a[w] & o.side_b[w]) | (side_b[w] & o.side_a[w])) n += std::popcount(x);
   return n;
 }
 
-}  // namespace
+bool PairBits::any_cross(const PairBits& o) const {
+  uint64_t x = 0;
+  for (int w = 0; w < kPairWords; ++w) x |= (side_a[w] & o.side_b[w]) | (side_b[w] & o.side_a[w]);
+  return x != 0;
+}
 
 SegmentModel::SegmentModel(const Instance& inst) : inst_(inst), nodes_(inst.num_nodes()) {
   for (int u = 1; u <= inst.num_users(); ++u) {
@@ -35,15 +37,27 @@ SegmentModel::SegmentModel(const Instance& inst) : inst_(inst), nodes_(inst.num_
     for (int j : inst.incompatible_with(i)) {
       if (j <= i) continue;
       const int bit = pair++ % kPairBits;
-      nodes_[i].side_a[bit / 64] |= uint64_t{1} << (bit % 64);
-      nodes_[j].side_b[bit / 64] |= uint64_t{1} << (bit % 64);
+      nodes_[i].pairs.side_a[bit / 64] |= uint64_t{1} << (bit % 64);
+      nodes_[j].pairs.side_b[bit / 64] |= uint64_t{1} << (bit % 64);
     }
+  has_pairs_ = pair > 0;
 }
 
 Segment SegmentModel::merge(const Segment& a, const Segment& b) const {
   if (a.empty()) return b;
   if (b.empty()) return a;
   Segment s;
+  static_cast<SegmentCore&>(s) = merge_core(a, b);
+  s.conflicts = a.conflicts + b.conflicts + a.pairs.cross_conflicts(b.pairs);
+  s.pairs = a.pairs;
+  s.pairs.add(b.pairs);
+  return s;
+}
+
+SegmentCore SegmentModel::merge_core(const SegmentCore& a, const SegmentCore& b) const {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  SegmentCore s;
   s.first = a.first;
   s.last = b.last;
   s.size = a.size + b.size;
@@ -61,11 +75,6 @@ Segment SegmentModel::merge(const Segment& a, const Segment& b) const {
   s.wheelchair_seats = a.wheelchair_seats + b.wheelchair_seats;
   s.normal_seats = a.normal_seats + b.normal_seats;
   s.forbidden_arcs = a.forbidden_arcs + b.forbidden_arcs + (inst_.arc_allowed(a.last, b.first) ? 0 : 1);
-  s.conflicts = a.conflicts + b.conflicts + count_cross_conflicts(a, b);
-  for (int w = 0; w < kPairWords; ++w) {
-    s.side_a[w] = a.side_a[w] | b.side_a[w];
-    s.side_b[w] = a.side_b[w] | b.side_b[w];
-  }
   return s;
 }
 
@@ -76,6 +85,12 @@ Segment SegmentModel::of(const int* users, size_t count) const {
 }
 
 RouteFigures SegmentModel::figures(const Segment& s) const {
+  RouteFigures f = figures_without_pairs(s);
+  f.feasible = f.feasible && s.conflicts == 0;
+  return f;
+}
+
+RouteFigures SegmentModel::figures_without_pairs(const SegmentCore& s) const {
   RouteFigures f;
   if (s.empty()) return f;
   const Params& p = inst_.params();
@@ -83,8 +98,7 @@ RouteFigures SegmentModel::figures(const Segment& s) const {
   f.stay = s.duration - s.travel;
   f.ot = p.w_travel * f.travel + p.w_stay * f.stay;
   f.return_time = s.earliest_start + s.duration + inst_.travel(s.last, 0);
-  f.feasible = s.time_warp <= kTimeEps && f.return_time <= s.min_arrive_by - p.beta + kTimeEps &&
-               s.forbidden_arcs == 0 && s.conflicts == 0;
+  f.feasible = s.time_warp <= kTimeEps && f.return_time <= s.min_arrive_by - p.beta + kTimeEps && s.forbidden_arcs == 0;
   return f;
 }
 

@@ -36,7 +36,9 @@ namespace nctd {
 inline constexpr int kPairWords = 4;
 inline constexpr int kPairBits = 64 * kPairWords;
 
-struct Segment {
+// Everything but the incompatible pairs: what scoring a move checks first
+// (seats, time, visiting restriction), cheap to fold without the bitsets.
+struct SegmentCore {
   int first = 0;  // first user (0: empty segment)
   int last = 0;   // last user
   int size = 0;   // number of users
@@ -49,10 +51,30 @@ struct Segment {
   int wheelchair_seats = 0;  // seats taken by wheelchair users
   int normal_seats = 0;      // seats taken by walking users
   int forbidden_arcs = 0;    // consecutive pairs that break the visiting restriction
-  int conflicts = 0;         // incompatible pairs riding together
-  std::array<uint64_t, kPairWords> side_a{}, side_b{};  // pair p: bit p set where its first/second user rides
 
   bool empty() const { return size == 0; }
+  bool operator==(const SegmentCore&) const = default;
+};
+
+// Pair p: bit p % kPairBits set in side_a where its first user rides, in
+// side_b where its second does.
+struct PairBits {
+  std::array<uint64_t, kPairWords> side_a{}, side_b{};
+  bool operator==(const PairBits&) const = default;
+  void add(const PairBits& o) {
+    for (int w = 0; w < kPairWords; ++w) {
+      side_a[w] |= o.side_a[w];
+      side_b[w] |= o.side_b[w];
+    }
+  }
+  // Incompatible pairs with one user here and the other in o.
+  int cross_conflicts(const PairBits& o) const;
+  bool any_cross(const PairBits& o) const;
+};
+
+struct Segment : SegmentCore {
+  int conflicts = 0;  // incompatible pairs riding together
+  PairBits pairs;
   bool operator==(const Segment&) const = default;
 };
 
@@ -75,20 +97,27 @@ class SegmentModel {
 
   // The segment of a followed by b (a's last user drives straight to b's first).
   Segment merge(const Segment& a, const Segment& b) const;
+  // The same without the pairs: bit for bit the core of merge(a, b).
+  SegmentCore merge_core(const SegmentCore& a, const SegmentCore& b) const;
   // Convenience: the segment of a sequence of users, merged left to right.
   Segment of(const int* users, size_t count) const;
   template <class Range>
   Segment of(const Range& users) const { return of(users.data(), users.size()); }
 
   RouteFigures figures(const Segment& s) const;
+  // figures() of a segment known to hold no incompatible pair (feasible does
+  // not look at pairs).
+  RouteFigures figures_without_pairs(const SegmentCore& s) const;
+  bool has_pairs() const { return has_pairs_; }  // the instance has incompatible pairs
   // Seats of the segment fit vehicle k.
-  bool fits(const Segment& s, int vehicle) const {
+  bool fits(const SegmentCore& s, int vehicle) const {
     return s.wheelchair_seats <= inst_.wheelchair_seats(vehicle) && s.normal_seats <= inst_.normal_seats(vehicle);
   }
 
  private:
   const Instance& inst_;
   std::vector<Segment> nodes_;  // index 0 unused (the facility)
+  bool has_pairs_ = false;
 };
 
 }  // namespace nctd

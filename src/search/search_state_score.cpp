@@ -1,0 +1,195 @@
+// Scoring moves on the search state: the hot path of the local search and of
+// recreate. A move is judged in the order of cost: seats and vehicles first
+// (integers), then the time fold of each new route (stops as soon as it is
+// late), then incompatible pairs (bitsets), and only then the objective.
+// Every figure is computed with the same merges in the same order as folding
+// whole segments would, so the scores are bit for bit those of
+// figures(merge(...)); the order of the checks only saves work.
+#include <algorithm>
+
+#include "core/tolerance.h"
+#include "search/search_state.h"
+
+namespace nctd {
+
+double SearchState::max_excluding(int s1, int s2) const {
+  for (const Top& t : top_) {
+    if (t.slot >= 0 && (t.slot == s1 || t.slot == s2)) continue;
+    return t.ot;  // an unfilled entry (fewer than three slots) holds 0
+  }
+  return 0;
+}
+
+int SearchState::best_free_slot(const Load& l, int exclude) const {
+  for (int k : free_slots_)
+    if (k != exclude && fits(l, k)) return k;
+  return -1;
+}
+
+const Segment* SearchState::stored_piece(int slot, int i, int j) const {
+  const Slot& s = slots_[slot];
+  if (i == 0) return &s.prefix[j - 1];  // as piece(): a whole route is its last prefix
+  if (j == static_cast<int>(s.users.size())) return &s.suffix[i];
+  return nullptr;
+}
+
+SearchState::Load SearchState::load_of(const RoutePlan& r) const {
+  Load l;
+  auto add = [&](const SegmentCore& c) {
+    l.size += c.size;
+    l.wheelchair_seats += c.wheelchair_seats;
+    l.normal_seats += c.normal_seats;
+  };
+  for (int p = 0; p < r.count; ++p) {
+    const Part& part = r.parts[p];
+    if (part.user > 0) {
+      add(node(part.user));
+    } else if (const Segment* stored = stored_piece(part.slot, part.i, part.j)) {
+      add(*stored);
+    } else {
+      for (int q = part.i; q < part.j; ++q) add(node(slots_[part.slot].users[q]));
+    }
+  }
+  return l;
+}
+
+bool SearchState::fold_core(const RoutePlan& r, SegmentCore& out) const {
+  out = SegmentCore{};
+  for (int p = 0; p < r.count; ++p) {
+    const Part& part = r.parts[p];
+    if (part.user > 0) {
+      out = model_->merge_core(out, node(part.user));
+    } else if (const Segment* stored = stored_piece(part.slot, part.i, part.j)) {
+      out = model_->merge_core(out, *stored);
+    } else {  // a middle piece is merged on its own first, as piece() does
+      const std::vector<int>& users = slots_[part.slot].users;
+      SegmentCore mid = node(users[part.i]);
+      for (int q = part.i + 1; q < part.j; ++q) mid = model_->merge_core(mid, node(users[q]));
+      out = model_->merge_core(out, mid);
+    }
+    // Time warp and forbidden arcs never shrink when more is merged (sums of
+    // non-negative terms), so a late partial route stays late.
+    if (out.time_warp > kTimeEps || out.forbidden_arcs > 0) return false;
+  }
+  return true;
+}
+
+// Pieces of slot routes hold no pair themselves (the routes are feasible), so
+// the new route holds one exactly when two of its parts do between them.
+bool SearchState::pairs_free(const RoutePlan& r) const {
+  if (!model_->has_pairs() || r.count < 2) return true;
+  PairBits seen;
+  for (int p = 0; p < r.count; ++p) {
+    const Part& part = r.parts[p];
+    PairBits bits;
+    if (part.user > 0) {
+      bits = node(part.user).pairs;
+    } else if (const Segment* stored = stored_piece(part.slot, part.i, part.j)) {
+      bits = stored->pairs;
+    } else {
+      for (int q = part.i; q < part.j; ++q) bits.add(node(slots_[part.slot].users[q]).pairs);
+    }
+    if (seen.any_cross(bits)) return false;
+    seen.add(bits);
+  }
+  return true;
+}
+
+// Vehicles for the new contents: keep the slots; else swap the two vehicles;
+// else move a content that does not fit to the smallest free vehicle that
+// seats it. OT does not depend on the vehicle, so this only decides validity.
+bool SearchState::choose_vehicles(int from_a, const Load& a, int from_b, const Load& b, int& to_a, int& to_b) const {
+  to_a = to_b = -1;
+  const bool real_a = from_a >= 0, real_b = from_b >= 0;
+  if (real_a && fits(a, from_a) && (!real_b || fits(b, from_b)) && (real_b || b.empty())) {
+    to_a = a.empty() ? -1 : from_a;
+    to_b = b.empty() ? -1 : from_b;
+  } else if (real_a && real_b && fits(a, from_b) && fits(b, from_a)) {
+    to_a = a.empty() ? -1 : from_b;
+    to_b = b.empty() ? -1 : from_a;
+  } else {
+    if (!a.empty()) {
+      to_a = real_a && fits(a, from_a) ? from_a : best_free_slot(a, -1);
+      if (to_a < 0) return false;
+    }
+    if (!b.empty()) {
+      to_b = real_b && fits(b, from_b) && from_b != to_a ? from_b : best_free_slot(b, to_a);
+      if (to_b < 0) return false;
+    }
+  }
+  return true;
+}
+
+Move SearchState::score(const Plan& plan) const {
+  Move m;
+  const Load load_a = load_of(plan.a), load_b = load_of(plan.b);
+  int to_a = -1, to_b = -1;
+  if (!choose_vehicles(plan.from_a, load_a, plan.from_b, load_b, to_a, to_b)) return m;
+  SegmentCore a, b;
+  if (!fold_core(plan.a, a) || !fold_core(plan.b, b)) return m;
+  const RouteFigures fa = model_->figures_without_pairs(a), fb = model_->figures_without_pairs(b);
+  if (!fa.feasible || !fb.feasible || !pairs_free(plan.a) || !pairs_free(plan.b)) return m;
+
+  const bool real_a = plan.from_a >= 0, real_b = plan.from_b >= 0;
+  const double old_a = real_a ? slots_[plan.from_a].ot : 0, old_b = real_b ? slots_[plan.from_b].ot : 0;
+  const double new_a = a.empty() ? 0 : fa.ot, new_b = b.empty() ? 0 : fb.ot;
+  const double new_sum = sum_ot_ - old_a - old_b + new_a + new_b;
+  const double new_max = std::max({max_excluding(plan.from_a, plan.from_b), new_a, new_b});
+  const Params& p = instance().params();
+  m.valid = true;
+  m.delta = p.w_mean * (new_sum - sum_ot_) / num_slots() + p.w_max * (new_max - max_ot());
+  m.balance = new_a * new_a + new_b * new_b - old_a * old_a - old_b * old_b;
+  m.from_a = plan.from_a;
+  m.from_b = plan.from_b;
+  m.to_a = to_a;
+  m.to_b = to_b;
+  return m;
+}
+
+Move SearchState::score_insertion(int user, int slot, int pos) const {
+  Plan plan;
+  plan.from_a = slot;  // -1: a route of its own on a free vehicle
+  if (slot >= 0) plan.a.piece(slot, 0, pos);
+  plan.a.user(user);
+  if (slot >= 0) plan.a.piece(slot, pos, size(slot));
+  Move m = score(plan);
+  m.u = user;
+  m.v = slot;
+  m.variant = pos;
+  return m;
+}
+
+Move SearchState::best_insertion(int user, std::span<const int> near, bool allow_new_route) const {
+  Move best;
+  for (int w : near) {
+    const int slot = slot_of_[w];
+    if (slot < 0) continue;
+    for (int pos : {pos_of_[w], pos_of_[w] + 1}) {
+      const Move m = score_insertion(user, slot, pos);
+      if (better(m, best)) best = m;
+    }
+  }
+  return consider_new_route(user, allow_new_route, best);
+}
+
+Move SearchState::best_insertion_anywhere(int user, bool allow_new_route) const {
+  Move best;
+  for (int slot = 0; slot < num_slots(); ++slot) {
+    if (size(slot) == 0) continue;
+    for (int pos = 0; pos <= size(slot); ++pos) {
+      const Move m = score_insertion(user, slot, pos);
+      if (better(m, best)) best = m;
+    }
+  }
+  return consider_new_route(user, allow_new_route, best);
+}
+
+Move SearchState::consider_new_route(int user, bool allow_new_route, Move best) const {
+  if (allow_new_route && has_free_slot()) {
+    const Move m = score_insertion(user, -1, 0);
+    if (better(m, best)) best = m;
+  }
+  return best;
+}
+
+}  // namespace nctd
