@@ -6,9 +6,16 @@
 // recomputed, O(NV), since a move may touch many routes). Freeing a vehicle
 // lowers the mean only through the dropped facility legs, but it also makes
 // room for later moves onto free vehicles.
+//
+// Cost: a trial insertion into a route not changed yet by this move starts
+// from the route's stored prefix and merges the rest node by node, which is
+// exactly how the whole trial sequence would merge from the left, so the
+// figures are the same to the bit; seats, pairs and arcs are checked without
+// merging. Routes only looked at are not copied.
 #include <algorithm>
 #include <utility>
 
+#include "core/tolerance.h"
 #include "search/operators.h"
 
 namespace nctd {
@@ -24,19 +31,21 @@ class RouteElimination final : public Operator {
   Move evaluate(const SearchState& s, int u, int) override {
     ++counters.evaluated;
     Move m;
-    Changes changes;
     const int a = s.slot_of(u);
-    if (a < 0 || !simulate(s, a, changes)) return m;
+    if (a < 0 || !simulate(s, a)) return m;
+    // In the order the routes were first looked at; a route looked at but not
+    // changed would add exactly 0, so it is skipped.
     double sum = s.sum_ot() - s.ot(a), max = 0, balance = -s.ot(a) * s.ot(a);
-    std::vector<double> ot(s.num_slots());
-    for (int k = 0; k < s.num_slots(); ++k) ot[k] = k == a ? 0 : s.ot(k);
-    for (const auto& [slot, users] : changes) {
-      const double now = s.model().figures(s.model().of(users)).ot;
-      sum += now - ot[slot];
-      balance += now * now - ot[slot] * ot[slot];
-      ot[slot] = now;
+    for (const Entry& e : entries_) {
+      if (!e.changed) continue;
+      const double was = s.ot(e.slot);
+      sum += e.ot - was;
+      balance += e.ot * e.ot - was * was;
     }
-    for (double x : ot) max = std::max(max, x);
+    for (int k = 0; k < s.num_slots(); ++k) {
+      const int e = entry_of_[k];
+      max = std::max(max, k == a ? 0.0 : e >= 0 && entries_[e].changed ? entries_[e].ot : s.ot(k));
+    }
     const Params& p = s.instance().params();
     m.valid = true;
     m.delta = p.w_mean * (sum - s.sum_ot()) / s.num_slots() + p.w_max * (max - s.max_ot());
@@ -46,58 +55,108 @@ class RouteElimination final : public Operator {
   }
 
   void apply(SearchState& s, const Move& m) override {
-    Changes changes;
     const int a = s.slot_of(m.u);
-    if (a < 0 || !simulate(s, a, changes)) return;
+    if (a < 0 || !simulate(s, a)) return;
+    std::vector<std::pair<int, std::vector<int>>> changes;
+    for (Entry& e : entries_)
+      if (e.changed) changes.emplace_back(e.slot, std::move(e.users));
     changes.emplace_back(a, std::vector<int>{});
     s.set_routes(changes);
     ++counters.applied;
   }
 
  private:
-  using Changes = std::vector<std::pair<int, std::vector<int>>>;
+  // A route the move looks at: unchanged (its figures are the state's), or
+  // with the users inserted so far.
+  struct Entry {
+    int slot = -1;
+    bool changed = false;
+    std::vector<int> users;  // only when changed
+    double ot = 0;
+    int wheelchair_seats = 0, normal_seats = 0;
+    PairBits pairs;
+  };
 
-  // Plans the insertions into `changes` (slot -> new users); false when some
-  // user has no feasible position.
-  bool simulate(const SearchState& s, int a, Changes& changes) const {
+  Entry& entry(const SearchState& s, int slot) {
+    if (entry_of_[slot] >= 0) return entries_[entry_of_[slot]];
+    entry_of_[slot] = static_cast<int>(entries_.size());
+    Entry& e = entries_.emplace_back();
+    const Segment& whole = s.prefix(slot, s.size(slot) - 1);
+    e.slot = slot;
+    e.ot = s.ot(slot);
+    e.wheelchair_seats = whole.wheelchair_seats;
+    e.normal_seats = whole.normal_seats;
+    e.pairs = whole.pairs;
+    return e;
+  }
+
+  // OT of e's route with x inserted before position pos; false when that is
+  // infeasible on the route's vehicle.
+  bool try_insert(const SearchState& s, const Entry& e, int pos, int x, double& ot) const {
     const SegmentModel& model = s.model();
-    auto route_of = [&](int slot) -> std::vector<int>& {
-      for (auto& [k, users] : changes)
-        if (k == slot) return users;
-      changes.emplace_back(slot, s.users(slot));
-      return changes.back().second;
-    };
-    std::vector<int> trial;
+    const Instance& inst = s.instance();
+    const Segment& node = s.node(x);
+    if (e.wheelchair_seats + node.wheelchair_seats > inst.wheelchair_seats(e.slot) ||
+        e.normal_seats + node.normal_seats > inst.normal_seats(e.slot) || e.pairs.any_cross(node.pairs))
+      return false;
+    const std::vector<int>& users = e.changed ? e.users : s.users(e.slot);
+    SegmentCore acc;
+    if (!e.changed && pos > 0) {
+      acc = s.prefix(e.slot, pos - 1);
+    } else {
+      for (int q = 0; q < pos; ++q) acc = model.merge_core(acc, s.node(users[q]));
+    }
+    acc = model.merge_core(acc, node);
+    for (size_t q = pos; q < users.size(); ++q) {
+      if (acc.time_warp > kTimeEps || acc.forbidden_arcs > 0) return false;  // only grow: stop early
+      acc = model.merge_core(acc, s.node(users[q]));
+    }
+    const RouteFigures f = model.figures_without_pairs(acc);
+    ot = f.ot;
+    return f.feasible;
+  }
+
+  // Plans the insertions into entries_; false when some user has no
+  // feasible position.
+  bool simulate(const SearchState& s, int a) {
+    entry_of_.assign(s.num_slots(), -1);
+    entries_.clear();
     for (int x : s.users(a)) {
-      int best_slot = -1, best_pos = 0;
+      int best_entry = -1, best_pos = 0;
       double best_increase = 0;
       for (int w : neighbours_.of(x)) {
         const int slot = s.slot_of(w);
         if (slot < 0 || slot == a) continue;
-        const std::vector<int>& users = route_of(slot);
-        const int at = static_cast<int>(std::find(users.begin(), users.end(), w) - users.begin());
-        const double before = model.figures(model.of(users)).ot;
+        const int index = static_cast<int>(&entry(s, slot) - entries_.data());
+        const Entry& e = entries_[index];
+        const int at = e.changed ? static_cast<int>(std::find(e.users.begin(), e.users.end(), w) - e.users.begin())
+                                 : s.pos_of(w);
         for (int pos : {at, at + 1}) {
-          trial = users;
-          trial.insert(trial.begin() + pos, x);
-          const Segment seg = model.of(trial);
-          const RouteFigures f = model.figures(seg);
-          if (!f.feasible || !model.fits(seg, slot)) continue;
-          if (best_slot < 0 || f.ot - before < best_increase - 1e-9) {
-            best_slot = slot;
+          double ot = 0;
+          if (!try_insert(s, e, pos, x, ot)) continue;
+          if (best_entry < 0 || ot - e.ot < best_increase - 1e-9) {
+            best_entry = index;
             best_pos = pos;
-            best_increase = f.ot - before;
+            best_increase = ot - e.ot;
           }
         }
       }
-      if (best_slot < 0) return false;
-      std::vector<int>& users = route_of(best_slot);
-      users.insert(users.begin() + best_pos, x);
+      if (best_entry < 0) return false;
+      Entry& e = entries_[best_entry];
+      if (!e.changed) e.users = s.users(e.slot);
+      e.changed = true;
+      e.users.insert(e.users.begin() + best_pos, x);
+      e.ot = s.model().figures(s.model().of(e.users)).ot;
+      e.wheelchair_seats += s.node(x).wheelchair_seats;
+      e.normal_seats += s.node(x).normal_seats;
+      e.pairs.add(s.node(x).pairs);
     }
     return true;
   }
 
   const Neighbours& neighbours_;
+  std::vector<Entry> entries_;  // in the order first looked at
+  std::vector<int> entry_of_;   // per slot: index into entries_, -1 if not looked at
 };
 
 }  // namespace

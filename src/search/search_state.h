@@ -68,6 +68,7 @@ class SearchState {
   // Segment of users[i..j) of a slot: O(1) when it is a prefix or suffix,
   // otherwise merged node by node (routes are short: bounded by seats).
   Segment piece(int slot, int i, int j) const;
+  const Segment& prefix(int slot, int p) const { return slots_[slot].prefix[p]; }  // users[0..p]
   const Segment& node(int user) const { return model_->node(user); }
   Segment merge(const Segment& a, const Segment& b) const { return model_->merge(a, b); }
 
