@@ -10,8 +10,8 @@
 // Cost: a trial insertion into a route not changed yet by this move starts
 // from the route's stored prefix and merges the rest node by node, which is
 // exactly how the whole trial sequence would merge from the left, so the
-// figures are the same to the bit; seats, pairs and arcs are checked without
-// merging. Routes only looked at are not copied.
+// figures are the same to the bit; the two new junctions (may_follow), seats
+// and pairs are checked without merging. Routes only looked at are not copied.
 #include <algorithm>
 #include <utility>
 
@@ -95,11 +95,14 @@ class RouteElimination final : public Operator {
   bool try_insert(const SearchState& s, const Entry& e, int pos, int x, double& ot) const {
     const SegmentModel& model = s.model();
     const Instance& inst = s.instance();
+    const std::vector<int>& users = e.changed ? e.users : s.users(e.slot);
+    if ((pos > 0 && !model.may_follow(users[pos - 1], x)) ||
+        (pos < static_cast<int>(users.size()) && !model.may_follow(x, users[pos])))
+      return false;
     const Segment& node = s.node(x);
     if (e.wheelchair_seats + node.wheelchair_seats > inst.wheelchair_seats(e.slot) ||
         e.normal_seats + node.normal_seats > inst.normal_seats(e.slot) || e.pairs.any_cross(node.pairs))
       return false;
-    const std::vector<int>& users = e.changed ? e.users : s.users(e.slot);
     SegmentCore acc;
     if (!e.changed && pos > 0) {
       acc = s.prefix(e.slot, pos - 1);

@@ -139,6 +139,7 @@ class SearchState {
     bool empty() const { return size == 0; }
   };
   Load load_of(const RoutePlan& r) const;
+  bool junctions_allowed(const RoutePlan& r) const;  // may_follow at every junction of its parts
   bool fits(const Load& l, int slot) const {
     const Instance& inst = instance();
     return l.empty() || (l.wheelchair_seats <= inst.wheelchair_seats(slot) && l.normal_seats <= inst.normal_seats(slot));
@@ -153,9 +154,14 @@ class SearchState {
   // forbidden arc, which only grow while folding.
   bool fold_core(const RoutePlan& r, SegmentCore& out) const;
   bool pairs_free(const RoutePlan& r) const;  // no incompatible pair across its parts
+  struct Seats {
+    int wheelchair = 0, normal = 0;
+    bool operator==(const Seats&) const = default;
+  };
   struct Slot {
     std::vector<int> users;
     std::vector<Segment> prefix, suffix;  // prefix[p] = users[0..p], suffix[p] = users[p..]
+    std::vector<Seats> seats;             // seats[p]: taken by users[0..p] (compact: the first check of a move)
     double ot = 0;
     bool operator==(const Slot&) const = default;
   };

@@ -1,10 +1,12 @@
 // Scoring moves on the search state: the hot path of the local search and of
-// recreate. A move is judged in the order of cost: seats and vehicles first
-// (integers), then the time fold of each new route (stops as soon as it is
-// late), then incompatible pairs (bitsets), and only then the objective.
-// Every figure is computed with the same merges in the same order as folding
-// whole segments would, so the scores are bit for bit those of
-// figures(merge(...)); the order of the checks only saves work.
+// recreate. A move is judged cheapest check first: seats and vehicles
+// (integers; most moves fail here), the junctions between its parts (a
+// precomputed necessary condition, SegmentModel::may_follow), the time fold
+// of each new route (stops as soon as it is late), incompatible pairs
+// (bitsets), and only then the objective. Every figure is computed with the
+// same merges in the same order as folding whole segments would, so the
+// scores are bit for bit those of figures(merge(...)); the order of the
+// checks only saves work.
 #include <algorithm>
 
 #include "core/tolerance.h"
@@ -33,21 +35,32 @@ const Segment* SearchState::stored_piece(int slot, int i, int j) const {
   return nullptr;
 }
 
+bool SearchState::junctions_allowed(const RoutePlan& r) const {
+  int last = 0;  // last user of the previous part
+  for (int p = 0; p < r.count; ++p) {
+    const Part& part = r.parts[p];
+    const int first = part.user > 0 ? part.user : slots_[part.slot].users[part.i];
+    if (last > 0 && !model_->may_follow(last, first)) return false;
+    last = part.user > 0 ? part.user : slots_[part.slot].users[part.j - 1];
+  }
+  return true;
+}
+
 SearchState::Load SearchState::load_of(const RoutePlan& r) const {
   Load l;
-  auto add = [&](const SegmentCore& c) {
-    l.size += c.size;
-    l.wheelchair_seats += c.wheelchair_seats;
-    l.normal_seats += c.normal_seats;
-  };
   for (int p = 0; p < r.count; ++p) {
     const Part& part = r.parts[p];
     if (part.user > 0) {
-      add(node(part.user));
-    } else if (const Segment* stored = stored_piece(part.slot, part.i, part.j)) {
-      add(*stored);
+      const Segment& n = node(part.user);
+      l.size += 1;
+      l.wheelchair_seats += n.wheelchair_seats;
+      l.normal_seats += n.normal_seats;
     } else {
-      for (int q = part.i; q < part.j; ++q) add(node(slots_[part.slot].users[q]));
+      const std::vector<Seats>& seats = slots_[part.slot].seats;
+      const Seats before = part.i > 0 ? seats[part.i - 1] : Seats{};
+      l.size += part.j - part.i;
+      l.wheelchair_seats += seats[part.j - 1].wheelchair - before.wheelchair;
+      l.normal_seats += seats[part.j - 1].normal - before.normal;
     }
   }
   return l;
@@ -125,6 +138,7 @@ Move SearchState::score(const Plan& plan) const {
   const Load load_a = load_of(plan.a), load_b = load_of(plan.b);
   int to_a = -1, to_b = -1;
   if (!choose_vehicles(plan.from_a, load_a, plan.from_b, load_b, to_a, to_b)) return m;
+  if (!junctions_allowed(plan.a) || !junctions_allowed(plan.b)) return m;
   SegmentCore a, b;
   if (!fold_core(plan.a, a) || !fold_core(plan.b, b)) return m;
   const RouteFigures fa = model_->figures_without_pairs(a), fb = model_->figures_without_pairs(b);

@@ -41,6 +41,18 @@ SegmentModel::SegmentModel(const Instance& inst) : inst_(inst), nodes_(inst.num_
       nodes_[j].pairs.side_b[bit / 64] |= uint64_t{1} << (bit % 64);
     }
   has_pairs_ = pair > 0;
+  // The margin keeps the filter a necessary condition whatever the rounding
+  // of longer merges (their errors are some 1e-12 minutes).
+  constexpr double kMargin = 1e-7;
+  const size_t nodes = inst.num_nodes();
+  follow_.assign((nodes * nodes + 63) / 64, 0);
+  for (int x = 1; x <= inst.num_users(); ++x)
+    for (int y = 1; y <= inst.num_users(); ++y) {
+      if (x == y || !inst.arc_allowed(x, y) || inst.incompatible(x, y)) continue;
+      if (merge_core(nodes_[x], nodes_[y]).time_warp > kTimeEps + kMargin) continue;
+      const size_t bit = static_cast<size_t>(x) * nodes + y;
+      follow_[bit / 64] |= uint64_t{1} << (bit % 64);
+    }
 }
 
 Segment SegmentModel::merge(const Segment& a, const Segment& b) const {

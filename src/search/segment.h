@@ -109,6 +109,16 @@ class SegmentModel {
   // not look at pairs).
   RouteFigures figures_without_pairs(const SegmentCore& s) const;
   bool has_pairs() const { return has_pairs_; }  // the instance has incompatible pairs
+
+  // A necessary condition, precomputed for every ordered pair: false when no
+  // feasible route can have y right after x (the arc breaks the visiting
+  // restriction, the two are incompatible, or the two alone are already late:
+  // time warp only grows with what is merged around them). A cheap first
+  // filter for moves; the merge decides the rest.
+  bool may_follow(int x, int y) const {
+    const size_t bit = static_cast<size_t>(x) * inst_.num_nodes() + y;
+    return (follow_[bit / 64] >> (bit % 64)) & 1;
+  }
   // Seats of the segment fit vehicle k.
   bool fits(const SegmentCore& s, int vehicle) const {
     return s.wheelchair_seats <= inst_.wheelchair_seats(vehicle) && s.normal_seats <= inst_.normal_seats(vehicle);
@@ -118,6 +128,7 @@ class SegmentModel {
   const Instance& inst_;
   std::vector<Segment> nodes_;  // index 0 unused (the facility)
   bool has_pairs_ = false;
+  std::vector<uint64_t> follow_;  // may_follow bits, row x, column y
 };
 
 }  // namespace nctd

@@ -110,5 +110,50 @@ TEST(Segment, PropertyMergeTreesMatchEvaluator) {
   EXPECT_GT(infeasible_seen, 100);
 }
 
+// may_follow is a necessary condition: a sequence with a pair that may not
+// follow is infeasible, whatever surrounds the pair; merge_core is the core
+// of merge to the bit.
+TEST(Segment, MayFollowIsNecessaryAndMergeCoreIsMergesCore) {
+  std::mt19937_64 rng(5);
+  int forbidden_pairs = 0, allowed_pairs = 0, sequences_with_forbidden = 0;
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    testing::RandomInstanceOptions opt;
+    opt.users = 12;
+    opt.horizon = 60;
+    opt.incompatible_pairs = 3;
+    const Instance inst(testing::random_instance_spec(seed, opt));
+    const SegmentModel model(inst);
+    for (int x = 1; x <= inst.num_users(); ++x)
+      for (int y = 1; y <= inst.num_users(); ++y) {
+        if (x == y) continue;
+        const bool alone = model.figures(model.merge(model.node(x), model.node(y))).feasible;
+        EXPECT_TRUE(model.may_follow(x, y) || !alone) << x << "->" << y;  // never filters a feasible pair
+        (model.may_follow(x, y) ? allowed_pairs : forbidden_pairs)++;
+      }
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<int> users(inst.num_users());
+      for (int i = 0; i < inst.num_users(); ++i) users[i] = i + 1;
+      std::shuffle(users.begin(), users.end(), rng);
+      users.resize(std::uniform_int_distribution<size_t>(2, 6)(rng));
+      bool forbidden = false;
+      for (size_t p = 1; p < users.size(); ++p) forbidden = forbidden || !model.may_follow(users[p - 1], users[p]);
+      Segment seg;
+      SegmentCore core;
+      for (int u : users) {
+        seg = model.merge(seg, model.node(u));
+        core = model.merge_core(core, model.node(u));
+      }
+      EXPECT_EQ(static_cast<const SegmentCore&>(seg), core);
+      if (forbidden) {
+        ++sequences_with_forbidden;
+        EXPECT_FALSE(model.figures(seg).feasible);
+      }
+    }
+  }
+  EXPECT_GT(forbidden_pairs, 500);
+  EXPECT_GT(allowed_pairs, 500);
+  EXPECT_GT(sequences_with_forbidden, 1000);
+}
+
 }  // namespace
 }  // namespace nctd
