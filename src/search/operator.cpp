@@ -26,7 +26,8 @@ Move PlanOperator::evaluate(const SearchState& s, int u, int v) {
   Move best;
   Plan plan_buf;
   for (int variant = 0; variant < variants(); ++variant) {
-    plan_buf = Plan{};
+    plan_buf.a.count = plan_buf.b.count = 0;  // parts past count are never read
+    plan_buf.from_a = plan_buf.from_b = -1;
     if (!plan(s, u, v, variant, plan_buf)) continue;
     ++counters.evaluated;
     Move m = s.score(plan_buf);

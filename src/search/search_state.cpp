@@ -16,7 +16,11 @@ SearchState::SearchState(const SegmentModel& model)
       saved_(model.instance().num_vehicles(), 0) {
   const Instance& inst = instance();
   by_seats_.resize(inst.num_vehicles());
-  for (int k = 0; k < inst.num_vehicles(); ++k) by_seats_[k] = k;
+  capacity_.resize(inst.num_vehicles());
+  for (int k = 0; k < inst.num_vehicles(); ++k) {
+    by_seats_[k] = k;
+    capacity_[k] = {inst.wheelchair_seats(k), inst.normal_seats(k)};
+  }
   std::stable_sort(by_seats_.begin(), by_seats_.end(), [&](int x, int y) {
     return inst.wheelchair_seats(x) + inst.normal_seats(x) < inst.wheelchair_seats(y) + inst.normal_seats(y);
   });
@@ -155,7 +159,7 @@ void SearchState::refresh_totals() {
   }
   free_slots_.clear();  // in by_seats_ order: no sort needed
   for (int k : by_seats_)
-    if (slots_[k].users.empty()) free_slots_.push_back(k);
+    if (slots_[k].users.empty()) free_slots_.push_back({k, capacity_[k]});
 }
 
 void SearchState::checkpoint() {
@@ -272,7 +276,9 @@ void SearchState::check_consistency() const {
   const Instance& inst = instance();
   auto seats = [&](int k) { return inst.wheelchair_seats(k) + inst.normal_seats(k); };
   std::stable_sort(free.begin(), free.end(), [&](int x, int y) { return seats(x) < seats(y); });
-  if (free != free_slots_) fail("free slots");
+  if (free.size() != free_slots_.size()) fail("free slots");
+  for (size_t f = 0; f < free.size(); ++f)
+    if (free[f] != free_slots_[f].slot || !(free_slots_[f].capacity == capacity_[free[f]])) fail("free slots");
 }
 
 }  // namespace nctd

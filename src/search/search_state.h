@@ -138,12 +138,9 @@ class SearchState {
     int size = 0, wheelchair_seats = 0, normal_seats = 0;
     bool empty() const { return size == 0; }
   };
-  Load load_of(const RoutePlan& r) const;
+  void add_load(const RoutePlan& r, Load& l) const;
   bool junctions_allowed(const RoutePlan& r) const;  // may_follow at every junction of its parts
-  bool fits(const Load& l, int slot) const {
-    const Instance& inst = instance();
-    return l.empty() || (l.wheelchair_seats <= inst.wheelchair_seats(slot) && l.normal_seats <= inst.normal_seats(slot));
-  }
+  bool fits(const Load& l, int slot) const { return l.empty() || seats_fit(l, capacity_[slot]); }
   int best_free_slot(const Load& l, int exclude) const;
   bool choose_vehicles(int from_a, const Load& a, int from_b, const Load& b, int& to_a, int& to_b) const;
   // A stored segment for users[i..j) of a slot (a prefix or a suffix), or
@@ -157,6 +154,14 @@ class SearchState {
   struct Seats {
     int wheelchair = 0, normal = 0;
     bool operator==(const Seats&) const = default;
+  };
+  static bool seats_fit(const Load& l, const Seats& capacity) {
+    return l.wheelchair_seats <= capacity.wheelchair && l.normal_seats <= capacity.normal;
+  }
+  struct FreeSlot {
+    int slot = -1;
+    Seats capacity;  // a copy, so that looking for a free vehicle reads one small array
+    bool operator==(const FreeSlot&) const = default;
   };
   struct Slot {
     std::vector<int> users;
@@ -186,8 +191,9 @@ class SearchState {
   std::vector<Slot> slots_;
   std::vector<int> slot_of_, pos_of_;
   std::vector<int> unassigned_;
-  std::vector<int> free_slots_;  // empty slots, fewest seats first
-  std::vector<int> by_seats_;    // every slot, fewest seats first (ties by index)
+  std::vector<FreeSlot> free_slots_;  // empty slots, fewest seats first
+  std::vector<int> by_seats_;         // every slot, fewest seats first (ties by index)
+  std::vector<Seats> capacity_;       // per slot: the vehicle's seats
   double sum_ot_ = 0;
   std::array<Top, 3> top_{};  // the three largest OTs (enough for moves touching two slots)
 
@@ -197,7 +203,8 @@ class SearchState {
   std::vector<char> saved_;  // per slot: in the log already
   std::vector<SavedSlot> saved_slots_;
   size_t saved_count_ = 0;
-  std::vector<int> saved_unassigned_, saved_free_slots_;
+  std::vector<int> saved_unassigned_;
+  std::vector<FreeSlot> saved_free_slots_;
   double saved_sum_ot_ = 0;
   std::array<Top, 3> saved_top_{};
 };

@@ -23,8 +23,8 @@ double SearchState::max_excluding(int s1, int s2) const {
 }
 
 int SearchState::best_free_slot(const Load& l, int exclude) const {
-  for (int k : free_slots_)
-    if (k != exclude && fits(l, k)) return k;
+  for (const FreeSlot& f : free_slots_)
+    if (f.slot != exclude && seats_fit(l, f.capacity)) return f.slot;
   return -1;
 }
 
@@ -46,8 +46,9 @@ bool SearchState::junctions_allowed(const RoutePlan& r) const {
   return true;
 }
 
-SearchState::Load SearchState::load_of(const RoutePlan& r) const {
-  Load l;
+// Adds to l (an out-parameter: returning the small struct by value cost a
+// store-forwarding stall on this hot path).
+void SearchState::add_load(const RoutePlan& r, Load& l) const {
   for (int p = 0; p < r.count; ++p) {
     const Part& part = r.parts[p];
     if (part.user > 0) {
@@ -63,7 +64,6 @@ SearchState::Load SearchState::load_of(const RoutePlan& r) const {
       l.normal_seats += seats[part.j - 1].normal - before.normal;
     }
   }
-  return l;
 }
 
 bool SearchState::fold_core(const RoutePlan& r, SegmentCore& out) const {
@@ -135,7 +135,9 @@ bool SearchState::choose_vehicles(int from_a, const Load& a, int from_b, const L
 
 Move SearchState::score(const Plan& plan) const {
   Move m;
-  const Load load_a = load_of(plan.a), load_b = load_of(plan.b);
+  Load load_a, load_b;
+  add_load(plan.a, load_a);
+  add_load(plan.b, load_b);
   int to_a = -1, to_b = -1;
   if (!choose_vehicles(plan.from_a, load_a, plan.from_b, load_b, to_a, to_b)) return m;
   if (!junctions_allowed(plan.a) || !junctions_allowed(plan.b)) return m;

@@ -45,6 +45,10 @@ SegmentModel::SegmentModel(const Instance& inst) : inst_(inst), nodes_(inst.num_
   // of longer merges (their errors are some 1e-12 minutes).
   constexpr double kMargin = 1e-7;
   const size_t nodes = inst.num_nodes();
+  arcs_.assign((nodes * nodes + 63) / 64, 0);
+  for (size_t x = 0; x < nodes; ++x)
+    for (size_t y = 0; y < nodes; ++y)
+      if (inst.arc_allowed(static_cast<int>(x), static_cast<int>(y))) arcs_[(x * nodes + y) / 64] |= uint64_t{1} << ((x * nodes + y) % 64);
   follow_.assign((nodes * nodes + 63) / 64, 0);
   for (int x = 1; x <= inst.num_users(); ++x)
     for (int y = 1; y <= inst.num_users(); ++y) {
@@ -86,7 +90,7 @@ SegmentCore SegmentModel::merge_core(const SegmentCore& a, const SegmentCore& b)
   s.min_arrive_by = std::min(a.min_arrive_by, b.min_arrive_by);
   s.wheelchair_seats = a.wheelchair_seats + b.wheelchair_seats;
   s.normal_seats = a.normal_seats + b.normal_seats;
-  s.forbidden_arcs = a.forbidden_arcs + b.forbidden_arcs + (inst_.arc_allowed(a.last, b.first) ? 0 : 1);
+  s.forbidden_arcs = a.forbidden_arcs + b.forbidden_arcs + (arc_allowed(a.last, b.first) ? 0 : 1);
   return s;
 }
 

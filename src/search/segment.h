@@ -129,6 +129,11 @@ class SegmentModel {
   std::vector<Segment> nodes_;  // index 0 unused (the facility)
   bool has_pairs_ = false;
   std::vector<uint64_t> follow_;  // may_follow bits, row x, column y
+  std::vector<uint64_t> arcs_;    // Instance::arc_allowed as bits: 1/8 of the memory, mostly in cache
+  bool arc_allowed(int x, int y) const {
+    const size_t bit = static_cast<size_t>(x) * inst_.num_nodes() + y;
+    return (arcs_[bit / 64] >> (bit % 64)) & 1;
+  }
 };
 
 }  // namespace nctd
