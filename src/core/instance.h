@@ -74,6 +74,8 @@ class Instance {
 
   // Travel time in minutes between nodes (0 = facility).
   double travel(int from, int to) const { return travel_[static_cast<size_t>(from) * (n_ + 1) + to]; }
+  // Where travel(from, to) is stored (for hot loops that prefetch it).
+  const double* travel_address(int from, int to) const { return &travel_[static_cast<size_t>(from) * (n_ + 1) + to]; }
 
   // Per user i in 1..N.
   const UserSpec& user(int i) const { return spec_.users[i - 1]; }

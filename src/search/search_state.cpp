@@ -160,6 +160,22 @@ void SearchState::refresh_totals() {
   free_slots_.clear();  // in by_seats_ order: no sort needed
   for (int k : by_seats_)
     if (slots_[k].users.empty()) free_slots_.push_back({k, capacity_[k]});
+  group_free_slots();
+}
+
+void SearchState::group_free_slots() {
+  free_groups_.clear();
+  for (int p = 0; p < static_cast<int>(free_slots_.size()); ++p) {
+    const FreeSlot& f = free_slots_[p];
+    auto g = std::find_if(free_groups_.begin(), free_groups_.end(),
+                          [&](const FreeGroup& x) { return x.capacity == f.capacity; });
+    if (g == free_groups_.end()) {
+      free_groups_.push_back({f.capacity, f.slot, -1, p, 0});
+    } else if (g->second < 0) {
+      g->second = f.slot;
+      g->second_pos = p;
+    }
+  }
 }
 
 void SearchState::checkpoint() {
@@ -202,6 +218,7 @@ void SearchState::rollback() {
   }
   std::swap(unassigned_, saved_unassigned_);
   std::swap(free_slots_, saved_free_slots_);
+  group_free_slots();
   sum_ot_ = saved_sum_ot_;
   top_ = saved_top_;
   end_trial();
@@ -279,6 +296,25 @@ void SearchState::check_consistency() const {
   if (free.size() != free_slots_.size()) fail("free slots");
   for (size_t f = 0; f < free.size(); ++f)
     if (free[f] != free_slots_[f].slot || !(free_slots_[f].capacity == capacity_[free[f]])) fail("free slots");
+  // The grouped search for a free vehicle answers as a scan of the list would.
+  int most_wheel = 0, most_normal = 0;
+  for (const Seats& c : capacity_) {
+    most_wheel = std::max(most_wheel, c.wheelchair);
+    most_normal = std::max(most_normal, c.normal);
+  }
+  for (int w = 0; w <= most_wheel + 1; ++w)
+    for (int n = 0; n <= most_normal + 1; ++n) {
+      const Load l{1, w, n};
+      for (int exclude = -1; exclude < num_slots(); ++exclude) {
+        int scan = -1;
+        for (const FreeSlot& f : free_slots_)
+          if (f.slot != exclude && seats_fit(l, f.capacity)) {
+            scan = f.slot;
+            break;
+          }
+        if (best_free_slot(l, exclude) != scan) fail("free vehicle for a load");
+      }
+    }
 }
 
 }  // namespace nctd

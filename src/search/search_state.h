@@ -163,6 +163,15 @@ class SearchState {
     Seats capacity;  // a copy, so that looking for a free vehicle reads one small array
     bool operator==(const FreeSlot&) const = default;
   };
+  // Free slots grouped by seats: the first free slot (in free_slots_ order)
+  // that seats a load is the earliest first member of a group that seats it,
+  // so finding one costs the number of distinct vehicle kinds, not of free
+  // vehicles.
+  struct FreeGroup {
+    Seats capacity;
+    int first = -1, second = -1;          // the group's first two slots
+    int first_pos = 0, second_pos = 0;    // their places in free_slots_
+  };
   struct Slot {
     std::vector<int> users;
     std::vector<Segment> prefix, suffix;  // prefix[p] = users[0..p], suffix[p] = users[p..]
@@ -192,6 +201,8 @@ class SearchState {
   std::vector<int> slot_of_, pos_of_;
   std::vector<int> unassigned_;
   std::vector<FreeSlot> free_slots_;  // empty slots, fewest seats first
+  std::vector<FreeGroup> free_groups_;  // free_slots_ by seats (see FreeGroup)
+  void group_free_slots();
   std::vector<int> by_seats_;         // every slot, fewest seats first (ties by index)
   std::vector<Seats> capacity_;       // per slot: the vehicle's seats
   double sum_ot_ = 0;

@@ -23,9 +23,19 @@ double SearchState::max_excluding(int s1, int s2) const {
 }
 
 int SearchState::best_free_slot(const Load& l, int exclude) const {
-  for (const FreeSlot& f : free_slots_)
-    if (f.slot != exclude && seats_fit(l, f.capacity)) return f.slot;
-  return -1;
+  // As scanning free_slots_ for the first one that seats l (and is not
+  // exclude), one group at a time.
+  int best = -1, best_pos = 0;
+  for (const FreeGroup& g : free_groups_) {
+    if (!seats_fit(l, g.capacity)) continue;
+    const bool skip_first = g.first == exclude;
+    const int slot = skip_first ? g.second : g.first, pos = skip_first ? g.second_pos : g.first_pos;
+    if (slot >= 0 && (best < 0 || pos < best_pos)) {
+      best = slot;
+      best_pos = pos;
+    }
+  }
+  return best;
 }
 
 const Segment* SearchState::stored_piece(int slot, int i, int j) const {
@@ -40,7 +50,12 @@ bool SearchState::junctions_allowed(const RoutePlan& r) const {
   for (int p = 0; p < r.count; ++p) {
     const Part& part = r.parts[p];
     const int first = part.user > 0 ? part.user : slots_[part.slot].users[part.i];
-    if (last > 0 && !model_->may_follow(last, first)) return false;
+    if (last > 0) {
+      if (!model_->may_follow(last, first)) return false;
+      // The merge reads this travel time next: start the (often uncached)
+      // load now so that the loads of all junctions overlap.
+      __builtin_prefetch(instance().travel_address(last, first));
+    }
     last = part.user > 0 ? part.user : slots_[part.slot].users[part.j - 1];
   }
   return true;

@@ -45,6 +45,12 @@ SegmentModel::SegmentModel(const Instance& inst) : inst_(inst), nodes_(inst.num_
   // of longer merges (their errors are some 1e-12 minutes).
   constexpr double kMargin = 1e-7;
   const size_t nodes = inst.num_nodes();
+  from_facility_.resize(nodes);
+  to_facility_.resize(nodes);
+  for (int u = 0; u < inst.num_nodes(); ++u) {
+    from_facility_[u] = inst.travel(0, u);
+    to_facility_[u] = inst.travel(u, 0);
+  }
   arcs_.assign((nodes * nodes + 63) / 64, 0);
   for (size_t x = 0; x < nodes; ++x)
     for (size_t y = 0; y < nodes; ++y)
@@ -110,10 +116,10 @@ RouteFigures SegmentModel::figures_without_pairs(const SegmentCore& s) const {
   RouteFigures f;
   if (s.empty()) return f;
   const Params& p = inst_.params();
-  f.travel = inst_.travel(0, s.first) + s.travel + inst_.travel(s.last, 0);
+  f.travel = from_facility_[s.first] + s.travel + to_facility_[s.last];
   f.stay = s.duration - s.travel;
   f.ot = p.w_travel * f.travel + p.w_stay * f.stay;
-  f.return_time = s.earliest_start + s.duration + inst_.travel(s.last, 0);
+  f.return_time = s.earliest_start + s.duration + to_facility_[s.last];
   f.feasible = s.time_warp <= kTimeEps && f.return_time <= s.min_arrive_by - p.beta + kTimeEps && s.forbidden_arcs == 0;
   return f;
 }

@@ -128,6 +128,7 @@ class SegmentModel {
   const Instance& inst_;
   std::vector<Segment> nodes_;  // index 0 unused (the facility)
   bool has_pairs_ = false;
+  std::vector<double> from_facility_, to_facility_;  // travel(0, u) and travel(u, 0), compact
   std::vector<uint64_t> follow_;  // may_follow bits, row x, column y
   std::vector<uint64_t> arcs_;    // Instance::arc_allowed as bits: 1/8 of the memory, mostly in cache
   bool arc_allowed(int x, int y) const {
