@@ -103,16 +103,20 @@ class RouteElimination final : public Operator {
     if (e.wheelchair_seats + node.wheelchair_seats > inst.wheelchair_seats(e.slot) ||
         e.normal_seats + node.normal_seats > inst.normal_seats(e.slot) || e.pairs.any_cross(node.pairs))
       return false;
+    // Every arc merged over is allowed (the route is feasible, the two new
+    // ones passed may_follow), so append() gives merge_core's figures; the
+    // travel between users already adjacent is stored with the slot.
+    auto edge = [&](size_t q) { return e.changed ? inst.travel(users[q - 1], users[q]) : s.edge(e.slot, static_cast<int>(q) - 1); };
     SegmentCore acc;
     if (!e.changed && pos > 0) {
       acc = s.prefix(e.slot, pos - 1);
     } else {
-      for (int q = 0; q < pos; ++q) acc = model.merge_core(acc, s.node(users[q]));
+      for (int q = 0; q < pos; ++q) SegmentModel::append(acc, s.node(users[q]), q > 0 ? edge(q) : 0);
     }
-    acc = model.merge_core(acc, node);
+    SegmentModel::append(acc, node, pos > 0 ? inst.travel(users[pos - 1], x) : 0);
     for (size_t q = pos; q < users.size(); ++q) {
-      if (acc.time_warp > kTimeEps || acc.forbidden_arcs > 0) return false;  // only grow: stop early
-      acc = model.merge_core(acc, s.node(users[q]));
+      if (acc.time_warp > kTimeEps) return false;  // only grows: stop early
+      SegmentModel::append(acc, s.node(users[q]), q == static_cast<size_t>(pos) ? inst.travel(x, users[q]) : edge(q));
     }
     const RouteFigures f = model.figures_without_pairs(acc);
     ot = f.ot;

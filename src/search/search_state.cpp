@@ -132,12 +132,14 @@ void SearchState::set_slot(int slot, std::vector<int> users) {
   s.prefix.resize(m);
   s.suffix.resize(m);
   s.seats.resize(m);
+  s.edges.resize(m > 0 ? m - 1 : 0);
   for (size_t p = 0; p < m; ++p) {
     const int u = s.users[p];
     slot_of_[u] = slot;
     pos_of_[u] = static_cast<int>(p);
     s.prefix[p] = p == 0 ? model_->node(u) : model_->merge(s.prefix[p - 1], model_->node(u));
     s.seats[p] = {s.prefix[p].wheelchair_seats, s.prefix[p].normal_seats};
+    if (p > 0) s.edges[p - 1] = instance().travel(s.users[p - 1], u);
   }
   for (size_t p = m; p-- > 0;)
     s.suffix[p] = p + 1 == m ? model_->node(s.users[p]) : model_->merge(model_->node(s.users[p]), s.suffix[p + 1]);

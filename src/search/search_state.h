@@ -69,6 +69,7 @@ class SearchState {
   // otherwise merged node by node (routes are short: bounded by seats).
   Segment piece(int slot, int i, int j) const;
   const Segment& prefix(int slot, int p) const { return slots_[slot].prefix[p]; }  // users[0..p]
+  double edge(int slot, int p) const { return slots_[slot].edges[p]; }  // travel from users[p] to users[p + 1]
   const Segment& node(int user) const { return model_->node(user); }
   Segment merge(const Segment& a, const Segment& b) const { return model_->merge(a, b); }
 
@@ -147,8 +148,9 @@ class SearchState {
   // nullptr for a piece in the middle, which callers fold node by node.
   const Segment* stored_piece(int slot, int i, int j) const;
   // The core of the plan's route, folded part by part exactly as merge()
-  // folds whole segments; false as soon as it is late (time warp) or uses a
-  // forbidden arc, which only grow while folding.
+  // folds whole segments; false as soon as it is late (time warp only grows
+  // while folding). Only after junctions_allowed(r): every arc it merges over
+  // is then allowed.
   bool fold_core(const RoutePlan& r, SegmentCore& out) const;
   bool pairs_free(const RoutePlan& r) const;  // no incompatible pair across its parts
   struct Seats {
@@ -176,6 +178,7 @@ class SearchState {
     std::vector<int> users;
     std::vector<Segment> prefix, suffix;  // prefix[p] = users[0..p], suffix[p] = users[p..]
     std::vector<Seats> seats;             // seats[p]: taken by users[0..p] (compact: the first check of a move)
+    std::vector<double> edges;            // edges[p]: travel from users[p] to users[p + 1]
     double ot = 0;
     bool operator==(const Slot&) const = default;
   };

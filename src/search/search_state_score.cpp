@@ -85,19 +85,19 @@ bool SearchState::fold_core(const RoutePlan& r, SegmentCore& out) const {
   out = SegmentCore{};
   for (int p = 0; p < r.count; ++p) {
     const Part& part = r.parts[p];
+    const int first = part.user > 0 ? part.user : slots_[part.slot].users[part.i];
+    const double edge = out.empty() ? 0 : instance().travel(out.last, first);  // prefetched by junctions_allowed
     if (part.user > 0) {
-      out = model_->merge_core(out, node(part.user));
+      SegmentModel::append(out, node(part.user), edge);
     } else if (const Segment* stored = stored_piece(part.slot, part.i, part.j)) {
-      out = model_->merge_core(out, *stored);
+      SegmentModel::append(out, *stored, edge);
     } else {  // a middle piece is merged on its own first, as piece() does
-      const std::vector<int>& users = slots_[part.slot].users;
-      SegmentCore mid = node(users[part.i]);
-      for (int q = part.i + 1; q < part.j; ++q) mid = model_->merge_core(mid, node(users[q]));
-      out = model_->merge_core(out, mid);
+      const Slot& s = slots_[part.slot];
+      SegmentCore mid = node(s.users[part.i]);
+      for (int q = part.i + 1; q < part.j; ++q) SegmentModel::append(mid, node(s.users[q]), s.edges[q - 1]);
+      SegmentModel::append(out, mid, edge);
     }
-    // Time warp and forbidden arcs never shrink when more is merged (sums of
-    // non-negative terms), so a late partial route stays late.
-    if (out.time_warp > kTimeEps || out.forbidden_arcs > 0) return false;
+    if (out.time_warp > kTimeEps) return false;
   }
   return true;
 }

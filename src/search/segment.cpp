@@ -79,25 +79,36 @@ Segment SegmentModel::merge(const Segment& a, const Segment& b) const {
 SegmentCore SegmentModel::merge_core(const SegmentCore& a, const SegmentCore& b) const {
   if (a.empty()) return b;
   if (b.empty()) return a;
-  SegmentCore s;
-  s.first = a.first;
-  s.last = b.last;
-  s.size = a.size + b.size;
-  const double edge = inst_.travel(a.last, b.first);
-  s.travel = a.travel + edge + b.travel;
-  // PyVRP's DurationSegment::merge, with service (task) inside the duration.
-  const double at_second = a.duration - a.time_warp + edge;
-  const double diff_wait = std::max(b.earliest_start - at_second - a.latest_start, 0.0);
-  const double diff_warp = std::max(a.earliest_start + at_second - b.latest_start, 0.0);
-  s.duration = a.duration + b.duration + edge + diff_wait;
-  s.time_warp = a.time_warp + b.time_warp + diff_warp;
-  s.earliest_start = std::max(b.earliest_start - at_second, a.earliest_start) - diff_wait;
-  s.latest_start = std::min(b.latest_start - at_second, a.latest_start) + diff_warp;
-  s.min_arrive_by = std::min(a.min_arrive_by, b.min_arrive_by);
-  s.wheelchair_seats = a.wheelchair_seats + b.wheelchair_seats;
-  s.normal_seats = a.normal_seats + b.normal_seats;
-  s.forbidden_arcs = a.forbidden_arcs + b.forbidden_arcs + (arc_allowed(a.last, b.first) ? 0 : 1);
+  SegmentCore s = a;
+  append(s, b, inst_.travel(a.last, b.first));
+  s.forbidden_arcs += arc_allowed(a.last, b.first) ? 0 : 1;
   return s;
+}
+
+void SegmentModel::append(SegmentCore& acc, const SegmentCore& b, double edge) {
+  if (b.empty()) return;
+  if (acc.empty()) {
+    acc = b;
+    return;
+  }
+  // PyVRP's DurationSegment::merge, with service (task) inside the duration.
+  // Every right-hand side reads acc's fields as they were before the merge.
+  const double at_second = acc.duration - acc.time_warp + edge;
+  const double diff_wait = std::max(b.earliest_start - at_second - acc.latest_start, 0.0);
+  const double diff_warp = std::max(acc.earliest_start + at_second - b.latest_start, 0.0);
+  const double earliest = std::max(b.earliest_start - at_second, acc.earliest_start) - diff_wait;
+  const double latest = std::min(b.latest_start - at_second, acc.latest_start) + diff_warp;
+  acc.last = b.last;
+  acc.size += b.size;
+  acc.travel = acc.travel + edge + b.travel;
+  acc.duration = acc.duration + b.duration + edge + diff_wait;
+  acc.time_warp = acc.time_warp + b.time_warp + diff_warp;
+  acc.earliest_start = earliest;
+  acc.latest_start = latest;
+  acc.min_arrive_by = std::min(acc.min_arrive_by, b.min_arrive_by);
+  acc.wheelchair_seats += b.wheelchair_seats;
+  acc.normal_seats += b.normal_seats;
+  acc.forbidden_arcs += b.forbidden_arcs;
 }
 
 Segment SegmentModel::of(const int* users, size_t count) const {

@@ -99,6 +99,11 @@ class SegmentModel {
   Segment merge(const Segment& a, const Segment& b) const;
   // The same without the pairs: bit for bit the core of merge(a, b).
   SegmentCore merge_core(const SegmentCore& a, const SegmentCore& b) const;
+  // acc becomes acc followed by b, where edge is the travel from acc's last
+  // user to b's first and the arc between them is known to be allowed (hot
+  // loops know both): bit for bit merge_core(acc, b) then, without reading
+  // the instance's matrices.
+  static void append(SegmentCore& acc, const SegmentCore& b, double edge);
   // Convenience: the segment of a sequence of users, merged left to right.
   Segment of(const int* users, size_t count) const;
   template <class Range>
