@@ -25,7 +25,8 @@ std::vector<int> sequence_of(const SearchState& s, const RoutePlan& r) {
 Move PlanOperator::evaluate(const SearchState& s, int u, int v) {
   Move best;
   Plan plan_buf;
-  for (int variant = 0; variant < variants(); ++variant) {
+  const int variant_count = variants();
+  for (int variant = 0; variant < variant_count; ++variant) {
     plan_buf.a.count = plan_buf.b.count = 0;  // parts past count are never read
     plan_buf.from_a = plan_buf.from_b = -1;
     if (!plan(s, u, v, variant, plan_buf)) continue;

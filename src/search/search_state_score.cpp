@@ -148,7 +148,8 @@ bool SearchState::choose_vehicles(int from_a, const Load& a, int from_b, const L
   return true;
 }
 
-Move SearchState::score(const Plan& plan) const {
+// flatten: the checks above are inlined into their one caller on the hot path.
+[[gnu::flatten]] Move SearchState::score(const Plan& plan) const {
   Move m;
   Load load_a, load_b;
   add_load(plan.a, load_a);

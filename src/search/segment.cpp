@@ -85,32 +85,6 @@ SegmentCore SegmentModel::merge_core(const SegmentCore& a, const SegmentCore& b)
   return s;
 }
 
-void SegmentModel::append(SegmentCore& acc, const SegmentCore& b, double edge) {
-  if (b.empty()) return;
-  if (acc.empty()) {
-    acc = b;
-    return;
-  }
-  // PyVRP's DurationSegment::merge, with service (task) inside the duration.
-  // Every right-hand side reads acc's fields as they were before the merge.
-  const double at_second = acc.duration - acc.time_warp + edge;
-  const double diff_wait = std::max(b.earliest_start - at_second - acc.latest_start, 0.0);
-  const double diff_warp = std::max(acc.earliest_start + at_second - b.latest_start, 0.0);
-  const double earliest = std::max(b.earliest_start - at_second, acc.earliest_start) - diff_wait;
-  const double latest = std::min(b.latest_start - at_second, acc.latest_start) + diff_warp;
-  acc.last = b.last;
-  acc.size += b.size;
-  acc.travel = acc.travel + edge + b.travel;
-  acc.duration = acc.duration + b.duration + edge + diff_wait;
-  acc.time_warp = acc.time_warp + b.time_warp + diff_warp;
-  acc.earliest_start = earliest;
-  acc.latest_start = latest;
-  acc.min_arrive_by = std::min(acc.min_arrive_by, b.min_arrive_by);
-  acc.wheelchair_seats += b.wheelchair_seats;
-  acc.normal_seats += b.normal_seats;
-  acc.forbidden_arcs += b.forbidden_arcs;
-}
-
 Segment SegmentModel::of(const int* users, size_t count) const {
   Segment s;
   for (size_t i = 0; i < count; ++i) s = merge(s, nodes_[users[i]]);

@@ -20,6 +20,7 @@
 // The rest is additive: seats of each kind, forbidden consecutive arcs
 // (visiting restriction, Instance::arc_allowed), the minimum arrive_by on board,
 // and incompatible pairs on board (pair-side bitsets, see PairIndex).
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -141,5 +142,31 @@ class SegmentModel {
     return (arcs_[bit / 64] >> (bit % 64)) & 1;
   }
 };
+
+inline void SegmentModel::append(SegmentCore& acc, const SegmentCore& b, double edge) {
+  if (b.empty()) return;
+  if (acc.empty()) {
+    acc = b;
+    return;
+  }
+  // PyVRP's DurationSegment::merge, with service (task) inside the duration.
+  // Every right-hand side reads acc's fields as they were before the merge.
+  const double at_second = acc.duration - acc.time_warp + edge;
+  const double diff_wait = std::max(b.earliest_start - at_second - acc.latest_start, 0.0);
+  const double diff_warp = std::max(acc.earliest_start + at_second - b.latest_start, 0.0);
+  const double earliest = std::max(b.earliest_start - at_second, acc.earliest_start) - diff_wait;
+  const double latest = std::min(b.latest_start - at_second, acc.latest_start) + diff_warp;
+  acc.last = b.last;
+  acc.size += b.size;
+  acc.travel = acc.travel + edge + b.travel;
+  acc.duration = acc.duration + b.duration + edge + diff_wait;
+  acc.time_warp = acc.time_warp + b.time_warp + diff_warp;
+  acc.earliest_start = earliest;
+  acc.latest_start = latest;
+  acc.min_arrive_by = std::min(acc.min_arrive_by, b.min_arrive_by);
+  acc.wheelchair_seats += b.wheelchair_seats;
+  acc.normal_seats += b.normal_seats;
+  acc.forbidden_arcs += b.forbidden_arcs;
+}
 
 }  // namespace nctd
