@@ -10,8 +10,8 @@ namespace {
 class Cross final : public PlanOperator {
  public:
   const char* name() const override { return "cross"; }
+  Move evaluate(const SearchState& s, int u, int v) override { return evaluate_variants(*this, s, u, v); }
 
- protected:
   int variants() const override { return 9; }
   bool plan(const SearchState& s, int u, int v, int variant, Plan& p) const override {
     const int la = 1 + variant / 3, lb = 1 + variant % 3;

@@ -8,8 +8,8 @@ namespace {
 class Swap final : public PlanOperator {
  public:
   const char* name() const override { return "swap"; }
+  Move evaluate(const SearchState& s, int u, int v) override { return evaluate_variants(*this, s, u, v); }
 
- protected:
   int variants() const override { return 1; }
   bool plan(const SearchState& s, int u, int v, int, Plan& p) const override {
     const int a = s.slot_of(u), b = v > 0 ? s.slot_of(v) : -1;

@@ -10,8 +10,8 @@ namespace {
 class TwoOptStar final : public PlanOperator {
  public:
   const char* name() const override { return "2-opt*"; }
+  Move evaluate(const SearchState& s, int u, int v) override { return evaluate_variants(*this, s, u, v); }
 
- protected:
   int variants() const override { return 2; }
   bool plan(const SearchState& s, int u, int v, int variant, Plan& p) const override {
     const int a = s.slot_of(u), b = v > 0 ? s.slot_of(v) : -1;

@@ -22,24 +22,6 @@ std::vector<int> sequence_of(const SearchState& s, const RoutePlan& r) {
 
 }  // namespace
 
-Move PlanOperator::evaluate(const SearchState& s, int u, int v) {
-  Move best;
-  Plan plan_buf;
-  const int variant_count = variants();
-  for (int variant = 0; variant < variant_count; ++variant) {
-    plan_buf.a.count = plan_buf.b.count = 0;  // parts past count are never read
-    plan_buf.from_a = plan_buf.from_b = -1;
-    if (!plan(s, u, v, variant, plan_buf)) continue;
-    ++counters.evaluated;
-    Move m = s.score(plan_buf);
-    m.u = u;
-    m.v = v;
-    m.variant = variant;
-    if (better(m, best)) best = m;
-  }
-  return best;
-}
-
 void PlanOperator::apply(SearchState& s, const Move& m) {
   Plan p;
   plan(s, m.u, m.v, m.variant, p);

@@ -42,14 +42,36 @@ class Operator {
 // Operators whose moves are Plans: variants 0..variants()-1 of each (u, v).
 class PlanOperator : public Operator {
  public:
-  Move evaluate(const SearchState& s, int u, int v) override;
+  Move evaluate(const SearchState& s, int u, int v) override { return evaluate_variants(*this, s, u, v); }
   void apply(SearchState& s, const Move& m) override;
 
- protected:
   virtual int variants() const = 0;
   // Fills plan for the variant; false when the variant does not apply.
   virtual bool plan(const SearchState& s, int u, int v, int variant, Plan& out) const = 0;
-};
 
+ protected:
+  // The best variant of (u, v). Op is the operator's final class, so that
+  // its evaluate() can call this with *this and the calls of variants() and
+  // plan(), the innermost loop of the local search, are direct (and inlined)
+  // rather than virtual.
+  template <class Op>
+  Move evaluate_variants(const Op& op, const SearchState& s, int u, int v) {
+    Move best;
+    Plan plan_buf;
+    const int variant_count = op.variants();
+    for (int variant = 0; variant < variant_count; ++variant) {
+      plan_buf.a.count = plan_buf.b.count = 0;  // parts past count are never read
+      plan_buf.from_a = plan_buf.from_b = -1;
+      if (!op.plan(s, u, v, variant, plan_buf)) continue;
+      ++counters.evaluated;
+      Move m = s.score(plan_buf);
+      m.u = u;
+      m.v = v;
+      m.variant = variant;
+      if (better(m, best)) best = m;
+    }
+    return best;
+  }
+};
 
 }  // namespace nctd
