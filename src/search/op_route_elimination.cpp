@@ -101,7 +101,7 @@ class RouteElimination final : public Operator {
       return false;
     const Segment& node = s.node(x);
     if (e.wheelchair_seats + node.wheelchair_seats > inst.wheelchair_seats(e.slot) ||
-        e.normal_seats + node.normal_seats > inst.normal_seats(e.slot) || e.pairs.any_cross(node.pairs))
+        e.normal_seats + node.normal_seats > inst.normal_seats(e.slot) || (model.has_pairs() && e.pairs.any_cross(node.pairs)))
       return false;
     // Every arc merged over is allowed (the route is feasible, the two new
     // ones passed may_follow), so append() gives merge_core's figures; the
