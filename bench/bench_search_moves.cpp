@@ -4,8 +4,8 @@
 #include <benchmark/benchmark.h>
 
 #include <memory>
-#include <random>
 
+#include "core/rng.h"
 #include "gen/generate.h"
 #include "search/operators.h"
 #include "search/ruin_recreate.h"
@@ -44,12 +44,11 @@ void BM_Operator(benchmark::State& bs, int users, int op_index) {
   auto ops = make_operators(fx->nb);
   Operator& op = *ops[op_index];
   bs.SetLabel(op.name());
-  std::mt19937_64 rng(3);
-  std::uniform_int_distribution<int> pick(1, fx->inst.num_users());
+  Rng rng(3);
   for (auto _ : bs) {
-    const int u = pick(rng);
+    const int u = rng.uniform_int(1, fx->inst.num_users());
     const auto& near = fx->nb.of(u);
-    const int v = near.empty() ? 0 : near[rng() % near.size()];
+    const int v = near.empty() ? 0 : near[rng.below(near.size())];
     benchmark::DoNotOptimize(op.evaluate(fx->state, u, v));
   }
   bs.counters["moves/s"] = benchmark::Counter(static_cast<double>(op.counters.evaluated), benchmark::Counter::kIsRate);

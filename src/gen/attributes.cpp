@@ -20,23 +20,23 @@ AttributeLimits attribute_limits(int users) {
 
 void assign_wheelchairs_and_tasks(Rng& rng, std::vector<UserSpec>& users, int max_wheelchair) {
   const int n = static_cast<int>(users.size());
-  const int count = std::min(n, uniform_int(rng, 1, max_wheelchair));
+  const int count = std::min(n, rng.uniform_int(1, max_wheelchair));
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::shuffle(order.begin(), order.end(), rng);
+  rng.shuffle(order);
   for (int i = 0; i < count; ++i) users[order[i]].wheelchair = true;
-  for (UserSpec& u : users) u.task = u.wheelchair ? uniform_int(rng, 4, 8) : uniform_int(rng, 1, 5);
+  for (UserSpec& u : users) u.task = u.wheelchair ? rng.uniform_int(4, 8) : rng.uniform_int(1, 5);
 }
 
 std::vector<std::pair<std::string, std::string>> draw_incompatible_pairs(Rng& rng, const std::vector<UserSpec>& users,
                                                                         int max_pairs) {
   const int n = static_cast<int>(users.size());
   if (n < 2 || max_pairs < 1) return {};
-  const int count = uniform_int(rng, 1, max_pairs);
+  const int count = rng.uniform_int(1, max_pairs);
   std::set<std::pair<int, int>> chosen;  // ordered: the output is deterministic
   std::vector<std::pair<std::string, std::string>> pairs;
   while (static_cast<int>(pairs.size()) < count) {
-    int a = uniform_int(rng, 0, n - 1), b = uniform_int(rng, 0, n - 2);
+    int a = rng.uniform_int(0, n - 1), b = rng.uniform_int(0, n - 2);
     if (b >= a) ++b;  // b != a, uniform
     if (a > b) std::swap(a, b);
     if (chosen.insert({a, b}).second) pairs.emplace_back(users[a].id, users[b].id);
@@ -62,10 +62,9 @@ int count_if_wheelchair(const std::vector<UserSpec>& users, bool wheel) {
 std::vector<VehicleSpec> draw_fleet(Rng& rng, int vehicles, const std::vector<UserSpec>& users) {
   std::vector<double> shares;
   for (const SeatMix& m : kMixes) shares.push_back(m.share);
-  std::discrete_distribution<size_t> mix(shares.begin(), shares.end());
   std::vector<VehicleSpec> fleet;
   for (int k = 0; k < vehicles; ++k) {
-    const SeatMix& m = kMixes[mix(rng)];
+    const SeatMix& m = kMixes[rng.weighted_index(shares)];
     fleet.push_back({"car" + std::to_string(k + 1), m.wheelchair, m.normal});
   }
   // Repair: one wheelchair seat more than wheelchair users, when the fleet allows.

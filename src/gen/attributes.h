@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "core/instance.h"
-#include "gen/random.h"
+#include "core/rng.h"
 
 namespace nctd::gen {
 

@@ -6,8 +6,8 @@
 
 #include "core/errors.h"
 #include "core/evaluator.h"
+#include "core/rng.h"
 #include "gen/attributes.h"
-#include "gen/random.h"
 #include "gen/region.h"
 #include "search/insertion.h"
 
@@ -32,11 +32,11 @@ const RegionPool& pool_of(Family family) { return family == Family::MaebashiSim 
 // Locations and times of the uniform family.
 void place_uniform(Rng& rng, const GenerateOptions& opt, InstanceSpec& spec) {
   spec.coords = CoordKind::Planar;
-  spec.facility = Point{uniform_real(rng, 0, opt.side_km), uniform_real(rng, 0, opt.side_km)};
+  spec.facility = Point{rng.uniform_real(0, opt.side_km), rng.uniform_real(0, opt.side_km)};
   for (UserSpec& u : spec.users) {
-    u.location = Point{uniform_real(rng, 0, opt.side_km), uniform_real(rng, 0, opt.side_km)};
-    u.pickup = std::round(uniform_real(rng, opt.day_start, opt.day_start + opt.horizon));
-    u.arrive_by = *u.pickup + uniform_int(rng, 40, 90);
+    u.location = Point{rng.uniform_real(0, opt.side_km), rng.uniform_real(0, opt.side_km)};
+    u.pickup = std::round(rng.uniform_real(opt.day_start, opt.day_start + opt.horizon));
+    u.arrive_by = *u.pickup + rng.uniform_int(40, 90);
   }
 }
 
@@ -47,7 +47,7 @@ void place_region(Rng& rng, const RegionPool& pool, InstanceSpec& spec) {
   std::vector<int> homes(pool.homes.size());
   std::iota(homes.begin(), homes.end(), 0);
   for (size_t i = 0; i < spec.users.size(); ++i) {  // partial Fisher-Yates
-    std::swap(homes[i], homes[static_cast<size_t>(uniform_int(rng, static_cast<int>(i), static_cast<int>(homes.size()) - 1))]);
+    std::swap(homes[i], homes[static_cast<size_t>(rng.uniform_int(static_cast<int>(i), static_cast<int>(homes.size()) - 1))]);
     const Home& h = pool.homes[homes[i]];
     spec.users[i].location = h.location;
     spec.users[i].pickup = h.habitual_pickup;

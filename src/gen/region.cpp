@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "core/params.h"
-#include "gen/random.h"
+#include "core/rng.h"
 #include "gen/town_centroids.h"
 
 namespace nctd::gen {
@@ -55,7 +55,7 @@ Home make_home(const RegionPreset& p, const LocalFrame& frame, const TownCentroi
   const Point centroid{town.lat, town.lng};
   double x = frame.x(centroid), y = frame.y(centroid);
   for (int tries = 0; tries < 20; ++tries) {  // jitter, but stay habitable
-    const double jx = x + normal(rng, 0, p.jitter_km), jy = y + normal(rng, 0, p.jitter_km);
+    const double jx = x + rng.normal(0, p.jitter_km), jy = y + rng.normal(0, p.jitter_km);
     if (habitable(p, frame, jx, jy)) {
       x = jx;
       y = jy;
@@ -70,11 +70,11 @@ Home make_home(const RegionPreset& p, const LocalFrame& frame, const TownCentroi
   // Arrival slot, then the pickup time that lets a run reach it (header).
   std::vector<double> weights;
   for (const ArrivalSlot& s : p.slots) weights.push_back(s.weight);
-  const size_t slot = std::discrete_distribution<size_t>(weights.begin(), weights.end())(rng);
+  const size_t slot = rng.weighted_index(weights);
   h.arrival_slot = p.slots[slot].time;
   const Params defaults;
   const double drive = point_travel_minutes(CoordKind::LatLng, h.location, p.facility, defaults.speed_kmh);
-  const double slack = uniform_real(rng, p.ride_slack_min, p.ride_slack_max);
+  const double slack = rng.uniform_real(p.ride_slack_min, p.ride_slack_max);
   h.habitual_pickup = 5 * std::floor((h.arrival_slot - defaults.beta - drive - slack) / 5);
   return h;
 }
@@ -134,13 +134,12 @@ RegionPool build_pool(const RegionPreset& preset) {
     const double x = frame.x(c), y = frame.y(c);
     if (!habitable(preset, frame, x, y)) continue;
     // Lognormal town factor: neighbouring towns differ, as real ones do.
-    weights.push_back(preset.density(x, y) * std::exp(normal(rng, 0, 0.5)));
+    weights.push_back(preset.density(x, y) * std::exp(rng.normal(0, 0.5)));
     towns.push_back(std::move(t));
   }
-  std::discrete_distribution<size_t> pick(weights.begin(), weights.end());
   RegionPool pool{&preset, {}};
   pool.homes.reserve(static_cast<size_t>(preset.pool_size));
-  for (int i = 0; i < preset.pool_size; ++i) pool.homes.push_back(make_home(preset, frame, towns[pick(rng)], rng));
+  for (int i = 0; i < preset.pool_size; ++i) pool.homes.push_back(make_home(preset, frame, towns[rng.weighted_index(weights)], rng));
   return pool;
 }
 

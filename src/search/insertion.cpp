@@ -5,11 +5,11 @@
 #include <functional>
 #include <limits>
 #include <numeric>
-#include <random>
 #include <tuple>
 #include <utility>
 
 #include "core/evaluator.h"
+#include "core/rng.h"
 #include "core/tolerance.h"
 
 namespace nctd {
@@ -158,10 +158,10 @@ std::vector<Order> insertion_orders(const Instance& inst) {
   orders.push_back(sorted_by(inst, [&](int u) { return std::make_pair(inst.arrive_by(u), inst.requested(u)); }));
   orders.push_back(sorted_by(inst, [&](int u) { return -inst.requested(u); }));
   constexpr int kRandomOrders = 4;
-  std::mt19937_64 rng(0x5eed);  // fixed: the heuristic is deterministic
+  Rng rng(0x5eed);  // fixed: the heuristic is deterministic
   for (int i = 0; i < kRandomOrders; ++i) {
     Order o = all_users(inst);
-    std::shuffle(o.begin(), o.end(), rng);
+    rng.shuffle(o);
     orders.push_back(std::move(o));
   }
   return orders;

@@ -4,14 +4,14 @@
 
 namespace nctd {
 
-std::vector<int> ruin(SearchState& s, const Neighbours& nb, RuinKind kind, int max_users, std::mt19937_64& rng) {
+std::vector<int> ruin(SearchState& s, const Neighbours& nb, RuinKind kind, int max_users, Rng& rng) {
   const int n = s.instance().num_users();
   std::vector<int> assigned;
   for (int u = 1; u <= n; ++u)
     if (s.slot_of(u) >= 0) assigned.push_back(u);
   std::vector<int> removed;
   if (assigned.empty() || max_users <= 0) return removed;
-  const int seed = assigned[std::uniform_int_distribution<size_t>(0, assigned.size() - 1)(rng)];
+  const int seed = assigned[rng.below(assigned.size())];
   auto take = [&](int u) {
     if (s.slot_of(u) < 0 || static_cast<int>(removed.size()) >= max_users) return;
     const size_t before = s.unassigned().size();
@@ -24,7 +24,7 @@ std::vector<int> ruin(SearchState& s, const Neighbours& nb, RuinKind kind, int m
       for (int v : nb.of(seed)) take(v);
       break;
     case RuinKind::Random:
-      std::shuffle(assigned.begin(), assigned.end(), rng);
+      rng.shuffle(assigned);
       for (int u : assigned) take(u);
       break;
     case RuinKind::Route: {

@@ -5,9 +5,9 @@
 // neighbours, so it is O(k) per user; it is the search's own, objective-driven
 // move and not the paper's travel-increase insertion (insert_cheapest), which
 // Algorithm 3 and the construction heuristic use.
-#include <random>
 #include <vector>
 
+#include "core/rng.h"
 #include "search/neighbours.h"
 #include "search/search_state.h"
 
@@ -17,7 +17,7 @@ enum class RuinKind { Neighbourhood, Random, Route };
 
 // Removes up to max_users users; returns them. Neighbourhood: a random user
 // and its nearest neighbours; Random: random users; Route: a random route.
-std::vector<int> ruin(SearchState& s, const Neighbours& nb, RuinKind kind, int max_users, std::mt19937_64& rng);
+std::vector<int> ruin(SearchState& s, const Neighbours& nb, RuinKind kind, int max_users, Rng& rng);
 
 // Inserts the unassigned users in the given order (best next to a neighbour,
 // else best anywhere, new routes allowed); those that fit nowhere stay

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <random>
 
 #include "core/evaluator.h"
+#include "core/rng.h"
 #include "search/insertion.h"
 #include "search/local_search.h"
 #include "search/neighbours.h"
@@ -66,7 +66,7 @@ SearchResult solve_search(const Instance& inst, const SearchOptions& opt) {
 
   SearchResult result;
   const int n = inst.num_users();
-  std::mt19937_64 rng(opt.seed);
+  Rng rng(opt.seed);
   const SegmentModel model(inst);
   const Neighbours nb(inst, opt.neighbours);
   LocalSearch ls(nb);
@@ -98,15 +98,15 @@ SearchResult solve_search(const Instance& inst, const SearchOptions& opt) {
     const double progress = opt.max_iterations > 0 ? double(iteration) / opt.max_iterations
                                                    : std::min(1.0, elapsed() / std::max(opt.time_limit_s, 1e-9));
     current.checkpoint();  // changed in place below, rolled back if rejected
-    const int pick = std::uniform_int_distribution<int>(0, 3)(rng);
+    const int pick = rng.uniform_int(0, 3);
     const RuinKind kind = pick < 2 ? RuinKind::Neighbourhood : pick == 2 ? RuinKind::Random : RuinKind::Route;
-    const int q = std::uniform_int_distribution<int>(1, max_ruin)(rng);
+    const int q = rng.uniform_int(1, max_ruin);
     std::vector<int> removed = ruin(current, nb, kind, q, rng);
     std::vector<int> order = current.unassigned();
-    if (rng() % 2 == 0) {
+    if (rng.bernoulli(0.5)) {
       order = by_requested_time(inst, std::move(order));
     } else {
-      std::shuffle(order.begin(), order.end(), rng);
+      rng.shuffle(order);
     }
     std::vector<int> touched = recreate(current, nb, order);
     for (int u : removed)

@@ -1,7 +1,7 @@
 // Hand-computed evaluator cases (SPEC §2-3), then a property test.
 #include <gtest/gtest.h>
 
-#include <random>
+#include <cmath>
 
 #include "core/errors.h"
 #include "core/evaluator.h"
@@ -190,7 +190,7 @@ TEST(Evaluator, ForcedWaitingScheduleByHand) {
 
 // Property: whatever the evaluator calls satisfied holds for the reported pickups.
 TEST(EvaluatorProperty, ReportedPickupsSatisfyWhatIsClaimed) {
-  std::mt19937_64 rng(7);
+  Rng rng(7);
   int feasible_routes = 0;
   for (uint64_t seed = 1; seed <= 300; ++seed) {
     testing::RandomInstanceOptions opt;

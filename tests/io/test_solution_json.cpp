@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <limits>
-#include <random>
 
 #include "core/errors.h"
 #include "core/evaluator.h"
@@ -72,7 +71,7 @@ TEST(SolutionJson, LoadsFromFile) {
 TEST(SolutionJson, FullFormRoundTrip) {
   for (uint64_t seed = 1; seed <= 30; ++seed) {
     Instance inst(testing::random_instance_spec(seed));
-    std::mt19937_64 rng(seed);
+    Rng rng(seed);
     Solution sol = testing::random_solution(inst, rng);
     if (seed % 2) sol.routes.push_back({kNoVehicle, {}});  // a vehicle-less route
     sol.method = "random";

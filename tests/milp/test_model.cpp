@@ -3,7 +3,6 @@
 // objective is evaluate()'s.
 #include <gtest/gtest.h>
 
-#include <random>
 
 #include "core/evaluator.h"
 #include "milp/model.h"
@@ -105,7 +104,7 @@ TEST(MilpModel, RandomFeasiblePlansAreModelPoints) {
     testing::RandomInstanceOptions ro;
     ro.users = 3 + static_cast<int>(seed % 4);
     const Instance inst(testing::random_instance_spec(seed, ro));
-    std::mt19937_64 rng(seed);
+    Rng rng(seed);
     for (int tries = 0; tries < 50; ++tries) {
       const Solution plan = testing::random_solution(inst, rng);
       if (!evaluate(inst, plan).feasible) continue;

@@ -2,6 +2,8 @@
 // incumbent; infeasible plans are refused with a note. Plus progress reports.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/evaluator.h"
 #include "milp/milp.h"
 #include "milp_fixtures.h"

@@ -157,7 +157,7 @@ TEST(InsertCheapest, MatchesBruteForceOnRandomPartialPlans) {
   int inserted = 0, refused = 0;
   for (uint64_t seed = 1; seed <= 200; ++seed) {
     const Instance inst(testing::random_instance_spec(seed, random_options(seed)));
-    std::mt19937_64 rng(seed);
+    Rng rng(seed);
     Solution partial = testing::random_solution(inst, rng);
     // Keep only feasible routes, then take one user out to re-insert.
     std::erase_if(partial.routes, [&](const Route& r) { return !route_feasible(inst, r.vehicle, r.users); });

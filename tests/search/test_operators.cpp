@@ -3,7 +3,6 @@
 // test over random instances and random (u, v) pairs).
 #include <gtest/gtest.h>
 
-#include <random>
 
 #include "core/evaluator.h"
 #include "search/insertion.h"
@@ -22,8 +21,8 @@ double objective_of(const Instance& inst, const SearchState& s) {
 
 // Loads a random plan: cheapest insertion when it covers everybody, else the
 // routes of a random split that happen to be feasible.
-void load_random_plan(const Instance& inst, SearchState& s, std::mt19937_64& rng) {
-  if (auto sol = construct_cheapest_insertion(inst); sol && rng() % 2 == 0) {
+void load_random_plan(const Instance& inst, SearchState& s, Rng& rng) {
+  if (auto sol = construct_cheapest_insertion(inst); sol && rng.bernoulli(0.5)) {
     s.load(sol->routes);
     return;
   }
@@ -35,7 +34,7 @@ void load_random_plan(const Instance& inst, SearchState& s, std::mt19937_64& rng
 }
 
 TEST(Operators, DeltaEqualsEvaluatorDifference) {
-  std::mt19937_64 rng(11);
+  Rng rng(11);
   std::map<std::string, int> applied;
   for (uint64_t seed = 1; seed <= 40; ++seed) {
     testing::RandomInstanceOptions opt;
@@ -49,12 +48,13 @@ TEST(Operators, DeltaEqualsEvaluatorDifference) {
     auto ops = make_operators(nb);
     SearchState s(model);
     load_random_plan(inst, s, rng);
-    std::uniform_int_distribution<int> user(1, inst.num_users()), coin(0, 4);
+    auto user = [&] { return rng.uniform_int(1, inst.num_users()); };
+    auto coin = [&] { return rng.uniform_int(0, 4); };
     for (int trial = 0; trial < 300; ++trial) {
       Operator& op = *ops[trial % ops.size()];
-      const int u = user(rng);
-      int v = user(rng);
-      if (op.opens_routes() && coin(rng) == 0) v = 0;
+      const int u = user();
+      int v = user();
+      if (op.opens_routes() && coin() == 0) v = 0;
       const Move m = op.evaluate(s, u, v);
       if (!m.valid) continue;
       const double before = objective_of(inst, s);
@@ -65,8 +65,8 @@ TEST(Operators, DeltaEqualsEvaluatorDifference) {
       ASSERT_NO_THROW(s.check_consistency()) << op.name();
       ++applied[op.name()];
       // Occasionally ruin a little so that moves also see partial plans.
-      if (coin(rng) == 0) s.unassign(user(rng));
-      if (coin(rng) == 0 && !s.unassigned().empty())
+      if (coin() == 0) s.unassign(user());
+      if (coin() == 0 && !s.unassigned().empty())
         if (Move ins = s.best_insertion_anywhere(s.unassigned().front(), true); ins.valid) {
           const double b = objective_of(inst, s);
           s.insert(ins);

@@ -6,8 +6,6 @@
 // restore exactly the state they were taken from.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "search/insertion.h"
 #include "search/operators.h"
 #include "search/search_state.h"
@@ -23,11 +21,11 @@ struct Change {
   int u = 0, v = 0;
 };
 
-Change draw_change(const Instance& inst, int num_ops, std::mt19937_64& rng) {
+Change draw_change(const Instance& inst, int num_ops, Rng& rng) {
   Change c;
-  c.kind = std::uniform_int_distribution<int>(0, 1 + num_ops)(rng);
-  c.u = std::uniform_int_distribution<int>(1, inst.num_users())(rng);
-  c.v = std::uniform_int_distribution<int>(0, inst.num_users())(rng);  // 0: onto a free vehicle
+  c.kind = rng.uniform_int(0, 1 + num_ops);
+  c.u = rng.uniform_int(1, inst.num_users());
+  c.v = rng.uniform_int(0, inst.num_users());  // 0: onto a free vehicle
   return c;
 }
 
@@ -56,8 +54,8 @@ bool apply_change(SearchState& s, const std::vector<std::unique_ptr<Operator>>& 
   return true;
 }
 
-void load_random_plan(const Instance& inst, SearchState& s, std::mt19937_64& rng) {
-  if (auto sol = construct_cheapest_insertion(inst); sol && rng() % 2 == 0) {
+void load_random_plan(const Instance& inst, SearchState& s, Rng& rng) {
+  if (auto sol = construct_cheapest_insertion(inst); sol && rng.bernoulli(0.5)) {
     s.load(sol->routes);
   } else {
     s.load(testing::random_solution(inst, rng).routes);
@@ -65,7 +63,7 @@ void load_random_plan(const Instance& inst, SearchState& s, std::mt19937_64& rng
 }
 
 TEST(UndoLog, RollbackRestoresExactlyAndCommitKeepsTheChanges) {
-  std::mt19937_64 rng(7);
+  Rng rng(7);
   int rollbacks = 0, commits = 0, changes = 0;
   for (uint64_t seed = 1; seed <= 30; ++seed) {
     testing::RandomInstanceOptions opt;
@@ -84,7 +82,7 @@ TEST(UndoLog, RollbackRestoresExactlyAndCommitKeepsTheChanges) {
       const SearchState at_checkpoint = s;
       s.checkpoint();
       ASSERT_TRUE(s.in_trial());
-      const int steps = std::uniform_int_distribution<int>(1, 25)(rng);
+      const int steps = rng.uniform_int(1, 25);
       for (int step = 0; step < steps; ++step) {
         const Change c = draw_change(inst, static_cast<int>(ops.size()), rng);
         const bool changed = apply_change(s, ops, c);
@@ -92,7 +90,7 @@ TEST(UndoLog, RollbackRestoresExactlyAndCommitKeepsTheChanges) {
         changes += changed;
         ASSERT_NO_THROW(s.check_consistency()) << "seed " << seed << " trial " << trial << " step " << step;
       }
-      if (rng() % 2 == 0) {
+      if (rng.bernoulli(0.5)) {
         s.rollback();
         ASSERT_TRUE(s.identical_to(at_checkpoint)) << "rollback, seed " << seed << " trial " << trial;
         without_log = at_checkpoint;
@@ -147,7 +145,7 @@ TEST(UndoLog, RollbackRestoresTheOrderOfTheUnassignedList) {
 }
 
 TEST(UndoLog, SnapshotRestoresExactly) {
-  std::mt19937_64 rng(3);
+  Rng rng(3);
   for (uint64_t seed = 1; seed <= 15; ++seed) {
     testing::RandomInstanceOptions opt;
     opt.users = 12;

@@ -30,9 +30,10 @@ InstanceSpec worked_example_spec() {
 Instance worked_example() { return Instance(worked_example_spec()); }
 
 InstanceSpec random_instance_spec(uint64_t seed, const RandomInstanceOptions& opt) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> coord(0, opt.side_km), when(480, 480 + opt.horizon), unit(0, 1);
-  std::uniform_int_distribution<int> task(0, 5);
+  Rng rng(seed);
+  auto coord = [&] { return rng.uniform_real(0, opt.side_km); };
+  auto when = [&] { return rng.uniform_real(480, 480 + opt.horizon); };
+  auto unit = [&] { return rng.uniform01(); };
   InstanceSpec s;
   s.name = "random-" + std::to_string(seed);
   s.coords = CoordKind::Planar;
@@ -40,34 +41,31 @@ InstanceSpec random_instance_spec(uint64_t seed, const RandomInstanceOptions& op
   for (int i = 0; i < opt.users; ++i) {
     UserSpec u;
     u.id = "u" + std::to_string(i + 1);
-    u.location = Point{coord(rng), coord(rng)};
-    u.pickup = std::round(when(rng));
-    u.arrive_by = *u.pickup + 40 + std::round(unit(rng) * 40);
-    u.task = task(rng);
-    u.wheelchair = unit(rng) < opt.wheelchair_share;
+    u.location = Point{coord(), coord()};
+    u.pickup = std::round(when());
+    u.arrive_by = *u.pickup + 40 + std::round(unit() * 40);
+    u.task = rng.uniform_int(0, 5);
+    u.wheelchair = unit() < opt.wheelchair_share;
     s.users.push_back(std::move(u));
   }
   for (int k = 0; k < opt.vehicles; ++k)
     s.vehicles.push_back({"car" + std::to_string(k + 1),
-                          std::uniform_int_distribution<int>(0, opt.max_wheelchair_seats)(rng),
-                          std::uniform_int_distribution<int>(1, opt.max_normal_seats)(rng)});
-  std::uniform_int_distribution<int> pick(0, opt.users - 1);
+                          rng.uniform_int(0, opt.max_wheelchair_seats), rng.uniform_int(1, opt.max_normal_seats)});
   for (int p = 0; p < opt.incompatible_pairs && opt.users > 1; ++p) {
-    int a = pick(rng), b = pick(rng);
+    const int a = rng.uniform_int(0, opt.users - 1), b = rng.uniform_int(0, opt.users - 1);
     if (a != b) s.incompatible.emplace_back(s.users[a].id, s.users[b].id);
   }
   return s;
 }
 
-Solution random_solution(const Instance& inst, std::mt19937_64& rng) {
+Solution random_solution(const Instance& inst, Rng& rng) {
   std::vector<int> users(inst.num_users());
   for (int i = 0; i < inst.num_users(); ++i) users[i] = i + 1;
-  std::shuffle(users.begin(), users.end(), rng);
+  rng.shuffle(users);
   Solution sol;
   const int k = inst.num_vehicles();
-  std::uniform_int_distribution<int> which(0, k - 1);
   for (int v = 0; v < k; ++v) sol.routes.push_back({v, {}});
-  for (int u : users) sol.routes[which(rng)].users.push_back(u);
+  for (int u : users) sol.routes[rng.uniform_int(0, k - 1)].users.push_back(u);
   return sol;
 }
 

@@ -1,12 +1,13 @@
 #pragma once
 // Shared fixtures for the tests: the SPEC §3 worked example ("OkSmall") and
-// small random instances for property tests.
+// small random instances for property tests, drawn with nctd::Rng (so the
+// fixtures do not depend on the standard library's distributions).
 #include <cstdint>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "core/instance.h"
+#include "core/rng.h"
 #include "core/solution.h"
 
 namespace nctd::testing {
@@ -32,7 +33,7 @@ struct RandomInstanceOptions {
 InstanceSpec random_instance_spec(uint64_t seed, const RandomInstanceOptions& opt = {});
 
 // Splits a random permutation of all users into up to num_vehicles routes.
-Solution random_solution(const Instance& inst, std::mt19937_64& rng);
+Solution random_solution(const Instance& inst, Rng& rng);
 
 // Reads a whole file (throws std::runtime_error when it cannot).
 std::string read_file(const std::string& path);
