@@ -96,6 +96,10 @@ class Instance {
   // Travel time in minutes between nodes (0 = facility).
   double travel(int from, int to) const { return travel_(static_cast<size_t>(from), static_cast<size_t>(to)); }
   const TravelMatrix& travel_matrix() const { return travel_; }
+  // Where travel(from, to) is stored (for hot loops that prefetch it).
+  const double* travel_address(int from, int to) const {
+    return travel_.address(static_cast<size_t>(from), static_cast<size_t>(to));
+  }
 
   // Per user i in 1..N.
   const UserSpec& user(int i) const { return spec_.users[i - 1]; }

@@ -29,6 +29,7 @@ class TravelMatrix {
 
   size_t nodes() const { return nodes_; }
   double operator()(size_t from, size_t to) const { return minutes_[from * nodes_ + to]; }
+  const double* address(size_t from, size_t to) const { return &minutes_[from * nodes_ + to]; }
   const std::vector<double>& row_major() const { return minutes_; }
 
   bool operator==(const TravelMatrix&) const = default;

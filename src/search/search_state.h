@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/solution.h"
+#include "search/route_plan.h"
 #include "search/segment.h"
 
 namespace nctd {
@@ -67,6 +68,8 @@ class SearchState {
   // Segment of users[i..j) of a slot: O(1) when it is a prefix or suffix,
   // otherwise merged node by node (routes are short: bounded by seats).
   Segment piece(int slot, int i, int j) const;
+  const Segment& prefix(int slot, int p) const { return slots_[slot].prefix[p]; }  // users[0..p]
+  double edge(int slot, int p) const { return slots_[slot].edges[p]; }  // travel from users[p] to users[p + 1]
   const Segment& node(int user) const { return model_->node(user); }
   Segment merge(const Segment& a, const Segment& b) const { return model_->merge(a, b); }
 
@@ -76,11 +79,12 @@ class SearchState {
   double objective() const;
   double balance() const;  // sum of OT^2
 
-  // Scores replacing the contents of slot from_a by A and of from_b by B
-  // (from_b = -1: B, when not empty, opens a route on a free vehicle). Picks
-  // vehicles among the two slots and the free ones (vehicle swap), see .cpp.
-  // Invalid when a new route is infeasible or no vehicle seats it.
-  Move score(int from_a, const Segment& a, int from_b, const Segment& b) const;
+  // Scores replacing the contents of slot plan.from_a by plan.a and of
+  // plan.from_b by plan.b (from_b = -1: b, when not empty, opens a route on a
+  // free vehicle). Picks vehicles among the two slots and the free ones
+  // (vehicle swap), see search_state_score.cpp. Invalid when a new route is
+  // infeasible or no vehicle seats it.
+  Move score(const Plan& plan) const;
   // Puts the sequences of a scored move in place (A into m.to_a, B into m.to_b).
   void apply(const Move& m, std::vector<int> a, std::vector<int> b);
 
@@ -98,6 +102,31 @@ class SearchState {
   Move best_insertion_anywhere(int user, bool allow_new_route) const;  // every position of every route
   void insert(const Move& m);               // applies a best_insertion move (v = slot, variant = position)
 
+  // Undo log. After checkpoint() every change records, before its first
+  // change, each slot it touches (and the unassigned list and totals once),
+  // so that rollback() restores exactly the state at the checkpoint (same
+  // order of the unassigned users and of the free slots, which later
+  // decisions depend on) in time proportional to what changed; commit()
+  // keeps the changes and empties the log. Changes without a checkpoint are
+  // not recorded. load() and restore() end an open trial (commit).
+  void checkpoint();
+  void rollback();
+  void commit();
+  bool in_trial() const { return logging_; }
+
+  // The plan only (slot contents and the unassigned list in its order):
+  // cheap to keep, and restore() rebuilds from it exactly the state it was
+  // taken from.
+  struct Snapshot {
+    std::vector<std::vector<int>> slot_users;
+    std::vector<int> unassigned;
+  };
+  Snapshot snapshot() const;
+  void restore(const Snapshot& snap);
+
+  // Every field equal, segments included (tests of the undo log).
+  bool identical_to(const SearchState& other) const;
+
   // The state stays consistent after apply/insert/unassign; this recomputes
   // every figure from scratch and throws InternalError on a mismatch (tests).
   void check_consistency() const;
@@ -105,30 +134,93 @@ class SearchState {
  private:
   // best, or a route of its own on a free vehicle when allowed and better.
   Move consider_new_route(int user, bool allow_new_route, Move best) const;
+  // Seats and size of new contents: all that choosing vehicles looks at.
+  struct Load {
+    int size = 0, wheelchair_seats = 0, normal_seats = 0;
+    bool empty() const { return size == 0; }
+  };
+  void add_load(const RoutePlan& r, Load& l) const;
+  bool junctions_allowed(const RoutePlan& r) const;  // may_follow at every junction of its parts
+  bool fits(const Load& l, int slot) const { return l.empty() || seats_fit(l, capacity_[slot]); }
+  int best_free_slot(const Load& l, int exclude) const;
+  bool choose_vehicles(int from_a, const Load& a, int from_b, const Load& b, int& to_a, int& to_b) const;
+  // A stored segment for users[i..j) of a slot (a prefix or a suffix), or
+  // nullptr for a piece in the middle, which callers fold node by node.
+  const Segment* stored_piece(int slot, int i, int j) const;
+  // The core of the plan's route, folded part by part exactly as merge()
+  // folds whole segments; false as soon as it is late (time warp only grows
+  // while folding). Only after junctions_allowed(r): every arc it merges over
+  // is then allowed.
+  bool fold_core(const RoutePlan& r, SegmentCore& out) const;
+  bool pairs_free(const RoutePlan& r) const;  // no incompatible pair across its parts
+  struct Seats {
+    int wheelchair = 0, normal = 0;
+    bool operator==(const Seats&) const = default;
+  };
+  static bool seats_fit(const Load& l, const Seats& capacity) {
+    return l.wheelchair_seats <= capacity.wheelchair && l.normal_seats <= capacity.normal;
+  }
+  struct FreeSlot {
+    int slot = -1;
+    Seats capacity;  // a copy, so that looking for a free vehicle reads one small array
+    bool operator==(const FreeSlot&) const = default;
+  };
+  // Free slots grouped by seats: the first free slot (in free_slots_ order)
+  // that seats a load is the earliest first member of a group that seats it,
+  // so finding one costs the number of distinct vehicle kinds, not of free
+  // vehicles.
+  struct FreeGroup {
+    Seats capacity;
+    int first = -1, second = -1;          // the group's first two slots
+    int first_pos = 0, second_pos = 0;    // their places in free_slots_
+  };
   struct Slot {
     std::vector<int> users;
     std::vector<Segment> prefix, suffix;  // prefix[p] = users[0..p], suffix[p] = users[p..]
+    std::vector<Seats> seats;             // seats[p]: taken by users[0..p] (compact: the first check of a move)
+    std::vector<double> edges;            // edges[p]: travel from users[p] to users[p + 1]
     double ot = 0;
+    bool operator==(const Slot&) const = default;
   };
   struct Top {
     double ot = 0;
     int slot = -1;
+    bool operator==(const Top&) const = default;
+  };
+  struct SavedSlot {
+    int slot = -1;
+    Slot content;  // as it was at the checkpoint
   };
 
   void set_slot(int slot, std::vector<int> users);
+  void remember(int slot);  // saves the slot's content in the undo log before its first change
+  void end_trial();
   void refresh_totals();
   double max_excluding(int s1, int s2) const;
-  bool fits(const Segment& s, int slot) const { return s.empty() || model_->fits(s, slot); }
-  int best_free_slot(const Segment& s, int exclude) const;
   Move score_insertion(int user, int slot, int pos) const;
 
   const SegmentModel* model_;
   std::vector<Slot> slots_;
   std::vector<int> slot_of_, pos_of_;
   std::vector<int> unassigned_;
-  std::vector<int> free_slots_;  // empty slots, fewest seats first
+  std::vector<FreeSlot> free_slots_;  // empty slots, fewest seats first
+  std::vector<FreeGroup> free_groups_;  // free_slots_ by seats (see FreeGroup)
+  void group_free_slots();
+  std::vector<int> by_seats_;         // every slot, fewest seats first (ties by index)
+  std::vector<Seats> capacity_;       // per slot: the vehicle's seats
   double sum_ot_ = 0;
   std::array<Top, 3> top_{};  // the three largest OTs (enough for moves touching two slots)
+
+  // Undo log (see checkpoint()). Entries [0, saved_count_) of saved_slots_
+  // are in use; the rest keep their buffers for the next trial.
+  bool logging_ = false;
+  std::vector<char> saved_;  // per slot: in the log already
+  std::vector<SavedSlot> saved_slots_;
+  size_t saved_count_ = 0;
+  std::vector<int> saved_unassigned_;
+  std::vector<FreeSlot> saved_free_slots_;
+  double saved_sum_ot_ = 0;
+  std::array<Top, 3> saved_top_{};
 };
 
 }  // namespace nctd

@@ -7,16 +7,18 @@
 
 namespace nctd {
 
-namespace {
-
-int count_cross_conflicts(const Segment& a, const Segment& b) {
+int PairBits::cross_conflicts(const PairBits& o) const {
   int n = 0;
-  for (int w = 0; w < kPairWords; ++w)
-    n += std::popcount((a.side_a[w] & b.side_b[w]) | (a.side_b[w] & b.side_a[w]));
+  for (int w = 0; w < kPairWords; ++w)  // mostly zero words: skip the popcount
+    if (const uint64_t x = (side_a[w] & o.side_b[w]) | (side_b[w] & o.side_a[w])) n += std::popcount(x);
   return n;
 }
 
-}  // namespace
+bool PairBits::any_cross(const PairBits& o) const {
+  uint64_t x = 0;
+  for (int w = 0; w < kPairWords; ++w) x |= (side_a[w] & o.side_b[w]) | (side_b[w] & o.side_a[w]);
+  return x != 0;
+}
 
 SegmentModel::SegmentModel(const Instance& inst) : SegmentModel(inst, Objective::of(inst)) {}
 
@@ -38,8 +40,31 @@ SegmentModel::SegmentModel(const Instance& inst, const Objective& objective)
     for (int j : inst.incompatible_with(i)) {
       if (j <= i) continue;
       const int bit = pair++ % kPairBits;
-      nodes_[i].side_a[bit / 64] |= uint64_t{1} << (bit % 64);
-      nodes_[j].side_b[bit / 64] |= uint64_t{1} << (bit % 64);
+      nodes_[i].pairs.side_a[bit / 64] |= uint64_t{1} << (bit % 64);
+      nodes_[j].pairs.side_b[bit / 64] |= uint64_t{1} << (bit % 64);
+    }
+  has_pairs_ = pair > 0;
+  // The margin keeps the filter a necessary condition whatever the rounding
+  // of longer merges (their errors are some 1e-12 minutes).
+  constexpr double kMargin = 1e-7;
+  const size_t nodes = inst.num_nodes();
+  from_facility_.resize(nodes);
+  to_facility_.resize(nodes);
+  for (int u = 0; u < inst.num_nodes(); ++u) {
+    from_facility_[u] = inst.travel(0, u);
+    to_facility_[u] = inst.travel(u, 0);
+  }
+  arcs_.assign((nodes * nodes + 63) / 64, 0);
+  for (size_t x = 0; x < nodes; ++x)
+    for (size_t y = 0; y < nodes; ++y)
+      if (inst.arc_allowed(static_cast<int>(x), static_cast<int>(y))) arcs_[(x * nodes + y) / 64] |= uint64_t{1} << ((x * nodes + y) % 64);
+  follow_.assign((nodes * nodes + 63) / 64, 0);
+  for (int x = 1; x <= inst.num_users(); ++x)
+    for (int y = 1; y <= inst.num_users(); ++y) {
+      if (x == y || !inst.arc_allowed(x, y) || inst.incompatible(x, y)) continue;
+      if (merge_core(nodes_[x], nodes_[y]).time_warp > kTimeEps + kMargin) continue;
+      const size_t bit = static_cast<size_t>(x) * nodes + y;
+      follow_[bit / 64] |= uint64_t{1} << (bit % 64);
     }
 }
 
@@ -47,28 +72,19 @@ Segment SegmentModel::merge(const Segment& a, const Segment& b) const {
   if (a.empty()) return b;
   if (b.empty()) return a;
   Segment s;
-  s.first = a.first;
-  s.last = b.last;
-  s.size = a.size + b.size;
-  const double edge = inst_.travel(a.last, b.first);
-  s.travel = a.travel + edge + b.travel;
-  // PyVRP's DurationSegment::merge, with service (task) inside the duration.
-  const double at_second = a.duration - a.time_warp + edge;
-  const double diff_wait = std::max(b.earliest_start - at_second - a.latest_start, 0.0);
-  const double diff_warp = std::max(a.earliest_start + at_second - b.latest_start, 0.0);
-  s.duration = a.duration + b.duration + edge + diff_wait;
-  s.time_warp = a.time_warp + b.time_warp + diff_warp;
-  s.earliest_start = std::max(b.earliest_start - at_second, a.earliest_start) - diff_wait;
-  s.latest_start = std::min(b.latest_start - at_second, a.latest_start) + diff_warp;
-  s.min_arrive_by = std::min(a.min_arrive_by, b.min_arrive_by);
-  s.wheelchair_seats = a.wheelchair_seats + b.wheelchair_seats;
-  s.normal_seats = a.normal_seats + b.normal_seats;
-  s.forbidden_arcs = a.forbidden_arcs + b.forbidden_arcs + (inst_.arc_allowed(a.last, b.first) ? 0 : 1);
-  s.conflicts = a.conflicts + b.conflicts + count_cross_conflicts(a, b);
-  for (int w = 0; w < kPairWords; ++w) {
-    s.side_a[w] = a.side_a[w] | b.side_a[w];
-    s.side_b[w] = a.side_b[w] | b.side_b[w];
-  }
+  static_cast<SegmentCore&>(s) = merge_core(a, b);
+  s.conflicts = a.conflicts + b.conflicts + a.pairs.cross_conflicts(b.pairs);
+  s.pairs = a.pairs;
+  s.pairs.add(b.pairs);
+  return s;
+}
+
+SegmentCore SegmentModel::merge_core(const SegmentCore& a, const SegmentCore& b) const {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  SegmentCore s = a;
+  append(s, b, inst_.travel(a.last, b.first));
+  s.forbidden_arcs += arc_allowed(a.last, b.first) ? 0 : 1;
   return s;
 }
 
@@ -79,15 +95,20 @@ Segment SegmentModel::of(const int* users, size_t count) const {
 }
 
 RouteFigures SegmentModel::figures(const Segment& s) const {
+  RouteFigures f = figures_without_pairs(s);
+  f.feasible = f.feasible && s.conflicts == 0;
+  return f;
+}
+
+RouteFigures SegmentModel::figures_without_pairs(const SegmentCore& s) const {
   RouteFigures f;
   if (s.empty()) return f;
   const Params& p = inst_.params();
-  f.travel = inst_.travel(0, s.first) + s.travel + inst_.travel(s.last, 0);
+  f.travel = from_facility_[s.first] + s.travel + to_facility_[s.last];
   f.stay = s.duration - s.travel;
   f.ot = objective_.route_cost(f.travel, f.stay);
-  f.return_time = s.earliest_start + s.duration + inst_.travel(s.last, 0);
-  f.feasible = s.time_warp <= kTimeEps && f.return_time <= s.min_arrive_by - p.beta + kTimeEps &&
-               s.forbidden_arcs == 0 && s.conflicts == 0;
+  f.return_time = s.earliest_start + s.duration + to_facility_[s.last];
+  f.feasible = s.time_warp <= kTimeEps && f.return_time <= s.min_arrive_by - p.beta + kTimeEps && s.forbidden_arcs == 0;
   return f;
 }
 

@@ -20,6 +20,7 @@
 // The rest is additive: seats of each kind, forbidden consecutive arcs
 // (visiting restriction, Instance::arc_allowed), the minimum arrive_by on board,
 // and incompatible pairs on board (pair-side bitsets, see PairIndex).
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -37,7 +38,9 @@ namespace nctd {
 inline constexpr int kPairWords = 4;
 inline constexpr int kPairBits = 64 * kPairWords;
 
-struct Segment {
+// Everything but the incompatible pairs: what scoring a move checks first
+// (seats, time, visiting restriction), cheap to fold without the bitsets.
+struct SegmentCore {
   int first = 0;  // first user (0: empty segment)
   int last = 0;   // last user
   int size = 0;   // number of users
@@ -50,10 +53,31 @@ struct Segment {
   int wheelchair_seats = 0;  // seats taken by wheelchair users
   int normal_seats = 0;      // seats taken by walking users
   int forbidden_arcs = 0;    // consecutive pairs that break the visiting restriction
-  int conflicts = 0;         // incompatible pairs riding together
-  std::array<uint64_t, kPairWords> side_a{}, side_b{};  // pair p: bit p set where its first/second user rides
 
   bool empty() const { return size == 0; }
+  bool operator==(const SegmentCore&) const = default;
+};
+
+// Pair p: bit p % kPairBits set in side_a where its first user rides, in
+// side_b where its second does.
+struct PairBits {
+  std::array<uint64_t, kPairWords> side_a{}, side_b{};
+  bool operator==(const PairBits&) const = default;
+  void add(const PairBits& o) {
+    for (int w = 0; w < kPairWords; ++w) {
+      side_a[w] |= o.side_a[w];
+      side_b[w] |= o.side_b[w];
+    }
+  }
+  // Incompatible pairs with one user here and the other in o.
+  int cross_conflicts(const PairBits& o) const;
+  bool any_cross(const PairBits& o) const;
+};
+
+struct Segment : SegmentCore {
+  int conflicts = 0;  // incompatible pairs riding together
+  PairBits pairs;
+  bool operator==(const Segment&) const = default;
 };
 
 // A route's figures derived from the segment of all its users.
@@ -78,14 +102,35 @@ class SegmentModel {
 
   // The segment of a followed by b (a's last user drives straight to b's first).
   Segment merge(const Segment& a, const Segment& b) const;
+  // The same without the pairs: bit for bit the core of merge(a, b).
+  SegmentCore merge_core(const SegmentCore& a, const SegmentCore& b) const;
+  // acc becomes acc followed by b, where edge is the travel from acc's last
+  // user to b's first and the arc between them is known to be allowed (hot
+  // loops know both): bit for bit merge_core(acc, b) then, without reading
+  // the instance's matrices.
+  static void append(SegmentCore& acc, const SegmentCore& b, double edge);
   // Convenience: the segment of a sequence of users, merged left to right.
   Segment of(const int* users, size_t count) const;
   template <class Range>
   Segment of(const Range& users) const { return of(users.data(), users.size()); }
 
   RouteFigures figures(const Segment& s) const;
+  // figures() of a segment known to hold no incompatible pair (feasible does
+  // not look at pairs).
+  RouteFigures figures_without_pairs(const SegmentCore& s) const;
+  bool has_pairs() const { return has_pairs_; }  // the instance has incompatible pairs
+
+  // A necessary condition, precomputed for every ordered pair: false when no
+  // feasible route can have y right after x (the arc breaks the visiting
+  // restriction, the two are incompatible, or the two alone are already late:
+  // time warp only grows with what is merged around them). A cheap first
+  // filter for moves; the merge decides the rest.
+  bool may_follow(int x, int y) const {
+    const size_t bit = static_cast<size_t>(x) * inst_.num_nodes() + y;
+    return (follow_[bit / 64] >> (bit % 64)) & 1;
+  }
   // Seats of the segment fit vehicle k.
-  bool fits(const Segment& s, int vehicle) const {
+  bool fits(const SegmentCore& s, int vehicle) const {
     return s.wheelchair_seats <= inst_.wheelchair_seats(vehicle) && s.normal_seats <= inst_.normal_seats(vehicle);
   }
 
@@ -93,6 +138,40 @@ class SegmentModel {
   const Instance& inst_;
   Objective objective_;
   std::vector<Segment> nodes_;  // index 0 unused (the facility)
+  bool has_pairs_ = false;
+  std::vector<double> from_facility_, to_facility_;  // travel(0, u) and travel(u, 0), compact
+  std::vector<uint64_t> follow_;  // may_follow bits, row x, column y
+  std::vector<uint64_t> arcs_;    // Instance::arc_allowed as bits: 1/8 of the memory, mostly in cache
+  bool arc_allowed(int x, int y) const {
+    const size_t bit = static_cast<size_t>(x) * inst_.num_nodes() + y;
+    return (arcs_[bit / 64] >> (bit % 64)) & 1;
+  }
 };
+
+inline void SegmentModel::append(SegmentCore& acc, const SegmentCore& b, double edge) {
+  if (b.empty()) return;
+  if (acc.empty()) {
+    acc = b;
+    return;
+  }
+  // PyVRP's DurationSegment::merge, with service (task) inside the duration.
+  // Every right-hand side reads acc's fields as they were before the merge.
+  const double at_second = acc.duration - acc.time_warp + edge;
+  const double diff_wait = std::max(b.earliest_start - at_second - acc.latest_start, 0.0);
+  const double diff_warp = std::max(acc.earliest_start + at_second - b.latest_start, 0.0);
+  const double earliest = std::max(b.earliest_start - at_second, acc.earliest_start) - diff_wait;
+  const double latest = std::min(b.latest_start - at_second, acc.latest_start) + diff_warp;
+  acc.last = b.last;
+  acc.size += b.size;
+  acc.travel = acc.travel + edge + b.travel;
+  acc.duration = acc.duration + b.duration + edge + diff_wait;
+  acc.time_warp = acc.time_warp + b.time_warp + diff_warp;
+  acc.earliest_start = earliest;
+  acc.latest_start = latest;
+  acc.min_arrive_by = std::min(acc.min_arrive_by, b.min_arrive_by);
+  acc.wheelchair_seats += b.wheelchair_seats;
+  acc.normal_seats += b.normal_seats;
+  acc.forbidden_arcs += b.forbidden_arcs;
+}
 
 }  // namespace nctd

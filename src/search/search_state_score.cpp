@@ -1,0 +1,227 @@
+// Scoring moves on the search state: the hot path of the local search and of
+// recreate. A move is judged cheapest check first: seats and vehicles
+// (integers; most moves fail here), the junctions between its parts (a
+// precomputed necessary condition, SegmentModel::may_follow), the time fold
+// of each new route (stops as soon as it is late), incompatible pairs
+// (bitsets), and only then the objective. Every figure is computed with the
+// same merges in the same order as folding whole segments would, so the
+// scores are bit for bit those of figures(merge(...)); the order of the
+// checks only saves work.
+#include <algorithm>
+
+#include "core/tolerance.h"
+#include "search/search_state.h"
+
+namespace nctd {
+
+double SearchState::max_excluding(int s1, int s2) const {
+  for (const Top& t : top_) {
+    if (t.slot >= 0 && (t.slot == s1 || t.slot == s2)) continue;
+    return t.ot;  // an unfilled entry (fewer than three slots) holds 0
+  }
+  return 0;
+}
+
+int SearchState::best_free_slot(const Load& l, int exclude) const {
+  // As scanning free_slots_ for the first one that seats l (and is not
+  // exclude), one group at a time.
+  int best = -1, best_pos = 0;
+  for (const FreeGroup& g : free_groups_) {
+    if (!seats_fit(l, g.capacity)) continue;
+    const bool skip_first = g.first == exclude;
+    const int slot = skip_first ? g.second : g.first, pos = skip_first ? g.second_pos : g.first_pos;
+    if (slot >= 0 && (best < 0 || pos < best_pos)) {
+      best = slot;
+      best_pos = pos;
+    }
+  }
+  return best;
+}
+
+const Segment* SearchState::stored_piece(int slot, int i, int j) const {
+  const Slot& s = slots_[slot];
+  if (i == 0) return &s.prefix[j - 1];  // as piece(): a whole route is its last prefix
+  if (j == static_cast<int>(s.users.size())) return &s.suffix[i];
+  return nullptr;
+}
+
+bool SearchState::junctions_allowed(const RoutePlan& r) const {
+  int last = 0;  // last user of the previous part
+  for (int p = 0; p < r.count; ++p) {
+    const Part& part = r.parts[p];
+    const int first = part.user > 0 ? part.user : slots_[part.slot].users[part.i];
+    if (last > 0) {
+      if (!model_->may_follow(last, first)) return false;
+      // The merge reads this travel time next: start the (often uncached)
+      // load now so that the loads of all junctions overlap.
+      __builtin_prefetch(instance().travel_address(last, first));
+    }
+    last = part.user > 0 ? part.user : slots_[part.slot].users[part.j - 1];
+  }
+  return true;
+}
+
+// Adds to l (an out-parameter: returning the small struct by value cost a
+// store-forwarding stall on this hot path).
+void SearchState::add_load(const RoutePlan& r, Load& l) const {
+  for (int p = 0; p < r.count; ++p) {
+    const Part& part = r.parts[p];
+    if (part.user > 0) {
+      const Segment& n = node(part.user);
+      l.size += 1;
+      l.wheelchair_seats += n.wheelchair_seats;
+      l.normal_seats += n.normal_seats;
+    } else {
+      const std::vector<Seats>& seats = slots_[part.slot].seats;
+      const Seats before = part.i > 0 ? seats[part.i - 1] : Seats{};
+      l.size += part.j - part.i;
+      l.wheelchair_seats += seats[part.j - 1].wheelchair - before.wheelchair;
+      l.normal_seats += seats[part.j - 1].normal - before.normal;
+    }
+  }
+}
+
+bool SearchState::fold_core(const RoutePlan& r, SegmentCore& out) const {
+  out = SegmentCore{};
+  for (int p = 0; p < r.count; ++p) {
+    const Part& part = r.parts[p];
+    const int first = part.user > 0 ? part.user : slots_[part.slot].users[part.i];
+    const double edge = out.empty() ? 0 : instance().travel(out.last, first);  // prefetched by junctions_allowed
+    if (part.user > 0) {
+      SegmentModel::append(out, node(part.user), edge);
+    } else if (const Segment* stored = stored_piece(part.slot, part.i, part.j)) {
+      SegmentModel::append(out, *stored, edge);
+    } else {  // a middle piece is merged on its own first, as piece() does
+      const Slot& s = slots_[part.slot];
+      SegmentCore mid = node(s.users[part.i]);
+      for (int q = part.i + 1; q < part.j; ++q) SegmentModel::append(mid, node(s.users[q]), s.edges[q - 1]);
+      SegmentModel::append(out, mid, edge);
+    }
+    if (out.time_warp > kTimeEps) return false;
+  }
+  return true;
+}
+
+// Pieces of slot routes hold no pair themselves (the routes are feasible), so
+// the new route holds one exactly when two of its parts do between them.
+bool SearchState::pairs_free(const RoutePlan& r) const {
+  if (!model_->has_pairs() || r.count < 2) return true;
+  PairBits seen;
+  for (int p = 0; p < r.count; ++p) {
+    const Part& part = r.parts[p];
+    PairBits bits;
+    if (part.user > 0) {
+      bits = node(part.user).pairs;
+    } else if (const Segment* stored = stored_piece(part.slot, part.i, part.j)) {
+      bits = stored->pairs;
+    } else {
+      for (int q = part.i; q < part.j; ++q) bits.add(node(slots_[part.slot].users[q]).pairs);
+    }
+    if (seen.any_cross(bits)) return false;
+    seen.add(bits);
+  }
+  return true;
+}
+
+// Vehicles for the new contents: keep the slots; else swap the two vehicles;
+// else move a content that does not fit to the smallest free vehicle that
+// seats it. OT does not depend on the vehicle, so this only decides validity.
+bool SearchState::choose_vehicles(int from_a, const Load& a, int from_b, const Load& b, int& to_a, int& to_b) const {
+  to_a = to_b = -1;
+  const bool real_a = from_a >= 0, real_b = from_b >= 0;
+  if (real_a && fits(a, from_a) && (!real_b || fits(b, from_b)) && (real_b || b.empty())) {
+    to_a = a.empty() ? -1 : from_a;
+    to_b = b.empty() ? -1 : from_b;
+  } else if (real_a && real_b && fits(a, from_b) && fits(b, from_a)) {
+    to_a = a.empty() ? -1 : from_b;
+    to_b = b.empty() ? -1 : from_a;
+  } else {
+    if (!a.empty()) {
+      to_a = real_a && fits(a, from_a) ? from_a : best_free_slot(a, -1);
+      if (to_a < 0) return false;
+    }
+    if (!b.empty()) {
+      to_b = real_b && fits(b, from_b) && from_b != to_a ? from_b : best_free_slot(b, to_a);
+      if (to_b < 0) return false;
+    }
+  }
+  return true;
+}
+
+// flatten: the checks above are inlined into their one caller on the hot path.
+[[gnu::flatten]] Move SearchState::score(const Plan& plan) const {
+  Move m;
+  Load load_a, load_b;
+  add_load(plan.a, load_a);
+  add_load(plan.b, load_b);
+  int to_a = -1, to_b = -1;
+  if (!choose_vehicles(plan.from_a, load_a, plan.from_b, load_b, to_a, to_b)) return m;
+  if (!junctions_allowed(plan.a) || !junctions_allowed(plan.b)) return m;
+  SegmentCore a, b;
+  if (!fold_core(plan.a, a) || !fold_core(plan.b, b)) return m;
+  const RouteFigures fa = model_->figures_without_pairs(a), fb = model_->figures_without_pairs(b);
+  if (!fa.feasible || !fb.feasible || !pairs_free(plan.a) || !pairs_free(plan.b)) return m;
+
+  const bool real_a = plan.from_a >= 0, real_b = plan.from_b >= 0;
+  const double old_a = real_a ? slots_[plan.from_a].ot : 0, old_b = real_b ? slots_[plan.from_b].ot : 0;
+  const double new_a = a.empty() ? 0 : fa.ot, new_b = b.empty() ? 0 : fb.ot;
+  const double new_sum = sum_ot_ - old_a - old_b + new_a + new_b;
+  const double new_max = std::max({max_excluding(plan.from_a, plan.from_b), new_a, new_b});
+
+  m.valid = true;
+  m.delta = model_->objective().delta(sum_ot_, max_ot(), new_sum, new_max, num_slots());
+  m.balance = new_a * new_a + new_b * new_b - old_a * old_a - old_b * old_b;
+  m.from_a = plan.from_a;
+  m.from_b = plan.from_b;
+  m.to_a = to_a;
+  m.to_b = to_b;
+  return m;
+}
+
+Move SearchState::score_insertion(int user, int slot, int pos) const {
+  Plan plan;
+  plan.from_a = slot;  // -1: a route of its own on a free vehicle
+  if (slot >= 0) plan.a.piece(slot, 0, pos);
+  plan.a.user(user);
+  if (slot >= 0) plan.a.piece(slot, pos, size(slot));
+  Move m = score(plan);
+  m.u = user;
+  m.v = slot;
+  m.variant = pos;
+  return m;
+}
+
+Move SearchState::best_insertion(int user, std::span<const int> near, bool allow_new_route) const {
+  Move best;
+  for (int w : near) {
+    const int slot = slot_of_[w];
+    if (slot < 0) continue;
+    for (int pos : {pos_of_[w], pos_of_[w] + 1}) {
+      const Move m = score_insertion(user, slot, pos);
+      if (better(m, best)) best = m;
+    }
+  }
+  return consider_new_route(user, allow_new_route, best);
+}
+
+Move SearchState::best_insertion_anywhere(int user, bool allow_new_route) const {
+  Move best;
+  for (int slot = 0; slot < num_slots(); ++slot) {
+    if (size(slot) == 0) continue;
+    for (int pos = 0; pos <= size(slot); ++pos) {
+      const Move m = score_insertion(user, slot, pos);
+      if (better(m, best)) best = m;
+    }
+  }
+  return consider_new_route(user, allow_new_route, best);
+}
+
+Move SearchState::consider_new_route(int user, bool allow_new_route, Move best) const {
+  if (allow_new_route && has_free_slot()) {
+    const Move m = score_insertion(user, -1, 0);
+    if (better(m, best)) best = m;
+  }
+  return best;
+}
+
+}  // namespace nctd
