@@ -117,6 +117,22 @@ CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
     out.warm_start_accepted = model.bestSolution() != nullptr;
   }
 
+  // Out of time (or interrupted) already after the root LP: CBC's first cut
+  // pass alone can take seconds and checks the clock only after it, so do not
+  // start branch-and-bound; the warm start, if any, is the incumbent and the
+  // root LP the bound.
+  if (settings.stop->stop_requested()) {
+    out.best_bound = out.lp_bound;
+    if (model.bestSolution()) {
+      out.objective = cbc_objective(model);
+      out.values.assign(model.bestSolution(), model.bestSolution() + model.getNumCols());
+      out.status = Status::Feasible;
+    } else {
+      out.status = Status::NoSolution;
+    }
+    return out;
+  }
+
   ProgressHandler::Shared shared;
   shared.stop = settings.stop;
   shared.callback = settings.on_progress;
