@@ -6,6 +6,8 @@
 
 #include "core/clock.h"
 #include "core/errors.h"
+#include "core/fmt_detail.h"
+#include "core/limits.h"
 #include "core/route_rules.h"
 #include "core/tolerance.h"
 
@@ -30,6 +32,20 @@ void require_finite_nonneg(double v, const std::string& path) {
   if (v < 0) throw InputError(path, "must be >= 0, got " + num(v));
 }
 
+// A time or duration in minutes: finite, >= 0 and within limits::kMaxMinutes.
+void require_minutes(double v, const std::string& path) {
+  require_finite_nonneg(v, path);
+  if (v > limits::kMaxMinutes)
+    throw InputError(path, "must be at most " + detail::fmtnum(limits::kMaxMinutes) + " minutes (nctd's limit), got " +
+                               num(v));
+}
+
+void require_planar_km(double v, const std::string& path) {
+  if (!std::isfinite(v) || std::fabs(v) > limits::kMaxPlanarKm)
+    throw InputError(path, "must be a finite number in " +
+                               limits::range_text(-limits::kMaxPlanarKm, limits::kMaxPlanarKm, "km") + ", got " + num(v));
+}
+
 void validate_point(CoordKind kind, const Point& p, const std::string& path) {
   if (kind == CoordKind::LatLng) {
     if (!std::isfinite(p.a) || p.a < -90 || p.a > 90)
@@ -37,21 +53,29 @@ void validate_point(CoordKind kind, const Point& p, const std::string& path) {
     if (!std::isfinite(p.b) || p.b < -180 || p.b > 180)
       throw InputError(path + ".lng", "must be a longitude in [-180, 180], got " + num(p.b));
   } else {
-    if (!std::isfinite(p.a)) throw InputError(path + ".x", "must be a finite number (km), got " + num(p.a));
-    if (!std::isfinite(p.b)) throw InputError(path + ".y", "must be a finite number (km), got " + num(p.b));
+    require_planar_km(p.a, path + ".x");
+    require_planar_km(p.b, path + ".y");
   }
 }
 
+void require_weight(double v, const std::string& path) {
+  require_finite_nonneg(v, path);
+  if (v > limits::kMaxWeight)
+    throw InputError(path, "must be at most " + detail::fmtnum(limits::kMaxWeight) + ", got " + num(v));
+}
+
 void validate_params(const Params& p) {
-  require_finite_nonneg(p.alpha, "params.alpha");
-  require_finite_nonneg(p.beta, "params.beta");
-  require_finite_nonneg(p.gamma, "params.gamma");
-  if (!std::isfinite(p.speed_kmh) || p.speed_kmh <= 0)
-    throw InputError("params.speed_kmh", "must be a positive finite speed, got " + num(p.speed_kmh));
-  require_finite_nonneg(p.w_travel, "params.w_travel");
-  require_finite_nonneg(p.w_stay, "params.w_stay");
-  require_finite_nonneg(p.w_mean, "params.w_mean");
-  require_finite_nonneg(p.w_max, "params.w_max");
+  require_minutes(p.alpha, "params.alpha");
+  require_minutes(p.beta, "params.beta");
+  require_minutes(p.gamma, "params.gamma");
+  if (!std::isfinite(p.speed_kmh) || p.speed_kmh < limits::kMinSpeedKmh || p.speed_kmh > limits::kMaxSpeedKmh)
+    throw InputError("params.speed_kmh", "must be a speed in " +
+                                             limits::range_text(limits::kMinSpeedKmh, limits::kMaxSpeedKmh, "km/h") +
+                                             ", got " + num(p.speed_kmh));
+  require_weight(p.w_travel, "params.w_travel");
+  require_weight(p.w_stay, "params.w_stay");
+  require_weight(p.w_mean, "params.w_mean");
+  require_weight(p.w_max, "params.w_max");
 }
 
 }  // namespace
@@ -59,6 +83,9 @@ void validate_params(const Params& p) {
 void validate_spec(const InstanceSpec& s) {
   const size_t n = s.users.size();
   if (n == 0) throw InputError("users", "must list at least one user");
+  if (n > static_cast<size_t>(limits::kMaxUsers))
+    throw InputError("users", "lists " + std::to_string(n) + " users; at most " + std::to_string(limits::kMaxUsers) +
+                                  " per day (nctd's limit: the day's travel matrix has (N+1)^2 entries)");
   if (s.vehicles.empty()) throw InputError("vehicles", "must list at least one vehicle");
   validate_params(s.params);
 
@@ -91,12 +118,15 @@ void validate_spec(const InstanceSpec& s) {
         throw InputError(at("users", u, "window"), "bounds must be finite numbers");
       if (e < 0) throw InputError(at("users", u, "window"), "earliest must be >= 0, got " + num(e));
       if (l < e) throw InputError(at("users", u, "window"), "latest " + format_clock(l) + " is before earliest " + format_clock(e));
+      if (l > limits::kMaxMinutes)
+        throw InputError(at("users", u, "window"), "latest must be at most " + detail::fmtnum(limits::kMaxMinutes) +
+                                                       " minutes (nctd's limit), got " + num(l));
     } else if (!us.pickup) {
       throw InputError(at("users", u, "pickup"), "required (or give a window)");
     }
-    if (us.pickup) require_finite_nonneg(*us.pickup, at("users", u, "pickup"));
-    require_finite_nonneg(us.arrive_by, at("users", u, "arrive_by"));
-    require_finite_nonneg(us.task, at("users", u, "task"));
+    if (us.pickup) require_minutes(*us.pickup, at("users", u, "pickup"));
+    require_minutes(us.arrive_by, at("users", u, "arrive_by"));
+    require_minutes(us.task, at("users", u, "task"));
     if (us.seats < 1 || us.seats > kMaxSeats)
       throw InputError(at("users", u, "seats"), "must be an integer in [1, " + std::to_string(kMaxSeats) + "], got " +
                                                     std::to_string(us.seats));

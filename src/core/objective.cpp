@@ -8,14 +8,19 @@
 #include "core/errors.h"
 #include "core/fmt_detail.h"
 #include "core/instance.h"
+#include "core/limits.h"
 
 namespace nctd {
 
 namespace {
 
+bool valid_weight(double v) { return std::isfinite(v) && v >= 0 && v <= limits::kMaxWeight; }
+
 void require_weight(double v, const char* name) {
-  if (!std::isfinite(v) || v < 0)
-    throw InputError(std::string("weights.") + name, "must be a finite number >= 0, got " + detail::fmtnum(v));
+  if (!valid_weight(v))
+    throw InputError(std::string("weights.") + name,
+                     "must be a finite number in " + limits::range_text(0, limits::kMaxWeight) + ", got " +
+                         detail::fmtnum(v));
 }
 
 }  // namespace
@@ -48,8 +53,9 @@ Weights parse_weights(std::string_view text, const Weights& base, const std::str
     char* end = nullptr;
     errno = 0;
     const double v = value.empty() ? NAN : std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v) || v < 0)
-      throw InputError(option, "weight " + name + " must be a finite number >= 0, got \"" + value + "\"");
+    if (value.empty() || *end != '\0' || errno == ERANGE || !valid_weight(v))
+      throw InputError(option, "weight " + name + " must be a finite number in " +
+                                   limits::range_text(0, limits::kMaxWeight) + ", got \"" + value + "\"");
     *slot = v;
     start = comma + 1;
   }

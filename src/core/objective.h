@@ -34,7 +34,7 @@ class Objective {
   static constexpr double kCostEps = 1e-9;
 
   // Throws InputError("weights.<name>", ...) for a weight that is not a
-  // finite number >= 0.
+  // finite number in [0, limits::kMaxWeight].
   explicit Objective(const Weights& w = {});
   // The instance's own weights (its params).
   static Objective of(const Instance& inst);

@@ -16,13 +16,13 @@ class TravelMatrix {
  public:
   // minutes holds nodes x nodes entries, row-major. Throws InputError naming
   // the cell ("travel matrix[2][3]") unless nodes >= 1, every entry is finite
-  // and >= 0, and the diagonal is 0.
+  // and in [0, limits::kMaxMinutes], and the diagonal is 0.
   TravelMatrix(size_t nodes, std::vector<double> minutes);
 
   // From rows as an instance file writes them. Throws InputError with the
   // given JSON path ("travel_minutes", "travel_minutes[2]",
   // "travel_minutes[2][3]") unless there are `nodes` rows of `nodes` finite
-  // numbers >= 0. The diagonal is checked like any cell, then taken as 0
+  // numbers in [0, limits::kMaxMinutes]. The diagonal is checked like any cell, then taken as 0
   // (a trip from a node to itself takes no time).
   static TravelMatrix from_rows(const std::vector<std::vector<double>>& rows, size_t nodes,
                                 const std::string& path);

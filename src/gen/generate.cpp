@@ -6,6 +6,8 @@
 
 #include "core/errors.h"
 #include "core/evaluator.h"
+#include "core/fmt_detail.h"
+#include "core/limits.h"
 #include "gen/attributes.h"
 #include "gen/random.h"
 #include "gen/region.h"
@@ -20,12 +22,6 @@ std::string user_id(int i, int n) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "u%0*d", n < 100 ? 2 : n < 1000 ? 3 : 6, i);
   return buf;
-}
-
-std::string instance_name(Family family, int users, uint64_t seed) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "-%d-%04llu", users, static_cast<unsigned long long>(seed));
-  return std::string(family_name(family)) + buf;
 }
 
 const RegionPool& pool_of(Family family) { return family == Family::MaebashiSim ? maebashi_pool() : sakai_pool(); }
@@ -58,10 +54,14 @@ void place_region(Rng& rng, const RegionPool& pool, InstanceSpec& spec) {
 
 void check_options(const GenerateOptions& opt) {
   if (opt.users < 1) throw InputError("users", "must be at least 1");
+  if (opt.users > limits::kMaxUsers)
+    throw InputError("users", "must be at most " + std::to_string(limits::kMaxUsers) + " (nctd's limit), got " +
+                                  std::to_string(opt.users));
   if (opt.vehicles && *opt.vehicles < 1) throw InputError("vehicles", "must be at least 1");
   if (opt.max_attempts < 1) throw InputError("max_attempts", "must be at least 1");
   if (opt.family == Family::Uniform) {
-    if (!(opt.side_km > 0)) throw InputError("side_km", "must be positive");
+    if (!(opt.side_km > 0 && opt.side_km <= limits::kMaxPlanarKm))
+      throw InputError("side_km", "must be positive and at most " + detail::fmtnum(limits::kMaxPlanarKm) + " km");
     if (!(opt.horizon > 0)) throw InputError("horizon", "must be positive");
   } else {
     const size_t pool = pool_of(opt.family).homes.size();
@@ -72,6 +72,12 @@ void check_options(const GenerateOptions& opt) {
 }
 
 }  // namespace
+
+std::string instance_name(Family family, int users, uint64_t seed) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "-%d-%04llu", users, static_cast<unsigned long long>(seed));
+  return std::string(family_name(family)) + buf;
+}
 
 std::optional<Family> parse_family(std::string_view name) {
   if (name == "uniform") return Family::Uniform;

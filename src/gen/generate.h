@@ -15,6 +15,7 @@
 // requested seed, also when a derived seed produced the instance).
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -42,13 +43,18 @@ struct GenerateOptions {
 
 // Deterministic by options. Attempt a uses the seed itself (a = 0) or
 // derived_seed(seed, a); the first instance whose cheapest-insertion plan is
-// feasible is returned. Throws InputError for bad options (users < 1, more
-// users than a region's pool, vehicles < 1, side_km or horizon <= 0) and when
+// feasible is returned. Throws InputError for bad options (users < 1 or above
+// limits::kMaxUsers, more users than a region's pool, vehicles < 1, side_km
+// <= 0 or above limits::kMaxPlanarKm, horizon <= 0) and when
 // max_attempts instances in a row are infeasible (too few vehicles).
 InstanceSpec generate(const GenerateOptions& options);
 
 // count instances; instance i uses seed first_seed + i.
 std::vector<InstanceSpec> generate_set(Family family, int users, int count, uint64_t first_seed);
+
+// "<family>-<N>-<seed, 4+ digits>": the name generate() gives the instance,
+// known before it is generated (the CLI checks its output files first).
+std::string instance_name(Family family, int users, uint64_t seed);
 
 // One attempt, without the feasibility check (for tests and measurements).
 InstanceSpec generate_unchecked(const GenerateOptions& options, uint64_t attempt_seed);

@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/fmt_detail.h"
+#include "core/limits.h"
 
 namespace nctd::io {
 
@@ -14,6 +16,26 @@ std::string num(double v) {
   std::ostringstream os;
   os << v;
   return os.str();
+}
+
+// "facility" or "users[3]" ("u04"), the JSON path of a node's location.
+std::string node_path(const InstanceSpec& spec, size_t node) {
+  if (node == 0) return "facility";
+  return "users[" + std::to_string(node - 1) + "] (\"" + spec.users[node - 1].id + "\")";
+}
+
+// A derived time must obey the same bound as a given one (TravelMatrix checks
+// it again); said here, naming both locations and how the time came about.
+double checked_crow_flies_minutes(const InstanceSpec& spec, CoordKind kind, const std::vector<Point>& points, size_t r,
+                                  size_t c, double detour) {
+  const double minutes = point_travel_minutes(kind, points[r], points[c], spec.params.speed_kmh) * detour;
+  if (!(minutes <= limits::kMaxMinutes))  // also NaN
+    throw InputError(node_path(spec, r) + " -> " + node_path(spec, c),
+                     "travel time of " + num(minutes) + " minutes (" + num(point_distance_km(kind, points[r], points[c])) +
+                         " km at params.speed_kmh " + num(spec.params.speed_kmh) +
+                         (detour != 1 ? ", detour " + num(detour) : std::string()) + ") exceeds nctd's limit of " +
+                         detail::fmtnum(limits::kMaxMinutes) + " minutes");
+  return minutes;
 }
 
 // Symmetric crow-flies matrix: each pair is computed once, from the lower
@@ -35,8 +57,7 @@ TravelMatrix crow_flies_matrix(const InstanceSpec& spec, CoordKind kind, double 
   std::vector<double> minutes(nodes * nodes, 0.0);
   for (size_t r = 0; r < nodes; ++r)
     for (size_t c = r + 1; c < nodes; ++c)
-      minutes[r * nodes + c] = minutes[c * nodes + r] =
-          point_travel_minutes(kind, points[r], points[c], spec.params.speed_kmh) * detour;
+      minutes[r * nodes + c] = minutes[c * nodes + r] = checked_crow_flies_minutes(spec, kind, points, r, c, detour);
   return TravelMatrix(nodes, std::move(minutes));
 }
 

@@ -12,6 +12,9 @@
 // it never applies to a matrix (the file's travel_minutes or a road table),
 // whose times already follow roads: asking for one there is an error rather
 // than silently ignored. A factor of exactly 1 changes no bit of any time.
+//
+// A crow-flies time above limits::kMaxMinutes (far homes at a crawling speed)
+// is an InputError naming both locations: "facility -> users[3] (\"u04\")".
 #include "core/instance.h"
 #include "core/travel_matrix.h"
 

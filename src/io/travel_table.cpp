@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/fmt_detail.h"
+#include "core/limits.h"
 #include "io/files.h"
 #include "io/json_fields.h"
 #include "io/json_text.h"
@@ -108,6 +110,9 @@ TravelMatrix parse_osrm_table(const std::string& text) {
                                     std::to_string(c) + " (unreachable; check that location)");
       const double seconds = read_number(row[c], cpath);
       if (seconds < 0) throw InputError(cpath, "must be >= 0 seconds, got " + num(seconds));
+      if (seconds / 60.0 > limits::kMaxMinutes)
+        throw InputError(cpath, "must be at most " + detail::fmtnum(60 * limits::kMaxMinutes) + " seconds (nctd's limit of " +
+                                    detail::fmtnum(limits::kMaxMinutes) + " minutes), got " + num(seconds));
       values.push_back(seconds / 60.0);
     }
     minutes.push_back(std::move(values));
@@ -135,6 +140,9 @@ TravelMatrix parse_csv_table(const std::string& text) {
       if (!v) throw InputError(where, "not a number: \"" + std::string(line.fields[c]) + "\"");
       if (!std::isfinite(*v)) throw InputError(where, "must be a finite number, got " + std::string(line.fields[c]));
       if (*v < 0) throw InputError(where, "must be >= 0 minutes, got " + std::string(line.fields[c]));
+      if (*v > limits::kMaxMinutes)
+        throw InputError(where, "must be at most " + detail::fmtnum(limits::kMaxMinutes) + " minutes (nctd's limit), got " +
+                                    std::string(line.fields[c]));
       values.push_back(*v);
     }
     minutes.push_back(std::move(values));

@@ -9,6 +9,7 @@
 
 #include "core/errors.h"
 #include "core/instance.h"
+#include "core/limits.h"
 #include "support/test_support.h"
 
 namespace nctd {
@@ -121,6 +122,67 @@ TEST(Instance, NaNAndInfinityAreRejected) {
   s = worked_example_spec();
   s.params.gamma = std::nan("");
   expect_rejected(s, "params.gamma", "must be a finite number");
+}
+
+// Finite is not enough (issue 8): every time and coordinate has a documented
+// bound (core/limits.h); the bound itself is accepted, the next double is not.
+TEST(Instance, TimesAreBoundedByTheDocumentedLimit) {
+  const double max = limits::kMaxMinutes, above = std::nextafter(max, 2 * max);
+  InstanceSpec s = worked_example_spec();
+  for (UserSpec& u : s.users) u.arrive_by = max;
+  s.users[3].task = max;
+  s.params.gamma = max;
+  (*s.travel_minutes)[1][2] = max;
+  EXPECT_NO_THROW(with_file_matrix(s));
+  s.users[3].task = above;
+  expect_rejected(s, "users[3].task", "must be at most 1000000 minutes (nctd's limit)");
+  s = worked_example_spec();
+  s.users[0].pickup = 1e50;
+  s.users[0].arrive_by = 1e51;
+  expect_rejected(s, "users[0].pickup", "must be at most 1000000 minutes (nctd's limit), got 1e+50");
+  s = worked_example_spec();
+  s.users[2].arrive_by = above;
+  expect_rejected(s, "users[2].arrive_by", "must be at most 1000000 minutes");
+  s = worked_example_spec();
+  s.users[1].pickup.reset();
+  s.users[1].window = {{480, above}};
+  expect_rejected(s, "users[1].window", "latest must be at most 1000000 minutes");
+  s = worked_example_spec();
+  s.params.alpha = above;
+  expect_rejected(s, "params.alpha", "must be at most 1000000 minutes");
+  s = worked_example_spec();
+  (*s.travel_minutes)[4][0] = above;
+  expect_rejected(s, "travel_minutes[4][0]", "must be at most 1000000 minutes");
+}
+
+TEST(Instance, SpeedWeightsAndCoordinatesAreBounded) {
+  InstanceSpec s = planar({{limits::kMaxPlanarKm, -limits::kMaxPlanarKm}});
+  s.params.speed_kmh = limits::kMaxSpeedKmh;
+  s.params.w_max = limits::kMaxWeight;
+  EXPECT_NO_THROW(validate_spec(s));
+  s.params.speed_kmh = limits::kMinSpeedKmh;
+  EXPECT_NO_THROW(validate_spec(s));
+  for (double bad : {1e-320, 0.0, 0.5e-3, 1.0001e4, 1e300}) {
+    s.params.speed_kmh = bad;
+    expect_rejected(s, "params.speed_kmh", "must be a speed in [0.001, 10000] km/h");
+  }
+  s = planar({{1, 1}});
+  s.params.w_travel = 2e6;
+  expect_rejected(s, "params.w_travel", "must be at most 1000000, got 2e+06");
+  s = planar({{1, 1}, {1e308, 0}});
+  expect_rejected(s, "users[1].x", "must be a finite number in [-100000, 100000] km, got 1e+308");
+  s = planar({{1, 1}});
+  s.facility = Point{0, -100000.5};
+  expect_rejected(s, "facility.y", "must be a finite number in [-100000, 100000] km");
+}
+
+TEST(Instance, UsersAreBoundedByTheDocumentedLimit) {
+  InstanceSpec s = planar(std::vector<Point>(limits::kMaxUsers, Point{1, 1}));
+  for (size_t i = 0; i < s.users.size(); ++i) s.users[i].id = "u" + std::to_string(i);
+  EXPECT_NO_THROW(validate_spec(s));
+  s.users.push_back(s.users.back());
+  s.users.back().id = "one-too-many";
+  expect_error([&] { validate_spec(s); }, "users", "lists 5001 users; at most 5000 per day");
 }
 
 TEST(Instance, MatrixOfWrongSize) {
@@ -267,6 +329,8 @@ TEST(TravelMatrix, RejectsBadCellsNamingThem) {
   expect_error([&] { TravelMatrix(2, {0, nan, 1, 0}); }, "travel matrix[0][1]", "must be a finite number, got nan");
   expect_error([&] { TravelMatrix(2, {0, 1, inf, 0}); }, "travel matrix[1][0]", "must be a finite number, got inf");
   expect_error([&] { TravelMatrix(2, {0, 1, -2, 0}); }, "travel matrix[1][0]", "must be >= 0, got -2");
+  expect_error([&] { TravelMatrix(2, {0, 1e300, 2, 0}); }, "travel matrix[0][1]",
+               "must be at most 1000000 minutes (nctd's limit), got 1e+300");
   expect_error([&] { TravelMatrix(2, {0, 1, 2, 3}); }, "travel matrix[1][1]", "the diagonal must be 0, got 3");
   expect_error([&] { TravelMatrix(2, {0, 1, 2}); }, "travel matrix", "has 3 entries, expected 2 x 2");
   expect_error([&] { TravelMatrix(0, {}); }, "travel matrix", "at least the facility");

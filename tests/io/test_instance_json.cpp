@@ -79,7 +79,21 @@ const Broken kBroken[] = {
     {"travel_nan_string", "travel_minutes[0][1]: expected a number, got string \"NaN\""},
     {"param_negative", "params.beta: must be >= 0, got -5"},
     {"param_not_number", "params.alpha: expected a number, got string \"10\""},
-    {"param_speed_zero", "params.speed_kmh: must be a positive finite speed"},
+    {"param_speed_zero", "params.speed_kmh: must be a speed in [0.001, 10000] km/h, got 0"},
+    // numbers within nctd's limits (core/limits.h): finite is not enough
+    {"speed_denormal", "params.speed_kmh: must be a speed in [0.001, 10000] km/h, got 9.99989e-321"},
+    {"param_time_too_large", "params.gamma: must be at most 1000000 minutes (nctd's limit), got 1e+30"},
+    {"param_weight_too_large", "params.w_max: must be at most 1000000, got 1e+300"},
+    {"pickup_too_large", "users[0].pickup: must be at most 1000000 minutes (nctd's limit), got 1e+50"},
+    {"arrive_by_too_large", "users[2].arrive_by: must be at most 1000000 minutes (nctd's limit), got 1e+07"},
+    {"task_too_large", "users[1].task: must be at most 1000000 minutes (nctd's limit), got 2e+06"},
+    {"window_too_large", "users[0].window: latest must be at most 1000000 minutes (nctd's limit), got 1e+300"},
+    {"travel_too_large", "travel_minutes[2][1]: must be at most 1000000 minutes (nctd's limit), got 1e+300"},
+    {"planar_coordinate_huge", "users[3].x: must be a finite number in [-100000, 100000] km, got 1e+308"},
+    {"planar_facility_huge", "facility.y: must be a finite number in [-100000, 100000] km, got -1e+308"},
+    {"travel_time_too_long",
+     "facility -> users[1] (\"b\"): travel time of 8.48528e+09 minutes (141421 km at params.speed_kmh 0.001) "
+     "exceeds nctd's limit of 1000000 minutes"},
     {"params_not_object", "params: expected an object, got array"},
     // times
     {"bad_hhmm", "users[2].pickup: \"8:7\" is not HH:MM"},

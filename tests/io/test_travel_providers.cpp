@@ -182,10 +182,31 @@ TEST(BuildInstance, RejectsATableOfTheWrongSizeAndADetourWithATable) {
 TEST(BuildInstance, ReportsTheSpecsOwnErrorsBeforeAnyProviderRuns) {
   InstanceSpec s = planar({{3, 4}});
   s.users[0].location = Point{3, std::nan("")};
-  expect_error([&] { build_instance(s); }, "users[0].y", "must be a finite number (km)");
+  expect_error([&] { build_instance(s); }, "users[0].y", "must be a finite number in [-100000, 100000] km, got nan");
   s = testing::worked_example_spec();
   (*s.travel_minutes)[2][3] = -1;
   expect_error([&] { build_instance(s); }, "travel_minutes[2][3]", "must be >= 0, got -1");
+}
+
+// Coordinates and speed each within their limits can still give a time above
+// limits::kMaxMinutes; the derived time is checked and names both locations.
+TEST(BuildInstance, ADerivedTravelTimeAboveTheLimitNamesBothNodes) {
+  InstanceSpec s = planar({{3, 4}});
+  s.params.speed_kmh = 0.001;  // 5 km: 300000 minutes, within the limit
+  EXPECT_NO_THROW(build_instance(s));
+  TravelOptions detour;
+  detour.detour = 4;
+  expect_error([&] { build_instance(s, detour); }, "facility -> users[0] (\"u1\")",
+               "travel time of 1.2e+06 minutes (5 km at params.speed_kmh 0.001, detour 4) exceeds nctd's limit of "
+               "1000000 minutes");
+  s = planar({{3, 4}, {100000, 100000}});  // 141421 km: 8.5 million minutes at 1 km/h
+  s.params.speed_kmh = 1;
+  expect_error([&] { build_instance(s); }, "facility -> users[1] (\"u2\")", "exceeds nctd's limit");
+  InstanceSpec geo = planar({kCdg});
+  geo.coords = CoordKind::LatLng;
+  geo.facility = kJfk;
+  geo.params.speed_kmh = 0.001;  // 5853 km at a crawl
+  expect_error([&] { build_instance(geo); }, "facility -> users[0] (\"u1\")", "exceeds nctd's limit");
 }
 
 TEST(LoadInstance, TableAndDetourOptions) {
