@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <sys/stat.h>
+#include <cstdlib>
 
 #include "core/errors.h"
 #include "io/files.h"
@@ -50,7 +52,71 @@ TEST_F(FilesTest, ReadMissingFileNamesIt) {
   }
 }
 
-TEST_F(FilesTest, ReadDirectoryIsAnError) { EXPECT_THROW(read_text_file(dir_.string()), InputError); }
+void expect_unreadable(const std::string& path, const std::string& rule) {
+  try {
+    read_text_file(path);
+    ADD_FAILURE() << path << " was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), path);
+    EXPECT_NE(std::string(e.what()).find(rule), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(FilesTest, ReadDirectoryIsAnError) {
+  expect_unreadable(dir_.string(), "cannot read: is a directory; nctd reads regular files only");
+}
+
+// Such "files" never end (/dev/zero) or wait for a writer (a FIFO): refused
+// at once instead of read forever.
+TEST_F(FilesTest, ReadRefusesFifosAndDevices) {
+  ASSERT_EQ(::mkfifo(file("fifo").c_str(), 0600), 0);
+  expect_unreadable(file("fifo"), "cannot read: is a FIFO (named pipe); nctd reads regular files only");
+  expect_unreadable("/dev/zero", "cannot read: is a character device");
+  expect_unreadable("/dev/null", "cannot read: is a character device");
+}
+
+// Sets NCTD_MAX_INPUT_BYTES for one test and restores it.
+class InputLimit {
+ public:
+  explicit InputLimit(const char* value) {
+    if (const char* old = std::getenv("NCTD_MAX_INPUT_BYTES")) old_ = old;
+    if (value) ::setenv("NCTD_MAX_INPUT_BYTES", value, 1);
+    else ::unsetenv("NCTD_MAX_INPUT_BYTES");
+  }
+  ~InputLimit() {
+    if (old_.empty()) ::unsetenv("NCTD_MAX_INPUT_BYTES");
+    else ::setenv("NCTD_MAX_INPUT_BYTES", old_.c_str(), 1);
+  }
+
+ private:
+  std::string old_;
+};
+
+TEST_F(FilesTest, ReadIsCappedByTheInputLimit) {
+  write_text_file_atomic(file("ten.json"), "0123456789");
+  {
+    const InputLimit unset(nullptr);
+    EXPECT_EQ(max_input_bytes(), uint64_t{256} << 20);
+  }
+  {
+    const InputLimit ten("10");
+    EXPECT_EQ(read_text_file(file("ten.json")), "0123456789");
+  }
+  {
+    const InputLimit nine("9");
+    expect_unreadable(file("ten.json"), "the file has 10 bytes, more than the input limit of 9 bytes; the environment "
+                                        "variable NCTD_MAX_INPUT_BYTES sets another");
+  }
+  for (const char* bad : {"", "0", "-1", "10k", "1e6", "99999999999999999999999"}) {
+    const InputLimit malformed(bad);
+    try {
+      read_text_file(file("ten.json"));
+      ADD_FAILURE() << "NCTD_MAX_INPUT_BYTES=" << bad << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), "NCTD_MAX_INPUT_BYTES") << e.what();
+    }
+  }
+}
 
 TEST_F(FilesTest, UnwritableDirectoryLeavesOldFileIntact) {
   write_text_file_atomic(file("keep.json"), "old");
