@@ -1,5 +1,6 @@
 // nctd evaluate DAY PLAN: scores a (minimal or full) solution with the shared evaluator.
 #include "apps/commands.h"
+#include "apps/output_options.h"
 #include "apps/plan_output.h"
 #include "apps/travel_options.h"
 #include "core/evaluator.h"
@@ -22,14 +23,17 @@ Action add_evaluate_command(CLI::App& app) {
       "ids per route). Exit 0 feasible, 1 infeasible, 2 bad input.");
   cmd->add_option("instance", args->instance, "day file (nctd-instance/1 JSON)")->required();
   cmd->add_option("solution", args->solution, "plan file (nctd-solution/1 JSON)")->required();
-  cmd->add_option("-o,--output", args->output, "write the full scored solution JSON here ('-' for stdout)");
+  CLI::Option* output =
+      cmd->add_option("-o,--output", args->output, "write the full scored solution JSON here ('-' for stdout)");
   cmd->add_flag("-q,--quiet", args->quiet, "do not print the schedule");
   add_travel_options(*cmd, args->travel);
-  return [args] {
+  return [args, output] {
+    const auto json_out = given_output(*output, "-o", args->output,
+                                       {args->instance, args->solution, args->travel.travel_table});
     const Instance inst = io::load_instance(args->instance, args->travel);
     const Solution sol = io::load_solution(args->solution, inst);
     const Evaluation ev = evaluate(inst, sol);
-    emit_plan(inst, sol, ev, args->output, args->quiet);
+    emit_plan(inst, sol, ev, json_out, args->quiet);
     return plan_exit_code(ev);
   };
 }

@@ -1,15 +1,36 @@
 // nctd generate: reproducible instances (SPEC §5), one file or a directory of them.
 #include <fmt/core.h>
 
+#include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include "apps/commands.h"
+#include "apps/output_options.h"
 #include "core/errors.h"
+#include "core/fmt_detail.h"
+#include "core/limits.h"
 #include "gen/generate.h"
-#include "io/files.h"
 #include "io/instance_json.h"
 
 namespace nctd::cli {
+
+namespace {
+
+// Checked here rather than by CLI11's Range, which lets NaN through and
+// names the long flag only.
+void check_size_options(int users, double side_km) {
+  if (users < 1 || users > limits::kMaxUsers)
+    throw InputError("-n", "must be in [1, " + std::to_string(limits::kMaxUsers) + "] users, got " +
+                               std::to_string(users) +
+                               " (nctd's limit: the feasibility proof is an O(N^2) cheapest insertion, "
+                               "about 5 s at the limit; docs/RELIABILITY.md)");
+  if (!(std::isfinite(side_km) && side_km > 0 && side_km <= limits::kMaxPlanarKm))
+    throw InputError("--side-km", "must be a number in (0, " + detail::fmtnum(limits::kMaxPlanarKm) + "] km, got " +
+                                      detail::fmtnum(side_km));
+}
+
+}  // namespace
 
 Action add_generate_command(CLI::App& app) {
   struct Args {
@@ -25,41 +46,47 @@ Action add_generate_command(CLI::App& app) {
       "'sakai-sim' (simulated homes on real town centroids). One file with -o, or --count files into --dir\n"
       "(instance i uses seed + i). See docs/GENERATORS.md for the attribute choices.");
   cmd->add_option("--family", args->family, "uniform | maebashi-sim | sakai-sim")->capture_default_str();
-  cmd->add_option("-n,--users", args->users, "users per instance")->capture_default_str()->check(CLI::Range(1, 100000));
+  cmd->add_option("-n,--users", args->users, "users per instance (at most " + std::to_string(limits::kMaxUsers) + ")")
+      ->capture_default_str();
   cmd->add_option("--vehicles", args->vehicles, "vehicles (default: paper table, or ceil(N/4))")->check(CLI::Range(1, 100000));
   cmd->add_option("--seed", args->seed, "seed of the (first) instance")->capture_default_str();
   cmd->add_option("--count", args->count, "number of instances (with --dir)")->capture_default_str()->check(CLI::Range(1, 100000));
-  cmd->add_option("--side-km", args->side_km, "square side for 'uniform'")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("-o,--output", args->output, "write one instance here ('-' for stdout)");
-  cmd->add_option("--dir", args->dir, "write --count instances into this directory as <name>.json");
-  return [args, cmd] {
+  cmd->add_option("--side-km", args->side_km, "square side for 'uniform'")->capture_default_str();
+  CLI::Option* output = cmd->add_option("-o,--output", args->output, "write one instance here ('-' for stdout)");
+  CLI::Option* dir = cmd->add_option("--dir", args->dir, "write --count instances into this directory as <name>.json");
+  return [args, cmd, output, dir] {
     const auto family = gen::parse_family(args->family);
     if (!family) throw InputError("--family", "unknown family \"" + args->family + "\" (uniform, maebashi-sim, sakai-sim)");
     if (cmd->count("--side-km") && *family != gen::Family::Uniform)
       throw InputError("--side-km", "applies to --family uniform only (the region presets have fixed extents)");
-    if (args->output.empty() == args->dir.empty()) throw InputError("generate", "give exactly one of -o FILE or --dir DIR");
-    if (!args->output.empty() && args->count != 1) throw InputError("--count", "needs --dir (one file holds one instance)");
+    check_size_options(args->users, args->side_km);
+    if ((output->count() > 0) == (dir->count() > 0)) throw InputError("generate", "give exactly one of -o FILE or --dir DIR");
+    if (output->count() && args->count != 1) throw InputError("--count", "needs --dir (one file holds one instance)");
+
+    // Every file is checked before the first instance is generated.
+    std::vector<io::OutputTarget> targets;
+    if (auto one = given_output(*output, "-o", args->output, {})) {
+      targets.push_back(std::move(*one));
+    } else {
+      io::prepare_output_directory("--dir", args->dir);
+      for (int i = 0; i < args->count; ++i) {
+        const std::string name = gen::instance_name(*family, args->users, args->seed + static_cast<uint64_t>(i));
+        targets.emplace_back("--dir", (std::filesystem::path(args->dir) / (name + ".json")).string(),
+                             std::vector<std::string>{}, io::OutputTarget::Stdout::Refused);
+      }
+    }
+
     gen::GenerateOptions opt;
     opt.family = *family;
     opt.users = args->users;
     if (args->vehicles > 0) opt.vehicles = args->vehicles;
     opt.side_km = args->side_km;
-    if (!args->dir.empty()) {
-      std::error_code ec;
-      std::filesystem::create_directories(args->dir, ec);
-      if (ec) throw InputError(args->dir, "cannot create the directory: " + ec.message());
-    }
     for (int i = 0; i < args->count; ++i) {
       opt.seed = args->seed + static_cast<uint64_t>(i);
       const InstanceSpec spec = gen::generate(opt);
-      const std::string text = io::instance_to_json(spec).dump(2) + "\n";
-      if (args->output == "-") {
-        fmt::print("{}", text);
-      } else {
-        const std::string path = args->dir.empty() ? args->output : (std::filesystem::path(args->dir) / (spec.name + ".json")).string();
-        io::write_text_file_atomic(path, text);
-        fmt::print(stderr, "wrote {} ({} users, {} vehicles)\n", path, spec.users.size(), spec.vehicles.size());
-      }
+      targets[i].write(io::instance_to_json(spec).dump(2) + "\n");
+      if (!targets[i].is_stdout())
+        fmt::print(stderr, "wrote {} ({} users, {} vehicles)\n", targets[i].path(), spec.users.size(), spec.vehicles.size());
     }
     return int(kExitOk);
   };

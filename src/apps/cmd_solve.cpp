@@ -7,9 +7,13 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
+#include <filesystem>
 #include <map>
+#include <optional>
+#include <vector>
 
 #include "apps/commands.h"
+#include "apps/output_options.h"
 #include "apps/plan_output.h"
 #include "apps/travel_options.h"
 #include "core/errors.h"
@@ -75,6 +79,44 @@ std::string default_limits() {
   return s;
 }
 
+// --export / --export-lp: checked before the solve like -o; the method writes
+// each model into a temporary file beside its target (CBC's writers need a
+// file name), which is put in place after the solve, or removed on an error.
+class ModelExports {
+ public:
+  ModelExports(const OptionValues& options, const std::vector<std::string>& inputs) {
+    for (const char* name : {"export", "export-lp"})
+      if (options.given(name))
+        entries_.push_back({name, io::OutputTarget(std::string("--") + name, options.path(name), inputs,
+                                                   io::OutputTarget::Stdout::Refused),
+                            std::nullopt});
+  }
+  void add_targets_to(std::vector<const io::OutputTarget*>& all) const {
+    for (const Entry& e : entries_) all.push_back(&e.target);
+  }
+  void stage_into(OptionValues& options) {
+    for (Entry& e : entries_) {
+      e.staged.emplace(e.target.stage());
+      options.set(e.option, e.staged->temp_path());
+    }
+  }
+  void commit() {
+    for (Entry& e : entries_) {
+      if (std::filesystem::file_size(e.staged->temp_path()) == 0)  // never put an empty model in place
+        throw InternalError(e.target.option() + ": the method wrote no model");
+      e.staged->commit();
+    }
+  }
+
+ private:
+  struct Entry {
+    std::string option;
+    io::OutputTarget target;
+    std::optional<io::StagedFile> staged;
+  };
+  std::vector<Entry> entries_;
+};
+
 void print_progress(const ProgressEvent& e) {
   std::string best = std::isfinite(e.objective) ? fmt::format("{:.3f}", e.objective) : "-";
   if (e.unassigned > 0) best += fmt::format(" ({} users unassigned)", e.unassigned);
@@ -105,7 +147,7 @@ Action add_solve_command(CLI::App& app) {
   std::string names;
   for (const MethodInfo& m : methods()) names += (names.empty() ? "" : " | ") + m.name;
   cmd->add_option("-m,--method", args->method, names)->capture_default_str();
-  cmd->add_option("-o,--output", args->output, "write the full solution JSON here ('-' for stdout)");
+  CLI::Option* output = cmd->add_option("-o,--output", args->output, "write the full solution JSON here ('-' for stdout)");
   cmd->add_option("--weights", args->weights,
                   "objective weights over the day's params, e.g. travel=1,stay=0,mean=1,max=0 (SPEC §8)");
   cmd->add_flag("-q,--quiet", args->quiet, "print neither progress nor the schedule");
@@ -120,7 +162,7 @@ Action add_solve_command(CLI::App& app) {
     else
       cmd->add_option(names, args->texts[spec.name], help);
   }
-  return [args, cmd] {
+  return [args, cmd, output] {
     SolveRequest request;
     request.method = args->method;
     find_method(request.method);  // unknown method: exit 2 before reading anything
@@ -128,6 +170,16 @@ Action add_solve_command(CLI::App& app) {
       if (cmd->count("--" + spec.name) == 0 || spec.name == "warm-start") continue;
       request.options.set(spec.name, parse_option(spec, spec.type == OptionType::Flag ? "" : args->texts[spec.name]));
     }
+    // Every output is checked before the (possibly long) solve starts.
+    const std::vector<std::string> inputs = {args->instance, args->travel.travel_table,
+                                             cmd->count("--warm-start") ? args->texts["warm-start"] : ""};
+    const auto json_out = given_output(*output, "-o", args->output, inputs);
+    ModelExports exports(request.options, inputs);
+    std::vector<const io::OutputTarget*> all_outputs;
+    if (json_out) all_outputs.push_back(&*json_out);
+    exports.add_targets_to(all_outputs);
+    io::require_distinct(all_outputs);
+
     const Instance inst = io::load_instance(args->instance, args->travel);
     if (!args->weights.empty()) request.weights = parse_weights(args->weights, Objective::weights_of(inst.params()));
     if (cmd->count("--warm-start")) {
@@ -137,11 +189,13 @@ Action add_solve_command(CLI::App& app) {
     if (!args->quiet && !args->no_progress) request.on_progress = print_progress;
     request.interrupt = &g_interrupted;
 
+    exports.stage_into(request.options);
     SolveReport report;
     {
       StopSignals signals;
       report = solve(inst, request);
     }
+    exports.commit();  // the model was written whether or not a plan was found
     if (!args->quiet) {
       fmt::print(stderr, "{}: {} after {} iterations in {:.2f} s (stopped: {})\n", report.method,
                  to_string(report.status), report.iterations, report.seconds, to_string(report.stop_reason));
@@ -155,7 +209,7 @@ Action add_solve_command(CLI::App& app) {
                  args->instance);
       return int(kExitNoSolution);
     }
-    emit_plan(inst, *report.solution, *report.evaluation, args->output, args->quiet);
+    emit_plan(inst, *report.solution, *report.evaluation, json_out, args->quiet);
     if (report.status == Status::Interrupted) return int(kExitInterrupted);
     return plan_exit_code(*report.evaluation);
   };

@@ -7,7 +7,6 @@
 
 #include "core/clock.h"
 #include "core/errors.h"
-#include "io/files.h"
 #include "io/solution_json.h"
 
 namespace nctd::cli {
@@ -63,16 +62,10 @@ void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const
   }
 }
 
-void emit_plan(const Instance& inst, const Solution& sol, const Evaluation& ev, const std::string& json_path,
-               bool quiet) {
-  if (!json_path.empty()) {
-    const std::string text = io::solution_to_json(inst, sol, ev).dump(2) + "\n";
-    if (json_path == "-")
-      fmt::print(stdout, "{}", text);
-    else
-      io::write_text_file_atomic(json_path, text);
-  }
-  if (!quiet) print_plan(json_path == "-" ? stderr : stdout, inst, sol, ev);
+void emit_plan(const Instance& inst, const Solution& sol, const Evaluation& ev,
+               const std::optional<io::OutputTarget>& json_out, bool quiet) {
+  if (json_out) json_out->write(io::solution_to_json(inst, sol, ev).dump(2) + "\n");
+  if (!quiet) print_plan(json_out && json_out->is_stdout() ? stderr : stdout, inst, sol, ev);
 }
 
 int plan_exit_code(const Evaluation& ev) { return ev.feasible ? kExitOk : kExitInfeasible; }

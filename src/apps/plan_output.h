@@ -3,11 +3,13 @@
 // full solution JSON (to a file, atomically, or to stdout with "-") and the
 // human-readable schedule on the terminal.
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "core/evaluator.h"
 #include "core/instance.h"
 #include "core/solution.h"
+#include "io/output_target.h"
 
 namespace nctd::cli {
 
@@ -15,10 +17,11 @@ namespace nctd::cli {
 // return times, per-vehicle OT, the objective and every violation.
 void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const Evaluation& ev);
 
-// Writes the JSON (if json_path is non-empty) and prints the plan (to stderr
-// when the JSON goes to stdout, or not at all when quiet).
-void emit_plan(const Instance& inst, const Solution& sol, const Evaluation& ev, const std::string& json_path,
-               bool quiet);
+// Writes the JSON (if json_out is given; checked when the command started)
+// and prints the plan (to stderr when the JSON goes to stdout, or not at all
+// when quiet).
+void emit_plan(const Instance& inst, const Solution& sol, const Evaluation& ev,
+               const std::optional<io::OutputTarget>& json_out, bool quiet);
 
 // Exit code for a scored plan: 0 feasible, 1 infeasible.
 int plan_exit_code(const Evaluation& ev);

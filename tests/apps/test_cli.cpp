@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
@@ -23,8 +24,9 @@ struct CliRun {
   std::string out;  // stdout and stderr together
 };
 
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(NCTD_BINARY) + " " + args + " 2>&1";
+// Runs a shell command line; stdout and stderr together.
+CliRun run_command(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   std::FILE* p = popen(cmd.c_str(), "r");
   if (!p) throw std::runtime_error("popen failed");
   std::string out;
@@ -33,6 +35,15 @@ CliRun run(const std::string& args) {
   while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+CliRun run(const std::string& args) { return run_command(std::string(NCTD_BINARY) + " " + args); }
+
+// run() with environment assignments in front and a bound on the time, so a
+// command that hangs (reading a FIFO) fails the test (exit 124) instead of
+// stalling it.
+CliRun run_bounded(const std::string& args, const std::string& env = "") {
+  return run_command(env + " timeout 20 " + std::string(NCTD_BINARY) + " " + args);
 }
 
 class Cli : public ::testing::Test {
@@ -282,6 +293,175 @@ TEST_F(Cli, WeightsOptionRescoresWithoutChangingTheDay) {
   EXPECT_EQ(run("solve " + day + " --time-limit nan").code, 2);
   EXPECT_EQ(run("solve " + day + " --seed -1").code, 2);
   EXPECT_EQ(run("solve " + day + " --max-iterations -5").code, 2);
+}
+
+}  // namespace
+
+// Issue 8: reliability of input and output. Every refusal exits 2, names the
+// field, option or file, and writes nothing.
+namespace {
+
+bool mentions(const CliRun& r, const std::string& text) { return r.out.find(text) != std::string::npos; }
+
+std::string broken(const std::string& name) { return std::string(NCTD_TEST_DATA) + "/broken/" + name + ".json"; }
+
+TEST_F(Cli, NumbersOutsideTheLimitsAreRefusedNamingTheField) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"planar_coordinate_huge", "users[3].x: must be a finite number in [-100000, 100000] km"},
+      {"speed_denormal", "params.speed_kmh: must be a speed in [0.001, 10000] km/h"},
+      {"pickup_too_large", "users[0].pickup: must be at most 1000000 minutes"},
+      {"travel_time_too_long", "facility -> users[1] (\"b\"): travel time of"},
+  };
+  for (const auto& [file, message] : cases) {
+    for (const std::string& command : {"check " + broken(file), "solve " + broken(file) + " -o " + path("plan.json")}) {
+      const CliRun r = run(command);
+      EXPECT_EQ(r.code, 2) << command << "\n" << r.out;
+      EXPECT_TRUE(mentions(r, message)) << r.out;
+      EXPECT_FALSE(mentions(r, "2562047788015215")) << "an infinite time was printed: " << r.out;
+    }
+    EXPECT_FALSE(fs::exists(path("plan.json")));
+  }
+  EXPECT_EQ(run("solve " + worked_example() + " --weights max=2e6").code, 2);
+}
+
+TEST_F(Cli, InputsThatAreNotRegularFilesAreRefusedAtOnce) {
+  const std::string day = worked_example();
+  ASSERT_EQ(::mkfifo(path("fifo").c_str(), 0600), 0);
+  const auto start = std::chrono::steady_clock::now();
+  for (const std::string& input : {std::string("/dev/zero"), path("fifo"), dir_.string()}) {
+    CliRun r = run_bounded("check " + input);
+    EXPECT_EQ(r.code, 2) << input << ": " << r.out;
+    EXPECT_TRUE(mentions(r, input + ": cannot read: is a")) << r.out;
+    EXPECT_TRUE(mentions(r, "nctd reads regular files only")) << r.out;
+    r = run_bounded("evaluate " + day + " " + input);
+    EXPECT_EQ(r.code, 2) << input << ": " << r.out;
+    r = run_bounded("solve " + day + " --method insertion --travel-table " + input);
+    EXPECT_EQ(r.code, 2) << input << ": " << r.out;
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
+}
+
+TEST_F(Cli, InputsAreCappedInSizeAndTheCapIsAnEnvironmentVariable) {
+  const std::string day = worked_example();
+  CliRun r = run_bounded("check " + day, "NCTD_MAX_INPUT_BYTES=100");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(mentions(r, day + ": cannot read: the file has")) << r.out;
+  EXPECT_TRUE(mentions(r, "NCTD_MAX_INPUT_BYTES")) << r.out;
+  EXPECT_EQ(run_bounded("check " + day, "NCTD_MAX_INPUT_BYTES=100000").code, 0);
+  r = run_bounded("check " + day, "NCTD_MAX_INPUT_BYTES=lots");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(mentions(r, "NCTD_MAX_INPUT_BYTES: must be a positive whole number of bytes")) << r.out;
+}
+
+TEST_F(Cli, AnEmptyOutputNameIsRefusedByEveryCommand) {
+  const std::string day = worked_example();
+  const std::string plan = write("plan.json", R"({"format": "nctd-solution/1", "instance": "worked-example",
+    "routes": [{"vehicle": "v1", "users": ["a", "b"]}, {"vehicle": "v2", "users": ["c", "d"]}]})");
+  for (const std::string& command : {"solve " + day + " --method insertion -o ''", "evaluate " + day + " " + plan + " -o ''",
+                                     std::string("generate -n 5 -o ''")}) {
+    const CliRun r = run(command);
+    EXPECT_EQ(r.code, 2) << command << "\n" << r.out;
+    EXPECT_TRUE(mentions(r, "-o: expected a file name, got an empty string")) << r.out;
+  }
+  CliRun r = run("solve " + day + " --method insertion --output=''");  // CLI11 reads this as a missing value
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(mentions(r, "--output")) << r.out;
+  r = run("solve " + day + " --method milp --export ''");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(mentions(r, "--export: expected a file path, got an empty string")) << r.out;
+}
+
+TEST_F(Cli, AnInputIsNeverOverwritten) {
+  const std::string day = worked_example();
+  const std::string original = nctd::testing::read_file(day);
+  ASSERT_EQ(run("solve " + day + " --method insertion -q -o " + path("plan.json")).code, 0);
+  const std::string plan = nctd::testing::read_file(path("plan.json"));
+  fs::create_symlink("day.json", path("link.json"));
+  const std::string cd = "cd " + dir_.string() + " && ";
+  for (const std::string& command :
+       {std::string(NCTD_BINARY) + " solve " + day + " -o " + day, std::string(NCTD_BINARY) + " solve " + day + " -o " + path("link.json"),
+        cd + NCTD_BINARY + " solve day.json --method insertion -o ./day.json",
+        cd + NCTD_BINARY + " solve ../" + dir_.filename().string() + "/day.json --method insertion -o day.json",
+        cd + NCTD_BINARY + " evaluate day.json plan.json -o plan.json",
+        cd + NCTD_BINARY + " solve day.json --warm-start plan.json -o plan.json",
+        cd + NCTD_BINARY + " solve day.json --method milp --export day.json"}) {
+    const CliRun r = run_command(command);
+    EXPECT_EQ(r.code, 2) << command << "\n" << r.out;
+    EXPECT_TRUE(mentions(r, "is the same file as the input")) << r.out;
+    EXPECT_TRUE(mentions(r, "nctd never overwrites its input")) << r.out;
+  }
+  EXPECT_EQ(nctd::testing::read_file(day), original);
+  EXPECT_EQ(nctd::testing::read_file(path("plan.json")), plan);
+  EXPECT_TRUE(fs::is_symlink(path("link.json")));
+}
+
+TEST_F(Cli, OutputsThatAreNotRegularFilesAreRefused) {
+  const std::string day = worked_example();
+  ASSERT_EQ(::mkfifo(path("fifo").c_str(), 0600), 0);
+  const std::pair<std::string, std::string> targets[] = {
+      {"/dev/null", "is a character device"},
+      {"/dev/stdout", "is a process's open file"},
+      {path("fifo"), "is a FIFO"},
+      {dir_.string(), "is a directory"},
+  };
+  for (const auto& [target, rule] : targets) {
+    for (const std::string& command : {"solve " + day + " --method insertion -o " + target, "generate -n 5 -o " + target,
+                                       "solve " + day + " --method milp --export-lp " + target}) {
+      const CliRun r = run_bounded(command);
+      EXPECT_EQ(r.code, 2) << command << "\n" << r.out;
+      EXPECT_TRUE(mentions(r, rule)) << r.out;
+    }
+  }
+  const CliRun r = run("generate -n 5 --count 2 --dir " + path("fifo"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(mentions(r, "--dir: " + path("fifo") + " is a FIFO (named pipe), not a directory")) << r.out;
+  EXPECT_TRUE(fs::is_fifo(path("fifo")));
+  // Stdout is "-", and only for -o.
+  EXPECT_EQ(run("solve " + day + " --method milp --export -").code, 2);
+  const CliRun dash = run("generate -n 5 -o -");
+  EXPECT_EQ(dash.code, 0);
+  EXPECT_TRUE(mentions(dash, "\"format\": \"nctd-instance/1\"")) << dash.out;
+}
+
+TEST_F(Cli, ASymlinkOutputIsWrittenThrough) {
+  const std::string day = worked_example();
+  fs::create_directories(path("plans"));
+  fs::create_symlink("plans/today.json", path("latest.json"));  // dangling until the first solve
+  fs::create_symlink("plans/model.lp", path("model.lp"));
+  for (int round = 0; round < 2; ++round) {  // creates, then replaces, the file behind each link
+    const CliRun r = run("solve " + day + " --method milp -q -o " + path("latest.json") + " --export-lp " + path("model.lp"));
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_TRUE(fs::is_symlink(path("latest.json")));
+    EXPECT_TRUE(fs::is_symlink(path("model.lp")));
+    EXPECT_EQ(nlohmann::json::parse(nctd::testing::read_file(path("plans/today.json")))["format"], "nctd-solution/1");
+    EXPECT_NE(nctd::testing::read_file(path("plans/model.lp")).find("Minimize"), std::string::npos);
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(path("plans")), fs::directory_iterator()), 2)
+      << "a temporary file was left behind";
+}
+
+TEST_F(Cli, AnUnusableOutputFailsBeforeTheSolveStarts) {
+  const std::string day = worked_example();
+  for (const std::string& outputs : {"-o " + path("missing/plan.json"), "--export " + path("missing/m.mps"),
+                                     "-o " + path("same.lp") + " --export-lp " + path("same.lp")}) {
+    const auto start = std::chrono::steady_clock::now();
+    const CliRun r = run("solve " + day + " --method milp --time-limit 60 --no-warm-start " + outputs);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_EQ(r.code, 2) << outputs << "\n" << r.out;
+    EXPECT_LT(seconds, 5.0) << "the solve ran before the output was checked";
+    EXPECT_FALSE(mentions(r, "milp:")) << "the solve started: " << r.out;
+  }
+  EXPECT_FALSE(fs::exists(path("same.lp")));
+}
+
+TEST_F(Cli, GenerateRefusesMoreUsersThanItsLimitNamingN) {
+  for (const char* n : {"5001", "0", "20000"}) {
+    const CliRun r = run("generate --family uniform -n " + std::string(n) + " -o " + path("x.json"));
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_TRUE(mentions(r, "-n: must be in [1, 5000] users, got " + std::string(n))) << r.out;
+  }
+  EXPECT_EQ(run("generate --family uniform --side-km 1e6 -o " + path("x.json")).code, 2);
+  EXPECT_FALSE(fs::exists(path("x.json")));
 }
 
 }  // namespace
