@@ -117,10 +117,13 @@ void validate_spec(const InstanceSpec& s) {
       if (!std::isfinite(e) || !std::isfinite(l))
         throw InputError(at("users", u, "window"), "bounds must be finite numbers");
       if (e < 0) throw InputError(at("users", u, "window"), "earliest must be >= 0, got " + num(e));
+      // Bounds before order: the order message prints clocks, and an HH:MM of 1e300 minutes is nonsense.
+      for (auto [bound, word] : {std::pair{e, "earliest"}, std::pair{l, "latest"}})
+        if (bound > limits::kMaxMinutes)
+          throw InputError(at("users", u, "window"), std::string(word) + " must be at most " +
+                                                         detail::fmtnum(limits::kMaxMinutes) +
+                                                         " minutes (nctd's limit), got " + num(bound));
       if (l < e) throw InputError(at("users", u, "window"), "latest " + format_clock(l) + " is before earliest " + format_clock(e));
-      if (l > limits::kMaxMinutes)
-        throw InputError(at("users", u, "window"), "latest must be at most " + detail::fmtnum(limits::kMaxMinutes) +
-                                                       " minutes (nctd's limit), got " + num(l));
     } else if (!us.pickup) {
       throw InputError(at("users", u, "pickup"), "required (or give a window)");
     }

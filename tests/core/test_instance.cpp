@@ -147,6 +147,8 @@ TEST(Instance, TimesAreBoundedByTheDocumentedLimit) {
   s.users[1].pickup.reset();
   s.users[1].window = {{480, above}};
   expect_rejected(s, "users[1].window", "latest must be at most 1000000 minutes");
+  s.users[1].window = {{1e300, 5}};  // out of bounds and out of order: the bound is reported, no absurd clock
+  expect_rejected(s, "users[1].window", "earliest must be at most 1000000 minutes (nctd's limit), got 1e+300");
   s = worked_example_spec();
   s.params.alpha = above;
   expect_rejected(s, "params.alpha", "must be at most 1000000 minutes");
