@@ -12,6 +12,7 @@ option(NCTD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(NCTD_WERROR "Treat warnings as errors" OFF)
 option(NCTD_BUILD_TESTS "Build the test suite" ON)
 option(NCTD_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(NCTD_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; fuzz/run.sh sets this)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 reports a false -Wrestrict inside std::string concatenation (GCC PR 105651).
@@ -23,6 +24,12 @@ if(NCTD_WERROR)
 endif()
 if(NCTD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(NCTD_FUZZ)
+  # Every layer instrumented for libFuzzer's coverage and for ASan+UBSan; any
+  # undefined behaviour aborts, so the fuzzer records it as a crash.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -77,4 +84,7 @@ if(NCTD_BUILD_TESTS)
 endif()
 if(NCTD_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(NCTD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -1,0 +1,24 @@
+// libFuzzer target: the road-network table readers (io/travel_table.h), the
+// CSV one hand-written. Each input goes to both parsers, as a file of either
+// format could be given to --travel-table. An InputError is the one expected
+// way to refuse a table; anything else is a finding. A table either parser
+// accepts is a valid TravelMatrix (its constructor checks every cell).
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "core/errors.h"
+#include "io/travel_table.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    nctd::io::parse_csv_table(text);
+  } catch (const nctd::InputError&) {
+  }
+  try {
+    nctd::io::parse_osrm_table(text);
+  } catch (const nctd::InputError&) {
+  }
+  return 0;
+}
