@@ -27,7 +27,13 @@ struct SeatCount {
     normal += o.normal;
     return *this;
   }
+  SeatCount& operator-=(const SeatCount& o) {
+    wheelchair -= o.wheelchair;
+    normal -= o.normal;
+    return *this;
+  }
   friend SeatCount operator+(SeatCount a, const SeatCount& b) { return a += b; }
+  friend SeatCount operator-(SeatCount a, const SeatCount& b) { return a -= b; }
   bool operator==(const SeatCount&) const = default;
 };
 
@@ -39,8 +45,17 @@ inline SeatCount seats_of(const Instance& inst, int user) {
 }
 SeatCount seats_of(const Instance& inst, std::span<const int> users);
 
+// Seats vehicle k has, per kind.
+inline SeatCount capacity_of(const Instance& inst, int vehicle) {
+  return {inst.wheelchair_seats(vehicle), inst.normal_seats(vehicle)};
+}
+// The one seat rule: `need` fits `capacity` kind by kind. Callers that keep
+// compact copies of the capacities (the search) use this form.
+inline bool seats_fit(const SeatCount& need, const SeatCount& capacity) {
+  return need.wheelchair <= capacity.wheelchair && need.normal <= capacity.normal;
+}
 inline bool seats_fit(const Instance& inst, const SeatCount& need, int vehicle) {
-  return need.wheelchair <= inst.wheelchair_seats(vehicle) && need.normal <= inst.normal_seats(vehicle);
+  return seats_fit(need, capacity_of(inst, vehicle));
 }
 
 // Preference among unused vehicles for a new route needing `need` (smaller

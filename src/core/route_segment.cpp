@@ -1,7 +1,5 @@
 #include "core/route_segment.h"
 
-#include "core/tolerance.h"
-
 namespace nctd {
 
 RouteSegment segment_of(const Instance& inst, int u) {
@@ -26,20 +24,11 @@ RouteSegment segment_of(const Instance& inst, std::span<const int> users) {
 }
 
 RouteFigures route_figures(const Instance& inst, const Objective& objective, const RouteSegment& s) {
-  RouteFigures f = route_timing(inst, s);
-  if (!s.empty()) f.ot = objective.route_cost(f.travel, f.stay);
-  return f;
+  return route_figures(objective, s, inst.travel(0, s.first), inst.travel(s.last, 0), inst.params().beta);
 }
 
 RouteFigures route_timing(const Instance& inst, const RouteSegment& s) {
-  RouteFigures f;
-  if (s.empty()) return f;
-  f.travel = inst.travel(0, s.first) + s.travel + inst.travel(s.last, 0);
-  f.stay = s.duration - s.travel;
-  f.return_time = s.earliest_start + s.duration + inst.travel(s.last, 0);
-  f.deadline = s.min_arrive_by - inst.params().beta;
-  f.timing_feasible = s.time_warp <= kTimeEps && f.return_time <= f.deadline + kTimeEps && s.forbidden_arcs == 0;
-  return f;
+  return route_timing(s, inst.travel(0, s.first), inst.travel(s.last, 0), inst.params().beta);
 }
 
 }  // namespace nctd

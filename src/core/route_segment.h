@@ -5,6 +5,11 @@
 // the search's SegmentModel (search/segment.h) merges the same segments when
 // it scores moves, so the two cannot disagree on cost or timing.
 //
+// The search keeps its own arrays of the facility legs (compact, hot in
+// cache) and adds incompatible-pair bitsets on top (search::Segment derives
+// from RouteSegment), but it merges with RouteSegment::append and takes its
+// figures from the route_timing/route_figures below: one formula.
+//
 // A segment covers the span from its first pickup to the end of its last
 // task (the vehicle leaves the facility in time, SPEC §3):
 //   duration        minimal length of that span (tasks + inner travel + the
@@ -23,6 +28,7 @@
 #include "core/instance.h"
 #include "core/objective.h"
 #include "core/route_rules.h"
+#include "core/tolerance.h"
 
 namespace nctd {
 
@@ -30,6 +36,7 @@ struct RouteSegment {
   int first = 0;  // first user (0: empty segment)
   int last = 0;   // last user
   int size = 0;   // number of users
+  int forbidden_arcs = 0;  // consecutive pairs that break the visiting restriction
   double travel = 0;  // travel between consecutive users inside
   double duration = 0;
   double time_warp = 0;
@@ -37,13 +44,13 @@ struct RouteSegment {
   double latest_start = 0;
   double min_arrive_by = std::numeric_limits<double>::infinity();
   SeatCount seats;
-  int forbidden_arcs = 0;  // consecutive pairs that break the visiting restriction
 
   bool empty() const { return size == 0; }
   bool operator==(const RouteSegment&) const = default;
 
   // This segment followed by b, driving `edge` minutes from last to b.first;
-  // arc_allowed: whether that arc keeps the visiting restriction.
+  // arc_allowed: whether that arc keeps the visiting restriction (hot loops
+  // that know it is allowed pass true).
   void append(const RouteSegment& b, double edge, bool arc_allowed) {
     if (b.empty()) return;
     if (empty()) {
@@ -84,5 +91,25 @@ struct RouteFigures {
 RouteFigures route_figures(const Instance& inst, const Objective& objective, const RouteSegment& s);
 // The same without the cost (ot stays 0): times and travel only.
 RouteFigures route_timing(const Instance& inst, const RouteSegment& s);
+
+// The formula behind both, given the facility legs leg_out = travel(0,
+// s.first) and leg_back = travel(s.last, 0) (ignored for an empty segment):
+// callers that keep their own copies of the legs pass them.
+inline RouteFigures route_timing(const RouteSegment& s, double leg_out, double leg_back, double beta) {
+  RouteFigures f;
+  if (s.empty()) return f;
+  f.travel = leg_out + s.travel + leg_back;
+  f.stay = s.duration - s.travel;
+  f.return_time = s.earliest_start + s.duration + leg_back;
+  f.deadline = s.min_arrive_by - beta;
+  f.timing_feasible = s.time_warp <= kTimeEps && f.return_time <= f.deadline + kTimeEps && s.forbidden_arcs == 0;
+  return f;
+}
+inline RouteFigures route_figures(const Objective& objective, const RouteSegment& s, double leg_out, double leg_back,
+                                  double beta) {
+  RouteFigures f = route_timing(s, leg_out, leg_back, beta);
+  if (!s.empty()) f.ot = objective.route_cost(f.travel, f.stay);
+  return f;
+}
 
 }  // namespace nctd

@@ -73,7 +73,7 @@ class RouteElimination final : public Operator {
     bool changed = false;
     std::vector<int> users;  // only when changed
     double ot = 0;
-    int wheelchair_seats = 0, normal_seats = 0;
+    SeatCount seats;
     PairBits pairs;
   };
 
@@ -84,8 +84,7 @@ class RouteElimination final : public Operator {
     const Segment& whole = s.prefix(slot, s.size(slot) - 1);
     e.slot = slot;
     e.ot = s.ot(slot);
-    e.wheelchair_seats = whole.wheelchair_seats;
-    e.normal_seats = whole.normal_seats;
+    e.seats = whole.seats;
     e.pairs = whole.pairs;
     return e;
   }
@@ -100,27 +99,26 @@ class RouteElimination final : public Operator {
         (pos < static_cast<int>(users.size()) && !model.may_follow(x, users[pos])))
       return false;
     const Segment& node = s.node(x);
-    if (e.wheelchair_seats + node.wheelchair_seats > inst.wheelchair_seats(e.slot) ||
-        e.normal_seats + node.normal_seats > inst.normal_seats(e.slot) || (model.has_pairs() && e.pairs.any_cross(node.pairs)))
+    if (!seats_fit(inst, e.seats + node.seats, e.slot) || (model.has_pairs() && e.pairs.any_cross(node.pairs)))
       return false;
     // Every arc merged over is allowed (the route is feasible, the two new
-    // ones passed may_follow), so append() gives merge_core's figures; the
+    // ones passed may_follow), so append(..., true) gives merge_core's bits; the
     // travel between users already adjacent is stored with the slot.
     auto edge = [&](size_t q) { return e.changed ? inst.travel(users[q - 1], users[q]) : s.edge(e.slot, static_cast<int>(q) - 1); };
-    SegmentCore acc;
+    RouteSegment acc;
     if (!e.changed && pos > 0) {
       acc = s.prefix(e.slot, pos - 1);
     } else {
-      for (int q = 0; q < pos; ++q) SegmentModel::append(acc, s.node(users[q]), q > 0 ? edge(q) : 0);
+      for (int q = 0; q < pos; ++q) acc.append(s.node(users[q]), q > 0 ? edge(q) : 0, true);
     }
-    SegmentModel::append(acc, node, pos > 0 ? inst.travel(users[pos - 1], x) : 0);
+    acc.append(node, pos > 0 ? inst.travel(users[pos - 1], x) : 0, true);
     for (size_t q = pos; q < users.size(); ++q) {
       if (acc.time_warp > kTimeEps) return false;  // only grows: stop early
-      SegmentModel::append(acc, s.node(users[q]), q == static_cast<size_t>(pos) ? inst.travel(x, users[q]) : edge(q));
+      acc.append(s.node(users[q]), q == static_cast<size_t>(pos) ? inst.travel(x, users[q]) : edge(q), true);
     }
-    const RouteFigures f = model.figures_without_pairs(acc);
+    const RouteFigures f = model.figures(acc);
     ot = f.ot;
-    return f.feasible;
+    return f.timing_feasible;
   }
 
   // Plans the insertions into entries_; false when some user has no
@@ -154,8 +152,7 @@ class RouteElimination final : public Operator {
       e.changed = true;
       e.users.insert(e.users.begin() + best_pos, x);
       e.ot = s.model().figures(s.model().of(e.users)).ot;
-      e.wheelchair_seats += s.node(x).wheelchair_seats;
-      e.normal_seats += s.node(x).normal_seats;
+      e.seats += s.node(x).seats;
       e.pairs.add(s.node(x).pairs);
     }
     return true;

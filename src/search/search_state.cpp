@@ -19,7 +19,7 @@ SearchState::SearchState(const SegmentModel& model)
   capacity_.resize(inst.num_vehicles());
   for (int k = 0; k < inst.num_vehicles(); ++k) {
     by_seats_[k] = k;
-    capacity_[k] = {inst.wheelchair_seats(k), inst.normal_seats(k)};
+    capacity_[k] = capacity_of(inst, k);
   }
   std::stable_sort(by_seats_.begin(), by_seats_.end(), [&](int x, int y) {
     return inst.wheelchair_seats(x) + inst.normal_seats(x) < inst.wheelchair_seats(y) + inst.normal_seats(y);
@@ -44,7 +44,7 @@ void SearchState::load(const std::vector<Route>& routes) {
     }
     if (!fresh) continue;
     const Segment seg = model_->of(r.users);
-    if (!model_->figures(seg).feasible || !model_->fits(seg, r.vehicle)) continue;
+    if (!model_->feasible(seg) || !model_->fits(seg, r.vehicle)) continue;
     set_slot(r.vehicle, r.users);
   }
   unassigned_.clear();
@@ -103,7 +103,7 @@ void SearchState::unassign(int user) {
   // restriction, the rest of a feasible route need not be feasible: then the
   // whole route is taken out.
   const Segment seg = model_->of(rest);
-  if (!model_->figures(seg).feasible) {
+  if (!model_->feasible(seg)) {
     unassigned_.insert(unassigned_.end(), slots_[slot].users.begin(), slots_[slot].users.end());
     set_slot(slot, {});
   } else {
@@ -137,7 +137,7 @@ void SearchState::set_slot(int slot, std::vector<int> users) {
     slot_of_[u] = slot;
     pos_of_[u] = static_cast<int>(p);
     s.prefix[p] = p == 0 ? model_->node(u) : model_->merge(s.prefix[p - 1], model_->node(u));
-    s.seats[p] = {s.prefix[p].wheelchair_seats, s.prefix[p].normal_seats};
+    s.seats[p] = s.prefix[p].seats;
     if (p > 0) s.edges[p - 1] = instance().travel(s.users[p - 1], u);
   }
   for (size_t p = m; p-- > 0;)
@@ -268,7 +268,7 @@ void SearchState::check_consistency() const {
     }
     const Segment seg = model_->of(s.users);
     if (std::fabs(model_->figures(seg).ot - s.ot) > 1e-9) fail("OT of slot " + std::to_string(k));
-    if (!s.users.empty() && (!model_->figures(seg).feasible || !model_->fits(seg, k)))
+    if (!s.users.empty() && (!model_->feasible(seg) || !model_->fits(seg, k)))
       fail("slot " + std::to_string(k) + " infeasible");
   }
   for (int u : unassigned_) ++seen[u];
@@ -298,18 +298,18 @@ void SearchState::check_consistency() const {
   for (size_t f = 0; f < free.size(); ++f)
     if (free[f] != free_slots_[f].slot || !(free_slots_[f].capacity == capacity_[free[f]])) fail("free slots");
   // The grouped search for a free vehicle answers as a scan of the list would.
-  int most_wheel = 0, most_normal = 0;
-  for (const Seats& c : capacity_) {
+  int64_t most_wheel = 0, most_normal = 0;
+  for (const SeatCount& c : capacity_) {
     most_wheel = std::max(most_wheel, c.wheelchair);
     most_normal = std::max(most_normal, c.normal);
   }
-  for (int w = 0; w <= most_wheel + 1; ++w)
-    for (int n = 0; n <= most_normal + 1; ++n) {
-      const Load l{1, w, n};
+  for (int64_t w = 0; w <= most_wheel + 1; ++w)
+    for (int64_t n = 0; n <= most_normal + 1; ++n) {
+      const Load l{1, {w, n}};
       for (int exclude = -1; exclude < num_slots(); ++exclude) {
         int scan = -1;
         for (const FreeSlot& f : free_slots_)
-          if (f.slot != exclude && seats_fit(l, f.capacity)) {
+          if (f.slot != exclude && seats_fit(l.seats, f.capacity)) {
             scan = f.slot;
             break;
           }

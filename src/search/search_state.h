@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/route_rules.h"
 #include "core/solution.h"
 #include "search/route_plan.h"
 #include "search/segment.h"
@@ -136,12 +137,13 @@ class SearchState {
   Move consider_new_route(int user, bool allow_new_route, Move best) const;
   // Seats and size of new contents: all that choosing vehicles looks at.
   struct Load {
-    int size = 0, wheelchair_seats = 0, normal_seats = 0;
+    int size = 0;
+    SeatCount seats;
     bool empty() const { return size == 0; }
   };
   void add_load(const RoutePlan& r, Load& l) const;
   bool junctions_allowed(const RoutePlan& r) const;  // may_follow at every junction of its parts
-  bool fits(const Load& l, int slot) const { return l.empty() || seats_fit(l, capacity_[slot]); }
+  bool fits(const Load& l, int slot) const { return l.empty() || seats_fit(l.seats, capacity_[slot]); }
   int best_free_slot(const Load& l, int exclude) const;
   bool choose_vehicles(int from_a, const Load& a, int from_b, const Load& b, int& to_a, int& to_b) const;
   // A stored segment for users[i..j) of a slot (a prefix or a suffix), or
@@ -151,18 +153,11 @@ class SearchState {
   // folds whole segments; false as soon as it is late (time warp only grows
   // while folding). Only after junctions_allowed(r): every arc it merges over
   // is then allowed.
-  bool fold_core(const RoutePlan& r, SegmentCore& out) const;
+  bool fold_core(const RoutePlan& r, RouteSegment& out) const;
   bool pairs_free(const RoutePlan& r) const;  // no incompatible pair across its parts
-  struct Seats {
-    int wheelchair = 0, normal = 0;
-    bool operator==(const Seats&) const = default;
-  };
-  static bool seats_fit(const Load& l, const Seats& capacity) {
-    return l.wheelchair_seats <= capacity.wheelchair && l.normal_seats <= capacity.normal;
-  }
   struct FreeSlot {
     int slot = -1;
-    Seats capacity;  // a copy, so that looking for a free vehicle reads one small array
+    SeatCount capacity;  // a copy, so that looking for a free vehicle reads one small array
     bool operator==(const FreeSlot&) const = default;
   };
   // Free slots grouped by seats: the first free slot (in free_slots_ order)
@@ -170,14 +165,14 @@ class SearchState {
   // so finding one costs the number of distinct vehicle kinds, not of free
   // vehicles.
   struct FreeGroup {
-    Seats capacity;
+    SeatCount capacity;
     int first = -1, second = -1;          // the group's first two slots
     int first_pos = 0, second_pos = 0;    // their places in free_slots_
   };
   struct Slot {
     std::vector<int> users;
     std::vector<Segment> prefix, suffix;  // prefix[p] = users[0..p], suffix[p] = users[p..]
-    std::vector<Seats> seats;             // seats[p]: taken by users[0..p] (compact: the first check of a move)
+    std::vector<SeatCount> seats;         // seats[p]: taken by users[0..p] (compact: the first check of a move)
     std::vector<double> edges;            // edges[p]: travel from users[p] to users[p + 1]
     double ot = 0;
     bool operator==(const Slot&) const = default;
@@ -207,7 +202,7 @@ class SearchState {
   std::vector<FreeGroup> free_groups_;  // free_slots_ by seats (see FreeGroup)
   void group_free_slots();
   std::vector<int> by_seats_;         // every slot, fewest seats first (ties by index)
-  std::vector<Seats> capacity_;       // per slot: the vehicle's seats
+  std::vector<SeatCount> capacity_;   // per slot: the vehicle's seats (core's seats_fit compares them)
   double sum_ot_ = 0;
   std::array<Top, 3> top_{};  // the three largest OTs (enough for moves touching two slots)
 

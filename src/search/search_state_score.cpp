@@ -27,7 +27,7 @@ int SearchState::best_free_slot(const Load& l, int exclude) const {
   // exclude), one group at a time.
   int best = -1, best_pos = 0;
   for (const FreeGroup& g : free_groups_) {
-    if (!seats_fit(l, g.capacity)) continue;
+    if (!seats_fit(l.seats, g.capacity)) continue;
     const bool skip_first = g.first == exclude;
     const int slot = skip_first ? g.second : g.first, pos = skip_first ? g.second_pos : g.first_pos;
     if (slot >= 0 && (best < 0 || pos < best_pos)) {
@@ -67,35 +67,33 @@ void SearchState::add_load(const RoutePlan& r, Load& l) const {
   for (int p = 0; p < r.count; ++p) {
     const Part& part = r.parts[p];
     if (part.user > 0) {
-      const Segment& n = node(part.user);
       l.size += 1;
-      l.wheelchair_seats += n.wheelchair_seats;
-      l.normal_seats += n.normal_seats;
+      l.seats += node(part.user).seats;
     } else {
-      const std::vector<Seats>& seats = slots_[part.slot].seats;
-      const Seats before = part.i > 0 ? seats[part.i - 1] : Seats{};
+      const std::vector<SeatCount>& seats = slots_[part.slot].seats;
       l.size += part.j - part.i;
-      l.wheelchair_seats += seats[part.j - 1].wheelchair - before.wheelchair;
-      l.normal_seats += seats[part.j - 1].normal - before.normal;
+      l.seats += part.i > 0 ? seats[part.j - 1] - seats[part.i - 1] : seats[part.j - 1];
     }
   }
 }
 
-bool SearchState::fold_core(const RoutePlan& r, SegmentCore& out) const {
-  out = SegmentCore{};
+bool SearchState::fold_core(const RoutePlan& r, RouteSegment& out) const {
+  out = RouteSegment{};
   for (int p = 0; p < r.count; ++p) {
     const Part& part = r.parts[p];
     const int first = part.user > 0 ? part.user : slots_[part.slot].users[part.i];
     const double edge = out.empty() ? 0 : instance().travel(out.last, first);  // prefetched by junctions_allowed
+    // Every arc merged over is allowed (junctions_allowed, and the slots'
+    // routes are feasible), hence `true`: the bits of merge_core.
     if (part.user > 0) {
-      SegmentModel::append(out, node(part.user), edge);
+      out.append(node(part.user), edge, true);
     } else if (const Segment* stored = stored_piece(part.slot, part.i, part.j)) {
-      SegmentModel::append(out, *stored, edge);
+      out.append(*stored, edge, true);
     } else {  // a middle piece is merged on its own first, as piece() does
       const Slot& s = slots_[part.slot];
-      SegmentCore mid = node(s.users[part.i]);
-      for (int q = part.i + 1; q < part.j; ++q) SegmentModel::append(mid, node(s.users[q]), s.edges[q - 1]);
-      SegmentModel::append(out, mid, edge);
+      RouteSegment mid = node(s.users[part.i]);
+      for (int q = part.i + 1; q < part.j; ++q) mid.append(node(s.users[q]), s.edges[q - 1], true);
+      out.append(mid, edge, true);
     }
     if (out.time_warp > kTimeEps) return false;
   }
@@ -157,10 +155,10 @@ bool SearchState::choose_vehicles(int from_a, const Load& a, int from_b, const L
   int to_a = -1, to_b = -1;
   if (!choose_vehicles(plan.from_a, load_a, plan.from_b, load_b, to_a, to_b)) return m;
   if (!junctions_allowed(plan.a) || !junctions_allowed(plan.b)) return m;
-  SegmentCore a, b;
+  RouteSegment a, b;
   if (!fold_core(plan.a, a) || !fold_core(plan.b, b)) return m;
-  const RouteFigures fa = model_->figures_without_pairs(a), fb = model_->figures_without_pairs(b);
-  if (!fa.feasible || !fb.feasible || !pairs_free(plan.a) || !pairs_free(plan.b)) return m;
+  const RouteFigures fa = model_->figures(a), fb = model_->figures(b);
+  if (!fa.timing_feasible || !fb.timing_feasible || !pairs_free(plan.a) || !pairs_free(plan.b)) return m;
 
   const bool real_a = plan.from_a >= 0, real_b = plan.from_b >= 0;
   const double old_a = real_a ? slots_[plan.from_a].ot : 0, old_b = real_b ? slots_[plan.from_b].ot : 0;

@@ -1,6 +1,5 @@
 #include "search/segment.h"
 
-#include <algorithm>
 #include <bit>
 
 #include "core/tolerance.h"
@@ -24,16 +23,8 @@ SegmentModel::SegmentModel(const Instance& inst) : SegmentModel(inst, Objective:
 
 SegmentModel::SegmentModel(const Instance& inst, const Objective& objective)
     : inst_(inst), objective_(objective), nodes_(inst.num_nodes()) {
-  for (int u = 1; u <= inst.num_users(); ++u) {
-    Segment& s = nodes_[u];
-    s.first = s.last = u;
-    s.size = 1;
-    s.duration = inst.task(u);
-    s.earliest_start = inst.earliest(u);
-    s.latest_start = inst.latest(u);
-    s.min_arrive_by = inst.arrive_by(u);
-    (inst.wheelchair(u) ? s.wheelchair_seats : s.normal_seats) = inst.seats(u);
-  }
+  for (int u = 1; u <= inst.num_users(); ++u) static_cast<RouteSegment&>(nodes_[u]) = segment_of(inst, u);
+  beta_ = inst.params().beta;
   // Number each incompatible pair {i < j} once; i sets side_a, j sets side_b.
   int pair = 0;
   for (int i = 1; i <= inst.num_users(); ++i)
@@ -72,19 +63,18 @@ Segment SegmentModel::merge(const Segment& a, const Segment& b) const {
   if (a.empty()) return b;
   if (b.empty()) return a;
   Segment s;
-  static_cast<SegmentCore&>(s) = merge_core(a, b);
+  static_cast<RouteSegment&>(s) = merge_core(a, b);
   s.conflicts = a.conflicts + b.conflicts + a.pairs.cross_conflicts(b.pairs);
   s.pairs = a.pairs;
   s.pairs.add(b.pairs);
   return s;
 }
 
-SegmentCore SegmentModel::merge_core(const SegmentCore& a, const SegmentCore& b) const {
+RouteSegment SegmentModel::merge_core(const RouteSegment& a, const RouteSegment& b) const {
   if (a.empty()) return b;
   if (b.empty()) return a;
-  SegmentCore s = a;
-  append(s, b, inst_.travel(a.last, b.first));
-  s.forbidden_arcs += arc_allowed(a.last, b.first) ? 0 : 1;
+  RouteSegment s = a;
+  s.append(b, inst_.travel(a.last, b.first), arc_allowed(a.last, b.first));
   return s;
 }
 
@@ -92,24 +82,6 @@ Segment SegmentModel::of(const int* users, size_t count) const {
   Segment s;
   for (size_t i = 0; i < count; ++i) s = merge(s, nodes_[users[i]]);
   return s;
-}
-
-RouteFigures SegmentModel::figures(const Segment& s) const {
-  RouteFigures f = figures_without_pairs(s);
-  f.feasible = f.feasible && s.conflicts == 0;
-  return f;
-}
-
-RouteFigures SegmentModel::figures_without_pairs(const SegmentCore& s) const {
-  RouteFigures f;
-  if (s.empty()) return f;
-  const Params& p = inst_.params();
-  f.travel = from_facility_[s.first] + s.travel + to_facility_[s.last];
-  f.stay = s.duration - s.travel;
-  f.ot = objective_.route_cost(f.travel, f.stay);
-  f.return_time = s.earliest_start + s.duration + to_facility_[s.last];
-  f.feasible = s.time_warp <= kTimeEps && f.return_time <= s.min_arrive_by - p.beta + kTimeEps && s.forbidden_arcs == 0;
-  return f;
 }
 
 }  // namespace nctd

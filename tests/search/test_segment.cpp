@@ -25,7 +25,7 @@ void expect_matches_core(const Instance& inst, const SegmentModel& model, const 
   for (size_t p = 1; p < users.size(); ++p) core_ok = core_ok && inst.arc_allowed(users[p - 1], users[p]);
   for (size_t p = 0; p < users.size(); ++p)
     for (size_t q = p + 1; q < users.size(); ++q) core_ok = core_ok && !inst.incompatible(users[p], users[q]);
-  ASSERT_EQ(f.feasible, core_ok);
+  ASSERT_EQ(model.feasible(seg), core_ok);
   EXPECT_NEAR(f.travel, s.travel, 1e-9);
   EXPECT_EQ(seg.time_warp <= 1e-6, s.window_excess <= 1e-6);
   if (s.window_excess <= 1e-6) {  // the schedule's figures are defined for on-time routes
@@ -35,8 +35,8 @@ void expect_matches_core(const Instance& inst, const SegmentModel& model, const 
   }
   int wheel = 0, normal = 0;
   for (int u : users) (inst.wheelchair(u) ? wheel : normal) += inst.seats(u);
-  EXPECT_EQ(seg.wheelchair_seats, wheel);
-  EXPECT_EQ(seg.normal_seats, normal);
+  EXPECT_EQ(seg.seats.wheelchair, wheel);
+  EXPECT_EQ(seg.seats.normal, normal);
   EXPECT_EQ(seg.size, static_cast<int>(users.size()));
 }
 
@@ -45,7 +45,7 @@ TEST(Segment, WorkedExampleRoutes) {
   const SegmentModel model(inst);
   // v1: a -> b: travel 17, stay 5, OT 15.8, return 08:11.
   const RouteFigures v1 = model.figures(model.of(std::vector<int>{1, 2}));
-  EXPECT_TRUE(v1.feasible);
+  EXPECT_TRUE(v1.timing_feasible);
   EXPECT_NEAR(v1.travel, 17, 1e-9);
   EXPECT_NEAR(v1.stay, 5, 1e-9);
   EXPECT_NEAR(v1.ot, 15.8, 1e-9);
@@ -53,13 +53,13 @@ TEST(Segment, WorkedExampleRoutes) {
   // v2: c -> d: 8 min waiting before d; stay 11, travel 21, OT 20, return 08:41.
   const Segment cd = model.merge(model.node(3), model.node(4));
   const RouteFigures v2 = model.figures(cd);
-  EXPECT_TRUE(v2.feasible);
+  EXPECT_TRUE(v2.timing_feasible);
   EXPECT_NEAR(v2.stay, 11, 1e-9);
   EXPECT_NEAR(v2.travel, 21, 1e-9);
   EXPECT_NEAR(v2.ot, 20, 1e-9);
   EXPECT_NEAR(v2.return_time, 521, 1e-9);
   // d before a cannot be on time (a's window closes at 08:10).
-  EXPECT_FALSE(model.figures(model.of(std::vector<int>{4, 1})).feasible);
+  EXPECT_FALSE(model.feasible(model.of(std::vector<int>{4, 1})));
 }
 
 TEST(Segment, IncompatibilityAndVisitingRestriction) {
@@ -71,7 +71,7 @@ TEST(Segment, IncompatibilityAndVisitingRestriction) {
   const SegmentModel model(inst);
   const Segment ac = model.merge(model.node(1), model.node(3));
   EXPECT_EQ(ac.conflicts, 1);
-  EXPECT_FALSE(model.figures(ac).feasible);
+  EXPECT_FALSE(model.feasible(ac));
   EXPECT_EQ(model.merge(model.node(2), model.node(3)).conflicts, 0);
   EXPECT_FALSE(inst.arc_allowed(3, 4));
   EXPECT_EQ(model.merge(model.node(3), model.node(4)).forbidden_arcs, 1);
@@ -103,7 +103,7 @@ TEST(Segment, PropertyMergeTreesMatchEvaluator) {
       const Segment right = model.merge(pre, model.merge(mid, suf));
       expect_matches_core(inst, model, left, users);
       expect_matches_core(inst, model, right, users);
-      (model.figures(left).feasible ? feasible_seen : infeasible_seen)++;
+      (model.feasible(left) ? feasible_seen : infeasible_seen)++;
     }
   }
   // The property test must exercise both outcomes.
@@ -127,7 +127,7 @@ TEST(Segment, MayFollowIsNecessaryAndMergeCoreIsMergesCore) {
     for (int x = 1; x <= inst.num_users(); ++x)
       for (int y = 1; y <= inst.num_users(); ++y) {
         if (x == y) continue;
-        const bool alone = model.figures(model.merge(model.node(x), model.node(y))).feasible;
+        const bool alone = model.feasible(model.merge(model.node(x), model.node(y)));
         EXPECT_TRUE(model.may_follow(x, y) || !alone) << x << "->" << y;  // never filters a feasible pair
         (model.may_follow(x, y) ? allowed_pairs : forbidden_pairs)++;
       }
@@ -139,21 +139,56 @@ TEST(Segment, MayFollowIsNecessaryAndMergeCoreIsMergesCore) {
       bool forbidden = false;
       for (size_t p = 1; p < users.size(); ++p) forbidden = forbidden || !model.may_follow(users[p - 1], users[p]);
       Segment seg;
-      SegmentCore core;
+      RouteSegment core;
       for (int u : users) {
         seg = model.merge(seg, model.node(u));
         core = model.merge_core(core, model.node(u));
       }
-      EXPECT_EQ(static_cast<const SegmentCore&>(seg), core);
+      EXPECT_EQ(static_cast<const RouteSegment&>(seg), core);
       if (forbidden) {
         ++sequences_with_forbidden;
-        EXPECT_FALSE(model.figures(seg).feasible);
+        EXPECT_FALSE(model.feasible(seg));
       }
     }
   }
   EXPECT_GT(forbidden_pairs, 500);
   EXPECT_GT(allowed_pairs, 500);
   EXPECT_GT(sequences_with_forbidden, 1000);
+}
+
+// One kernel: the search's segments are core's RouteSegment to the bit (same
+// fold, same order of operations), and its figures are core's route_figures,
+// for any sequence, on time or not.
+TEST(Segment, IsCoresRouteSegmentToTheBit) {
+  std::mt19937_64 rng(3);
+  int checked = 0;
+  for (uint64_t seed = 1; seed <= 30; ++seed) {
+    testing::RandomInstanceOptions opt;
+    opt.users = 10;
+    opt.horizon = 90;
+    opt.incompatible_pairs = 2;
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, opt));
+    const Objective objective = Objective::of(inst);
+    const SegmentModel model(inst, objective);
+    for (int trial = 0; trial < 50; ++trial) {
+      std::vector<int> users(inst.num_users());
+      for (int i = 0; i < inst.num_users(); ++i) users[i] = i + 1;
+      std::shuffle(users.begin(), users.end(), rng);
+      users.resize(std::uniform_int_distribution<size_t>(1, 6)(rng));
+      const RouteSegment core = segment_of(inst, users);
+      const Segment seg = model.of(users);
+      EXPECT_EQ(static_cast<const RouteSegment&>(seg), core);
+      const RouteFigures a = model.figures(seg), b = route_figures(inst, objective, core);
+      EXPECT_EQ(a.travel, b.travel);
+      EXPECT_EQ(a.stay, b.stay);
+      EXPECT_EQ(a.ot, b.ot);
+      EXPECT_EQ(a.return_time, b.return_time);
+      EXPECT_EQ(a.deadline, b.deadline);
+      EXPECT_EQ(a.timing_feasible, b.timing_feasible);
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 1500);
 }
 
 }  // namespace
