@@ -15,15 +15,21 @@ SearchState::SearchState(const SegmentModel& model)
       pos_of_(model.instance().num_nodes(), -1),
       saved_(model.instance().num_vehicles(), 0) {
   const Instance& inst = instance();
-  by_seats_.resize(inst.num_vehicles());
-  capacity_.resize(inst.num_vehicles());
-  for (int k = 0; k < inst.num_vehicles(); ++k) {
-    by_seats_[k] = k;
-    capacity_[k] = capacity_of(inst, k);
+  const int nv = inst.num_vehicles();
+  capacity_.resize(nv);
+  for (int k = 0; k < nv; ++k) capacity_[k] = capacity_of(inst, k);
+  // The rule depends on the load only through "some wheelchair seat
+  // needed?": one representative load per case gives its whole order.
+  const SeatCount needs[2] = {{0, 1}, {1, 0}};
+  for (int c = 0; c < 2; ++c) {
+    std::vector<int> order(nv);
+    for (int k = 0; k < nv; ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](int x, int y) {
+      return free_vehicle_preference(inst, needs[c], x) < free_vehicle_preference(inst, needs[c], y);
+    });
+    free_rank_[c].resize(nv);
+    for (int r = 0; r < nv; ++r) free_rank_[c][order[r]] = r;
   }
-  std::stable_sort(by_seats_.begin(), by_seats_.end(), [&](int x, int y) {
-    return inst.wheelchair_seats(x) + inst.normal_seats(x) < inst.wheelchair_seats(y) + inst.normal_seats(y);
-  });
   load({});
 }
 
@@ -158,23 +164,21 @@ void SearchState::refresh_totals() {
     for (Top& slot : top_)
       if (slot.slot < 0 || t.ot > slot.ot) std::swap(slot, t);
   }
-  free_slots_.clear();  // in by_seats_ order: no sort needed
-  for (int k : by_seats_)
+  free_slots_.clear();
+  for (int k = 0; k < num_slots(); ++k)
     if (slots_[k].users.empty()) free_slots_.push_back({k, capacity_[k]});
   group_free_slots();
 }
 
 void SearchState::group_free_slots() {
   free_groups_.clear();
-  for (int p = 0; p < static_cast<int>(free_slots_.size()); ++p) {
-    const FreeSlot& f = free_slots_[p];
+  for (const FreeSlot& f : free_slots_) {  // in index order: the first two per group are the lowest
     auto g = std::find_if(free_groups_.begin(), free_groups_.end(),
                           [&](const FreeGroup& x) { return x.capacity == f.capacity; });
     if (g == free_groups_.end()) {
-      free_groups_.push_back({f.capacity, f.slot, -1, p, 0});
+      free_groups_.push_back({f.capacity, f.slot, -1});
     } else if (g->second < 0) {
       g->second = f.slot;
-      g->second_pos = p;
     }
   }
 }
@@ -291,13 +295,10 @@ void SearchState::check_consistency() const {
     if (std::fabs(top_[t].ot - expected) > 1e-9 || (t < ots.size() && (slot < 0 || slots_[slot].ot != top_[t].ot)))
       fail("top OT " + std::to_string(t));
   }
-  const Instance& inst = instance();
-  auto seats = [&](int k) { return inst.wheelchair_seats(k) + inst.normal_seats(k); };
-  std::stable_sort(free.begin(), free.end(), [&](int x, int y) { return seats(x) < seats(y); });
   if (free.size() != free_slots_.size()) fail("free slots");
   for (size_t f = 0; f < free.size(); ++f)
     if (free[f] != free_slots_[f].slot || !(free_slots_[f].capacity == capacity_[free[f]])) fail("free slots");
-  // The grouped search for a free vehicle answers as a scan of the list would.
+  // The grouped search for a free vehicle answers as core's rule does.
   int64_t most_wheel = 0, most_normal = 0;
   for (const SeatCount& c : capacity_) {
     most_wheel = std::max(most_wheel, c.wheelchair);
@@ -307,12 +308,10 @@ void SearchState::check_consistency() const {
     for (int64_t n = 0; n <= most_normal + 1; ++n) {
       const Load l{1, {w, n}};
       for (int exclude = -1; exclude < num_slots(); ++exclude) {
-        int scan = -1;
-        for (const FreeSlot& f : free_slots_)
-          if (f.slot != exclude && seats_fit(l.seats, f.capacity)) {
-            scan = f.slot;
-            break;
-          }
+        const int rule = pick_free_vehicle(instance(), l.seats, [&](int k) {
+          return k != exclude && slots_[k].users.empty();
+        });
+        const int scan = rule == kNoVehicle ? -1 : rule;
         if (best_free_slot(l, exclude) != scan) fail("free vehicle for a load");
       }
     }

@@ -160,14 +160,14 @@ class SearchState {
     SeatCount capacity;  // a copy, so that looking for a free vehicle reads one small array
     bool operator==(const FreeSlot&) const = default;
   };
-  // Free slots grouped by seats: the first free slot (in free_slots_ order)
-  // that seats a load is the earliest first member of a group that seats it,
-  // so finding one costs the number of distinct vehicle kinds, not of free
-  // vehicles.
+  // Free slots grouped by seats. Vehicles of one group differ only by index
+  // under core's free-vehicle rule, so the group's lowest free index is its
+  // preferred member (the next one when that is excluded), and finding the
+  // preferred free vehicle costs the number of distinct vehicle kinds, not
+  // of free vehicles.
   struct FreeGroup {
     SeatCount capacity;
-    int first = -1, second = -1;          // the group's first two slots
-    int first_pos = 0, second_pos = 0;    // their places in free_slots_
+    int first = -1, second = -1;  // the group's two lowest free slots
   };
   struct Slot {
     std::vector<int> users;
@@ -198,10 +198,13 @@ class SearchState {
   std::vector<Slot> slots_;
   std::vector<int> slot_of_, pos_of_;
   std::vector<int> unassigned_;
-  std::vector<FreeSlot> free_slots_;  // empty slots, fewest seats first
+  std::vector<FreeSlot> free_slots_;  // empty slots, in index order
   std::vector<FreeGroup> free_groups_;  // free_slots_ by seats (see FreeGroup)
   void group_free_slots();
-  std::vector<int> by_seats_;         // every slot, fewest seats first (ties by index)
+  // Core's free-vehicle rule (free_vehicle_preference, core/route_rules.h)
+  // as a rank per slot, for its two cases: a load without wheelchair users
+  // ([0]) and with some ([1]). Smaller is preferred.
+  std::array<std::vector<int>, 2> free_rank_;
   std::vector<SeatCount> capacity_;   // per slot: the vehicle's seats (core's seats_fit compares them)
   double sum_ot_ = 0;
   std::array<Top, 3> top_{};  // the three largest OTs (enough for moves touching two slots)

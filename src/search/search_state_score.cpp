@@ -23,17 +23,14 @@ double SearchState::max_excluding(int s1, int s2) const {
 }
 
 int SearchState::best_free_slot(const Load& l, int exclude) const {
-  // As scanning free_slots_ for the first one that seats l (and is not
-  // exclude), one group at a time.
-  int best = -1, best_pos = 0;
+  // Core's pick_free_vehicle over the free slots but exclude, one group at a
+  // time (see FreeGroup), with the rule's precomputed ranks.
+  const std::vector<int>& rank = free_rank_[l.seats.wheelchair > 0 ? 1 : 0];
+  int best = -1;
   for (const FreeGroup& g : free_groups_) {
     if (!seats_fit(l.seats, g.capacity)) continue;
-    const bool skip_first = g.first == exclude;
-    const int slot = skip_first ? g.second : g.first, pos = skip_first ? g.second_pos : g.first_pos;
-    if (slot >= 0 && (best < 0 || pos < best_pos)) {
-      best = slot;
-      best_pos = pos;
-    }
+    const int slot = g.first == exclude ? g.second : g.first;
+    if (slot >= 0 && (best < 0 || rank[slot] < rank[best])) best = slot;
   }
   return best;
 }
@@ -122,8 +119,8 @@ bool SearchState::pairs_free(const RoutePlan& r) const {
 }
 
 // Vehicles for the new contents: keep the slots; else swap the two vehicles;
-// else move a content that does not fit to the smallest free vehicle that
-// seats it. OT does not depend on the vehicle, so this only decides validity.
+// else move a content that does not fit to the free vehicle that core's
+// free-vehicle rule prefers for it. OT does not depend on the vehicle, so this only decides validity.
 bool SearchState::choose_vehicles(int from_a, const Load& a, int from_b, const Load& b, int& to_a, int& to_b) const {
   to_a = to_b = -1;
   const bool real_a = from_a >= 0, real_b = from_b >= 0;
