@@ -15,15 +15,21 @@ SearchState::SearchState(const SegmentModel& model)
       pos_of_(model.instance().num_nodes(), -1),
       saved_(model.instance().num_vehicles(), 0) {
   const Instance& inst = instance();
-  by_seats_.resize(inst.num_vehicles());
-  capacity_.resize(inst.num_vehicles());
-  for (int k = 0; k < inst.num_vehicles(); ++k) {
-    by_seats_[k] = k;
-    capacity_[k] = {inst.wheelchair_seats(k), inst.normal_seats(k)};
+  const int nv = inst.num_vehicles();
+  capacity_.resize(nv);
+  for (int k = 0; k < nv; ++k) capacity_[k] = capacity_of(inst, k);
+  // The rule depends on the load only through "some wheelchair seat
+  // needed?": one representative load per case gives its whole order.
+  const SeatCount needs[2] = {{0, 1}, {1, 0}};
+  for (int c = 0; c < 2; ++c) {
+    std::vector<int> order(nv);
+    for (int k = 0; k < nv; ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](int x, int y) {
+      return free_vehicle_preference(inst, needs[c], x) < free_vehicle_preference(inst, needs[c], y);
+    });
+    free_rank_[c].resize(nv);
+    for (int r = 0; r < nv; ++r) free_rank_[c][order[r]] = r;
   }
-  std::stable_sort(by_seats_.begin(), by_seats_.end(), [&](int x, int y) {
-    return inst.wheelchair_seats(x) + inst.normal_seats(x) < inst.wheelchair_seats(y) + inst.normal_seats(y);
-  });
   load({});
 }
 
@@ -44,7 +50,7 @@ void SearchState::load(const std::vector<Route>& routes) {
     }
     if (!fresh) continue;
     const Segment seg = model_->of(r.users);
-    if (!model_->figures(seg).feasible || !model_->fits(seg, r.vehicle)) continue;
+    if (!model_->feasible(seg) || !model_->fits(seg, r.vehicle)) continue;
     set_slot(r.vehicle, r.users);
   }
   unassigned_.clear();
@@ -103,7 +109,7 @@ void SearchState::unassign(int user) {
   // restriction, the rest of a feasible route need not be feasible: then the
   // whole route is taken out.
   const Segment seg = model_->of(rest);
-  if (!model_->figures(seg).feasible) {
+  if (!model_->feasible(seg)) {
     unassigned_.insert(unassigned_.end(), slots_[slot].users.begin(), slots_[slot].users.end());
     set_slot(slot, {});
   } else {
@@ -137,7 +143,7 @@ void SearchState::set_slot(int slot, std::vector<int> users) {
     slot_of_[u] = slot;
     pos_of_[u] = static_cast<int>(p);
     s.prefix[p] = p == 0 ? model_->node(u) : model_->merge(s.prefix[p - 1], model_->node(u));
-    s.seats[p] = {s.prefix[p].wheelchair_seats, s.prefix[p].normal_seats};
+    s.seats[p] = s.prefix[p].seats;
     if (p > 0) s.edges[p - 1] = instance().travel(s.users[p - 1], u);
   }
   for (size_t p = m; p-- > 0;)
@@ -158,23 +164,21 @@ void SearchState::refresh_totals() {
     for (Top& slot : top_)
       if (slot.slot < 0 || t.ot > slot.ot) std::swap(slot, t);
   }
-  free_slots_.clear();  // in by_seats_ order: no sort needed
-  for (int k : by_seats_)
+  free_slots_.clear();
+  for (int k = 0; k < num_slots(); ++k)
     if (slots_[k].users.empty()) free_slots_.push_back({k, capacity_[k]});
   group_free_slots();
 }
 
 void SearchState::group_free_slots() {
   free_groups_.clear();
-  for (int p = 0; p < static_cast<int>(free_slots_.size()); ++p) {
-    const FreeSlot& f = free_slots_[p];
+  for (const FreeSlot& f : free_slots_) {  // in index order: the first two per group are the lowest
     auto g = std::find_if(free_groups_.begin(), free_groups_.end(),
                           [&](const FreeGroup& x) { return x.capacity == f.capacity; });
     if (g == free_groups_.end()) {
-      free_groups_.push_back({f.capacity, f.slot, -1, p, 0});
+      free_groups_.push_back({f.capacity, f.slot, -1});
     } else if (g->second < 0) {
       g->second = f.slot;
-      g->second_pos = p;
     }
   }
 }
@@ -268,7 +272,7 @@ void SearchState::check_consistency() const {
     }
     const Segment seg = model_->of(s.users);
     if (std::fabs(model_->figures(seg).ot - s.ot) > 1e-9) fail("OT of slot " + std::to_string(k));
-    if (!s.users.empty() && (!model_->figures(seg).feasible || !model_->fits(seg, k)))
+    if (!s.users.empty() && (!model_->feasible(seg) || !model_->fits(seg, k)))
       fail("slot " + std::to_string(k) + " infeasible");
   }
   for (int u : unassigned_) ++seen[u];
@@ -291,28 +295,23 @@ void SearchState::check_consistency() const {
     if (std::fabs(top_[t].ot - expected) > 1e-9 || (t < ots.size() && (slot < 0 || slots_[slot].ot != top_[t].ot)))
       fail("top OT " + std::to_string(t));
   }
-  const Instance& inst = instance();
-  auto seats = [&](int k) { return inst.wheelchair_seats(k) + inst.normal_seats(k); };
-  std::stable_sort(free.begin(), free.end(), [&](int x, int y) { return seats(x) < seats(y); });
   if (free.size() != free_slots_.size()) fail("free slots");
   for (size_t f = 0; f < free.size(); ++f)
     if (free[f] != free_slots_[f].slot || !(free_slots_[f].capacity == capacity_[free[f]])) fail("free slots");
-  // The grouped search for a free vehicle answers as a scan of the list would.
-  int most_wheel = 0, most_normal = 0;
-  for (const Seats& c : capacity_) {
+  // The grouped search for a free vehicle answers as core's rule does.
+  int64_t most_wheel = 0, most_normal = 0;
+  for (const SeatCount& c : capacity_) {
     most_wheel = std::max(most_wheel, c.wheelchair);
     most_normal = std::max(most_normal, c.normal);
   }
-  for (int w = 0; w <= most_wheel + 1; ++w)
-    for (int n = 0; n <= most_normal + 1; ++n) {
-      const Load l{1, w, n};
+  for (int64_t w = 0; w <= most_wheel + 1; ++w)
+    for (int64_t n = 0; n <= most_normal + 1; ++n) {
+      const Load l{1, {w, n}};
       for (int exclude = -1; exclude < num_slots(); ++exclude) {
-        int scan = -1;
-        for (const FreeSlot& f : free_slots_)
-          if (f.slot != exclude && seats_fit(l, f.capacity)) {
-            scan = f.slot;
-            break;
-          }
+        const int rule = pick_free_vehicle(instance(), l.seats, [&](int k) {
+          return k != exclude && slots_[k].users.empty();
+        });
+        const int scan = rule == kNoVehicle ? -1 : rule;
         if (best_free_slot(l, exclude) != scan) fail("free vehicle for a load");
       }
     }
