@@ -3,11 +3,14 @@
 #include <signal.h>
 #include <sys/wait.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include <array>
 #include <chrono>
 #include <thread>
+#include <utility>
+#include <vector>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -395,15 +398,19 @@ TEST_F(Cli, AnInputIsNeverOverwritten) {
   EXPECT_TRUE(fs::is_symlink(path("link.json")));
 }
 
+// The targets live in the test's directory (or are /dev/stdout, which no
+// rename can replace): were the check broken, the binary would replace a
+// machine's /dev/null, as nctd before issue 8 did.
 TEST_F(Cli, OutputsThatAreNotRegularFilesAreRefused) {
   const std::string day = worked_example();
   ASSERT_EQ(::mkfifo(path("fifo").c_str(), 0600), 0);
-  const std::pair<std::string, std::string> targets[] = {
-      {"/dev/null", "is a character device"},
+  std::vector<std::pair<std::string, std::string>> targets = {
       {"/dev/stdout", "is a process's open file"},
       {path("fifo"), "is a FIFO"},
       {dir_.string(), "is a directory"},
   };
+  if (::mknod(path("null").c_str(), S_IFCHR | 0666, makedev(1, 3)) == 0)  // a private /dev/null (needs root)
+    targets.emplace_back(path("null"), "is a character device");
   for (const auto& [target, rule] : targets) {
     for (const std::string& command : {"solve " + day + " --method insertion -o " + target, "generate -n 5 -o " + target,
                                        "solve " + day + " --method milp --export-lp " + target}) {
@@ -416,6 +423,7 @@ TEST_F(Cli, OutputsThatAreNotRegularFilesAreRefused) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_TRUE(mentions(r, "--dir: " + path("fifo") + " is a FIFO (named pipe), not a directory")) << r.out;
   EXPECT_TRUE(fs::is_fifo(path("fifo")));
+  EXPECT_TRUE(!fs::exists(path("null")) || fs::is_character_file(path("null")));
   // Stdout is "-", and only for -o.
   EXPECT_EQ(run("solve " + day + " --method milp --export -").code, 2);
   const CliRun dash = run("generate -n 5 -o -");

@@ -72,7 +72,6 @@ TEST_F(FilesTest, ReadRefusesFifosAndDevices) {
   ASSERT_EQ(::mkfifo(file("fifo").c_str(), 0600), 0);
   expect_unreadable(file("fifo"), "cannot read: is a FIFO (named pipe); nctd reads regular files only");
   expect_unreadable("/dev/zero", "cannot read: is a character device");
-  expect_unreadable("/dev/null", "cannot read: is a character device");
 }
 
 // Sets NCTD_MAX_INPUT_BYTES for one test and restores it.

@@ -74,7 +74,8 @@ TEST_F(OutputTargetTest, NonRegularTargetsAreRefused) {
   expect_refused([&] { OutputTarget("-o", file("a-directory")); }, "-o", "is a directory; nctd writes regular files only");
   ASSERT_EQ(::mkfifo(file("fifo").c_str(), 0600), 0);
   expect_refused([&] { OutputTarget("-o", file("fifo")); }, "-o", "is a FIFO (named pipe)");
-  expect_refused([] { OutputTarget("-o", "/dev/null"); }, "-o", "/dev/null is a character device");
+  // Construction only: were the check broken, nothing would be written over the device.
+  expect_refused([] { OutputTarget("-o", "/dev/zero"); }, "-o", "/dev/zero is a character device");
   expect_refused([] { OutputTarget("-o", "/dev/stdout"); }, "-o", "/dev/stdout is a process's open file (/proc/");
   expect_refused([] { OutputTarget("-o", "/dev/fd/2"); }, "-o", "is a process's open file (/proc/");
   // A link to a non-regular file is refused like the file itself.
