@@ -9,6 +9,9 @@
 #include <csignal>
 #include <filesystem>
 #include <map>
+#include <thread>
+
+#include <pthread.h>
 #include <optional>
 #include <vector>
 
@@ -29,32 +32,51 @@ using namespace nctd::engine;  // the engine layer: solve(), the registry, optio
 namespace {
 
 std::atomic<bool> g_interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
-
-extern "C" void on_stop_signal(int) { g_interrupted.store(true); }
 
 // SIGINT / SIGTERM during the solve ask the method to stop and hand back its
-// best plan. SA_RESETHAND: a second signal terminates at once.
+// best plan; a second one terminates at once. The signals are blocked in every
+// thread (CBC's included, which inherit the mask) and taken by sigtimedwait in
+// a thread of our own: Clp installs its own SIGINT handler around each LP
+// solve and puts the previous one back with signal(), so a handler of ours
+// would lose signals (and SA_RESETHAND) there.
 class StopSignals {
  public:
   StopSignals() {
     g_interrupted.store(false);
-    struct sigaction sa {};
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESETHAND;
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    sigaddset(&set_, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set_, &old_mask_);
+    waiter_ = std::thread([this] { wait(); });
   }
   ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
+    done_.store(true);
+    waiter_.join();
+    pthread_sigmask(SIG_SETMASK, &old_mask_, nullptr);  // a signal still pending now acts as usual
   }
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  void wait() {
+    const timespec tick{0, 50'000'000};  // 50 ms: how soon the destructor is noticed
+    while (!done_.load()) {
+      const int sig = sigtimedwait(&set_, nullptr, &tick);
+      if (sig < 0) continue;
+      if (!g_interrupted.exchange(true)) continue;  // first signal: stop with the best plan
+      // Second signal: terminate the way the signal would have.
+      signal(sig, SIG_DFL);
+      sigset_t one;
+      sigemptyset(&one);
+      sigaddset(&one, sig);
+      pthread_sigmask(SIG_UNBLOCK, &one, nullptr);
+      raise(sig);
+    }
+  }
+
+  sigset_t set_{}, old_mask_{};
+  std::atomic<bool> done_{false};
+  std::thread waiter_;
 };
 
 std::string method_list() {

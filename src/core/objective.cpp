@@ -40,6 +40,7 @@ Weights parse_weights(std::string_view text, const Weights& base, const std::str
   Weights w = base;
   if (text.empty()) throw InputError(option, "expected name=value pairs (travel, stay, mean, max), got nothing");
   size_t start = 0;
+  std::string seen;  // names given so far: a repeated one is an error, not "last wins"
   while (start <= text.size()) {
     const size_t comma = std::min(text.find(',', start), text.size());
     const std::string_view item = text.substr(start, comma - start);
@@ -50,6 +51,9 @@ Weights parse_weights(std::string_view text, const Weights& base, const std::str
     double* slot = name == "travel" ? &w.travel : name == "stay" ? &w.stay : name == "mean" ? &w.mean
                  : name == "max"    ? &w.max : nullptr;
     if (!slot) throw InputError(option, "unknown weight \"" + name + "\" (travel, stay, mean, max)");
+    if (seen.find("," + name + ",") != std::string::npos)
+      throw InputError(option, "weight " + name + " is given twice");
+    seen += "," + name + ",";
     char* end = nullptr;
     errno = 0;
     const double v = value.empty() ? NAN : std::strtod(value.c_str(), &end);
@@ -59,6 +63,9 @@ Weights parse_weights(std::string_view text, const Weights& base, const std::str
     *slot = v;
     start = comma + 1;
   }
+  // Nothing to minimise otherwise: every plan would cost 0.
+  if ((w.travel == 0 && w.stay == 0) || (w.mean == 0 && w.max == 0))
+    throw InputError(option, "travel or stay, and mean or max, need a positive weight (got " + format_weights(w) + ")");
   return w;
 }
 

@@ -93,6 +93,9 @@ TEST(Weights, ParseOverridesOnlyTheNamedWeights) {
   EXPECT_THROW(parse_weights("max=-1", Weights{}), InputError);
   EXPECT_THROW(parse_weights("max=nan", Weights{}), InputError);
   EXPECT_THROW(parse_weights("max", Weights{}), InputError);
+  EXPECT_THROW(parse_weights("travel=1,travel=2", Weights{}), InputError);  // not "last wins"
+  EXPECT_THROW(parse_weights("mean=0,max=0", Weights{}), InputError);       // nothing to minimise
+  EXPECT_THROW(parse_weights("travel=0,stay=0", Weights{}), InputError);
   EXPECT_EQ(parse_weights(format_weights({0.3, 0.7, 2, 0.125}), Weights{}), (Weights{0.3, 0.7, 2, 0.125}));
 }
 

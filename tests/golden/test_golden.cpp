@@ -44,7 +44,9 @@ TEST_P(GoldenRun, ReproducesRecordedPlan) {
   }
   const SolveReport report = solve(inst, request);
   ASSERT_TRUE(report.solution);
-  if (search) EXPECT_EQ(report.iterations, 400);
+  if (search) {
+    EXPECT_EQ(report.iterations, 400);
+  }
   const Evaluation ev_expected = evaluate(inst, expected);
   EXPECT_TRUE(report.evaluation->feasible);
   EXPECT_NEAR(report.evaluation->objective, ev_expected.objective, 1e-9) << plan_file;
