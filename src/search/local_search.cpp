@@ -1,14 +1,18 @@
 #include "search/local_search.h"
 
 #include <algorithm>
+#include <atomic>
 
 #include "search/operators.h"
 
 namespace nctd {
 
-LocalSearch::LocalSearch(const Neighbours& neighbours) : neighbours_(neighbours), ops_(make_operators(neighbours)) {}
-
 namespace {
+
+uint64_t next_local_search_id() {
+  static std::atomic<uint64_t> next{1};
+  return next++;
+}
 
 void push_route_users(const SearchState& s, int slot, std::vector<int>& work, std::vector<char>& queued) {
   if (slot < 0) return;
@@ -26,7 +30,11 @@ void push_move_users(const SearchState& s, const Move& m, std::vector<int>& work
 
 }  // namespace
 
+LocalSearch::LocalSearch(const Neighbours& neighbours)
+    : neighbours_(neighbours), ops_(make_operators(neighbours)), id_(next_local_search_id()) {}
+
 void LocalSearch::run(SearchState& s, const std::vector<int>& start, const std::function<bool()>& should_stop) {
+  s.claim_tests(id_);
   queued_.assign(s.instance().num_nodes(), 0);
   std::vector<int> work;
   if (start.empty()) {
@@ -55,18 +63,27 @@ bool LocalSearch::node_phase(SearchState& s, std::vector<int>& work, const std::
     work.pop_back();
     queued_[u] = 0;
     if (s.slot_of(u) < 0) continue;
+    // Which moves of u may score better than at its last test (see the
+    // header): all, or only those with a partner whose slot changed.
+    const bool all = !s.moves_unchanged(u);
+    partners_.clear();
+    for (int v : neighbours_.of(u))
+      if (all || !s.partner_unchanged(u, v)) partners_.push_back(v);
+    skipped_ += static_cast<long>(neighbours_.of(u).size() - partners_.size());
+    bool applied = false;
     for (auto& op : ops_) {
       if (op->per_route()) continue;
       Move best;
-      for (int v : neighbours_.of(u)) {
+      for (int v : partners_) {
         const Move m = op->evaluate(s, u, v);
         if (better(m, best)) best = m;
       }
-      if (op->opens_routes() && s.has_free_slot()) {
+      if (op->opens_routes() && s.has_free_slot() && all) {
         const Move m = op->evaluate(s, u, 0);
         if (better(m, best)) best = m;
       }
       if (!improves(best)) continue;
+      applied = true;
       op->apply(s, best);
       push_move_users(s, best, work, queued_);
       if (!queued_[u] && s.slot_of(u) >= 0) {
@@ -75,6 +92,7 @@ bool LocalSearch::node_phase(SearchState& s, std::vector<int>& work, const std::
       }
       break;  // u's route changed: start over with the list
     }
+    if (!applied) s.mark_tested(u);  // nothing changed while u was scored: now() is the time of the test
   }
   return true;
 }
@@ -87,10 +105,13 @@ bool LocalSearch::route_phase(SearchState& s, std::vector<int>& work) {
   for (auto& op : ops_) {
     if (!op->per_route()) continue;
     for (int k : slots) {
-      if (s.size(k) == 0) continue;
+      if (s.size(k) == 0 || s.route_unchanged(k, neighbours_)) continue;
       const int first = s.users(k).front();
       const Move m = op->evaluate(s, first, 0);
-      if (!improves(m)) continue;
+      if (!improves(m)) {
+        s.mark_route_tested(k);
+        continue;
+      }
       const std::vector<int> moved = s.users(k);
       op->apply(s, m);
       for (int u : moved)

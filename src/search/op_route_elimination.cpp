@@ -34,12 +34,15 @@ class RouteElimination final : public Operator {
     const int a = s.slot_of(u);
     if (a < 0 || !simulate(s, a)) return m;
     // In the order the routes were first looked at; a route looked at but not
-    // changed would add exactly 0, so it is skipped.
-    double sum = s.sum_ot() - s.ot(a), max = 0, balance = -s.ot(a) * s.ot(a);
+    // changed would add exactly 0, so it is skipped. The change of the sum
+    // comes from the routes touched alone (not through the total, whose
+    // rounding would make the score depend on every route: see the skipping
+    // of unchanged moves in local_search.h).
+    double sum_change = -s.ot(a), max = 0, balance = -s.ot(a) * s.ot(a);
     for (const Entry& e : entries_) {
       if (!e.changed) continue;
       const double was = s.ot(e.slot);
-      sum += e.ot - was;
+      sum_change += e.ot - was;
       balance += e.ot * e.ot - was * was;
     }
     for (int k = 0; k < s.num_slots(); ++k) {
@@ -48,7 +51,7 @@ class RouteElimination final : public Operator {
     }
 
     m.valid = true;
-    m.delta = s.model().objective().delta(s.sum_ot(), s.max_ot(), sum, max, s.num_slots());
+    m.delta = s.model().objective().delta(0, s.max_ot(), sum_change, max, s.num_slots());
     m.balance = balance;
     m.u = u;
     return m;

@@ -13,11 +13,22 @@ SearchState::SearchState(const SegmentModel& model)
       slots_(model.instance().num_vehicles()),
       slot_of_(model.instance().num_nodes(), -1),
       pos_of_(model.instance().num_nodes(), -1),
-      saved_(model.instance().num_vehicles(), 0) {
+      saved_(model.instance().num_vehicles(), 0),
+      slot_changed_(model.instance().num_vehicles(), 0),
+      tested_(model.instance().num_nodes()),
+      route_tested_(model.instance().num_vehicles()) {
   const Instance& inst = instance();
   const int nv = inst.num_vehicles();
   capacity_.resize(nv);
   for (int k = 0; k < nv; ++k) capacity_[k] = capacity_of(inst, k);
+  kind_of_slot_.resize(nv);
+  std::vector<SeatCount> kinds;
+  for (int k = 0; k < nv; ++k) {
+    const auto it = std::find(kinds.begin(), kinds.end(), capacity_[k]);
+    kind_of_slot_[k] = static_cast<int>(it - kinds.begin());
+    if (it == kinds.end()) kinds.push_back(capacity_[k]);
+  }
+  free_kinds_.assign(kinds.size(), 0);
   // The rule depends on the load only through "some wheelchair seat
   // needed?": one representative load per case gives its whole order.
   const SeatCount needs[2] = {{0, 1}, {1, 0}};
@@ -57,6 +68,7 @@ void SearchState::load(const std::vector<Route>& routes) {
   for (int u = 1; u <= inst.num_users(); ++u)
     if (slot_of_[u] < 0) unassigned_.push_back(u);
   refresh_totals();
+  for (int k = 0; k < num_slots(); ++k) slot_changed_[k] = ++clock_;  // a new plan throughout
 }
 
 std::vector<Route> SearchState::to_routes() const {
@@ -132,6 +144,7 @@ void SearchState::set_slot(int slot, std::vector<int> users) {
   for (int u : s.users)
     if (slot_of_[u] == slot) slot_of_[u] = pos_of_[u] = -1;
   remember(slot);
+  slot_changed_[slot] = ++clock_;
   s.users = std::move(users);
   const size_t m = s.users.size();
   s.prefix.resize(m);
@@ -164,10 +177,26 @@ void SearchState::refresh_totals() {
     for (Top& slot : top_)
       if (slot.slot < 0 || t.ot > slot.ot) std::swap(slot, t);
   }
-  free_slots_.clear();
+  new_free_slots_.clear();
   for (int k = 0; k < num_slots(); ++k)
-    if (slots_[k].users.empty()) free_slots_.push_back({k, capacity_[k]});
-  group_free_slots();
+    if (slots_[k].users.empty()) new_free_slots_.push_back({k, capacity_[k]});
+  if (new_free_slots_ != free_slots_) {
+    std::swap(free_slots_, new_free_slots_);
+    group_free_slots();
+    note_free_kinds();
+  }
+}
+
+void SearchState::note_free_kinds() {
+  new_free_kinds_.assign(free_kinds_.size(), 0);
+  for (const FreeSlot& f : free_slots_) {
+    uint8_t& n = new_free_kinds_[kind_of_slot_[f.slot]];
+    n = std::min<uint8_t>(n + 1, 2);
+  }
+  if (new_free_kinds_ != free_kinds_) {
+    std::swap(free_kinds_, new_free_kinds_);
+    free_kinds_changed_ = ++clock_;
+  }
 }
 
 void SearchState::group_free_slots() {
@@ -215,6 +244,7 @@ void SearchState::rollback() {
   for (size_t e = 0; e < saved_count_; ++e) {
     SavedSlot& entry = saved_slots_[e];
     std::swap(slots_[entry.slot], entry.content);
+    slot_changed_[entry.slot] = ++clock_;
     const std::vector<int>& users = slots_[entry.slot].users;
     for (size_t p = 0; p < users.size(); ++p) {
       slot_of_[users[p]] = entry.slot;
@@ -224,12 +254,32 @@ void SearchState::rollback() {
   std::swap(unassigned_, saved_unassigned_);
   std::swap(free_slots_, saved_free_slots_);
   group_free_slots();
+  note_free_kinds();
   sum_ot_ = saved_sum_ot_;
   top_ = saved_top_;
   end_trial();
 }
 
 void SearchState::commit() { end_trial(); }
+
+bool SearchState::route_unchanged(int slot, const Neighbours& nb) const {
+  const TestMark& t = route_tested_[slot];
+  if (!unchanged_since(t, slot)) return false;
+  for (int x : slots_[slot].users)
+    for (int w : nb.of(x)) {
+      const int other = slot_of_[w];
+      if (other < 0) return false;  // which slot w was in at the test is unknown
+      if (other != slot && !unchanged_since(t, other)) return false;
+    }
+  return true;
+}
+
+void SearchState::claim_tests(uint64_t owner) {
+  if (owner == tests_owner_) return;
+  tests_owner_ = owner;
+  std::fill(tested_.begin(), tested_.end(), TestMark{});
+  std::fill(route_tested_.begin(), route_tested_.end(), TestMark{});
+}
 
 void SearchState::end_trial() {
   for (size_t e = 0; e < saved_count_; ++e) saved_[saved_slots_[e].slot] = 0;

@@ -8,12 +8,14 @@
 // it leaves users unassigned instead. load()/to_routes() convert from and to
 // the checked core types; nctd::evaluate judges everything that leaves.
 #include <array>
+#include <cstdint>
 #include <span>
 #include <utility>
 #include <vector>
 
 #include "core/route_rules.h"
 #include "core/solution.h"
+#include "search/neighbours.h"
 #include "search/route_plan.h"
 #include "search/segment.h"
 
@@ -125,7 +127,55 @@ class SearchState {
   Snapshot snapshot() const;
   void restore(const Snapshot& snap);
 
-  // Every field equal, segments included (tests of the undo log).
+  // Skipping moves whose score cannot have become improving (after
+  // HGS-CVRP's whenLastModified / whenLastTestedRI; the argument is in
+  // local_search.h). A clock advances with every change; each slot keeps the
+  // time of its last change (set_slot, load, and rollback for the slots it
+  // restores), and the state the last time the free vehicles changed in a
+  // way a score can see (free_kinds_changed_since).
+  uint64_t now() const { return clock_; }
+  bool slot_changed_since(int slot, uint64_t t) const { return slot_changed_[slot] > t; }
+  // Scores see the free vehicles only through which seat kinds are free, and
+  // whether one or at least two of a kind (a move may need two): the stamp
+  // moves when those counts, capped at 2, change.
+  bool free_kinds_changed_since(uint64_t t) const { return free_kinds_changed_ > t; }
+
+  // The local search's marks: when all of u's node moves were last found
+  // non-improving (at == 0: never), and the max OT and its slot then. They
+  // belong to one local search (its neighbour lists and operators):
+  // claim_tests(owner) clears them when another one than the last claims them.
+  struct TestMark {
+    uint64_t at = 0;
+    double max_ot = 0;
+    int max_slot = -1;
+  };
+  void mark_tested(int user) { tested_[user] = {clock_, max_ot(), top_[0].slot}; }
+  // The same for a route move of the whole slot (route elimination).
+  void mark_route_tested(int slot) { route_tested_[slot] = {clock_, max_ot(), top_[0].slot}; }
+  void claim_tests(uint64_t owner);
+  // No move of u (with any partner) can score better now than at its last
+  // test: u was tested, its slot has not changed since, is not the max OT's
+  // slot now or then, the max OT has not risen, and the free kinds have not
+  // changed (local_search.h says why that suffices).
+  bool moves_unchanged(int user) const {
+    const int slot = slot_of_[user];
+    return slot >= 0 && unchanged_since(tested_[user], slot) && !free_kinds_changed_since(tested_[user].at);
+  }
+  // Given moves_unchanged(u): the move of u with partner v (v > 0) cannot
+  // score better than at u's test either (v's slot, when it has one, has not
+  // changed and is not the max OT's slot now or then).
+  bool partner_unchanged(int user, int v) const {
+    const int slot = slot_of_[v];
+    return slot < 0 || unchanged_since(tested_[user], slot);
+  }
+  // Route elimination of the slot cannot score better than at its last
+  // route test: the slot and every slot of the granular neighbours (nb) of
+  // its users are unchanged for that test, and every such neighbour is routed.
+  bool route_unchanged(int slot, const Neighbours& nb) const;
+
+  // Every field equal, segments included (tests of the undo log); the stamps
+  // are bookkeeping and not compared (a rollback restores the plan, and
+  // stamps the restored slots as changed).
   bool identical_to(const SearchState& other) const;
 
   // The state stays consistent after apply/insert/unassign; this recomputes
@@ -219,6 +269,26 @@ class SearchState {
   std::vector<FreeSlot> saved_free_slots_;
   double saved_sum_ot_ = 0;
   std::array<Top, 3> saved_top_{};
+
+  // Stamps (see now()); the clock starts at 1 so that 0 means "never
+  // tested". Not part of the undo log: a rollback is a change.
+  uint64_t clock_ = 1;
+  std::vector<uint64_t> slot_changed_;
+  uint64_t free_kinds_changed_ = 1;
+  std::vector<int> kind_of_slot_;        // index of the slot's seat kind among the fleet's distinct ones
+  std::vector<uint8_t> free_kinds_;      // per kind: free slots of it, capped at 2
+  std::vector<uint8_t> new_free_kinds_;  // scratch
+  void note_free_kinds();                // recounts free_kinds_ from free_slots_, stamps a change
+  // The slot is unchanged for a test t: tested, not changed since, not the
+  // max OT's slot now or then, and the max OT has not risen.
+  bool unchanged_since(const TestMark& t, int slot) const {
+    return t.at > 0 && !slot_changed_since(slot, t.at) && slot != top_[0].slot && slot != t.max_slot &&
+           max_ot() <= t.max_ot;
+  }
+  std::vector<TestMark> tested_;        // per user
+  std::vector<TestMark> route_tested_;  // per slot
+  uint64_t tests_owner_ = 0;
+  std::vector<FreeSlot> new_free_slots_;  // refresh_totals' scratch (no allocation per change)
 };
 
 }  // namespace nctd

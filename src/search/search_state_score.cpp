@@ -160,11 +160,16 @@ bool SearchState::choose_vehicles(int from_a, const Load& a, int from_b, const L
   const bool real_a = plan.from_a >= 0, real_b = plan.from_b >= 0;
   const double old_a = real_a ? slots_[plan.from_a].ot : 0, old_b = real_b ? slots_[plan.from_b].ot : 0;
   const double new_a = a.empty() ? 0 : fa.ot, new_b = b.empty() ? 0 : fb.ot;
-  const double new_sum = sum_ot_ - old_a - old_b + new_a + new_b;
   const double new_max = std::max({max_excluding(plan.from_a, plan.from_b), new_a, new_b});
+  // The sum changes by what the two slots change, computed from them alone:
+  // through the total (sum - old + new) its rounding would make the score of
+  // a move depend on every other route, and skipping unchanged moves
+  // (local_search.cpp) needs a score that depends only on the two slots and
+  // the globals.
+  const double sum_change = (new_a + new_b) - (old_a + old_b);
 
   m.valid = true;
-  m.delta = model_->objective().delta(sum_ot_, max_ot(), new_sum, new_max, num_slots());
+  m.delta = model_->objective().delta(0, max_ot(), sum_change, new_max, num_slots());
   m.balance = new_a * new_a + new_b * new_b - old_a * old_a - old_b * old_b;
   m.from_a = plan.from_a;
   m.from_b = plan.from_b;
