@@ -21,7 +21,7 @@ Day make_day(int users) {
   opt.users = users;
   opt.seed = 1;
   nctd::Instance inst = nctd::io::build_instance(nctd::gen::generate(opt));
-  auto plan = nctd::construct_cheapest_insertion(inst);
+  auto plan = nctd::search::construct_cheapest_insertion(inst);
   if (!plan) throw std::runtime_error("no plan");
   return {std::move(inst), std::move(*plan)};
 }

@@ -65,7 +65,7 @@ int main() {
         o.users = users;
         o.seed = seed;
         const Instance inst = io::build_instance(generate_unchecked(o, seed));
-        const auto plan = construct_cheapest_insertion(inst);
+        const auto plan = search::construct_cheapest_insertion(inst);
         if (!plan || !evaluate(inst, *plan).feasible) continue;
         ++feasible;
         first_strategy += plan->stats.at("strategy") == 1;

@@ -30,20 +30,20 @@ struct Fixture {
         state(model) {
     std::vector<int> order(inst.num_users());
     for (int i = 0; i < inst.num_users(); ++i) order[i] = i + 1;
-    recreate(state, nb, order);
+    search::recreate(state, nb, order);
   }
   Instance inst;
-  SegmentModel model;
-  Neighbours nb;
-  SearchState state;
+  search::SegmentModel model;
+  search::Neighbours nb;
+  search::SearchState state;
 };
 
 void BM_Operator(benchmark::State& bs, int users, int op_index) {
   static std::map<int, std::unique_ptr<Fixture>> fixtures;
   auto& fx = fixtures[users];
   if (!fx) fx = std::make_unique<Fixture>(users);
-  auto ops = make_operators(fx->nb);
-  Operator& op = *ops[op_index];
+  auto ops = search::make_operators(fx->nb);
+  search::Operator& op = *ops[op_index];
   bs.SetLabel(op.name());
   Rng rng(3);
   for (auto _ : bs) {

@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
         const Instance inst = io::build_instance(gen::generate(g));
         vehicles = inst.num_vehicles();
         auto t0 = std::chrono::steady_clock::now();
-        auto start = construct_cheapest_insertion(inst);
+        auto start = search::construct_cheapest_insertion(inst);
         const double ins_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         Solution empty;
         const Evaluation ins_ev = evaluate(inst, start ? *start : empty);

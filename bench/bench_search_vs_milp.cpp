@@ -54,9 +54,9 @@ int main(int argc, char** argv) {
       g.users = std::stoi(n);
       g.seed = first_seed + i;
       const Instance inst = io::build_instance(gen::generate(g));
-      SearchOptions so;
+      search::SearchOptions so;
       StopToken search_stop({.time_limit_s = search_s});
-      const SearchResult sr = solve_search(inst, so, search_stop);
+      const search::SearchResult sr = search::solve_search(inst, so, search_stop);
       if (!sr.best) {
         std::fprintf(stderr, "%s: search found no plan\n", inst.name().c_str());
         continue;

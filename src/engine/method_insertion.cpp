@@ -10,7 +10,7 @@ MethodInfo insertion_method() {
   m.summary = "cheapest feasible insertion (the constructive heuristic the generators use; instant)";
   m.run = [](const MethodContext& c) {
     MethodOutcome out;
-    out.plan = construct_cheapest_insertion(c.instance);
+    out.plan = search::construct_cheapest_insertion(c.instance);
     out.status = out.plan ? Status::Feasible : Status::NoSolution;
     return out;
   };

@@ -11,13 +11,13 @@ MethodInfo search_method() {
   m.default_time_limit_s = 2;
   m.options = {"time-limit", "max-iterations", "max-no-improvement", "seed", "warm-start", "neighbours"};
   m.run = [](const MethodContext& c) {
-    SearchOptions opt;
+    search::SearchOptions opt;
     opt.seed = c.seed;
     opt.objective = c.objective;
     opt.initial = c.initial;
     opt.neighbours = static_cast<int>(c.options.integer("neighbours", opt.neighbours));
     opt.on_progress = c.progress;
-    SearchResult r = solve_search(c.instance, opt, c.stop);
+    search::SearchResult r = search::solve_search(c.instance, opt, c.stop);
     MethodOutcome out;
     out.iterations = r.iterations;
     out.status = r.best ? Status::Feasible : Status::NoSolution;

@@ -115,7 +115,7 @@ InstanceSpec generate_unchecked(const GenerateOptions& opt, uint64_t attempt_see
 
 bool proven_feasible(const InstanceSpec& spec) {
   const Instance inst = io::build_instance(spec);
-  const auto plan = construct_cheapest_insertion(inst);
+  const auto plan = search::construct_cheapest_insertion(inst);
   return plan && evaluate(inst, *plan).feasible;
 }
 

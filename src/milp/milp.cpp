@@ -35,7 +35,7 @@ std::string fmt(double v) {
 // The plan offered to CBC as its first incumbent, or nullopt.
 std::optional<Solution> pick_warm_start(const Instance& inst, const MilpOptions& o) {
   if (o.warm_start) return o.warm_start;
-  if (o.warm_start_heuristic) return construct_cheapest_insertion(inst);
+  if (o.warm_start_heuristic) return search::construct_cheapest_insertion(inst);
   return std::nullopt;
 }
 

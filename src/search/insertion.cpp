@@ -14,7 +14,7 @@
 #include "core/rng.h"
 #include "core/tolerance.h"
 
-namespace nctd {
+namespace nctd::search {
 
 namespace {
 
@@ -285,4 +285,4 @@ std::optional<Solution> construct_cheapest_insertion(const Instance& inst) {
   return std::nullopt;
 }
 
-}  // namespace nctd
+}  // namespace nctd::search

@@ -14,7 +14,7 @@
 #include "core/instance.h"
 #include "core/solution.h"
 
-namespace nctd {
+namespace nctd::search {
 
 struct InsertionOptions {
   // May a vehicle that serves nobody yet (absent from `routes`, or holding an
@@ -60,4 +60,4 @@ bool insert_cheapest(const Instance& inst, std::vector<Route>& routes, int user,
 // when no strategy succeeds.
 std::optional<Solution> construct_cheapest_insertion(const Instance& inst);
 
-}  // namespace nctd
+}  // namespace nctd::search

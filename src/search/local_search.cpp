@@ -5,7 +5,7 @@
 
 #include "search/operators.h"
 
-namespace nctd {
+namespace nctd::search {
 
 namespace {
 
@@ -122,4 +122,4 @@ bool LocalSearch::route_phase(SearchState& s, std::vector<int>& work) {
   return false;
 }
 
-}  // namespace nctd
+}  // namespace nctd::search

@@ -53,7 +53,7 @@
 #include "search/operator.h"
 #include "search/search_state.h"
 
-namespace nctd {
+namespace nctd::search {
 
 class LocalSearch {
  public:
@@ -79,4 +79,4 @@ class LocalSearch {
   long skipped_ = 0;
 };
 
-}  // namespace nctd
+}  // namespace nctd::search

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <utility>
 
-namespace nctd {
+namespace nctd::search {
 
 Neighbours::Neighbours(const Instance& inst, int k) : lists_(inst.num_nodes()) {
   const int n = inst.num_users();
@@ -23,4 +23,4 @@ Neighbours::Neighbours(const Instance& inst, int k) : lists_(inst.num_nodes()) {
   }
 }
 
-}  // namespace nctd
+}  // namespace nctd::search

@@ -10,7 +10,7 @@
 
 #include "core/instance.h"
 
-namespace nctd {
+namespace nctd::search {
 
 class Neighbours {
  public:
@@ -21,4 +21,4 @@ class Neighbours {
   std::vector<std::vector<int>> lists_;
 };
 
-}  // namespace nctd
+}  // namespace nctd::search

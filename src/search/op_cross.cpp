@@ -3,7 +3,7 @@
 // are left to swap). Variant = 3 * (la - 1) + (lb - 1).
 #include "search/operators.h"
 
-namespace nctd {
+namespace nctd::search {
 
 namespace {
 
@@ -36,4 +36,4 @@ class Cross final : public PlanOperator {
 
 std::unique_ptr<Operator> make_cross() { return std::make_unique<Cross>(); }
 
-}  // namespace nctd
+}  // namespace nctd::search

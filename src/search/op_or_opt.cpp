@@ -3,7 +3,7 @@
 // puts the string on a free vehicle. Variant = 2 * (length - 2) + (0 after, 1 before).
 #include "search/operators.h"
 
-namespace nctd {
+namespace nctd::search {
 
 namespace {
 
@@ -60,4 +60,4 @@ class OrOpt final : public PlanOperator {
 
 std::unique_ptr<Operator> make_or_opt() { return std::make_unique<OrOpt>(); }
 
-}  // namespace nctd
+}  // namespace nctd::search

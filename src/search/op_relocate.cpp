@@ -2,7 +2,7 @@
 // within a route or into another; v = 0 moves u onto a free vehicle alone.
 #include "search/operators.h"
 
-namespace nctd {
+namespace nctd::search {
 
 namespace {
 
@@ -58,4 +58,4 @@ class Relocate final : public PlanOperator {
 
 std::unique_ptr<Operator> make_relocate() { return std::make_unique<Relocate>(); }
 
-}  // namespace nctd
+}  // namespace nctd::search

@@ -18,7 +18,7 @@
 #include "core/tolerance.h"
 #include "search/operators.h"
 
-namespace nctd {
+namespace nctd::search {
 
 namespace {
 
@@ -172,4 +172,4 @@ std::unique_ptr<Operator> make_route_elimination(const Neighbours& neighbours) {
   return std::make_unique<RouteElimination>(neighbours);
 }
 
-}  // namespace nctd
+}  // namespace nctd::search

@@ -1,7 +1,7 @@
 // Swap: exchange the positions of user u and its neighbour v (same route or two).
 #include "search/operators.h"
 
-namespace nctd {
+namespace nctd::search {
 
 namespace {
 
@@ -41,4 +41,4 @@ class Swap final : public PlanOperator {
 
 std::unique_ptr<Operator> make_swap() { return std::make_unique<Swap>(); }
 
-}  // namespace nctd
+}  // namespace nctd::search

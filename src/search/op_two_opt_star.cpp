@@ -3,7 +3,7 @@
 // with u.... With u last and v first this merges two routes into one.
 #include "search/operators.h"
 
-namespace nctd {
+namespace nctd::search {
 
 namespace {
 
@@ -38,4 +38,4 @@ class TwoOptStar final : public PlanOperator {
 
 std::unique_ptr<Operator> make_two_opt_star() { return std::make_unique<TwoOptStar>(); }
 
-}  // namespace nctd
+}  // namespace nctd::search

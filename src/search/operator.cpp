@@ -2,7 +2,7 @@
 
 #include "search/operators.h"
 
-namespace nctd {
+namespace nctd::search {
 
 namespace {
 
@@ -41,4 +41,4 @@ std::vector<std::unique_ptr<Operator>> make_operators(const Neighbours& neighbou
   return ops;
 }
 
-}  // namespace nctd
+}  // namespace nctd::search

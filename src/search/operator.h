@@ -16,7 +16,7 @@
 #include "search/route_plan.h"
 #include "search/search_state.h"
 
-namespace nctd {
+namespace nctd::search {
 
 class Operator {
  public:
@@ -74,4 +74,4 @@ class PlanOperator : public Operator {
   }
 };
 
-}  // namespace nctd
+}  // namespace nctd::search

@@ -5,7 +5,7 @@
 
 #include "search/operator.h"
 
-namespace nctd {
+namespace nctd::search {
 
 std::unique_ptr<Operator> make_relocate();
 std::unique_ptr<Operator> make_swap();
@@ -18,4 +18,4 @@ std::unique_ptr<Operator> make_route_elimination(const Neighbours& neighbours);
 // first, then route elimination).
 std::vector<std::unique_ptr<Operator>> make_operators(const Neighbours& neighbours);
 
-}  // namespace nctd
+}  // namespace nctd::search

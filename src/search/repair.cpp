@@ -5,7 +5,7 @@
 #include "core/route_rules.h"
 #include "search/insertion.h"
 
-namespace nctd {
+namespace nctd::search {
 
 namespace {
 
@@ -110,4 +110,4 @@ RepairResult repair_vehicle_number(const Instance& inst, std::vector<Route> rout
   return result;
 }
 
-}  // namespace nctd
+}  // namespace nctd::search

@@ -20,7 +20,7 @@
 #include "core/instance.h"
 #include "core/solution.h"
 
-namespace nctd {
+namespace nctd::search {
 
 struct RepairResult {
   std::vector<Route> routes;  // the repaired plan (complete only when ok)
@@ -34,4 +34,4 @@ struct RepairResult {
 // vehicle, the routes are returned as given (Algorithm 3, line 3).
 RepairResult repair_vehicle_number(const Instance& inst, std::vector<Route> routes);
 
-}  // namespace nctd
+}  // namespace nctd::search

@@ -6,7 +6,7 @@
 // applied sequences cannot differ.
 #include <array>
 
-namespace nctd {
+namespace nctd::search {
 
 // users[i..j) of a slot, or one user (user > 0).
 struct Part {
@@ -27,4 +27,4 @@ struct Plan {
   int from_a = -1, from_b = -1;
 };
 
-}  // namespace nctd
+}  // namespace nctd::search

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace nctd {
+namespace nctd::search {
 
 std::vector<int> ruin(SearchState& s, const Neighbours& nb, RuinKind kind, int max_users, Rng& rng) {
   const int n = s.instance().num_users();
@@ -50,4 +50,4 @@ std::vector<int> recreate(SearchState& s, const Neighbours& nb, std::vector<int>
   return inserted;
 }
 
-}  // namespace nctd
+}  // namespace nctd::search

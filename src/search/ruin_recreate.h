@@ -11,7 +11,7 @@
 #include "search/neighbours.h"
 #include "search/search_state.h"
 
-namespace nctd {
+namespace nctd::search {
 
 enum class RuinKind { Neighbourhood, Random, Route };
 
@@ -24,4 +24,4 @@ std::vector<int> ruin(SearchState& s, const Neighbours& nb, RuinKind kind, int m
 // unassigned. Returns the users inserted.
 std::vector<int> recreate(SearchState& s, const Neighbours& nb, std::vector<int> order);
 
-}  // namespace nctd
+}  // namespace nctd::search

@@ -11,7 +11,7 @@
 #include "search/ruin_recreate.h"
 #include "search/search_state.h"
 
-namespace nctd {
+namespace nctd::search {
 
 namespace {
 
@@ -165,4 +165,4 @@ SearchResult solve_search(const Instance& inst, const SearchOptions& opt, StopTo
   return result;
 }
 
-}  // namespace nctd
+}  // namespace nctd::search

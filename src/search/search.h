@@ -39,7 +39,7 @@
 #include "core/solution.h"
 #include "core/stop.h"
 
-namespace nctd {
+namespace nctd::search {
 
 struct SearchOptions {
   uint64_t seed = 1;
@@ -65,4 +65,4 @@ struct SearchResult {
 
 SearchResult solve_search(const Instance& inst, const SearchOptions& opt, StopToken& stop);
 
-}  // namespace nctd
+}  // namespace nctd::search

@@ -6,7 +6,7 @@
 
 #include "core/errors.h"
 
-namespace nctd {
+namespace nctd::search {
 
 SearchState::SearchState(const SegmentModel& model)
     : model_(&model),
@@ -367,4 +367,4 @@ void SearchState::check_consistency() const {
     }
 }
 
-}  // namespace nctd
+}  // namespace nctd::search

@@ -19,7 +19,7 @@
 #include "search/route_plan.h"
 #include "search/segment.h"
 
-namespace nctd {
+namespace nctd::search {
 
 // A scored move: new contents for up to two slots. Operators fill u, v and
 // variant so that apply() can rebuild the same sequences; the state fills the
@@ -291,4 +291,4 @@ class SearchState {
   std::vector<FreeSlot> new_free_slots_;  // refresh_totals' scratch (no allocation per change)
 };
 
-}  // namespace nctd
+}  // namespace nctd::search

@@ -12,7 +12,7 @@
 #include "core/tolerance.h"
 #include "search/search_state.h"
 
-namespace nctd {
+namespace nctd::search {
 
 double SearchState::max_excluding(int s1, int s2) const {
   for (const Top& t : top_) {
@@ -224,4 +224,4 @@ Move SearchState::consider_new_route(int user, bool allow_new_route, Move best) 
   return best;
 }
 
-}  // namespace nctd
+}  // namespace nctd::search

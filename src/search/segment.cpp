@@ -4,7 +4,7 @@
 
 #include "core/tolerance.h"
 
-namespace nctd {
+namespace nctd::search {
 
 int PairBits::cross_conflicts(const PairBits& o) const {
   int n = 0;
@@ -84,4 +84,4 @@ Segment SegmentModel::of(const int* users, size_t count) const {
   return s;
 }
 
-}  // namespace nctd
+}  // namespace nctd::search

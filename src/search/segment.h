@@ -21,7 +21,7 @@
 #include "core/route_rules.h"
 #include "core/route_segment.h"
 
-namespace nctd {
+namespace nctd::search {
 
 // Bitset words per pair side: pairs 0..255 are tracked exactly. Instances
 // with more incompatible pairs fold pair p onto bit p % 256, which can only
@@ -110,4 +110,4 @@ class SegmentModel {
   }
 };
 
-}  // namespace nctd
+}  // namespace nctd::search

@@ -102,7 +102,7 @@ TEST(Generate, AttributeRangesAndFeasibilityForThePaperSizes) {
           }
         }
         const Instance inst = io::build_instance(spec);
-        const auto plan = construct_cheapest_insertion(inst);
+        const auto plan = search::construct_cheapest_insertion(inst);
         ASSERT_TRUE(plan.has_value());
         EXPECT_TRUE(evaluate(inst, *plan).feasible);
       }

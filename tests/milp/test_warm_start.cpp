@@ -64,7 +64,7 @@ TEST(MilpWarmStart, HeuristicIsTheDefault) {
   const Instance inst = testing::worked_example();
   MilpOptions o;  // warm_start_heuristic = true
   const MilpResult r = testing::solve_milp_within(inst, o);
-  const auto h = construct_cheapest_insertion(inst);
+  const auto h = search::construct_cheapest_insertion(inst);
   ASSERT_TRUE(h.has_value());
   EXPECT_TRUE(r.warm_start_used);
   EXPECT_NEAR(r.warm_start_objective, evaluate(inst, *h).objective, 1e-9);
@@ -82,7 +82,7 @@ TEST(MilpWarmStart, IncumbentSurvivesAnImmediateTimeLimit) {
   ro.max_normal_seats = 5;
   for (uint64_t seed = 1; seed < 40; ++seed) {
     const Instance inst = io::build_instance(testing::random_instance_spec(seed, ro));
-    if (!construct_cheapest_insertion(inst)) continue;
+    if (!search::construct_cheapest_insertion(inst)) continue;
     MilpOptions o;
     const MilpResult r = testing::solve_milp_within(inst, o, 0.001);
     ASSERT_TRUE(r.warm_start_used) << inst.name();

@@ -12,6 +12,8 @@
 namespace nctd {
 namespace {
 
+using namespace nctd::search;  // the layer under test
+
 TEST(FreeVehicle, WalkingUserKeepsWheelchairSeatsFree) {
   InstanceSpec spec = testing::worked_example_spec();
   // wa has the fewest seats in all but a wheelchair seat; wb none.

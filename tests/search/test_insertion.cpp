@@ -14,6 +14,8 @@
 namespace nctd {
 namespace {
 
+using namespace nctd::search;  // the layer under test
+
 // Worked example nodes and vehicles.
 constexpr int a = 1, b = 2, c = 3, d = 4;
 constexpr int v1 = 0, v2 = 1, v3 = 2;

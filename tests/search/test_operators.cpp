@@ -14,6 +14,8 @@
 namespace nctd {
 namespace {
 
+using namespace nctd::search;  // the layer under test
+
 double objective_of(const Instance& inst, const SearchState& s) {
   Solution sol;
   sol.routes = s.to_routes();

@@ -10,6 +10,8 @@
 namespace nctd {
 namespace {
 
+using namespace nctd::search;  // the layer under test
+
 constexpr int a = 1, b = 2, c = 3, d = 4;
 
 TEST(Repair, WithinFleetRoutesAreKept) {

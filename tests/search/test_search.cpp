@@ -14,6 +14,8 @@
 namespace nctd {
 namespace {
 
+using namespace nctd::search;  // the layer under test
+
 // solve_search under the given limits (the tests' budgets are iterations;
 // the time limit is a guard).
 SearchResult run_search(const Instance& inst, const SearchOptions& opt, long iterations, double seconds = 60) {
@@ -129,6 +131,8 @@ TEST(Search, SaysClearlyWhenNoPlanExists) {
 
 namespace nctd {
 namespace {
+
+using namespace nctd::search;  // the layer under test
 
 // Against the exhaustive solver on tiny random instances: the search finds the
 // optimum (these are small enough that 200 iterations must get there) and says

@@ -13,6 +13,8 @@
 namespace nctd {
 namespace {
 
+using namespace nctd::search;  // the layer under test
+
 void expect_matches_core(const Instance& inst, const SegmentModel& model, const Segment& seg,
                          const std::vector<int>& users) {
   const RouteSchedule s = min_wait_schedule(inst, users);

@@ -16,6 +16,8 @@
 namespace nctd {
 namespace {
 
+using namespace nctd::search;  // the layer under test
+
 struct Tally {
   long skipped_scored = 0;  // moves the local search would skip, scored here
   long skipped_valid = 0;   // of those, valid ones (not trivially non-improving)

@@ -15,6 +15,8 @@
 namespace nctd {
 namespace {
 
+using namespace nctd::search;  // the layer under test
+
 // One random change, drawn from rng and applied to every state in `states`
 // (all equal before, so all equal after).
 struct Change {
