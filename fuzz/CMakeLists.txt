@@ -7,3 +7,4 @@ foreach(target fuzz_instance fuzz_solution fuzz_travel_table)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
 endforeach()
+target_link_libraries(fuzz_instance PRIVATE nctd_search)  # the generators' feasibility proof
