@@ -20,6 +20,15 @@ set(deps_milp nctd_milp)
 set(deps_apps nctd_io nctd_gen)
 set(deps_golden nctd_io nctd_engine)
 set(deps_engine nctd_engine)
+# The sanitized suite (NCTD_SANITIZE=ON): leaks inside Debian's COIN-OR are
+# suppressed (tests/lsan.supp, only third-party frames; the CLI tests hand the
+# variable on to the nctd binary they run). UB needs no option: that build
+# does not recover from it. One variable only: gtest_discover_tests splits a
+# list-valued ENVIRONMENT and keeps its first entry.
+set(test_environment "")
+if(NCTD_SANITIZE)
+  set(test_environment "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+endif()
 foreach(layer core io search gen milp engine apps golden)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(srcs)
@@ -28,7 +37,7 @@ foreach(layer core io search gen milp engine apps golden)
     target_link_libraries(test_${layer} PRIVATE ${deps_${layer}} nctd_test_support GTest::gtest_main)
     target_compile_definitions(test_${layer} PRIVATE NCTD_TEST_DATA="${NCTD_TEST_DATA}"
       NCTD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" NCTD_BINARY="$<TARGET_FILE:nctd>")
-    gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+    gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT "${test_environment}")
   endif()
 endforeach()
 # The CLI tests run the nctd binary itself.
