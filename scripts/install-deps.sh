@@ -9,6 +9,7 @@ packages=(
   libgeographiclib-dev    # Karney geodesics
   nlohmann-json3-dev libcli11-dev libfmt-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev  # fuzz/run.sh: libFuzzer (only recommended by clang, so named)
 )
 
 missing=()
