@@ -330,8 +330,7 @@ TEST_F(Cli, NumbersOutsideTheLimitsAreRefusedNamingTheField) {
 TEST_F(Cli, InputsThatAreNotRegularFilesAreRefusedAtOnce) {
   const std::string day = worked_example();
   ASSERT_EQ(::mkfifo(path("fifo").c_str(), 0600), 0);
-  const auto start = std::chrono::steady_clock::now();
-  for (const std::string& input : {std::string("/dev/zero"), path("fifo"), dir_.string()}) {
+  for (const std::string& input : {std::string("/dev/zero"), path("fifo"), dir_.string()}) {  // blocking: exit 124
     CliRun r = run_bounded("check " + input);
     EXPECT_EQ(r.code, 2) << input << ": " << r.out;
     EXPECT_TRUE(mentions(r, input + ": cannot read: is a")) << r.out;
@@ -341,7 +340,6 @@ TEST_F(Cli, InputsThatAreNotRegularFilesAreRefusedAtOnce) {
     r = run_bounded("solve " + day + " --method insertion --travel-table " + input);
     EXPECT_EQ(r.code, 2) << input << ": " << r.out;
   }
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
 }
 
 TEST_F(Cli, InputsAreCappedInSizeAndTheCapIsAnEnvironmentVariable) {
@@ -448,16 +446,19 @@ TEST_F(Cli, ASymlinkOutputIsWrittenThrough) {
       << "a temporary file was left behind";
 }
 
+// The search runs its whole --time-limit; were -o checked only at the end,
+// this would take 30 s. The MILP cases would print its "milp: ..." report.
 TEST_F(Cli, AnUnusableOutputFailsBeforeTheSolveStarts) {
   const std::string day = worked_example();
-  for (const std::string& outputs : {"-o " + path("missing/plan.json"), "--export " + path("missing/m.mps"),
-                                     "-o " + path("same.lp") + " --export-lp " + path("same.lp")}) {
+  for (const std::string& args : {"--method search --time-limit 30 -o " + path("missing/plan.json"),
+                                  "--method milp --export " + path("missing/m.mps"),
+                                  "--method milp -o " + path("same.lp") + " --export-lp " + path("same.lp")}) {
     const auto start = std::chrono::steady_clock::now();
-    const CliRun r = run("solve " + day + " --method milp --time-limit 60 --no-warm-start " + outputs);
+    const CliRun r = run("solve " + day + " " + args);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_EQ(r.code, 2) << outputs << "\n" << r.out;
-    EXPECT_LT(seconds, 5.0) << "the solve ran before the output was checked";
-    EXPECT_FALSE(mentions(r, "milp:")) << "the solve started: " << r.out;
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
+    EXPECT_LT(seconds, 20.0) << "the solve ran before the output was checked";
+    EXPECT_FALSE(mentions(r, "search:") || mentions(r, "milp:")) << "the solve started: " << r.out;
   }
   EXPECT_FALSE(fs::exists(path("same.lp")));
 }
