@@ -36,8 +36,7 @@ void require_finite_nonneg(double v, const std::string& path) {
 void require_minutes(double v, const std::string& path) {
   require_finite_nonneg(v, path);
   if (v > limits::kMaxMinutes)
-    throw InputError(path, "must be at most " + detail::fmtnum(limits::kMaxMinutes) + " minutes (nctd's limit), got " +
-                               num(v));
+    throw InputError(path, limits::above_max_minutes(num(v)));
 }
 
 void require_planar_km(double v, const std::string& path) {
@@ -120,9 +119,7 @@ void validate_spec(const InstanceSpec& s) {
       // Bounds before order: the order message prints clocks, and an HH:MM of 1e300 minutes is nonsense.
       for (auto [bound, word] : {std::pair{e, "earliest"}, std::pair{l, "latest"}})
         if (bound > limits::kMaxMinutes)
-          throw InputError(at("users", u, "window"), std::string(word) + " must be at most " +
-                                                         detail::fmtnum(limits::kMaxMinutes) +
-                                                         " minutes (nctd's limit), got " + num(bound));
+          throw InputError(at("users", u, "window"), std::string(word) + " " + limits::above_max_minutes(num(bound)));
       if (l < e) throw InputError(at("users", u, "window"), "latest " + format_clock(l) + " is before earliest " + format_clock(e));
     } else if (!us.pickup) {
       throw InputError(at("users", u, "pickup"), "required (or give a window)");

@@ -49,4 +49,10 @@ inline std::string range_text(double lo, double hi, const std::string& unit = ""
   return "[" + detail::fmtnum(lo) + ", " + detail::fmtnum(hi) + "]" + (unit.empty() ? "" : " " + unit);
 }
 
+// The rule a time above kMaxMinutes breaks: "must be at most 1000000 minutes
+// (nctd's limit), got 1e+50", with `got` as the input wrote it or as printed.
+inline std::string above_max_minutes(const std::string& got) {
+  return "must be at most " + detail::fmtnum(kMaxMinutes) + " minutes (nctd's limit), got " + got;
+}
+
 }  // namespace nctd::limits

@@ -4,7 +4,6 @@
 #include <sstream>
 
 #include "core/errors.h"
-#include "core/fmt_detail.h"
 #include "core/limits.h"
 
 namespace nctd {
@@ -25,8 +24,7 @@ void require_travel_time(double v, const std::string& path) {
   if (!std::isfinite(v)) throw InputError(path, "must be a finite number, got " + num(v));
   if (v < 0) throw InputError(path, "must be >= 0, got " + num(v));
   if (v > limits::kMaxMinutes)
-    throw InputError(path, "must be at most " + detail::fmtnum(limits::kMaxMinutes) + " minutes (nctd's limit), got " +
-                               num(v));
+    throw InputError(path, limits::above_max_minutes(num(v)));
 }
 
 }  // namespace

@@ -141,8 +141,7 @@ TravelMatrix parse_csv_table(const std::string& text) {
       if (!std::isfinite(*v)) throw InputError(where, "must be a finite number, got " + std::string(line.fields[c]));
       if (*v < 0) throw InputError(where, "must be >= 0 minutes, got " + std::string(line.fields[c]));
       if (*v > limits::kMaxMinutes)
-        throw InputError(where, "must be at most " + detail::fmtnum(limits::kMaxMinutes) + " minutes (nctd's limit), got " +
-                                    std::string(line.fields[c]));
+        throw InputError(where, limits::above_max_minutes(std::string(line.fields[c])));
       values.push_back(*v);
     }
     minutes.push_back(std::move(values));
