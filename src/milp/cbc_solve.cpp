@@ -3,9 +3,11 @@
 #include <CbcEventHandler.hpp>
 #include <CbcModel.hpp>
 #include <CbcStrategy.hpp>
+#include <ClpEventHandler.hpp>
 #include <CoinMessageHandler.hpp>
 #include <OsiClpSolverInterface.hpp>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -41,6 +43,7 @@ class ProgressHandler : public CbcEventHandler {
     Clock::time_point start;
     double last_report_s = -1;
     double last_incumbent = kInf;
+    double last_bound = -kInf;  // CBC's bound at its last event before the stop
     std::mutex mutex;
   };
   explicit ProgressHandler(Shared* shared) : shared_(shared) {}
@@ -49,10 +52,17 @@ class ProgressHandler : public CbcEventHandler {
   CbcAction event(CbcEvent which) override {
     if (!model_) return noAction;
     const bool stopping = shared_->stop->stop_requested();
-    if (!shared_->callback) return stopping ? stop : noAction;
+    if (!shared_->callback) {
+      if (!stopping) {
+        std::lock_guard<std::mutex> lock(shared_->mutex);
+        shared_->last_bound = model_->getBestPossibleObjValue();
+      }
+      return stopping ? stop : noAction;
+    }
     if (which != solution && which != heuristicSolution && which != node && which != treeStatus)
       return stopping ? stop : noAction;
     std::lock_guard<std::mutex> lock(shared_->mutex);
+    if (!stopping) shared_->last_bound = model_->getBestPossibleObjValue();
     ProgressEvent p;
     p.seconds = shared_->stop->elapsed_s();
     p.objective = cbc_objective(*model_);
@@ -68,6 +78,32 @@ class ProgressHandler : public CbcEventHandler {
 
  private:
   Shared* shared_;
+};
+
+// Stops Clp between simplex iterations once the token trips. CBC checks its
+// time limit only between its own steps, and one step (an LP re-solve after a
+// cut pass, a heuristic's LP) can take seconds at N = 50; every LP of the run
+// goes through a clone of the solver below, and Clp clones its handler with
+// it, so each of them polls the token. An LP stopped this way is not solved,
+// and CBC may then take its node as infeasible: run_cbc trusts no status or
+// bound that CBC derives after the first such stop (`fired`).
+class ClpStopHandler : public ClpEventHandler {
+ public:
+  struct Flags {
+    std::atomic<bool> armed{true};   // false while CBC checks a warm start (an LP that must finish)
+    std::atomic<bool> fired{false};  // an LP was cut short
+  };
+  ClpStopHandler(StopToken* stop, Flags* flags) : stop_(stop), flags_(flags) {}
+  ClpEventHandler* clone() const override { return new ClpStopHandler(*this); }
+  int event(Event which) override {
+    if (which != endOfIteration || !flags_->armed.load() || !stop_->stop_requested()) return -1;  // -1: carry on
+    flags_->fired.store(true);
+    return 0;  // 0: Clp stops with status 5 (stopped by an event)
+  }
+
+ private:
+  StopToken* stop_;
+  Flags* flags_;
 };
 
 // CBC's log goes to stderr so that stdout stays free for the plan (the CLI).
@@ -87,6 +123,11 @@ CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
   OsiClpSolverInterface solver;
   solver.messageHandler()->setLogLevel(0);
   load_problem(lp, solver);
+  ClpStopHandler::Flags lp_stop;  // see ClpStopHandler
+  {
+    ClpStopHandler clp_stop(settings.stop, &lp_stop);
+    solver.getModelPtr()->passInEventHandler(&clp_stop);  // cloned, and cloned again with the solver
+  }
   CbcModel model(solver);  // CbcModel works on its own clone
   set_log_levels(model, settings.log_level);
   model.setUseElapsedTime(true);  // the time limit is wall clock, not CPU
@@ -98,8 +139,40 @@ CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
   model.setAllowableGap(1e-9);
   model.setAllowableFractionGap(0.0);
 
+  // What a stopped run returns: the incumbent CBC holds (the warm start at
+  // least, when accepted) and a bound known to be valid.
+  auto stopped_outcome = [&](double bound) {
+    out.best_bound = bound;
+    if (model.bestSolution()) {
+      out.values.assign(model.bestSolution(), model.bestSolution() + model.getNumCols());
+      // From the columns: after a stop inside an LP, CBC's own objective
+      // value may be its "none" (1e50) though it holds the solution.
+      out.objective = lp.objective_value(out.values);
+      out.status = Status::Feasible;
+    } else {
+      out.status = Status::NoSolution;
+    }
+  };
+
+  // The warm start as CBC's incumbent; check = true: CBC verifies it against
+  // its rows (an LP with the integers fixed, which must run to its end) and
+  // keeps it only if it holds.
+  auto offer_warm_start = [&] {
+    if (!settings.warm_start) return;
+    const std::vector<double>& ws = *settings.warm_start;
+    lp_stop.armed.store(false);
+    model.setBestSolution(ws.data(), static_cast<int>(ws.size()), lp.objective_value(ws), true);
+    lp_stop.armed.store(true);
+    out.warm_start_accepted = model.bestSolution() != nullptr;
+  };
+
   // Root LP relaxation (before cuts): the LP bound of the result.
   model.initialSolve();
+  if (lp_stop.fired.load()) {  // stopped during the root LP: no bound but the trivial one
+    offer_warm_start();
+    stopped_outcome(-kInf);
+    return out;
+  }
   if (model.solver()->isProvenPrimalInfeasible()) {
     out.status = Status::Infeasible;
     return out;
@@ -110,26 +183,13 @@ CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
   }
   out.lp_bound = model.solver()->getObjValue();
 
-  if (settings.warm_start) {
-    const std::vector<double>& ws = *settings.warm_start;
-    // check = true: CBC verifies feasibility and keeps the vector only if it holds.
-    model.setBestSolution(ws.data(), static_cast<int>(ws.size()), lp.objective_value(ws), true);
-    out.warm_start_accepted = model.bestSolution() != nullptr;
-  }
+  offer_warm_start();
 
-  // Out of time (or interrupted) already after the root LP: CBC's first cut
-  // pass alone can take seconds and checks the clock only after it, so do not
-  // start branch-and-bound; the warm start, if any, is the incumbent and the
-  // root LP the bound.
+  // Out of time (or interrupted) already after the root LP: do not start
+  // branch-and-bound; the warm start, if any, is the incumbent and the root
+  // LP the bound.
   if (settings.stop->stop_requested()) {
-    out.best_bound = out.lp_bound;
-    if (model.bestSolution()) {
-      out.objective = cbc_objective(model);
-      out.values.assign(model.bestSolution(), model.bestSolution() + model.getNumCols());
-      out.status = Status::Feasible;
-    } else {
-      out.status = Status::NoSolution;
-    }
+    stopped_outcome(out.lp_bound);
     return out;
   }
 
@@ -148,9 +208,10 @@ CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
   model.setMaximumSeconds(std::min(settings.stop->remaining_s(), 1e9));
   // CBC calls the event handler only between nodes and at solutions, and
   // its root cut loop and heuristics can run for many seconds without one;
-  // they all check the maximum time, though. So a watchdog turns an
-  // interrupt into "time is up" for CBC. (A double store racing with CBC's
-  // reads of the limit: benign on the platforms we build for.)
+  // they check the maximum time, though, and the LPs inside them poll the
+  // token (ClpStopHandler). So a watchdog turns an interrupt into "time is
+  // up" for CBC. (A double store racing with CBC's reads of the limit:
+  // benign on the platforms we build for.)
   std::atomic<bool> finished{false};
   std::thread watchdog([&] {
     while (!finished.load()) {
@@ -166,6 +227,18 @@ CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
   watchdog.join();
 
   out.nodes = model.getNodeCount();
+  if (lp_stop.fired.load()) {
+    // An LP was cut short: CBC may have pruned its node as infeasible, so
+    // neither its status nor its bound since then can be trusted; its bound
+    // at the last event before the stop can (it covered every open node).
+    double bound = out.lp_bound;
+    {
+      std::lock_guard<std::mutex> lock(shared.mutex);
+      if (shared.last_bound > bound && shared.last_bound < kInf) bound = shared.last_bound;
+    }
+    stopped_outcome(bound);
+    return out;
+  }
   out.objective = cbc_objective(model);
   out.best_bound = model.getBestPossibleObjValue();
   if (model.bestSolution())

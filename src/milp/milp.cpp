@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/evaluator.h"
+#include "core/route_segment.h"
 #include "core/tolerance.h"
 #include "milp/cbc_solve.h"
 #include "milp/model.h"
@@ -32,11 +33,85 @@ std::string fmt(double v) {
   return os.str();
 }
 
+// The paper's form (use_all_vehicles) has every vehicle leave the facility
+// exactly once, so a warm start that leaves one unused breaks its rows and
+// CBC rejects it. This moves users, one at a time, to a route of their own on
+// an unused vehicle, each time the move that raises the objective least (both
+// routes must stay feasible). nullopt, with the reason in why, when an unused
+// vehicle can take no one.
+std::optional<Solution> fill_every_vehicle(const Instance& inst, const Objective& objective, Solution plan,
+                                           int& moved_count, std::string& why) {
+  std::vector<Route>& routes = plan.routes;
+  std::erase_if(routes, [](const Route& r) { return r.users.empty(); });
+  std::vector<char> used(inst.num_vehicles(), 0);
+  for (const Route& r : routes)
+    if (r.vehicle >= 0 && r.vehicle < inst.num_vehicles()) used[r.vehicle] = 1;
+  auto ot_of = [&](const std::vector<int>& users) {
+    return users.empty() ? 0.0 : route_figures(inst, objective, segment_of(inst, users)).ot;
+  };
+  for (int k = 0; k < inst.num_vehicles(); ++k) {
+    if (used[k]) continue;
+    // Each route's OT, and the two largest, for the max term.
+    std::vector<double> ot(routes.size());
+    for (size_t r = 0; r < routes.size(); ++r) ot[r] = ot_of(routes[r].users);
+    double sum = 0;
+    for (double x : ot) sum += x;
+    double best_delta = kInf;
+    size_t best_route = 0, best_pos = 0;
+    for (size_t r = 0; r < routes.size(); ++r) {
+      const std::vector<int>& users = routes[r].users;
+      if (users.size() < 2) continue;
+      double max_others = 0;
+      for (size_t q = 0; q < routes.size(); ++q)
+        if (q != r) max_others = std::max(max_others, ot[q]);
+      for (size_t i = 0; i < users.size(); ++i) {
+        std::vector<int> rest = users;
+        rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
+        const int alone[] = {users[i]};
+        if (!route_feasible(inst, k, alone) || !route_feasible(inst, routes[r].vehicle, rest)) continue;
+        const double ot_rest = ot_of(rest), ot_alone = ot_of({users[i]});
+        const double new_sum = sum - ot[r] + ot_rest + ot_alone;
+        const double new_max = std::max({max_others, ot_rest, ot_alone});
+        const double delta = objective.plan_cost(new_sum, new_max, inst.num_vehicles());
+        if (delta < best_delta) {
+          best_delta = delta;
+          best_route = r;
+          best_pos = i;
+        }
+      }
+    }
+    if (best_delta == kInf) {
+      why = "it leaves vehicle " + inst.vehicle_id(k) +
+            " unused and no user can move to it alone (--use-all-vehicles needs every vehicle on a route)";
+      return std::nullopt;
+    }
+    std::vector<int>& from = routes[best_route].users;
+    const int moved = from[best_pos];
+    from.erase(from.begin() + static_cast<std::ptrdiff_t>(best_pos));
+    routes.push_back(Route{k, {moved}});
+    used[k] = 1;
+    ++moved_count;
+  }
+  return plan;
+}
+
 // The plan offered to CBC as its first incumbent, or nullopt.
-std::optional<Solution> pick_warm_start(const Instance& inst, const MilpOptions& o) {
-  if (o.warm_start) return o.warm_start;
-  if (o.warm_start_heuristic) return search::construct_cheapest_insertion(inst);
-  return std::nullopt;
+std::optional<Solution> pick_warm_start(const Instance& inst, const MilpOptions& o, MilpResult& r) {
+  std::optional<Solution> plan = o.warm_start;
+  if (!plan && o.warm_start_heuristic) {
+    plan = search::construct_cheapest_insertion(inst);
+    if (!plan) r.notes.push_back("warm start: the insertion heuristic found no feasible plan");
+  }
+  if (plan && o.use_all_vehicles) {
+    std::string why;
+    int moved = 0;
+    plan = fill_every_vehicle(inst, objective_of(inst, o), std::move(*plan), moved, why);
+    if (!plan) r.notes.push_back("warm start not given: " + why);
+    else if (moved > 0)
+      r.notes.push_back("warm start: " + std::to_string(moved) +
+                        " user(s) moved to unused vehicles, as --use-all-vehicles needs every vehicle on a route");
+  }
+  return plan;
 }
 
 // Encodes the warm start and checks it against our own rows first, so a
@@ -86,8 +161,7 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToke
   if (!options.export_lp.empty()) write_lp(model.lp(), options.export_lp);
 
   std::optional<std::vector<double>> warm;
-  if (std::optional<Solution> plan = pick_warm_start(inst, options)) warm = warm_start_values(model, *plan, r);
-  else if (options.warm_start_heuristic) r.notes.push_back("warm start: the insertion heuristic found no feasible plan");
+  if (std::optional<Solution> plan = pick_warm_start(inst, options, r)) warm = warm_start_values(model, *plan, r);
   r.warm_start_given = warm.has_value();
   r.warm_start_seconds = since_start() - r.build_seconds;
 
@@ -107,10 +181,12 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToke
   r.status = out.status;
   r.error = out.error;
   r.objective = out.objective;
-  r.best_bound = out.best_bound;
+  // Every plan costs a sum of OTs with nonnegative weights, so 0 is a bound as
+  // well; the big-M relaxation's own is often far below it.
+  r.best_bound = std::max(out.best_bound, 0.0);
   r.lp_bound = out.lp_bound;
   r.nodes = out.nodes;
-  r.gap = relative_gap(out.objective, out.best_bound);
+  r.gap = relative_gap(out.objective, r.best_bound);
   r.evaluated_objective = kInf;
 
   if (!out.values.empty()) {
