@@ -11,9 +11,9 @@
 
 #include "core/evaluator.h"
 #include "gen/generate.h"
+#include "gen/region.h"
 #include "io/build_instance.h"
 #include "io/travel_providers.h"
-#include "gen/region.h"
 #include "search/insertion.h"
 
 namespace {
@@ -37,10 +37,11 @@ void print_pool(const RegionPool& pool) {
     first_pickup = std::min(first_pickup, h.habitual_pickup);
     last_pickup = std::max(last_pickup, h.habitual_pickup);
   }
-  std::printf("%s: %zu homes, %.1f km E-W x %.1f km N-S, %d east and %d south of the facility, pickups %02d:%02d-%02d:%02d\n",
-              pool.preset->name.c_str(), pool.homes.size(), west + east, south + north, east_of, south_of,
-              static_cast<int>(first_pickup) / 60, static_cast<int>(first_pickup) % 60,
-              static_cast<int>(last_pickup) / 60, static_cast<int>(last_pickup) % 60);
+  std::printf(
+      "%s: %zu homes, %.1f km E-W x %.1f km N-S, %d east and %d south of the facility, pickups %02d:%02d-%02d:%02d\n",
+      pool.preset->name.c_str(), pool.homes.size(), west + east, south + north, east_of, south_of,
+      static_cast<int>(first_pickup) / 60, static_cast<int>(first_pickup) % 60, static_cast<int>(last_pickup) / 60,
+      static_cast<int>(last_pickup) % 60);
 }
 
 }  // namespace

@@ -13,8 +13,8 @@
 
 #include "core/evaluator.h"
 #include "gen/generate.h"
-#include "milp/cbc_solve.h"
 #include "io/build_instance.h"
+#include "milp/cbc_solve.h"
 #include "milp/milp.h"
 
 namespace {
@@ -44,22 +44,33 @@ Args parse(int argc, char** argv) {
     if (k == "--help") usage(0);
     if (i + 1 >= argc) usage(2);
     const std::string v = argv[++i];
-    if (k == "--family") a.family = v;
-    else if (k == "--users") a.users = std::stoi(v);
-    else if (k == "--instances") a.instances = std::stoi(v);
-    else if (k == "--first-seed") a.first_seed = std::stoull(v);
-    else if (k == "--threads") a.threads = std::stoi(v);
-    else if (k == "--tight-big-m") a.tight_big_m = v == "1";
+    if (k == "--family")
+      a.family = v;
+    else if (k == "--users")
+      a.users = std::stoi(v);
+    else if (k == "--instances")
+      a.instances = std::stoi(v);
+    else if (k == "--first-seed")
+      a.first_seed = std::stoull(v);
+    else if (k == "--threads")
+      a.threads = std::stoi(v);
+    else if (k == "--tight-big-m")
+      a.tight_big_m = v == "1";
     else if (k == "--warm") {
-      if (v == "off") a.warm = {false};
-      else if (v == "on") a.warm = {true};
-      else if (v == "both") a.warm = {false, true};
-      else usage(2);
+      if (v == "off")
+        a.warm = {false};
+      else if (v == "on")
+        a.warm = {true};
+      else if (v == "both")
+        a.warm = {false, true};
+      else
+        usage(2);
     } else if (k == "--checkpoints") {
       a.checkpoints.clear();
       std::stringstream ss(v);
       for (std::string c; std::getline(ss, c, ',');) a.checkpoints.push_back(std::stod(c));
-    } else usage(2);
+    } else
+      usage(2);
   }
   return a;
 }
@@ -95,7 +106,8 @@ int main(int argc, char** argv) {
         trace.push_back(p);
         if (p.improved)
           std::fprintf(stderr, "  %s warm=%d t=%.1fs incumbent %.4f bound %.4f gap %.2f%%\n", inst.name().c_str(),
-                       int(warm), p.seconds, p.objective, p.bound, 100 * nctd::milp::relative_gap(p.objective, p.bound));
+                       int(warm), p.seconds, p.objective, p.bound,
+                       100 * nctd::milp::relative_gap(p.objective, p.bound));
       };
       nctd::StopToken stop({.time_limit_s = a.checkpoints.back()});
       const nctd::milp::MilpResult r = nctd::milp::solve_milp(inst, o, stop);

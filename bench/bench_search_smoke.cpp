@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "core/evaluator.h"
-#include "gen/generate.h"
 #include "engine/solve.h"
+#include "gen/generate.h"
 #include "io/build_instance.h"
 
 int main(int argc, char** argv) {

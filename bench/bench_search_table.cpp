@@ -16,11 +16,11 @@
 #include <vector>
 
 #include "core/evaluator.h"
+#include "engine/solve.h"
 #include "gen/generate.h"
 #include "io/build_instance.h"
 #include "search/insertion.h"
 #include "search/search.h"
-#include "engine/solve.h"
 
 namespace {
 
@@ -56,13 +56,20 @@ int main(int argc, char** argv) {
   double seconds = 1;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--families") families = v;
-    else if (k == "--users") users = v;
-    else if (k == "--count") count = std::stoi(v);
-    else if (k == "--first-seed") first_seed = std::stoull(v);
-    else if (k == "--seconds") seconds = std::stod(v);
-    else if (k == "--seed") search_seed = std::stoull(v);
-    else if (k == "--csv") csv_path = v;
+    if (k == "--families")
+      families = v;
+    else if (k == "--users")
+      users = v;
+    else if (k == "--count")
+      count = std::stoi(v);
+    else if (k == "--first-seed")
+      first_seed = std::stoull(v);
+    else if (k == "--seconds")
+      seconds = std::stod(v);
+    else if (k == "--seed")
+      search_seed = std::stoull(v);
+    else if (k == "--csv")
+      csv_path = v;
     else {
       std::cerr << "unknown option " << k << "\n";
       return 2;

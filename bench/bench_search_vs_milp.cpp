@@ -29,12 +29,18 @@ int main(int argc, char** argv) {
   double search_s = 1, milp_s = 300;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--mode") mode = v;
-    else if (k == "--users") users = v;
-    else if (k == "--count") count = std::stoi(v);
-    else if (k == "--first-seed") first_seed = std::stoull(v);
-    else if (k == "--search-seconds") search_s = std::stod(v);
-    else if (k == "--milp-seconds") milp_s = std::stod(v);
+    if (k == "--mode")
+      mode = v;
+    else if (k == "--users")
+      users = v;
+    else if (k == "--count")
+      count = std::stoi(v);
+    else if (k == "--first-seed")
+      first_seed = std::stoull(v);
+    else if (k == "--search-seconds")
+      search_s = std::stod(v);
+    else if (k == "--milp-seconds")
+      milp_s = std::stod(v);
     else {
       std::cerr << "unknown option " << k << "\n";
       return 2;
@@ -44,8 +50,9 @@ int main(int argc, char** argv) {
     std::cerr << "--mode warm|cold\n";
     return 2;
   }
-  std::printf("instance,users,vehicles,mode,search_ot,search_iterations,milp_status,milp_seconds,milp_ot,best_bound,"
-              "lp_bound,nodes,warm_start_used,improvement_pct,search_gap_to_bound_pct\n");
+  std::printf(
+      "instance,users,vehicles,mode,search_ot,search_iterations,milp_status,milp_seconds,milp_ot,best_bound,"
+      "lp_bound,nodes,warm_start_used,improvement_pct,search_gap_to_bound_pct\n");
   std::stringstream ss(users);
   for (std::string n; std::getline(ss, n, ',');) {
     for (int i = 0; i < count; ++i) {

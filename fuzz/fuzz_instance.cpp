@@ -28,7 +28,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     nctd::diagnose(inst);
     const std::string written = nctd::io::instance_to_json(spec).dump(2);
     if (!(nctd::io::parse_instance(nctd::io::parse_json_text(written)) == spec)) std::abort();  // round trip broken
-    if (const auto plan = nctd::search::construct_cheapest_insertion(inst); plan && !nctd::evaluate(inst, *plan).feasible)
+    if (const auto plan = nctd::search::construct_cheapest_insertion(inst);
+        plan && !nctd::evaluate(inst, *plan).feasible)
       std::abort();  // the heuristic and the evaluator disagree on feasibility
   } catch (const nctd::InputError&) {
   }

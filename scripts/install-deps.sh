@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libfmt-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev  # fuzz/run.sh: libFuzzer (only recommended by clang, so named)
+  clang-format            # scripts/check-format.sh (.clang-format)
 )
 
 missing=()

@@ -26,8 +26,8 @@ Action add_check_command(CLI::App& app) {
     const Instance inst = io::load_instance(args->instance, args->travel);
     int wheel = 0;
     for (int i = 1; i <= inst.num_users(); ++i) wheel += inst.wheelchair(i);
-    fmt::print("{}: valid; {} users ({} wheelchair), {} vehicles, {} incompatible pairs\n", args->instance, inst.num_users(),
-               wheel, inst.num_vehicles(), inst.spec().incompatible.size());
+    fmt::print("{}: valid; {} users ({} wheelchair), {} vehicles, {} incompatible pairs\n", args->instance,
+               inst.num_users(), wheel, inst.num_vehicles(), inst.spec().incompatible.size());
     const auto found = diagnose(inst);
     if (found.empty()) {
       fmt::print("no user is provably unservable (this does not prove a feasible plan exists; `nctd solve` does)\n");

@@ -30,8 +30,8 @@ Action add_evaluate_command(CLI::App& app) {
                   "score with these objective weights over the day's params, e.g. travel=1,stay=0 (SPEC §8)");
   add_travel_options(*cmd, args->travel);
   return [args, output] {
-    const auto json_out = given_output(*output, "-o", args->output,
-                                       {args->instance, args->solution, args->travel.travel_table});
+    const auto json_out =
+        given_output(*output, "-o", args->output, {args->instance, args->solution, args->travel.travel_table});
     const Instance inst = io::load_instance(args->instance, args->travel);
     const Solution sol = io::load_solution(args->solution, inst);
     const Weights day = Objective::weights_of(inst.params());

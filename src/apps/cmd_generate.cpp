@@ -48,19 +48,24 @@ Action add_generate_command(CLI::App& app) {
   cmd->add_option("--family", args->family, "uniform | maebashi-sim | sakai-sim")->capture_default_str();
   cmd->add_option("-n,--users", args->users, "users per instance (at most " + std::to_string(limits::kMaxUsers) + ")")
       ->capture_default_str();
-  cmd->add_option("--vehicles", args->vehicles, "vehicles (default: paper table, or ceil(N/4))")->check(CLI::Range(1, 100000));
+  cmd->add_option("--vehicles", args->vehicles, "vehicles (default: paper table, or ceil(N/4))")
+      ->check(CLI::Range(1, 100000));
   cmd->add_option("--seed", args->seed, "seed of the (first) instance")->capture_default_str();
-  cmd->add_option("--count", args->count, "number of instances (with --dir)")->capture_default_str()->check(CLI::Range(1, 100000));
+  cmd->add_option("--count", args->count, "number of instances (with --dir)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   cmd->add_option("--side-km", args->side_km, "square side for 'uniform'")->capture_default_str();
   CLI::Option* output = cmd->add_option("-o,--output", args->output, "write one instance here ('-' for stdout)");
   CLI::Option* dir = cmd->add_option("--dir", args->dir, "write --count instances into this directory as <name>.json");
   return [args, cmd, output, dir] {
     const auto family = gen::parse_family(args->family);
-    if (!family) throw InputError("--family", "unknown family \"" + args->family + "\" (uniform, maebashi-sim, sakai-sim)");
+    if (!family)
+      throw InputError("--family", "unknown family \"" + args->family + "\" (uniform, maebashi-sim, sakai-sim)");
     if (cmd->count("--side-km") && *family != gen::Family::Uniform)
       throw InputError("--side-km", "applies to --family uniform only (the region presets have fixed extents)");
     check_size_options(args->users, args->side_km);
-    if ((output->count() > 0) == (dir->count() > 0)) throw InputError("generate", "give exactly one of -o FILE or --dir DIR");
+    if ((output->count() > 0) == (dir->count() > 0))
+      throw InputError("generate", "give exactly one of -o FILE or --dir DIR");
     if (output->count() && args->count != 1) throw InputError("--count", "needs --dir (one file holds one instance)");
 
     // Every file is checked before the first instance is generated.
@@ -86,7 +91,8 @@ Action add_generate_command(CLI::App& app) {
       const InstanceSpec spec = gen::generate(opt);
       targets[i].write(io::instance_to_json(spec).dump(2) + "\n");
       if (!targets[i].is_stdout())
-        fmt::print(stderr, "wrote {} ({} users, {} vehicles)\n", targets[i].path(), spec.users.size(), spec.vehicles.size());
+        fmt::print(stderr, "wrote {} ({} users, {} vehicles)\n", targets[i].path(), spec.users.size(),
+                   spec.vehicles.size());
     }
     return int(kExitOk);
   };

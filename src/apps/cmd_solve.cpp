@@ -3,16 +3,15 @@
 // the registry's (solve/registry.h), declared once; this file only turns
 // them into flags.
 #include <fmt/core.h>
+#include <pthread.h>
 
 #include <atomic>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <map>
-#include <thread>
-
-#include <pthread.h>
 #include <optional>
+#include <thread>
 #include <vector>
 
 #include "apps/commands.h"
@@ -20,10 +19,10 @@
 #include "apps/plan_output.h"
 #include "apps/travel_options.h"
 #include "core/errors.h"
-#include "io/instance_json.h"
-#include "io/solution_json.h"
 #include "engine/registry.h"
 #include "engine/solve.h"
+#include "io/instance_json.h"
+#include "io/solution_json.h"
 
 namespace nctd::cli {
 
@@ -109,9 +108,10 @@ class ModelExports {
   ModelExports(const OptionValues& options, const std::vector<std::string>& inputs) {
     for (const char* name : {"export", "export-lp"})
       if (options.given(name))
-        entries_.push_back({name, io::OutputTarget(std::string("--") + name, options.path(name), inputs,
-                                                   io::OutputTarget::Stdout::Refused),
-                            std::nullopt});
+        entries_.push_back(
+            {name,
+             io::OutputTarget(std::string("--") + name, options.path(name), inputs, io::OutputTarget::Stdout::Refused),
+             std::nullopt});
   }
   void add_targets_to(std::vector<const io::OutputTarget*>& all) const {
     for (const Entry& e : entries_) all.push_back(&e.target);
@@ -161,7 +161,8 @@ Action add_solve_command(CLI::App& app) {
       "solve",
       "Plan a day. Methods:\n" + method_list() +
           "The plan is scored by the shared evaluator; the schedule is printed and -o writes the full JSON.\n"
-          "Default time limits: " + default_limits() +
+          "Default time limits: " +
+          default_limits() +
           "; --max-iterations or --max-no-improvement without --time-limit run without one.\n"
           "Ctrl-C (SIGINT) or SIGTERM stops the run and writes the best plan found so far, marked interrupted.\n"
           "Exit 0 feasible plan, 4 no feasible plan found, 5 interrupted (best plan written), 2 bad input.");
@@ -169,7 +170,8 @@ Action add_solve_command(CLI::App& app) {
   std::string names;
   for (const MethodInfo& m : methods()) names += (names.empty() ? "" : " | ") + m.name;
   cmd->add_option("-m,--method", args->method, names)->capture_default_str();
-  CLI::Option* output = cmd->add_option("-o,--output", args->output, "write the full solution JSON here ('-' for stdout)");
+  CLI::Option* output =
+      cmd->add_option("-o,--output", args->output, "write the full solution JSON here ('-' for stdout)");
   cmd->add_option("--weights", args->weights,
                   "objective weights over the day's params, e.g. travel=1,stay=0,mean=1,max=0 (SPEC §8)");
   cmd->add_flag("-q,--quiet", args->quiet, "print neither progress nor the schedule");
@@ -205,7 +207,8 @@ Action add_solve_command(CLI::App& app) {
     const Instance inst = io::load_instance(args->instance, args->travel);
     if (!args->weights.empty()) request.weights = parse_weights(args->weights, Objective::weights_of(inst.params()));
     if (cmd->count("--warm-start")) {
-      const std::string path = std::get<std::string>(parse_option(*find_option("warm-start"), args->texts["warm-start"]));
+      const std::string path =
+          std::get<std::string>(parse_option(*find_option("warm-start"), args->texts["warm-start"]));
       request.initial = io::load_solution(path, inst);
     }
     if (!args->quiet && !args->no_progress) request.on_progress = print_progress;
@@ -226,9 +229,11 @@ Action add_solve_command(CLI::App& app) {
     if (!report.solution) {
       if (report.status == Status::Infeasible)
         fmt::print(stderr, "nctd: the model is infeasible: no plan satisfies every constraint\n");
-      fmt::print(stderr, "nctd: method {} found no feasible plan for {}{}; `nctd check {}` explains provably unservable users\n",
-                 report.method, inst.name(), report.stop_reason == StopReason::Interrupted ? " before it was interrupted" : "",
-                 args->instance);
+      fmt::print(
+          stderr,
+          "nctd: method {} found no feasible plan for {}{}; `nctd check {}` explains provably unservable users\n",
+          report.method, inst.name(), report.stop_reason == StopReason::Interrupted ? " before it was interrupted" : "",
+          args->instance);
       return int(kExitNoSolution);
     }
     emit_plan(inst, *report.solution, *report.evaluation, json_out, args->quiet);

@@ -57,8 +57,7 @@ void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const
              ev.vehicles_used, inst.num_vehicles());
   if (!ev.violations.empty()) {
     fmt::print(out, "{} violation{}:\n", ev.violations.size(), ev.violations.size() == 1 ? "" : "s");
-    for (const Violation& v : ev.violations)
-      fmt::print(out, "  {:<20} {}\n", to_string(v.kind), v.detail);
+    for (const Violation& v : ev.violations) fmt::print(out, "  {:<20} {}\n", to_string(v.kind), v.detail);
   }
 }
 

@@ -5,11 +5,11 @@
 #include <limits>
 
 #include "core/clock.h"
-#include "core/tolerance.h"
 #include "core/errors.h"
 #include "core/fmt_detail.h"
 #include "core/route_rules.h"
 #include "core/route_segment.h"
+#include "core/tolerance.h"
 
 namespace nctd {
 
@@ -49,15 +49,24 @@ double operating_time(const Objective& objective, const RouteSchedule& s) {
 
 const char* to_string(ViolationKind kind) {
   switch (kind) {
-    case ViolationKind::Window: return "window";
-    case ViolationKind::Arrival: return "arrival";
-    case ViolationKind::Visiting: return "visiting";
-    case ViolationKind::CapacityWheelchair: return "capacity_wheelchair";
-    case ViolationKind::CapacityNormal: return "capacity_normal";
-    case ViolationKind::Incompatible: return "incompatible";
-    case ViolationKind::Uncovered: return "uncovered";
-    case ViolationKind::Duplicate: return "duplicate";
-    case ViolationKind::VehicleNumber: return "vehicle_number";
+    case ViolationKind::Window:
+      return "window";
+    case ViolationKind::Arrival:
+      return "arrival";
+    case ViolationKind::Visiting:
+      return "visiting";
+    case ViolationKind::CapacityWheelchair:
+      return "capacity_wheelchair";
+    case ViolationKind::CapacityNormal:
+      return "capacity_normal";
+    case ViolationKind::Incompatible:
+      return "incompatible";
+    case ViolationKind::Uncovered:
+      return "uncovered";
+    case ViolationKind::Duplicate:
+      return "duplicate";
+    case ViolationKind::VehicleNumber:
+      return "vehicle_number";
   }
   return "unknown";
 }
@@ -151,7 +160,8 @@ bool route_feasible(const Instance& inst, int vehicle, std::span<const int> user
   if (!route_timing(inst, seg).timing_feasible || !seats_fit(inst, seg.seats, vehicle)) return false;
   for (size_t p = 0; p < users.size(); ++p)
     for (int other : inst.incompatible_with(users[p]))
-      if (std::find(users.begin() + static_cast<std::ptrdiff_t>(p) + 1, users.end(), other) != users.end()) return false;
+      if (std::find(users.begin() + static_cast<std::ptrdiff_t>(p) + 1, users.end(), other) != users.end())
+        return false;
   return true;
 }
 
@@ -180,7 +190,8 @@ Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& 
       if (r.vehicle == kNoVehicle)
         ev.violations.push_back({ViolationKind::VehicleNumber, kNoVehicle, 0, 1,
                                  "a route with " + std::to_string(r.users.size()) +
-                                     " users has no vehicle (the fleet has " + std::to_string(inst.num_vehicles()) + ")"});
+                                     " users has no vehicle (the fleet has " + std::to_string(inst.num_vehicles()) +
+                                     ")"});
     }
     // An empty route is an unused vehicle (SPEC §2), so it never clashes.
     if (r.vehicle != kNoVehicle && !r.users.empty() && ++routes_of_vehicle[r.vehicle] == 2)
@@ -188,14 +199,16 @@ Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& 
                                "vehicle " + inst.vehicle_id(r.vehicle) + " is given more than one route"});
     for (int u : r.users)
       if (++seen[u] == 2)
-        ev.violations.push_back({ViolationKind::Duplicate, r.vehicle, u, 1, "user " + inst.user_id(u) + " is visited more than once"});
+        ev.violations.push_back(
+            {ViolationKind::Duplicate, r.vehicle, u, 1, "user " + inst.user_id(u) + " is visited more than once"});
     sum_ot += rr.ot;
     ev.max_ot = std::max(ev.max_ot, rr.ot);
     ev.routes.push_back(std::move(rr));
   }
   for (int u = 1; u <= n; ++u)
     if (seen[u] == 0)
-      ev.violations.push_back({ViolationKind::Uncovered, kNoVehicle, u, 1, "user " + inst.user_id(u) + " is in no route"});
+      ev.violations.push_back(
+          {ViolationKind::Uncovered, kNoVehicle, u, 1, "user " + inst.user_id(u) + " is in no route"});
   ev.mean_ot = sum_ot / inst.num_vehicles();
   ev.ot = ev.mean_ot + ev.max_ot;
   ev.objective = objective.plan_cost(sum_ot, ev.max_ot, inst.num_vehicles());

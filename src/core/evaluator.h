@@ -23,10 +23,10 @@ namespace nctd {
 // term) rather than waiting, so the pickups' gaps need not add up to stay.
 struct RouteSchedule {
   std::vector<double> pickups;
-  double return_time = 0;  // arrival back at the facility (earliest, from the segment)
-  double travel = 0;       // facility legs included
-  double waiting = 0;      // sum of minimal waiting before pickups (first user: 0)
-  double stay = 0;         // waiting + tasks
+  double return_time = 0;    // arrival back at the facility (earliest, from the segment)
+  double travel = 0;         // facility legs included
+  double waiting = 0;        // sum of minimal waiting before pickups (first user: 0)
+  double stay = 0;           // waiting + tasks
   double window_excess = 0;  // sum over users of lateness past the window (forward pass)
 };
 RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users);
@@ -64,11 +64,11 @@ struct RouteResult {
 
 struct Evaluation {
   std::vector<RouteResult> routes;  // in the solution's order
-  double mean_ot = 0;   // (1/NV) sum OT_k over all NV vehicles
+  double mean_ot = 0;               // (1/NV) sum OT_k over all NV vehicles
   double max_ot = 0;
-  double ot = 0;        // mean_ot + max_ot (the paper's reported OT)
-  double objective = 0; // w_mean * mean_ot + w_max * max_ot (what solvers minimise)
-  Weights weights;      // the weights it was scored with
+  double ot = 0;         // mean_ot + max_ot (the paper's reported OT)
+  double objective = 0;  // w_mean * mean_ot + w_max * max_ot (what solvers minimise)
+  Weights weights;       // the weights it was scored with
   int vehicles_used = 0;
   bool feasible = true;
   std::vector<Violation> violations;

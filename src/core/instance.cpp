@@ -35,14 +35,14 @@ void require_finite_nonneg(double v, const std::string& path) {
 // A time or duration in minutes: finite, >= 0 and within limits::kMaxMinutes.
 void require_minutes(double v, const std::string& path) {
   require_finite_nonneg(v, path);
-  if (v > limits::kMaxMinutes)
-    throw InputError(path, limits::above_max_minutes(num(v)));
+  if (v > limits::kMaxMinutes) throw InputError(path, limits::above_max_minutes(num(v)));
 }
 
 void require_planar_km(double v, const std::string& path) {
   if (!std::isfinite(v) || std::fabs(v) > limits::kMaxPlanarKm)
     throw InputError(path, "must be a finite number in " +
-                               limits::range_text(-limits::kMaxPlanarKm, limits::kMaxPlanarKm, "km") + ", got " + num(v));
+                               limits::range_text(-limits::kMaxPlanarKm, limits::kMaxPlanarKm, "km") + ", got " +
+                               num(v));
 }
 
 void validate_point(CoordKind kind, const Point& p, const std::string& path) {
@@ -120,7 +120,9 @@ void validate_spec(const InstanceSpec& s) {
       for (auto [bound, word] : {std::pair{e, "earliest"}, std::pair{l, "latest"}})
         if (bound > limits::kMaxMinutes)
           throw InputError(at("users", u, "window"), std::string(word) + " " + limits::above_max_minutes(num(bound)));
-      if (l < e) throw InputError(at("users", u, "window"), "latest " + format_clock(l) + " is before earliest " + format_clock(e));
+      if (l < e)
+        throw InputError(at("users", u, "window"),
+                         "latest " + format_clock(l) + " is before earliest " + format_clock(e));
     } else if (!us.pickup) {
       throw InputError(at("users", u, "pickup"), "required (or give a window)");
     }
@@ -128,14 +130,15 @@ void validate_spec(const InstanceSpec& s) {
     require_minutes(us.arrive_by, at("users", u, "arrive_by"));
     require_minutes(us.task, at("users", u, "task"));
     if (us.seats < 1 || us.seats > kMaxSeats)
-      throw InputError(at("users", u, "seats"), "must be an integer in [1, " + std::to_string(kMaxSeats) + "], got " +
-                                                    std::to_string(us.seats));
+      throw InputError(at("users", u, "seats"),
+                       "must be an integer in [1, " + std::to_string(kMaxSeats) + "], got " + std::to_string(us.seats));
     // Served at the earliest when the window opens; with an explicit window the
     // requested pickup may lie outside it, so the window decides.
     const double start = us.window ? us.window->first : *us.pickup;
     if (us.arrive_by < start)
       throw InputError(at("users", u, "arrive_by"), format_clock(us.arrive_by) + " is before " +
-                                                        (us.window ? "the window opens at " : "pickup ") + format_clock(start));
+                                                        (us.window ? "the window opens at " : "pickup ") +
+                                                        format_clock(start));
   }
 
   std::unordered_map<std::string, size_t> vehicle_index;
@@ -146,7 +149,8 @@ void validate_spec(const InstanceSpec& s) {
     if (!fresh)
       throw InputError(at("vehicles", k, "id"),
                        "duplicate id \"" + v.id + "\" (first used by vehicles[" + std::to_string(it->second) + "])");
-    for (auto [seats, field] : {std::pair{v.wheelchair_seats, "wheelchair_seats"}, std::pair{v.normal_seats, "normal_seats"}})
+    for (auto [seats, field] :
+         {std::pair{v.wheelchair_seats, "wheelchair_seats"}, std::pair{v.normal_seats, "normal_seats"}})
       if (seats < 0 || seats > kMaxSeats)
         throw InputError(at("vehicles", k, field),
                          "must be an integer in [0, " + std::to_string(kMaxSeats) + "], got " + std::to_string(seats));
@@ -154,9 +158,13 @@ void validate_spec(const InstanceSpec& s) {
 
   for (size_t p = 0; p < s.incompatible.size(); ++p) {
     const auto& [a, b] = s.incompatible[p];
-    if (!user_index.count(a)) throw InputError("incompatible[" + std::to_string(p) + "][0]", "unknown user id \"" + a + "\"");
-    if (!user_index.count(b)) throw InputError("incompatible[" + std::to_string(p) + "][1]", "unknown user id \"" + b + "\"");
-    if (a == b) throw InputError("incompatible[" + std::to_string(p) + "]", "a user cannot be incompatible with itself (\"" + a + "\")");
+    if (!user_index.count(a))
+      throw InputError("incompatible[" + std::to_string(p) + "][0]", "unknown user id \"" + a + "\"");
+    if (!user_index.count(b))
+      throw InputError("incompatible[" + std::to_string(p) + "][1]", "unknown user id \"" + b + "\"");
+    if (a == b)
+      throw InputError("incompatible[" + std::to_string(p) + "]",
+                       "a user cannot be incompatible with itself (\"" + a + "\")");
   }
 
   if (s.travel_minutes) TravelMatrix::from_rows(*s.travel_minutes, n + 1, "travel_minutes");

@@ -36,14 +36,14 @@ struct Point {
 // validation. Field names follow SPEC §7; every time is in minutes.
 struct UserSpec {
   std::string id;
-  std::string name;                // optional, may be empty
-  std::optional<Point> location;   // absent only when travel_minutes is given
-  std::optional<double> pickup;    // TS; may be omitted when window is given
-  double arrive_by = 0;            // TG
+  std::string name;               // optional, may be empty
+  std::optional<Point> location;  // absent only when travel_minutes is given
+  std::optional<double> pickup;   // TS; may be omitted when window is given
+  double arrive_by = 0;           // TG
   double task = 0;
   bool wheelchair = false;
   std::optional<std::pair<double, double>> window;  // overrides TS ± alpha
-  int seats = 1;                   // seats of the user's kind taken (companions)
+  int seats = 1;                                    // seats of the user's kind taken (companions)
   bool operator==(const UserSpec&) const = default;
 };
 
@@ -106,7 +106,7 @@ class Instance {
   const std::string& user_id(int i) const { return spec_.users[i - 1].id; }
   double earliest(int i) const { return earliest_[i]; }
   double latest(int i) const { return latest_[i]; }
-  double requested(int i) const { return requested_[i]; }  // TS (window midpoint if no pickup)
+  double requested(int i) const { return requested_[i]; }                 // TS (window midpoint if no pickup)
   double arrive_by(int i) const { return spec_.users[i - 1].arrive_by; }  // TG
   double task(int i) const { return task_[i]; }
   bool wheelchair(int i) const { return spec_.users[i - 1].wheelchair; }

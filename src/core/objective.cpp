@@ -18,9 +18,9 @@ bool valid_weight(double v) { return std::isfinite(v) && v >= 0 && v <= limits::
 
 void require_weight(double v, const char* name) {
   if (!valid_weight(v))
-    throw InputError(std::string("weights.") + name,
-                     "must be a finite number in " + limits::range_text(0, limits::kMaxWeight) + ", got " +
-                         detail::fmtnum(v));
+    throw InputError(
+        std::string("weights.") + name,
+        "must be a finite number in " + limits::range_text(0, limits::kMaxWeight) + ", got " + detail::fmtnum(v));
 }
 
 }  // namespace
@@ -48,8 +48,11 @@ Weights parse_weights(std::string_view text, const Weights& base, const std::str
     if (eq == std::string_view::npos)
       throw InputError(option, "expected name=value, got \"" + std::string(item) + "\"");
     const std::string name(item.substr(0, eq)), value(item.substr(eq + 1));
-    double* slot = name == "travel" ? &w.travel : name == "stay" ? &w.stay : name == "mean" ? &w.mean
-                 : name == "max"    ? &w.max : nullptr;
+    double* slot = name == "travel" ? &w.travel
+                   : name == "stay" ? &w.stay
+                   : name == "mean" ? &w.mean
+                   : name == "max"  ? &w.max
+                                    : nullptr;
     if (!slot) throw InputError(option, "unknown weight \"" + name + "\" (travel, stay, mean, max)");
     if (seen.find("," + name + ",") != std::string::npos)
       throw InputError(option, "weight " + name + " is given twice");

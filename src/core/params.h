@@ -3,10 +3,10 @@
 namespace nctd {
 
 struct Params {
-  double alpha = 10;     // half-width of the default pickup window (min)
-  double beta = 5;       // arrival buffer before the earliest TG on board (min)
-  double gamma = 30;     // slack of the visiting restriction (min)
-  double speed_kmh = 40; // travel speed for coordinate-derived travel times
+  double alpha = 10;      // half-width of the default pickup window (min)
+  double beta = 5;        // arrival buffer before the earliest TG on board (min)
+  double gamma = 30;      // slack of the visiting restriction (min)
+  double speed_kmh = 40;  // travel speed for coordinate-derived travel times
   double w_travel = 0.9;
   double w_stay = 0.1;
   double w_mean = 1;

@@ -15,7 +15,7 @@ struct ProgressEvent {
   double objective = std::numeric_limits<double>::infinity();
   int unassigned = 0;
   double bound = -std::numeric_limits<double>::infinity();  // best bound (exact methods); -inf: none
-  bool improved = false;  // a new best since the method's previous event
+  bool improved = false;                                    // a new best since the method's previous event
 };
 
 using ProgressFn = std::function<void(const ProgressEvent&)>;

@@ -58,7 +58,7 @@ class Rng {
 
   uint64_t next();  // 64 random bits
 
-  uint64_t below(uint64_t n);     // uniform in [0, n), n >= 1
+  uint64_t below(uint64_t n);       // uniform in [0, n), n >= 1
   int uniform_int(int lo, int hi);  // uniform in [lo, hi], lo <= hi
   double uniform01();               // uniform in [0, 1), multiples of 2^-53
   double uniform_real(double lo, double hi) { return lo + (hi - lo) * uniform01(); }  // [lo, hi)

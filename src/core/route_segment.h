@@ -33,11 +33,11 @@
 namespace nctd {
 
 struct RouteSegment {
-  int first = 0;  // first user (0: empty segment)
-  int last = 0;   // last user
-  int size = 0;   // number of users
+  int first = 0;           // first user (0: empty segment)
+  int last = 0;            // last user
+  int size = 0;            // number of users
   int forbidden_arcs = 0;  // consecutive pairs that break the visiting restriction
-  double travel = 0;  // travel between consecutive users inside
+  double travel = 0;       // travel between consecutive users inside
   double duration = 0;
   double time_warp = 0;
   double earliest_start = 0;
@@ -80,10 +80,10 @@ RouteSegment segment_of(const Instance& inst, std::span<const int> users);
 
 // A route's figures from the segment of all its users.
 struct RouteFigures {
-  double travel = 0;       // facility legs included
-  double stay = 0;         // tasks + minimal waiting
-  double ot = 0;           // w_t * travel + w_s * stay; 0 for an empty route
-  double return_time = 0;  // earliest return to the facility
+  double travel = 0;                                          // facility legs included
+  double stay = 0;                                            // tasks + minimal waiting
+  double ot = 0;                                              // w_t * travel + w_s * stay; 0 for an empty route
+  double return_time = 0;                                     // earliest return to the facility
   double deadline = std::numeric_limits<double>::infinity();  // min arrive_by on board - beta
   // window, arrival and visiting (seats and pairs are checked apart)
   bool timing_feasible = true;

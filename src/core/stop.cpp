@@ -7,11 +7,16 @@ namespace nctd {
 
 const char* to_string(StopReason reason) {
   switch (reason) {
-    case StopReason::None: return "none";
-    case StopReason::TimeLimit: return "time_limit";
-    case StopReason::IterationLimit: return "iteration_limit";
-    case StopReason::NoImprovement: return "no_improvement";
-    case StopReason::Interrupted: return "interrupted";
+    case StopReason::None:
+      return "none";
+    case StopReason::TimeLimit:
+      return "time_limit";
+    case StopReason::IterationLimit:
+      return "iteration_limit";
+    case StopReason::NoImprovement:
+      return "no_improvement";
+    case StopReason::Interrupted:
+      return "interrupted";
   }
   return "unknown";
 }
@@ -24,8 +29,8 @@ StopToken::StopToken(const StopLimits& limits, const std::atomic<bool>* interrup
   has_deadline_ = std::isfinite(limits.time_limit_s) && limits.time_limit_s < kNoDeadline;
   deadline_ = start_;
   if (has_deadline_)
-    deadline_ += std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(std::max(0.0, limits.time_limit_s)));
+    deadline_ +=
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(0.0, limits.time_limit_s)));
 }
 
 void StopToken::trip(StopReason reason) {
@@ -35,9 +40,12 @@ void StopToken::trip(StopReason reason) {
 
 bool StopToken::stop_requested() {
   if (reason_.load() != static_cast<int>(StopReason::None)) return true;
-  if (interrupt_ && interrupt_->load()) trip(StopReason::Interrupted);
-  else if (limits_.max_iterations >= 0 && iterations_.load() >= limits_.max_iterations) trip(StopReason::IterationLimit);
-  else if (has_deadline_ && Clock::now() >= deadline_) trip(StopReason::TimeLimit);
+  if (interrupt_ && interrupt_->load())
+    trip(StopReason::Interrupted);
+  else if (limits_.max_iterations >= 0 && iterations_.load() >= limits_.max_iterations)
+    trip(StopReason::IterationLimit);
+  else if (has_deadline_ && Clock::now() >= deadline_)
+    trip(StopReason::TimeLimit);
   return reason_.load() != static_cast<int>(StopReason::None);
 }
 

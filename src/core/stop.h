@@ -16,8 +16,8 @@ const char* to_string(StopReason reason);
 
 struct StopLimits {
   double time_limit_s = std::numeric_limits<double>::infinity();  // wall clock from the token's creation
-  long max_iterations = -1;      // < 0: no limit
-  long max_no_improvement = -1;  // iterations without a new best; < 0: no limit
+  long max_iterations = -1;                                       // < 0: no limit
+  long max_no_improvement = -1;                                   // iterations without a new best; < 0: no limit
 };
 
 class StopToken {

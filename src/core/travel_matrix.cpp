@@ -23,8 +23,7 @@ std::string cell(const std::string& path, size_t r, size_t c) {
 void require_travel_time(double v, const std::string& path) {
   if (!std::isfinite(v)) throw InputError(path, "must be a finite number, got " + num(v));
   if (v < 0) throw InputError(path, "must be >= 0, got " + num(v));
-  if (v > limits::kMaxMinutes)
-    throw InputError(path, limits::above_max_minutes(num(v)));
+  if (v > limits::kMaxMinutes) throw InputError(path, limits::above_max_minutes(num(v)));
 }
 
 }  // namespace
@@ -33,8 +32,8 @@ TravelMatrix::TravelMatrix(size_t nodes, std::vector<double> minutes) : nodes_(n
   const std::string path = "travel matrix";
   if (nodes_ == 0) throw InputError(path, "needs at least the facility (1 node)");
   if (minutes_.size() != nodes_ * nodes_)
-    throw InputError(path, "has " + std::to_string(minutes_.size()) + " entries, expected " +
-                               std::to_string(nodes_) + " x " + std::to_string(nodes_));
+    throw InputError(path, "has " + std::to_string(minutes_.size()) + " entries, expected " + std::to_string(nodes_) +
+                               " x " + std::to_string(nodes_));
   for (size_t r = 0; r < nodes_; ++r)
     for (size_t c = 0; c < nodes_; ++c) {
       const double v = (*this)(r, c);

@@ -24,8 +24,7 @@ class TravelMatrix {
   // "travel_minutes[2][3]") unless there are `nodes` rows of `nodes` finite
   // numbers in [0, limits::kMaxMinutes]. The diagonal is checked like any cell, then taken as 0
   // (a trip from a node to itself takes no time).
-  static TravelMatrix from_rows(const std::vector<std::vector<double>>& rows, size_t nodes,
-                                const std::string& path);
+  static TravelMatrix from_rows(const std::vector<std::vector<double>>& rows, size_t nodes, const std::string& path);
 
   size_t nodes() const { return nodes_; }
   double operator()(size_t from, size_t to) const { return minutes_[from * nodes_ + to]; }

@@ -1,6 +1,6 @@
 // The cheapest-insertion construction (search/insertion.h) as a registered method.
-#include "search/insertion.h"
 #include "engine/registry.h"
+#include "search/insertion.h"
 
 namespace nctd::engine {
 

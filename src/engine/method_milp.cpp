@@ -3,9 +3,9 @@
 
 #include "core/errors.h"
 #include "core/fmt_detail.h"
+#include "engine/registry.h"
 #include "milp/milp.h"
 #include "milp/model.h"
-#include "engine/registry.h"
 
 namespace nctd::engine {
 
@@ -20,8 +20,8 @@ MethodInfo milp_method() {
   m.name = "milp";
   m.summary = "the paper's MILP (sec. 3) on COIN-OR CBC, warm-started from the insertion heuristic; bound and gap";
   m.default_time_limit_s = 60;
-  m.options = {"time-limit", "seed",       "warm-start",       "no-warm-start", "threads", "log-level",
-               "export",     "export-lp",  "use-all-vehicles", "tight-big-m",   "big-m"};
+  m.options = {"time-limit", "seed",      "warm-start",       "no-warm-start", "threads", "log-level",
+               "export",     "export-lp", "use-all-vehicles", "tight-big-m",   "big-m"};
   m.run = [](const MethodContext& c) {
     // Refuse, in O(N^2) and before any allocation, a model too large to hold.
     const milp::ModelSize size = milp::estimate_model_size(c.instance);
@@ -49,17 +49,17 @@ MethodInfo milp_method() {
     MethodOutcome out;
     out.iterations = r.nodes;
     out.notes = r.notes;
-    out.notes.insert(out.notes.begin(),
-                     std::string(to_string(r.status)) + "; objective " + figure(r.objective) + ", bound " +
-                         figure(r.best_bound) + ", gap " + (std::isfinite(r.gap) ? figure(100 * r.gap) + "%" : "-") +
-                         ", LP bound " + figure(r.lp_bound) + ", nodes " + std::to_string(r.nodes));
-    out.notes.push_back(std::to_string(r.num_columns) + " columns, " + std::to_string(r.num_rows) + " rows, M = " +
-                        figure(r.big_m_used) + "; warm start " +
+    out.notes.insert(out.notes.begin(), std::string(to_string(r.status)) + "; objective " + figure(r.objective) +
+                                            ", bound " + figure(r.best_bound) + ", gap " +
+                                            (std::isfinite(r.gap) ? figure(100 * r.gap) + "%" : "-") + ", LP bound " +
+                                            figure(r.lp_bound) + ", nodes " + std::to_string(r.nodes));
+    out.notes.push_back(std::to_string(r.num_columns) + " columns, " + std::to_string(r.num_rows) +
+                        " rows, M = " + figure(r.big_m_used) + "; warm start " +
                         (!r.warm_start_given ? std::string("none")
                          : r.warm_start_used ? "accepted (" + figure(r.warm_start_objective) + ")"
                                              : std::string("offered but not used")) +
-                        "; built in " + figure(r.build_seconds) + " s, warm start in " +
-                        figure(r.warm_start_seconds) + " s");
+                        "; built in " + figure(r.build_seconds) + " s, warm start in " + figure(r.warm_start_seconds) +
+                        " s");
     out.status = r.status;
     if (r.solution) {
       r.solution->stats["best_bound"] = r.best_bound;

@@ -1,6 +1,6 @@
 // The route-search engine (search/search.h) as a registered method.
-#include "search/search.h"
 #include "engine/registry.h"
+#include "search/search.h"
 
 namespace nctd::engine {
 

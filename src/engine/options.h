@@ -22,7 +22,7 @@ enum class OptionType {
 };
 
 struct OptionSpec {
-  std::string name;        // "time-limit" (the CLI flag is "--time-limit")
+  std::string name;  // "time-limit" (the CLI flag is "--time-limit")
   OptionType type = OptionType::Flag;
   std::string help;
   std::string default_text;  // shown in --help ("" for flags / none)

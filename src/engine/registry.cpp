@@ -14,7 +14,8 @@ const std::vector<OptionSpec>& option_table() {
   constexpr double kMaxSeconds = 1e9;  // about 31 years: "no limit" without infinities
   constexpr double kMaxCount = 4.0e18;
   static const std::vector<OptionSpec> table{
-      {"time-limit", OptionType::Number, "wall-clock limit in seconds (default: the method's)", "", 0, kMaxSeconds, 't'},
+      {"time-limit", OptionType::Number, "wall-clock limit in seconds (default: the method's)", "", 0, kMaxSeconds,
+       't'},
       {"max-iterations", OptionType::Integer,
        "stop after this many iterations (deterministic across machines; without --time-limit no time limit applies)",
        "", 0, kMaxCount},

@@ -35,7 +35,7 @@ struct MethodContext {
 // What a method returns; solve() re-scores the plan with the evaluator and
 // stamps provenance, so a method sets neither.
 struct MethodOutcome {
-  std::optional<Solution> plan;  // routes and the method's figures in stats
+  std::optional<Solution> plan;        // routes and the method's figures in stats
   Status status = Status::NoSolution;  // Optimal, Feasible, Infeasible or NoSolution
   long iterations = 0;
   std::vector<std::string> notes;  // human-readable remarks for the log

@@ -23,11 +23,11 @@ namespace nctd::engine {
 
 struct SolveRequest {
   std::string method = "search";
-  OptionValues options;             // parsed values, names from option_table()
-  std::optional<Weights> weights;   // default: the instance's params weights
-  std::optional<Solution> initial;  // starting plan; only for methods that read "warm-start"
+  OptionValues options;                          // parsed values, names from option_table()
+  std::optional<Weights> weights;                // default: the instance's params weights
+  std::optional<Solution> initial;               // starting plan; only for methods that read "warm-start"
   const std::atomic<bool>* interrupt = nullptr;  // set by a signal handler: stop with the best plan
-  ProgressFn on_progress;            // steady: at most one event per progress_interval_s
+  ProgressFn on_progress;                        // steady: at most one event per progress_interval_s
   double progress_interval_s = 1;
 };
 

@@ -8,14 +8,19 @@ namespace nctd::gen {
 
 AttributeLimits attribute_limits(int users) {
   switch (users) {
-    case 20: return {4, 4, 5};
-    case 30: return {6, 6, 7};
-    case 50: return {10, 10, 12};
-    default: break;
+    case 20:
+      return {4, 4, 5};
+    case 30:
+      return {6, 6, 7};
+    case 50:
+      return {10, 10, 12};
+    default:
+      break;
   }
   const long long pairs_possible = static_cast<long long>(users) * (users - 1) / 2;
   const int fifth = std::max(1, users / 5);
-  return {std::min(fifth, users), static_cast<int>(std::min<long long>(fifth, pairs_possible)), std::max(1, (users + 3) / 4)};
+  return {std::min(fifth, users), static_cast<int>(std::min<long long>(fifth, pairs_possible)),
+          std::max(1, (users + 3) / 4)};
 }
 
 void assign_wheelchairs_and_tasks(Rng& rng, std::vector<UserSpec>& users, int max_wheelchair) {
@@ -29,7 +34,7 @@ void assign_wheelchairs_and_tasks(Rng& rng, std::vector<UserSpec>& users, int ma
 }
 
 std::vector<std::pair<std::string, std::string>> draw_incompatible_pairs(Rng& rng, const std::vector<UserSpec>& users,
-                                                                        int max_pairs) {
+                                                                         int max_pairs) {
   const int n = static_cast<int>(users.size());
   if (n < 2 || max_pairs < 1) return {};
   const int count = rng.uniform_int(1, max_pairs);
@@ -70,7 +75,8 @@ std::vector<VehicleSpec> draw_fleet(Rng& rng, int vehicles, const std::vector<Us
   // Repair: one wheelchair seat more than wheelchair users, when the fleet allows.
   const int wheel_needed = count_if_wheelchair(users, true) + 1;
   auto wheel_seats = [&] {
-    return std::accumulate(fleet.begin(), fleet.end(), 0, [](int s, const VehicleSpec& v) { return s + v.wheelchair_seats; });
+    return std::accumulate(fleet.begin(), fleet.end(), 0,
+                           [](int s, const VehicleSpec& v) { return s + v.wheelchair_seats; });
   };
   for (int from = 0; from <= 1; ++from)  // 0W+5N -> 1W+4N, then 1W+4N -> 2W+4N
     for (VehicleSpec& v : fleet)

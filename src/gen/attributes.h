@@ -33,7 +33,7 @@ AttributeLimits attribute_limits(int users);
 void assign_wheelchairs_and_tasks(Rng& rng, std::vector<UserSpec>& users, int max_wheelchair);
 
 std::vector<std::pair<std::string, std::string>> draw_incompatible_pairs(Rng& rng, const std::vector<UserSpec>& users,
-                                                                        int max_pairs);
+                                                                         int max_pairs);
 
 std::vector<VehicleSpec> draw_fleet(Rng& rng, int vehicles, const std::vector<UserSpec>& users);
 

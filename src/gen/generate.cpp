@@ -44,7 +44,8 @@ void place_region(Rng& rng, const RegionPool& pool, InstanceSpec& spec) {
   std::vector<int> homes(pool.homes.size());
   std::iota(homes.begin(), homes.end(), 0);
   for (size_t i = 0; i < spec.users.size(); ++i) {  // partial Fisher-Yates
-    std::swap(homes[i], homes[static_cast<size_t>(rng.uniform_int(static_cast<int>(i), static_cast<int>(homes.size()) - 1))]);
+    std::swap(homes[i],
+              homes[static_cast<size_t>(rng.uniform_int(static_cast<int>(i), static_cast<int>(homes.size()) - 1))]);
     const Home& h = pool.homes[homes[i]];
     spec.users[i].location = h.location;
     spec.users[i].pickup = h.habitual_pickup;
@@ -88,9 +89,12 @@ std::optional<Family> parse_family(std::string_view name) {
 
 std::string_view family_name(Family family) {
   switch (family) {
-    case Family::Uniform: return "uniform";
-    case Family::MaebashiSim: return "maebashi-sim";
-    case Family::SakaiSim: return "sakai-sim";
+    case Family::Uniform:
+      return "uniform";
+    case Family::MaebashiSim:
+      return "maebashi-sim";
+    case Family::SakaiSim:
+      return "sakai-sim";
   }
   return "unknown";
 }

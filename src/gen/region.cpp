@@ -89,7 +89,10 @@ const RegionPreset& maebashi_preset() {
       .name = "maebashi-sim",
       .city = "Maebashi",
       .facility = {36.3895, 139.0634},
-      .west_km = 4.6, .east_km = 7.7, .south_km = 7.2, .north_km = 4.9,
+      .west_km = 4.6,
+      .east_km = 7.7,
+      .south_km = 7.2,
+      .north_km = 4.9,
       .pool_size = 153,
       .pool_seed = 153001,
       .jitter_km = 0.15,
@@ -97,7 +100,8 @@ const RegionPreset& maebashi_preset() {
       .gaps = {},
       // Two programmes (09:00, 09:30); pickups 08:05-09:20.
       .slots = {{540, 0.6}, {570, 0.4}},
-      .ride_slack_min = 0, .ride_slack_max = 35,
+      .ride_slack_min = 0,
+      .ride_slack_max = 35,
   };
   return preset;
 }
@@ -111,7 +115,10 @@ const RegionPreset& sakai_preset() {
       .name = "sakai-sim",
       .city = "Sakai",
       .facility = {34.5230, 135.4970},
-      .west_km = 9.25, .east_km = 9.25, .south_km = 9.95, .north_km = 9.95,
+      .west_km = 9.25,
+      .east_km = 9.25,
+      .south_km = 9.95,
+      .north_km = 9.95,
       .pool_size = 730,
       .pool_seed = 730001,
       .jitter_km = 0.2,
@@ -120,7 +127,8 @@ const RegionPreset& sakai_preset() {
       // Two programmes an hour apart (09:00, 10:00) and a longer ride slack:
       // a wider day (pickups 07:50-09:50) with two broad peaks.
       .slots = {{540, 0.5}, {600, 0.5}},
-      .ride_slack_min = 0, .ride_slack_max = 50,
+      .ride_slack_min = 0,
+      .ride_slack_max = 50,
   };
   return preset;
 }
@@ -140,7 +148,8 @@ RegionPool build_pool(const RegionPreset& preset) {
   }
   RegionPool pool{&preset, {}};
   pool.homes.reserve(static_cast<size_t>(preset.pool_size));
-  for (int i = 0; i < preset.pool_size; ++i) pool.homes.push_back(make_home(preset, frame, towns[rng.weighted_index(weights)], rng));
+  for (int i = 0; i < preset.pool_size; ++i)
+    pool.homes.push_back(make_home(preset, frame, towns[rng.weighted_index(weights)], rng));
   return pool;
 }
 

@@ -48,8 +48,8 @@ struct RegionPreset {
 };
 
 struct Home {
-  Point location;  // lat, lng
-  double x_km = 0, y_km = 0;  // east / north of the facility (local frame)
+  Point location;              // lat, lng
+  double x_km = 0, y_km = 0;   // east / north of the facility (local frame)
   double habitual_pickup = 0;  // TS, minutes since midnight
   double arrival_slot = 0;     // TG, minutes since midnight
   std::string town;

@@ -16,8 +16,8 @@ TravelMatrix chosen_matrix(const InstanceSpec& spec, TravelOptions& options) {
   const size_t nodes = spec.users.size() + 1;
   if (options.table->nodes() != nodes)
     throw InputError("travel table", "has " + std::to_string(options.table->nodes()) + " nodes, expected " +
-                                         std::to_string(nodes) + " (the facility, then " +
-                                         std::to_string(nodes - 1) + " users in listed order)");
+                                         std::to_string(nodes) + " (the facility, then " + std::to_string(nodes - 1) +
+                                         " users in listed order)");
   return std::move(*options.table);
 }
 

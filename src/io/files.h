@@ -1,8 +1,9 @@
 #pragma once
 // Whole-file text I/O with errors a user can act on.
+#include <sys/types.h>
+
 #include <cstdint>
 #include <string>
-#include <sys/types.h>
 
 #include "core/errors.h"
 

@@ -41,8 +41,8 @@ class CoordKindCheck {
       kind_ = kind;
       first_ = path;
     } else if (kind != kind_) {
-      throw InputError(path, std::string("has ") + coord_words(kind) + " but " + first_ + " has " +
-                                 coord_words(kind_) + " (all locations must be one kind)");
+      throw InputError(path, std::string("has ") + coord_words(kind) + " but " + first_ + " has " + coord_words(kind_) +
+                                 " (all locations must be one kind)");
     }
   }
   CoordKind kind() const { return kind_; }
@@ -53,8 +53,8 @@ class CoordKindCheck {
 };
 
 UserSpec read_user(const json& j, const std::string& path, CoordKindCheck& coords) {
-  ObjectReader obj(j, path,
-                   {"id", "name", "lat", "lng", "x", "y", "pickup", "arrive_by", "task", "wheelchair", "window", "seats"});
+  ObjectReader obj(
+      j, path, {"id", "name", "lat", "lng", "x", "y", "pickup", "arrive_by", "task", "wheelchair", "window", "seats"});
   UserSpec u;
   u.id = read_string(obj.require("id"), obj.path_of("id"));
   if (auto* v = obj.find("name")) u.name = read_string(*v, obj.path_of("name"));
@@ -68,8 +68,7 @@ UserSpec read_user(const json& j, const std::string& path, CoordKindCheck& coord
   if (auto* v = obj.find("wheelchair")) u.wheelchair = read_bool(*v, obj.path_of("wheelchair"));
   if (auto* v = obj.find("window")) {
     const std::string wpath = obj.path_of("window");
-    if (!v->is_array() || v->size() != 2)
-      throw InputError(wpath, "expected [earliest, latest], got " + describe(*v));
+    if (!v->is_array() || v->size() != 2) throw InputError(wpath, "expected [earliest, latest], got " + describe(*v));
     u.window = std::make_pair(read_time((*v)[0], path_index(wpath, 0)), read_time((*v)[1], path_index(wpath, 1)));
   }
   if (auto* v = obj.find("seats")) u.seats = read_int(*v, obj.path_of("seats"));
@@ -91,9 +90,9 @@ struct ParamField {
   double Params::*field;
 };
 constexpr ParamField kParamFields[] = {
-    {"alpha", &Params::alpha},       {"beta", &Params::beta},         {"gamma", &Params::gamma},
+    {"alpha", &Params::alpha},         {"beta", &Params::beta},         {"gamma", &Params::gamma},
     {"speed_kmh", &Params::speed_kmh}, {"w_travel", &Params::w_travel}, {"w_stay", &Params::w_stay},
-    {"w_mean", &Params::w_mean},     {"w_max", &Params::w_max},
+    {"w_mean", &Params::w_mean},       {"w_max", &Params::w_max},
 };
 
 Params read_params(const json& j) {
@@ -105,7 +104,8 @@ Params read_params(const json& j) {
 }
 
 std::pair<std::string, std::string> read_pair(const json& j, const std::string& path) {
-  if (!j.is_array() || j.size() != 2) throw InputError(path, "expected a pair of user ids [\"a\", \"b\"], got " + describe(j));
+  if (!j.is_array() || j.size() != 2)
+    throw InputError(path, "expected a pair of user ids [\"a\", \"b\"], got " + describe(j));
   return {read_string(j[0], path_index(path, 0)), read_string(j[1], path_index(path, 1))};
 }
 
@@ -132,7 +132,8 @@ json location_json(CoordKind kind, const Point& p) {
 
 InstanceSpec parse_instance(const json& j) {
   check_format(j, kInstanceFormat);
-  ObjectReader top(j, "", {"format", "name", "facility", "users", "vehicles", "incompatible", "params", "travel_minutes"});
+  ObjectReader top(j, "",
+                   {"format", "name", "facility", "users", "vehicles", "incompatible", "params", "travel_minutes"});
   InstanceSpec s;
   s.name = read_string(top.require("name"), "name");
   CoordKindCheck coords;
@@ -146,10 +147,12 @@ InstanceSpec parse_instance(const json& j) {
   const json& users = expect_array(top.require("users"), "users");
   for (size_t i = 0; i < users.size(); ++i) s.users.push_back(read_user(users[i], path_index("users", i), coords));
   const json& vehicles = expect_array(top.require("vehicles"), "vehicles");
-  for (size_t k = 0; k < vehicles.size(); ++k) s.vehicles.push_back(read_vehicle(vehicles[k], path_index("vehicles", k)));
+  for (size_t k = 0; k < vehicles.size(); ++k)
+    s.vehicles.push_back(read_vehicle(vehicles[k], path_index("vehicles", k)));
   if (auto* inc = top.find("incompatible")) {
     const json& pairs = expect_array(*inc, "incompatible");
-    for (size_t p = 0; p < pairs.size(); ++p) s.incompatible.push_back(read_pair(pairs[p], path_index("incompatible", p)));
+    for (size_t p = 0; p < pairs.size(); ++p)
+      s.incompatible.push_back(read_pair(pairs[p], path_index("incompatible", p)));
   }
   if (auto* p = top.find("params")) s.params = read_params(*p);
   if (auto* m = top.find("travel_minutes")) s.travel_minutes = read_matrix(*m);

@@ -85,8 +85,8 @@ fs::path OutputTarget::checked_file() const {
     for (const std::string& input : inputs_) {
       struct stat in {};
       if (!input.empty() && ::stat(input.c_str(), &in) == 0 && same_inode(st, in))
-        throw InputError(option_, shown + " is the same file as the input " + input +
-                                      "; nctd never overwrites its input");
+        throw InputError(option_,
+                         shown + " is the same file as the input " + input + "; nctd never overwrites its input");
     }
   }
   const fs::path dir = file.parent_path();
@@ -122,7 +122,8 @@ StagedFile OutputTarget::stage() const {
 bool OutputTarget::same_file_as(const OutputTarget& other) const {
   if (to_stdout_ || other.to_stdout_) return false;
   if (file_ == other.file_) return true;
-  struct stat a {}, b {};
+  struct stat a {
+  }, b{};
   return ::stat(file_.c_str(), &a) == 0 && ::stat(other.file_.c_str(), &b) == 0 && same_inode(a, b);
 }
 
@@ -130,8 +131,8 @@ void require_distinct(const std::vector<const OutputTarget*>& targets) {
   for (size_t i = 0; i < targets.size(); ++i)
     for (size_t j = 0; j < i; ++j)
       if (targets[i]->same_file_as(*targets[j]))
-        throw InputError(targets[i]->option(), targets[i]->path() + " is the same file as " + targets[j]->option() + " " +
-                                                   targets[j]->path() + "; give each output its own file");
+        throw InputError(targets[i]->option(), targets[i]->path() + " is the same file as " + targets[j]->option() +
+                                                   " " + targets[j]->path() + "; give each output its own file");
 }
 
 void prepare_output_directory(const std::string& option, const std::string& dir) {

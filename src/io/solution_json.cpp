@@ -68,8 +68,9 @@ json violation_json(const Instance& inst, const Violation& v) {
 
 Solution parse_solution(const json& j, const Instance& inst) {
   check_format(j, kSolutionFormat);
-  ObjectReader top(j, "", {"format", "instance", "routes", "objective", "feasible", "violations", "method", "seed",
-                           "runtime_ms", "status", "stats"});
+  ObjectReader top(j, "",
+                   {"format", "instance", "routes", "objective", "feasible", "violations", "method", "seed",
+                    "runtime_ms", "status", "stats"});
   const std::string name = read_string(top.require("instance"), "instance");
   if (name != inst.name())
     throw InputError("instance", "the solution is for instance \"" + name + "\", not \"" + inst.name() + "\"");

@@ -31,10 +31,10 @@ double checked_crow_flies_minutes(const InstanceSpec& spec, CoordKind kind, cons
   const double minutes = point_travel_minutes(kind, points[r], points[c], spec.params.speed_kmh) * detour;
   if (!(minutes <= limits::kMaxMinutes))  // also NaN
     throw InputError(node_path(spec, r) + " -> " + node_path(spec, c),
-                     "travel time of " + num(minutes) + " minutes (" + num(point_distance_km(kind, points[r], points[c])) +
-                         " km at params.speed_kmh " + num(spec.params.speed_kmh) +
-                         (detour != 1 ? ", detour " + num(detour) : std::string()) + ") exceeds nctd's limit of " +
-                         detail::fmtnum(limits::kMaxMinutes) + " minutes");
+                     "travel time of " + num(minutes) + " minutes (" +
+                         num(point_distance_km(kind, points[r], points[c])) + " km at params.speed_kmh " +
+                         num(spec.params.speed_kmh) + (detour != 1 ? ", detour " + num(detour) : std::string()) +
+                         ") exceeds nctd's limit of " + detail::fmtnum(limits::kMaxMinutes) + " minutes");
   return minutes;
 }
 

@@ -50,7 +50,8 @@ std::optional<double> csv_number(std::string_view field, const std::string& wher
   double v = 0;
   const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
   if (field.empty() || end != field.data() + field.size()) return std::nullopt;
-  if (ec == std::errc::result_out_of_range) throw InputError(where, "number out of range: \"" + std::string(field) + "\"");
+  if (ec == std::errc::result_out_of_range)
+    throw InputError(where, "number out of range: \"" + std::string(field) + "\"");
   if (ec != std::errc()) return std::nullopt;
   return v;
 }
@@ -91,8 +92,8 @@ TravelMatrix parse_osrm_table(const std::string& text) {
   const std::string code_text = read_string(*code, "code");
   if (code_text != "Ok") {
     const auto message = j.find("message");
-    const std::string said = message != j.end() && message->is_string() ? "\"" + message->get<std::string>() + "\""
-                                                                         : "no message";
+    const std::string said =
+        message != j.end() && message->is_string() ? "\"" + message->get<std::string>() + "\"" : "no message";
     throw InputError("code", "OSRM answered \"" + code_text + "\", not \"Ok\": " + said);
   }
   const auto durations = j.find("durations");
@@ -111,8 +112,9 @@ TravelMatrix parse_osrm_table(const std::string& text) {
       const double seconds = read_number(row[c], cpath);
       if (seconds < 0) throw InputError(cpath, "must be >= 0 seconds, got " + num(seconds));
       if (seconds / 60.0 > limits::kMaxMinutes)
-        throw InputError(cpath, "must be at most " + detail::fmtnum(60 * limits::kMaxMinutes) + " seconds (nctd's limit of " +
-                                    detail::fmtnum(limits::kMaxMinutes) + " minutes), got " + num(seconds));
+        throw InputError(cpath, "must be at most " + detail::fmtnum(60 * limits::kMaxMinutes) +
+                                    " seconds (nctd's limit of " + detail::fmtnum(limits::kMaxMinutes) +
+                                    " minutes), got " + num(seconds));
       values.push_back(seconds / 60.0);
     }
     minutes.push_back(std::move(values));
@@ -140,8 +142,7 @@ TravelMatrix parse_csv_table(const std::string& text) {
       if (!v) throw InputError(where, "not a number: \"" + std::string(line.fields[c]) + "\"");
       if (!std::isfinite(*v)) throw InputError(where, "must be a finite number, got " + std::string(line.fields[c]));
       if (*v < 0) throw InputError(where, "must be >= 0 minutes, got " + std::string(line.fields[c]));
-      if (*v > limits::kMaxMinutes)
-        throw InputError(where, limits::above_max_minutes(std::string(line.fields[c])));
+      if (*v > limits::kMaxMinutes) throw InputError(where, limits::above_max_minutes(std::string(line.fields[c])));
       values.push_back(*v);
     }
     minutes.push_back(std::move(values));
@@ -160,8 +161,8 @@ TravelMatrix load_travel_table(const std::string& path, size_t nodes) {
     if (table.nodes() != nodes)
       throw InputError("", std::string(osrm ? "OSRM" : "CSV") + " travel table is " + std::to_string(table.nodes()) +
                                " x " + std::to_string(table.nodes()) + "; this day needs " + std::to_string(nodes) +
-                               " x " + std::to_string(nodes) + " (the facility, then its " +
-                               std::to_string(nodes - 1) + " users in the day file's order)");
+                               " x " + std::to_string(nodes) + " (the facility, then its " + std::to_string(nodes - 1) +
+                               " users in the day file's order)");
     return table;
   } catch (const InputError& e) {
     throw in_file(e, path);

@@ -27,9 +27,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // CBC reports "no solution" as an objective of about 1e50.
-double cbc_objective(const CbcModel& m) {
-  return m.bestSolution() ? m.getObjValue() : kInf;
-}
+double cbc_objective(const CbcModel& m) { return m.bestSolution() ? m.getObjValue() : kInf; }
 
 // Stops CBC when the token trips (time limit, interrupt), and forwards new
 // incumbents, and the bound at most once a second, to the caller's
@@ -241,8 +239,7 @@ CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
   }
   out.objective = cbc_objective(model);
   out.best_bound = model.getBestPossibleObjValue();
-  if (model.bestSolution())
-    out.values.assign(model.bestSolution(), model.bestSolution() + model.getNumCols());
+  if (model.bestSolution()) out.values.assign(model.bestSolution(), model.bestSolution() + model.getNumCols());
   // CBC codes -> ours, once: status 0 = search finished, 1 = stopped on a
   // limit, 2 = abandoned; secondary 1 = LP infeasible.
   const bool has_solution = model.bestSolution() != nullptr;

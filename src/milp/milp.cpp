@@ -18,10 +18,7 @@ namespace nctd::milp {
 
 namespace {
 
-
-ModelOptions model_options(const MilpOptions& o) {
-  return {o.use_all_vehicles, o.tight_big_m, o.big_m};
-}
+ModelOptions model_options(const MilpOptions& o) { return {o.use_all_vehicles, o.tight_big_m, o.big_m}; }
 
 Objective objective_of(const Instance& inst, const MilpOptions& o) {
   return o.objective ? *o.objective : Objective::of(inst);
@@ -106,7 +103,8 @@ std::optional<Solution> pick_warm_start(const Instance& inst, const MilpOptions&
     std::string why;
     int moved = 0;
     plan = fill_every_vehicle(inst, objective_of(inst, o), std::move(*plan), moved, why);
-    if (!plan) r.notes.push_back("warm start not given: " + why);
+    if (!plan)
+      r.notes.push_back("warm start not given: " + why);
     else if (moved > 0)
       r.notes.push_back("warm start: " + std::to_string(moved) +
                         " user(s) moved to unused vehicles, as --use-all-vehicles needs every vehicle on a route");
@@ -128,8 +126,7 @@ std::optional<std::vector<double>> warm_start_values(const Model& model, const S
   std::string where;
   const double viol = model.lp().max_violation(v, &where);
   if (viol > 1e-6)
-    r.notes.push_back("warm start violates model row/bound " + where + " by " + fmt(viol) +
-                      " (offered to CBC anyway)");
+    r.notes.push_back("warm start violates model row/bound " + where + " by " + fmt(viol) + " (offered to CBC anyway)");
   return v;
 }
 
@@ -215,9 +212,9 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToke
     s.seed = options.seed;
     s.runtime_ms = r.seconds * 1000.0;
     s.status = r.status;
-    s.stats = {{"best_bound", r.best_bound}, {"gap", r.gap}, {"lp_bound", r.lp_bound},
-               {"nodes", static_cast<double>(r.nodes)}, {"big_m", r.big_m_used},
-               {"warm_start_used", r.warm_start_used ? 1.0 : 0.0}};
+    s.stats = {{"best_bound", r.best_bound}, {"gap", r.gap},
+               {"lp_bound", r.lp_bound},     {"nodes", static_cast<double>(r.nodes)},
+               {"big_m", r.big_m_used},      {"warm_start_used", r.warm_start_used ? 1.0 : 0.0}};
   }
   return r;
 }

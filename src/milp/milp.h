@@ -21,8 +21,8 @@ namespace nctd::milp {
 
 struct MilpOptions {
   int threads = 1;
-  uint64_t seed = 0;  // CBC takes an int: narrowed there, recorded in full
-  int log_level = 0;  // 0 silent; 1 CBC's own log on stderr; 2 adds Clp's
+  uint64_t seed = 0;              // CBC takes an int: narrowed there, recorded in full
+  int log_level = 0;              // 0 silent; 1 CBC's own log on stderr; 2 adds Clp's
   bool use_all_vehicles = false;  // the paper's fac_in/fac_out equalities (SPEC §2)
   bool tight_big_m = false;       // smallest valid M per constraint instead of one M
   double big_m = 300;             // the paper's M; raised when too small for the instance
@@ -30,7 +30,7 @@ struct MilpOptions {
   // construct_cheapest_insertion(inst). Must be feasible per evaluate.
   std::optional<Solution> warm_start;
   bool warm_start_heuristic = true;
-  std::string export_mps, export_lp;  // file paths; empty = no export
+  std::string export_mps, export_lp;   // file paths; empty = no export
   std::optional<Objective> objective;  // default: the instance's weights
   // New incumbents, and the bound at most once a second (iteration = nodes).
   ProgressFn on_progress;
@@ -46,17 +46,17 @@ struct MilpResult {
   double lp_bound = 0;               // root LP relaxation, before cuts
   double seconds = 0;                // wall clock of solve_milp
   long nodes = 0;
-  bool warm_start_given = false;     // a warm start was offered to CBC
-  bool warm_start_used = false;      // CBC accepted it as its first incumbent
-  double warm_start_objective = 0;   // its objective per evaluate
-  double big_m_used = 0;             // largest M in the model
-  double big_m_required = 0;         // least M valid for this instance
-  bool big_m_raised = false;         // options.big_m was too small and was raised
+  bool warm_start_given = false;    // a warm start was offered to CBC
+  bool warm_start_used = false;     // CBC accepted it as its first incumbent
+  double warm_start_objective = 0;  // its objective per evaluate
+  double big_m_used = 0;            // largest M in the model
+  double big_m_required = 0;        // least M valid for this instance
+  bool big_m_raised = false;        // options.big_m was too small and was raised
   int num_columns = 0, num_rows = 0, num_integer = 0;
-  double build_seconds = 0;       // model building (and export)
-  double warm_start_seconds = 0;  // finding and encoding the warm start
-  std::vector<std::string> notes;    // human-readable remarks (M raised, warm start rejected, ...)
-  std::string error;                 // non-empty: CBC failed or its answer was unusable (then no solution)
+  double build_seconds = 0;        // model building (and export)
+  double warm_start_seconds = 0;   // finding and encoding the warm start
+  std::vector<std::string> notes;  // human-readable remarks (M raised, warm start rejected, ...)
+  std::string error;               // non-empty: CBC failed or its answer was unusable (then no solution)
 };
 
 // The time limit and interrupts come from stop: model building and the warm

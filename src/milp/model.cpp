@@ -85,9 +85,8 @@ void Model::build(double global_m) {
     for (int i = 0; i < nodes_; ++i)
       for (int j = 0; j < nodes_; ++j) {
         if (i == j || !in.arc_allowed(i, j)) continue;  // visiting restriction: no variable
-        x_[(static_cast<size_t>(k) * nodes_ + i) * nodes_ + j] =
-            lp_.add_col("x_k" + std::to_string(k) + "_" + node_name(i) + "_" + node_name(j), 0, 1,
-                        mean_w * arc_ot(i, j), true);
+        x_[(static_cast<size_t>(k) * nodes_ + i) * nodes_ + j] = lp_.add_col(
+            "x_k" + std::to_string(k) + "_" + node_name(i) + "_" + node_name(j), 0, 1, mean_w * arc_ot(i, j), true);
       }
   for (int i = 1; i <= n; ++i) t_[i] = lp_.add_col("t_" + node_name(i), E(i), L(i), 0, false);
   for (int k = 0; k < K; ++k) t0_[k] = lp_.add_col("t0_k" + std::to_string(k), 0, return_ub, 0, false);
@@ -149,7 +148,8 @@ void Model::build(double global_m) {
     }
     // --- flow conservation per user and vehicle ---
     for (int j = 1; j <= n; ++j)
-      lp_.add_row("flow_" + node_name(j) + kk, join(arcs_into(k, j, false), scaled(arcs_out_of(k, j, false), -1)), 0, 0);
+      lp_.add_row("flow_" + node_name(j) + kk, join(arcs_into(k, j, false), scaled(arcs_out_of(k, j, false), -1)), 0,
+                  0);
   }
   // --- capacity: seats of each kind taken by the users on k (companions count) ---
   for (int k = 0; k < K; ++k) {

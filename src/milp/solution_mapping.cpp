@@ -75,8 +75,9 @@ std::optional<Solution> decode_solution(const Model& model, const std::vector<do
     if (!r.users.empty()) sol.routes.push_back(std::move(r));
   }
   if (covered != n) {
-    if (error) *error = "the MILP solution's arcs reach " + std::to_string(covered) + " of " + std::to_string(n) +
-                        " users from the facility (a subtour)";
+    if (error)
+      *error = "the MILP solution's arcs reach " + std::to_string(covered) + " of " + std::to_string(n) +
+               " users from the facility (a subtour)";
     return std::nullopt;
   }
   return sol;

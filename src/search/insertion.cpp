@@ -9,9 +9,9 @@
 #include <utility>
 
 #include "core/evaluator.h"
+#include "core/rng.h"
 #include "core/route_rules.h"
 #include "core/route_segment.h"
-#include "core/rng.h"
 #include "core/tolerance.h"
 
 namespace nctd::search {
@@ -97,7 +97,8 @@ std::optional<Placement> cheapest_in_route(const Instance& inst, const Route& ro
   suffix.assign(m + 1, RouteSegment{});  // suffix[p] = users[p..m)
   for (size_t p = m; p-- > 0;) {
     RouteSegment s = segment_of(inst, users[p]);
-    if (p + 1 < m) s.append(suffix[p + 1], inst.travel(users[p], users[p + 1]), inst.arc_allowed(users[p], users[p + 1]));
+    if (p + 1 < m)
+      s.append(suffix[p + 1], inst.travel(users[p], users[p + 1]), inst.arc_allowed(users[p], users[p + 1]));
     suffix[p] = s;
   }
   const RouteSegment node = segment_of(inst, u);
@@ -223,12 +224,15 @@ std::optional<std::vector<Route>> insert_by_regret(const Instance& inst) {
     for (int u = 1; u <= n; ++u) {
       if (!pending[u]) continue;
       auto& cache = in_route[u];
-      while (cache.size() < routes.size()) cache.push_back(cheapest_in_route(inst, routes[cache.size()], u, kInf, suffix_buffer));
+      while (cache.size() < routes.size())
+        cache.push_back(cheapest_in_route(inst, routes[cache.size()], u, kInf, suffix_buffer));
       if (dirty >= 0) cache[dirty] = cheapest_in_route(inst, routes[dirty], u, kInf, suffix_buffer);
       double best = kInf, second = kInf;
       auto consider = [&](double c) {
-        if (c < best) second = std::exchange(best, c);
-        else if (c < second) second = c;
+        if (c < best)
+          second = std::exchange(best, c);
+        else if (c < second)
+          second = c;
       };
       for (const auto& p : cache)
         if (p) consider(p->cost);
@@ -238,7 +242,7 @@ std::optional<std::vector<Route>> insert_by_regret(const Instance& inst) {
           break;
         }
       if (best == kInf) return std::nullopt;  // u fits nowhere any more
-      const double regret = second - best;  // kInf when u has a single option
+      const double regret = second - best;    // kInf when u has a single option
       const bool tie = regret == chosen_regret || std::fabs(regret - chosen_regret) <= kTimeEps;
       if ((!tie && regret > chosen_regret) || (tie && inst.requested(u) < inst.requested(chosen))) {
         chosen = u;
@@ -249,9 +253,9 @@ std::optional<std::vector<Route>> insert_by_regret(const Instance& inst) {
     const size_t before = routes.size();
     if (!insert_cheapest(inst, routes, chosen)) return std::nullopt;
     pending[chosen] = false;
-    const auto r = static_cast<size_t>(std::ranges::find_if(routes, [&](const Route& route) {
-                                         return std::ranges::count(route.users, chosen) == 1;
-                                       }) - routes.begin());
+    const auto r = static_cast<size_t>(
+        std::ranges::find_if(routes, [&](const Route& route) { return std::ranges::count(route.users, chosen) == 1; }) -
+        routes.begin());
     vehicle_used[routes[r].vehicle] = true;
     dirty = r < before ? static_cast<int>(r) : -1;  // a new route is cached lazily above
   }

@@ -75,7 +75,7 @@ class LocalSearch {
   std::vector<std::unique_ptr<Operator>> ops_;
   std::vector<char> queued_;
   std::vector<int> partners_;  // the neighbours of the user at hand whose moves are scored
-  uint64_t id_;  // owner of the tested marks in the states it runs on
+  uint64_t id_;                // owner of the tested marks in the states it runs on
   long skipped_ = 0;
 };
 

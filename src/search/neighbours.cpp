@@ -14,7 +14,8 @@ Neighbours::Neighbours(const Instance& inst, int k) : lists_(inst.num_nodes()) {
     cand.clear();
     for (int v = 1; v <= n; ++v) {
       if (v == u || (!inst.arc_allowed(u, v) && !inst.arc_allowed(v, u))) continue;
-      const double d = std::min(inst.travel(u, v), inst.travel(v, u)) + std::fabs(inst.requested(u) - inst.requested(v));
+      const double d =
+          std::min(inst.travel(u, v), inst.travel(v, u)) + std::fabs(inst.requested(u) - inst.requested(v));
       cand.emplace_back(d, v);  // ties by node index: deterministic
     }
     const size_t keep = std::min<size_t>(cand.size(), static_cast<size_t>(std::max(k, 0)));

@@ -107,7 +107,9 @@ class RouteElimination final : public Operator {
     // Every arc merged over is allowed (the route is feasible, the two new
     // ones passed may_follow), so append(..., true) gives merge_core's bits; the
     // travel between users already adjacent is stored with the slot.
-    auto edge = [&](size_t q) { return e.changed ? inst.travel(users[q - 1], users[q]) : s.edge(e.slot, static_cast<int>(q) - 1); };
+    auto edge = [&](size_t q) {
+      return e.changed ? inst.travel(users[q - 1], users[q]) : s.edge(e.slot, static_cast<int>(q) - 1);
+    };
     RouteSegment acc;
     if (!e.changed && pos > 0) {
       acc = s.prefix(e.slot, pos - 1);
@@ -137,8 +139,8 @@ class RouteElimination final : public Operator {
         if (slot < 0 || slot == a) continue;
         const int index = static_cast<int>(&entry(s, slot) - entries_.data());
         const Entry& e = entries_[index];
-        const int at = e.changed ? static_cast<int>(std::find(e.users.begin(), e.users.end(), w) - e.users.begin())
-                                 : s.pos_of(w);
+        const int at =
+            e.changed ? static_cast<int>(std::find(e.users.begin(), e.users.end(), w) - e.users.begin()) : s.pos_of(w);
         for (int pos : {at, at + 1}) {
           double ot = 0;
           if (!try_insert(s, e, pos, x, ot)) continue;

@@ -38,9 +38,8 @@ std::vector<int> by_requested_time(const Instance& inst, std::vector<int> users)
 void load_initial(const Instance& inst, const SearchOptions& opt, const Neighbours& nb, SearchState& s) {
   if (opt.initial) {
     std::vector<Route> routes = opt.initial->routes;
-    const bool needs_repair = std::any_of(routes.begin(), routes.end(), [](const Route& r) {
-      return r.vehicle == kNoVehicle && !r.users.empty();
-    });
+    const bool needs_repair = std::any_of(routes.begin(), routes.end(),
+                                          [](const Route& r) { return r.vehicle == kNoVehicle && !r.users.empty(); });
     if (needs_repair || static_cast<int>(routes.size()) > inst.num_vehicles())
       routes = repair_vehicle_number(inst, std::move(routes)).routes;
     s.load(routes);
@@ -78,7 +77,7 @@ SearchResult solve_search(const Instance& inst, const SearchOptions& opt, StopTo
   auto record_best = [&] {
     if (best_score.unassigned == 0) {
       Solution sol;
-      sol.routes = current.to_routes();  // current is the best plan here
+      sol.routes = current.to_routes();                                  // current is the best plan here
       if (evaluate(inst, sol).feasible) best_feasible = std::move(sol);  // the evaluator has the last word
     }
   };

@@ -44,22 +44,22 @@ namespace nctd::search {
 struct SearchOptions {
   uint64_t seed = 1;
   std::optional<Objective> objective;  // default: the instance's weights
-  std::optional<Solution> initial;  // a plan to start from (repaired / partly kept if infeasible)
+  std::optional<Solution> initial;     // a plan to start from (repaired / partly kept if infeasible)
   // Called after every iteration (improved marks a new best); callers throttle.
   ProgressFn on_progress;
-  int neighbours = 20;              // granular neighbourhood size k
-  int max_ruin = 0;                 // users removed per iteration at most; 0: min(N, max(3, min(40, N/10)))
-  double start_threshold = 0.01;    // acceptance: worse by up to this share of the best objective, falling to 0
-  int restart_after = 300;          // iterations without a new best before going back to the best plan
+  int neighbours = 20;            // granular neighbourhood size k
+  int max_ruin = 0;               // users removed per iteration at most; 0: min(N, max(3, min(40, N/10)))
+  double start_threshold = 0.01;  // acceptance: worse by up to this share of the best objective, falling to 0
+  int restart_after = 300;        // iterations without a new best before going back to the best plan
 };
 
 struct SearchResult {
   std::optional<Solution> best;  // feasible per nctd::evaluate; nullopt when none was found
   long iterations = 0;
   double seconds = 0;
-  double objective = 0;          // of best, from nctd::evaluate (0 when none)
-  int unassigned = 0;            // users the best plan found leaves out when best is nullopt
-  Status status = Status::NoSolution;  // Feasible, or NoSolution
+  double objective = 0;                       // of best, from nctd::evaluate (0 when none)
+  int unassigned = 0;                         // users the best plan found leaves out when best is nullopt
+  Status status = Status::NoSolution;         // Feasible, or NoSolution
   std::map<std::string, long> moves_applied;  // per operator
 };
 

@@ -56,8 +56,7 @@ void SearchState::load(const std::vector<Route>& routes) {
     bool fresh = true;  // no user twice, none already routed
     for (size_t p = 0; p < r.users.size() && fresh; ++p) {
       const int u = r.users[p];
-      fresh = u >= 1 && u <= inst.num_users() && slot_of_[u] < 0 &&
-              std::count(r.users.begin(), r.users.end(), u) == 1;
+      fresh = u >= 1 && u <= inst.num_users() && slot_of_[u] < 0 && std::count(r.users.begin(), r.users.end(), u) == 1;
     }
     if (!fresh) continue;
     const Segment seg = model_->of(r.users);
@@ -89,9 +88,7 @@ Segment SearchState::piece(int slot, int i, int j) const {
   return seg;
 }
 
-double SearchState::objective() const {
-  return model_->objective().plan_cost(sum_ot_, max_ot(), num_slots());
-}
+double SearchState::objective() const { return model_->objective().plan_cost(sum_ot_, max_ot(), num_slots()); }
 
 double SearchState::balance() const {
   double b = 0;
@@ -358,9 +355,8 @@ void SearchState::check_consistency() const {
     for (int64_t n = 0; n <= most_normal + 1; ++n) {
       const Load l{1, {w, n}};
       for (int exclude = -1; exclude < num_slots(); ++exclude) {
-        const int rule = pick_free_vehicle(instance(), l.seats, [&](int k) {
-          return k != exclude && slots_[k].users.empty();
-        });
+        const int rule =
+            pick_free_vehicle(instance(), l.seats, [&](int k) { return k != exclude && slots_[k].users.empty(); });
         const int scan = rule == kNoVehicle ? -1 : rule;
         if (best_free_slot(l, exclude) != scan) fail("free vehicle for a load");
       }

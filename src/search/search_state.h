@@ -103,7 +103,7 @@ class SearchState {
   // or after) or, when allowed, on a free vehicle; invalid when none is feasible.
   Move best_insertion(int user, std::span<const int> near, bool allow_new_route) const;
   Move best_insertion_anywhere(int user, bool allow_new_route) const;  // every position of every route
-  void insert(const Move& m);               // applies a best_insertion move (v = slot, variant = position)
+  void insert(const Move& m);  // applies a best_insertion move (v = slot, variant = position)
 
   // Undo log. After checkpoint() every change records, before its first
   // change, each slot it touches (and the unassigned list and totals once),
@@ -248,14 +248,14 @@ class SearchState {
   std::vector<Slot> slots_;
   std::vector<int> slot_of_, pos_of_;
   std::vector<int> unassigned_;
-  std::vector<FreeSlot> free_slots_;  // empty slots, in index order
+  std::vector<FreeSlot> free_slots_;    // empty slots, in index order
   std::vector<FreeGroup> free_groups_;  // free_slots_ by seats (see FreeGroup)
   void group_free_slots();
   // Core's free-vehicle rule (free_vehicle_preference, core/route_rules.h)
   // as a rank per slot, for its two cases: a load without wheelchair users
   // ([0]) and with some ([1]). Smaller is preferred.
   std::array<std::vector<int>, 2> free_rank_;
-  std::vector<SeatCount> capacity_;   // per slot: the vehicle's seats (core's seats_fit compares them)
+  std::vector<SeatCount> capacity_;  // per slot: the vehicle's seats (core's seats_fit compares them)
   double sum_ot_ = 0;
   std::array<Top, 3> top_{};  // the three largest OTs (enough for moves touching two slots)
 

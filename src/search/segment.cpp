@@ -48,7 +48,8 @@ SegmentModel::SegmentModel(const Instance& inst, const Objective& objective)
   arcs_.assign((nodes * nodes + 63) / 64, 0);
   for (size_t x = 0; x < nodes; ++x)
     for (size_t y = 0; y < nodes; ++y)
-      if (inst.arc_allowed(static_cast<int>(x), static_cast<int>(y))) arcs_[(x * nodes + y) / 64] |= uint64_t{1} << ((x * nodes + y) % 64);
+      if (inst.arc_allowed(static_cast<int>(x), static_cast<int>(y)))
+        arcs_[(x * nodes + y) / 64] |= uint64_t{1} << ((x * nodes + y) % 64);
   follow_.assign((nodes * nodes + 63) / 64, 0);
   for (int x = 1; x <= inst.num_users(); ++x)
     for (int y = 1; y <= inst.num_users(); ++y) {

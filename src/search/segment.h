@@ -72,7 +72,9 @@ class SegmentModel {
   // Convenience: the segment of a sequence of users, merged left to right.
   Segment of(const int* users, size_t count) const;
   template <class Range>
-  Segment of(const Range& users) const { return of(users.data(), users.size()); }
+  Segment of(const Range& users) const {
+    return of(users.data(), users.size());
+  }
 
   // core's route_figures, with the compact facility legs (timing_feasible:
   // window, arrival, visiting; pairs and seats are checked apart).
@@ -102,8 +104,8 @@ class SegmentModel {
   bool has_pairs_ = false;
   double beta_ = 0;
   std::vector<double> from_facility_, to_facility_;  // travel(0, u) and travel(u, 0), compact
-  std::vector<uint64_t> follow_;  // may_follow bits, row x, column y
-  std::vector<uint64_t> arcs_;    // Instance::arc_allowed as bits: 1/8 of the memory, mostly in cache
+  std::vector<uint64_t> follow_;                     // may_follow bits, row x, column y
+  std::vector<uint64_t> arcs_;  // Instance::arc_allowed as bits: 1/8 of the memory, mostly in cache
   bool arc_allowed(int x, int y) const {
     const size_t bit = static_cast<size_t>(x) * inst_.num_nodes() + y;
     return (arcs_[bit / 64] >> (bit % 64)) & 1;

@@ -1,20 +1,20 @@
 // End-to-end tests of the nctd binary: exit codes, messages, files written.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
 #include <chrono>
-#include <thread>
-#include <utility>
-#include <vector>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #include "support/test_support.h"
 
@@ -285,8 +285,8 @@ TEST_F(Cli, InterruptedSolveWritesTheBestPlanSoFar) {
 
 TEST_F(Cli, WeightsOptionRescoresWithoutChangingTheDay) {
   const std::string day = worked_example();
-  const CliRun r = run("solve " + day + " --method milp --weights travel=1,stay=0,mean=0,max=1 -q -o " +
-                       path("p.json"));
+  const CliRun r =
+      run("solve " + day + " --method milp --weights travel=1,stay=0,mean=0,max=1 -q -o " + path("p.json"));
   ASSERT_EQ(r.code, 0) << r.out;
   const nlohmann::json plan = nlohmann::json::parse(nctd::testing::read_file(path("p.json")));
   EXPECT_EQ(plan["objective"]["weights"]["travel"], 1.0);
@@ -294,8 +294,8 @@ TEST_F(Cli, WeightsOptionRescoresWithoutChangingTheDay) {
   EXPECT_EQ(plan["objective"]["weights"]["mean"], 0.0);
   EXPECT_EQ(run("solve " + day + " --weights speed=2").code, 2);
   // evaluate scores the same plan with other weights: travel only, max only.
-  const CliRun e = run("evaluate " + day + " " + path("p.json") + " --weights travel=1,stay=0,mean=0,max=1 -q -o " +
-                       path("e.json"));
+  const CliRun e =
+      run("evaluate " + day + " " + path("p.json") + " --weights travel=1,stay=0,mean=0,max=1 -q -o " + path("e.json"));
   ASSERT_EQ(e.code, 0) << e.out;
   const nlohmann::json scored = nlohmann::json::parse(nctd::testing::read_file(path("e.json")));
   EXPECT_DOUBLE_EQ(scored["objective"]["weighted"].get<double>(), plan["objective"]["weighted"].get<double>());
@@ -365,8 +365,8 @@ TEST_F(Cli, AnEmptyOutputNameIsRefusedByEveryCommand) {
   const std::string day = worked_example();
   const std::string plan = write("plan.json", R"({"format": "nctd-solution/1", "instance": "worked-example",
     "routes": [{"vehicle": "v1", "users": ["a", "b"]}, {"vehicle": "v2", "users": ["c", "d"]}]})");
-  for (const std::string& command : {"solve " + day + " --method insertion -o ''", "evaluate " + day + " " + plan + " -o ''",
-                                     std::string("generate -n 5 -o ''")}) {
+  for (const std::string& command : {"solve " + day + " --method insertion -o ''",
+                                     "evaluate " + day + " " + plan + " -o ''", std::string("generate -n 5 -o ''")}) {
     const CliRun r = run(command);
     EXPECT_EQ(r.code, 2) << command << "\n" << r.out;
     EXPECT_TRUE(mentions(r, "-o: expected a file name, got an empty string")) << r.out;
@@ -387,7 +387,8 @@ TEST_F(Cli, AnInputIsNeverOverwritten) {
   fs::create_symlink("day.json", path("link.json"));
   const std::string cd = "cd " + dir_.string() + " && ";
   for (const std::string& command :
-       {std::string(NCTD_BINARY) + " solve " + day + " -o " + day, std::string(NCTD_BINARY) + " solve " + day + " -o " + path("link.json"),
+       {std::string(NCTD_BINARY) + " solve " + day + " -o " + day,
+        std::string(NCTD_BINARY) + " solve " + day + " -o " + path("link.json"),
         cd + NCTD_BINARY + " solve day.json --method insertion -o ./day.json",
         cd + NCTD_BINARY + " solve ../" + dir_.filename().string() + "/day.json --method insertion -o day.json",
         cd + NCTD_BINARY + " evaluate day.json plan.json -o plan.json",
@@ -417,8 +418,9 @@ TEST_F(Cli, OutputsThatAreNotRegularFilesAreRefused) {
   if (::mknod(path("null").c_str(), S_IFCHR | 0666, makedev(1, 3)) == 0)  // a private /dev/null (needs root)
     targets.emplace_back(path("null"), "is a character device");
   for (const auto& [target, rule] : targets) {
-    for (const std::string& command : {"solve " + day + " --method insertion -o " + target, "generate -n 5 -o " + target,
-                                       "solve " + day + " --method milp --export-lp " + target}) {
+    for (const std::string& command :
+         {"solve " + day + " --method insertion -o " + target, "generate -n 5 -o " + target,
+          "solve " + day + " --method milp --export-lp " + target}) {
       const CliRun r = run_bounded(command);
       EXPECT_EQ(r.code, 2) << command << "\n" << r.out;
       EXPECT_TRUE(mentions(r, rule)) << r.out;
@@ -442,7 +444,8 @@ TEST_F(Cli, ASymlinkOutputIsWrittenThrough) {
   fs::create_symlink("plans/today.json", path("latest.json"));  // dangling until the first solve
   fs::create_symlink("plans/model.lp", path("model.lp"));
   for (int round = 0; round < 2; ++round) {  // creates, then replaces, the file behind each link
-    const CliRun r = run("solve " + day + " --method milp -q -o " + path("latest.json") + " --export-lp " + path("model.lp"));
+    const CliRun r =
+        run("solve " + day + " --method milp -q -o " + path("latest.json") + " --export-lp " + path("model.lp"));
     ASSERT_EQ(r.code, 0) << r.out;
     EXPECT_TRUE(fs::is_symlink(path("latest.json")));
     EXPECT_TRUE(fs::is_symlink(path("model.lp")));

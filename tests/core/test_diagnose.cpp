@@ -54,7 +54,7 @@ TEST(Diagnose, WheelchairUserWithoutWheelchairSeats) {
 
 TEST(Diagnose, CompanionNeedsMoreSeatsThanAnyVehicle) {
   InstanceSpec s = worked_example_spec();
-  s.users[1].seats = 2;  // b + companion: 2 wheelchair seats; v1 has 1
+  s.users[1].seats = 2;                // b + companion: 2 wheelchair seats; v1 has 1
   s.vehicles[1].wheelchair_seats = 1;  // fleet total 2: enough in all, not in one vehicle
   const auto ds = diagnose(io::build_instance(s));
   ASSERT_EQ(kinds(ds), (std::vector<std::string>{"wheelchair_seats"}));

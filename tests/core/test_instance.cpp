@@ -331,8 +331,11 @@ TEST(TravelMatrix, RejectsBadCellsNamingThem) {
   expect_error([&] { TravelMatrix(2, {0, nan, 1, 0}); }, "travel matrix[0][1]", "must be a finite number, got nan");
   expect_error([&] { TravelMatrix(2, {0, 1, inf, 0}); }, "travel matrix[1][0]", "must be a finite number, got inf");
   expect_error([&] { TravelMatrix(2, {0, 1, -2, 0}); }, "travel matrix[1][0]", "must be >= 0, got -2");
-  expect_error([&] { TravelMatrix(2, {0, 1e300, 2, 0}); }, "travel matrix[0][1]",
-               "must be at most 1000000 minutes (nctd's limit), got 1e+300");
+  expect_error(
+      [&] {
+        TravelMatrix(2, {0, 1e300, 2, 0});
+      },
+      "travel matrix[0][1]", "must be at most 1000000 minutes (nctd's limit), got 1e+300");
   expect_error([&] { TravelMatrix(2, {0, 1, 2, 3}); }, "travel matrix[1][1]", "the diagonal must be 0, got 3");
   expect_error([&] { TravelMatrix(2, {0, 1, 2}); }, "travel matrix", "has 3 entries, expected 2 x 2");
   expect_error([&] { TravelMatrix(0, {}); }, "travel matrix", "at least the facility");
@@ -341,13 +344,23 @@ TEST(TravelMatrix, RejectsBadCellsNamingThem) {
 TEST(TravelMatrix, FromRowsChecksShapeAndTakesTheDiagonalAsZero) {
   const TravelMatrix m = TravelMatrix::from_rows({{7, 1}, {2, 0}}, 2, "durations");
   EXPECT_EQ(m, TravelMatrix(2, {0, 1, 2, 0}));
-  expect_error([] { TravelMatrix::from_rows({{0, 1}, {2}}, 2, "durations"); }, "durations[1]",
-               "has 1 columns, expected 2");
+  expect_error(
+      [] {
+        TravelMatrix::from_rows({{0, 1}, {2}}, 2, "durations");
+      },
+      "durations[1]", "has 1 columns, expected 2");
   expect_error([] { TravelMatrix::from_rows({{0, 1}}, 2, "durations"); }, "durations", "has 1 rows, expected 2");
-  expect_error([] { TravelMatrix::from_rows({{0, -1}, {1, 0}}, 2, "durations"); }, "durations[0][1]",
-               "must be >= 0, got -1");
-  expect_error([] { TravelMatrix::from_rows({{std::nan(""), 1}, {1, 0}}, 2, "t"); }, "t[0][0]",
-               "must be a finite number");  // the diagonal is checked before it is dropped
+  expect_error(
+      [] {
+        TravelMatrix::from_rows({{0, -1}, {1, 0}}, 2, "durations");
+      },
+      "durations[0][1]", "must be >= 0, got -1");
+  expect_error(
+      [] {
+        TravelMatrix::from_rows({{std::nan(""), 1}, {1, 0}}, 2, "t");
+      },
+      "t[0][0]",
+      "must be a finite number");  // the diagonal is checked before it is dropped
 }
 
 }  // namespace

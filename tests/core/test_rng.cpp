@@ -1,8 +1,6 @@
 // nctd::Rng: the engines against their published reference outputs, the
 // helpers' ranges and (loosely, chi-square) their distributions, and
 // determinism by seed.
-#include "core/rng.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +10,8 @@
 #include <map>
 #include <numeric>
 #include <vector>
+
+#include "core/rng.h"
 
 namespace nctd {
 namespace {

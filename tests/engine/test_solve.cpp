@@ -10,12 +10,12 @@
 #include <set>
 #include <thread>
 
-#include "io/build_instance.h"
 #include "core/errors.h"
 #include "core/evaluator.h"
 #include "core/stop.h"
 #include "engine/registry.h"
 #include "engine/solve.h"
+#include "io/build_instance.h"
 #include "support/test_support.h"
 
 namespace nctd {

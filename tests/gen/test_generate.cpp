@@ -1,7 +1,5 @@
 // Generators (SPEC §5): determinism, the paper's attribute ranges, region
 // pools, and feasibility of every generated instance.
-#include "gen/generate.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +10,7 @@
 #include "core/errors.h"
 #include "core/evaluator.h"
 #include "gen/attributes.h"
+#include "gen/generate.h"
 #include "gen/region.h"
 #include "gen/town_centroids.h"
 #include "io/build_instance.h"
@@ -78,7 +77,8 @@ TEST(Generate, AttributeRangesAndFeasibilityForThePaperSizes) {
         ASSERT_EQ(static_cast<int>(spec.users.size()), n);
         EXPECT_EQ(static_cast<int>(spec.vehicles.size()), lim.vehicles);
         EXPECT_EQ(spec.coords, f == Family::Uniform ? CoordKind::Planar : CoordKind::LatLng);
-        const int wheel = static_cast<int>(std::ranges::count_if(spec.users, [](const UserSpec& u) { return u.wheelchair; }));
+        const int wheel =
+            static_cast<int>(std::ranges::count_if(spec.users, [](const UserSpec& u) { return u.wheelchair; }));
         EXPECT_GE(wheel, 1);
         EXPECT_LE(wheel, lim.max_wheelchair);
         EXPECT_GE(static_cast<int>(spec.incompatible.size()), 1);
@@ -87,7 +87,8 @@ TEST(Generate, AttributeRangesAndFeasibilityForThePaperSizes) {
         EXPECT_EQ(pairs.size(), spec.incompatible.size());
         int wheel_seats = 0;
         for (const VehicleSpec& v : spec.vehicles) {
-          EXPECT_TRUE((v.wheelchair_seats == 0 && v.normal_seats == 5) || (v.wheelchair_seats == 1 && v.normal_seats == 4) ||
+          EXPECT_TRUE((v.wheelchair_seats == 0 && v.normal_seats == 5) ||
+                      (v.wheelchair_seats == 1 && v.normal_seats == 4) ||
                       (v.wheelchair_seats == 2 && v.normal_seats == 4));
           wheel_seats += v.wheelchair_seats;
         }
@@ -189,8 +190,8 @@ TEST(RegionPool, MaebashiHas153HomesInAbout12By12KmSkewedEastAndSouth) {
   EXPECT_LE(e.north, p.north_km + slack);
   EXPECT_NEAR(e.west + e.east, 12.3, 2.0);
   EXPECT_NEAR(e.south + e.north, 12.1, 2.0);
-  EXPECT_GT(e.east_of, 153 * 6 / 10);   // more users east ...
-  EXPECT_GT(e.south_of, 153 / 2);       // ... and south of the facility
+  EXPECT_GT(e.east_of, 153 * 6 / 10);  // more users east ...
+  EXPECT_GT(e.south_of, 153 / 2);      // ... and south of the facility
 }
 
 TEST(RegionPool, SakaiHas730HomesWithinAbout18By20Km) {

@@ -10,9 +10,9 @@
 #include <string>
 
 #include "core/evaluator.h"
+#include "engine/solve.h"
 #include "io/instance_json.h"
 #include "io/solution_json.h"
-#include "engine/solve.h"
 
 namespace nctd {
 namespace {

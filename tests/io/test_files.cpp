@@ -1,10 +1,10 @@
 // Whole-file reads and atomic writes.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
-#include <filesystem>
-#include <sys/stat.h>
 #include <cstdlib>
+#include <filesystem>
 
 #include "core/errors.h"
 #include "io/files.h"
@@ -18,9 +18,8 @@ namespace fs = std::filesystem;
 class FilesTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("nctd_io_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("nctd_io_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -29,7 +28,9 @@ class FilesTest : public ::testing::Test {
     fs::remove_all(dir_);
   }
   std::string file(const std::string& name) const { return (dir_ / name).string(); }
-  size_t entries() const { return static_cast<size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator())); }
+  size_t entries() const {
+    return static_cast<size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
+  }
   fs::path dir_;
 };
 
@@ -79,12 +80,16 @@ class InputLimit {
  public:
   explicit InputLimit(const char* value) {
     if (const char* old = std::getenv("NCTD_MAX_INPUT_BYTES")) old_ = old;
-    if (value) ::setenv("NCTD_MAX_INPUT_BYTES", value, 1);
-    else ::unsetenv("NCTD_MAX_INPUT_BYTES");
+    if (value)
+      ::setenv("NCTD_MAX_INPUT_BYTES", value, 1);
+    else
+      ::unsetenv("NCTD_MAX_INPUT_BYTES");
   }
   ~InputLimit() {
-    if (old_.empty()) ::unsetenv("NCTD_MAX_INPUT_BYTES");
-    else ::setenv("NCTD_MAX_INPUT_BYTES", old_.c_str(), 1);
+    if (old_.empty())
+      ::unsetenv("NCTD_MAX_INPUT_BYTES");
+    else
+      ::setenv("NCTD_MAX_INPUT_BYTES", old_.c_str(), 1);
   }
 
  private:
@@ -103,8 +108,9 @@ TEST_F(FilesTest, ReadIsCappedByTheInputLimit) {
   }
   {
     const InputLimit nine("9");
-    expect_unreadable(file("ten.json"), "the file has 10 bytes, more than the input limit of 9 bytes; the environment "
-                                        "variable NCTD_MAX_INPUT_BYTES sets another");
+    expect_unreadable(file("ten.json"),
+                      "the file has 10 bytes, more than the input limit of 9 bytes; the environment "
+                      "variable NCTD_MAX_INPUT_BYTES sets another");
   }
   for (const char* bad : {"", "0", "-1", "10k", "1e6", "99999999999999999999999"}) {
     const InputLimit malformed(bad);

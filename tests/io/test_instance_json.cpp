@@ -178,11 +178,11 @@ TEST(InstanceJson, LatLngFixture) {
   EXPECT_EQ(inst.coords(), CoordKind::LatLng);
   ASSERT_EQ(inst.num_users(), 4);
   EXPECT_EQ(inst.user(1).name, "Sato");
-  EXPECT_DOUBLE_EQ(inst.requested(3), 515);   // a time given in minutes
+  EXPECT_DOUBLE_EQ(inst.requested(3), 515);  // a time given in minutes
   EXPECT_DOUBLE_EQ(inst.arrive_by(3), 570);
-  EXPECT_DOUBLE_EQ(inst.requested(1), 510);   // "08:30"
+  EXPECT_DOUBLE_EQ(inst.requested(1), 510);  // "08:30"
   EXPECT_DOUBLE_EQ(inst.task(4), 2.5);
-  EXPECT_FALSE(inst.wheelchair(4));            // wheelchair defaults to false
+  EXPECT_FALSE(inst.wheelchair(4));  // wheelchair defaults to false
   EXPECT_TRUE(inst.incompatible(1, 3));
   // u01 is 0.0105 deg north (x 110.95 km/deg) and 0.0066 deg east (x 89.66
   // km/deg at 36.39N) of the facility: about 1.307 km, 1.960 min at 40 km/h.
@@ -199,9 +199,9 @@ TEST(InstanceJson, PlanarFixtureWithWindowsSeatsAndPartialParams) {
   EXPECT_DOUBLE_EQ(inst.travel(0, 1), 10);    // 5 km at 30 km/h
   EXPECT_DOUBLE_EQ(inst.earliest(2), 480);
   EXPECT_DOUBLE_EQ(inst.latest(2), 510);
-  EXPECT_DOUBLE_EQ(inst.requested(2), 495);   // window midpoint, no pickup
+  EXPECT_DOUBLE_EQ(inst.requested(2), 495);  // window midpoint, no pickup
   EXPECT_EQ(inst.seats(2), 2);
-  EXPECT_DOUBLE_EQ(inst.requested(3), 500);   // pickup kept, window overrides alpha
+  EXPECT_DOUBLE_EQ(inst.requested(3), 500);  // pickup kept, window overrides alpha
   EXPECT_DOUBLE_EQ(inst.earliest(3), 490);
   EXPECT_DOUBLE_EQ(inst.latest(3), 515);
   EXPECT_EQ(inst.seats(1), 1);
@@ -214,8 +214,8 @@ TEST(InstanceJson, NoTravelMatrixNoLocationsIsFineWithMatrix) {
 
 TEST(InstanceJson, WholeMinuteTimesAreWrittenAsClock) {
   InstanceSpec s = testing::worked_example_spec();
-  s.users[0].pickup = 480.5;           // not a whole minute: stays a number
-  s.users[1].window = {{470, 3000}};   // 3000 is past 48h: a number
+  s.users[0].pickup = 480.5;          // not a whole minute: stays a number
+  s.users[1].window = {{470, 3000}};  // 3000 is past 48h: a number
   json j = instance_to_json(s);
   EXPECT_EQ(j["users"][0]["pickup"], json(480.5));
   EXPECT_EQ(j["users"][0]["arrive_by"], json("09:00"));

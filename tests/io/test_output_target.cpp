@@ -44,7 +44,9 @@ class OutputTargetTest : public ::testing::Test {
     return file(name);
   }
   std::string read(const std::string& name) const { return testing::read_file(file(name)); }
-  size_t entries() const { return static_cast<size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator())); }
+  size_t entries() const {
+    return static_cast<size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
+  }
   fs::path dir_;
 };
 
@@ -57,7 +59,8 @@ TEST_F(OutputTargetTest, WritesANewFileAndReplacesAnOldOne) {
 }
 
 TEST_F(OutputTargetTest, AnEmptyNameIsRefusedAndDashIsStdoutOnlyWhereAllowed) {
-  expect_refused([] { OutputTarget("-o", ""); }, "-o", "expected a file name, got an empty string ('-' writes to stdout)");
+  expect_refused([] { OutputTarget("-o", ""); }, "-o",
+                 "expected a file name, got an empty string ('-' writes to stdout)");
   EXPECT_TRUE(OutputTarget("-o", "-").is_stdout());
   EXPECT_TRUE(OutputTarget("-o", "-").file().empty());
   expect_refused([] { OutputTarget("--export", "-", {}, Stdout::Refused); }, "--export", "writes a file, not stdout");
@@ -71,7 +74,8 @@ TEST_F(OutputTargetTest, AnEmptyNameIsRefusedAndDashIsStdoutOnlyWhereAllowed) {
 
 TEST_F(OutputTargetTest, NonRegularTargetsAreRefused) {
   fs::create_directories(dir_ / "a-directory");
-  expect_refused([&] { OutputTarget("-o", file("a-directory")); }, "-o", "is a directory; nctd writes regular files only");
+  expect_refused([&] { OutputTarget("-o", file("a-directory")); }, "-o",
+                 "is a directory; nctd writes regular files only");
   ASSERT_EQ(::mkfifo(file("fifo").c_str(), 0600), 0);
   expect_refused([&] { OutputTarget("-o", file("fifo")); }, "-o", "is a FIFO (named pipe)");
   // Construction only: were the check broken, nothing would be written over the device.
@@ -120,8 +124,11 @@ TEST_F(OutputTargetTest, AnInputIsNeverOverwritten) {
   fs::create_hard_link(day, file("hard.json"));
   fs::create_directories(dir_ / "sub");
   for (const std::string& out : {day, file("link.json"), file("hard.json"), file("sub/../day.json")})
-    expect_refused([&] { OutputTarget("-o", out, {"unrelated.json", "", day}); }, "-o",
-                   "is the same file as the input " + day + "; nctd never overwrites its input");
+    expect_refused(
+        [&] {
+          OutputTarget("-o", out, {"unrelated.json", "", day});
+        },
+        "-o", "is the same file as the input " + day + "; nctd never overwrites its input");
   // Through a relative path from another working directory.
   const fs::path cwd = fs::current_path();
   fs::current_path(dir_ / "sub");
@@ -169,8 +176,11 @@ TEST_F(OutputTargetTest, TwoOutputsMayNotShareAFile) {
   const OutputTarget a("-o", file("plan.json")), b("--export", file("alias.json")), c("--export-lp", file("m.lp"));
   const OutputTarget out1("-o", "-"), out2("-o", "-");
   EXPECT_NO_THROW(require_distinct({&a, &c, &out1, &out2}));
-  expect_refused([&] { require_distinct({&a, &c, &b}); }, "--export",
-                 "is the same file as -o " + file("plan.json") + "; give each output its own file");
+  expect_refused(
+      [&] {
+        require_distinct({&a, &c, &b});
+      },
+      "--export", "is the same file as -o " + file("plan.json") + "; give each output its own file");
 }
 
 TEST_F(OutputTargetTest, AnOutputDirectoryIsCreatedOrMustBeADirectory) {
@@ -178,7 +188,8 @@ TEST_F(OutputTargetTest, AnOutputDirectoryIsCreatedOrMustBeADirectory) {
   EXPECT_TRUE(fs::is_directory(file("set/nested")));
   prepare_output_directory("--dir", file("set/nested"));  // existing is fine
   make_file("a-file", "x");
-  expect_refused([&] { prepare_output_directory("--dir", file("a-file")); }, "--dir", "a-file is a regular file, not a directory");
+  expect_refused([&] { prepare_output_directory("--dir", file("a-file")); }, "--dir",
+                 "a-file is a regular file, not a directory");
   expect_refused([] { prepare_output_directory("--dir", ""); }, "--dir", "expected a directory name");
 }
 

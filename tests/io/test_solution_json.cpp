@@ -47,7 +47,7 @@ TEST(SolutionJson, WorkedExampleOtThroughFiles) {
   json full = solution_to_json(inst, sol, ev);
   EXPECT_EQ(full["routes"][0]["vehicle"], "v1");
   EXPECT_EQ(full["routes"][0]["pickups"], json::parse("[474, 480]"));  // a 07:54, b 08:00
-  EXPECT_EQ(full["routes"][0]["return"], json(491));                    // 08:11
+  EXPECT_EQ(full["routes"][0]["return"], json(491));                   // 08:11
   EXPECT_EQ(full["routes"][1]["pickups"], json::parse("[495, 510]"));  // c 08:15, d 08:30
   EXPECT_EQ(full["routes"][1]["stay"], json(11));
   EXPECT_NEAR(full["routes"][1]["ot"].get<double>(), 20.0, 1e-9);

@@ -57,7 +57,8 @@ TEST(OsrmTable, AFailedRequestQuotesOsrmsMessage) {
 TEST(OsrmTable, MalformedDurations) {
   osrm_rejects(R"({"code": "Ok"})", "durations", "required");
   osrm_rejects(R"({"code": "Ok", "durations": {"0": 1}})", "durations", "expected an array, got object");
-  osrm_rejects(R"({"code": "Ok", "durations": [[0, "5"], [5, 0]]})", "durations[0][1]", "expected a number, got string");
+  osrm_rejects(R"({"code": "Ok", "durations": [[0, "5"], [5, 0]]})", "durations[0][1]",
+               "expected a number, got string");
   osrm_rejects(R"({"code": "Ok", "durations": [[0, -5], [5, 0]]})", "durations[0][1]", "must be >= 0 seconds, got -5");
   EXPECT_EQ(parse_osrm_table(R"({"code": "Ok", "durations": [[0, 5], [6e7, 0]]})")(1, 0), 1e6);  // the limit itself
   osrm_rejects(R"({"code": "Ok", "durations": [[0, 5], [6.0001e7, 0]]})", "durations[1][0]",
@@ -89,7 +90,8 @@ TEST(CsvTable, BadValuesNameLineAndColumn) {
   csv_rejects("0,5,8\n5,0,nan\n8,4,0\n", "line 2, column 3", "must be a finite number, got nan");
   csv_rejects("0,5,inf\n5,0,1\n8,4,0\n", "line 1, column 3", "must be a finite number, got inf");
   csv_rejects("0,5,8\n5,0,1e999\n8,4,0\n", "line 2, column 3", "number out of range");
-  csv_rejects("0,5,8\n5,0,1e300\n8,4,0\n", "line 2, column 3", "must be at most 1000000 minutes (nctd's limit), got 1e300");
+  csv_rejects("0,5,8\n5,0,1e300\n8,4,0\n", "line 2, column 3",
+              "must be at most 1000000 minutes (nctd's limit), got 1e300");
 }
 
 TEST(CsvTable, RaggedAndNonSquareTablesAreRejected) {

@@ -1,12 +1,11 @@
 // MPS / LP export: the written model, re-read by CBC, has the same optimum.
 #include <gtest/gtest.h>
 
-#include "core/errors.h"
-
 #include <CbcModel.hpp>
 #include <OsiClpSolverInterface.hpp>
 #include <filesystem>
 
+#include "core/errors.h"
 #include "io/build_instance.h"
 #include "milp/milp.h"
 #include "milp_fixtures.h"

@@ -3,7 +3,6 @@
 // objective is evaluate()'s.
 #include <gtest/gtest.h>
 
-
 #include "core/evaluator.h"
 #include "io/build_instance.h"
 #include "milp/model.h"
@@ -37,8 +36,8 @@ TEST(MilpModel, WorkedExampleDimensions) {
 
 TEST(MilpModel, VisitingRestrictionRemovesTheArcVariable) {
   // 0 -> far users; b's request is 45 min after a's, more than 0 + 2 + 30.
-  const Instance inst = io::build_instance(testing::matrix_instance(
-      {{0, 20, 20}, {20, 0, 2}, {20, 2, 0}}, {{480}, {525}}, {{"v1", 0, 3}, {"v2", 0, 3}}));
+  const Instance inst = io::build_instance(
+      testing::matrix_instance({{0, 20, 20}, {20, 0, 2}, {20, 2, 0}}, {{480}, {525}}, {{"v1", 0, 3}, {"v2", 0, 3}}));
   ASSERT_FALSE(inst.arc_allowed(1, 2));
   const Model m(inst, {});
   for (int k = 0; k < 2; ++k) {

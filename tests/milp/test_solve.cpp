@@ -118,8 +118,7 @@ double exhaustive_optimum(const InstanceSpec& s) { return solve_exhaustive(io::b
 
 TEST(MilpSolve, IncompatibilityDecidesTheOptimum) {
   // a, b next to each other, far from the facility; together is cheapest.
-  InstanceSpec s = matrix_instance({{0, 20, 21}, {20, 0, 1}, {21, 1, 0}}, {{480}, {485}},
-                                   {{"v1", 0, 3}, {"v2", 0, 3}});
+  InstanceSpec s = matrix_instance({{0, 20, 21}, {20, 0, 1}, {21, 1, 0}}, {{480}, {485}}, {{"v1", 0, 3}, {"v2", 0, 3}});
   const double free = exhaustive_optimum(s);
   s.incompatible = {{"u1", "u2"}};
   EXPECT_GT(exhaustive_optimum(s), free + 1);
@@ -140,8 +139,8 @@ TEST(MilpSolve, WheelchairSeatsDecideTheOptimum) {
 TEST(MilpSolve, CompanionSeatsDecideTheOptimum) {
   // Walking users: one with two companions (3 seats) and one alone; both
   // vehicles have 3 normal seats, so the two must split.
-  InstanceSpec s = matrix_instance({{0, 20, 21}, {20, 0, 1}, {21, 1, 0}}, {{480, 0, false, 3}, {485}},
-                                   {{"v1", 0, 3}, {"v2", 0, 3}});
+  InstanceSpec s =
+      matrix_instance({{0, 20, 21}, {20, 0, 1}, {21, 1, 0}}, {{480, 0, false, 3}, {485}}, {{"v1", 0, 3}, {"v2", 0, 3}});
   InstanceSpec relaxed = s;
   relaxed.users[0].seats = 1;
   EXPECT_LT(exhaustive_optimum(relaxed), exhaustive_optimum(s) - 1);
@@ -151,13 +150,12 @@ TEST(MilpSolve, CompanionSeatsDecideTheOptimum) {
 TEST(MilpSolve, VisitingRestrictionDecidesTheOptimum) {
   // b requested 45 min after a: |45| > task + c + gamma = 0 + 2 + 30 forbids
   // a -> b although the windows allow it (waiting 23 min).
-  InstanceSpec s = matrix_instance({{0, 20, 20}, {20, 0, 2}, {20, 2, 0}}, {{480}, {525}},
-                                   {{"v1", 0, 3}, {"v2", 0, 3}});
+  InstanceSpec s = matrix_instance({{0, 20, 20}, {20, 0, 2}, {20, 2, 0}}, {{480}, {525}}, {{"v1", 0, 3}, {"v2", 0, 3}});
   InstanceSpec relaxed = s;
   relaxed.params.gamma = 1000;
   const double with = exhaustive_optimum(s), without = exhaustive_optimum(relaxed);
-  EXPECT_NEAR(with, 72.0, 1e-9);       // two single routes of OT 36
-  EXPECT_NEAR(without, 60.15, 1e-9);   // one route: 0.9*42 + 0.1*23 = 40.1
+  EXPECT_NEAR(with, 72.0, 1e-9);      // two single routes of OT 36
+  EXPECT_NEAR(without, 60.15, 1e-9);  // one route: 0.9*42 + 0.1*23 = 40.1
   expect_milp_matches_exhaustive(io::build_instance(s));
   expect_milp_matches_exhaustive(io::build_instance(relaxed));
 }
@@ -227,9 +225,9 @@ TEST(MilpSolve, ZeroLagArcsCannotFormSubtours) {
   MilpOptions warm = testing::exact_options();
   warm.warm_start_heuristic = true;
   expect_milp_matches_exhaustive(io::build_instance(two), warm);
-  const InstanceSpec three = testing::matrix_instance(
-      {{0, 10, 10, 10}, {10, 0, 0, 0}, {10, 0, 0, 0}, {10, 0, 0, 0}},
-      {SmallUser{480, 0}, SmallUser{485, 0}, SmallUser{480, 0}}, {{"v", 0, 3}, {"w", 0, 1}});
+  const InstanceSpec three =
+      testing::matrix_instance({{0, 10, 10, 10}, {10, 0, 0, 0}, {10, 0, 0, 0}, {10, 0, 0, 0}},
+                               {SmallUser{480, 0}, SmallUser{485, 0}, SmallUser{480, 0}}, {{"v", 0, 3}, {"w", 0, 1}});
   expect_milp_matches_exhaustive(io::build_instance(three));
   expect_milp_matches_exhaustive(io::build_instance(three), warm);
 }

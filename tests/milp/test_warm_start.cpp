@@ -127,8 +127,8 @@ TEST(MilpWarmStart, AllVehiclesFormFillsTheUnusedVehicles) {
 
 TEST(MilpWarmStart, AllVehiclesFormRefusesAPlanItCannotFill) {
   // Two users, three vehicles: no plan uses every vehicle.
-  const Instance inst = io::build_instance(
-      testing::matrix_instance({{0, 5, 5}, {5, 0, 3}, {5, 3, 0}}, {{10}, {12}}, {{"v1", 0, 4}, {"v2", 0, 4}, {"v3", 0, 4}}));
+  const Instance inst = io::build_instance(testing::matrix_instance({{0, 5, 5}, {5, 0, 3}, {5, 3, 0}}, {{10}, {12}},
+                                                                    {{"v1", 0, 4}, {"v2", 0, 4}, {"v3", 0, 4}}));
   Solution plan;
   plan.routes = {{0, {1, 2}}};
   MilpOptions o;

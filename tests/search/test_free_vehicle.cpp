@@ -23,7 +23,7 @@ TEST(FreeVehicle, WalkingUserKeepsWheelchairSeatsFree) {
   SearchState s(model);
   const Move walk = s.best_insertion_anywhere(1, true);  // a: walking
   ASSERT_TRUE(walk.valid);
-  EXPECT_EQ(walk.to_a, 1);  // wb, not wa
+  EXPECT_EQ(walk.to_a, 1);                                // wb, not wa
   const Move wheel = s.best_insertion_anywhere(2, true);  // b: wheelchair
   ASSERT_TRUE(wheel.valid);
   EXPECT_EQ(wheel.to_a, 0);  // wa: fewest seats among those with a wheelchair seat

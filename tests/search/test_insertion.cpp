@@ -1,7 +1,5 @@
 // Cheapest feasible insertion: hand cases on the SPEC §3 worked example, then
 // properties on random instances.
-#include "search/insertion.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +7,7 @@
 
 #include "core/evaluator.h"
 #include "io/build_instance.h"
+#include "search/insertion.h"
 #include "support/test_support.h"
 
 namespace nctd {

@@ -3,7 +3,6 @@
 // test over random instances and random (u, v) pairs).
 #include <gtest/gtest.h>
 
-
 #include "core/evaluator.h"
 #include "io/build_instance.h"
 #include "search/insertion.h"

@@ -20,8 +20,8 @@ constexpr double kNone = std::numeric_limits<double>::infinity();
 // OT_k, so each route is best on its own at its cheapest feasible order.
 struct BestOrders {
   int n, k;
-  std::vector<double> ot;                  // [mask * k + v], kNone if no feasible order
-  std::vector<std::vector<int>> order;     // same index
+  std::vector<double> ot;               // [mask * k + v], kNone if no feasible order
+  std::vector<std::vector<int>> order;  // same index
 
   BestOrders(const Instance& inst) : n(inst.num_users()), k(inst.num_vehicles()) {
     const size_t masks = size_t{1} << n;

@@ -51,8 +51,8 @@ InstanceSpec random_instance_spec(uint64_t seed, const RandomInstanceOptions& op
     s.users.push_back(std::move(u));
   }
   for (int k = 0; k < opt.vehicles; ++k)
-    s.vehicles.push_back({"car" + std::to_string(k + 1),
-                          rng.uniform_int(0, opt.max_wheelchair_seats), rng.uniform_int(1, opt.max_normal_seats)});
+    s.vehicles.push_back({"car" + std::to_string(k + 1), rng.uniform_int(0, opt.max_wheelchair_seats),
+                          rng.uniform_int(1, opt.max_normal_seats)});
   for (int p = 0; p < opt.incompatible_pairs && opt.users > 1; ++p) {
     const int a = rng.uniform_int(0, opt.users - 1), b = rng.uniform_int(0, opt.users - 1);
     if (a != b) s.incompatible.emplace_back(s.users[a].id, s.users[b].id);
