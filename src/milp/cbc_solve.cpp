@@ -41,7 +41,6 @@ class ProgressHandler : public CbcEventHandler {
     Clock::time_point start;
     double last_report_s = -1;
     double last_incumbent = kInf;
-    double last_bound = -kInf;  // CBC's bound at its last event before the stop
     std::mutex mutex;
   };
   explicit ProgressHandler(Shared* shared) : shared_(shared) {}
@@ -50,17 +49,10 @@ class ProgressHandler : public CbcEventHandler {
   CbcAction event(CbcEvent which) override {
     if (!model_) return noAction;
     const bool stopping = shared_->stop->stop_requested();
-    if (!shared_->callback) {
-      if (!stopping) {
-        std::lock_guard<std::mutex> lock(shared_->mutex);
-        shared_->last_bound = model_->getBestPossibleObjValue();
-      }
-      return stopping ? stop : noAction;
-    }
+    if (!shared_->callback) return stopping ? stop : noAction;
     if (which != solution && which != heuristicSolution && which != node && which != treeStatus)
       return stopping ? stop : noAction;
     std::lock_guard<std::mutex> lock(shared_->mutex);
-    if (!stopping) shared_->last_bound = model_->getBestPossibleObjValue();
     ProgressEvent p;
     p.seconds = shared_->stop->elapsed_s();
     p.objective = cbc_objective(*model_);
@@ -227,14 +219,8 @@ CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
   out.nodes = model.getNodeCount();
   if (lp_stop.fired.load()) {
     // An LP was cut short: CBC may have pruned its node as infeasible, so
-    // neither its status nor its bound since then can be trusted; its bound
-    // at the last event before the stop can (it covered every open node).
-    double bound = out.lp_bound;
-    {
-      std::lock_guard<std::mutex> lock(shared.mutex);
-      if (shared.last_bound > bound && shared.last_bound < kInf) bound = shared.last_bound;
-    }
-    stopped_outcome(bound);
+    // neither its status nor its bound can be trusted; the root LP's can.
+    stopped_outcome(out.lp_bound);
     return out;
   }
   out.objective = cbc_objective(model);
