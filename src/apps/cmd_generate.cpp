@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <vector>
 
 #include "apps/commands.h"
@@ -10,6 +11,8 @@
 #include "core/errors.h"
 #include "core/fmt_detail.h"
 #include "core/limits.h"
+#include "engine/options.h"
+#include "engine/registry.h"
 #include "gen/generate.h"
 #include "io/instance_json.h"
 
@@ -36,7 +39,7 @@ Action add_generate_command(CLI::App& app) {
   struct Args {
     std::string family = "maebashi-sim", output, dir;
     int users = 20, count = 1, vehicles = 0;
-    uint64_t seed = 1;
+    std::string seed = "1";  // parsed like solve's --seed (no wrapping)
     double side_km = 12;
   };
   auto args = std::make_shared<Args>();
@@ -48,9 +51,8 @@ Action add_generate_command(CLI::App& app) {
   cmd->add_option("--family", args->family, "uniform | maebashi-sim | sakai-sim")->capture_default_str();
   cmd->add_option("-n,--users", args->users, "users per instance (at most " + std::to_string(limits::kMaxUsers) + ")")
       ->capture_default_str();
-  cmd->add_option("--vehicles", args->vehicles, "vehicles (default: paper table, or ceil(N/4))")
-      ->check(CLI::Range(1, 100000));
-  cmd->add_option("--seed", args->seed, "seed of the (first) instance")->capture_default_str();
+  cmd->add_option("--vehicles", args->vehicles, "vehicles, at most -n (default: paper table, or ceil(N/4))");
+  cmd->add_option("--seed", args->seed, "seed of the (first) instance, 0 .. 2^64-1")->capture_default_str();
   cmd->add_option("--count", args->count, "number of instances (with --dir)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
@@ -64,6 +66,13 @@ Action add_generate_command(CLI::App& app) {
     if (cmd->count("--side-km") && *family != gen::Family::Uniform)
       throw InputError("--side-km", "applies to --family uniform only (the region presets have fixed extents)");
     check_size_options(args->users, args->side_km);
+    if (cmd->count("--vehicles") && (args->vehicles < 1 || args->vehicles > args->users))
+      throw InputError("--vehicles", "must be in [1, " + std::to_string(args->users) +
+                                         "] (at most one vehicle per user), got " + std::to_string(args->vehicles));
+    const uint64_t seed =
+        std::get<uint64_t>(engine::parse_option(*engine::find_option("seed"), args->seed));  // names --seed
+    if (seed > std::numeric_limits<uint64_t>::max() - static_cast<uint64_t>(args->count - 1))
+      throw InputError("--seed", "seed + count - 1 passes 2^64-1 (instance i uses seed + i)");
     if ((output->count() > 0) == (dir->count() > 0))
       throw InputError("generate", "give exactly one of -o FILE or --dir DIR");
     if (output->count() && args->count != 1) throw InputError("--count", "needs --dir (one file holds one instance)");
@@ -75,7 +84,7 @@ Action add_generate_command(CLI::App& app) {
     } else {
       io::prepare_output_directory("--dir", args->dir);
       for (int i = 0; i < args->count; ++i) {
-        const std::string name = gen::instance_name(*family, args->users, args->seed + static_cast<uint64_t>(i));
+        const std::string name = gen::instance_name(*family, args->users, seed + static_cast<uint64_t>(i));
         targets.emplace_back("--dir", (std::filesystem::path(args->dir) / (name + ".json")).string(),
                              std::vector<std::string>{}, io::OutputTarget::Stdout::Refused);
       }
@@ -87,7 +96,7 @@ Action add_generate_command(CLI::App& app) {
     if (args->vehicles > 0) opt.vehicles = args->vehicles;
     opt.side_km = args->side_km;
     for (int i = 0; i < args->count; ++i) {
-      opt.seed = args->seed + static_cast<uint64_t>(i);
+      opt.seed = seed + static_cast<uint64_t>(i);
       const InstanceSpec spec = gen::generate(opt);
       targets[i].write(io::instance_to_json(spec).dump(2) + "\n");
       if (!targets[i].is_stdout())

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include "core/errors.h"
@@ -13,7 +14,16 @@ namespace nctd::engine {
 namespace {
 
 std::string bounds_text(const OptionSpec& s) {
-  return "[" + detail::fmtnum(s.min) + ", " + (std::isinf(s.max) ? std::string("inf") : detail::fmtnum(s.max)) + "]";
+  auto shown = [](double v) {  // fmtnum keeps three decimals: small bounds would read as 0
+    if (std::isinf(v)) return std::string("inf");
+    if (v != 0 && std::fabs(v) < 1e-3) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%g", v);
+      return std::string(buf);
+    }
+    return detail::fmtnum(v);
+  };
+  return "[" + shown(s.min) + ", " + shown(s.max) + "]";
 }
 
 }  // namespace
@@ -36,16 +46,20 @@ OptionValue parse_option(const OptionSpec& spec, const std::string& text) {
     case OptionType::Integer: {
       int64_t v = 0;
       const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
-      if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() || double(v) < spec.min ||
-          double(v) > spec.max)
+      // Compared as integers: as doubles, 4e18 + 1 would pass a bound of 4e18.
+      const auto lo = static_cast<int64_t>(std::ceil(spec.min)), hi = static_cast<int64_t>(std::floor(spec.max));
+      if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size() || v < lo || v > hi)
         throw InputError(flag, "expected an integer in " + bounds_text(spec) + ", got \"" + text + "\"");
       return v;
     }
     case OptionType::Number: {
       char* end = nullptr;
       errno = 0;
-      const double v = text.empty() ? NAN : std::strtod(text.c_str(), &end);
-      if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v) || v < spec.min || v > spec.max)
+      // Decimal only: strtod would also take hexadecimal ("0x10"), leading
+      // blanks, "inf" and "nan".
+      const bool decimal = !text.empty() && text.find_first_not_of("0123456789+-.eE") == std::string::npos;
+      const double v = decimal ? std::strtod(text.c_str(), &end) : NAN;
+      if (!decimal || *end != '\0' || errno == ERANGE || !std::isfinite(v) || v < spec.min || v > spec.max)
         throw InputError(flag, "expected a finite number in " + bounds_text(spec) + ", got \"" + text + "\"");
       return v;
     }

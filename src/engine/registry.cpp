@@ -32,7 +32,10 @@ const std::vector<OptionSpec>& option_table() {
       {"export-lp", OptionType::Path, "write the model as LP to this file", ""},
       {"use-all-vehicles", OptionType::Flag, "the paper's form: every vehicle used exactly once", ""},
       {"tight-big-m", OptionType::Flag, "smallest valid big-M per constraint", ""},
-      {"big-m", OptionType::Number, "the big-M constant (raised when too small for the day)", "300", 1e-9, 1e12},
+      // Above 1e5 minutes CBC's tolerances times M exceed the time tolerance and
+      // its optimality and infeasibility claims become wrong (measured: 1e10
+      // called a feasible day infeasible); milp::kMaxBigM.
+      {"big-m", OptionType::Number, "the big-M constant in minutes (raised when too small for the day)", "300", 1, 1e5},
   };
   return table;
 }

@@ -117,7 +117,22 @@ InstanceSpec generate_unchecked(const GenerateOptions& opt, uint64_t attempt_see
   return spec;
 }
 
+// A necessary condition, checked first because it is cheap: the fleet's
+// seats of each kind cover what the users need. Without it a fleet far too
+// small cost a whole cheapest insertion per attempt (N = 5000 with one
+// vehicle: 100 attempts in about 4 minutes).
+bool seats_suffice(const InstanceSpec& spec) {
+  int64_t need_wheelchair = 0, need_normal = 0, have_wheelchair = 0, have_normal = 0;
+  for (const UserSpec& u : spec.users) (u.wheelchair ? need_wheelchair : need_normal) += u.seats;
+  for (const VehicleSpec& v : spec.vehicles) {
+    have_wheelchair += v.wheelchair_seats;
+    have_normal += v.normal_seats;
+  }
+  return need_wheelchair <= have_wheelchair && need_normal <= have_normal;
+}
+
 bool proven_feasible(const InstanceSpec& spec) {
+  if (!seats_suffice(spec)) return false;
   const Instance inst = io::build_instance(spec);
   const auto plan = search::construct_cheapest_insertion(inst);
   return plan && evaluate(inst, *plan).feasible;
@@ -131,7 +146,7 @@ InstanceSpec generate(const GenerateOptions& opt) {
   }
   throw InputError("generate", instance_name(opt.family, opt.users, opt.seed) + ": no feasible instance in " +
                                    std::to_string(opt.max_attempts) +
-                                   " attempts (cheapest insertion found no plan); try more vehicles");
+                                   " attempts (too few seats in the fleet, or the cheapest insertion found no plan); try more vehicles");
 }
 
 std::vector<InstanceSpec> generate_set(Family family, int users, int count, uint64_t first_seed) {

@@ -35,6 +35,10 @@ std::string reason_of(const std::string& what) {
   if (auto p = s.find("] "); s.rfind("[json.exception.", 0) == 0 && p != std::string::npos) s = s.substr(p + 2);
   if (s.rfind("parse error", 0) == 0)
     if (auto p = s.find(": "); p != std::string::npos) s = s.substr(p + 2);
+  // nlohmann quotes the token it read: a 100,000-digit number would make a
+  // 100 kB message.
+  constexpr size_t kMaxReason = 200;
+  if (s.size() > kMaxReason) s = s.substr(0, kMaxReason) + "... (" + std::to_string(s.size()) + " characters)";
   return s;
 }
 

@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "core/errors.h"
@@ -14,6 +15,19 @@ namespace nctd::io {
 namespace fs = std::filesystem;
 
 namespace {
+
+// 0 when a file can be created in dir, else the errno. Tried for real, with
+// a temporary file removed at once: access(W_OK) says yes to root on file
+// systems that create nothing (/proc, /sys), and the write would fail only
+// after the work.
+int probe_writable(const fs::path& dir) {
+  std::string name = (dir / ".nctd-probe-XXXXXX").string();
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0) return errno;
+  ::close(fd);
+  ::unlink(name.c_str());
+  return 0;
+}
 
 constexpr int kMaxLinkHops = 40;  // the kernel's own limit (ELOOP)
 
@@ -90,8 +104,8 @@ fs::path OutputTarget::checked_file() const {
     }
   }
   const fs::path dir = file.parent_path();
-  if (::access(dir.c_str(), W_OK | X_OK) != 0)
-    throw InputError(option_, shown + ": the directory " + dir.string() + " is not writable: " + error_text(errno));
+  if (const int err = probe_writable(dir))
+    throw InputError(option_, shown + ": the directory " + dir.string() + " is not writable: " + error_text(err));
   return file;
 }
 
@@ -145,8 +159,8 @@ void prepare_output_directory(const std::string& option, const std::string& dir)
     if (::stat(dir.c_str(), &st) != 0) throw InputError(option, dir + ": " + error_text(errno));
   }
   if (!S_ISDIR(st.st_mode)) throw InputError(option, dir + " is " + file_type_words(st.st_mode) + ", not a directory");
-  if (::access(dir.c_str(), W_OK | X_OK) != 0)
-    throw InputError(option, dir + ": the directory is not writable: " + error_text(errno));
+  if (const int err = probe_writable(dir))
+    throw InputError(option, dir + ": the directory is not writable: " + error_text(err));
 }
 
 }  // namespace nctd::io

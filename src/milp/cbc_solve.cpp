@@ -80,13 +80,12 @@ class ProgressHandler : public CbcEventHandler {
 class ClpStopHandler : public ClpEventHandler {
  public:
   struct Flags {
-    std::atomic<bool> armed{true};   // false while CBC checks a warm start (an LP that must finish)
     std::atomic<bool> fired{false};  // an LP was cut short
   };
   ClpStopHandler(StopToken* stop, Flags* flags) : stop_(stop), flags_(flags) {}
   ClpEventHandler* clone() const override { return new ClpStopHandler(*this); }
   int event(Event which) override {
-    if (which != endOfIteration || !flags_->armed.load() || !stop_->stop_requested()) return -1;  // -1: carry on
+    if (which != endOfIteration || !stop_->stop_requested()) return -1;  // -1: carry on
     flags_->fired.store(true);
     return 0;  // 0: Clp stops with status 5 (stopped by an event)
   }
@@ -110,6 +109,23 @@ void set_log_levels(CbcModel& model, int log_level) {
 
 CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
   CbcOutcome out;
+  // Handing the model to CBC copies its matrix several times (ours -> Osi ->
+  // CbcModel's clone -> Clp's presolve), seconds at N = 150 that poll
+  // nothing; so between these steps, a stop returns at once with the warm
+  // start as it is (when verified against every row) and no bound.
+  auto stopped_before_cbc = [&] {
+    if (!settings.stop->stop_requested()) return false;
+    if (settings.warm_start && settings.warm_start_verified) {
+      out.values = *settings.warm_start;
+      out.objective = lp.objective_value(out.values);
+      out.warm_start_accepted = true;
+      out.status = Status::Feasible;
+    } else {
+      out.status = Status::NoSolution;
+    }
+    return true;
+  };
+  if (stopped_before_cbc()) return out;
   OsiClpSolverInterface solver;
   solver.messageHandler()->setLogLevel(0);
   load_problem(lp, solver);
@@ -118,7 +134,9 @@ CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
     ClpStopHandler clp_stop(settings.stop, &lp_stop);
     solver.getModelPtr()->passInEventHandler(&clp_stop);  // cloned, and cloned again with the solver
   }
+  if (stopped_before_cbc()) return out;
   CbcModel model(solver);  // CbcModel works on its own clone
+  if (stopped_before_cbc()) return out;
   set_log_levels(model, settings.log_level);
   model.setUseElapsedTime(true);  // the time limit is wall clock, not CPU
   model.setRandomSeed(settings.seed);
@@ -144,15 +162,15 @@ CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
     }
   };
 
-  // The warm start as CBC's incumbent; check = true: CBC verifies it against
-  // its rows (an LP with the integers fixed, which must run to its end) and
-  // keeps it only if it holds.
+  // The warm start as CBC's incumbent: taken as it is when the caller
+  // verified it against every row; else check = true, CBC verifies it (an LP
+  // with the integers fixed, stopped by the token like the others) and keeps
+  // it only if it holds.
   auto offer_warm_start = [&] {
     if (!settings.warm_start) return;
     const std::vector<double>& ws = *settings.warm_start;
-    lp_stop.armed.store(false);
-    model.setBestSolution(ws.data(), static_cast<int>(ws.size()), lp.objective_value(ws), true);
-    lp_stop.armed.store(true);
+    model.setBestSolution(ws.data(), static_cast<int>(ws.size()), lp.objective_value(ws),
+                          !settings.warm_start_verified);
     out.warm_start_accepted = model.bestSolution() != nullptr;
   };
 

@@ -15,6 +15,10 @@ struct CbcSettings {
   int seed = 0;
   int log_level = 0;
   const std::vector<double>* warm_start = nullptr;  // column values, or none
+  // The caller checked every row and bound of the warm start (within 1e-6):
+  // CBC takes it as it is. Otherwise CBC checks it (an LP with the integers
+  // fixed: seconds at N = 150), stopped like every LP of the run.
+  bool warm_start_verified = false;
   ProgressFn on_progress;
 };
 

@@ -114,7 +114,8 @@ std::optional<Solution> pick_warm_start(const Instance& inst, const MilpOptions&
 
 // Encodes the warm start and checks it against our own rows first, so a
 // rejection by CBC can be told apart from a bug in the encoding.
-std::optional<std::vector<double>> warm_start_values(const Model& model, const Solution& plan, MilpResult& r) {
+std::optional<std::vector<double>> warm_start_values(const Model& model, const Solution& plan, MilpResult& r,
+                                                     bool& verified) {
   const Evaluation ev = evaluate(model.instance(), plan, model.objective());
   r.warm_start_objective = ev.objective;
   if (!ev.feasible) {
@@ -125,7 +126,8 @@ std::optional<std::vector<double>> warm_start_values(const Model& model, const S
   std::vector<double> v = encode_solution(model, plan);
   std::string where;
   const double viol = model.lp().max_violation(v, &where);
-  if (viol > 1e-6)
+  verified = viol <= 1e-6;  // then CBC need not check it again (cbc_solve.h)
+  if (!verified)
     r.notes.push_back("warm start violates model row/bound " + where + " by " + fmt(viol) + " (offered to CBC anyway)");
   return v;
 }
@@ -158,7 +160,9 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToke
   if (!options.export_lp.empty()) write_lp(model.lp(), options.export_lp);
 
   std::optional<std::vector<double>> warm;
-  if (std::optional<Solution> plan = pick_warm_start(inst, options, r)) warm = warm_start_values(model, *plan, r);
+  bool warm_verified = false;
+  if (std::optional<Solution> plan = pick_warm_start(inst, options, r))
+    warm = warm_start_values(model, *plan, r, warm_verified);
   r.warm_start_given = warm.has_value();
   r.warm_start_seconds = since_start() - r.build_seconds;
 
@@ -168,6 +172,7 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToke
   cs.seed = static_cast<int>(options.seed % 2147483647u);
   cs.log_level = options.log_level;
   cs.warm_start = warm ? &*warm : nullptr;
+  cs.warm_start_verified = warm_verified;
   cs.on_progress = options.on_progress;
   CbcOutcome out = run_cbc(model.lp(), cs);
   r.warm_start_used = out.warm_start_accepted;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/errors.h"
+
 namespace nctd::milp {
 
 namespace {
@@ -33,6 +35,11 @@ Model::Model(const Instance& inst, const ModelOptions& opt, const Objective& obj
   build(opt.big_m);
   // A too-small M silently cuts optima (SPEC §4). We raise it rather than
   // refuse: the model stays the paper's, only with a valid constant.
+  if (big_m_required_ > kMaxBigM)
+    throw InputError("--method",
+                     "the MILP of this day needs a big-M of " + std::to_string(std::lround(big_m_required_)) +
+                         " minutes (its times span that far), above " + std::to_string(std::lround(kMaxBigM)) +
+                         ", beyond which CBC's answers cannot be trusted; use --method search");
   if (!opt.tight_big_m && big_m_required_ > opt.big_m) {
     build(std::ceil(big_m_required_));
     big_m_raised_ = true;

@@ -33,6 +33,12 @@ ModelSize estimate_model_size(const Instance& inst);
 // copy and its working matrices: some 0.5 GB). The paper's formulation is
 // hopeless long before that (no N = 15 day proven in 300 s).
 inline constexpr double kMaxModelNonzeros = 10e6;
+// The largest big-M the MILP uses (minutes). Beyond it CBC's tolerances times
+// M exceed the time tolerance, and its "optimal" and "infeasible" became
+// wrong in tests (M = 1e10 called a feasible day infeasible, 1e12 called a
+// plan 11 % above the optimum optimal); a day whose times need more is
+// refused (Model's constructor), as is --big-m above it.
+inline constexpr double kMaxBigM = 1e5;
 
 class Model {
  public:

@@ -334,6 +334,36 @@ TEST_F(Cli, NumbersOutsideTheLimitsAreRefusedNamingTheField) {
   EXPECT_EQ(run("solve " + worked_example() + " --weights max=2e6").code, 2);
 }
 
+// Found by the issue 8 review, each once accepted.
+TEST_F(Cli, GenerateChecksItsSeedAndFleetLikeSolveDoes) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"--seed -1", "--seed: expected an integer in [0, 18446744073709551615]"},
+      {"--seed 18446744073709551616", "--seed: expected an integer"},
+      {"--seed 18446744073709551615 --count 2 --dir " + path("set"), "--seed: seed + count - 1 passes 2^64-1"},
+      {"-n 10 --vehicles 0", "--vehicles: must be in [1, 10]"},
+      {"-n 10 --vehicles 11", "--vehicles: must be in [1, 10]"},
+  };
+  for (const auto& [args, message] : cases) {
+    const std::string out = args.find("--dir") == std::string::npos ? " -o " + path("g.json") : "";
+    const CliRun r = run("generate " + args + out);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
+    EXPECT_TRUE(mentions(r, message)) << args << "\n" << r.out;
+  }
+  EXPECT_FALSE(fs::exists(path("g.json")));
+  EXPECT_EQ(run("generate --seed 18446744073709551615 -o " + path("g.json")).code, 0);
+}
+
+// A directory where nothing can be created (/proc, even for root, whom
+// access() tells yes) is refused before the work, not after it.
+TEST_F(Cli, AnOutputDirectoryThatCreatesNothingIsRefusedBeforeTheSolve) {
+  const auto start = std::chrono::steady_clock::now();
+  const CliRun r = run("solve " + worked_example() + " --time-limit 30 -o /proc/nctd-test-plan.json");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(mentions(r, "is not writable")) << r.out;
+  EXPECT_LT(seconds, 20.0);  // not after the 30 s solve
+}
+
 TEST_F(Cli, InputsThatAreNotRegularFilesAreRefusedAtOnce) {
   const std::string day = worked_example();
   ASSERT_EQ(::mkfifo(path("fifo").c_str(), 0600), 0);

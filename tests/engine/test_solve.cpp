@@ -84,6 +84,22 @@ TEST(Options, ValuesAreParsedAndRangeCheckedByName) {
   EXPECT_EQ(std::get<int64_t>(parse_option(iters, "0")), 0);
   EXPECT_THROW(parse_option(*find_option("threads"), "0"), InputError);
   EXPECT_THROW(parse_option(*find_option("big-m"), "nan"), InputError);
+  // Found by the issue 8 review: a bound compared as a double let 4e18 + 1
+  // through; strtod took hexadecimal; --big-m up to 1e12 gave wrong answers.
+  EXPECT_THROW(parse_option(iters, "4000000000000000001"), InputError);
+  EXPECT_EQ(std::get<int64_t>(parse_option(iters, "4000000000000000000")), 4000000000000000000);
+  for (const char* bad : {"0x10", " 5", "5 ", "1e3s"}) EXPECT_THROW(parse_option(limit, bad), InputError) << bad;
+  EXPECT_EQ(std::get<double>(parse_option(limit, "1e3")), 1000.0);
+  const OptionSpec& big_m = *find_option("big-m");
+  EXPECT_EQ(std::get<double>(parse_option(big_m, "100000")), 1e5);
+  for (const char* bad : {"1e6", "1e12", "0.5", "0"}) {
+    try {
+      parse_option(big_m, bad);
+      FAIL() << "accepted --big-m " << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("[1, 100000]"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(Weights, ParseOverridesOnlyTheNamedWeights) {

@@ -146,6 +146,19 @@ TEST(Generate, RejectsBadOptionsAndGivesUpClearlyWhenNothingIsFeasible) {
   }
 }
 
+// Found by the issue 8 review: 5000 users and one vehicle took 100 full
+// cheapest insertions (about 4 minutes) to give up. The fleet's seats are
+// now compared with the users' first, which fails each attempt at once.
+TEST(Generate, AFleetWithTooFewSeatsFailsWithoutInsertion) {
+  GenerateOptions o = options(Family::Uniform, 3000, 1);
+  o.vehicles = 1;
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_THROW(generate(o), InputError);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  RecordProperty("seconds", std::to_string(seconds));
+  EXPECT_LT(seconds, 30.0);  // 100 attempts of O(N) each; an insertion alone takes about 1 s at this N
+}
+
 // Instances of a region share homes: the pool is fixed.
 TEST(RegionPool, InstancesDrawTheirHomesFromTheFixedPool) {
   const RegionPool& pool = maebashi_pool();

@@ -45,5 +45,13 @@ TEST(JsonText, OverflowingNumberNamesItsPath) {
   EXPECT_EQ(error_of("[1e999]").path(), "[0]");
 }
 
+// Found by the issue 8 review: nlohmann quotes the token it read, so a
+// 100,000-digit number made a 100 kB message.
+TEST(JsonText, AHugeTokenGivesAShortMessage) {
+  const std::string text = "{\"x\": 1" + std::string(100000, '7') + "e99999}";
+  const InputError e = error_of(text);
+  EXPECT_LT(std::string(e.what()).size(), 400u) << std::string(e.what()).substr(0, 400);
+}
+
 }  // namespace
 }  // namespace nctd::io

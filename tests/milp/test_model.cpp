@@ -3,6 +3,7 @@
 // objective is evaluate()'s.
 #include <gtest/gtest.h>
 
+#include "core/errors.h"
 #include "core/evaluator.h"
 #include "io/build_instance.h"
 #include "milp/model.h"
@@ -157,6 +158,20 @@ TEST(MilpModel, SizeEstimateBoundsTheBuiltModel) {
       EXPECT_LE(double(nonzeros), est.nonzeros) << seed;
       EXPECT_GE(double(nonzeros), est.nonzeros / 4) << seed;  // and is not wildly loose
     }
+  }
+}
+
+// Found by the issue 8 review: big-M values far above the day's need made
+// CBC call a feasible day infeasible. A day whose times need more than
+// kMaxBigM is refused.
+TEST(MilpModel, ADayNeedingABigMAboveTheLimitIsRefused) {
+  const Instance inst = io::build_instance(testing::matrix_instance(
+      {{0, 5, 5}, {5, 0, 3}, {5, 3, 0}}, {{480, 0, false, 1, 600}, {200000, 0, false, 1, 200120}}, {{"v1", 0, 4}}));
+  try {
+    const milp::Model model(inst, {});
+    FAIL() << "built, with big-M " << model.big_m_used();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("use --method search"), std::string::npos) << e.what();
   }
 }
 
