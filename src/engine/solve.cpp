@@ -12,7 +12,22 @@ namespace nctd::engine {
 
 namespace {
 
-void check_request(const MethodInfo& m, const SolveRequest& r) {
+// Forwards the method's events at a steady rate: the first, then at most
+// one per interval (the latest state at that moment).
+ProgressFn throttled(const ProgressFn& sink, double interval_s) {
+  if (!sink) return {};
+  auto last = std::make_shared<double>(-std::numeric_limits<double>::infinity());
+  return [sink, interval_s, last](const ProgressEvent& e) {
+    if (e.seconds - *last < interval_s) return;
+    *last = e.seconds;
+    sink(e);
+  };
+}
+
+}  // namespace
+
+void validate_request(const SolveRequest& r) {
+  const MethodInfo& m = find_method(r.method);
   auto methods_reading = [](const std::string& option) {
     std::string list;
     for (const MethodInfo& other : methods())
@@ -28,20 +43,6 @@ void check_request(const MethodInfo& m, const SolveRequest& r) {
     throw InputError("--warm-start", "applies to --method " + methods_reading("warm-start") + ", not " + m.name);
 }
 
-// Forwards the method's events at a steady rate: the first, then at most
-// one per interval (the latest state at that moment).
-ProgressFn throttled(const ProgressFn& sink, double interval_s) {
-  if (!sink) return {};
-  auto last = std::make_shared<double>(-std::numeric_limits<double>::infinity());
-  return [sink, interval_s, last](const ProgressEvent& e) {
-    if (e.seconds - *last < interval_s) return;
-    *last = e.seconds;
-    sink(e);
-  };
-}
-
-}  // namespace
-
 double effective_time_limit(const std::string& method, const OptionValues& options) {
   if (options.given("time-limit")) return options.number("time-limit", 0);
   if (options.given("max-iterations") || options.given("max-no-improvement"))
@@ -51,8 +52,8 @@ double effective_time_limit(const std::string& method, const OptionValues& optio
 
 SolveReport solve(const Instance& inst, const SolveRequest& request) {
   const auto start = std::chrono::steady_clock::now();
+  validate_request(request);
   const MethodInfo& method = find_method(request.method);
-  check_request(method, request);
   const Objective objective(request.weights ? *request.weights : Objective::weights_of(inst.params()));
 
   StopLimits limits;

@@ -49,6 +49,11 @@ struct SolveReport {
 // the evaluator.
 SolveReport solve(const Instance& inst, const SolveRequest& request);
 
+// The request checks solve() starts with (unknown method, an option the
+// method does not read, a warm start it does not take), for callers that
+// run many solves and must refuse a bad request before the first one.
+void validate_request(const SolveRequest& request);
+
 // The time limit solve() applies: --time-limit when given; none when an
 // iteration or no-improvement limit is given without it (no hidden default
 // cuts an explicit budget); else the method's default.
