@@ -3,20 +3,17 @@
 // the registry's (solve/registry.h), declared once; this file only turns
 // them into flags.
 #include <fmt/core.h>
-#include <pthread.h>
 
-#include <atomic>
 #include <cmath>
-#include <csignal>
 #include <filesystem>
 #include <map>
 #include <optional>
-#include <thread>
 #include <vector>
 
 #include "apps/commands.h"
 #include "apps/output_options.h"
 #include "apps/plan_output.h"
+#include "apps/stop_signals.h"
 #include "apps/travel_options.h"
 #include "core/errors.h"
 #include "engine/registry.h"
@@ -29,54 +26,6 @@ namespace nctd::cli {
 using namespace nctd::engine;  // the engine layer: solve(), the registry, options
 
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-
-// SIGINT / SIGTERM during the solve ask the method to stop and hand back its
-// best plan; a second one terminates at once. The signals are blocked in every
-// thread (CBC's included, which inherit the mask) and taken by sigtimedwait in
-// a thread of our own: Clp installs its own SIGINT handler around each LP
-// solve and puts the previous one back with signal(), so a handler of ours
-// would lose signals (and SA_RESETHAND) there.
-class StopSignals {
- public:
-  StopSignals() {
-    g_interrupted.store(false);
-    sigemptyset(&set_);
-    sigaddset(&set_, SIGINT);
-    sigaddset(&set_, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &set_, &old_mask_);
-    waiter_ = std::thread([this] { wait(); });
-  }
-  ~StopSignals() {
-    done_.store(true);
-    waiter_.join();
-    pthread_sigmask(SIG_SETMASK, &old_mask_, nullptr);  // a signal still pending now acts as usual
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  void wait() {
-    const timespec tick{0, 50'000'000};  // 50 ms: how soon the destructor is noticed
-    while (!done_.load()) {
-      const int sig = sigtimedwait(&set_, nullptr, &tick);
-      if (sig < 0) continue;
-      if (!g_interrupted.exchange(true)) continue;  // first signal: stop with the best plan
-      // Second signal: terminate the way the signal would have.
-      signal(sig, SIG_DFL);
-      sigset_t one;
-      sigemptyset(&one);
-      sigaddset(&one, sig);
-      pthread_sigmask(SIG_UNBLOCK, &one, nullptr);
-      raise(sig);
-    }
-  }
-
-  sigset_t set_{}, old_mask_{};
-  std::atomic<bool> done_{false};
-  std::thread waiter_;
-};
 
 std::string method_list() {
   std::string s;
@@ -212,7 +161,7 @@ Action add_solve_command(CLI::App& app) {
       request.initial = io::load_solution(path, inst);
     }
     if (!args->quiet && !args->no_progress) request.on_progress = print_progress;
-    request.interrupt = &g_interrupted;
+    request.interrupt = interrupt_flag();
 
     exports.stage_into(request.options);
     SolveReport report;
