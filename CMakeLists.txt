@@ -49,6 +49,8 @@ find_package(Threads REQUIRED)
 # Where the bundled data (town centroids) lives; NCTD_DATA_DIR in the
 # environment overrides it at run time.
 add_compile_definitions(NCTD_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+# One version string for `nctd --version` and the label sets' headers.
+add_compile_definitions(NCTD_VERSION="${PROJECT_VERSION}")
 
 # One static library per layer (ARCHITECTURE.md); sources are globbed so a new
 # file in a layer needs no CMake edit.
@@ -74,10 +76,13 @@ nctd_layer(search nctd_core)
 nctd_layer(gen nctd_core nctd_io nctd_search)
 nctd_layer(milp nctd_core nctd_search PkgConfig::CBC)
 nctd_layer(engine nctd_core nctd_search nctd_milp)
+# Label sets and the labelling runner. No torch here: the policy code will
+# be a library of its own, so that these files build without LibTorch.
+nctd_layer(learn nctd_core nctd_io nctd_gen nctd_engine Threads::Threads)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/apps/*.cpp)
 add_executable(nctd ${app_srcs})
-target_link_libraries(nctd PRIVATE nctd_io nctd_gen nctd_engine CLI11::CLI11 fmt::fmt)
+target_link_libraries(nctd PRIVATE nctd_io nctd_gen nctd_engine nctd_learn CLI11::CLI11 fmt::fmt)
 
 if(NCTD_BUILD_TESTS)
   enable_testing()
