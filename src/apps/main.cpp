@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
       "Exit codes: 0 ok / feasible, 1 infeasible plan, 2 bad input (nothing written), 3 internal error,\n"
       "4 no feasible plan found, 5 interrupted (the best plan so far was written). docs/RELIABILITY.md"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "nctd 0.1.0");
+  app.set_version_flag("--version", "nctd " NCTD_VERSION);
   std::map<CLI::App*, nctd::cli::Action> actions;
   auto add = [&](nctd::cli::Action (*adder)(CLI::App&)) {
     const size_t before = app.get_subcommands({}).size();
@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add(nctd::cli::add_check_command);
   add(nctd::cli::add_evaluate_command);
   add(nctd::cli::add_solve_command);
+  add(nctd::cli::add_label_command);
 
   try {
     app.parse(argc, argv);
