@@ -129,8 +129,7 @@ TEST_F(Labelling, AStoppedRunKeepsItsLabelsAndTheRerunWritesTheSameSet) {
   EXPECT_EQ(lines_of(continued), kept + 2);
   for (size_t at = 0; at < continued.size();) {
     const size_t end = continued.find('\n', at);
-    EXPECT_NO_THROW(static_cast<void>(nlohmann::json::parse(continued.substr(at, end - at))))
-        << continued.substr(at, 80);
+    EXPECT_TRUE(nlohmann::json::accept(continued.substr(at, end - at))) << continued.substr(at, 80);
     at = end + 1;
   }
   std::vector<LabelProgress> progress;
