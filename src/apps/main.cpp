@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "nctd - nursing-care transport dispatch: plans which vehicle fetches which user, in what order and when.\n"
       "Exit codes: 0 ok / feasible, 1 infeasible plan, 2 bad input (nothing written), 3 internal error,\n"
-      "4 no feasible plan found, 5 interrupted (the best plan so far was written). docs/RELIABILITY.md"};
+      "4 no feasible plan found, 5 interrupted (solve: the best plan so far was written; label: the finished\n"
+      "labels are kept). docs/RELIABILITY.md"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "nctd " NCTD_VERSION);
   std::map<CLI::App*, nctd::cli::Action> actions;
