@@ -74,6 +74,8 @@ nctd_layer(search nctd_core)
 nctd_layer(gen nctd_core nctd_io nctd_search)
 nctd_layer(milp nctd_core nctd_search PkgConfig::CBC)
 nctd_layer(engine nctd_core nctd_search nctd_milp)
+# The learned dispatcher (issue 9). Torch headers stay inside src/learn/.
+nctd_layer(learn nctd_core nctd_io nctd_search)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/apps/*.cpp)
 add_executable(nctd ${app_srcs})

@@ -14,12 +14,14 @@ RouteSegment segment_of(const Instance& inst, int u) {
   return s;
 }
 
+void append_user(const Instance& inst, RouteSegment& s, int u) {
+  const bool first = s.empty();
+  s.append(segment_of(inst, u), first ? 0.0 : inst.travel(s.last, u), first || inst.arc_allowed(s.last, u));
+}
+
 RouteSegment segment_of(const Instance& inst, std::span<const int> users) {
   RouteSegment s;
-  for (int u : users) {
-    const bool first = s.empty();
-    s.append(segment_of(inst, u), first ? 0.0 : inst.travel(s.last, u), first || inst.arc_allowed(s.last, u));
-  }
+  for (int u : users) append_user(inst, s, u);
   return s;
 }
 

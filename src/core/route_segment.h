@@ -77,6 +77,9 @@ struct RouteSegment {
 // The segment of one user, and of a sequence merged left to right.
 RouteSegment segment_of(const Instance& inst, int user);
 RouteSegment segment_of(const Instance& inst, std::span<const int> users);
+// One step of that fold: s followed by user (routes built one user at a
+// time, e.g. the learned dispatcher's decoding, get the same bits).
+void append_user(const Instance& inst, RouteSegment& s, int user);
 
 // A route's figures from the segment of all its users.
 struct RouteFigures {
