@@ -54,6 +54,7 @@ add_compile_definitions(NCTD_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 # file in a layer needs no CMake edit.
 function(nctd_layer name)
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
+  list(FILTER srcs EXCLUDE REGEX "/src/${name}/torch/")  # a layer's LibTorch part is a library of its own
   if(srcs)
     add_library(nctd_${name} STATIC ${srcs})
     target_include_directories(nctd_${name} PUBLIC ${CMAKE_SOURCE_DIR}/src)
@@ -74,8 +75,16 @@ nctd_layer(search nctd_core)
 nctd_layer(gen nctd_core nctd_io nctd_search)
 nctd_layer(milp nctd_core nctd_search PkgConfig::CBC)
 nctd_layer(engine nctd_core nctd_search nctd_milp)
-# The learned dispatcher (issue 9). Torch headers stay inside src/learn/.
+# The learned dispatcher (issue 9): nctd_learn is its torch-free part
+# (features, decoding state and masks, labels); the policy, training and
+# inference need LibTorch (Debian libtorch-dev, CPU) and are nctd_learn_torch,
+# from src/learn/torch/ only, whose headers compile slowly.
 nctd_layer(learn nctd_core nctd_io nctd_search)
+find_package(Torch REQUIRED)
+file(GLOB learn_torch_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/learn/torch/*.cpp)
+add_library(nctd_learn_torch STATIC ${learn_torch_srcs})
+target_include_directories(nctd_learn_torch PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(nctd_learn_torch PUBLIC nctd_learn ${TORCH_LIBRARIES})
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/apps/*.cpp)
 add_executable(nctd ${app_srcs})

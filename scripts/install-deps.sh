@@ -11,6 +11,7 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev  # fuzz/run.sh: libFuzzer (only recommended by clang, so named)
   clang-format            # scripts/check-format.sh (.clang-format)
+  libtorch-dev            # the learned dispatcher (src/learn/torch/, LibTorch 1.13, CPU)
 )
 
 missing=()

@@ -21,6 +21,7 @@ set(deps_apps nctd_io nctd_gen)
 set(deps_golden nctd_io nctd_engine)
 set(deps_engine nctd_engine)
 set(deps_learn nctd_learn nctd_search)
+set(deps_learn_torch nctd_learn_torch nctd_search)
 # The sanitized suite (NCTD_SANITIZE=ON): leaks inside Debian's COIN-OR are
 # suppressed (tests/lsan.supp, only third-party frames; the CLI tests hand the
 # variable on to the nctd binary they run). UB needs no option: that build
@@ -30,7 +31,7 @@ set(test_environment "")
 if(NCTD_SANITIZE)
   set(test_environment "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 endif()
-foreach(layer core io search gen milp engine learn apps golden)
+foreach(layer core io search gen milp engine learn learn_torch apps golden)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(srcs)
     add_executable(test_${layer} ${srcs})

@@ -1,0 +1,139 @@
+#include "learn/torch/decoding.h"
+
+#include <algorithm>
+#include <string>
+
+#include "core/errors.h"
+
+namespace nctd::learn {
+
+DayBatch make_batch(const std::vector<const Instance*>& days) {
+  DayBatch b;
+  for (const Instance* day : days) {
+    if (!b.days.empty() && day->num_users() != b.users())
+      throw InputError(day->name(), "a batch holds days of one size: " + std::to_string(day->num_users()) +
+                                        " users, the batch " + std::to_string(b.users()));
+    b.days.push_back(day);
+    b.features.push_back(node_features(*day));
+  }
+  return b;
+}
+
+torch::Tensor node_inputs(const DayBatch& batch, int inc_width) {
+  const int64_t days = static_cast<int64_t>(batch.days.size()), nodes = batch.users() + 1;
+  const int width = Features::kPerNode + inc_width;
+  torch::Tensor t = torch::zeros({days, nodes, width});
+  auto a = t.accessor<float, 3>();
+  for (int64_t b = 0; b < days; ++b) {
+    const Features& f = batch.features[b];
+    for (int64_t i = 0; i < nodes; ++i) {
+      for (int k = 0; k < Features::kPerNode; ++k) a[b][i][k] = f.at(static_cast<int>(i), k);
+      // inc_i over users 1..min(N, inc_width); column 0 (the facility) is never set.
+      for (int64_t j = 1; j < nodes && j <= inc_width; ++j)
+        a[b][i][Features::kPerNode + j - 1] = f.incompatible[static_cast<size_t>(i * nodes + j)];
+    }
+  }
+  return t;
+}
+
+namespace {
+
+// The decoder's per-step inputs for every day; a finished day gets a dummy
+// row (the facility allowed) whose output the caller ignores.
+struct StepInputs {
+  torch::Tensor last, state, inc_board, allowed;
+};
+
+StepInputs step_inputs(const DayBatch& batch, const std::vector<DecodeState>& states, int inc_width) {
+  const int64_t days = static_cast<int64_t>(states.size()), nodes = batch.users() + 1;
+  StepInputs in;
+  in.last = torch::zeros({days}, torch::kInt64);
+  in.state = torch::zeros({days, DecodeContext::kSize});
+  in.inc_board = torch::zeros({days, inc_width});
+  in.allowed = torch::zeros({days, nodes}, torch::kBool);
+  auto last = in.last.accessor<int64_t, 1>();
+  auto state = in.state.accessor<float, 2>();
+  auto inc = in.inc_board.accessor<float, 2>();
+  auto allowed = in.allowed.accessor<bool, 2>();
+  for (int64_t b = 0; b < days; ++b) {
+    const DecodeState& s = states[b];
+    last[b] = s.last();
+    const DecodeContext c = decode_context(batch.features[b], s);
+    for (int k = 0; k < DecodeContext::kSize; ++k) state[b][k] = c.values[k];
+    for (int64_t j = 1; j < nodes && j <= inc_width; ++j) inc[b][j - 1] = s.incompatible_on_board()[j] ? 1.0f : 0.0f;
+    if (s.finished()) {
+      allowed[b][0] = true;
+      continue;
+    }
+    for (int64_t v = 0; v < nodes; ++v) allowed[b][v] = s.allowed()[v] != 0;
+  }
+  return in;
+}
+
+std::vector<DecodeState> start_states(const DayBatch& batch) {
+  std::vector<DecodeState> states;
+  for (const Instance* day : batch.days) states.emplace_back(*day);
+  return states;
+}
+
+bool all_finished(const std::vector<DecodeState>& states) {
+  return std::all_of(states.begin(), states.end(), [](const DecodeState& s) { return s.finished(); });
+}
+
+}  // namespace
+
+torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
+                                   const std::vector<std::vector<int>>& sequences) {
+  TORCH_CHECK(sequences.size() == batch.days.size(), "one label sequence per day");
+  for (size_t b = 0; b < sequences.size(); ++b) {
+    try {
+      decode_sequence(*batch.days[b], sequences[b]);  // a label the masks refuse cannot be learnt
+    } catch (const InputError& e) {
+      throw InputError(batch.days[b]->name(), std::string("label: ") + e.what());
+    }
+  }
+  const int inc_width = policy->config().inc_width;
+  const Encoded enc = policy->encode(node_inputs(batch, inc_width));
+  std::vector<DecodeState> states = start_states(batch);
+  size_t longest = 0;
+  for (const auto& s : sequences) longest = std::max(longest, s.size());
+  torch::Tensor total = torch::zeros({});
+  int64_t steps = 0;
+  for (size_t t = 0; t < longest; ++t) {
+    const StepInputs in = step_inputs(batch, states, inc_width);
+    const torch::Tensor logp = policy->log_probs(enc, in.last, in.state, in.inc_board, in.allowed);
+    std::vector<int64_t> rows, targets;
+    for (size_t b = 0; b < states.size(); ++b) {
+      if (t >= sequences[b].size()) continue;
+      rows.push_back(static_cast<int64_t>(b));
+      targets.push_back(sequences[b][t]);
+      states[b].step(sequences[b][t]);
+    }
+    const auto picked = logp.index({torch::tensor(rows), torch::tensor(targets)});
+    total = total - picked.sum();
+    steps += static_cast<int64_t>(rows.size());
+  }
+  return total / static_cast<double>(std::max<int64_t>(steps, 1));
+}
+
+std::vector<Solution> decode(Policy& policy, const DayBatch& batch, bool greedy, torch::Generator* generator) {
+  torch::NoGradGuard no_grad;
+  const int inc_width = policy->config().inc_width;
+  const Encoded enc = policy->encode(node_inputs(batch, inc_width));
+  std::vector<DecodeState> states = start_states(batch);
+  while (!all_finished(states)) {
+    const StepInputs in = step_inputs(batch, states, inc_width);
+    const torch::Tensor logp = policy->log_probs(enc, in.last, in.state, in.inc_board, in.allowed);
+    c10::optional<torch::Generator> gen;
+    if (generator) gen = *generator;
+    const torch::Tensor choice = greedy ? logp.argmax(1) : torch::multinomial(logp.exp(), 1, false, gen).squeeze(1);
+    auto c = choice.accessor<int64_t, 1>();
+    for (size_t b = 0; b < states.size(); ++b)
+      if (!states[b].finished()) states[b].step(static_cast<int>(c[static_cast<int64_t>(b)]));
+  }
+  std::vector<Solution> plans;
+  for (const DecodeState& s : states) plans.push_back(s.plan());
+  return plans;
+}
+
+}  // namespace nctd::learn

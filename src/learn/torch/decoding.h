@@ -1,0 +1,43 @@
+#pragma once
+// Batches of days through the policy: the input tensors, teacher forcing
+// along label sequences (paper Algorithm 2's loss), greedy and sampled
+// decoding (Algorithm 1's inner step). Every step goes through a
+// DecodeState per day, whose masks the policy obeys, so every decoded route
+// keeps the route rules; the vehicle number is Algorithm 3's business
+// (search::repair_vehicle_number).
+#include <torch/torch.h>
+
+#include <vector>
+
+#include "core/instance.h"
+#include "core/solution.h"
+#include "learn/decode_state.h"
+#include "learn/features.h"
+#include "learn/torch/policy.h"
+
+namespace nctd::learn {
+
+// One batch: days of the same N, their features.
+struct DayBatch {
+  std::vector<const Instance*> days;
+  std::vector<Features> features;
+  int users() const { return days.empty() ? 0 : days.front()->num_users(); }
+};
+DayBatch make_batch(const std::vector<const Instance*>& days);  // throws InputError when the N differ
+
+// B x (N+1) x (6 + inc_width): features with inc rows padded or cut to inc_width.
+torch::Tensor node_inputs(const DayBatch& batch, int inc_width);
+
+// Mean over every step of every day of -log p(label node), p by the policy
+// with the states stepped along the labels (teacher forcing). Each sequence
+// must decode (learn::decode_sequence); throws InputError naming the day and
+// position otherwise.
+torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
+                                   const std::vector<std::vector<int>>& sequences);
+
+// Decodes every day: greedy (the most probable allowed node) or sampling
+// with the generator. The plans are what the decoding produced (routes
+// beyond the fleet have no vehicle), not yet repaired.
+std::vector<Solution> decode(Policy& policy, const DayBatch& batch, bool greedy, torch::Generator* generator = nullptr);
+
+}  // namespace nctd::learn

@@ -1,0 +1,80 @@
+#pragma once
+// The paper's encoder-decoder policy (sec. 4.1.1, after Kool et al.'s
+// attention model) in LibTorch. Only src/learn/torch/ includes torch.
+//
+// Encoder: in_i = [x, y, wheel, TS, TG, task; inc_i] (learn/features.h; inc_i
+// padded or cut to the model's inc_width, the N it was built for) -> linear
+// embedding d_h -> L x [h + MHA(h), normalised; h + FF(h), normalised] ->
+// node embeddings H and their mean. Normalisation: LayerNorm over d_h (the
+// paper says "normalisation"; Kool et al. use batch norm, whose statistics
+// would tie a greedy decode of one day to its batch).
+// Decoder, per step: h_c = [mean; h_last; user^W, user^N, curtime, vc^1,
+// vc^2; inc^board] -> FF -> glimpse (multi-head attention of that query over
+// H, masked) -> u = C tanh(q K^T / sqrt(d_h)), C = 10, masked to -inf where
+// the node is not allowed -> log-softmax. The keys and values of H are
+// computed once per day (encode()) and reused at every step.
+#include <torch/torch.h>
+
+#include <string>
+
+namespace nctd::learn {
+
+struct PolicyConfig {
+  int d_h = 128;        // embedding width: 64, 128 or 256 in the paper
+  int layers = 3;       // L
+  int heads = 8;        // eta
+  int ff_hidden = 512;  // the feed-forward layers' hidden width (Kool et al.)
+  int inc_width = 20;   // users whose incompatibility rows the model reads (its N)
+  double clip = 10;     // C
+  int input_width() const { return 6 + inc_width; }
+  int context_width() const { return 2 * d_h + 5 + inc_width; }
+};
+
+// The encoder's output for a batch of days of one size, with the decoder's
+// per-day projections cached.
+struct Encoded {
+  torch::Tensor nodes;      // B x (N+1) x d_h
+  torch::Tensor graph;      // B x d_h (mean of nodes)
+  torch::Tensor glimpse_k;  // B x heads x (N+1) x d_k
+  torch::Tensor glimpse_v;  // B x heads x (N+1) x d_k
+  torch::Tensor logit_k;    // B x (N+1) x d_h
+};
+
+class EncoderLayerImpl : public torch::nn::Module {
+ public:
+  EncoderLayerImpl(int d_h, int heads, int ff_hidden);
+  torch::Tensor forward(const torch::Tensor& h);  // B x n x d_h
+
+ private:
+  int heads_;
+  torch::nn::Linear q_{nullptr}, k_{nullptr}, v_{nullptr}, out_{nullptr};
+  torch::nn::Linear ff1_{nullptr}, ff2_{nullptr};
+  torch::nn::LayerNorm norm1_{nullptr}, norm2_{nullptr};
+};
+TORCH_MODULE(EncoderLayer);
+
+class PolicyImpl : public torch::nn::Module {
+ public:
+  explicit PolicyImpl(const PolicyConfig& config);
+  const PolicyConfig& config() const { return config_; }
+
+  // inputs: B x (N+1) x input_width.
+  Encoded encode(const torch::Tensor& inputs);
+  // Log-probabilities B x (N+1) of the next node. last: B (int64, node index);
+  // state: B x 5 (DecodeContext); inc_board: B x inc_width; allowed: B x
+  // (N+1) bool (DecodeState::allowed). A row with nothing allowed is an error
+  // of the caller.
+  torch::Tensor log_probs(const Encoded& e, const torch::Tensor& last, const torch::Tensor& state,
+                          const torch::Tensor& inc_board, const torch::Tensor& allowed);
+
+ private:
+  PolicyConfig config_;
+  torch::nn::Linear embed_{nullptr};
+  torch::nn::ModuleList layers_{nullptr};
+  torch::nn::Linear context1_{nullptr}, context2_{nullptr};  // FF(h_c)
+  torch::nn::Linear glimpse_q_{nullptr}, glimpse_k_{nullptr}, glimpse_v_{nullptr}, glimpse_out_{nullptr};
+  torch::nn::Linear logit_k_{nullptr};
+};
+TORCH_MODULE(Policy);
+
+}  // namespace nctd::learn

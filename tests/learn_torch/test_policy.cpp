@@ -1,0 +1,147 @@
+// The LibTorch policy (learn/torch): decoding with random weights never
+// breaks a route rule, the policy overfits a few tiny days exactly, a
+// checkpoint round trip gives identical outputs, and a label the masks refuse
+// is refused.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "core/errors.h"
+#include "core/evaluator.h"
+#include "core/rng.h"
+#include "io/build_instance.h"
+#include "learn/torch/decoding.h"
+#include "support/test_support.h"
+
+namespace nctd {
+namespace {
+
+using learn::DayBatch;
+using learn::Policy;
+using learn::PolicyConfig;
+
+Instance random_day(uint64_t seed, int users) {
+  testing::RandomInstanceOptions ro;
+  ro.users = users;
+  ro.vehicles = std::max(2, users / 4);
+  ro.incompatible_pairs = std::max(1, users / 5);
+  ro.horizon = 60 + 3 * users;
+  return io::build_instance(testing::random_instance_spec(seed, ro));
+}
+
+PolicyConfig small_config(int inc_width) {
+  PolicyConfig c;
+  c.d_h = 32;
+  c.heads = 4;
+  c.layers = 2;
+  c.ff_hidden = 64;
+  c.inc_width = inc_width;
+  return c;
+}
+
+// A valid label: a sequence decoded by seeded random choices among the
+// allowed nodes.
+std::vector<int> random_valid_sequence(const Instance& inst, uint64_t seed) {
+  learn::DecodeState s(inst);
+  Rng rng(seed);
+  while (!s.finished()) {
+    std::vector<int> allowed;
+    for (int v = 0; v < inst.num_nodes(); ++v)
+      if (s.allowed()[v]) allowed.push_back(v);
+    s.step(allowed[rng.below(allowed.size())]);
+  }
+  return s.sequence();
+}
+
+TEST(Policy, SampledDecodingWithRandomWeightsNeverBreaksARouteRule) {
+  torch::manual_seed(1);
+  Policy policy(small_config(20));
+  auto gen = torch::make_generator<torch::CPUGeneratorImpl>(7);
+  int days = 0;
+  for (uint64_t seed = 1; seed <= 24; ++seed) {
+    const int n = 5 + static_cast<int>((seed * 11) % 46);  // 5..50, inc rows cut at 20 beyond
+    const Instance inst = random_day(seed, n);
+    const DayBatch batch = learn::make_batch({&inst});
+    for (bool greedy : {true, false}) {
+      const Solution plan = learn::decode(policy, batch, greedy, &gen).front();
+      std::vector<int> seen(inst.num_users() + 1, 0);
+      for (const Route& r : plan.routes) {
+        for (int u : r.users) ASSERT_EQ(seen[u]++, 0) << inst.name();
+        bool feasible = false;
+        if (r.vehicle != kNoVehicle) {
+          feasible = route_feasible(inst, r.vehicle, r.users);
+        } else {
+          for (int k = 0; k < inst.num_vehicles(); ++k) feasible |= route_feasible(inst, k, r.users);
+        }
+        EXPECT_TRUE(feasible) << inst.name() << (greedy ? " greedy" : " sampled");
+      }
+    }
+    ++days;
+  }
+  EXPECT_EQ(days, 24);
+}
+
+TEST(Policy, OverfitsEightTinyDaysExactly) {
+  torch::manual_seed(3);
+  std::vector<Instance> days;
+  for (uint64_t seed = 1; seed <= 8; ++seed) days.push_back(random_day(100 + seed, 6));
+  std::vector<const Instance*> ptrs;
+  std::vector<std::vector<int>> labels;
+  for (size_t i = 0; i < days.size(); ++i) {
+    ptrs.push_back(&days[i]);
+    labels.push_back(random_valid_sequence(days[i], i + 1));
+  }
+  const DayBatch batch = learn::make_batch(ptrs);
+  Policy policy(small_config(6));
+  torch::optim::Adam adam(policy->parameters(), torch::optim::AdamOptions(3e-3));
+  double loss = 0;
+  for (int step = 0; step < 400; ++step) {
+    adam.zero_grad();
+    torch::Tensor l = learn::teacher_forcing_loss(policy, batch, labels);
+    l.backward();
+    adam.step();
+    loss = l.item<double>();
+    if (loss < 1e-3) break;
+  }
+  RecordProperty("final_loss", std::to_string(loss));
+  const std::vector<Solution> greedy = learn::decode(policy, batch, true);
+  for (size_t i = 0; i < days.size(); ++i)
+    EXPECT_EQ(greedy[i].routes, learn::decode_sequence(days[i], labels[i]).routes) << days[i].name();
+}
+
+TEST(Policy, CheckpointRoundTripGivesIdenticalOutputs) {
+  torch::manual_seed(5);
+  const Instance day = random_day(9, 12);
+  const DayBatch batch = learn::make_batch({&day});
+  Policy a(small_config(12));
+  const std::string path = (std::filesystem::temp_directory_path() / "nctd-policy-roundtrip.pt").string();
+  torch::save(a, path);
+  torch::manual_seed(99);  // other initial weights, replaced by the load
+  Policy b(small_config(12));
+  torch::load(b, path);
+  std::remove(path.c_str());
+  const std::vector<int> label = random_valid_sequence(day, 1);
+  torch::NoGradGuard no_grad;
+  EXPECT_EQ(learn::teacher_forcing_loss(a, batch, {label}).item<double>(),
+            learn::teacher_forcing_loss(b, batch, {label}).item<double>());
+  const torch::Tensor in = learn::node_inputs(batch, 12);
+  EXPECT_TRUE(torch::equal(a->encode(in).nodes, b->encode(in).nodes));
+}
+
+TEST(Policy, ALabelTheMasksRefuseIsRefusedByName) {
+  Policy policy(small_config(4));
+  const Instance day = random_day(4, 5);
+  const DayBatch batch = learn::make_batch({&day});
+  try {
+    learn::teacher_forcing_loss(policy, batch, {{0, 1, 0}});  // the facility first: an empty route
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(day.name()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sequence[0]"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace nctd
