@@ -7,12 +7,11 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/instance_options.h"
 #include "apps/output_options.h"
 #include "core/errors.h"
 #include "core/fmt_detail.h"
 #include "core/limits.h"
-#include "engine/options.h"
-#include "engine/registry.h"
 #include "gen/generate.h"
 #include "io/instance_json.h"
 
@@ -66,13 +65,8 @@ Action add_generate_command(CLI::App& app) {
     if (cmd->count("--side-km") && *family != gen::Family::Uniform)
       throw InputError("--side-km", "applies to --family uniform only (the region presets have fixed extents)");
     check_size_options(args->users, args->side_km);
-    if (cmd->count("--vehicles") && (args->vehicles < 1 || args->vehicles > args->users))
-      throw InputError("--vehicles", "must be in [1, " + std::to_string(args->users) +
-                                         "] (at most one vehicle per user), got " + std::to_string(args->vehicles));
-    const uint64_t seed =
-        std::get<uint64_t>(engine::parse_option(*engine::find_option("seed"), args->seed));  // names --seed
-    if (seed > std::numeric_limits<uint64_t>::max() - static_cast<uint64_t>(args->count - 1))
-      throw InputError("--seed", "seed + count - 1 passes 2^64-1 (instance i uses seed + i)");
+    if (cmd->count("--vehicles")) check_vehicles_option(args->vehicles, args->users);
+    const uint64_t seed = parse_first_seed(args->seed, args->count);
     if ((output->count() > 0) == (dir->count() > 0))
       throw InputError("generate", "give exactly one of -o FILE or --dir DIR");
     if (output->count() && args->count != 1) throw InputError("--count", "needs --dir (one file holds one instance)");

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/instance_options.h"
 #include "apps/stop_signals.h"
 #include "core/errors.h"
 #include "core/limits.h"
@@ -75,7 +76,7 @@ Action add_label_command(CLI::App& app) {
     std::vector<std::string> files;
     std::string family = "maebashi-sim", output, method = "search", shard;
     int users = 20, count = 0, vehicles = 0, jobs = 1;
-    uint64_t seed = 1;
+    std::string seed = "1";  // read like solve's --seed (instance_options.h)
     double side_km = 12;
     bool merge = false, force = false, quiet = false;
     std::map<std::string, std::string> texts;  // option name -> text given
@@ -172,9 +173,9 @@ Action add_label_command(CLI::App& app) {
       request.source.family = args->family;
       request.source.users = args->users;
       request.source.count = args->count;
-      request.source.first_seed = args->seed;
+      request.source.first_seed = parse_first_seed(args->seed, args->count);
       if (cmd->count("--vehicles")) {
-        if (args->vehicles < 1) throw InputError("--vehicles", "must be at least 1");
+        check_vehicles_option(args->vehicles, args->users);
         request.source.vehicles = args->vehicles;
       }
       if (args->family == "uniform" || cmd->count("--side-km")) request.source.side_km = args->side_km;
