@@ -10,7 +10,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <regex>
 #include <thread>
 
 #include "support/test_support.h"
@@ -33,11 +32,6 @@ CliResult nctd(const std::string& args) {
   for (size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) out.append(buf.data(), n);
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-std::string without_runtimes(const std::string& text) {
-  static const std::regex runtime("\"runtime_ms\":[-0-9.eE+]+");
-  return std::regex_replace(text, runtime, "\"runtime_ms\":0");
 }
 
 size_t lines_of(const std::string& text) { return static_cast<size_t>(std::count(text.begin(), text.end(), '\n')); }
@@ -96,7 +90,8 @@ TEST_F(LabelCli, SigintKeepsEveryFinishedLabelAndTheRerunCompletesTheSameFile) {
   EXPECT_FALSE(fs::exists(out + ".partial"));
   const CliResult whole = nctd(std::string("label ") + kSlowSet + " -q -o " + path("whole.jsonl"));
   ASSERT_EQ(whole.code, 0) << whole.out;
-  EXPECT_TRUE(without_runtimes(text("labels.jsonl")) == without_runtimes(text("whole.jsonl")));
+  EXPECT_TRUE(nctd::testing::without_runtimes(text("labels.jsonl")) ==
+              nctd::testing::without_runtimes(text("whole.jsonl")));
   // The kept labels are in the final file as the journal had them.
   const std::string final_text = text("labels.jsonl");
   for (size_t at = journal.find('\n') + 1; at < journal.size();) {
@@ -115,8 +110,9 @@ TEST_F(LabelCli, ShardsMergedEqualOneRunAndTwoJobsEqualOne) {
   const CliResult merged = nctd("label --merge " + path("a.jsonl") + " " + path("b.jsonl") + " -o " + path("m.jsonl"));
   ASSERT_EQ(merged.code, 0) << merged.out;
   EXPECT_NE(merged.out.find("5 records"), std::string::npos) << merged.out;
-  EXPECT_TRUE(without_runtimes(text("m.jsonl")) == without_runtimes(text("all.jsonl")));
-  EXPECT_TRUE(without_runtimes(text("jobs2.jsonl")) == without_runtimes(text("all.jsonl")));
+  EXPECT_TRUE(nctd::testing::without_runtimes(text("m.jsonl")) == nctd::testing::without_runtimes(text("all.jsonl")));
+  EXPECT_TRUE(nctd::testing::without_runtimes(text("jobs2.jsonl")) ==
+              nctd::testing::without_runtimes(text("all.jsonl")));
   const CliResult missing = nctd("label --merge " + path("a.jsonl") + " -o " + path("m2.jsonl"));
   EXPECT_EQ(missing.code, 2) << missing.out;
   EXPECT_NE(missing.out.find("index 1 (uniform-8-0022) is in no input"), std::string::npos) << missing.out;

@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 
 #include "core/errors.h"
 #include "io/instance_json.h"
@@ -21,12 +20,6 @@ namespace nctd::learn {
 namespace {
 
 namespace fs = std::filesystem;
-
-// runtime_ms is a measurement; everything else must match byte for byte.
-std::string without_runtimes(const std::string& text) {
-  static const std::regex runtime("\"runtime_ms\":[-0-9.eE+]+");
-  return std::regex_replace(text, runtime, "\"runtime_ms\":0");
-}
 
 // "" when equal, else the first line that differs in each (for a short failure message).
 std::string first_difference(const std::string& a, const std::string& b) {
@@ -79,7 +72,8 @@ TEST_F(Labelling, OneJobAndTwoJobsWriteTheSameSet) {
   EXPECT_EQ(one.counts.done, 6);
   EXPECT_EQ(one.counts.without_plan, 0);
   EXPECT_EQ(lines_of(text("one.jsonl")), 7u);
-  EXPECT_EQ(first_difference(without_runtimes(text("one.jsonl")), without_runtimes(text("two.jsonl"))), "");
+  EXPECT_EQ(
+      first_difference(testing::without_runtimes(text("one.jsonl")), testing::without_runtimes(text("two.jsonl"))), "");
   EXPECT_FALSE(fs::exists(path("one.jsonl.partial")));  // removed once the set is in place
   // A finished set reads back, every record valid, each with a sequence.
   const LabelSet set = read_label_set(path("one.jsonl"));
@@ -104,7 +98,9 @@ TEST_F(Labelling, MergedShardsEqualTheUnshardedSetByteForByte) {
   EXPECT_NE(text("s1.jsonl").find("\"shard\":\"1/2\""), std::string::npos);
   const MergeSummary merged = merge_label_sets({path("s2.jsonl"), path("s1.jsonl")}, path("merged.jsonl"), false);
   EXPECT_EQ(merged.records, 6);
-  EXPECT_EQ(first_difference(without_runtimes(text("merged.jsonl")), without_runtimes(text("all.jsonl"))), "");
+  EXPECT_EQ(
+      first_difference(testing::without_runtimes(text("merged.jsonl")), testing::without_runtimes(text("all.jsonl"))),
+      "");
 }
 
 TEST_F(Labelling, AStoppedRunKeepsItsLabelsAndTheRerunWritesTheSameSet) {
@@ -142,7 +138,9 @@ TEST_F(Labelling, AStoppedRunKeepsItsLabelsAndTheRerunWritesTheSameSet) {
   ASSERT_FALSE(progress.empty());
   EXPECT_EQ(progress.front().done, static_cast<int>(kept) + 1);
   EXPECT_EQ(progress.back().done, 6);
-  EXPECT_EQ(first_difference(without_runtimes(text("resumed.jsonl")), without_runtimes(text("whole.jsonl"))), "");
+  EXPECT_EQ(first_difference(testing::without_runtimes(text("resumed.jsonl")),
+                             testing::without_runtimes(text("whole.jsonl"))),
+            "");
   // The kept records are taken over as they were (runtime included), not redone.
   const std::string final_text = text("resumed.jsonl");
   for (size_t at = journal.find('\n') + 1; at < journal.size();) {

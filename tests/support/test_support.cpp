@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 #include "io/build_instance.h"
 
@@ -77,6 +78,18 @@ std::string read_file(const std::string& path) {
   std::ostringstream os;
   os << in.rdbuf();
   return os.str();
+}
+
+std::string without_runtimes(const std::string& text) {
+  static const std::string key = "\"runtime_ms\":";
+  std::string out;
+  size_t at = 0;
+  for (size_t hit; (hit = text.find(key, at)) != std::string::npos;) {
+    out.append(text, at, hit - at).append(key).append("0");
+    at = hit + key.size();
+    while (at < text.size() && std::string_view("-0123456789.eE+").find(text[at]) != std::string_view::npos) ++at;
+  }
+  return out.append(text, at, std::string::npos);
 }
 
 }  // namespace nctd::testing

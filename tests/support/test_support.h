@@ -38,4 +38,8 @@ Solution random_solution(const Instance& inst, Rng& rng);
 // Reads a whole file (throws std::runtime_error when it cannot).
 std::string read_file(const std::string& path);
 
+// The text with every "runtime_ms":<number> set to 0: a measurement, where
+// everything else of a written file must match byte for byte.
+std::string without_runtimes(const std::string& text);
+
 }  // namespace nctd::testing
