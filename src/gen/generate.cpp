@@ -144,9 +144,10 @@ InstanceSpec generate(const GenerateOptions& opt) {
     InstanceSpec spec = generate_unchecked(opt, seed);
     if (proven_feasible(spec)) return spec;
   }
-  throw InputError("generate", instance_name(opt.family, opt.users, opt.seed) + ": no feasible instance in " +
-                                   std::to_string(opt.max_attempts) +
-                                   " attempts (too few seats in the fleet, or the cheapest insertion found no plan); try more vehicles");
+  throw InputError(
+      "generate",
+      instance_name(opt.family, opt.users, opt.seed) + ": no feasible instance in " + std::to_string(opt.max_attempts) +
+          " attempts (too few seats in the fleet, or the cheapest insertion found no plan); try more vehicles");
 }
 
 std::vector<InstanceSpec> generate_set(Family family, int users, int count, uint64_t first_seed) {
