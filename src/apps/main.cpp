@@ -30,8 +30,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : nctd::kExitInputError;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version: printed by CLI11
+    // Errors of CLI11's own checks in nctd's one form, like every other input error.
+    fmt::print(stderr, "nctd: error: {}\nRun with --help for more information.\n", e.what());
+    return nctd::kExitInputError;
   }
   try {
     for (auto& [sub, action] : actions)

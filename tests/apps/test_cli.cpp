@@ -364,6 +364,18 @@ TEST_F(Cli, AnOutputDirectoryThatCreatesNothingIsRefusedBeforeTheSolve) {
   EXPECT_LT(seconds, 20.0);  // not after the 30 s solve
 }
 
+// Errors of CLI11's own checks read like every other input error (the issue 8
+// review found them without the prefix); --help still exits 0.
+TEST_F(Cli, ParserErrorsHaveTheOneErrorForm) {
+  for (const std::string& args : {"solve " + worked_example() + " --detour 0.5", std::string("generate --vehicles abc"),
+                                  std::string("solve"), std::string("")}) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
+    EXPECT_EQ(r.out.rfind("nctd: error: ", 0), 0u) << args << "\n" << r.out;
+  }
+  EXPECT_EQ(run("solve --help").code, 0);
+}
+
 TEST_F(Cli, InputsThatAreNotRegularFilesAreRefusedAtOnce) {
   const std::string day = worked_example();
   ASSERT_EQ(::mkfifo(path("fifo").c_str(), 0600), 0);
