@@ -82,16 +82,37 @@ nctd_layer(engine nctd_core nctd_search nctd_milp)
 # the policy, training and inference need LibTorch (Debian libtorch-dev, CPU)
 # and are nctd_learn_torch, from src/learn/torch/ only, whose headers compile
 # slowly.
-nctd_layer(learn nctd_core nctd_io nctd_search nctd_gen nctd_engine Threads::Threads)
+nctd_layer(learn nctd_core nctd_io nctd_search nctd_gen nctd_engine Threads::Threads ${CMAKE_DL_LIBS})
 find_package(Torch REQUIRED)
 file(GLOB learn_torch_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/learn/torch/*.cpp)
-add_library(nctd_learn_torch STATIC ${learn_torch_srcs})
+list(FILTER learn_torch_srcs EXCLUDE REGEX "/plugin\\.cpp$")
+# Compiled once, position-independent, for both of its uses: the static
+# library that tests and benchmarks link, and the plugin the nctd binary loads
+# on demand (learn/torch_plugin.h: linking LibTorch into nctd would cost every
+# command ~0.8 s of start-up).
+add_library(nctd_learn_torch_objects OBJECT ${learn_torch_srcs})
+set_target_properties(nctd_learn_torch_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(nctd_learn_torch_objects PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(nctd_learn_torch_objects PUBLIC ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json fmt::fmt)
+add_library(nctd_learn_torch STATIC $<TARGET_OBJECTS:nctd_learn_torch_objects>)
 target_include_directories(nctd_learn_torch PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(nctd_learn_torch PUBLIC nctd_learn ${TORCH_LIBRARIES})
+target_link_libraries(nctd_learn_torch PUBLIC nctd_learn ${TORCH_LIBRARIES} fmt::fmt)
+# The plugin holds only the LibTorch part; nctd's own functions (evaluator,
+# masks, repair, search) come from the executable, which exports them.
+add_library(nctd_torch MODULE $<TARGET_OBJECTS:nctd_learn_torch_objects> ${CMAKE_SOURCE_DIR}/src/learn/torch/plugin.cpp)
+target_include_directories(nctd_torch PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(nctd_torch PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json fmt::fmt)
+set_target_properties(nctd_torch PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} PREFIX "lib")
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/apps/*.cpp)
 add_executable(nctd ${app_srcs})
-target_link_libraries(nctd PRIVATE nctd_io nctd_gen nctd_engine nctd_learn CLI11::CLI11 fmt::fmt)
+# Every object of nctd's layers is linked in and exported, so the plugin finds
+# whatever it calls.
+set_target_properties(nctd PROPERTIES ENABLE_EXPORTS ON)
+target_link_libraries(nctd PRIVATE
+  -Wl,--whole-archive nctd_core nctd_io nctd_search nctd_gen nctd_milp nctd_engine nctd_learn -Wl,--no-whole-archive
+  CLI11::CLI11 fmt::fmt ${CMAKE_DL_LIBS})
+add_dependencies(nctd nctd_torch)
 
 if(NCTD_BUILD_TESTS)
   enable_testing()

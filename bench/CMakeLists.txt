@@ -6,4 +6,6 @@ foreach(src ${bench_srcs})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   target_link_libraries(${name} PRIVATE nctd_io nctd_gen nctd_engine benchmark::benchmark)
 endforeach()
-target_link_libraries(bench_policy PRIVATE nctd_learn_torch)  # the one benchmark of the LibTorch policy
+# The LibTorch policy's benchmarks.
+target_link_libraries(bench_policy PRIVATE nctd_learn_torch)
+target_link_libraries(bench_model_eval PRIVATE nctd_learn_torch fmt::fmt)

@@ -6,6 +6,8 @@
 
 #include "apps/commands.h"
 #include "core/errors.h"
+#include "engine/registry.h"
+#include "learn/model_method.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -14,6 +16,8 @@ int main(int argc, char** argv) {
       "4 no feasible plan found, 5 interrupted (solve: the best plan so far was written; label: the finished\n"
       "labels are kept). docs/RELIABILITY.md"};
   app.require_subcommand(1);
+  // The learned dispatcher's method; its LibTorch half loads on first use.
+  nctd::engine::register_method(nctd::learn::plugin_model_method());
   app.set_version_flag("--version", "nctd " NCTD_VERSION);
   std::map<CLI::App*, nctd::cli::Action> actions;
   auto add = [&](nctd::cli::Action (*adder)(CLI::App&)) {
@@ -26,6 +30,7 @@ int main(int argc, char** argv) {
   add(nctd::cli::add_evaluate_command);
   add(nctd::cli::add_solve_command);
   add(nctd::cli::add_label_command);
+  add(nctd::cli::add_train_command);
 
   try {
     app.parse(argc, argv);

@@ -28,6 +28,9 @@ class StopToken {
   explicit StopToken(const StopLimits& limits = {}, const std::atomic<bool>* interrupt = nullptr);
 
   const StopLimits& limits() const { return limits_; }
+  // The interrupt flag it reads (null: none), for a nested run that must
+  // stop on the same signal (e.g. the model method's polish).
+  const std::atomic<bool>* interrupt() const { return interrupt_; }
 
   // True once any limit or request has tripped (time and interrupt are checked
   // on every call; iteration limits by after_iteration).

@@ -26,7 +26,7 @@ const std::vector<OptionSpec>& option_table() {
       {"warm-start", OptionType::Path, "starting plan / first incumbent (solution JSON)", ""},
       {"neighbours", OptionType::Integer, "granular neighbourhood size", "20", 1, 10000},
       {"no-warm-start", OptionType::Flag, "do not start from the insertion heuristic", ""},
-      {"threads", OptionType::Integer, "CBC threads", "1", 1, 256},
+      {"threads", OptionType::Integer, "threads (milp: CBC's; model: LibTorch's)", "1", 1, 256},
       {"log-level", OptionType::Integer, "0 silent, 1 CBC log, 2 with Clp", "0", 0, 2},
       {"export", OptionType::Path, "write the model as MPS to this file", ""},
       {"export-lp", OptionType::Path, "write the model as LP to this file", ""},
@@ -35,6 +35,10 @@ const std::vector<OptionSpec>& option_table() {
       // Above 1e5 minutes CBC's tolerances times M exceed the time tolerance and
       // its optimality and infeasibility claims become wrong (measured: 1e10
       // called a feasible day infeasible); milp::kMaxBigM.
+      {"model", OptionType::Path, "the trained policy: a model file from nctd train (best.pt) or its run directory",
+       ""},
+      {"polish", OptionType::Number, "then this many seconds of search started from the model's plan", "0", 0,
+       kMaxSeconds},
       {"big-m", OptionType::Number, "the big-M constant in minutes (raised when too small for the day)", "300", 1, 1e5},
   };
   return table;
@@ -46,9 +50,19 @@ const OptionSpec* find_option(const std::string& name) {
   return nullptr;
 }
 
-const std::vector<MethodInfo>& methods() {
-  static const std::vector<MethodInfo> list{search_method(), milp_method(), insertion_method()};
+namespace {
+std::vector<MethodInfo>& method_list() {
+  static std::vector<MethodInfo> list{search_method(), milp_method(), insertion_method()};
   return list;
+}
+}  // namespace
+
+const std::vector<MethodInfo>& methods() { return method_list(); }
+
+void register_method(MethodInfo method) {
+  for (const MethodInfo& m : method_list())
+    if (m.name == method.name) throw InternalError("method \"" + method.name + "\" registered twice");
+  method_list().push_back(std::move(method));
 }
 
 const MethodInfo& find_method(const std::string& name) {

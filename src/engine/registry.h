@@ -56,7 +56,13 @@ struct MethodInfo {
 const std::vector<OptionSpec>& option_table();
 const OptionSpec* find_option(const std::string& name);
 
+// The built-in methods, then the registered ones, in that order.
 const std::vector<MethodInfo>& methods();
+// Adds a method that lives outside the engine (the learned dispatcher, whose
+// LibTorch half the engine must not depend on). Call before the first solve,
+// from one thread (the CLI does it at start-up). InternalError when a method
+// of that name exists.
+void register_method(MethodInfo method);
 // InputError("method", ...) listing the known methods when name is unknown.
 const MethodInfo& find_method(const std::string& name);
 

@@ -131,7 +131,7 @@ TEST_F(LabelCli, BadOptionsExitTwoNamingTheOption) {
       {"--count 3 --family atlantis", "--family: unknown family"},
       {"--count 3 --method insertion", "--method: insertion is not a labeller"},
       {"--count 3 --method milp --jobs 2", "--jobs: the milp labeller runs one CBC solve at a time"},
-      {"--count 3 --threads 2", "--threads: applies to --method milp, not search"},
+      {"--count 3 --threads 2", "--threads: applies to --method milp"},
       {"--count 3 --solver-seed -1", "--solver-seed: expected an integer"},
       {"-n 5", "--count: required"},
       {"--merge --count 3 " + path("a.jsonl"), "--count: does not apply to --merge"},

@@ -12,6 +12,7 @@
 #include "core/evaluator.h"
 #include "core/rng.h"
 #include "io/build_instance.h"
+#include "learn/torch/checkpoint.h"
 #include "learn/torch/decoding.h"
 #include "support/test_support.h"
 
@@ -117,11 +118,13 @@ TEST(Policy, CheckpointRoundTripGivesIdenticalOutputs) {
   const DayBatch batch = learn::make_batch({&day});
   Policy a(small_config(12));
   const std::string path = (std::filesystem::temp_directory_path() / "nctd-policy-roundtrip.pt").string();
-  torch::save(a, path);
-  torch::manual_seed(99);  // other initial weights, replaced by the load
-  Policy b(small_config(12));
-  torch::load(b, path);
+  learn::save_model(path, a, {{"note", "round trip"}});
+  torch::manual_seed(99);  // other initial weights: the load must replace them all
+  learn::LoadedModel loaded = learn::load_model(path);
   std::remove(path.c_str());
+  Policy b = loaded.policy;
+  EXPECT_EQ(loaded.meta["note"], "round trip");
+  EXPECT_EQ(b->config().d_h, small_config(12).d_h);
   const std::vector<int> label = random_valid_sequence(day, 1);
   torch::NoGradGuard no_grad;
   EXPECT_EQ(learn::teacher_forcing_loss(a, batch, {label}).item<double>(),

@@ -70,6 +70,11 @@ StepInputs step_inputs(const DayBatch& batch, const std::vector<DecodeState>& st
   return in;
 }
 
+StepInputs on_device(StepInputs in, torch::Device device) {
+  if (device.is_cpu()) return in;
+  return {in.last.to(device), in.state.to(device), in.inc_board.to(device), in.allowed.to(device)};
+}
+
 std::vector<DecodeState> start_states(const DayBatch& batch) {
   std::vector<DecodeState> states;
   for (const Instance* day : batch.days) states.emplace_back(*day);
@@ -82,6 +87,11 @@ bool all_finished(const std::vector<DecodeState>& states) {
 
 }  // namespace
 
+torch::Device device_of(Policy& policy) {
+  const auto params = policy->parameters();
+  return params.empty() ? torch::Device(torch::kCPU) : params.front().device();
+}
+
 torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
                                    const std::vector<std::vector<int>>& sequences) {
   TORCH_CHECK(sequences.size() == batch.days.size(), "one label sequence per day");
@@ -93,14 +103,15 @@ torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
     }
   }
   const int inc_width = policy->config().inc_width;
-  const Encoded enc = policy->encode(node_inputs(batch, inc_width));
+  const torch::Device device = device_of(policy);
+  const Encoded enc = policy->encode(node_inputs(batch, inc_width).to(device));
   std::vector<DecodeState> states = start_states(batch);
   size_t longest = 0;
   for (const auto& s : sequences) longest = std::max(longest, s.size());
-  torch::Tensor total = torch::zeros({});
+  torch::Tensor total = torch::zeros({}, torch::TensorOptions().device(device));
   int64_t steps = 0;
   for (size_t t = 0; t < longest; ++t) {
-    const StepInputs in = step_inputs(batch, states, inc_width);
+    const StepInputs in = on_device(step_inputs(batch, states, inc_width), device);
     const torch::Tensor logp = policy->log_probs(enc, in.last, in.state, in.inc_board, in.allowed);
     std::vector<int64_t> rows, targets;
     for (size_t b = 0; b < states.size(); ++b) {
@@ -109,7 +120,7 @@ torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
       targets.push_back(sequences[b][t]);
       states[b].step(sequences[b][t]);
     }
-    const auto picked = logp.index({torch::tensor(rows), torch::tensor(targets)});
+    const auto picked = logp.index({torch::tensor(rows).to(device), torch::tensor(targets).to(device)});
     total = total - picked.sum();
     steps += static_cast<int64_t>(rows.size());
   }
@@ -119,14 +130,17 @@ torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
 std::vector<Solution> decode(Policy& policy, const DayBatch& batch, bool greedy, torch::Generator* generator) {
   torch::NoGradGuard no_grad;
   const int inc_width = policy->config().inc_width;
-  const Encoded enc = policy->encode(node_inputs(batch, inc_width));
+  const torch::Device device = device_of(policy);
+  const Encoded enc = policy->encode(node_inputs(batch, inc_width).to(device));
   std::vector<DecodeState> states = start_states(batch);
   while (!all_finished(states)) {
-    const StepInputs in = step_inputs(batch, states, inc_width);
+    const StepInputs in = on_device(step_inputs(batch, states, inc_width), device);
     const torch::Tensor logp = policy->log_probs(enc, in.last, in.state, in.inc_board, in.allowed);
     c10::optional<torch::Generator> gen;
     if (generator) gen = *generator;
-    const torch::Tensor choice = greedy ? logp.argmax(1) : torch::multinomial(logp.exp(), 1, false, gen).squeeze(1);
+    const torch::Tensor choice =
+        (greedy ? logp.argmax(1) : torch::multinomial(logp.exp().to(torch::kCPU), 1, false, gen).squeeze(1))
+            .to(torch::kCPU);
     auto c = choice.accessor<int64_t, 1>();
     for (size_t b = 0; b < states.size(); ++b)
       if (!states[b].finished()) states[b].step(static_cast<int>(c[static_cast<int64_t>(b)]));

@@ -28,6 +28,9 @@ DayBatch make_batch(const std::vector<const Instance*>& days);  // throws InputE
 // B x (N+1) x (6 + inc_width): features with inc rows padded or cut to inc_width.
 torch::Tensor node_inputs(const DayBatch& batch, int inc_width);
 
+// Where the policy's weights are; every input goes there.
+torch::Device device_of(Policy& policy);
+
 // Mean over every step of every day of -log p(label node), p by the policy
 // with the states stepped along the labels (teacher forcing). Each sequence
 // must decode (learn::decode_sequence); throws InputError naming the day and

@@ -1,0 +1,113 @@
+#include "learn/torch/checkpoint.h"
+
+#include "core/errors.h"
+#include "io/files.h"
+
+namespace nctd::learn {
+
+nlohmann::json policy_config_json(const PolicyConfig& c) {
+  return {
+      {"d_h", c.d_h},  {"layers", c.layers}, {"heads", c.heads}, {"ff_hidden", c.ff_hidden}, {"inc_width", c.inc_width},
+      {"clip", c.clip}};
+}
+
+PolicyConfig policy_config_from_json(const nlohmann::json& j) {
+  if (!j.is_object()) throw InputError("policy", "an object expected");
+  PolicyConfig c;
+  auto integer = [&](const char* key, int lo, int hi) {
+    const std::string field = std::string("policy.") + key;
+    if (!j.contains(key) || !j[key].is_number_integer()) throw InputError(field, "an integer expected");
+    const auto v = j[key].get<int64_t>();
+    if (v < lo || v > hi)
+      throw InputError(field, std::to_string(v) + " is outside " + std::to_string(lo) + ".." + std::to_string(hi));
+    return static_cast<int>(v);
+  };
+  c.d_h = integer("d_h", 1, 4096);
+  c.layers = integer("layers", 0, 64);
+  c.heads = integer("heads", 1, 256);
+  c.ff_hidden = integer("ff_hidden", 1, 65536);
+  c.inc_width = integer("inc_width", 1, 5000);
+  if (!j.contains("clip") || !j["clip"].is_number() || !(j["clip"].get<double>() > 0))
+    throw InputError("policy.clip", "a positive number expected");
+  c.clip = j["clip"].get<double>();
+  if (c.d_h % c.heads != 0) throw InputError("policy.d_h", "must be a multiple of policy.heads");
+  return c;
+}
+
+void save_model(const std::string& path, Policy& policy, nlohmann::json meta,
+                const torch::optim::Optimizer* optimizer) {
+  meta["policy"] = policy_config_json(policy->config());
+  torch::serialize::OutputArchive archive;
+  archive.write("format", c10::IValue(std::string(kModelFormat)));
+  archive.write("meta", c10::IValue(meta.dump()));
+  torch::serialize::OutputArchive weights;
+  policy->save(weights);
+  archive.write("policy", weights);
+  if (optimizer) {
+    torch::serialize::OutputArchive state;
+    optimizer->save(state);
+    archive.write("optimizer", state);
+  }
+  io::StagedFile staged(path);
+  archive.save_to(staged.temp_path());
+  staged.commit();
+}
+
+namespace {
+
+torch::serialize::InputArchive open_archive(const std::string& path, torch::Device device) {
+  io::read_text_file(path);  // the project's checks: a regular file, readable, within the size cap
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(path, device);
+  } catch (const c10::Error& e) {
+    throw InputError(path, "not a model file (" + std::string(e.what_without_backtrace()) + ")");
+  }
+  c10::IValue format;
+  if (!archive.try_read("format", format) || !format.isString() || format.toStringRef() != kModelFormat)
+    throw InputError(path, std::string("not a model file of format ") + kModelFormat);
+  return archive;
+}
+
+}  // namespace
+
+LoadedModel load_model(const std::string& path, torch::Device device) {
+  torch::serialize::InputArchive archive = open_archive(path, device);
+  LoadedModel m;
+  c10::IValue meta;
+  if (!archive.try_read("meta", meta) || !meta.isString()) throw InputError(path, "the model file has no meta");
+  try {
+    m.meta = nlohmann::json::parse(meta.toStringRef());
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, std::string("meta: ") + e.what());
+  }
+  PolicyConfig config;
+  try {
+    config = policy_config_from_json(m.meta.contains("policy") ? m.meta["policy"] : nlohmann::json());
+  } catch (const InputError& e) {
+    throw InputError(path, e.what());
+  }
+  m.policy = Policy(config);
+  torch::serialize::InputArchive weights;
+  try {
+    archive.read("policy", weights);
+    m.policy->load(weights);
+  } catch (const c10::Error& e) {
+    throw InputError(path, "weights do not match the configuration (" + std::string(e.what_without_backtrace()) + ")");
+  }
+  m.policy->to(device);
+  return m;
+}
+
+void load_optimizer(const std::string& path, torch::optim::Optimizer& optimizer, torch::Device device) {
+  torch::serialize::InputArchive archive = open_archive(path, device);
+  torch::serialize::InputArchive state;
+  if (!archive.try_read("optimizer", state)) throw InputError(path, "holds no optimiser state (not a checkpoint)");
+  optimizer.load(state);
+}
+
+torch::Device default_device() { return torch::cuda::is_available() ? torch::kCUDA : torch::kCPU; }
+
+std::string device_name(const torch::Device& device) { return device.is_cuda() ? "cuda" : "cpu"; }
+
+}  // namespace nctd::learn

@@ -1,0 +1,41 @@
+#pragma once
+// Model files, "nctd-model/1": one LibTorch archive holding the format name,
+// a JSON text (the policy's configuration under "policy", and whatever the
+// writer adds: training settings, epoch, figures) and the weights; a
+// training checkpoint also holds the optimiser's state. Written to a
+// temporary file and renamed, so a reader never sees half a file.
+#include <torch/torch.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "learn/torch/policy.h"
+
+namespace nctd::learn {
+
+inline constexpr const char* kModelFormat = "nctd-model/1";
+
+nlohmann::json policy_config_json(const PolicyConfig& config);
+// InputError naming "policy.<field>" for a missing or bad value.
+PolicyConfig policy_config_from_json(const nlohmann::json& j);
+
+// meta["policy"] is set from the policy's configuration.
+void save_model(const std::string& path, Policy& policy, nlohmann::json meta,
+                const torch::optim::Optimizer* optimizer = nullptr);
+
+struct LoadedModel {
+  Policy policy{nullptr};
+  nlohmann::json meta;
+};
+// The model on device. InputError naming the file when it is not a model
+// file of this format (or its configuration is bad).
+LoadedModel load_model(const std::string& path, torch::Device device = torch::kCPU);
+// The optimiser's state from a training checkpoint (its parameters must be
+// the loaded policy's). InputError when the file holds none.
+void load_optimizer(const std::string& path, torch::optim::Optimizer& optimizer, torch::Device device = torch::kCPU);
+
+// CUDA when this LibTorch has it and a GPU is present, else the CPU.
+torch::Device default_device();
+std::string device_name(const torch::Device& device);
+
+}  // namespace nctd::learn

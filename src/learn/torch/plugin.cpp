@@ -1,0 +1,11 @@
+// The torch plugin's entry point (learn/torch_plugin.h): only in
+// libnctd_torch.so, which the nctd binary loads on demand.
+#include "learn/torch/inference.h"
+#include "learn/torch/training.h"
+#include "learn/torch_plugin.h"
+
+extern "C" __attribute__((visibility("default"))) const nctd::learn::TorchPlugin* nctd_torch_plugin() {
+  static const nctd::learn::TorchPlugin plugin{nctd::learn::kTorchPluginAbi, &nctd::learn::run_model,
+                                               &nctd::learn::train};
+  return &plugin;
+}

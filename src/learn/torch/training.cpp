@@ -1,0 +1,414 @@
+#include "learn/torch/training.h"
+
+#include <fmt/core.h>
+#include <fmt/ranges.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <thread>
+
+#include "core/errors.h"
+#include "core/objective.h"
+#include "core/rng.h"
+#include "io/build_instance.h"
+#include "io/files.h"
+#include "learn/decode_state.h"
+#include "learn/label_set.h"
+#include "learn/post_process.h"
+#include "learn/torch/checkpoint.h"
+#include "learn/torch/decoding.h"
+
+namespace nctd::learn {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+struct Day {
+  Instance instance;
+  std::vector<int> sequence;
+  double label_ot = 0;
+};
+
+// FNV-1a of the file's bytes: a resumed run must learn from the same labels.
+std::string content_hash(const std::string& text) {
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ULL;
+  return fmt::format("{:016x}", h);
+}
+
+struct LoadedSets {
+  std::vector<Day> days;
+  json identity = json::array();  // per file: path, hash, records used
+  int skipped_without_sequence = 0;
+};
+
+LoadedSets load_sets(const std::vector<std::string>& paths) {
+  LoadedSets out;
+  for (const std::string& path : paths) {
+    const LabelSet set = read_label_set(path);
+    int used = 0;
+    for (const LabelRecord& r : set.records) {
+      if (!r.sequence) {
+        ++out.skipped_without_sequence;
+        continue;
+      }
+      Instance inst = io::build_instance(r.instance);
+      try {
+        decode_sequence(inst, *r.sequence);  // a label the masks refuse cannot be learnt
+      } catch (const InputError& e) {
+        throw InputError(path, r.name + ": the decoding masks refuse this label (" + e.what() + ")");
+      }
+      out.days.push_back({std::move(inst), *r.sequence, r.objective->ot});
+      ++used;
+    }
+    out.identity.push_back({{"path", path}, {"hash", content_hash(io::read_text_file(path))}, {"days", used}});
+  }
+  return out;
+}
+
+// Epoch e's batches (indices into days): within each N shuffled and cut into
+// batches of `size`, then the batches shuffled.
+std::vector<std::vector<int>> epoch_batches(const std::vector<Day>& days, int size, uint64_t seed, int epoch) {
+  uint64_t mix = seed;
+  splitmix64(mix);
+  Rng rng(mix ^ (0x9e3779b97f4a7c15ULL * static_cast<uint64_t>(epoch)));
+  std::map<int, std::vector<int>> by_n;
+  for (int i = 0; i < static_cast<int>(days.size()); ++i) by_n[days[i].instance.num_users()].push_back(i);
+  std::vector<std::vector<int>> batches;
+  for (auto& [n, idx] : by_n) {
+    rng.shuffle(idx);
+    for (size_t s = 0; s < idx.size(); s += static_cast<size_t>(size))
+      batches.emplace_back(idx.begin() + static_cast<std::ptrdiff_t>(s),
+                           idx.begin() + static_cast<std::ptrdiff_t>(std::min(idx.size(), s + size)));
+  }
+  rng.shuffle(batches);
+  return batches;
+}
+
+DayBatch batch_of(const std::vector<Day>& days, const std::vector<int>& idx) {
+  std::vector<const Instance*> p;
+  for (int i : idx) p.push_back(&days[i].instance);
+  return make_batch(p);
+}
+
+std::vector<std::vector<int>> sequences_of(const std::vector<Day>& days, const std::vector<int>& idx) {
+  std::vector<std::vector<int>> s;
+  for (int i : idx) s.push_back(days[i].sequence);
+  return s;
+}
+
+struct Validation {
+  double loss = 0, viol_pct = 0, feasible_greedy_pct = 0, ot_ratio = 0;
+};
+
+Validation validate(Policy& policy, const std::vector<Day>& days, int batch) {
+  torch::NoGradGuard no_grad;
+  Validation v;
+  double loss_sum = 0, model_ot = 0, label_ot = 0;
+  int violated = 0, greedy_feasible = 0;
+  std::map<int, std::vector<int>> by_n;
+  for (int i = 0; i < static_cast<int>(days.size()); ++i) by_n[days[i].instance.num_users()].push_back(i);
+  for (const auto& [n, idx] : by_n) {
+    for (size_t s = 0; s < idx.size(); s += static_cast<size_t>(batch)) {
+      const std::vector<int> chunk(idx.begin() + static_cast<std::ptrdiff_t>(s),
+                                   idx.begin() + static_cast<std::ptrdiff_t>(std::min(idx.size(), s + batch)));
+      const DayBatch b = batch_of(days, chunk);
+      loss_sum +=
+          teacher_forcing_loss(policy, b, sequences_of(days, chunk)).item<double>() * static_cast<double>(chunk.size());
+      const std::vector<Solution> plans = decode(policy, b, /*greedy=*/true);
+      for (size_t k = 0; k < chunk.size(); ++k) {
+        const Day& day = days[chunk[k]];
+        const Objective objective(Objective::weights_of(day.instance.params()));
+        const PostProcessed pp = post_process(day.instance, plans[k], objective);
+        if (pp.feasible() && !pp.repaired) ++greedy_feasible;
+        if (!pp.feasible()) {
+          ++violated;
+          continue;
+        }
+        model_ot += pp.evaluation.ot;
+        label_ot += day.label_ot;
+      }
+    }
+  }
+  const double count = static_cast<double>(std::max<size_t>(days.size(), 1));
+  v.loss = loss_sum / count;
+  v.viol_pct = 100.0 * violated / count;
+  v.feasible_greedy_pct = 100.0 * greedy_feasible / count;
+  v.ot_ratio = label_ot > 0 ? model_ot / label_ot : 0;
+  return v;
+}
+
+json figures_json(const EpochFigures& f) {
+  return {{"epoch", f.epoch},
+          {"steps", f.steps},
+          {"train_loss", f.train_loss},
+          {"valid_loss", f.valid_loss},
+          {"valid_viol_pct", f.valid_viol_pct},
+          {"valid_feasible_greedy_pct", f.valid_feasible_greedy_pct},
+          {"valid_ot_ratio", f.valid_ot_ratio},
+          {"seconds", f.seconds}};
+}
+
+EpochFigures figures_from_json(const json& j) {
+  EpochFigures f;
+  f.epoch = j.at("epoch").get<int>();
+  f.steps = j.at("steps").get<long>();
+  f.train_loss = j.at("train_loss").get<double>();
+  f.valid_loss = j.at("valid_loss").get<double>();
+  f.valid_viol_pct = j.at("valid_viol_pct").get<double>();
+  f.valid_feasible_greedy_pct = j.at("valid_feasible_greedy_pct").get<double>();
+  f.valid_ot_ratio = j.at("valid_ot_ratio").get<double>();
+  f.seconds = j.at("seconds").get<double>();
+  return f;
+}
+
+// Lower is better: Viol.% first (a plan the facility can drive), then OT.
+bool better(const EpochFigures& a, const EpochFigures& b) {
+  if (a.valid_viol_pct != b.valid_viol_pct) return a.valid_viol_pct < b.valid_viol_pct;
+  return a.valid_ot_ratio < b.valid_ot_ratio;
+}
+
+std::string curve_csv(const std::vector<EpochFigures>& history) {
+  std::string s = "epoch,steps,train_loss,valid_loss,valid_viol_pct,valid_feasible_greedy_pct,valid_ot_ratio,seconds\n";
+  for (const EpochFigures& f : history)
+    s += fmt::format("{},{},{:.6f},{:.6f},{:.2f},{:.2f},{:.6f},{:.1f}\n", f.epoch, f.steps, f.train_loss, f.valid_loss,
+                     f.valid_viol_pct, f.valid_feasible_greedy_pct, f.valid_ot_ratio, f.seconds);
+  return s;
+}
+
+std::string duration(double s) {
+  if (!(s >= 0) || !std::isfinite(s)) return "?";
+  const long t = std::lround(s);
+  if (t >= 3600) return fmt::format("{}h{:02}m", t / 3600, t / 60 % 60);
+  if (t >= 60) return fmt::format("{}m{:02}s", t / 60, t % 60);
+  return fmt::format("{}s", t);
+}
+
+// Where a run stands; saved in last.pt's meta.
+struct Position {
+  int epochs_done = 0;
+  int batches_done = 0;  // of epoch epochs_done + 1
+  double loss_sum = 0;   // over those batches
+  long steps = 0;
+  double seconds = 0;  // training wall clock of earlier sessions and this one up to now
+  std::vector<EpochFigures> history;
+  int best_epoch = 0;
+};
+
+json position_json(const Position& p) {
+  json h = json::array();
+  for (const EpochFigures& f : p.history) h.push_back(figures_json(f));
+  return {{"epochs_done", p.epochs_done}, {"batches_done", p.batches_done},
+          {"loss_sum", p.loss_sum},       {"steps", p.steps},
+          {"seconds", p.seconds},         {"history", h},
+          {"best_epoch", p.best_epoch}};
+}
+
+Position position_from_json(const json& j) {
+  Position p;
+  p.epochs_done = j.at("epochs_done").get<int>();
+  p.batches_done = j.at("batches_done").get<int>();
+  p.loss_sum = j.at("loss_sum").get<double>();
+  p.steps = j.at("steps").get<long>();
+  p.seconds = j.at("seconds").get<double>();
+  for (const json& f : j.at("history")) p.history.push_back(figures_from_json(f));
+  p.best_epoch = j.at("best_epoch").get<int>();
+  return p;
+}
+
+// The settings that shape the curve; a resumed run must have the same.
+json settings_json(const TrainRequest& r, const PolicyConfig& config, const LoadedSets& train,
+                   const LoadedSets& valid) {
+  return {{"labels", train.identity},
+          {"validation", r.valid_sets.empty() ? json("every 20th training day") : valid.identity},
+          {"policy", policy_config_json(config)},
+          {"batch", r.batch},
+          {"learning_rate", r.learning_rate},
+          {"seed", std::to_string(r.seed)}};
+}
+
+}  // namespace
+
+TrainSummary train(const TrainRequest& r) {
+  if (r.label_sets.empty()) throw InputError("labels", "no label set given");
+  if (r.directory.empty()) throw InputError("--dir", "a run directory is needed");
+  if (r.batch < 1) throw InputError("--batch", "at least 1");
+  if (r.epochs < 1) throw InputError("--epochs", "at least 1");
+  if (!(r.learning_rate > 0) || !std::isfinite(r.learning_rate)) throw InputError("--lr", "a positive number");
+  auto say = [&](const std::string& line) {
+    if (r.on_message) r.on_message(line);
+  };
+
+  LoadedSets train_sets = load_sets(r.label_sets);
+  LoadedSets valid_sets;
+  if (!r.valid_sets.empty()) {
+    valid_sets = load_sets(r.valid_sets);
+  } else {
+    std::vector<Day> kept;
+    for (size_t i = 0; i < train_sets.days.size(); ++i)
+      (i % 20 == 19 ? valid_sets.days : kept).push_back(std::move(train_sets.days[i]));
+    train_sets.days = std::move(kept);
+  }
+  if (train_sets.days.empty()) throw InputError("labels", "no day with a label sequence to learn from");
+  const bool validate_on_training = valid_sets.days.empty();
+  if (validate_on_training)
+    say("train: fewer than 20 days and no --valid set: validating on the training days themselves");
+  const std::vector<Day>& valid_days = validate_on_training ? train_sets.days : valid_sets.days;
+
+  int largest_n = 0;
+  std::vector<int> sizes;
+  for (const Day& d : train_sets.days) {
+    largest_n = std::max(largest_n, d.instance.num_users());
+    if (std::find(sizes.begin(), sizes.end(), d.instance.num_users()) == sizes.end())
+      sizes.push_back(d.instance.num_users());
+  }
+  std::sort(sizes.begin(), sizes.end());
+  PolicyConfig config;
+  config.d_h = r.d_h;
+  config.layers = r.layers;
+  config.heads = r.heads;
+  config.ff_hidden = r.ff_hidden;
+  config.inc_width = r.inc_width > 0 ? r.inc_width : largest_n;
+  if (config.d_h < 1 || config.heads < 1 || config.d_h % config.heads != 0)
+    throw InputError("--d-h", "must be a positive multiple of --heads");
+  if (config.layers < 0 || config.ff_hidden < 1) throw InputError("--layers", "layers >= 0 and --ff-hidden >= 1");
+
+  const json settings = settings_json(r, config, train_sets, valid_sets);
+  std::filesystem::create_directories(r.directory);
+  const std::string last_path = r.directory + "/last.pt", best_path = r.directory + "/best.pt";
+
+  torch::set_num_threads(r.threads > 0 ? r.threads
+                                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  const torch::Device device = default_device();
+  torch::manual_seed(r.seed);
+  Policy policy(config);
+  policy->to(device);
+  Position pos;
+  TrainSummary summary;
+  summary.device = device_name(device);
+
+  if (std::filesystem::exists(last_path) && !r.force) {
+    LoadedModel saved = load_model(last_path, device);
+    const json& had = saved.meta.at("settings");
+    for (auto it = settings.begin(); it != settings.end(); ++it)
+      if (!had.contains(it.key()) || had[it.key()] != it.value())
+        throw InputError(r.directory, "holds a run made with other " + it.key() + " (" +
+                                          (had.contains(it.key()) ? had[it.key()].dump() : "absent") + ", now " +
+                                          it.value().dump() + "); use another --dir, or --force to start afresh");
+    policy = saved.policy;
+    pos = position_from_json(saved.meta.at("position"));
+    summary.resumed = true;
+    say(fmt::format("train: resuming {} at epoch {} batch {} ({} steps done)", r.directory, pos.epochs_done + 1,
+                    pos.batches_done, pos.steps));
+  }
+
+  torch::optim::Adam optimizer(policy->parameters(), torch::optim::AdamOptions(r.learning_rate));
+  if (summary.resumed) load_optimizer(last_path, optimizer, device);
+
+  say(
+      fmt::format("train: {} training days (N = {}), {} validation days, {} without a sequence skipped; d_h {}, {} "
+                  "layers, {} heads, batch {}, lr {}, device {}, {} threads",
+                  train_sets.days.size(), fmt::join(sizes, "/"), valid_days.size(),
+                  train_sets.skipped_without_sequence + valid_sets.skipped_without_sequence, config.d_h, config.layers,
+                  config.heads, r.batch, r.learning_rate, summary.device, torch::get_num_threads()));
+
+  auto meta_of = [&](const Position& p) {
+    return json{{"settings", settings},
+                {"position", position_json(p)},
+                {"trained_users", sizes},
+                {"training_days", train_sets.days.size()},
+                {"threads", torch::get_num_threads()},
+                {"device", summary.device}};
+  };
+  auto save_last = [&] { save_model(last_path, policy, meta_of(pos), &optimizer); };
+  auto write_side_files = [&] {
+    io::write_text_file_atomic(r.directory + "/curve.csv", curve_csv(pos.history));
+    json c = meta_of(pos);
+    c["policy"] = policy_config_json(config);
+    io::write_text_file_atomic(r.directory + "/config.json", c.dump(2) + "\n");
+  };
+
+  const auto session_start = Clock::now();
+  const double seconds_before = pos.seconds;
+  auto now_seconds = [&] {
+    return seconds_before + std::chrono::duration<double>(Clock::now() - session_start).count();
+  };
+  long steps_this_run = 0;
+  auto last_message = Clock::now() - std::chrono::hours(1);
+  const auto session_steps_start = Clock::now();
+
+  for (int epoch = pos.epochs_done + 1; epoch <= r.epochs; ++epoch) {
+    const std::vector<std::vector<int>> batches = epoch_batches(train_sets.days, r.batch, r.seed, epoch);
+    for (int b = pos.batches_done; b < static_cast<int>(batches.size()); ++b) {
+      const bool stop =
+          (r.interrupt && r.interrupt->load()) || (r.stop_after_steps >= 0 && steps_this_run >= r.stop_after_steps);
+      if (stop) {
+        pos.seconds = now_seconds();
+        save_last();
+        summary.history = pos.history;
+        summary.best_epoch = pos.best_epoch;
+        summary.interrupted = true;
+        say(fmt::format("train: stopped at epoch {} batch {}; {} keeps everything done, rerun to continue", epoch, b,
+                        last_path));
+        return summary;
+      }
+      policy->train();
+      const torch::Tensor loss = teacher_forcing_loss(policy, batch_of(train_sets.days, batches[b]),
+                                                      sequences_of(train_sets.days, batches[b]));
+      optimizer.zero_grad();
+      loss.backward();
+      optimizer.step();
+      pos.loss_sum += loss.item<double>();
+      pos.batches_done = b + 1;
+      ++pos.steps;
+      ++steps_this_run;
+      if (std::chrono::duration<double>(Clock::now() - last_message).count() >= r.progress_interval_s) {
+        last_message = Clock::now();
+        const double rate =
+            steps_this_run / std::max(1e-9, std::chrono::duration<double>(Clock::now() - session_steps_start).count());
+        const double left_epoch = (static_cast<double>(batches.size()) - pos.batches_done) / rate;
+        const double left_run =
+            left_epoch + static_cast<double>(r.epochs - epoch) * static_cast<double>(batches.size()) / rate;
+        say(fmt::format("train: epoch {}/{}, batch {}/{}, loss {:.4f}, {:.2f} steps/s, epoch ETA {}, run ETA {} [{}]",
+                        epoch, r.epochs, pos.batches_done, batches.size(), pos.loss_sum / pos.batches_done, rate,
+                        duration(left_epoch), duration(left_run), duration(now_seconds())));
+      }
+    }
+    EpochFigures f;
+    f.epoch = epoch;
+    f.steps = pos.steps;
+    f.train_loss = pos.loss_sum / std::max(1, pos.batches_done);
+    policy->eval();
+    const Validation v = validate(policy, valid_days, r.batch);
+    f.valid_loss = v.loss;
+    f.valid_viol_pct = v.viol_pct;
+    f.valid_feasible_greedy_pct = v.feasible_greedy_pct;
+    f.valid_ot_ratio = v.ot_ratio;
+    f.seconds = now_seconds();
+    pos.history.push_back(f);
+    pos.epochs_done = epoch;
+    pos.batches_done = 0;
+    pos.loss_sum = 0;
+    pos.seconds = f.seconds;
+    const bool is_best = pos.best_epoch == 0 || better(f, pos.history[static_cast<size_t>(pos.best_epoch - 1)]);
+    if (is_best) pos.best_epoch = epoch;
+    // best.pt first: a crash between the two leaves last.pt one epoch behind, which reruns that epoch.
+    if (is_best) save_model(best_path, policy, meta_of(pos));
+    save_last();
+    write_side_files();
+    say(
+        fmt::format("train: epoch {} done: loss {:.4f}, valid loss {:.4f}, Viol. {:.1f}%, greedy feasible {:.1f}%, "
+                    "OT ratio {:.4f}{} [{}]",
+                    epoch, f.train_loss, f.valid_loss, f.valid_viol_pct, f.valid_feasible_greedy_pct, f.valid_ot_ratio,
+                    is_best ? " (best)" : "", duration(f.seconds)));
+  }
+  summary.history = pos.history;
+  summary.best_epoch = pos.best_epoch;
+  return summary;
+}
+
+}  // namespace nctd::learn

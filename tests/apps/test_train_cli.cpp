@@ -1,0 +1,130 @@
+// End-to-end tests of `nctd train` and `nctd solve --method model` through
+// the nctd binary, which loads its LibTorch plugin on demand: a tiny run
+// writes its files and continues when rerun, the model plans a day, and bad
+// input exits 2 naming the option or file; commands that need no torch do not
+// load it (they start fast).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "support/test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliResult {
+  int code;
+  std::string out;  // stdout and stderr together
+};
+
+CliResult nctd(const std::string& args) {
+  const std::string cmd = "timeout 120 " + std::string(NCTD_BINARY) + " " + args + " 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  if (!p) throw std::runtime_error("popen failed");
+  std::string out;
+  std::array<char, 4096> buf;
+  for (size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) out.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+class TrainCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::temp_directory_path() / ("nctd-train-cli-" + std::to_string(::getpid())));
+    fs::remove_all(*dir_);
+    fs::create_directories(*dir_);
+    const CliResult l =
+        nctd("label --family uniform -n 6 --count 8 --seed 21 --max-iterations 200 -q -o " + path("labels.jsonl"));
+    ASSERT_EQ(l.code, 0) << l.out;
+    const CliResult g = nctd("generate --family uniform -n 6 --seed 300 -o " + path("day.json"));
+    ASSERT_EQ(g.code, 0) << g.out;
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+  }
+  static std::string path(const std::string& name) { return (*dir_ / name).string(); }
+  static std::string tiny(const std::string& run, int epochs) {
+    return "train " + path("labels.jsonl") + " --dir " + path(run) +
+           " --d-h 16 --heads 2 --layers 1 --ff-hidden 32 --batch 4 --lr 1e-3 --threads 1 --epochs " +
+           std::to_string(epochs);
+  }
+  static fs::path* dir_;
+};
+fs::path* TrainCli::dir_ = nullptr;
+
+TEST_F(TrainCli, TrainsContinuesWhenRerunAndTheModelPlansADay) {
+  CliResult r = nctd(tiny("run", 2));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("validating on the training days"), std::string::npos) << r.out;  // 8 days, no --valid
+  EXPECT_NE(r.out.find("best epoch"), std::string::npos) << r.out;
+  for (const char* f : {"last.pt", "best.pt", "curve.csv", "config.json"})
+    EXPECT_TRUE(fs::exists(path("run/" + std::string(f)))) << f;
+  r = nctd(tiny("run", 3));  // one more epoch
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("resuming"), std::string::npos) << r.out;
+  const std::string curve = nctd::testing::read_file(path("run/curve.csv"));
+  EXPECT_EQ(std::count(curve.begin(), curve.end(), '\n'), 4) << curve;  // the header and epochs 1..3
+  EXPECT_NE(curve.find("\n3,"), std::string::npos) << curve;
+
+  r = nctd("solve " + path("day.json") + " --method model --model " + path("run") + " -o " + path("plan.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("feasible"), std::string::npos) << r.out;
+  const std::string plan = nctd::testing::read_file(path("plan.json"));
+  EXPECT_NE(plan.find("\"method\": \"model\""), std::string::npos) << plan;
+  r = nctd("evaluate " + path("day.json") + " " + path("plan.json"));  // the shared evaluator agrees
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
+TEST_F(TrainCli, BadInputExitsTwoNamingTheOptionOrFile) {
+  CliResult r = nctd("solve " + path("day.json") + " --method model");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--model"), std::string::npos) << r.out;
+  r = nctd("solve " + path("day.json") + " --method model --model " + path("missing.pt"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("missing.pt"), std::string::npos) << r.out;
+  r = nctd("solve " + path("day.json") + " --method model --model " + path("labels.jsonl"));  // not a model
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("not a model file"), std::string::npos) << r.out;
+  r = nctd("solve " + path("day.json") + " --method search --polish 1");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--polish"), std::string::npos) << r.out;
+  r = nctd("train " + path("missing.jsonl") + " --dir " + path("bad"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("missing.jsonl"), std::string::npos) << r.out;
+  r = nctd(tiny("bad2", 1) + " --batch 0");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--batch"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("bad2/last.pt")));
+}
+
+TEST_F(TrainCli, OnlyTheCommandsThatNeedTorchLoadIt) {
+  // LibTorch's start-up alone takes ~0.8 s here; the dynamic loader's log says what a run loaded.
+  const std::string check = "LD_DEBUG=files " + std::string(NCTD_BINARY) + " check " + path("day.json");
+  CliResult r = nctd("--version");  // the binary runs
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::FILE* p = popen((check + " 2>&1").c_str(), "r");
+  std::string log;
+  std::array<char, 4096> buf;
+  for (size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) log.append(buf.data(), n);
+  EXPECT_EQ(WEXITSTATUS(pclose(p)), 0) << log;
+  EXPECT_NE(log.find("libc.so"), std::string::npos) << "no loader log: " << log.substr(0, 400);
+  EXPECT_EQ(log.find("libtorch"), std::string::npos) << "nctd check loaded LibTorch";
+  p = popen(("LD_DEBUG=files " + std::string(NCTD_BINARY) + " solve " + path("day.json") + " --method model --model " +
+             path("run-load") + " 2>&1")
+                .c_str(),
+            "r");
+  log.clear();
+  for (size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) log.append(buf.data(), n);
+  pclose(p);
+  EXPECT_NE(log.find("libnctd_torch.so"), std::string::npos) << "the model method did not load the plugin";
+}
+
+}  // namespace

@@ -1,0 +1,258 @@
+// nctd train's work (learn/torch/training.h) and the model method
+// (learn/torch/inference.h) on tiny label sets: the run's files, a resumed
+// run continuing exactly the curve and the weights of an uninterrupted one,
+// a run with other settings refused by name, and Algorithm 1 through the
+// engine's one solve() giving plans the evaluator accepts.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/errors.h"
+#include "core/evaluator.h"
+#include "engine/solve.h"
+#include "gen/generate.h"
+#include "io/build_instance.h"
+#include "learn/labelling.h"
+#include "learn/model_method.h"
+#include "learn/torch/checkpoint.h"
+#include "learn/torch/inference.h"
+#include "learn/torch/training.h"
+
+namespace nctd {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TempDir {
+  fs::path path;
+  // The process id keeps ctest's parallel test processes apart.
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / ("nctd-" + name + "-" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  std::string operator/(const std::string& f) const { return (path / f).string(); }
+};
+
+// A tiny finished label set: uniform days of `users` users, search labels at a fixed budget.
+std::string make_labels(const TempDir& dir, const std::string& name, int users, int count, uint64_t first_seed) {
+  learn::LabellingRequest req;
+  req.source.kind = learn::LabelSource::Kind::Generated;
+  req.source.family = "uniform";
+  req.source.users = users;
+  req.source.count = count;
+  req.source.first_seed = first_seed;
+  req.source.side_km = 12;
+  req.options.set("max-iterations", int64_t{200});
+  req.output = dir / name;
+  learn::run_labelling(req);
+  return req.output;
+}
+
+learn::TrainRequest tiny_request(const std::string& labels, const std::string& valid, const std::string& dir) {
+  learn::TrainRequest r;
+  r.label_sets = {labels};
+  r.valid_sets = {valid};
+  r.directory = dir;
+  r.d_h = 16;
+  r.heads = 2;
+  r.layers = 1;
+  r.ff_hidden = 32;
+  r.epochs = 3;
+  r.batch = 3;
+  r.learning_rate = 1e-3;
+  r.threads = 1;
+  return r;
+}
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The CSV without its last column (seconds: a measurement).
+std::string curve_without_seconds(const std::string& path) {
+  std::istringstream in(read(path));
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+void expect_same_weights(const std::string& a, const std::string& b) {
+  learn::LoadedModel ma = learn::load_model(a), mb = learn::load_model(b);
+  const auto pa = ma.policy->named_parameters(), pb = mb.policy->named_parameters();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (const auto& item : pa) EXPECT_TRUE(torch::equal(item.value(), pb[item.key()])) << item.key();
+}
+
+class Training : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir("training-labels");
+    train_ = make_labels(*dir_, "train.jsonl", 6, 7, 11);
+    valid_ = make_labels(*dir_, "valid.jsonl", 6, 3, 901);
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static TempDir* dir_;
+  static std::string train_, valid_;
+};
+TempDir* Training::dir_ = nullptr;
+std::string Training::train_, Training::valid_;
+
+TEST_F(Training, WritesTheRunsFilesWithOneCurveRowPerEpoch) {
+  TempDir run("training-files");
+  const learn::TrainSummary s = learn::train(tiny_request(train_, valid_, run / "r"));
+  ASSERT_EQ(s.history.size(), 3u);
+  EXPECT_FALSE(s.interrupted);
+  EXPECT_EQ(s.device, "cpu");
+  EXPECT_GE(s.best_epoch, 1);
+  EXPECT_EQ(s.history.back().steps, 3 * 3);  // 7 days in batches of 3: 3 batches an epoch
+  for (const char* f : {"last.pt", "best.pt", "curve.csv", "config.json"})
+    EXPECT_TRUE(fs::exists(run / ("r/" + std::string(f)))) << f;
+  const std::string curve = read(run / "r/curve.csv");
+  EXPECT_EQ(std::count(curve.begin(), curve.end(), '\n'), 4);
+  EXPECT_EQ(curve.substr(0, 6), "epoch,");
+  // best.pt is a model the method can load, with the training sizes recorded.
+  const learn::LoadedModel m = learn::load_model(run / "r/best.pt");
+  EXPECT_EQ(m.policy->config().d_h, 16);
+  EXPECT_EQ(m.policy->config().inc_width, 6);
+  EXPECT_EQ(m.meta["trained_users"], nlohmann::json::array({6}));
+}
+
+TEST_F(Training, AResumedRunContinuesExactlyTheUninterruptedCurve) {
+  TempDir run("training-resume");
+  learn::train(tiny_request(train_, valid_, run / "whole"));
+  learn::TrainRequest first = tiny_request(train_, valid_, run / "parts");
+  first.stop_after_steps = 4;  // mid-epoch 2
+  const learn::TrainSummary a = learn::train(first);
+  EXPECT_TRUE(a.interrupted);
+  EXPECT_EQ(a.history.size(), 1u);
+  const learn::TrainSummary b = learn::train(tiny_request(train_, valid_, run / "parts"));
+  EXPECT_TRUE(b.resumed);
+  EXPECT_FALSE(b.interrupted);
+  EXPECT_EQ(curve_without_seconds(run / "parts/curve.csv"), curve_without_seconds(run / "whole/curve.csv"));
+  expect_same_weights(run / "parts/last.pt", run / "whole/last.pt");
+  expect_same_weights(run / "parts/best.pt", run / "whole/best.pt");
+}
+
+TEST_F(Training, ARunWithOtherSettingsIsRefusedByName) {
+  TempDir run("training-settings");
+  learn::TrainRequest r = tiny_request(train_, valid_, run / "r");
+  r.epochs = 1;
+  learn::train(r);
+  r.learning_rate = 5e-4;
+  try {
+    learn::train(r);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("learning_rate"), std::string::npos) << e.what();
+  }
+  r.force = true;  // starts afresh
+  EXPECT_FALSE(learn::train(r).resumed);
+}
+
+TEST_F(Training, RefusesAFileThatIsNotAModel) {
+  TempDir run("training-notamodel");
+  std::ofstream(run / "x.pt") << "not a model";
+  EXPECT_THROW(learn::load_model(run / "x.pt"), InputError);
+  EXPECT_THROW(learn::load_model(run / "missing.pt"), InputError);
+}
+
+class ModelMethod : public Training {
+ protected:
+  static void SetUpTestSuite() {
+    Training::SetUpTestSuite();
+    run_ = new TempDir("model-method");
+    learn::TrainRequest r = tiny_request(train_, valid_, run_->path.string());
+    r.epochs = 2;
+    learn::train(r);
+    static bool registered = false;
+    if (!registered) engine::register_method(learn::model_method(&learn::run_model));
+    registered = true;
+  }
+  static void TearDownTestSuite() {
+    delete run_;
+    Training::TearDownTestSuite();
+  }
+  static engine::SolveReport solve(const Instance& day, engine::OptionValues options) {
+    engine::SolveRequest req;
+    req.method = "model";
+    options.set("model", run_->path.string());  // the run directory: its best.pt
+    req.options = std::move(options);
+    return engine::solve(day, req);
+  }
+  static TempDir* run_;
+};
+TempDir* ModelMethod::run_ = nullptr;
+
+Instance uniform_day(int users, uint64_t seed) {
+  gen::GenerateOptions g;
+  g.family = gen::Family::Uniform;
+  g.users = users;
+  g.seed = seed;
+  return io::build_instance(gen::generate(g));
+}
+
+TEST_F(ModelMethod, Algorithm1GivesPlansTheEvaluatorAcceptsAndCountsItsIterations) {
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const Instance day = uniform_day(6, 500 + seed);
+    const engine::SolveReport r = solve(day, {});
+    ASSERT_TRUE(r.solution) << day.name();
+    EXPECT_TRUE(evaluate(day, *r.solution).feasible);
+    EXPECT_GE(r.iterations, 1);
+    EXPECT_LE(r.iterations, learn::kDefaultModelIterations);
+    EXPECT_EQ(r.solution->method, "model");
+  }
+}
+
+TEST_F(ModelMethod, IsDeterministicBySeedAndHonoursTheIterationCap) {
+  const Instance day = uniform_day(8, 77);
+  engine::OptionValues one;
+  one.set("max-iterations", int64_t{1});
+  const engine::SolveReport r = solve(day, one);
+  EXPECT_EQ(r.iterations, 1);
+  engine::OptionValues seeded;
+  seeded.set("seed", uint64_t{3});
+  const engine::SolveReport a = solve(day, seeded), b = solve(day, seeded);
+  ASSERT_EQ(a.solution.has_value(), b.solution.has_value());
+  if (a.solution) {
+    EXPECT_EQ(a.solution->routes, b.solution->routes);
+  }
+  EXPECT_EQ(a.iterations, b.iterations);
+}
+
+TEST_F(ModelMethod, WarnsWhenTheDayHasAnotherSizeThanTheTraining) {
+  const engine::SolveReport r = solve(uniform_day(9, 5), {});
+  bool warned = false;
+  for (const std::string& n : r.notes)
+    warned = warned || (n.find("N = 6") != std::string::npos && n.find("N = 9") != std::string::npos);
+  EXPECT_TRUE(warned);
+}
+
+TEST_F(ModelMethod, PolishNeverWorsensThePlan) {
+  const Instance day = uniform_day(6, 42);
+  engine::OptionValues plain, polished;
+  plain.set("max-iterations", int64_t{100});
+  polished.set("max-iterations", int64_t{100});
+  polished.set("polish", 0.2);
+  const engine::SolveReport a = solve(day, plain), b = solve(day, polished);
+  ASSERT_TRUE(a.solution && b.solution);
+  EXPECT_LE(b.evaluation->objective, a.evaluation->objective + 1e-9);
+  EXPECT_EQ(b.solution->stats.at("model_objective"), a.evaluation->objective);
+}
+
+TEST_F(ModelMethod, NeedsAModel) {
+  engine::SolveRequest req;
+  req.method = "model";
+  EXPECT_THROW(engine::solve(uniform_day(6, 1), req), InputError);
+}
+
+}  // namespace
+}  // namespace nctd
