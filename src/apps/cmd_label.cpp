@@ -14,6 +14,7 @@
 #include "apps/commands.h"
 #include "apps/instance_options.h"
 #include "apps/stop_signals.h"
+#include "core/clock.h"
 #include "core/errors.h"
 #include "core/limits.h"
 #include "engine/registry.h"
@@ -47,21 +48,14 @@ std::string readers_of(const std::string& option) {
   return s;
 }
 
-std::string duration(double s) {
-  if (!(s >= 0) || !std::isfinite(s)) return "?";
-  const long t = std::lround(s);
-  if (t >= 3600) return fmt::format("{}h{:02}m", t / 3600, t / 60 % 60);
-  if (t >= 60) return fmt::format("{}m{:02}s", t / 60, t % 60);
-  return fmt::format("{}s", t);
-}
-
 void print_progress(const learn::LabelProgress& p) {
   std::string line = fmt::format("label: {}/{} done", p.done, p.total);
   if (p.kept > 0) line += fmt::format(" ({} kept from the journal)", p.kept);
-  if (p.done > p.kept) line += fmt::format(", {:.1f} labels/min, ETA {}", p.labels_per_minute, duration(p.eta_s));
+  if (p.done > p.kept)
+    line += fmt::format(", {:.1f} labels/min, ETA {}", p.labels_per_minute, format_duration(p.eta_s));
   if (p.without_plan > 0) line += fmt::format(", {} without a feasible plan", p.without_plan);
   if (p.without_sequence > 0) line += fmt::format(", {} without a sequence", p.without_sequence);
-  fmt::print(stderr, "{} [{}]\n", line, duration(p.seconds));
+  fmt::print(stderr, "{} [{}]\n", line, format_duration(p.seconds));
 }
 
 std::string set_counts(int records, int without_plan, int without_sequence) {
@@ -202,7 +196,8 @@ Action add_label_command(CLI::App& app) {
     }
     if (!args->quiet)
       fmt::print(stderr, "label: wrote {}: {} ({} new, {} jobs, {})\n", s.output,
-                 set_counts(c.done, c.without_plan, c.without_sequence), c.done - c.kept, s.jobs, duration(c.seconds));
+                 set_counts(c.done, c.without_plan, c.without_sequence), c.done - c.kept, s.jobs,
+                 format_duration(c.seconds));
     return int(kExitOk);
   };
 }

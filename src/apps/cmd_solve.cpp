@@ -171,8 +171,9 @@ Action add_solve_command(CLI::App& app) {
     }
     exports.commit();  // the model was written whether or not a plan was found
     if (!args->quiet) {
-      fmt::print(stderr, "{}: {} after {} iterations in {:.2f} s (stopped: {})\n", report.method,
-                 to_string(report.status), report.iterations, report.seconds, to_string(report.stop_reason));
+      fmt::print(stderr, "{}: {} after {} iteration{} in {:.2f} s (stopped: {})\n", report.method,
+                 to_string(report.status), report.iterations, report.iterations == 1 ? "" : "s", report.seconds,
+                 to_string(report.stop_reason));
       for (const std::string& note : report.notes) fmt::print(stderr, "{}: {}\n", report.method, note);
     }
     if (!report.solution) {

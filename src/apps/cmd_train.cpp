@@ -37,7 +37,9 @@ Action add_train_command(CLI::App& app) {
       "stderr. Device: CUDA when LibTorch has it and a GPU is present, else the CPU. docs/LEARNED_POLICY.md\n"
       "Exit 0 done, 5 interrupted (rerun to continue), 2 bad input.");
   cmd->add_option("labels", r.label_sets, "label sets (nctd-labels/1) to learn from")->required();
-  cmd->add_option("--valid", r.valid_sets, "held-out label sets for validation (default: every 20th training day)");
+  cmd->add_option("--valid", r.valid_sets,
+                  "a held-out label set for validation; repeat for more (default: every 20th training day)")
+      ->allow_extra_args(false);
   cmd->add_option("-d,--dir", r.directory, "the run's directory (created; holds last.pt, best.pt, curve.csv)")
       ->required();
   cmd->add_option("--epochs", r.epochs, "epochs in all (a resumed run may be given more)")->capture_default_str();

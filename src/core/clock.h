@@ -1,5 +1,5 @@
 #pragma once
-// Minutes since midnight <-> "HH:MM".
+// Minutes since midnight <-> "HH:MM"; elapsed seconds as "1h02m" for progress lines.
 #include <optional>
 #include <string>
 #include <string_view>
@@ -12,5 +12,9 @@ std::optional<double> parse_clock(std::string_view text);
 // Formats minutes as "HH:MM" (rounded to the nearest minute), or "HH:MM:SS"
 // when with_seconds is set. Negative values get a leading '-'.
 std::string format_clock(double minutes, bool with_seconds = false);
+
+// Seconds as "12s", "3m05s" or "1h02m" (rounded to the second); "?" for a
+// negative or non-finite value (an ETA not known yet).
+std::string format_duration(double seconds);
 
 }  // namespace nctd

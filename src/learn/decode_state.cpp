@@ -119,30 +119,32 @@ double DecodeState::vehicle_sufficiency() const {
   return std::tanh(1.0 - double(users_left_) * nv / (double(rem_v) * nu));
 }
 
+void DecodeState::follow(int node, size_t position) {
+  const std::string where = "sequence[" + std::to_string(position) + "]";
+  const Instance& inst = *inst_;
+  if (finished()) throw InputError(where, "decoding finished already (every route is closed)");
+  if (node < 0 || node > inst.num_users())
+    throw InputError(where, "node " + std::to_string(node) + " is not 0 (the facility) or a user 1.." +
+                                std::to_string(inst.num_users()));
+  if (!allowed()[node]) {
+    std::string why;
+    if (node == 0) {
+      why = "the facility right after leaving it (an empty route) while a user fits the vehicle";
+    } else if (std::find(sequence().begin(), sequence().end(), node) != sequence().end()) {
+      why = "user " + inst.user_id(node) + " was picked up already";
+    } else {
+      why = "user " + inst.user_id(node) + " breaks a route rule on route " + std::to_string(route_index() + 1) +
+            " (vehicle " + inst.vehicle_id(vehicle()) +
+            "): seats, an incompatible pair, the window, an arrival deadline or the visiting restriction";
+    }
+    throw InputError(where, "not allowed here: " + why);
+  }
+  step(node);
+}
+
 Solution decode_sequence(const Instance& inst, const std::vector<int>& sequence) {
   DecodeState state(inst);
-  for (size_t p = 0; p < sequence.size(); ++p) {
-    const std::string where = "sequence[" + std::to_string(p) + "]";
-    const int node = sequence[p];
-    if (state.finished()) throw InputError(where, "decoding finished already (every route is closed)");
-    if (node < 0 || node > inst.num_users())
-      throw InputError(where, "node " + std::to_string(node) + " is not 0 (the facility) or a user 1.." +
-                                  std::to_string(inst.num_users()));
-    if (!state.allowed()[node]) {
-      std::string why;
-      if (node == 0) {
-        why = "the facility right after leaving it (an empty route) while a user fits the vehicle";
-      } else if (std::find(state.sequence().begin(), state.sequence().end(), node) != state.sequence().end()) {
-        why = "user " + inst.user_id(node) + " was picked up already";
-      } else {
-        why = "user " + inst.user_id(node) + " breaks a route rule on route " +
-              std::to_string(state.route_index() + 1) + " (vehicle " + inst.vehicle_id(state.vehicle()) +
-              "): seats, an incompatible pair, the window, an arrival deadline or the visiting restriction";
-      }
-      throw InputError(where, "not allowed here: " + why);
-    }
-    state.step(node);
-  }
+  for (size_t p = 0; p < sequence.size(); ++p) state.follow(sequence[p], p);
   if (!state.finished()) throw InputError("sequence", "ends before decoding does (the last route is not closed)");
   return state.plan();
 }

@@ -52,6 +52,9 @@ class DecodeState {
   bool any_user_allowed() const { return any_user_allowed_; }
   // Chooses a node; throws InternalError when it is not allowed.
   void step(int node);
+  // Chooses entry `position` of a label sequence: InputError naming
+  // "sequence[position]" and the rule when the decoding may not take it.
+  void follow(int node, size_t position);
   bool finished() const { return finished_; }
 
   // The plan decoded so far: the closed routes and the open one, empty

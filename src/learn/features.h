@@ -25,6 +25,11 @@
 
 namespace nctd::learn {
 
+// Names the feature definition below (what each column is and how it is
+// scaled). A model file records the one it was trained with; a model made
+// with another is refused, as its inputs would mean something else.
+inline constexpr const char* kFeaturesVersion = "nctd-features/1";
+
 struct Features {
   static constexpr int kPerNode = 6;  // x, y, wheel, TS, TG, task
   int num_nodes = 0;                  // N + 1

@@ -99,6 +99,9 @@ TEST_F(TrainCli, BadInputExitsTwoNamingTheOptionOrFile) {
   r = nctd("train " + path("missing.jsonl") + " --dir " + path("bad"));
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("missing.jsonl"), std::string::npos) << r.out;
+  r = nctd(tiny("bad3", 1) + " --valid " + path("labels.jsonl"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("is also a training set"), std::string::npos) << r.out;
   r = nctd(tiny("bad2", 1) + " --batch 0");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--batch"), std::string::npos) << r.out;

@@ -95,13 +95,11 @@ torch::Device device_of(Policy& policy) {
 torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
                                    const std::vector<std::vector<int>>& sequences) {
   TORCH_CHECK(sequences.size() == batch.days.size(), "one label sequence per day");
-  for (size_t b = 0; b < sequences.size(); ++b) {
-    try {
-      decode_sequence(*batch.days[b], sequences[b]);  // a label the masks refuse cannot be learnt
-    } catch (const InputError& e) {
-      throw InputError(batch.days[b]->name(), std::string("label: ") + e.what());
-    }
-  }
+  // Each label is checked as the states follow it (DecodeState::follow): a
+  // label the masks refuse cannot be learnt.
+  auto refused = [&](size_t b, const InputError& e) {
+    return InputError(batch.days[b]->name(), std::string("label: ") + e.what());
+  };
   const int inc_width = policy->config().inc_width;
   const torch::Device device = device_of(policy);
   const Encoded enc = policy->encode(node_inputs(batch, inc_width).to(device));
@@ -118,12 +116,19 @@ torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
       if (t >= sequences[b].size()) continue;
       rows.push_back(static_cast<int64_t>(b));
       targets.push_back(sequences[b][t]);
-      states[b].step(sequences[b][t]);
+      try {
+        states[b].follow(sequences[b][t], t);
+      } catch (const InputError& e) {
+        throw refused(b, e);
+      }
     }
     const auto picked = logp.index({torch::tensor(rows).to(device), torch::tensor(targets).to(device)});
     total = total - picked.sum();
     steps += static_cast<int64_t>(rows.size());
   }
+  for (size_t b = 0; b < states.size(); ++b)
+    if (!states[b].finished())
+      throw refused(b, InputError("sequence", "ends before decoding does (the last route is not closed)"));
   return total / static_cast<double>(std::max<int64_t>(steps, 1));
 }
 

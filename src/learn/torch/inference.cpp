@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/errors.h"
+#include "learn/features.h"
 #include "learn/model_method.h"
 #include "learn/post_process.h"
 #include "learn/torch/checkpoint.h"
@@ -43,7 +44,10 @@ Algorithm1Result algorithm1(Policy& policy, const Instance& day, const Objective
     const Solution decoded = decode(policy, batch, greedy, greedy ? nullptr : &generator).front();
     const PostProcessed pp = post_process(day, decoded, objective);
     ++r.iterations;
-    if (greedy) r.greedy_feasible = pp.feasible() && !pp.repaired;
+    if (greedy) {
+      r.greedy_feasible = pp.feasible() && !pp.repaired;
+      r.greedy_outcome = describe(day, pp);
+    }
     if (pp.feasible()) r.plan = pp.plan;
     if (stop.after_iteration(pp.feasible()) || pp.feasible()) break;
   }
@@ -56,6 +60,11 @@ engine::MethodOutcome run_model(const engine::MethodContext& c) {
   const torch::Device device = default_device();
   LoadedModel model = load_model(path, device);
   model.policy->eval();
+  // Files from before the version was recorded have the first definition.
+  const std::string features = model.meta.value("features", std::string("nctd-features/1"));
+  if (features != kFeaturesVersion)
+    throw InputError(path, "the model reads features " + features + ", this nctd computes " + kFeaturesVersion +
+                               "; retrain it with this nctd");
   engine::MethodOutcome out;
   const int n = c.instance.num_users();
   const std::vector<int> sizes = trained_sizes(model.meta);
@@ -76,6 +85,7 @@ engine::MethodOutcome run_model(const engine::MethodContext& c) {
   const long iterations = a1.iterations;
   const bool greedy_feasible = a1.greedy_feasible;
   out.iterations = iterations;
+  out.notes.push_back("iteration 1 (greedy): " + a1.greedy_outcome);
   if (!found)
     out.notes.push_back(
         fmt::format("no feasible plan after {} iteration{} of Algorithm 1", iterations, iterations == 1 ? "" : "s"));

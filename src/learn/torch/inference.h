@@ -22,6 +22,7 @@ struct Algorithm1Result {
   std::optional<Solution> plan;  // the first feasible plan; nullopt when none was found
   long iterations = 0;           // decodings made (1: greedy only)
   bool greedy_feasible = false;  // the greedy decoding was feasible as decoded, without repair
+  std::string greedy_outcome;    // learn::describe of iteration 1
 };
 // Algorithm 1 on one day with a loaded policy: iteration 1 greedy, the
 // others sampled from a generator seeded with `seed`; each post-processed

@@ -9,12 +9,14 @@
 #include <map>
 #include <thread>
 
+#include "core/clock.h"
 #include "core/errors.h"
 #include "core/objective.h"
 #include "core/rng.h"
 #include "io/build_instance.h"
 #include "io/files.h"
 #include "learn/decode_state.h"
+#include "learn/features.h"
 #include "learn/label_set.h"
 #include "learn/post_process.h"
 #include "learn/torch/checkpoint.h"
@@ -180,14 +182,6 @@ std::string curve_csv(const std::vector<EpochFigures>& history) {
   return s;
 }
 
-std::string duration(double s) {
-  if (!(s >= 0) || !std::isfinite(s)) return "?";
-  const long t = std::lround(s);
-  if (t >= 3600) return fmt::format("{}h{:02}m", t / 3600, t / 60 % 60);
-  if (t >= 60) return fmt::format("{}m{:02}s", t / 60, t % 60);
-  return fmt::format("{}s", t);
-}
-
 // Where a run stands; saved in last.pt's meta.
 struct Position {
   int epochs_done = 0;
@@ -247,6 +241,11 @@ TrainSummary train(const TrainRequest& r) {
   LoadedSets valid_sets;
   if (!r.valid_sets.empty()) {
     valid_sets = load_sets(r.valid_sets);
+    for (const json& v : valid_sets.identity)
+      for (const json& t : train_sets.identity)
+        if (v["hash"] == t["hash"])
+          throw InputError(v["path"].get<std::string>(), "is also a training set (" + t["path"].get<std::string>() +
+                                                             "): validation must be on held-out days");
   } else {
     std::vector<Day> kept;
     for (size_t i = 0; i < train_sets.days.size(); ++i)
@@ -320,6 +319,12 @@ TrainSummary train(const TrainRequest& r) {
     return json{{"settings", settings},
                 {"position", position_json(p)},
                 {"trained_users", sizes},
+                {"features", kFeaturesVersion},
+                {"feature_scaling",
+                 "x, y: Karney east-west / north-south distance from the day's min corner / d_max (planar: coordinate "
+                 "differences); TS, TG: (t - day start) / horizon, task: minutes / horizon, day start = earliest "
+                 "window opening, horizon = latest arrive_by - day start; wheel 0/1; inc rows padded or cut to "
+                 "inc_width"},
                 {"training_days", train_sets.days.size()},
                 {"threads", torch::get_num_threads()},
                 {"device", summary.device}};
@@ -375,7 +380,7 @@ TrainSummary train(const TrainRequest& r) {
             left_epoch + static_cast<double>(r.epochs - epoch) * static_cast<double>(batches.size()) / rate;
         say(fmt::format("train: epoch {}/{}, batch {}/{}, loss {:.4f}, {:.2f} steps/s, epoch ETA {}, run ETA {} [{}]",
                         epoch, r.epochs, pos.batches_done, batches.size(), pos.loss_sum / pos.batches_done, rate,
-                        duration(left_epoch), duration(left_run), duration(now_seconds())));
+                        format_duration(left_epoch), format_duration(left_run), format_duration(now_seconds())));
       }
     }
     EpochFigures f;
@@ -404,7 +409,7 @@ TrainSummary train(const TrainRequest& r) {
         fmt::format("train: epoch {} done: loss {:.4f}, valid loss {:.4f}, Viol. {:.1f}%, greedy feasible {:.1f}%, "
                     "OT ratio {:.4f}{} [{}]",
                     epoch, f.train_loss, f.valid_loss, f.valid_viol_pct, f.valid_feasible_greedy_pct, f.valid_ot_ratio,
-                    is_best ? " (best)" : "", duration(f.seconds)));
+                    is_best ? " (best)" : "", format_duration(f.seconds)));
   }
   summary.history = pos.history;
   summary.best_epoch = pos.best_epoch;
