@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Training run of the shipped N = 20 model (models/maebashi-sim-20-d128), on the labels of
-# bench/learn/labels_n20.sh: d_h 128, L = 3, 8 heads, Adam lr 1e-4, batch 32 (the paper's settings).
+# bench/learn/labels.sh 20: d_h 128, L = 3, 8 heads, Adam lr 1e-4, batch 32 (the paper's settings).
 # Resumable: rerun to continue (the curve continues exactly); more --epochs extend a finished run.
 # Usage: bench/learn/train_n20.sh [LABELS=out/labels] [RUN=out/train/maebashi-sim-20-d128] [NCTD=build/nctd] [EPOCHS=30]
 set -euo pipefail

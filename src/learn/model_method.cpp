@@ -16,6 +16,8 @@ engine::MethodInfo model_method(std::function<engine::MethodOutcome(const engine
   m.options = {"model", "time-limit", "max-iterations", "seed", "polish", "threads", "neighbours"};
   m.run = [runner = std::move(runner)](const engine::MethodContext& c) {
     if (!c.options.given("model")) throw InputError("--model", "--method model needs a trained model (nctd train)");
+    if (c.options.integer("max-iterations", kDefaultModelIterations) < 1)
+      throw InputError("--max-iterations", "at least 1 for --method model (iteration 1 is the greedy decoding)");
     return runner(c);
   };
   return m;

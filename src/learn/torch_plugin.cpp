@@ -36,7 +36,10 @@ const TorchPlugin& load() {
   auto entry = reinterpret_cast<Entry>(dlsym(handle, kTorchPluginEntry));
   if (!entry) throw InternalError(path + " has no entry point " + kTorchPluginEntry);
   const TorchPlugin* plugin = entry();
-  if (!plugin || plugin->abi != kTorchPluginAbi || !plugin->run_model || !plugin->train)
+  const TorchPlugin expected;
+  if (!plugin || plugin->abi != kTorchPluginAbi || plugin->context_size != expected.context_size ||
+      plugin->outcome_size != expected.outcome_size || plugin->request_size != expected.request_size ||
+      plugin->summary_size != expected.summary_size || !plugin->run_model || !plugin->train)
     throw InternalError(path + " was built for another nctd (plugin ABI " + std::to_string(plugin ? plugin->abi : 0) +
                         ", nctd expects " + std::to_string(kTorchPluginAbi) + "); rebuild both");
   return *plugin;  // never unloaded: LibTorch does not support dlclose

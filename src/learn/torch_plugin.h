@@ -17,9 +17,15 @@ namespace nctd::learn {
 // The plugin's one entry point returns this table. kTorchPluginAbi changes
 // whenever the table, MethodContext, MethodOutcome or TrainRequest change, so
 // a stale plugin is refused rather than called with the wrong layout.
-inline constexpr int kTorchPluginAbi = 1;
+inline constexpr int kTorchPluginAbi = 2;
 struct TorchPlugin {
   int abi = kTorchPluginAbi;
+  // The layouts the plugin was compiled with: a second guard, for a change
+  // that forgot to bump kTorchPluginAbi.
+  size_t context_size = sizeof(engine::MethodContext);
+  size_t outcome_size = sizeof(engine::MethodOutcome);
+  size_t request_size = sizeof(TrainRequest);
+  size_t summary_size = sizeof(TrainSummary);
   engine::MethodOutcome (*run_model)(const engine::MethodContext&) = nullptr;
   TrainSummary (*train)(const TrainRequest&) = nullptr;
 };

@@ -76,7 +76,7 @@ TEST_F(TrainCli, TrainsContinuesWhenRerunAndTheModelPlansADay) {
 
   r = nctd("solve " + path("day.json") + " --method model --model " + path("run") + " -o " + path("plan.json"));
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("feasible"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("model: feasible"), std::string::npos) << r.out;
   const std::string plan = nctd::testing::read_file(path("plan.json"));
   EXPECT_NE(plan.find("\"method\": \"model\""), std::string::npos) << plan;
   r = nctd("evaluate " + path("day.json") + " " + path("plan.json"));  // the shared evaluator agrees
@@ -101,7 +101,15 @@ TEST_F(TrainCli, BadInputExitsTwoNamingTheOptionOrFile) {
   EXPECT_NE(r.out.find("missing.jsonl"), std::string::npos) << r.out;
   r = nctd(tiny("bad3", 1) + " --valid " + path("labels.jsonl"));
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("is also a training set"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("are also training days"), std::string::npos) << r.out;
+  std::FILE* f = std::fopen(path("a-file").c_str(), "w");
+  std::fclose(f);
+  r = nctd(tiny("a-file", 1));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("not a directory"), std::string::npos) << r.out;
+  r = nctd("solve " + path("day.json") + " --method model --model " + path("run") + " --max-iterations 0");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--max-iterations"), std::string::npos) << r.out;
   r = nctd(tiny("bad2", 1) + " --batch 0");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--batch"), std::string::npos) << r.out;

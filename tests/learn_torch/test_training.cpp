@@ -158,6 +158,43 @@ TEST_F(Training, ARunWithOtherSettingsIsRefusedByName) {
   EXPECT_FALSE(learn::train(r).resumed);
 }
 
+TEST_F(Training, ForceStartsAfreshAndLeavesNothingOfTheOldRun) {
+  TempDir run("training-force");
+  learn::TrainRequest r = tiny_request(train_, valid_, run / "r");
+  learn::train(r);  // 3 epochs: best.pt, curve with 3 rows
+  r.force = true;
+  r.d_h = 8;
+  r.heads = 2;
+  r.stop_after_steps = 1;  // stopped in epoch 1: no epoch finished, so no best.pt of its own
+  const learn::TrainSummary s = learn::train(r);
+  EXPECT_TRUE(s.interrupted);
+  EXPECT_FALSE(fs::exists(run / "r/best.pt"));  // the old run's best would have been mistaken for this one's
+  EXPECT_TRUE(fs::exists(run / "r/last.pt"));
+  EXPECT_EQ(learn::load_model(run / "r/last.pt").policy->config().d_h, 8);
+}
+
+TEST_F(Training, ResumesWhateverPathNamesTheSameLabels) {
+  TempDir run("training-paths");
+  learn::TrainRequest r = tiny_request(train_, valid_, run / "r");
+  r.stop_after_steps = 2;
+  learn::train(r);
+  fs::copy_file(train_, run / "same-labels.jsonl");
+  r.label_sets = {run / "same-labels.jsonl"};  // the same bytes under another name
+  r.stop_after_steps = -1;
+  EXPECT_TRUE(learn::train(r).resumed);
+}
+
+TEST_F(Training, RefusesValidationDaysThatAreTrainingDays) {
+  TempDir run("training-overlap");
+  learn::TrainRequest r = tiny_request(train_, train_, run / "r");
+  try {
+    learn::train(r);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("also training days"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(Training, RefusesAFileThatIsNotAModel) {
   TempDir run("training-notamodel");
   std::ofstream(run / "x.pt") << "not a model";

@@ -49,7 +49,11 @@ void save_model(const std::string& path, Policy& policy, nlohmann::json meta,
     archive.write("optimizer", state);
   }
   io::StagedFile staged(path);
-  archive.save_to(staged.temp_path());
+  try {
+    archive.save_to(staged.temp_path());
+  } catch (const c10::Error& e) {  // a full disk, a lost directory: the old file stays as it was
+    throw InputError(path, "cannot write the model (" + std::string(e.what_without_backtrace()) + ")");
+  }
   staged.commit();
 }
 

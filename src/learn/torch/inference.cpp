@@ -18,8 +18,11 @@ namespace nctd::learn {
 
 std::string model_file(const std::string& given) {
   std::error_code ec;
-  if (std::filesystem::is_directory(given, ec)) return given + "/best.pt";
-  return given;
+  if (!std::filesystem::is_directory(given, ec)) return given;
+  const std::string best = given + "/best.pt";
+  if (!std::filesystem::exists(best, ec))
+    throw InputError("--model", given + " holds no best.pt: not a training run directory, or no epoch has finished");
+  return best;
 }
 
 namespace {
@@ -39,7 +42,8 @@ Algorithm1Result algorithm1(Policy& policy, const Instance& day, const Objective
   const DayBatch batch = make_batch({&day});
   auto generator = torch::make_generator<torch::CPUGeneratorImpl>(seed);
   Algorithm1Result r;
-  while (r.iterations < max_iterations && !stop.stop_requested()) {
+  // The greedy iteration always runs (a plan at once, whatever the budget); the samples only as the budget allows.
+  while (r.iterations == 0 || (r.iterations < max_iterations && !stop.stop_requested())) {
     const bool greedy = r.iterations == 0;
     const Solution decoded = decode(policy, batch, greedy, greedy ? nullptr : &generator).front();
     const PostProcessed pp = post_process(day, decoded, objective);

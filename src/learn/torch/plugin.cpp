@@ -5,7 +5,11 @@
 #include "learn/torch_plugin.h"
 
 extern "C" __attribute__((visibility("default"))) const nctd::learn::TorchPlugin* nctd_torch_plugin() {
-  static const nctd::learn::TorchPlugin plugin{nctd::learn::kTorchPluginAbi, &nctd::learn::run_model,
-                                               &nctd::learn::train};
+  static const nctd::learn::TorchPlugin plugin = [] {
+    nctd::learn::TorchPlugin p;  // abi and layout sizes as this file was compiled
+    p.run_model = &nctd::learn::run_model;
+    p.train = &nctd::learn::train;
+    return p;
+  }();
   return &plugin;
 }

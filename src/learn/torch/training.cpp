@@ -3,7 +3,13 @@
 #include <fmt/core.h>
 #include <fmt/ranges.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -15,6 +21,7 @@
 #include "core/rng.h"
 #include "io/build_instance.h"
 #include "io/files.h"
+#include "io/instance_json.h"
 #include "learn/decode_state.h"
 #include "learn/features.h"
 #include "learn/label_set.h"
@@ -44,7 +51,9 @@ std::string content_hash(const std::string& text) {
 
 struct LoadedSets {
   std::vector<Day> days;
-  json identity = json::array();  // per file: path, hash, records used
+  std::vector<std::string> day_hashes;  // of each day's instance (SPEC §7 JSON), to find overlaps
+  json identity = json::array();        // per file: content hash and days used (what resuming compares)
+  json paths = json::array();           // per file: the path as given (information only)
   int skipped_without_sequence = 0;
 };
 
@@ -65,9 +74,11 @@ LoadedSets load_sets(const std::vector<std::string>& paths) {
         throw InputError(path, r.name + ": the decoding masks refuse this label (" + e.what() + ")");
       }
       out.days.push_back({std::move(inst), *r.sequence, r.objective->ot});
+      out.day_hashes.push_back(content_hash(io::instance_to_json(r.instance).dump()));
       ++used;
     }
-    out.identity.push_back({{"path", path}, {"hash", content_hash(io::read_text_file(path))}, {"days", used}});
+    out.identity.push_back({{"hash", content_hash(io::read_text_file(path))}, {"days", used}});
+    out.paths.push_back(path);
   }
   return out;
 }
@@ -110,7 +121,7 @@ struct Validation {
 Validation validate(Policy& policy, const std::vector<Day>& days, int batch) {
   torch::NoGradGuard no_grad;
   Validation v;
-  double loss_sum = 0, model_ot = 0, label_ot = 0;
+  double loss_sum = 0, step_count = 0, model_ot = 0, label_ot = 0;
   int violated = 0, greedy_feasible = 0;
   std::map<int, std::vector<int>> by_n;
   for (int i = 0; i < static_cast<int>(days.size()); ++i) by_n[days[i].instance.num_users()].push_back(i);
@@ -137,7 +148,7 @@ Validation validate(Policy& policy, const std::vector<Day>& days, int batch) {
     }
   }
   const double count = static_cast<double>(std::max<size_t>(days.size(), 1));
-  v.loss = loss_sum / count;
+  v.loss = step_count > 0 ? loss_sum / step_count : 0;  // mean over every step of every day (B x T)
   v.viol_pct = 100.0 * violated / count;
   v.feasible_greedy_pct = 100.0 * greedy_feasible / count;
   v.ot_ratio = label_ot > 0 ? model_ot / label_ot : 0;
@@ -214,11 +225,45 @@ Position position_from_json(const json& j) {
   return p;
 }
 
+// Settings as resuming compares them: label sets by content (not by the path
+// they were named by), and the features of runs saved before the version was
+// recorded as the first definition.
+json comparable(json settings) {
+  for (const char* key : {"labels", "validation"})
+    if (settings.contains(key) && settings[key].is_array())
+      for (json& set : settings[key]) set.erase("path");
+  if (!settings.contains("features")) settings["features"] = "nctd-features/1";
+  settings.erase("label_paths");  // information only
+  return settings;
+}
+
+// One training run per directory at a time: two would overwrite each other's last.pt.
+class RunLock {
+ public:
+  explicit RunLock(const std::string& directory) {
+    const std::string path = directory + "/.lock";
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError("--dir", "cannot create " + path + ": " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw InputError("--dir", directory + " is in use by another nctd train");
+    }
+  }
+  ~RunLock() { ::close(fd_); }
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 // The settings that shape the curve; a resumed run must have the same.
 json settings_json(const TrainRequest& r, const PolicyConfig& config, const LoadedSets& train,
                    const LoadedSets& valid) {
   return {{"labels", train.identity},
+          {"label_paths", train.paths},
           {"validation", r.valid_sets.empty() ? json("every 20th training day") : valid.identity},
+          {"features", kFeaturesVersion},
           {"policy", policy_config_json(config)},
           {"batch", r.batch},
           {"learning_rate", r.learning_rate},
@@ -241,11 +286,14 @@ TrainSummary train(const TrainRequest& r) {
   LoadedSets valid_sets;
   if (!r.valid_sets.empty()) {
     valid_sets = load_sets(r.valid_sets);
-    for (const json& v : valid_sets.identity)
-      for (const json& t : train_sets.identity)
-        if (v["hash"] == t["hash"])
-          throw InputError(v["path"].get<std::string>(), "is also a training set (" + t["path"].get<std::string>() +
-                                                             "): validation must be on held-out days");
+    // Validation must be on held-out days: no validation day may be a training day (same instance).
+    std::vector<std::string> trained = train_sets.day_hashes;
+    std::sort(trained.begin(), trained.end());
+    int shared = 0;
+    for (const std::string& h : valid_sets.day_hashes) shared += std::binary_search(trained.begin(), trained.end(), h);
+    if (shared > 0)
+      throw InputError("--valid", std::to_string(shared) + " of the " + std::to_string(valid_sets.days.size()) +
+                                      " validation days are also training days: validation must be on held-out days");
   } else {
     std::vector<Day> kept;
     for (size_t i = 0; i < train_sets.days.size(); ++i)
@@ -266,6 +314,14 @@ TrainSummary train(const TrainRequest& r) {
       sizes.push_back(d.instance.num_users());
   }
   std::sort(sizes.begin(), sizes.end());
+  std::vector<int> valid_sizes;
+  for (const Day& d : valid_days)
+    if (std::find(valid_sizes.begin(), valid_sizes.end(), d.instance.num_users()) == valid_sizes.end())
+      valid_sizes.push_back(d.instance.num_users());
+  std::sort(valid_sizes.begin(), valid_sizes.end());
+  for (int n : valid_sizes)
+    if (!std::binary_search(sizes.begin(), sizes.end(), n))
+      say(fmt::format("train: warning: validation days of N = {}, a size the training days do not have", n));
   PolicyConfig config;
   config.d_h = r.d_h;
   config.layers = r.layers;
@@ -277,8 +333,16 @@ TrainSummary train(const TrainRequest& r) {
   if (config.layers < 0 || config.ff_hidden < 1) throw InputError("--layers", "layers >= 0 and --ff-hidden >= 1");
 
   const json settings = settings_json(r, config, train_sets, valid_sets);
-  std::filesystem::create_directories(r.directory);
+  std::error_code ec;
+  if (std::filesystem::exists(r.directory, ec) && !std::filesystem::is_directory(r.directory, ec))
+    throw InputError("--dir", r.directory + " exists and is not a directory");
+  std::filesystem::create_directories(r.directory, ec);
+  if (ec) throw InputError("--dir", "cannot create " + r.directory + ": " + ec.message());
+  const RunLock lock(r.directory);
   const std::string last_path = r.directory + "/last.pt", best_path = r.directory + "/best.pt";
+  if (r.force)  // a fresh run: no file of the old one may be mistaken for this one's
+    for (const char* f : {"last.pt", "best.pt", "curve.csv", "config.json"})
+      std::filesystem::remove(r.directory + "/" + f, ec);
 
   torch::set_num_threads(r.threads > 0 ? r.threads
                                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
@@ -292,8 +356,8 @@ TrainSummary train(const TrainRequest& r) {
 
   if (std::filesystem::exists(last_path) && !r.force) {
     LoadedModel saved = load_model(last_path, device);
-    const json& had = saved.meta.at("settings");
-    for (auto it = settings.begin(); it != settings.end(); ++it)
+    const json had = comparable(saved.meta.at("settings")), now = comparable(settings);
+    for (auto it = now.begin(); it != now.end(); ++it)
       if (!had.contains(it.key()) || had[it.key()] != it.value())
         throw InputError(r.directory, "holds a run made with other " + it.key() + " (" +
                                           (had.contains(it.key()) ? had[it.key()].dump() : "absent") + ", now " +
@@ -301,6 +365,11 @@ TrainSummary train(const TrainRequest& r) {
     policy = saved.policy;
     pos = position_from_json(saved.meta.at("position"));
     summary.resumed = true;
+    const int threads_before = saved.meta.value("threads", 0);
+    if (threads_before != torch::get_num_threads())
+      say(fmt::format("train: warning: the run used {} LibTorch threads, this session {}: the curve continues, but "
+                      "not bit for bit as one session with one thread count would draw it",
+                      threads_before, torch::get_num_threads()));
     say(fmt::format("train: resuming {} at epoch {} batch {} ({} steps done)", r.directory, pos.epochs_done + 1,
                     pos.batches_done, pos.steps));
   }
@@ -354,6 +423,7 @@ TrainSummary train(const TrainRequest& r) {
       if (stop) {
         pos.seconds = now_seconds();
         save_last();
+        write_side_files();
         summary.history = pos.history;
         summary.best_epoch = pos.best_epoch;
         summary.interrupted = true;
