@@ -16,6 +16,7 @@
 #include "engine/solve.h"
 #include "gen/generate.h"
 #include "io/build_instance.h"
+#include "io/instance_json.h"
 #include "learn/labelling.h"
 #include "learn/model_method.h"
 #include "learn/torch/checkpoint.h"
@@ -289,6 +290,23 @@ TEST_F(ModelMethod, NeedsAModel) {
   engine::SolveRequest req;
   req.method = "model";
   EXPECT_THROW(engine::solve(uniform_day(6, 1), req), InputError);
+}
+
+TEST(ShippedModel, PlansTheBundledExampleFeasibly) {
+  // models/maebashi-sim-20-d128 (README there): it loads, knows its training size, and Algorithm 1 gives a
+  // plan the evaluator accepts on the bundled N = 20 day.
+  const std::string dir = std::string(NCTD_SOURCE_DIR) + "/models/maebashi-sim-20-d128";
+  learn::LoadedModel m = learn::load_model(learn::model_file(dir));
+  EXPECT_EQ(m.meta["trained_users"], nlohmann::json::array({20}));
+  EXPECT_EQ(m.policy->config().d_h, 128);
+  m.policy->eval();
+  const Instance day = io::load_instance(std::string(NCTD_SOURCE_DIR) + "/examples/maebashi-sim-20-0001.json");
+  const Objective objective(Objective::weights_of(day.params()));
+  StopToken stop;
+  const learn::Algorithm1Result r = learn::algorithm1(m.policy, day, objective, 100, 1, stop);
+  ASSERT_TRUE(r.plan);
+  EXPECT_TRUE(evaluate(day, *r.plan, objective).feasible);
+  EXPECT_GE(r.iterations, 1);
 }
 
 }  // namespace
