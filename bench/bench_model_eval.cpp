@@ -62,26 +62,58 @@ struct Ratio {  // sum of the method's OT / sum of the labels' OT over the days 
 
 }  // namespace
 
+int evaluate_model(const std::string& model_path, const std::string& labels_path, int runs, int threads, double polish,
+                   const std::string& csv_path);
+
 int main(int argc, char** argv) {
   using namespace nctd;
   if (argc < 3) {
     std::fprintf(stderr, "usage: %s MODEL LABELS [--runs 5] [--polish P] [--threads 1] [--csv FILE]\n", argv[0]);
     return 2;
   }
-  const std::string model_path = learn::model_file(argv[1]), labels_path = argv[2];
+  std::string model_path, labels_path = argv[2];
+  try {
+    model_path = learn::model_file(argv[1]);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_model_eval: %s\n", e.what());
+    return 2;
+  }
   int runs = 5, threads = 1;
   double polish = 0;
   std::string csv_path;
-  for (int i = 3; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--runs"))
-      runs = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--polish"))
-      polish = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--threads"))
-      threads = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--csv"))
-      csv_path = argv[i + 1];
+  if ((argc - 3) % 2 != 0) {
+    std::fprintf(stderr, "bench_model_eval: option %s needs a value\n", argv[argc - 1]);
+    return 2;
   }
+  for (int i = 3; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--runs")) {
+      runs = std::atoi(argv[i + 1]);
+    } else if (!std::strcmp(argv[i], "--polish")) {
+      polish = std::atof(argv[i + 1]);
+    } else if (!std::strcmp(argv[i], "--threads")) {
+      threads = std::atoi(argv[i + 1]);
+    } else if (!std::strcmp(argv[i], "--csv")) {
+      csv_path = argv[i + 1];
+    } else {
+      std::fprintf(stderr, "bench_model_eval: unknown option %s\n", argv[i]);
+      return 2;
+    }
+  }
+  if (runs < 1 || threads < 1 || !(polish >= 0)) {
+    std::fprintf(stderr, "bench_model_eval: --runs and --threads must be at least 1, --polish at least 0\n");
+    return 2;
+  }
+  try {
+    return evaluate_model(model_path, labels_path, runs, threads, polish, csv_path);
+  } catch (const std::exception& e) {  // a bad model or label file, days of several sizes: said, not a crash
+    std::fprintf(stderr, "bench_model_eval: %s\n", e.what());
+    return 2;
+  }
+}
+
+int evaluate_model(const std::string& model_path, const std::string& labels_path, int runs, int threads, double polish,
+                   const std::string& csv_path) {
+  using namespace nctd;
   torch::set_num_threads(threads);
   engine::register_method(learn::model_method(&learn::run_model));
   const auto load_start = Clock::now();
