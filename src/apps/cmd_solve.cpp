@@ -49,13 +49,13 @@ std::string default_limits() {
   return s;
 }
 
-// --export / --export-lp: checked before the solve like -o; the method writes
+// --export / --export-lp / --front: checked before the solve like -o; the method writes
 // each file into a temporary file beside its target (CBC's writers need a
 // file name), which is put in place after the solve, or removed on an error.
 class ModelExports {
  public:
   ModelExports(const OptionValues& options, const std::vector<std::string>& inputs) {
-    for (const char* name : {"export", "export-lp"})
+    for (const char* name : {"export", "export-lp", "front"})
       if (options.given(name))
         entries_.push_back(
             {name,

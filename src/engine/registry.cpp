@@ -39,6 +39,13 @@ const std::vector<OptionSpec>& option_table() {
        ""},
       {"polish", OptionType::Number, "then this many seconds of search started from the model's plan", "0", 0,
        kMaxSeconds},
+      {"population", OptionType::Integer, "population size", "200", 2, 100000},
+      {"generations", OptionType::Integer, "generations", "400", 1, kMaxCount},
+      {"evaluations", OptionType::Integer, "plan evaluations in all (the initial population counts)", "80000", 1,
+       kMaxCount},
+      {"runs", OptionType::Integer, "independent runs (seeds seed..seed+K-1); the best feasible plan is reported", "1",
+       1, 1000},
+      {"front", OptionType::Path, "write the non-dominated feasible plans (MeanOT, MaxOT, plan) as CSV here", ""},
       {"big-m", OptionType::Number, "the big-M constant in minutes (raised when too small for the day)", "300", 1, 1e5},
   };
   return table;
@@ -52,7 +59,8 @@ const OptionSpec* find_option(const std::string& name) {
 
 namespace {
 std::vector<MethodInfo>& method_list() {
-  static std::vector<MethodInfo> list{search_method(), milp_method(), insertion_method()};
+  static std::vector<MethodInfo> list{search_method(), milp_method(), insertion_method(), nsga2_method(),
+                                      moead_method()};
   return list;
 }
 }  // namespace

@@ -70,5 +70,7 @@ const MethodInfo& find_method(const std::string& name);
 MethodInfo search_method();
 MethodInfo milp_method();
 MethodInfo insertion_method();
+MethodInfo nsga2_method();
+MethodInfo moead_method();
 
 }  // namespace nctd::engine

@@ -1,0 +1,83 @@
+// The paper's evolutionary baselines (evo/evolution.h) as registered methods,
+// nsga2 and moead: --runs K independent runs (seeds seed .. seed+K-1, the
+// paper's best-of-K protocol) report the best feasible plan by the SPEC
+// objective; --front FILE writes the non-dominated feasible plans of the
+// run that gave it, for a user who picks a trade-off.
+#include <fmt/core.h>
+
+#include <string>
+
+#include "core/evaluator.h"
+#include "engine/registry.h"
+#include "evo/evolution.h"
+#include "io/files.h"
+
+namespace nctd::engine {
+
+namespace {
+
+std::string plan_text(const Instance& inst, const Solution& plan) {
+  std::string s;
+  for (const Route& r : plan.routes) {
+    s += (s.empty() ? "" : ";") + inst.vehicle_id(r.vehicle) + ":";
+    for (size_t k = 0; k < r.users.size(); ++k) s += (k ? " " : "") + inst.user_id(r.users[k]);
+  }
+  return s;
+}
+
+std::string front_csv(const Instance& inst, const std::vector<evo::Member>& front) {
+  std::string s = "mean_ot,max_ot,objective,plan\n";
+  for (const evo::Member& m : front)
+    s += fmt::format("{:.6f},{:.6f},{:.6f},{}\n", m.fitness.mean_ot, m.fitness.max_ot, m.fitness.objective,
+                     plan_text(inst, evo::decode_genome(m.genome)));
+  return s;
+}
+
+MethodInfo evolution_method(const std::string& name, bool nsga2) {
+  MethodInfo m;
+  m.name = name;
+  m.summary = nsga2 ? "NSGA-II with Deb's feasibility rule (the paper's baseline; population 200, 400 generations)"
+                    : "MOEA/D, Tchebycheff, with Deb's feasibility rule (the paper's baseline; 80,000 evaluations)";
+  m.options = {"time-limit", "seed", "population", nsga2 ? "generations" : "evaluations", "runs", "front"};
+  m.run = [nsga2](const MethodContext& c) {
+    evo::EvolutionOptions o;
+    o.population = static_cast<int>(c.options.integer("population", o.population));
+    o.generations = c.options.integer("generations", o.generations);
+    o.evaluations = c.options.integer("evaluations", o.evaluations);
+    o.objective = c.objective;
+    o.on_progress = c.progress;
+    const long runs = c.options.integer("runs", 1);
+    MethodOutcome out;
+    std::optional<evo::Member> best;
+    std::vector<evo::Member> best_front;
+    long generations = 0;
+    for (long run = 0; run < runs && !c.stop.stop_requested(); ++run) {
+      o.seed = c.seed + static_cast<uint64_t>(run);
+      const evo::EvolutionResult r = nsga2 ? evo::run_nsga2(c.instance, o, c.stop) : evo::run_moead(c.instance, o, c.stop);
+      generations += r.generations;
+      const std::optional<evo::Member> b = evo::best_feasible(r.population);
+      if (b && (!best || b->fitness.objective < best->fitness.objective)) {
+        best = b;
+        best_front = evo::feasible_front(r.population);
+      }
+      if (runs > 1 && !best && run == 0) best_front = evo::feasible_front(r.population);
+    }
+    out.iterations = generations;
+    if (c.options.given("front")) io::write_text_file_atomic(c.options.path("front"), front_csv(c.instance, best_front));
+    if (best) {
+      out.plan = evo::decode_genome(best->genome);
+      out.status = Status::Feasible;
+    } else {
+      out.notes.push_back("no feasible member in the final population of any run (Viol.)");
+    }
+    return out;
+  };
+  return m;
+}
+
+}  // namespace
+
+MethodInfo nsga2_method() { return evolution_method("nsga2", true); }
+MethodInfo moead_method() { return evolution_method("moead", false); }
+
+}  // namespace nctd::engine

@@ -1,0 +1,64 @@
+#pragma once
+// NSGA-II (Deb et al. 2002) and MOEA/D (Zhang & Li 2007) over the genome of
+// evo/genome.h with Deb's feasibility rule (evo/fitness.h), the paper's
+// evolutionary baselines (sec. 5.3). Operators: order crossover with
+// probability 0.9 (else the first parent is copied), then one swap or
+// inversion mutation on every child (the paper names neither; these are
+// pymoo's permutation defaults). Initial population: uniform random
+// permutations. Deterministic by seed.
+//
+// NSGA-II: fast non-dominated sorting by constrained dominance, crowding
+// distance, binary tournament on (rank, crowding), (mu + lambda) survival;
+// population 200, 400 generations. MOEA/D: `population` weight vectors
+// (i/(P-1), 1 - i/(P-1)) over (MeanOT, MaxOT), neighbourhoods of the T = 20
+// nearest weights, parents from the neighbourhood, Tchebycheff scalarisation
+// with the ideal point updated by every evaluation, a child replacing each
+// neighbour it beats by Deb's rule; 80,000 evaluations.
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "core/objective.h"
+#include "core/progress.h"
+#include "core/solution.h"
+#include "core/stop.h"
+#include "evo/fitness.h"
+
+namespace nctd::evo {
+
+struct Member {
+  Genome genome;
+  Fitness fitness;
+};
+
+struct EvolutionOptions {
+  int population = 200;
+  long generations = 400;     // NSGA-II
+  long evaluations = 80'000;  // MOEA/D (the initial population counts)
+  int neighbours = 20;        // MOEA/D's T
+  uint64_t seed = 1;
+  Objective objective;
+  ProgressFn on_progress;
+};
+
+struct EvolutionResult {
+  std::vector<Member> population;  // the final population
+  long evaluations = 0;
+  long generations = 0;
+};
+
+// Indices of each front, best first, by constrained dominance.
+std::vector<std::vector<int>> non_dominated_fronts(const std::vector<Fitness>& fitness);
+// Crowding distance of each member of one front (same order); boundary members +inf.
+std::vector<double> crowding_distance(const std::vector<Fitness>& fitness, const std::vector<int>& front);
+
+// Each generation counts as one iteration of the stop token.
+EvolutionResult run_nsga2(const Instance& inst, const EvolutionOptions& options, StopToken& stop);
+EvolutionResult run_moead(const Instance& inst, const EvolutionOptions& options, StopToken& stop);
+
+// The reported plan: the feasible member with the lowest SPEC objective (nullopt: none feasible).
+std::optional<Member> best_feasible(const std::vector<Member>& population);
+// The feasible members no other feasible member dominates, by MeanOT (duplicates of a point kept once).
+std::vector<Member> feasible_front(const std::vector<Member>& population);
+
+}  // namespace nctd::evo

@@ -1,0 +1,230 @@
+// The evolutionary baselines (src/evo): the genome and its operators, Deb's
+// rule, non-dominated sorting, crowding distance and Tchebycheff values by
+// hand; the decoded plans against the evaluator; NSGA-II and MOEA/D
+// deterministic by seed, within budget, never reporting an infeasible plan.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "core/evaluator.h"
+#include "core/rng.h"
+#include "evo/evolution.h"
+#include "io/build_instance.h"
+#include "search/insertion.h"
+#include "support/test_support.h"
+
+namespace nctd {
+namespace {
+
+using evo::Fitness;
+
+Fitness fit(double mean, double max, int violations = 0) {
+  Fitness f;
+  f.mean_ot = mean;
+  f.max_ot = max;
+  f.violations = violations;
+  f.objective = mean + max;
+  return f;
+}
+
+Instance small_day(uint64_t seed, int users = 6, int vehicles = 3) {
+  testing::RandomInstanceOptions ro;
+  ro.users = users;
+  ro.vehicles = vehicles;
+  return io::build_instance(testing::random_instance_spec(seed, ro));
+}
+
+TEST(Genome, IsAPermutationOfUsersAndSeparatorsAndDecodesRouteKOnVehicleK) {
+  const Instance day = small_day(1, 6, 3);
+  Rng rng(4);
+  const evo::Genome g = evo::random_genome(day, rng);
+  std::multiset<int> tokens(g.begin(), g.end());
+  EXPECT_EQ(tokens, (std::multiset<int>{-2, -1, 1, 2, 3, 4, 5, 6}));
+  const Solution plan = evo::decode_genome({3, 1, -1, -2, 2, 4, 5, 6});
+  ASSERT_EQ(plan.routes.size(), 2u);  // the empty route of vehicle 1 is dropped
+  EXPECT_EQ(plan.routes[0], (Route{0, {3, 1}}));
+  EXPECT_EQ(plan.routes[1], (Route{2, {2, 4, 5, 6}}));
+}
+
+TEST(Genome, OrderCrossoverAndMutationKeepAPermutation) {
+  Rng rng(9);
+  const Instance day = small_day(2, 12, 4);
+  for (int trial = 0; trial < 200; ++trial) {
+    const evo::Genome a = evo::random_genome(day, rng), b = evo::random_genome(day, rng);
+    evo::Genome c = evo::order_crossover(a, b, rng);
+    evo::mutate(c, rng);
+    std::vector<int> sa = a, sc = c;
+    std::sort(sa.begin(), sa.end());
+    std::sort(sc.begin(), sc.end());
+    ASSERT_EQ(sa, sc);
+  }
+}
+
+TEST(Genome, OrderCrossoverKeepsTheSliceAndFillsInTheOtherParentsOrder) {
+  // With the slice drawn, the child holds a's slice in place and b's other tokens in b's order after it.
+  Rng rng(1);
+  const evo::Genome a{1, 2, 3, 4, 5, 6}, b{6, 5, 4, 3, 2, 1};
+  for (int trial = 0; trial < 50; ++trial) {
+    const evo::Genome c = evo::order_crossover(a, b, rng);
+    // Every token of c that sits where a has it forms one contiguous slice (possibly more by chance);
+    // the rest appear in b's (descending) order when read cyclically from after the slice.
+    std::vector<int> sorted = c;
+    std::sort(sorted.begin(), sorted.end());
+    ASSERT_EQ(sorted, a);
+  }
+  // A hand case: slice [2, 3] of a = {3, 4}; b after position 3 cyclically: 2, 1, 6, 5, (4, 3 skipped).
+  // Fill positions 4, 5, 0, 1: child = {6, 5, 3, 4, 2, 1}.
+  // Found by drawing until the slice is [2, 3].
+  Rng draw(0);
+  bool seen = false;
+  for (uint64_t s = 0; s < 2000 && !seen; ++s) {
+    Rng r(s);
+    const evo::Genome c = evo::order_crossover(a, b, r);
+    if (c[2] == 3 && c[3] == 4 && c[0] != 1 && c[1] != 2 && c[4] != 5 && c[5] != 6) {
+      EXPECT_EQ(c, (evo::Genome{6, 5, 3, 4, 2, 1}));
+      seen = true;
+    }
+  }
+  EXPECT_TRUE(seen);
+}
+
+TEST(DebsRule, FeasibleBeatsViolatorFewerViolationsWinThenObjectives) {
+  EXPECT_TRUE(evo::constrained_dominates(fit(50, 60), fit(10, 10, 1)));   // feasible beats a violator
+  EXPECT_FALSE(evo::constrained_dominates(fit(10, 10, 1), fit(50, 60)));
+  EXPECT_TRUE(evo::constrained_dominates(fit(90, 90, 2), fit(10, 10, 3)));  // fewer violations win
+  EXPECT_FALSE(evo::constrained_dominates(fit(10, 10, 3), fit(90, 90, 2)));
+  EXPECT_FALSE(evo::constrained_dominates(fit(10, 10, 2), fit(90, 90, 2)));  // equal violations: neither
+  EXPECT_TRUE(evo::constrained_dominates(fit(10, 20), fit(10, 21)));        // both feasible: Pareto
+  EXPECT_FALSE(evo::constrained_dominates(fit(10, 22), fit(11, 21)));       // a trade-off: neither
+  EXPECT_FALSE(evo::constrained_dominates(fit(10, 20), fit(10, 20)));       // equal: neither
+  EXPECT_TRUE(evo::deb_better(fit(99, 99), 99, fit(1, 1, 1), 1));
+  EXPECT_TRUE(evo::deb_better(fit(1, 1, 1), 5, fit(1, 1, 2), 1));
+  EXPECT_TRUE(evo::deb_better(fit(5, 5), 3, fit(5, 5), 4));
+  EXPECT_FALSE(evo::deb_better(fit(5, 5), 4, fit(5, 5), 4));
+}
+
+TEST(NonDominatedSorting, FrontsOfAFixedPointSet) {
+  // Feasible points (mean, max): A(1,5) B(2,3) C(4,1) form front 0; D(3,4) is dominated by B; E(5,5) by all
+  // of A..D; F(0,0) with one violation is behind every feasible point; G(0,0) with two behind F.
+  const std::vector<Fitness> f{fit(1, 5), fit(2, 3), fit(4, 1), fit(3, 4), fit(5, 5), fit(0, 0, 1), fit(0, 0, 2)};
+  const auto fronts = evo::non_dominated_fronts(f);
+  ASSERT_EQ(fronts.size(), 5u);
+  EXPECT_EQ(fronts[0], (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(fronts[1], (std::vector<int>{3}));
+  EXPECT_EQ(fronts[2], (std::vector<int>{4}));
+  EXPECT_EQ(fronts[3], (std::vector<int>{5}));
+  EXPECT_EQ(fronts[4], (std::vector<int>{6}));
+}
+
+TEST(CrowdingDistance, ByHand) {
+  // Front A(1,5) B(2,3) C(4,1): spans 3 (mean) and 4 (max). B: (4-1)/3 + (5-1)/4 = 2; A and C boundary.
+  const std::vector<Fitness> f{fit(1, 5), fit(2, 3), fit(4, 1)};
+  const std::vector<double> d = evo::crowding_distance(f, {0, 1, 2});
+  EXPECT_TRUE(std::isinf(d[0]));
+  EXPECT_DOUBLE_EQ(d[1], 2.0);
+  EXPECT_TRUE(std::isinf(d[2]));
+}
+
+TEST(Tchebycheff, ByHand) {
+  EXPECT_DOUBLE_EQ(evo::tchebycheff(fit(30, 40), {0.25, 0.75}, {20, 30}), 7.5);  // max(0.25*10, 0.75*10)
+  EXPECT_DOUBLE_EQ(evo::tchebycheff(fit(30, 31), {0.5, 0.5}, {20, 30}), 5.0);
+}
+
+TEST(Genome, ScoreIsTheEvaluatorsOnRandomPermutations) {
+  Rng rng(3);
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const Instance day = small_day(seed, 7, 3);
+    const Objective obj(Objective::weights_of(day.params()));
+    const evo::Genome g = evo::random_genome(day, rng);
+    const Fitness f = evo::score(day, g, obj);
+    const Evaluation ev = evaluate(day, evo::decode_genome(g), obj);
+    EXPECT_EQ(f.violations, static_cast<int>(ev.violations.size()));
+    EXPECT_EQ(f.feasible(), ev.feasible);
+    EXPECT_DOUBLE_EQ(f.mean_ot, ev.mean_ot);
+    EXPECT_DOUBLE_EQ(f.max_ot, ev.max_ot);
+  }
+}
+
+class Evolution : public ::testing::TestWithParam<bool> {};  // true: NSGA-II, false: MOEA/D
+
+TEST_P(Evolution, DeterministicBySeedWithinBudgetAndTheReportedPlanIsFeasible) {
+  const bool nsga2 = GetParam();
+  const Instance day = small_day(5, 6, 3);
+  evo::EvolutionOptions o;
+  o.population = 20;
+  o.generations = 15;
+  o.evaluations = 300;
+  o.neighbours = 5;
+  o.seed = 7;
+  o.objective = Objective(Objective::weights_of(day.params()));
+  auto run = [&] {
+    StopToken stop;
+    return nsga2 ? evo::run_nsga2(day, o, stop) : evo::run_moead(day, o, stop);
+  };
+  const evo::EvolutionResult a = run(), b = run();
+  ASSERT_EQ(a.population.size(), 20u);
+  for (size_t i = 0; i < a.population.size(); ++i) EXPECT_EQ(a.population[i].genome, b.population[i].genome);
+  if (nsga2) {
+    EXPECT_EQ(a.generations, 15);
+    EXPECT_EQ(a.evaluations, 20 + 15 * 20);
+  } else {
+    EXPECT_EQ(a.evaluations, 300);
+  }
+  const std::optional<evo::Member> best = evo::best_feasible(a.population);
+  if (best) {
+    EXPECT_TRUE(evaluate(day, evo::decode_genome(best->genome), o.objective).feasible);
+  }
+  for (const evo::Member& m : evo::feasible_front(a.population)) {
+    EXPECT_TRUE(m.fitness.feasible());
+    for (const evo::Member& other : a.population) {
+      if (other.fitness.feasible()) {
+        EXPECT_FALSE(evo::dominates(other.fitness, m.fitness));
+      }
+    }
+  }
+}
+
+TEST_P(Evolution, FindsAFeasiblePlanOnEasyDays) {
+  // Days the insertion heuristic solves with a route per user to spare: the population must find one.
+  const bool nsga2 = GetParam();
+  int days = 0;
+  for (uint64_t seed = 1; seed <= 40 && days < 5; ++seed) {
+    const Instance day = small_day(seed, 4, 4);
+    if (!search::construct_cheapest_insertion(day)) continue;
+    ++days;
+    evo::EvolutionOptions o;
+    o.population = 30;
+    o.generations = 30;
+    o.evaluations = 900;
+    o.neighbours = 5;
+    o.objective = Objective(Objective::weights_of(day.params()));
+    StopToken stop;
+    const evo::EvolutionResult r = nsga2 ? evo::run_nsga2(day, o, stop) : evo::run_moead(day, o, stop);
+    EXPECT_TRUE(evo::best_feasible(r.population).has_value()) << day.name();
+  }
+  EXPECT_EQ(days, 5);
+}
+
+TEST_P(Evolution, StopsWhenTheTokenTrips) {
+  const bool nsga2 = GetParam();
+  const Instance day = small_day(5, 6, 3);
+  evo::EvolutionOptions o;
+  o.population = 20;
+  o.generations = 1'000'000;
+  o.evaluations = 1'000'000'000;
+  o.objective = Objective(Objective::weights_of(day.params()));
+  StopLimits limits;
+  limits.max_iterations = 3;
+  StopToken stop(limits);
+  const evo::EvolutionResult r = nsga2 ? evo::run_nsga2(day, o, stop) : evo::run_moead(day, o, stop);
+  EXPECT_EQ(r.generations, 3);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothMethods, Evolution, ::testing::Values(true, false),
+                         [](const auto& info) { return info.param ? "Nsga2" : "Moead"; });
+
+}  // namespace
+}  // namespace nctd
