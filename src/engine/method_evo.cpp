@@ -25,11 +25,11 @@ std::string plan_text(const Instance& inst, const Solution& plan) {
   return s;
 }
 
-std::string front_csv(const Instance& inst, const std::vector<evo::Member>& front) {
+std::string front_csv(const Instance& inst, const Objective& objective, const std::vector<evo::Member>& front) {
   std::string s = "mean_ot,max_ot,objective,plan\n";
   for (const evo::Member& m : front)
     s += fmt::format("{:.6f},{:.6f},{:.6f},{}\n", m.fitness.mean_ot, m.fitness.max_ot, m.fitness.objective,
-                     plan_text(inst, evo::decode_genome(m.genome)));
+                     plan_text(inst, evo::decode_genome(inst, objective, m.genome)));
   return s;
 }
 
@@ -53,7 +53,8 @@ MethodInfo evolution_method(const std::string& name, bool nsga2) {
     long generations = 0;
     for (long run = 0; run < runs && !c.stop.stop_requested(); ++run) {
       o.seed = c.seed + static_cast<uint64_t>(run);
-      const evo::EvolutionResult r = nsga2 ? evo::run_nsga2(c.instance, o, c.stop) : evo::run_moead(c.instance, o, c.stop);
+      const evo::EvolutionResult r =
+          nsga2 ? evo::run_nsga2(c.instance, o, c.stop) : evo::run_moead(c.instance, o, c.stop);
       generations += r.generations;
       const std::optional<evo::Member> b = evo::best_feasible(r.population);
       if (b && (!best || b->fitness.objective < best->fitness.objective)) {
@@ -63,9 +64,10 @@ MethodInfo evolution_method(const std::string& name, bool nsga2) {
       if (runs > 1 && !best && run == 0) best_front = evo::feasible_front(r.population);
     }
     out.iterations = generations;
-    if (c.options.given("front")) io::write_text_file_atomic(c.options.path("front"), front_csv(c.instance, best_front));
+    if (c.options.given("front"))
+      io::write_text_file_atomic(c.options.path("front"), front_csv(c.instance, c.objective, best_front));
     if (best) {
-      out.plan = evo::decode_genome(best->genome);
+      out.plan = evo::decode_genome(c.instance, c.objective, best->genome);
       out.status = Status::Feasible;
     } else {
       out.notes.push_back("no feasible member in the final population of any run (Viol.)");

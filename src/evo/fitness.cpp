@@ -8,7 +8,7 @@
 namespace nctd::evo {
 
 Fitness score(const Instance& inst, const Genome& genome, const Objective& objective) {
-  const Evaluation ev = evaluate(inst, decode_genome(genome), objective);
+  const Evaluation ev = evaluate(inst, decode_genome(inst, objective, genome), objective);
   Fitness f;
   f.violations = static_cast<int>(ev.violations.size());
   f.mean_ot = ev.mean_ot;

@@ -1,31 +1,38 @@
 #pragma once
 // The evolutionary baselines' encoding (paper sec. 5.3, issue 10): a plan as
-// one permutation of N users and NV - 1 route separators, the split carried
-// in the genome. Route k is the users between separator k-1 and separator k,
-// on vehicle k (instance order); a route may be empty. Separators are the
-// tokens -1 .. -(NV-1), so every token is distinct and the genome is a plain
-// permutation that order crossover and swap / inversion mutation keep valid.
+// a giant tour, one permutation of the N users, split into at most NV routes
+// by a decoder (Prins 2004's split, for this problem's rules):
 //
-// Why carried, not decoded: an optimal split of a giant tour (Prins) needs an
-// objective that adds up over routes; MaxOT does not, and heterogeneous seats
-// make the split vehicle-dependent. Carrying the split keeps the baseline
-// what the paper describes (a GA over plans, feasibility by Deb's rule)
-// rather than a stronger hybrid.
+//   routes are contiguous pieces of the tour, driven by the vehicles in
+//   instance order (a vehicle may stay unused); among all such splits the
+//   decoder takes one with the fewest infeasible routes, then the least total
+//   OT (= NV x MeanOT), by dynamic programming over (vehicle, tour position).
+//
+// A route is feasible when the evaluator's route rules hold (seats, pairs,
+// window, arrival, visiting: the one segment kernel). A piece that breaks a
+// rule stays breakable only as a whole: it counts one infeasible route and no
+// OT, so when no feasible split exists the decoder still returns a plan (with
+// the fewest broken routes) for Deb's rule to rank by the evaluator's
+// violations. Why a decoded split and not one carried in the genome: with the
+// split carried, uniformly random plans almost never meet the windows and the
+// paper's budgets found no feasible N = 20 plan (measured, docs/RESULTS.md);
+// the paper's NSGA-II did. MaxOT does not add up over routes, so the split
+// optimises the mean only; MaxOT is the second objective the GA trades off.
 #include <vector>
 
 #include "core/instance.h"
+#include "core/objective.h"
 #include "core/rng.h"
 #include "core/solution.h"
 
 namespace nctd::evo {
 
-using Genome = std::vector<int>;
+using Genome = std::vector<int>;  // the users 1..N in tour order
 
-// A uniformly random permutation of the N users and NV - 1 separators.
 Genome random_genome(const Instance& inst, Rng& rng);
 
-// The plan the genome encodes: NV routes (empty ones dropped), route k on vehicle k.
-Solution decode_genome(const Genome& genome);
+// The plan the split decoder makes of the tour (empty routes left out).
+Solution decode_genome(const Instance& inst, const Objective& objective, const Genome& tour);
 
 // Order crossover (OX, Davis 1985): the child keeps a random slice of `a` in
 // place and fills the other positions with the remaining tokens in b's

@@ -37,16 +37,66 @@ Instance small_day(uint64_t seed, int users = 6, int vehicles = 3) {
   return io::build_instance(testing::random_instance_spec(seed, ro));
 }
 
-TEST(Genome, IsAPermutationOfUsersAndSeparatorsAndDecodesRouteKOnVehicleK) {
+// Every split of the tour into contiguous pieces on vehicles 0..NV-1 in order (pieces may be empty).
+void all_splits(const Instance& day, const evo::Genome& tour, int vehicle, size_t start, Solution& partial,
+                std::vector<Solution>& out) {
+  if (vehicle == day.num_vehicles()) {
+    if (start == tour.size()) out.push_back(partial);
+    return;
+  }
+  for (size_t end = start; end <= tour.size(); ++end) {
+    if (end > start) partial.routes.push_back({vehicle, std::vector<int>(tour.begin() + start, tour.begin() + end)});
+    all_splits(day, tour, vehicle + 1, end, partial, out);
+    if (end > start) partial.routes.pop_back();
+  }
+}
+
+TEST(Genome, IsAPermutationOfTheUsers) {
   const Instance day = small_day(1, 6, 3);
   Rng rng(4);
   const evo::Genome g = evo::random_genome(day, rng);
   std::multiset<int> tokens(g.begin(), g.end());
-  EXPECT_EQ(tokens, (std::multiset<int>{-2, -1, 1, 2, 3, 4, 5, 6}));
-  const Solution plan = evo::decode_genome({3, 1, -1, -2, 2, 4, 5, 6});
-  ASSERT_EQ(plan.routes.size(), 2u);  // the empty route of vehicle 1 is dropped
-  EXPECT_EQ(plan.routes[0], (Route{0, {3, 1}}));
-  EXPECT_EQ(plan.routes[1], (Route{2, {2, 4, 5, 6}}));
+  EXPECT_EQ(tokens, (std::multiset<int>{1, 2, 3, 4, 5, 6}));
+}
+
+TEST(Genome, TheSplitIsTheBestOverEverySplitOfTheTour) {
+  // Against brute force: fewest infeasible routes first (when a feasible split exists, the decoded plan is
+  // feasible), then the least total OT, over all 21 splits of a 5-user tour onto 3 vehicles in order.
+  Rng rng(8);
+  int with_feasible = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    const Instance day = small_day(seed, 5, 3);
+    const Objective obj(Objective::weights_of(day.params()));
+    const evo::Genome tour = evo::random_genome(day, rng);
+    const Solution plan = evo::decode_genome(day, obj, tour);
+    // Contiguous pieces of the tour, vehicles increasing.
+    std::vector<int> flat;
+    int last_vehicle = -1;
+    for (const Route& r : plan.routes) {
+      EXPECT_GT(r.vehicle, last_vehicle);
+      last_vehicle = r.vehicle;
+      flat.insert(flat.end(), r.users.begin(), r.users.end());
+    }
+    EXPECT_EQ(flat, tour);
+    std::vector<Solution> splits;
+    Solution partial;
+    all_splits(day, tour, 0, 0, partial, splits);
+    ASSERT_EQ(splits.size(), 21u);
+    double best_ot = std::numeric_limits<double>::infinity();
+    for (const Solution& s : splits) {
+      const Evaluation ev = evaluate(day, s, obj);
+      if (ev.feasible) best_ot = std::min(best_ot, ev.mean_ot * day.num_vehicles());
+    }
+    const Evaluation got = evaluate(day, plan, obj);
+    if (std::isfinite(best_ot)) {
+      ++with_feasible;
+      EXPECT_TRUE(got.feasible) << day.name();
+      EXPECT_NEAR(got.mean_ot * day.num_vehicles(), best_ot, 1e-9) << day.name();
+    } else {
+      EXPECT_FALSE(got.feasible);
+    }
+  }
+  EXPECT_GT(with_feasible, 10);  // the property was exercised
 }
 
 TEST(Genome, OrderCrossoverAndMutationKeepAPermutation) {
@@ -92,14 +142,14 @@ TEST(Genome, OrderCrossoverKeepsTheSliceAndFillsInTheOtherParentsOrder) {
 }
 
 TEST(DebsRule, FeasibleBeatsViolatorFewerViolationsWinThenObjectives) {
-  EXPECT_TRUE(evo::constrained_dominates(fit(50, 60), fit(10, 10, 1)));   // feasible beats a violator
+  EXPECT_TRUE(evo::constrained_dominates(fit(50, 60), fit(10, 10, 1)));  // feasible beats a violator
   EXPECT_FALSE(evo::constrained_dominates(fit(10, 10, 1), fit(50, 60)));
   EXPECT_TRUE(evo::constrained_dominates(fit(90, 90, 2), fit(10, 10, 3)));  // fewer violations win
   EXPECT_FALSE(evo::constrained_dominates(fit(10, 10, 3), fit(90, 90, 2)));
   EXPECT_FALSE(evo::constrained_dominates(fit(10, 10, 2), fit(90, 90, 2)));  // equal violations: neither
-  EXPECT_TRUE(evo::constrained_dominates(fit(10, 20), fit(10, 21)));        // both feasible: Pareto
-  EXPECT_FALSE(evo::constrained_dominates(fit(10, 22), fit(11, 21)));       // a trade-off: neither
-  EXPECT_FALSE(evo::constrained_dominates(fit(10, 20), fit(10, 20)));       // equal: neither
+  EXPECT_TRUE(evo::constrained_dominates(fit(10, 20), fit(10, 21)));         // both feasible: Pareto
+  EXPECT_FALSE(evo::constrained_dominates(fit(10, 22), fit(11, 21)));        // a trade-off: neither
+  EXPECT_FALSE(evo::constrained_dominates(fit(10, 20), fit(10, 20)));        // equal: neither
   EXPECT_TRUE(evo::deb_better(fit(99, 99), 99, fit(1, 1, 1), 1));
   EXPECT_TRUE(evo::deb_better(fit(1, 1, 1), 5, fit(1, 1, 2), 1));
   EXPECT_TRUE(evo::deb_better(fit(5, 5), 3, fit(5, 5), 4));
@@ -140,7 +190,7 @@ TEST(Genome, ScoreIsTheEvaluatorsOnRandomPermutations) {
     const Objective obj(Objective::weights_of(day.params()));
     const evo::Genome g = evo::random_genome(day, rng);
     const Fitness f = evo::score(day, g, obj);
-    const Evaluation ev = evaluate(day, evo::decode_genome(g), obj);
+    const Evaluation ev = evaluate(day, evo::decode_genome(day, obj, g), obj);
     EXPECT_EQ(f.violations, static_cast<int>(ev.violations.size()));
     EXPECT_EQ(f.feasible(), ev.feasible);
     EXPECT_DOUBLE_EQ(f.mean_ot, ev.mean_ot);
@@ -175,7 +225,7 @@ TEST_P(Evolution, DeterministicBySeedWithinBudgetAndTheReportedPlanIsFeasible) {
   }
   const std::optional<evo::Member> best = evo::best_feasible(a.population);
   if (best) {
-    EXPECT_TRUE(evaluate(day, evo::decode_genome(best->genome), o.objective).feasible);
+    EXPECT_TRUE(evaluate(day, evo::decode_genome(day, o.objective, best->genome), o.objective).feasible);
   }
   for (const evo::Member& m : evo::feasible_front(a.population)) {
     EXPECT_TRUE(m.fitness.feasible());

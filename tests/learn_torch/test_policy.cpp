@@ -4,10 +4,9 @@
 // is refused.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
-
-#include <cstdio>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "core/errors.h"
@@ -119,7 +118,9 @@ TEST(Policy, CheckpointRoundTripGivesIdenticalOutputs) {
   const Instance day = random_day(9, 12);
   const DayBatch batch = learn::make_batch({&day});
   Policy a(small_config(12));
-  const std::string path = (std::filesystem::temp_directory_path() / ("nctd-policy-roundtrip-" + std::to_string(::getpid()) + ".pt")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("nctd-policy-roundtrip-" + std::to_string(::getpid()) + ".pt"))
+          .string();
   learn::save_model(path, a, {{"note", "round trip"}});
   torch::manual_seed(99);  // other initial weights: the load must replace them all
   learn::LoadedModel loaded = learn::load_model(path);

@@ -1,16 +1,15 @@
 #include "learn/torch/training.h"
 
+#include <fcntl.h>
 #include <fmt/core.h>
 #include <fmt/ranges.h>
-
-#include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <thread>
@@ -367,7 +366,8 @@ TrainSummary train(const TrainRequest& r) {
     summary.resumed = true;
     const int threads_before = saved.meta.value("threads", 0);
     if (threads_before != torch::get_num_threads())
-      say(fmt::format("train: warning: the run used {} LibTorch threads, this session {}: the curve continues, but "
+      say(
+          fmt::format("train: warning: the run used {} LibTorch threads, this session {}: the curve continues, but "
                       "not bit for bit as one session with one thread count would draw it",
                       threads_before, torch::get_num_threads()));
     say(fmt::format("train: resuming {} at epoch {} batch {} ({} steps done)", r.directory, pos.epochs_done + 1,
