@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_support.h"
 #include "core/evaluator.h"
 #include "core/stop.h"
 #include "engine/solve.h"
@@ -33,21 +34,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
-
-std::string load_average() {
-  std::ifstream in("/proc/loadavg");
-  std::string a, b, c;
-  in >> a >> b >> c;
-  return a + " " + b + " " + c;
-}
-
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "?";
-}
 
 struct Ratio {  // sum of the method's OT / sum of the labels' OT over the days the method solved
   double method = 0, label = 0;
@@ -130,8 +116,8 @@ int evaluate_model(const std::string& model_path, const std::string& labels_path
   }
   std::printf("bench_model_eval: model %s (%s), labels %s (%zu days with a label)\n", model_path.c_str(),
               model.meta.value("policy", nlohmann::json()).dump().c_str(), labels_path.c_str(), days.size());
-  std::printf("machine: %s, %u cores, LibTorch threads %d, load average at start %s\n", cpu_model().c_str(),
-              std::thread::hardware_concurrency(), torch::get_num_threads(), load_average().c_str());
+  std::printf("machine: %s, %u cores, LibTorch threads %d, load average at start %s\n", bench::cpu_model().c_str(),
+              std::thread::hardware_concurrency(), torch::get_num_threads(), bench::load_average().c_str());
   std::printf("Algorithm 1: iteration cap %ld, best of %d runs (seeds 1..%d); polish %.2f s; model load %.1f ms\n",
               learn::kDefaultModelIterations, runs, runs, polish, load_ms);
 
@@ -245,6 +231,6 @@ int evaluate_model(const std::string& model_path, const std::string& labels_path
       "inference per day: greedy %.2f ms, repair + evaluation %.2f ms, Algorithm 1 (seed 1) %.2f ms, greedy "
       "batched over all %zu days %.2f ms\n",
       greedy_ms / n, repair_ms / n, alg1_ms / n, days.size(), batched_ms);
-  std::printf("load average at end %s\n", load_average().c_str());
+  std::printf("load average at end %s\n", bench::load_average().c_str());
   return 0;
 }

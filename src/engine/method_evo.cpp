@@ -1,16 +1,22 @@
 // The paper's evolutionary baselines (evo/evolution.h) as registered methods,
 // nsga2 and moead: --runs K independent runs (seeds seed .. seed+K-1, the
 // paper's best-of-K protocol) report the best feasible plan by the SPEC
-// objective; --front FILE writes the non-dominated feasible plans of the
-// run that gave it, for a user who picks a trade-off.
+// objective; --front FILE writes the feasible plans of all runs' final
+// populations that no other one dominates in (MeanOT, MaxOT), for a user who
+// picks a trade-off: JSON when FILE ends in .json (each entry a solution file
+// `nctd evaluate` reads), else CSV. Empty (a header, or no entries) when no
+// run found a feasible plan.
 #include <fmt/core.h>
 
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/evaluator.h"
 #include "engine/registry.h"
 #include "evo/evolution.h"
 #include "io/files.h"
+#include "io/solution_json.h"
 
 namespace nctd::engine {
 
@@ -25,7 +31,17 @@ std::string plan_text(const Instance& inst, const Solution& plan) {
   return s;
 }
 
-std::string front_csv(const Instance& inst, const Objective& objective, const std::vector<evo::Member>& front) {
+std::string front_text(const Instance& inst, const Objective& objective, const std::string& method,
+                       const std::vector<evo::Member>& front, bool json) {
+  if (json) {
+    nlohmann::json plans = nlohmann::json::array();
+    for (const evo::Member& m : front) {
+      Solution plan = evo::decode_genome(inst, objective, m.genome);
+      plan.method = method;
+      plans.push_back(io::solution_to_json(inst, plan, evaluate(inst, plan, objective)));
+    }
+    return nlohmann::json{{"format", "nctd-front/1"}, {"instance", inst.name()}, {"plans", plans}}.dump(2) + "\n";
+  }
   std::string s = "mean_ot,max_ot,objective,plan\n";
   for (const evo::Member& m : front)
     s += fmt::format("{:.6f},{:.6f},{:.6f},{}\n", m.fitness.mean_ot, m.fitness.max_ot, m.fitness.objective,
@@ -39,7 +55,7 @@ MethodInfo evolution_method(const std::string& name, bool nsga2) {
   m.summary = nsga2 ? "NSGA-II with Deb's feasibility rule (the paper's baseline; population 200, 400 generations)"
                     : "MOEA/D, Tchebycheff, with Deb's feasibility rule (the paper's baseline; 80,000 evaluations)";
   m.options = {"time-limit", "seed", "population", nsga2 ? "generations" : "evaluations", "runs", "front"};
-  m.run = [nsga2](const MethodContext& c) {
+  m.run = [nsga2, name](const MethodContext& c) {
     evo::EvolutionOptions o;
     o.population = static_cast<int>(c.options.integer("population", o.population));
     o.generations = c.options.integer("generations", o.generations);
@@ -49,23 +65,23 @@ MethodInfo evolution_method(const std::string& name, bool nsga2) {
     const long runs = c.options.integer("runs", 1);
     MethodOutcome out;
     std::optional<evo::Member> best;
-    std::vector<evo::Member> best_front;
+    std::vector<evo::Member> final_members;  // of every run, for the front
     long generations = 0;
     for (long run = 0; run < runs && !c.stop.stop_requested(); ++run) {
       o.seed = c.seed + static_cast<uint64_t>(run);
-      const evo::EvolutionResult r =
-          nsga2 ? evo::run_nsga2(c.instance, o, c.stop) : evo::run_moead(c.instance, o, c.stop);
+      evo::EvolutionResult r = nsga2 ? evo::run_nsga2(c.instance, o, c.stop) : evo::run_moead(c.instance, o, c.stop);
       generations += r.generations;
       const std::optional<evo::Member> b = evo::best_feasible(r.population);
-      if (b && (!best || b->fitness.objective < best->fitness.objective)) {
-        best = b;
-        best_front = evo::feasible_front(r.population);
-      }
-      if (runs > 1 && !best && run == 0) best_front = evo::feasible_front(r.population);
+      if (b && (!best || b->fitness.objective < best->fitness.objective)) best = b;
+      if (c.options.given("front"))
+        final_members.insert(final_members.end(), std::make_move_iterator(r.population.begin()),
+                             std::make_move_iterator(r.population.end()));
     }
     out.iterations = generations;
     if (c.options.given("front"))
-      io::write_text_file_atomic(c.options.path("front"), front_csv(c.instance, c.objective, best_front));
+      io::write_text_file_atomic(c.options.path("front"),
+                                 front_text(c.instance, c.objective, name, evo::feasible_front(final_members),
+                                            std::filesystem::path(c.options.path("front")).extension() == ".json"));
     if (best) {
       out.plan = evo::decode_genome(c.instance, c.objective, best->genome);
       out.status = Status::Feasible;

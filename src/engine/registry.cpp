@@ -45,7 +45,8 @@ const std::vector<OptionSpec>& option_table() {
        kMaxCount},
       {"runs", OptionType::Integer, "independent runs (seeds seed..seed+K-1); the best feasible plan is reported", "1",
        1, 1000},
-      {"front", OptionType::Path, "write the non-dominated feasible plans (MeanOT, MaxOT, plan) as CSV here", ""},
+      {"front", OptionType::Path,
+       "write the non-dominated feasible plans (MeanOT, MaxOT, plan) here: JSON for *.json, else CSV", ""},
       {"big-m", OptionType::Number, "the big-M constant in minutes (raised when too small for the day)", "300", 1, 1e5},
   };
   return table;

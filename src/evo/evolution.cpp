@@ -169,6 +169,9 @@ EvolutionResult run_moead(const Instance& inst, const EvolutionOptions& o, StopT
   r.evaluations = p;
   std::vector<double> ideal{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   auto update_ideal = [&](const Fitness& f) {
+    // From feasible plans only: a violator leaves users out, and its low OT would pull the ideal point below
+    // every plan that serves them all (Tchebycheff values only ever compare feasible plans, Deb's rule).
+    if (!f.feasible()) return;
     ideal[0] = std::min(ideal[0], f.mean_ot);
     ideal[1] = std::min(ideal[1], f.max_ot);
   };

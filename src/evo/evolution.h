@@ -2,9 +2,10 @@
 // NSGA-II (Deb et al. 2002) and MOEA/D (Zhang & Li 2007) over the genome of
 // evo/genome.h with Deb's feasibility rule (evo/fitness.h), the paper's
 // evolutionary baselines (sec. 5.3). Operators: order crossover with
-// probability 0.9 (else the first parent is copied), then one swap or
-// inversion mutation on every child (the paper names neither; these are
-// pymoo's permutation defaults). Initial population: uniform random
+// probability 0.9 (else the first parent is copied), then one swap,
+// inversion or move mutation on every child (the paper names neither; swap
+// and inversion are pymoo's permutation defaults, the move lowered the mean
+// N = 20 OT by 2% over 10 days, docs/RESULTS.md). Initial population: uniform random
 // permutations. Deterministic by seed.
 //
 // NSGA-II: fast non-dominated sorting by constrained dominance, crowding
@@ -12,7 +13,7 @@
 // population 200, 400 generations. MOEA/D: `population` weight vectors
 // (i/(P-1), 1 - i/(P-1)) over (MeanOT, MaxOT), neighbourhoods of the T = 20
 // nearest weights, parents from the neighbourhood, Tchebycheff scalarisation
-// with the ideal point updated by every evaluation, a child replacing each
+// with the ideal point updated by every feasible evaluation, a child replacing each
 // neighbour it beats by Deb's rule; 80,000 evaluations.
 #include <functional>
 #include <optional>

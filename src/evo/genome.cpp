@@ -17,62 +17,91 @@ Genome random_genome(const Instance& inst, Rng& rng) {
 
 namespace {
 
-// Lexicographic split cost: infeasible routes first, then total OT.
+// Lexicographic split cost: users left out first, then total OT.
 struct Cost {
-  int broken = std::numeric_limits<int>::max();
+  int extra = std::numeric_limits<int>::max();
   double ot = 0;
-  bool operator<(const Cost& o) const { return broken != o.broken ? broken < o.broken : ot < o.ot; }
+  bool reached() const { return extra != std::numeric_limits<int>::max(); }
+  bool operator<(const Cost& o) const { return extra != o.extra ? extra < o.extra : ot < o.ot; }
+};
+
+// How the DP reached a state (vehicle layer k, tour position i).
+struct Step {
+  int layer = -1;  // the state it came from: (layer, start)
+  int start = -1;
+  bool with_vehicle =
+      false;  // the piece start..i-1 drives vehicle k - 1; else no piece (a skipped vehicle or a user left out)
 };
 
 }  // namespace
 
 Solution decode_genome(const Instance& inst, const Objective& objective, const Genome& tour) {
   const int n = static_cast<int>(tour.size()), nv = inst.num_vehicles();
-  // best[k][i]: the best split of the first i users over vehicles 0..k-1; from[k][i]: where vehicle k-1's piece starts.
-  std::vector<std::vector<Cost>> best(nv + 1, std::vector<Cost>(n + 1));
-  std::vector<std::vector<int>> from(nv + 1, std::vector<int>(n + 1, -1));
-  best[0][0] = {0, 0};
+  SeatCount most;  // the fleet's largest seat counts: no piece beyond them fits any vehicle
+  for (int v = 0; v < nv; ++v) {
+    most.wheelchair = std::max(most.wheelchair, capacity_of(inst, v).wheelchair);
+    most.normal = std::max(most.normal, capacity_of(inst, v).normal);
+  }
+  // The route-feasible pieces (window, arrival, visiting, pairs; seats of the largest vehicles) starting at each
+  // position, grown one user at a time until the first break: appending a user never repairs a broken rule when
+  // travel times keep the triangle inequality (geodesic and planar ones do).
+  struct Piece {
+    double ot;
+    SeatCount seats;
+  };
+  std::vector<std::vector<Piece>> pieces(n);  // pieces[j][len - 1]: the piece tour[j .. j+len-1]
   std::vector<char> on_board(inst.num_nodes(), 0);
-  for (int k = 1; k <= nv; ++k) {
-    const int vehicle = k - 1;
-    for (int i = 0; i <= n; ++i) {  // vehicle unused
-      best[k][i] = best[k - 1][i];
-      from[k][i] = i;
+  for (int j = 0; j < n; ++j) {
+    RouteSegment seg;
+    std::fill(on_board.begin(), on_board.end(), 0);
+    for (int i = j; i < n; ++i) {
+      const int u = tour[i];
+      bool pairs_ok = true;
+      for (int other : inst.incompatible_with(u)) pairs_ok = pairs_ok && !on_board[other];
+      if (!pairs_ok) break;
+      on_board[u] = 1;
+      append_user(inst, seg, u);
+      if (!seats_fit(seg.seats, most)) break;
+      const RouteFigures f = route_figures(inst, objective, seg);
+      if (!f.timing_feasible) break;
+      pieces[j].push_back({f.ot, seg.seats});
     }
-    for (int j = 0; j < n; ++j) {
-      if (best[k - 1][j].broken == std::numeric_limits<int>::max()) continue;
-      // Pieces j..i-1, grown one user at a time while feasible (every rule only gets worse as users are added).
-      RouteSegment seg;
-      std::fill(on_board.begin(), on_board.end(), 0);
-      bool feasible = true;
-      for (int i = j + 1; i <= n; ++i) {
-        const int u = tour[i - 1];
-        Cost c = best[k - 1][j];
-        if (feasible) {
-          append_user(inst, seg, u);
-          for (int other : inst.incompatible_with(u)) feasible = feasible && !on_board[other];
-          on_board[u] = 1;
-          feasible = feasible && seats_fit(inst, seg.seats, vehicle);
-          RouteFigures f;
-          if (feasible) {
-            f = route_figures(inst, objective, seg);
-            feasible = f.timing_feasible;
-          }
-          if (feasible) c.ot += f.ot;
-        }
-        if (!feasible) ++c.broken;
-        if (c < best[k][i]) {
-          best[k][i] = c;
-          from[k][i] = j;
+  }
+  // best[k][i]: the best split of the first i users with vehicles 0..k-1 considered (each used at most once,
+  // in tour order) and any number of users left out.
+  std::vector<std::vector<Cost>> best(nv + 1, std::vector<Cost>(n + 1));
+  std::vector<std::vector<Step>> how(nv + 1, std::vector<Step>(n + 1));
+  best[0][0] = {0, 0};
+  auto relax = [&](int k, int i, Cost c, Step s) {
+    if (c < best[k][i]) {
+      best[k][i] = c;
+      how[k][i] = s;
+    }
+  };
+  for (int k = 0; k <= nv; ++k) {
+    if (k > 0) {
+      const int vehicle = k - 1;
+      for (int i = 0; i <= n; ++i)
+        if (best[k - 1][i].reached()) relax(k, i, best[k - 1][i], {k - 1, i, false});  // vehicle unused
+      for (int j = 0; j < n; ++j) {
+        if (!best[k - 1][j].reached()) continue;
+        for (size_t len = 1; len <= pieces[j].size(); ++len) {
+          const Piece& p = pieces[j][len - 1];
+          if (!seats_fit(inst, p.seats, vehicle)) continue;
+          relax(k, j + static_cast<int>(len), {best[k - 1][j].extra, best[k - 1][j].ot + p.ot}, {k - 1, j, true});
         }
       }
     }
+    // A user left out (one cover violation each), forward within the layer.
+    for (int j = 0; j < n; ++j)
+      if (best[k][j].reached()) relax(k, j + 1, {best[k][j].extra + 1, best[k][j].ot}, {k, j, false});
   }
   Solution plan;
-  for (int k = nv, i = n; k > 0; --k) {
-    const int j = from[k][i];
-    if (j < i) plan.routes.push_back({k - 1, std::vector<int>(tour.begin() + j, tour.begin() + i)});
-    i = j;
+  for (int k = nv, i = n; i > 0;) {
+    const Step s = how[k][i];
+    if (s.with_vehicle) plan.routes.push_back({k - 1, std::vector<int>(tour.begin() + s.start, tour.begin() + i)});
+    k = s.layer;
+    i = s.start;
   }
   std::reverse(plan.routes.begin(), plan.routes.end());
   return plan;
@@ -104,11 +133,19 @@ void mutate(Genome& g, Rng& rng) {
   const size_t n = g.size();
   if (n < 2) return;
   size_t i = rng.below(n), j = rng.below(n);
-  if (rng.bernoulli(0.5)) {
-    std::swap(g[i], g[j]);
-  } else {
-    if (i > j) std::swap(i, j);
-    std::reverse(g.begin() + static_cast<std::ptrdiff_t>(i), g.begin() + static_cast<std::ptrdiff_t>(j) + 1);
+  switch (rng.below(3)) {
+    case 0:
+      std::swap(g[i], g[j]);
+      break;
+    case 1:
+      if (i > j) std::swap(i, j);
+      std::reverse(g.begin() + static_cast<std::ptrdiff_t>(i), g.begin() + static_cast<std::ptrdiff_t>(j) + 1);
+      break;
+    default: {  // move the user at i to position j
+      const int token = g[i];
+      g.erase(g.begin() + static_cast<std::ptrdiff_t>(i));
+      g.insert(g.begin() + static_cast<std::ptrdiff_t>(j), token);
+    }
   }
 }
 

@@ -1,23 +1,28 @@
 #pragma once
 // The evolutionary baselines' encoding (paper sec. 5.3, issue 10): a plan as
-// a giant tour, one permutation of the N users, split into at most NV routes
-// by a decoder (Prins 2004's split, for this problem's rules):
+// a giant tour, one permutation of the N users, cut into routes by a decoder
+// (Prins 2004's split, for this problem's rules):
 //
-//   routes are contiguous pieces of the tour, driven by the vehicles in
-//   instance order (a vehicle may stay unused); among all such splits the
-//   decoder takes one with the fewest infeasible routes, then the least total
-//   OT (= NV x MeanOT), by dynamic programming over (vehicle, tour position).
+//   routes are contiguous pieces of the tour, driving the vehicles in
+//   instance order (a vehicle may stay unused), each keeping every route rule
+//   (window, arrival, visiting, pairs, its vehicle's seats); a user may be
+//   left out (one cover violation each), which cuts the tour there. Among all
+//   such splits the decoder takes one with the fewest users left out, then
+//   the least total OT (= NV x MeanOT), by dynamic programming over
+//   (vehicle, tour position) in O(NV x N x longest route).
 //
-// A route is feasible when the evaluator's route rules hold (seats, pairs,
-// window, arrival, visiting: the one segment kernel). A piece that breaks a
-// rule stays breakable only as a whole: it counts one infeasible route and no
-// OT, so when no feasible split exists the decoder still returns a plan (with
-// the fewest broken routes) for Deb's rule to rank by the evaluator's
-// violations. Why a decoded split and not one carried in the genome: with the
-// split carried, uniformly random plans almost never meet the windows and the
-// paper's budgets found no feasible N = 20 plan (measured, docs/RESULTS.md);
-// the paper's NSGA-II did. MaxOT does not add up over routes, so the split
-// optimises the mean only; MaxOT is the second objective the GA trades off.
+// So a decoded plan is feasible exactly when the tour has a feasible split,
+// and otherwise its violations are the users it could not place: SPEC's
+// "most users served first" for days without a feasible plan, and a finer
+// measure for Deb's rule than the routes a plan lacks vehicles for (which
+// stalled NSGA-II one route short of feasibility on N = 20 days: measured,
+// docs/RESULTS.md). Every plan is some tour's decoding (list its routes by
+// vehicle), so the search space loses nothing. Why decoded and not carried
+// in the genome: with the split carried, random plans almost never meet the
+// windows and the paper's budgets found no feasible N = 20 plan (measured).
+// MaxOT does not add up over routes, so the split optimises the mean; MaxOT
+// is the second objective the GA trades off. Exact when travel times keep
+// the triangle inequality (pieces grow until their first broken rule).
 #include <vector>
 
 #include "core/instance.h"
@@ -39,8 +44,8 @@ Solution decode_genome(const Instance& inst, const Objective& objective, const G
 // order, starting after the slice.
 Genome order_crossover(const Genome& a, const Genome& b, Rng& rng);
 
-// Swap two random positions, or reverse a random slice (each with
-// probability 1/2).
+// One of (each with probability 1/3): swap two random positions, reverse a
+// random slice, move one user to a random position.
 void mutate(Genome& genome, Rng& rng);
 
 }  // namespace nctd::evo

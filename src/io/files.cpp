@@ -93,12 +93,13 @@ std::string read_text_file(const std::string& path) {
 
 namespace {
 
-// A name no other writer (thread or process) uses at the same moment.
+// A name no other writer (thread or process) uses at the same moment. It keeps the target's extension, so a
+// writer that chooses its format by the name (--front x.json) sees the target's.
 fs::path temp_name_beside(const fs::path& target) {
   static std::atomic<unsigned> counter{0};
   fs::path dir = target.parent_path();
-  std::string name = "." + target.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
-                     std::to_string(counter.fetch_add(1));
+  std::string name = "." + target.stem().string() + ".tmp." + std::to_string(::getpid()) + "." +
+                     std::to_string(counter.fetch_add(1)) + target.extension().string();
   return dir.empty() ? fs::path(name) : dir / name;
 }
 

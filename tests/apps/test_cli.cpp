@@ -129,6 +129,51 @@ TEST_F(Cli, SolveInsertionPrintsScheduleAndWritesPlan) {
   EXPECT_NEAR(j["objective"]["ot"].get<double>(), k["objective"]["ot"].get<double>(), 1e-9);
 }
 
+TEST_F(Cli, EvolutionaryMethodsWriteTheirFrontAsJsonOrCsvAndEveryPlanEvaluates) {
+  const std::string day = worked_example();
+  for (const std::string method : {"nsga2 --generations 30", "moead --evaluations 2000"}) {
+    const std::string args = "solve " + day + " --method " + method + " --population 20 --runs 2 --seed 3 ";
+    CliRun r = run(args + "--front " + path("front.json") + " -o " + path("plan.json"));
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("iteration"), std::string::npos) << r.out;  // progress on stderr
+    const nlohmann::json front = nlohmann::json::parse(nctd::testing::read_file(path("front.json")));
+    EXPECT_EQ(front["format"], "nctd-front/1");
+    ASSERT_GE(front["plans"].size(), 1u);
+    const double reported = nlohmann::json::parse(nctd::testing::read_file(path("plan.json")))["objective"]["ot"];
+    double best = 1e300, last_mean = -1;
+    for (const nlohmann::json& plan : front["plans"]) {  // each one a feasible solution file, MeanOT increasing
+      std::ofstream(path("entry.json")) << plan.dump();
+      EXPECT_EQ(run("evaluate " + day + " " + path("entry.json")).code, 0) << plan.dump();
+      EXPECT_GT(plan["objective"]["mean_ot"].get<double>(), last_mean);
+      last_mean = plan["objective"]["mean_ot"];
+      best = std::min(best, plan["objective"]["ot"].get<double>());
+    }
+    EXPECT_NEAR(best, reported, 1e-9);  // the reported plan is the front's best by the objective
+    // CSV for any other name; the same front for the same seed.
+    ASSERT_EQ(run(args + "-q --front " + path("front.csv")).code, 0);
+    const std::string csv = nctd::testing::read_file(path("front.csv"));
+    EXPECT_EQ(csv.rfind("mean_ot,max_ot,objective,plan\n", 0), 0u) << csv;
+    EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), front["plans"].size() + 1) << csv;
+  }
+}
+
+TEST_F(Cli, AnEvolutionaryMethodWithoutAFeasiblePlanExitsFourWithAnEmptyFront) {
+  // One two-seat vehicle for four users: no plan exists.
+  const std::string day = write("tight.json", R"({"format": "nctd-instance/1", "name": "tight",
+      "users": [
+        {"id": "a", "pickup": "08:00", "arrive_by": "09:00", "task": 2, "wheelchair": false},
+        {"id": "c", "pickup": "08:05", "arrive_by": "09:00", "task": 2, "wheelchair": false},
+        {"id": "d", "pickup": "08:40", "arrive_by": "09:00", "task": 1, "wheelchair": false}],
+      "vehicles": [{"id": "v3", "wheelchair_seats": 0, "normal_seats": 2}],
+      "travel_minutes": [[0,5,6,10],[5,0,9,12],[6,9,0,5],[10,12,5,0]]})");
+  CliRun r = run("solve " + day + " --method nsga2 --generations 10 --population 10 --front " + path("f.csv") + " -o " +
+                 path("plan.json"));
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(r.out.find("no feasible plan"), std::string::npos) << r.out;
+  EXPECT_EQ(nctd::testing::read_file(path("f.csv")), "mean_ot,max_ot,objective,plan\n");
+  EXPECT_FALSE(fs::exists(path("plan.json")));
+}
+
 TEST_F(Cli, UnknownMethodIsAnInputError) {
   CliRun r = run("solve " + worked_example() + " --method nope");
   EXPECT_EQ(r.code, 2) << r.out;

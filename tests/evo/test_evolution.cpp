@@ -37,18 +37,31 @@ Instance small_day(uint64_t seed, int users = 6, int vehicles = 3) {
   return io::build_instance(testing::random_instance_spec(seed, ro));
 }
 
-// Every split of the tour into contiguous pieces on vehicles 0..NV-1 in order (pieces may be empty).
-void all_splits(const Instance& day, const evo::Genome& tour, int vehicle, size_t start, Solution& partial,
+// Every split of the tour into contiguous pieces on vehicles (increasing along the tour) that keep the route rules,
+// with any users left out.
+void all_splits(const Instance& day, const evo::Genome& tour, int next_vehicle, size_t start, Solution& partial,
                 std::vector<Solution>& out) {
-  if (vehicle == day.num_vehicles()) {
-    if (start == tour.size()) out.push_back(partial);
+  if (start == tour.size()) {
+    out.push_back(partial);
     return;
   }
-  for (size_t end = start; end <= tour.size(); ++end) {
-    if (end > start) partial.routes.push_back({vehicle, std::vector<int>(tour.begin() + start, tour.begin() + end)});
-    all_splits(day, tour, vehicle + 1, end, partial, out);
-    if (end > start) partial.routes.pop_back();
+  all_splits(day, tour, next_vehicle, start + 1, partial, out);  // tour[start] left out
+  for (size_t end = start + 1; end <= tour.size(); ++end) {
+    const std::vector<int> piece(tour.begin() + static_cast<std::ptrdiff_t>(start),
+                                 tour.begin() + static_cast<std::ptrdiff_t>(end));
+    for (int v = next_vehicle; v < day.num_vehicles(); ++v) {
+      if (!route_feasible(day, v, piece)) continue;
+      partial.routes.push_back({v, piece});
+      all_splits(day, tour, v + 1, end, partial, out);
+      partial.routes.pop_back();
+    }
   }
+}
+
+int users_left_out(const Instance& day, const Solution& plan) {
+  int served = 0;
+  for (const Route& r : plan.routes) served += static_cast<int>(r.users.size());
+  return day.num_users() - served;
 }
 
 TEST(Genome, IsAPermutationOfTheUsers) {
@@ -60,43 +73,47 @@ TEST(Genome, IsAPermutationOfTheUsers) {
 }
 
 TEST(Genome, TheSplitIsTheBestOverEverySplitOfTheTour) {
-  // Against brute force: fewest infeasible routes first (when a feasible split exists, the decoded plan is
-  // feasible), then the least total OT, over all 21 splits of a 5-user tour onto 3 vehicles in order.
+  // Against brute force over every split of a 5-user tour (3 vehicles, or 1 for tight fleets) with users left
+  // out: the fewest left out, then the least total OT; the evaluator's violations are exactly the users left
+  // out (so a tour with a feasible split decodes to a feasible plan).
   Rng rng(8);
-  int with_feasible = 0;
+  int with_feasible = 0, without = 0;
   for (uint64_t seed = 1; seed <= 300; ++seed) {
-    const Instance day = small_day(seed, 5, 3);
+    const Instance day = small_day(seed, 5, seed % 2 ? 3 : 1);
     const Objective obj(Objective::weights_of(day.params()));
     const evo::Genome tour = evo::random_genome(day, rng);
     const Solution plan = evo::decode_genome(day, obj, tour);
-    // Contiguous pieces of the tour, vehicles increasing.
-    std::vector<int> flat;
+    std::vector<int> flat;  // the routes in order: a subsequence of the tour, vehicles increasing
     int last_vehicle = -1;
     for (const Route& r : plan.routes) {
       EXPECT_GT(r.vehicle, last_vehicle);
       last_vehicle = r.vehicle;
       flat.insert(flat.end(), r.users.begin(), r.users.end());
     }
-    EXPECT_EQ(flat, tour);
+    EXPECT_TRUE(std::includes(tour.begin(), tour.end(), flat.begin(), flat.end(), [&](int a, int b) {
+      return std::find(tour.begin(), tour.end(), a) < std::find(tour.begin(), tour.end(), b);
+    }));
     std::vector<Solution> splits;
     Solution partial;
     all_splits(day, tour, 0, 0, partial, splits);
-    ASSERT_EQ(splits.size(), 21u);
+    int fewest = std::numeric_limits<int>::max();
     double best_ot = std::numeric_limits<double>::infinity();
     for (const Solution& s : splits) {
-      const Evaluation ev = evaluate(day, s, obj);
-      if (ev.feasible) best_ot = std::min(best_ot, ev.mean_ot * day.num_vehicles());
+      const int out = users_left_out(day, s);
+      const double ot = evaluate(day, s, obj).mean_ot * day.num_vehicles();
+      if (out < fewest || (out == fewest && ot < best_ot)) {
+        fewest = out;
+        best_ot = ot;
+      }
     }
     const Evaluation got = evaluate(day, plan, obj);
-    if (std::isfinite(best_ot)) {
-      ++with_feasible;
-      EXPECT_TRUE(got.feasible) << day.name();
-      EXPECT_NEAR(got.mean_ot * day.num_vehicles(), best_ot, 1e-9) << day.name();
-    } else {
-      EXPECT_FALSE(got.feasible);
-    }
+    EXPECT_EQ(users_left_out(day, plan), fewest) << day.name();
+    EXPECT_EQ(static_cast<int>(got.violations.size()), fewest) << day.name();
+    EXPECT_NEAR(got.mean_ot * day.num_vehicles(), best_ot, 1e-9) << day.name();
+    ++(fewest == 0 ? with_feasible : without);
   }
-  EXPECT_GT(with_feasible, 10);  // the property was exercised
+  EXPECT_GT(with_feasible, 10);  // both sides of the property were exercised
+  EXPECT_GT(without, 10);
 }
 
 TEST(Genome, OrderCrossoverAndMutationKeepAPermutation) {
