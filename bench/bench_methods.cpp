@@ -6,8 +6,8 @@
 // MeanOT / MaxOT / OT over its feasible days (the paper's averages), the mean
 // OT over the days every method solved (a like-for-like comparison), and the
 // wall time per day of solve() (all of a method's --runs included).
-// Markdown on stdout, one CSV row per (day, method) to --csv as it finishes
-// (flushed, so an interrupted campaign keeps what it did), progress on stderr.
+// Markdown on stdout ("-": an average over no day), one CSV row per (day, method; the method quoted) to --csv as it
+// finishes (flushed, so an interrupted campaign keeps what it did), progress on stderr.
 //
 // Usage: bench_methods --method SPEC [--method SPEC ...] [--families maebashi-sim] [--users 20,30,50]
 //        [--count 20] [--first-seed 1] [--csv FILE]
@@ -75,6 +75,12 @@ MethodRun parse_spec(const std::string& spec) {
 // A command-line number, range-checked by the options' own parser (InputError naming --name).
 int64_t integer_arg(const std::string& name, const std::string& text, double min, double max) {
   return std::get<int64_t>(engine::parse_option({name, engine::OptionType::Integer, "", "", min, max}, text));
+}
+
+std::string fmt_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  return buf;
 }
 
 struct Totals {
@@ -166,8 +172,8 @@ int run(int argc, char** argv) {
           std::fprintf(stderr, " %s %s", methods[m].request.method.c_str(),
                        feasible ? std::to_string(r.evaluation->ot).c_str() : "-");
           if (csv.is_open()) {
-            csv << family_name << ',' << n << ',' << inst.name() << ',' << vehicles << ',' << methods[m].label << ','
-                << to_string(r.status) << ',' << feasible << ',';
+            csv << family_name << ',' << n << ',' << inst.name() << ',' << vehicles << ",\"" << methods[m].label
+                << "\"," << to_string(r.status) << ',' << feasible << ',';
             if (feasible)
               csv << r.evaluation->mean_ot << ',' << r.evaluation->max_ot << ',' << r.evaluation->ot;
             else
@@ -184,11 +190,12 @@ int run(int argc, char** argv) {
       }
       for (size_t m = 0; m < methods.size(); ++m) {
         const Totals& t = totals[m];
-        const double f = t.feasible ? t.feasible : 1;
-        std::printf("| %s | %d | %d | %s | %d/%d | %.1f | %.3f | %.3f | %.3f | %.3f (%d days) | %.3f |\n",
-                    family_name.c_str(), n, vehicles, methods[m].label.c_str(), t.feasible, t.count,
-                    100.0 * (t.count - t.feasible) / t.count, t.mean_ot / f, t.max_ot / f, t.ot / f,
-                    all_solved ? t.common_ot / all_solved : 0.0, all_solved, t.seconds / t.count);
+        auto mean = [&](double sum, int days) { return days ? fmt_number(sum / days) : std::string("-"); };
+        std::printf("| %s | %d | %d | %s | %d/%d | %.1f | %s | %s | %s | %s (%d days) | %.3f |\n", family_name.c_str(),
+                    n, vehicles, methods[m].label.c_str(), t.feasible, t.count,
+                    100.0 * (t.count - t.feasible) / t.count, mean(t.mean_ot, t.feasible).c_str(),
+                    mean(t.max_ot, t.feasible).c_str(), mean(t.ot, t.feasible).c_str(),
+                    mean(t.common_ot, all_solved).c_str(), all_solved, t.seconds / t.count);
       }
       std::fflush(stdout);
     }

@@ -8,6 +8,7 @@
 // run found a feasible plan.
 #include <fmt/core.h>
 
+#include <cctype>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -31,6 +32,14 @@ std::string plan_text(const Instance& inst, const Solution& plan) {
   return s;
 }
 
+// A CSV field (RFC 4180): quoted when it holds a comma, quote or line break (user ids may).
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char ch : text) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return quoted + "\"";
+}
+
 std::string front_text(const Instance& inst, const Objective& objective, const std::string& method,
                        const std::vector<evo::Member>& front, bool json) {
   if (json) {
@@ -45,8 +54,14 @@ std::string front_text(const Instance& inst, const Objective& objective, const s
   std::string s = "mean_ot,max_ot,objective,plan\n";
   for (const evo::Member& m : front)
     s += fmt::format("{:.6f},{:.6f},{:.6f},{}\n", m.fitness.mean_ot, m.fitness.max_ot, m.fitness.objective,
-                     plan_text(inst, evo::decode_genome(inst, objective, m.genome)));
+                     csv_field(plan_text(inst, evo::decode_genome(inst, objective, m.genome))));
   return s;
+}
+
+bool is_json_name(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return ext == ".json";
 }
 
 MethodInfo evolution_method(const std::string& name, bool nsga2) {
@@ -66,8 +81,8 @@ MethodInfo evolution_method(const std::string& name, bool nsga2) {
     MethodOutcome out;
     std::optional<evo::Member> best;
     std::vector<evo::Member> final_members;  // of every run, for the front
-    long generations = 0;
-    for (long run = 0; run < runs && !c.stop.stop_requested(); ++run) {
+    long generations = 0, runs_done = 0;
+    for (long run = 0; run < runs && !c.stop.stop_requested(); ++run, ++runs_done) {
       o.seed = c.seed + static_cast<uint64_t>(run);
       evo::EvolutionResult r = nsga2 ? evo::run_nsga2(c.instance, o, c.stop) : evo::run_moead(c.instance, o, c.stop);
       generations += r.generations;
@@ -78,10 +93,13 @@ MethodInfo evolution_method(const std::string& name, bool nsga2) {
                              std::make_move_iterator(r.population.end()));
     }
     out.iterations = generations;
+    if (runs_done < runs)
+      out.notes.push_back("stopped after " + std::to_string(runs_done) + " of " + std::to_string(runs) +
+                          " runs (the time limit covers all runs)");
     if (c.options.given("front"))
       io::write_text_file_atomic(c.options.path("front"),
                                  front_text(c.instance, c.objective, name, evo::feasible_front(final_members),
-                                            std::filesystem::path(c.options.path("front")).extension() == ".json"));
+                                            is_json_name(c.options.path("front"))));
     if (best) {
       out.plan = evo::decode_genome(c.instance, c.objective, best->genome);
       out.status = Status::Feasible;

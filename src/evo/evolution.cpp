@@ -67,12 +67,12 @@ Genome offspring(const Genome& a, const Genome& b, Rng& rng) {
   return child;
 }
 
-void report(const EvolutionOptions& o, StopToken& stop, const std::vector<Member>& pop, long evaluations) {
+void report(const EvolutionOptions& o, StopToken& stop, const std::vector<Member>& pop, long generations) {
   if (!o.on_progress) return;
   const std::optional<Member> best = best_feasible(pop);
   ProgressEvent e;
   e.seconds = stop.elapsed_s();
-  e.iteration = evaluations;  // the baselines' budget is counted in evaluations
+  e.iteration = generations;  // as the summary line counts them
   if (best) e.objective = best->fitness.objective;
   o.on_progress(e);
 }
@@ -140,7 +140,7 @@ EvolutionResult run_nsga2(const Instance& inst, const EvolutionOptions& o, StopT
     }
     pop = std::move(next);
     ++r.generations;
-    report(o, stop, pop, r.evaluations);
+    report(o, stop, pop, r.generations);
     if (stop.after_iteration(false)) break;
   }
   r.population = std::move(pop);
@@ -191,7 +191,7 @@ EvolutionResult run_moead(const Instance& inst, const EvolutionOptions& o, StopT
           pop[j] = {child, cf};
     }
     ++r.generations;
-    report(o, stop, pop, r.evaluations);
+    report(o, stop, pop, r.generations);
     if (stop.after_iteration(false)) break;
   }
   r.population = std::move(pop);

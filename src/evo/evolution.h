@@ -14,7 +14,9 @@
 // (i/(P-1), 1 - i/(P-1)) over (MeanOT, MaxOT), neighbourhoods of the T = 20
 // nearest weights, parents from the neighbourhood, Tchebycheff scalarisation
 // with the ideal point updated by every feasible evaluation, a child replacing each
-// neighbour it beats by Deb's rule; 80,000 evaluations.
+// neighbour it is not worse than by Deb's rule (evo/fitness.h); 80,000
+// evaluations. MOEA/D keeps no external archive: --front reads the final
+// population. Binary tournaments draw with replacement.
 #include <functional>
 #include <optional>
 #include <vector>
@@ -35,7 +37,7 @@ struct Member {
 struct EvolutionOptions {
   int population = 200;
   long generations = 400;     // NSGA-II
-  long evaluations = 80'000;  // MOEA/D (the initial population counts)
+  long evaluations = 80'000;  // MOEA/D (the initial population counts and is always evaluated whole)
   int neighbours = 20;        // MOEA/D's T
   uint64_t seed = 1;
   Objective objective;

@@ -30,7 +30,7 @@ bool constrained_dominates(const Fitness& a, const Fitness& b) {
 bool deb_better(const Fitness& a, double scalar_a, const Fitness& b, double scalar_b) {
   if (a.feasible() != b.feasible()) return a.feasible();
   if (!a.feasible()) return a.violations < b.violations;
-  return scalar_a < scalar_b;
+  return scalar_a <= scalar_b;
 }
 
 double tchebycheff(const Fitness& f, const std::vector<double>& lambda, const std::vector<double>& ideal) {

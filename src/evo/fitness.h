@@ -26,8 +26,10 @@ Fitness score(const Instance& inst, const Genome& genome, const Objective& objec
 bool dominates(const Fitness& a, const Fitness& b);
 // Deb's rule with Pareto dominance for two feasible ones (NSGA-II's order).
 bool constrained_dominates(const Fitness& a, const Fitness& b);
-// Deb's rule with a scalar for two feasible ones (lower wins; MOEA/D's
-// order): true when a is strictly better than b.
+// MOEA/D's replacement test: Deb's rule with a scalar for two feasible ones,
+// true when a may replace b: a feasible one beats a violator, of two
+// violators strictly fewer violations, of two feasible ones a scalar no
+// larger (Zhang & Li 2007 replace on <=).
 bool deb_better(const Fitness& a, double scalar_a, const Fitness& b, double scalar_b);
 
 // Tchebycheff value max_j lambda_j |f_j - z_j| over (MeanOT, MaxOT).

@@ -67,44 +67,84 @@ Solution decode_genome(const Instance& inst, const Objective& objective, const G
       pieces[j].push_back({f.ot, seg.seats});
     }
   }
-  // best[k][i]: the best split of the first i users with vehicles 0..k-1 considered (each used at most once,
-  // in tour order) and any number of users left out.
+  // split(cap): the best split whose pieces all cost at most cap, by DP. best[k][i]: the best split of the first i
+  // users with vehicles 0..k-1 considered (each used at most once, in tour order) and any users left out.
   std::vector<std::vector<Cost>> best(nv + 1, std::vector<Cost>(n + 1));
   std::vector<std::vector<Step>> how(nv + 1, std::vector<Step>(n + 1));
-  best[0][0] = {0, 0};
-  auto relax = [&](int k, int i, Cost c, Step s) {
-    if (c < best[k][i]) {
-      best[k][i] = c;
-      how[k][i] = s;
-    }
+  struct Split {
+    Cost cost;
+    double max_ot = 0;
+    Solution plan;
   };
-  for (int k = 0; k <= nv; ++k) {
-    if (k > 0) {
-      const int vehicle = k - 1;
-      for (int i = 0; i <= n; ++i)
-        if (best[k - 1][i].reached()) relax(k, i, best[k - 1][i], {k - 1, i, false});  // vehicle unused
-      for (int j = 0; j < n; ++j) {
-        if (!best[k - 1][j].reached()) continue;
-        for (size_t len = 1; len <= pieces[j].size(); ++len) {
-          const Piece& p = pieces[j][len - 1];
-          if (!seats_fit(inst, p.seats, vehicle)) continue;
-          relax(k, j + static_cast<int>(len), {best[k - 1][j].extra, best[k - 1][j].ot + p.ot}, {k - 1, j, true});
+  auto split = [&](double cap) {
+    for (std::vector<Cost>& row : best) std::fill(row.begin(), row.end(), Cost{});
+    best[0][0] = {0, 0};
+    auto relax = [&](int k, int i, Cost c, Step s) {
+      if (c < best[k][i]) {
+        best[k][i] = c;
+        how[k][i] = s;
+      }
+    };
+    for (int k = 0; k <= nv; ++k) {
+      if (k > 0) {
+        const int vehicle = k - 1;
+        for (int i = 0; i <= n; ++i)
+          if (best[k - 1][i].reached()) relax(k, i, best[k - 1][i], {k - 1, i, false});  // vehicle unused
+        for (int j = 0; j < n; ++j) {
+          if (!best[k - 1][j].reached()) continue;
+          for (size_t len = 1; len <= pieces[j].size(); ++len) {
+            const Piece& p = pieces[j][len - 1];
+            if (p.ot > cap || !seats_fit(inst, p.seats, vehicle)) continue;
+            relax(k, j + static_cast<int>(len), {best[k - 1][j].extra, best[k - 1][j].ot + p.ot}, {k - 1, j, true});
+          }
         }
       }
+      // A user left out (one cover violation each), forward within the layer.
+      for (int j = 0; j < n; ++j)
+        if (best[k][j].reached()) relax(k, j + 1, {best[k][j].extra + 1, best[k][j].ot}, {k, j, false});
     }
-    // A user left out (one cover violation each), forward within the layer.
-    for (int j = 0; j < n; ++j)
-      if (best[k][j].reached()) relax(k, j + 1, {best[k][j].extra + 1, best[k][j].ot}, {k, j, false});
+    Split out;
+    out.cost = best[nv][n];
+    for (int k = nv, i = n; i > 0;) {
+      const Step s = how[k][i];
+      if (s.with_vehicle) {
+        out.plan.routes.push_back({k - 1, std::vector<int>(tour.begin() + s.start, tour.begin() + i)});
+        out.max_ot = std::max(out.max_ot, pieces[s.start][i - s.start - 1].ot);
+      }
+      k = s.layer;
+      i = s.start;
+    }
+    std::reverse(out.plan.routes.begin(), out.plan.routes.end());
+    return out;
+  };
+  // The SPEC objective w_mean sum / NV + w_max max does not add up over pieces, so the DP is run with caps on the
+  // pieces' OT, lowered while a lower objective is still possible: below the last split's max m and its sum S,
+  // a split with max m' < m has sum >= S (it was allowed), so only m' < (f_best - w_mean S / NV) / w_max can win.
+  Split chosen = split(std::numeric_limits<double>::infinity());
+  double chosen_f = objective.plan_cost(chosen.cost.ot, chosen.max_ot, nv);
+  const Weights& w = objective.weights();
+  if (w.max > 0) {
+    std::vector<double> costs;  // every piece's OT, the caps worth trying
+    for (const std::vector<Piece>& from : pieces)
+      for (const Piece& p : from) costs.push_back(p.ot);
+    std::sort(costs.begin(), costs.end());
+    double last_max = chosen.max_ot, last_sum = chosen.cost.ot;
+    for (;;) {
+      const double limit = std::min(last_max, (chosen_f - w.mean * last_sum / nv) / w.max);
+      auto below = std::lower_bound(costs.begin(), costs.end(), limit - Objective::kCostEps);
+      if (below == costs.begin()) break;
+      Split s = split(*std::prev(below));
+      if (s.cost.extra != chosen.cost.extra) break;  // fewer users served: never better
+      const double f = objective.plan_cost(s.cost.ot, s.max_ot, nv);
+      if (f < chosen_f - Objective::kCostEps) {
+        chosen_f = f;
+        chosen = s;
+      }
+      last_max = s.max_ot;
+      last_sum = s.cost.ot;
+    }
   }
-  Solution plan;
-  for (int k = nv, i = n; i > 0;) {
-    const Step s = how[k][i];
-    if (s.with_vehicle) plan.routes.push_back({k - 1, std::vector<int>(tour.begin() + s.start, tour.begin() + i)});
-    k = s.layer;
-    i = s.start;
-  }
-  std::reverse(plan.routes.begin(), plan.routes.end());
-  return plan;
+  return std::move(chosen.plan);
 }
 
 Genome order_crossover(const Genome& a, const Genome& b, Rng& rng) {

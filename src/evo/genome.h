@@ -8,20 +8,24 @@
 //   (window, arrival, visiting, pairs, its vehicle's seats); a user may be
 //   left out (one cover violation each), which cuts the tour there. Among all
 //   such splits the decoder takes one with the fewest users left out, then
-//   the least total OT (= NV x MeanOT), by dynamic programming over
-//   (vehicle, tour position) in O(NV x N x longest route).
+//   the least SPEC objective w_mean sum OT / NV + w_max max OT.
 //
-// So a decoded plan is feasible exactly when the tour has a feasible split,
-// and otherwise its violations are the users it could not place: SPEC's
-// "most users served first" for days without a feasible plan, and a finer
-// measure for Deb's rule than the routes a plan lacks vehicles for (which
-// stalled NSGA-II one route short of feasibility on N = 20 days: measured,
-// docs/RESULTS.md). Every plan is some tour's decoding (list its routes by
-// vehicle), so the search space loses nothing. Why decoded and not carried
-// in the genome: with the split carried, random plans almost never meet the
-// windows and the paper's budgets found no feasible N = 20 plan (measured).
-// MaxOT does not add up over routes, so the split optimises the mean; MaxOT
-// is the second objective the GA trades off. Exact when travel times keep
+// The sum adds up over pieces and the max does not, so the decoder runs a DP
+// over (vehicle, tour position) for the least sum with every piece's OT under
+// a cap, and lowers the cap while a lower objective is still possible (a split
+// under a lower cap has a sum at least the last one's): usually one to a few
+// DPs of O(NV x N x longest route) each.
+//
+// So a decoded plan is feasible exactly when some split of the tour (vehicles
+// in instance order) is, and otherwise its violations are the users it could
+// not place: SPEC's "most users served first" for days without a feasible
+// plan, and a finer measure for Deb's rule than the routes a plan lacks
+// vehicles for (which stalled NSGA-II one route short of feasibility on N = 20
+// days: measured, docs/EVOLUTIONARY.md). Every plan is reachable: list its
+// routes by vehicle as the tour, and the best split of that tour is at least
+// as good by the objective. Why decoded and not carried in the genome: with
+// the split carried, random plans almost never meet the windows and the
+// paper's budgets found no feasible N = 20 plan. Exact when travel times keep
 // the triangle inequality (pieces grow until their first broken rule).
 #include <vector>
 

@@ -154,11 +154,23 @@ TEST_F(Cli, EvolutionaryMethodsWriteTheirFrontAsJsonOrCsvAndEveryPlanEvaluates) 
     const std::string csv = nctd::testing::read_file(path("front.csv"));
     EXPECT_EQ(csv.rfind("mean_ot,max_ot,objective,plan\n", 0), 0u) << csv;
     EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), front["plans"].size() + 1) << csv;
+    ASSERT_EQ(run(args + "-q --front " + path("again.json")).code, 0);
+    EXPECT_EQ(nctd::testing::read_file(path("again.json")), nctd::testing::read_file(path("front.json")));
+    // Best of the runs: --runs 2 --seed 3 reports the better of seeds 3 and 4 alone.
+    double single = 1e300;
+    for (const char* seed : {"3", "4"}) {
+      CliRun one = run("solve " + day + " --method " + method + " --population 20 --seed " + seed + " -q -o " +
+                       path("one.json"));
+      if (one.code != 0) continue;
+      single = std::min(
+          single, nlohmann::json::parse(nctd::testing::read_file(path("one.json")))["objective"]["ot"].get<double>());
+    }
+    EXPECT_NEAR(reported, single, 1e-9);
   }
 }
 
 TEST_F(Cli, AnEvolutionaryMethodWithoutAFeasiblePlanExitsFourWithAnEmptyFront) {
-  // One two-seat vehicle for four users: no plan exists.
+  // One two-seat vehicle for three users: no plan exists.
   const std::string day = write("tight.json", R"({"format": "nctd-instance/1", "name": "tight",
       "users": [
         {"id": "a", "pickup": "08:00", "arrive_by": "09:00", "task": 2, "wheelchair": false},

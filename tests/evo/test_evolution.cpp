@@ -7,12 +7,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "core/evaluator.h"
 #include "core/rng.h"
 #include "evo/evolution.h"
 #include "io/build_instance.h"
+#include "io/instance_json.h"
 #include "search/insertion.h"
 #include "support/test_support.h"
 
@@ -74,10 +76,10 @@ TEST(Genome, IsAPermutationOfTheUsers) {
 
 TEST(Genome, TheSplitIsTheBestOverEverySplitOfTheTour) {
   // Against brute force over every split of a 5-user tour (3 vehicles, or 1 for tight fleets) with users left
-  // out: the fewest left out, then the least total OT; the evaluator's violations are exactly the users left
+  // out: the fewest left out, then the least SPEC objective; the evaluator's violations are exactly the users left
   // out (so a tour with a feasible split decodes to a feasible plan).
   Rng rng(8);
-  int with_feasible = 0, without = 0;
+  int with_feasible = 0, without = 0, max_mattered = 0;
   for (uint64_t seed = 1; seed <= 300; ++seed) {
     const Instance day = small_day(seed, 5, seed % 2 ? 3 : 1);
     const Objective obj(Objective::weights_of(day.params()));
@@ -97,23 +99,50 @@ TEST(Genome, TheSplitIsTheBestOverEverySplitOfTheTour) {
     Solution partial;
     all_splits(day, tour, 0, 0, partial, splits);
     int fewest = std::numeric_limits<int>::max();
-    double best_ot = std::numeric_limits<double>::infinity();
+    double best_f = std::numeric_limits<double>::infinity(), least_sum = best_f, f_of_least_sum = best_f;
     for (const Solution& s : splits) {
       const int out = users_left_out(day, s);
-      const double ot = evaluate(day, s, obj).mean_ot * day.num_vehicles();
-      if (out < fewest || (out == fewest && ot < best_ot)) {
+      const Evaluation ev = evaluate(day, s, obj);
+      if (out < fewest) {
         fewest = out;
-        best_ot = ot;
+        best_f = least_sum = std::numeric_limits<double>::infinity();
+      }
+      if (out != fewest) continue;
+      best_f = std::min(best_f, ev.objective);
+      if (ev.mean_ot < least_sum - 1e-12) {
+        least_sum = ev.mean_ot;
+        f_of_least_sum = ev.objective;
       }
     }
     const Evaluation got = evaluate(day, plan, obj);
     EXPECT_EQ(users_left_out(day, plan), fewest) << day.name();
     EXPECT_EQ(static_cast<int>(got.violations.size()), fewest) << day.name();
-    EXPECT_NEAR(got.mean_ot * day.num_vehicles(), best_ot, 1e-9) << day.name();
+    EXPECT_NEAR(got.objective, best_f, 1e-9) << day.name();
+    if (f_of_least_sum > best_f + 1e-9) ++max_mattered;  // the least-sum split is not the best by the objective
     ++(fewest == 0 ? with_feasible : without);
   }
-  EXPECT_GT(with_feasible, 10);  // both sides of the property were exercised
+  EXPECT_GT(with_feasible, 10);  // every side of the property was exercised
   EXPECT_GT(without, 10);
+  EXPECT_GT(max_mattered, 3);
+}
+
+TEST(Genome, TheSplitWeighsTheMaxTerm) {
+  // Two users 10 minutes apart, every leg 10 minutes, two vehicles: one route a -> b has the least total OT
+  // (0.9 * 30 + 0.1 * (1 + 1) = 27.2 against 2 x (0.9 * 20 + 0.1 * 1) = 36.2), but with the max term
+  // (27.2 / 2 + 27.2 = 40.8 against 36.2 / 2 + 18.1 = 36.2) the objective wants one user per vehicle.
+  const Instance day = io::build_instance(io::parse_instance(nlohmann::json::parse(R"({
+      "format": "nctd-instance/1", "name": "two",
+      "users": [{"id": "a", "pickup": "08:00", "arrive_by": "09:00", "task": 1, "wheelchair": false},
+                {"id": "b", "pickup": "08:10", "arrive_by": "09:00", "task": 1, "wheelchair": false}],
+      "vehicles": [{"id": "v1", "wheelchair_seats": 0, "normal_seats": 2},
+                   {"id": "v2", "wheelchair_seats": 0, "normal_seats": 2}],
+      "travel_minutes": [[0, 10, 10], [10, 0, 10], [10, 10, 0]]})")));
+  const Objective obj(Objective::weights_of(day.params()));
+  const Solution plan = evo::decode_genome(day, obj, {1, 2});
+  ASSERT_EQ(plan.routes.size(), 2u);
+  const Evaluation ev = evaluate(day, plan, obj);
+  EXPECT_TRUE(ev.feasible);
+  EXPECT_NEAR(ev.objective, 36.2 / 2 + 18.1, 1e-9);
 }
 
 TEST(Genome, OrderCrossoverAndMutationKeepAPermutation) {
@@ -170,7 +199,9 @@ TEST(DebsRule, FeasibleBeatsViolatorFewerViolationsWinThenObjectives) {
   EXPECT_TRUE(evo::deb_better(fit(99, 99), 99, fit(1, 1, 1), 1));
   EXPECT_TRUE(evo::deb_better(fit(1, 1, 1), 5, fit(1, 1, 2), 1));
   EXPECT_TRUE(evo::deb_better(fit(5, 5), 3, fit(5, 5), 4));
-  EXPECT_FALSE(evo::deb_better(fit(5, 5), 4, fit(5, 5), 4));
+  EXPECT_TRUE(evo::deb_better(fit(5, 5), 4, fit(5, 5), 4));  // MOEA/D replaces on a tie (Zhang & Li: <=)
+  EXPECT_FALSE(evo::deb_better(fit(5, 5), 4.5, fit(5, 5), 4));
+  EXPECT_FALSE(evo::deb_better(fit(1, 1, 2), 1, fit(1, 1, 2), 1));  // violators: strictly fewer violations
 }
 
 TEST(NonDominatedSorting, FrontsOfAFixedPointSet) {
@@ -241,9 +272,8 @@ TEST_P(Evolution, DeterministicBySeedWithinBudgetAndTheReportedPlanIsFeasible) {
     EXPECT_EQ(a.evaluations, 300);
   }
   const std::optional<evo::Member> best = evo::best_feasible(a.population);
-  if (best) {
-    EXPECT_TRUE(evaluate(day, evo::decode_genome(day, o.objective, best->genome), o.objective).feasible);
-  }
+  ASSERT_TRUE(best);  // this day is easy: a vacuous pass would hide a broken method
+  EXPECT_TRUE(evaluate(day, evo::decode_genome(day, o.objective, best->genome), o.objective).feasible);
   for (const evo::Member& m : evo::feasible_front(a.population)) {
     EXPECT_TRUE(m.fitness.feasible());
     for (const evo::Member& other : a.population) {
