@@ -77,7 +77,8 @@ nctd_layer(search nctd_core)
 nctd_layer(gen nctd_core nctd_io nctd_search)
 nctd_layer(milp nctd_core nctd_search PkgConfig::CBC)
 nctd_layer(evo nctd_core)
-nctd_layer(engine nctd_core nctd_search nctd_milp nctd_evo nctd_io fmt::fmt)
+nctd_layer(exact nctd_core nctd_search nctd_milp)
+nctd_layer(engine nctd_core nctd_search nctd_milp nctd_evo nctd_exact nctd_io fmt::fmt)
 # The learned dispatcher (issue 9): nctd_learn is its torch-free part
 # (features, decoding state and masks, label sets and the labelling runner);
 # the policy, training and inference need LibTorch (Debian libtorch-dev, CPU)
@@ -111,7 +112,7 @@ add_executable(nctd ${app_srcs})
 # whatever it calls.
 set_target_properties(nctd PROPERTIES ENABLE_EXPORTS ON)
 target_link_libraries(nctd PRIVATE
-  -Wl,--whole-archive nctd_core nctd_io nctd_search nctd_gen nctd_milp nctd_evo nctd_engine nctd_learn
+  -Wl,--whole-archive nctd_core nctd_io nctd_search nctd_gen nctd_milp nctd_evo nctd_exact nctd_engine nctd_learn
   -Wl,--no-whole-archive
   CLI11::CLI11 fmt::fmt ${CMAKE_DL_LIBS})
 add_dependencies(nctd nctd_torch)

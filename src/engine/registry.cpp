@@ -47,6 +47,10 @@ const std::vector<OptionSpec>& option_table() {
        1, 1000},
       {"front", OptionType::Path,
        "write the non-dominated feasible plans (MeanOT, MaxOT, plan) here: JSON for *.json, else CSV", ""},
+      {"max-routes", OptionType::Integer, "enumerate at most this many routes (memory); beyond: a bound, no proof",
+       "5000000", 1, 1e9},
+      {"search-time", OptionType::Number, "seconds of search for the upper bound that caps the routes", "1", 0,
+       kMaxSeconds},
       {"big-m", OptionType::Number, "the big-M constant in minutes (raised when too small for the day)", "300", 1, 1e5},
   };
   return table;
@@ -60,8 +64,8 @@ const OptionSpec* find_option(const std::string& name) {
 
 namespace {
 std::vector<MethodInfo>& method_list() {
-  static std::vector<MethodInfo> list{search_method(), milp_method(), insertion_method(), nsga2_method(),
-                                      moead_method()};
+  static std::vector<MethodInfo> list{search_method(),    milp_method(),  exact_method(),
+                                      insertion_method(), nsga2_method(), moead_method()};
   return list;
 }
 }  // namespace

@@ -69,6 +69,7 @@ const MethodInfo& find_method(const std::string& name);
 // The methods (one file each).
 MethodInfo search_method();
 MethodInfo milp_method();
+MethodInfo exact_method();
 MethodInfo insertion_method();
 MethodInfo nsga2_method();
 MethodInfo moead_method();

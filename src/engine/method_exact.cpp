@@ -1,0 +1,57 @@
+// The exact method (exact/exact.h: route enumeration + set partitioning on
+// CBC) as a registered method.
+#include <cmath>
+
+#include "core/fmt_detail.h"
+#include "engine/registry.h"
+#include "exact/exact.h"
+
+namespace nctd::engine {
+
+namespace {
+
+std::string figure(double v) { return std::isfinite(v) ? detail::fmtnum(v) : std::string("-"); }
+
+}  // namespace
+
+MethodInfo exact_method() {
+  MethodInfo m;
+  m.name = "exact";
+  m.summary = "proves the optimum: every feasible route under a valid OT cap, set partitioning on CBC; bound and gap";
+  m.default_time_limit_s = 300;
+  m.options = {"time-limit", "seed", "warm-start", "threads", "max-routes", "search-time"};
+  m.run = [](const MethodContext& c) {
+    exact::ExactOptions o;
+    o.objective = c.objective;
+    o.initial = c.initial;
+    o.seed = c.seed;
+    o.threads = static_cast<int>(c.options.integer("threads", 1));
+    o.max_routes = static_cast<size_t>(c.options.integer("max-routes", static_cast<int64_t>(o.max_routes)));
+    o.search_seconds = c.options.number("search-time", o.search_seconds);
+    o.on_progress = c.progress;
+    exact::ExactResult r = exact::solve_exact(c.instance, o, c.stop);
+    MethodOutcome out;
+    out.status = r.status;
+    out.iterations = r.nodes;
+    out.notes.push_back(std::string(to_string(r.status)) + "; objective " + figure(r.objective) + ", bound " +
+                        figure(r.best_bound) + ", gap " + (std::isfinite(r.gap) ? figure(100 * r.gap) + "%" : "-") +
+                        "; upper bound from the search " + figure(r.upper_bound));
+    out.notes.push_back(std::to_string(r.routes) + " routes within the OT cap " + figure(r.ot_cap) + " (" +
+                        (r.pool_complete ? "all of them" : "incomplete") + ", " + std::to_string(r.sequences) +
+                        " sequences visited); total-OT bound " + figure(r.total_ot_bound) + "; enumeration " +
+                        figure(r.enumerate_seconds) + " s, LP " + figure(r.lp_seconds) + " s, set partitioning " +
+                        figure(r.mip_seconds) + " s, " + std::to_string(r.nodes) + " nodes");
+    out.notes.insert(out.notes.end(), r.notes.begin(), r.notes.end());
+    if (r.solution) {
+      r.solution->stats["best_bound"] = r.best_bound;
+      r.solution->stats["gap"] = r.gap;
+      r.solution->stats["routes"] = static_cast<double>(r.routes);
+      r.solution->stats["nodes"] = static_cast<double>(r.nodes);
+    }
+    out.plan = std::move(r.solution);
+    return out;
+  };
+  return m;
+}
+
+}  // namespace nctd::engine

@@ -1,0 +1,199 @@
+#include "exact/exact.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "core/errors.h"
+#include "core/evaluator.h"
+#include "exact/route_pool.h"
+#include "exact/set_partition.h"
+#include "milp/cbc_solve.h"
+#include "search/search.h"
+
+namespace nctd::exact {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// A stop token for a nested step: at most `seconds`, the parent's remaining time and its interrupt.
+StopToken nested(StopToken& parent, double seconds) {
+  StopLimits limits;
+  limits.time_limit_s = std::min(seconds, parent.remaining_s());
+  return StopToken(limits, parent.interrupt());
+}
+
+// Plans are compared by the evaluator's objective.
+double objective_of(const Instance& inst, const Objective& objective, const Solution& plan) {
+  const Evaluation ev = evaluate(inst, plan, objective);
+  return ev.feasible ? ev.objective : kInf;
+}
+
+}  // namespace
+
+double arc_bound_total_ot(const Instance& inst, const Objective& objective) {
+  const int n = inst.num_users();
+  double in = 0, out = 0, tasks = 0;
+  for (int i = 1; i <= n; ++i) {
+    double best_in = kInf, best_out = kInf;
+    for (int j = 0; j <= n; ++j) {
+      if (j == i) continue;
+      if (j == 0 || inst.arc_allowed(j, i)) best_in = std::min(best_in, inst.travel(j, i));
+      if (j == 0 || inst.arc_allowed(i, j)) best_out = std::min(best_out, inst.travel(i, j));
+    }
+    in += best_in;
+    out += best_out;
+    tasks += inst.task(i);
+  }
+  return objective.route_cost(std::max(in, out), tasks);
+}
+
+double route_ot_cap(const Instance& inst, const Objective& objective, double upper_bound, double total_ot_bound) {
+  if (!std::isfinite(upper_bound)) return kInf;
+  const Weights& w = objective.weights();
+  const int nv = inst.num_vehicles();
+  double cap = kInf;
+  if (w.max > 0)
+    cap = (upper_bound - w.mean * total_ot_bound / nv) / w.max;
+  else if (w.mean > 0)
+    cap = upper_bound * nv / w.mean;
+  // Rounding: the cap must never cut a route whose OT equals it.
+  return cap + 1e-7 * std::max(1.0, std::abs(cap));
+}
+
+ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& stop) {
+  ExactResult r;
+  const Objective& objective = o.objective;
+  const int nv = inst.num_vehicles();
+  const Weights& w = objective.weights();
+
+  // 1. Upper bound.
+  std::optional<Solution> best;
+  double best_f = kInf;
+  auto offer = [&](const Solution& plan) {
+    const double f = objective_of(inst, objective, plan);
+    if (f < best_f - Objective::kCostEps) {
+      best_f = f;
+      best = plan;
+    }
+  };
+  if (o.initial) offer(*o.initial);
+  {
+    StopToken search_stop = nested(stop, o.search_seconds);
+    search::SearchOptions so;
+    so.seed = o.seed;
+    so.objective = objective;
+    so.initial = o.initial;
+    const search::SearchResult sr = search::solve_search(inst, so, search_stop);
+    if (sr.best) offer(*sr.best);
+  }
+  r.upper_bound = best_f;
+
+  // 2-3. Bounds and the cap.
+  double total_ot_bound = arc_bound_total_ot(inst, objective);
+  double cap = o.use_cap ? route_ot_cap(inst, objective, best_f, total_ot_bound) : kInf;
+  auto simple_bound = [&] { return (w.mean + w.max) * total_ot_bound / nv; };
+  auto finish = [&](Status status, double bound) {
+    r.solution = best;
+    r.objective = best_f;
+    r.best_bound = std::min(bound, best_f);
+    r.gap = best ? milp::relative_gap(best_f, r.best_bound) : kInf;
+    r.status = status;
+    r.ot_cap = cap;
+    r.total_ot_bound = total_ot_bound;
+    return r;
+  };
+
+  // 4. The routes within the cap.
+  auto t = Clock::now();
+  EnumerationLimits limits;
+  limits.ot_cap = cap;
+  limits.max_routes = o.max_routes;
+  RoutePool pool = enumerate_routes(inst, objective, limits, stop);
+  r.enumerate_seconds = seconds_since(t);
+  r.sequences = pool.sequences;
+  r.routes = pool.routes.size();
+  r.pool_complete = pool.complete;
+  if (!pool.complete) {
+    r.notes.push_back(stop.stop_requested() ? "stopped while enumerating routes"
+                                            : "more than " + std::to_string(o.max_routes) +
+                                                  " routes within the cap: the bound is the arc bound");
+    return finish(
+        best ? (stop.reason() == StopReason::Interrupted ? Status::Interrupted : Status::Feasible) : Status::NoSolution,
+        simple_bound());
+  }
+  if (!pool.triangle) r.notes.push_back("travel times break the triangle inequality: no pruning by arrival or cap");
+
+  // 5. Tighten the cap with the LP of the total OT.
+  t = Clock::now();
+  for (int round = 0; round < 5 && o.use_cap && std::isfinite(best_f) && !stop.stop_requested(); ++round) {
+    const milp::LinearProgram lp = build_total_ot_lp(inst, pool);
+    milp::CbcSettings cs;
+    cs.stop = &stop;
+    const milp::CbcOutcome lp_out = milp::run_cbc(lp, cs);
+    if (lp_out.status == Status::Infeasible) break;  // no plan within the cap: step 6 proves it
+    if (!std::isfinite(lp_out.lp_bound)) break;
+    total_ot_bound = std::max(total_ot_bound, lp_out.lp_bound);
+    const double tighter = route_ot_cap(inst, objective, best_f, total_ot_bound);
+    const size_t before = pool.routes.size();
+    cap = std::min(cap, tighter);
+    apply_cap(pool, cap);
+    if (pool.routes.size() == before) break;
+  }
+  r.lp_seconds = seconds_since(t);
+  r.routes = pool.routes.size();
+  if (stop.stop_requested())
+    return finish(
+        best ? (stop.reason() == StopReason::Interrupted ? Status::Interrupted : Status::Feasible) : Status::NoSolution,
+        simple_bound());
+
+  // 6. Set partitioning.
+  t = Clock::now();
+  const SetPartitionModel model = build_set_partition(inst, objective, pool, true);
+  std::optional<std::vector<double>> warm;
+  if (best) {
+    warm = columns_of_plan(model, pool, *best);
+    if (warm && model.lp.max_violation(*warm) > 1e-6) warm.reset();
+  }
+  milp::CbcSettings cs;
+  cs.stop = &stop;
+  cs.threads = o.threads;
+  cs.seed = static_cast<int>(o.seed % 1000000);
+  cs.warm_start = warm ? &*warm : nullptr;
+  cs.warm_start_verified = warm.has_value();
+  cs.on_progress = o.on_progress;
+  const milp::CbcOutcome mip = milp::run_cbc(model.lp, cs);
+  r.mip_seconds = seconds_since(t);
+  r.nodes = mip.nodes;
+  if (!mip.error.empty()) r.notes.push_back("CBC: " + mip.error);
+  if (!mip.values.empty()) {
+    if (std::optional<Solution> plan = plan_from_columns(inst, pool, mip.values)) offer(*plan);
+  }
+  switch (mip.status) {
+    case Status::Optimal:
+      // The model's optimum and the evaluator's score of its plan are one figure (or a bug).
+      if (!best || best_f > mip.objective + 1e-6 * std::max(1.0, std::abs(mip.objective)))
+        throw InternalError("set partitioning: CBC's optimum " + std::to_string(mip.objective) +
+                            " but the evaluator scores its plan " + std::to_string(best_f));
+      return finish(Status::Optimal, mip.objective);
+    case Status::Infeasible:
+      // The optimal plan's routes are all within the cap, so with a plan at hand this is a bug; without one
+      // (no cap) it proves the day has no feasible plan.
+      if (best) throw InternalError("set partitioning infeasible although a feasible plan exists");
+      return finish(Status::Infeasible, kInf);
+    default: {
+      const double bound = std::max(simple_bound(), std::isfinite(mip.best_bound) ? mip.best_bound : -kInf);
+      const Status s = !best                                      ? Status::NoSolution
+                       : stop.reason() == StopReason::Interrupted ? Status::Interrupted
+                                                                  : Status::Feasible;
+      return finish(s, bound);
+    }
+  }
+}
+
+}  // namespace nctd::exact
