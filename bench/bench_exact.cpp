@@ -174,13 +174,5 @@ int run_bench(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run_bench(argc, argv);
-  } catch (const nctd::Error& e) {
-    std::fprintf(stderr, "bench_exact: %s\n", e.what());
-    return e.exit_code();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_exact: %s\n", e.what());
-    return 2;
-  }
+  return nctd::bench::run_main("bench_exact", [&] { return run_bench(argc, argv); });
 }

@@ -207,13 +207,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const nctd::Error& e) {
-    std::fprintf(stderr, "bench_methods: %s\n", e.what());
-    return e.exit_code();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_methods: %s\n", e.what());
-    return 2;
-  }
+  return nctd::bench::run_main("bench_methods", [&] { return run(argc, argv); });
 }

@@ -1,5 +1,6 @@
 #pragma once
 // Number formatting for messages inside core (no fmt dependency in core).
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -13,4 +14,6 @@ inline std::string fmtnum(double v) {
   if (!s.empty() && s.back() == '.') s.pop_back();
   return s == "-0" ? "0" : s;
 }
+// fmtnum, or "-" for a figure that does not exist (an infinite bound or gap).
+inline std::string fmtnum_or_dash(double v) { return std::isfinite(v) ? fmtnum(v) : std::string("-"); }
 }  // namespace nctd::detail

@@ -8,11 +8,7 @@
 
 namespace nctd::engine {
 
-namespace {
-
-std::string figure(double v) { return std::isfinite(v) ? detail::fmtnum(v) : std::string("-"); }
-
-}  // namespace
+using detail::fmtnum_or_dash;
 
 MethodInfo exact_method() {
   MethodInfo m;
@@ -33,14 +29,16 @@ MethodInfo exact_method() {
     MethodOutcome out;
     out.status = r.status;
     out.iterations = r.nodes;
-    out.notes.push_back(std::string(to_string(r.status)) + "; objective " + figure(r.objective) + ", bound " +
-                        figure(r.best_bound) + ", gap " + (std::isfinite(r.gap) ? figure(100 * r.gap) + "%" : "-") +
-                        "; upper bound from the search " + figure(r.upper_bound));
-    out.notes.push_back(std::to_string(r.routes) + " routes within the OT cap " + figure(r.ot_cap) + " (" +
+    out.notes.push_back(std::string(to_string(r.status)) + "; objective " + fmtnum_or_dash(r.objective) + ", bound " +
+                        fmtnum_or_dash(r.best_bound) + ", gap " +
+                        (std::isfinite(r.gap) ? fmtnum_or_dash(100 * r.gap) + "%" : "-") +
+                        "; upper bound from the search " + fmtnum_or_dash(r.upper_bound));
+    out.notes.push_back(std::to_string(r.routes) + " routes within the OT cap " + fmtnum_or_dash(r.ot_cap) + " (" +
                         (r.pool_complete ? "all of them" : "incomplete") + ", " + std::to_string(r.sequences) +
-                        " sequences visited); total-OT bound " + figure(r.total_ot_bound) + "; enumeration " +
-                        figure(r.enumerate_seconds) + " s, LP " + figure(r.lp_seconds) + " s, set partitioning " +
-                        figure(r.mip_seconds) + " s, " + std::to_string(r.nodes) + " nodes");
+                        " sequences visited); total-OT bound " + fmtnum_or_dash(r.total_ot_bound) + "; enumeration " +
+                        fmtnum_or_dash(r.enumerate_seconds) + " s, LP " + fmtnum_or_dash(r.lp_seconds) +
+                        " s, set partitioning " + fmtnum_or_dash(r.mip_seconds) + " s, " + std::to_string(r.nodes) +
+                        " nodes");
     out.notes.insert(out.notes.end(), r.notes.begin(), r.notes.end());
     if (r.solution) {
       r.solution->stats["best_bound"] = r.best_bound;

@@ -9,11 +9,7 @@
 
 namespace nctd::engine {
 
-namespace {
-
-std::string figure(double v) { return std::isfinite(v) ? detail::fmtnum(v) : std::string("-"); }
-
-}  // namespace
+using detail::fmtnum_or_dash;
 
 MethodInfo milp_method() {
   MethodInfo m;
@@ -28,8 +24,9 @@ MethodInfo milp_method() {
     if (size.nonzeros > milp::kMaxModelNonzeros)
       throw InputError("--method", "the MILP of this day (" + std::to_string(c.instance.num_users()) + " users, " +
                                        std::to_string(c.instance.num_vehicles()) + " vehicles) would have about " +
-                                       figure(size.nonzeros / 1e6) + " million nonzeros, more than the limit of " +
-                                       figure(milp::kMaxModelNonzeros / 1e6) +
+                                       fmtnum_or_dash(size.nonzeros / 1e6) +
+                                       " million nonzeros, more than the limit of " +
+                                       fmtnum_or_dash(milp::kMaxModelNonzeros / 1e6) +
                                        " million; use --method search for days this size");
     milp::MilpOptions opt;
     opt.threads = static_cast<int>(c.options.integer("threads", 1));
@@ -49,17 +46,18 @@ MethodInfo milp_method() {
     MethodOutcome out;
     out.iterations = r.nodes;
     out.notes = r.notes;
-    out.notes.insert(out.notes.begin(), std::string(to_string(r.status)) + "; objective " + figure(r.objective) +
-                                            ", bound " + figure(r.best_bound) + ", gap " +
-                                            (std::isfinite(r.gap) ? figure(100 * r.gap) + "%" : "-") + ", LP bound " +
-                                            figure(r.lp_bound) + ", nodes " + std::to_string(r.nodes));
+    out.notes.insert(out.notes.begin(),
+                     std::string(to_string(r.status)) + "; objective " + fmtnum_or_dash(r.objective) + ", bound " +
+                         fmtnum_or_dash(r.best_bound) + ", gap " +
+                         (std::isfinite(r.gap) ? fmtnum_or_dash(100 * r.gap) + "%" : "-") + ", LP bound " +
+                         fmtnum_or_dash(r.lp_bound) + ", nodes " + std::to_string(r.nodes));
     out.notes.push_back(std::to_string(r.num_columns) + " columns, " + std::to_string(r.num_rows) +
-                        " rows, M = " + figure(r.big_m_used) + "; warm start " +
+                        " rows, M = " + fmtnum_or_dash(r.big_m_used) + "; warm start " +
                         (!r.warm_start_given ? std::string("none")
-                         : r.warm_start_used ? "accepted (" + figure(r.warm_start_objective) + ")"
+                         : r.warm_start_used ? "accepted (" + fmtnum_or_dash(r.warm_start_objective) + ")"
                                              : std::string("offered but not used")) +
-                        "; built in " + figure(r.build_seconds) + " s, warm start in " + figure(r.warm_start_seconds) +
-                        " s");
+                        "; built in " + fmtnum_or_dash(r.build_seconds) + " s, warm start in " +
+                        fmtnum_or_dash(r.warm_start_seconds) + " s");
     out.status = r.status;
     if (r.solution) {
       r.solution->stats["best_bound"] = r.best_bound;

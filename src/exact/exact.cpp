@@ -135,6 +135,7 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
     const milp::LinearProgram lp = build_total_ot_lp(inst, pool);
     milp::CbcSettings cs;
     cs.stop = &stop;
+    cs.dual_simplex = true;
     const milp::CbcOutcome lp_out = milp::run_cbc(lp, cs);
     if (lp_out.status == Status::Infeasible) break;  // no plan within the cap: step 6 proves it
     if (!std::isfinite(lp_out.lp_bound)) break;
@@ -167,6 +168,7 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
   cs.warm_start = warm ? &*warm : nullptr;
   cs.warm_start_verified = warm.has_value();
   cs.on_progress = o.on_progress;
+  cs.dual_simplex = true;
   const milp::CbcOutcome mip = milp::run_cbc(model.lp, cs);
   r.mip_seconds = seconds_since(t);
   r.nodes = mip.nodes;

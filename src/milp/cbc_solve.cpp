@@ -4,6 +4,7 @@
 #include <CbcModel.hpp>
 #include <CbcStrategy.hpp>
 #include <ClpEventHandler.hpp>
+#include <ClpSolve.hpp>
 #include <CoinMessageHandler.hpp>
 #include <OsiClpSolverInterface.hpp>
 #include <algorithm>
@@ -129,6 +130,13 @@ CbcOutcome run_cbc(const LinearProgram& lp, const CbcSettings& settings) {
   OsiClpSolverInterface solver;
   solver.messageHandler()->setLogLevel(0);
   load_problem(lp, solver);
+  if (settings.dual_simplex) {
+    // Clp's automatic choice for LPs with far more columns than rows ("sprint") prints to stdout unasked
+    // ("N slacks added" in ClpSolve.cpp), where the CLI writes its JSON; the dual simplex does not.
+    ClpSolve options;
+    options.setSolveType(ClpSolve::useDual);
+    solver.setSolveOptions(options);
+  }
   ClpStopHandler::Flags lp_stop;  // see ClpStopHandler
   {
     ClpStopHandler clp_stop(settings.stop, &lp_stop);

@@ -20,6 +20,9 @@ struct CbcSettings {
   // fixed: seconds at N = 150), stopped like every LP of the run.
   bool warm_start_verified = false;
   ProgressFn on_progress;
+  // The root LP by the dual simplex rather than Clp's automatic choice: for
+  // models with many more columns than rows (set partitioning).
+  bool dual_simplex = false;
 };
 
 struct CbcOutcome {

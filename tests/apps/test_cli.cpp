@@ -186,6 +186,18 @@ TEST_F(Cli, AnEvolutionaryMethodWithoutAFeasiblePlanExitsFourWithAnEmptyFront) {
   EXPECT_FALSE(fs::exists(path("plan.json")));
 }
 
+TEST_F(Cli, ExactProvesADayAndKeepsStdoutForTheJson) {
+  // maebashi-sim N = 30 seed 4: a day whose set-partitioning LP made Clp's automatic method print to stdout.
+  ASSERT_EQ(run("generate --family maebashi-sim -n 30 --seed 4 -o " + path("day.json")).code, 0);
+  const CliRun r = run_command("{ " + std::string(NCTD_BINARY) + " solve " + path("day.json") +
+                               " --method exact --search-time 0.3 --time-limit 120 -o - 2>/dev/null; }");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json plan = nlohmann::json::parse(r.out);  // nothing but the JSON
+  EXPECT_EQ(plan["status"], "optimal");
+  EXPECT_NEAR(plan["stats"]["gap"].get<double>(), 0, 1e-9);
+  EXPECT_NEAR(plan["stats"]["best_bound"].get<double>(), plan["objective"]["weighted"].get<double>(), 1e-6);
+}
+
 TEST_F(Cli, UnknownMethodIsAnInputError) {
   CliRun r = run("solve " + worked_example() + " --method nope");
   EXPECT_EQ(r.code, 2) << r.out;
