@@ -83,7 +83,8 @@ Action add_label_command(CLI::App& app) {
       "written as one visiting sequence (user indices 1..N, 0 closing each route, routes in vehicle order).\n"
       "Instances: --family F -n N --count C --seed S (instance i uses seed S+i, as `nctd generate --count`),\n"
       "or instance files (FILE...). Labellers (--method): search (default; --time-limit, default 2 s, or\n"
-      "--max-iterations for labels that repeat exactly) and milp (the paper's labeller, warm-started; small N).\n"
+      "--max-iterations for labels that repeat exactly), milp (the paper's labeller, warm-started; small N) and\n"
+      "exact (proven optima: route enumeration + set partitioning, docs/EXACT.md; status optimal per label).\n"
       "Output: -o FILE, JSON Lines 'nctd-labels/1' (a header line, then one record per instance with the whole\n"
       "instance, the plan's routes, sequence and objective); the format is docs/LABELS.md.\n"
       "Finished records are appended to FILE.partial as they come: an interrupted run (Ctrl-C, SIGTERM, a crash)\n"
@@ -100,19 +101,19 @@ Action add_label_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--vehicles", args->vehicles, "vehicles per generated instance (default: paper table)");
   cmd->add_option("--side-km", args->side_km, "square side for --family uniform")->capture_default_str();
-  cmd->add_option("-m,--method,--labeller", args->method, "labeller: search | milp")->capture_default_str();
+  cmd->add_option("-m,--method,--labeller", args->method, "labeller: search | milp | exact")->capture_default_str();
   for (const engine::OptionSpec* spec : labelling_options()) {
     const std::string flag = flag_of(spec->name);
     std::string names = spec->short_name ? fmt::format("-{},--{}", spec->short_name, flag) : "--" + flag;
     std::string help = spec->help + " (" + readers_of(spec->name) + ")";
-    if (spec->name == "seed") help = "the labeller's random seed, the same for every instance (search, milp)";
+    if (spec->name == "seed") help = "the labeller's random seed, the same for every instance (search, milp, exact)";
     if (!spec->default_text.empty()) help += " [default: " + spec->default_text + "]";
     if (spec->type == engine::OptionType::Flag)
       cmd->add_flag(names, args->flags[spec->name], help);
     else
       cmd->add_option(names, args->texts[spec->name], help);
   }
-  cmd->add_option("-j,--jobs", args->jobs, "instances labelled at a time (0: one per core; milp: 1)")
+  cmd->add_option("-j,--jobs", args->jobs, "instances labelled at a time (0: one per core; milp, exact: 1)")
       ->capture_default_str();
   cmd->add_option("--shard", args->shard, "k/n: label only the instances with index % n == k-1");
   cmd->add_option("-o,--output", args->output, "the label set to write (JSON Lines; journal: FILE.partial)")

@@ -67,6 +67,10 @@ double route_ot_cap(const Instance& inst, const Objective& objective, double upp
 }
 
 ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& stop) {
+  if (inst.num_users() > kMaxUsers)  // before the search: refused at once
+    throw InputError("users", "the exact method enumerates routes as 64-bit user sets: at most " +
+                                  std::to_string(kMaxUsers) + " users, this day has " +
+                                  std::to_string(inst.num_users()));
   ExactResult r;
   const Objective& objective = o.objective;
   const int nv = inst.num_vehicles();
@@ -100,6 +104,7 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
   auto simple_bound = [&] { return (w.mean + w.max) * total_ot_bound / nv; };
   auto finish = [&](Status status, double bound) {
     r.solution = best;
+    if (r.solution) r.solution->stats.clear();  // the search's own figures are not this method's
     r.objective = best_f;
     r.best_bound = std::min(bound, best_f);
     r.gap = best ? milp::relative_gap(best_f, r.best_bound) : kInf;
@@ -179,9 +184,11 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
   switch (mip.status) {
     case Status::Optimal:
       // The model's optimum and the evaluator's score of its plan are one figure (or a bug).
-      if (!best || best_f > mip.objective + 1e-6 * std::max(1.0, std::abs(mip.objective)))
+      // The model's optimum and the evaluator's score of its plan are one figure; and no plan found before (the
+      // search's) may beat a proven optimum: either would mean a route or a row is wrong (a bug, never a claim).
+      if (!best || std::abs(best_f - mip.objective) > 1e-6 * std::max(1.0, std::abs(mip.objective)))
         throw InternalError("set partitioning: CBC's optimum " + std::to_string(mip.objective) +
-                            " but the evaluator scores its plan " + std::to_string(best_f));
+                            " but the best plan known scores " + std::to_string(best_f));
       return finish(Status::Optimal, mip.objective);
     case Status::Infeasible:
       // The optimal plan's routes are all within the cap, so with a plan at hand this is a bug; without one

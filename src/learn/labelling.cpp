@@ -104,11 +104,11 @@ int resolve_jobs(const LabellingRequest& r) {
   // own source asks whether that is thread-safe). Two MILP solves must not
   // run at once in one process; CBC's own threads (--threads) are its
   // business, and shards are separate processes.
-  if (r.method == "milp" && jobs > 1)
-    throw InputError("--jobs",
-                     "the milp labeller runs one CBC solve at a time per process (CBC keeps "
-                     "process-wide state), so --jobs must be 1; use --threads for CBC's own threads, "
-                     "or --shard k/n to run shards as separate processes");
+  if ((r.method == "milp" || r.method == "exact") && jobs > 1)
+    throw InputError("--jobs", "the " + r.method +
+                                   " labeller runs one CBC solve at a time per process (CBC keeps "
+                                   "process-wide state), so --jobs must be 1; use --threads for CBC's own threads, "
+                                   "or --shard k/n to run shards as separate processes");
   return jobs;
 }
 
@@ -290,14 +290,15 @@ class Workers {
 }  // namespace
 
 const std::vector<std::string>& labeller_methods() {
-  static const std::vector<std::string> names{"search", "milp"};
+  static const std::vector<std::string> names{"search", "milp", "exact"};
   return names;
 }
 
 LabellerSettings labeller_settings(const std::string& method_name, const engine::OptionValues& options) {
   if (std::find(labeller_methods().begin(), labeller_methods().end(), method_name) == labeller_methods().end()) {
     engine::find_method(method_name);  // unknown: the engine's message, listing the methods
-    throw InputError("--method", method_name + " is not a labeller (search, milp): labels are the best plans found");
+    throw InputError("--method",
+                     method_name + " is not a labeller (search, milp, exact): labels are the best plans found");
   }
   for (const auto& [name, value] : options.all())
     if (!labelling_option(name))

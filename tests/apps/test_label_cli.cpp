@@ -122,6 +122,17 @@ TEST_F(LabelCli, ShardsMergedEqualOneRunAndTwoJobsEqualOne) {
   EXPECT_NE(again.out.find("exists; use --force"), std::string::npos) << again.out;
 }
 
+TEST_F(LabelCli, TheExactLabellerWritesProvenOptima) {
+  const CliResult r = nctd("label --family maebashi-sim -n 12 --count 3 --seed 5 --method exact --search-time 0.2 -o " +
+                           path("exact.jsonl"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string labels = text("exact.jsonl");
+  EXPECT_EQ(lines_of(labels), 4u) << labels;  // the header and three labels
+  size_t optimal = 0;
+  for (size_t at = 0; (at = labels.find("\"status\":\"optimal\"", at)) != std::string::npos; ++at) ++optimal;
+  EXPECT_EQ(optimal, 3u) << labels;
+}
+
 TEST_F(LabelCli, BadOptionsExitTwoNamingTheOption) {
   const std::string o = " -o " + path("x.jsonl");
   const std::pair<std::string, std::string> cases[] = {
@@ -131,6 +142,7 @@ TEST_F(LabelCli, BadOptionsExitTwoNamingTheOption) {
       {"--count 3 --family atlantis", "--family: unknown family"},
       {"--count 3 --method insertion", "--method: insertion is not a labeller"},
       {"--count 3 --method milp --jobs 2", "--jobs: the milp labeller runs one CBC solve at a time"},
+      {"--count 3 --method exact --jobs 2", "--jobs: the exact labeller runs one CBC solve at a time"},
       {"--count 3 --threads 2", "--threads: applies to --method milp"},
       {"--count 3 --solver-seed -1", "--solver-seed: expected an integer"},
       {"-n 5", "--count: required"},

@@ -18,6 +18,7 @@
 #include "exact/route_pool.h"
 #include "exact/set_partition.h"
 #include "io/build_instance.h"
+#include "search/insertion.h"
 #include "support/exhaustive.h"
 #include "support/test_support.h"
 
@@ -185,6 +186,70 @@ TEST(Exact, TheCapNeverCutsAnOptimum) {
   }
 }
 
+// A day of random_day with other weights (the instance's own, so the exhaustive solver scores with them too).
+Instance reweighted_day(uint64_t seed, int users, int vehicles, double w_mean, double w_max, double w_travel) {
+  testing::RandomInstanceOptions ro;
+  ro.users = users;
+  ro.vehicles = vehicles;
+  InstanceSpec s = testing::random_instance_spec(seed, ro);
+  s.params.w_mean = w_mean;
+  s.params.w_max = w_max;
+  s.params.w_travel = w_travel;
+  return io::build_instance(s);
+}
+
+TEST(Exact, TheCapHoldsForThePoorestUpperBoundAndEveryWeighting) {
+  // The upper bound from the insertion heuristic alone (no search), so the cap is as loose as a user's plan
+  // makes it and the proof rests on it: the optimum still equals the exhaustive one, and every route of the
+  // exhaustive optimum lies within the cap computed from that bound (with the arc bound). Weightings with
+  // w_mean = 0, w_max = 0 and w_travel = 0 take the cap's other branches.
+  const double weightings[][3] = {{1, 1, 0.9}, {0, 1, 0.9}, {1, 0, 0.9}, {1, 1, 0}, {2, 0.5, 0.9}};
+  int loose = 0, checked = 0;
+  for (uint64_t seed = 300; seed < 350; ++seed) {
+    const auto& w = weightings[seed % 5];
+    const Instance day = reweighted_day(seed, 6, 2 + static_cast<int>(seed % 2), w[0], w[1], w[2]);
+    const testing::ExhaustiveResult ex = testing::solve_exhaustive(day);
+    const std::optional<Solution> start = search::construct_cheapest_insertion(day);
+    if (!ex.best || !start) continue;
+    const Objective objective = Objective::of(day);
+    const double ub = evaluate(day, *start, objective).objective;
+    loose += ub > ex.objective + 1e-6;
+    const double cap = exact::route_ot_cap(day, objective, ub, exact::arc_bound_total_ot(day, objective));
+    for (const RouteResult& r : evaluate(day, *ex.best, objective).routes) EXPECT_LE(r.ot, cap) << day.name();
+    exact::ExactOptions o;
+    o.objective = objective;
+    o.initial = start;
+    o.search_seconds = 0;
+    StopToken stop({.time_limit_s = 60});
+    const exact::ExactResult got = exact::solve_exact(day, o, stop);
+    ASSERT_EQ(got.status, Status::Optimal) << day.name();
+    EXPECT_NEAR(got.objective, ex.objective, 1e-6) << day.name();
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+  EXPECT_GT(loose, 5);  // the cap was exercised with a bound above the optimum
+}
+
+TEST(Exact, AStoppedRunKeepsAValidBoundAndNeverClaimsOptimal) {
+  for (uint64_t seed = 400; seed < 410; ++seed) {
+    const Instance day = random_day(seed, 6, 3);
+    const testing::ExhaustiveResult ex = testing::solve_exhaustive(day);
+    if (!ex.best) continue;
+    exact::ExactOptions o;
+    o.objective = Objective::of(day);
+    o.search_seconds = 0.02;
+    o.max_routes = 3;  // an incomplete pool
+    StopToken stop({.time_limit_s = 60});
+    const exact::ExactResult r = exact::solve_exact(day, o, stop);
+    EXPECT_NE(r.status, Status::Optimal) << day.name();
+    EXPECT_FALSE(r.pool_complete);
+    EXPECT_LE(r.best_bound, ex.objective + 1e-9) << day.name();
+    if (r.solution) {
+      EXPECT_GE(r.objective, ex.objective - 1e-9);
+    }
+  }
+}
+
 TEST(Exact, EqualsTheExhaustiveSolverWithoutTheTriangleInequality) {
   for (uint64_t seed = 1; seed <= 25; ++seed) expect_matches_exhaustive(distorted_day(seed, 5, 2), true);
 }
@@ -226,6 +291,38 @@ TEST(SetPartition, HallsRowsAdmitExactlyTheRouteSetsThatCanBeMatched) {
   const exact::SetPartitionModel model = exact::build_set_partition(day, Objective::of(day), pool, true);
   EXPECT_GE(model.vehicle_rows, 2);
   EXPECT_EQ(solve(day).status, Status::Infeasible);
+}
+
+TEST(SetPartition, TheMatchingFindsVehiclesExactlyWhenSomeAssignmentExists) {
+  // Random fleets of 3 vehicles and 1-3 routes' seat needs, against every injective assignment.
+  Rng rng(11);
+  int matched = 0, unmatched = 0;
+  for (int round = 0; round < 200; ++round) {
+    std::vector<VehicleSpec> fleet;
+    for (int v = 0; v < 3; ++v)
+      fleet.push_back({"v" + std::to_string(v), static_cast<int>(rng.below(3)), 1 + static_cast<int>(rng.below(3))});
+    const Instance day = io::build_instance(testing::matrix_instance({{0, 5}, {5, 0}}, {{480}}, fleet));
+    std::vector<SeatCount> needs(1 + rng.below(3));
+    for (SeatCount& n : needs) n = {static_cast<int64_t>(rng.below(3)), static_cast<int64_t>(rng.below(4))};
+    std::vector<int> vehicles{0, 1, 2};
+    bool exists = false;
+    do {
+      bool ok = true;
+      for (size_t r = 0; r < needs.size(); ++r) ok = ok && seats_fit(day, needs[r], vehicles[r]);
+      exists = exists || ok;
+    } while (std::next_permutation(vehicles.begin(), vehicles.end()));
+    const std::optional<std::vector<int>> got = exact::assign_vehicles(day, needs);
+    EXPECT_EQ(got.has_value(), exists);
+    if (got) {
+      for (size_t r = 0; r < needs.size(); ++r) EXPECT_TRUE(seats_fit(day, needs[r], (*got)[r]));
+      std::vector<int> used = *got;
+      std::sort(used.begin(), used.end());
+      EXPECT_EQ(std::adjacent_find(used.begin(), used.end()), used.end());  // distinct vehicles
+    }
+    ++(exists ? matched : unmatched);
+  }
+  EXPECT_GT(matched, 20);
+  EXPECT_GT(unmatched, 20);
 }
 
 TEST(Exact, ThroughSolveWithTimeLimitAndBound) {
