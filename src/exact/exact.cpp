@@ -102,6 +102,17 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
   double total_ot_bound = arc_bound_total_ot(inst, objective);
   double cap = o.use_cap ? route_ot_cap(inst, objective, best_f, total_ot_bound) : kInf;
   auto simple_bound = [&] { return (w.mean + w.max) * total_ot_bound / nv; };
+  // A progress event after each step (CBC's own come during step 6), so a long enumeration or LP is not silent.
+  auto report = [&](long step) {
+    if (!o.on_progress) return;
+    ProgressEvent e;
+    e.seconds = stop.elapsed_s();
+    e.iteration = step;
+    e.objective = best_f;
+    e.bound = std::min(simple_bound(), best_f);
+    o.on_progress(e);
+  };
+  report(1);
   auto finish = [&](Status status, double bound) {
     r.solution = best;
     if (r.solution) r.solution->stats.clear();  // the search's own figures are not this method's
@@ -121,6 +132,7 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
   limits.max_routes = o.max_routes;
   RoutePool pool = enumerate_routes(inst, objective, limits, stop);
   r.enumerate_seconds = seconds_since(t);
+  report(2);
   r.sequences = pool.sequences;
   r.routes = pool.routes.size();
   r.pool_complete = pool.complete;
@@ -152,6 +164,7 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
     if (pool.routes.size() == before) break;
   }
   r.lp_seconds = seconds_since(t);
+  report(3);
   r.routes = pool.routes.size();
   if (stop.stop_requested())
     return finish(

@@ -15,6 +15,8 @@
 //      repeated while the pool shrinks;
 //   6. the set-partitioning model (exact/set_partition.h) on CBC, warm-started
 //      with UB's plan: its optimum is the day's optimum.
+// Progress: one event after each of steps 1-2, 4 and 5 (iteration 1, 2, 3:
+// the step done; objective UB, bound the simple bound), then CBC's.
 // When the pool would exceed its budget or time runs out the result keeps
 // the best plan and a valid lower bound (CBC's over a complete pool, else
 // (w_mean + w_max) L / NV, since max OT >= sum OT / NV).
