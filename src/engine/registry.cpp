@@ -26,7 +26,7 @@ const std::vector<OptionSpec>& option_table() {
       {"warm-start", OptionType::Path, "starting plan / first incumbent (solution JSON)", ""},
       {"neighbours", OptionType::Integer, "granular neighbourhood size", "20", 1, 10000},
       {"no-warm-start", OptionType::Flag, "do not start from the insertion heuristic", ""},
-      {"threads", OptionType::Integer, "threads (milp: CBC's; model: LibTorch's)", "1", 1, 256},
+      {"threads", OptionType::Integer, "threads (milp, exact: CBC's; model: LibTorch's)", "1", 1, 256},
       {"log-level", OptionType::Integer, "0 silent, 1 CBC log, 2 with Clp", "0", 0, 2},
       {"export", OptionType::Path, "write the model as MPS to this file", ""},
       {"export-lp", OptionType::Path, "write the model as LP to this file", ""},
