@@ -49,6 +49,8 @@ const std::vector<OptionSpec>& option_table() {
        "write the non-dominated feasible plans (MeanOT, MaxOT, plan) here: JSON for *.json, else CSV", ""},
       {"max-routes", OptionType::Integer, "enumerate at most this many routes (memory); beyond: a bound, no proof",
        "5000000", 1, 1e9},
+      {"bound-only", OptionType::Flag,
+       "exact: no enumeration; the search's plan and column generation's lower bound (days too large to prove)", ""},
       {"search-time", OptionType::Number, "seconds of search for the upper bound that caps the routes", "1", 0,
        kMaxSeconds},
       {"big-m", OptionType::Number, "the big-M constant in minutes (raised when too small for the day)", "300", 1, 1e5},

@@ -7,6 +7,7 @@
 
 #include "core/errors.h"
 #include "core/evaluator.h"
+#include "exact/column_generation.h"
 #include "exact/route_pool.h"
 #include "exact/set_partition.h"
 #include "milp/cbc_solve.h"
@@ -125,6 +126,40 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
     return r;
   };
 
+  // Column generation's bound (column_generation.h), over the routes within the cap, from the best plan.
+  auto cg_bound = [&] {
+    ColumnGenerationOptions co;
+    co.objective = objective;
+    co.initial = best;
+    co.ot_cap = cap;
+    co.on_progress = [&](const ProgressEvent& e) {
+      if (!o.on_progress) return;
+      ProgressEvent p = e;
+      p.objective = best_f;
+      p.bound = std::min(std::max(e.bound, simple_bound()), best_f);
+      o.on_progress(p);
+    };
+    const ColumnGenerationResult cg = column_generation_bound(inst, co, stop);
+    r.cg_bound = cg.bound;
+    r.cg_converged = cg.converged;
+    r.cg_iterations = cg.iterations;
+    r.cg_seconds = cg.seconds;
+    r.notes.push_back("column generation: " + std::string(cg.converged ? "converged" : "stopped") + " after " +
+                      std::to_string(cg.iterations) + " master LPs, " + std::to_string(cg.columns) + " routes, " +
+                      std::to_string(cg.sequences) + " sequences priced, " + std::to_string(cg.seconds) + " s");
+    return std::max(simple_bound(), cg.bound);
+  };
+  auto stopped_status = [&] {
+    return best ? (stop.reason() == StopReason::Interrupted ? Status::Interrupted : Status::Feasible)
+                : Status::NoSolution;
+  };
+  if (o.bound_only) {
+    const double bound = cg_bound();
+    // A bound that meets the plan proves it (within the objective's tolerance).
+    const bool proven = best && bound >= best_f - Objective::kCostEps;
+    return finish(proven ? Status::Optimal : stopped_status(), bound);
+  }
+
   // 4. The routes within the cap.
   auto t = Clock::now();
   EnumerationLimits limits;
@@ -137,12 +172,16 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
   r.routes = pool.routes.size();
   r.pool_complete = pool.complete;
   if (!pool.complete) {
-    r.notes.push_back(stop.stop_requested() ? "stopped while enumerating routes"
-                                            : "more than " + std::to_string(o.max_routes) +
-                                                  " routes within the cap: the bound is the arc bound");
-    return finish(
-        best ? (stop.reason() == StopReason::Interrupted ? Status::Interrupted : Status::Feasible) : Status::NoSolution,
-        simple_bound());
+    if (stop.stop_requested()) {
+      r.notes.push_back("stopped while enumerating routes");
+      return finish(stopped_status(), simple_bound());
+    }
+    r.notes.push_back("more than " + std::to_string(o.max_routes) +
+                      " routes within the cap: no proof; the bound is column generation's");
+    pool = RoutePool{};  // its memory
+    const double bound = cg_bound();
+    const bool proven = best && bound >= best_f - Objective::kCostEps;
+    return finish(proven ? Status::Optimal : stopped_status(), bound);
   }
   if (!pool.triangle) r.notes.push_back("travel times break the triangle inequality: no pruning by arrival or cap");
 
@@ -166,10 +205,7 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
   r.lp_seconds = seconds_since(t);
   report(3);
   r.routes = pool.routes.size();
-  if (stop.stop_requested())
-    return finish(
-        best ? (stop.reason() == StopReason::Interrupted ? Status::Interrupted : Status::Feasible) : Status::NoSolution,
-        simple_bound());
+  if (stop.stop_requested()) return finish(stopped_status(), simple_bound());
 
   // 6. Set partitioning.
   t = Clock::now();
@@ -196,7 +232,6 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
   }
   switch (mip.status) {
     case Status::Optimal:
-      // The model's optimum and the evaluator's score of its plan are one figure (or a bug).
       // The model's optimum and the evaluator's score of its plan are one figure; and no plan found before (the
       // search's) may beat a proven optimum: either would mean a route or a row is wrong (a bug, never a claim).
       if (!best || std::abs(best_f - mip.objective) > 1e-6 * std::max(1.0, std::abs(mip.objective)))
@@ -210,10 +245,7 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
       return finish(Status::Infeasible, kInf);
     default: {
       const double bound = std::max(simple_bound(), std::isfinite(mip.best_bound) ? mip.best_bound : -kInf);
-      const Status s = !best                                      ? Status::NoSolution
-                       : stop.reason() == StopReason::Interrupted ? Status::Interrupted
-                                                                  : Status::Feasible;
-      return finish(s, bound);
+      return finish(stopped_status(), bound);
     }
   }
 }

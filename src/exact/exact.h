@@ -17,9 +17,12 @@
 //      with UB's plan: its optimum is the day's optimum.
 // Progress: one event after each of steps 1-2, 4 and 5 (iteration 1, 2, 3:
 // the step done; objective UB, bound the simple bound), then CBC's.
-// When the pool would exceed its budget or time runs out the result keeps
+// When the pool would exceed its budget, the bound is column generation's
+// over the routes within the cap (column_generation.h) for the time left,
+// and no proof unless it meets the plan. When time runs out the result keeps
 // the best plan and a valid lower bound (CBC's over a complete pool, else
 // (w_mean + w_max) L / NV, since max OT >= sum OT / NV).
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +44,9 @@ struct ExactOptions {
   size_t max_routes = 5'000'000;
   bool use_cap = true;  // false: enumerate every route (tests: the cap never cuts an optimum)
   int threads = 1;
+  // Steps 1-3, then column generation's bound (column_generation.h) over
+  // the routes within the cap instead of steps 4-6: a bound, no enumeration.
+  bool bound_only = false;
   ProgressFn on_progress;
 };
 
@@ -58,6 +64,11 @@ struct ExactResult {
   long sequences = 0;  // visited by the enumeration
   long nodes = 0;      // CBC's
   double enumerate_seconds = 0, lp_seconds = 0, mip_seconds = 0;
+  // Column generation, when it ran (bound_only, or a pool over max_routes).
+  double cg_bound = -std::numeric_limits<double>::infinity();
+  bool cg_converged = false;
+  int cg_iterations = 0;
+  double cg_seconds = 0;
   std::vector<std::string> notes;
 };
 

@@ -19,27 +19,30 @@ bool triangle_inequality_holds(const Instance& inst) {
 
 namespace {
 
-class Enumerator {
+// Depth-first over the sequences (for_each_sequence).
+class SequenceTree {
  public:
-  Enumerator(const Instance& inst, const Objective& objective, const EnumerationLimits& limits, StopToken& stop,
-             RoutePool& pool)
-      : inst_(inst), objective_(objective), limits_(limits), stop_(stop), pool_(pool) {
+  SequenceTree(const Instance& inst, const Objective& objective, SequenceVisitor& visitor, StopToken& stop,
+               long& sequences)
+      : inst_(inst), objective_(objective), visitor_(visitor), stop_(stop), sequences_(sequences) {
     for (int v = 0; v < inst.num_vehicles(); ++v) capacities_.push_back(capacity_of(inst, v));
     pair_mask_.assign(inst.num_users() + 1, 0);
     for (int u = 1; u <= inst.num_users(); ++u)
-      for (int other : inst.incompatible_with(u)) pair_mask_[u] |= bit(other);
+      for (int other : inst.incompatible_with(u)) pair_mask_[u] |= user_bit(other);
   }
 
-  void run() {
-    for (int u = 1; u <= inst_.num_users() && !stopped_; ++u) {
+  bool run(int first_user) {
+    const int n = inst_.num_users();
+    for (int k = 0; k < n && !stopped_; ++k) {
+      const int u = 1 + (first_user - 1 + k) % n;
       order_.assign(1, u);
-      extend(segment_of(inst_, u), bit(u));
+      const RouteSegment seg = segment_of(inst_, u);
+      if (fits_some_vehicle(seg.seats)) extend(seg, user_bit(u));
     }
+    return !stopped_;
   }
 
  private:
-  static UserMask bit(int user) { return UserMask{1} << (user - 1); }
-
   bool fits_some_vehicle(const SeatCount& need) const {
     for (const SeatCount& c : capacities_)
       if (seats_fit(need, c)) return true;
@@ -48,60 +51,81 @@ class Enumerator {
 
   // order_ holds the sequence whose segment is seg; it keeps the windows, arcs, pairs and seats.
   void extend(const RouteSegment& seg, UserMask users) {
-    if ((++pool_.sequences & 1023) == 0 && stop_.stop_requested()) stopped_ = true;
+    if ((++sequences_ & 1023) == 0 && stop_.stop_requested()) stopped_ = true;
     if (stopped_) return;
-    const RouteFigures f = route_figures(inst_, objective_, seg);
-    const bool arrives = f.timing_feasible;  // windows hold; arrival (and visiting, always held here)
-    if (arrives && f.ot <= limits_.ot_cap) record(users, f.ot, seg.seats);
-    // With the triangle inequality neither a late return nor the OT can get better by appending users.
-    if (pool_.triangle && (!arrives || f.ot > limits_.ot_cap)) return;
+    const Visit visit = visitor_.visit(order_, users, seg, route_figures(inst_, objective_, seg));
+    if (visit == Visit::Stop) stopped_ = true;
+    if (visit != Visit::Extend) return;
     const int last = order_.back();
     for (int v = 1; v <= inst_.num_users(); ++v) {
-      if ((users & bit(v)) || (pair_mask_[v] & users) || !inst_.arc_allowed(last, v)) continue;
+      if ((users & user_bit(v)) || (pair_mask_[v] & users) || !inst_.arc_allowed(last, v)) continue;
       RouteSegment next = seg;
       append_user(inst_, next, v);
       if (next.time_warp > kTimeEps || !fits_some_vehicle(next.seats)) continue;
       order_.push_back(v);
-      extend(next, users | bit(v));
+      extend(next, users | user_bit(v));
       order_.pop_back();
       if (stopped_) return;
     }
   }
 
-  void record(UserMask users, double ot, const SeatCount& seats) {
+  const Instance& inst_;
+  const Objective& objective_;
+  SequenceVisitor& visitor_;
+  StopToken& stop_;
+  long& sequences_;
+  std::vector<SeatCount> capacities_;
+  std::vector<UserMask> pair_mask_;
+  std::vector<int> order_;
+  bool stopped_ = false;
+};
+
+// Every route within the cap, the least-OT order of each user set.
+class Enumerator : public SequenceVisitor {
+ public:
+  Enumerator(const EnumerationLimits& limits, RoutePool& pool) : limits_(limits), pool_(pool) {}
+
+  Visit visit(const std::vector<int>& order, UserMask users, const RouteSegment& seg, const RouteFigures& f) override {
+    const bool arrives = f.timing_feasible;  // windows hold; arrival (and visiting, always held here)
+    if (arrives && f.ot <= limits_.ot_cap && !record(order, users, f.ot, seg.seats)) return Visit::Stop;
+    // With the triangle inequality neither a late return nor the OT can get better by appending users.
+    if (pool_.triangle && (!arrives || f.ot > limits_.ot_cap)) return Visit::Prune;
+    return Visit::Extend;
+  }
+
+ private:
+  // false: the pool is full.
+  bool record(const std::vector<int>& order, UserMask users, double ot, const SeatCount& seats) {
     const auto [it, inserted] = index_.try_emplace(users, pool_.routes.size());
     if (inserted) {
       if (pool_.routes.size() >= limits_.max_routes) {
         index_.erase(it);
-        stopped_ = true;
-        return;
+        return false;
       }
-      pool_.routes.push_back({users, order_, ot, seats});
-      return;
+      pool_.routes.push_back({users, order, ot, seats});
+      return true;
     }
     PoolRoute& r = pool_.routes[it->second];
     if (ot < r.ot) {
       r.ot = ot;
-      r.order = order_;
+      r.order = order;
     }
+    return true;
   }
 
-  const Instance& inst_;
-  const Objective& objective_;
   const EnumerationLimits& limits_;
-  StopToken& stop_;
   RoutePool& pool_;
-  std::vector<SeatCount> capacities_;
-  std::vector<UserMask> pair_mask_;
-  std::vector<int> order_;
   std::unordered_map<UserMask, size_t> index_;
-  bool stopped_ = false;
-
- public:
-  bool stopped() const { return stopped_; }
 };
 
 }  // namespace
+
+bool for_each_sequence(const Instance& inst, const Objective& objective, SequenceVisitor& visitor, StopToken& stop,
+                       long& sequences, int first_user) {
+  if (inst.num_users() == 0) return true;
+  SequenceTree tree(inst, objective, visitor, stop, sequences);
+  return tree.run(first_user);
+}
 
 RoutePool enumerate_routes(const Instance& inst, const Objective& objective, const EnumerationLimits& limits,
                            StopToken& stop) {
@@ -111,9 +135,8 @@ RoutePool enumerate_routes(const Instance& inst, const Objective& objective, con
                                   std::to_string(inst.num_users()));
   RoutePool pool;
   pool.triangle = triangle_inequality_holds(inst);
-  Enumerator e(inst, objective, limits, stop, pool);
-  e.run();
-  pool.complete = !e.stopped();
+  Enumerator e(limits, pool);
+  pool.complete = for_each_sequence(inst, objective, e, stop, pool.sequences);
   return pool;
 }
 

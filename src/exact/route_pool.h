@@ -20,6 +20,7 @@
 #include "core/instance.h"
 #include "core/objective.h"
 #include "core/route_rules.h"
+#include "core/route_segment.h"
 #include "core/stop.h"
 
 namespace nctd::exact {
@@ -45,6 +46,26 @@ struct RoutePool {
   bool triangle = true;  // triangle_inequality_holds(day): arrival and cap pruned the search
   long sequences = 0;    // sequences the search visited
 };
+
+// The enumeration's search tree, for other uses too (column generation's
+// pricing): every sequence that keeps the windows, arcs, pairs and the seats
+// of some vehicle, depth first from each first user in turn (first_user,
+// first_user + 1, ..., wrapping). The visitor decides, per sequence, whether
+// its extensions are searched.
+enum class Visit { Extend, Prune, Stop };
+class SequenceVisitor {
+ public:
+  virtual ~SequenceVisitor() = default;
+  // order: the sequence; users: its set; seg: its segment; f: its figures
+  // (timing_feasible: the windows, and the arrival at the facility, hold).
+  virtual Visit visit(const std::vector<int>& order, UserMask users, const RouteSegment& seg,
+                      const RouteFigures& f) = 0;
+};
+// False when the token or the visitor stopped it; sequences counts the visits.
+bool for_each_sequence(const Instance& inst, const Objective& objective, SequenceVisitor& visitor, StopToken& stop,
+                       long& sequences, int first_user = 1);
+
+inline UserMask user_bit(int user) { return UserMask{1} << (user - 1); }
 
 // c(u,v) + c(v,0) >= c(u,0) for all users u != v (within kTimeEps).
 bool triangle_inequality_holds(const Instance& inst);

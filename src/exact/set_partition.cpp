@@ -13,16 +13,8 @@ namespace nctd::exact {
 
 namespace {
 
-using KindSet = uint64_t;  // bit k: vehicle kind k
-
-struct Kinds {
-  std::vector<SeatCount> capacity;  // per kind
-  std::vector<int> count;           // vehicles of that kind
-  std::vector<int> kind_of;         // per vehicle
-};
-
-Kinds vehicle_kinds(const Instance& inst) {
-  Kinds k;
+VehicleRows::Kinds vehicle_kinds(const Instance& inst) {
+  VehicleRows::Kinds k;
   std::map<std::pair<int64_t, int64_t>, int> index;
   for (int v = 0; v < inst.num_vehicles(); ++v) {
     const SeatCount c = capacity_of(inst, v);
@@ -32,24 +24,17 @@ Kinds vehicle_kinds(const Instance& inst) {
       k.count.push_back(0);
     }
     ++k.count[it->second];
-    k.kind_of.push_back(it->second);
   }
   return k;
 }
 
-KindSet fits_of(const Kinds& kinds, const SeatCount& need) {
-  KindSet s = 0;
-  for (size_t k = 0; k < kinds.capacity.size(); ++k)
-    if (seats_fit(need, kinds.capacity[k])) s |= KindSet{1} << k;
-  return s;
-}
+}  // namespace
 
-// Hall's rows: every union of the routes' fits-sets, with the vehicles it holds.
-std::vector<std::pair<KindSet, int>> hall_sets(const Instance& inst, const Kinds& kinds, const RoutePool& pool) {
-  if (kinds.capacity.size() > 63)
+VehicleRows::VehicleRows(const Instance& inst, const std::vector<SeatCount>& needs) : kinds_(vehicle_kinds(inst)) {
+  if (kinds_.capacity.size() > 63)
     throw InputError("vehicles", "the exact method handles at most 63 distinct seat counts");
   std::set<KindSet> generators;
-  for (const PoolRoute& r : pool.routes) generators.insert(fits_of(kinds, r.seats));
+  for (const SeatCount& need : needs) generators.insert(fits(need));
   std::set<KindSet> unions;
   for (KindSet g : generators) {
     std::vector<KindSet> added{g};
@@ -59,15 +44,23 @@ std::vector<std::pair<KindSet, int>> hall_sets(const Instance& inst, const Kinds
       throw InputError("vehicles", "the fleet's seat counts give more than " + std::to_string(kMaxVehicleRows) +
                                        " vehicle rows (Hall's condition); use --method search");
   }
-  std::vector<std::pair<KindSet, int>> rows;
   for (KindSet t : unions) {
     int vehicles = 0;
-    for (size_t k = 0; k < kinds.count.size(); ++k)
-      if (t & (KindSet{1} << k)) vehicles += kinds.count[k];
-    rows.push_back({t, std::min(vehicles, inst.num_vehicles())});
+    for (size_t k = 0; k < kinds_.count.size(); ++k)
+      if (t & (KindSet{1} << k)) vehicles += kinds_.count[k];
+    sets_.push_back(t);
+    vehicles_.push_back(std::min(vehicles, inst.num_vehicles()));
   }
-  return rows;
 }
+
+VehicleRows::KindSet VehicleRows::fits(const SeatCount& need) const {
+  KindSet s = 0;
+  for (size_t k = 0; k < kinds_.capacity.size(); ++k)
+    if (seats_fit(need, kinds_.capacity[k])) s |= KindSet{1} << k;
+  return s;
+}
+
+namespace {
 
 // Cover and vehicle rows over columns 0..routes-1.
 void add_cover_and_vehicle_rows(const Instance& inst, const RoutePool& pool, milp::LinearProgram& lp,
@@ -77,15 +70,17 @@ void add_cover_and_vehicle_rows(const Instance& inst, const RoutePool& pool, mil
   for (size_t r = 0; r < pool.routes.size(); ++r)
     for (int u : pool.routes[r].order) cover[u].push_back({static_cast<int>(r), 1.0});
   for (int u = 1; u <= n; ++u) lp.add_row("cover_" + inst.user_id(u), std::move(cover[u]), 1, 1);
-  const Kinds kinds = vehicle_kinds(inst);
-  std::vector<KindSet> fits;
-  for (const PoolRoute& r : pool.routes) fits.push_back(fits_of(kinds, r.seats));
+  std::vector<SeatCount> needs;
+  for (const PoolRoute& r : pool.routes) needs.push_back(r.seats);
+  const VehicleRows rows(inst, needs);
+  std::vector<VehicleRows::KindSet> fits;
+  for (const PoolRoute& r : pool.routes) fits.push_back(rows.fits(r.seats));
   int count = 0;
-  for (const auto& [t, vehicles] : hall_sets(inst, kinds, pool)) {
+  for (int t = 0; t < rows.size(); ++t) {
     std::vector<milp::Term> terms;
     for (size_t r = 0; r < pool.routes.size(); ++r)
-      if ((fits[r] & ~t) == 0) terms.push_back({static_cast<int>(r), 1.0});
-    lp.add_row("vehicles_" + std::to_string(count++), std::move(terms), -milp::kInf, vehicles);
+      if (rows.holds(t, fits[r])) terms.push_back({static_cast<int>(r), 1.0});
+    lp.add_row("vehicles_" + std::to_string(count++), std::move(terms), -milp::kInf, rows.vehicles(t));
   }
   if (vehicle_rows) *vehicle_rows = count;
 }

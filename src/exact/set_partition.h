@@ -32,9 +32,32 @@ struct SetPartitionModel {
   int vehicle_rows = 0;  // Hall rows (the last one bounds the total by NV)
 };
 
+// Hall's vehicle rows for routes of the given seat needs: one row per union
+// t of their fits-sets, holding the routes whose fits-set lies inside t, at
+// most vehicles(t) of them. Throws InputError beyond kMaxVehicleRows rows.
+inline constexpr int kMaxVehicleRows = 4096;
+class VehicleRows {
+ public:
+  using KindSet = uint64_t;  // bit k: vehicle kind k (a distinct seat count)
+  VehicleRows(const Instance& inst, const std::vector<SeatCount>& needs);
+  int size() const { return static_cast<int>(sets_.size()); }
+  int vehicles(int row) const { return vehicles_[row]; }
+  KindSet fits(const SeatCount& need) const;  // the kinds with room for need
+  bool holds(int row, KindSet fits) const { return (fits & ~sets_[row]) == 0; }
+
+  struct Kinds {
+    std::vector<SeatCount> capacity;  // per kind
+    std::vector<int> count;           // vehicles of that kind
+  };
+
+ private:
+  Kinds kinds_;
+  std::vector<KindSet> sets_;
+  std::vector<int> vehicles_;
+};
+
 // integer = false: the LP relaxation. Throws InputError when the fleet has so
 // many distinct seat counts that Hall's rows would exceed kMaxVehicleRows.
-inline constexpr int kMaxVehicleRows = 4096;
 SetPartitionModel build_set_partition(const Instance& inst, const Objective& objective, const RoutePool& pool,
                                       bool integer);
 

@@ -17,6 +17,7 @@
 #include "exact/exact.h"
 #include "exact/route_pool.h"
 #include "exact/set_partition.h"
+#include "exact_fixtures.h"
 #include "io/build_instance.h"
 #include "search/insertion.h"
 #include "support/exhaustive.h"
@@ -24,30 +25,8 @@
 
 namespace nctd {
 namespace {
-
-Instance random_day(uint64_t seed, int users, int vehicles) {
-  testing::RandomInstanceOptions ro;
-  ro.users = users;
-  ro.vehicles = vehicles;
-  return io::build_instance(testing::random_instance_spec(seed, ro));
-}
-
-// random_day(seed, ...) with every travel time multiplied by a pseudo-random factor in [0.5, 1.5) (asymmetric,
-// and breaking the triangle inequality on most days).
-Instance distorted_day(uint64_t seed, int users, int vehicles) {
-  testing::RandomInstanceOptions ro;
-  ro.users = users;
-  ro.vehicles = vehicles;
-  InstanceSpec s = testing::random_instance_spec(seed, ro);
-  const Instance day = io::build_instance(s);
-  Rng rng(seed * 7919);
-  std::vector<std::vector<double>> m(users + 1, std::vector<double>(users + 1, 0));
-  for (int i = 0; i <= users; ++i)
-    for (int j = 0; j <= users; ++j)
-      if (i != j) m[i][j] = std::round(day.travel(i, j) * rng.uniform_real(0.5, 1.5) * 10) / 10;
-  s.travel_minutes = m;
-  return io::build_instance(s);
-}
+using testing::distorted_day;
+using testing::random_day;
 
 exact::ExactResult solve(const Instance& day, bool use_cap = true, double seconds = 60) {
   exact::ExactOptions o;
@@ -230,8 +209,9 @@ TEST(Exact, TheCapHoldsForThePoorestUpperBoundAndEveryWeighting) {
   EXPECT_GT(loose, 5);  // the cap was exercised with a bound above the optimum
 }
 
-TEST(Exact, AStoppedRunKeepsAValidBoundAndNeverClaimsOptimal) {
-  for (uint64_t seed = 400; seed < 410; ++seed) {
+TEST(Exact, AnIncompletePoolGivesColumnGenerationsBoundWhichProvesOnlyAnOptimum) {
+  int proven = 0, runs = 0;
+  for (uint64_t seed = 400; seed < 420; ++seed) {
     const Instance day = random_day(seed, 6, 3);
     const testing::ExhaustiveResult ex = testing::solve_exhaustive(day);
     if (!ex.best) continue;
@@ -241,13 +221,62 @@ TEST(Exact, AStoppedRunKeepsAValidBoundAndNeverClaimsOptimal) {
     o.max_routes = 3;  // an incomplete pool
     StopToken stop({.time_limit_s = 60});
     const exact::ExactResult r = exact::solve_exact(day, o, stop);
-    EXPECT_NE(r.status, Status::Optimal) << day.name();
+    ++runs;
     EXPECT_FALSE(r.pool_complete);
-    EXPECT_LE(r.best_bound, ex.objective + 1e-9) << day.name();
+    EXPECT_GT(r.cg_iterations, 0);
+    EXPECT_LE(r.best_bound, ex.objective + 1e-6) << day.name();
     if (r.solution) {
       EXPECT_GE(r.objective, ex.objective - 1e-9);
     }
+    if (r.status == Status::Optimal) {  // only where the bound meets the plan: then the plan is optimal
+      ++proven;
+      EXPECT_NEAR(r.objective, ex.objective, 1e-6) << day.name();
+    }
   }
+  EXPECT_GT(runs, 5);
+  EXPECT_GT(proven, 0);
+}
+
+TEST(Exact, StoppedAtOnceItKeepsAValidBoundAndNeverClaimsOptimal) {
+  for (uint64_t seed = 400; seed < 410; ++seed) {
+    const Instance day = random_day(seed, 6, 3);
+    const testing::ExhaustiveResult ex = testing::solve_exhaustive(day);
+    if (!ex.best) continue;
+    for (bool bound_only : {false, true}) {
+      exact::ExactOptions o;
+      o.objective = Objective::of(day);
+      o.search_seconds = 0.02;
+      o.bound_only = bound_only;
+      StopToken stop({.time_limit_s = 0.0});
+      const exact::ExactResult r = exact::solve_exact(day, o, stop);
+      EXPECT_NE(r.status, Status::Optimal) << day.name();
+      EXPECT_LE(r.best_bound, ex.objective + 1e-9) << day.name();
+    }
+  }
+}
+
+TEST(Exact, BoundOnlyGivesColumnGenerationsBoundBelowTheOptimum) {
+  int checked = 0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const Instance day = random_day(seed, 6, 3);
+    const testing::ExhaustiveResult ex = testing::solve_exhaustive(day);
+    if (!ex.best) continue;
+    exact::ExactOptions o;
+    o.objective = Objective::of(day);
+    o.search_seconds = 0.02;
+    o.bound_only = true;
+    StopToken stop({.time_limit_s = 60});
+    const exact::ExactResult r = exact::solve_exact(day, o, stop);
+    EXPECT_TRUE(r.cg_converged);
+    EXPECT_EQ(r.routes, 0u);  // nothing enumerated
+    EXPECT_LE(r.best_bound, ex.objective + 1e-6) << day.name();
+    EXPECT_GE(r.best_bound, r.cg_bound - 1e-9);
+    if (r.status == Status::Optimal) {
+      EXPECT_NEAR(r.objective, ex.objective, 1e-6);
+    }
+    ++checked;
+  }
+  EXPECT_GT(checked, 8);
 }
 
 TEST(Exact, EqualsTheExhaustiveSolverWithoutTheTriangleInequality) {

@@ -1,0 +1,331 @@
+#include "exact/column_generation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+
+#include "core/errors.h"
+#include "core/route_segment.h"
+#include "exact/route_pool.h"
+#include "exact/set_partition.h"
+#include "milp/lp_session.h"
+
+namespace nctd::exact {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Routes with rc below -kRcEps enter the master (above it, Clp could not
+// tell them from its own columns). Pricing cuts a branch only when its bound
+// is >= 0, so every route it did not see has rc >= 0; the Lagrangian bound
+// uses the least rc seen, however small.
+constexpr double kRcEps = 1e-7;  // Clp's own optimality tolerance
+
+struct Column {
+  std::vector<int> order;
+  UserMask users = 0;
+  double ot = 0;
+  SeatCount seats;
+  double rc = 0;
+};
+
+// Rows of the master: cover (user u: row u-1), max (n + u-1), vehicles (2n + t).
+class Master {
+ public:
+  Master(const Instance& inst, const Objective& objective, const VehicleRows& rows)
+      : inst_(inst), rows_(rows), n_(inst.num_users()) {
+    const Weights& w = objective.weights();
+    mean_factor_ = w.mean / inst.num_vehicles();
+    milp::LinearProgram lp;
+    // Artificial columns: each user covered at a cost no plan reaches; only
+    // there to keep the master feasible (a column more can only lower the LP).
+    const double artificial = 1e4 * (1 + w.mean + w.max);
+    for (int u = 1; u <= n_; ++u) lp.add_col("artificial_" + inst.user_id(u), 0, milp::kInf, artificial, false);
+    z_ = lp.add_col("z", 0, milp::kInf, w.max, false);
+    for (int u = 1; u <= n_; ++u) lp.add_row("cover_" + inst.user_id(u), {{u - 1, 1.0}}, 1, 1);
+    for (int u = 1; u <= n_; ++u) lp.add_row("max_" + inst.user_id(u), {{z_, -1.0}}, -milp::kInf, 0);
+    for (int t = 0; t < rows.size(); ++t)
+      lp.add_row("vehicles_" + std::to_string(t), {}, -milp::kInf, rows.vehicles(t));
+    session_ = std::make_unique<milp::LpSession>(lp);
+  }
+
+  double mean_factor() const { return mean_factor_; }
+
+  void add(const Column& c) {
+    std::vector<milp::Term> terms;  // (row, coefficient)
+    for (int u : c.order) terms.push_back({u - 1, 1.0});
+    for (int u : c.order) terms.push_back({n_ + u - 1, c.ot});
+    const VehicleRows::KindSet fits = rows_.fits(c.seats);
+    for (int t = 0; t < rows_.size(); ++t)
+      if (rows_.holds(t, fits)) terms.push_back({2 * n_ + t, 1.0});
+    // No upper bound: cover = 1 keeps y <= 1, and a column at an upper bound
+    // could have rc < 0, which the Lagrangian bound does not allow for.
+    session_->add_column(0, milp::kInf, mean_factor_ * c.ot, terms);
+    columns_.push_back(c);
+  }
+
+  milp::LpSession& lp() { return *session_; }
+  const std::vector<Column>& columns() const { return columns_; }
+  int first_route_column() const { return n_ + 1; }  // after the artificials and z
+  int cover_row(int u) const { return u - 1; }
+  int max_row(int u) const { return n_ + u - 1; }
+  int vehicle_row(int t) const { return 2 * n_ + t; }
+
+ private:
+  const Instance& inst_;
+  const VehicleRows& rows_;
+  int n_;
+  int z_ = 0;
+  double mean_factor_ = 0;
+  std::unique_ptr<milp::LpSession> session_;
+  std::vector<Column> columns_;
+};
+
+// The duals as pricing reads them.
+struct Duals {
+  std::vector<double> pi;     // per user (index u)
+  std::vector<double> mu;     // per user: -(max-row dual) >= 0
+  std::vector<double> sigma;  // per vehicle row: -(dual) >= 0
+};
+
+Duals read_duals(const Instance& inst, Master& m, const VehicleRows& rows) {
+  const std::vector<double> d = m.lp().row_duals();
+  Duals out;
+  const int n = inst.num_users();
+  out.pi.assign(n + 1, 0);
+  out.mu.assign(n + 1, 0);
+  for (int u = 1; u <= n; ++u) {
+    out.pi[u] = d[m.cover_row(u)];
+    out.mu[u] = std::max(0.0, -d[m.max_row(u)]);  // <= 0 for a <= row, up to Clp's tolerance
+  }
+  for (int t = 0; t < rows.size(); ++t) out.sigma.push_back(std::max(0.0, -d[m.vehicle_row(t)]));
+  return out;
+}
+
+// The parts of a route's reduced cost: rc = (mean_factor + mu) OT - pi + vehicles.
+struct DualSums {
+  double pi = 0, mu = 0;
+};
+DualSums dual_sums(const Duals& duals, const std::vector<int>& order) {
+  DualSums s;
+  for (int u : order) {
+    s.pi += duals.pi[u];
+    s.mu += duals.mu[u];
+  }
+  return s;
+}
+double vehicle_term(const VehicleRows& rows, const Duals& duals, VehicleRows::KindSet fits) {
+  double sum = 0;
+  for (int t = 0; t < rows.size(); ++t)
+    if (rows.holds(t, fits)) sum += duals.sigma[t];
+  return sum;
+}
+
+class Pricer : public SequenceVisitor {
+ public:
+  Pricer(const Instance& inst, const VehicleRows& rows, const Duals& duals, double mean_factor, double cap,
+         bool triangle, size_t limit)
+      : rows_(rows), duals_(duals), mean_factor_(mean_factor), cap_(cap), triangle_(triangle), limit_(limit) {
+    const int n = inst.num_users();
+    for (int v = 0; v < inst.num_vehicles(); ++v) {
+      max_seats_.wheelchair = std::max(max_seats_.wheelchair, int64_t{inst.wheelchair_seats(v)});
+      max_seats_.normal = std::max(max_seats_.normal, int64_t{inst.normal_seats(v)});
+    }
+    pair_mask_.assign(n + 1, 0);
+    seats_.assign(n + 1, SeatCount{});
+    for (int u = 1; u <= n; ++u) {
+      for (int other : inst.incompatible_with(u)) pair_mask_[u] |= user_bit(other);
+      seats_[u] = segment_of(inst, u).seats;
+      if (seats_[u].wheelchair + seats_[u].normal < 1) every_user_takes_a_seat_ = false;
+      if (duals.pi[u] > 0) by_pi_.push_back(u);
+    }
+    std::sort(by_pi_.begin(), by_pi_.end(), [&](int a, int b) { return duals.pi[a] > duals.pi[b]; });
+  }
+
+  Visit visit(const std::vector<int>& order, UserMask users, const RouteSegment& seg, const RouteFigures& f) override {
+    const auto [pi, mu] = dual_sums(duals_, order);
+    const double factor = mean_factor_ + mu;
+    const double vehicles = cached_vehicle_term(seg.seats);
+    if (f.timing_feasible && f.ot <= cap_) {
+      const double rc = factor * f.ot - pi + vehicles;
+      min_rc_ = std::min(min_rc_, rc);
+      if (rc < -kRcEps) {
+        Column& c = found_[users];
+        if (c.order.empty() || rc < c.rc) c = {order, users, f.ot, seg.seats, rc};
+        if (found_.size() >= limit_) return Visit::Stop;
+      }
+    }
+    // As the enumeration: with the triangle inequality a late return or an OT above the cap stays so.
+    if (triangle_ && (!f.timing_feasible || f.ot > cap_)) return Visit::Prune;
+    const double ot_floor = triangle_ ? f.ot : 0;
+    const double bound = factor * ot_floor - pi - completion(users, seg.seats) + vehicles;
+    return bound >= 0 ? Visit::Prune : Visit::Extend;
+  }
+
+  double min_rc() const { return min_rc_; }
+  std::vector<Column> found() const {
+    std::vector<Column> out;
+    for (const auto& [mask, c] : found_) out.push_back(c);
+    std::sort(out.begin(), out.end(),
+              [](const Column& a, const Column& b) { return a.rc != b.rc ? a.rc < b.rc : a.users < b.users; });
+    return out;
+  }
+
+ private:
+  // sum over the vehicle rows holding a route of these seats of -dual: grows as fewer vehicles fit.
+  double cached_vehicle_term(const SeatCount& seats) {
+    const VehicleRows::KindSet fits = rows_.fits(seats);
+    const auto it = vehicle_term_.find(fits);
+    if (it != vehicle_term_.end()) return it->second;
+    return vehicle_term_.emplace(fits, vehicle_term(rows_, duals_, fits)).first->second;
+  }
+
+  // At most the cover duals that appending users can add: the largest
+  // positive ones of users not on board, compatible with those who are, who
+  // fit the seats left on the largest vehicle, as many as seats are left
+  // (every user takes a seat; otherwise all of them).
+  double completion(UserMask users, const SeatCount& used) const {
+    const SeatCount left{max_seats_.wheelchair - used.wheelchair, max_seats_.normal - used.normal};
+    int64_t room = every_user_takes_a_seat_ ? left.wheelchair + left.normal : static_cast<int64_t>(by_pi_.size());
+    UserMask conflicts = 0;
+    for (UserMask rest = users; rest; rest &= rest - 1) conflicts |= pair_mask_[__builtin_ctzll(rest) + 1];
+    double sum = 0;
+    for (int u : by_pi_) {
+      if (room <= 0) break;
+      if ((users | conflicts) & user_bit(u)) continue;
+      if (!seats_fit(seats_[u], left)) continue;
+      sum += duals_.pi[u];
+      --room;
+    }
+    return sum;
+  }
+
+  const VehicleRows& rows_;
+  const Duals& duals_;
+  double mean_factor_, cap_;
+  bool triangle_;
+  size_t limit_;
+  SeatCount max_seats_;
+  bool every_user_takes_a_seat_ = true;
+  std::vector<UserMask> pair_mask_;
+  std::vector<SeatCount> seats_;
+  std::vector<int> by_pi_;
+  std::map<VehicleRows::KindSet, double> vehicle_term_;
+  std::unordered_map<UserMask, Column> found_;
+  double min_rc_ = kInf;
+};
+
+// Every seat count some vehicle can carry: the needs whose fits-sets generate the vehicle rows.
+std::vector<SeatCount> all_needs(const Instance& inst) {
+  SeatCount most;
+  for (int v = 0; v < inst.num_vehicles(); ++v) {
+    most.wheelchair = std::max(most.wheelchair, int64_t{inst.wheelchair_seats(v)});
+    most.normal = std::max(most.normal, int64_t{inst.normal_seats(v)});
+  }
+  std::vector<SeatCount> needs;
+  for (int64_t w = 0; w <= most.wheelchair; ++w)
+    for (int64_t n = 0; n <= most.normal; ++n) needs.push_back({w, n});
+  return needs;
+}
+
+std::optional<Column> column_of(const Instance& inst, const Objective& objective, const std::vector<int>& order,
+                                double cap) {
+  if (order.empty()) return std::nullopt;
+  const RouteSegment seg = segment_of(inst, order);
+  const RouteFigures f = route_figures(inst, objective, seg);
+  if (!f.timing_feasible || f.ot > cap) return std::nullopt;
+  UserMask users = 0;
+  for (int u : order) users |= user_bit(u);
+  return Column{order, users, f.ot, seg.seats, 0};
+}
+
+}  // namespace
+
+ColumnGenerationResult column_generation_bound(const Instance& inst, const ColumnGenerationOptions& o,
+                                               StopToken& stop) {
+  const auto start = std::chrono::steady_clock::now();
+  if (inst.num_users() > kMaxUsers)
+    throw InputError("users", "column generation prices routes as 64-bit user sets: at most " +
+                                  std::to_string(kMaxUsers) + " users, this day has " +
+                                  std::to_string(inst.num_users()));
+  ColumnGenerationResult r;
+  const int n = inst.num_users(), nv = inst.num_vehicles();
+  if (n == 0) {
+    r.converged = true;
+    r.bound = 0;
+    return r;
+  }
+  r.triangle = triangle_inequality_holds(inst);
+  const VehicleRows rows(inst, all_needs(inst));
+  Master master(inst, o.objective, rows);
+  std::unordered_map<UserMask, double> in_master;  // user set -> least OT among its columns
+  auto offer = [&](const Column& c) {
+    const auto it = in_master.find(c.users);
+    if (it != in_master.end() && it->second <= c.ot) return false;
+    in_master[c.users] = c.ot;
+    master.add(c);
+    return true;
+  };
+  if (o.initial)
+    for (const Route& route : o.initial->routes)
+      if (auto c = column_of(inst, o.objective, route.users, o.ot_cap)) offer(*c);
+  for (int u = 1; u <= n; ++u)
+    if (auto c = column_of(inst, o.objective, {u}, o.ot_cap)) offer(*c);
+
+  auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  while (!stop.stop_requested()) {
+    const Status s = master.lp().solve(stop);
+    if (s != Status::Optimal) {
+      if (s != Status::Interrupted)
+        throw InternalError(std::string("column generation: the master LP ended ") + to_string(s));
+      break;
+    }
+    ++r.iterations;
+    r.lp_value = master.lp().objective();
+    const Duals duals = read_duals(inst, master, rows);
+    // The reduced costs pricing computes must be Clp's: a wrong sign of a dual would make the bound wrong.
+    {
+      const std::vector<double> clp = master.lp().reduced_costs();
+      const std::vector<Column>& columns = master.columns();
+      for (size_t k = 0; k < columns.size(); k += 1 + columns.size() / 64) {
+        const Column& c = columns[k];
+        const auto [pi, mu] = dual_sums(duals, c.order);
+        const double rc = (master.mean_factor() + mu) * c.ot - pi + vehicle_term(rows, duals, rows.fits(c.seats));
+        const double theirs = clp[master.first_route_column() + static_cast<int>(k)];
+        if (std::abs(rc - theirs) > 1e-6 * std::max(1.0, std::abs(theirs)))
+          throw InternalError("column generation: reduced cost " + std::to_string(rc) + " but Clp's " +
+                              std::to_string(theirs));
+      }
+    }
+    Pricer pricer(inst, rows, duals, master.mean_factor(), o.ot_cap, r.triangle,
+                  static_cast<size_t>(std::max(1, o.columns_per_pass)));
+    const int first = 1 + (r.iterations - 1) % n;  // a different first user each pass: columns from all over
+    const bool complete = for_each_sequence(inst, o.objective, pricer, stop, r.sequences, first);
+    if (stop.stop_requested()) break;
+    const std::vector<Column> found = pricer.found();
+    if (complete) {
+      ++r.complete_passes;
+      r.bound = std::max(r.bound, r.lp_value + nv * std::min(0.0, pricer.min_rc()));
+    }
+    bool added = false;
+    for (const Column& c : found) added = offer(c) || added;
+    if (o.on_progress) {
+      ProgressEvent e;
+      e.seconds = stop.elapsed_s();
+      e.iteration = r.iterations;
+      e.bound = r.bound;
+      o.on_progress(e);
+    }
+    if (!added) {  // nothing new below -kRcEps: solved over all routes when the pass was complete
+      r.converged = complete;
+      break;
+    }
+  }
+  r.columns = master.columns().size();
+  r.seconds = seconds();
+  return r;
+}
+
+}  // namespace nctd::exact
