@@ -28,11 +28,13 @@ struct Args {
   std::vector<bool> warm{false, true};
   int threads = 1;
   bool tight_big_m = false;
+  std::vector<bool> strengthen{false};
 };
 
 [[noreturn]] void usage(int code) {
   std::cerr << "bench_milp [--family maebashi-sim] [--users 10] [--instances 1] [--first-seed 1]\n"
                "           [--checkpoints 60[,300]] [--warm off|on|both] [--threads 1] [--tight-big-m 0|1]\n"
+               "           [--strengthen off|on|both]   (the aggregated stay rows, milp --strengthen)\n"
                "CSV on stdout, one row per instance x warm start x checkpoint; progress on stderr.\n";
   std::exit(code);
 }
@@ -65,6 +67,15 @@ Args parse(int argc, char** argv) {
         a.warm = {false, true};
       else
         usage(2);
+    } else if (k == "--strengthen") {
+      if (v == "off")
+        a.strengthen = {false};
+      else if (v == "on")
+        a.strengthen = {true};
+      else if (v == "both")
+        a.strengthen = {false, true};
+      else
+        usage(2);
     } else if (k == "--checkpoints") {
       a.checkpoints.clear();
       std::stringstream ss(v);
@@ -89,54 +100,57 @@ int main(int argc, char** argv) {
   const auto family = nctd::gen::parse_family(a.family);
   if (!family) usage(2);
   std::cout << "instance,users,vehicles,warm_start,checkpoint_s,status,seconds,objective,best_bound,gap,lp_bound,"
-               "nodes,warm_start_used,warm_start_objective,evaluated_objective,columns,rows,big_m_used\n";
+               "nodes,warm_start_used,warm_start_objective,evaluated_objective,columns,rows,big_m_used,strengthen\n";
   for (int inst_no = 0; inst_no < a.instances; ++inst_no) {
     nctd::gen::GenerateOptions g;
     g.family = *family;
     g.users = a.users;
     g.seed = a.first_seed + inst_no;
     const nctd::Instance inst = nctd::io::build_instance(nctd::gen::generate(g));
-    for (bool warm : a.warm) {
-      nctd::milp::MilpOptions o;
-      o.threads = a.threads;
-      o.warm_start_heuristic = warm;
-      o.tight_big_m = a.tight_big_m;
-      std::vector<nctd::ProgressEvent> trace;
-      o.on_progress = [&](const nctd::ProgressEvent& p) {
-        trace.push_back(p);
-        if (p.improved)
-          std::fprintf(stderr, "  %s warm=%d t=%.1fs incumbent %.4f bound %.4f gap %.2f%%\n", inst.name().c_str(),
-                       int(warm), p.seconds, p.objective, p.bound,
-                       100 * nctd::milp::relative_gap(p.objective, p.bound));
-      };
-      nctd::StopToken stop({.time_limit_s = a.checkpoints.back()});
-      const nctd::milp::MilpResult r = nctd::milp::solve_milp(inst, o, stop);
-      for (double cp : a.checkpoints) {
-        // Finished before the checkpoint: the final result; else the last
-        // progress report up to it.
-        std::string status = nctd::to_string(r.status);
-        double sec = r.seconds, obj = r.objective, bound = r.best_bound, gap = r.gap, nodes = double(r.nodes);
-        double evaluated = r.evaluated_objective;
-        if (r.seconds > cp + 0.5 && cp < a.checkpoints.back()) {
-          const nctd::ProgressEvent* last = nullptr;
-          for (const auto& p : trace)
-            if (p.seconds <= cp) last = &p;
-          status = last && std::isfinite(last->objective) ? "feasible" : "no_solution";
-          sec = cp;
-          obj = last ? last->objective : INFINITY;
-          bound = last ? last->bound : r.lp_bound;
-          gap = last ? nctd::milp::relative_gap(last->objective, last->bound) : INFINITY;
-          nodes = last ? double(last->iteration) : 0;
-          evaluated = NAN;
+    for (bool strengthen : a.strengthen)
+      for (bool warm : a.warm) {
+        nctd::milp::MilpOptions o;
+        o.strengthen = strengthen;
+        o.threads = a.threads;
+        o.warm_start_heuristic = warm;
+        o.tight_big_m = a.tight_big_m;
+        std::vector<nctd::ProgressEvent> trace;
+        o.on_progress = [&](const nctd::ProgressEvent& p) {
+          trace.push_back(p);
+          if (p.improved)
+            std::fprintf(stderr, "  %s strengthen=%d warm=%d t=%.1fs incumbent %.4f bound %.4f gap %.2f%%\n",
+                         inst.name().c_str(), int(strengthen), int(warm), p.seconds, p.objective, p.bound,
+                         100 * nctd::milp::relative_gap(p.objective, p.bound));
+        };
+        nctd::StopToken stop({.time_limit_s = a.checkpoints.back()});
+        const nctd::milp::MilpResult r = nctd::milp::solve_milp(inst, o, stop);
+        for (double cp : a.checkpoints) {
+          // Finished before the checkpoint: the final result; else the last
+          // progress report up to it.
+          std::string status = nctd::to_string(r.status);
+          double sec = r.seconds, obj = r.objective, bound = r.best_bound, gap = r.gap, nodes = double(r.nodes);
+          double evaluated = r.evaluated_objective;
+          if (r.seconds > cp + 0.5 && cp < a.checkpoints.back()) {
+            const nctd::ProgressEvent* last = nullptr;
+            for (const auto& p : trace)
+              if (p.seconds <= cp) last = &p;
+            status = last && std::isfinite(last->objective) ? "feasible" : "no_solution";
+            sec = cp;
+            obj = last ? last->objective : INFINITY;
+            bound = last ? last->bound : r.lp_bound;
+            gap = last ? nctd::milp::relative_gap(last->objective, last->bound) : INFINITY;
+            nodes = last ? double(last->iteration) : 0;
+            evaluated = NAN;
+          }
+          std::cout << inst.name() << ',' << inst.num_users() << ',' << inst.num_vehicles() << ',' << (warm ? 1 : 0)
+                    << ',' << cp << ',' << status << ',' << num(sec) << ',' << num(obj) << ',' << num(bound) << ','
+                    << num(gap) << ',' << num(r.lp_bound) << ',' << nodes << ',' << (r.warm_start_used ? 1 : 0) << ','
+                    << (r.warm_start_given ? num(r.warm_start_objective) : "") << ',' << num(evaluated) << ','
+                    << r.num_columns << ',' << r.num_rows << ',' << r.big_m_used << ',' << (strengthen ? 1 : 0)
+                    << std::endl;
         }
-        std::cout << inst.name() << ',' << inst.num_users() << ',' << inst.num_vehicles() << ',' << (warm ? 1 : 0)
-                  << ',' << cp << ',' << status << ',' << num(sec) << ',' << num(obj) << ',' << num(bound) << ','
-                  << num(gap) << ',' << num(r.lp_bound) << ',' << nodes << ',' << (r.warm_start_used ? 1 : 0) << ','
-                  << (r.warm_start_given ? num(r.warm_start_objective) : "") << ',' << num(evaluated) << ','
-                  << r.num_columns << ',' << r.num_rows << ',' << r.big_m_used << std::endl;
+        for (const std::string& note : r.notes) std::fprintf(stderr, "  note: %s\n", note.c_str());
       }
-      for (const std::string& note : r.notes) std::fprintf(stderr, "  note: %s\n", note.c_str());
-    }
   }
   return 0;
 }

@@ -17,7 +17,7 @@ MethodInfo milp_method() {
   m.summary = "the paper's MILP (sec. 3) on COIN-OR CBC, warm-started from the insertion heuristic; bound and gap";
   m.default_time_limit_s = 60;
   m.options = {"time-limit", "seed",      "warm-start",       "no-warm-start", "threads", "log-level",
-               "export",     "export-lp", "use-all-vehicles", "tight-big-m",   "big-m"};
+               "export",     "export-lp", "use-all-vehicles", "tight-big-m",   "big-m",   "strengthen"};
   m.run = [](const MethodContext& c) {
     // Refuse, in O(N^2) and before any allocation, a model too large to hold.
     const milp::ModelSize size = milp::estimate_model_size(c.instance);
@@ -34,6 +34,7 @@ MethodInfo milp_method() {
     opt.log_level = static_cast<int>(c.options.integer("log-level", 0));
     opt.use_all_vehicles = c.options.flag("use-all-vehicles");
     opt.tight_big_m = c.options.flag("tight-big-m");
+    opt.strengthen = c.options.flag("strengthen");
     opt.big_m = c.options.number("big-m", opt.big_m);
     opt.warm_start = c.initial;
     opt.warm_start_heuristic = !c.options.flag("no-warm-start");

@@ -32,6 +32,8 @@ const std::vector<OptionSpec>& option_table() {
       {"export-lp", OptionType::Path, "write the model as LP to this file", ""},
       {"use-all-vehicles", OptionType::Flag, "the paper's form: every vehicle used exactly once", ""},
       {"tight-big-m", OptionType::Flag, "smallest valid big-M per constraint", ""},
+      {"strengthen", OptionType::Flag,
+       "milp: add aggregated stay rows per user (valid, a much higher LP bound; not the paper's model as written)", ""},
       // Above 1e5 minutes CBC's tolerances times M exceed the time tolerance and
       // its optimality and infeasibility claims become wrong (measured: 1e10
       // called a feasible day infeasible); milp::kMaxBigM.

@@ -18,7 +18,7 @@ namespace nctd::milp {
 
 namespace {
 
-ModelOptions model_options(const MilpOptions& o) { return {o.use_all_vehicles, o.tight_big_m, o.big_m}; }
+ModelOptions model_options(const MilpOptions& o) { return {o.use_all_vehicles, o.tight_big_m, o.big_m, o.strengthen}; }
 
 Objective objective_of(const Instance& inst, const MilpOptions& o) {
   return o.objective ? *o.objective : Objective::of(inst);

@@ -26,6 +26,7 @@ struct MilpOptions {
   bool use_all_vehicles = false;  // the paper's fac_in/fac_out equalities (SPEC §2)
   bool tight_big_m = false;       // smallest valid M per constraint instead of one M
   double big_m = 300;             // the paper's M; raised when too small for the instance
+  bool strengthen = false;        // ModelOptions::strengthen: aggregated stay rows (not the paper's model)
   // First incumbent: this plan if given, else (warm_start_heuristic)
   // construct_cheapest_insertion(inst). Must be feasible per evaluate.
   std::optional<Solution> warm_start;

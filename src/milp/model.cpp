@@ -248,6 +248,24 @@ void Model::build(double global_m) {
     }
     lp_.add_row("maxot" + kk, ot, 0, kInf);
   }
+  if (opt_.strengthen) {
+    // --- aggregated stay rows (ModelOptions::strengthen; validity in docs/EXACT.md). In a plan exactly one
+    // vehicle k serves i, so sum_k s-_ik is -t_i (i has a user successor) or 0, and sum_k s+_ik is t_i (a
+    // user predecessor) or 0; sum_k x^k_i0 = 1 exactly when i is last, sum_k x^k_0i = 1 when it is first.
+    for (int i = 1; i <= n; ++i) {
+      std::vector<Term> sm_sum, sp_sum, last, first;
+      for (int k = 0; k < K; ++k) {
+        sm_sum.push_back({s_minus(i, k), 1.0});
+        sp_sum.push_back({s_plus(i, k), 1.0});
+        if (int c = x(k, i, 0); c >= 0) last.push_back({c, -L(i)});
+        if (int c = x(k, 0, i); c >= 0) first.push_back({c, L(i)});
+      }
+      lp_.add_row("agg_sm_t_" + node_name(i), join(sm_sum, {{t(i), 1.0}}), 0, kInf);  // sum s- + t_i >= 0
+      lp_.add_row("agg_sm_last_" + node_name(i), join(sm_sum, last), -L(i), kInf);    // sum s- - L_i x_i0 >= -L_i
+      lp_.add_row("agg_sp_first_" + node_name(i), join(join(sp_sum, {{t(i), -1.0}}), first), 0,
+                  kInf);  // sum s+ - t_i + L_i x_0i >= 0
+    }
+  }
 }
 
 }  // namespace nctd::milp

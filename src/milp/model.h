@@ -20,6 +20,11 @@ struct ModelOptions {
   // constraint gets the smallest M valid for the variables' bounds.
   bool tight_big_m = false;
   double big_m = 300;
+  // Off by default (the paper's model as written): aggregated stay rows per
+  // user over the vehicle copies, valid for every plan (docs/EXACT.md,
+  // "A stronger paper MILP"), that lift the LP bound:
+  //   sum_k s-_ik >= -t_i,  sum_k s-_ik >= -L_i (1 - sum_k x^k_i0),  sum_k s+_ik >= t_i - L_i sum_k x^k_0i.
+  bool strengthen = false;
 };
 
 // Upper bounds on the model's size, from the day's allowed arcs, in O(N^2)

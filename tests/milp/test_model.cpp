@@ -115,10 +115,22 @@ TEST(MilpModel, RandomFeasiblePlansAreModelPoints) {
       ModelOptions tight;
       tight.tight_big_m = true;
       expect_plan_is_model_point(inst, plan, tight);
+      ModelOptions strengthened;  // the aggregated stay rows hold at every plan (their validity)
+      strengthened.strengthen = true;
+      expect_plan_is_model_point(inst, plan, strengthened);
       ++checked;
     }
   }
   EXPECT_GE(checked, 20);
+}
+
+TEST(MilpModel, StrengthenAddsThreeRowsPerUserAndNoColumn) {
+  const Instance inst = testing::worked_example();
+  ModelOptions strengthened;
+  strengthened.strengthen = true;
+  const Model paper(inst, {}), strong(inst, strengthened);
+  EXPECT_EQ(strong.lp().num_rows(), paper.lp().num_rows() + 3 * inst.num_users());
+  EXPECT_EQ(strong.lp().num_cols(), paper.lp().num_cols());
 }
 
 TEST(MilpModel, DecodeRejectsASubtour) {

@@ -75,6 +75,28 @@ TEST(MilpSolve, RandomTinyInstancesMatchTheExhaustiveOptimum) {
   RecordProperty("infeasible", infeasible);
 }
 
+TEST(MilpSolve, StrengthenedModelMatchesTheExhaustiveOptimumWithAHigherLpBound) {
+  MilpOptions strong = exact_options();
+  strong.strengthen = true;
+  int feasible = 0, lifted = 0;
+  for (uint64_t seed = 1; feasible < 12 && seed <= 100; ++seed) {
+    testing::RandomInstanceOptions ro;
+    ro.users = 3 + static_cast<int>(seed % 4);
+    ro.vehicles = 2 + static_cast<int>(seed % 2);
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, ro));
+    if (!solve_exhaustive(inst).best) continue;
+    ++feasible;
+    expect_milp_matches_exhaustive(inst, strong);
+    const MilpResult paper = testing::solve_milp_within(inst, exact_options());
+    const MilpResult with = testing::solve_milp_within(inst, strong);
+    EXPECT_GE(with.lp_bound, paper.lp_bound - 1e-6) << inst.name();  // more rows: never lower
+    lifted += with.lp_bound > paper.lp_bound + 1e-6;
+  }
+  EXPECT_GE(feasible, 10);
+  EXPECT_GE(lifted, feasible / 2);
+  expect_milp_matches_exhaustive(testing::worked_example(), strong);
+}
+
 TEST(MilpSolve, PapersAllVehiclesFormMatchesExhaustive) {
   MilpOptions o = exact_options();
   o.use_all_vehicles = true;
