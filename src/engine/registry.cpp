@@ -49,7 +49,7 @@ const std::vector<OptionSpec>& option_table() {
        1, 1000},
       {"front", OptionType::Path,
        "write the non-dominated feasible plans (MeanOT, MaxOT, plan) here: JSON for *.json, else CSV", ""},
-      {"max-routes", OptionType::Integer, "enumerate at most this many routes (memory); beyond: a bound, no proof",
+      {"max-routes", OptionType::Integer, "enumerate at most this many routes (memory); beyond: no proof, column generation's bound",
        "5000000", 1, 1e9},
       {"bound-only", OptionType::Flag,
        "exact: no enumeration; the search's plan and column generation's lower bound (days too large to prove)", ""},

@@ -34,7 +34,7 @@ struct Column {
 // Rows of the master: cover (user u: row u-1), max (n + u-1), vehicles (2n + t).
 class Master {
  public:
-  Master(const Instance& inst, const Objective& objective, const VehicleRows& rows)
+  Master(const Instance& inst, const Objective& objective, const VehicleRows& rows, double z_lower)
       : inst_(inst), rows_(rows), n_(inst.num_users()) {
     const Weights& w = objective.weights();
     mean_factor_ = w.mean / inst.num_vehicles();
@@ -43,7 +43,7 @@ class Master {
     // there to keep the master feasible (a column more can only lower the LP).
     const double artificial = 1e4 * (1 + w.mean + w.max);
     for (int u = 1; u <= n_; ++u) lp.add_col("artificial_" + inst.user_id(u), 0, milp::kInf, artificial, false);
-    z_ = lp.add_col("z", 0, milp::kInf, w.max, false);
+    z_ = lp.add_col("z", z_lower, milp::kInf, w.max, false);
     for (int u = 1; u <= n_; ++u) lp.add_row("cover_" + inst.user_id(u), {{u - 1, 1.0}}, 1, 1);
     for (int u = 1; u <= n_; ++u) lp.add_row("max_" + inst.user_id(u), {{z_, -1.0}}, -milp::kInf, 0);
     for (int t = 0; t < rows.size(); ++t)
@@ -60,11 +60,27 @@ class Master {
     const VehicleRows::KindSet fits = rows_.fits(c.seats);
     for (int t = 0; t < rows_.size(); ++t)
       if (rows_.holds(t, fits)) terms.push_back({2 * n_ + t, 1.0});
+    for (size_t q = 0; q < cuts_.size(); ++q)
+      if (in_cut(c.users, cuts_[q])) terms.push_back({cut_rows_[q], 1.0});
     // No upper bound: cover = 1 keeps y <= 1, and a column at an upper bound
     // could have rc < 0, which the Lagrangian bound does not allow for.
     session_->add_column(0, milp::kInf, mean_factor_ * c.ot, terms);
     columns_.push_back(c);
   }
+
+  // A subset-row cut (Jepsen et al. 2008) on three users S: sum over the
+  // routes holding at least two of them of y_r <= 1 (two such routes would
+  // share a user). Valid for every plan, so the LP stays a relaxation.
+  static bool in_cut(UserMask route, UserMask cut) { return __builtin_popcountll(route & cut) >= 2; }
+  void add_cut(UserMask cut) {
+    std::vector<milp::Term> terms;  // (column, coefficient)
+    for (size_t k = 0; k < columns_.size(); ++k)
+      if (in_cut(columns_[k].users, cut)) terms.push_back({first_route_column() + static_cast<int>(k), 1.0});
+    cut_rows_.push_back(session_->add_row(-milp::kInf, 1, terms));
+    cuts_.push_back(cut);
+  }
+  const std::vector<UserMask>& cuts() const { return cuts_; }
+  int cut_row(size_t q) const { return cut_rows_[q]; }
 
   milp::LpSession& lp() { return *session_; }
   const std::vector<Column>& columns() const { return columns_; }
@@ -81,6 +97,8 @@ class Master {
   double mean_factor_ = 0;
   std::unique_ptr<milp::LpSession> session_;
   std::vector<Column> columns_;
+  std::vector<UserMask> cuts_;
+  std::vector<int> cut_rows_;
 };
 
 // The duals as pricing reads them.
@@ -88,6 +106,8 @@ struct Duals {
   std::vector<double> pi;     // per user (index u)
   std::vector<double> mu;     // per user: -(max-row dual) >= 0
   std::vector<double> sigma;  // per vehicle row: -(dual) >= 0
+  // The subset-row cuts with a non-zero dual: the user set and -(dual) > 0.
+  std::vector<std::pair<UserMask, double>> cuts;
 };
 
 Duals read_duals(const Instance& inst, Master& m, const VehicleRows& rows) {
@@ -101,10 +121,12 @@ Duals read_duals(const Instance& inst, Master& m, const VehicleRows& rows) {
     out.mu[u] = std::max(0.0, -d[m.max_row(u)]);  // <= 0 for a <= row, up to Clp's tolerance
   }
   for (int t = 0; t < rows.size(); ++t) out.sigma.push_back(std::max(0.0, -d[m.vehicle_row(t)]));
+  for (size_t q = 0; q < m.cuts().size(); ++q)
+    if (const double v = -d[m.cut_row(q)]; v > 0) out.cuts.push_back({m.cuts()[q], v});
   return out;
 }
 
-// The parts of a route's reduced cost: rc = (mean_factor + mu) OT - pi + vehicles.
+// The parts of a route's reduced cost: rc = (mean_factor + mu) OT - pi + vehicles + cuts.
 struct DualSums {
   double pi = 0, mu = 0;
 };
@@ -115,6 +137,13 @@ DualSums dual_sums(const Duals& duals, const std::vector<int>& order) {
     s.mu += duals.mu[u];
   }
   return s;
+}
+// The cuts' part: only grows as users are appended (a cut that holds a route holds its extensions).
+double cut_term(const Duals& duals, UserMask users) {
+  double sum = 0;
+  for (const auto& [cut, value] : duals.cuts)
+    if (__builtin_popcountll(users & cut) >= 2) sum += value;
+  return sum;
 }
 double vehicle_term(const VehicleRows& rows, const Duals& duals, VehicleRows::KindSet fits) {
   double sum = 0;
@@ -147,7 +176,7 @@ class Pricer : public SequenceVisitor {
   Visit visit(const std::vector<int>& order, UserMask users, const RouteSegment& seg, const RouteFigures& f) override {
     const auto [pi, mu] = dual_sums(duals_, order);
     const double factor = mean_factor_ + mu;
-    const double vehicles = cached_vehicle_term(seg.seats);
+    const double vehicles = cached_vehicle_term(seg.seats) + cut_term(duals_, users);
     if (f.timing_feasible && f.ot <= cap_) {
       const double rc = factor * f.ot - pi + vehicles;
       min_rc_ = std::min(min_rc_, rc);
@@ -230,6 +259,41 @@ std::vector<SeatCount> all_needs(const Instance& inst) {
   return needs;
 }
 
+// The three-user subset-row cuts most violated by the master's point (by
+// more than 1e-4), at most `limit`, none already in the master.
+std::vector<UserMask> violated_cuts(Master& m, int n, int limit) {
+  const std::vector<double> x = m.lp().values();
+  std::vector<std::pair<UserMask, double>> used;  // routes at a positive value
+  for (size_t k = 0; k < m.columns().size(); ++k)
+    if (const double v = x[m.first_route_column() + static_cast<int>(k)]; v > 1e-9)
+      used.push_back({m.columns()[k].users, v});
+  std::vector<std::pair<double, UserMask>> found;
+  for (int a = 1; a <= n; ++a)
+    for (int b = a + 1; b <= n; ++b) {
+      const UserMask ab = user_bit(a) | user_bit(b);
+      double pair_sum = 0;  // only triples whose pairs appear together somewhere can be violated
+      for (const auto& [users, v] : used)
+        if ((users & ab) == ab) pair_sum += v;
+      if (pair_sum <= 1e-9) continue;
+      for (int c = b + 1; c <= n; ++c) {
+        const UserMask cut = ab | user_bit(c);
+        double lhs = 0;
+        for (const auto& [users, v] : used)
+          if (__builtin_popcountll(users & cut) >= 2) lhs += v;
+        if (lhs > 1 + 1e-4) found.push_back({lhs, cut});
+      }
+    }
+  std::sort(found.begin(), found.end(), [](const auto& p, const auto& q) {
+    return p.first != q.first ? p.first > q.first : p.second < q.second;
+  });
+  std::vector<UserMask> out;
+  for (const auto& [lhs, cut] : found) {
+    if (static_cast<int>(out.size()) >= limit) break;
+    if (std::find(m.cuts().begin(), m.cuts().end(), cut) == m.cuts().end()) out.push_back(cut);
+  }
+  return out;
+}
+
 std::optional<Column> column_of(const Instance& inst, const Objective& objective, const std::vector<int>& order,
                                 double cap) {
   if (order.empty()) return std::nullopt;
@@ -259,7 +323,7 @@ ColumnGenerationResult column_generation_bound(const Instance& inst, const Colum
   }
   r.triangle = triangle_inequality_holds(inst);
   const VehicleRows rows(inst, all_needs(inst));
-  Master master(inst, o.objective, rows);
+  Master master(inst, o.objective, rows, o.z_lower);
   std::unordered_map<UserMask, double> in_master;  // user set -> least OT among its columns
   auto offer = [&](const Column& c) {
     const auto it = in_master.find(c.users);
@@ -292,7 +356,8 @@ ColumnGenerationResult column_generation_bound(const Instance& inst, const Colum
       for (size_t k = 0; k < columns.size(); k += 1 + columns.size() / 64) {
         const Column& c = columns[k];
         const auto [pi, mu] = dual_sums(duals, c.order);
-        const double rc = (master.mean_factor() + mu) * c.ot - pi + vehicle_term(rows, duals, rows.fits(c.seats));
+        const double rc = (master.mean_factor() + mu) * c.ot - pi + vehicle_term(rows, duals, rows.fits(c.seats)) +
+                          cut_term(duals, c.users);
         const double theirs = clp[master.first_route_column() + static_cast<int>(k)];
         if (std::abs(rc - theirs) > 1e-6 * std::max(1.0, std::abs(theirs)))
           throw InternalError("column generation: reduced cost " + std::to_string(rc) + " but Clp's " +
@@ -320,11 +385,56 @@ ColumnGenerationResult column_generation_bound(const Instance& inst, const Colum
     }
     if (!added) {  // nothing new below -kRcEps: solved over all routes when the pass was complete
       r.converged = complete;
-      break;
+      if (!complete || r.cut_rounds >= o.cut_rounds) break;
+      // Then subset-row cuts that the LP's point violates, and solve again.
+      const std::vector<UserMask> violated = violated_cuts(master, n, o.cuts_per_round);
+      if (violated.empty()) break;
+      for (UserMask cut : violated) master.add_cut(cut);
+      ++r.cut_rounds;
+      r.cuts += violated.size();
     }
   }
   r.columns = master.columns().size();
   r.seconds = seconds();
+  return r;
+}
+
+MaxTermSplit max_term_split_bound(const Instance& inst, const ColumnGenerationOptions& o, double root_bound,
+                                  double upper_bound, int solves, StopToken& stop) {
+  MaxTermSplit r;
+  r.bound = root_bound;
+  if (!(o.objective.weights().max > 0) || !std::isfinite(o.ot_cap) || !std::isfinite(upper_bound)) return r;
+  struct Leaf {
+    double lo, hi, bound;
+  };
+  std::vector<Leaf> leaves{{0.0, o.ot_cap, root_bound}};
+  auto least = [&] {
+    size_t k = 0;
+    for (size_t j = 1; j < leaves.size(); ++j)
+      if (leaves[j].bound < leaves[k].bound) k = j;
+    return k;
+  };
+  while (r.solves + 2 <= solves && !stop.stop_requested()) {
+    const size_t k = least();
+    const Leaf leaf = leaves[k];
+    // No plan better than the upper bound has its max OT here: nothing to gain by splitting it.
+    if (leaf.bound >= upper_bound - Objective::kCostEps) break;
+    const double mid = (leaf.lo + leaf.hi) / 2;
+    leaves.erase(leaves.begin() + static_cast<long>(k));
+    for (const auto& [lo, hi] : {std::pair{leaf.lo, mid}, std::pair{mid, leaf.hi}}) {
+      ColumnGenerationOptions child = o;
+      child.ot_cap = hi;
+      child.z_lower = lo;
+      child.on_progress = nullptr;
+      const ColumnGenerationResult cg = column_generation_bound(inst, child, stop);
+      ++r.solves;
+      // A child's plans are the parent's too: the parent's bound holds for them as well.
+      leaves.push_back({lo, hi, std::max(leaf.bound, cg.bound)});
+    }
+  }
+  r.intervals = static_cast<int>(leaves.size());
+  r.bound = std::min(leaves[least()].bound, upper_bound);
+  r.bound = std::max(r.bound, root_bound);  // the root's bound holds for every plan
   return r;
 }
 

@@ -21,7 +21,9 @@
 // enough columns; a pass that completes gives min rc exactly, and with it the
 // Lagrangian bound LP + NV min(rc, 0), valid at every iteration (at most NV
 // routes are chosen). When a complete pass finds nothing, the LP is solved
-// over all routes: its value is the bound.
+// over all routes: its value is the bound. Then subset-row cuts (valid
+// inequalities: the LP with them still relaxes every plan) raise it, round by
+// round.
 #include <limits>
 #include <optional>
 #include <vector>
@@ -41,6 +43,13 @@ struct ColumnGenerationOptions {
   // Routes above this OT are left out: valid when no optimal plan has one
   // (exact.h's cap); the bound is then on the optimum, not on every plan's LP.
   double ot_cap = std::numeric_limits<double>::infinity();
+  double z_lower = 0;  // z >= this: only plans whose max OT is at least it (max_term_split_bound)
+  // Rounds of subset-row cuts on three users (sum of y_r over the routes
+  // holding two or three of them <= 1, Jepsen et al. 2008) after the LP
+  // converges: each round adds the most violated ones and generates columns
+  // again (pricing counts their duals, which only grow along a sequence).
+  int cut_rounds = 20;
+  int cuts_per_round = 50;
   ProgressFn on_progress;  // after each pass: iteration, bound (the best valid one so far)
 };
 
@@ -53,6 +62,8 @@ struct ColumnGenerationResult {
   size_t columns = 0;                                       // routes in the master at the end
   long sequences = 0;                                       // visited by pricing
   bool triangle = true;                                     // OT pruning used (route_pool.h)
+  int cut_rounds = 0;                                       // rounds of subset-row cuts done
+  size_t cuts = 0;                                          // subset-row cuts added
   double seconds = 0;
 };
 
@@ -60,5 +71,21 @@ struct ColumnGenerationResult {
 // interrupted, the result keeps the best bound found so far (-inf if none).
 ColumnGenerationResult column_generation_bound(const Instance& inst, const ColumnGenerationOptions& options,
                                                StopToken& stop);
+
+// Splitting the range of the max OT (branching on z at the root): a plan
+// whose max OT lies in [lo, hi] has every route within hi and z >= lo, so
+// the LP with cap hi and z >= lo bounds it, and the least bound over
+// intervals that cover [0, options.ot_cap] is a bound on the optimum.
+// Best-first: the interval with the least bound is halved (two LPs), up to
+// `solves` LPs, while its bound is below upper_bound. root_bound: the bound
+// over the whole range (column_generation_bound with these options).
+// Nothing to split without a max term (w_max = 0) or without a cap.
+struct MaxTermSplit {
+  double bound = -std::numeric_limits<double>::infinity();
+  int solves = 0;     // column-generation runs
+  int intervals = 1;  // leaves at the end
+};
+MaxTermSplit max_term_split_bound(const Instance& inst, const ColumnGenerationOptions& options, double root_bound,
+                                  double upper_bound, int solves, StopToken& stop);
 
 }  // namespace nctd::exact

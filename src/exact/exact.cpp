@@ -128,6 +128,7 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
 
   // Column generation's bound (column_generation.h), over the routes within the cap, from the best plan.
   auto cg_bound = [&] {
+    const auto t_cg = Clock::now();
     ColumnGenerationOptions co;
     co.objective = objective;
     co.initial = best;
@@ -146,14 +147,42 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
     r.cg_seconds = cg.seconds;
     r.notes.push_back("column generation: " + std::string(cg.converged ? "converged" : "stopped") + " after " +
                       std::to_string(cg.iterations) + " master LPs, " + std::to_string(cg.columns) + " routes, " +
-                      std::to_string(cg.sequences) + " sequences priced, " + std::to_string(cg.seconds) + " s");
-    return std::max(simple_bound(), cg.bound);
+                      std::to_string(cg.cuts) + " subset-row cuts, " + std::to_string(cg.sequences) +
+                      " sequences priced, " + std::to_string(cg.seconds) + " s; bound " + std::to_string(cg.bound));
+    const auto t_split = Clock::now();
+    const MaxTermSplit split = max_term_split_bound(inst, co, cg.bound, best_f, o.max_term_splits, stop);
+    if (split.solves > 0) {
+      r.cg_bound = split.bound;
+      r.notes.push_back("max-OT split: " + std::to_string(split.intervals) + " intervals, " +
+                        std::to_string(split.solves) + " more column generations, " +
+                        std::to_string(seconds_since(t_split)) + " s; bound " + std::to_string(split.bound));
+    }
+    r.cg_seconds = seconds_since(t_cg);
+    return std::max(simple_bound(), r.cg_bound);
   };
   auto stopped_status = [&] {
     return best ? (stop.reason() == StopReason::Interrupted ? Status::Interrupted : Status::Feasible)
                 : Status::NoSolution;
   };
   if (o.bound_only) {
+    // Step 5 without a pool: the LP of the total OT by column generation (the same master with weights mean =
+    // NV, max = 0 prices exactly sum OT_r), a larger L, a lower cap, while the cap falls.
+    for (int round = 0; round < 5 && o.use_cap && std::isfinite(best_f) && !stop.stop_requested(); ++round) {
+      Weights total = w;
+      total.mean = nv;
+      total.max = 0;
+      ColumnGenerationOptions co;
+      co.objective = Objective(total);
+      co.initial = best;
+      co.ot_cap = cap;
+      const ColumnGenerationResult lp = column_generation_bound(inst, co, stop);
+      if (!std::isfinite(lp.bound)) break;
+      total_ot_bound = std::max(total_ot_bound, lp.bound);
+      const double tighter = route_ot_cap(inst, objective, best_f, total_ot_bound);
+      if (!(tighter < cap - 1e-9 * std::max(1.0, std::abs(cap)))) break;
+      cap = tighter;
+    }
+    report(3);
     const double bound = cg_bound();
     // A bound that meets the plan proves it (within the objective's tolerance).
     const bool proven = best && bound >= best_f - Objective::kCostEps;

@@ -47,6 +47,9 @@ struct ExactOptions {
   // Steps 1-3, then column generation's bound (column_generation.h) over
   // the routes within the cap instead of steps 4-6: a bound, no enumeration.
   bool bound_only = false;
+  // Column generation's bound is raised by splitting the max OT's range
+  // (max_term_split_bound) with up to this many more runs; 0: no split.
+  int max_term_splits = 16;
   ProgressFn on_progress;
 };
 

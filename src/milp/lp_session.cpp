@@ -12,6 +12,7 @@ namespace nctd::milp {
 struct LpSession::Impl {
   OsiClpSolverInterface solver;
   bool solved_once = false;
+  bool rows_added = false;  // since the last solve
 };
 
 LpSession::LpSession(const LinearProgram& lp) : impl_(std::make_unique<Impl>()) {
@@ -27,7 +28,6 @@ LpSession::LpSession(const LinearProgram& lp) : impl_(std::make_unique<Impl>()) 
   ClpSolve options;
   options.setSolveType(ClpSolve::useDual);
   s.setSolveOptions(options);
-  s.setHintParam(OsiDoDualInResolve, false, OsiHintDo);
 }
 
 LpSession::~LpSession() = default;
@@ -39,11 +39,15 @@ Status LpSession::solve(StopToken& stop) {
     ClpStopHandler handler(&stop, &flags);
     s.getModelPtr()->passInEventHandler(&handler);  // Clp keeps a clone
   }
-  if (impl_->solved_once)
+  if (impl_->solved_once) {
+    // Added columns keep the basis primal feasible: the primal simplex; added rows keep it dual feasible.
+    s.setHintParam(OsiDoDualInResolve, impl_->rows_added, OsiHintDo);
     s.resolve();
-  else
+  } else {
     s.initialSolve();
+  }
   impl_->solved_once = true;
+  impl_->rows_added = false;
   if (flags.fired.load()) return Status::Interrupted;
   if (s.isProvenOptimal()) return Status::Optimal;
   if (s.isProvenPrimalInfeasible()) return Status::Infeasible;
@@ -77,6 +81,20 @@ int LpSession::add_column(double lb, double ub, double cost, const std::vector<T
   OsiClpSolverInterface& s = impl_->solver;
   s.addCol(static_cast<int>(rows.size()), rows.data(), coefs.data(), lb, ub == kInf ? s.getInfinity() : ub, cost);
   return s.getNumCols() - 1;
+}
+
+int LpSession::add_row(double lb, double ub, const std::vector<Term>& terms) {
+  std::vector<int> cols;
+  std::vector<double> coefs;
+  for (const Term& t : terms) {
+    cols.push_back(t.col);
+    coefs.push_back(t.coef);
+  }
+  OsiClpSolverInterface& s = impl_->solver;
+  const double inf = s.getInfinity();
+  s.addRow(static_cast<int>(cols.size()), cols.data(), coefs.data(), lb == -kInf ? -inf : lb, ub == kInf ? inf : ub);
+  impl_->rows_added = true;
+  return s.getNumRows() - 1;
 }
 
 int LpSession::num_cols() const { return impl_->solver.getNumCols(); }

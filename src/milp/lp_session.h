@@ -31,8 +31,12 @@ class LpSession {
   std::vector<double> reduced_costs() const;
   std::vector<double> values() const;
 
-  // Appends a continuous column; returns its index.
+  // Appends a continuous column (terms name rows); returns its index.
   int add_column(double lb, double ub, double cost, const std::vector<Term>& terms);
+  // Appends a row lb <= sum terms <= ub (terms name columns); returns its
+  // index. The next solve starts from the last basis by the dual simplex
+  // (the added rows make it primal infeasible, not dual).
+  int add_row(double lb, double ub, const std::vector<Term>& terms);
   int num_cols() const;
   int num_rows() const;
 

@@ -40,11 +40,13 @@ double full_lp(const Instance& day) {
   return out.status == Status::Infeasible ? std::numeric_limits<double>::infinity() : out.lp_bound;
 }
 
+// Without cuts unless asked: the LP of the model, which the first tests compare with CBC's.
 exact::ColumnGenerationResult bound(const Instance& day, int per_pass = 200, std::vector<double>* passes = nullptr,
-                                    double cap = std::numeric_limits<double>::infinity()) {
+                                    double cap = std::numeric_limits<double>::infinity(), int cut_rounds = 0) {
   exact::ColumnGenerationOptions o;
   o.objective = Objective::of(day);
   o.columns_per_pass = per_pass;
+  o.cut_rounds = cut_rounds;
   o.ot_cap = cap;
   if (passes) o.on_progress = [passes](const ProgressEvent& e) { passes->push_back(e.bound); };
   StopToken stop({.time_limit_s = 60});
@@ -102,8 +104,9 @@ TEST(ColumnGeneration, EveryBoundOnTheWayIsBelowTheLp) {
   EXPECT_GT(lagrangian, 0);  // some passes gave a bound strictly below the LP, i.e. before convergence
 }
 
-TEST(ColumnGeneration, BelowTheOptimumWithTheExactMethodsCapAndWithoutIt) {
+TEST(ColumnGeneration, BelowTheOptimumWithTheExactMethodsCapAndWithoutItWithAndWithoutCuts) {
   int checked = 0;
+  size_t cuts = 0;
   for (uint64_t seed = 1; seed <= 30; ++seed) {
     const Instance day = random_day(seed, 3 + static_cast<int>(seed % 4), 1 + static_cast<int>(seed % 3));
     const testing::ExhaustiveResult ex = testing::solve_exhaustive(day);
@@ -114,10 +117,47 @@ TEST(ColumnGeneration, BelowTheOptimumWithTheExactMethodsCapAndWithoutIt) {
       const exact::ColumnGenerationResult r = bound(day, 200, nullptr, c);
       ASSERT_TRUE(r.converged);
       EXPECT_LE(r.bound, ex.objective + 1e-6) << day.name();
+      // With subset-row cuts: still below the optimum, never below the LP.
+      const exact::ColumnGenerationResult cut = bound(day, 200, nullptr, c, 20);
+      EXPECT_LE(cut.bound, ex.objective + 1e-6) << day.name();
+      EXPECT_GE(cut.bound, r.bound - 1e-6) << day.name();
+      cuts += cut.cuts;
     }
     ++checked;
   }
   EXPECT_GT(checked, 15);
+  EXPECT_GT(cuts, 0u);  // cuts were found and added on some days
+}
+
+TEST(ColumnGeneration, SplittingTheMaxOtRangeStaysBelowTheOptimumAndAboveTheRoot) {
+  int checked = 0, raised = 0;
+  for (uint64_t seed = 1; seed <= 30; ++seed)
+    for (const auto& [w_mean, w_max] : {std::pair{1.0, 1.0}, std::pair{1.0, 3.0}, std::pair{0.2, 1.0}}) {
+      testing::RandomInstanceOptions ro;
+      ro.users = 4 + static_cast<int>(seed % 3);
+      ro.vehicles = 2 + static_cast<int>(seed % 2);
+      InstanceSpec spec = testing::random_instance_spec(seed, ro);
+      spec.params.w_mean = w_mean;
+      spec.params.w_max = w_max;
+      const Instance day = io::build_instance(spec);
+      const testing::ExhaustiveResult ex = testing::solve_exhaustive(day);
+      if (!ex.best) continue;
+      const Objective obj = Objective::of(day);
+      exact::ColumnGenerationOptions o;
+      o.objective = obj;
+      o.initial = ex.best;
+      o.ot_cap = exact::route_ot_cap(day, obj, ex.objective, exact::arc_bound_total_ot(day, obj));
+      StopToken stop;
+      const exact::ColumnGenerationResult root = exact::column_generation_bound(day, o, stop);
+      ASSERT_TRUE(root.converged);
+      const exact::MaxTermSplit split = exact::max_term_split_bound(day, o, root.bound, ex.objective, 12, stop);
+      EXPECT_GE(split.bound, root.bound - 1e-12);
+      EXPECT_LE(split.bound, ex.objective + 1e-6) << day.name() << " w_max " << w_max;
+      raised += split.bound > root.bound + 1e-6;
+      ++checked;
+    }
+  EXPECT_GT(checked, 30);
+  EXPECT_GT(raised, 0);
 }
 
 TEST(ColumnGeneration, StartsFromAPlanAndIsRefusedBeyond64Users) {
@@ -130,6 +170,7 @@ TEST(ColumnGeneration, StartsFromAPlanAndIsRefusedBeyond64Users) {
   exact::ColumnGenerationOptions o;
   o.objective = Objective::of(day);
   o.initial = plan;
+  o.cut_rounds = 0;
   StopToken stop;
   const exact::ColumnGenerationResult r = exact::column_generation_bound(day, o, stop);
   EXPECT_TRUE(r.converged);
