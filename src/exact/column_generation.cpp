@@ -283,9 +283,8 @@ std::vector<UserMask> violated_cuts(Master& m, int n, int limit) {
         if (lhs > 1 + 1e-4) found.push_back({lhs, cut});
       }
     }
-  std::sort(found.begin(), found.end(), [](const auto& p, const auto& q) {
-    return p.first != q.first ? p.first > q.first : p.second < q.second;
-  });
+  std::sort(found.begin(), found.end(),
+            [](const auto& p, const auto& q) { return p.first != q.first ? p.first > q.first : p.second < q.second; });
   std::vector<UserMask> out;
   for (const auto& [lhs, cut] : found) {
     if (static_cast<int>(out.size()) >= limit) break;

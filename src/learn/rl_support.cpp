@@ -109,14 +109,14 @@ std::vector<double> shared_baseline_advantages(const std::vector<double>& costs)
 
 Features augmented(const Features& f, int k) {
   if (k < 0 || k >= kAugmentations)
-    throw InputError("augmentation", "index " + std::to_string(k) + " is not in 0.." +
-                                         std::to_string(kAugmentations - 1));
+    throw InputError("augmentation",
+                     "index " + std::to_string(k) + " is not in 0.." + std::to_string(kAugmentations - 1));
   Features out = f;
   for (int i = 0; i < f.num_nodes; ++i) {
     const float x = f.at(i, 0), y = f.at(i, 1);
     float u = (k & 4) ? y : x, v = (k & 4) ? x : y;  // swap the axes
-    if (k & 1) u = 1 - u;                             // mirror east-west
-    if (k & 2) v = 1 - v;                             // mirror north-south
+    if (k & 1) u = 1 - u;                            // mirror east-west
+    if (k & 2) v = 1 - v;                            // mirror north-south
     out.node[static_cast<size_t>(i) * Features::kPerNode + 0] = u;
     out.node[static_cast<size_t>(i) * Features::kPerNode + 1] = v;
   }
