@@ -34,8 +34,14 @@ struct Column {
 // Rows of the master: cover (user u: row u-1), max (n + u-1), vehicles (2n + t).
 class Master {
  public:
-  Master(const Instance& inst, const Objective& objective, const VehicleRows& rows, double z_lower)
-      : inst_(inst), rows_(rows), n_(inst.num_users()) {
+  // Plans of interest have their max OT z in [z_lower, z_upper] (z_upper: the cap).
+  Master(const Instance& inst, const Objective& objective, const VehicleRows& rows, double z_lower, double z_upper)
+      : inst_(inst),
+        rows_(rows),
+        n_(inst.num_users()),
+        z_lower_(z_lower),
+        z_upper_(z_upper),
+        w_max_(objective.weights().max) {
     const Weights& w = objective.weights();
     mean_factor_ = w.mean / inst.num_vehicles();
     milp::LinearProgram lp;
@@ -43,7 +49,7 @@ class Master {
     // there to keep the master feasible (a column more can only lower the LP).
     const double artificial = 1e4 * (1 + w.mean + w.max);
     for (int u = 1; u <= n_; ++u) lp.add_col("artificial_" + inst.user_id(u), 0, milp::kInf, artificial, false);
-    z_ = lp.add_col("z", z_lower, milp::kInf, w.max, false);
+    z_ = lp.add_col("z", z_lower, z_upper, w.max, false);
     for (int u = 1; u <= n_; ++u) lp.add_row("cover_" + inst.user_id(u), {{u - 1, 1.0}}, 1, 1);
     for (int u = 1; u <= n_; ++u) lp.add_row("max_" + inst.user_id(u), {{z_, -1.0}}, -milp::kInf, 0);
     for (int t = 0; t < rows.size(); ++t)
@@ -53,20 +59,32 @@ class Master {
 
   double mean_factor() const { return mean_factor_; }
 
-  void add(const Column& c) {
-    std::vector<milp::Term> terms;  // (row, coefficient)
-    for (int u : c.order) terms.push_back({u - 1, 1.0});
-    for (int u : c.order) terms.push_back({n_ + u - 1, c.ot});
+  // A route's column: (row, coefficient) terms.
+  std::vector<milp::Term> terms_of(const Column& c) const {
+    std::vector<milp::Term> terms;
+    for (int u : c.order) terms.push_back({cover_row(u), 1.0});
+    for (int u : c.order) terms.push_back({max_row(u), c.ot});
     const VehicleRows::KindSet fits = rows_.fits(c.seats);
     for (int t = 0; t < rows_.size(); ++t)
-      if (rows_.holds(t, fits)) terms.push_back({2 * n_ + t, 1.0});
+      if (rows_.holds(t, fits)) terms.push_back({vehicle_row(t), 1.0});
     for (size_t q = 0; q < cuts_.size(); ++q)
       if (in_cut(c.users, cuts_[q])) terms.push_back({cut_rows_[q], 1.0});
-    // No upper bound: cover = 1 keeps y <= 1, and a column at an upper bound
-    // could have rc < 0, which the Lagrangian bound does not allow for.
-    session_->add_column(0, milp::kInf, mean_factor_ * c.ot, terms);
+    return terms;
+  }
+  void add(const Column& c) {
+    // No upper bound: cover = 1 keeps y <= 1.
+    session_->add_column(0, milp::kInf, mean_factor_ * c.ot, terms_of(c));
     columns_.push_back(c);
   }
+  // c_k - sum_i a_ik dual_i for route column k with the duals as Clp gives them.
+  double reduced_cost(size_t k, const std::vector<double>& row_duals) const {
+    double rc = mean_factor_ * columns_[k].ot;
+    for (const milp::Term& t : terms_of(columns_[k])) rc -= t.coef * row_duals[t.col];
+    return rc;
+  }
+  double z_lower() const { return z_lower_; }
+  double z_upper() const { return z_upper_; }
+  double w_max() const { return w_max_; }
 
   // A subset-row cut (Jepsen et al. 2008) on three users S: sum over the
   // routes holding at least two of them of y_r <= 1 (two such routes would
@@ -93,6 +111,7 @@ class Master {
   const Instance& inst_;
   const VehicleRows& rows_;
   int n_;
+  double z_lower_, z_upper_, w_max_;
   int z_ = 0;
   double mean_factor_ = 0;
   std::unique_ptr<milp::LpSession> session_;
@@ -150,6 +169,23 @@ double vehicle_term(const VehicleRows& rows, const Duals& duals, VehicleRows::Ki
   for (int t = 0; t < rows.size(); ++t)
     if (rows.holds(t, fits)) sum += duals.sigma[t];
   return sum;
+}
+
+// The Lagrangian bound of the sign-corrected duals (valid for any duals with
+// these signs, so it does not rest on Clp's tolerances): for a plan's point
+// y (artificials 0, z its max OT in [z_lower, z_upper]),
+//   f(y) = sum_j d_j y_j + sum_rows dual (A y) >= b.dual + sum_routes rc_r y_r + d_z z
+// with rc_r >= min_rc over at most NV chosen routes and d_z = w_max - sum mu.
+double lagrangian_bound(const Master& m, const VehicleRows& rows, const Duals& duals, double min_rc, int nv) {
+  double b = 0;  // b.dual: cover rows 1, max rows 0, vehicle rows their vehicles, cut rows 1
+  for (size_t u = 1; u < duals.pi.size(); ++u) b += duals.pi[u];
+  for (int t = 0; t < rows.size(); ++t) b -= duals.sigma[t] * rows.vehicles(t);
+  for (const auto& [cut, value] : duals.cuts) b -= value;
+  double mu = 0;
+  for (double v : duals.mu) mu += v;
+  const double d_z = m.w_max() - mu;
+  const double z_term = d_z >= 0 ? d_z * m.z_lower() : d_z * m.z_upper();  // -inf without an upper bound
+  return b + nv * std::min(0.0, min_rc) + z_term;
 }
 
 class Pricer : public SequenceVisitor {
@@ -248,11 +284,14 @@ class Pricer : public SequenceVisitor {
 
 // Every seat count some vehicle can carry: the needs whose fits-sets generate the vehicle rows.
 std::vector<SeatCount> all_needs(const Instance& inst) {
-  SeatCount most;
+  SeatCount most, users;  // the largest vehicle's seats; all users' seats together
   for (int v = 0; v < inst.num_vehicles(); ++v) {
     most.wheelchair = std::max(most.wheelchair, int64_t{inst.wheelchair_seats(v)});
     most.normal = std::max(most.normal, int64_t{inst.normal_seats(v)});
   }
+  for (int u = 1; u <= inst.num_users(); ++u) users += segment_of(inst, u).seats;
+  most.wheelchair = std::min(most.wheelchair, users.wheelchair);
+  most.normal = std::min(most.normal, users.normal);
   std::vector<SeatCount> needs;
   for (int64_t w = 0; w <= most.wheelchair; ++w)
     for (int64_t n = 0; n <= most.normal; ++n) needs.push_back({w, n});
@@ -293,6 +332,17 @@ std::vector<UserMask> violated_cuts(Master& m, int n, int limit) {
   return out;
 }
 
+// No route's OT exceeds this: travel + stay is the time from leaving the
+// facility (at the earliest day_start - the longest leg out) to returning (by
+// the latest arrive_by at the latest), each minute weighted at most max(w_t, w_s).
+double largest_route_ot(const Instance& inst, const Objective& objective) {
+  double leg = 0;
+  for (int u = 1; u <= inst.num_users(); ++u) leg = std::max(leg, inst.travel(0, u));
+  const Weights& w = objective.weights();
+  const double span = inst.day_end() - inst.day_start() + leg;
+  return std::max(w.travel, w.stay) * span * (1 + 1e-9) + 1e-9;
+}
+
 std::optional<Column> column_of(const Instance& inst, const Objective& objective, const std::vector<int>& order,
                                 double cap) {
   if (order.empty()) return std::nullopt;
@@ -321,8 +371,17 @@ ColumnGenerationResult column_generation_bound(const Instance& inst, const Colum
     return r;
   }
   r.triangle = triangle_inequality_holds(inst);
-  const VehicleRows rows(inst, all_needs(inst));
-  Master master(inst, o.objective, rows, o.z_lower);
+  // Hall's rows over every seat count a route can have; a fleet with too many of them gets the one row
+  // "at most NV routes" (fewer rows: a weaker but still valid relaxation).
+  const VehicleRows rows = [&] {
+    try {
+      return VehicleRows(inst, all_needs(inst));
+    } catch (const InputError&) {
+      r.all_vehicle_rows = false;
+      return VehicleRows(inst, {SeatCount{}});
+    }
+  }();
+  Master master(inst, o.objective, rows, o.z_lower, std::min(o.ot_cap, largest_route_ot(inst, o.objective)));
   std::unordered_map<UserMask, double> in_master;  // user set -> least OT among its columns
   auto offer = [&](const Column& c) {
     const auto it = in_master.find(c.users);
@@ -348,15 +407,14 @@ ColumnGenerationResult column_generation_bound(const Instance& inst, const Colum
     ++r.iterations;
     r.lp_value = master.lp().objective();
     const Duals duals = read_duals(inst, master, rows);
-    // The reduced costs pricing computes must be Clp's: a wrong sign of a dual would make the bound wrong.
+    // The reduced costs of the master's columns must be Clp's: a wrong row or dual sign would make the bound
+    // wrong. (Pricing then uses the duals with their signs corrected: lagrangian_bound.)
     {
       const std::vector<double> clp = master.lp().reduced_costs();
+      const std::vector<double> raw = master.lp().row_duals();
       const std::vector<Column>& columns = master.columns();
       for (size_t k = 0; k < columns.size(); k += 1 + columns.size() / 64) {
-        const Column& c = columns[k];
-        const auto [pi, mu] = dual_sums(duals, c.order);
-        const double rc = (master.mean_factor() + mu) * c.ot - pi + vehicle_term(rows, duals, rows.fits(c.seats)) +
-                          cut_term(duals, c.users);
+        const double rc = master.reduced_cost(k, raw);
         const double theirs = clp[master.first_route_column() + static_cast<int>(k)];
         if (std::abs(rc - theirs) > 1e-6 * std::max(1.0, std::abs(theirs)))
           throw InternalError("column generation: reduced cost " + std::to_string(rc) + " but Clp's " +
@@ -371,7 +429,7 @@ ColumnGenerationResult column_generation_bound(const Instance& inst, const Colum
     const std::vector<Column> found = pricer.found();
     if (complete) {
       ++r.complete_passes;
-      r.bound = std::max(r.bound, r.lp_value + nv * std::min(0.0, pricer.min_rc()));
+      r.bound = std::max(r.bound, lagrangian_bound(master, rows, duals, pricer.min_rc(), nv));
     }
     bool added = false;
     for (const Column& c : found) added = offer(c) || added;

@@ -19,11 +19,11 @@
 // vehicles fit), and pi(S) grows by at most the largest positive duals of
 // the users that still fit. A pricing pass stops early once it has found
 // enough columns; a pass that completes gives min rc exactly, and with it the
-// Lagrangian bound LP + NV min(rc, 0), valid at every iteration (at most NV
-// routes are chosen). When a complete pass finds nothing, the LP is solved
-// over all routes: its value is the bound. Then subset-row cuts (valid
-// inequalities: the LP with them still relaxes every plan) raise it, round by
-// round.
+// Lagrangian bound (about LP + NV min(rc, 0); computed from the duals with
+// their signs corrected, so valid whatever Clp's tolerances), at every
+// iteration (at most NV routes are chosen, z lies in [z_lower, ot_cap]). When a complete pass finds nothing, the LP is
+// solved over all routes: its value is the bound. Then subset-row cuts (valid inequalities: the LP with them still
+// relaxes every plan) raise it, round by round.
 #include <limits>
 #include <optional>
 #include <vector>
@@ -62,8 +62,9 @@ struct ColumnGenerationResult {
   size_t columns = 0;                                       // routes in the master at the end
   long sequences = 0;                                       // visited by pricing
   bool triangle = true;                                     // OT pruning used (route_pool.h)
-  int cut_rounds = 0;                                       // rounds of subset-row cuts done
-  size_t cuts = 0;                                          // subset-row cuts added
+  bool all_vehicle_rows = true;  // false: too many of Hall's rows, only "at most NV routes" (weaker, valid)
+  int cut_rounds = 0;            // rounds of subset-row cuts done
+  size_t cuts = 0;               // subset-row cuts added
   double seconds = 0;
 };
 

@@ -141,6 +141,17 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
       o.on_progress(p);
     };
     const ColumnGenerationResult cg = column_generation_bound(inst, co, stop);
+    // A bound above a plan the evaluator scored can only be a bug: never a proof.
+    auto check = [&](double bound, const char* what) {
+      if (best && bound > best_f + 1e-6 * std::max(1.0, std::abs(best_f)))
+        throw InternalError(std::string(what) + " bound " + std::to_string(bound) + " above the plan's objective " +
+                            std::to_string(best_f));
+    };
+    check(cg.bound, "column generation's");
+    if (!cg.all_vehicle_rows)
+      r.notes.push_back(
+          "column generation: too many of Hall's vehicle rows for this fleet; only \"at most NV "
+          "routes\" (a weaker bound)");
     r.cg_bound = cg.bound;
     r.cg_converged = cg.converged;
     r.cg_iterations = cg.iterations;
@@ -152,6 +163,7 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
     const auto t_split = Clock::now();
     const MaxTermSplit split = max_term_split_bound(inst, co, cg.bound, best_f, o.max_term_splits, stop);
     if (split.solves > 0) {
+      check(split.bound, "the max-OT split's");
       r.cg_bound = split.bound;
       r.notes.push_back("max-OT split: " + std::to_string(split.intervals) + " intervals, " +
                         std::to_string(split.solves) + " more column generations, " +

@@ -1,10 +1,12 @@
 #include "learn/rl_support.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "core/errors.h"
+#include "core/route_segment.h"
 
 namespace nctd::learn {
 
@@ -105,6 +107,27 @@ std::vector<double> shared_baseline_advantages(const std::vector<double>& costs)
   a.reserve(costs.size());
   for (double c : costs) a.push_back(mean - c);
   return a;
+}
+
+RolloutCost rollout_cost(const Instance& inst, const Solution& decoded, const Objective& objective,
+                         double vehicle_penalty) {
+  RolloutCost r;
+  double sum = 0, max = 0;
+  int routes = 0, routed = 0;
+  for (const Route& route : decoded.routes) {
+    if (route.users.empty()) continue;
+    ++routes;
+    routed += static_cast<int>(route.users.size());
+    const double ot = route_figures(inst, objective, segment_of(inst, route.users)).ot;
+    sum += ot;
+    max = std::max(max, ot);
+  }
+  const Weights& w = objective.weights();
+  r.objective = w.mean * sum / inst.num_vehicles() + w.max * max;
+  r.extra_routes = std::max(0, routes - inst.num_vehicles());
+  r.unrouted = inst.num_users() - routed;
+  r.cost = r.objective + vehicle_penalty * (r.extra_routes + r.unrouted);
+  return r;
 }
 
 Features augmented(const Features& f, int k) {

@@ -6,6 +6,9 @@
 // without a model.
 #include <vector>
 
+#include "core/instance.h"
+#include "core/objective.h"
+#include "core/solution.h"
 #include "learn/features.h"
 
 namespace nctd::learn {
@@ -35,6 +38,22 @@ bool candidate_replaces_baseline(const std::vector<double>& candidate, const std
 // POMO's shared baseline: for the rollouts of one day (one per first user),
 // advantage_j = mean(cost) - cost_j (reward = -cost), so they sum to zero.
 std::vector<double> shared_baseline_advantages(const std::vector<double>& costs);
+
+// The reward of AM's REINFORCE (paper sec. 5.3) is minus this cost of a
+// decoded plan (routes beyond the fleet included, learn/decode_state.h): the
+// SPEC objective of its routes (MeanOT over the NV vehicles, MaxOT over the
+// routes), plus vehicle_penalty for each route beyond NV, plus
+// vehicle_penalty for each user the decoding left unrouted. POMO uses it
+// with vehicle_penalty 0 (as the paper: no penalty), which still charges
+// nothing for unrouted users, so those count as in Viol.% only.
+struct RolloutCost {
+  double objective = 0;  // SPEC f of the routes as decoded
+  int extra_routes = 0;  // routes beyond NV
+  int unrouted = 0;      // users in no route
+  double cost = 0;       // objective + vehicle_penalty (extra_routes + unrouted)
+};
+RolloutCost rollout_cost(const Instance& inst, const Solution& decoded, const Objective& objective,
+                         double vehicle_penalty);
 
 // The k-th of POMO's 8 symmetries of the unit square applied to the
 // features' x and y (k in 0..7: identity, the swaps and the reflections);

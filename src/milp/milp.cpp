@@ -188,6 +188,15 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToke
   r.best_bound = std::max(out.best_bound, 0.0);
   r.lp_bound = out.lp_bound;
   r.nodes = out.nodes;
+  if (options.strengthen) {
+    // CBC's tree search on the strengthened model once called a plan optimal that is 0.9 % above the optimum
+    // (maebashi-sim N = 8, seed 98419; docs/EXACT.md), although the rows hold at every plan: its proofs and its
+    // bound here are not trusted. The root LP (Clp, before CBC's cuts) is a valid bound of a valid relaxation.
+    if (r.status == Status::Optimal) r.status = Status::Feasible;
+    if (r.status == Status::Infeasible) r.status = Status::NoSolution;
+    r.best_bound = std::max(std::isfinite(out.lp_bound) ? out.lp_bound : 0.0, 0.0);
+    r.notes.push_back("--strengthen: the bound is the root LP's; CBC's proofs on this model are not trusted");
+  }
   r.gap = relative_gap(out.objective, r.best_bound);
   r.evaluated_objective = kInf;
 

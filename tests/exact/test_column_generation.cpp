@@ -160,6 +160,38 @@ TEST(ColumnGeneration, SplittingTheMaxOtRangeStaysBelowTheOptimumAndAboveTheRoot
   EXPECT_GT(raised, 0);
 }
 
+TEST(ColumnGeneration, AFleetWithTooManyVehicleRowsGetsTheTotalRowAndAValidBound) {
+  // 13 vehicles with incomparable seat counts (i, 12 - i): more than kMaxVehicleRows unions of fits-sets.
+  testing::RandomInstanceOptions ro;
+  ro.users = 14;
+  ro.vehicles = 13;
+  InstanceSpec spec = testing::random_instance_spec(17, ro);
+  for (int i = 0; i < 13; ++i) spec.vehicles[i] = {"v" + std::to_string(i), i, 12 - i};
+  for (size_t u = 0; u < spec.users.size(); ++u) {
+    spec.users[u].wheelchair = u % 2 == 0;
+    spec.users[u].seats = 2;  // companions: seat needs up to the largest vehicle of each kind
+  }
+  const Instance day = io::build_instance(spec);
+  exact::ExactOptions eo;  // the exact method proves it (its own Hall rows come from the routes that exist)
+  eo.objective = Objective::of(day);
+  eo.search_seconds = 0.05;
+  StopToken limit({.time_limit_s = 60});
+  const exact::ExactResult ex = exact::solve_exact(day, eo, limit);
+  ASSERT_EQ(ex.status, Status::Optimal);
+  exact::ColumnGenerationOptions o;
+  o.objective = Objective::of(day);
+  StopToken stop;
+  const exact::ColumnGenerationResult r = exact::column_generation_bound(day, o, stop);
+  EXPECT_FALSE(r.all_vehicle_rows);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(r.bound, ex.objective + 1e-6);
+  EXPECT_GT(r.bound, 0);
+  eo.bound_only = true;  // and through the exact method: a bound, not a refusal
+  StopToken again({.time_limit_s = 60});
+  const exact::ExactResult b = exact::solve_exact(day, eo, again);
+  EXPECT_LE(b.best_bound, ex.objective + 1e-6);
+}
+
 TEST(ColumnGeneration, StartsFromAPlanAndIsRefusedBeyond64Users) {
   uint64_t seed = 1;
   std::optional<Solution> plan;

@@ -267,8 +267,8 @@ TEST(LabellerSettings, RecordEveryOptionUsedWithItsDefault) {
   given.set("seed", uint64_t{9});
   const LabellerSettings milp = labeller_settings("milp", given);
   EXPECT_EQ(milp.options.dump(),
-            R"({"big-m":300,"no-warm-start":false,"seed":9,"threads":1,"tight-big-m":false,"time-limit":0.5,)"
-            R"("use-all-vehicles":false})");
+            R"({"big-m":300,"no-warm-start":false,"seed":9,"strengthen":false,"threads":1,"tight-big-m":false,)"
+            R"("time-limit":0.5,"use-all-vehicles":false})");
   engine::OptionValues export_lp;
   export_lp.set("export-lp", std::string("m.lp"));
   EXPECT_THROW(labeller_settings("milp", export_lp), InputError);

@@ -8,8 +8,10 @@
 #include <set>
 
 #include "core/errors.h"
+#include "core/evaluator.h"
 #include "core/rng.h"
 #include "learn/rl_support.h"
+#include "support/test_support.h"
 
 namespace nctd::learn {
 namespace {
@@ -61,6 +63,42 @@ TEST(RolloutBaseline, SwitchesExactlyWhenTheOneSidedTestSaysTheCandidateIsBetter
   EXPECT_TRUE(candidate_replaces_baseline(uniformly_lower, baseline));
   EXPECT_THROW(paired_t_test_lower({1.0}, {2.0}), InputError);
   EXPECT_THROW(paired_t_test_lower({1.0, 2.0}, {2.0}), InputError);
+}
+
+TEST(RolloutCost, IsTheSpecObjectivePlusThePenaltyPerExtraRouteAndUnroutedUser) {
+  const Instance day = testing::worked_example();
+  const Objective obj = Objective::of(day);
+  Solution plan;  // SPEC §3: v1 a->b, v2 c->d: 31.9333
+  plan.routes.push_back({0, {1, 2}});
+  plan.routes.push_back({1, {3, 4}});
+  RolloutCost c = rollout_cost(day, plan, obj, 10);
+  EXPECT_NEAR(c.objective, 31.933333333333, 1e-9);
+  EXPECT_NEAR(c.objective, evaluate(day, plan).objective, 1e-9);
+  EXPECT_EQ(c.extra_routes, 0);
+  EXPECT_EQ(c.unrouted, 0);
+  EXPECT_DOUBLE_EQ(c.cost, c.objective);
+  // Four routes of one user on three vehicles: one beyond the fleet (no vehicle, as decoding leaves it).
+  Solution four;
+  for (int u = 1; u <= 4; ++u) four.routes.push_back({u <= 3 ? u - 1 : kNoVehicle, {u}});
+  c = rollout_cost(day, four, obj, 10);
+  double sum = 0, max = 0;
+  for (int u = 1; u <= 4; ++u) {
+    Solution one;
+    one.routes.push_back({0, {u}});
+    const double ot = evaluate(day, one).routes[0].ot;
+    sum += ot;
+    max = std::max(max, ot);
+  }
+  EXPECT_NEAR(c.objective, sum / 3 + max, 1e-9);
+  EXPECT_EQ(c.extra_routes, 1);
+  EXPECT_NEAR(c.cost, c.objective + 10, 1e-9);
+  // A user left out.
+  Solution partial;
+  partial.routes.push_back({0, {1, 2}});
+  partial.routes.push_back({1, {3}});
+  c = rollout_cost(day, partial, obj, 7);
+  EXPECT_EQ(c.unrouted, 1);
+  EXPECT_NEAR(c.cost, c.objective + 7, 1e-9);
 }
 
 TEST(Pomo, SharedBaselineAdvantagesSumToZeroPerDay) {

@@ -75,26 +75,36 @@ TEST(MilpSolve, RandomTinyInstancesMatchTheExhaustiveOptimum) {
   RecordProperty("infeasible", infeasible);
 }
 
-TEST(MilpSolve, StrengthenedModelMatchesTheExhaustiveOptimumWithAHigherLpBound) {
+TEST(MilpSolve, StrengthenedModelClaimsNoProofAndKeepsAValidHigherBound) {
+  // CBC's proofs on the strengthened model are not trusted (milp.cpp): never "optimal", the bound is the root
+  // LP's, which is valid and never below the paper model's; the plans are feasible and mostly optimal.
   MilpOptions strong = exact_options();
   strong.strengthen = true;
-  int feasible = 0, lifted = 0;
+  int feasible = 0, lifted = 0, optimal_plans = 0;
   for (uint64_t seed = 1; feasible < 12 && seed <= 100; ++seed) {
     testing::RandomInstanceOptions ro;
     ro.users = 3 + static_cast<int>(seed % 4);
     ro.vehicles = 2 + static_cast<int>(seed % 2);
     const Instance inst = io::build_instance(testing::random_instance_spec(seed, ro));
-    if (!solve_exhaustive(inst).best) continue;
+    const auto ex = solve_exhaustive(inst);
+    if (!ex.best) continue;
     ++feasible;
-    expect_milp_matches_exhaustive(inst, strong);
     const MilpResult paper = testing::solve_milp_within(inst, exact_options());
     const MilpResult with = testing::solve_milp_within(inst, strong);
+    ASSERT_EQ(with.status, Status::Feasible) << inst.name();
+    ASSERT_TRUE(with.solution.has_value());
+    const Evaluation ev = evaluate(inst, *with.solution);
+    EXPECT_TRUE(ev.feasible) << inst.name();
+    EXPECT_GE(ev.objective, ex.objective - 1e-6) << inst.name();
+    optimal_plans += std::abs(ev.objective - ex.objective) < 1e-6;
+    EXPECT_LE(with.best_bound, ex.objective + 1e-6) << inst.name();
+    EXPECT_DOUBLE_EQ(with.best_bound, std::max(with.lp_bound, 0.0));
     EXPECT_GE(with.lp_bound, paper.lp_bound - 1e-6) << inst.name();  // more rows: never lower
     lifted += with.lp_bound > paper.lp_bound + 1e-6;
   }
   EXPECT_GE(feasible, 10);
   EXPECT_GE(lifted, feasible / 2);
-  expect_milp_matches_exhaustive(testing::worked_example(), strong);
+  EXPECT_GE(optimal_plans, feasible - 1);
 }
 
 TEST(MilpSolve, PapersAllVehiclesFormMatchesExhaustive) {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "learn/rl_support.h"
 
 namespace nctd::learn {
 
@@ -132,27 +133,57 @@ torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
   return total / static_cast<double>(std::max<int64_t>(steps, 1));
 }
 
-std::vector<Solution> decode(Policy& policy, const DayBatch& batch, bool greedy, torch::Generator* generator) {
-  torch::NoGradGuard no_grad;
+Rollout rollout(Policy& policy, const DayBatch& batch, bool greedy, torch::Generator* generator,
+                const std::vector<int>* first) {
+  TORCH_CHECK(!first || first->size() == batch.days.size(), "one first node per day");
   const int inc_width = policy->config().inc_width;
   const torch::Device device = device_of(policy);
   const Encoded enc = policy->encode(node_inputs(batch, inc_width).to(device));
   std::vector<DecodeState> states = start_states(batch);
-  while (!all_finished(states)) {
+  const int64_t days = static_cast<int64_t>(states.size());
+  torch::Tensor total = torch::zeros({days}, torch::TensorOptions().device(device));
+  for (int64_t t = 0; !all_finished(states); ++t) {
     const StepInputs in = on_device(step_inputs(batch, states, inc_width), device);
     const torch::Tensor logp = policy->log_probs(enc, in.last, in.state, in.inc_board, in.allowed);
-    c10::optional<torch::Generator> gen;
-    if (generator) gen = *generator;
-    const torch::Tensor choice =
-        (greedy ? logp.argmax(1) : torch::multinomial(logp.exp().to(torch::kCPU), 1, false, gen).squeeze(1))
-            .to(torch::kCPU);
+    torch::Tensor choice;
+    if (t == 0 && first) {
+      choice = torch::tensor(std::vector<int64_t>(first->begin(), first->end()), torch::kInt64);
+    } else if (greedy) {
+      choice = logp.argmax(1).to(torch::kCPU);
+    } else {
+      c10::optional<torch::Generator> gen;
+      if (generator) gen = *generator;
+      choice = torch::multinomial(logp.detach().exp().to(torch::kCPU), 1, false, gen).squeeze(1);
+    }
     auto c = choice.accessor<int64_t, 1>();
-    for (size_t b = 0; b < states.size(); ++b)
-      if (!states[b].finished()) states[b].step(static_cast<int>(c[static_cast<int64_t>(b)]));
+    std::vector<float> live(static_cast<size_t>(days), 0.0f);
+    for (int64_t b = 0; b < days; ++b) {
+      if (states[b].finished()) continue;
+      live[b] = 1;
+      states[b].step(static_cast<int>(c[b]));  // InternalError when a forced first node is not allowed
+    }
+    // Finished days' dummy rows contribute nothing.
+    const torch::Tensor picked = logp.gather(1, choice.to(device).unsqueeze(1)).squeeze(1);
+    total = total + picked * torch::tensor(live).to(device);
   }
-  std::vector<Solution> plans;
-  for (const DecodeState& s : states) plans.push_back(s.plan());
-  return plans;
+  Rollout r;
+  for (const DecodeState& s : states) {
+    r.plans.push_back(s.plan());
+    r.sequences.push_back(s.sequence());
+  }
+  r.log_prob = total;
+  return r;
+}
+
+std::vector<Solution> decode(Policy& policy, const DayBatch& batch, bool greedy, torch::Generator* generator) {
+  torch::NoGradGuard no_grad;
+  return rollout(policy, batch, greedy, generator).plans;
+}
+
+DayBatch augmented_batch(const DayBatch& batch, int k) {
+  DayBatch out = batch;
+  for (Features& f : out.features) f = augmented(f, k);
+  return out;
 }
 
 }  // namespace nctd::learn

@@ -43,4 +43,19 @@ torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
 // beyond the fleet have no vehicle), not yet repaired.
 std::vector<Solution> decode(Policy& policy, const DayBatch& batch, bool greedy, torch::Generator* generator = nullptr);
 
+// The same decoding, keeping what REINFORCE needs: log_prob[b] = the sum of
+// log p of day b's choices (a B tensor on the policy's device, with its
+// graph unless under NoGradGuard). first: when given, day b's first choice is
+// (*first)[b], a user (POMO's starts; its own log p counts too).
+struct Rollout {
+  std::vector<Solution> plans;
+  std::vector<std::vector<int>> sequences;  // the nodes chosen (DecodeState::sequence)
+  torch::Tensor log_prob;
+};
+Rollout rollout(Policy& policy, const DayBatch& batch, bool greedy, torch::Generator* generator = nullptr,
+                const std::vector<int>* first = nullptr);
+
+// The batch with augmentation k (learn/rl_support.h) applied to every day's features.
+DayBatch augmented_batch(const DayBatch& batch, int k);
+
 }  // namespace nctd::learn
