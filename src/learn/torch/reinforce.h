@@ -1,0 +1,44 @@
+#pragma once
+// The policy-gradient steps of the paper's RL baselines (issue 12; paper
+// sec. 5.3), on the shared policy (learn/torch/policy.h) and decoding
+// (learn/torch/decoding.h):
+//   AM (Kool et al. 2019): REINFORCE, loss = mean_b (cost_b - baseline_b)
+//     log p(plan_b), the baseline a greedy rollout of the baseline policy
+//     (or an exponential moving average in the warm-up epoch), the baseline
+//     replaced when candidate_replaces_baseline (learn/rl_support.h) says so;
+//   POMO (Kwon et al. 2020): one rollout per possible first user of each day,
+//     the advantage against the mean of that day's rollouts
+//     (shared_baseline_advantages), no vehicle penalty.
+// Costs are rollout_cost (learn/rl_support.h): the SPEC objective of the
+// decoded routes plus the vehicle penalty. The gradient's norm is clipped
+// before Adam's step.
+#include <torch/torch.h>
+
+#include <vector>
+
+#include "core/objective.h"
+#include "learn/torch/decoding.h"
+
+namespace nctd::learn {
+
+struct StepFigures {
+  double mean_cost = 0;      // of the sampled rollouts
+  double mean_baseline = 0;  // of what they were compared with
+  double loss = 0;
+};
+
+// Greedy rollout costs of the policy on the batch (no gradient).
+std::vector<double> greedy_costs(Policy& policy, const DayBatch& batch, const Objective& objective,
+                                 double vehicle_penalty);
+
+// One AM step: sampled rollouts (generator) against the given baseline costs (one per day).
+StepFigures reinforce_step(Policy& policy, torch::optim::Optimizer& optimizer, const DayBatch& batch,
+                           const std::vector<double>& baseline, const Objective& objective, double vehicle_penalty,
+                           torch::Generator* generator, double clip_norm = 1.0);
+
+// One POMO step over the days: each day decoded once from every user allowed first (sampled after the first
+// choice), advantages against the day's mean.
+StepFigures pomo_step(Policy& policy, torch::optim::Optimizer& optimizer, const std::vector<const Instance*>& days,
+                      const Objective& objective, torch::Generator* generator, double clip_norm = 1.0);
+
+}  // namespace nctd::learn

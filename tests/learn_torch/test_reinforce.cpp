@@ -1,0 +1,80 @@
+// The RL baselines' steps (learn/torch/reinforce.h): a few AM steps (REINFORCE
+// against the policy's own greedy rollout) and a few POMO steps lower the
+// greedy cost on a fixed set of tiny days: the gradient points the right way.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "io/build_instance.h"
+#include "learn/torch/reinforce.h"
+#include "support/test_support.h"
+
+namespace nctd {
+namespace {
+
+std::vector<Instance> tiny_days() {
+  std::vector<Instance> days;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    testing::RandomInstanceOptions ro;
+    ro.users = 8;
+    ro.vehicles = 3;
+    ro.horizon = 90;
+    days.push_back(io::build_instance(testing::random_instance_spec(seed, ro)));
+  }
+  return days;
+}
+
+learn::PolicyConfig small_config() {
+  learn::PolicyConfig c;
+  c.d_h = 32;
+  c.heads = 4;
+  c.layers = 2;
+  c.ff_hidden = 64;
+  c.inc_width = 8;
+  return c;
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+TEST(Reinforce, AmStepsLowerTheGreedyCost) {
+  torch::manual_seed(11);
+  const std::vector<Instance> days = tiny_days();
+  std::vector<const Instance*> ptrs;
+  for (const Instance& d : days) ptrs.push_back(&d);
+  const learn::DayBatch batch = learn::make_batch(ptrs);
+  learn::Policy policy(small_config());
+  torch::optim::Adam adam(policy->parameters(), torch::optim::AdamOptions(1e-3));
+  auto gen = torch::make_generator<torch::CPUGeneratorImpl>(3);
+  const Objective obj = Objective::of(days.front());
+  const double before = mean(learn::greedy_costs(policy, batch, obj, 50));
+  for (int step = 0; step < 60; ++step) {
+    const std::vector<double> baseline = learn::greedy_costs(policy, batch, obj, 50);  // self-critical
+    learn::reinforce_step(policy, adam, batch, baseline, obj, 50, &gen);
+  }
+  const double after = mean(learn::greedy_costs(policy, batch, obj, 50));
+  EXPECT_LT(after, before);
+  RecordProperty("before", std::to_string(before));
+  RecordProperty("after", std::to_string(after));
+}
+
+TEST(Reinforce, PomoStepsLowerTheGreedyCost) {
+  torch::manual_seed(12);
+  const std::vector<Instance> days = tiny_days();
+  std::vector<const Instance*> ptrs;
+  for (const Instance& d : days) ptrs.push_back(&d);
+  const learn::DayBatch batch = learn::make_batch(ptrs);
+  learn::Policy policy(small_config());
+  torch::optim::Adam adam(policy->parameters(), torch::optim::AdamOptions(1e-3));
+  auto gen = torch::make_generator<torch::CPUGeneratorImpl>(4);
+  const Objective obj = Objective::of(days.front());
+  const double before = mean(learn::greedy_costs(policy, batch, obj, 0));
+  for (int step = 0; step < 40; ++step) learn::pomo_step(policy, adam, ptrs, obj, &gen);
+  const double after = mean(learn::greedy_costs(policy, batch, obj, 0));
+  EXPECT_LT(after, before);
+}
+
+}  // namespace
+}  // namespace nctd
