@@ -36,12 +36,7 @@ class Master {
  public:
   // Plans of interest have their max OT z in [z_lower, z_upper] (z_upper: the cap).
   Master(const Instance& inst, const Objective& objective, const VehicleRows& rows, double z_lower, double z_upper)
-      : inst_(inst),
-        rows_(rows),
-        n_(inst.num_users()),
-        z_lower_(z_lower),
-        z_upper_(z_upper),
-        w_max_(objective.weights().max) {
+      : rows_(rows), n_(inst.num_users()), z_lower_(z_lower), z_upper_(z_upper), w_max_(objective.weights().max) {
     const Weights& w = objective.weights();
     mean_factor_ = w.mean / inst.num_vehicles();
     milp::LinearProgram lp;
@@ -108,7 +103,6 @@ class Master {
   int vehicle_row(int t) const { return 2 * n_ + t; }
 
  private:
-  const Instance& inst_;
   const VehicleRows& rows_;
   int n_;
   double z_lower_, z_upper_, w_max_;

@@ -16,6 +16,7 @@
 #include "learn/torch/checkpoint.h"
 #include "learn/torch/decoding.h"
 #include "support/test_support.h"
+#include "torch_fixtures.h"
 
 namespace nctd {
 namespace {
@@ -24,24 +25,8 @@ using learn::DayBatch;
 using learn::Policy;
 using learn::PolicyConfig;
 
-Instance random_day(uint64_t seed, int users) {
-  testing::RandomInstanceOptions ro;
-  ro.users = users;
-  ro.vehicles = std::max(2, users / 4);
-  ro.incompatible_pairs = std::max(1, users / 5);
-  ro.horizon = 60 + 3 * users;
-  return io::build_instance(testing::random_instance_spec(seed, ro));
-}
-
-PolicyConfig small_config(int inc_width) {
-  PolicyConfig c;
-  c.d_h = 32;
-  c.heads = 4;
-  c.layers = 2;
-  c.ff_hidden = 64;
-  c.inc_width = inc_width;
-  return c;
-}
+Instance random_day(uint64_t seed, int users) { return testing::random_policy_day(seed, users); }
+learn::PolicyConfig small_config(int inc_width) { return testing::small_policy_config(inc_width); }
 
 // A valid label: a sequence decoded by seeded random choices among the
 // allowed nodes.

@@ -7,6 +7,7 @@
 #include "io/build_instance.h"
 #include "learn/torch/reinforce.h"
 #include "support/test_support.h"
+#include "torch_fixtures.h"
 
 namespace nctd {
 namespace {
@@ -23,15 +24,7 @@ std::vector<Instance> tiny_days() {
   return days;
 }
 
-learn::PolicyConfig small_config() {
-  learn::PolicyConfig c;
-  c.d_h = 32;
-  c.heads = 4;
-  c.layers = 2;
-  c.ff_hidden = 64;
-  c.inc_width = 8;
-  return c;
-}
+learn::PolicyConfig small_config() { return testing::small_policy_config(8); }
 
 double mean(const std::vector<double>& v) {
   double s = 0;
@@ -39,16 +32,26 @@ double mean(const std::vector<double>& v) {
   return s / static_cast<double>(v.size());
 }
 
+// Eight tiny days, a fresh small policy with Adam (1e-3), a generator.
+struct TinyRun {
+  std::vector<Instance> days = tiny_days();
+  std::vector<const Instance*> ptrs;
+  learn::DayBatch batch;
+  learn::Policy policy{small_config()};
+  torch::optim::Adam adam{policy->parameters(), torch::optim::AdamOptions(1e-3)};
+  torch::Generator gen;
+  Objective obj;
+  explicit TinyRun(uint64_t seed) : gen(torch::make_generator<torch::CPUGeneratorImpl>(seed)) {
+    for (const Instance& d : days) ptrs.push_back(&d);
+    batch = learn::make_batch(ptrs);
+    obj = Objective::of(days.front());
+  }
+};
+
 TEST(Reinforce, AmStepsLowerTheGreedyCost) {
   torch::manual_seed(11);
-  const std::vector<Instance> days = tiny_days();
-  std::vector<const Instance*> ptrs;
-  for (const Instance& d : days) ptrs.push_back(&d);
-  const learn::DayBatch batch = learn::make_batch(ptrs);
-  learn::Policy policy(small_config());
-  torch::optim::Adam adam(policy->parameters(), torch::optim::AdamOptions(1e-3));
-  auto gen = torch::make_generator<torch::CPUGeneratorImpl>(3);
-  const Objective obj = Objective::of(days.front());
+  TinyRun s(3);
+  auto& [days, ptrs, batch, policy, adam, gen, obj] = s;
   const double before = mean(learn::greedy_costs(policy, batch, obj, 50));
   for (int step = 0; step < 60; ++step) {
     const std::vector<double> baseline = learn::greedy_costs(policy, batch, obj, 50);  // self-critical
@@ -62,14 +65,8 @@ TEST(Reinforce, AmStepsLowerTheGreedyCost) {
 
 TEST(Reinforce, PomoStepsLowerTheGreedyCost) {
   torch::manual_seed(12);
-  const std::vector<Instance> days = tiny_days();
-  std::vector<const Instance*> ptrs;
-  for (const Instance& d : days) ptrs.push_back(&d);
-  const learn::DayBatch batch = learn::make_batch(ptrs);
-  learn::Policy policy(small_config());
-  torch::optim::Adam adam(policy->parameters(), torch::optim::AdamOptions(1e-3));
-  auto gen = torch::make_generator<torch::CPUGeneratorImpl>(4);
-  const Objective obj = Objective::of(days.front());
+  TinyRun s(4);
+  auto& [days, ptrs, batch, policy, adam, gen, obj] = s;
   const double before = mean(learn::greedy_costs(policy, batch, obj, 0));
   for (int step = 0; step < 40; ++step) learn::pomo_step(policy, adam, ptrs, obj, &gen);
   const double after = mean(learn::greedy_costs(policy, batch, obj, 0));

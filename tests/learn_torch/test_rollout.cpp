@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include "core/errors.h"
 #include "core/evaluator.h"
 #include "io/build_instance.h"
 #include "learn/rl_support.h"
 #include "learn/torch/decoding.h"
 #include "support/test_support.h"
+#include "torch_fixtures.h"
 
 namespace nctd {
 namespace {
@@ -18,24 +20,8 @@ namespace {
 using learn::DayBatch;
 using learn::Policy;
 
-Instance random_day(uint64_t seed, int users) {
-  testing::RandomInstanceOptions ro;
-  ro.users = users;
-  ro.vehicles = std::max(2, users / 4);
-  ro.incompatible_pairs = std::max(1, users / 5);
-  ro.horizon = 60 + 3 * users;
-  return io::build_instance(testing::random_instance_spec(seed, ro));
-}
-
-learn::PolicyConfig small_config(int inc_width) {
-  learn::PolicyConfig c;
-  c.d_h = 32;
-  c.heads = 4;
-  c.layers = 2;
-  c.ff_hidden = 64;
-  c.inc_width = inc_width;
-  return c;
-}
+Instance random_day(uint64_t seed, int users) { return testing::random_policy_day(seed, users); }
+learn::PolicyConfig small_config(int inc_width) { return testing::small_policy_config(inc_width); }
 
 TEST(Rollout, GreedyIsTheGreedyDecodingAndItsLogProbIsTheSequencesLikelihood) {
   torch::manual_seed(2);
@@ -104,6 +90,32 @@ TEST(Rollout, AugmentedInputsStillDecodeWithinTheRouteRules) {
       EXPECT_TRUE(feasible) << "augmentation " << k;
     }
   }
+}
+
+}  // namespace
+}  // namespace nctd
+
+namespace nctd {
+namespace {
+
+TEST(Distillation, TheKlTermIsZeroWhenStudentEqualsTeacherAndPositiveOtherwise) {
+  torch::manual_seed(8);
+  Policy teacher(small_config(10));
+  const Instance day = random_day(13, 10);
+  const DayBatch batch = learn::make_batch({&day});
+  learn::Rollout r;
+  {
+    torch::NoGradGuard no_grad;
+    r = learn::rollout(teacher, batch, true);
+  }
+  EXPECT_NEAR(learn::distillation_kl(teacher, teacher, batch, r.sequences).item<double>(), 0, 1e-6);
+  Policy other(small_config(10));  // other weights
+  const torch::Tensor kl = learn::distillation_kl(other, teacher, batch, r.sequences);
+  EXPECT_GT(kl.item<double>(), 1e-4);
+  EXPECT_TRUE(kl.requires_grad());
+  learn::PolicyConfig wider = small_config(12);
+  Policy mismatched(wider);
+  EXPECT_THROW(learn::distillation_kl(mismatched, teacher, batch, r.sequences), InputError);
 }
 
 }  // namespace

@@ -93,25 +93,24 @@ torch::Device device_of(Policy& policy) {
   return params.empty() ? torch::Device(torch::kCPU) : params.front().device();
 }
 
-torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
-                                   const std::vector<std::vector<int>>& sequences) {
-  TORCH_CHECK(sequences.size() == batch.days.size(), "one label sequence per day");
-  // Each label is checked as the states follow it (DecodeState::follow): a
-  // label the masks refuse cannot be learnt.
+namespace {
+
+// Steps every day's state along its sequence (DecodeState::follow, so a
+// sequence the masks refuse is refused naming the day and position); before
+// each step, on_step(inputs, rows, targets): the step's inputs for every day,
+// the days still decoding and the node each of them takes.
+template <class OnStep>
+void replay(const DayBatch& batch, const std::vector<std::vector<int>>& sequences, int inc_width, torch::Device device,
+            OnStep on_step) {
+  TORCH_CHECK(sequences.size() == batch.days.size(), "one sequence per day");
   auto refused = [&](size_t b, const InputError& e) {
     return InputError(batch.days[b]->name(), std::string("label: ") + e.what());
   };
-  const int inc_width = policy->config().inc_width;
-  const torch::Device device = device_of(policy);
-  const Encoded enc = policy->encode(node_inputs(batch, inc_width).to(device));
   std::vector<DecodeState> states = start_states(batch);
   size_t longest = 0;
   for (const auto& s : sequences) longest = std::max(longest, s.size());
-  torch::Tensor total = torch::zeros({}, torch::TensorOptions().device(device));
-  int64_t steps = 0;
   for (size_t t = 0; t < longest; ++t) {
     const StepInputs in = on_device(step_inputs(batch, states, inc_width), device);
-    const torch::Tensor logp = policy->log_probs(enc, in.last, in.state, in.inc_board, in.allowed);
     std::vector<int64_t> rows, targets;
     for (size_t b = 0; b < states.size(); ++b) {
       if (t >= sequences[b].size()) continue;
@@ -123,13 +122,61 @@ torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
         throw refused(b, e);
       }
     }
-    const auto picked = logp.index({torch::tensor(rows).to(device), torch::tensor(targets).to(device)});
-    total = total - picked.sum();
-    steps += static_cast<int64_t>(rows.size());
+    on_step(in, torch::tensor(rows).to(device), torch::tensor(targets).to(device));
   }
   for (size_t b = 0; b < states.size(); ++b)
     if (!states[b].finished())
       throw refused(b, InputError("sequence", "ends before decoding does (the last route is not closed)"));
+}
+
+}  // namespace
+
+torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
+                                   const std::vector<std::vector<int>>& sequences) {
+  const int inc_width = policy->config().inc_width;
+  const torch::Device device = device_of(policy);
+  const Encoded enc = policy->encode(node_inputs(batch, inc_width).to(device));
+  torch::Tensor total = torch::zeros({}, torch::TensorOptions().device(device));
+  int64_t steps = 0;
+  replay(batch, sequences, inc_width, device,
+         [&](const StepInputs& in, const torch::Tensor& rows, const torch::Tensor& targets) {
+           const torch::Tensor logp = policy->log_probs(enc, in.last, in.state, in.inc_board, in.allowed);
+           total = total - logp.index({rows, targets}).sum();
+           steps += rows.size(0);
+         });
+  return total / static_cast<double>(std::max<int64_t>(steps, 1));
+}
+
+torch::Tensor distillation_kl(Policy& student, Policy& teacher, const DayBatch& batch,
+                              const std::vector<std::vector<int>>& sequences) {
+  const int inc_width = student->config().inc_width;
+  if (teacher->config().inc_width != inc_width)
+    throw InputError("teacher", "the teacher reads " + std::to_string(teacher->config().inc_width) +
+                                    " incompatibility columns, the student " + std::to_string(inc_width));
+  const torch::Device device = device_of(student);
+  const Encoded enc_s = student->encode(node_inputs(batch, inc_width).to(device));
+  Encoded enc_t;
+  {
+    torch::NoGradGuard no_grad;  // the teacher is fixed
+    enc_t = teacher->encode(node_inputs(batch, inc_width).to(device));
+  }
+  torch::Tensor total = torch::zeros({}, torch::TensorOptions().device(device));
+  int64_t steps = 0;
+  replay(batch, sequences, inc_width, device,
+         [&](const StepInputs& in, const torch::Tensor& rows, const torch::Tensor&) {
+           const torch::Tensor lp_s = student->log_probs(enc_s, in.last, in.state, in.inc_board, in.allowed);
+           torch::Tensor lp_t;
+           {
+             torch::NoGradGuard no_grad;
+             lp_t = teacher->log_probs(enc_t, in.last, in.state, in.inc_board, in.allowed);
+           }
+           // KL(teacher || student) over the allowed nodes (masked ones have p = 0 and log p = -inf).
+           const torch::Tensor allowed = in.allowed.index({rows});
+           const torch::Tensor t = lp_t.index({rows}), s = lp_s.index({rows});
+           const torch::Tensor terms = (t.exp() * (t - s)).masked_fill(allowed.logical_not(), 0.0);
+           total = total + terms.sum();
+           steps += rows.size(0);
+         });
   return total / static_cast<double>(std::max<int64_t>(steps, 1));
 }
 

@@ -38,6 +38,14 @@ torch::Device device_of(Policy& policy);
 torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
                                    const std::vector<std::vector<int>>& sequences);
 
+// AMDKD's distillation term (Bi et al. 2022; temperature 1): the mean over
+// every step of every day of KL(teacher || student) of the next-node
+// distributions, both policies evaluated on the states along the sequences
+// (the student's rollouts); the teacher gets no gradient. 0 when the two
+// policies are the same. The policies must read the same incompatibility width.
+torch::Tensor distillation_kl(Policy& student, Policy& teacher, const DayBatch& batch,
+                              const std::vector<std::vector<int>>& sequences);
+
 // Decodes every day: greedy (the most probable allowed node) or sampling
 // with the generator. The plans are what the decoding produced (routes
 // beyond the fleet have no vehicle), not yet repaired.
