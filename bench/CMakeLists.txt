@@ -9,3 +9,4 @@ endforeach()
 # The LibTorch policy's benchmarks.
 target_link_libraries(bench_policy PRIVATE nctd_learn_torch)
 target_link_libraries(bench_model_eval PRIVATE nctd_learn_torch fmt::fmt)
+target_link_libraries(bench_rl_eval PRIVATE nctd_learn_torch fmt::fmt)

@@ -44,10 +44,11 @@ Action add_generate_command(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "generate",
-      "Generate reproducible, feasible instances (SPEC §5): 'uniform' (planar square), 'maebashi-sim' or\n"
-      "'sakai-sim' (simulated homes on real town centroids). One file with -o, or --count files into --dir\n"
+      "Generate reproducible, feasible instances (SPEC §5): 'uniform' (planar square), 'clustered' (planar,\n"
+      "homes around a few centres), 'maebashi-sim' or 'sakai-sim' (simulated homes on real town centroids). One file "
+      "with -o, or --count files into --dir\n"
       "(instance i uses seed + i). See docs/GENERATORS.md for the attribute choices.");
-  cmd->add_option("--family", args->family, "uniform | maebashi-sim | sakai-sim")->capture_default_str();
+  cmd->add_option("--family", args->family, "uniform | clustered | maebashi-sim | sakai-sim")->capture_default_str();
   cmd->add_option("-n,--users", args->users, "users per instance (at most " + std::to_string(limits::kMaxUsers) + ")")
       ->capture_default_str();
   cmd->add_option("--vehicles", args->vehicles, "vehicles, at most -n (default: paper table, or ceil(N/4))");
@@ -55,15 +56,17 @@ Action add_generate_command(CLI::App& app) {
   cmd->add_option("--count", args->count, "number of instances (with --dir)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
-  cmd->add_option("--side-km", args->side_km, "square side for 'uniform'")->capture_default_str();
+  cmd->add_option("--side-km", args->side_km, "square side for 'uniform' and 'clustered'")->capture_default_str();
   CLI::Option* output = cmd->add_option("-o,--output", args->output, "write one instance here ('-' for stdout)");
   CLI::Option* dir = cmd->add_option("--dir", args->dir, "write --count instances into this directory as <name>.json");
   return [args, cmd, output, dir] {
     const auto family = gen::parse_family(args->family);
     if (!family)
-      throw InputError("--family", "unknown family \"" + args->family + "\" (uniform, maebashi-sim, sakai-sim)");
-    if (cmd->count("--side-km") && *family != gen::Family::Uniform)
-      throw InputError("--side-km", "applies to --family uniform only (the region presets have fixed extents)");
+      throw InputError("--family",
+                       "unknown family \"" + args->family + "\" (uniform, clustered, maebashi-sim, sakai-sim)");
+    if (cmd->count("--side-km") && *family != gen::Family::Uniform && *family != gen::Family::Clustered)
+      throw InputError("--side-km",
+                       "applies to --family uniform and clustered only (the region presets have fixed extents)");
     check_size_options(args->users, args->side_km);
     if (cmd->count("--vehicles")) check_vehicles_option(args->vehicles, args->users);
     const uint64_t seed = parse_first_seed(args->seed, args->count);

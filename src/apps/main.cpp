@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   // The learned dispatcher's method; its LibTorch half loads on first use.
   nctd::engine::register_method(nctd::learn::plugin_model_method());
+  for (auto& m : nctd::learn::plugin_rl_methods()) nctd::engine::register_method(std::move(m));
   app.set_version_flag("--version", "nctd " NCTD_VERSION);
   std::map<CLI::App*, nctd::cli::Action> actions;
   auto add = [&](nctd::cli::Action (*adder)(CLI::App&)) {

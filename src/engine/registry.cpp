@@ -41,6 +41,8 @@ const std::vector<OptionSpec>& option_table() {
        ""},
       {"polish", OptionType::Number, "then this many seconds of search started from the model's plan", "0", 0,
        kMaxSeconds},
+      {"samples", OptionType::Integer, "am, amdkd: sampled decodings per run (0: greedy)", "0", 0, 100000},
+      {"repair", OptionType::Flag, "am, pomo, amdkd: apply Algorithm 3 (vehicle-number repair) to each decoding", ""},
       {"population", OptionType::Integer, "population size", "200", 2, 100000},
       {"generations", OptionType::Integer, "generations", "400", 1, kMaxCount},
       {"evaluations", OptionType::Integer, "plan evaluations in all (the initial population counts)", "80000", 1,

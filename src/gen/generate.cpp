@@ -26,12 +26,28 @@ std::string user_id(int i, int n) {
 
 const RegionPool& pool_of(Family family) { return family == Family::MaebashiSim ? maebashi_pool() : sakai_pool(); }
 
-// Locations and times of the uniform family.
-void place_uniform(Rng& rng, const GenerateOptions& opt, InstanceSpec& spec) {
+bool planar(Family f) { return f == Family::Uniform || f == Family::Clustered; }
+
+// Locations and times of the uniform and clustered families.
+void place_planar(Rng& rng, const GenerateOptions& opt, InstanceSpec& spec) {
   spec.coords = CoordKind::Planar;
   spec.facility = Point{rng.uniform_real(0, opt.side_km), rng.uniform_real(0, opt.side_km)};
+  std::vector<Point> centres;
+  if (opt.family == Family::Clustered) {
+    const int count = std::max(2, std::min(8, opt.users / 10));
+    for (int c = 0; c < count; ++c)
+      centres.push_back(Point{rng.uniform_real(0, opt.side_km), rng.uniform_real(0, opt.side_km)});
+  }
+  const double sd = opt.side_km / 12;
+  auto clamp = [&](double v) { return std::min(std::max(v, 0.0), opt.side_km); };
   for (UserSpec& u : spec.users) {
-    u.location = Point{rng.uniform_real(0, opt.side_km), rng.uniform_real(0, opt.side_km)};
+    if (centres.empty()) {
+      u.location = Point{rng.uniform_real(0, opt.side_km), rng.uniform_real(0, opt.side_km)};
+    } else {
+      const Point& c = centres[static_cast<size_t>(rng.uniform_int(0, static_cast<int>(centres.size()) - 1))];
+      const double dx = rng.normal(0, sd), dy = rng.normal(0, sd);
+      u.location = Point{clamp(c.a + dx), clamp(c.b + dy)};
+    }
     u.pickup = std::round(rng.uniform_real(opt.day_start, opt.day_start + opt.horizon));
     u.arrive_by = *u.pickup + rng.uniform_int(40, 90);
   }
@@ -60,7 +76,7 @@ void check_options(const GenerateOptions& opt) {
                                   std::to_string(opt.users));
   if (opt.vehicles && *opt.vehicles < 1) throw InputError("vehicles", "must be at least 1");
   if (opt.max_attempts < 1) throw InputError("max_attempts", "must be at least 1");
-  if (opt.family == Family::Uniform) {
+  if (planar(opt.family)) {
     if (!(opt.side_km > 0 && opt.side_km <= limits::kMaxPlanarKm))
       throw InputError("side_km", "must be positive and at most " + detail::fmtnum(limits::kMaxPlanarKm) + " km");
     if (!(opt.horizon > 0)) throw InputError("horizon", "must be positive");
@@ -84,6 +100,7 @@ std::optional<Family> parse_family(std::string_view name) {
   if (name == "uniform") return Family::Uniform;
   if (name == "maebashi-sim") return Family::MaebashiSim;
   if (name == "sakai-sim") return Family::SakaiSim;
+  if (name == "clustered") return Family::Clustered;
   return std::nullopt;
 }
 
@@ -95,6 +112,8 @@ std::string_view family_name(Family family) {
       return "maebashi-sim";
     case Family::SakaiSim:
       return "sakai-sim";
+    case Family::Clustered:
+      return "clustered";
   }
   return "unknown";
 }
@@ -107,8 +126,8 @@ InstanceSpec generate_unchecked(const GenerateOptions& opt, uint64_t attempt_see
   spec.name = instance_name(opt.family, opt.users, opt.seed);
   spec.users.resize(static_cast<size_t>(opt.users));
   for (int i = 0; i < opt.users; ++i) spec.users[i].id = user_id(i + 1, opt.users);
-  if (opt.family == Family::Uniform)
-    place_uniform(rng, opt, spec);
+  if (planar(opt.family))
+    place_planar(rng, opt, spec);
   else
     place_region(rng, pool_of(opt.family), spec);
   assign_wheelchairs_and_tasks(rng, spec.users, limits.max_wheelchair);

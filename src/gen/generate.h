@@ -8,6 +8,10 @@
 //                 square; requested times uniform over [day_start,
 //                 day_start + horizon] (whole minutes); arrive_by = TS + a
 //                 uniform whole-minute slack in [40, 90].
+//   clustered     as uniform, but the homes lie around max(2, min(8, N / 10))
+//                 centres uniform in the square: normal with sd side_km / 12
+//                 each way, clamped to the square (AMDKD's "cluster"
+//                 distribution, Bi et al. 2022); the facility is uniform.
 //   maebashi-sim  lat/lng; N homes sampled without replacement from the fixed
 //   sakai-sim     pool of the region (gen/region.h); TS and arrive_by are the
 //                 home's habitual pickup time and arrival slot.
@@ -23,9 +27,9 @@
 
 namespace nctd::gen {
 
-enum class Family { Uniform, MaebashiSim, SakaiSim };
+enum class Family { Uniform, MaebashiSim, SakaiSim, Clustered };
 
-// "uniform", "maebashi-sim", "sakai-sim".
+// "uniform", "maebashi-sim", "sakai-sim", "clustered".
 std::optional<Family> parse_family(std::string_view name);
 std::string_view family_name(Family family);
 
@@ -34,9 +38,9 @@ struct GenerateOptions {
   int users = 20;
   uint64_t seed = 1;
   std::optional<int> vehicles;  // default: attribute_limits(users).vehicles
-  double side_km = 12;          // uniform only
-  double day_start = 480;       // uniform only: 08:00
-  double horizon = 120;         // uniform only: requested times up to 10:00
+  double side_km = 12;          // uniform and clustered only
+  double day_start = 480;       // uniform and clustered only: 08:00
+  double horizon = 120;         // uniform and clustered only: requested times up to 10:00
   // Attempts (the seed, then derived seeds) before generate() gives up.
   int max_attempts = 100;
 };

@@ -39,7 +39,9 @@ const TorchPlugin& load() {
   const TorchPlugin expected;
   if (!plugin || plugin->abi != kTorchPluginAbi || plugin->context_size != expected.context_size ||
       plugin->outcome_size != expected.outcome_size || plugin->request_size != expected.request_size ||
-      plugin->summary_size != expected.summary_size || !plugin->run_model || !plugin->train)
+      plugin->summary_size != expected.summary_size || plugin->rl_request_size != expected.rl_request_size ||
+      plugin->rl_summary_size != expected.rl_summary_size || !plugin->run_model || !plugin->train ||
+      !plugin->run_rl_model || !plugin->train_rl)
     throw InternalError(path + " was built for another nctd (plugin ABI " + std::to_string(plugin ? plugin->abi : 0) +
                         ", nctd expects " + std::to_string(kTorchPluginAbi) + "); rebuild both");
   return *plugin;  // never unloaded: LibTorch does not support dlclose

@@ -10,6 +10,7 @@
 // repair. Tests and benchmarks link the same code statically
 // (nctd_learn_torch) and need no plugin.
 #include "engine/registry.h"
+#include "learn/rl_train_request.h"
 #include "learn/train_request.h"
 
 namespace nctd::learn {
@@ -17,7 +18,7 @@ namespace nctd::learn {
 // The plugin's one entry point returns this table. kTorchPluginAbi changes
 // whenever the table, MethodContext, MethodOutcome or TrainRequest change, so
 // a stale plugin is refused rather than called with the wrong layout.
-inline constexpr int kTorchPluginAbi = 2;
+inline constexpr int kTorchPluginAbi = 3;
 struct TorchPlugin {
   int abi = kTorchPluginAbi;
   // The layouts the plugin was compiled with: a second guard, for a change
@@ -26,8 +27,13 @@ struct TorchPlugin {
   size_t outcome_size = sizeof(engine::MethodOutcome);
   size_t request_size = sizeof(TrainRequest);
   size_t summary_size = sizeof(TrainSummary);
+  size_t rl_request_size = sizeof(RlTrainRequest);
+  size_t rl_summary_size = sizeof(RlTrainSummary);
   engine::MethodOutcome (*run_model)(const engine::MethodContext&) = nullptr;
   TrainSummary (*train)(const TrainRequest&) = nullptr;
+  // The RL baselines (learn/rl_method.h): algo is "am", "pomo" or "amdkd".
+  engine::MethodOutcome (*run_rl_model)(const engine::MethodContext&, const char* algo) = nullptr;
+  RlTrainSummary (*train_rl)(const RlTrainRequest&) = nullptr;
 };
 // The C symbol the plugin exports: const TorchPlugin* nctd_torch_plugin().
 inline constexpr const char* kTorchPluginEntry = "nctd_torch_plugin";

@@ -20,7 +20,7 @@
 namespace nctd::gen {
 namespace {
 
-constexpr Family kFamilies[] = {Family::Uniform, Family::MaebashiSim, Family::SakaiSim};
+constexpr Family kFamilies[] = {Family::Uniform, Family::MaebashiSim, Family::SakaiSim, Family::Clustered};
 
 GenerateOptions options(Family f, int users, uint64_t seed) {
   GenerateOptions o;
@@ -76,7 +76,8 @@ TEST(Generate, AttributeRangesAndFeasibilityForThePaperSizes) {
         SCOPED_TRACE(spec.name);
         ASSERT_EQ(static_cast<int>(spec.users.size()), n);
         EXPECT_EQ(static_cast<int>(spec.vehicles.size()), lim.vehicles);
-        EXPECT_EQ(spec.coords, f == Family::Uniform ? CoordKind::Planar : CoordKind::LatLng);
+        const bool planar = f == Family::Uniform || f == Family::Clustered;
+        EXPECT_EQ(spec.coords, planar ? CoordKind::Planar : CoordKind::LatLng);
         const int wheel =
             static_cast<int>(std::ranges::count_if(spec.users, [](const UserSpec& u) { return u.wheelchair; }));
         EXPECT_GE(wheel, 1);
@@ -97,8 +98,8 @@ TEST(Generate, AttributeRangesAndFeasibilityForThePaperSizes) {
           ASSERT_TRUE(u.pickup.has_value());
           EXPECT_GE(u.task, u.wheelchair ? 4 : 1);
           EXPECT_LE(u.task, u.wheelchair ? 8 : 5);
-          EXPECT_GE(u.arrive_by - *u.pickup, f == Family::Uniform ? 40 : 5);
-          if (f == Family::Uniform) {
+          EXPECT_GE(u.arrive_by - *u.pickup, planar ? 40 : 5);
+          if (planar) {
             EXPECT_LE(u.arrive_by - *u.pickup, 90);
           }
         }
@@ -122,6 +123,38 @@ TEST(Generate, UniformHomesAndTimesStayInTheSquareAndHorizon) {
     EXPECT_GE(*u.pickup, o.day_start);
     EXPECT_LE(*u.pickup, o.day_start + o.horizon);
   }
+}
+
+// Clustered homes stay in the square and lie closer together than uniform
+// ones: the mean distance to the nearest other home is well below uniform's.
+TEST(Generate, ClusteredHomesStayInTheSquareAndCluster) {
+  auto mean_nearest = [](const InstanceSpec& spec) {
+    double sum = 0;
+    for (const UserSpec& u : spec.users) {
+      double best = 1e18;
+      for (const UserSpec& v : spec.users)
+        if (&u != &v) best = std::min(best, std::hypot(u.location->a - v.location->a, u.location->b - v.location->b));
+      sum += best;
+    }
+    return sum / static_cast<double>(spec.users.size());
+  };
+  double clustered = 0, uniform = 0;
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    GenerateOptions o = options(Family::Clustered, 50, seed);
+    o.side_km = 9;
+    const InstanceSpec spec = generate(o);
+    EXPECT_EQ(spec.name, "clustered-50-" + std::string(seed < 10 ? "000" : "00") + std::to_string(seed));
+    for (const UserSpec& u : spec.users) {
+      EXPECT_GE(u.location->a, 0);
+      EXPECT_LE(u.location->a, 9);
+      EXPECT_GE(u.location->b, 0);
+      EXPECT_LE(u.location->b, 9);
+    }
+    clustered += mean_nearest(spec);
+    o.family = Family::Uniform;
+    uniform += mean_nearest(generate(o));
+  }
+  EXPECT_LT(clustered, 0.75 * uniform) << clustered / 10 << " vs " << uniform / 10;
 }
 
 TEST(Generate, OtherSizesUseTheGeneralRuleAndAVehicleOverride) {

@@ -1,6 +1,8 @@
 // The torch plugin's entry point (learn/torch_plugin.h): only in
 // libnctd_torch.so, which the nctd binary loads on demand.
 #include "learn/torch/inference.h"
+#include "learn/torch/rl_inference.h"
+#include "learn/torch/rl_training.h"
 #include "learn/torch/training.h"
 #include "learn/torch_plugin.h"
 
@@ -9,6 +11,8 @@ extern "C" __attribute__((visibility("default"))) const nctd::learn::TorchPlugin
     nctd::learn::TorchPlugin p;  // abi and layout sizes as this file was compiled
     p.run_model = &nctd::learn::run_model;
     p.train = &nctd::learn::train;
+    p.run_rl_model = &nctd::learn::run_rl_model;
+    p.train_rl = &nctd::learn::train_rl;
     return p;
   }();
   return &plugin;

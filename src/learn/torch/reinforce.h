@@ -36,9 +36,33 @@ StepFigures reinforce_step(Policy& policy, torch::optim::Optimizer& optimizer, c
                            const std::vector<double>& baseline, const Objective& objective, double vehicle_penalty,
                            torch::Generator* generator, double clip_norm = 1.0);
 
+// One AMDKD step (Bi et al. 2022): the student's sampled rollouts as in
+// reinforce_step, loss = rl_weight * REINFORCE + (1 - rl_weight) *
+// distillation_kl(student, teacher) along the student's sequences
+// (temperature 1); the teacher gets no gradient. kl is the KL term's value.
+struct DistillFigures : StepFigures {
+  double kl = 0;
+};
+DistillFigures amdkd_step(Policy& student, Policy& teacher, torch::optim::Optimizer& optimizer, const DayBatch& batch,
+                          const std::vector<double>& baseline, const Objective& objective, double vehicle_penalty,
+                          double rl_weight, torch::Generator* generator, double clip_norm = 1.0);
+
 // One POMO step over the days: each day decoded once from every user allowed first (sampled after the first
 // choice), advantages against the day's mean.
 StepFigures pomo_step(Policy& policy, torch::optim::Optimizer& optimizer, const std::vector<const Instance*>& days,
                       const Objective& objective, torch::Generator* generator, double clip_norm = 1.0);
+
+// The users a day's decoding may start with (POMO's starts).
+std::vector<int> possible_starts(const Instance& day);
+
+// POMO's inference on one day: greedy rollouts from every possible first
+// user, on each of the first `augmentations` (1..8) symmetries of the
+// features; every plan as decoded (not repaired), in the order augmentation
+// by augmentation, start by start.
+std::vector<Solution> multi_start_greedy(Policy& policy, const Instance& day, int augmentations);
+
+// A new policy with the same configuration and a copy of the weights (the
+// rollout baseline's policy).
+Policy clone_policy(Policy& policy);
 
 }  // namespace nctd::learn

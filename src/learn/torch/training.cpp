@@ -1,15 +1,10 @@
 #include "learn/torch/training.h"
 
-#include <fcntl.h>
 #include <fmt/core.h>
 #include <fmt/ranges.h>
-#include <sys/file.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <map>
 #include <thread>
@@ -25,6 +20,7 @@
 #include "learn/features.h"
 #include "learn/label_set.h"
 #include "learn/post_process.h"
+#include "learn/run_lock.h"
 #include "learn/torch/checkpoint.h"
 #include "learn/torch/decoding.h"
 
@@ -235,26 +231,6 @@ json comparable(json settings) {
   settings.erase("label_paths");  // information only
   return settings;
 }
-
-// One training run per directory at a time: two would overwrite each other's last.pt.
-class RunLock {
- public:
-  explicit RunLock(const std::string& directory) {
-    const std::string path = directory + "/.lock";
-    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw InputError("--dir", "cannot create " + path + ": " + std::strerror(errno));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd_);
-      throw InputError("--dir", directory + " is in use by another nctd train");
-    }
-  }
-  ~RunLock() { ::close(fd_); }
-  RunLock(const RunLock&) = delete;
-  RunLock& operator=(const RunLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
 
 // The settings that shape the curve; a resumed run must have the same.
 json settings_json(const TrainRequest& r, const PolicyConfig& config, const LoadedSets& train,
