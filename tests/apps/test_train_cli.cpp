@@ -116,6 +116,43 @@ TEST_F(TrainCli, BadInputExitsTwoNamingTheOptionOrFile) {
   EXPECT_FALSE(fs::exists(path("bad2/last.pt")));
 }
 
+// The RL baselines end to end: train on generated days, rerun continues, the
+// methods plan a day the evaluator accepts (with --repair), bad flags exit 2.
+TEST_F(TrainCli, RlAlgorithmsTrainAndTheirMethodsPlan) {
+  const std::string rl =
+      " --family uniform -n 6 --steps 2 --batch 2 --eval-days 4 --valid-days 3 --d-h 16 "
+      "--heads 2 --layers 1 --ff-hidden 32 --threads 1 --dir ";
+  for (const char* algo : {"am", "pomo"}) {
+    SCOPED_TRACE(algo);
+    const std::string run = path(std::string("rl-") + algo);
+    CliResult r = nctd("train --algo " + std::string(algo) + rl + run + " --epochs 2");
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("best epoch"), std::string::npos) << r.out;
+    r = nctd("train --algo " + std::string(algo) + rl + run + " --epochs 3");
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("resuming"), std::string::npos) << r.out;
+    const std::string curve = nctd::testing::read_file(run + "/curve.csv");
+    EXPECT_EQ(std::count(curve.begin(), curve.end(), '\n'), 4) << curve;
+    r = nctd("solve " + path("day.json") + " --method " + algo + " --model " + run + " --repair -o " +
+             path(std::string("plan-") + algo + ".json"));
+    ASSERT_EQ(r.code, 0) << r.out;
+    r = nctd("evaluate " + path("day.json") + " " + path(std::string("plan-") + algo + ".json"));
+    EXPECT_EQ(r.code, 0) << r.out;
+  }
+  CliResult r = nctd("train --algo am " + path("labels.jsonl") + rl + path("rl-bad"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("reads no label sets"), std::string::npos) << r.out;
+  r = nctd(tiny("bad-rl", 1) + " --steps 3");  // supervised with an RL flag
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--steps"), std::string::npos) << r.out;
+  r = nctd("train --algo amdkd" + rl + path("rl-bad2"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--teacher"), std::string::npos) << r.out;
+  r = nctd("solve " + path("day.json") + " --method pomo --model " + path("rl-pomo") + " --samples 3");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--samples"), std::string::npos) << r.out;
+}
+
 TEST_F(TrainCli, OnlyTheCommandsThatNeedTorchLoadIt) {
   // LibTorch's start-up alone takes ~0.8 s here; the dynamic loader's log says what a run loaded.
   const std::string check = "LD_DEBUG=files " + std::string(NCTD_BINARY) + " check " + path("day.json");
