@@ -79,6 +79,15 @@ nctd_layer(milp nctd_core nctd_search PkgConfig::CBC)
 nctd_layer(evo nctd_core)
 nctd_layer(exact nctd_core nctd_search nctd_milp)
 nctd_layer(engine nctd_core nctd_search nctd_milp nctd_evo nctd_exact nctd_io fmt::fmt)
+# Experiment campaigns (issue 13): SQLite stores, and the commit each row was made by (generated at build time).
+find_package(SQLite3 REQUIRED)
+add_custom_target(nctd_commit_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${CMAKE_BINARY_DIR}/generated/nctd_commit.h
+          -P ${CMAKE_SOURCE_DIR}/cmake/commit.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/nctd_commit.h)
+nctd_layer(experiment nctd_core nctd_io nctd_gen nctd_engine SQLite::SQLite3 Threads::Threads)
+target_include_directories(nctd_experiment PRIVATE ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(nctd_experiment nctd_commit_header)
 # The learned dispatcher (issue 9): nctd_learn is its torch-free part
 # (features, decoding state and masks, label sets and the labelling runner);
 # the policy, training and inference need LibTorch (Debian libtorch-dev, CPU)
@@ -113,7 +122,7 @@ add_executable(nctd ${app_srcs})
 set_target_properties(nctd PROPERTIES ENABLE_EXPORTS ON)
 target_link_libraries(nctd PRIVATE
   -Wl,--whole-archive nctd_core nctd_io nctd_search nctd_gen nctd_milp nctd_evo nctd_exact nctd_engine nctd_learn
-  -Wl,--no-whole-archive
+  nctd_experiment -Wl,--no-whole-archive
   CLI11::CLI11 fmt::fmt ${CMAKE_DL_LIBS})
 add_dependencies(nctd nctd_torch)
 

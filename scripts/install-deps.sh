@@ -12,6 +12,7 @@ packages=(
   clang libclang-rt-14-dev  # fuzz/run.sh: libFuzzer (only recommended by clang, so named)
   clang-format            # scripts/check-format.sh (.clang-format)
   libtorch-dev            # the learned dispatcher (src/learn/torch/, LibTorch 1.13, CPU)
+  libsqlite3-dev          # experiment campaigns (src/experiment/store.h)
 )
 
 missing=()

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   add(nctd::cli::add_solve_command);
   add(nctd::cli::add_label_command);
   add(nctd::cli::add_train_command);
+  add(nctd::cli::add_experiment_command);
 
   try {
     app.parse(argc, argv);

@@ -31,22 +31,6 @@ InputError under(const InputError& e, const std::string& parent) {
   return InputError(path_key(parent, e.path()), rule);
 }
 
-Shard parse_shard_at(std::string_view text, const std::string& path) {
-  auto number = [](std::string_view s) -> std::optional<int> {
-    if (s.empty() || s.size() > 6 || !std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; }))
-      return std::nullopt;
-    return std::stoi(std::string(s));
-  };
-  const size_t slash = text.find('/');
-  const auto k = slash == std::string_view::npos ? std::nullopt : number(text.substr(0, slash));
-  const auto n = slash == std::string_view::npos ? std::nullopt : number(text.substr(slash + 1));
-  if (!k || !n)
-    throw InputError(path, "expected k/n with whole numbers 1 <= k <= n (e.g. 2/4), got \"" + std::string(text) + "\"");
-  if (*n < 1 || *k < 1 || *k > *n)
-    throw InputError(path, "needs 1 <= k <= n, got " + std::to_string(*k) + "/" + std::to_string(*n));
-  return {*k, *n};
-}
-
 ordered_json source_json(const LabelSource& s) {
   if (s.kind == LabelSource::Kind::Files) return {{"kind", "files"}, {"count", s.count}};
   return {{"kind", "generated"},
@@ -176,8 +160,6 @@ std::optional<HeaderDifference> first_difference(const ordered_json& a, const or
 
 }  // namespace
 
-Shard parse_shard(std::string_view text) { return parse_shard_at(text, "--shard"); }
-
 std::vector<int> shard_indices(const LabelSetHeader& header) {
   std::vector<int> out;
   for (int i = 0; i < header.source.count; ++i)
@@ -231,7 +213,7 @@ LabelSetHeader parse_header(const json& j) {
   h.labeller.options = options;
   h.nctd_version = io::read_string(top.require("nctd_version"), "nctd_version");
   if (const json& shard = top.require("shard"); !shard.is_null()) {
-    h.shard = parse_shard_at(io::read_string(shard, "shard"), "shard");
+    h.shard = parse_shard(io::read_string(shard, "shard"), "shard");
     if (h.shard->n > h.source.count)
       throw InputError("shard",
                        h.shard->text() + " has more shards than the " + std::to_string(h.source.count) + " instances");

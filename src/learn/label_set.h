@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/instance.h"
+#include "core/shard.h"
 #include "core/solution.h"
 #include "core/status.h"
 
@@ -44,16 +45,9 @@ struct LabelSource {
   bool operator==(const LabelSource&) const = default;
 };
 
-// Shard k of n (1 <= k <= n) holds the instances with index % n == k - 1.
-struct Shard {
-  int k = 1;
-  int n = 1;
-  bool holds(int index) const { return index % n == k - 1; }
-  std::string text() const { return std::to_string(k) + "/" + std::to_string(n); }
-  bool operator==(const Shard&) const = default;
-};
-// "k/n" -> Shard; InputError("--shard", ...) for anything else (3/2, 0/2, 1/0, "a/b").
-Shard parse_shard(std::string_view text);
+// Shards of a labelling run (core/shard.h).
+using nctd::parse_shard;
+using nctd::Shard;
 
 struct LabellerSettings {
   std::string method;  // an engine method: "search" or "milp"

@@ -1,0 +1,89 @@
+// nctd experiment: the paper's evaluation as one command (issue 13). Runs a
+// campaign's cells (experiment/runner.h) into its SQLite database, merges
+// shard databases, and prints the tables (experiment/report.h).
+#include <fmt/core.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/commands.h"
+#include "apps/stop_signals.h"
+#include "core/clock.h"
+#include "core/errors.h"
+#include "experiment/report.h"
+#include "experiment/runner.h"
+#include "experiment/store.h"
+#include "io/files.h"
+
+namespace nctd::cli {
+
+Action add_experiment_command(CLI::App& app) {
+  struct Args {
+    std::vector<std::string> inputs;
+    std::string db, shard, merge, csv, report_db;
+    int jobs = 1;
+    bool force = false, quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "experiment",
+      "Run an evaluation campaign (a nctd-experiment/1 JSON config, e.g. experiments/paper-small.json): every\n"
+      "(method, instance, run) cell solved through the engine, re-scored by the evaluator and stored in one\n"
+      "SQLite file as it finishes (--db, default NAME.db), with the machine, the nctd commit and the full\n"
+      "options. Rerun the same command to resume (finished cells are kept, none is duplicated); --shard k/n runs\n"
+      "a disjoint share (a Slurm job array: scripts/slurm-experiment.sh), --merge OUT DB... joins shards.\n"
+      "`nctd experiment report DB` prints the paper's columns (markdown; --csv FILE). docs/EXPERIMENTS.md\n"
+      "Exit 0 done, 5 interrupted (rerun to continue), 2 bad input.");
+  cmd->add_option("inputs", args->inputs, "the config (or, with --merge, the shard databases)");
+  cmd->add_option("--db", args->db, "the campaign database (default: the config's name + .db)");
+  cmd->add_option("-j,--jobs", args->jobs, "cells solved at once (0: one per core; MILP cells run one at a time)")
+      ->capture_default_str();
+  cmd->add_option("--shard", args->shard, "solve only shard k of n (cells with index % n == k - 1)");
+  cmd->add_option("--merge", args->merge, "write the union of the given shard databases to this file");
+  cmd->add_flag("--force", args->force, "with --merge: replace an existing output");
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
+  CLI::App* report = cmd->add_subcommand("report", "Print a campaign database's tables (markdown on stdout)");
+  report->add_option("db", args->report_db, "the campaign database")->required();
+  report->add_option("--csv", args->csv, "also write the table as CSV to this file");
+
+  return [args, report] {
+    if (report->parsed()) {
+      const experiment::Store store(args->report_db);
+      const std::vector<experiment::ReportRow> rows = experiment::report_rows(store.rows());
+      fmt::print("{}", experiment::report_markdown(rows));
+      if (!args->csv.empty()) io::write_text_file_atomic(args->csv, experiment::report_csv(rows));
+      return int(kExitOk);
+    }
+    if (!args->merge.empty()) {
+      if (args->inputs.empty()) throw InputError("--merge", "give the shard databases to merge");
+      const int cells = experiment::merge_stores(args->inputs, args->merge, args->force);
+      if (!args->quiet) fmt::print(stderr, "experiment: merged {} cells into {}\n", cells, args->merge);
+      return int(kExitOk);
+    }
+    if (args->inputs.size() != 1) throw InputError("config", "give one campaign config (or --merge OUT DB...)");
+    if (args->force) throw InputError("--force", "applies to --merge only");
+    experiment::RunRequest req;
+    req.config_path = args->inputs.front();
+    req.database = args->db;
+    req.jobs = args->jobs;
+    if (!args->shard.empty()) req.shard = parse_shard(args->shard);
+    if (!args->quiet)
+      req.on_progress = [](const experiment::RunProgress& p) {
+        fmt::print(stderr, "experiment: {}/{} cells ({} kept from earlier runs), {}{}\n", p.done, p.total, p.kept,
+                   format_duration(p.seconds), p.eta_s >= 0 ? ", ETA " + format_duration(p.eta_s) : std::string());
+      };
+    experiment::RunSummary s;
+    {
+      StopSignals signals;
+      req.interrupt = interrupt_flag();
+      s = experiment::run_experiment(req);
+    }
+    if (!args->quiet)
+      fmt::print(stderr, "experiment: {} ({} of {} cells){}\n", s.database, s.counts.done, s.counts.total,
+                 s.interrupted ? "; interrupted, rerun to continue" : "");
+    return s.interrupted ? int(kExitInterrupted) : int(kExitOk);
+  };
+}
+
+}  // namespace nctd::cli

@@ -1,0 +1,33 @@
+#pragma once
+// `nctd experiment report DB`: the paper's Table "results" columns from a
+// campaign database, per test set and method: instances, Viol.% (instances
+// without a feasible plan in any run), MeanOT, MaxOT and OT of the best run
+// per instance (the paper's protocol), averaged over the instances the method
+// solved, time per run, and the ratio to the best known plan of each
+// instance (the least OT any method's run found in the campaign), averaged
+// over the same instances: absolute OT is not comparable across data sets,
+// ratios are.
+#include <string>
+#include <vector>
+
+#include "experiment/store.h"
+
+namespace nctd::experiment {
+
+struct ReportRow {
+  std::string set, method;
+  int users = 0;
+  int instances = 0;  // instances with at least one finished run of this method
+  int runs = 0;       // finished runs
+  int solved = 0;     // instances with a feasible best run
+  double viol_pct = 0;
+  double mean_ot = 0, max_ot = 0, ot = 0;  // over the solved instances
+  double seconds_per_run = 0;
+  double ratio_to_best = 0;  // mean over the solved instances of OT / best known OT
+};
+
+std::vector<ReportRow> report_rows(const std::vector<CellRow>& cells);
+std::string report_markdown(const std::vector<ReportRow>& rows);
+std::string report_csv(const std::vector<ReportRow>& rows);
+
+}  // namespace nctd::experiment

@@ -1,0 +1,203 @@
+// The experiment runner (experiment/runner.h), its store and report: the
+// config is checked by path, a killed run resumes without losing or
+// duplicating a cell, shards merged equal one run, and the report's numbers
+// equal a hand computation.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/errors.h"
+#include "experiment/config.h"
+#include "experiment/report.h"
+#include "experiment/runner.h"
+#include "experiment/store.h"
+
+namespace nctd::experiment {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / ("nctd-" + name + "-" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  std::string operator/(const std::string& f) const { return (path / f).string(); }
+};
+
+// Iteration budgets only: the cells' results do not depend on the load, so runs can be compared exactly.
+const char* kConfig = R"({"format": "nctd-experiment/1", "name": "t",
+  "methods": [{"label": "search-50", "method": "search", "options": {"max-iterations": 50}, "runs": 2},
+              {"label": "insertion", "method": "insertion"}],
+  "sets": [{"family": "uniform", "users": 8, "count": 3, "first_seed": 5}]})";
+
+std::string write(const TempDir& dir, const std::string& name, const std::string& text) {
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+// The cells' results without what a run measures (time, when, the curve's clock).
+std::map<CellKey, std::tuple<bool, double, std::string, std::string>> results(const std::string& db) {
+  std::map<CellKey, std::tuple<bool, double, std::string, std::string>> out;
+  for (const CellRow& r : Store(db).rows())
+    out[{r.method, r.instance, r.run}] = {r.feasible, r.objective, r.seed, r.options.dump()};
+  return out;
+}
+
+void expect_refused(const std::string& text, const std::string& words) {
+  try {
+    parse_config(nlohmann::json::parse(text));
+    FAIL() << "accepted: " << text;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+  }
+}
+
+TEST(ExperimentConfig, RefusesMistakesNamingTheirPath) {
+  const std::string head =
+      R"({"format": "nctd-experiment/1", "name": "t", "sets": [{"family": "uniform", "users": 5, "count": 1}], )";
+  expect_refused(head + R"("methods": [{"method": "nope"}]})", "methods[0].method");
+  expect_refused(head + R"("methods": [{"method": "search", "options": {"big-m": 3}}]})", "does not read");
+  expect_refused(head + R"("methods": [{"method": "search", "options": {"time-limit": -1}}]})",
+                 "methods[0].options.time-limit");
+  expect_refused(head + R"("methods": [{"method": "search", "options": {"warm-start": "a.json"}}]})", "one file");
+  expect_refused(head + R"("methods": [{"method": "search"}, {"method": "search"}]})", "two methods");
+  expect_refused(head + R"("methods": [{"method": "insertion", "runs": 3}]})", "takes no seed");
+  expect_refused(head + R"("methods": [{"method": "search", "colour": 1}]})", "colour");
+  expect_refused(R"({"format": "nctd-experiment/1", "name": "t", "methods": [{"method": "search"}],
+                     "sets": [{"family": "gunma", "users": 5, "count": 1}]})",
+                 "sets[0].family");
+}
+
+TEST(ExperimentConfig, CellsAreInstanceMethodRunInOrderAndRunsGetSeedPlusR) {
+  const Config c = parse_config(nlohmann::json::parse(kConfig));
+  const std::vector<Cell> cells = enumerate_cells(c, 3);
+  ASSERT_EQ(cells.size(), 9u);  // 3 instances x (2 + 1) runs
+  EXPECT_EQ(cells[0].method, 0);
+  EXPECT_EQ(cells[1].run, 1);
+  EXPECT_EQ(cells[2].method, 1);
+  EXPECT_EQ(cells[3].instance, 1);
+  for (size_t i = 0; i < cells.size(); ++i) EXPECT_EQ(cells[i].index, static_cast<int>(i));
+}
+
+TEST(Experiment, AKilledRunResumesWithoutLosingOrDuplicatingACell) {
+  TempDir dir("experiment-resume");
+  const std::string config = write(dir, "t.json", kConfig);
+  RunRequest whole;
+  whole.config_path = config;
+  whole.database = dir / "whole.db";
+  const RunSummary w = run_experiment(whole);
+  EXPECT_FALSE(w.interrupted);
+  EXPECT_EQ(w.counts.done, 9);
+
+  RunRequest part = whole;
+  part.database = dir / "parts.db";
+  part.jobs = 2;
+  part.stop_after_cells = 4;
+  const RunSummary a = run_experiment(part);
+  EXPECT_TRUE(a.interrupted);
+  EXPECT_GE(a.counts.done, 4);
+  EXPECT_LT(a.counts.done, 9);
+  part.stop_after_cells = -1;
+  const RunSummary b = run_experiment(part);
+  EXPECT_FALSE(b.interrupted);
+  EXPECT_EQ(b.counts.kept, a.counts.done);
+  EXPECT_EQ(b.counts.done, 9);
+  EXPECT_EQ(Store(part.database).rows().size(), 9u);  // none twice (the key forbids it, and none is missing)
+  EXPECT_EQ(results(part.database), results(whole.database));
+  // A config changed since is refused by its first difference.
+  const std::string other =
+      write(dir, "other.json", std::string(kConfig).replace(std::string(kConfig).find("50}"), 2, "60"));
+  RunRequest changed = whole;
+  changed.config_path = other;
+  try {
+    run_experiment(changed);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("methods[0].options.max-iterations"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Experiment, ShardsMergedEqualOneRun) {
+  TempDir dir("experiment-shards");
+  const std::string config = write(dir, "t.json", kConfig);
+  RunRequest one;
+  one.config_path = config;
+  one.database = dir / "one.db";
+  run_experiment(one);
+  std::vector<std::string> shards;
+  int cells = 0;
+  for (int k = 1; k <= 3; ++k) {
+    RunRequest r = one;
+    r.database = dir / ("shard" + std::to_string(k) + ".db");
+    r.shard = Shard{k, 3};
+    cells += run_experiment(r).counts.total;
+    shards.push_back(r.database);
+  }
+  EXPECT_EQ(cells, 9);
+  EXPECT_EQ(merge_stores(shards, dir / "merged.db", false), 9);
+  EXPECT_EQ(results(dir / "merged.db"), results(one.database));
+  EXPECT_THROW(merge_stores(shards, dir / "merged.db", false), InputError);  // exists
+  try {
+    merge_stores({shards[0], shards[0]}, dir / "twice.db", false);
+    FAIL() << "a shard given twice was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("disjoint"), std::string::npos) << e.what();
+  }
+}
+
+CellRow cell(const std::string& method, const std::string& instance, int run, bool feasible, double mean, double max,
+             double seconds) {
+  CellRow r;
+  r.method = method;
+  r.instance = instance;
+  r.run = run;
+  r.set = "s";
+  r.users = 5;
+  r.feasible = feasible;
+  r.mean_ot = feasible ? mean : 0;
+  r.max_ot = feasible ? max : 0;
+  r.ot = r.mean_ot + r.max_ot;
+  r.objective = r.ot;
+  r.seconds = seconds;
+  return r;
+}
+
+TEST(ExperimentReport, NumbersEqualAHandComputationOnThreeInstances) {
+  // Method A, two runs: i1 best run 1 (OT 10 + 20 = 30), i2 best run 0 (OT 40), i3 no feasible run.
+  // Method B, one run: i1 OT 33, i2 OT 36, i3 OT 50. Best known: i1 30, i2 36, i3 50.
+  const std::vector<CellRow> cells = {cell("A", "i1", 0, true, 12, 20, 1.0), cell("A", "i1", 1, true, 10, 20, 3.0),
+                                      cell("A", "i2", 0, true, 15, 25, 2.0), cell("A", "i2", 1, true, 16, 26, 2.0),
+                                      cell("A", "i3", 0, false, 0, 0, 4.0),  cell("A", "i3", 1, false, 0, 0, 6.0),
+                                      cell("B", "i1", 0, true, 13, 20, 0.5), cell("B", "i2", 0, true, 14, 22, 0.5),
+                                      cell("B", "i3", 0, true, 20, 30, 0.5)};
+  const std::vector<ReportRow> rows = report_rows(cells);
+  ASSERT_EQ(rows.size(), 2u);
+  const ReportRow& a = rows[0];
+  EXPECT_EQ(a.method, "A");
+  EXPECT_EQ(a.instances, 3);
+  EXPECT_EQ(a.runs, 6);
+  EXPECT_EQ(a.solved, 2);
+  EXPECT_NEAR(a.viol_pct, 100.0 / 3, 1e-9);
+  EXPECT_NEAR(a.mean_ot, (10 + 15) / 2.0, 1e-9);
+  EXPECT_NEAR(a.max_ot, (20 + 25) / 2.0, 1e-9);
+  EXPECT_NEAR(a.ot, (30 + 40) / 2.0, 1e-9);
+  EXPECT_NEAR(a.ratio_to_best, (30.0 / 30 + 40.0 / 36) / 2, 1e-9);
+  EXPECT_NEAR(a.seconds_per_run, 18.0 / 6, 1e-9);
+  const ReportRow& b = rows[1];
+  EXPECT_EQ(b.solved, 3);
+  EXPECT_EQ(b.viol_pct, 0);
+  EXPECT_NEAR(b.ot, (33 + 36 + 50) / 3.0, 1e-9);
+  EXPECT_NEAR(b.ratio_to_best, (33.0 / 30 + 1 + 1) / 3, 1e-9);
+  const std::string md = report_markdown(rows);
+  EXPECT_NE(md.find("| s | 5 | A | 3 | 6 | 33.3 | 12.500 | 22.500 | 35.000 | 1.0556 | 3.000 |"), std::string::npos)
+      << md;
+}
+
+}  // namespace
+}  // namespace nctd::experiment
