@@ -12,7 +12,8 @@ packages=(
   clang libclang-rt-14-dev  # fuzz/run.sh: libFuzzer (only recommended by clang, so named)
   clang-format            # scripts/check-format.sh (.clang-format)
   libtorch-dev            # the learned dispatcher (src/learn/torch/, LibTorch 1.13, CPU)
-  libsqlite3-dev          # experiment campaigns (src/experiment/store.h)
+  libsqlite3-dev sqlite3  # experiment campaigns (src/experiment/store.h; sqlite3: scripts/slurm-selftest.sh)
+  slurm-wlm munge         # cluster runs: scripts/slurm-experiment.sh, scripts/slurm-selftest.sh
 )
 
 missing=()
