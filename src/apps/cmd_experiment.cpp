@@ -3,6 +3,8 @@
 // shard databases, and prints the tables (experiment/report.h).
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -11,6 +13,7 @@
 #include "apps/stop_signals.h"
 #include "core/clock.h"
 #include "core/errors.h"
+#include "experiment/plots.h"
 #include "experiment/report.h"
 #include "experiment/runner.h"
 #include "experiment/store.h"
@@ -21,7 +24,7 @@ namespace nctd::cli {
 Action add_experiment_command(CLI::App& app) {
   struct Args {
     std::vector<std::string> inputs;
-    std::string db, shard, merge, csv, report_db;
+    std::string db, shard, merge, csv, svg, report_db;
     int jobs = 1;
     bool force = false, quiet = false;
   };
@@ -46,6 +49,9 @@ Action add_experiment_command(CLI::App& app) {
   CLI::App* report = cmd->add_subcommand("report", "Print a campaign database's tables (markdown on stdout)");
   report->add_option("db", args->report_db, "the campaign database")->required();
   report->add_option("--csv", args->csv, "also write the table as CSV to this file");
+  report->add_option("--svg", args->svg,
+                     "write the figures into this directory: anytime-SET.svg (objective / best known vs seconds, "
+                     "per method) and viol.svg");
 
   return [args, report] {
     if (report->parsed()) {
@@ -53,6 +59,18 @@ Action add_experiment_command(CLI::App& app) {
       const std::vector<experiment::ReportRow> rows = experiment::report_rows(store.rows());
       fmt::print("{}", experiment::report_markdown(rows));
       if (!args->csv.empty()) io::write_text_file_atomic(args->csv, experiment::report_csv(rows));
+      if (!args->svg.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(args->svg, ec);
+        if (ec) throw InputError("--svg", "cannot create " + args->svg + ": " + ec.message());
+        const std::vector<experiment::CellRow> cells = store.rows();
+        std::vector<std::string> sets;
+        for (const experiment::ReportRow& r : rows)
+          if (std::find(sets.begin(), sets.end(), r.set) == sets.end()) sets.push_back(r.set);
+        for (const std::string& set : sets)
+          io::write_text_file_atomic(args->svg + "/anytime-" + set + ".svg", experiment::anytime_svg(cells, set));
+        io::write_text_file_atomic(args->svg + "/viol.svg", experiment::viol_svg(rows));
+      }
       return int(kExitOk);
     }
     if (!args->merge.empty()) {

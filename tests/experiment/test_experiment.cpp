@@ -10,6 +10,7 @@
 
 #include "core/errors.h"
 #include "experiment/config.h"
+#include "experiment/plots.h"
 #include "experiment/report.h"
 #include "experiment/runner.h"
 #include "experiment/store.h"
@@ -197,6 +198,27 @@ TEST(ExperimentReport, NumbersEqualAHandComputationOnThreeInstances) {
   const std::string md = report_markdown(rows);
   EXPECT_NE(md.find("| s | 5 | A | 3 | 6 | 33.3 | 12.500 | 22.500 | 35.000 | 1.0556 | 3.000 |"), std::string::npos)
       << md;
+}
+
+TEST(ExperimentPlots, TheAnytimeCurveIsTheMeanRatioOfTheBestSoFar) {
+  // Two instances of set s; best known objectives 30 (i1, by B) and 40 (i2, by A).
+  CellRow a1 = cell("A", "i1", 0, true, 15, 20, 4.0);  // objective 35, found at 4 s; earlier 60 at 1 s
+  a1.curve = {{1.0, 60, 0}, {4.0, 35, 0}};
+  CellRow a2 = cell("A", "i2", 0, true, 15, 25, 2.0);  // objective 40 at 2 s
+  a2.curve = {{2.0, 40, 0}};
+  CellRow b1 = cell("B", "i1", 0, true, 10, 20, 0.5);  // objective 30 at the end (no event)
+  const std::vector<CellRow> cells = {a1, a2, b1};
+  const std::vector<double> a = anytime_curve(cells, "s", "A", {0.5, 1.5, 3.0, 5.0});
+  EXPECT_DOUBLE_EQ(a[0], 0);                      // no plan yet
+  EXPECT_DOUBLE_EQ(a[1], 60.0 / 30);              // i1 only
+  EXPECT_DOUBLE_EQ(a[2], (60.0 / 30 + 1.0) / 2);  // i1 at 60, i2 at its best
+  EXPECT_DOUBLE_EQ(a[3], (35.0 / 30 + 1.0) / 2);
+  EXPECT_DOUBLE_EQ(anytime_curve(cells, "s", "B", {0.4, 0.5})[1], 1.0);
+  const std::string svg = anytime_svg(cells, "s");
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  EXPECT_EQ(std::count(svg.begin(), svg.end(), '\n') > 5, true);
+  EXPECT_NE(viol_svg(report_rows(cells)).find(">A</text>"), std::string::npos);
 }
 
 }  // namespace
