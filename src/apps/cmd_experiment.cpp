@@ -58,6 +58,9 @@ Action add_experiment_command(CLI::App& app) {
       const experiment::Store store(args->report_db);
       const std::vector<experiment::ReportRow> rows = experiment::report_rows(store.rows());
       fmt::print("{}", experiment::report_markdown(rows));
+      const std::vector<experiment::IterationRow> iterations = experiment::iteration_rows(store.rows());
+      if (!iterations.empty())
+        fmt::print("\nAlgorithm 1's iterations:\n\n{}", experiment::iteration_markdown(iterations));
       if (!args->csv.empty()) io::write_text_file_atomic(args->csv, experiment::report_csv(rows));
       if (!args->svg.empty()) {
         std::error_code ec;

@@ -2,8 +2,11 @@
 
 #include <fmt/core.h>
 
+#include <array>
 #include <limits>
 #include <map>
+#include <optional>
+#include <set>
 
 namespace nctd::experiment {
 
@@ -63,6 +66,59 @@ std::vector<ReportRow> report_rows(const std::vector<CellRow>& cells) {
     out.push_back(r);
   }
   return out;
+}
+
+std::vector<IterationRow> iteration_rows(const std::vector<CellRow>& cells) {
+  auto iterations_of = [](const CellRow& c) -> std::optional<double> {
+    if (!c.feasible || c.plan.empty()) return std::nullopt;
+    const nlohmann::json plan = nlohmann::json::parse(c.plan);
+    if (!plan.contains("stats") || !plan["stats"].contains("algorithm1_iterations")) return std::nullopt;
+    return plan["stats"]["algorithm1_iterations"].get<double>();
+  };
+  // The methods with Algorithm 1: any of their plans records its iterations.
+  std::set<std::string> with_iterations;
+  for (const CellRow& c : cells)
+    if (iterations_of(c)) with_iterations.insert(c.method);
+  std::vector<IterationRow> out;
+  std::map<std::pair<std::string, std::string>, size_t> index;
+  std::vector<std::array<int, 2>> counts;
+  for (const CellRow& c : cells) {
+    if (!with_iterations.count(c.method)) continue;
+    const auto key = std::make_pair(c.set, c.method);
+    auto it = index.find(key);
+    if (it == index.end()) {
+      it = index.emplace(key, out.size()).first;
+      out.push_back({c.set, c.method});
+      counts.push_back({0, 0});
+    }
+    IterationRow& r = out[it->second];
+    ++r.runs;
+    const std::optional<double> iterations = iterations_of(c);
+    for (int k = 1; k <= 2; ++k)
+      if (iterations && *iterations <= k) {
+        ++counts[it->second][static_cast<size_t>(k - 1)];
+        (k == 1 ? r.seconds_after_1 : r.seconds_after_2) += c.seconds;
+      }
+  }
+  for (size_t i = 0; i < out.size(); ++i) {
+    IterationRow& r = out[i];
+    const auto [one, two] = counts[i];
+    r.feasible_after_1_pct = 100.0 * one / r.runs;
+    r.feasible_after_2_pct = 100.0 * two / r.runs;
+    r.seconds_after_1 = one > 0 ? r.seconds_after_1 / one : 0;
+    r.seconds_after_2 = two > 0 ? r.seconds_after_2 / two : 0;
+  }
+  return out;
+}
+
+std::string iteration_markdown(const std::vector<IterationRow>& rows) {
+  std::string s =
+      "| set | method | runs | feasible after iteration 1 | time s | feasible after iteration 2 | time s |\n"
+      "|---|---|---|---|---|---|---|\n";
+  for (const IterationRow& r : rows)
+    s += fmt::format("| {} | {} | {} | {:.1f}% | {:.3f} | {:.1f}% | {:.3f} |\n", r.set, r.method, r.runs,
+                     r.feasible_after_1_pct, r.seconds_after_1, r.feasible_after_2_pct, r.seconds_after_2);
+  return s;
 }
 
 std::string report_markdown(const std::vector<ReportRow>& rows) {

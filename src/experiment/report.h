@@ -27,6 +27,19 @@ struct ReportRow {
 };
 
 std::vector<ReportRow> report_rows(const std::vector<CellRow>& cells);
+
+// The paper's Table "iter_process" for the methods whose plans record
+// Algorithm 1's iterations (stats.algorithm1_iterations: the learned
+// dispatcher): of all runs, the share with a feasible plan by iteration 1
+// and by iteration 2, and the mean time of those runs.
+struct IterationRow {
+  std::string set, method;
+  int runs = 0;
+  double feasible_after_1_pct = 0, feasible_after_2_pct = 0;
+  double seconds_after_1 = 0, seconds_after_2 = 0;  // mean over those runs (0 when none)
+};
+std::vector<IterationRow> iteration_rows(const std::vector<CellRow>& cells);
+std::string iteration_markdown(const std::vector<IterationRow>& rows);
 std::string report_markdown(const std::vector<ReportRow>& rows);
 std::string report_csv(const std::vector<ReportRow>& rows);
 

@@ -200,6 +200,25 @@ TEST(ExperimentReport, NumbersEqualAHandComputationOnThreeInstances) {
       << md;
 }
 
+TEST(ExperimentReport, TheIterationTableCountsRunsFeasibleByIterationOneAndTwo) {
+  auto run = [](const std::string& instance, int r, std::optional<int> iterations, double seconds) {
+    CellRow c = cell("model", instance, r, iterations.has_value(), 10, 20, seconds);
+    if (iterations) c.plan = R"({"stats": {"algorithm1_iterations": )" + std::to_string(*iterations) + "}}";
+    return c;
+  };
+  // 4 runs: feasible at iteration 1 (1 s), 2 (3 s), 7 (9 s), and none.
+  // The run without a plan comes first: it counts all the same.
+  const std::vector<CellRow> cells = {run("i2", 1, std::nullopt, 12.0), run("i1", 0, 1, 1.0), run("i1", 1, 2, 3.0),
+                                      run("i2", 0, 7, 9.0), cell("search", "i1", 0, true, 1, 1, 1)};
+  const std::vector<IterationRow> rows = iteration_rows(cells);
+  ASSERT_EQ(rows.size(), 1u);  // the search records no Algorithm 1 iterations
+  EXPECT_EQ(rows[0].runs, 4);
+  EXPECT_DOUBLE_EQ(rows[0].feasible_after_1_pct, 25);
+  EXPECT_DOUBLE_EQ(rows[0].feasible_after_2_pct, 50);
+  EXPECT_DOUBLE_EQ(rows[0].seconds_after_1, 1.0);
+  EXPECT_DOUBLE_EQ(rows[0].seconds_after_2, 2.0);
+}
+
 TEST(ExperimentPlots, TheAnytimeCurveIsTheMeanRatioOfTheBestSoFar) {
   // Two instances of set s; best known objectives 30 (i1, by B) and 40 (i2, by A).
   CellRow a1 = cell("A", "i1", 0, true, 15, 20, 4.0);  // objective 35, found at 4 s; earlier 60 at 1 s
