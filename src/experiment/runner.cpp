@@ -1,6 +1,7 @@
 #include "experiment/runner.h"
 
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <fstream>
 #include <mutex>
@@ -123,8 +124,13 @@ RunSummary run_experiment(const RunRequest& req) {
       if (info.reads("seed")) sr.options.set("seed", m.seed + static_cast<uint64_t>(c.run));
       sr.interrupt = req.interrupt;
       CellRow row;
+      // Every event reaches the curve (no throttle), which keeps those with a new complete plan: the anytime
+      // curve at the resolution the method reports.
+      sr.progress_interval_s = 0;
       sr.on_progress = [&row](const ProgressEvent& e) {
-        if (e.improved || row.curve.empty()) row.curve.push_back({e.seconds, e.objective, e.bound});
+        if (e.unassigned == 0 && std::isfinite(e.objective) &&
+            (row.curve.empty() || e.objective < row.curve.back().objective))
+          row.curve.push_back({e.seconds, e.objective, e.bound});
       };
       try {
         std::unique_lock<std::mutex> cbc_lock(cbc, std::defer_lock);
