@@ -2,6 +2,7 @@
 
 #include "core/errors.h"
 #include "io/files.h"
+#include "learn/features.h"
 
 namespace nctd::learn {
 
@@ -108,6 +109,13 @@ void load_optimizer(const std::string& path, torch::optim::Optimizer& optimizer,
   torch::serialize::InputArchive state;
   if (!archive.try_read("optimizer", state)) throw InputError(path, "holds no optimiser state (not a checkpoint)");
   optimizer.load(state);
+}
+
+void check_model_features(const nlohmann::json& meta, const std::string& path) {
+  const std::string features = meta.value("features", std::string("nctd-features/1"));
+  if (features != kFeaturesVersion)
+    throw InputError(path, "the model reads features " + features + ", this nctd computes " + kFeaturesVersion +
+                               "; retrain it with this nctd");
 }
 
 torch::Device default_device() { return torch::cuda::is_available() ? torch::kCUDA : torch::kCPU; }

@@ -34,6 +34,10 @@ LoadedModel load_model(const std::string& path, torch::Device device = torch::kC
 // the loaded policy's). InputError when the file holds none.
 void load_optimizer(const std::string& path, torch::optim::Optimizer& optimizer, torch::Device device = torch::kCPU);
 
+// InputError naming the file when the model reads other features than this
+// nctd computes (files from before the version was recorded: the first one).
+void check_model_features(const nlohmann::json& meta, const std::string& path);
+
 // CUDA when this LibTorch has it and a GPU is present, else the CPU.
 torch::Device default_device();
 std::string device_name(const torch::Device& device);

@@ -64,11 +64,7 @@ engine::MethodOutcome run_model(const engine::MethodContext& c) {
   const torch::Device device = default_device();
   LoadedModel model = load_model(path, device);
   model.policy->eval();
-  // Files from before the version was recorded have the first definition.
-  const std::string features = model.meta.value("features", std::string("nctd-features/1"));
-  if (features != kFeaturesVersion)
-    throw InputError(path, "the model reads features " + features + ", this nctd computes " + kFeaturesVersion +
-                               "; retrain it with this nctd");
+  check_model_features(model.meta, path);
   engine::MethodOutcome out;
   const int n = c.instance.num_users();
   const std::vector<int> sizes = trained_sizes(model.meta);

@@ -65,10 +65,7 @@ engine::MethodOutcome run_rl_model(const engine::MethodContext& c, const char* a
   torch::set_num_threads(static_cast<int>(c.options.integer("threads", 1)));
   LoadedModel model = load_model(path, default_device());
   model.policy->eval();
-  const std::string features = model.meta.value("features", std::string("nctd-features/1"));
-  if (features != kFeaturesVersion)
-    throw InputError(path, "the model reads features " + features + ", this nctd computes " + kFeaturesVersion +
-                               "; retrain it with this nctd");
+  check_model_features(model.meta, path);
   engine::MethodOutcome out;
   const std::string trained_as = model.meta.value("algo", std::string("supervised"));
   if (trained_as != algo)

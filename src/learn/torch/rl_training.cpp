@@ -19,7 +19,7 @@
 #include "learn/features.h"
 #include "learn/post_process.h"
 #include "learn/rl_support.h"
-#include "learn/run_lock.h"
+#include "learn/run_directory.h"
 #include "learn/torch/checkpoint.h"
 #include "learn/torch/decoding.h"
 #include "learn/torch/reinforce.h"
@@ -318,8 +318,7 @@ RlTrainSummary train_rl(const RlTrainRequest& r) {
   const double penalty = am_like ? r.vehicle_penalty : 0.0;
   const gen::Family family = family_or_throw(r.family, "--family");
 
-  torch::set_num_threads(r.threads > 0 ? r.threads
-                                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  torch::set_num_threads(run_threads(r.threads));
   const torch::Device device = default_device();
 
   PolicyConfig config;
@@ -359,17 +358,11 @@ RlTrainSummary train_rl(const RlTrainRequest& r) {
   }
 
   const json settings = settings_json(r, config, teachers);
-  std::error_code ec;
-  if (std::filesystem::exists(r.directory, ec) && !std::filesystem::is_directory(r.directory, ec))
-    throw InputError("--dir", r.directory + " exists and is not a directory");
-  std::filesystem::create_directories(r.directory, ec);
-  if (ec) throw InputError("--dir", "cannot create " + r.directory + ": " + ec.message());
+  make_run_directory(r.directory);
   const RunLock lock(r.directory);
   const std::string last_path = r.directory + "/last.pt", best_path = r.directory + "/best.pt",
                     baseline_path = r.directory + "/baseline.pt";
-  if (r.force)
-    for (const char* f : {"last.pt", "best.pt", "baseline.pt", "curve.csv", "config.json"})
-      std::filesystem::remove(r.directory + "/" + f, ec);
+  if (r.force) remove_run_files(r.directory, {"last.pt", "best.pt", "baseline.pt", "curve.csv", "config.json"});
 
   torch::manual_seed(r.seed);
   Policy policy(config);
@@ -383,20 +376,12 @@ RlTrainSummary train_rl(const RlTrainRequest& r) {
   if (std::filesystem::exists(last_path) && !r.force) {
     LoadedModel saved = load_model(last_path, device);
     const json had = comparable(saved.meta.value("settings", json::object())), now = comparable(settings);
-    for (auto it = now.begin(); it != now.end(); ++it)
-      if (!had.contains(it.key()) || had[it.key()] != it.value())
-        throw InputError(r.directory, "holds a run made with other " + it.key() + " (" +
-                                          (had.contains(it.key()) ? had[it.key()].dump() : "absent") + ", now " +
-                                          it.value().dump() + "); use another --dir, or --force to start afresh");
+    refuse_other_settings(had, now, r.directory);
     policy = saved.policy;
     pos = position_from_json(saved.meta.at("position"));
     if (pos.has_baseline) baseline = load_model(baseline_path, device).policy;
     summary.resumed = true;
-    if (saved.meta.value("threads", 0) != torch::get_num_threads())
-      say(
-          fmt::format("train: warning: the run used {} LibTorch threads, this session {}: the curve continues, but "
-                      "not bit for bit as one session with one thread count would draw it",
-                      saved.meta.value("threads", 0), torch::get_num_threads()));
+    if (const std::string w = thread_change_warning(saved.meta, torch::get_num_threads()); !w.empty()) say(w);
     say(fmt::format("train: resuming {} at epoch {} step {} ({} steps done)", r.directory, pos.epochs_done + 1,
                     pos.steps_done, pos.steps));
   }

@@ -20,7 +20,7 @@
 #include "learn/features.h"
 #include "learn/label_set.h"
 #include "learn/post_process.h"
-#include "learn/run_lock.h"
+#include "learn/run_directory.h"
 #include "learn/torch/checkpoint.h"
 #include "learn/torch/decoding.h"
 
@@ -308,19 +308,12 @@ TrainSummary train(const TrainRequest& r) {
   if (config.layers < 0 || config.ff_hidden < 1) throw InputError("--layers", "layers >= 0 and --ff-hidden >= 1");
 
   const json settings = settings_json(r, config, train_sets, valid_sets);
-  std::error_code ec;
-  if (std::filesystem::exists(r.directory, ec) && !std::filesystem::is_directory(r.directory, ec))
-    throw InputError("--dir", r.directory + " exists and is not a directory");
-  std::filesystem::create_directories(r.directory, ec);
-  if (ec) throw InputError("--dir", "cannot create " + r.directory + ": " + ec.message());
+  make_run_directory(r.directory);
   const RunLock lock(r.directory);
   const std::string last_path = r.directory + "/last.pt", best_path = r.directory + "/best.pt";
-  if (r.force)  // a fresh run: no file of the old one may be mistaken for this one's
-    for (const char* f : {"last.pt", "best.pt", "curve.csv", "config.json"})
-      std::filesystem::remove(r.directory + "/" + f, ec);
+  if (r.force) remove_run_files(r.directory, {"last.pt", "best.pt", "curve.csv", "config.json"});
 
-  torch::set_num_threads(r.threads > 0 ? r.threads
-                                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  torch::set_num_threads(run_threads(r.threads));
   const torch::Device device = default_device();
   torch::manual_seed(r.seed);
   Policy policy(config);
@@ -332,20 +325,11 @@ TrainSummary train(const TrainRequest& r) {
   if (std::filesystem::exists(last_path) && !r.force) {
     LoadedModel saved = load_model(last_path, device);
     const json had = comparable(saved.meta.at("settings")), now = comparable(settings);
-    for (auto it = now.begin(); it != now.end(); ++it)
-      if (!had.contains(it.key()) || had[it.key()] != it.value())
-        throw InputError(r.directory, "holds a run made with other " + it.key() + " (" +
-                                          (had.contains(it.key()) ? had[it.key()].dump() : "absent") + ", now " +
-                                          it.value().dump() + "); use another --dir, or --force to start afresh");
+    refuse_other_settings(had, now, r.directory);
     policy = saved.policy;
     pos = position_from_json(saved.meta.at("position"));
     summary.resumed = true;
-    const int threads_before = saved.meta.value("threads", 0);
-    if (threads_before != torch::get_num_threads())
-      say(
-          fmt::format("train: warning: the run used {} LibTorch threads, this session {}: the curve continues, but "
-                      "not bit for bit as one session with one thread count would draw it",
-                      threads_before, torch::get_num_threads()));
+    if (const std::string w = thread_change_warning(saved.meta, torch::get_num_threads()); !w.empty()) say(w);
     say(fmt::format("train: resuming {} at epoch {} batch {} ({} steps done)", r.directory, pos.epochs_done + 1,
                     pos.batches_done, pos.steps));
   }
