@@ -3,7 +3,8 @@
 # slurm-wlm + munge; config, state and logs in a temporary directory, its own ports), submits a 3-task job
 # array of scripts/slurm-experiment.sh on a tiny campaign, merges the shards and checks that the merged
 # cells equal a single-machine run of the same campaign (iteration budgets: the results do not depend on the
-# load). Stops its daemons on exit. Needs root (munged and slurmd run as root here).
+# load); then the same for a label set (scripts/slurm-label.sh, nctd label --merge: byte for byte one run's
+# file, runtime_ms aside). Stops its daemons on exit. Needs root (munged and slurmd run as root here).
 # Usage: scripts/slurm-selftest.sh [NCTD=build/nctd]     Exit 0 pass, 1 mismatch, 77 Slurm not available.
 set -euo pipefail
 nctd=$(readlink -f "${1:-build/nctd}")
@@ -88,10 +89,21 @@ query="SELECT method, instance, run, seed, feasible, printf('%.9f', objective), 
 sqlite3 "$tmp/merged.db" "$query" > "$tmp/merged.txt"
 sqlite3 "$tmp/single.db" "$query" > "$tmp/single.txt"
 cells=$(wc -l < "$tmp/single.txt")
-if diff "$tmp/merged.txt" "$tmp/single.txt" > /dev/null && [ "$cells" -eq 12 ]; then
-  echo "slurm-selftest: pass: 3 array tasks, $cells cells merged equal a single-machine run"
-  exit 0
+if ! diff "$tmp/merged.txt" "$tmp/single.txt" > /dev/null || [ "$cells" -ne 12 ]; then
+  echo "slurm-selftest: FAIL: merged shards differ from a single run ($cells cells):"
+  diff "$tmp/merged.txt" "$tmp/single.txt" || true
+  exit 1
 fi
-echo "slurm-selftest: FAIL: merged shards differ from a single run ($cells cells):"
-diff "$tmp/merged.txt" "$tmp/single.txt" || true
-exit 1
+label_args=(--family maebashi-sim -n 8 --vehicles 3 --count 6 --seed 1 --max-iterations 100)
+sbatch --wait --array=1-3 --output="$tmp/out/label-%a.out" scripts/slurm-label.sh "$tmp/labels.jsonl" "$nctd" \
+  "${label_args[@]}" > /dev/null
+"$nctd" label --merge "$tmp"/labels.jsonl.shard-*.jsonl -o "$tmp/labels.jsonl" -q
+"$nctd" label "${label_args[@]}" -o "$tmp/labels-single.jsonl" -q
+strip() { sed -E 's/"runtime_ms":[0-9.e+-]+/"runtime_ms":0/g' "$1"; }
+if ! diff <(strip "$tmp/labels.jsonl") <(strip "$tmp/labels-single.jsonl") > /dev/null; then
+  echo "slurm-selftest: FAIL: the merged label shards differ from a single run"
+  exit 1
+fi
+echo "slurm-selftest: pass: 3 array tasks, $cells cells merged equal a single-machine run; 3 label shards merged" \
+  "equal one run's label set ($(($(wc -l < "$tmp/labels.jsonl") - 1)) records)"
+exit 0
