@@ -17,5 +17,6 @@ Action add_solve_command(CLI::App& app);
 Action add_label_command(CLI::App& app);
 Action add_train_command(CLI::App& app);
 Action add_experiment_command(CLI::App& app);
+Action add_import_command(CLI::App& app);
 
 }  // namespace nctd::cli

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
     actions[app.get_subcommands({}).at(before)] = std::move(act);
   };
   add(nctd::cli::add_generate_command);
+  add(nctd::cli::add_import_command);
   add(nctd::cli::add_check_command);
   add(nctd::cli::add_evaluate_command);
   add(nctd::cli::add_solve_command);

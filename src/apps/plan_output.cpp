@@ -38,8 +38,12 @@ void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const
         const double w = s.pickups[p] - (s.pickups[p - 1] + inst.task(prev) + inst.travel(prev, u));
         if (w > 0.05) wait = fmt::format("  waits {:.1f} min", w);
       }
-      fmt::print(out, "    {}  {:<12} {}  requested {}{}\n", format_clock(s.pickups[p]), inst.user_id(u),
-                 inst.wheelchair(u) ? "[wheelchair]" : "            ", format_clock(inst.requested(u)), wait);
+      // The name and the notes (nctd import) when the day has them: what a driver needs at the door.
+      const UserSpec& spec = inst.user(u);
+      const std::string who = spec.name.empty() ? inst.user_id(u) : inst.user_id(u) + " " + spec.name;
+      fmt::print(out, "    {}  {:<12} {}  requested {}{}{}\n", format_clock(s.pickups[p]), who,
+                 inst.wheelchair(u) ? "[wheelchair]" : "            ", format_clock(inst.requested(u)), wait,
+                 spec.notes.empty() ? "" : "  | " + spec.notes);
     }
   }
   std::vector<std::string> unused;

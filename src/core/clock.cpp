@@ -5,7 +5,14 @@
 
 namespace nctd {
 
-std::optional<double> parse_clock(std::string_view text) {
+std::optional<double> parse_clock(std::string_view text, bool allow_seconds) {
+  double seconds = 0;
+  if (allow_seconds && text.size() >= 3 && text[text.size() - 3] == ':' && text.find(':') != text.size() - 3) {
+    const std::string_view ss = text.substr(text.size() - 2);
+    if (ss[0] < '0' || ss[0] > '5' || ss[1] < '0' || ss[1] > '9') return std::nullopt;
+    seconds = (ss[0] - '0') * 10 + (ss[1] - '0');
+    text = text.substr(0, text.size() - 3);
+  }
   auto colon = text.find(':');
   if (colon == std::string_view::npos || colon == 0 || colon > 2) return std::nullopt;
   auto hours = text.substr(0, colon);
@@ -21,7 +28,7 @@ std::optional<double> parse_clock(std::string_view text) {
   };
   int h = digits(hours), m = digits(mins);
   if (h < 0 || m < 0 || h > 47 || m > 59) return std::nullopt;
-  return h * 60.0 + m;
+  return h * 60.0 + m + seconds / 60.0;
 }
 
 std::string format_clock(double minutes, bool with_seconds) {

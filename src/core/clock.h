@@ -6,8 +6,10 @@
 
 namespace nctd {
 
-// Parses "H:MM" or "HH:MM" (hours 0-47, minutes 00-59). nullopt when malformed.
-std::optional<double> parse_clock(std::string_view text);
+// Parses "H:MM" or "HH:MM" (hours 0-47, minutes 00-59); with allow_seconds
+// also "HH:MM:SS" (seconds 00-59, as a fraction of the minute: spreadsheets
+// write times so). nullopt when malformed.
+std::optional<double> parse_clock(std::string_view text, bool allow_seconds = false);
 
 // Formats minutes as "HH:MM" (rounded to the nearest minute), or "HH:MM:SS"
 // when with_seconds is set. Negative values get a leading '-'.

@@ -44,6 +44,7 @@ struct UserSpec {
   bool wheelchair = false;
   std::optional<std::pair<double, double>> window;  // overrides TS ± alpha
   int seats = 1;                                    // seats of the user's kind taken (companions)
+  std::string notes;  // free text for the dispatcher and drivers (nctd import); travels to every output
   bool operator==(const UserSpec&) const = default;
 };
 

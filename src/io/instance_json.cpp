@@ -54,7 +54,8 @@ class CoordKindCheck {
 
 UserSpec read_user(const json& j, const std::string& path, CoordKindCheck& coords) {
   ObjectReader obj(
-      j, path, {"id", "name", "lat", "lng", "x", "y", "pickup", "arrive_by", "task", "wheelchair", "window", "seats"});
+      j, path,
+      {"id", "name", "lat", "lng", "x", "y", "pickup", "arrive_by", "task", "wheelchair", "window", "seats", "notes"});
   UserSpec u;
   u.id = read_string(obj.require("id"), obj.path_of("id"));
   if (auto* v = obj.find("name")) u.name = read_string(*v, obj.path_of("name"));
@@ -72,6 +73,7 @@ UserSpec read_user(const json& j, const std::string& path, CoordKindCheck& coord
     u.window = std::make_pair(read_time((*v)[0], path_index(wpath, 0)), read_time((*v)[1], path_index(wpath, 1)));
   }
   if (auto* v = obj.find("seats")) u.seats = read_int(*v, obj.path_of("seats"));
+  if (auto* v = obj.find("notes")) u.notes = read_string(*v, obj.path_of("notes"));
   return u;
 }
 
@@ -195,6 +197,7 @@ json instance_to_json(const InstanceSpec& s) {
     ju["task"] = number_value(u.task);
     ju["wheelchair"] = u.wheelchair;
     if (u.seats != 1) ju["seats"] = u.seats;
+    if (!u.notes.empty()) ju["notes"] = u.notes;
     users.push_back(std::move(ju));
   }
   j["users"] = std::move(users);

@@ -11,6 +11,7 @@
 #include "core/errors.h"
 #include "core/fmt_detail.h"
 #include "core/limits.h"
+#include "io/csv.h"
 #include "io/files.h"
 #include "io/json_fields.h"
 #include "io/json_text.h"
@@ -58,26 +59,20 @@ std::optional<double> csv_number(std::string_view field, const std::string& wher
 
 struct CsvLine {
   size_t number;  // 1-based line in the file
-  std::vector<std::string_view> fields;
+  std::vector<std::string> fields;
 };
 
-std::vector<CsvLine> csv_lines(std::string_view text) {
+// The rows of io::parse_csv (quotes, CRLF, BOM), fields trimmed, rows of blanks skipped.
+std::vector<CsvLine> csv_lines(const std::string& text) {
   std::vector<CsvLine> lines;
-  size_t number = 0;
-  for (size_t pos = 0; pos <= text.size();) {
-    const size_t eol = std::min(text.find('\n', pos), text.size());
-    const std::string_view line = text.substr(pos, eol - pos);
-    pos = eol + 1;
-    ++number;
-    if (trimmed(line).empty()) continue;  // blank lines carry no row
-    CsvLine parsed{number, {}};
-    for (size_t start = 0;;) {
-      const size_t comma = line.find(',', start);
-      parsed.fields.push_back(trimmed(line.substr(start, comma - start)));
-      if (comma == std::string_view::npos) break;
-      start = comma + 1;
+  for (CsvRow& row : parse_csv(text, "")) {
+    CsvLine line{static_cast<size_t>(row.line), {}};
+    bool blank = true;
+    for (const std::string& f : row.fields) {
+      line.fields.emplace_back(trimmed(f));
+      blank = blank && line.fields.back().empty();
     }
-    lines.push_back(std::move(parsed));
+    if (!blank) lines.push_back(std::move(line));
   }
   return lines;
 }
@@ -123,7 +118,7 @@ TravelMatrix parse_osrm_table(const std::string& text) {
 }
 
 TravelMatrix parse_csv_table(const std::string& text) {
-  std::vector<CsvLine> lines = csv_lines(without_bom(text));
+  std::vector<CsvLine> lines = csv_lines(text);
   if (!lines.empty() && !csv_number(lines.front().fields.front(), "line " + std::to_string(lines.front().number)))
     lines.erase(lines.begin());  // the header
   if (lines.empty()) throw InputError("", "no rows of travel times");

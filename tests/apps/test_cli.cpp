@@ -595,3 +595,32 @@ TEST_F(Cli, GenerateRefusesMoreUsersThanItsLimitNamingN) {
 }
 
 }  // namespace
+
+// The spreadsheet path (docs/IMPORT.md): the bundled roster imports, solves and evaluates; a broken roster
+// exits 2 with every problem listed and writes nothing.
+TEST_F(Cli, ImportTheBundledRosterThenSolveIt) {
+  const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/roster/";
+  CliRun r = run("import " + ex + "roster.csv --fleet " + ex + "fleet.csv --pairs " + ex + "pairs.csv --facility " +
+                 "36.3895,139.0634 -o " + path("day.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("20 users, 5 vehicles, 3 incompatible pairs"), std::string::npos) << r.out;
+  const std::string day = nctd::testing::read_file(path("day.json"));
+  EXPECT_NE(day.find("\"notes\": \"gate code 41, small dog\""), std::string::npos) << day.substr(0, 600);
+  EXPECT_NE(day.find("\"name\": \"Sato Hana\""), std::string::npos);
+  r = run("solve " + path("day.json") + " --max-iterations 200 -o " + path("plan.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("u01 Sato Hana"), std::string::npos) << r.out;  // the schedule names the users
+  EXPECT_NE(r.out.find("| gate code 41, small dog"), std::string::npos) << r.out;
+  r = run("evaluate " + path("day.json") + " " + path("plan.json"));
+  EXPECT_EQ(r.code, 0) << r.out;
+
+  const std::string bad = write("bad.csv",
+                                "id,lat,lng,pickup,arrive_by,task\nu1,36.4,139.0,08:30,09:30,x\n"
+                                "u1,36.4,139.0,8am,09:30,3\n");
+  r = run("import " + bad + " --fleet " + ex + "fleet.csv --facility 36.3,139.0 -o " + path("bad.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  for (const char* expected :
+       {"3 problems", "bad.csv line 2, column task", "bad.csv line 3, column id", "bad.csv line 3, column pickup"})
+    EXPECT_NE(r.out.find(expected), std::string::npos) << expected << " in " << r.out;
+  EXPECT_FALSE(fs::exists(path("bad.json")));
+}

@@ -1,0 +1,22 @@
+#pragma once
+// CSV as spreadsheets write it (RFC 4180): fields separated by commas, a
+// field in double quotes may hold commas, line breaks and "" for a quote;
+// CRLF or LF line ends; a UTF-8 byte-order mark at the start is dropped.
+// Written here (some 60 lines): Debian's one CSV library, libcsv, is a C
+// callback parser that would need as much glue. Rows keep their line number
+// in the file (1-based, the header is line 1), so that errors can name it.
+#include <string>
+#include <vector>
+
+namespace nctd::io {
+
+struct CsvRow {
+  int line = 0;  // where the row starts in the file
+  std::vector<std::string> fields;
+};
+
+// Every row, blank lines skipped. InputError(path, "line L: ...") for a quote
+// that is never closed or text after a closing quote.
+std::vector<CsvRow> parse_csv(const std::string& text, const std::string& path);
+
+}  // namespace nctd::io

@@ -1,0 +1,253 @@
+#include "io/roster.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <regex>
+#include <set>
+
+#include "core/clock.h"
+#include "core/errors.h"
+#include "io/build_instance.h"
+#include "io/csv.h"
+#include "io/files.h"
+
+namespace nctd::io {
+
+namespace {
+
+// Every problem found, in file order; reported together at the end.
+struct Problems {
+  std::vector<std::string> lines;
+  void add(const std::string& file, int line, const std::string& column, const std::string& what) {
+    lines.push_back(file + " line " + std::to_string(line) + (column.empty() ? "" : ", column " + column) + ": " +
+                    what);
+  }
+};
+
+std::string trim(std::string s) {
+  const auto not_space = [](unsigned char c) { return !std::isspace(c); };
+  s.erase(s.begin(), std::find_if(s.begin(), s.end(), not_space));
+  s.erase(std::find_if(s.rbegin(), s.rend(), not_space).base(), s.end());
+  return s;
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::optional<double> number(const std::string& s) {
+  if (s.empty()) return std::nullopt;
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(s, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used != s.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+// One CSV file with a header: the known columns, which are required, and each row's cells by column name.
+class Table {
+ public:
+  Table(const std::string& path, const std::vector<std::string>& known, const std::vector<std::string>& required,
+        Problems& problems)
+      : file_(std::filesystem::path(path).filename().string()) {
+    const std::vector<CsvRow> rows = parse_csv(read_text_file(path), path);
+    if (rows.empty()) {
+      problems.add(file_, 1, "", "empty: a header row is needed (" + join(known) + ")");
+      return;
+    }
+    for (size_t c = 0; c < rows[0].fields.size(); ++c) {
+      const std::string name = lower(trim(rows[0].fields[c]));
+      if (std::find(known.begin(), known.end(), name) == known.end())
+        problems.add(file_, 1, name.empty() ? "#" + std::to_string(c + 1) : name,
+                     "unknown column (known: " + join(known) + ")");
+      else if (index_.count(name))
+        problems.add(file_, 1, name, "appears twice in the header");
+      else
+        index_[name] = c;
+    }
+    for (const std::string& r : required)
+      if (!index_.count(r)) problems.add(file_, 1, r, "required column missing");
+    for (size_t i = 1; i < rows.size(); ++i) {
+      if (rows[i].fields.size() != rows[0].fields.size()) {
+        problems.add(file_, rows[i].line, "",
+                     "has " + std::to_string(rows[i].fields.size()) + " fields, the header " +
+                         std::to_string(rows[0].fields.size()));
+        continue;
+      }
+      rows_.push_back(rows[i]);
+    }
+  }
+  const std::string& file() const { return file_; }
+  const std::vector<CsvRow>& rows() const { return rows_; }
+  bool has(const std::string& column) const { return index_.count(column) != 0; }
+  std::string cell(const CsvRow& row, const std::string& column) const {
+    const auto it = index_.find(column);
+    return it == index_.end() ? "" : trim(row.fields[it->second]);
+  }
+
+ private:
+  static std::string join(const std::vector<std::string>& v) {
+    std::string s;
+    for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
+    return s;
+  }
+  std::string file_;
+  std::map<std::string, size_t> index_;
+  std::vector<CsvRow> rows_;
+};
+
+std::optional<double> time_cell(const Table& t, const CsvRow& row, const std::string& column, Problems& p,
+                                bool required) {
+  const std::string s = t.cell(row, column);
+  if (s.empty()) {
+    if (required) p.add(t.file(), row.line, column, "empty: a time (HH:MM or HH:MM:SS) is needed");
+    return std::nullopt;
+  }
+  if (auto m = parse_clock(s, true)) return m;
+  if (auto m = number(s); m && *m >= 0) return m;
+  p.add(t.file(), row.line, column, "\"" + s + "\" is not a time (HH:MM or HH:MM:SS, hours 0-47)");
+  return std::nullopt;
+}
+
+std::optional<int> count_cell(const Table& t, const CsvRow& row, const std::string& column, Problems& p, int min) {
+  const std::string s = t.cell(row, column);
+  const auto v = number(s);
+  if (!v || *v != std::floor(*v) || *v < min || *v > 10000) {
+    p.add(t.file(), row.line, column, "\"" + s + "\" is not a whole number from " + std::to_string(min) + " to 10000");
+    return std::nullopt;
+  }
+  return static_cast<int>(*v);
+}
+
+Point facility_of(const std::string& text, CoordKind kind, Problems& p) {
+  const size_t comma = text.find(',');
+  const auto a = comma == std::string::npos ? std::nullopt : number(trim(text.substr(0, comma)));
+  const auto b = comma == std::string::npos ? std::nullopt : number(trim(text.substr(comma + 1)));
+  if (!a || !b) {
+    p.lines.push_back(std::string("--facility: \"") + text + "\" is not " +
+                      (kind == CoordKind::Planar ? "X,Y" : "LAT,LNG"));
+    return {};
+  }
+  return {*a, *b};
+}
+
+}  // namespace
+
+InstanceSpec import_roster(const RosterRequest& r) {
+  Problems p;
+  InstanceSpec spec;
+  spec.name = r.name.empty() ? std::filesystem::path(r.roster).stem().string() : r.name;
+  const Table roster(
+      r.roster, {"id", "name", "lat", "lng", "x", "y", "pickup", "arrive_by", "task", "wheelchair", "seats", "notes"},
+      {"id", "pickup", "arrive_by", "task"}, p);
+  const bool latlng = roster.has("lat") || roster.has("lng");
+  const bool planar = roster.has("x") || roster.has("y");
+  if (latlng && planar)
+    p.add(roster.file(), 1, "", "give locations as lat + lng or as x + y, not both");
+  else if (!latlng && !planar)
+    p.add(roster.file(), 1, "", "no location columns (lat + lng, or x + y in km)");
+  else if (latlng && !(roster.has("lat") && roster.has("lng")))
+    p.add(roster.file(), 1, roster.has("lat") ? "lng" : "lat", "required column missing (lat and lng go together)");
+  else if (planar && !(roster.has("x") && roster.has("y")))
+    p.add(roster.file(), 1, roster.has("x") ? "y" : "x", "required column missing (x and y go together)");
+  spec.coords = planar ? CoordKind::Planar : CoordKind::LatLng;
+  const std::string ca = planar ? "x" : "lat", cb = planar ? "y" : "lng";
+
+  std::map<std::string, int> line_of;  // user id -> roster line
+  std::vector<int> user_lines;
+  for (const CsvRow& row : roster.rows()) {
+    UserSpec u;
+    u.id = roster.cell(row, "id");
+    if (u.id.empty()) {
+      p.add(roster.file(), row.line, "id", "empty: every user needs an id");
+    } else if (auto [it, fresh] = line_of.emplace(u.id, row.line); !fresh) {
+      p.add(roster.file(), row.line, "id", "\"" + u.id + "\" is also the id on line " + std::to_string(it->second));
+    }
+    u.name = roster.cell(row, "name");
+    u.notes = roster.cell(row, "notes");
+    const auto a = number(roster.cell(row, ca)), b = number(roster.cell(row, cb));
+    if (!a) p.add(roster.file(), row.line, ca, "\"" + roster.cell(row, ca) + "\" is not a number");
+    if (!b) p.add(roster.file(), row.line, cb, "\"" + roster.cell(row, cb) + "\" is not a number");
+    if (a && b) u.location = Point{*a, *b};
+    if (roster.has("pickup")) u.pickup = time_cell(roster, row, "pickup", p, true);
+    if (auto t = time_cell(roster, row, "arrive_by", p, true)) u.arrive_by = *t;
+    const auto task = number(roster.cell(row, "task"));
+    if (!task || *task < 0)
+      p.add(roster.file(), row.line, "task", "\"" + roster.cell(row, "task") + "\" is not minutes (a number >= 0)");
+    else
+      u.task = *task;
+    const std::string w = lower(roster.cell(row, "wheelchair"));
+    if (w == "yes" || w == "y" || w == "true" || w == "1")
+      u.wheelchair = true;
+    else if (!(w.empty() || w == "no" || w == "n" || w == "false" || w == "0"))
+      p.add(roster.file(), row.line, "wheelchair", "\"" + w + "\" is not yes/no (true/false, 1/0, y/n)");
+    if (!roster.cell(row, "seats").empty())
+      if (auto s = count_cell(roster, row, "seats", p, 1)) u.seats = *s;
+    spec.users.push_back(std::move(u));
+    user_lines.push_back(row.line);
+  }
+  if (roster.rows().empty()) p.add(roster.file(), 1, "", "no users: the roster has a header only");
+
+  const Table fleet(r.fleet, {"id", "wheelchair_seats", "normal_seats"}, {"id", "wheelchair_seats", "normal_seats"}, p);
+  std::set<std::string> vehicle_ids;
+  for (const CsvRow& row : fleet.rows()) {
+    VehicleSpec v;
+    v.id = fleet.cell(row, "id");
+    if (v.id.empty())
+      p.add(fleet.file(), row.line, "id", "empty: every vehicle needs an id");
+    else if (!vehicle_ids.insert(v.id).second)
+      p.add(fleet.file(), row.line, "id", "\"" + v.id + "\" names two vehicles");
+    if (auto s = count_cell(fleet, row, "wheelchair_seats", p, 0)) v.wheelchair_seats = *s;
+    if (auto s = count_cell(fleet, row, "normal_seats", p, 0)) v.normal_seats = *s;
+    spec.vehicles.push_back(v);
+  }
+  if (fleet.rows().empty()) p.add(fleet.file(), 1, "", "no vehicles: the fleet has a header only");
+
+  if (!r.pairs.empty()) {
+    const Table pairs(r.pairs, {"a", "b"}, {"a", "b"}, p);
+    for (const CsvRow& row : pairs.rows()) {
+      const std::string a = pairs.cell(row, "a"), b = pairs.cell(row, "b");
+      bool ok = true;
+      for (const auto& [col, id] : {std::pair{"a", a}, std::pair{"b", b}})
+        if (!line_of.count(id)) {
+          p.add(pairs.file(), row.line, col, "\"" + id + "\" is no user of the roster");
+          ok = false;
+        }
+      if (ok && a == b) p.add(pairs.file(), row.line, "b", "a user cannot be incompatible with itself");
+      if (ok && a != b) spec.incompatible.emplace_back(a, b);
+    }
+  }
+  spec.facility = facility_of(r.facility, spec.coords, p);
+
+  if (!p.lines.empty()) {
+    std::string text =
+        std::to_string(p.lines.size()) + (p.lines.size() == 1 ? " problem" : " problems") + ", nothing written:";
+    for (const std::string& l : p.lines) text += "\n  " + l;
+    throw InputError("import", text);
+  }
+  try {
+    build_instance(spec);  // the checks every instance passes (windows, seats, limits, ...)
+  } catch (const InputError& e) {
+    std::string where;
+    std::smatch m;
+    const std::string what = e.what();
+    if (std::regex_search(what, m, std::regex(R"(users\[(\d+)\])"))) {
+      const size_t i = std::stoul(m[1].str());
+      if (i < user_lines.size())
+        where = " (users[" + m[1].str() + "] is " + roster.file() + " line " + std::to_string(user_lines[i]) + ")";
+    }
+    throw InputError("import", what + where);
+  }
+  return spec;
+}
+
+}  // namespace nctd::io

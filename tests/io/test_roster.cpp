@@ -1,0 +1,160 @@
+// nctd import's readers (io/csv.h, io/roster.h): RFC 4180 quoting, BOM and
+// CRLF, HH:MM:SS, a good roster giving the day it describes (notes kept
+// through the JSON round trip), and a roster with broken rows of many kinds
+// reported all at once by file, line and column.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/clock.h"
+#include "core/errors.h"
+#include "io/csv.h"
+#include "io/instance_json.h"
+#include "io/roster.h"
+
+namespace nctd::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / ("nctd-" + name + "-" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path / name, std::ios::binary) << text;
+    return (path / name).string();
+  }
+};
+
+TEST(Csv, QuotesCommasLineBreaksBomAndCrlf) {
+  const std::string text =
+      "\xEF\xBB\xBFid,notes\r\n"
+      "u1,\"door code 12, ring twice\"\r\n"
+      "\r\n"
+      "u2,\"says \"\"hello\"\"\nsecond line\"\r\n"
+      "u3,\n";
+  const std::vector<CsvRow> rows = parse_csv(text, "t.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0].fields, (std::vector<std::string>{"id", "notes"}));  // the BOM is gone
+  EXPECT_EQ(rows[1].fields[1], "door code 12, ring twice");
+  EXPECT_EQ(rows[2].fields[1], "says \"hello\"\nsecond line");
+  EXPECT_EQ(rows[2].line, 4);  // the blank line 3 is skipped, lines still counted
+  EXPECT_EQ(rows[3].line, 6);
+  EXPECT_EQ(rows[3].fields, (std::vector<std::string>{"u3", ""}));
+  EXPECT_THROW(parse_csv("a,\"open\n", "t.csv"), InputError);
+  EXPECT_THROW(parse_csv("a,\"x\"y\n", "t.csv"), InputError);
+}
+
+TEST(Clock, SecondsOnlyWhenAsked) {
+  EXPECT_EQ(parse_clock("08:30:30", true), 8 * 60 + 30.5);
+  EXPECT_EQ(parse_clock("8:05", true), 8 * 60 + 5.0);
+  EXPECT_EQ(parse_clock("08:30:30"), std::nullopt);  // instance files keep SPEC's HH:MM
+  EXPECT_EQ(parse_clock("08:30:60", true), std::nullopt);
+  EXPECT_EQ(parse_clock("08:3:30", true), std::nullopt);
+}
+
+const char* kFleet = "id,wheelchair_seats,normal_seats\ncar1,1,4\ncar2,0,5\n";
+
+TEST(Roster, AGoodRosterGivesTheDayItDescribes) {
+  TempDir dir("roster-good");
+  RosterRequest r;
+  r.roster = dir.write("morning.csv",
+                       "\xEF\xBB\xBFname,id,lat,lng,pickup,arrive_by,task,wheelchair,seats,notes\n"
+                       "Sato Hanako,u1,36.40,139.07,08:30,09:30,3,no,,\"gate code 41, dog\"\n"
+                       "Suzuki Ichiro,u2,36.41,139.05,08:40:30,09:30:00,6,Yes,2,\n"
+                       "Takahashi,u3,36.39,139.08,540,600,2,,1,needs a cushion\n");
+  r.fleet = dir.write("fleet.csv", kFleet);
+  r.pairs = dir.write("pairs.csv", "a,b\nu1,u3\n");
+  r.facility = "36.3895, 139.0634";
+  const InstanceSpec s = import_roster(r);
+  EXPECT_EQ(s.name, "morning");
+  EXPECT_EQ(s.coords, CoordKind::LatLng);
+  ASSERT_EQ(s.users.size(), 3u);
+  EXPECT_EQ(s.users[0].name, "Sato Hanako");
+  EXPECT_EQ(s.users[0].notes, "gate code 41, dog");
+  EXPECT_EQ(*s.users[1].pickup, 8 * 60 + 40.5);
+  EXPECT_EQ(s.users[1].arrive_by, 9 * 60 + 30);
+  EXPECT_TRUE(s.users[1].wheelchair);
+  EXPECT_EQ(s.users[1].seats, 2);
+  EXPECT_EQ(*s.users[2].pickup, 540);  // minutes as a number
+  EXPECT_EQ(s.vehicles.size(), 2u);
+  EXPECT_EQ(s.incompatible, (std::vector<std::pair<std::string, std::string>>{{"u1", "u3"}}));
+  EXPECT_EQ(s.facility->a, 36.3895);
+  // The notes survive the instance file.
+  EXPECT_EQ(parse_instance(instance_to_json(s)), s);
+}
+
+TEST(Roster, EveryBrokenRowOfEveryFileIsReportedAtOnce) {
+  TempDir dir("roster-broken");
+  RosterRequest r;
+  r.roster = dir.write("roster.csv",
+                       "id,lat,lng,pickup,arrive_by,task,wheelchair,colour\n"  // line 1: an unknown column
+                       "u1,36.40,139.07,08:30,09:30,3,no,red\n"
+                       "u2,36.41,abc,08:40,09:30,3,no,blue\n"     // line 3: not a number
+                       "u3,36.39,139.08,8:30 AM,09:30,3,no,x\n"   // line 4: not a time
+                       "u1,36.39,139.08,08:50,09:30,3,maybe,x\n"  // line 5: duplicate id, bad wheelchair
+                       "u5,36.39,139.08,08:50,09:30,-2,no,x\n"    // line 6: negative task
+                       "u6,36.39,139.08,08:50\n");                // line 7: too few fields
+  r.fleet = dir.write("fleet.csv", "id,wheelchair_seats,normal_seats\ncar1,1,four\n");
+  r.pairs = dir.write("pairs.csv", "a,b\nu1,u9\n");
+  r.facility = "36.3895";
+  try {
+    import_roster(r);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    for (const char* expected :
+         {"roster.csv line 1, column colour: unknown column", "roster.csv line 3, column lng: \"abc\" is not a number",
+          "roster.csv line 4, column pickup: \"8:30 AM\" is not a time",
+          "roster.csv line 5, column id: \"u1\" is also the id on line 2",
+          "roster.csv line 5, column wheelchair: \"maybe\"", "roster.csv line 6, column task: \"-2\"",
+          "roster.csv line 7: has 4 fields, the header 8", "fleet.csv line 2, column normal_seats: \"four\"",
+          "pairs.csv line 2, column b: \"u9\" is no user", "--facility: \"36.3895\" is not LAT,LNG",
+          "10 problems, nothing written"})
+      EXPECT_NE(m.find(expected), std::string::npos) << "missing: " << expected << "\nin:\n" << m;
+  }
+}
+
+TEST(Roster, MeaningIsCheckedAsForEveryInstanceNamingTheRosterLine) {
+  TempDir dir("roster-meaning");
+  RosterRequest r;
+  r.roster = dir.write("roster.csv",
+                       "id,x,y,pickup,arrive_by,task\n"
+                       "u1,1,2,08:30,09:30,3\n"
+                       "u2,3,4,09:40,09:30,3\n");  // arrives before it is picked up
+  r.fleet = dir.write("fleet.csv", kFleet);
+  r.facility = "0,0";
+  try {
+    import_roster(r);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("roster.csv line 3"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Roster, MissingColumnsAndEmptyFilesAreNamed) {
+  TempDir dir("roster-columns");
+  RosterRequest r;
+  r.roster = dir.write("roster.csv", "id,lat,pickup,task\nu1,36.4,08:30,3\n");
+  r.fleet = dir.write("fleet.csv", "");
+  r.facility = "36.3,139.0";
+  try {
+    import_roster(r);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("column arrive_by: required column missing"), std::string::npos) << m;
+    EXPECT_NE(m.find("column lng: required column missing"), std::string::npos) << m;
+    EXPECT_NE(m.find("fleet.csv line 1: empty"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace nctd::io
