@@ -12,7 +12,8 @@ out=${1:-out/rl}
 nctd=${2:-build/nctd}
 chains=${3:-ab}
 mkdir -p "$out"
-common=(-n 20 --threads 1 --seed 1 --lr 1e-4 --d-h 128 --layers 3 --heads 8)
+base=(-n 20 --threads 1 --seed 1 --lr 1e-4 --layers 3 --heads 8)
+common=("${base[@]}" --d-h 128)
 teacher() {  # family
   nice -n 19 "$nctd" train --algo am "${common[@]}" --family "$1" --steps 200 --batch 32 --epochs 4 \
     --vehicle-penalty 20 --dir "$out/teacher-$1" >> "$out/teacher-$1.log" 2>&1
@@ -23,7 +24,7 @@ chain_a() {
   teacher sakai-sim
   while [ ! -f "$out/teacher-uniform/best.pt" ] || [ ! -f "$out/teacher-clustered/best.pt" ] \
     || ! grep -q "^4," "$out/teacher-clustered/curve.csv" 2>/dev/null; do sleep 30; done
-  nice -n 19 "$nctd" train --algo amdkd "${common[@]}" --family maebashi-sim --d-h 64 --steps 200 --batch 32 --epochs 8 \
+  nice -n 19 "$nctd" train --algo amdkd "${base[@]}" --family maebashi-sim --d-h 64 --steps 200 --batch 32 --epochs 8 \
     --vehicle-penalty 20 --rl-weight 0.5 \
     --teacher "$out/am-maebashi-sim-20/best.pt" --teacher "$out/teacher-sakai-sim/best.pt" \
     --teacher "$out/teacher-uniform/best.pt" --teacher "$out/teacher-clustered/best.pt" \

@@ -16,8 +16,10 @@
 #include "engine/solve.h"
 #include "gen/generate.h"
 #include "io/build_instance.h"
+#include "io/instance_json.h"
 #include "learn/model_method.h"
 #include "learn/torch/checkpoint.h"
+#include "learn/torch/inference.h"
 #include "learn/torch/reinforce.h"
 #include "learn/torch/rl_inference.h"
 #include "learn/torch/rl_training.h"
@@ -267,6 +269,40 @@ TEST_F(RlTraining, MethodsRunThroughSolveAndPomoRefusesSamples) {
   engine::SolveRequest none;
   none.method = "am";
   EXPECT_THROW(engine::solve(day, none), InputError);
+}
+
+}  // namespace
+}  // namespace nctd
+
+namespace nctd {
+namespace {
+
+// The shipped RL baselines (models/*-maebashi-sim-20, READMEs there): each loads, says how it was trained,
+// and plans the bundled N = 20 day feasibly the way docs/RESULTS.md measures it (AM: 64 samples + Algorithm
+// 3; POMO: every start x 8 augmentations + Algorithm 3; AMDKD: as AM), the plan accepted by the evaluator.
+TEST(ShippedRlModels, PlanTheBundledExampleFeasibly) {
+  static bool registered = false;
+  if (!registered)
+    for (const char* algo : {"am", "pomo", "amdkd"})
+      engine::register_method(learn::rl_method(algo, &learn::run_rl_model));
+  registered = true;
+  const Instance day = io::load_instance(std::string(NCTD_SOURCE_DIR) + "/examples/maebashi-sim-20-0001.json");
+  for (const char* algo : {"am", "pomo", "amdkd"}) {
+    SCOPED_TRACE(algo);
+    const std::string dir = std::string(NCTD_SOURCE_DIR) + "/models/" + algo + "-maebashi-sim-20";
+    learn::LoadedModel m = learn::load_model(learn::model_file(dir));
+    EXPECT_EQ(m.meta["algo"], algo);
+    EXPECT_EQ(m.meta["trained_users"], nlohmann::json::array({20}));
+    EXPECT_EQ(m.meta["settings"]["family"], "maebashi-sim");
+    engine::SolveRequest req;
+    req.method = algo;
+    req.options.set("model", dir);
+    req.options.set("repair", true);
+    if (std::string(algo) != "pomo") req.options.set("samples", int64_t{64});
+    const engine::SolveReport r = engine::solve(day, req);
+    ASSERT_TRUE(r.solution) << "no feasible plan";
+    EXPECT_TRUE(evaluate(day, *r.solution).feasible);
+  }
 }
 
 }  // namespace
