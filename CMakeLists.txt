@@ -77,6 +77,8 @@ nctd_layer(search nctd_core)
 nctd_layer(gen nctd_core nctd_io nctd_search)
 nctd_layer(milp nctd_core nctd_search PkgConfig::CBC)
 nctd_layer(evo nctd_core)
+# What a dispatcher prints and other tools read (issue 14): the HTML report, GeoJSON and the CSV schedule.
+nctd_layer(report nctd_core nctd_io fmt::fmt nlohmann_json::nlohmann_json)
 nctd_layer(exact nctd_core nctd_search nctd_milp)
 nctd_layer(engine nctd_core nctd_search nctd_milp nctd_evo nctd_exact nctd_io fmt::fmt)
 # Experiment campaigns (issue 13): SQLite stores, and the commit each row was made by (generated at build time).
@@ -122,7 +124,7 @@ add_executable(nctd ${app_srcs})
 set_target_properties(nctd PROPERTIES ENABLE_EXPORTS ON)
 target_link_libraries(nctd PRIVATE
   -Wl,--whole-archive nctd_core nctd_io nctd_search nctd_gen nctd_milp nctd_evo nctd_exact nctd_engine nctd_learn
-  nctd_experiment -Wl,--no-whole-archive
+  nctd_experiment nctd_report -Wl,--no-whole-archive
   CLI11::CLI11 fmt::fmt ${CMAKE_DL_LIBS})
 add_dependencies(nctd nctd_torch)
 

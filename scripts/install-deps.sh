@@ -14,6 +14,7 @@ packages=(
   libtorch-dev            # the learned dispatcher (src/learn/torch/, LibTorch 1.13, CPU)
   libsqlite3-dev sqlite3  # experiment campaigns (src/experiment/store.h; sqlite3: scripts/slurm-selftest.sh)
   slurm-wlm munge         # cluster runs: scripts/slurm-experiment.sh, scripts/slurm-selftest.sh
+  chromium                # the report page test (tests/apps/test_cli.cpp, Cli.TheReportPage...: headless)
 )
 
 missing=()

@@ -28,6 +28,8 @@ label() { # file, then label options; a finished file is kept
 label "train-maebashi-sim-$n.jsonl" --family maebashi-sim -n "$n" --count "$region" --seed 100001 --max-iterations 1000
 label "train-uniform-$n.jsonl" --family uniform -n "$n" --count "$uniform" --seed 100001 --max-iterations 1000
 label "valid-maebashi-sim-$n.jsonl" --family maebashi-sim -n "$n" --count 100 --seed 900001 --max-iterations 1000
+# NCTD_LABELS_TRAIN_ONLY=1: the training and validation labels only (bench/learn/embedding_n20.sh).
+[[ ${NCTD_LABELS_TRAIN_ONLY:-0} == 1 ]] && exit 0
 label "test-maebashi-sim-$n.jsonl" --family maebashi-sim -n "$n" --count 100 --seed 1 --time-limit 10
 # The second test set, like the paper's Osaka facility: sakai-sim days, never trained on.
 label "test-sakai-sim-$n.jsonl" --family sakai-sim -n "$n" --count 100 --seed 1 --time-limit 10

@@ -18,7 +18,10 @@ Action add_check_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "check",
       "Validate a day file (every rule of SPEC §7; errors name the JSON path) and diagnose users that no plan\n"
-      "can serve (no fitting seat in the fleet, home too far to reach the facility in time, too few seats).\n"
+      "can serve (no fitting seat in the fleet, home too far to reach the facility in time, too few seats), and\n"
+      "sets of users that cannot be served together (more users than vehicles that pairwise cannot share one:\n"
+      "incompatible, no vehicle seats both, or windows no order of the two meets); prints a lower bound on the\n"
+      "vehicles any plan needs.\n"
       "Exit 0 when valid and nothing is provably unservable, 1 when a diagnosis was found, 2 bad input.");
   cmd->add_option("instance", args->instance, "day file (nctd-instance/1 JSON)")->required();
   add_travel_options(*cmd, args->travel);
@@ -28,6 +31,8 @@ Action add_check_command(CLI::App& app) {
     for (int i = 1; i <= inst.num_users(); ++i) wheel += inst.wheelchair(i);
     fmt::print("{}: valid; {} users ({} wheelchair), {} vehicles, {} incompatible pairs\n", args->instance,
                inst.num_users(), wheel, inst.num_vehicles(), inst.spec().incompatible.size());
+    const VehicleBound bound = vehicle_lower_bound(inst);
+    fmt::print("vehicles needed: at least {} of {} ({})\n", bound.vehicles, inst.num_vehicles(), bound.reason);
     const auto found = diagnose(inst);
     if (found.empty()) {
       fmt::print("no user is provably unservable (this does not prove a feasible plan exists; `nctd solve` does)\n");

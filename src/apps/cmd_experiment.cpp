@@ -61,6 +61,9 @@ Action add_experiment_command(CLI::App& app) {
       const std::vector<experiment::IterationRow> iterations = experiment::iteration_rows(store.rows());
       if (!iterations.empty())
         fmt::print("\nAlgorithm 1's iterations:\n\n{}", experiment::iteration_markdown(iterations));
+      const std::vector<experiment::EmbeddingRow> widths = experiment::embedding_rows(store.rows());
+      if (!widths.empty())
+        fmt::print("\nThe learned dispatcher by embedding width:\n\n{}", experiment::embedding_markdown(widths));
       if (!args->csv.empty()) io::write_text_file_atomic(args->csv, experiment::report_csv(rows));
       if (!args->svg.empty()) {
         std::error_code ec;

@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   add(nctd::cli::add_import_command);
   add(nctd::cli::add_check_command);
   add(nctd::cli::add_evaluate_command);
+  add(nctd::cli::add_report_command);
+  add(nctd::cli::add_export_command);
   add(nctd::cli::add_solve_command);
   add(nctd::cli::add_label_command);
   add(nctd::cli::add_train_command);

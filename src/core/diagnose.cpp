@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/clock.h"
+#include "core/evaluator.h"
 #include "core/fmt_detail.h"
 #include "core/tolerance.h"
 
@@ -96,7 +97,122 @@ void diagnose_distance(const Instance& inst, std::vector<Diagnosis>& out) {
   }
 }
 
+// Fewest vehicles (largest first) whose seats of one kind cover the users' demand of that kind.
+int seat_bound(const Instance& inst, bool wheelchair, int64_t& demand) {
+  demand = 0;
+  for (int i = 1; i <= inst.num_users(); ++i)
+    if (inst.wheelchair(i) == wheelchair) demand += inst.seats(i);
+  std::vector<int> seats;
+  for (int k = 0; k < inst.num_vehicles(); ++k)
+    seats.push_back(wheelchair ? inst.wheelchair_seats(k) : inst.normal_seats(k));
+  std::sort(seats.rbegin(), seats.rend());
+  int64_t covered = 0;
+  int used = 0;
+  for (int s : seats) {
+    if (covered >= demand) break;
+    covered += s;
+    ++used;
+  }
+  return covered >= demand ? used : inst.num_vehicles() + 1;  // more than the fleet: fleet_*_seats says why
+}
+
+// conflict[i][j]: users i and j can never ride in the same vehicle (vehicle_lower_bound's three reasons).
+std::vector<std::vector<bool>> sharing_conflicts(const Instance& inst) {
+  const int n = inst.num_users();
+  std::vector<std::vector<bool>> conflict(n + 1, std::vector<bool>(n + 1, false));
+  auto need = [&](int i, bool wheel) { return inst.wheelchair(i) == wheel ? inst.seats(i) : 0; };
+  for (int i = 1; i <= n; ++i)
+    for (int j = i + 1; j <= n; ++j) {
+      bool seats = false;
+      for (int k = 0; k < inst.num_vehicles() && !seats; ++k)
+        seats = inst.wheelchair_seats(k) >= need(i, true) + need(j, true) &&
+                inst.normal_seats(k) >= need(i, false) + need(j, false);
+      conflict[i][j] = conflict[j][i] = inst.incompatible(i, j) || !seats;
+    }
+  if (n > kConflictTimeUsers) return conflict;
+  // Least time from leaving i (its task done) to arriving at j, through any chain of homes (their tasks
+  // included), over allowed arcs: Floyd-Warshall on the users.
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<double>> d(n + 1, std::vector<double>(n + 1, inf));
+  for (int i = 1; i <= n; ++i)
+    for (int j = 1; j <= n; ++j)
+      if (i != j && inst.arc_allowed(i, j)) d[i][j] = inst.travel(i, j);
+  for (int m = 1; m <= n; ++m)
+    for (int i = 1; i <= n; ++i) {
+      if (!std::isfinite(d[i][m])) continue;
+      const double via = d[i][m] + inst.task(m);
+      for (int j = 1; j <= n; ++j)
+        if (via + d[m][j] < d[i][j]) d[i][j] = via + d[m][j];
+    }
+  const std::vector<double> home = least_time_home(inst);
+  const double beta = inst.params().beta;
+  // Can a route pick i up before j? j reached no sooner than the window of i opens plus the chain, and then
+  // back home by the earlier of the two deadlines.
+  auto before = [&](int i, int j) {
+    const double reach = inst.earliest(i) + inst.task(i) + d[i][j];
+    if (!std::isfinite(reach) || reach > inst.latest(j) + kTimeEps) return false;
+    const double back = std::max(reach, inst.earliest(j)) + inst.task(j) + home[j];
+    return back <= std::min(inst.arrive_by(i), inst.arrive_by(j)) - beta + kTimeEps;
+  };
+  for (int i = 1; i <= n; ++i)
+    for (int j = i + 1; j <= n; ++j)
+      if (!conflict[i][j] && !before(i, j) && !before(j, i)) conflict[i][j] = conflict[j][i] = true;
+  return conflict;
+}
+
+// A large clique of the conflict graph: grown greedily from each user, most conflicts first. Users no vehicle
+// can serve even alone conflict with everybody; they have their own findings and are left out.
+std::vector<int> conflict_clique(const Instance& inst, const std::vector<std::vector<bool>>& conflict) {
+  const int n = static_cast<int>(conflict.size()) - 1;
+  std::vector<int> degree(n + 1, 0), order;
+  for (int i = 1; i <= n; ++i) {
+    const int alone[] = {i};
+    bool servable = false;
+    for (int k = 0; k < inst.num_vehicles() && !servable; ++k) servable = route_feasible(inst, k, alone);
+    if (!servable) continue;
+    for (int j = 1; j <= n; ++j) degree[i] += conflict[i][j];
+    order.push_back(i);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return degree[a] > degree[b]; });
+  std::vector<int> best;
+  for (int start : order) {
+    if (degree[start] + 1 <= static_cast<int>(best.size())) break;  // sorted: no later start can do better
+    std::vector<int> clique = {start};
+    for (int v : order)
+      if (v != start && degree[v] > 0 &&
+          std::all_of(clique.begin(), clique.end(), [&](int c) { return conflict[v][c]; }))
+        clique.push_back(v);
+    if (clique.size() > best.size()) best = std::move(clique);
+  }
+  return best;
+}
+
 }  // namespace
+
+VehicleBound vehicle_lower_bound(const Instance& inst) {
+  VehicleBound b;
+  if (inst.num_users() == 0) {
+    b.reason = "no users";
+    return b;
+  }
+  int64_t wheel_demand = 0, normal_demand = 0;
+  const int wheel = seat_bound(inst, true, wheel_demand), normal = seat_bound(inst, false, normal_demand);
+  std::vector<int> clique = conflict_clique(inst, sharing_conflicts(inst));
+  b.vehicles = std::max({wheel, normal, static_cast<int>(clique.size())});
+  if (static_cast<int>(clique.size()) == b.vehicles) {
+    std::string names;
+    for (int u : clique) names += (names.empty() ? "" : ", ") + inst.user_id(u);
+    b.reason = std::to_string(clique.size()) + " users pairwise cannot share a vehicle (" + names + ")";
+    b.clique = std::move(clique);
+  } else if (wheel >= normal) {
+    b.reason = std::to_string(wheel_demand) + " wheelchair seats are needed, the largest vehicles first give them in " +
+               std::to_string(wheel);
+  } else {
+    b.reason = std::to_string(normal_demand) + " normal seats are needed, the largest vehicles first give them in " +
+               std::to_string(normal);
+  }
+  return b;
+}
 
 std::vector<Diagnosis> diagnose(const Instance& inst) {
   std::vector<Diagnosis> out;
@@ -104,6 +220,11 @@ std::vector<Diagnosis> diagnose(const Instance& inst) {
                  out);
   diagnose_seats(inst, {"normal_seats", "fleet_normal_seats", "normal", false, &Instance::normal_seats}, out);
   diagnose_distance(inst, out);
+  const VehicleBound bound = vehicle_lower_bound(inst);
+  if (static_cast<int>(bound.clique.size()) > inst.num_vehicles())
+    out.push_back(
+        {"conflict_clique", 0,
+         bound.reason + ": each needs a vehicle of its own, but the fleet has " + std::to_string(inst.num_vehicles())});
   return out;
 }
 

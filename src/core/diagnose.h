@@ -15,12 +15,32 @@ struct Diagnosis {
   // "too_far": even alone, picked up at the window opening, the user cannot
   //   reach the facility by arrive_by - beta;
   // "fleet_wheelchair_seats" / "fleet_normal_seats": the users of that kind
-  //   need more seats than the whole fleet has (each vehicle makes one trip).
+  //   need more seats than the whole fleet has (each vehicle makes one trip);
+  // "conflict_clique": more users than vehicles that pairwise cannot share a
+  //   vehicle (see vehicle_lower_bound), so each needs a vehicle of its own.
   std::string kind;
   int user = 0;         // node index, 0 for fleet-wide findings
   std::string message;  // human-readable, with the numbers
 };
 
 std::vector<Diagnosis> diagnose(const Instance& inst);
+
+// A lower bound on the vehicles any feasible plan uses: the larger of the seat
+// bound (the fewest vehicles whose wheelchair seats, and separately whose
+// normal seats, cover the users' demand) and the largest clique found of
+// users that pairwise cannot share a vehicle: an incompatible pair; no vehicle
+// with seats for both; or times no order of the two meets (the second cannot
+// be reached before its window closes, or the pair cannot be back by the
+// earlier deadline, even by the fastest chain of homes between them: an
+// all-pairs shortest path, computed up to kConflictTimeUsers users; beyond,
+// only the first two reasons count). The clique comes from a greedy search,
+// so the bound is valid but not always the largest such clique.
+inline constexpr int kConflictTimeUsers = 400;
+struct VehicleBound {
+  int vehicles = 0;
+  std::string reason;       // what gives the bound, with the numbers
+  std::vector<int> clique;  // the users of the clique (node indices), when it gives the bound
+};
+VehicleBound vehicle_lower_bound(const Instance& inst);
 
 }  // namespace nctd

@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <array>
 #include <limits>
 #include <map>
@@ -68,13 +69,20 @@ std::vector<ReportRow> report_rows(const std::vector<CellRow>& cells) {
   return out;
 }
 
+namespace {
+
+// A figure the method recorded in its plan's "stats" (none without a feasible plan).
+std::optional<double> plan_stat(const CellRow& c, const char* name) {
+  if (!c.feasible || c.plan.empty()) return std::nullopt;
+  const nlohmann::json plan = nlohmann::json::parse(c.plan);
+  if (!plan.contains("stats") || !plan["stats"].contains(name)) return std::nullopt;
+  return plan["stats"][name].get<double>();
+}
+
+}  // namespace
+
 std::vector<IterationRow> iteration_rows(const std::vector<CellRow>& cells) {
-  auto iterations_of = [](const CellRow& c) -> std::optional<double> {
-    if (!c.feasible || c.plan.empty()) return std::nullopt;
-    const nlohmann::json plan = nlohmann::json::parse(c.plan);
-    if (!plan.contains("stats") || !plan["stats"].contains("algorithm1_iterations")) return std::nullopt;
-    return plan["stats"]["algorithm1_iterations"].get<double>();
-  };
+  auto iterations_of = [](const CellRow& c) { return plan_stat(c, "algorithm1_iterations"); };
   // The methods with Algorithm 1: any of their plans records its iterations.
   std::set<std::string> with_iterations;
   for (const CellRow& c : cells)
@@ -109,6 +117,37 @@ std::vector<IterationRow> iteration_rows(const std::vector<CellRow>& cells) {
     r.seconds_after_2 = two > 0 ? r.seconds_after_2 / two : 0;
   }
   return out;
+}
+
+std::vector<EmbeddingRow> embedding_rows(const std::vector<CellRow>& cells) {
+  std::map<std::string, int> width;  // method label -> the model's d_h
+  for (const CellRow& c : cells)
+    if (const std::optional<double> d_h = plan_stat(c, "model_d_h")) width.emplace(c.method, static_cast<int>(*d_h));
+  std::vector<EmbeddingRow> out;
+  std::vector<std::string> sets;  // in the order they first appear
+  for (const ReportRow& r : report_rows(cells)) {
+    if (std::find(sets.begin(), sets.end(), r.set) == sets.end()) sets.push_back(r.set);
+    if (width.count(r.method)) out.push_back({r, width.at(r.method)});
+  }
+  auto set_order = [&](const std::string& set) { return std::find(sets.begin(), sets.end(), set) - sets.begin(); };
+  std::stable_sort(out.begin(), out.end(), [&](const EmbeddingRow& a, const EmbeddingRow& b) {
+    return std::make_pair(set_order(a.row.set), a.d_h) < std::make_pair(set_order(b.row.set), b.d_h);
+  });
+  return out;
+}
+
+std::string embedding_markdown(const std::vector<EmbeddingRow>& rows) {
+  std::string s =
+      "| set | N | d_h | method | instances | Viol.% | OT | OT / best known | time per run s |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
+  for (const EmbeddingRow& e : rows) {
+    const ReportRow& r = e.row;
+    const bool any = r.solved > 0;
+    s += fmt::format("| {} | {} | {} | {} | {} | {:.1f} | {} | {} | {:.3f} |\n", r.set, r.users, e.d_h, r.method,
+                     r.instances, r.viol_pct, any ? fmt::format("{:.3f}", r.ot) : "-",
+                     any ? fmt::format("{:.4f}", r.ratio_to_best) : "-", r.seconds_per_run);
+  }
+  return s;
 }
 
 std::string iteration_markdown(const std::vector<IterationRow>& rows) {

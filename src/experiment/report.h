@@ -39,6 +39,17 @@ struct IterationRow {
   double seconds_after_1 = 0, seconds_after_2 = 0;  // mean over those runs (0 when none)
 };
 std::vector<IterationRow> iteration_rows(const std::vector<CellRow>& cells);
+// The paper's Table "difembed": the report rows of the methods whose plans
+// record their model's embedding width (stats.model_d_h: the learned
+// dispatcher), per set in order of d_h. A method none of whose runs found a
+// plan has no recorded width and is left out.
+struct EmbeddingRow {
+  ReportRow row;
+  int d_h = 0;
+};
+std::vector<EmbeddingRow> embedding_rows(const std::vector<CellRow>& cells);
+std::string embedding_markdown(const std::vector<EmbeddingRow>& rows);
+
 std::string iteration_markdown(const std::vector<IterationRow>& rows);
 std::string report_markdown(const std::vector<ReportRow>& rows);
 std::string report_csv(const std::vector<ReportRow>& rows);

@@ -19,4 +19,7 @@ struct CsvRow {
 // that is never closed or text after a closing quote.
 std::vector<CsvRow> parse_csv(const std::string& text, const std::string& path);
 
+// One field as written: quoted (with "" for a quote) when it holds a comma, a quote or a line break.
+std::string csv_field(const std::string& text);
+
 }  // namespace nctd::io

@@ -598,6 +598,95 @@ TEST_F(Cli, GenerateRefusesMoreUsersThanItsLimitNamingN) {
 
 // The spreadsheet path (docs/IMPORT.md): the bundled roster imports, solves and evaluates; a broken roster
 // exits 2 with every problem listed and writes nothing.
+// Headless Chromium (Debian chromium; scripts/install-deps.sh installs it): the page's DOM after its script ran,
+// every console message (a script error is one), and a screenshot. Skipped, saying why, where it is absent.
+struct Browser {
+  std::string dom, console;
+  bool screenshot = false;
+};
+Browser open_in_chromium(const std::string& page, const std::string& work_dir) {
+  const std::string chromium = std::getenv("NCTD_CHROMIUM") ? std::getenv("NCTD_CHROMIUM") : "/usr/bin/chromium";
+  const std::string flags = " --headless --no-sandbox --disable-gpu --user-data-dir=" + work_dir + "/profile ";
+  Browser b;
+  const CliRun dom =
+      run_command("timeout 60 " + chromium + flags + "--enable-logging=stderr --v=0 --dump-dom file://" + page);
+  for (size_t at = 0, end; at < dom.out.size(); at = end + 1) {
+    end = dom.out.find('\n', at);
+    if (end == std::string::npos) end = dom.out.size();
+    const std::string line = dom.out.substr(at, end - at);
+    if (line.find(":CONSOLE") != std::string::npos) b.console += line + "\n";
+  }
+  b.dom = dom.out;
+  const std::string shot = work_dir + "/page.png";
+  run_command("timeout 60 " + chromium + flags + "--window-size=1200,2400 --screenshot=" + shot + " file://" + page);
+  b.screenshot =
+      fs::exists(shot) && fs::file_size(shot) > 1000 && nctd::testing::read_file(shot).rfind("\x89PNG", 0) == 0;
+  return b;
+}
+
+TEST_F(Cli, TheReportPageLoadsInChromiumWithEveryUserAndNoConsoleError) {
+  const std::string chromium = std::getenv("NCTD_CHROMIUM") ? std::getenv("NCTD_CHROMIUM") : "/usr/bin/chromium";
+  if (!fs::exists(chromium)) GTEST_SKIP() << chromium << " is not installed (scripts/install-deps.sh installs it)";
+  // The checker itself: a page that logs an error is caught, so a clean run below means something.
+  const std::string bad = write("bad.html",
+                                "<!DOCTYPE html><html><body><script>console.error('boom-42');"
+                                "document.body.setAttribute('data-ready','1');</script></body></html>");
+  const Browser control = open_in_chromium(bad, path(""));
+  ASSERT_NE(control.console.find("boom-42"), std::string::npos) << control.dom;
+
+  const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/roster/";
+  CliRun r = run("import " + ex + "roster.csv --fleet " + ex + "fleet.csv --pairs " + ex + "pairs.csv --facility " +
+                 "36.3895,139.0634 -o " + path("day.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("solve " + path("day.json") + " --max-iterations 200 -q -o " + path("plan.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("report " + path("day.json") + " " + path("plan.json") + " -o " + path("report.html"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const Browser page = open_in_chromium(path("report.html"), path(""));
+  EXPECT_EQ(page.console, "") << "console messages of the report page";
+  EXPECT_NE(page.dom.find("data-ready=\"1\""), std::string::npos) << "the page's script did not run";
+  const std::string day = nctd::testing::read_file(path("day.json"));
+  int users = 0;
+  for (int i = 1; i <= 20; ++i) {
+    const std::string id = (i < 10 ? "u0" : "u") + std::to_string(i);
+    ASSERT_NE(day.find("\"" + id + "\""), std::string::npos) << id;
+    EXPECT_NE(page.dom.find("class=\"user\" data-user=\"" + id + "\""), std::string::npos) << id;
+    ++users;
+  }
+  EXPECT_EQ(users, 20);
+  EXPECT_NE(page.dom.find("Sato Hana"), std::string::npos);
+  EXPECT_NE(page.dom.find("gate code 41, small dog"), std::string::npos);
+  EXPECT_TRUE(page.screenshot) << "no screenshot";
+}
+
+TEST_F(Cli, ReportAndExportScoreThePlanAndRefuseWhatTheyCannotWrite) {
+  const std::string day = worked_example();
+  const std::string plan = write("plan.json", R"({"format": "nctd-solution/1", "instance": "worked-example",
+    "routes": [{"vehicle": "v1", "users": ["a", "b"]}, {"vehicle": "v2", "users": ["c", "d"]}]})");
+  CliRun r = run("export " + day + " " + plan + " --format csv -o " + path("plan.csv"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string csv = nctd::testing::read_file(path("plan.csv"));
+  EXPECT_EQ(csv.rfind("vehicle,order,user,name,pickup,", 0), 0u) << csv;
+  EXPECT_NE(csv.find("v1,1,a,,07:54,07:50,08:10,08:00,09:00,no,1,17.00,08:11,"), std::string::npos) << csv;
+  // The worked example has a travel matrix, no coordinates: no GeoJSON, exit 2, nothing written.
+  r = run("export " + day + " " + plan + " --format geojson -o " + path("plan.geojson"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--format"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("plan.geojson")));
+  r = run("export " + day + " " + plan + " --format kml -o " + path("plan.kml"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  // An infeasible plan is still reported (exit 1), with its violations.
+  const std::string bad = write("bad.json", R"({"format": "nctd-solution/1", "instance": "worked-example",
+    "routes": [{"vehicle": "v2", "users": ["a", "b"]}, {"vehicle": "v1", "users": ["c", "d"]}]})");
+  r = run("report " + day + " " + bad + " -o " + path("bad.html"));
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(nctd::testing::read_file(path("bad.html")).find("INFEASIBLE"), std::string::npos);
+  // Never over an input.
+  r = run("report " + day + " " + plan + " -o " + plan);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(nctd::testing::read_file(plan).find("\"routes\""), std::string::npos);
+}
+
 TEST_F(Cli, ImportTheBundledRosterThenSolveIt) {
   const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/roster/";
   CliRun r = run("import " + ex + "roster.csv --fleet " + ex + "fleet.csv --pairs " + ex + "pairs.csv --facility " +

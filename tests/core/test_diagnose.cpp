@@ -8,6 +8,7 @@
 #include "core/diagnose.h"
 #include "core/evaluator.h"
 #include "io/build_instance.h"
+#include "support/exhaustive.h"
 #include "support/test_support.h"
 
 namespace nctd {
@@ -84,7 +85,8 @@ TEST(Diagnose, FleetShortOfNormalSeats) {
   InstanceSpec s = worked_example_spec();
   s.vehicles = {{"v1", 1, 1}, {"v2", 0, 1}};  // a, c, d walk: 3 normal seats needed, 2 available
   const auto ds = diagnose(io::build_instance(s));
-  ASSERT_EQ(kinds(ds), (std::vector<std::string>{"fleet_normal_seats"}));
+  // No vehicle seats two of them either: 3 users pairwise apart, 2 vehicles.
+  ASSERT_EQ(kinds(ds), (std::vector<std::string>{"fleet_normal_seats", "conflict_clique"}));
   EXPECT_TRUE(has_text(ds[0], "need 3 normal seats in all, but the fleet has 2")) << ds[0].message;
 }
 
@@ -174,6 +176,87 @@ TEST(Diagnose, UserFindingsMatchSingleUserRoutes) {
   }
   EXPECT_GT(flagged, 20);  // both sides exercised
   EXPECT_GT(clear, 20);
+}
+
+// The day: one car, three users, an incompatible pair: no plan exists, and check says why.
+TEST(Diagnose, AnIncompatiblePairOnASingleCarIsACliqueLargerThanTheFleet) {
+  InstanceSpec s = worked_example_spec();
+  s.users.pop_back();            // a, b, c
+  s.vehicles = {{"car", 1, 3}};  // seats for all three
+  s.travel_minutes = std::vector<std::vector<double>>{{0, 5, 8, 6}, {5, 0, 4, 9}, {8, 4, 0, 7}, {6, 9, 7, 0}};
+  s.incompatible = {{"a", "c"}};
+  const Instance inst = io::build_instance(s);
+  const auto ds = diagnose(inst);
+  ASSERT_EQ(kinds(ds), (std::vector<std::string>{"conflict_clique"}));
+  EXPECT_TRUE(has_text(ds[0], "2 users pairwise cannot share a vehicle (a, c)")) << ds[0].message;
+  EXPECT_TRUE(has_text(ds[0], "the fleet has 1")) << ds[0].message;
+  const VehicleBound b = vehicle_lower_bound(inst);
+  EXPECT_EQ(b.vehicles, 2);
+  EXPECT_EQ(b.clique, (std::vector<int>{1, 3}));
+  EXPECT_FALSE(testing::solve_exhaustive(inst).best);
+}
+
+TEST(Diagnose, WindowsThatNoOrderMeetsAreAConflict) {
+  // u1: window 07:50-08:10, due back 08:10 (arrive_by 08:15 - beta 5); u2: window 08:10-08:30.
+  // u1 then u2: u2 reached 08:05 at the earliest, picked up 08:10, back 08:15 > 08:10.
+  // u2 then u1: u1 reached 08:25 at the earliest, after its window closes at 08:10.
+  InstanceSpec s;
+  s.name = "two-windows";
+  UserSpec u1, u2;
+  u1.id = "u1", u1.pickup = 480, u1.arrive_by = 495;
+  u2.id = "u2", u2.pickup = 500, u2.arrive_by = 540;
+  s.users = {u1, u2};
+  s.vehicles = {{"car", 0, 4}};
+  s.travel_minutes = std::vector<std::vector<double>>{{0, 5, 5}, {5, 0, 15}, {5, 15, 0}};
+  const Instance inst = io::build_instance(s);
+  ASSERT_EQ(kinds(diagnose(inst)), (std::vector<std::string>{"conflict_clique"}));
+  EXPECT_FALSE(testing::solve_exhaustive(inst).best);
+  // u1 due back at 08:20 instead: u1 07:50 -> u2 08:10 -> back 08:15 fits.
+  s.users[0].arrive_by = 505;
+  const Instance relaxed = io::build_instance(s);
+  EXPECT_TRUE(diagnose(relaxed).empty());
+  EXPECT_EQ(vehicle_lower_bound(relaxed).vehicles, 1);
+  EXPECT_TRUE(testing::solve_exhaustive(relaxed).best);
+}
+
+TEST(Diagnose, TheSeatBoundTakesTheLargestVehiclesFirst) {
+  InstanceSpec s = worked_example_spec();  // 3 normal-seat users (a, c, d), 1 wheelchair user (b)
+  s.vehicles = {{"v1", 1, 1}, {"v2", 0, 1}, {"v3", 0, 1}, {"v4", 0, 2}};
+  const VehicleBound b = vehicle_lower_bound(io::build_instance(s));
+  EXPECT_EQ(b.vehicles, 2);  // v4 (2) + one more (1) cover 3 normal seats
+  EXPECT_TRUE(b.reason.find("3 normal seats") != std::string::npos) << b.reason;
+}
+
+// Soundness on random days: the bound never exceeds the vehicles of an optimal plan found by enumeration, and a
+// clique larger than the fleet only ever appears on days enumeration proves infeasible.
+TEST(Diagnose, TheVehicleBoundNeverExceedsAFeasiblePlansVehicles) {
+  int cliques = 0, bounded = 0, above_one = 0;
+  for (uint64_t seed = 1; seed <= 150; ++seed) {
+    testing::RandomInstanceOptions opt;
+    opt.users = 5;
+    opt.vehicles = 2 + static_cast<int>(seed % 2);
+    opt.horizon = 150;  // spread windows: time conflicts
+    opt.side_km = 20;
+    opt.incompatible_pairs = 3;
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, opt));
+    const VehicleBound b = vehicle_lower_bound(inst);
+    const auto ds = diagnose(inst);
+    const bool clique =
+        std::any_of(ds.begin(), ds.end(), [](const Diagnosis& d) { return d.kind == "conflict_clique"; });
+    const testing::ExhaustiveResult best = testing::solve_exhaustive(inst);
+    if (clique) {
+      ++cliques;
+      EXPECT_FALSE(best.best) << "seed " << seed << ": " << b.reason;
+    }
+    if (best.best) {
+      ++bounded;
+      above_one += b.vehicles > 1;
+      EXPECT_LE(b.vehicles, evaluate(inst, *best.best).vehicles_used) << "seed " << seed << ": " << b.reason;
+    }
+  }
+  EXPECT_GT(cliques, 5);  // both sides exercised
+  EXPECT_GT(bounded, 20);
+  EXPECT_GT(above_one, 5);
 }
 
 }  // namespace

@@ -219,6 +219,31 @@ TEST(ExperimentReport, TheIterationTableCountsRunsFeasibleByIterationOneAndTwo) 
   EXPECT_DOUBLE_EQ(rows[0].seconds_after_2, 2.0);
 }
 
+TEST(ExperimentReport, TheEmbeddingTableListsTheModelMethodsByWidth) {
+  auto run = [](const std::string& method, const std::string& instance, bool feasible, double mean, int d_h) {
+    CellRow c = cell(method, instance, 0, feasible, mean, 10, 2.0);
+    if (feasible) c.plan = R"({"stats": {"model_d_h": )" + std::to_string(d_h) + "}}";
+    return c;
+  };
+  // Listed wide-first; the search has no width; "d512" never found a plan, so its width is unknown.
+  const std::vector<CellRow> cells = {run("d256", "i1", true, 20, 256),         run("d256", "i2", false, 0, 256),
+                                      run("d64", "i1", true, 30, 64),           run("d64", "i2", true, 40, 64),
+                                      cell("search", "i2", 0, true, 25, 10, 1), run("d512", "i1", false, 0, 512)};
+  const std::vector<EmbeddingRow> rows = embedding_rows(cells);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].d_h, 64);
+  EXPECT_EQ(rows[0].row.method, "d64");
+  EXPECT_DOUBLE_EQ(rows[0].row.ot, (40.0 + 50.0) / 2);
+  // Best known: i1 30 (d256), i2 35 (search).
+  EXPECT_DOUBLE_EQ(rows[0].row.ratio_to_best, (40.0 / 30 + 50.0 / 35) / 2);
+  EXPECT_EQ(rows[1].d_h, 256);
+  EXPECT_DOUBLE_EQ(rows[1].row.viol_pct, 50);
+  EXPECT_DOUBLE_EQ(rows[1].row.ot, 30);
+  const std::string md = embedding_markdown(rows);
+  EXPECT_NE(md.find("| s | 5 | 64 | d64 | 2 | 0.0 | 45.000 | 1.3810 | 2.000 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| s | 5 | 256 | d256 | 2 | 50.0 | 30.000 | 1.0000 | 2.000 |"), std::string::npos) << md;
+}
+
 TEST(ExperimentPlots, TheAnytimeCurveIsTheMeanRatioOfTheBestSoFar) {
   // Two instances of set s; best known objectives 30 (i1, by B) and 40 (i2, by A).
   CellRow a1 = cell("A", "i1", 0, true, 15, 20, 4.0);  // objective 35, found at 4 s; earlier 60 at 1 s

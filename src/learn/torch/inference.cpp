@@ -122,6 +122,7 @@ engine::MethodOutcome run_model(const engine::MethodContext& c) {
   if (found) {
     found->stats["greedy_feasible"] = greedy_feasible ? 1 : 0;
     found->stats["algorithm1_iterations"] = static_cast<double>(iterations);
+    found->stats["model_d_h"] = model.policy->config().d_h;  // for the embedding-width table
   }
   out.status = found ? Status::Feasible : Status::NoSolution;
   out.plan = std::move(found);

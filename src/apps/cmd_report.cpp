@@ -1,0 +1,81 @@
+// nctd report DAY PLAN -o report.html, and nctd export DAY PLAN --format geojson|csv -o FILE: a plan as a
+// dispatcher prints it and as other tools read it (report/html.h, report/exports.h). Both score the plan with
+// the shared evaluator first, so what they show is what `evaluate` reports.
+#include "apps/commands.h"
+#include "apps/output_options.h"
+#include "apps/travel_options.h"
+#include "core/evaluator.h"
+#include "io/instance_json.h"
+#include "io/solution_json.h"
+#include "report/exports.h"
+#include "report/html.h"
+
+namespace nctd::cli {
+
+namespace {
+
+struct PlanArgs {
+  std::string instance, solution, output;
+  io::LoadOptions travel;
+};
+
+void add_plan_arguments(CLI::App& cmd, PlanArgs& args) {
+  cmd.add_option("instance", args.instance, "day file (nctd-instance/1 JSON)")->required();
+  cmd.add_option("solution", args.solution, "plan file (nctd-solution/1 JSON, minimal or full)")->required();
+  add_travel_options(cmd, args.travel);
+}
+
+}  // namespace
+
+Action add_report_command(CLI::App& app) {
+  auto args = std::make_shared<PlanArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "report",
+      "Write one self-contained HTML page of a plan (works offline; print it for the drivers): the KPIs, a map of\n"
+      "the routes (a colour per vehicle; squares mark wheelchair users), a timeline per vehicle, and a sheet per\n"
+      "driver (time, user, wheelchair, ready by = the window's opening, ride, notes), one page each in print.\n"
+      "The plan is scored by the shared evaluator first; an infeasible plan is reported with its violations\n"
+      "(exit 1). Exit 0 feasible, 1 infeasible, 2 bad input.");
+  add_plan_arguments(*cmd, *args);
+  CLI::Option* output = cmd->add_option("-o,--output", args->output, "the HTML file to write ('-' for stdout)");
+  output->required();
+  return [args, output] {
+    const auto out =
+        given_output(*output, "-o", args->output, {args->instance, args->solution, args->travel.travel_table});
+    const Instance inst = io::load_instance(args->instance, args->travel);
+    const Solution sol = io::load_solution(args->solution, inst);
+    const Evaluation ev = evaluate(inst, sol);
+    out->write(report::html_report(inst, sol, ev));
+    return ev.feasible ? int(kExitOk) : int(kExitInfeasible);
+  };
+}
+
+Action add_export_command(CLI::App& app) {
+  struct Args : PlanArgs {
+    std::string format;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "export",
+      "Write a plan for other tools: --format geojson (RFC 7946: the facility and each stop as Points with their\n"
+      "properties, each route as a LineString facility -> homes -> facility; needs lat/lng) or --format csv (one\n"
+      "row per stop: " +
+          std::string(report::kScheduleCsvHeader) +
+          ";\n"
+          "unassigned users as rows without a vehicle). Exit 0 feasible, 1 infeasible (still written), 2 bad input.");
+  add_plan_arguments(*cmd, *args);
+  cmd->add_option("--format", args->format, "geojson or csv")->required()->check(CLI::IsMember({"geojson", "csv"}));
+  CLI::Option* output = cmd->add_option("-o,--output", args->output, "the file to write ('-' for stdout)");
+  output->required();
+  return [args, output] {
+    const auto out =
+        given_output(*output, "-o", args->output, {args->instance, args->solution, args->travel.travel_table});
+    const Instance inst = io::load_instance(args->instance, args->travel);
+    const Solution sol = io::load_solution(args->solution, inst);
+    const Evaluation ev = evaluate(inst, sol);
+    out->write(args->format == "geojson" ? report::geojson_export(inst, ev) : report::schedule_csv(inst, ev));
+    return ev.feasible ? int(kExitOk) : int(kExitInfeasible);
+  };
+}
+
+}  // namespace nctd::cli

@@ -1,0 +1,98 @@
+#include "report/exports.h"
+
+#include <fmt/core.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/clock.h"
+#include "core/errors.h"
+#include "io/csv.h"
+#include "report/plan_view.h"
+
+namespace nctd::report {
+
+namespace {
+
+nlohmann::json lng_lat(const Point& p) { return nlohmann::json::array({p.b, p.a}); }
+
+double minutes(double value) { return std::round(value * 100) / 100; }  // to the 1/100 min the schedule shows
+
+}  // namespace
+
+std::string geojson_export(const Instance& inst, const Evaluation& ev) {
+  if (inst.coords() != CoordKind::LatLng || !inst.spec().facility)
+    throw InputError("--format",
+                     "geojson needs a day with lat/lng locations; this day has " +
+                         std::string(inst.coords() == CoordKind::Planar ? "x/y km coordinates" : "no coordinates") +
+                         " (use --format csv)");
+  for (int u = 1; u <= inst.num_users(); ++u)
+    if (!inst.user(u).location)
+      throw InputError("--format", "geojson needs every user's location; user " + inst.user_id(u) + " has none");
+  const PlanView v = plan_view(inst, ev);
+  nlohmann::json features = nlohmann::json::array();
+  features.push_back({{"type", "Feature"},
+                      {"geometry", {{"type", "Point"}, {"coordinates", lng_lat(*v.facility)}}},
+                      {"properties", {{"kind", "facility"}, {"day", v.day}}}});
+  for (size_t r = 0; r < v.routes.size(); ++r) {
+    const RouteRow& route = v.routes[r];
+    nlohmann::json line = nlohmann::json::array({lng_lat(*v.facility)});
+    for (const StopRow& st : v.stops)
+      if (st.route == static_cast<int>(r)) line.push_back(lng_lat(*st.location));
+    line.push_back(lng_lat(*v.facility));
+    features.push_back({{"type", "Feature"},
+                        {"geometry", {{"type", "LineString"}, {"coordinates", std::move(line)}}},
+                        {"properties",
+                         {{"kind", "route"},
+                          {"vehicle", route.vehicle},
+                          {"users", route.users},
+                          {"leaves", format_clock(route.leaves)},
+                          {"returns", format_clock(route.returns)},
+                          {"ot_min", minutes(route.ot)}}}});
+  }
+  for (const StopRow& st : v.stops)
+    features.push_back({{"type", "Feature"},
+                        {"geometry", {{"type", "Point"}, {"coordinates", lng_lat(*st.location)}}},
+                        {"properties",
+                         {{"kind", "stop"},
+                          {"vehicle", v.routes[static_cast<size_t>(st.route)].vehicle},
+                          {"order", st.order},
+                          {"user", st.user},
+                          {"name", st.name},
+                          {"notes", st.notes},
+                          {"wheelchair", st.wheelchair},
+                          {"seats", st.seats},
+                          {"pickup", format_clock(st.pickup)},
+                          {"window", format_clock(st.window_open) + "-" + format_clock(st.window_close)},
+                          {"ride_min", minutes(st.ride)}}}});
+  for (int u : v.unassigned)
+    features.push_back({{"type", "Feature"},
+                        {"geometry", {{"type", "Point"}, {"coordinates", lng_lat(*inst.user(u).location)}}},
+                        {"properties",
+                         {{"kind", "unassigned"},
+                          {"user", inst.user_id(u)},
+                          {"name", inst.user(u).name},
+                          {"notes", inst.user(u).notes},
+                          {"wheelchair", inst.user(u).wheelchair}}}});
+  return nlohmann::json({{"type", "FeatureCollection"}, {"features", std::move(features)}}).dump(1) + "\n";
+}
+
+std::string schedule_csv(const Instance& inst, const Evaluation& ev) {
+  const PlanView v = plan_view(inst, ev);
+  std::string s = std::string(kScheduleCsvHeader) + "\n";
+  for (const StopRow& st : v.stops)
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{:.2f},{},{}\n",
+                     io::csv_field(v.routes[static_cast<size_t>(st.route)].vehicle), st.order, io::csv_field(st.user),
+                     io::csv_field(st.name), format_clock(st.pickup), format_clock(st.window_open),
+                     format_clock(st.window_close), format_clock(st.requested), format_clock(st.arrive_by),
+                     st.wheelchair ? "yes" : "no", st.seats, st.ride,
+                     format_clock(v.routes[static_cast<size_t>(st.route)].returns), io::csv_field(st.notes));
+  // Users no route serves: a row without a vehicle, so the sheet still lists everyone.
+  for (int u : v.unassigned)
+    s += fmt::format(",,{},{},,{},{},{},{},{},{},,,{}\n", io::csv_field(inst.user_id(u)),
+                     io::csv_field(inst.user(u).name), format_clock(inst.earliest(u)), format_clock(inst.latest(u)),
+                     format_clock(inst.requested(u)), format_clock(inst.arrive_by(u)),
+                     inst.wheelchair(u) ? "yes" : "no", inst.seats(u), io::csv_field(inst.user(u).notes));
+  return s;
+}
+
+}  // namespace nctd::report

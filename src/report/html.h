@@ -1,0 +1,23 @@
+#pragma once
+// `nctd report`: one self-contained, offline HTML page of a scored plan (no
+// external file, font or script): the KPIs, an SVG map of the routes (a
+// colour per vehicle, wheelchair users marked), a timeline per vehicle, and a
+// printable sheet per driver (one page each when printed). Every user of the
+// day appears in it: served users in their route, the rest as unassigned.
+#include <string>
+
+#include "core/evaluator.h"
+#include "core/instance.h"
+#include "core/solution.h"
+
+namespace nctd::report {
+
+std::string html_report(const Instance& inst, const Solution& sol, const Evaluation& ev);
+
+// Text made safe inside HTML and SVG elements and attribute values.
+std::string html_escape(const std::string& text);
+
+// The colour of the k-th route on the map, the timeline and the sheets.
+std::string route_colour(int k);
+
+}  // namespace nctd::report

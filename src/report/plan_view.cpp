@@ -1,0 +1,69 @@
+#include "report/plan_view.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+
+namespace nctd::report {
+
+PlanView plan_view(const Instance& inst, const Evaluation& ev) {
+  PlanView v;
+  v.day = inst.name();
+  v.facility = inst.spec().facility;
+  v.coords = inst.coords();
+  std::vector<bool> used(static_cast<size_t>(inst.num_vehicles()), false);
+  std::vector<bool> served(static_cast<size_t>(inst.num_nodes()), false);
+  for (const RouteResult& r : ev.routes) {
+    if (r.users.empty()) continue;
+    const RouteSchedule& s = r.schedule;
+    RouteRow row;
+    row.vehicle_index = r.vehicle;
+    if (r.vehicle != kNoVehicle) {
+      used[static_cast<size_t>(r.vehicle)] = true;
+      row.vehicle = inst.vehicle_id(r.vehicle);
+      row.seats = fmt::format("{}W+{}N", inst.wheelchair_seats(r.vehicle), inst.normal_seats(r.vehicle));
+    } else {
+      row.seats = "-";
+    }
+    row.users = static_cast<int>(r.users.size());
+    row.leaves = s.pickups[0] - inst.travel(0, r.users[0]);
+    row.returns = s.return_time;
+    double due = inst.arrive_by(r.users[0]);
+    for (int u : r.users) due = std::min(due, inst.arrive_by(u));
+    row.due = due - inst.params().beta;
+    row.ot = r.ot;
+    row.travel = s.travel;
+    row.stay = s.stay;
+    const int route = static_cast<int>(v.routes.size());
+    v.routes.push_back(row);
+    for (size_t p = 0; p < r.users.size(); ++p) {
+      const int u = r.users[p];
+      served[static_cast<size_t>(u)] = true;
+      const UserSpec& spec = inst.user(u);
+      StopRow stop;
+      stop.route = route;
+      stop.order = static_cast<int>(p) + 1;
+      stop.node = u;
+      stop.user = spec.id;
+      stop.name = spec.name;
+      stop.notes = spec.notes;
+      stop.wheelchair = spec.wheelchair;
+      stop.seats = spec.seats;
+      stop.pickup = s.pickups[p];
+      stop.window_open = inst.earliest(u);
+      stop.window_close = inst.latest(u);
+      stop.requested = inst.requested(u);
+      stop.arrive_by = inst.arrive_by(u);
+      stop.ride = s.return_time - s.pickups[p];
+      stop.location = spec.location;
+      v.stops.push_back(std::move(stop));
+    }
+  }
+  for (int k = 0; k < inst.num_vehicles(); ++k)
+    if (!used[static_cast<size_t>(k)]) v.unused_vehicles.push_back(inst.vehicle_id(k));
+  for (int u = 1; u <= inst.num_users(); ++u)
+    if (!served[static_cast<size_t>(u)]) v.unassigned.push_back(u);
+  return v;
+}
+
+}  // namespace nctd::report

@@ -1,0 +1,52 @@
+#pragma once
+// One scored plan as the tables a dispatcher reads (issue 14): a row per route
+// and a row per stop, with the ids, names and notes of the day, the planned
+// pickup, the window, and each user's ride. The HTML report, the CSV schedule
+// and the GeoJSON export are all written from this view, so they agree with
+// each other and with the evaluator (whose schedule they copy, never redo).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/evaluator.h"
+#include "core/instance.h"
+
+namespace nctd::report {
+
+struct StopRow {
+  int route = 0;  // index into PlanView::routes
+  int order = 0;  // 1-based position in the route
+  int node = 0;   // the user's node (1..N)
+  std::string user, name, notes;
+  bool wheelchair = false;
+  int seats = 1;
+  double pickup = 0;                         // the planned pickup (the evaluator's schedule)
+  double window_open = 0, window_close = 0;  // the allowed pickup window
+  double requested = 0, arrive_by = 0;       // TS and TG
+  double ride = 0;                           // minutes on board: pickup to the route's return to the facility
+  std::optional<Point> location;
+};
+
+struct RouteRow {
+  std::string vehicle;  // the vehicle's id ("" when the route names none)
+  int vehicle_index = -1;
+  std::string seats;  // "2W+4N", or "-" without a vehicle
+  int users = 0;
+  double leaves = 0, returns = 0;  // departure from and return to the facility
+  double due = 0;                  // the latest allowed return (min TG - beta)
+  double ot = 0, travel = 0, stay = 0;
+};
+
+struct PlanView {
+  std::string day;               // the instance's name
+  std::vector<RouteRow> routes;  // the non-empty routes, in the plan's order
+  std::vector<StopRow> stops;    // route by route, in visiting order
+  std::vector<std::string> unused_vehicles;
+  std::vector<int> unassigned;  // the nodes of the users in no route
+  std::optional<Point> facility;
+  CoordKind coords = CoordKind::None;
+};
+
+PlanView plan_view(const Instance& inst, const Evaluation& ev);
+
+}  // namespace nctd::report

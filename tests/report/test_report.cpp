@@ -1,0 +1,194 @@
+// The dispatcher's outputs (issue 14 part 2): the plan view they are written from, the HTML page, GeoJSON and the
+// CSV schedule. Hand-computed on SPEC §3's worked example; the page's rendering in a browser is
+// tests/apps/test_cli.cpp, Cli.TheReportPageLoadsInChromium...
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/errors.h"
+#include "core/evaluator.h"
+#include "io/build_instance.h"
+#include "io/csv.h"
+#include "report/exports.h"
+#include "report/html.h"
+#include "report/plan_view.h"
+#include "support/test_support.h"
+
+namespace nctd::report {
+namespace {
+
+// SPEC §3: v1 a -> b, v2 c -> d, v3 unused.
+Solution worked_plan() {
+  Solution sol;
+  sol.routes = {{0, {1, 2}}, {1, {3, 4}}};
+  sol.method = "hand";
+  return sol;
+}
+
+TEST(PlanView, TheWorkedExampleHasItsHandComputedPickupsAndRides) {
+  const Instance inst = testing::worked_example();
+  const PlanView v = plan_view(inst, evaluate(inst, worked_plan()));
+  ASSERT_EQ(v.routes.size(), 2u);
+  EXPECT_EQ(v.routes[0].vehicle, "v1");
+  EXPECT_EQ(v.routes[0].seats, "1W+2N");
+  EXPECT_DOUBLE_EQ(v.routes[0].leaves, 474 - 5);  // a at 07:54, 5 min from the facility
+  EXPECT_DOUBLE_EQ(v.routes[0].returns, 491);     // 08:11
+  EXPECT_DOUBLE_EQ(v.routes[0].due, 535);         // 09:00 - beta 5
+  EXPECT_NEAR(v.routes[0].ot, 15.8, 1e-9);
+  EXPECT_NEAR(v.routes[1].ot, 20.0, 1e-9);
+  ASSERT_EQ(v.stops.size(), 4u);
+  // Ride = the route's return - the pickup: a 08:11 - 07:54, b 08:11 - 08:00, c 08:41 - 08:15, d 08:41 - 08:30.
+  const double pickups[] = {474, 480, 495, 510}, rides[] = {17, 11, 26, 11};
+  const char* users[] = {"a", "b", "c", "d"};
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(v.stops[i].user, users[i]);
+    EXPECT_DOUBLE_EQ(v.stops[i].pickup, pickups[i]) << users[i];
+    EXPECT_DOUBLE_EQ(v.stops[i].ride, rides[i]) << users[i];
+  }
+  EXPECT_EQ(v.stops[1].order, 2);
+  EXPECT_TRUE(v.stops[1].wheelchair);
+  EXPECT_DOUBLE_EQ(v.stops[0].window_open, 470);  // 08:00 - alpha 10
+  EXPECT_DOUBLE_EQ(v.stops[0].window_close, 490);
+  EXPECT_EQ(v.unused_vehicles, std::vector<std::string>{"v3"});
+  EXPECT_TRUE(v.unassigned.empty());
+}
+
+TEST(PlanView, UsersInNoRouteAreListedAsUnassigned) {
+  const Instance inst = testing::worked_example();
+  Solution sol;
+  sol.routes = {{0, {1, 2}}};
+  const PlanView v = plan_view(inst, evaluate(inst, sol));
+  EXPECT_EQ(v.unassigned, (std::vector<int>{3, 4}));
+  EXPECT_EQ(v.unused_vehicles, (std::vector<std::string>{"v2", "v3"}));
+}
+
+// A lat/lng day with names and notes that need escaping.
+Instance named_day() {
+  InstanceSpec s = testing::worked_example_spec();
+  s.travel_minutes.reset();
+  s.coords = CoordKind::LatLng;
+  s.facility = Point{36.3895, 139.0634};
+  const double where[4][2] = {{36.40, 139.05}, {36.38, 139.07}, {36.39, 139.08}, {36.41, 139.06}};
+  for (size_t i = 0; i < 4; ++i) s.users[i].location = Point{where[i][0], where[i][1]};
+  s.users[0].name = "Tanaka <Hanako>";
+  s.users[0].notes = "rings twice, \"back door\"";
+  s.users[2].notes = "cane, needs a hand";
+  for (auto& u : s.users) u.pickup = *u.pickup + 30;  // geodesic legs are longer than the matrix's
+  for (auto& u : s.users) u.arrive_by = 600;
+  return io::build_instance(s);
+}
+
+TEST(HtmlReport, HoldsEveryUserEscapedAMapATimelineAndASheetPerDriver) {
+  const Instance inst = named_day();
+  const Solution sol = worked_plan();
+  const Evaluation ev = evaluate(inst, sol);
+  const std::string page = html_report(inst, sol, ev);
+  EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
+  for (const char* id : {"a", "b", "c", "d"})
+    EXPECT_NE(page.find(std::string("class=\"user\" data-user=\"") + id + "\""), std::string::npos) << id;
+  EXPECT_NE(page.find("Tanaka &lt;Hanako&gt; (a)"), std::string::npos);
+  EXPECT_EQ(page.find("<Hanako>"), std::string::npos);  // never raw
+  EXPECT_NE(page.find("rings twice, &quot;back door&quot;"), std::string::npos);
+  EXPECT_NE(page.find("<svg id=\"map\""), std::string::npos);
+  EXPECT_NE(page.find("<svg id=\"timeline\""), std::string::npos);
+  EXPECT_EQ(std::count(page.begin(), page.end(), '\n') > 20, true);
+  // One sheet per used vehicle, the wheelchair user drawn as a square, the routes as polylines.
+  size_t sheets = 0;
+  for (size_t at = page.find("class=\"sheet\""); at != std::string::npos; at = page.find("class=\"sheet\"", at + 1))
+    ++sheets;
+  EXPECT_EQ(sheets, 2u);
+  EXPECT_NE(page.find("class=\"stop wheelchair\" data-user=\"b\""), std::string::npos);
+  EXPECT_NE(page.find("<polyline class=\"route\" data-route=\"1\""), std::string::npos);
+  EXPECT_NE(page.find("Unused vehicles: v3"), std::string::npos);
+  // Offline: nothing is fetched from anywhere.
+  EXPECT_EQ(page.find("http"), std::string::npos);
+  EXPECT_EQ(page.find(" src="), std::string::npos);
+}
+
+TEST(HtmlReport, ADayWithoutCoordinatesHasNoMapButEverythingElse) {
+  const Instance inst = testing::worked_example();
+  const std::string page = html_report(inst, worked_plan(), evaluate(inst, worked_plan()));
+  EXPECT_EQ(page.find("<svg id=\"map\""), std::string::npos);
+  EXPECT_NE(page.find("No map"), std::string::npos);
+  EXPECT_NE(page.find("<svg id=\"timeline\""), std::string::npos);
+}
+
+TEST(HtmlReport, AnInfeasiblePlanShowsItsViolationsAndUnassignedUsers) {
+  const Instance inst = testing::worked_example();
+  Solution sol;
+  sol.routes = {{1, {2}}};  // b (wheelchair) on v2, which has no wheelchair seat; a, c, d unserved
+  const std::string page = html_report(inst, sol, evaluate(inst, sol));
+  EXPECT_NE(page.find("INFEASIBLE"), std::string::npos);
+  EXPECT_NE(page.find("class=\"violations\""), std::string::npos);
+  EXPECT_NE(page.find("<b>capacity_wheelchair</b>"), std::string::npos) << page;
+  for (const char* id : {"a", "c", "d"})
+    EXPECT_NE(page.find(std::string("<li class=\"user\" data-user=\"") + id + "\""), std::string::npos) << id;
+  EXPECT_NE(page.find("1 of 4"), std::string::npos);  // users served
+}
+
+TEST(GeoJson, RoutesAreLineStringsAndStopsArePointsInLngLatOrder) {
+  const Instance inst = named_day();
+  const nlohmann::json g = nlohmann::json::parse(geojson_export(inst, evaluate(inst, worked_plan())));
+  EXPECT_EQ(g["type"], "FeatureCollection");
+  const auto& f = g["features"];
+  ASSERT_EQ(f.size(), 1u + 2u + 4u);  // facility, 2 routes, 4 stops
+  EXPECT_EQ(f[0]["properties"]["kind"], "facility");
+  EXPECT_EQ(f[0]["geometry"]["coordinates"], nlohmann::json::array({139.0634, 36.3895}));
+  const auto& route = f[1];
+  EXPECT_EQ(route["geometry"]["type"], "LineString");
+  EXPECT_EQ(route["properties"]["vehicle"], "v1");
+  // facility -> a -> b -> facility
+  EXPECT_EQ(route["geometry"]["coordinates"],
+            nlohmann::json::parse("[[139.0634,36.3895],[139.05,36.4],[139.07,36.38],[139.0634,36.3895]]"));
+  const auto& a = f[3];
+  EXPECT_EQ(a["geometry"]["type"], "Point");
+  EXPECT_EQ(a["properties"]["user"], "a");
+  EXPECT_EQ(a["properties"]["name"], "Tanaka <Hanako>");  // JSON needs no HTML escaping
+  EXPECT_EQ(a["properties"]["order"], 1);
+  EXPECT_EQ(f[4]["properties"]["wheelchair"], true);
+}
+
+TEST(GeoJson, ADayWithoutLatLngIsRefusedNamingTheFormat) {
+  const Instance inst = testing::worked_example();
+  try {
+    geojson_export(inst, evaluate(inst, worked_plan()));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--format"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lat/lng"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ScheduleCsv, OneRowPerStopQuotedWhereNeededAndReadableBack) {
+  const Instance inst = named_day();
+  Solution sol;
+  sol.routes = {{0, {1, 2}}};  // c and d unassigned
+  const Evaluation ev = evaluate(inst, sol);
+  const std::vector<io::CsvRow> rows = io::parse_csv(schedule_csv(inst, ev), "schedule.csv");
+  ASSERT_EQ(rows.size(), 1u + 4u);
+  ASSERT_EQ(rows[0].fields.size(), 14u);
+  EXPECT_EQ(rows[0].fields[0], "vehicle");
+  EXPECT_EQ(rows[1].fields[0], "v1");
+  EXPECT_EQ(rows[1].fields[2], "a");
+  EXPECT_EQ(rows[1].fields[3], "Tanaka <Hanako>");
+  EXPECT_EQ(rows[1].fields[13], "rings twice, \"back door\"");  // the comma and quotes survive
+  EXPECT_EQ(rows[2].fields[9], "yes");                          // b: wheelchair
+  const double ride = ev.routes[0].schedule.return_time - ev.routes[0].schedule.pickups[0];
+  EXPECT_NEAR(std::stod(rows[1].fields[11]), ride, 0.005);
+  for (const size_t r : {3u, 4u}) {
+    ASSERT_EQ(rows[r].fields.size(), 14u);
+    EXPECT_EQ(rows[r].fields[0], "");  // no vehicle
+    EXPECT_EQ(rows[r].fields[4], "");  // no pickup
+  }
+  EXPECT_EQ(rows[3].fields[13], "cane, needs a hand");
+}
+
+TEST(Csv, FieldsAreQuotedOnlyWhenTheyMustBe) {
+  EXPECT_EQ(io::csv_field("plain"), "plain");
+  EXPECT_EQ(io::csv_field("a,b"), "\"a,b\"");
+  EXPECT_EQ(io::csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+  EXPECT_EQ(io::csv_field("two\nlines"), "\"two\nlines\"");
+}
+
+}  // namespace
+}  // namespace nctd::report
