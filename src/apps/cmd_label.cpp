@@ -34,9 +34,7 @@ std::vector<const engine::OptionSpec*> labelling_options() {
   for (const engine::OptionSpec& spec : engine::option_table()) {
     bool read = false;
     for (const std::string& m : learn::labeller_methods()) read = read || engine::find_method(m).reads(spec.name);
-    if (read && spec.name != "warm-start" && spec.name != "export" && spec.name != "export-lp" &&
-        spec.name != "log-level")
-      out.push_back(&spec);
+    if (read && learn::labelling_option(spec.name)) out.push_back(&spec);
   }
   return out;
 }

@@ -114,7 +114,9 @@ Action add_solve_command(CLI::App& app) {
           default_limits() +
           "; --max-iterations or --max-no-improvement without --time-limit run without one.\n"
           "Ctrl-C (SIGINT) or SIGTERM stops the run and writes the best plan found so far, marked interrupted.\n"
-          "Exit 0 feasible plan, 4 no feasible plan found, 5 interrupted (best plan written), 2 bad input.");
+          "--allow-unassigned: when no plan found serves everybody, the plan serving the most users, status partial.\n"
+          "Exit 0 feasible plan, 1 partial plan (--allow-unassigned), 4 no feasible plan found, 5 interrupted\n"
+          "(best plan written), 2 bad input.");
   cmd->add_option("instance", args->instance, "day file (nctd-instance/1 JSON)")->required();
   std::string names;
   for (const MethodInfo& m : methods()) names += (names.empty() ? "" : " | ") + m.name;
@@ -179,14 +181,14 @@ Action add_solve_command(CLI::App& app) {
     if (!report.solution) {
       if (report.status == Status::Infeasible)
         fmt::print(stderr, "nctd: the model is infeasible: no plan satisfies every constraint\n");
-      fmt::print(
-          stderr,
-          "nctd: method {} found no feasible plan for {}{}; `nctd check {}` explains provably unservable users\n",
-          report.method, inst.name(), report.stop_reason == StopReason::Interrupted ? " before it was interrupted" : "",
-          args->instance);
+      fmt::print(stderr,
+                 "nctd: method {} found no feasible plan for {}{}; `nctd check {}` explains provably unservable users, "
+                 "and --allow-unassigned returns the plan serving the most users with what would admit the rest\n",
+                 report.method, inst.name(),
+                 report.stop_reason == StopReason::Interrupted ? " before it was interrupted" : "", args->instance);
       return int(kExitNoSolution);
     }
-    emit_plan(inst, *report.solution, *report.evaluation, json_out, args->quiet);
+    emit_plan(inst, *report.solution, *report.evaluation, json_out, args->quiet, report.unassigned);
     if (report.status == Status::Interrupted) return int(kExitInterrupted);
     return plan_exit_code(*report.evaluation);
   };

@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "core/clock.h"
@@ -16,6 +17,13 @@ void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const
              sol.method.empty() ? "" : fmt::format(" (method {}, {:.0f} ms)", sol.method, sol.runtime_ms),
              ev.feasible ? "feasible" : "INFEASIBLE");
   std::vector<bool> listed(inst.num_vehicles(), false);
+  // One column width for "id name" over the day, so that the schedule lines up (at least 12).
+  auto who_of = [&](int u) {
+    const UserSpec& spec = inst.user(u);
+    return spec.name.empty() ? inst.user_id(u) : inst.user_id(u) + " " + spec.name;
+  };
+  size_t width = 12;
+  for (int u = 1; u <= inst.num_users(); ++u) width = std::max(width, who_of(u).size());
   for (const RouteResult& r : ev.routes) {
     const std::string vname = r.vehicle == kNoVehicle ? "(no vehicle)" : inst.vehicle_id(r.vehicle);
     if (r.vehicle != kNoVehicle) listed[r.vehicle] = true;
@@ -40,10 +48,9 @@ void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const
       }
       // The name and the notes (nctd import) when the day has them: what a driver needs at the door.
       const UserSpec& spec = inst.user(u);
-      const std::string who = spec.name.empty() ? inst.user_id(u) : inst.user_id(u) + " " + spec.name;
-      fmt::print(out, "    {}  {:<12} {}  requested {}{}{}\n", format_clock(s.pickups[p]), who,
-                 inst.wheelchair(u) ? "[wheelchair]" : "            ", format_clock(inst.requested(u)), wait,
-                 spec.notes.empty() ? "" : "  | " + spec.notes);
+      fmt::print(out, "    {}  {:<{}} {}  requested {}  ride {:>2.0f} min{}{}\n", format_clock(s.pickups[p]), who_of(u),
+                 width, inst.wheelchair(u) ? "[wheelchair]" : "            ", format_clock(inst.requested(u)),
+                 s.return_time - s.pickups[p], wait, spec.notes.empty() ? "" : "  | " + spec.notes);
     }
   }
   std::vector<std::string> unused;
@@ -66,9 +73,39 @@ void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const
 }
 
 void emit_plan(const Instance& inst, const Solution& sol, const Evaluation& ev,
-               const std::optional<io::OutputTarget>& json_out, bool quiet) {
-  if (json_out) json_out->write(io::solution_to_json(inst, sol, ev).dump(2) + "\n");
-  if (!quiet) print_plan(json_out && json_out->is_stdout() ? stderr : stdout, inst, sol, ev);
+               const std::optional<io::OutputTarget>& json_out, bool quiet,
+               const std::vector<search::UnassignedUser>& unassigned) {
+  if (json_out) {
+    nlohmann::json j = io::solution_to_json(inst, sol, ev);
+    if (!unassigned.empty()) {
+      nlohmann::json users = nlohmann::json::array();
+      for (const search::UnassignedUser& u : unassigned) {
+        nlohmann::json hints = nlohmann::json::array();
+        for (const search::RelaxationHint& h : u.hints) {
+          nlohmann::json hint = {{"kind", h.kind}, {"detail", h.detail}};
+          if (h.kind == "window") hint["minutes"] = h.minutes;
+          if (h.kind == "pair") hint["partner"] = inst.user_id(h.partner);
+          hints.push_back(std::move(hint));
+        }
+        users.push_back({{"user", inst.user_id(u.user)}, {"hints", std::move(hints)}});
+      }
+      j["unassigned"] = std::move(users);
+    }
+    json_out->write(j.dump(2) + "\n");
+  }
+  if (quiet) return;
+  std::FILE* out = json_out && json_out->is_stdout() ? stderr : stdout;
+  print_plan(out, inst, sol, ev);
+  if (unassigned.empty()) return;
+  fmt::print(out, "\n{} user{} left out; what would admit each (one change at a time, the least first):\n",
+             unassigned.size(), unassigned.size() == 1 ? "" : "s");
+  for (const search::UnassignedUser& u : unassigned) {
+    fmt::print(out, "  {}:", inst.user_id(u.user));
+    if (u.hints.empty())
+      fmt::print(out, " no single relaxation (window move up to {} min, a pair, a vehicle)\n",
+                 std::end(search::kWindowShifts)[-1]);
+    for (size_t i = 0; i < u.hints.size(); ++i) fmt::print(out, "{}{}\n", i == 0 ? " " : "    or ", u.hints[i].detail);
+  }
 }
 
 int plan_exit_code(const Evaluation& ev) { return ev.feasible ? kExitOk : kExitInfeasible; }

@@ -10,6 +10,7 @@
 #include "core/instance.h"
 #include "core/solution.h"
 #include "io/output_target.h"
+#include "search/relaxation.h"
 
 namespace nctd::cli {
 
@@ -20,8 +21,11 @@ void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const
 // Writes the JSON (if json_out is given; checked when the command started)
 // and prints the plan (to stderr when the JSON goes to stdout, or not at all
 // when quiet).
+// A partial plan's unassigned users (solve --allow-unassigned) go into the
+// JSON as "unassigned" and are printed after the schedule with their hints.
 void emit_plan(const Instance& inst, const Solution& sol, const Evaluation& ev,
-               const std::optional<io::OutputTarget>& json_out, bool quiet);
+               const std::optional<io::OutputTarget>& json_out, bool quiet,
+               const std::vector<search::UnassignedUser>& unassigned = {});
 
 // Exit code for a scored plan: 0 feasible, 1 infeasible.
 int plan_exit_code(const Evaluation& ev);

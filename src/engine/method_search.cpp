@@ -9,7 +9,8 @@ MethodInfo search_method() {
   m.name = "search";
   m.summary = "iterated local search with ruin-and-recreate over exact O(1) segment moves";
   m.default_time_limit_s = 2;
-  m.options = {"time-limit", "max-iterations", "max-no-improvement", "seed", "warm-start", "neighbours"};
+  m.options = {"time-limit", "max-iterations", "max-no-improvement", "seed",
+               "warm-start", "neighbours",     "allow-unassigned"};
   m.run = [](const MethodContext& c) {
     search::SearchOptions opt;
     opt.seed = c.seed;
@@ -23,6 +24,7 @@ MethodInfo search_method() {
     out.status = r.best ? Status::Feasible : Status::NoSolution;
     if (!r.best && r.unassigned > 0)
       out.notes.push_back("the best plan found leaves " + std::to_string(r.unassigned) + " users unassigned");
+    if (!r.best && c.options.flag("allow-unassigned")) out.partial = std::move(r.best_partial);
     out.plan = std::move(r.best);
     return out;
   };

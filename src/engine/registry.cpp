@@ -25,6 +25,10 @@ const std::vector<OptionSpec>& option_table() {
       {"seed", OptionType::Seed, "random seed (0 .. 2^64-1)", "1"},
       {"warm-start", OptionType::Path, "starting plan / first incumbent (solution JSON)", ""},
       {"neighbours", OptionType::Integer, "granular neighbourhood size", "20", 1, 10000},
+      {"allow-unassigned", OptionType::Flag,
+       "when no plan serves everybody: the plan serving the most users found (status partial, exit 1), its "
+       "unassigned users, and per user the least relaxation that admits them",
+       ""},
       {"no-warm-start", OptionType::Flag, "do not start from the insertion heuristic", ""},
       {"threads", OptionType::Integer, "threads (milp, exact: CBC's; model: LibTorch's)", "1", 1, 256},
       {"log-level", OptionType::Integer, "0 silent, 1 CBC log, 2 with Clp", "0", 0, 2},

@@ -39,6 +39,8 @@ struct MethodOutcome {
   Status status = Status::NoSolution;  // Optimal, Feasible, Infeasible or NoSolution
   long iterations = 0;
   std::vector<std::string> notes;  // human-readable remarks for the log
+  // When plan is none and the method reads "allow-unassigned": the plan serving the most users it found.
+  std::optional<Solution> partial;
 };
 
 struct MethodInfo {

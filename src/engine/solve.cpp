@@ -88,6 +88,21 @@ SolveReport solve(const Instance& inst, const SolveRequest& request) {
     if (method.reads("max-iterations")) sol.stats["iterations"] = static_cast<double>(out.iterations);
     report.solution = std::move(sol);
     report.evaluation = std::move(ev);
+  } else if (out.partial && request.options.flag("allow-unassigned")) {
+    // Every route must pass; only the users left out may be reported.
+    Solution sol = std::move(*out.partial);
+    Evaluation ev = evaluate(inst, sol, objective);
+    for (const Violation& v : ev.violations)
+      if (v.kind != ViolationKind::Uncovered)
+        throw InternalError("method " + method.name + " returned a partial plan the evaluator rejects (" +
+                            to_string(v.kind) + ": " + v.detail + ")");
+    report.status = Status::Partial;
+    sol.method = method.name;
+    sol.seed = method.reads("seed") ? std::optional<uint64_t>(seed) : std::nullopt;
+    sol.status = report.status;
+    report.unassigned = search::relaxation_hints(inst, sol.routes);
+    report.solution = std::move(sol);
+    report.evaluation = std::move(ev);
   } else if (report.status == Status::Feasible || report.status == Status::Optimal) {
     throw InternalError("method " + method.name + " reported a plan but returned none");
   }

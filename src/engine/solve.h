@@ -18,6 +18,7 @@
 #include "core/status.h"
 #include "core/stop.h"
 #include "engine/options.h"
+#include "search/relaxation.h"
 
 namespace nctd::engine {
 
@@ -34,7 +35,8 @@ struct SolveRequest {
 struct SolveReport {
   std::string method;
   Status status = Status::NoSolution;
-  std::optional<Solution> solution;      // feasible, provenance stamped; absent when none
+  std::optional<Solution> solution;      // feasible, provenance stamped; absent when none (status partial: the
+                                         // plan serving the most users found, under --allow-unassigned)
   std::optional<Evaluation> evaluation;  // of solution, with the request's weights
   StopReason stop_reason = StopReason::None;
   double time_limit_s = 0;  // the limit the run had (+inf: none)
@@ -42,6 +44,7 @@ struct SolveReport {
   long iterations = 0;
   Weights weights;
   std::vector<std::string> notes;
+  std::vector<search::UnassignedUser> unassigned;  // status partial: who is left out and what would admit them
 };
 
 // Throws InputError for a bad request (unknown method, an option the method

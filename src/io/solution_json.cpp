@@ -14,7 +14,7 @@ using nlohmann::json;
 namespace {
 
 Route read_route(const json& j, const std::string& path, const Instance& inst) {
-  ObjectReader obj(j, path, {"vehicle", "users", "pickups", "return", "travel", "stay", "ot"});
+  ObjectReader obj(j, path, {"vehicle", "users", "pickups", "rides", "return", "travel", "stay", "ot"});
   Route r;
   const json& vehicle = obj.require("vehicle");
   if (!vehicle.is_null()) {
@@ -43,13 +43,16 @@ uint64_t read_seed(const json& j) {
 json id_or_null(bool present, const std::string& id) { return present ? json(id) : json(nullptr); }
 
 json route_json(const Instance& inst, const RouteResult& r) {
-  json users = json::array(), pickups = json::array();
+  json users = json::array(), pickups = json::array(), rides = json::array();
   for (int u : r.users) users.push_back(inst.user_id(u));
   for (double t : r.schedule.pickups) pickups.push_back(number_value(t));
+  // Minutes on board: from the pickup to the return to the facility.
+  for (double t : r.schedule.pickups) rides.push_back(number_value(r.schedule.return_time - t));
   const bool used = !r.users.empty();
   return {{"vehicle", id_or_null(r.vehicle != kNoVehicle, r.vehicle != kNoVehicle ? inst.vehicle_id(r.vehicle) : "")},
           {"users", std::move(users)},
           {"pickups", std::move(pickups)},
+          {"rides", std::move(rides)},
           {"return", used ? number_value(r.schedule.return_time) : json(nullptr)},
           {"travel", number_value(r.schedule.travel)},
           {"stay", number_value(r.schedule.stay)},
@@ -68,9 +71,10 @@ json violation_json(const Instance& inst, const Violation& v) {
 
 Solution parse_solution(const json& j, const Instance& inst) {
   check_format(j, kSolutionFormat);
-  ObjectReader top(j, "",
-                   {"format", "instance", "routes", "objective", "feasible", "violations", "method", "seed",
-                    "runtime_ms", "status", "stats"});
+  ObjectReader top(
+      j, "",
+      {"format", "instance", "routes", "objective", "feasible", "violations", "method", "seed", "runtime_ms", "status",
+       "stats", "unassigned"});  // unassigned: informational (routes define coverage)
   const std::string name = read_string(top.require("instance"), "instance");
   if (name != inst.name())
     throw InputError("instance", "the solution is for instance \"" + name + "\", not \"" + inst.name() + "\"");

@@ -34,15 +34,14 @@ namespace nctd::learn {
 
 using Clock = std::chrono::steady_clock;
 
+bool labelling_option(const std::string& name) {
+  return name != "warm-start" && name != "export" && name != "export-lp" && name != "log-level" &&
+         name != "allow-unassigned";
+}
+
 namespace {
 
 constexpr int kMaxJobs = 1024;
-
-// Options that cannot apply to a whole set: a file per instance, or a
-// solver log that would interleave across jobs and hide the progress.
-bool labelling_option(const std::string& name) {
-  return name != "warm-start" && name != "export" && name != "export-lp" && name != "log-level";
-}
 
 nlohmann::json option_json(const engine::OptionValue& v) {
   if (const bool* b = std::get_if<bool>(&v)) return *b;

@@ -33,6 +33,10 @@ namespace nctd::learn {
 
 // The methods that may label (the engine's search and milp).
 const std::vector<std::string>& labeller_methods();
+// Options that cannot apply to a whole set: a file per instance, a solver log
+// that would interleave across jobs and hide the progress, or a partial plan
+// (a label serves everybody).
+bool labelling_option(const std::string& name);
 
 // Every option `method` reads that a labelling run can use, with the value
 // the run uses: given, else the default (time-limit: engine's

@@ -158,6 +158,16 @@ SearchResult solve_search(const Instance& inst, const SearchOptions& opt, StopTo
     result.objective = evaluate(inst, *best_feasible, model.objective()).objective;
     result.status = Status::Feasible;
   }
+  if (!best_feasible && n > 0) {
+    current.restore(best);
+    Solution partial;
+    partial.routes = current.to_routes();
+    partial.method = "search";
+    partial.seed = opt.seed;
+    partial.status = Status::Partial;
+    partial.stats["iterations"] = static_cast<double>(iteration);
+    result.best_partial = std::move(partial);
+  }
   result.seconds = stop.elapsed_s();
   if (best_feasible) best_feasible->runtime_ms = result.seconds * 1000;
   result.best = std::move(best_feasible);

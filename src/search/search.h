@@ -57,8 +57,11 @@ struct SearchResult {
   std::optional<Solution> best;  // feasible per nctd::evaluate; nullopt when none was found
   long iterations = 0;
   double seconds = 0;
-  double objective = 0;                       // of best, from nctd::evaluate (0 when none)
-  int unassigned = 0;                         // users the best plan found leaves out when best is nullopt
+  double objective = 0;  // of best, from nctd::evaluate (0 when none)
+  int unassigned = 0;    // users the best plan found leaves out when best is nullopt
+  // When best is nullopt: the best plan found, which serves all but `unassigned` users (routes of the served
+  // ones, each route feasible; the evaluator reports only the uncovered users). For --allow-unassigned.
+  std::optional<Solution> best_partial;
   Status status = Status::NoSolution;         // Feasible, or NoSolution
   std::map<std::string, long> moves_applied;  // per operator
 };

@@ -687,6 +687,46 @@ TEST_F(Cli, ReportAndExportScoreThePlanAndRefuseWhatTheyCannotWrite) {
   EXPECT_NE(nctd::testing::read_file(plan).find("\"routes\""), std::string::npos);
 }
 
+// The issue's day: one car, three users, an incompatible pair.
+TEST_F(Cli, AnInfeasibleDayIsExplainedByCheckAndPartlyPlannedWithAllowUnassigned) {
+  const std::string day = write("day.json", R"({"format": "nctd-instance/1", "name": "one-car",
+    "users": [{"id": "a", "pickup": "08:00", "arrive_by": "09:00", "task": 2},
+              {"id": "b", "pickup": "08:10", "arrive_by": "09:00", "task": 3, "wheelchair": true},
+              {"id": "c", "pickup": "08:05", "arrive_by": "09:00", "task": 2}],
+    "vehicles": [{"id": "car", "wheelchair_seats": 1, "normal_seats": 3}],
+    "incompatible": [["a", "c"]],
+    "travel_minutes": [[0,5,8,6],[5,0,4,9],[8,4,0,7],[6,9,7,0]]})");
+  CliRun r = run("check " + day);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("conflict_clique"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("vehicles needed: at least 2 of 1"), std::string::npos) << r.out;
+  r = run("solve " + day + " --max-iterations 100 -o " + path("none.json"));
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(r.out.find("--allow-unassigned"), std::string::npos) << r.out;  // says what to do
+  EXPECT_FALSE(fs::exists(path("none.json")));
+  r = run("solve " + day + " --allow-unassigned --max-iterations 100 -o " + path("partial.json"));
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("1 user left out"), std::string::npos) << r.out;
+  const nlohmann::json plan = nlohmann::json::parse(nctd::testing::read_file(path("partial.json")));
+  EXPECT_EQ(plan["status"], "partial");
+  ASSERT_EQ(plan["unassigned"].size(), 1u);
+  const std::string left = plan["unassigned"][0]["user"];
+  EXPECT_TRUE(left == "a" || left == "c") << left;
+  EXPECT_EQ(plan["unassigned"][0]["hints"][0]["kind"], "pair");
+  EXPECT_EQ(plan["unassigned"][0]["hints"][1]["kind"], "vehicle");
+  // The partial plan reads back: evaluate and report show who is left out (exit 1: not everybody served).
+  r = run("evaluate " + day + " " + path("partial.json"));
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("user " + left + " is in no route"), std::string::npos) << r.out;
+  r = run("report " + day + " " + path("partial.json") + " -o " + path("partial.html"));
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(nctd::testing::read_file(path("partial.html")).find("Unassigned users"), std::string::npos);
+  // --allow-unassigned on a method that cannot give partial plans is refused by name.
+  r = run("solve " + day + " --method insertion --allow-unassigned");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--allow-unassigned"), std::string::npos) << r.out;
+}
+
 TEST_F(Cli, ImportTheBundledRosterThenSolveIt) {
   const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/roster/";
   CliRun r = run("import " + ex + "roster.csv --fleet " + ex + "fleet.csv --pairs " + ex + "pairs.csv --facility " +

@@ -16,6 +16,8 @@
 #include "engine/registry.h"
 #include "engine/solve.h"
 #include "io/build_instance.h"
+#include "search/insertion.h"
+#include "search/relaxation.h"
 #include "support/test_support.h"
 
 namespace nctd {
@@ -224,6 +226,110 @@ TEST(Progress, ArrivesAtASteadyRate) {
   solve(inst, r);
   ASSERT_GE(at.size(), 4u);
   for (size_t i = 1; i < at.size(); ++i) EXPECT_GE(at[i] - at[i - 1], 0.5 - 1e-9);
+}
+
+// The day: one car with seats for all, users a, b, c, and a, c must not ride together.
+InstanceSpec one_car_with_a_pair() {
+  InstanceSpec s = testing::worked_example_spec();
+  s.users.pop_back();
+  s.vehicles = {{"car", 1, 3}};
+  s.travel_minutes = std::vector<std::vector<double>>{{0, 5, 8, 6}, {5, 0, 4, 9}, {8, 4, 0, 7}, {6, 9, 7, 0}};
+  s.incompatible = {{"a", "c"}};
+  return s;
+}
+
+SolveReport solve_allowing_unassigned(const Instance& inst, long iterations = 200,
+                                      const std::optional<Solution>& start = std::nullopt) {
+  SolveRequest r;
+  r.options.set("allow-unassigned", true);
+  r.options.set("max-iterations", iterations);
+  r.initial = start;
+  return solve(inst, r);
+}
+
+// Users a fresh search (from the partial plan) leaves out on the relaxed day: the independent check of a hint.
+size_t left_out_after(const Instance& inst, int user, const search::RelaxationHint& hint, const Solution& partial) {
+  const Instance relaxed = io::build_instance(search::relaxed_spec(inst, user, hint));
+  Solution start;
+  start.routes = partial.routes;
+  return solve_allowing_unassigned(relaxed, 300, start).unassigned.size();
+}
+
+TEST(AllowUnassigned, AnInfeasibleDayGivesThePartialPlanAndAHintThatAdmitsTheUserWhenApplied) {
+  const Instance inst = io::build_instance(one_car_with_a_pair());
+  SolveRequest plain;
+  plain.options.set("max-iterations", 200L);
+  EXPECT_FALSE(solve(inst, plain).solution);  // without the flag: no plan, as before
+
+  const SolveReport rep = solve_allowing_unassigned(inst);
+  EXPECT_EQ(rep.status, Status::Partial);
+  ASSERT_TRUE(rep.solution);
+  EXPECT_EQ(rep.solution->status, Status::Partial);
+  ASSERT_EQ(rep.evaluation->violations.size(), 1u);  // only the user left out
+  EXPECT_EQ(rep.evaluation->violations[0].kind, ViolationKind::Uncovered);
+  ASSERT_EQ(rep.unassigned.size(), 1u);
+  const search::UnassignedUser& left = rep.unassigned[0];
+  EXPECT_TRUE(left.user == 1 || left.user == 3);  // a or c
+  // No window move helps (the pair shares the only car either way): release the pair, or add a car.
+  // (Releasing the pair needs the route re-ordered, c -> a -> b: the hint's short search finds that.)
+  ASSERT_EQ(left.hints.size(), 2u);
+  EXPECT_EQ(left.hints[0].kind, "pair");
+  EXPECT_EQ(left.hints[0].partner, left.user == 1 ? 3 : 1);
+  EXPECT_EQ(left.hints[1].kind, "vehicle");
+  for (const search::RelaxationHint& h : left.hints) {
+    const Instance relaxed = io::build_instance(search::relaxed_spec(inst, left.user, h));
+    SolveRequest r;
+    r.options.set("max-iterations", 200L);
+    const SolveReport fixed = solve(relaxed, r);  // from scratch, not from the partial plan
+    ASSERT_TRUE(fixed.solution) << h.detail;
+    EXPECT_TRUE(fixed.evaluation->feasible) << h.detail;
+  }
+}
+
+TEST(AllowUnassigned, AWindowMoveIsTheHintWhenTimeIsTheObstacle) {
+  // One car; d's window opens at 08:30 and the car must be back by 08:55 (arrive_by 09:00): a, b, c fit, and d
+  // would too if picked up earlier. Make d's window late enough that it cannot join after c.
+  InstanceSpec s = testing::worked_example_spec();
+  s.vehicles = {{"car", 1, 3}};
+  s.users[3].pickup = 540;  // d at 09:00: window 08:50-09:10, back by 08:55 impossible even alone
+  s.users[3].arrive_by = 600;
+  for (auto& u : s.users) u.arrive_by = 540;
+  const Instance inst = io::build_instance(s);
+  const SolveReport rep = solve_allowing_unassigned(inst);
+  ASSERT_EQ(rep.status, Status::Partial);
+  ASSERT_EQ(rep.unassigned.size(), 1u);
+  EXPECT_EQ(rep.unassigned[0].user, 4);
+  ASSERT_FALSE(rep.unassigned[0].hints.empty());
+  const search::RelaxationHint& h = rep.unassigned[0].hints[0];
+  EXPECT_EQ(h.kind, "window");
+  EXPECT_LT(h.minutes, 0);  // earlier
+  EXPECT_EQ(left_out_after(inst, 4, h, *rep.solution), 0u) << h.detail;
+  // d alone needs 08:44 at the latest (1 min task, 10 min home, back by 08:55): 6 minutes earlier at least.
+  EXPECT_LE(h.minutes, -6) << h.detail;
+  EXPECT_NE(h.detail.find("min earlier"), std::string::npos) << h.detail;
+}
+
+// Property: on random days the search cannot fully serve, every hint given admits its user into the partial plan.
+TEST(AllowUnassigned, EveryHintAdmitsItsUserOnRandomInfeasibleDays) {
+  int partial = 0, hints = 0;
+  for (uint64_t seed = 1; seed <= 60 && partial < 15; ++seed) {
+    testing::RandomInstanceOptions opt;
+    opt.users = 8;
+    opt.vehicles = 2;
+    opt.incompatible_pairs = 4;
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, opt));
+    const SolveReport rep = solve_allowing_unassigned(inst, 100);
+    if (rep.status != Status::Partial) continue;
+    ++partial;
+    for (const search::UnassignedUser& u : rep.unassigned)
+      for (const search::RelaxationHint& h : u.hints) {
+        ++hints;
+        EXPECT_LT(left_out_after(inst, u.user, h, *rep.solution), rep.unassigned.size())
+            << "seed " << seed << ": " << h.detail;
+      }
+  }
+  EXPECT_GE(partial, 5);
+  EXPECT_GE(hints, 5);
 }
 
 }  // namespace

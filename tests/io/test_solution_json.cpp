@@ -49,6 +49,8 @@ TEST(SolutionJson, WorkedExampleOtThroughFiles) {
   EXPECT_EQ(full["routes"][0]["pickups"], json::parse("[474, 480]"));  // a 07:54, b 08:00
   EXPECT_EQ(full["routes"][0]["return"], json(491));                   // 08:11
   EXPECT_EQ(full["routes"][1]["pickups"], json::parse("[495, 510]"));  // c 08:15, d 08:30
+  EXPECT_EQ(full["routes"][0]["rides"], json::parse("[17, 11]"));      // back 08:11
+  EXPECT_EQ(full["routes"][1]["rides"], json::parse("[26, 11]"));      // back 08:41
   EXPECT_EQ(full["routes"][1]["stay"], json(11));
   EXPECT_NEAR(full["routes"][1]["ot"].get<double>(), 20.0, 1e-9);
   EXPECT_NEAR(full["objective"]["ot"].get<double>(), 31.9333, 1e-3);
