@@ -1,6 +1,8 @@
 // nctd report DAY PLAN -o report.html, and nctd export DAY PLAN --format geojson|csv -o FILE: a plan as a
 // dispatcher prints it and as other tools read it (report/html.h, report/exports.h). Both score the plan with
 // the shared evaluator first, so what they show is what `evaluate` reports.
+#include <functional>
+
 #include "apps/commands.h"
 #include "apps/output_options.h"
 #include "apps/travel_options.h"
@@ -15,14 +17,29 @@ namespace nctd::cli {
 namespace {
 
 struct PlanArgs {
-  std::string instance, solution, output;
+  std::string instance, solution, output, weights;
   io::LoadOptions travel;
 };
 
 void add_plan_arguments(CLI::App& cmd, PlanArgs& args) {
   cmd.add_option("instance", args.instance, "day file (nctd-instance/1 JSON)")->required();
   cmd.add_option("solution", args.solution, "plan file (nctd-solution/1 JSON, minimal or full)")->required();
+  cmd.add_option("--weights", args.weights,
+                 "score with these objective weights over the day's params, e.g. travel=1,stay=0 (as the plan was "
+                 "solved with; default: the day's)");
   add_travel_options(cmd, args.travel);
+}
+
+// Checks the output, loads the day and the plan, scores it, and writes what `render` makes of them.
+int write_scored(const PlanArgs& args, const CLI::Option& output,
+                 const std::function<std::string(const Instance&, const Solution&, const Evaluation&)>& render) {
+  const auto out = given_output(output, "-o", args.output, {args.instance, args.solution, args.travel.travel_table});
+  const Instance inst = io::load_instance(args.instance, args.travel);
+  const Solution sol = io::load_solution(args.solution, inst);
+  const Weights day = Objective::weights_of(inst.params());
+  const Evaluation ev = evaluate(inst, sol, Objective(args.weights.empty() ? day : parse_weights(args.weights, day)));
+  out->write(render(inst, sol, ev));
+  return ev.feasible ? int(kExitOk) : int(kExitInfeasible);
 }
 
 }  // namespace
@@ -39,15 +56,7 @@ Action add_report_command(CLI::App& app) {
   add_plan_arguments(*cmd, *args);
   CLI::Option* output = cmd->add_option("-o,--output", args->output, "the HTML file to write ('-' for stdout)");
   output->required();
-  return [args, output] {
-    const auto out =
-        given_output(*output, "-o", args->output, {args->instance, args->solution, args->travel.travel_table});
-    const Instance inst = io::load_instance(args->instance, args->travel);
-    const Solution sol = io::load_solution(args->solution, inst);
-    const Evaluation ev = evaluate(inst, sol);
-    out->write(report::html_report(inst, sol, ev));
-    return ev.feasible ? int(kExitOk) : int(kExitInfeasible);
-  };
+  return [args, output] { return write_scored(*args, *output, report::html_report); };
 }
 
 Action add_export_command(CLI::App& app) {
@@ -68,13 +77,9 @@ Action add_export_command(CLI::App& app) {
   CLI::Option* output = cmd->add_option("-o,--output", args->output, "the file to write ('-' for stdout)");
   output->required();
   return [args, output] {
-    const auto out =
-        given_output(*output, "-o", args->output, {args->instance, args->solution, args->travel.travel_table});
-    const Instance inst = io::load_instance(args->instance, args->travel);
-    const Solution sol = io::load_solution(args->solution, inst);
-    const Evaluation ev = evaluate(inst, sol);
-    out->write(args->format == "geojson" ? report::geojson_export(inst, ev) : report::schedule_csv(inst, ev));
-    return ev.feasible ? int(kExitOk) : int(kExitInfeasible);
+    return write_scored(*args, *output, [&](const Instance& inst, const Solution&, const Evaluation& ev) {
+      return args->format == "geojson" ? report::geojson_export(inst, ev) : report::schedule_csv(inst, ev);
+    });
   };
 }
 

@@ -4,6 +4,7 @@
 // them into flags.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -99,7 +100,7 @@ void print_progress(const ProgressEvent& e) {
 
 Action add_solve_command(CLI::App& app) {
   struct Args {
-    std::string instance, output, method = "search", weights;
+    std::string instance, output, method = "search", weights, lock;
     bool quiet = false, no_progress = false;
     io::LoadOptions travel;
     std::map<std::string, std::string> texts;  // option name -> text given
@@ -125,6 +126,10 @@ Action add_solve_command(CLI::App& app) {
       cmd->add_option("-o,--output", args->output, "write the full solution JSON here ('-' for stdout)");
   cmd->add_option("--weights", args->weights,
                   "objective weights over the day's params, e.g. travel=1,stay=0,mean=1,max=0 (SPEC §8)");
+  cmd->add_option("--lock", args->lock,
+                  "a plan (solution JSON) whose routes marked \"locked\": true are kept as they are (vehicle, users, "
+                  "order, given pickups); the method plans the other users on the other vehicles")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("-q,--quiet", args->quiet, "print neither progress nor the schedule");
   cmd->add_flag("--no-progress", args->no_progress, "no progress lines while solving");
   add_travel_options(*cmd, args->travel);
@@ -147,7 +152,7 @@ Action add_solve_command(CLI::App& app) {
     }
     // Every output is checked before the (possibly long) solve starts.
     const std::vector<std::string> inputs = {args->instance, args->travel.travel_table,
-                                             cmd->count("--warm-start") ? args->texts["warm-start"] : ""};
+                                             cmd->count("--warm-start") ? args->texts["warm-start"] : "", args->lock};
     const auto json_out = given_output(*output, "-o", args->output, inputs);
     ModelExports exports(request.options, inputs);
     std::vector<const io::OutputTarget*> all_outputs;
@@ -161,6 +166,12 @@ Action add_solve_command(CLI::App& app) {
       const std::string path =
           std::get<std::string>(parse_option(*find_option("warm-start"), args->texts["warm-start"]));
       request.initial = io::load_solution(path, inst);
+    }
+    if (!args->lock.empty()) {
+      request.lock = io::load_solution(args->lock, inst);
+      if (std::none_of(request.lock->routes.begin(), request.lock->routes.end(),
+                       [](const Route& r) { return r.locked; }))
+        throw InputError("--lock", args->lock + " marks no route \"locked\": true");
     }
     if (!args->quiet && !args->no_progress) request.on_progress = print_progress;
     request.interrupt = interrupt_flag();

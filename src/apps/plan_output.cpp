@@ -87,7 +87,7 @@ void emit_plan(const Instance& inst, const Solution& sol, const Evaluation& ev,
           if (h.kind == "pair") hint["partner"] = inst.user_id(h.partner);
           hints.push_back(std::move(hint));
         }
-        users.push_back({{"user", inst.user_id(u.user)}, {"hints", std::move(hints)}});
+        users.push_back({{"user", inst.user_id(u.user)}, {"reason", u.reason}, {"hints", std::move(hints)}});
       }
       j["unassigned"] = std::move(users);
     }
@@ -100,7 +100,7 @@ void emit_plan(const Instance& inst, const Solution& sol, const Evaluation& ev,
   fmt::print(out, "\n{} user{} left out; what would admit each (one change at a time, the least first):\n",
              unassigned.size(), unassigned.size() == 1 ? "" : "s");
   for (const search::UnassignedUser& u : unassigned) {
-    fmt::print(out, "  {}:", inst.user_id(u.user));
+    fmt::print(out, "  {} ({}):\n   ", inst.user_id(u.user), u.reason);
     if (u.hints.empty())
       fmt::print(out, " no single relaxation (window move up to {} min, a pair, a vehicle)\n",
                  std::end(search::kWindowShifts)[-1]);

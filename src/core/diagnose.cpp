@@ -204,12 +204,13 @@ VehicleBound vehicle_lower_bound(const Instance& inst) {
     for (int u : clique) names += (names.empty() ? "" : ", ") + inst.user_id(u);
     b.reason = std::to_string(clique.size()) + " users pairwise cannot share a vehicle (" + names + ")";
     b.clique = std::move(clique);
-  } else if (wheel >= normal) {
-    b.reason = std::to_string(wheel_demand) + " wheelchair seats are needed, the largest vehicles first give them in " +
-               std::to_string(wheel);
   } else {
-    b.reason = std::to_string(normal_demand) + " normal seats are needed, the largest vehicles first give them in " +
-               std::to_string(normal);
+    const bool by_wheel = wheel >= normal;
+    const int64_t demand = by_wheel ? wheel_demand : normal_demand;
+    const int vehicles = by_wheel ? wheel : normal;
+    b.reason = std::to_string(demand) + (by_wheel ? " wheelchair" : " normal") + " seats are needed, " +
+               (vehicles > inst.num_vehicles() ? std::string("more than the whole fleet has")
+                                               : "the largest vehicles first give them in " + std::to_string(vehicles));
   }
   return b;
 }

@@ -67,6 +67,8 @@ const char* to_string(ViolationKind kind) {
       return "duplicate";
     case ViolationKind::VehicleNumber:
       return "vehicle_number";
+    case ViolationKind::GivenTime:
+      return "given_time";
   }
   return "unknown";
 }
@@ -78,7 +80,7 @@ using detail::fmtnum;
 // Route-level checks (SPEC §2). Appends to out when given; returns whether the
 // route is feasible. With out == nullptr it stops at the first violation.
 bool check_route(const Instance& inst, int vehicle, std::span<const int> users, const RouteSchedule& s,
-                 std::vector<Violation>* out) {
+                 bool given_times, std::vector<Violation>* out) {
   bool ok = true;
   auto report = [&](Violation v) {
     ok = false;
@@ -89,13 +91,34 @@ bool check_route(const Instance& inst, int vehicle, std::span<const int> users, 
   if (m == 0) return true;
   const std::string vname = vehicle == kNoVehicle ? "(no vehicle)" : inst.vehicle_id(vehicle);
 
-  // Window (reported per user, from the forward pass).
+  // Given times: none before its window opens, each reachable from the stop before.
+  if (given_times)
+    for (size_t p = 0; p < m; ++p) {
+      const int u = users[p];
+      const double early = inst.earliest(u) - s.pickups[p];
+      if (early > kTimeEps &&
+          report({ViolationKind::GivenTime, vehicle, u, early,
+                  "given pickup of " + inst.user_id(u) + " at " + format_clock(s.pickups[p], true) + " is " +
+                      fmtnum(early) + " min before the window opens at " + format_clock(inst.earliest(u), true)}))
+        return false;
+      if (p == 0) continue;
+      const int prev = users[p - 1];
+      const double reach = s.pickups[p - 1] + inst.task(prev) + inst.travel(prev, u);
+      if (reach - s.pickups[p] > kTimeEps &&
+          report({ViolationKind::GivenTime, vehicle, u, reach - s.pickups[p],
+                  "given pickup of " + inst.user_id(u) + " at " + format_clock(s.pickups[p], true) +
+                      " cannot be kept: leaving " + inst.user_id(prev) + " (given " +
+                      format_clock(s.pickups[p - 1], true) + ", task " + fmtnum(inst.task(prev)) + " min) and " +
+                      fmtnum(inst.travel(prev, u)) + " min of travel reach it at " + format_clock(reach, true)}))
+        return false;
+    }
+  // Window (reported per user, from the forward pass or the given times).
   for (size_t p = 0; p < m; ++p) {
     const double late = s.pickups[p] - inst.latest(users[p]);
-    if (late > kTimeEps &&
-        report({ViolationKind::Window, vehicle, users[p], late,
-                "earliest possible pickup " + format_clock(s.pickups[p], true) + " is " + fmtnum(late) +
-                    " min after the window closes at " + format_clock(inst.latest(users[p]), true)}))
+    if (late > kTimeEps && report({ViolationKind::Window, vehicle, users[p], late,
+                                   std::string(given_times ? "given" : "earliest possible") + " pickup " +
+                                       format_clock(s.pickups[p], true) + " is " + fmtnum(late) +
+                                       " min after the window closes at " + format_clock(inst.latest(users[p]), true)}))
       return false;
   }
   // Arrival.
@@ -151,6 +174,29 @@ bool check_route(const Instance& inst, int vehicle, std::span<const int> users, 
 
 }  // namespace
 
+RouteSchedule fixed_schedule(const Instance& inst, std::span<const int> users, std::span<const double> pickups) {
+  RouteSchedule s;
+  s.pickups.assign(pickups.begin(), pickups.end());
+  if (users.empty()) return s;
+  double tasks = 0;
+  for (size_t p = 0; p < users.size(); ++p) {
+    const int u = users[p];
+    tasks += inst.task(u);
+    s.window_excess += std::max(0.0, pickups[p] - inst.latest(u));
+    if (p == 0) {
+      s.travel += inst.travel(0, u);  // the vehicle leaves so as to arrive at the first given time
+      continue;
+    }
+    const int prev = users[p - 1];
+    s.travel += inst.travel(prev, u);
+    s.waiting += std::max(0.0, pickups[p] - (pickups[p - 1] + inst.task(prev) + inst.travel(prev, u)));
+  }
+  s.travel += inst.travel(users.back(), 0);
+  s.stay = s.waiting + tasks;
+  s.return_time = pickups.back() + inst.task(users.back()) + inst.travel(users.back(), 0);
+  return s;
+}
+
 bool route_feasible(const Instance& inst, int vehicle, std::span<const int> users) {
   if (users.empty()) return true;
   if (vehicle == kNoVehicle) return false;
@@ -182,9 +228,18 @@ Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& 
     RouteResult rr;
     rr.vehicle = r.vehicle;
     rr.users = r.users;
+    if (!r.pickups.empty() && r.pickups.size() != r.users.size())
+      throw InternalError("route gives " + std::to_string(r.pickups.size()) + " pickup times for " +
+                          std::to_string(r.users.size()) + " users");
     rr.schedule = min_wait_schedule(inst, r.users);
+    // Given times that are the min-waiting schedule's own (what nctd writes) score as computed, so a written
+    // plan reads back to the same figures; any other given times are held fixed.
+    bool given_times = false;
+    for (size_t p = 0; p < r.pickups.size(); ++p)
+      given_times = given_times || std::fabs(r.pickups[p] - rr.schedule.pickups[p]) > kTimeEps;
+    if (given_times) rr.schedule = fixed_schedule(inst, r.users, r.pickups);
     rr.ot = r.users.empty() ? 0.0 : operating_time(objective, rr.schedule);
-    check_route(inst, r.vehicle, r.users, rr.schedule, &ev.violations);
+    check_route(inst, r.vehicle, r.users, rr.schedule, given_times, &ev.violations);
     if (!r.users.empty()) {
       ++ev.vehicles_used;
       if (r.vehicle == kNoVehicle)

@@ -31,6 +31,15 @@ struct RouteSchedule {
 };
 RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users);
 
+// The schedule of a route whose pickup times are given (Route::pickups): the
+// vehicle arrives at each home at its given time, waiting there when early;
+// travel and tasks as always, waiting = the gaps before each given time, the
+// return = last pickup + task + the leg home. Times it cannot keep are the
+// evaluator's GivenTime violations, not corrected here. (evaluate() uses it
+// only when the given times differ from the min-waiting schedule's: times a
+// plan file carries from nctd itself score exactly as computed.)
+RouteSchedule fixed_schedule(const Instance& inst, std::span<const int> users, std::span<const double> pickups);
+
 // OT_k = w_t * travel + w_s * stay.
 double operating_time(const Objective& objective, const RouteSchedule& s);
 
@@ -44,6 +53,7 @@ enum class ViolationKind {
   Uncovered,           // a user is in no route
   Duplicate,           // a user appears more than once
   VehicleNumber,       // a route has no vehicle, or a vehicle has two routes
+  GivenTime,           // a given pickup time is before the window opens or cannot be reached in time
 };
 const char* to_string(ViolationKind kind);
 

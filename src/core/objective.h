@@ -10,6 +10,7 @@
 // The instance file's `params` weights are the default (Objective::of); a
 // solve may override them (SPEC §8), and the solution records the weights it
 // was scored with.
+#include <algorithm>
 #include <array>
 #include <string>
 #include <string_view>
@@ -42,15 +43,34 @@ class Objective {
 
   const Weights& weights() const { return w_; }
 
+  // Routes fixed outside the ones being planned (solve --lock: the locked
+  // routes, on vehicles of their own): their OT sum and max and how many
+  // vehicles they hold. An objective with a fixed part prices the whole plan
+  // while a method plans the rest: the mean over all vehicles, the max with
+  // the fixed routes'. None by default.
+  struct Fixed {
+    double sum_ot = 0, max_ot = 0;
+    int vehicles = 0;
+    bool operator==(const Fixed&) const = default;
+  };
+  Objective with_fixed(const Fixed& fixed) const {
+    Objective o = *this;
+    o.fixed_ = fixed;
+    return o;
+  }
+  const Fixed& fixed() const { return fixed_; }
+
   // OT_k = w_t * travel + w_s * stay.
   double route_cost(double travel, double stay) const { return w_.travel * travel + w_.stay * stay; }
-  // f = w_mean * sum_ot / NV + w_max * max_ot (NV: vehicles available).
+  // f = w_mean * sum_ot / NV + w_max * max_ot (NV: vehicles available), with the fixed part's routes.
   double plan_cost(double sum_ot, double max_ot, int num_vehicles) const {
-    return w_.mean * sum_ot / num_vehicles + w_.max * max_ot;
+    return w_.mean * (sum_ot + fixed_.sum_ot) / (num_vehicles + fixed_.vehicles) +
+           w_.max * std::max(max_ot, fixed_.max_ot);
   }
   // Change of f when (sum, max) of route costs go from before to after.
   double delta(double sum_before, double max_before, double sum_after, double max_after, int num_vehicles) const {
-    return w_.mean * (sum_after - sum_before) / num_vehicles + w_.max * (max_after - max_before);
+    return w_.mean * (sum_after - sum_before) / (num_vehicles + fixed_.vehicles) +
+           w_.max * (std::max(max_after, fixed_.max_ot) - std::max(max_before, fixed_.max_ot));
   }
   // (MeanOT, MaxOT): the two objectives of NSGA-II / MOEA/D, unweighted by
   // w_mean / w_max (the route weights w_t, w_s are inside OT).
@@ -60,6 +80,7 @@ class Objective {
 
  private:
   Weights w_;
+  Fixed fixed_;
 };
 
 // Parses "travel=0.9,stay=0.1,mean=1,max=1" (any subset, any order) on top of

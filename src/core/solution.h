@@ -1,10 +1,12 @@
 #pragma once
-// A plan: which vehicle serves which users in which order. Pickup times and
-// costs are not stored here; the Evaluator derives them (SPEC §3).
+// A plan: which vehicle serves which users in which order. Costs are not
+// stored here; the Evaluator derives them (SPEC §3), and the pickup times too
+// unless a route carries times promised to its users.
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/status.h"
@@ -16,8 +18,21 @@ namespace nctd {
 inline constexpr int kNoVehicle = -1;
 
 struct Route {
+  // Routes are written {vehicle, users} (or {vehicle, users, pickups});
+  // the lock is set by name where it is given.
+  Route() = default;
+  Route(int vehicle_index, std::vector<int> route_users, std::vector<double> given_pickups = {})
+      : vehicle(vehicle_index), users(std::move(route_users)), pickups(std::move(given_pickups)) {}
+
   int vehicle = kNoVehicle;  // index into Instance vehicles
   std::vector<int> users;    // node indices 1..N in visiting order
+  // Pickup times promised to the route's users (minutes, one per user), or
+  // empty. Given, the evaluator holds them fixed (a time told to a user is
+  // never silently moved) and reports any it cannot keep; empty, it computes
+  // the min-waiting schedule. Solvers build routes without them.
+  std::vector<double> pickups;
+  // Marked "locked" in a plan given to `solve --lock`: kept as it is.
+  bool locked = false;
   bool operator==(const Route&) const = default;
 };
 

@@ -14,6 +14,7 @@ using detail::fmtnum_or_dash;
 MethodInfo milp_method() {
   MethodInfo m;
   m.name = "milp";
+  m.plans_under_locks = false;
   m.summary = "the paper's MILP (sec. 3) on COIN-OR CBC, warm-started from the insertion heuristic; bound and gap";
   m.default_time_limit_s = 60;
   m.options = {"time-limit", "seed",      "warm-start",       "no-warm-start", "threads", "log-level",

@@ -50,6 +50,10 @@ struct MethodInfo {
   double default_time_limit_s = std::numeric_limits<double>::infinity();
   std::vector<std::string> options;  // names from option_table() it reads
   std::function<MethodOutcome(const MethodContext&)> run;
+  // Prices plans through the Objective (plan_cost / delta), so that it plans
+  // the rest of a locked day under the whole plan's cost (solve --lock).
+  // The MILP and the exact method build their own models from the weights.
+  bool plans_under_locks = true;
 
   bool reads(const std::string& option) const;
 };

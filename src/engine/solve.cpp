@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "core/errors.h"
+#include "engine/locks.h"
 #include "engine/registry.h"
 
 namespace nctd::engine {
@@ -22,6 +23,61 @@ ProgressFn throttled(const ProgressFn& sink, double interval_s) {
     *last = e.seconds;
     sink(e);
   };
+}
+
+// --lock: the method plans the rest of the day; the locked routes join its plan, scored on the whole day.
+SolveReport solve_with_locks(const Instance& inst, const SolveRequest& request) {
+  const auto start = std::chrono::steady_clock::now();
+  validate_request(request);
+  if (!find_method(request.method).plans_under_locks)
+    throw InputError("--lock", "--method " + request.method +
+                                   " builds its model from the weights alone and cannot price the locked routes; "
+                                   "use search (or another method that plans under locks)");
+  const Objective objective(request.weights ? *request.weights : Objective::weights_of(inst.params()));
+  const LockedDay day = lock_routes(inst, request.lock->routes, objective);
+  SolveReport report;
+  if (day.rest) {
+    SolveRequest rest = request;
+    rest.lock.reset();
+    rest.fixed_part = day.objective.fixed();
+    if (request.initial) rest.initial = restrict_to_rest(day, *request.initial);
+    report = solve(*day.rest, rest);
+  } else {  // the locks serve everybody: nothing left to plan
+    report.method = request.method;
+    report.status = Status::Feasible;
+    report.solution = Solution{};
+    report.solution->method = request.method;
+    report.weights = objective.weights();
+    report.notes.push_back("the locked routes serve every user; nothing was left to plan");
+  }
+  report.notes.push_back(std::to_string(day.locked.size()) + " locked route" + (day.locked.size() == 1 ? "" : "s") +
+                         " kept as given; the method planned the other " + std::to_string(day.user_of_rest.size() - 1) +
+                         " users");
+  if (!report.solution) return report;
+  Solution whole = join_locked(day, *report.solution);
+  for (const char* bound : {"best_bound", "gap", "lp_bound", "milp_objective", "cg_bound"})
+    whole.stats.erase(bound);  // figures of the rest's own model bound nothing of the whole plan
+  Evaluation ev = evaluate(inst, whole, objective);
+  for (const Violation& v : ev.violations)
+    if (v.kind != ViolationKind::Uncovered || report.status != Status::Partial)
+      throw InternalError("the plan with its locked routes fails the evaluator (" + std::string(to_string(v.kind)) +
+                          ": " + v.detail + ")");
+  // "optimal" would claim more than was proven: the rest is optimal given the locks, not the whole day.
+  if (report.status == Status::Optimal) {
+    report.status = Status::Feasible;
+    report.notes.push_back("the unlocked part is optimal given the locked routes");
+  }
+  whole.status = report.status;
+  for (search::UnassignedUser& u : report.unassigned) {
+    u.user = day.user_of_rest[static_cast<size_t>(u.user)];
+    for (search::RelaxationHint& h : u.hints)
+      if (h.partner > 0) h.partner = day.user_of_rest[static_cast<size_t>(h.partner)];
+  }
+  report.solution = std::move(whole);
+  report.evaluation = std::move(ev);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.solution->runtime_ms = report.seconds * 1000;
+  return report;
 }
 
 }  // namespace
@@ -51,10 +107,12 @@ double effective_time_limit(const std::string& method, const OptionValues& optio
 }
 
 SolveReport solve(const Instance& inst, const SolveRequest& request) {
+  if (request.lock) return solve_with_locks(inst, request);
   const auto start = std::chrono::steady_clock::now();
   validate_request(request);
   const MethodInfo& method = find_method(request.method);
-  const Objective objective(request.weights ? *request.weights : Objective::weights_of(inst.params()));
+  const Objective objective = Objective(request.weights ? *request.weights : Objective::weights_of(inst.params()))
+                                  .with_fixed(request.fixed_part);
 
   StopLimits limits;
   limits.time_limit_s = effective_time_limit(method.name, request.options);
@@ -100,7 +158,12 @@ SolveReport solve(const Instance& inst, const SolveRequest& request) {
     sol.method = method.name;
     sol.seed = method.reads("seed") ? std::optional<uint64_t>(seed) : std::nullopt;
     sol.status = report.status;
-    report.unassigned = search::relaxation_hints(inst, sol.routes);
+    const search::HintOutcome hints =
+        search::relaxation_hints(inst, sol.routes, request.interrupt, search::kHintTimeBudgetS);
+    report.unassigned = hints.users;
+    if (hints.truncated)
+      report.notes.push_back("the relaxation hints stopped after " + std::to_string(int(search::kHintTimeBudgetS)) +
+                             " s (or an interrupt): users without hints were not all tried");
     report.solution = std::move(sol);
     report.evaluation = std::move(ev);
   } else if (report.status == Status::Feasible || report.status == Status::Optimal) {

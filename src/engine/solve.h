@@ -30,6 +30,10 @@ struct SolveRequest {
   const std::atomic<bool>* interrupt = nullptr;  // set by a signal handler: stop with the best plan
   ProgressFn on_progress;                        // steady: at most one event per progress_interval_s
   double progress_interval_s = 1;
+  // --lock: a plan whose routes marked locked are kept as they are; the method plans the rest (engine/locks.h).
+  std::optional<Solution> lock;
+  // The objective's fixed part (Objective::Fixed): set by solve() for the rest of a locked day.
+  Objective::Fixed fixed_part;
 };
 
 struct SolveReport {

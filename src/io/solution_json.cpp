@@ -14,7 +14,7 @@ using nlohmann::json;
 namespace {
 
 Route read_route(const json& j, const std::string& path, const Instance& inst) {
-  ObjectReader obj(j, path, {"vehicle", "users", "pickups", "rides", "return", "travel", "stay", "ot"});
+  ObjectReader obj(j, path, {"vehicle", "users", "pickups", "rides", "return", "travel", "stay", "ot", "locked"});
   Route r;
   const json& vehicle = obj.require("vehicle");
   if (!vehicle.is_null()) {
@@ -30,6 +30,17 @@ Route read_route(const json& j, const std::string& path, const Instance& inst) {
     auto node = inst.find_user(id);
     if (!node) throw InputError(path_index(upath, p), "unknown user id \"" + id + "\"");
     r.users.push_back(*node);
+  }
+  if (const json* locked = obj.find("locked")) r.locked = read_bool(*locked, obj.path_of("locked"));
+  // Pickup times promised to the users: held fixed by the evaluator (a route without them gets the min-waiting
+  // schedule). null entries are not allowed: a route gives all its times or none.
+  if (const json* pickups = obj.find("pickups")) {
+    const std::string ppath = obj.path_of("pickups");
+    const json& times = expect_array(*pickups, ppath);
+    if (!times.empty() && times.size() != r.users.size())
+      throw InputError(ppath, "gives " + std::to_string(times.size()) + " times for " + std::to_string(r.users.size()) +
+                                  " users (give one per user, or none)");
+    for (size_t p = 0; p < times.size(); ++p) r.pickups.push_back(read_time(times[p], path_index(ppath, p)));
   }
   return r;
 }
@@ -113,7 +124,10 @@ json solution_to_json(const Instance& inst, const Solution& sol, const Evaluatio
     throw InternalError("solution_to_json: the evaluation has " + std::to_string(ev.routes.size()) +
                         " routes, the solution " + std::to_string(sol.routes.size()));
   json routes = json::array();
-  for (const RouteResult& r : ev.routes) routes.push_back(route_json(inst, r));
+  for (size_t r = 0; r < ev.routes.size(); ++r) {
+    routes.push_back(route_json(inst, ev.routes[r]));
+    if (sol.routes[r].locked) routes.back()["locked"] = true;
+  }
   json violations = json::array();
   for (const Violation& v : ev.violations) violations.push_back(violation_json(inst, v));
   json j = {{"format", kSolutionFormat},

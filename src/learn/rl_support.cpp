@@ -122,8 +122,7 @@ RolloutCost rollout_cost(const Instance& inst, const Solution& decoded, const Ob
     sum += ot;
     max = std::max(max, ot);
   }
-  const Weights& w = objective.weights();
-  r.objective = w.mean * sum / inst.num_vehicles() + w.max * max;
+  r.objective = objective.plan_cost(sum, max, inst.num_vehicles());
   r.extra_routes = std::max(0, routes - inst.num_vehicles());
   r.unrouted = inst.num_users() - routed;
   r.cost = r.objective + vehicle_penalty * (r.extra_routes + r.unrouted);

@@ -1,10 +1,13 @@
 #include "search/relaxation.h"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <optional>
 
 #include "core/clock.h"
+#include "core/diagnose.h"
 #include "core/errors.h"
 #include "search/insertion.h"
 #include "search/search.h"
@@ -14,8 +17,20 @@ namespace nctd::search {
 namespace {
 
 // Does the user fit into the plan on the relaxed day (same nodes, same vehicle indices, maybe one more)?
-// A change that makes the day invalid (a pickup moved past its arrive_by, say) admits nobody.
-bool admits(const Instance& inst, const std::vector<Route>& routes, int user, const RelaxationHint& hint) {
+// How long the hints may take, and the user's interrupt.
+struct HintBudget {
+  std::chrono::steady_clock::time_point deadline;
+  const std::atomic<bool>* interrupt = nullptr;
+  bool spent() const { return std::chrono::steady_clock::now() >= deadline || (interrupt && interrupt->load()); }
+  double seconds_left() const {
+    return std::max(0.0, std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count());
+  }
+};
+
+// A change that makes the day invalid (a pickup moved past its arrive_by, say) admits nobody. An empty kind:
+// the day unchanged.
+bool admits(const Instance& inst, const std::vector<Route>& routes, int user, const RelaxationHint& hint,
+            const HintBudget& budget) {
   std::optional<Instance> relaxed;
   try {
     relaxed.emplace(relaxed_spec(inst, user, hint), inst.travel_matrix());
@@ -30,7 +45,8 @@ bool admits(const Instance& inst, const std::vector<Route>& routes, int user, co
   opt.initial->routes = routes;
   StopLimits limits;
   limits.max_iterations = kHintSearchIterations;
-  StopToken stop(limits);
+  limits.time_limit_s = budget.seconds_left();
+  StopToken stop(limits, budget.interrupt);
   const SearchResult r = solve_search(*relaxed, opt, stop);
   const std::optional<Solution>& plan = r.best ? r.best : r.best_partial;
   if (!plan) return false;
@@ -63,13 +79,17 @@ InstanceSpec relaxed_spec(const Instance& inst, int user, const RelaxationHint& 
                   [&](const auto& p) { return (p.first == a && p.second == b) || (p.first == b && p.second == a); });
   } else if (hint.kind == "vehicle") {
     VehicleSpec extra{"extra-1", 0, 0};
-    for (const VehicleSpec& v : spec.vehicles) {
-      extra.wheelchair_seats = std::max(extra.wheelchair_seats, v.wheelchair_seats);
-      extra.normal_seats = std::max(extra.normal_seats, v.normal_seats);
+    if (hint.like_vehicle >= 0) {  // a copy of a vehicle the fleet has
+      extra.wheelchair_seats = spec.vehicles[static_cast<size_t>(hint.like_vehicle)].wheelchair_seats;
+      extra.normal_seats = spec.vehicles[static_cast<size_t>(hint.like_vehicle)].normal_seats;
+    } else {  // the fleet's most seats of each kind, with room for the user's own
+      for (const VehicleSpec& v : spec.vehicles) {
+        extra.wheelchair_seats = std::max(extra.wheelchair_seats, v.wheelchair_seats);
+        extra.normal_seats = std::max(extra.normal_seats, v.normal_seats);
+      }
+      (u.wheelchair ? extra.wheelchair_seats : extra.normal_seats) =
+          std::max(u.wheelchair ? extra.wheelchair_seats : extra.normal_seats, u.seats);
     }
-    // Room for the user's own seats, however the fleet is built.
-    (u.wheelchair ? extra.wheelchair_seats : extra.normal_seats) =
-        std::max(u.wheelchair ? extra.wheelchair_seats : extra.normal_seats, u.seats);
     for (int k = 1; std::any_of(spec.vehicles.begin(), spec.vehicles.end(),
                                 [&](const VehicleSpec& v) { return v.id == extra.id; });
          ++k)
@@ -79,19 +99,60 @@ InstanceSpec relaxed_spec(const Instance& inst, int user, const RelaxationHint& 
   return spec;
 }
 
-std::vector<UnassignedUser> relaxation_hints(const Instance& inst, const std::vector<Route>& routes) {
+HintOutcome relaxation_hints(const Instance& inst, const std::vector<Route>& routes, const std::atomic<bool>* interrupt,
+                             double budget_s) {
+  const HintBudget budget{
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(std::min(budget_s, 1e6))),
+      interrupt};
   std::vector<bool> served(static_cast<size_t>(inst.num_nodes()), false);
   for (const Route& r : routes)
     for (int u : r.users) served[static_cast<size_t>(u)] = true;
-  std::vector<UnassignedUser> out;
+  HintOutcome out;
+  const std::vector<Diagnosis> findings = diagnose(inst);
+  const VehicleBound bound = vehicle_lower_bound(inst);
+  int free_vehicles = inst.num_vehicles();
+  for (const Route& r : routes) free_vehicles -= r.vehicle != kNoVehicle && !r.users.empty();
+  // Each vehicle type once, in fleet order.
+  std::vector<int> types;
+  for (int k = 0; k < inst.num_vehicles(); ++k)
+    if (std::none_of(types.begin(), types.end(), [&](int t) {
+          return inst.wheelchair_seats(t) == inst.wheelchair_seats(k) && inst.normal_seats(t) == inst.normal_seats(k);
+        }))
+      types.push_back(k);
+  // Tries one change; false once the budget is spent (then the outcome says so).
+  auto tried = [&](int u, const RelaxationHint& h) {
+    if (budget.spent()) {
+      out.truncated = true;
+      return false;
+    }
+    return admits(inst, routes, u, h, budget);
+  };
   for (int u = 1; u <= inst.num_users(); ++u) {
     if (served[static_cast<size_t>(u)]) continue;
-    UnassignedUser entry{u, {}};
+    UnassignedUser entry{u, "", {}};
+    for (const Diagnosis& d : findings)
+      if (d.user == u) entry.reason += (entry.reason.empty() ? "" : "; ") + d.message;
+    if (entry.reason.empty() && std::find(bound.clique.begin(), bound.clique.end(), u) != bound.clique.end() &&
+        bound.vehicles > inst.num_vehicles())
+      entry.reason = bound.reason + ", more than the " + std::to_string(inst.num_vehicles()) + " vehicles";
+    // The day as it is first: when that admits the user, the search missed a place, and no change is needed.
+    if (entry.reason.empty() && tried(u, RelaxationHint{})) {
+      entry.reason =
+          "a short search from this plan serves them on the day as it is: the search missed a place "
+          "(a longer --time-limit or --max-iterations should serve them)";
+      out.users.push_back(std::move(entry));
+      continue;
+    }
+    if (entry.reason.empty())
+      entry.reason = "fits in no route of this plan (seats, windows, the return deadline or a pair) and " +
+                     (free_vehicles > 0 ? std::string("on no free vehicle with the others kept")
+                                        : std::string("every vehicle is in use"));
     for (int shift : kWindowShifts) {
       bool found = false;
       for (const double minutes : {-double(shift), double(shift)}) {
-        RelaxationHint h{"window", minutes, 0, ""};
-        if (!admits(inst, routes, u, h)) continue;
+        RelaxationHint h{"window", minutes, 0, -1, ""};
+        if (!tried(u, h)) continue;
         h.detail = "move " + inst.user_id(u) + "'s pickup window " + shift_text(minutes) + " (to " +
                    format_clock(inst.earliest(u) + minutes) + "-" + format_clock(inst.latest(u) + minutes) + ")";
         entry.hints.push_back(std::move(h));
@@ -101,20 +162,26 @@ std::vector<UnassignedUser> relaxation_hints(const Instance& inst, const std::ve
       if (found) break;
     }
     for (int partner : inst.incompatible_with(u)) {
-      RelaxationHint h{"pair", 0, partner, ""};
-      if (!admits(inst, routes, u, h)) continue;
+      RelaxationHint h{"pair", 0, partner, -1, ""};
+      if (!tried(u, h)) continue;
       h.detail = "let " + inst.user_id(u) + " and " + inst.user_id(partner) + " ride together";
       entry.hints.push_back(std::move(h));
     }
-    RelaxationHint vehicle{"vehicle", 0, 0, ""};
-    if (admits(inst, routes, u, vehicle)) {
-      const InstanceSpec spec = relaxed_spec(inst, u, vehicle);
+    // One more vehicle: a copy of a type the fleet has, else one with the fleet's most seats of each kind.
+    std::vector<int> likes = types;
+    likes.push_back(-1);
+    for (int like : likes) {
+      RelaxationHint h{"vehicle", 0, 0, like, ""};
+      if (!tried(u, h)) continue;
+      const InstanceSpec spec = relaxed_spec(inst, u, h);
       const VehicleSpec& extra = spec.vehicles.back();
-      vehicle.detail = "one more vehicle (" + std::to_string(extra.wheelchair_seats) + " wheelchair + " +
-                       std::to_string(extra.normal_seats) + " normal seats) for " + inst.user_id(u);
-      entry.hints.push_back(std::move(vehicle));
+      h.detail = "one more vehicle" + (like >= 0 ? " like " + inst.vehicle_id(like) : std::string()) + " (" +
+                 std::to_string(extra.wheelchair_seats) + " wheelchair + " + std::to_string(extra.normal_seats) +
+                 " normal seats) for " + inst.user_id(u);
+      entry.hints.push_back(std::move(h));
+      break;
     }
-    out.push_back(std::move(entry));
+    out.users.push_back(std::move(entry));
   }
   return out;
 }

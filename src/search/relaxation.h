@@ -10,10 +10,16 @@
 //  - "window": the user's pickup window (and requested time) moved by the
 //    fewest minutes among kWindowShifts, earlier before later;
 //  - "pair": one incompatible pair of the user released;
-//  - "vehicle": one more vehicle, with the fleet's most seats of each kind.
+//  - "vehicle": one more vehicle: a copy of a vehicle type the fleet has (in
+//    fleet order), else one with the fleet's most seats of each kind.
+//
+// The day unchanged is tried first: when a short search admits the user
+// without any change, the reason says the search missed a place and no hint
+// is given.
 //
 // Hints come in that order (the least disruptive first); a user with none was
 // admitted by none of them within these budgets (a heuristic, not a proof).
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -26,19 +32,29 @@ inline constexpr long kHintSearchIterations = 100;
 inline constexpr int kWindowShifts[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 15, 20, 25, 30, 45, 60, 90, 120};
 
 struct RelaxationHint {
-  std::string kind;    // "window", "pair" or "vehicle"
-  double minutes = 0;  // window: the shift (negative: earlier)
-  int partner = 0;     // pair: the other user's node
-  std::string detail;  // one line, with the ids and times
+  std::string kind;       // "window", "pair" or "vehicle" ("": no change)
+  double minutes = 0;     // window: the shift (negative: earlier)
+  int partner = 0;        // pair: the other user's node
+  int like_vehicle = -1;  // vehicle: a copy of this one (-1: the fleet's most seats of each kind)
+  std::string detail;     // one line, with the ids and times
 };
 
 struct UnassignedUser {
-  int user = 0;  // node
+  int user = 0;        // node
+  std::string reason;  // why (SPEC §8): nctd check's finding about the user, else why the plan has no room
   std::vector<RelaxationHint> hints;
 };
 
-// The users (nodes) no route of `routes` serves, each with its hints.
-std::vector<UnassignedUser> relaxation_hints(const Instance& inst, const std::vector<Route>& routes);
+// The users (nodes) no route of `routes` serves, each with its reason and
+// hints. The tries stop when budget_s seconds have passed or *interrupt is
+// set; truncated says so (users left untried get no hints).
+inline constexpr double kHintTimeBudgetS = 10;
+struct HintOutcome {
+  std::vector<UnassignedUser> users;
+  bool truncated = false;
+};
+HintOutcome relaxation_hints(const Instance& inst, const std::vector<Route>& routes,
+                             const std::atomic<bool>* interrupt = nullptr, double budget_s = kHintTimeBudgetS);
 
 // The day with one hint applied (the user's window moved, the pair released, or the vehicle added, named
 // "extra-1"), so that a caller (or a test) can check that the hint admits the user.

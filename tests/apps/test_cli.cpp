@@ -712,6 +712,9 @@ TEST_F(Cli, AnInfeasibleDayIsExplainedByCheckAndPartlyPlannedWithAllowUnassigned
   ASSERT_EQ(plan["unassigned"].size(), 1u);
   const std::string left = plan["unassigned"][0]["user"];
   EXPECT_TRUE(left == "a" || left == "c") << left;
+  EXPECT_NE(plan["unassigned"][0]["reason"].get<std::string>().find("pairwise cannot share a vehicle (a, c)"),
+            std::string::npos)
+      << plan["unassigned"][0];
   EXPECT_EQ(plan["unassigned"][0]["hints"][0]["kind"], "pair");
   EXPECT_EQ(plan["unassigned"][0]["hints"][1]["kind"], "vehicle");
   // The partial plan reads back: evaluate and report show who is left out (exit 1: not everybody served).
@@ -725,6 +728,58 @@ TEST_F(Cli, AnInfeasibleDayIsExplainedByCheckAndPartlyPlannedWithAllowUnassigned
   r = run("solve " + day + " --method insertion --allow-unassigned");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--allow-unassigned"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, EvaluateHoldsPromisedPickupTimesFixed) {
+  const std::string day = worked_example();
+  // c promised 08:10 (the computed schedule has 08:15): the car waits at d, OT 20.5 instead of 20.0.
+  const std::string promised = write("promised.json", R"({"format": "nctd-solution/1", "instance": "worked-example",
+    "routes": [{"vehicle": "v1", "users": ["a", "b"]},
+               {"vehicle": "v2", "users": ["c", "d"], "pickups": ["08:10", "08:30"]}]})");
+  CliRun r = run("evaluate " + day + " " + promised + " -o " + path("scored.json"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("08:10  c"), std::string::npos) << r.out;
+  const nlohmann::json scored = nlohmann::json::parse(nctd::testing::read_file(path("scored.json")));
+  EXPECT_EQ(scored["routes"][1]["pickups"], nlohmann::json::parse("[490, 510]"));
+  EXPECT_NEAR(scored["routes"][1]["ot"].get<double>(), 20.5, 1e-9);
+  // The written plan reads back to the same figures.
+  r = run("evaluate " + day + " " + path("scored.json") + " -o " + path("again.json"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(nctd::testing::read_file(path("again.json")))["objective"], scored["objective"]);
+  // A promise the car cannot keep is a violation (exit 1), never silently moved; --recompute-pickups drops them.
+  const std::string broken = write("broken.json", R"({"format": "nctd-solution/1", "instance": "worked-example",
+    "routes": [{"vehicle": "v1", "users": ["a", "b"]},
+               {"vehicle": "v2", "users": ["c", "d"], "pickups": ["08:15", "08:12"]}]})");
+  r = run("evaluate " + day + " " + broken);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("given_time"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cannot be kept"), std::string::npos) << r.out;
+  r = run("evaluate " + day + " " + broken + " --recompute-pickups");
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
+TEST_F(Cli, SolveWithLockKeepsTheLockedRoutes) {
+  const std::string day = worked_example();
+  const std::string lock = write("lock.json", R"({"format": "nctd-solution/1", "instance": "worked-example",
+    "routes": [{"vehicle": "v2", "users": ["c", "d"], "locked": true}, {"vehicle": "v1", "users": ["b"]}]})");
+  CliRun r = run("solve " + day + " --lock " + lock + " --max-iterations 200 -o " + path("plan.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("1 locked route kept as given"), std::string::npos) << r.out;
+  const nlohmann::json plan = nlohmann::json::parse(nctd::testing::read_file(path("plan.json")));
+  EXPECT_EQ(plan["routes"][0]["vehicle"], "v2");
+  EXPECT_EQ(plan["routes"][0]["users"], nlohmann::json::parse(R"(["c", "d"])"));
+  EXPECT_EQ(plan["routes"][0]["locked"], true);  // still marked, for the next re-plan
+  EXPECT_EQ(plan["feasible"], true);
+  const std::string none = write("none.json", R"({"format": "nctd-solution/1", "instance": "worked-example",
+    "routes": [{"vehicle": "v2", "users": ["c", "d"]}]})");
+  r = run("solve " + day + " --lock " + none);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("marks no route"), std::string::npos) << r.out;
+  const std::string bad = write("bad.json", R"({"format": "nctd-solution/1", "instance": "worked-example",
+    "routes": [{"vehicle": "v2", "users": ["b"], "locked": true}]})");
+  r = run("solve " + day + " --lock " + bad);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--lock"), std::string::npos) << r.out;
 }
 
 TEST_F(Cli, ImportTheBundledRosterThenSolveIt) {

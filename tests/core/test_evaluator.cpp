@@ -323,5 +323,52 @@ TEST(Evaluator, SeatSumsAtTheLimitDoNotWrap) {
   EXPECT_EQ(seats_of(inst, plan.routes[0].users).normal, 4 * int64_t{kMaxSeats});
 }
 
+// Pickup times given with the plan (issue 14: promises) are held fixed, by hand on SPEC §3's worked example.
+TEST(GivenPickups, TheMinWaitingTimesGivenBackScoreTheSame) {
+  const Instance inst = worked_example();
+  const Evaluation computed = evaluate(inst, plan({{0, {1, 2}}, {1, {3, 4}}}));
+  const Evaluation given = evaluate(inst, plan({{0, {1, 2}, {474, 480}}, {1, {3, 4}, {495, 510}}}));
+  EXPECT_TRUE(given.feasible);
+  EXPECT_NEAR(given.ot, computed.ot, 1e-9);
+  EXPECT_NEAR(given.ot, 31.9333333333, 1e-6);
+}
+
+TEST(GivenPickups, AnEarlierPromiseMeansWaitingAndAHigherOt) {
+  // c promised 08:10 instead of 08:15: at d (given 08:30) the car waits 08:30 - (08:10 + 2 + 5) = 13 min;
+  // stay 13 + 2 + 1 = 16, travel 21: OT 0.9 * 21 + 0.1 * 16 = 20.5 (computed: 20.0).
+  const Instance inst = worked_example();
+  const Evaluation ev = evaluate(inst, plan({{0, {1, 2}}, {1, {3, 4}, {490, 510}}}));
+  EXPECT_TRUE(ev.feasible);
+  EXPECT_NEAR(ev.routes[1].schedule.waiting, 13, 1e-9);
+  EXPECT_NEAR(ev.routes[1].schedule.stay, 16, 1e-9);
+  EXPECT_NEAR(ev.routes[1].ot, 20.5, 1e-9);
+  EXPECT_NEAR(ev.routes[1].schedule.return_time, 521, 1e-9);  // 08:30 + 1 + 10
+  EXPECT_EQ(ev.routes[1].schedule.pickups, (std::vector<double>{490, 510}));
+}
+
+TEST(GivenPickups, TimesThatCannotBeKeptAreViolationsNotCorrected) {
+  const Instance inst = worked_example();
+  // c at 08:20: after its window (07:55-08:15) closes.
+  Evaluation ev = evaluate(inst, plan({{0, {1, 2}}, {1, {3, 4}, {500, 515}}}));
+  ASSERT_FALSE(ev.feasible);
+  ASSERT_EQ(ev.violations.size(), 1u);
+  EXPECT_EQ(ev.violations[0].kind, ViolationKind::Window);
+  EXPECT_NE(ev.violations[0].detail.find("given pickup 08:20:00 is 5 min after"), std::string::npos)
+      << ev.violations[0].detail;
+  // d at 08:12: before its window opens (08:30), and c (08:15 + 2 min task) and 5 min of travel reach d at 08:22.
+  ev = evaluate(inst, plan({{0, {1, 2}}, {1, {3, 4}, {495, 492}}}));
+  ASSERT_EQ(ev.violations.size(), 2u);
+  EXPECT_EQ(ev.violations[0].kind, ViolationKind::GivenTime);
+  EXPECT_NEAR(ev.violations[0].amount, 18, 1e-9);  // 08:30 - 08:12
+  EXPECT_EQ(ev.violations[1].kind, ViolationKind::GivenTime);
+  EXPECT_NEAR(ev.violations[1].amount, 10, 1e-9);  // 08:22 - 08:12
+  EXPECT_NE(ev.violations[1].detail.find("cannot be kept"), std::string::npos) << ev.violations[1].detail;
+  EXPECT_STREQ(to_string(ViolationKind::GivenTime), "given_time");
+  // A late return is an arrival violation as always: a promised 08:50 for d (window 08:30-08:50) returns 09:01.
+  ev = evaluate(inst, plan({{0, {1, 2}}, {1, {3, 4}, {495, 530}}}));
+  ASSERT_EQ(ev.violations.size(), 1u);
+  EXPECT_EQ(ev.violations[0].kind, ViolationKind::Arrival);
+}
+
 }  // namespace
 }  // namespace nctd

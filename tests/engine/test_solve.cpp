@@ -332,5 +332,144 @@ TEST(AllowUnassigned, EveryHintAdmitsItsUserOnRandomInfeasibleDays) {
   EXPECT_GE(hints, 5);
 }
 
+// --lock (SPEC §8 "Locks"): the locked routes are kept, the rest planned under the whole plan's objective.
+Solution lock_plan(std::vector<Route> routes) {
+  Solution s;
+  s.routes = std::move(routes);
+  return s;
+}
+
+TEST(Locks, TheLockedRouteIsKeptAndTheRestIsPlanned) {
+  const Instance inst = testing::worked_example();
+  Route v2{1, {3, 4}};  // c -> d on v2, as in SPEC §3's optimal plan
+  v2.locked = true;
+  SolveRequest r;
+  r.options.set("max-iterations", 300L);
+  r.lock = lock_plan({v2});
+  const SolveReport rep = solve(inst, r);
+  ASSERT_TRUE(rep.solution);
+  EXPECT_TRUE(rep.evaluation->feasible);
+  ASSERT_GE(rep.solution->routes.size(), 2u);
+  EXPECT_EQ(rep.solution->routes[0], v2);                // first, unchanged
+  EXPECT_NEAR(rep.evaluation->ot, 31.9333333333, 1e-6);  // the rest (a, b) planned as well as it can be
+  // Locking a route with promised times keeps them: c at 08:10 makes the car wait at d (OT 20.5, SPEC §3 + 0.5).
+  Route promised = v2;
+  promised.pickups = {490, 510};
+  r.lock = lock_plan({promised});
+  const SolveReport kept = solve(inst, r);
+  ASSERT_TRUE(kept.solution);
+  EXPECT_EQ(kept.solution->routes[0].pickups, (std::vector<double>{490, 510}));
+  EXPECT_NEAR(kept.evaluation->routes[0].ot, 20.5, 1e-9);
+  // Routes of the lock plan that are not marked locked are not kept.
+  r.lock = lock_plan({v2, Route{0, {2}}});
+  EXPECT_EQ(solve(inst, r).solution->routes[0], v2);
+}
+
+TEST(Locks, LocksThatServeEverybodyLeaveNothingToPlan) {
+  const Instance inst = testing::worked_example();
+  Route v1{0, {1, 2}}, v2{1, {3, 4}};
+  v1.locked = v2.locked = true;
+  SolveRequest r;
+  r.lock = lock_plan({v1, v2});
+  const SolveReport rep = solve(inst, r);
+  ASSERT_TRUE(rep.solution);
+  EXPECT_EQ(rep.solution->routes, (std::vector<Route>{v1, v2}));
+  EXPECT_NEAR(rep.evaluation->ot, 31.9333333333, 1e-6);
+}
+
+TEST(Locks, BadLocksAreInputErrorsNamingTheOption) {
+  const Instance inst = testing::worked_example();
+  auto refused = [&](std::vector<Route> routes, const std::string& expected) {
+    for (Route& route : routes) route.locked = true;
+    SolveRequest r;
+    r.lock = lock_plan(std::move(routes));
+    try {
+      solve(inst, r);
+      ADD_FAILURE() << "accepted; expected " << expected;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("--lock"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  refused({Route{1, {2}}}, "capacity_wheelchair");  // b needs a wheelchair seat; v2 has none
+  refused({Route{0, {1}}, Route{0, {3}}}, "vehicle v1 is locked in two routes");
+  refused({Route{0, {1}}, Route{1, {1}}}, "user a is in two locked routes");
+  refused({Route{kNoVehicle, {1}}}, "must name its vehicle");
+  refused({Route{0, {1}}, Route{1, {3}}, Route{2, {4}}}, "hold every vehicle, but 1 users");
+  refused({Route{0, {1}}, Route{1, {3}}, Route{2, {}}}, "hold every vehicle, but 2 users");  // v3 held back empty
+  // The MILP and the exact method cannot price the locked routes: refused, not silently mis-optimised.
+  for (const char* method : {"milp", "exact"}) {
+    Route v2{1, {3, 4}};
+    v2.locked = true;
+    SolveRequest r;
+    r.method = method;
+    r.lock = lock_plan({v2});
+    try {
+      solve(inst, r);
+      ADD_FAILURE() << method << " accepted --lock";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("--lock"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Locks, ALockedEmptyRouteHoldsItsVehicleBack) {
+  const Instance inst = testing::worked_example();
+  Route v3{2, {}};  // v3 may not be used
+  v3.locked = true;
+  SolveRequest r;
+  r.options.set("max-iterations", 200L);
+  r.lock = lock_plan({v3});
+  const SolveReport rep = solve(inst, r);
+  ASSERT_TRUE(rep.solution);
+  for (const Route& route : rep.solution->routes) {
+    if (route.vehicle == 2) {
+      EXPECT_TRUE(route.users.empty());
+    }
+  }
+  EXPECT_NEAR(rep.evaluation->ot, 31.9333333333, 1e-6);  // the optimum leaves v3 unused anyway
+}
+
+TEST(Objective, AFixedPartPricesTheWholePlan) {
+  const Objective plain;
+  const Objective o = plain.with_fixed({30, 20, 1});  // one locked route of OT 20 (sum 30 over its vehicles)
+  // rest: 2 vehicles, routes of OT 10 and 15: mean over 3 vehicles (10 + 15 + 30) / 3, max(15, 20)
+  EXPECT_DOUBLE_EQ(o.plan_cost(25, 15, 2), 55.0 / 3 + 20);
+  EXPECT_DOUBLE_EQ(plain.plan_cost(25, 15, 2), 25.0 / 2 + 15);
+  // delta agrees with plan_cost differences, below and across the fixed max.
+  for (const auto& [mb, ma] : {std::pair{15.0, 18.0}, {15.0, 25.0}, {25.0, 15.0}, {22.0, 24.0}})
+    EXPECT_NEAR(o.delta(25, mb, 27, ma, 2), o.plan_cost(27, ma, 2) - o.plan_cost(25, mb, 2), 1e-12);
+}
+
+// Property: locking one route of a good plan and planning the rest from that plan never makes the whole plan
+// worse (the rest is priced as part of the whole), and the locked route comes back unchanged.
+TEST(Locks, PlanningTheRestFromAGoodPlanNeverMakesTheWholeWorse) {
+  int checked = 0;
+  for (uint64_t seed = 1; seed <= 40 && checked < 15; ++seed) {
+    testing::RandomInstanceOptions opt;
+    opt.users = 9;
+    opt.vehicles = 4;
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, opt));
+    SolveRequest first;
+    first.options.set("max-iterations", 50L);
+    const SolveReport base = solve(inst, first);
+    if (!base.solution || base.solution->routes.size() < 2) continue;
+    ++checked;
+    Route locked = base.solution->routes[seed % base.solution->routes.size()];
+    locked.locked = true;
+    SolveRequest r;
+    r.options.set("max-iterations", 200L);
+    r.options.set("seed", seed);
+    r.lock = lock_plan({locked});
+    r.initial = base.solution;
+    const SolveReport rep = solve(inst, r);
+    ASSERT_TRUE(rep.solution) << "seed " << seed;
+    EXPECT_TRUE(rep.evaluation->feasible);
+    EXPECT_EQ(rep.solution->routes[0], locked) << "seed " << seed;
+    EXPECT_LE(rep.evaluation->objective, base.evaluation->objective + 1e-9) << "seed " << seed;
+  }
+  EXPECT_GE(checked, 10);
+}
+
 }  // namespace
 }  // namespace nctd

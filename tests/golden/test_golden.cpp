@@ -50,7 +50,13 @@ TEST_P(GoldenRun, ReproducesRecordedPlan) {
   const Evaluation ev_expected = evaluate(inst, expected);
   EXPECT_TRUE(report.evaluation->feasible);
   EXPECT_NEAR(report.evaluation->objective, ev_expected.objective, 1e-9) << plan_file;
-  EXPECT_EQ(report.solution->routes, expected.routes) << plan_file;
+  // The recorded plan carries the evaluator's pickup times (read as given, they score as computed).
+  ASSERT_EQ(report.solution->routes.size(), expected.routes.size()) << plan_file;
+  for (size_t r = 0; r < expected.routes.size(); ++r) {
+    EXPECT_EQ(report.solution->routes[r].vehicle, expected.routes[r].vehicle) << plan_file;
+    EXPECT_EQ(report.solution->routes[r].users, expected.routes[r].users) << plan_file;
+    EXPECT_EQ(report.evaluation->routes[r].schedule.pickups, expected.routes[r].pickups) << plan_file;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(

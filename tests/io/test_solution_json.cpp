@@ -87,7 +87,12 @@ TEST(SolutionJson, FullFormRoundTrip) {
     const Evaluation ev = evaluate(inst, sol);
     const json j = solution_to_json(inst, sol, ev);
     const Solution back = parse_solution(parse_json_text(j.dump(2)), inst);
-    EXPECT_EQ(back.routes, sol.routes) << "seed " << seed;
+    ASSERT_EQ(back.routes.size(), sol.routes.size());
+    for (size_t r = 0; r < sol.routes.size(); ++r) {
+      EXPECT_EQ(back.routes[r].vehicle, sol.routes[r].vehicle) << "seed " << seed;
+      EXPECT_EQ(back.routes[r].users, sol.routes[r].users) << "seed " << seed;
+      EXPECT_EQ(back.routes[r].pickups, ev.routes[r].schedule.pickups) << "seed " << seed;  // read as given
+    }
     EXPECT_EQ(back.method, sol.method);
     EXPECT_EQ(back.seed, sol.seed);
     EXPECT_EQ(back.runtime_ms, sol.runtime_ms);
@@ -164,7 +169,7 @@ TEST(SolutionJson, EmptyRouteReturnIsNull) {
   const json j = solution_to_json(inst, sol, evaluate(inst, sol));
   EXPECT_TRUE(j["routes"][0]["return"].is_null());
   EXPECT_TRUE(j["routes"][0]["pickups"].empty());
-  EXPECT_EQ(parse_solution(j, inst).routes, sol.routes);
+  EXPECT_EQ(parse_solution(j, inst).routes, sol.routes);  // no times: none given
 }
 
 struct BadSolution {
@@ -216,6 +221,12 @@ const BadSolution kBadSolutions[] = {
     {"runtime_not_number", R"({"format": "nctd-solution/1", "instance": "worked-example", "routes": [],
         "runtime_ms": "fast"})",
      "runtime_ms: expected a number"},
+    {"pickups_count", R"({"format": "nctd-solution/1", "instance": "worked-example", "routes": [
+        {"vehicle": "v1", "users": ["a", "b"], "pickups": ["07:54"]}]})",
+     "routes[0].pickups: gives 1 times for 2 users"},
+    {"pickup_not_time", R"({"format": "nctd-solution/1", "instance": "worked-example", "routes": [
+        {"vehicle": "v1", "users": ["a", "b"], "pickups": ["07:54", "soon"]}]})",
+     "routes[0].pickups[1]"},
 };
 
 class BadSolutionTest : public ::testing::TestWithParam<BadSolution> {};
