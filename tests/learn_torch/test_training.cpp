@@ -115,6 +115,12 @@ TEST_F(Training, WritesTheRunsFilesWithOneCurveRowPerEpoch) {
   EXPECT_EQ(s.device, "cpu");
   EXPECT_GE(s.best_epoch, 1);
   EXPECT_EQ(s.history.back().steps, 3 * 3);  // 7 days in batches of 3: 3 batches an epoch
+  // The validation loss is the mean cross-entropy over every step of every validation day: a positive number
+  // of the training loss's scale (it once stayed 0: its step count was never summed).
+  for (const learn::EpochFigures& f : s.history) {
+    EXPECT_GT(f.valid_loss, 0.01) << "epoch " << f.epoch;
+    EXPECT_LT(f.valid_loss, 3 * f.train_loss + 1) << "epoch " << f.epoch;
+  }
   for (const char* f : {"last.pt", "best.pt", "curve.csv", "config.json"})
     EXPECT_TRUE(fs::exists(run / ("r/" + std::string(f)))) << f;
   const std::string curve = read(run / "r/curve.csv");

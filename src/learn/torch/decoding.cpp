@@ -132,7 +132,7 @@ void replay(const DayBatch& batch, const std::vector<std::vector<int>>& sequence
 }  // namespace
 
 torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
-                                   const std::vector<std::vector<int>>& sequences) {
+                                   const std::vector<std::vector<int>>& sequences, int64_t* steps_out) {
   const int inc_width = policy->config().inc_width;
   const torch::Device device = device_of(policy);
   const Encoded enc = policy->encode(node_inputs(batch, inc_width).to(device));
@@ -144,6 +144,7 @@ torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
            total = total - logp.index({rows, targets}).sum();
            steps += rows.size(0);
          });
+  if (steps_out) *steps_out = steps;
   return total / static_cast<double>(std::max<int64_t>(steps, 1));
 }
 

@@ -35,8 +35,9 @@ torch::Device device_of(Policy& policy);
 // with the states stepped along the labels (teacher forcing). Each sequence
 // must decode (learn::decode_sequence); throws InputError naming the day and
 // position otherwise.
+// steps_out (optional): the number of decoding steps the mean is over.
 torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
-                                   const std::vector<std::vector<int>>& sequences);
+                                   const std::vector<std::vector<int>>& sequences, int64_t* steps_out = nullptr);
 
 // AMDKD's distillation term (Bi et al. 2022; temperature 1): the mean over
 // every step of every day of KL(teacher || student) of the next-node

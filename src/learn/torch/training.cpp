@@ -125,8 +125,10 @@ Validation validate(Policy& policy, const std::vector<Day>& days, int batch) {
       const std::vector<int> chunk(idx.begin() + static_cast<std::ptrdiff_t>(s),
                                    idx.begin() + static_cast<std::ptrdiff_t>(std::min(idx.size(), s + batch)));
       const DayBatch b = batch_of(days, chunk);
-      loss_sum +=
-          teacher_forcing_loss(policy, b, sequences_of(days, chunk)).item<double>() * static_cast<double>(chunk.size());
+      int64_t steps = 0;
+      loss_sum += teacher_forcing_loss(policy, b, sequences_of(days, chunk), &steps).item<double>() *
+                  static_cast<double>(steps);
+      step_count += static_cast<double>(steps);
       const std::vector<Solution> plans = decode(policy, b, /*greedy=*/true);
       for (size_t k = 0; k < chunk.size(); ++k) {
         const Day& day = days[chunk[k]];
