@@ -163,7 +163,7 @@ SolveReport solve(const Instance& inst, const SolveRequest& request) {
     report.unassigned = hints.users;
     if (hints.truncated)
       report.notes.push_back("the relaxation hints stopped after " + std::to_string(int(search::kHintTimeBudgetS)) +
-                             " s (or an interrupt): users without hints were not all tried");
+                             " s (or an interrupt): not every kind of change was tried for every user left out");
     report.solution = std::move(sol);
     report.evaluation = std::move(ev);
   } else if (report.status == Status::Feasible || report.status == Status::Optimal) {

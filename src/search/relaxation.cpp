@@ -16,7 +16,6 @@ namespace nctd::search {
 
 namespace {
 
-// Does the user fit into the plan on the relaxed day (same nodes, same vehicle indices, maybe one more)?
 // How long the hints may take, and the user's interrupt.
 struct HintBudget {
   std::chrono::steady_clock::time_point deadline;
@@ -27,10 +26,11 @@ struct HintBudget {
   }
 };
 
-// A change that makes the day invalid (a pickup moved past its arrive_by, say) admits nobody. An empty kind:
-// the day unchanged.
+// Does the user fit into the plan on the relaxed day (same nodes, same vehicle indices, maybe one more)? By
+// cheapest insertion, and with_search, else by a short search. A change that makes the day invalid (a pickup
+// moved past its arrive_by, say) admits nobody. An empty kind: the day unchanged.
 bool admits(const Instance& inst, const std::vector<Route>& routes, int user, const RelaxationHint& hint,
-            const HintBudget& budget) {
+            const HintBudget& budget, bool with_search) {
   std::optional<Instance> relaxed;
   try {
     relaxed.emplace(relaxed_spec(inst, user, hint), inst.travel_matrix());
@@ -39,6 +39,7 @@ bool admits(const Instance& inst, const std::vector<Route>& routes, int user, co
   }
   std::vector<Route> trial = routes;
   if (insert_cheapest(*relaxed, trial, user)) return true;
+  if (!with_search) return false;
   // Insertion keeps the routes' orders; a short search from the partial plan may re-order them to make room.
   SearchOptions opt;
   opt.initial = Solution{};
@@ -121,13 +122,63 @@ HintOutcome relaxation_hints(const Instance& inst, const std::vector<Route>& rou
         }))
       types.push_back(k);
   // Tries one change; false once the budget is spent (then the outcome says so).
-  auto tried = [&](int u, const RelaxationHint& h) {
+  auto tried = [&](int u, const RelaxationHint& h, bool with_search) {
     if (budget.spent()) {
       out.truncated = true;
       return false;
     }
-    return admits(inst, routes, u, h, budget);
+    return admits(inst, routes, u, h, budget, with_search);
   };
+  auto has = [](const UnassignedUser& e, const std::string& kind, int partner = 0) {
+    return std::any_of(e.hints.begin(), e.hints.end(), [&](const RelaxationHint& h) {
+      return h.kind == kind && (kind != "pair" || h.partner == partner);
+    });
+  };
+  // One kind of hint for one user, by one way of admitting; a kind it already has is not tried again.
+  auto window_hint = [&](UnassignedUser& entry, bool with_search) {
+    if (has(entry, "window")) return;
+    const int u = entry.user;
+    for (int shift : kWindowShifts)
+      for (const double minutes : {-double(shift), double(shift)}) {
+        RelaxationHint h{"window", minutes, 0, -1, ""};
+        if (!tried(u, h, with_search)) continue;
+        h.detail = "move " + inst.user_id(u) + "'s pickup window " + shift_text(minutes) + " (to " +
+                   format_clock(inst.earliest(u) + minutes) + "-" + format_clock(inst.latest(u) + minutes) + ")";
+        entry.hints.push_back(std::move(h));
+        return;
+      }
+  };
+  auto pair_hints = [&](UnassignedUser& entry, bool with_search) {
+    const int u = entry.user;
+    for (int partner : inst.incompatible_with(u)) {
+      RelaxationHint h{"pair", 0, partner, -1, ""};
+      if (has(entry, "pair", partner) || !tried(u, h, with_search)) continue;
+      h.detail = "let " + inst.user_id(u) + " and " + inst.user_id(partner) + " ride together";
+      entry.hints.push_back(std::move(h));
+    }
+  };
+  // One more vehicle: a copy of a type the fleet has, else one with the fleet's most seats of each kind.
+  auto vehicle_hint = [&](UnassignedUser& entry, bool with_search) {
+    if (has(entry, "vehicle")) return;
+    const int u = entry.user;
+    std::vector<int> likes = types;
+    likes.push_back(-1);
+    for (int like : likes) {
+      RelaxationHint h{"vehicle", 0, 0, like, ""};
+      if (!tried(u, h, with_search)) continue;
+      const InstanceSpec spec = relaxed_spec(inst, u, h);
+      const VehicleSpec& extra = spec.vehicles.back();
+      h.detail = "one more vehicle" + (like >= 0 ? " like " + inst.vehicle_id(like) : std::string()) + " (" +
+                 std::to_string(extra.wheelchair_seats) + " wheelchair + " + std::to_string(extra.normal_seats) +
+                 " normal seats) for " + inst.user_id(u);
+      entry.hints.push_back(std::move(h));
+      return;
+    }
+  };
+  const std::string missed =
+      "a short search from this plan serves them on the day as it is: the search missed a place (a longer "
+      "--time-limit or --max-iterations should serve them)";
+  std::vector<bool> settled;  // the reason is final: a finding, or a missed place
   for (int u = 1; u <= inst.num_users(); ++u) {
     if (served[static_cast<size_t>(u)]) continue;
     UnassignedUser entry{u, "", {}};
@@ -136,53 +187,45 @@ HintOutcome relaxation_hints(const Instance& inst, const std::vector<Route>& rou
     if (entry.reason.empty() && std::find(bound.clique.begin(), bound.clique.end(), u) != bound.clique.end() &&
         bound.vehicles > inst.num_vehicles())
       entry.reason = bound.reason + ", more than the " + std::to_string(inst.num_vehicles()) + " vehicles";
-    // The day as it is first: when that admits the user, the search missed a place, and no change is needed.
-    if (entry.reason.empty() && tried(u, RelaxationHint{})) {
-      entry.reason =
-          "a short search from this plan serves them on the day as it is: the search missed a place "
-          "(a longer --time-limit or --max-iterations should serve them)";
-      out.users.push_back(std::move(entry));
-      continue;
-    }
-    if (entry.reason.empty())
-      entry.reason = "fits in no route of this plan (seats, windows, the return deadline or a pair) and " +
-                     (free_vehicles > 0 ? std::string("on no free vehicle with the others kept")
-                                        : std::string("every vehicle is in use"));
-    for (int shift : kWindowShifts) {
-      bool found = false;
-      for (const double minutes : {-double(shift), double(shift)}) {
-        RelaxationHint h{"window", minutes, 0, -1, ""};
-        if (!tried(u, h)) continue;
-        h.detail = "move " + inst.user_id(u) + "'s pickup window " + shift_text(minutes) + " (to " +
-                   format_clock(inst.earliest(u) + minutes) + "-" + format_clock(inst.latest(u) + minutes) + ")";
-        entry.hints.push_back(std::move(h));
-        found = true;
-        break;
-      }
-      if (found) break;
-    }
-    for (int partner : inst.incompatible_with(u)) {
-      RelaxationHint h{"pair", 0, partner, -1, ""};
-      if (!tried(u, h)) continue;
-      h.detail = "let " + inst.user_id(u) + " and " + inst.user_id(partner) + " ride together";
-      entry.hints.push_back(std::move(h));
-    }
-    // One more vehicle: a copy of a type the fleet has, else one with the fleet's most seats of each kind.
-    std::vector<int> likes = types;
-    likes.push_back(-1);
-    for (int like : likes) {
-      RelaxationHint h{"vehicle", 0, 0, like, ""};
-      if (!tried(u, h)) continue;
-      const InstanceSpec spec = relaxed_spec(inst, u, h);
-      const VehicleSpec& extra = spec.vehicles.back();
-      h.detail = "one more vehicle" + (like >= 0 ? " like " + inst.vehicle_id(like) : std::string()) + " (" +
-                 std::to_string(extra.wheelchair_seats) + " wheelchair + " + std::to_string(extra.normal_seats) +
-                 " normal seats) for " + inst.user_id(u);
-      entry.hints.push_back(std::move(h));
-      break;
-    }
+    settled.push_back(!entry.reason.empty());
     out.users.push_back(std::move(entry));
   }
+  const std::string no_room = "fits in no route of this plan (seats, windows, the return deadline or a pair) and " +
+                              (free_vehicles > 0 ? std::string("on no free vehicle with the others kept")
+                                                 : std::string("every vehicle is in use"));
+  // Cheapest insertion for everybody first (fast); then, while the budget lasts, the short search: the day
+  // unchanged, the pairs, the windows and the vehicle, for every kind a user has no hint of yet.
+  for (size_t i = 0; i < out.users.size(); ++i) {
+    UnassignedUser& entry = out.users[i];
+    if (!settled[i] && tried(entry.user, RelaxationHint{}, false)) {
+      entry.reason = missed;
+      continue;
+    }
+    if (entry.reason.empty()) entry.reason = no_room;
+    window_hint(entry, false);
+    pair_hints(entry, false);
+    vehicle_hint(entry, false);
+  }
+  // A hint found by the search only means something when the search cannot place the user unchanged.
+  for (size_t i = 0; i < out.users.size(); ++i) {
+    UnassignedUser& entry = out.users[i];
+    if (entry.reason == missed || settled[i]) continue;
+    if (tried(entry.user, RelaxationHint{}, true)) {
+      entry.reason = missed;
+      entry.hints.clear();
+    }
+  }
+  for (UnassignedUser& entry : out.users)
+    if (entry.reason != missed) pair_hints(entry, true);
+  for (UnassignedUser& entry : out.users)
+    if (entry.reason != missed) window_hint(entry, true);
+  for (UnassignedUser& entry : out.users)
+    if (entry.reason != missed) vehicle_hint(entry, true);
+  // The least disruptive first: window, pair, vehicle.
+  auto rank = [](const RelaxationHint& h) { return h.kind == "window" ? 0 : h.kind == "pair" ? 1 : 2; };
+  for (UnassignedUser& entry : out.users)
+    std::stable_sort(entry.hints.begin(), entry.hints.end(),
+                     [&](const RelaxationHint& a, const RelaxationHint& b) { return rank(a) < rank(b); });
   return out;
 }
 

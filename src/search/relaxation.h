@@ -5,7 +5,9 @@
 // relaxation are tried on the day changed only that way; one admits the user
 // when cheapest insertion (search/insertion.h) fits them into the partial
 // plan, or else a short search (kHintSearchIterations, seed 1) from the
-// partial plan finds a plan serving them and everybody it serves:
+// partial plan finds a plan serving them and everybody it serves. Insertion
+// is tried for every user and kind first; the search then, while the budget
+// lasts, for the kinds a user has no hint of:
 //
 //  - "window": the user's pickup window (and requested time) moved by the
 //    fewest minutes among kWindowShifts, earlier before later;
@@ -48,7 +50,7 @@ struct UnassignedUser {
 // The users (nodes) no route of `routes` serves, each with its reason and
 // hints. The tries stop when budget_s seconds have passed or *interrupt is
 // set; truncated says so (users left untried get no hints).
-inline constexpr double kHintTimeBudgetS = 10;
+inline constexpr double kHintTimeBudgetS = 5;
 struct HintOutcome {
   std::vector<UnassignedUser> users;
   bool truncated = false;
