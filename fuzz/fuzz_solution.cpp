@@ -3,7 +3,9 @@
 // parse_solution, evaluate, solution_to_json. An InputError is the one
 // expected way to refuse a plan; anything else is a finding. Whatever the
 // reader accepts, the evaluator must score, and the full form it writes must
-// read back as the same routes.
+// read back as the same routes (with the pickup times they were scored with)
+// and score the same.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -45,8 +47,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const nctd::Solution sol = nctd::io::parse_solution(nctd::io::parse_json_text(text), inst);
     const nctd::Evaluation ev = nctd::evaluate(inst, sol);
     const std::string written = nctd::io::solution_to_json(inst, sol, ev).dump(2);
-    if (nctd::io::parse_solution(nctd::io::parse_json_text(written), inst).routes != sol.routes)
-      std::abort();  // the written form lost or changed a route
+    const nctd::Solution back = nctd::io::parse_solution(nctd::io::parse_json_text(written), inst);
+    // The written form keeps every route (vehicle, users, lock) and carries the pickup times it was scored
+    // with, so that reading it back scores the same.
+    if (back.routes.size() != sol.routes.size()) std::abort();
+    for (size_t r = 0; r < sol.routes.size(); ++r)
+      if (back.routes[r].vehicle != sol.routes[r].vehicle || back.routes[r].users != sol.routes[r].users ||
+          back.routes[r].locked != sol.routes[r].locked || back.routes[r].pickups != ev.routes[r].schedule.pickups)
+        std::abort();  // the written form lost or changed a route
+    const nctd::Evaluation again = nctd::evaluate(inst, back);
+    if (again.feasible != ev.feasible || again.violations.size() != ev.violations.size() ||
+        std::fabs(again.objective - ev.objective) > 1e-9 * (1 + std::fabs(ev.objective)))
+      std::abort();  // reading the written plan back changed its score
   } catch (const nctd::InputError&) {
   }
   return 0;
