@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/clock.h"
+#include "core/dropoff.h"
 #include "core/errors.h"
 #include "core/fmt_detail.h"
 #include "core/route_rules.h"
@@ -69,6 +70,10 @@ const char* to_string(ViolationKind kind) {
       return "vehicle_number";
     case ViolationKind::GivenTime:
       return "given_time";
+    case ViolationKind::MaxRide:
+      return "max_ride";
+    case ViolationKind::FixedVehicle:
+      return "fixed_vehicle";
   }
   return "unknown";
 }
@@ -135,6 +140,27 @@ bool check_route(const Instance& inst, int vehicle, std::span<const int> users, 
                   " min after " + format_clock(deadline, true) + " (arrive_by of " + inst.user_id(tightest) +
                   " minus beta)"}))
     return false;
+  // Ride limits (SPEC §8), from the schedule: the min-waiting one gives every user its shortest ride.
+  if (inst.has_ride_limits())
+    for (size_t p = 0; p < m; ++p) {
+      const int u = users[p];
+      const double ride = s.return_time - s.pickups[p];
+      if (ride > inst.max_ride(u) + kTimeEps &&
+          report({ViolationKind::MaxRide, vehicle, u, ride - inst.max_ride(u),
+                  "ride of " + inst.user_id(u) + " is " + fmtnum(ride) + " min (picked up " +
+                      format_clock(s.pickups[p], true) + ", at the facility " + format_clock(s.return_time, true) +
+                      "), over its limit of " + fmtnum(inst.max_ride(u)) + " min"}))
+        return false;
+    }
+  // Fixed vehicles (SPEC §8 Locks).
+  if (inst.has_fixed_vehicles())
+    for (int u : users) {
+      const int fixed = inst.fixed_vehicle(u);
+      if (fixed >= 0 && fixed != vehicle &&
+          report({ViolationKind::FixedVehicle, vehicle, u, 1,
+                  inst.user_id(u) + " must ride in " + inst.vehicle_id(fixed) + " (its fixed vehicle), not " + vname}))
+        return false;
+    }
   // Visiting restriction.
   for (size_t p = 1; p < m; ++p) {
     const int a = users[p - 1], b = users[p];
@@ -199,6 +225,10 @@ RouteSchedule fixed_schedule(const Instance& inst, std::span<const int> users, s
 
 bool route_feasible(const Instance& inst, int vehicle, std::span<const int> users) {
   if (users.empty()) return true;
+  if (inst.is_dropoff()) {  // the same route on the pick-up form: reversed
+    const std::vector<int> reversed(users.rbegin(), users.rend());
+    return route_feasible(inst.pickup_form(), vehicle, reversed);
+  }
   if (vehicle == kNoVehicle) return false;
   // The segment fold decides timing exactly as the search does; seats and
   // pairs are order-free.
@@ -214,6 +244,7 @@ bool route_feasible(const Instance& inst, int vehicle, std::span<const int> user
 Evaluation evaluate(const Instance& inst, const Solution& sol) { return evaluate(inst, sol, Objective::of(inst)); }
 
 Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& objective) {
+  if (inst.is_dropoff()) return evaluate_dropoff(inst, sol, objective);
   Evaluation ev;
   ev.weights = objective.weights();
   const int n = inst.num_users();
@@ -239,6 +270,8 @@ Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& 
       given_times = given_times || std::fabs(r.pickups[p] - rr.schedule.pickups[p]) > kTimeEps;
     if (given_times) rr.schedule = fixed_schedule(inst, r.users, r.pickups);
     rr.ot = r.users.empty() ? 0.0 : operating_time(objective, rr.schedule);
+    if (!r.users.empty()) rr.schedule.depart = rr.schedule.pickups.front() - inst.travel(0, r.users.front());
+    for (double t : rr.schedule.pickups) rr.schedule.rides.push_back(rr.schedule.return_time - t);
     check_route(inst, r.vehicle, r.users, rr.schedule, given_times, &ev.violations);
     if (!r.users.empty()) {
       ++ev.vehicles_used;

@@ -28,6 +28,11 @@ struct RouteSchedule {
   double waiting = 0;        // sum of minimal waiting before pickups (first user: 0)
   double stay = 0;           // waiting + tasks
   double window_excess = 0;  // sum over users of lateness past the window (forward pass)
+  // Set by evaluate(): when the vehicle leaves the facility, and each user's
+  // ride in minutes (SPEC §8: pick-up days from the pickup to the return, drop-off
+  // days from the departure to the drop-off), in the order of the users.
+  double depart = 0;
+  std::vector<double> rides;
 };
 RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users);
 
@@ -54,6 +59,8 @@ enum class ViolationKind {
   Duplicate,           // a user appears more than once
   VehicleNumber,       // a route has no vehicle, or a vehicle has two routes
   GivenTime,           // a given pickup time is before the window opens or cannot be reached in time
+  MaxRide,             // a user's ride is longer than its max_ride (SPEC §8)
+  FixedVehicle,        // a user fixed to one vehicle rides in another (SPEC §8 Locks)
 };
 const char* to_string(ViolationKind kind);
 
@@ -84,7 +91,11 @@ struct Evaluation {
   std::vector<Violation> violations;
 };
 
-// Scored with the instance's own weights, or with the given objective.
+// Scored with the instance's own weights, or with the given objective. A
+// drop-off day's plan (routes in drop-off order, times at the homes) is scored
+// on the day's pick-up form (core/dropoff.h) and its figures mapped back, so
+// the schedule holds drop-off times, depart the latest departure, and the
+// violations speak of drop-offs.
 Evaluation evaluate(const Instance& inst, const Solution& sol);
 Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& objective);
 

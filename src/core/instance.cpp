@@ -75,6 +75,7 @@ void validate_params(const Params& p) {
   require_weight(p.w_stay, "params.w_stay");
   require_weight(p.w_mean, "params.w_mean");
   require_weight(p.w_max, "params.w_max");
+  if (p.max_ride) require_minutes(*p.max_ride, "params.max_ride");
 }
 
 }  // namespace
@@ -97,6 +98,9 @@ void validate_spec(const InstanceSpec& s) {
     validate_point(s.coords, *s.facility, "facility");
   }
 
+  const bool dropoff = s.direction == Direction::Dropoff;
+  std::unordered_map<std::string, size_t> vehicle_ids;  // the fleet's ids, for users' fixed vehicles
+  for (size_t k = 0; k < s.vehicles.size(); ++k) vehicle_ids.emplace(s.vehicles[k].id, k);
   std::unordered_map<std::string, size_t> user_index;
   for (size_t u = 0; u < n; ++u) {
     const UserSpec& us = s.users[u];
@@ -124,14 +128,27 @@ void validate_spec(const InstanceSpec& s) {
         throw InputError(at("users", u, "window"),
                          "latest " + format_clock(l) + " is before earliest " + format_clock(e));
     } else if (!us.pickup) {
-      throw InputError(at("users", u, "pickup"), "required (or give a window)");
+      throw InputError(at("users", u, dropoff ? "dropoff" : "pickup"), "required (or give a window)");
     }
-    if (us.pickup) require_minutes(*us.pickup, at("users", u, "pickup"));
-    require_minutes(us.arrive_by, at("users", u, "arrive_by"));
+    if (us.pickup) require_minutes(*us.pickup, at("users", u, dropoff ? "dropoff" : "pickup"));
     require_minutes(us.task, at("users", u, "task"));
     if (us.seats < 1 || us.seats > kMaxSeats)
       throw InputError(at("users", u, "seats"),
                        "must be an integer in [1, " + std::to_string(kMaxSeats) + "], got " + std::to_string(us.seats));
+    if (us.max_ride) require_minutes(*us.max_ride, at("users", u, "max_ride"));
+    if (!us.vehicle.empty() && !vehicle_ids.count(us.vehicle))
+      throw InputError(at("users", u, "vehicle"), "unknown vehicle id \"" + us.vehicle + "\"");
+    if (dropoff) {
+      // Home no later than the window closes, and never before leaving the facility.
+      require_minutes(us.depart_after, at("users", u, "depart_after"));
+      const double close = us.window ? us.window->second : *us.pickup + s.params.alpha;
+      if (us.depart_after > close)
+        throw InputError(at("users", u, "depart_after"), format_clock(us.depart_after) +
+                                                             " is after the drop-off window closes at " +
+                                                             format_clock(close));
+      continue;
+    }
+    require_minutes(us.arrive_by, at("users", u, "arrive_by"));
     // Served at the earliest when the window opens; with an explicit window the
     // requested pickup may lie outside it, so the window decides.
     const double start = us.window ? us.window->first : *us.pickup;
@@ -170,6 +187,49 @@ void validate_spec(const InstanceSpec& s) {
   if (s.travel_minutes) TravelMatrix::from_rows(*s.travel_minutes, n + 1, "travel_minutes");
 }
 
+namespace {
+
+// The drop-off day mirrored in time (docs/DROPOFF.md): a stop time d becomes
+// origin - d - task (the end of the stop, reflected), route order reverses
+// (so travel transposes), depart_after becomes the arrival deadline
+// origin - depart_after (+ beta, which the pick-up rule subtracts), and a
+// ride limit grows by the task, since the mirror measures rides to the end of the stop.
+std::pair<InstanceSpec, TravelMatrix> mirrored(const InstanceSpec& s, const TravelMatrix& travel, double origin) {
+  InstanceSpec m = s;
+  m.direction = Direction::Pickup;
+  const double beta = s.params.beta;
+  for (UserSpec& u : m.users) {
+    if (u.pickup) u.pickup = origin - *u.pickup - u.task;
+    if (u.window) u.window = std::make_pair(origin - u.window->second - u.task, origin - u.window->first - u.task);
+    u.arrive_by = origin - u.depart_after + beta;
+    u.depart_after = 0;
+    if (u.max_ride) u.max_ride = *u.max_ride + u.task;
+  }
+  if (s.params.max_ride) {  // the global limit, per user: each grows by its own task
+    m.params.max_ride.reset();
+    for (UserSpec& u : m.users)
+      if (!u.max_ride) u.max_ride = *s.params.max_ride + u.task;
+  }
+  const size_t nodes = travel.nodes();
+  std::vector<double> transposed(nodes * nodes);
+  for (size_t a = 0; a < nodes; ++a)
+    for (size_t b = 0; b < nodes; ++b) transposed[b * nodes + a] = travel(a, b);
+  if (m.travel_minutes) {
+    auto& rows = *m.travel_minutes;
+    for (size_t a = 0; a < nodes; ++a)
+      for (size_t b = 0; b < nodes; ++b) rows[b][a] = (*s.travel_minutes)[a][b];
+  }
+  return {std::move(m), TravelMatrix(nodes, std::move(transposed))};
+}
+
+}  // namespace
+
+void Instance::require_pickup_form(const char* who) const {
+  if (is_dropoff())
+    throw InternalError(std::string(who) + " was given a drop-off day; it reads the pick-up rules, so it must be "
+                                           "given the day's pickup_form() (core/dropoff.h)");
+}
+
 Instance::Instance(InstanceSpec spec, TravelMatrix travel_times)
     : spec_(std::move(spec)), travel_(std::move(travel_times)) {
   validate_spec(spec_);
@@ -186,6 +246,8 @@ Instance::Instance(InstanceSpec spec, TravelMatrix travel_times)
   latest_.assign(nodes, 0);
   requested_.assign(nodes, 0);
   task_.assign(nodes, 0);
+  max_ride_.assign(nodes, std::numeric_limits<double>::infinity());
+  fixed_vehicle_.assign(nodes, -1);
   for (size_t u = 0; u < s.users.size(); ++u) {
     const UserSpec& us = s.users[u];
     const int i = static_cast<int>(u) + 1;
@@ -194,8 +256,15 @@ Instance::Instance(InstanceSpec spec, TravelMatrix travel_times)
     latest_[i] = us.window ? us.window->second : *us.pickup + prm.alpha;
     requested_[i] = us.pickup ? *us.pickup : 0.5 * (us.window->first + us.window->second);
     task_[i] = us.task;
+    max_ride_[i] = us.max_ride ? *us.max_ride : prm.max_ride.value_or(std::numeric_limits<double>::infinity());
+    has_ride_limits_ = has_ride_limits_ || std::isfinite(max_ride_[i]);
   }
   for (size_t k = 0; k < s.vehicles.size(); ++k) vehicle_index_.emplace(s.vehicles[k].id, static_cast<int>(k));
+  for (int i = 1; i <= n_; ++i)
+    if (!user(i).vehicle.empty()) {
+      fixed_vehicle_[i] = *find_vehicle(user(i).vehicle);
+      has_fixed_vehicles_ = true;
+    }
 
   incompatible_.assign(nodes * nodes, 0);
   incompatible_list_.assign(nodes, {});
@@ -220,7 +289,13 @@ Instance::Instance(InstanceSpec spec, TravelMatrix travel_times)
   day_end_ = -std::numeric_limits<double>::infinity();
   for (int i = 1; i <= n_; ++i) {
     day_start_ = std::min(day_start_, earliest_[i]);
-    day_end_ = std::max(day_end_, arrive_by(i));
+    day_end_ = std::max(day_end_, is_dropoff() ? latest_[i] + task_[i] : arrive_by(i));
+  }
+  if (is_dropoff()) {
+    // The reflection point keeps the mirror on the same clock: the last stop's end maps to the earliest opening.
+    mirror_origin_ = day_end_ + day_start_;
+    auto [spec_m, travel_m] = mirrored(spec_, travel_, mirror_origin_);
+    pickup_form_ = std::make_shared<const Instance>(std::move(spec_m), std::move(travel_m));
   }
 }
 

@@ -12,6 +12,7 @@
 // never becomes part of a written day file, and a table can replace the
 // file's times without editing the spec.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -25,6 +26,10 @@ namespace nctd {
 
 enum class CoordKind { None, LatLng, Planar };
 
+// SPEC §8: a morning pick-up day (homes -> facility, the paper's problem) or
+// an afternoon drop-off day (facility -> homes), docs/DROPOFF.md.
+enum class Direction { Pickup, Dropoff };
+
 // A location: (lat, lng) in degrees for LatLng, (x, y) in km for Planar.
 struct Point {
   double a = 0;  // lat or x
@@ -34,17 +39,23 @@ struct Point {
 
 // Raw description of an instance as a reader or generator produces it, before
 // validation. Field names follow SPEC §7; every time is in minutes.
+// On a drop-off day `pickup` holds the requested drop-off time (the file's
+// "dropoff": home arrival), `window` the home arrival window, and
+// depart_after replaces arrive_by (the file has no arrive_by then).
 struct UserSpec {
   std::string id;
   std::string name;               // optional, may be empty
   std::optional<Point> location;  // absent only when travel_minutes is given
   std::optional<double> pickup;   // TS; may be omitted when window is given
-  double arrive_by = 0;           // TG
+  double arrive_by = 0;           // TG (pick-up days)
+  double depart_after = 0;        // drop-off days: ready to leave the facility
   double task = 0;
   bool wheelchair = false;
   std::optional<std::pair<double, double>> window;  // overrides TS ± alpha
   int seats = 1;                                    // seats of the user's kind taken (companions)
   std::string notes;  // free text for the dispatcher and drivers (nctd import); travels to every output
+  std::optional<double> max_ride;  // SPEC §8: this user's ride limit (replaces params.max_ride)
+  std::string vehicle;             // SPEC §8 Locks: the vehicle that must serve this user ("": any)
   bool operator==(const UserSpec&) const = default;
 };
 
@@ -57,6 +68,7 @@ struct VehicleSpec {
 
 struct InstanceSpec {
   std::string name;
+  Direction direction = Direction::Pickup;
   CoordKind coords = CoordKind::None;
   std::optional<Point> facility;
   std::vector<UserSpec> users;
@@ -112,6 +124,13 @@ class Instance {
   double task(int i) const { return task_[i]; }
   bool wheelchair(int i) const { return spec_.users[i - 1].wheelchair; }
   int seats(int i) const { return spec_.users[i - 1].seats; }
+  double depart_after(int i) const { return spec_.users[i - 1].depart_after; }  // drop-off days
+  // SPEC §8: user i's ride limit in minutes (+inf: none), and whether any user has one.
+  double max_ride(int i) const { return max_ride_[i]; }
+  bool has_ride_limits() const { return has_ride_limits_; }
+  // SPEC §8 Locks: the vehicle index that must serve user i (-1: any), and whether any user has one.
+  int fixed_vehicle(int i) const { return fixed_vehicle_[i]; }
+  bool has_fixed_vehicles() const { return has_fixed_vehicles_; }
 
   // Visiting restriction (SPEC §2): whether user j may directly follow user i.
   // Arcs from and to the facility are always allowed.
@@ -133,11 +152,27 @@ class Instance {
   double day_start() const { return day_start_; }
   double day_end() const { return day_end_; }
 
+  // Drop-off days (docs/DROPOFF.md): every solver and the segment fold work on
+  // the pick-up form, the day mirrored in time (route order reversed, a stop
+  // time d read as mirror_origin - d - task). pickup_form() is that day (this
+  // one itself on a pick-up day); core/dropoff.h maps plans both ways.
+  Direction direction() const { return spec_.direction; }
+  bool is_dropoff() const { return spec_.direction == Direction::Dropoff; }
+  const Instance& pickup_form() const { return pickup_form_ ? *pickup_form_ : *this; }
+  double mirror_origin() const { return mirror_origin_; }
+  // Throws InternalError naming `who` on a drop-off day: for code that reads
+  // the pick-up rules directly (the segment fold, the MILP, the learned policy).
+  void require_pickup_form(const char* who) const;
+
  private:
   InstanceSpec spec_;
   int n_ = 0;
   TravelMatrix travel_;
-  std::vector<double> earliest_, latest_, requested_, task_;
+  std::vector<double> earliest_, latest_, requested_, task_, max_ride_;
+  std::vector<int> fixed_vehicle_;
+  bool has_ride_limits_ = false, has_fixed_vehicles_ = false;
+  std::shared_ptr<const Instance> pickup_form_;  // drop-off days only
+  double mirror_origin_ = 0;
   std::vector<uint8_t> arc_allowed_, incompatible_;
   std::vector<std::vector<int>> incompatible_list_;
   std::unordered_map<std::string, int> user_index_, vehicle_index_;

@@ -1,5 +1,7 @@
 #pragma once
 // Problem parameters of SPEC §1 with the paper's defaults.
+#include <optional>
+
 namespace nctd {
 
 struct Params {
@@ -11,6 +13,9 @@ struct Params {
   double w_stay = 0.1;
   double w_mean = 1;
   double w_max = 1;
+  // SPEC §8: the longest ride (minutes on board) any user may have; a user's
+  // own max_ride replaces it. Absent: no limit (the paper's default).
+  std::optional<double> max_ride;
   bool operator==(const Params&) const = default;
 };
 

@@ -19,17 +19,32 @@ namespace nctd {
 // that int64 sums over any number of users stay exact.
 inline constexpr int kMaxSeats = 10000;
 
+// A load's seats, and (SPEC §8 Locks) the vehicles its users are fixed to:
+// for a load, `pinned` users fixed to vehicles with tags (index + 1) summing
+// to pin_sum, their squares to pin_sq, so that the users of a load agree on
+// one vehicle exactly when pin_sum^2 == pinned * pin_sq (all tags equal), and
+// the sums still subtract when a user leaves. For a vehicle's capacity,
+// vehicle_tag is its tag on a day with fixed users (0 otherwise, and for a
+// bound over the whole fleet: any vehicle).
 struct SeatCount {
   int64_t wheelchair = 0;  // seats taken by wheelchair users
   int64_t normal = 0;      // seats taken by walking users
+  int64_t pinned = 0, pin_sum = 0, pin_sq = 0;
+  int64_t vehicle_tag = 0;
   SeatCount& operator+=(const SeatCount& o) {
     wheelchair += o.wheelchair;
     normal += o.normal;
+    pinned += o.pinned;
+    pin_sum += o.pin_sum;
+    pin_sq += o.pin_sq;
     return *this;
   }
   SeatCount& operator-=(const SeatCount& o) {
     wheelchair -= o.wheelchair;
     normal -= o.normal;
+    pinned -= o.pinned;
+    pin_sum -= o.pin_sum;
+    pin_sq -= o.pin_sq;
     return *this;
   }
   friend SeatCount operator+(SeatCount a, const SeatCount& b) { return a += b; }
@@ -41,18 +56,32 @@ struct SeatCount {
 inline SeatCount seats_of(const Instance& inst, int user) {
   SeatCount s;
   (inst.wheelchair(user) ? s.wheelchair : s.normal) = inst.seats(user);
+  if (const int k = inst.fixed_vehicle(user); k >= 0) {
+    s.pinned = 1;
+    s.pin_sum = k + 1;
+    s.pin_sq = int64_t{k + 1} * (k + 1);
+  }
   return s;
 }
 SeatCount seats_of(const Instance& inst, std::span<const int> users);
 
 // Seats vehicle k has, per kind.
 inline SeatCount capacity_of(const Instance& inst, int vehicle) {
-  return {inst.wheelchair_seats(vehicle), inst.normal_seats(vehicle)};
+  SeatCount c{inst.wheelchair_seats(vehicle), inst.normal_seats(vehicle)};
+  if (inst.has_fixed_vehicles()) c.vehicle_tag = vehicle + 1;
+  return c;
 }
-// The one seat rule: `need` fits `capacity` kind by kind. Callers that keep
-// compact copies of the capacities (the search) use this form.
+// Whether the load's fixed users (if any) are all fixed to the vehicle with this capacity.
+inline bool pins_fit(const SeatCount& need, const SeatCount& capacity) {
+  if (need.pinned == 0 || capacity.vehicle_tag == 0) return true;
+  const int64_t tag = capacity.vehicle_tag;
+  return need.pin_sum == need.pinned * tag && need.pin_sq == need.pinned * tag * tag;
+}
+// The one seat rule: `need` fits `capacity` kind by kind, and its fixed users
+// are fixed to that vehicle. Callers that keep compact copies of the
+// capacities (the search) use this form.
 inline bool seats_fit(const SeatCount& need, const SeatCount& capacity) {
-  return need.wheelchair <= capacity.wheelchair && need.normal <= capacity.normal;
+  return need.wheelchair <= capacity.wheelchair && need.normal <= capacity.normal && pins_fit(need, capacity);
 }
 inline bool seats_fit(const Instance& inst, const SeatCount& need, int vehicle) {
   return seats_fit(need, capacity_of(inst, vehicle));

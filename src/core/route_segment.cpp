@@ -11,6 +11,10 @@ RouteSegment segment_of(const Instance& inst, int u) {
   s.latest_start = inst.latest(u);
   s.min_arrive_by = inst.arrive_by(u);
   s.seats = seats_of(inst, u);
+  s.last_task = inst.task(u);
+  s.ride_to_last = -inst.max_ride(u);
+  s.close_reach = -inst.latest(u);
+  s.ride_pairs = -inst.max_ride(u) - inst.latest(u);
   return s;
 }
 
@@ -20,6 +24,7 @@ void append_user(const Instance& inst, RouteSegment& s, int u) {
 }
 
 RouteSegment segment_of(const Instance& inst, std::span<const int> users) {
+  inst.require_pickup_form("the segment fold");
   RouteSegment s;
   for (int u : users) append_user(inst, s, u);
   return s;

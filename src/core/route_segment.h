@@ -21,6 +21,22 @@
 // For a route whose windows can be met this gives exactly the min-waiting
 // schedule's figures: stay = duration - inner travel (tasks + minimal
 // waiting), return = earliest_start + duration + c(last, 0).
+//
+// Ride limits (SPEC §8 max_ride). The min-waiting schedule takes every pickup
+// as late as the earliest end allows, which also gives every user the
+// shortest ride any schedule of the sequence can (docs/DROPOFF.md proves
+// it), so a sequence meets its limits iff that schedule does. That pickup is
+// t_j = min over k >= j of (L_k - D(j,k)), with D(j,k) the tasks and travel
+// from j's pickup to k's without waiting, L_k the window close l_k, and L_m
+// the last pickup itself. So ride_j = return - t_j <= R_j holds for all j iff
+//   D(j,m) + task_m + c(m,0) <= R_j        (ride_to_last below), and
+//   return + D(j,k) - R_j - l_k <= 0       for all j <= k (ride_pairs),
+// and three maxima merge in O(1) like the rest:
+//   span         D(first, last);
+//   ride_to_last max_j (D(j, last) - R_j);
+//   close_reach  max_k (D(first, k) - l_k);
+//   ride_pairs   max_{j<=k} (D(j,k) - R_j - l_k).
+// Without limits (R = +inf) the two ride maxima are -inf and never bind.
 #include <algorithm>
 #include <limits>
 #include <span>
@@ -44,6 +60,11 @@ struct RouteSegment {
   double latest_start = 0;
   double min_arrive_by = std::numeric_limits<double>::infinity();
   SeatCount seats;
+  double last_task = 0;
+  double span = 0;
+  double ride_to_last = -std::numeric_limits<double>::infinity();
+  double close_reach = 0;
+  double ride_pairs = -std::numeric_limits<double>::infinity();
 
   bool empty() const { return size == 0; }
   bool operator==(const RouteSegment&) const = default;
@@ -71,6 +92,12 @@ struct RouteSegment {
     min_arrive_by = std::min(min_arrive_by, b.min_arrive_by);
     seats += b.seats;
     forbidden_arcs = forbidden_arcs + b.forbidden_arcs + (arc_allowed ? 0 : 1);
+    const double link = last_task + edge;  // from the pickup at the old last user to b's first
+    ride_pairs = std::max({ride_pairs, b.ride_pairs, ride_to_last + link + b.close_reach});
+    ride_to_last = std::max(ride_to_last + link + b.span, b.ride_to_last);
+    close_reach = std::max(close_reach, span + link + b.close_reach);
+    span = span + link + b.span;
+    last_task = b.last_task;
   }
 };
 
@@ -88,7 +115,7 @@ struct RouteFigures {
   double ot = 0;                                              // w_t * travel + w_s * stay; 0 for an empty route
   double return_time = 0;                                     // earliest return to the facility
   double deadline = std::numeric_limits<double>::infinity();  // min arrive_by on board - beta
-  // window, arrival and visiting (seats and pairs are checked apart)
+  // window, arrival, visiting and ride limits (seats and pairs are checked apart)
   bool timing_feasible = true;
 };
 RouteFigures route_figures(const Instance& inst, const Objective& objective, const RouteSegment& s);
@@ -105,7 +132,8 @@ inline RouteFigures route_timing(const RouteSegment& s, double leg_out, double l
   f.stay = s.duration - s.travel;
   f.return_time = s.earliest_start + s.duration + leg_back;
   f.deadline = s.min_arrive_by - beta;
-  f.timing_feasible = s.time_warp <= kTimeEps && f.return_time <= f.deadline + kTimeEps && s.forbidden_arcs == 0;
+  f.timing_feasible = s.time_warp <= kTimeEps && f.return_time <= f.deadline + kTimeEps && s.forbidden_arcs == 0 &&
+                      s.ride_to_last + s.last_task + leg_back <= kTimeEps && f.return_time + s.ride_pairs <= kTimeEps;
   return f;
 }
 inline RouteFigures route_figures(const Objective& objective, const RouteSegment& s, double leg_out, double leg_back,

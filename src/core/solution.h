@@ -26,13 +26,17 @@ struct Route {
 
   int vehicle = kNoVehicle;  // index into Instance vehicles
   std::vector<int> users;    // node indices 1..N in visiting order
-  // Pickup times promised to the route's users (minutes, one per user), or
+  // Pickup times promised to the route's users (minutes, one per user; on a
+  // drop-off day the times they are promised home, the file's "dropoffs"), or
   // empty. Given, the evaluator holds them fixed (a time told to a user is
   // never silently moved) and reports any it cannot keep; empty, it computes
   // the min-waiting schedule. Solvers build routes without them.
   std::vector<double> pickups;
-  // Marked "locked" in a plan given to `solve --lock`: kept as it is.
+  // Marked "locked": true in a plan given to `solve --lock`: kept as it is.
   bool locked = false;
+  // Marked "locked": "vehicle": its users stay in its vehicle, in any order
+  // and with any others (each becomes a user with that vehicle fixed, SPEC §8).
+  bool locked_to_vehicle = false;
   bool operator==(const Route&) const = default;
 };
 

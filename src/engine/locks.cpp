@@ -45,15 +45,20 @@ LockedDay lock_routes(const Instance& inst, const std::vector<Route>& routes, co
   day.objective = objective.with_fixed(fixed);
 
   // The rest of the day: unlocked users in file order, unlocked vehicles in fleet order.
+  // A copy of the whole day (every field a day may carry), then cut to the rest.
   const InstanceSpec& spec = inst.spec();
-  InstanceSpec rest;
-  rest.name = spec.name;
-  rest.coords = spec.coords;
-  rest.facility = spec.facility;
-  rest.params = spec.params;
+  InstanceSpec rest = spec;
+  rest.users.clear();
+  rest.vehicles.clear();
+  rest.incompatible.clear();
+  rest.travel_minutes.reset();
   day.user_of_rest = {0};
   for (int u = 1; u <= inst.num_users(); ++u)
     if (!user_locked[static_cast<size_t>(u)]) {
+      const int fixed = inst.fixed_vehicle(u);
+      if (fixed >= 0 && vehicle_locked[static_cast<size_t>(fixed)])
+        throw InputError("--lock", "user " + inst.user_id(u) + " must ride in " + inst.vehicle_id(fixed) +
+                                       ", whose locked route does not serve it");
       rest.users.push_back(inst.user(u));
       day.user_of_rest.push_back(u);
     }

@@ -14,6 +14,7 @@ MethodInfo exact_method() {
   MethodInfo m;
   m.name = "exact";
   m.plans_under_locks = false;
+  m.plans_fixed_vehicles = false;
   m.summary = "proves the optimum: every feasible route under a valid OT cap, set partitioning on CBC; bound and gap";
   m.default_time_limit_s = 300;
   m.options = {"time-limit", "seed", "warm-start", "threads", "max-routes", "search-time", "bound-only"};

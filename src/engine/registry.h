@@ -54,6 +54,9 @@ struct MethodInfo {
   // the rest of a locked day under the whole plan's cost (solve --lock).
   // The MILP and the exact method build their own models from the weights.
   bool plans_under_locks = true;
+  // Keeps users with a fixed vehicle (SPEC §8) in it; the exact method's
+  // master prices vehicles by seat kinds alone, so it refuses such days.
+  bool plans_fixed_vehicles = true;
 
   bool reads(const std::string& option) const;
 };

@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 
+#include "core/dropoff.h"
 #include "core/errors.h"
 #include "engine/locks.h"
 #include "engine/registry.h"
@@ -80,6 +81,46 @@ SolveReport solve_with_locks(const Instance& inst, const SolveRequest& request) 
   return report;
 }
 
+// A drop-off day: the method plans its pick-up form (core/dropoff.h); the plan is mapped back and scored here.
+SolveReport solve_dropoff(const Instance& day, const SolveRequest& request) {
+  if (request.options.flag("allow-unassigned"))
+    throw InputError("--allow-unassigned", "is not yet available for drop-off days (its relaxation hints speak of "
+                                           "pickup windows); solve the day whole, or check it with nctd check");
+  SolveRequest mirrored = request;
+  if (request.initial) mirrored.initial = to_pickup_form(day, *request.initial);
+  if (request.lock) mirrored.lock = to_pickup_form(day, *request.lock);
+  SolveReport report = solve(day.pickup_form(), mirrored);
+  if (report.solution) {
+    report.solution = from_pickup_form(day, std::move(*report.solution));
+    report.evaluation = evaluate(day, *report.solution, Objective(report.weights));
+    if (report.status != Status::Partial && !report.evaluation->feasible)
+      throw InternalError("a drop-off plan mapped back from its pick-up form fails the evaluator (" +
+                          std::string(to_string(report.evaluation->violations.front().kind)) + ")");
+  }
+  report.notes.push_back("drop-off day: planned as its pick-up form (docs/DROPOFF.md) and scored as a drop-off day");
+  return report;
+}
+
+// `"locked": "vehicle"` routes of --lock: their users get that vehicle fixed (SPEC §8), on a copy of the day.
+std::optional<Instance> with_vehicle_locks(const Instance& inst, const Solution& lock) {
+  bool any = false;
+  InstanceSpec spec = inst.spec();
+  for (const Route& r : lock.routes) {
+    if (!r.locked_to_vehicle) continue;
+    if (r.vehicle == kNoVehicle) throw InputError("--lock", "a route locked to its vehicle names no vehicle");
+    for (int u : r.users) {
+      std::string& fixed = spec.users[static_cast<size_t>(u - 1)].vehicle;
+      const std::string& id = inst.vehicle_id(r.vehicle);
+      if (!fixed.empty() && fixed != id)
+        throw InputError("--lock", "user " + inst.user_id(u) + " is fixed to " + fixed + " and locked to " + id);
+      fixed = id;
+      any = true;
+    }
+  }
+  if (!any) return std::nullopt;
+  return Instance(std::move(spec), inst.travel_matrix());
+}
+
 }  // namespace
 
 void validate_request(const SolveRequest& r) {
@@ -107,10 +148,25 @@ double effective_time_limit(const std::string& method, const OptionValues& optio
 }
 
 SolveReport solve(const Instance& inst, const SolveRequest& request) {
-  if (request.lock) return solve_with_locks(inst, request);
+  if (inst.is_dropoff()) return solve_dropoff(inst, request);
+  if (request.lock) {
+    if (std::optional<Instance> pinned = with_vehicle_locks(inst, *request.lock)) {
+      SolveRequest rest = request;
+      for (Route& r : rest.lock->routes) r.locked_to_vehicle = false;
+      SolveReport report = solve(*pinned, rest);
+      // The fixed vehicles are the request's, not the day's: the plan is scored on the day as given.
+      if (report.solution) report.evaluation = evaluate(inst, *report.solution, Objective(report.weights));
+      return report;
+    }
+    return solve_with_locks(inst, request);
+  }
   const auto start = std::chrono::steady_clock::now();
   validate_request(request);
   const MethodInfo& method = find_method(request.method);
+  if (inst.has_fixed_vehicles() && !method.plans_fixed_vehicles)
+    throw InputError("method", "--method " + method.name +
+                                   " cannot keep users in a fixed vehicle (users[].vehicle, or --lock routes marked "
+                                   "\"vehicle\"); use search or milp");
   const Objective objective = Objective(request.weights ? *request.weights : Objective::weights_of(inst.params()))
                                   .with_fixed(request.fixed_part);
 

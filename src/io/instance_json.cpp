@@ -52,10 +52,14 @@ class CoordKindCheck {
   std::string first_;
 };
 
-UserSpec read_user(const json& j, const std::string& path, CoordKindCheck& coords) {
-  ObjectReader obj(
-      j, path,
-      {"id", "name", "lat", "lng", "x", "y", "pickup", "arrive_by", "task", "wheelchair", "window", "seats", "notes"});
+UserSpec read_user(const json& j, const std::string& path, CoordKindCheck& coords, Direction direction) {
+  // A drop-off day's users have a requested drop-off and depart_after instead of pickup and arrive_by.
+  const bool dropoff = direction == Direction::Dropoff;
+  const char* time_key = dropoff ? "dropoff" : "pickup";
+  const char* bound_key = dropoff ? "depart_after" : "arrive_by";
+  ObjectReader obj(j, path,
+                   {"id", "name", "lat", "lng", "x", "y", time_key, bound_key, "task", "wheelchair", "window", "seats",
+                    "notes", "max_ride", "vehicle"});
   UserSpec u;
   u.id = read_string(obj.require("id"), obj.path_of("id"));
   if (auto* v = obj.find("name")) u.name = read_string(*v, obj.path_of("name"));
@@ -63,8 +67,8 @@ UserSpec read_user(const json& j, const std::string& path, CoordKindCheck& coord
     coords.see(loc->first, path);
     u.location = loc->second;
   }
-  if (auto* v = obj.find("pickup")) u.pickup = read_time(*v, obj.path_of("pickup"));
-  u.arrive_by = read_time(obj.require("arrive_by"), obj.path_of("arrive_by"));
+  if (auto* v = obj.find(time_key)) u.pickup = read_time(*v, obj.path_of(time_key));
+  (dropoff ? u.depart_after : u.arrive_by) = read_time(obj.require(bound_key), obj.path_of(bound_key));
   u.task = read_number(obj.require("task"), obj.path_of("task"));
   if (auto* v = obj.find("wheelchair")) u.wheelchair = read_bool(*v, obj.path_of("wheelchair"));
   if (auto* v = obj.find("window")) {
@@ -74,6 +78,8 @@ UserSpec read_user(const json& j, const std::string& path, CoordKindCheck& coord
   }
   if (auto* v = obj.find("seats")) u.seats = read_int(*v, obj.path_of("seats"));
   if (auto* v = obj.find("notes")) u.notes = read_string(*v, obj.path_of("notes"));
+  if (auto* v = obj.find("max_ride")) u.max_ride = read_number(*v, obj.path_of("max_ride"));
+  if (auto* v = obj.find("vehicle")) u.vehicle = read_string(*v, obj.path_of("vehicle"));
   return u;
 }
 
@@ -98,10 +104,12 @@ constexpr ParamField kParamFields[] = {
 };
 
 Params read_params(const json& j) {
-  ObjectReader obj(j, "params", {"alpha", "beta", "gamma", "speed_kmh", "w_travel", "w_stay", "w_mean", "w_max"});
+  ObjectReader obj(j, "params",
+                   {"alpha", "beta", "gamma", "speed_kmh", "w_travel", "w_stay", "w_mean", "w_max", "max_ride"});
   Params p;  // keys left out keep the SPEC §1 defaults
   for (const ParamField& f : kParamFields)
     if (auto* v = obj.find(f.key)) p.*f.field = read_number(*v, obj.path_of(f.key));
+  if (auto* v = obj.find("max_ride")) p.max_ride = read_number(*v, obj.path_of("max_ride"));
   return p;
 }
 
@@ -135,9 +143,17 @@ json location_json(CoordKind kind, const Point& p) {
 InstanceSpec parse_instance(const json& j) {
   check_format(j, kInstanceFormat);
   ObjectReader top(j, "",
-                   {"format", "name", "facility", "users", "vehicles", "incompatible", "params", "travel_minutes"});
+                   {"format", "name", "direction", "facility", "users", "vehicles", "incompatible", "params",
+                    "travel_minutes"});
   InstanceSpec s;
   s.name = read_string(top.require("name"), "name");
+  if (auto* d = top.find("direction")) {
+    const std::string text = read_string(*d, "direction");
+    if (text == "dropoff")
+      s.direction = Direction::Dropoff;
+    else if (text != "pickup")
+      throw InputError("direction", "expected \"pickup\" or \"dropoff\", got \"" + text + "\"");
+  }
   CoordKindCheck coords;
   if (auto* f = top.find("facility")) {
     ObjectReader fac(*f, "facility", {"lat", "lng", "x", "y"});
@@ -147,7 +163,7 @@ InstanceSpec parse_instance(const json& j) {
     s.facility = loc->second;
   }  // a missing facility is the Instance constructor's to judge (fine with travel_minutes)
   const json& users = expect_array(top.require("users"), "users");
-  for (size_t i = 0; i < users.size(); ++i) s.users.push_back(read_user(users[i], path_index("users", i), coords));
+  for (size_t i = 0; i < users.size(); ++i) s.users.push_back(read_user(users[i], path_index("users", i), coords, s.direction));
   const json& vehicles = expect_array(top.require("vehicles"), "vehicles");
   for (size_t k = 0; k < vehicles.size(); ++k)
     s.vehicles.push_back(read_vehicle(vehicles[k], path_index("vehicles", k)));
@@ -185,19 +201,26 @@ Instance load_instance(const std::string& path, const LoadOptions& options) {
 
 json instance_to_json(const InstanceSpec& s) {
   json j = {{"format", kInstanceFormat}, {"name", s.name}};
+  const bool dropoff = s.direction == Direction::Dropoff;
+  if (dropoff) j["direction"] = "dropoff";
   if (s.facility && s.coords != CoordKind::None) j["facility"] = location_json(s.coords, *s.facility);
   json users = json::array();
   for (const UserSpec& u : s.users) {
     json ju = {{"id", u.id}};
     if (!u.name.empty()) ju["name"] = u.name;
     if (u.location && s.coords != CoordKind::None) ju.update(location_json(s.coords, *u.location));
-    if (u.pickup) ju["pickup"] = time_value(*u.pickup);
+    if (u.pickup) ju[dropoff ? "dropoff" : "pickup"] = time_value(*u.pickup);
     if (u.window) ju["window"] = {time_value(u.window->first), time_value(u.window->second)};
-    ju["arrive_by"] = time_value(u.arrive_by);
+    if (dropoff)
+      ju["depart_after"] = time_value(u.depart_after);
+    else
+      ju["arrive_by"] = time_value(u.arrive_by);
     ju["task"] = number_value(u.task);
     ju["wheelchair"] = u.wheelchair;
     if (u.seats != 1) ju["seats"] = u.seats;
     if (!u.notes.empty()) ju["notes"] = u.notes;
+    if (u.max_ride) ju["max_ride"] = number_value(*u.max_ride);
+    if (!u.vehicle.empty()) ju["vehicle"] = u.vehicle;
     users.push_back(std::move(ju));
   }
   j["users"] = std::move(users);
@@ -210,6 +233,7 @@ json instance_to_json(const InstanceSpec& s) {
   j["incompatible"] = std::move(inc);
   json params = json::object();
   for (const ParamField& f : kParamFields) params[f.key] = number_value(s.params.*f.field);
+  if (s.params.max_ride) params["max_ride"] = number_value(*s.params.max_ride);
   j["params"] = std::move(params);
   if (s.travel_minutes) {
     json m = json::array();

@@ -14,7 +14,9 @@ using nlohmann::json;
 namespace {
 
 Route read_route(const json& j, const std::string& path, const Instance& inst) {
-  ObjectReader obj(j, path, {"vehicle", "users", "pickups", "rides", "return", "travel", "stay", "ot", "locked"});
+  // A day's stop times are its pickups, or on a drop-off day its drop-offs; the other key is unknown there.
+  const char* times_key = inst.is_dropoff() ? "dropoffs" : "pickups";
+  ObjectReader obj(j, path, {"vehicle", "users", times_key, "rides", "depart", "return", "travel", "stay", "ot", "locked"});
   Route r;
   const json& vehicle = obj.require("vehicle");
   if (!vehicle.is_null()) {
@@ -31,11 +33,20 @@ Route read_route(const json& j, const std::string& path, const Instance& inst) {
     if (!node) throw InputError(path_index(upath, p), "unknown user id \"" + id + "\"");
     r.users.push_back(*node);
   }
-  if (const json* locked = obj.find("locked")) r.locked = read_bool(*locked, obj.path_of("locked"));
-  // Pickup times promised to the users: held fixed by the evaluator (a route without them gets the min-waiting
+  if (const json* locked = obj.find("locked")) {
+    if (locked->is_string() && locked->get<std::string>() == "vehicle")
+      r.locked_to_vehicle = true;
+    else if (locked->is_boolean())
+      r.locked = locked->get<bool>();
+    else
+      throw InputError(obj.path_of("locked"),
+                       "expected true (keep the route), false, or \"vehicle\" (keep its users in its vehicle), got " +
+                           describe(*locked));
+  }
+  // Times promised to the users: held fixed by the evaluator (a route without them gets the min-waiting
   // schedule). null entries are not allowed: a route gives all its times or none.
-  if (const json* pickups = obj.find("pickups")) {
-    const std::string ppath = obj.path_of("pickups");
+  if (const json* pickups = obj.find(times_key)) {
+    const std::string ppath = obj.path_of(times_key);
     const json& times = expect_array(*pickups, ppath);
     if (!times.empty() && times.size() != r.users.size())
       throw InputError(ppath, "gives " + std::to_string(times.size()) + " times for " + std::to_string(r.users.size()) +
@@ -57,13 +68,13 @@ json route_json(const Instance& inst, const RouteResult& r) {
   json users = json::array(), pickups = json::array(), rides = json::array();
   for (int u : r.users) users.push_back(inst.user_id(u));
   for (double t : r.schedule.pickups) pickups.push_back(number_value(t));
-  // Minutes on board: from the pickup to the return to the facility.
-  for (double t : r.schedule.pickups) rides.push_back(number_value(r.schedule.return_time - t));
+  for (double t : r.schedule.rides) rides.push_back(number_value(t));  // minutes on board (SPEC §8)
   const bool used = !r.users.empty();
   return {{"vehicle", id_or_null(r.vehicle != kNoVehicle, r.vehicle != kNoVehicle ? inst.vehicle_id(r.vehicle) : "")},
           {"users", std::move(users)},
-          {"pickups", std::move(pickups)},
+          {inst.is_dropoff() ? "dropoffs" : "pickups", std::move(pickups)},
           {"rides", std::move(rides)},
+          {"depart", used ? number_value(r.schedule.depart) : json(nullptr)},
           {"return", used ? number_value(r.schedule.return_time) : json(nullptr)},
           {"travel", number_value(r.schedule.travel)},
           {"stay", number_value(r.schedule.stay)},
@@ -127,6 +138,7 @@ json solution_to_json(const Instance& inst, const Solution& sol, const Evaluatio
   for (size_t r = 0; r < ev.routes.size(); ++r) {
     routes.push_back(route_json(inst, ev.routes[r]));
     if (sol.routes[r].locked) routes.back()["locked"] = true;
+    if (sol.routes[r].locked_to_vehicle) routes.back()["locked"] = "vehicle";
   }
   json violations = json::array();
   for (const Violation& v : ev.violations) violations.push_back(violation_json(inst, v));

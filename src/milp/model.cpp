@@ -220,6 +220,18 @@ void Model::build(double global_m) {
       const double m2 = big_m(return_ub - G(i));
       lp_.add_row("arr_hi_" + node_name(i) + kk, join({{t0(k), 1.0}}, scaled(arcs_into(k, i, false), m2)), -kInf,
                   m2 + G(i));
+      // --- ride limit (SPEC §8, beyond the paper): t0_k - t_i <= R_i + M(1 - xhat_ik) ---
+      // t0_k only bounds the return from above, and the min-waiting schedule the evaluator takes gives each
+      // user its shortest ride, so a plan that passes here passes there.
+      if (std::isfinite(in.max_ride(i))) {
+        const double m3 = big_m(return_ub - E(i) - in.max_ride(i));
+        lp_.add_row("ride_" + node_name(i) + kk,
+                    join({{t0(k), 1.0}, {t(i), -1.0}}, scaled(arcs_into(k, i, false), m3)), -kInf,
+                    in.max_ride(i) + m3);
+      }
+      // --- fixed vehicle (SPEC §8 Locks): no other vehicle visits i ---
+      if (in.fixed_vehicle(i) >= 0 && in.fixed_vehicle(i) != k)
+        lp_.add_row("fixed_" + node_name(i) + kk, arcs_into(k, i, false), -kInf, 0);
     }
     // --- stay linearisation (sp1)-(sm3); y = sum_i x^k_ij over users i ---
     for (int j = 1; j <= n; ++j) {

@@ -34,7 +34,9 @@ struct BestOrders {
       do {  // all orders, lexicographic from sorted: deterministic ties
         for (int v = 0; v < k; ++v) {
           if (!route_feasible(inst, v, users)) continue;
-          const double cost = operating_time(Objective::of(inst), min_wait_schedule(inst, users));
+          Solution alone;  // scored by the evaluator, so drop-off days are scored as such
+          alone.routes = {Route(v, users)};
+          const double cost = evaluate(inst, alone).routes[0].ot;
           if (cost < ot[mask * k + v] - kTimeEps) {
             ot[mask * k + v] = cost;
             order[mask * k + v] = users;
