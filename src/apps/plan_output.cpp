@@ -9,11 +9,13 @@
 #include "core/clock.h"
 #include "core/errors.h"
 #include "io/solution_json.h"
+#include "report/plan_view.h"
 
 namespace nctd::cli {
 
 void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const Evaluation& ev) {
-  fmt::print(out, "Plan for {}{}: {}\n", inst.name().empty() ? "(unnamed day)" : inst.name(),
+  fmt::print(out, "{} for {}{}: {}\n", inst.is_dropoff() ? "Drop-off plan" : "Plan",
+             inst.name().empty() ? "(unnamed day)" : inst.name(),
              sol.method.empty() ? "" : fmt::format(" (method {}, {:.0f} ms)", sol.method, sol.runtime_ms),
              ev.feasible ? "feasible" : "INFEASIBLE");
   std::vector<bool> listed(inst.num_vehicles(), false);
@@ -32,12 +34,12 @@ void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const
                                                       : fmt::format("{}W+{}N", inst.wheelchair_seats(r.vehicle),
                                                                     inst.normal_seats(r.vehicle));
     const auto& s = r.schedule;
-    double due = inst.arrive_by(r.users[0]);
-    for (int u : r.users) due = std::min(due, inst.arrive_by(u));
-    fmt::print(out, "\n  {} ({}): {} user{}, leaves {}, returns {} (due {}), OT {:.2f} (travel {:.2f}, stay {:.2f})\n",
-               vname, seats, r.users.size(), r.users.size() == 1 ? "" : "s",
-               format_clock(s.pickups[0] - inst.travel(0, r.users[0])), format_clock(s.return_time),
-               format_clock(due - inst.params().beta), r.ot, s.travel, s.stay);
+    fmt::print(out, "\n  {} ({}): {} user{}, leaves {}{}, returns {}{}, OT {:.2f} (travel {:.2f}, stay {:.2f})\n",
+               vname, seats, r.users.size(), r.users.size() == 1 ? "" : "s", format_clock(s.depart),
+               inst.is_dropoff() ? " (not before " + format_clock(report::route_bound(inst, r.users)) + ")" : "",
+               format_clock(s.return_time),
+               inst.is_dropoff() ? "" : " (due " + format_clock(report::route_bound(inst, r.users)) + ")", r.ot,
+               s.travel, s.stay);
     for (size_t p = 0; p < r.users.size(); ++p) {
       const int u = r.users[p];
       std::string wait;
@@ -50,7 +52,7 @@ void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const
       const UserSpec& spec = inst.user(u);
       fmt::print(out, "    {}  {:<{}} {}  requested {}  ride {:>2.0f} min{}{}\n", format_clock(s.pickups[p]), who_of(u),
                  width, inst.wheelchair(u) ? "[wheelchair]" : "            ", format_clock(inst.requested(u)),
-                 s.return_time - s.pickups[p], wait, spec.notes.empty() ? "" : "  | " + spec.notes);
+                 s.rides[p], wait, spec.notes.empty() ? "" : "  | " + spec.notes);
     }
   }
   std::vector<std::string> unused;

@@ -39,8 +39,8 @@ std::string dropoff_detail(const Instance& day, const Violation& v, const RouteR
              " (the later drop-offs' windows and travel force it)";
     case ViolationKind::Arrival:
       return "must leave the facility by " + clock(route.schedule.depart) + " to keep the drop-off windows, " +
-             fmtnum(v.amount) + " min before " + who + " may depart (depart_after " +
-             clock(day.depart_after(v.user)) + ")";
+             fmtnum(v.amount) + " min before " + who + " may depart (depart_after " + clock(day.depart_after(v.user)) +
+             ")";
     case ViolationKind::Visiting: {
       // The mirror's arc a -> b is the drop-off arc b -> a.
       const int next = on_route && p + 1 < users.size() ? users[p + 1] : 0;

@@ -143,9 +143,9 @@ void validate_spec(const InstanceSpec& s) {
       require_minutes(us.depart_after, at("users", u, "depart_after"));
       const double close = us.window ? us.window->second : *us.pickup + s.params.alpha;
       if (us.depart_after > close)
-        throw InputError(at("users", u, "depart_after"), format_clock(us.depart_after) +
-                                                             " is after the drop-off window closes at " +
-                                                             format_clock(close));
+        throw InputError(
+            at("users", u, "depart_after"),
+            format_clock(us.depart_after) + " is after the drop-off window closes at " + format_clock(close));
       continue;
     }
     require_minutes(us.arrive_by, at("users", u, "arrive_by"));
@@ -226,8 +226,9 @@ std::pair<InstanceSpec, TravelMatrix> mirrored(const InstanceSpec& s, const Trav
 
 void Instance::require_pickup_form(const char* who) const {
   if (is_dropoff())
-    throw InternalError(std::string(who) + " was given a drop-off day; it reads the pick-up rules, so it must be "
-                                           "given the day's pickup_form() (core/dropoff.h)");
+    throw InternalError(std::string(who) +
+                        " was given a drop-off day; it reads the pick-up rules, so it must be "
+                        "given the day's pickup_form() (core/dropoff.h)");
 }
 
 Instance::Instance(InstanceSpec spec, TravelMatrix travel_times)

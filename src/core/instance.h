@@ -53,7 +53,7 @@ struct UserSpec {
   bool wheelchair = false;
   std::optional<std::pair<double, double>> window;  // overrides TS ± alpha
   int seats = 1;                                    // seats of the user's kind taken (companions)
-  std::string notes;  // free text for the dispatcher and drivers (nctd import); travels to every output
+  std::string notes;               // free text for the dispatcher and drivers (nctd import); travels to every output
   std::optional<double> max_ride;  // SPEC §8: this user's ride limit (replaces params.max_ride)
   std::string vehicle;             // SPEC §8 Locks: the vehicle that must serve this user ("": any)
   bool operator==(const UserSpec&) const = default;

@@ -84,8 +84,9 @@ SolveReport solve_with_locks(const Instance& inst, const SolveRequest& request) 
 // A drop-off day: the method plans its pick-up form (core/dropoff.h); the plan is mapped back and scored here.
 SolveReport solve_dropoff(const Instance& day, const SolveRequest& request) {
   if (request.options.flag("allow-unassigned"))
-    throw InputError("--allow-unassigned", "is not yet available for drop-off days (its relaxation hints speak of "
-                                           "pickup windows); solve the day whole, or check it with nctd check");
+    throw InputError("--allow-unassigned",
+                     "is not yet available for drop-off days (its relaxation hints speak of "
+                     "pickup windows); solve the day whole, or check it with nctd check");
   SolveRequest mirrored = request;
   if (request.initial) mirrored.initial = to_pickup_form(day, *request.initial);
   if (request.lock) mirrored.lock = to_pickup_form(day, *request.lock);

@@ -142,9 +142,9 @@ json location_json(CoordKind kind, const Point& p) {
 
 InstanceSpec parse_instance(const json& j) {
   check_format(j, kInstanceFormat);
-  ObjectReader top(j, "",
-                   {"format", "name", "direction", "facility", "users", "vehicles", "incompatible", "params",
-                    "travel_minutes"});
+  ObjectReader top(
+      j, "",
+      {"format", "name", "direction", "facility", "users", "vehicles", "incompatible", "params", "travel_minutes"});
   InstanceSpec s;
   s.name = read_string(top.require("name"), "name");
   if (auto* d = top.find("direction")) {
@@ -163,7 +163,8 @@ InstanceSpec parse_instance(const json& j) {
     s.facility = loc->second;
   }  // a missing facility is the Instance constructor's to judge (fine with travel_minutes)
   const json& users = expect_array(top.require("users"), "users");
-  for (size_t i = 0; i < users.size(); ++i) s.users.push_back(read_user(users[i], path_index("users", i), coords, s.direction));
+  for (size_t i = 0; i < users.size(); ++i)
+    s.users.push_back(read_user(users[i], path_index("users", i), coords, s.direction));
   const json& vehicles = expect_array(top.require("vehicles"), "vehicles");
   for (size_t k = 0; k < vehicles.size(); ++k)
     s.vehicles.push_back(read_vehicle(vehicles[k], path_index("vehicles", k)));

@@ -16,7 +16,8 @@ namespace {
 Route read_route(const json& j, const std::string& path, const Instance& inst) {
   // A day's stop times are its pickups, or on a drop-off day its drop-offs; the other key is unknown there.
   const char* times_key = inst.is_dropoff() ? "dropoffs" : "pickups";
-  ObjectReader obj(j, path, {"vehicle", "users", times_key, "rides", "depart", "return", "travel", "stay", "ot", "locked"});
+  ObjectReader obj(j, path,
+                   {"vehicle", "users", times_key, "rides", "depart", "return", "travel", "stay", "ot", "locked"});
   Route r;
   const json& vehicle = obj.require("vehicle");
   if (!vehicle.is_null()) {

@@ -225,9 +225,8 @@ void Model::build(double global_m) {
       // user its shortest ride, so a plan that passes here passes there.
       if (std::isfinite(in.max_ride(i))) {
         const double m3 = big_m(return_ub - E(i) - in.max_ride(i));
-        lp_.add_row("ride_" + node_name(i) + kk,
-                    join({{t0(k), 1.0}, {t(i), -1.0}}, scaled(arcs_into(k, i, false), m3)), -kInf,
-                    in.max_ride(i) + m3);
+        lp_.add_row("ride_" + node_name(i) + kk, join({{t0(k), 1.0}, {t(i), -1.0}}, scaled(arcs_into(k, i, false), m3)),
+                    -kInf, in.max_ride(i) + m3);
       }
       // --- fixed vehicle (SPEC §8 Locks): no other vehicle visits i ---
       if (in.fixed_vehicle(i) >= 0 && in.fixed_vehicle(i) != k)

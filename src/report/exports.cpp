@@ -61,7 +61,7 @@ std::string geojson_export(const Instance& inst, const Evaluation& ev) {
                           {"notes", st.notes},
                           {"wheelchair", st.wheelchair},
                           {"seats", st.seats},
-                          {"pickup", format_clock(st.pickup)},
+                          {v.dropoff ? "dropoff" : "pickup", format_clock(st.pickup)},
                           {"window", format_clock(st.window_open) + "-" + format_clock(st.window_close)},
                           {"ride_min", minutes(st.ride)}}}});
   for (int u : v.unassigned)
@@ -78,7 +78,7 @@ std::string geojson_export(const Instance& inst, const Evaluation& ev) {
 
 std::string schedule_csv(const Instance& inst, const Evaluation& ev) {
   const PlanView v = plan_view(inst, ev);
-  std::string s = std::string(kScheduleCsvHeader) + "\n";
+  std::string s = std::string(inst.is_dropoff() ? kDropoffScheduleCsvHeader : kScheduleCsvHeader) + "\n";
   for (const StopRow& st : v.stops)
     s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{:.2f},{},{}\n",
                      io::csv_field(v.routes[static_cast<size_t>(st.route)].vehicle), st.order, io::csv_field(st.user),
@@ -90,7 +90,8 @@ std::string schedule_csv(const Instance& inst, const Evaluation& ev) {
   for (int u : v.unassigned)
     s += fmt::format(",,{},{},,{},{},{},{},{},{},,,{}\n", io::csv_field(inst.user_id(u)),
                      io::csv_field(inst.user(u).name), format_clock(inst.earliest(u)), format_clock(inst.latest(u)),
-                     format_clock(inst.requested(u)), format_clock(inst.arrive_by(u)),
+                     format_clock(inst.requested(u)),
+                     format_clock(inst.is_dropoff() ? inst.depart_after(u) : inst.arrive_by(u)),
                      inst.wheelchair(u) ? "yes" : "no", inst.seats(u), io::csv_field(inst.user(u).notes));
   return s;
 }

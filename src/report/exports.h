@@ -17,6 +17,10 @@ std::string geojson_export(const Instance& inst, const Evaluation& ev);
 inline constexpr const char* kScheduleCsvHeader =
     "vehicle,order,user,name,pickup,window_open,window_close,requested,arrive_by,wheelchair,seats,ride_min,"
     "facility_arrival,notes";
+// A drop-off day's schedule: the same columns, the stop time a drop-off and the bound depart_after.
+inline constexpr const char* kDropoffScheduleCsvHeader =
+    "vehicle,order,user,name,dropoff,window_open,window_close,requested,depart_after,wheelchair,seats,ride_min,"
+    "facility_return,notes";
 std::string schedule_csv(const Instance& inst, const Evaluation& ev);
 
 }  // namespace nctd::report

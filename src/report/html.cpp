@@ -201,11 +201,14 @@ std::string sheets(const PlanView& v) {
     s += fmt::format(
         "<section class=\"sheet\" data-route=\"{}\">\n<h2><span class=\"swatch\" style=\"background:{}\"></span>"
         "Driver sheet: {} <small>({} seats)</small></h2>\n<p>Leave the facility at <b>{}</b>; back by <b>{}</b> "
-        "(latest {}). {} user{}, OT {:.1f} min.</p>\n",
+        "({} {}). {} user{}, OT {:.1f} min.</p>\n",
         r, route_colour(static_cast<int>(r)), html_escape(route_name(route)), route.seats, clock(route.leaves),
-        clock(route.returns), clock(route.due), route.users, route.users == 1 ? "" : "s", route.ot);
-    s += "<table class=\"stops\">\n<tr><th>#</th><th>time</th><th>user</th><th>wheelchair</th><th>ready by</th>"
-         "<th>window</th><th>ride</th><th>notes</th></tr>\n";
+        clock(route.returns), v.dropoff ? "not before" : "latest", clock(route.due), route.users,
+        route.users == 1 ? "" : "s", route.ot);
+    s += v.dropoff ? "<table class=\"stops\">\n<tr><th>#</th><th>home at</th><th>user</th><th>wheelchair</th>"
+                     "<th>from</th><th>window</th><th>ride</th><th>notes</th></tr>\n"
+                   : "<table class=\"stops\">\n<tr><th>#</th><th>time</th><th>user</th><th>wheelchair</th>"
+                     "<th>ready by</th><th>window</th><th>ride</th><th>notes</th></tr>\n";
     for (const StopRow& st : v.stops) {
       if (st.route != static_cast<int>(r)) continue;
       s += fmt::format(

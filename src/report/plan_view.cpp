@@ -3,12 +3,21 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <limits>
 
 namespace nctd::report {
+
+double route_bound(const Instance& inst, const std::vector<int>& users) {
+  double bound = inst.is_dropoff() ? 0.0 : std::numeric_limits<double>::infinity();
+  for (int u : users)
+    bound = inst.is_dropoff() ? std::max(bound, inst.depart_after(u)) : std::min(bound, inst.arrive_by(u));
+  return inst.is_dropoff() ? bound : bound - inst.params().beta;
+}
 
 PlanView plan_view(const Instance& inst, const Evaluation& ev) {
   PlanView v;
   v.day = inst.name();
+  v.dropoff = inst.is_dropoff();
   v.facility = inst.spec().facility;
   v.coords = inst.coords();
   std::vector<bool> used(static_cast<size_t>(inst.num_vehicles()), false);
@@ -26,11 +35,9 @@ PlanView plan_view(const Instance& inst, const Evaluation& ev) {
       row.seats = "-";
     }
     row.users = static_cast<int>(r.users.size());
-    row.leaves = s.pickups[0] - inst.travel(0, r.users[0]);
+    row.leaves = s.depart;
     row.returns = s.return_time;
-    double due = inst.arrive_by(r.users[0]);
-    for (int u : r.users) due = std::min(due, inst.arrive_by(u));
-    row.due = due - inst.params().beta;
+    row.due = route_bound(inst, r.users);
     row.ot = r.ot;
     row.travel = s.travel;
     row.stay = s.stay;
@@ -53,8 +60,8 @@ PlanView plan_view(const Instance& inst, const Evaluation& ev) {
       stop.window_open = inst.earliest(u);
       stop.window_close = inst.latest(u);
       stop.requested = inst.requested(u);
-      stop.arrive_by = inst.arrive_by(u);
-      stop.ride = s.return_time - s.pickups[p];
+      stop.arrive_by = v.dropoff ? inst.depart_after(u) : inst.arrive_by(u);
+      stop.ride = s.rides[p];
       stop.location = spec.location;
       v.stops.push_back(std::move(stop));
     }

@@ -20,10 +20,10 @@ struct StopRow {
   std::string user, name, notes;
   bool wheelchair = false;
   int seats = 1;
-  double pickup = 0;                         // the planned pickup (the evaluator's schedule)
+  double pickup = 0;  // the planned pickup (drop-off days: home arrival; the evaluator's schedule)
   double window_open = 0, window_close = 0;  // the allowed pickup window
-  double requested = 0, arrive_by = 0;       // TS and TG
-  double ride = 0;                           // minutes on board: pickup to the route's return to the facility
+  double requested = 0, arrive_by = 0;       // TS and TG (drop-off days: depart_after)
+  double ride = 0;                           // minutes on board (the evaluator's, SPEC §8)
   std::optional<Point> location;
 };
 
@@ -33,12 +33,13 @@ struct RouteRow {
   std::string seats;  // "2W+4N", or "-" without a vehicle
   int users = 0;
   double leaves = 0, returns = 0;  // departure from and return to the facility
-  double due = 0;                  // the latest allowed return (min TG - beta)
+  double due = 0;  // the latest allowed return (min TG - beta); drop-off days: the earliest allowed departure
   double ot = 0, travel = 0, stay = 0;
 };
 
 struct PlanView {
   std::string day;               // the instance's name
+  bool dropoff = false;          // a drop-off day: stops are drop-offs, `due` the earliest departure
   std::vector<RouteRow> routes;  // the non-empty routes, in the plan's order
   std::vector<StopRow> stops;    // route by route, in visiting order
   std::vector<std::string> unused_vehicles;
@@ -48,5 +49,9 @@ struct PlanView {
 };
 
 PlanView plan_view(const Instance& inst, const Evaluation& ev);
+
+// A route's time bound: the latest allowed return (min TG - beta), or on a
+// drop-off day the earliest allowed departure (max depart_after).
+double route_bound(const Instance& inst, const std::vector<int>& users);
 
 }  // namespace nctd::report
