@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/method_options.h"
 #include "apps/output_options.h"
 #include "apps/plan_output.h"
 #include "apps/stop_signals.h"
@@ -27,28 +28,6 @@ namespace nctd::cli {
 using namespace nctd::engine;  // the engine layer: solve(), the registry, options
 
 namespace {
-
-std::string method_list() {
-  std::string s;
-  for (const MethodInfo& m : methods()) s += fmt::format("  {:<10} {}\n", m.name, m.summary);
-  return s;
-}
-
-// "(search, milp)" for an option's help text.
-std::string readers_of(const std::string& option) {
-  std::string s;
-  for (const MethodInfo& m : methods())
-    if (m.reads(option)) s += (s.empty() ? "" : ", ") + m.name;
-  return s;
-}
-
-std::string default_limits() {
-  std::string s;
-  for (const MethodInfo& m : methods())
-    if (std::isfinite(m.default_time_limit_s))
-      s += fmt::format("{}{} {} s", s.empty() ? "" : ", ", m.name, m.default_time_limit_s);
-  return s;
-}
 
 // --export / --export-lp / --front: checked before the solve like -o; the method writes
 // each file into a temporary file beside its target (CBC's writers need a
@@ -100,11 +79,10 @@ void print_progress(const ProgressEvent& e) {
 
 Action add_solve_command(CLI::App& app) {
   struct Args {
-    std::string instance, output, method = "search", weights, lock;
+    std::string instance, output, weights, lock;
     bool quiet = false, no_progress = false;
     io::LoadOptions travel;
-    std::map<std::string, std::string> texts;  // option name -> text given
-    std::map<std::string, bool> flags;         // flag option name -> given
+    MethodFlags method;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -119,9 +97,6 @@ Action add_solve_command(CLI::App& app) {
           "Exit 0 feasible plan, 1 partial plan (--allow-unassigned), 4 no feasible plan found, 5 interrupted\n"
           "(best plan written), 2 bad input.");
   cmd->add_option("instance", args->instance, "day file (nctd-instance/1 JSON)")->required();
-  std::string names;
-  for (const MethodInfo& m : methods()) names += (names.empty() ? "" : " | ") + m.name;
-  cmd->add_option("-m,--method", args->method, names)->capture_default_str();
   CLI::Option* output =
       cmd->add_option("-o,--output", args->output, "write the full solution JSON here ('-' for stdout)");
   cmd->add_option("--weights", args->weights,
@@ -133,26 +108,13 @@ Action add_solve_command(CLI::App& app) {
   cmd->add_flag("-q,--quiet", args->quiet, "print neither progress nor the schedule");
   cmd->add_flag("--no-progress", args->no_progress, "no progress lines while solving");
   add_travel_options(*cmd, args->travel);
-  for (const OptionSpec& spec : option_table()) {
-    std::string names = spec.short_name ? fmt::format("-{},--{}", spec.short_name, spec.name) : "--" + spec.name;
-    std::string help = spec.help + " (" + readers_of(spec.name) + ")";
-    if (!spec.default_text.empty()) help += " [default: " + spec.default_text + "]";
-    if (spec.type == OptionType::Flag)
-      cmd->add_flag(names, args->flags[spec.name], help);
-    else
-      cmd->add_option(names, args->texts[spec.name], help);
-  }
+  add_method_flags(*cmd, args->method);
   return [args, cmd, output] {
-    SolveRequest request;
-    request.method = args->method;
-    find_method(request.method);  // unknown method: exit 2 before reading anything
-    for (const OptionSpec& spec : option_table()) {
-      if (cmd->count("--" + spec.name) == 0 || spec.name == "warm-start") continue;
-      request.options.set(spec.name, parse_option(spec, spec.type == OptionType::Flag ? "" : args->texts[spec.name]));
-    }
+    SolveRequest request = method_request(*cmd, args->method);
     // Every output is checked before the (possibly long) solve starts.
     const std::vector<std::string> inputs = {args->instance, args->travel.travel_table,
-                                             cmd->count("--warm-start") ? args->texts["warm-start"] : "", args->lock};
+                                             cmd->count("--warm-start") ? args->method.texts["warm-start"] : "",
+                                             args->lock};
     const auto json_out = given_output(*output, "-o", args->output, inputs);
     ModelExports exports(request.options, inputs);
     std::vector<const io::OutputTarget*> all_outputs;
@@ -164,14 +126,14 @@ Action add_solve_command(CLI::App& app) {
     if (!args->weights.empty()) request.weights = parse_weights(args->weights, Objective::weights_of(inst.params()));
     if (cmd->count("--warm-start")) {
       const std::string path =
-          std::get<std::string>(parse_option(*find_option("warm-start"), args->texts["warm-start"]));
+          std::get<std::string>(parse_option(*find_option("warm-start"), args->method.texts["warm-start"]));
       request.initial = io::load_solution(path, inst);
     }
     if (!args->lock.empty()) {
       request.lock = io::load_solution(args->lock, inst);
       if (std::none_of(request.lock->routes.begin(), request.lock->routes.end(),
-                       [](const Route& r) { return r.locked; }))
-        throw InputError("--lock", args->lock + " marks no route \"locked\": true");
+                       [](const Route& r) { return r.locked || r.locked_to_vehicle; }))
+        throw InputError("--lock", args->lock + " marks no route \"locked\": true or \"vehicle\"");
     }
     if (!args->quiet && !args->no_progress) request.on_progress = print_progress;
     request.interrupt = interrupt_flag();

@@ -20,5 +20,6 @@ Action add_experiment_command(CLI::App& app);
 Action add_import_command(CLI::App& app);
 Action add_report_command(CLI::App& app);
 Action add_export_command(CLI::App& app);
+Action add_replan_command(CLI::App& app);
 
 }  // namespace nctd::cli

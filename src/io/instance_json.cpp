@@ -179,6 +179,25 @@ InstanceSpec parse_instance(const json& j) {
   return s;
 }
 
+std::vector<UserSpec> parse_users(const json& j, Direction direction, CoordKind coords) {
+  const json* list = &j;
+  json one;
+  if (j.is_object() && j.contains("users")) {
+    ObjectReader top(j, "", {"users"});
+    list = &top.require("users");
+  } else if (j.is_object()) {
+    one = json::array({j});
+    list = &one;
+  }
+  const json& users = expect_array(*list, "users");
+  CoordKindCheck kinds;
+  if (coords != CoordKind::None) kinds.see(coords, "the day");
+  std::vector<UserSpec> out;
+  for (size_t i = 0; i < users.size(); ++i)
+    out.push_back(read_user(users[i], path_index("users", i), kinds, direction));
+  return out;
+}
+
 Instance load_instance(const std::string& path, const LoadOptions& options) {
   if (!options.travel_table.empty() && options.detour != 1)  // said before any file is read, naming neither
     throw InputError("detour", "does not apply to a road-network table (its times already follow the roads)");

@@ -35,6 +35,11 @@ struct LoadOptions {
 // and column); a table's errors name the table file.
 Instance load_instance(const std::string& path, const LoadOptions& options = {});
 
+// Users to add to a day (nctd replan --add): one user object, an array of
+// them, or {"users": [...]}, each in the day's form (its direction's keys,
+// its kind of coordinates). Paths are "users[i]..." as in a day file.
+std::vector<UserSpec> parse_users(const nlohmann::json& j, Direction direction, CoordKind coords);
+
 // SPEC §7 form; parse_instance(instance_to_json(s)) == s exactly.
 nlohmann::json instance_to_json(const InstanceSpec& spec);
 

@@ -1,0 +1,149 @@
+// nctd replan DAY PLAN --now 08:20 [--cancel u07] [--add u21.json]: the
+// morning changed; keep what is under way, re-plan the rest with few
+// changes (engine/replan.h), list what changed.
+#include <fmt/core.h>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/commands.h"
+#include "apps/method_options.h"
+#include "apps/output_options.h"
+#include "apps/plan_output.h"
+#include "apps/stop_signals.h"
+#include "apps/travel_options.h"
+#include "core/clock.h"
+#include "core/errors.h"
+#include "engine/replan.h"
+#include "io/files.h"
+#include "io/instance_json.h"
+#include "io/json_text.h"
+#include "io/solution_json.h"
+
+namespace nctd::cli {
+
+namespace {
+
+std::string change_line(const engine::PlanChange& c) {
+  auto at = [](const std::string& vehicle, double t) { return vehicle + " " + format_clock(t, true); };
+  if (c.kind == "cancelled") return fmt::format("  cancelled  {:<10} was {}", c.user, at(c.from_vehicle, c.from_time));
+  if (c.kind == "added") return fmt::format("  added      {:<10} {}", c.user, at(c.to_vehicle, c.to_time));
+  return fmt::format("  {:<10} {:<10} {} -> {}", c.kind, c.user, at(c.from_vehicle, c.from_time),
+                     at(c.to_vehicle, c.to_time));
+}
+
+nlohmann::json change_json(const engine::PlanChange& c) {
+  nlohmann::json j = {{"kind", c.kind}, {"user", c.user}};
+  if (c.has_from) j["from"] = {{"vehicle", c.from_vehicle}, {"time", c.from_time}};
+  if (c.has_to) j["to"] = {{"vehicle", c.to_vehicle}, {"time", c.to_time}};
+  return j;
+}
+
+}  // namespace
+
+Action add_replan_command(CLI::App& app) {
+  struct Args {
+    std::string instance, plan, output, day_out, now;
+    std::vector<std::string> cancel, add;
+    double min_gain_pct = 2;
+    bool quiet = false;
+    io::LoadOptions travel;
+    MethodFlags method;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "replan",
+      "Re-plan the rest of a day that has begun. Routes whose vehicle has left the facility by --now are kept\n"
+      "as they are (locked, their times held); --cancel takes a user off (one not reached yet, even on a route\n"
+      "under way); --add brings new users (a JSON file: one user, an array, or {\"users\": [...]}, in the day's\n"
+      "form). The other routes are kept as they were with the added users inserted where they cost least,\n"
+      "unless re-optimising them with --method (warm-started, the routes under way locked) saves at least\n"
+      "--min-gain percent of the objective. Every user not under way is reached no earlier than a vehicle\n"
+      "leaving at --now can. Prints what changed (cancelled, added, moved to another vehicle, retimed by a\n"
+      "minute or more) and the plan; -o writes it (every route with its times, the changes listed), --day-out\n"
+      "the new day it is for. Exit 0 feasible, 2 bad input (a user no vehicle can still reach, one already\n"
+      "picked up, an unknown id), 4 no plan serves everybody.");
+  cmd->add_option("instance", args->instance, "day file (nctd-instance/1 JSON)")->required();
+  cmd->add_option("plan", args->plan, "the plan being driven (nctd-solution/1 JSON)")->required();
+  cmd->add_option("--now", args->now, "the time now, HH:MM (or minutes)")->required();
+  cmd->add_option("--cancel", args->cancel, "user id to take off the day (repeat, or comma-separated)")->delimiter(',');
+  cmd->add_option("--add", args->add, "JSON file of users to add (repeat for several files)")->check(CLI::ExistingFile);
+  cmd->add_option("--min-gain", args->min_gain_pct,
+                  "percent the re-optimised plan must save over keeping the routes to replace them")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
+  CLI::Option* output = cmd->add_option("-o,--output", args->output, "write the new plan's JSON here ('-': stdout)");
+  CLI::Option* day_out =
+      cmd->add_option("--day-out", args->day_out, "write the new day here (needed with --cancel or --add)");
+  cmd->add_flag("-q,--quiet", args->quiet, "print neither the changes nor the schedule");
+  add_travel_options(*cmd, args->travel);
+  add_method_flags(*cmd, args->method);
+  return [args, cmd, output, day_out] {
+    engine::ReplanRequest request;
+    request.solve = method_request(*cmd, args->method);
+    if (cmd->count("--warm-start")) throw InputError("--warm-start", "replan warm-starts from the plan it is given");
+    const std::optional<double> now = parse_clock(args->now, true);
+    if (now) {
+      request.now = *now;
+    } else {
+      try {
+        size_t used = 0;
+        request.now = std::stod(args->now, &used);
+        if (used != args->now.size() || !(request.now >= 0)) throw std::invalid_argument("");
+      } catch (const std::logic_error&) {
+        throw InputError("--now", "expected HH:MM or minutes, got \"" + args->now + "\"");
+      }
+    }
+    request.min_gain = args->min_gain_pct / 100;
+    request.cancel = args->cancel;
+    const std::vector<std::string> inputs = {args->instance, args->plan, args->travel.travel_table};
+    std::vector<std::string> all_inputs = inputs;
+    all_inputs.insert(all_inputs.end(), args->add.begin(), args->add.end());
+    const auto json_out = given_output(*output, "-o", args->output, all_inputs);
+    const auto day_target =
+        given_output(*day_out, "--day-out", args->day_out, all_inputs, io::OutputTarget::Stdout::Refused);
+    if ((!args->cancel.empty() || !args->add.empty()) && !day_target)
+      throw InputError("--day-out", "required with --cancel or --add: the new plan is for the changed day");
+    std::vector<const io::OutputTarget*> targets;
+    if (json_out) targets.push_back(&*json_out);
+    if (day_target) targets.push_back(&*day_target);
+    io::require_distinct(targets);
+
+    const Instance day = io::load_instance(args->instance, args->travel);
+    const Solution plan = io::load_solution(args->plan, day);
+    for (const std::string& path : args->add) {
+      try {
+        for (UserSpec& u :
+             io::parse_users(io::parse_json_text(io::read_text_file(path)), day.direction(), day.coords()))
+          request.add.push_back(std::move(u));
+      } catch (const InputError& e) {
+        throw io::in_file(e, path);
+      }
+    }
+    request.solve.interrupt = interrupt_flag();
+    engine::ReplanResult result;
+    {
+      StopSignals signals;
+      result = engine::replan(day, plan, request);
+    }
+    const Instance& new_day = *result.day;
+    nlohmann::json j = io::solution_to_json(new_day, result.plan, result.evaluation);
+    nlohmann::json changes = nlohmann::json::array();
+    for (const engine::PlanChange& c : result.changes) changes.push_back(change_json(c));
+    j["changes"] = std::move(changes);
+    if (day_target) day_target->write(io::instance_to_json(new_day.spec()).dump(2) + "\n");
+    if (json_out) json_out->write(j.dump(2) + "\n");
+    if (!args->quiet) {
+      std::FILE* out = json_out && json_out->is_stdout() ? stderr : stdout;
+      fmt::print(out, "replan at {}: {} route{} under way kept; {} user{} unchanged; {} change{}{}\n",
+                 format_clock(request.now, true), result.routes_under_way, result.routes_under_way == 1 ? "" : "s",
+                 result.users_kept, result.users_kept == 1 ? "" : "s", result.changes.size(),
+                 result.changes.size() == 1 ? "" : "s", result.changes.empty() ? "" : ":");
+      for (const engine::PlanChange& c : result.changes) fmt::print(out, "{}\n", change_line(c));
+      for (const std::string& note : result.notes) fmt::print(out, "note: {}\n", note);
+      print_plan(out, new_day, result.plan, result.evaluation);
+    }
+    return plan_exit_code(result.evaluation);
+  };
+}
+
+}  // namespace nctd::cli
