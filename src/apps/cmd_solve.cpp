@@ -103,7 +103,9 @@ Action add_solve_command(CLI::App& app) {
                   "objective weights over the day's params, e.g. travel=1,stay=0,mean=1,max=0 (SPEC §8)");
   cmd->add_option("--lock", args->lock,
                   "a plan (solution JSON) whose routes marked \"locked\": true are kept as they are (vehicle, users, "
-                  "order, given pickups); the method plans the other users on the other vehicles")
+                  "order, given pickups) while the method plans the other users on the other vehicles, and whose "
+                  "routes marked \"locked\": \"vehicle\" keep their users in their vehicle (any order, others may "
+                  "join)")
       ->check(CLI::ExistingFile);
   cmd->add_flag("-q,--quiet", args->quiet, "print neither progress nor the schedule");
   cmd->add_flag("--no-progress", args->no_progress, "no progress lines while solving");

@@ -1,5 +1,6 @@
 #include "engine/solve.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -154,6 +155,8 @@ SolveReport solve(const Instance& inst, const SolveRequest& request) {
     if (std::optional<Instance> pinned = with_vehicle_locks(inst, *request.lock)) {
       SolveRequest rest = request;
       for (Route& r : rest.lock->routes) r.locked_to_vehicle = false;
+      if (std::none_of(rest.lock->routes.begin(), rest.lock->routes.end(), [](const Route& r) { return r.locked; }))
+        rest.lock.reset();  // only vehicles were locked: the day itself now carries them (any method may plan it)
       SolveReport report = solve(*pinned, rest);
       // The fixed vehicles are the request's, not the day's: the plan is scored on the day as given.
       if (report.solution) report.evaluation = evaluate(inst, *report.solution, Objective(report.weights));

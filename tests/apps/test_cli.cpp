@@ -808,3 +808,48 @@ TEST_F(Cli, ImportTheBundledRosterThenSolveIt) {
     EXPECT_NE(r.out.find(expected), std::string::npos) << expected << " in " << r.out;
   EXPECT_FALSE(fs::exists(path("bad.json")));
 }
+
+TEST_F(Cli, ReplanKeepsTheRoutesUnderWayAndWritesTheNewDayAndPlan) {
+  const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/maebashi-sim-20-0001.json";
+  CliRun r = run("solve " + ex + " --max-iterations 300 -q -o " + path("plan.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string add = write("add.json",
+                                "{\"id\": \"u21\", \"name\": \"New user\", \"lat\": 36.395, \"lng\": 139.07, "
+                                "\"pickup\": \"09:05\", \"arrive_by\": \"09:40\", \"task\": 3}");
+  // --cancel or --add without --day-out: refused before anything is read or written.
+  r = run("replan " + ex + " " + path("plan.json") + " --now 08:30 --add " + add + " -o " + path("p2.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--day-out"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("p2.json")));
+  r = run("replan " + ex + " " + path("plan.json") + " --now 08:30 --add " + add + " --max-iterations 300 --day-out " +
+          path("d2.json") + " -o " + path("p2.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("added      u21"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("under way kept"), std::string::npos) << r.out;
+  const std::string plan = nctd::testing::read_file(path("p2.json"));
+  EXPECT_NE(plan.find("\"changes\""), std::string::npos);
+  EXPECT_NE(plan.find("\"locked\": true"), std::string::npos);  // 08:30: some vehicles have left
+  r = run("evaluate " + path("d2.json") + " " + path("p2.json") + " -q");
+  EXPECT_EQ(r.code, 0) << r.out;  // the new plan holds on the new day, its times as written
+  r = run("replan " + ex + " " + path("plan.json") + " --now 8h30");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--now"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, ADropoffDaySolvesAndEvaluatesInDropoffTerms) {
+  const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/dropoff-example.json";
+  CliRun r = run("solve " + ex + " --method milp -o " + path("plan.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("Drop-off plan"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("OT 29.800"), std::string::npos) << r.out;  // docs/DROPOFF.md, by hand
+  const std::string plan = nctd::testing::read_file(path("plan.json"));
+  EXPECT_NE(plan.find("\"dropoffs\""), std::string::npos);
+  r = run("evaluate " + ex + " " + path("plan.json") + " -q");
+  EXPECT_EQ(r.code, 0) << r.out;
+  r = run("export " + ex + " " + path("plan.json") + " --format csv -o " + path("s.csv"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(nctd::testing::read_file(path("s.csv")).find("dropoff,window_open"), std::string::npos);
+  r = run("solve " + ex + " --allow-unassigned");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("drop-off"), std::string::npos) << r.out;
+}
