@@ -81,6 +81,9 @@ nctd_layer(evo nctd_core)
 nctd_layer(report nctd_core nctd_io fmt::fmt nlohmann_json::nlohmann_json)
 nctd_layer(exact nctd_core nctd_search nctd_milp)
 nctd_layer(engine nctd_core nctd_search nctd_milp nctd_evo nctd_exact nctd_io fmt::fmt)
+# `nctd serve` (issue 15): Debian's cpp-httplib (a shared library there, with its pkg-config file).
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+nctd_layer(service nctd_core nctd_io nctd_engine nctd_report PkgConfig::HTTPLIB Threads::Threads)
 # Experiment campaigns (issue 13): SQLite stores, and the commit each row was made by (generated at build time).
 find_package(SQLite3 REQUIRED)
 add_custom_target(nctd_commit_header
@@ -124,7 +127,7 @@ add_executable(nctd ${app_srcs})
 set_target_properties(nctd PROPERTIES ENABLE_EXPORTS ON)
 target_link_libraries(nctd PRIVATE
   -Wl,--whole-archive nctd_core nctd_io nctd_search nctd_gen nctd_milp nctd_evo nctd_exact nctd_engine nctd_learn
-  nctd_experiment nctd_report -Wl,--no-whole-archive
+  nctd_experiment nctd_report nctd_service -Wl,--no-whole-archive
   CLI11::CLI11 fmt::fmt ${CMAKE_DL_LIBS})
 add_dependencies(nctd nctd_torch)
 

@@ -15,6 +15,7 @@ packages=(
   libsqlite3-dev sqlite3  # experiment campaigns (src/experiment/store.h; sqlite3: scripts/slurm-selftest.sh)
   slurm-wlm munge         # cluster runs: scripts/slurm-experiment.sh, scripts/slurm-selftest.sh
   chromium                # the report page test (tests/apps/test_cli.cpp, Cli.TheReportPage...: headless)
+  libcpp-httplib-dev      # nctd serve (src/service/)
 )
 
 missing=()

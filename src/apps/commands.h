@@ -21,5 +21,6 @@ Action add_import_command(CLI::App& app);
 Action add_report_command(CLI::App& app);
 Action add_export_command(CLI::App& app);
 Action add_replan_command(CLI::App& app);
+Action add_serve_command(CLI::App& app);
 
 }  // namespace nctd::cli

@@ -32,10 +32,18 @@ class InputError : public Error {
       : Error(path.empty() ? rule : path + ": " + rule), path_(std::move(path)) {}
   const std::string& path() const { return path_; }
   int exit_code() const override { return kExitInputError; }
-  int http_status() const override { return 400; }
+  // Well-formed but invalid (a day or plan that breaks a rule, a bad option): 422.
+  int http_status() const override { return 422; }
 
  private:
   std::string path_;
+};
+
+// Input that is not even well-formed JSON: the position and the reason.
+class SyntaxError : public InputError {
+ public:
+  using InputError::InputError;
+  int http_status() const override { return 400; }
 };
 
 // An invariant of nctd itself broke.

@@ -49,7 +49,7 @@ class StrictDomBuilder : public nlohmann::json_sax<json> {
   explicit StrictDomBuilder(const std::string& text) : text_(text) {}
 
   json& result() { return root_; }
-  const std::optional<InputError>& error() const { return error_; }
+  const std::optional<SyntaxError>& error() const { return error_; }
 
   bool null() override { return add(json(nullptr)); }
   bool boolean(bool v) override { return add(json(v)); }
@@ -135,7 +135,7 @@ class StrictDomBuilder : public nlohmann::json_sax<json> {
   const std::string& text_;
   json root_;
   std::vector<Frame> stack_;
-  std::optional<InputError> error_;
+  std::optional<SyntaxError> error_;
 };
 
 }  // namespace
@@ -144,7 +144,7 @@ json parse_json_text(const std::string& text) {
   StrictDomBuilder builder(text);
   const bool ok = json::sax_parse(text, &builder);
   if (builder.error()) throw *builder.error();
-  if (!ok) throw InputError("", "malformed JSON");  // defensive: every failure reports above
+  if (!ok) throw SyntaxError("", "malformed JSON");  // defensive: every failure reports above
   return std::move(builder.result());
 }
 

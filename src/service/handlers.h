@@ -1,0 +1,49 @@
+#pragma once
+// The endpoints of `nctd serve` (issue 15) as plain functions, body in and
+// reply out, so that they are tested without a socket and the server
+// (service/server.h) only adds transport, limits and logging.
+//
+//   POST /check     a day (nctd-instance/1)      -> the findings of `nctd check`
+//   POST /evaluate  {"instance", "solution"[, "weights"]}                 -> the full solution
+//   POST /solve     {"instance"[, "method", "options", "weights", "lock", "warm_start"]}
+//                   or a bare day                                         -> the full solution
+//   POST /replan    {"instance", "plan", "now"[, "cancel", "add", "min_gain", "method", "options"]}
+//                   -> {"day": the new day, "plan": its plan with "changes"}
+//   POST /report    {"instance", "solution"}                               -> the HTML report
+//   GET  /methods   the registry: each method with its options, their types, defaults and help
+//
+// Errors are {"error": {"kind", "path", "message", "status"}}: the message
+// is the CLI's, the status the error's own (core/errors.h): 400 for text
+// that is not JSON, 422 for a document or option that breaks a rule, 500 for
+// a fault of nctd.
+#include <atomic>
+#include <string>
+
+namespace nctd::service {
+
+struct Reply {
+  int status = 200;
+  std::string body;
+  std::string content_type = "application/json";
+  // For the access log: the day's name and size when one was read.
+  std::string instance;
+  int users = -1;
+};
+
+struct Limits {
+  double max_time_limit_s = 30;  // a solve's --time-limit is capped here (and set to it when absent)
+};
+
+// POST endpoints by path ("/solve", ...). cancel, when set, stops a running
+// solve as an interrupt does (its best plan so far is returned, status
+// "interrupted"). Never throws: every error becomes its reply.
+Reply handle_post(const std::string& path, const std::string& body, const Limits& limits,
+                  const std::atomic<bool>* cancel);
+
+// GET /methods.
+Reply methods_reply();
+
+// The error reply for a status and message (for the server's own errors: 401, 404, 413, 503).
+Reply error_reply(int status, const std::string& kind, const std::string& message, const std::string& path = "");
+
+}  // namespace nctd::service

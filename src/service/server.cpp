@@ -1,0 +1,269 @@
+#include "service/server.h"
+
+#include <arpa/inet.h>
+#include <httplib.h>
+#include <netinet/in.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <ctime>
+#include <list>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "core/errors.h"
+
+namespace nctd::service {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// What the access log needs of the request being handled on this thread
+// (httplib calls the logger on the handler's thread, after it).
+struct RequestLog {
+  Clock::time_point start;
+  std::string instance;
+  int users = -1;
+};
+thread_local RequestLog current_log;
+
+std::string address_of(const sockaddr_storage& a, int& port) {
+  char text[INET6_ADDRSTRLEN] = {0};
+  if (a.ss_family == AF_INET) {
+    const auto* v4 = reinterpret_cast<const sockaddr_in*>(&a);
+    inet_ntop(AF_INET, &v4->sin_addr, text, sizeof text);
+    port = ntohs(v4->sin_port);
+  } else if (a.ss_family == AF_INET6) {
+    const auto* v6 = reinterpret_cast<const sockaddr_in6*>(&a);
+    inet_ntop(AF_INET6, &v6->sin6_addr, text, sizeof text);
+    port = ntohs(v6->sin6_port);
+  }
+  return text;
+}
+
+// The connection's socket, found by its two ends: httplib hands handlers the
+// addresses, not the descriptor, and a hang-up is only seen on the socket.
+int socket_of(const httplib::Request& req) {
+  rlimit lim{};
+  getrlimit(RLIMIT_NOFILE, &lim);
+  const int top = static_cast<int>(std::min<rlim_t>(lim.rlim_cur, 65536));
+  for (int fd = 3; fd < top; ++fd) {
+    sockaddr_storage peer{}, local{};
+    socklen_t pl = sizeof peer, ll = sizeof local;
+    if (getpeername(fd, reinterpret_cast<sockaddr*>(&peer), &pl) != 0) continue;
+    if (getsockname(fd, reinterpret_cast<sockaddr*>(&local), &ll) != 0) continue;
+    int peer_port = -1, local_port = -1;
+    const std::string peer_addr = address_of(peer, peer_port);
+    address_of(local, local_port);
+    if (peer_port == req.remote_port && local_port == req.local_port && peer_addr == req.remote_addr) return fd;
+  }
+  return -1;
+}
+
+// Whether the peer has closed its end (an orderly shutdown reads as 0 bytes).
+bool hung_up(int fd) {
+  char c;
+  const ssize_t n = recv(fd, &c, 1, MSG_PEEK | MSG_DONTWAIT);
+  return n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR);
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+}  // namespace
+
+struct Server::Impl {
+  ServeOptions opt;
+  httplib::Server http;
+  std::atomic<bool> stopping{false};
+
+  // The gate of POST requests: running <= workers, waiting <= queue.
+  std::mutex gate_mutex;
+  std::condition_variable gate_free;
+  int running = 0, waiting = 0;
+
+  // The solves under way: their sockets (-1: unknown) and cancel flags, polled by the watcher.
+  struct Watched {
+    int fd;
+    std::atomic<bool>* cancel;
+  };
+  std::mutex watch_mutex;
+  std::list<Watched> watched;
+  std::thread watcher;
+
+  explicit Impl(ServeOptions o) : opt(std::move(o)) {}
+
+  bool enter() {
+    std::unique_lock<std::mutex> lock(gate_mutex);
+    if (running < opt.workers) {
+      ++running;
+      return true;
+    }
+    if (waiting >= opt.queue) return false;
+    ++waiting;
+    gate_free.wait(lock, [&] { return running < opt.workers; });
+    --waiting;
+    ++running;
+    return true;
+  }
+  void leave() {
+    {
+      std::lock_guard<std::mutex> lock(gate_mutex);
+      --running;
+    }
+    gate_free.notify_one();
+  }
+
+  void watch_loop() {
+    while (!stopping.load()) {
+      {
+        std::lock_guard<std::mutex> lock(watch_mutex);
+        for (Watched& w : watched)
+          if (w.fd >= 0 && hung_up(w.fd)) w.cancel->store(true);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
+
+  void send(httplib::Response& res, const Reply& r) {
+    res.status = r.status;
+    res.set_content(r.body, r.content_type.c_str());
+    current_log.instance = r.instance;
+    current_log.users = r.users;
+  }
+
+  void post(const httplib::Request& req, httplib::Response& res) {
+    if (stopping.load()) {
+      res.set_header("Retry-After", "5");
+      send(res, error_reply(503, "unavailable", "the service is shutting down"));
+      return;
+    }
+    if (!enter()) {
+      res.set_header("Retry-After", "1");
+      send(res, error_reply(503, "busy",
+                            "every worker is busy and the queue is full (" + std::to_string(opt.workers) +
+                                " workers, " + std::to_string(opt.queue) + " waiting); retry later"));
+      return;
+    }
+    std::atomic<bool> cancel{stopping.load()};
+    std::list<Watched>::iterator entry;
+    {
+      std::lock_guard<std::mutex> lock(watch_mutex);
+      entry = watched.insert(watched.end(), {socket_of(req), &cancel});
+    }
+    Reply r;
+    try {
+      r = handle_post(req.path, req.body, opt.limits, &cancel);
+    } catch (...) {  // handle_post answers every error itself; this is the last guard
+      r = error_reply(500, "internal", "unexpected failure");
+    }
+    {
+      std::lock_guard<std::mutex> lock(watch_mutex);
+      watched.erase(entry);
+    }
+    leave();
+    send(res, r);
+  }
+};
+
+Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
+  Impl& m = *impl_;
+  const int threads = std::max(m.opt.connection_threads, m.opt.workers + m.opt.queue + 2);
+  m.http.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  m.http.set_payload_max_length(m.opt.max_body_bytes);
+  m.http.set_read_timeout(10, 0);
+  m.http.set_write_timeout(10, 0);
+  m.http.set_keep_alive_timeout(1);  // an idle kept-alive connection does not hold up a shutdown for long
+  m.http.set_pre_routing_handler([&m](const httplib::Request& req, httplib::Response& res) {
+    current_log = RequestLog{Clock::now(), "", -1};
+    if (m.opt.token.empty() || req.path == "/health") return httplib::Server::HandlerResponse::Unhandled;
+    if (req.get_header_value("Authorization") == "Bearer " + m.opt.token)
+      return httplib::Server::HandlerResponse::Unhandled;
+    res.set_header("WWW-Authenticate", "Bearer");
+    m.send(res, error_reply(401, "unauthorized", "a valid bearer token is required (Authorization: Bearer ...)"));
+    return httplib::Server::HandlerResponse::Handled;
+  });
+  m.http.Get("/health", [&m](const httplib::Request&, httplib::Response& res) {
+    nlohmann::json j = {{"status", m.stopping.load() ? "stopping" : "ok"}, {"in_flight", 0}};
+    {
+      std::lock_guard<std::mutex> lock(m.gate_mutex);
+      j["in_flight"] = m.running + m.waiting;
+    }
+    res.set_content(j.dump() + "\n", "application/json");
+  });
+  m.http.Get("/methods", [&m](const httplib::Request&, httplib::Response& res) { m.send(res, methods_reply()); });
+  for (const char* path : {"/check", "/solve", "/evaluate", "/replan", "/report"})
+    m.http.Post(path, [&m](const httplib::Request& req, httplib::Response& res) { m.post(req, res); });
+  // httplib's own refusals (404, 405, 413, 400 for a bad request line) get a JSON body too.
+  m.http.set_error_handler([&m](const httplib::Request& req, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    const int status = res.status;
+    const std::string message = status == 413   ? "the body is larger than the service's limit of " +
+                                                    std::to_string(m.opt.max_body_bytes) + " bytes"
+                                : status == 404 ? "no endpoint " + req.method + " " + req.path
+                                                : "request refused (HTTP " + std::to_string(status) + ")";
+    m.send(res, error_reply(status, status == 413 ? "too_large" : status == 404 ? "not_found" : "http", message));
+    res.status = status;
+  });
+  m.http.set_logger([&m](const httplib::Request& req, const httplib::Response& res) {
+    if (!m.opt.log) return;
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - current_log.start).count();
+    nlohmann::json line = {{"time", utc_now()}, {"method", req.method}, {"path", req.path}, {"status", res.status},
+                           {"ms", std::round(ms * 10) / 10}};
+    if (!current_log.instance.empty()) line["instance"] = current_log.instance;
+    if (current_log.users >= 0) line["n"] = current_log.users;
+    m.opt.log(line.dump());
+  });
+}
+
+Server::~Server() {
+  stop();
+  if (impl_->watcher.joinable()) impl_->watcher.join();
+}
+
+int Server::bind() {
+  Impl& m = *impl_;
+  const int port = m.opt.port == 0 ? m.http.bind_to_any_port(m.opt.host)
+                                   : (m.http.bind_to_port(m.opt.host, m.opt.port) ? m.opt.port : -1);
+  if (port < 0)
+    throw InputError("--port", "cannot listen on " + m.opt.host + ":" + std::to_string(m.opt.port) +
+                                   " (in use, or not an address of this machine)");
+  m.opt.port = port;
+  return port;
+}
+
+void Server::run() {
+  Impl& m = *impl_;
+  m.watcher = std::thread([&m] { m.watch_loop(); });
+  m.http.listen_after_bind();  // returns after stop(), once the pool has answered every accepted request
+  m.stopping.store(true);
+  if (m.watcher.joinable()) m.watcher.join();
+}
+
+void Server::stop() {
+  Impl& m = *impl_;
+  m.stopping.store(true);
+  {
+    std::lock_guard<std::mutex> lock(m.watch_mutex);
+    for (Impl::Watched& w : m.watched) w.cancel->store(true);  // solves end now, with their best plan
+  }
+  m.http.stop();
+}
+
+int Server::in_flight() const {
+  std::lock_guard<std::mutex> lock(impl_->gate_mutex);
+  return impl_->running + impl_->waiting;
+}
+
+}  // namespace nctd::service

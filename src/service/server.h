@@ -1,0 +1,56 @@
+#pragma once
+// `nctd serve` (issue 15): the endpoints of service/handlers.h over HTTP
+// (Debian's cpp-httplib), with what a service facing other software needs:
+//   - bound to 127.0.0.1 unless told otherwise;
+//   - a body size limit (413), a cap on every solve's time limit;
+//   - at most `workers` solving requests (POST) at once and `queue` waiting,
+//     beyond which a request is refused at once with 503 and Retry-After;
+//   - a solve whose client hangs up is stopped through its stop token;
+//   - optional bearer-token auth (401; GET /health stays open);
+//   - stop(): the solves under way are stopped with their best plan so far
+//     and every accepted request is answered before run() returns;
+//   - one JSON line per request in the access log.
+#include <atomic>
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "service/handlers.h"
+
+namespace nctd::service {
+
+struct ServeOptions {
+  std::string host = "127.0.0.1";
+  int port = 8080;  // 0: any free port (bind() returns it)
+  int workers = 2;  // POST requests handled at once
+  int queue = 8;    // POST requests waiting for a worker; one more is refused (503)
+  size_t max_body_bytes = 8 << 20;
+  Limits limits;
+  std::string token;  // "": no auth
+  int connection_threads = 16;
+  // Where the access log goes, one JSON object per line (default: none).
+  std::function<void(const std::string&)> log;
+};
+
+class Server {
+ public:
+  explicit Server(ServeOptions options);
+  ~Server();
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  // Binds the socket; returns the port. InputError("--port", ...) when it cannot.
+  int bind();
+  // Serves until stop(); returns once every accepted request has been answered.
+  void run();
+  // Thread-safe, also from a signal-watching thread: stops the solves under way and ends run().
+  void stop();
+  int in_flight() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace nctd::service
