@@ -97,7 +97,7 @@ Solution parse_solution(const json& j, const Instance& inst) {
   ObjectReader top(
       j, "",
       {"format", "instance", "routes", "objective", "feasible", "violations", "method", "seed", "runtime_ms", "status",
-       "stats", "unassigned", "changes"});  // unassigned, changes (nctd replan): informational
+       "stats", "unassigned", "changes", "notes"});  // unassigned, changes (replan), notes (serve): informational
   const std::string name = read_string(top.require("instance"), "instance");
   if (name != inst.name())
     throw InputError("instance", "the solution is for instance \"" + name + "\", not \"" + inst.name() + "\"");

@@ -1,0 +1,297 @@
+// nctd serve over real HTTP on loopback (issue 15): every endpoint, every
+// error class, the limits (body size, busy workers), auth on and off, a
+// client hang-up cancelling its solve, and SIGTERM during load (the binary).
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <future>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "io/instance_json.h"
+#include "service/server.h"
+#include "support/test_support.h"
+
+extern char** environ;
+
+namespace nctd {
+namespace {
+
+using nlohmann::json;
+
+std::string example(const std::string& name) {
+  return testing::read_file(std::string(NCTD_SOURCE_DIR) + "/examples/" + name);
+}
+
+// A server on a free loopback port, serving on its own thread.
+class Live {
+ public:
+  explicit Live(service::ServeOptions opt = {}) : server_([&] {
+                                                    opt.port = 0;
+                                                    opt.log = [this](const std::string& line) {
+                                                      std::lock_guard<std::mutex> lock(mutex_);
+                                                      log_.push_back(line);
+                                                    };
+                                                    return opt;
+                                                  }()) {
+    port_ = server_.bind();
+    thread_ = std::thread([this] { server_.run(); });
+  }
+  ~Live() {
+    server_.stop();
+    thread_.join();
+  }
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_read_timeout(60, 0);
+    return c;
+  }
+  service::Server& server() { return server_; }
+  std::vector<std::string> log() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return log_;
+  }
+  int port() const { return port_; }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::string> log_;
+  service::Server server_;
+  int port_ = 0;
+  std::thread thread_;
+};
+
+json body_of(const httplib::Result& r) { return json::parse(r->body); }
+
+TEST(Service, EveryEndpointAnswersWithTheSpecDocuments) {
+  Live live;
+  auto c = live.client();
+  auto r = c.Get("/health");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(body_of(r)["status"], "ok");
+
+  r = c.Get("/methods");
+  ASSERT_TRUE(r);
+  bool search = false;
+  const json methods = body_of(r);
+  for (const json& m : methods["methods"])
+    if (m["name"] == "search") {
+      search = true;
+      bool time_limit = false;
+      for (const json& o : m["options"]) time_limit = time_limit || (o["name"] == "time-limit" && o["type"] == "number");
+      EXPECT_TRUE(time_limit) << m.dump();
+    }
+  EXPECT_TRUE(search);
+
+  const std::string day = example("worked-example.json");
+  r = c.Post("/check", day, "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(body_of(r)["valid"], true);
+
+  // A bare day is solved with the defaults; an envelope chooses the method.
+  const json envelope = {{"instance", json::parse(day)}, {"method", "milp"}, {"options", {{"time-limit", 30}}}};
+  r = c.Post("/solve", envelope.dump(), "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  const json plan = body_of(r);
+  EXPECT_EQ(plan["status"], "optimal");
+  EXPECT_NEAR(plan["objective"]["ot"].get<double>(), 31.933333, 1e-5);  // SPEC §3
+
+  r = c.Post("/evaluate", json{{"instance", json::parse(day)}, {"solution", plan}}.dump(), "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(body_of(r)["feasible"], true);
+  EXPECT_NEAR(body_of(r)["objective"]["ot"].get<double>(), 31.933333, 1e-5);
+
+  r = c.Post("/report", json{{"instance", json::parse(day)}, {"solution", plan}}.dump(), "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  EXPECT_NE(r->get_header_value("Content-Type").find("text/html"), std::string::npos);
+  EXPECT_NE(r->body.find("data-user=\"d\""), std::string::npos);
+
+  const std::string city = example("maebashi-sim-20-0001.json");
+  r = c.Post("/solve", json{{"instance", json::parse(city)}, {"options", {{"max-iterations", 300}}}}.dump(),
+             "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  const json city_plan = body_of(r);
+  const json replan = {{"instance", json::parse(city)},
+                       {"plan", city_plan},
+                       {"now", "08:30"},
+                       {"add",
+                        {{{"id", "u21"},
+                          {"lat", 36.395},
+                          {"lng", 139.07},
+                          {"pickup", "09:05"},
+                          {"arrive_by", "09:40"},
+                          {"task", 3}}}},
+                       {"options", {{"max-iterations", 200}}}};
+  r = c.Post("/replan", replan.dump(), "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  const json out = body_of(r);
+  EXPECT_EQ(out["day"]["users"].size(), 21u);
+  EXPECT_EQ(out["plan"]["feasible"], true);
+  bool added = false;
+  for (const json& ch : out["plan"]["changes"]) added = added || (ch["kind"] == "added" && ch["user"] == "u21");
+  EXPECT_TRUE(added);
+
+  // One access-log line per request, with the day's name and size where one was read.
+  const auto lines = live.log();
+  ASSERT_EQ(lines.size(), 8u);
+  const json solve_line = json::parse(lines[3]);
+  EXPECT_EQ(solve_line["path"], "/solve");
+  EXPECT_EQ(solve_line["status"], 200);
+  EXPECT_EQ(solve_line["instance"], "worked-example");
+  EXPECT_EQ(solve_line["n"], 4);
+  EXPECT_TRUE(solve_line.contains("ms"));
+}
+
+TEST(Service, ErrorsAreJsonWithTheCliMessageAndTheirStatus) {
+  service::ServeOptions opt;
+  opt.max_body_bytes = 64 << 10;
+  Live live(opt);
+  auto c = live.client();
+  auto expect_error = [&](const httplib::Result& r, int status, const std::string& text) {
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, status) << r->body;
+    const json e = json::parse(r->body)["error"];
+    EXPECT_EQ(e["status"], status);
+    EXPECT_NE(e["message"].get<std::string>().find(text), std::string::npos) << e.dump();
+  };
+  expect_error(c.Post("/solve", "{\"instance\": ", "application/json"), 400, "malformed JSON");
+  json day = json::parse(example("worked-example.json"));
+  day["users"][0]["pickup"] = "25:99";
+  expect_error(c.Post("/solve", json{{"instance", day}}.dump(), "application/json"), 422, "users[0].pickup");
+  day = json::parse(example("worked-example.json"));
+  expect_error(c.Post("/solve", json{{"instance", day}, {"options", {{"time-limit", -1}}}}.dump(), "application/json"),
+               422, "options.time-limit");
+  expect_error(c.Post("/solve", json{{"instance", day}, {"options", {{"export", "/tmp/x.mps"}}}}.dump(),
+                      "application/json"),
+               422, "names a file on the server");
+  expect_error(c.Post("/solve", json{{"instance", day}, {"method", "nope"}}.dump(), "application/json"), 422,
+               "unknown method");
+  expect_error(c.Post("/solve", json{{"instance", day}, {"colour", 1}}.dump(), "application/json"), 422,
+               "unknown key \"colour\"");
+  expect_error(c.Get("/nowhere"), 404, "no endpoint");
+  expect_error(c.Post("/solve", std::string(100 << 10, ' '), "application/json"), 413, "larger than");
+  // The service's time cap: a request asking more runs at most the cap, and says so.
+  service::ServeOptions capped;
+  capped.limits.max_time_limit_s = 0.3;
+  Live short_live(capped);
+  auto sc = short_live.client();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = sc.Post("/solve", json{{"instance", day}, {"options", {{"time-limit", 100}}}}.dump(), "application/json");
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_LT(s, 5);
+  EXPECT_NE(r->body.find("time limit capped"), std::string::npos);
+}
+
+TEST(Service, ABearerTokenGuardsEverythingButHealth) {
+  service::ServeOptions opt;
+  opt.token = "s3cret";
+  Live live(opt);
+  auto c = live.client();
+  const std::string day = example("worked-example.json");
+  auto r = c.Post("/check", day, "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 401);
+  EXPECT_EQ(r->get_header_value("WWW-Authenticate"), "Bearer");
+  c.set_bearer_token_auth("wrong");
+  EXPECT_EQ(c.Post("/check", day, "application/json")->status, 401);
+  c.set_bearer_token_auth("s3cret");
+  EXPECT_EQ(c.Post("/check", day, "application/json")->status, 200);
+  httplib::Client open("127.0.0.1", live.port());
+  EXPECT_EQ(open.Get("/health")->status, 200);
+  EXPECT_EQ(open.Get("/methods")->status, 401);
+}
+
+json slow_solve(double seconds) {
+  return {{"instance", json::parse(example("maebashi-sim-20-0001.json"))}, {"options", {{"time-limit", seconds}}}};
+}
+
+TEST(Service, AFullQueueIsRefusedAtOnceWithRetryAfter) {
+  service::ServeOptions opt;
+  opt.workers = 1;
+  opt.queue = 0;
+  Live live(opt);
+  auto first = std::async(std::launch::async, [&] {
+    auto c = live.client();
+    return c.Post("/solve", slow_solve(1.5).dump(), "application/json")->status;
+  });
+  while (live.server().in_flight() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  auto c = live.client();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = c.Post("/check", example("worked-example.json"), "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 503);
+  EXPECT_EQ(r->get_header_value("Retry-After"), "1");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  EXPECT_EQ(first.get(), 200);
+  EXPECT_EQ(c.Post("/check", example("worked-example.json"), "application/json")->status, 200);  // free again
+}
+
+TEST(Service, AClientThatHangsUpCancelsItsSolve) {
+  Live live;
+  {
+    httplib::Client impatient("127.0.0.1", live.port());
+    impatient.set_read_timeout(0, 300000);  // gives up after 0.3 s
+    const auto r = impatient.Post("/solve", slow_solve(30).dump(), "application/json");
+    EXPECT_FALSE(r);
+  }
+  // The 30 s solve stops within a second of the hang-up (the watcher polls every 0.1 s).
+  const auto t0 = std::chrono::steady_clock::now();
+  while (live.server().in_flight() > 0 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(live.server().in_flight(), 0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+}
+
+TEST(Service, SigtermDuringLoadAnswersEveryAcceptedRequest) {
+  const int port = 21000 + static_cast<int>(getpid() % 5000);
+  const std::string port_text = std::to_string(port);
+  std::vector<std::string> args = {NCTD_BINARY, "serve", "--port", port_text, "--workers", "2", "--queue", "8"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, NCTD_BINARY, nullptr, nullptr, argv.data(), environ), 0);
+  httplib::Client probe("127.0.0.1", port);
+  for (int i = 0; i < 100 && !probe.Get("/health"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(probe.Get("/health"));
+  // Six 20 s solves: two running, four queued; SIGTERM after half a second.
+  std::vector<std::future<std::pair<int, std::string>>> replies;
+  for (int i = 0; i < 6; ++i)
+    replies.push_back(std::async(std::launch::async, [port] {
+      httplib::Client c("127.0.0.1", port);
+      c.set_read_timeout(60, 0);
+      const auto r = c.Post("/solve", slow_solve(20).dump(), "application/json");
+      return r ? std::make_pair(r->status, r->body) : std::make_pair(-1, std::string());
+    }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  const auto t0 = std::chrono::steady_clock::now();
+  kill(pid, SIGTERM);
+  for (auto& f : replies) {
+    const auto [status, body] = f.get();
+    ASSERT_EQ(status, 200) << body;  // none lost
+    const json j = json::parse(body);
+    EXPECT_TRUE(j["status"] == "interrupted" || j["status"] == "feasible") << j["status"];
+    EXPECT_EQ(j["feasible"], true);
+  }
+  int wstatus = 0;
+  ASSERT_EQ(waitpid(pid, &wstatus, 0), pid);
+  EXPECT_TRUE(WIFEXITED(wstatus));
+  EXPECT_EQ(WEXITSTATUS(wstatus), 0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+}
+
+}  // namespace
+}  // namespace nctd
