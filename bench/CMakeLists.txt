@@ -10,3 +10,5 @@ endforeach()
 target_link_libraries(bench_policy PRIVATE nctd_learn_torch)
 target_link_libraries(bench_model_eval PRIVATE nctd_learn_torch fmt::fmt)
 target_link_libraries(bench_rl_eval PRIVATE nctd_learn_torch fmt::fmt)
+# The service's load test talks HTTP to the nctd binary.
+target_link_libraries(bench_serve_load PRIVATE PkgConfig::HTTPLIB Threads::Threads)

@@ -25,6 +25,25 @@ using nlohmann::json;
 
 namespace {
 
+// Thrown when the gate is full; handle_post answers 503.
+struct Busy {};
+
+// Holds a place at the gate for one solve.
+class Pass {
+ public:
+  explicit Pass(const Gate& gate) : gate_(gate) {
+    if (gate_.enter && !gate_.enter()) throw Busy{};
+  }
+  ~Pass() {
+    if (gate_.leave) gate_.leave();
+  }
+  Pass(const Pass&) = delete;
+  Pass& operator=(const Pass&) = delete;
+
+ private:
+  const Gate& gate_;
+};
+
 Reply json_reply(const json& j, int status = 200) {
   Reply r;
   r.status = status;
@@ -152,7 +171,8 @@ Reply do_evaluate(const json& body, Reply log) {
   return r;
 }
 
-Reply do_solve(const json& body, const Limits& limits, const std::atomic<bool>* cancel, Reply log) {
+Reply do_solve(const json& body, const Limits& limits, const std::atomic<bool>* cancel, const Gate& gate,
+               Reply log) {
   // A bare day is solved with the defaults.
   const bool bare = body.is_object() && body.contains("format");
   const json envelope = bare ? json{{"instance", body}} : body;
@@ -163,6 +183,8 @@ Reply do_solve(const json& body, const Limits& limits, const std::atomic<bool>* 
   if (const json* lock = env.find("lock")) req.lock = read_plan(*lock, day, "lock");
   if (const json* warm = env.find("warm_start")) req.initial = read_plan(*warm, day, "warm_start");
   req.interrupt = cancel;
+  engine::validate_request(req);  // a bad request is refused before it waits for a worker
+  const Pass pass(gate);
   const engine::SolveReport rep = engine::solve(day, req);
   for (const std::string& n : rep.notes) notes.push_back(n);
   json out;
@@ -188,7 +210,8 @@ Reply do_solve(const json& body, const Limits& limits, const std::atomic<bool>* 
   return r;
 }
 
-Reply do_replan(const json& body, const Limits& limits, const std::atomic<bool>* cancel, Reply log) {
+Reply do_replan(const json& body, const Limits& limits, const std::atomic<bool>* cancel, const Gate& gate,
+                Reply log) {
   const Envelope env(body, {"instance", "plan", "now", "cancel", "add", "min_gain", "method", "options", "weights"});
   const Instance day = read_day(env.require("instance"), "instance", log);
   const Solution plan = read_plan(env.require("plan"), day, "plan");
@@ -203,6 +226,8 @@ Reply do_replan(const json& body, const Limits& limits, const std::atomic<bool>*
   }
   if (const json* a = env.find("add")) req.add = io::parse_users(*a, day.direction(), day.coords());
   if (const json* g = env.find("min_gain")) req.min_gain = io::read_number(*g, "min_gain") / 100;
+  engine::validate_request(req.solve);
+  const Pass pass(gate);
   const engine::ReplanResult res = engine::replan(day, plan, req);
   json p = io::solution_to_json(*res.day, res.plan, res.evaluation);
   json changes = json::array();
@@ -244,16 +269,20 @@ Reply error_reply(int status, const std::string& kind, const std::string& messag
 }
 
 Reply handle_post(const std::string& path, const std::string& body, const Limits& limits,
-                  const std::atomic<bool>* cancel) {
+                  const std::atomic<bool>* cancel, const Gate& gate) {
   Reply log;
   try {
     const json j = io::parse_json_text(body);
     if (path == "/check") return do_check(j, log);
     if (path == "/evaluate") return do_evaluate(j, log);
-    if (path == "/solve") return do_solve(j, limits, cancel, log);
-    if (path == "/replan") return do_replan(j, limits, cancel, log);
+    if (path == "/solve") return do_solve(j, limits, cancel, gate, log);
+    if (path == "/replan") return do_replan(j, limits, cancel, gate, log);
     if (path == "/report") return do_report(j, log);
     return error_reply(404, "not_found", "no endpoint POST " + path);
+  } catch (const Busy&) {
+    Reply r = error_reply(503, "busy", "every worker is busy and the queue is full; retry later");
+    r.busy = true;
+    return r;
   } catch (const SyntaxError& e) {
     return error_reply(e.http_status(), "syntax", e.what(), e.path());
   } catch (const InputError& e) {

@@ -17,6 +17,7 @@
 // that is not JSON, 422 for a document or option that breaks a rule, 500 for
 // a fault of nctd.
 #include <atomic>
+#include <functional>
 #include <string>
 
 namespace nctd::service {
@@ -28,17 +29,27 @@ struct Reply {
   // For the access log: the day's name and size when one was read.
   std::string instance;
   int users = -1;
+  bool busy = false;  // refused at the gate (503): the server adds Retry-After
 };
 
 struct Limits {
   double max_time_limit_s = 30;  // a solve's --time-limit is capped here (and set to it when absent)
 };
 
+// The server's bound on solving requests: /solve and /replan call enter()
+// once their request is read and valid, right before they solve (so a bad
+// request never waits for a worker), and leave() after. enter() false: busy.
+struct Gate {
+  std::function<bool()> enter;
+  std::function<void()> leave;
+};
+
 // POST endpoints by path ("/solve", ...). cancel, when set, stops a running
 // solve as an interrupt does (its best plan so far is returned, status
-// "interrupted"). Never throws: every error becomes its reply.
+// "interrupted"). Never throws: every error becomes its reply (503 when the
+// gate is full).
 Reply handle_post(const std::string& path, const std::string& body, const Limits& limits,
-                  const std::atomic<bool>* cancel);
+                  const std::atomic<bool>* cancel, const Gate& gate = {});
 
 // GET /methods.
 Reply methods_reply();

@@ -149,30 +149,35 @@ struct Server::Impl {
       send(res, error_reply(503, "unavailable", "the service is shutting down"));
       return;
     }
-    if (!enter()) {
-      res.set_header("Retry-After", "1");
-      send(res, error_reply(503, "busy",
-                            "every worker is busy and the queue is full (" + std::to_string(opt.workers) +
-                                " workers, " + std::to_string(opt.queue) + " waiting); retry later"));
-      return;
-    }
-    std::atomic<bool> cancel{stopping.load()};
+    std::atomic<bool> cancel{false};
     std::list<Watched>::iterator entry;
-    {
-      std::lock_guard<std::mutex> lock(watch_mutex);
-      entry = watched.insert(watched.end(), {socket_of(req), &cancel});
-    }
+    bool watching = false;
+    // Only a request that passed its checks takes a place at the gate and is watched for a hang-up.
+    Gate gate{[&] {
+                if (!enter()) return false;
+                const int fd = socket_of(req);
+                std::lock_guard<std::mutex> lock(watch_mutex);
+                entry = watched.insert(watched.end(), {fd, &cancel});
+                cancel.store(stopping.load());  // under the lock stop() cancels with: no stop is missed
+                watching = true;
+                return true;
+              },
+              [&] {
+                if (!watching) return;
+                {
+                  std::lock_guard<std::mutex> lock(watch_mutex);
+                  watched.erase(entry);
+                }
+                watching = false;
+                leave();
+              }};
     Reply r;
     try {
-      r = handle_post(req.path, req.body, opt.limits, &cancel);
+      r = handle_post(req.path, req.body, opt.limits, &cancel, gate);
     } catch (...) {  // handle_post answers every error itself; this is the last guard
       r = error_reply(500, "internal", "unexpected failure");
     }
-    {
-      std::lock_guard<std::mutex> lock(watch_mutex);
-      watched.erase(entry);
-    }
-    leave();
+    if (r.busy) res.set_header("Retry-After", "1");
     send(res, r);
   }
 };

@@ -229,14 +229,21 @@ TEST(Service, AFullQueueIsRefusedAtOnceWithRetryAfter) {
   });
   while (live.server().in_flight() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   auto c = live.client();
+  const std::string quick = example("worked-example.json");  // a bare day: a solve with the defaults
   const auto t0 = std::chrono::steady_clock::now();
-  auto r = c.Post("/check", example("worked-example.json"), "application/json");
+  auto r = c.Post("/solve", quick, "application/json");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 503);
   EXPECT_EQ(r->get_header_value("Retry-After"), "1");
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  // A bad request is told so at once, busy or not; a check needs no worker.
+  EXPECT_EQ(c.Post("/solve", "{\"instance\": 1}", "application/json")->status, 422);
+  EXPECT_EQ(c.Post("/check", quick, "application/json")->status, 200);
   EXPECT_EQ(first.get(), 200);
-  EXPECT_EQ(c.Post("/check", example("worked-example.json"), "application/json")->status, 200);  // free again
+  EXPECT_EQ(c.Post("/evaluate", "{}", "application/json")->status, 422);
+  r = c.Post("/solve", json{{"instance", json::parse(quick)}, {"options", {{"max-iterations", 50}}}}.dump(),
+             "application/json");
+  EXPECT_EQ(r->status, 200);  // free again
 }
 
 TEST(Service, AClientThatHangsUpCancelsItsSolve) {
