@@ -6,6 +6,9 @@
 // responses lost (a request without an answer), and the RSS over the run.
 //
 //   bench_serve_load NCTD_BINARY DAY.json [clients=8] [seconds=60] [solve_s=0.2] [workers=2] [queue=16]
+//                    [keep_alive=1]
+// (keep_alive 0: a new connection per request; httplib's listen backlog is 5,
+// so bursts of connects see the kernel's 1 s SYN retry.)
 #include <httplib.h>
 #include <signal.h>
 #include <spawn.h>
@@ -59,10 +62,11 @@ int main(int argc, char** argv) {
   const double solve_s = argc > 5 ? std::stod(argv[5]) : 0.2;
   const std::string workers = argc > 6 ? argv[6] : "2";
   const std::string queue = argc > 7 ? argv[7] : "16";
+  const bool keep_alive = argc > 8 ? std::stoi(argv[8]) != 0 : true;
   const int port = 31000 + static_cast<int>(getpid() % 3000);
 
-  std::vector<std::string> args = {binary, "serve", "--port", std::to_string(port), "--workers", workers, "--queue",
-                                   queue};
+  std::vector<std::string> args = {binary,      "serve", "--port",  std::to_string(port),
+                                   "--workers", workers, "--queue", queue};
   std::vector<char*> cargv;
   for (std::string& a : args) cargv.push_back(a.data());
   cargv.push_back(nullptr);
@@ -78,12 +82,15 @@ int main(int argc, char** argv) {
   const std::string solve_body = nlohmann::json{{"instance", day}, {"options", {{"time-limit", solve_s}}}}.dump();
   nlohmann::json broken = day;
   broken["users"][0]["task"] = -3;
-  const std::string bodies[3] = {solve_body, "{\"instance\": {\"format\": ", nlohmann::json{{"instance", broken}}.dump()};
+  const std::string bodies[3] = {solve_body,
+                                 "{\"instance\": {\"format\": ", nlohmann::json{{"instance", broken}}.dump()};
   const char* kinds[3] = {"solve", "malformed", "invalid"};
 
-  std::printf("bench_serve_load: %s serve --workers %s --queue %s; %d clients for %.0f s; each client sends in turn "
-              "a solve of %s (search, time-limit %.2f s), a malformed body, a day breaking a rule (4:1:1)\n",
-              binary.c_str(), workers.c_str(), queue.c_str(), clients, seconds, argv[2], solve_s);
+  std::printf(
+      "bench_serve_load: %s serve --workers %s --queue %s; %d clients for %.0f s; each client sends in turn "
+      "a solve of %s (search, time-limit %.2f s), a malformed body, a day breaking a rule (4:1:1); %s\n",
+      binary.c_str(), workers.c_str(), queue.c_str(), clients, seconds, argv[2], solve_s,
+      keep_alive ? "keep-alive connections" : "a new connection per request");
   std::mutex mutex;
   std::map<std::string, std::vector<double>> latency_ms;
   std::map<int, long> statuses;
@@ -102,6 +109,8 @@ int main(int argc, char** argv) {
     threads.emplace_back([&, c] {
       httplib::Client cli("127.0.0.1", port);
       cli.set_read_timeout(60, 0);
+      cli.set_keep_alive(keep_alive);
+      cli.set_tcp_nodelay(true);
       const int pattern[6] = {0, 0, 1, 0, 0, 2};
       for (long i = c; Clock::now() - t0 < std::chrono::duration<double>(seconds); ++i) {
         const int k = pattern[i % 6];
@@ -134,8 +143,8 @@ int main(int argc, char** argv) {
   for (const auto& [status, n] : statuses) std::printf(" %d: %ld", status, n);
   std::printf("\n");
   for (const auto& [kind, v] : latency_ms)
-    std::printf("%-9s n %6zu  p50 %8.1f ms  p99 %8.1f ms  max %8.1f ms\n", kind.c_str(), v.size(),
-                percentile(v, 0.5), percentile(v, 0.99), v.empty() ? 0 : *std::max_element(v.begin(), v.end()));
+    std::printf("%-9s n %6zu  p50 %8.1f ms  p99 %8.1f ms  max %8.1f ms\n", kind.c_str(), v.size(), percentile(v, 0.5),
+                percentile(v, 0.99), v.empty() ? 0 : *std::max_element(v.begin(), v.end()));
   long peak = 0;
   for (const auto& [t, kb] : rss) peak = std::max(peak, kb);
   auto at = [&](double frac) {

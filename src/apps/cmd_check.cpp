@@ -3,10 +3,8 @@
 
 #include "apps/commands.h"
 #include "apps/travel_options.h"
-#include "core/clock.h"
 #include "core/diagnose.h"
 #include "core/errors.h"
-#include "core/fmt_detail.h"
 #include "io/instance_json.h"
 
 namespace nctd::cli {
@@ -33,19 +31,10 @@ Action add_check_command(CLI::App& app) {
     for (int i = 1; i <= inst.num_users(); ++i) wheel += inst.wheelchair(i);
     fmt::print("{}: valid; {} users ({} wheelchair), {} vehicles, {} incompatible pairs\n", args->instance,
                inst.num_users(), wheel, inst.num_vehicles(), inst.spec().incompatible.size());
-    // A drop-off day is diagnosed on its pick-up form (docs/DROPOFF.md); the one finding with times is retold.
-    const Instance& rules = inst.pickup_form();
     if (inst.is_dropoff()) fmt::print("drop-off day: checked on its pick-up form (docs/DROPOFF.md)\n");
-    const VehicleBound bound = vehicle_lower_bound(rules);
+    const VehicleBound bound = vehicle_lower_bound(inst);
     fmt::print("vehicles needed: at least {} of {} ({})\n", bound.vehicles, inst.num_vehicles(), bound.reason);
-    auto found = diagnose(rules);
-    if (inst.is_dropoff())
-      for (Diagnosis& d : found)
-        if (d.kind == "too_far")
-          d.message = "user " + inst.user_id(d.user) + ": even alone, leaving the facility at its depart_after " +
-                      format_clock(inst.depart_after(d.user), true) + " and driving " +
-                      detail::fmtnum(inst.travel(0, d.user)) + " min, it is home after its window closes at " +
-                      format_clock(inst.latest(d.user), true);
+    const auto found = diagnose(inst);
     if (found.empty()) {
       fmt::print("no user is provably unservable (this does not prove a feasible plan exists; `nctd solve` does)\n");
       return int(kExitOk);

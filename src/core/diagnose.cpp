@@ -190,6 +190,7 @@ std::vector<int> conflict_clique(const Instance& inst, const std::vector<std::ve
 }  // namespace
 
 VehicleBound vehicle_lower_bound(const Instance& inst) {
+  if (inst.is_dropoff()) return vehicle_lower_bound(inst.pickup_form());  // the same users and seats
   VehicleBound b;
   if (inst.num_users() == 0) {
     b.reason = "no users";
@@ -216,6 +217,15 @@ VehicleBound vehicle_lower_bound(const Instance& inst) {
 }
 
 std::vector<Diagnosis> diagnose(const Instance& inst) {
+  if (inst.is_dropoff()) {  // diagnosed on the pick-up form; the one finding with times retold (docs/DROPOFF.md)
+    std::vector<Diagnosis> found = diagnose(inst.pickup_form());
+    for (Diagnosis& d : found)
+      if (d.kind == "too_far")
+        d.message = "user " + inst.user_id(d.user) + ": even alone, leaving the facility at its depart_after " +
+                    format_clock(inst.depart_after(d.user), true) + " and driving " + fmtnum(inst.travel(0, d.user)) +
+                    " min, it is home after its window closes at " + format_clock(inst.latest(d.user), true);
+    return found;
+  }
   std::vector<Diagnosis> out;
   diagnose_seats(inst, {"wheelchair_seats", "fleet_wheelchair_seats", "wheelchair", true, &Instance::wheelchair_seats},
                  out);

@@ -23,6 +23,8 @@ struct Diagnosis {
   std::string message;  // human-readable, with the numbers
 };
 
+// A drop-off day is diagnosed on its pick-up form (docs/DROPOFF.md), its one
+// finding with times ("too_far") told in drop-off words.
 std::vector<Diagnosis> diagnose(const Instance& inst);
 
 // A lower bound on the vehicles any feasible plan uses: the larger of the seat

@@ -136,12 +136,11 @@ json notes_json(const std::vector<std::string>& notes) {
 
 Reply do_check(const json& body, Reply log) {
   const Instance day = read_day(body, "", log);
-  const Instance& rules = day.pickup_form();
-  const VehicleBound bound = vehicle_lower_bound(rules);
+  const VehicleBound bound = vehicle_lower_bound(day);
   json findings = json::array();
-  for (const Diagnosis& d : diagnose(rules))
-    findings.push_back({{"kind", d.kind}, {"user", d.user > 0 ? json(day.user_id(d.user)) : json(nullptr)},
-                        {"message", d.message}});
+  for (const Diagnosis& d : diagnose(day))
+    findings.push_back(
+        {{"kind", d.kind}, {"user", d.user > 0 ? json(day.user_id(d.user)) : json(nullptr)}, {"message", d.message}});
   Reply r = json_reply({{"valid", true},
                         {"instance", day.name()},
                         {"users", day.num_users()},
@@ -171,8 +170,7 @@ Reply do_evaluate(const json& body, Reply log) {
   return r;
 }
 
-Reply do_solve(const json& body, const Limits& limits, const std::atomic<bool>* cancel, const Gate& gate,
-               Reply log) {
+Reply do_solve(const json& body, const Limits& limits, const std::atomic<bool>* cancel, const Gate& gate, Reply log) {
   // A bare day is solved with the defaults.
   const bool bare = body.is_object() && body.contains("format");
   const json envelope = bare ? json{{"instance", body}} : body;
@@ -210,8 +208,7 @@ Reply do_solve(const json& body, const Limits& limits, const std::atomic<bool>* 
   return r;
 }
 
-Reply do_replan(const json& body, const Limits& limits, const std::atomic<bool>* cancel, const Gate& gate,
-                Reply log) {
+Reply do_replan(const json& body, const Limits& limits, const std::atomic<bool>* cancel, const Gate& gate, Reply log) {
   const Envelope env(body, {"instance", "plan", "now", "cancel", "add", "min_gain", "method", "options", "weights"});
   const Instance day = read_day(env.require("instance"), "instance", log);
   const Solution plan = read_plan(env.require("plan"), day, "plan");
@@ -239,8 +236,8 @@ Reply do_replan(const json& body, const Limits& limits, const std::atomic<bool>*
   }
   p["changes"] = std::move(changes);
   for (const std::string& n : res.notes) notes.push_back(n);
-  Reply r = json_reply({{"day", io::instance_to_json(res.day->spec())}, {"plan", std::move(p)},
-                        {"notes", notes_json(notes)}});
+  Reply r = json_reply(
+      {{"day", io::instance_to_json(res.day->spec())}, {"plan", std::move(p)}, {"notes", notes_json(notes)}});
   r.instance = log.instance;
   r.users = log.users;
   return r;
@@ -261,10 +258,12 @@ Reply do_report(const json& body, Reply log) {
 }  // namespace
 
 Reply error_reply(int status, const std::string& kind, const std::string& message, const std::string& path) {
-  Reply r = json_reply(
-      {{"error",
-        {{"kind", kind}, {"path", path.empty() ? json(nullptr) : json(path)}, {"message", message}, {"status", status}}}},
-      status);
+  Reply r = json_reply({{"error",
+                         {{"kind", kind},
+                          {"path", path.empty() ? json(nullptr) : json(path)},
+                          {"message", message},
+                          {"status", status}}}},
+                       status);
   return r;
 }
 
@@ -312,12 +311,12 @@ Reply methods_reply() {
       if (spec->type == engine::OptionType::Path) o["over_http"] = false;
       options.push_back(std::move(o));
     }
-    list.push_back({{"name", m.name},
-                    {"summary", m.summary},
-                    {"default_time_limit_s", std::isfinite(m.default_time_limit_s) ? json(m.default_time_limit_s)
-                                                                                    : json(nullptr)},
-                    {"plans_under_locks", m.plans_under_locks},
-                    {"options", std::move(options)}});
+    list.push_back(
+        {{"name", m.name},
+         {"summary", m.summary},
+         {"default_time_limit_s", std::isfinite(m.default_time_limit_s) ? json(m.default_time_limit_s) : json(nullptr)},
+         {"plans_under_locks", m.plans_under_locks},
+         {"options", std::move(options)}});
   }
   return json_reply({{"methods", std::move(list)}});
 }

@@ -189,7 +189,9 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
   m.http.set_payload_max_length(m.opt.max_body_bytes);
   m.http.set_read_timeout(10, 0);
   m.http.set_write_timeout(10, 0);
-  m.http.set_keep_alive_timeout(1);  // an idle kept-alive connection does not hold up a shutdown for long
+  m.http.set_keep_alive_timeout(1);
+  m.http.set_tcp_nodelay(true);  // a reply's header and body go out at once (Nagle + delayed ACK cost 40 ms)  // an
+                                 // idle kept-alive connection does not hold up a shutdown for long
   m.http.set_pre_routing_handler([&m](const httplib::Request& req, httplib::Response& res) {
     current_log = RequestLog{Clock::now(), "", -1};
     if (m.opt.token.empty() || req.path == "/health") return httplib::Server::HandlerResponse::Unhandled;
@@ -214,7 +216,7 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
   m.http.set_error_handler([&m](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;
     const int status = res.status;
-    const std::string message = status == 413   ? "the body is larger than the service's limit of " +
+    const std::string message = status == 413 ? "the body is larger than the service's limit of " +
                                                     std::to_string(m.opt.max_body_bytes) + " bytes"
                                 : status == 404 ? "no endpoint " + req.method + " " + req.path
                                                 : "request refused (HTTP " + std::to_string(status) + ")";
@@ -224,7 +226,10 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
   m.http.set_logger([&m](const httplib::Request& req, const httplib::Response& res) {
     if (!m.opt.log) return;
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - current_log.start).count();
-    nlohmann::json line = {{"time", utc_now()}, {"method", req.method}, {"path", req.path}, {"status", res.status},
+    nlohmann::json line = {{"time", utc_now()},
+                           {"method", req.method},
+                           {"path", req.path},
+                           {"status", res.status},
                            {"ms", std::round(ms * 10) / 10}};
     if (!current_log.instance.empty()) line["instance"] = current_log.instance;
     if (current_log.users >= 0) line["n"] = current_log.users;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "core/diagnose.h"
 #include "core/dropoff.h"
 #include "core/errors.h"
 #include "core/evaluator.h"
@@ -98,6 +99,18 @@ TEST(Dropoff, BrokenRulesAreToldInDropoffWords) {
   EXPECT_NE(ev.violations[0].detail.find("before its window opens at 14:30"), std::string::npos)
       << ev.violations[0].detail;
   EXPECT_EQ(ev.violations[0].user, B);
+}
+
+TEST(Dropoff, CheckTellsAUserWhoCannotBeHomeInTimeInDropoffWords) {
+  InstanceSpec s = dropoff_example_spec();
+  s.users[2].depart_after = 852;  // 14:12 + 6 min of driving is past c's window close at 14:15
+  const std::vector<Diagnosis> found = diagnose(io::build_instance(s));
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].kind, "too_far");
+  EXPECT_EQ(found[0].user, C);
+  EXPECT_NE(found[0].message.find("depart_after 14:12"), std::string::npos) << found[0].message;
+  EXPECT_NE(found[0].message.find("window closes at 14:15"), std::string::npos) << found[0].message;
+  EXPECT_TRUE(diagnose(io::build_instance(dropoff_example_spec())).empty());
 }
 
 TEST(Dropoff, GivenTimesAreHeldAndMappedBothWays) {

@@ -30,14 +30,15 @@ std::string example(const std::string& name) {
 // A server on a free loopback port, serving on its own thread.
 class Live {
  public:
-  explicit Live(service::ServeOptions opt = {}) : server_([&] {
-                                                    opt.port = 0;
-                                                    opt.log = [this](const std::string& line) {
-                                                      std::lock_guard<std::mutex> lock(mutex_);
-                                                      log_.push_back(line);
-                                                    };
-                                                    return opt;
-                                                  }()) {
+  explicit Live(service::ServeOptions opt = {})
+      : server_([&] {
+          opt.port = 0;
+          opt.log = [this](const std::string& line) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            log_.push_back(line);
+          };
+          return opt;
+        }()) {
     port_ = server_.bind();
     thread_ = std::thread([this] { server_.run(); });
   }
@@ -83,7 +84,8 @@ TEST(Service, EveryEndpointAnswersWithTheSpecDocuments) {
     if (m["name"] == "search") {
       search = true;
       bool time_limit = false;
-      for (const json& o : m["options"]) time_limit = time_limit || (o["name"] == "time-limit" && o["type"] == "number");
+      for (const json& o : m["options"])
+        time_limit = time_limit || (o["name"] == "time-limit" && o["type"] == "number");
       EXPECT_TRUE(time_limit) << m.dump();
     }
   EXPECT_TRUE(search);
@@ -121,17 +123,13 @@ TEST(Service, EveryEndpointAnswersWithTheSpecDocuments) {
   ASSERT_TRUE(r);
   ASSERT_EQ(r->status, 200) << r->body;
   const json city_plan = body_of(r);
-  const json replan = {{"instance", json::parse(city)},
-                       {"plan", city_plan},
-                       {"now", "08:30"},
-                       {"add",
-                        {{{"id", "u21"},
-                          {"lat", 36.395},
-                          {"lng", 139.07},
-                          {"pickup", "09:05"},
-                          {"arrive_by", "09:40"},
-                          {"task", 3}}}},
-                       {"options", {{"max-iterations", 200}}}};
+  const json replan = {
+      {"instance", json::parse(city)},
+      {"plan", city_plan},
+      {"now", "08:30"},
+      {"add",
+       {{{"id", "u21"}, {"lat", 36.395}, {"lng", 139.07}, {"pickup", "09:05"}, {"arrive_by", "09:40"}, {"task", 3}}}},
+      {"options", {{"max-iterations", 200}}}};
   r = c.Post("/replan", replan.dump(), "application/json");
   ASSERT_TRUE(r);
   ASSERT_EQ(r->status, 200) << r->body;
@@ -172,9 +170,9 @@ TEST(Service, ErrorsAreJsonWithTheCliMessageAndTheirStatus) {
   day = json::parse(example("worked-example.json"));
   expect_error(c.Post("/solve", json{{"instance", day}, {"options", {{"time-limit", -1}}}}.dump(), "application/json"),
                422, "options.time-limit");
-  expect_error(c.Post("/solve", json{{"instance", day}, {"options", {{"export", "/tmp/x.mps"}}}}.dump(),
-                      "application/json"),
-               422, "names a file on the server");
+  expect_error(
+      c.Post("/solve", json{{"instance", day}, {"options", {{"export", "/tmp/x.mps"}}}}.dump(), "application/json"),
+      422, "names a file on the server");
   expect_error(c.Post("/solve", json{{"instance", day}, {"method", "nope"}}.dump(), "application/json"), 422,
                "unknown method");
   expect_error(c.Post("/solve", json{{"instance", day}, {"colour", 1}}.dump(), "application/json"), 422,
