@@ -94,6 +94,13 @@ void diagnose_distance(const Instance& inst, std::vector<Diagnosis>& out) {
                          ", task " + fmtnum(inst.task(i)) + " min and " + fmtnum(back) +
                          " min back reach the facility at " + clock_text(arrival) + ", after " + clock_text(deadline) +
                          " (arrive_by " + clock_text(inst.arrive_by(i)) + " - beta " + fmtnum(beta) + ")"});
+    // SPEC §8 max_ride: the ride includes the user's own task and the way to the facility at the least.
+    const double shortest_ride = inst.task(i) + back;
+    if (shortest_ride > inst.max_ride(i) + kTimeEps)
+      out.push_back({"ride_limit", i,
+                     "user " + inst.user_id(i) + ": even alone, the ride (task " + fmtnum(inst.task(i)) + " min and " +
+                         fmtnum(back) + " min to the facility) takes " + fmtnum(shortest_ride) +
+                         " min, over its max_ride of " + fmtnum(inst.max_ride(i)) + " min"});
   }
 }
 
@@ -224,6 +231,10 @@ std::vector<Diagnosis> diagnose(const Instance& inst) {
         d.message = "user " + inst.user_id(d.user) + ": even alone, leaving the facility at its depart_after " +
                     format_clock(inst.depart_after(d.user), true) + " and driving " + fmtnum(inst.travel(0, d.user)) +
                     " min, it is home after its window closes at " + format_clock(inst.latest(d.user), true);
+      else if (d.kind == "ride_limit")  // the mirror's way to the facility is the drive out to the home
+        d.message = "user " + inst.user_id(d.user) + ": even driven straight home, the ride takes at least " +
+                    fmtnum(least_time_home(inst.pickup_form())[static_cast<size_t>(d.user)]) +
+                    " min, over its max_ride of " + fmtnum(inst.max_ride(d.user)) + " min";
     return found;
   }
   std::vector<Diagnosis> out;

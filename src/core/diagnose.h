@@ -14,6 +14,8 @@ struct Diagnosis {
   //   of the user's kind for their `seats`;
   // "too_far": even alone, picked up at the window opening, the user cannot
   //   reach the facility by arrive_by - beta;
+  // "ride_limit": even alone, the user's ride (its task and the least time to
+  //   the facility; on a drop-off day the least drive out) exceeds max_ride;
   // "fleet_wheelchair_seats" / "fleet_normal_seats": the users of that kind
   //   need more seats than the whole fleet has (each vehicle makes one trip);
   // "conflict_clique": more users than vehicles that pairwise cannot share a

@@ -253,6 +253,22 @@ TEST(MaxRide, HandComputedOnTheWorkedExample) {
   EXPECT_TRUE(route_feasible(inst, 1, std::vector<int>{4}));
 }
 
+TEST(MaxRide, CheckNamesAUserWhoseRideAloneIsTooLong) {
+  InstanceSpec s = testing::worked_example_spec();
+  s.users[3].max_ride = 10;  // d: task 1 + 10 min back is 11 min at the least
+  std::vector<Diagnosis> found = diagnose(io::build_instance(s));
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].kind, "ride_limit");
+  EXPECT_EQ(found[0].user, 4);
+  EXPECT_NE(found[0].message.find("takes 11 min, over its max_ride of 10 min"), std::string::npos) << found[0].message;
+  InstanceSpec d = dropoff_example_spec();
+  d.users[2].max_ride = 5;  // c is 6 min from the facility
+  found = diagnose(io::build_instance(d));
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].kind, "ride_limit");
+  EXPECT_NE(found[0].message.find("at least 6 min, over its max_ride of 5 min"), std::string::npos) << found[0].message;
+}
+
 TEST(MaxRideProperty, TheSegmentFoldAgreesWithTheSchedule) {
   Rng rng(11);
   int limited = 0, tested = 0;
