@@ -1,6 +1,9 @@
 #include "engine/replan.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <set>
@@ -69,6 +72,7 @@ Instance build_new_day(const Instance& old_day, const InstanceSpec& spec, const 
 }  // namespace
 
 ReplanResult replan(const Instance& old_day, const Solution& old_plan, const ReplanRequest& request) {
+  const auto start = std::chrono::steady_clock::now();
   const Evaluation old_ev = evaluate(old_day, old_plan);
   if (!old_ev.feasible)
     throw InputError("plan", "the plan breaks a rule on its day (" + std::string(to_string(old_ev.violations[0].kind)) +
@@ -284,12 +288,11 @@ ReplanResult replan(const Instance& old_day, const Solution& old_plan, const Rep
   result.day.emplace(new_day);
   result.plan = std::move(chosen);
   result.routes_under_way = under_way_routes;
-  result.notes.push_back(result.reoptimised
-                             ? "the re-optimised plan saves at least " +
-                                   std::to_string(int(std::lround(request.min_gain * 100))) +
-                                   " % over keeping the routes (or the routes could not take the added users)"
-                             : "kept the routes not yet under way (the re-optimised plan saves less than " +
-                                   std::to_string(int(std::lround(request.min_gain * 100))) + " %)");
+  auto figure = [](const std::optional<double>& v) { return v ? fmt::format("{:.3f}", *v) : std::string("none"); };
+  result.notes.push_back(fmt::format("objective keeping the routes {}, re-optimised {}: {} (--min-gain {:g} %)",
+                                     figure(result.few_changes_objective), figure(result.reoptimised_objective),
+                                     result.reoptimised ? "re-optimised" : "kept the routes", request.min_gain * 100));
+  result.plan.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 
