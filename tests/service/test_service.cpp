@@ -8,6 +8,8 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <cstdio>
+#include <fstream>
 #include <future>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -263,7 +265,13 @@ TEST(Service, AClientThatHangsUpCancelsItsSolve) {
 TEST(Service, SigtermDuringLoadAnswersEveryAcceptedRequest) {
   const int port = 21000 + static_cast<int>(getpid() % 5000);
   const std::string port_text = std::to_string(port);
-  std::vector<std::string> args = {NCTD_BINARY, "serve", "--port", port_text, "--workers", "2", "--queue", "8"};
+  // The binary as deployed: a token from a file, the access log to a file.
+  const std::string dir = ::testing::TempDir();
+  const std::string token_file = dir + "/nctd-token-" + port_text, log_file = dir + "/nctd-access-" + port_text;
+  { std::ofstream(token_file) << "tok-" << port_text << "\n"; }
+  std::remove(log_file.c_str());
+  std::vector<std::string> args = {NCTD_BINARY, "serve", "--port", port_text, "--workers",    "2",
+                                   "--queue",   "8",     "--log",  log_file,  "--token-file", token_file};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -272,12 +280,15 @@ TEST(Service, SigtermDuringLoadAnswersEveryAcceptedRequest) {
   httplib::Client probe("127.0.0.1", port);
   for (int i = 0; i < 100 && !probe.Get("/health"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ASSERT_TRUE(probe.Get("/health"));
+  EXPECT_EQ(probe.Get("/methods")->status, 401);
+  const std::string token = "tok-" + port_text;
   // Six 20 s solves: two running, four queued; SIGTERM after half a second.
   std::vector<std::future<std::pair<int, std::string>>> replies;
   for (int i = 0; i < 6; ++i)
-    replies.push_back(std::async(std::launch::async, [port] {
+    replies.push_back(std::async(std::launch::async, [port, token] {
       httplib::Client c("127.0.0.1", port);
       c.set_read_timeout(60, 0);
+      c.set_bearer_token_auth(token);
       const auto r = c.Post("/solve", slow_solve(20).dump(), "application/json");
       return r ? std::make_pair(r->status, r->body) : std::make_pair(-1, std::string());
     }));
@@ -296,6 +307,15 @@ TEST(Service, SigtermDuringLoadAnswersEveryAcceptedRequest) {
   EXPECT_TRUE(WIFEXITED(wstatus));
   EXPECT_EQ(WEXITSTATUS(wstatus), 0);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+  // One JSON line per request: the probes, then the six solves.
+  std::ifstream log(log_file);
+  int solves = 0, lines = 0;
+  for (std::string line; std::getline(log, line); ++lines) {
+    const json j = json::parse(line);
+    if (j["path"] == "/solve" && j["status"] == 200 && j["n"] == 20) ++solves;
+  }
+  EXPECT_EQ(solves, 6);
+  EXPECT_GE(lines, 8);
 }
 
 }  // namespace
