@@ -13,6 +13,7 @@
 #include "apps/travel_options.h"
 #include "core/clock.h"
 #include "core/errors.h"
+#include "engine/plan_json.h"
 #include "engine/replan.h"
 #include "io/files.h"
 #include "io/instance_json.h"
@@ -29,13 +30,6 @@ std::string change_line(const engine::PlanChange& c) {
   if (c.kind == "added") return fmt::format("  added      {:<10} {}", c.user, at(c.to_vehicle, c.to_time));
   return fmt::format("  {:<10} {:<10} {} -> {}", c.kind, c.user, at(c.from_vehicle, c.from_time),
                      at(c.to_vehicle, c.to_time));
-}
-
-nlohmann::json change_json(const engine::PlanChange& c) {
-  nlohmann::json j = {{"kind", c.kind}, {"user", c.user}};
-  if (c.has_from) j["from"] = {{"vehicle", c.from_vehicle}, {"time", c.from_time}};
-  if (c.has_to) j["to"] = {{"vehicle", c.to_vehicle}, {"time", c.to_time}};
-  return j;
 }
 
 }  // namespace
@@ -127,9 +121,7 @@ Action add_replan_command(CLI::App& app) {
     }
     const Instance& new_day = *result.day;
     nlohmann::json j = io::solution_to_json(new_day, result.plan, result.evaluation);
-    nlohmann::json changes = nlohmann::json::array();
-    for (const engine::PlanChange& c : result.changes) changes.push_back(change_json(c));
-    j["changes"] = std::move(changes);
+    j["changes"] = engine::changes_json(result.changes);
     if (day_target) day_target->write(io::instance_to_json(new_day.spec()).dump(2) + "\n");
     if (json_out) json_out->write(j.dump(2) + "\n");
     if (!args->quiet) {

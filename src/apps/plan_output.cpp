@@ -8,6 +8,7 @@
 
 #include "core/clock.h"
 #include "core/errors.h"
+#include "engine/plan_json.h"
 #include "io/solution_json.h"
 #include "report/plan_view.h"
 
@@ -79,20 +80,7 @@ void emit_plan(const Instance& inst, const Solution& sol, const Evaluation& ev,
                const std::vector<search::UnassignedUser>& unassigned) {
   if (json_out) {
     nlohmann::json j = io::solution_to_json(inst, sol, ev);
-    if (!unassigned.empty()) {
-      nlohmann::json users = nlohmann::json::array();
-      for (const search::UnassignedUser& u : unassigned) {
-        nlohmann::json hints = nlohmann::json::array();
-        for (const search::RelaxationHint& h : u.hints) {
-          nlohmann::json hint = {{"kind", h.kind}, {"detail", h.detail}};
-          if (h.kind == "window") hint["minutes"] = h.minutes;
-          if (h.kind == "pair") hint["partner"] = inst.user_id(h.partner);
-          hints.push_back(std::move(hint));
-        }
-        users.push_back({{"user", inst.user_id(u.user)}, {"reason", u.reason}, {"hints", std::move(hints)}});
-      }
-      j["unassigned"] = std::move(users);
-    }
+    if (!unassigned.empty()) j["unassigned"] = engine::unassigned_json(inst, unassigned);
     json_out->write(j.dump(2) + "\n");
   }
   if (quiet) return;

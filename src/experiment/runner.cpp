@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "core/errors.h"
+#include "core/timestamp.h"
 #include "engine/registry.h"
 #include "engine/solve.h"
 #include "experiment/store.h"
@@ -32,15 +33,6 @@ json option_json(const engine::OptionValue& v) {
           return x;
       },
       v);
-}
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 bool uses_cbc(const std::string& method) { return method == "milp" || method == "exact"; }

@@ -9,6 +9,7 @@
 #include "core/diagnose.h"
 #include "core/errors.h"
 #include "core/evaluator.h"
+#include "engine/plan_json.h"
 #include "engine/registry.h"
 #include "engine/replan.h"
 #include "engine/solve.h"
@@ -82,6 +83,18 @@ Solution read_plan(const json& doc, const Instance& day, const std::string& wher
   }
 }
 
+// "weights": {"travel": 1, "stay": 0}: over the day's own (SPEC §8), as --weights does.
+Weights read_weights(const Envelope& env, const Instance& day) {
+  Weights weights = Objective::weights_of(day.params());
+  if (const json* w = env.find("weights")) {
+    io::ObjectReader wr(*w, "weights", {"travel", "stay", "mean", "max"});
+    for (auto [key, field] : {std::pair{"travel", &Weights::travel}, std::pair{"stay", &Weights::stay},
+                              std::pair{"mean", &Weights::mean}, std::pair{"max", &Weights::max}})
+      if (const json* v = wr.find(key)) weights.*field = io::read_number(*v, wr.path_of(key));
+  }
+  return weights;
+}
+
 // "options": {"time-limit": 2, "seed": 1, "allow-unassigned": true}: each value read as the CLI reads its text.
 engine::SolveRequest read_method(const Envelope& env, const Limits& limits, const Instance& day,
                                  std::vector<std::string>& notes) {
@@ -108,14 +121,7 @@ engine::SolveRequest read_method(const Envelope& env, const Limits& limits, cons
       }
     }
   }
-  if (const json* w = env.find("weights")) {
-    io::ObjectReader wr(*w, "weights", {"travel", "stay", "mean", "max"});
-    Weights weights = Objective::weights_of(day.params());
-    for (auto [key, field] : {std::pair{"travel", &Weights::travel}, std::pair{"stay", &Weights::stay},
-                              std::pair{"mean", &Weights::mean}, std::pair{"max", &Weights::max}})
-      if (const json* v = wr.find(key)) weights.*field = io::read_number(*v, wr.path_of(key));
-    req.weights = weights;
-  }
+  if (env.find("weights")) req.weights = read_weights(env, day);
   // The service's cap: no request runs longer than max_time_limit_s (nor without a limit).
   const double asked = engine::effective_time_limit(req.method, req.options);
   if (!(asked <= limits.max_time_limit_s)) {
@@ -157,14 +163,7 @@ Reply do_evaluate(const json& body, Reply log) {
   const Envelope env(body, {"instance", "solution", "weights"});
   const Instance day = read_day(env.require("instance"), "instance", log);
   const Solution plan = read_plan(env.require("solution"), day, "solution");
-  Weights weights = Objective::weights_of(day.params());
-  if (const json* w = env.find("weights")) {
-    io::ObjectReader wr(*w, "weights", {"travel", "stay", "mean", "max"});
-    for (auto [key, field] : {std::pair{"travel", &Weights::travel}, std::pair{"stay", &Weights::stay},
-                              std::pair{"mean", &Weights::mean}, std::pair{"max", &Weights::max}})
-      if (const json* v = wr.find(key)) weights.*field = io::read_number(*v, wr.path_of(key));
-  }
-  Reply r = json_reply(io::solution_to_json(day, plan, evaluate(day, plan, Objective(weights))));
+  Reply r = json_reply(io::solution_to_json(day, plan, evaluate(day, plan, Objective(read_weights(env, day)))));
   r.instance = log.instance;
   r.users = log.users;
   return r;
@@ -188,15 +187,7 @@ Reply do_solve(const json& body, const Limits& limits, const std::atomic<bool>* 
   json out;
   if (rep.solution) {
     out = io::solution_to_json(day, *rep.solution, *rep.evaluation);
-    if (!rep.unassigned.empty()) {
-      json users = json::array();
-      for (const search::UnassignedUser& u : rep.unassigned) {
-        json hints = json::array();
-        for (const search::RelaxationHint& h : u.hints) hints.push_back({{"kind", h.kind}, {"detail", h.detail}});
-        users.push_back({{"user", day.user_id(u.user)}, {"reason", u.reason}, {"hints", std::move(hints)}});
-      }
-      out["unassigned"] = std::move(users);
-    }
+    if (!rep.unassigned.empty()) out["unassigned"] = engine::unassigned_json(day, rep.unassigned);
   } else {
     out = {{"format", io::kSolutionFormat}, {"instance", day.name()}, {"routes", json::array()}, {"feasible", false}};
   }
@@ -227,14 +218,7 @@ Reply do_replan(const json& body, const Limits& limits, const std::atomic<bool>*
   const Pass pass(gate);
   const engine::ReplanResult res = engine::replan(day, plan, req);
   json p = io::solution_to_json(*res.day, res.plan, res.evaluation);
-  json changes = json::array();
-  for (const engine::PlanChange& c : res.changes) {
-    json cj = {{"kind", c.kind}, {"user", c.user}};
-    if (c.has_from) cj["from"] = {{"vehicle", c.from_vehicle}, {"time", c.from_time}};
-    if (c.has_to) cj["to"] = {{"vehicle", c.to_vehicle}, {"time", c.to_time}};
-    changes.push_back(std::move(cj));
-  }
-  p["changes"] = std::move(changes);
+  p["changes"] = engine::changes_json(res.changes);
   for (const std::string& n : res.notes) notes.push_back(n);
   Reply r = json_reply(
       {{"day", io::instance_to_json(res.day->spec())}, {"plan", std::move(p)}, {"notes", notes_json(notes)}});
