@@ -209,6 +209,26 @@ void expect_natural_rules(const Instance& day, const Evaluation& ev) {
   }
 }
 
+// The search (300 iterations) and the MILP on `day`: feasible plans at the exhaustive optimum; each
+// evaluation also handed to `check` (e.g. the drop-off rules checked directly).
+template <class Check>
+void expect_search_and_milp_reach(const Instance& day, const testing::ExhaustiveResult& best, uint64_t seed,
+                                  Check check) {
+  for (const char* method : {"search", "milp"}) {
+    engine::SolveRequest r;
+    r.method = method;
+    if (std::string(method) == "search") r.options.set("max-iterations", int64_t{300});
+    const engine::SolveReport rep = engine::solve(day, r);
+    ASSERT_TRUE(rep.solution) << method << " seed " << seed;
+    ASSERT_TRUE(rep.evaluation->feasible) << method << " seed " << seed;
+    check(*rep.evaluation);
+    EXPECT_NEAR(rep.evaluation->objective, best.objective, 1e-6) << method << " seed " << seed;
+  }
+}
+void expect_search_and_milp_reach(const Instance& day, const testing::ExhaustiveResult& best, uint64_t seed) {
+  expect_search_and_milp_reach(day, best, seed, [](const Evaluation&) {});
+}
+
 TEST(DropoffProperty, SearchAndMilpFindTheExhaustiveOptimumAndKeepEveryRule) {
   int feasible_days = 0;
   for (uint64_t seed = 1; seed <= 40 && feasible_days < 12; ++seed) {
@@ -217,16 +237,7 @@ TEST(DropoffProperty, SearchAndMilpFindTheExhaustiveOptimumAndKeepEveryRule) {
     if (!best.best) continue;
     ++feasible_days;
     expect_natural_rules(day, evaluate(day, *best.best));
-    for (const char* method : {"search", "milp"}) {
-      engine::SolveRequest r;
-      r.method = method;
-      if (std::string(method) == "search") r.options.set("max-iterations", int64_t{300});
-      const engine::SolveReport rep = engine::solve(day, r);
-      ASSERT_TRUE(rep.solution) << method << " seed " << seed;
-      ASSERT_TRUE(rep.evaluation->feasible);
-      expect_natural_rules(day, *rep.evaluation);
-      EXPECT_NEAR(rep.evaluation->objective, best.objective, 1e-6) << method << " seed " << seed;
-    }
+    expect_search_and_milp_reach(day, best, seed, [&](const Evaluation& ev) { expect_natural_rules(day, ev); });
   }
   EXPECT_GE(feasible_days, 8);
 }
@@ -314,14 +325,7 @@ TEST(MaxRideProperty, SearchAndMilpFindTheExhaustiveOptimumUnderLimits) {
     const testing::ExhaustiveResult best = testing::solve_exhaustive(inst);
     if (!best.best) continue;
     binding += best.objective > free.objective + 1e-6;
-    for (const char* method : {"search", "milp"}) {
-      engine::SolveRequest r;
-      r.method = method;
-      if (std::string(method) == "search") r.options.set("max-iterations", int64_t{300});
-      const engine::SolveReport rep = engine::solve(inst, r);
-      ASSERT_TRUE(rep.solution) << method << " seed " << seed;
-      EXPECT_NEAR(rep.evaluation->objective, best.objective, 1e-6) << method << " seed " << seed;
-    }
+    expect_search_and_milp_reach(inst, best, seed);
   }
   EXPECT_GE(binding, 3);  // days where the limit changes the optimum
 }
@@ -355,15 +359,7 @@ TEST(FixedVehicleProperty, SearchAndMilpKeepThemAndFindTheOptimum) {
     const testing::ExhaustiveResult best = testing::solve_exhaustive(inst);
     if (!best.best) continue;
     pinned_days += inst.has_fixed_vehicles();
-    for (const char* method : {"search", "milp"}) {
-      engine::SolveRequest r;
-      r.method = method;
-      if (std::string(method) == "search") r.options.set("max-iterations", int64_t{300});
-      const engine::SolveReport rep = engine::solve(inst, r);
-      ASSERT_TRUE(rep.solution) << method << " seed " << seed;
-      EXPECT_TRUE(rep.evaluation->feasible);
-      EXPECT_NEAR(rep.evaluation->objective, best.objective, 1e-6) << method << " seed " << seed;
-    }
+    expect_search_and_milp_reach(inst, best, seed);
     engine::SolveRequest exact;
     exact.method = "exact";
     if (inst.has_fixed_vehicles()) {
