@@ -52,10 +52,10 @@ Action add_replan_command(CLI::App& app) {
       "form). The other routes are kept as they were with the added users inserted where they cost least,\n"
       "unless re-optimising them with --method (warm-started, the routes under way locked) saves at least\n"
       "--min-gain percent of the objective. Every user not under way is reached no earlier than a vehicle\n"
-      "leaving at --now can. Prints what changed (cancelled, added, moved to another vehicle, retimed by a\n"
-      "minute or more) and the plan; -o writes it (every route with its times, the changes listed), --day-out\n"
-      "the new day it is for. Exit 0 feasible, 2 bad input (a user no vehicle can still reach, one already\n"
-      "picked up, an unknown id), 4 no plan serves everybody.");
+      "leaving at --now can. Prints what changed (cancelled, added, moved to another vehicle, retimed by\n"
+      "half a minute or more) and the plan; -o writes it (every route with its times, the changes listed),\n"
+      "--day-out the new day it is for. Exit 0 feasible, 2 bad input (a user no vehicle can still reach, one\n"
+      "already picked up or on board, an unknown id, or no plan found that serves everybody from --now on).");
   cmd->add_option("instance", args->instance, "day file (nctd-instance/1 JSON)")->required();
   cmd->add_option("plan", args->plan, "the plan being driven (nctd-solution/1 JSON)")->required();
   cmd->add_option("--now", args->now, "the time now, HH:MM (or minutes)")->required();

@@ -90,7 +90,11 @@ Action add_serve_command(CLI::App& app) {
     std::atomic<bool> done{false};
     std::thread stopper([&server, &done] {
       while (!interrupt_flag()->load() && !done.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      server.stop();
+      // Again until run() returns: httplib's stop() does nothing before its listen loop has started.
+      while (!done.load()) {
+        server.stop();
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
     });
     server.run();
     done.store(true);

@@ -229,7 +229,8 @@ std::vector<Diagnosis> diagnose(const Instance& inst) {
     for (Diagnosis& d : found)
       if (d.kind == "too_far")
         d.message = "user " + inst.user_id(d.user) + ": even alone, leaving the facility at its depart_after " +
-                    format_clock(inst.depart_after(d.user), true) + " and driving " + fmtnum(inst.travel(0, d.user)) +
+                    format_clock(inst.depart_after(d.user), true) + " and driving at least " +
+                    fmtnum(least_time_home(inst.pickup_form())[static_cast<size_t>(d.user)]) +
                     " min, it is home after its window closes at " + format_clock(inst.latest(d.user), true);
       else if (d.kind == "ride_limit")  // the mirror's way to the facility is the drive out to the home
         d.message = "user " + inst.user_id(d.user) + ": even driven straight home, the ride takes at least " +

@@ -36,7 +36,7 @@ std::string dropoff_detail(const Instance& day, const Violation& v, const RouteR
       // Late on the mirror is early here: the drop-offs after it force this one before its window opens.
       return "drop-off of " + who + (on_route ? " at " + clock(route.schedule.pickups[p]) : "") + " is " +
              fmtnum(v.amount) + " min before its window opens at " + clock(day.earliest(v.user)) +
-             " (the later drop-offs' windows and travel force it)";
+             " (a given time, or forced by the later drop-offs' windows and travel)";
     case ViolationKind::Arrival:
       return "must leave the facility by " + clock(route.schedule.depart) + " to keep the drop-off windows, " +
              fmtnum(v.amount) + " min before " + who + " may depart (depart_after " + clock(day.depart_after(v.user)) +

@@ -199,8 +199,11 @@ std::pair<InstanceSpec, TravelMatrix> mirrored(const InstanceSpec& s, const Trav
   m.direction = Direction::Pickup;
   const double beta = s.params.beta;
   for (UserSpec& u : m.users) {
+    // The window always explicit: the mirror's rules then never compare the reflected request with a deadline.
+    const double e = u.window ? u.window->first : *u.pickup - s.params.alpha;
+    const double l = u.window ? u.window->second : *u.pickup + s.params.alpha;
+    u.window = std::make_pair(origin - l - u.task, origin - e - u.task);
     if (u.pickup) u.pickup = origin - *u.pickup - u.task;
-    if (u.window) u.window = std::make_pair(origin - u.window->second - u.task, origin - u.window->first - u.task);
     u.arrive_by = origin - u.depart_after + beta;
     u.depart_after = 0;
     if (u.max_ride) u.max_ride = *u.max_ride + u.task;
@@ -290,7 +293,8 @@ Instance::Instance(InstanceSpec spec, TravelMatrix travel_times)
   day_end_ = -std::numeric_limits<double>::infinity();
   for (int i = 1; i <= n_; ++i) {
     day_start_ = std::min(day_start_, earliest_[i]);
-    day_end_ = std::max(day_end_, is_dropoff() ? latest_[i] + task_[i] : arrive_by(i));
+    // A drop-off day's end: its last stop's end, or a later requested one (so that every reflected time is >= 0).
+    day_end_ = std::max(day_end_, is_dropoff() ? std::max(latest_[i], requested_[i]) + task_[i] : arrive_by(i));
   }
   if (is_dropoff()) {
     // The reflection point keeps the mirror on the same clock: the last stop's end maps to the earliest opening.

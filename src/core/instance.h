@@ -161,7 +161,9 @@ class Instance {
   const Instance& pickup_form() const { return pickup_form_ ? *pickup_form_ : *this; }
   double mirror_origin() const { return mirror_origin_; }
   // Throws InternalError naming `who` on a drop-off day: for code that reads
-  // the pick-up rules directly (the segment fold, the MILP, the learned policy).
+  // the pick-up rules directly (the segment fold of a sequence, the search's
+  // segment model, the MILP). The day's own arc_allowed() and arrive_by() are
+  // the pick-up rules' and mean nothing on a drop-off day.
   void require_pickup_form(const char* who) const;
 
  private:

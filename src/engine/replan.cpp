@@ -93,6 +93,12 @@ ReplanResult replan(const Instance& old_day, const Solution& old_plan, const Rep
     const auto u = old_day.find_user(id);
     if (!u) throw InputError("--cancel", "unknown user id \"" + id + "\"");
     const int r = route_of[static_cast<size_t>(*u)];
+    if (r >= 0 && under_way[static_cast<size_t>(r)] && old_day.is_dropoff()) {  // aboard since the vehicle left
+      const RouteResult& rr = old_ev.routes[static_cast<size_t>(r)];
+      throw InputError("--cancel", "user " + id + " is on board " + old_day.vehicle_id(rr.vehicle) +
+                                       ", which left the facility at " + format_clock(rr.schedule.depart, true) +
+                                       ", before --now " + now_text);
+    }
     if (r >= 0 && under_way[static_cast<size_t>(r)]) {
       const RouteResult& rr = old_ev.routes[static_cast<size_t>(r)];
       const size_t p = static_cast<size_t>(std::find(rr.users.begin(), rr.users.end(), *u) - rr.users.begin());
@@ -221,30 +227,43 @@ ReplanResult replan(const Instance& old_day, const Solution& old_plan, const Rep
     }
   }
 
-  // The re-optimised plan: the method on the planning day, the routes under way locked, warm-started.
+  // The re-optimised plan: the method on the planning day, the routes under way locked, warm-started. A method
+  // that cannot plan under locks (milp, exact) re-plans only a day with nothing under way.
   SolveRequest solve_request = request.solve;
-  solve_request.lock = lock;
+  solve_request.lock.reset();
+  if (!lock.routes.empty()) solve_request.lock = lock;
   solve_request.initial.reset();
   if (few && find_method(solve_request.method).reads("warm-start")) {
     Solution warm = *few;
     for (Route& r : warm.routes) r.pickups.clear();
     solve_request.initial = std::move(warm);
   }
-  const SolveReport report = solve(planning_day, solve_request);
-  for (const std::string& note : report.notes) result.notes.push_back(note);
-  if (report.solution && report.status != Status::Partial) result.reoptimised_objective = report.evaluation->objective;
+  std::optional<SolveReport> report;
+  if (solve_request.lock && !find_method(solve_request.method).plans_under_locks) {
+    if (!few)
+      throw InputError("--method", "--method " + solve_request.method +
+                                       " cannot plan around the routes under way, and the routes not under way "
+                                       "cannot take the added users; use --method search");
+    result.notes.push_back("--method " + solve_request.method +
+                           " cannot plan around the routes under way: the routes were kept, not re-optimised");
+  } else {
+    report = solve(planning_day, solve_request);
+    for (const std::string& note : report->notes) result.notes.push_back(note);
+    if (report->solution && report->status != Status::Partial)
+      result.reoptimised_objective = report->evaluation->objective;
+  }
 
   Solution chosen;
   if (few && (!result.reoptimised_objective ||
               *result.reoptimised_objective > *result.few_changes_objective * (1 - request.min_gain))) {
     chosen = *few;
   } else if (result.reoptimised_objective) {
-    chosen = *report.solution;
+    chosen = *report->solution;
     result.reoptimised = true;
   } else {
-    throw InputError("--add", "no plan serves every user from " + now_text +
-                                  " on: neither the current routes with the added users inserted nor the method (" +
-                                  request.solve.method + ", " + to_string(report.status) + ") found one");
+    throw InputError("replan", "no plan serves every user from " + now_text +
+                                   " on: neither the current routes with the added users inserted nor the method (" +
+                                   request.solve.method + ", " + to_string(report->status) + ") found one");
   }
 
   // Every route carries its times (the planning day's schedule), so the new day holds them as promised.

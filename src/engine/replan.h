@@ -42,7 +42,7 @@ struct ReplanRequest {
 };
 
 struct PlanChange {
-  // "cancelled", "added", "moved" (other vehicle), "retimed" (same vehicle, the time moved by a minute or more)
+  // "cancelled", "added", "moved" (other vehicle), "retimed" (same vehicle, the time moved by half a minute or more)
   std::string kind;
   std::string user;
   std::string from_vehicle, to_vehicle;   // "" where none

@@ -30,6 +30,7 @@ ModelSize estimate_model_size(const Instance& inst) {
 
 Model::Model(const Instance& inst, const ModelOptions& opt, const Objective& objective)
     : inst_(inst), opt_(opt), objective_(objective) {
+  inst.require_pickup_form("the MILP");
   nodes_ = inst.num_nodes();
   shift_ = inst.day_start();
   build(opt.big_m);

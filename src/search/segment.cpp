@@ -23,6 +23,7 @@ SegmentModel::SegmentModel(const Instance& inst) : SegmentModel(inst, Objective:
 
 SegmentModel::SegmentModel(const Instance& inst, const Objective& objective)
     : inst_(inst), objective_(objective), nodes_(inst.num_nodes()) {
+  inst.require_pickup_form("the search's segment model");
   for (int u = 1; u <= inst.num_users(); ++u) static_cast<RouteSegment&>(nodes_[u]) = segment_of(inst, u);
   beta_ = inst.params().beta;
   // Number each incompatible pair {i < j} once; i sets side_a, j sets side_b.

@@ -122,15 +122,17 @@ engine::SolveRequest read_method(const Envelope& env, const Limits& limits, cons
     }
   }
   if (env.find("weights")) req.weights = read_weights(env, day);
-  // The service's cap: no request runs longer than max_time_limit_s (nor without a limit).
-  const double asked = engine::effective_time_limit(req.method, req.options);
-  if (!(asked <= limits.max_time_limit_s)) {
-    req.options.set("time-limit", limits.max_time_limit_s);
-    if (req.options.given("time-limit") || std::isfinite(asked))
-      notes.push_back("time limit capped at the service's " + io::number_value(limits.max_time_limit_s).dump() + " s");
+  // The service's cap: no request runs longer than max_time_limit_s, nor without a limit. A method that reads
+  // no time limit (insertion) runs to its end, which is quick.
+  if (engine::find_method(req.method).reads("time-limit")) {
+    const double asked = engine::effective_time_limit(req.method, req.options);
+    if (!(asked <= limits.max_time_limit_s)) {
+      req.options.set("time-limit", limits.max_time_limit_s);
+      notes.push_back(
+          (std::isfinite(asked) ? "time limit capped at the service's " : "time limit set to the service's ") +
+          io::number_value(limits.max_time_limit_s).dump() + " s");
+    }
   }
-  if (!engine::find_method(req.method).reads("time-limit") && !std::isfinite(asked))
-    throw InputError("method", req.method + " has no time limit, which the service requires");
   return req;
 }
 
@@ -213,7 +215,11 @@ Reply do_replan(const json& body, const Limits& limits, const std::atomic<bool>*
     for (size_t i = 0; i < ids.size(); ++i) req.cancel.push_back(io::read_string(ids[i], io::path_index("cancel", i)));
   }
   if (const json* a = env.find("add")) req.add = io::parse_users(*a, day.direction(), day.coords());
-  if (const json* g = env.find("min_gain")) req.min_gain = io::read_number(*g, "min_gain") / 100;
+  if (const json* g = env.find("min_gain")) {
+    const double pct = io::read_number(*g, "min_gain");
+    if (pct < 0 || pct > 100) throw InputError("min_gain", "must be a percent in [0, 100]");
+    req.min_gain = pct / 100;
+  }
   engine::validate_request(req.solve);
   const Pass pass(gate);
   const engine::ReplanResult res = engine::replan(day, plan, req);

@@ -135,7 +135,16 @@ struct Server::Impl {
     current_log.users = r.users;
   }
 
+  // The bearer token, when one is set; false after answering 401.
+  bool authorized(const httplib::Request& req, httplib::Response& res) {
+    if (opt.token.empty() || req.get_header_value("Authorization") == "Bearer " + opt.token) return true;
+    res.set_header("WWW-Authenticate", "Bearer");
+    send(res, error_reply(401, "unauthorized", "a valid bearer token is required (Authorization: Bearer ...)"));
+    return false;
+  }
+
   void post(const httplib::Request& req, httplib::Response& res) {
+    if (!authorized(req, res)) return;
     if (stopping.load()) {
       res.set_header("Retry-After", "5");
       send(res, error_reply(503, "unavailable", "the service is shutting down"));
@@ -179,19 +188,16 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
   const int threads = std::max(m.opt.connection_threads, m.opt.workers + m.opt.queue + 2);
   m.http.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   m.http.set_payload_max_length(m.opt.max_body_bytes);
-  m.http.set_read_timeout(10, 0);
+  m.http.set_read_timeout(m.opt.read_timeout_s, 0);
   m.http.set_write_timeout(10, 0);
   m.http.set_keep_alive_timeout(1);
   m.http.set_tcp_nodelay(true);  // a reply's header and body go out at once (Nagle + delayed ACK cost 40 ms)  // an
                                  // idle kept-alive connection does not hold up a shutdown for long
-  m.http.set_pre_routing_handler([&m](const httplib::Request& req, httplib::Response& res) {
+  // Only the log's clock here: auth is checked in the handlers, once httplib has read the body, so that a
+  // refused request leaves nothing unread on a kept-alive connection.
+  m.http.set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {
     current_log = RequestLog{Clock::now(), "", -1};
-    if (m.opt.token.empty() || req.path == "/health") return httplib::Server::HandlerResponse::Unhandled;
-    if (req.get_header_value("Authorization") == "Bearer " + m.opt.token)
-      return httplib::Server::HandlerResponse::Unhandled;
-    res.set_header("WWW-Authenticate", "Bearer");
-    m.send(res, error_reply(401, "unauthorized", "a valid bearer token is required (Authorization: Bearer ...)"));
-    return httplib::Server::HandlerResponse::Handled;
+    return httplib::Server::HandlerResponse::Unhandled;
   });
   m.http.Get("/health", [&m](const httplib::Request&, httplib::Response& res) {
     nlohmann::json j = {{"status", m.stopping.load() ? "stopping" : "ok"}, {"in_flight", 0}};
@@ -201,18 +207,28 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
     }
     res.set_content(j.dump() + "\n", "application/json");
   });
-  m.http.Get("/methods", [&m](const httplib::Request&, httplib::Response& res) { m.send(res, methods_reply()); });
+  m.http.Get("/methods", [&m](const httplib::Request& req, httplib::Response& res) {
+    if (m.authorized(req, res)) m.send(res, methods_reply());
+  });
   for (const char* path : {"/check", "/solve", "/evaluate", "/replan", "/report"})
     m.http.Post(path, [&m](const httplib::Request& req, httplib::Response& res) { m.post(req, res); });
   // httplib's own refusals (404, 405, 413, 400 for a bad request line) get a JSON body too.
   m.http.set_error_handler([&m](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;
-    const int status = res.status;
+    int status = res.status;
+    // httplib answers 400 when the body stops arriving (its read timeout): that is a 408.
+    const std::string declared = req.get_header_value("Content-Length");
+    if (status == 400 && !declared.empty() && declared.find_first_not_of("0123456789") == std::string::npos &&
+        declared.size() < 19 && std::stoull(declared) > req.body.size())
+      status = 408;
     const std::string message = status == 413 ? "the body is larger than the service's limit of " +
                                                     std::to_string(m.opt.max_body_bytes) + " bytes"
                                 : status == 404 ? "no endpoint " + req.method + " " + req.path
+                                : status == 408 ? "the body (" + declared + " bytes declared) did not arrive in " +
+                                                      std::to_string(m.opt.read_timeout_s) + " s"
                                                 : "request refused (HTTP " + std::to_string(status) + ")";
-    m.send(res, error_reply(status, status == 413 ? "too_large" : status == 404 ? "not_found" : "http", message));
+    const char* kind = status == 413 ? "too_large" : status == 404 ? "not_found" : status == 408 ? "timeout" : "http";
+    m.send(res, error_reply(status, kind, message));
     res.status = status;
   });
   m.http.set_logger([&m](const httplib::Request& req, const httplib::Response& res) {
@@ -247,6 +263,7 @@ int Server::bind() {
 
 void Server::run() {
   Impl& m = *impl_;
+  if (m.stopping.load()) return;  // stopped before it started (a signal during start-up)
   m.watcher = std::thread([&m] { m.watch_loop(); });
   m.http.listen_after_bind();  // returns after stop(), once the pool has answered every accepted request
   m.stopping.store(true);

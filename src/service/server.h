@@ -29,6 +29,7 @@ struct ServeOptions {
   Limits limits;
   std::string token;  // "": no auth
   int connection_threads = 16;
+  int read_timeout_s = 10;  // a request (or its body) that stops arriving this long is answered 408
   // Where the access log goes, one JSON object per line (default: none).
   std::function<void(const std::string&)> log;
 };

@@ -155,6 +155,20 @@ TEST(Dropoff, TheFileRoundTripsAndRefusesPickupKeys) {
   EXPECT_EQ(io::parse_solution(written, day).routes[0].pickups.size(), 2u);
 }
 
+TEST(Dropoff, ALateReadyTimeOrARequestOutsideTheWindowStillBuilds) {
+  // alpha 30: a's window is [13:40, 14:40]; ready at 14:20, which is past TS + task + beta, home by 14:25.
+  InstanceSpec s = dropoff_example_spec();
+  s.params.alpha = 30;
+  s.users[0].depart_after = 860;
+  const Instance late = io::build_instance(s);
+  EXPECT_TRUE(route_feasible(late, 0, std::vector<int>{A}));
+  // A requested drop-off far past an explicit window: the mirror keeps every time >= 0.
+  s = dropoff_example_spec();
+  s.users[1].window = std::make_pair(870.0, 890.0);
+  s.users[1].pickup = 1400;
+  EXPECT_NO_THROW(io::build_instance(s));
+}
+
 TEST(Dropoff, CodeThatReadsPickupRulesRefusesADropoffDay) {
   const Instance day = io::build_instance(dropoff_example_spec());
   const std::vector<int> users{A, B};

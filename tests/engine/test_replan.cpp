@@ -161,6 +161,62 @@ TEST(Replan, NothingChangedKeepsThePlan) {
   EXPECT_NEAR(res.evaluation.objective, m->ev.objective, 1e-9);
 }
 
+TEST(Replan, TheMilpReoptimisesADayWithNothingUnderWayAndKeepsTheRoutesOtherwise) {
+  const auto m = morning(3);
+  ASSERT_TRUE(m);
+  engine::ReplanRequest req;
+  req.solve.method = "milp";
+  req.solve.options.set("time-limit", 1.0);
+  req.min_gain = 0;
+  req.now = m->day.day_start() - 60;  // nothing under way: the MILP plans the whole day
+  engine::ReplanResult res = engine::replan(m->day, m->plan, req);
+  EXPECT_TRUE(res.evaluation.feasible);
+  EXPECT_TRUE(res.reoptimised_objective.has_value());
+  double depart = 1e9;
+  for (const RouteResult& r : m->ev.routes)
+    if (!r.users.empty()) depart = std::min(depart, r.schedule.depart);
+  req.now = depart + 0.5;  // one route under way: the MILP cannot plan around it, the routes are kept
+  res = engine::replan(m->day, m->plan, req);
+  EXPECT_TRUE(res.evaluation.feasible);
+  EXPECT_FALSE(res.reoptimised);
+  EXPECT_TRUE(res.changes.empty());
+  bool noted = false;
+  for (const std::string& n : res.notes) noted = noted || n.find("cannot plan around") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
+TEST(Replan, ADropoffPassengerOnBoardCannotBeCancelled) {
+  InstanceSpec s;
+  s.name = "dropoff-replan";
+  s.direction = Direction::Dropoff;
+  for (const auto& [id, ts, dep] : {std::tuple{"a", 850.0, 830.0}, std::tuple{"b", 880.0, 835.0}}) {
+    UserSpec u;
+    u.id = id;
+    u.pickup = ts;
+    u.task = 2;
+    u.depart_after = dep;
+    s.users.push_back(u);
+  }
+  s.vehicles = {{"v1", 0, 3}};
+  s.travel_minutes = std::vector<std::vector<double>>{{0, 5, 8}, {5, 0, 4}, {8, 4, 0}};
+  const Instance day = io::build_instance(s);
+  const Solution plan{{Route(0, {1, 2})}};
+  const Evaluation ev = evaluate(day, plan);
+  ASSERT_TRUE(ev.feasible);
+  engine::ReplanRequest req;
+  req.solve = quick();
+  req.now = ev.routes[0].schedule.depart + 1;  // left, nobody home yet
+  req.cancel = {"b"};
+  try {
+    engine::replan(day, plan, req);
+    FAIL() << "cancelled a passenger on board";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("on board v1"), std::string::npos) << e.what();
+  }
+  req.now = ev.routes[0].schedule.depart - 1;  // not left yet: fine
+  EXPECT_EQ(engine::replan(day, plan, req).day->num_users(), 1);
+}
+
 TEST(Replan, BadRequestsNameTheirOption) {
   const auto m = morning(3);
   ASSERT_TRUE(m);

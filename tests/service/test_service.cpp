@@ -1,11 +1,15 @@
 // nctd serve over real HTTP on loopback (issue 15): every endpoint, every
 // error class, the limits (body size, busy workers), auth on and off, a
 // client hang-up cancelling its solve, and SIGTERM during load (the binary).
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <netinet/in.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -143,6 +147,8 @@ TEST(Service, EveryEndpointAnswersWithTheSpecDocuments) {
   EXPECT_TRUE(added);
 
   // One access-log line per request, with the day's name and size where one was read.
+  // (httplib logs after the reply is sent: wait for the last line.)
+  for (int i = 0; i < 100 && live.log().size() < 8; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   const auto lines = live.log();
   ASSERT_EQ(lines.size(), 8u);
   const json solve_line = json::parse(lines[3]);
@@ -193,6 +199,42 @@ TEST(Service, ErrorsAreJsonWithTheCliMessageAndTheirStatus) {
   EXPECT_EQ(r->status, 200);
   EXPECT_LT(s, 5);
   EXPECT_NE(r->body.find("time limit capped"), std::string::npos);
+  // max-iterations alone gets the cap as its limit, said so; insertion reads none and runs to its end.
+  r = sc.Post("/solve", json{{"instance", day}, {"options", {{"max-iterations", 100000000}}}}.dump(),
+              "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_NE(r->body.find("time limit set to the service's 0.3 s"), std::string::npos) << r->body.substr(0, 300);
+  r = sc.Post("/solve", json{{"instance", day}, {"method", "insertion"}}.dump(), "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200) << r->body;
+}
+
+TEST(Service, ABodyThatStopsArrivingIsAnsweredWith408) {
+  service::ServeOptions opt;
+  opt.read_timeout_s = 1;
+  Live live(opt);
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(live.port()));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  const std::string partial = "POST /solve HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n\r\n{\"instance\"";
+  ASSERT_EQ(send(fd, partial.data(), partial.size(), 0), static_cast<ssize_t>(partial.size()));
+  // Read the whole reply (its header and body may come in separate segments), at most 5 s.
+  timeval wait{5, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &wait, sizeof wait);
+  std::string reply;
+  char chunk[4096];
+  while (reply.find("\n}\n") == std::string::npos) {
+    const ssize_t n = recv(fd, chunk, sizeof chunk, 0);
+    if (n <= 0) break;
+    reply.append(chunk, static_cast<size_t>(n));
+  }
+  close(fd);
+  EXPECT_EQ(reply.rfind("HTTP/1.1 408", 0), 0u) << reply;
+  EXPECT_NE(reply.find("did not arrive in 1 s"), std::string::npos) << reply;
 }
 
 TEST(Service, ABearerTokenGuardsEverythingButHealth) {
