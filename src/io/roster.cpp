@@ -146,9 +146,14 @@ InstanceSpec import_roster(const RosterRequest& r) {
   Problems p;
   InstanceSpec spec;
   spec.name = r.name.empty() ? std::filesystem::path(r.roster).stem().string() : r.name;
-  const Table roster(
-      r.roster, {"id", "name", "lat", "lng", "x", "y", "pickup", "arrive_by", "task", "wheelchair", "seats", "notes"},
-      {"id", "pickup", "arrive_by", "task"}, p);
+  // A drop-off roster has the requested home arrival and the time each user is ready to leave instead.
+  spec.direction = r.direction;
+  const bool dropoff = r.direction == Direction::Dropoff;
+  const std::string time_col = dropoff ? "dropoff" : "pickup", bound_col = dropoff ? "depart_after" : "arrive_by";
+  const Table roster(r.roster,
+                     {"id", "name", "lat", "lng", "x", "y", time_col, bound_col, "task", "wheelchair", "seats", "notes",
+                      "max_ride", "vehicle"},
+                     {"id", time_col, bound_col, "task"}, p);
   const bool latlng = roster.has("lat") || roster.has("lng");
   const bool planar = roster.has("x") || roster.has("y");
   if (latlng && planar)
@@ -178,8 +183,17 @@ InstanceSpec import_roster(const RosterRequest& r) {
     if (!a) p.add(roster.file(), row.line, ca, "\"" + roster.cell(row, ca) + "\" is not a number");
     if (!b) p.add(roster.file(), row.line, cb, "\"" + roster.cell(row, cb) + "\" is not a number");
     if (a && b) u.location = Point{*a, *b};
-    if (roster.has("pickup")) u.pickup = time_cell(roster, row, "pickup", p, true);
-    if (auto t = time_cell(roster, row, "arrive_by", p, true)) u.arrive_by = *t;
+    if (roster.has(time_col)) u.pickup = time_cell(roster, row, time_col, p, true);
+    if (auto t = time_cell(roster, row, bound_col, p, true)) (dropoff ? u.depart_after : u.arrive_by) = *t;
+    if (!roster.cell(row, "max_ride").empty()) {
+      const auto ride = number(roster.cell(row, "max_ride"));
+      if (!ride || *ride < 0)
+        p.add(roster.file(), row.line, "max_ride",
+              "\"" + roster.cell(row, "max_ride") + "\" is not minutes (a number >= 0)");
+      else
+        u.max_ride = *ride;
+    }
+    u.vehicle = roster.cell(row, "vehicle");
     const auto task = number(roster.cell(row, "task"));
     if (!task || *task < 0)
       p.add(roster.file(), row.line, "task", "\"" + roster.cell(row, "task") + "\" is not minutes (a number >= 0)");
@@ -211,6 +225,9 @@ InstanceSpec import_roster(const RosterRequest& r) {
     spec.vehicles.push_back(v);
   }
   if (fleet.rows().empty()) p.add(fleet.file(), 1, "", "no vehicles: the fleet has a header only");
+  for (size_t i = 0; i < spec.users.size(); ++i)
+    if (!spec.users[i].vehicle.empty() && !vehicle_ids.count(spec.users[i].vehicle))
+      p.add(roster.file(), user_lines[i], "vehicle", "\"" + spec.users[i].vehicle + "\" is no vehicle of the fleet");
 
   if (!r.pairs.empty()) {
     const Table pairs(r.pairs, {"a", "b"}, {"a", "b"}, p);

@@ -3,9 +3,12 @@
 // roster (one row per user), the fleet and optionally the incompatible pairs,
 // each a CSV file with a header row; columns in any order.
 //
-//   roster: id, arrive_by, task (required); lat + lng, or x + y (km); pickup;
+//   roster: id, pickup, arrive_by, task (required); lat + lng, or x + y (km);
 //           name, wheelchair (yes/no, true/false, 1/0, y/n; empty: no), seats
-//           (empty: 1), notes (free text, travels to every output)
+//           (empty: 1), notes (free text, travels to every output), max_ride
+//           (minutes; empty: none), vehicle (a fleet id the user must ride in)
+//           A drop-off roster (direction dropoff): dropoff and depart_after in
+//           place of pickup and arrive_by.
 //   fleet:  id, wheelchair_seats, normal_seats
 //   pairs:  a, b (user ids that must not ride together)
 //
@@ -22,6 +25,7 @@ struct RosterRequest {
   std::string roster, fleet, pairs;  // pairs: "" for none
   std::string facility;              // "LAT,LNG" (or "X,Y" for a planar roster)
   std::string name;                  // the day's name; default: the roster file's stem
+  Direction direction = Direction::Pickup;
 };
 
 // The day, checked as every instance is (io::build_instance). InputError

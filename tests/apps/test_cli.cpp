@@ -853,3 +853,30 @@ TEST_F(Cli, ADropoffDaySolvesAndEvaluatesInDropoffTerms) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("drop-off"), std::string::npos) << r.out;
 }
+
+TEST_F(Cli, ImportAnAfternoonRosterWithRideLimitsAndFixedVehicles) {
+  const std::string fleet = write("fleet.csv", "id,wheelchair_seats,normal_seats\nv1,1,2\nv2,0,3\n");
+  const std::string roster = write("pm.csv",
+                                   "id,x,y,dropoff,depart_after,task,wheelchair,max_ride,vehicle\n"
+                                   "a,1,0,14:10,13:50,2,no,30,\n"
+                                   "b,2,1,14:40,13:55,3,yes,,v1\n"
+                                   "c,0,2,14:05,13:40,2,no,,\n");
+  CliRun r =
+      run("import " + roster + " --fleet " + fleet + " --facility 0,0 --direction dropoff -o " + path("pm.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string day = nctd::testing::read_file(path("pm.json"));
+  EXPECT_NE(day.find("\"direction\": \"dropoff\""), std::string::npos) << day;
+  EXPECT_NE(day.find("\"depart_after\""), std::string::npos);
+  EXPECT_NE(day.find("\"max_ride\": 30"), std::string::npos);
+  EXPECT_NE(day.find("\"vehicle\": \"v1\""), std::string::npos);
+  r = run("solve " + path("pm.json") + " --max-iterations 200 -q -o " + path("plan.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  // A pick-up column in an afternoon roster, and a vehicle the fleet lacks: both named by line and column.
+  const std::string bad = write("bad.csv",
+                                "id,x,y,pickup,depart_after,task,vehicle\n"
+                                "a,1,0,14:10,13:50,2,v9\n");
+  r = run("import " + bad + " --fleet " + fleet + " --facility 0,0 --direction dropoff -o " + path("bad.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("column pickup"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("line 2, column vehicle"), std::string::npos) << r.out;
+}
