@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdint>
 #include <ctime>
 #include <list>
 #include <mutex>
@@ -84,6 +85,7 @@ struct Server::Impl {
   std::mutex gate_mutex;
   std::condition_variable gate_free;
   int running = 0, waiting = 0;
+  uint64_t next_ticket = 0, now_serving = 0;
 
   // The solves under way: their sockets (-1: unknown) and cancel flags, polled by the watcher.
   struct Watched {
@@ -96,17 +98,22 @@ struct Server::Impl {
 
   explicit Impl(ServeOptions o) : opt(std::move(o)) {}
 
+  // First come, first served: a request that must wait takes a ticket, and the tickets enter in order.
   bool enter() {
     std::unique_lock<std::mutex> lock(gate_mutex);
-    if (running < opt.workers) {
+    if (running < opt.workers && waiting == 0) {
       ++running;
       return true;
     }
     if (waiting >= opt.queue) return false;
+    const uint64_t ticket = next_ticket++;
     ++waiting;
-    gate_free.wait(lock, [&] { return running < opt.workers; });
+    gate_free.wait(lock, [&] { return running < opt.workers && now_serving == ticket; });
+    ++now_serving;
     --waiting;
     ++running;
+    lock.unlock();
+    gate_free.notify_all();  // the next ticket may fit too
     return true;
   }
   void leave() {
@@ -114,7 +121,7 @@ struct Server::Impl {
       std::lock_guard<std::mutex> lock(gate_mutex);
       --running;
     }
-    gate_free.notify_one();
+    gate_free.notify_all();
   }
 
   void watch_loop() {
