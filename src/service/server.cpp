@@ -3,7 +3,6 @@
 #include <arpa/inet.h>
 #include <httplib.h>
 #include <netinet/in.h>
-#include <sys/resource.h>
 #include <sys/socket.h>
 
 #include <chrono>
@@ -11,6 +10,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <ctime>
+#include <filesystem>
 #include <list>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -51,10 +51,15 @@ std::string address_of(const sockaddr_storage& a, int& port) {
 // The connection's socket, found by its two ends: httplib hands handlers the
 // addresses, not the descriptor, and a hang-up is only seen on the socket.
 int socket_of(const httplib::Request& req) {
-  rlimit lim{};
-  getrlimit(RLIMIT_NOFILE, &lim);
-  const int top = static_cast<int>(std::min<rlim_t>(lim.rlim_cur, 65536));
-  for (int fd = 3; fd < top; ++fd) {
+  // Only the open descriptors (a container's limit can be 2^20; the open ones are a few dozen).
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd", ec)) {
+    int fd = -1;
+    try {
+      fd = std::stoi(entry.path().filename().string());
+    } catch (const std::exception&) {
+      continue;
+    }
     sockaddr_storage peer{}, local{};
     socklen_t pl = sizeof peer, ll = sizeof local;
     if (getpeername(fd, reinterpret_cast<sockaddr*>(&peer), &pl) != 0) continue;
