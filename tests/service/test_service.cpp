@@ -151,12 +151,17 @@ TEST(Service, EveryEndpointAnswersWithTheSpecDocuments) {
   for (int i = 0; i < 100 && live.log().size() < 8; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   const auto lines = live.log();
   ASSERT_EQ(lines.size(), 8u);
-  const json solve_line = json::parse(lines[3]);
-  EXPECT_EQ(solve_line["path"], "/solve");
+  // (Lines may come out of order: each is written after its reply, on the thread that served it.)
+  json solve_line;
+  for (const std::string& line : lines) {
+    const json j = json::parse(line);
+    if (j["path"] == "/solve" && j.value("instance", "") == "worked-example") solve_line = j;
+  }
+  ASSERT_FALSE(solve_line.is_null());
   EXPECT_EQ(solve_line["status"], 200);
-  EXPECT_EQ(solve_line["instance"], "worked-example");
   EXPECT_EQ(solve_line["n"], 4);
   EXPECT_TRUE(solve_line.contains("ms"));
+  EXPECT_TRUE(solve_line.contains("time"));
 }
 
 TEST(Service, ErrorsAreJsonWithTheCliMessageAndTheirStatus) {
