@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/clock.h"
+#include "core/deviation_schedule.h"
 #include "core/dropoff.h"
 #include "core/errors.h"
 #include "core/fmt_detail.h"
@@ -41,11 +42,26 @@ RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users
   double tasks = 0;
   for (int u : users) tasks += inst.task(u);
   s.waiting = std::max(0.0, f.stay - tasks);
+  s.deviation = deviation_of(inst, users, s.pickups);
+  return s;
+}
+
+RouteSchedule route_schedule(const Instance& inst, const Objective& objective, std::span<const int> users) {
+  RouteSchedule s = min_wait_schedule(inst, users);
+  if (!objective.prices_deviation() || users.empty()) return s;
+  const RouteFigures timing = route_timing(inst, segment_of(inst, users));
+  if (!timing.timing_feasible) return s;
+  const DeviationChoice d =
+      deviation_schedule(inst, objective.weights().stay, objective.weights().deviation, users, &s.pickups);
+  s.waiting = d.waiting;
+  s.stay = route_tasks(inst, users) + d.waiting;
+  s.deviation = d.deviation;
+  s.return_time = s.pickups.back() + inst.task(users.back()) + inst.travel(users.back(), 0);
   return s;
 }
 
 double operating_time(const Objective& objective, const RouteSchedule& s) {
-  return objective.route_cost(s.travel, s.stay);
+  return objective.route_cost(s.travel, s.stay, s.deviation);
 }
 
 const char* to_string(ViolationKind kind) {
@@ -220,6 +236,7 @@ RouteSchedule fixed_schedule(const Instance& inst, std::span<const int> users, s
   s.travel += inst.travel(users.back(), 0);
   s.stay = s.waiting + tasks;
   s.return_time = pickups.back() + inst.task(users.back()) + inst.travel(users.back(), 0);
+  s.deviation = deviation_of(inst, users, s.pickups);
   return s;
 }
 
@@ -262,8 +279,8 @@ Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& 
     if (!r.pickups.empty() && r.pickups.size() != r.users.size())
       throw InternalError("route gives " + std::to_string(r.pickups.size()) + " pickup times for " +
                           std::to_string(r.users.size()) + " users");
-    rr.schedule = min_wait_schedule(inst, r.users);
-    // Given times that are the min-waiting schedule's own (what nctd writes) score as computed, so a written
+    rr.schedule = route_schedule(inst, objective, r.users);
+    // Given times that are the objective's own schedule (what nctd writes) score as computed, so a written
     // plan reads back to the same figures; any other given times are held fixed.
     bool given_times = false;
     for (size_t p = 0; p < r.pickups.size(); ++p)
@@ -290,6 +307,7 @@ Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& 
         ev.violations.push_back(
             {ViolationKind::Duplicate, r.vehicle, u, 1, "user " + inst.user_id(u) + " is visited more than once"});
     sum_ot += rr.ot;
+    ev.deviation += rr.schedule.deviation;
     ev.max_ot = std::max(ev.max_ot, rr.ot);
     ev.routes.push_back(std::move(rr));
   }

@@ -28,6 +28,7 @@ struct RouteSchedule {
   double waiting = 0;        // sum of minimal waiting before pickups (first user: 0)
   double stay = 0;           // waiting + tasks
   double window_excess = 0;  // sum over users of lateness past the window (forward pass)
+  double deviation = 0;      // sum over users of |pickup - requested| (SPEC §8)
   // Set by evaluate(): when the vehicle leaves the facility, and each user's
   // ride in minutes (SPEC §8: pick-up days from the pickup to the return, drop-off
   // days from the departure to the drop-off), in the order of the users.
@@ -35,6 +36,13 @@ struct RouteSchedule {
   std::vector<double> rides;
 };
 RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users);
+
+// The schedule the objective chooses: the min-waiting one, or, when it prices
+// deviation from the requested pickups (SPEC §8, docs/DEVIATION.md) and the
+// route keeps its rules, the one minimising w_s * stay + w_dev * deviation
+// (core/deviation_schedule.h); the return is then its last pickup's. A route
+// that breaks a rule keeps the min-waiting pickups for its violations.
+RouteSchedule route_schedule(const Instance& inst, const Objective& objective, std::span<const int> users);
 
 // The schedule of a route whose pickup times are given (Route::pickups): the
 // vehicle arrives at each home at its given time, waiting there when early;
@@ -45,7 +53,7 @@ RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users
 // plan file carries from nctd itself score exactly as computed.)
 RouteSchedule fixed_schedule(const Instance& inst, std::span<const int> users, std::span<const double> pickups);
 
-// OT_k = w_t * travel + w_s * stay.
+// OT_k = w_t * travel + w_s * stay (+ w_dev * deviation, SPEC §8).
 double operating_time(const Objective& objective, const RouteSchedule& s);
 
 enum class ViolationKind {
@@ -85,6 +93,7 @@ struct Evaluation {
   double max_ot = 0;
   double ot = 0;         // mean_ot + max_ot (the paper's reported OT)
   double objective = 0;  // w_mean * mean_ot + w_max * max_ot (what solvers minimise)
+  double deviation = 0;  // sum over routed users of |pickup - requested| (minutes; SPEC §8)
   Weights weights;       // the weights it was scored with
   int vehicles_used = 0;
   bool feasible = true;

@@ -30,15 +30,16 @@ Objective::Objective(const Weights& w) : w_(w) {
   require_weight(w.stay, "stay");
   require_weight(w.mean, "mean");
   require_weight(w.max, "max");
+  require_weight(w.deviation, "deviation");
 }
 
-Weights Objective::weights_of(const Params& p) { return {p.w_travel, p.w_stay, p.w_mean, p.w_max}; }
+Weights Objective::weights_of(const Params& p) { return {p.w_travel, p.w_stay, p.w_mean, p.w_max, p.w_dev}; }
 
 Objective Objective::of(const Instance& inst) { return Objective(weights_of(inst.params())); }
 
 Weights parse_weights(std::string_view text, const Weights& base, const std::string& option) {
   Weights w = base;
-  if (text.empty()) throw InputError(option, "expected name=value pairs (travel, stay, mean, max), got nothing");
+  if (text.empty()) throw InputError(option, "expected name=value pairs (travel, stay, mean, max, deviation), got nothing");
   size_t start = 0;
   std::string seen;  // names given so far: a repeated one is an error, not "last wins"
   while (start <= text.size()) {
@@ -52,8 +53,9 @@ Weights parse_weights(std::string_view text, const Weights& base, const std::str
                    : name == "stay" ? &w.stay
                    : name == "mean" ? &w.mean
                    : name == "max"  ? &w.max
+                   : name == "deviation" ? &w.deviation
                                     : nullptr;
-    if (!slot) throw InputError(option, "unknown weight \"" + name + "\" (travel, stay, mean, max)");
+    if (!slot) throw InputError(option, "unknown weight \"" + name + "\" (travel, stay, mean, max, deviation)");
     if (seen.find("," + name + ",") != std::string::npos)
       throw InputError(option, "weight " + name + " is given twice");
     seen += "," + name + ",";
@@ -79,7 +81,9 @@ std::string format_weights(const Weights& w) {
     const auto r = std::to_chars(buf, buf + sizeof buf, v);
     return std::string(buf, r.ptr);
   };
-  return "travel=" + text(w.travel) + ",stay=" + text(w.stay) + ",mean=" + text(w.mean) + ",max=" + text(w.max);
+  // deviation only when priced: the paper's weights print as they always did.
+  return "travel=" + text(w.travel) + ",stay=" + text(w.stay) + ",mean=" + text(w.mean) + ",max=" + text(w.max) +
+         (w.deviation > 0 ? ",deviation=" + text(w.deviation) : "");
 }
 
 }  // namespace nctd

@@ -25,6 +25,7 @@ struct Weights {
   double stay = 0.1;    // w_s: on stay minutes (waiting + tasks)
   double mean = 1;      // w_mean: on MeanOT = (1/NV) sum OT_k
   double max = 1;       // w_max: on MaxOT
+  double deviation = 0; // w_dev: on sum |t_j - TS_j| per route (SPEC §8, docs/DEVIATION.md); 0: the paper's
   bool operator==(const Weights&) const = default;
 };
 
@@ -60,8 +61,16 @@ class Objective {
   }
   const Fixed& fixed() const { return fixed_; }
 
-  // OT_k = w_t * travel + w_s * stay.
-  double route_cost(double travel, double stay) const { return w_.travel * travel + w_.stay * stay; }
+  // Whether route costs depend on the pickup times beyond waiting: then a
+  // route's schedule trades waiting against deviation and its cost is not a
+  // segment figure (core/deviation_schedule.h, route_cost() in route_segment.h).
+  bool prices_deviation() const { return w_.deviation > 0; }
+  // OT_k = w_t * travel + w_s * stay + w_dev * deviation (deviation: sum over
+  // the route's users of |pickup - requested|; the term is 0 when w_dev is).
+  double route_cost(double travel, double stay, double deviation) const {
+    const double ot = w_.travel * travel + w_.stay * stay;
+    return w_.deviation > 0 ? ot + w_.deviation * deviation : ot;
+  }
   // f = w_mean * sum_ot / NV + w_max * max_ot (NV: vehicles available), with the fixed part's routes.
   double plan_cost(double sum_ot, double max_ot, int num_vehicles) const {
     return w_.mean * (sum_ot + fixed_.sum_ot) / (num_vehicles + fixed_.vehicles) +
@@ -83,7 +92,7 @@ class Objective {
   Fixed fixed_;
 };
 
-// Parses "travel=0.9,stay=0.1,mean=1,max=1" (any subset, any order) on top of
+// Parses "travel=0.9,stay=0.1,mean=1,max=1,deviation=0" (any subset, any order) on top of
 // base. Throws InputError(option, ...) naming the bad key or value.
 Weights parse_weights(std::string_view text, const Weights& base, const std::string& option = "--weights");
 std::string format_weights(const Weights& w);

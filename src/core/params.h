@@ -13,6 +13,8 @@ struct Params {
   double w_stay = 0.1;
   double w_mean = 1;
   double w_max = 1;
+  // SPEC §8: on minutes of deviation from the requested pickups (docs/DEVIATION.md); 0, the paper's objective.
+  double w_dev = 0;
   // SPEC §8: the longest ride (minutes on board) any user may have; a user's
   // own max_ride replaces it. Absent: no limit (the paper's default).
   std::optional<double> max_ride;

@@ -1,6 +1,29 @@
 #include "core/route_segment.h"
 
+#include "core/deviation_schedule.h"
+#include "core/errors.h"
+
 namespace nctd {
+
+void refuse_priced_deviation(const char* who) {
+  throw InternalError(std::string(who) +
+                      ": the objective prices deviation, so a route's cost needs its sequence (route_cost)");
+}
+
+double route_tasks(const Instance& inst, std::span<const int> users) {
+  double tasks = 0;
+  for (int u : users) tasks += inst.task(u);
+  return tasks;
+}
+
+double route_cost(const Instance& inst, const Objective& objective, std::span<const int> users,
+                  const RouteFigures& timing) {
+  if (users.empty()) return 0;
+  if (!objective.prices_deviation()) return objective.route_cost(timing.travel, timing.stay, 0);
+  const Weights& w = objective.weights();
+  const DeviationChoice d = deviation_schedule(inst, w.stay, w.deviation, users);
+  return objective.route_cost(timing.travel, route_tasks(inst, users) + d.waiting, d.deviation);
+}
 
 RouteSegment segment_of(const Instance& inst, int u) {
   RouteSegment s;

@@ -118,9 +118,22 @@ struct RouteFigures {
   // window, arrival, visiting and ride limits (seats and pairs are checked apart)
   bool timing_feasible = true;
 };
+// ot is the min-waiting schedule's OT: with an objective that prices
+// deviation (SPEC §8) a route's cost depends on its whole sequence, so
+// route_figures refuses such an objective (InternalError) and callers take
+// route_cost below.
 RouteFigures route_figures(const Instance& inst, const Objective& objective, const RouteSegment& s);
 // The same without the cost (ot stays 0): times and travel only.
 RouteFigures route_timing(const Instance& inst, const RouteSegment& s);
+
+// The cost OT_k of a route that keeps its timing rules, given its timing
+// figures (route_timing of its segment): w_t * travel + w_s * stay, and with
+// a deviation weight that of the schedule core/deviation_schedule.h chooses.
+// The evaluator's operating_time of the same route gives the same bits.
+double route_cost(const Instance& inst, const Objective& objective, std::span<const int> users,
+                  const RouteFigures& timing);
+// Sum of the users' tasks, in route order.
+double route_tasks(const Instance& inst, std::span<const int> users);
 
 // The formula behind both, given the facility legs leg_out = travel(0,
 // s.first) and leg_back = travel(s.last, 0) (ignored for an empty segment):
@@ -136,10 +149,12 @@ inline RouteFigures route_timing(const RouteSegment& s, double leg_out, double l
                       s.ride_to_last + s.last_task + leg_back <= kTimeEps && f.return_time + s.ride_pairs <= kTimeEps;
   return f;
 }
+[[noreturn]] void refuse_priced_deviation(const char* who);
 inline RouteFigures route_figures(const Objective& objective, const RouteSegment& s, double leg_out, double leg_back,
                                   double beta) {
+  if (objective.prices_deviation()) refuse_priced_deviation("route_figures");
   RouteFigures f = route_timing(s, leg_out, leg_back, beta);
-  if (!s.empty()) f.ot = objective.route_cost(f.travel, f.stay);
+  if (!s.empty()) f.ot = objective.route_cost(f.travel, f.stay, 0);
   return f;
 }
 

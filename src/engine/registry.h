@@ -57,6 +57,10 @@ struct MethodInfo {
   // Keeps users with a fixed vehicle (SPEC §8) in it; the exact method's
   // master prices vehicles by seat kinds alone, so it refuses such days.
   bool plans_fixed_vehicles = true;
+  // Honours a deviation weight (SPEC §8) in its own scoring; the exact
+  // method's route enumeration and pricing bound routes by segment figures
+  // alone, so it refuses such an objective.
+  bool prices_deviation = true;
 
   bool reads(const std::string& option) const;
 };

@@ -173,6 +173,11 @@ SolveReport solve(const Instance& inst, const SolveRequest& request) {
                                    "\"vehicle\"); use search or milp");
   const Objective objective = Objective(request.weights ? *request.weights : Objective::weights_of(inst.params()))
                                   .with_fixed(request.fixed_part);
+  if (objective.prices_deviation() && !method.prices_deviation)
+    throw InputError(request.weights && request.weights->deviation > 0 ? "weights.deviation" : "params.w_dev",
+                     "--method " + method.name +
+                         " cannot price deviation from the requested pickups (a deviation weight > 0); use search "
+                         "or milp");
 
   StopLimits limits;
   limits.time_limit_s = effective_time_limit(method.name, request.options);

@@ -62,9 +62,10 @@ Solution decode_genome(const Instance& inst, const Objective& objective, const G
       on_board[u] = 1;
       append_user(inst, seg, u);
       if (!seats_fit(seg.seats, most)) break;
-      const RouteFigures f = route_figures(inst, objective, seg);
+      const RouteFigures f = route_timing(inst, seg);
       if (!f.timing_feasible) break;
-      pieces[j].push_back({f.ot, seg.seats});
+      const double ot = route_cost(inst, objective, std::span<const int>(tour.data() + j, i - j + 1), f);
+      pieces[j].push_back({ot, seg.seats});
     }
   }
   // split(cap): the best split whose pieces all cost at most cap, by DP. best[k][i]: the best split of the first i

@@ -105,11 +105,12 @@ constexpr ParamField kParamFields[] = {
 
 Params read_params(const json& j) {
   ObjectReader obj(j, "params",
-                   {"alpha", "beta", "gamma", "speed_kmh", "w_travel", "w_stay", "w_mean", "w_max", "max_ride"});
+                   {"alpha", "beta", "gamma", "speed_kmh", "w_travel", "w_stay", "w_mean", "w_max", "w_dev", "max_ride"});
   Params p;  // keys left out keep the SPEC §1 defaults
   for (const ParamField& f : kParamFields)
     if (auto* v = obj.find(f.key)) p.*f.field = read_number(*v, obj.path_of(f.key));
   if (auto* v = obj.find("max_ride")) p.max_ride = read_number(*v, obj.path_of("max_ride"));
+  if (auto* v = obj.find("w_dev")) p.w_dev = read_number(*v, obj.path_of("w_dev"));
   return p;
 }
 
@@ -254,6 +255,7 @@ json instance_to_json(const InstanceSpec& s) {
   json params = json::object();
   for (const ParamField& f : kParamFields) params[f.key] = number_value(s.params.*f.field);
   if (s.params.max_ride) params["max_ride"] = number_value(*s.params.max_ride);
+  if (s.params.w_dev > 0) params["w_dev"] = number_value(s.params.w_dev);  // SPEC §8; absent: the paper's objective
   j["params"] = std::move(params);
   if (s.travel_minutes) {
     json m = json::array();

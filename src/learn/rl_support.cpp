@@ -118,7 +118,7 @@ RolloutCost rollout_cost(const Instance& inst, const Solution& decoded, const Ob
     if (route.users.empty()) continue;
     ++routes;
     routed += static_cast<int>(route.users.size());
-    const double ot = route_figures(inst, objective, segment_of(inst, route.users)).ot;
+    const double ot = route_cost(inst, objective, route.users, route_timing(inst, segment_of(inst, route.users)));
     sum += ot;
     max = std::max(max, ot);
   }

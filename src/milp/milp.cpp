@@ -44,7 +44,7 @@ std::optional<Solution> fill_every_vehicle(const Instance& inst, const Objective
   for (const Route& r : routes)
     if (r.vehicle >= 0 && r.vehicle < inst.num_vehicles()) used[r.vehicle] = 1;
   auto ot_of = [&](const std::vector<int>& users) {
-    return users.empty() ? 0.0 : route_figures(inst, objective, segment_of(inst, users)).ot;
+    return route_cost(inst, objective, users, route_timing(inst, segment_of(inst, users)));
   };
   for (int k = 0; k < inst.num_vehicles(); ++k) {
     if (used[k]) continue;

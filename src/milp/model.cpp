@@ -61,6 +61,8 @@ void Model::build(double global_m) {
   sp_.assign(static_cast<size_t>(K) * nodes_, -1);
   sm_.assign(static_cast<size_t>(K) * nodes_, -1);
   order_.clear();
+  dev_.clear();
+  dev_on_.clear();
   big_m_required_ = 0;
   big_m_used_ = 0;
 
@@ -108,6 +110,22 @@ void Model::build(double global_m) {
           lp_.add_col("sm_" + node_name(j) + "_k" + std::to_string(k), -L(j), 0, mean_w * w.stay, false);
     }
   z_ = lp_.add_col("z", 0, kInf, w.max, false);
+  // Deviation (SPEC §8): dev_i is at most the farther window bound from TS_i; each user is on one route, so the
+  // mean term takes sum_i dev_i, the MaxOT row of k only those k serves (dev_ik).
+  auto TS = [&](int i) { return in.requested(i) - shift_; };
+  auto max_dev = [&](int i) { return std::max(std::fabs(TS(i) - E(i)), std::fabs(L(i) - TS(i))); };
+  if (objective_.prices_deviation()) {
+    dev_.assign(nodes_, -1);
+    for (int i = 1; i <= n; ++i)
+      dev_[i] = lp_.add_col("dev_" + node_name(i), 0, max_dev(i), mean_w * w.deviation, false);
+    if (w.max > 0) {
+      dev_on_.assign(static_cast<size_t>(K) * nodes_, -1);
+      for (int k = 0; k < K; ++k)
+        for (int i = 1; i <= n; ++i)
+          dev_on_[static_cast<size_t>(k) * nodes_ + i] =
+              lp_.add_col("dev_" + node_name(i) + "_k" + std::to_string(k), 0, max_dev(i), 0, false);
+    }
+  }
 
   // --- helpers for sums of arcs ---
   auto arcs_into = [&](int k, int j, bool users_only) {  // x^k_ij over i
@@ -257,8 +275,21 @@ void Model::build(double global_m) {
     for (int j = 1; j <= n; ++j) {
       ot.push_back({s_plus(j, k), -w.stay});
       ot.push_back({s_minus(j, k), -w.stay});
+      if (int d = deviation_on(j, k); d >= 0) ot.push_back({d, -w.deviation});
     }
     lp_.add_row("maxot" + kk, ot, 0, kInf);
+    // --- deviation on k: dev_jk >= dev_j - M(1 - xhat_jk) ---
+    for (int j = 1; j <= n && !dev_on_.empty(); ++j) {
+      const double m = max_dev(j);
+      lp_.add_row("devk_" + node_name(j) + kk,
+                  join({{deviation_on(j, k), 1.0}, {deviation(j), -1.0}}, scaled(arcs_into(k, j, false), -m)), -m,
+                  kInf);
+    }
+  }
+  // --- deviation (SPEC §8): dev_i >= t_i - TS_i and dev_i >= TS_i - t_i ---
+  for (int i = 1; i <= n && !dev_.empty(); ++i) {
+    lp_.add_row("dev_lo_" + node_name(i), {{deviation(i), 1.0}, {t(i), -1.0}}, -TS(i), kInf);
+    lp_.add_row("dev_hi_" + node_name(i), {{deviation(i), 1.0}, {t(i), 1.0}}, TS(i), kInf);
   }
   if (opt_.strengthen) {
     // --- aggregated stay rows (ModelOptions::strengthen; validity in docs/EXACT.md). In a plan exactly one

@@ -63,6 +63,11 @@ class Model {
   int s_plus(int j, int k) const { return sp_[static_cast<size_t>(k) * nodes_ + j]; }
   int s_minus(int i, int k) const { return sm_[static_cast<size_t>(k) * nodes_ + i]; }
   int z() const { return z_; }
+  // SPEC §8 deviation weight (beyond the paper; only when the objective
+  // prices it, else -1): dev_i >= |t_i - TS_i|, and dev_ik = dev_i when k
+  // serves i (0 otherwise) for the MaxOT rows.
+  int deviation(int i) const { return dev_.empty() ? -1 : dev_[i]; }
+  int deviation_on(int i, int k) const { return dev_on_.empty() ? -1 : dev_on_[static_cast<size_t>(k) * nodes_ + i]; }
   // MTZ position column of user i, or -1: only users on a zero-lag arc
   // (task_i + c_ij ~ 0) get one, see model.cpp.
   int order(int i) const { return order_.empty() ? -1 : order_[i]; }
@@ -87,7 +92,7 @@ class Model {
   int nodes_ = 0;
   double shift_ = 0;
   LinearProgram lp_;
-  std::vector<int> x_, t_, t0_, sp_, sm_, order_;
+  std::vector<int> x_, t_, t0_, sp_, sm_, order_, dev_, dev_on_;
   int z_ = -1;
   double big_m_required_ = 0, big_m_used_ = 0;
   bool big_m_raised_ = false;

@@ -1,6 +1,7 @@
 #include "milp/solution_mapping.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/evaluator.h"
 
@@ -15,6 +16,7 @@ std::vector<double> encode_solution(const Model& model, const Solution& sol) {
   for (int i = 1; i <= in.num_users(); ++i) {
     v[model.t(i)] = lp.col_lb[model.t(i)];
     if (model.order(i) >= 0) v[model.order(i)] = lp.col_lb[model.order(i)];
+    if (model.deviation(i) >= 0) v[model.deviation(i)] = std::fabs(in.earliest(i) - in.requested(i));
   }
   auto set = [&](int col, double value) {
     if (col >= 0) v[col] = value;
@@ -23,7 +25,7 @@ std::vector<double> encode_solution(const Model& model, const Solution& sol) {
   for (const Route& r : sol.routes) {
     if (r.users.empty() || r.vehicle == kNoVehicle) continue;
     const int k = r.vehicle;
-    const RouteSchedule s = min_wait_schedule(in, r.users);
+    const RouteSchedule s = route_schedule(in, model.objective(), r.users);
     const size_t m = r.users.size();
     set(model.x(k, 0, r.users.front()), 1);
     set(model.x(k, r.users.back(), 0), 1);
@@ -31,6 +33,9 @@ std::vector<double> encode_solution(const Model& model, const Solution& sol) {
       const int u = r.users[p];
       set(model.t(u), s.pickups[p] - model.time_shift());
       set(model.order(u), double(p + 1));
+      const double dev = std::fabs(s.pickups[p] - in.requested(u));
+      set(model.deviation(u), dev);
+      set(model.deviation_on(u, k), dev);
       if (p > 0) set(model.s_plus(u, k), s.pickups[p] - model.time_shift());
       if (p + 1 < m) {
         set(model.x(k, u, r.users[p + 1]), 1);

@@ -121,9 +121,16 @@ class RouteElimination final : public Operator {
       if (acc.time_warp > kTimeEps) return false;  // only grows: stop early
       acc.append(s.node(users[q]), q == static_cast<size_t>(pos) ? inst.travel(x, users[q]) : edge(q), true);
     }
-    const RouteFigures f = model.figures(acc);
-    ot = f.ot;
-    return f.timing_feasible;
+    const RouteFigures f = model.timing(acc);
+    if (!f.timing_feasible) return false;
+    if (model.prices_deviation()) {
+      std::vector<int> with_x = users;
+      with_x.insert(with_x.begin() + pos, x);
+      ot = model.cost(f, with_x);
+    } else {
+      ot = model.cost(f, {});
+    }
+    return true;
   }
 
   // Plans the insertions into entries_; false when some user has no
@@ -156,7 +163,7 @@ class RouteElimination final : public Operator {
       if (!e.changed) e.users = s.users(e.slot);
       e.changed = true;
       e.users.insert(e.users.begin() + best_pos, x);
-      e.ot = s.model().figures(s.model().of(e.users)).ot;
+      e.ot = s.model().figures(s.model().of(e.users), e.users).ot;
       e.seats += s.node(x).seats;
       e.pairs.add(s.node(x).pairs);
     }

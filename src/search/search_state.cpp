@@ -158,7 +158,7 @@ void SearchState::set_slot(int slot, std::vector<int> users) {
   }
   for (size_t p = m; p-- > 0;)
     s.suffix[p] = p + 1 == m ? model_->node(s.users[p]) : model_->merge(model_->node(s.users[p]), s.suffix[p + 1]);
-  s.ot = m == 0 ? 0 : model_->figures(s.prefix[m - 1]).ot;
+  s.ot = m == 0 ? 0 : model_->figures(s.prefix[m - 1], s.users).ot;
 }
 
 void SearchState::refresh_totals() {
@@ -318,7 +318,7 @@ void SearchState::check_consistency() const {
       ++seen[u];
     }
     const Segment seg = model_->of(s.users);
-    if (std::fabs(model_->figures(seg).ot - s.ot) > 1e-9) fail("OT of slot " + std::to_string(k));
+    if (std::fabs(model_->figures(seg, s.users).ot - s.ot) > 1e-9) fail("OT of slot " + std::to_string(k));
     if (!s.users.empty() && (!model_->feasible(seg) || !model_->fits(seg, k)))
       fail("slot " + std::to_string(k) + " infeasible");
   }

@@ -143,6 +143,21 @@ bool SearchState::choose_vehicles(int from_a, const Load& a, int from_b, const L
   return true;
 }
 
+double SearchState::cost_of(const RoutePlan& r, const RouteFigures& timing) const {
+  if (!model_->prices_deviation()) return model_->cost(timing, {});
+  std::vector<int> users;  // the sequence itself: a deviation-priced cost depends on all of it
+  for (int p = 0; p < r.count; ++p) {
+    const Part& part = r.parts[p];
+    if (part.user > 0) {
+      users.push_back(part.user);
+    } else {
+      const std::vector<int>& from = slots_[part.slot].users;
+      users.insert(users.end(), from.begin() + part.i, from.begin() + part.j);
+    }
+  }
+  return model_->cost(timing, users);
+}
+
 // flatten: the checks above are inlined into their one caller on the hot path.
 [[gnu::flatten]] Move SearchState::score(const Plan& plan) const {
   Move m;
@@ -154,12 +169,12 @@ bool SearchState::choose_vehicles(int from_a, const Load& a, int from_b, const L
   if (!junctions_allowed(plan.a) || !junctions_allowed(plan.b)) return m;
   RouteSegment a, b;
   if (!fold_core(plan.a, a) || !fold_core(plan.b, b)) return m;
-  const RouteFigures fa = model_->figures(a), fb = model_->figures(b);
+  const RouteFigures fa = model_->timing(a), fb = model_->timing(b);
   if (!fa.timing_feasible || !fb.timing_feasible || !pairs_free(plan.a) || !pairs_free(plan.b)) return m;
 
   const bool real_a = plan.from_a >= 0, real_b = plan.from_b >= 0;
   const double old_a = real_a ? slots_[plan.from_a].ot : 0, old_b = real_b ? slots_[plan.from_b].ot : 0;
-  const double new_a = a.empty() ? 0 : fa.ot, new_b = b.empty() ? 0 : fb.ot;
+  const double new_a = a.empty() ? 0 : cost_of(plan.a, fa), new_b = b.empty() ? 0 : cost_of(plan.b, fb);
   const double new_max = std::max({max_excluding(plan.from_a, plan.from_b), new_a, new_b});
   // The sum changes by what the two slots change, computed from them alone:
   // through the total (sum - old + new) its rounding would make the score of

@@ -14,6 +14,7 @@
 // matrices.
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/instance.h"
@@ -76,13 +77,32 @@ class SegmentModel {
     return of(users.data(), users.size());
   }
 
-  // core's route_figures, with the compact facility legs (timing_feasible:
-  // window, arrival, visiting; pairs and seats are checked apart).
+  // core's route_timing, with the compact facility legs (timing_feasible:
+  // window, arrival, visiting; pairs and seats are checked apart; ot unset).
+  RouteFigures timing(const RouteSegment& s) const {
+    return route_timing(s, from_facility_[s.first], to_facility_[s.last], beta_);
+  }
+  // The OT of a route that keeps its timing rules: from its timing figures,
+  // bit for bit core's route_figures; with a deviation weight (SPEC §8) the
+  // route's users are needed too (core's route_cost).
+  bool prices_deviation() const { return objective_.prices_deviation(); }
+  double cost(const RouteFigures& timing, std::span<const int> users) const {
+    return objective_.prices_deviation() ? route_cost(inst_, objective_, users, timing)
+                                         : objective_.route_cost(timing.travel, timing.stay, 0);
+  }
+  // core's route_figures (an objective that prices deviation is refused:
+  // InternalError; the overload below takes the users too).
   RouteFigures figures(const RouteSegment& s) const {
     return route_figures(objective_, s, from_facility_[s.first], to_facility_[s.last], beta_);
   }
+  // Timing figures and cost of a route given by its segment and users.
+  RouteFigures figures(const RouteSegment& s, std::span<const int> users) const {
+    RouteFigures f = timing(s);
+    if (!s.empty()) f.ot = cost(f, users);
+    return f;
+  }
   // Feasible apart from seats: timing and no incompatible pair on board.
-  bool feasible(const Segment& s) const { return s.conflicts == 0 && figures(s).timing_feasible; }
+  bool feasible(const Segment& s) const { return s.conflicts == 0 && timing(s).timing_feasible; }
   bool has_pairs() const { return has_pairs_; }  // the instance has incompatible pairs
 
   // A necessary condition, precomputed for every ordered pair: false when no

@@ -200,7 +200,8 @@ TEST(Replan, ADropoffPassengerOnBoardCannotBeCancelled) {
   s.vehicles = {{"v1", 0, 3}};
   s.travel_minutes = std::vector<std::vector<double>>{{0, 5, 8}, {5, 0, 4}, {8, 4, 0}};
   const Instance day = io::build_instance(s);
-  const Solution plan{{Route(0, {1, 2})}};
+  Solution plan;
+  plan.routes = {Route(0, {1, 2})};
   const Evaluation ev = evaluate(day, plan);
   ASSERT_TRUE(ev.feasible);
   engine::ReplanRequest req;
