@@ -30,7 +30,8 @@ Action add_evaluate_command(CLI::App& app) {
       cmd->add_option("-o,--output", args->output, "write the full scored solution JSON here ('-' for stdout)");
   cmd->add_flag("-q,--quiet", args->quiet, "do not print the schedule");
   cmd->add_flag("--recompute-pickups", args->recompute,
-                "ignore the plan's pickup times and compute the min-waiting schedule (SPEC §3) instead");
+                "ignore the plan's pickup times and compute the objective's schedule instead (SPEC §3's min-waiting "
+                "one; with a deviation weight the one docs/DEVIATION.md defines)");
   cmd->add_option("--weights", args->weights,
                   "score with these objective weights over the day's params, e.g. travel=1,stay=0 (SPEC §8)");
   add_travel_options(*cmd, args->travel);

@@ -100,7 +100,8 @@ Action add_solve_command(CLI::App& app) {
   CLI::Option* output =
       cmd->add_option("-o,--output", args->output, "write the full solution JSON here ('-' for stdout)");
   cmd->add_option("--weights", args->weights,
-                  "objective weights over the day's params, e.g. travel=1,stay=0,mean=1,max=0 (SPEC §8)");
+                  "objective weights over the day's params, e.g. travel=1,stay=0,mean=1,max=0 (SPEC §8); "
+                  "deviation=W prices each minute between a pickup and its requested time (docs/DEVIATION.md)");
   cmd->add_option("--lock", args->lock,
                   "a plan (solution JSON) whose routes marked \"locked\": true are kept as they are (vehicle, users, "
                   "order, given pickups) while the method plans the other users on the other vehicles, and whose "

@@ -69,6 +69,9 @@ void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const
   }
   fmt::print(out, "\nMeanOT {:.3f}  MaxOT {:.3f}  OT {:.3f}  (vehicles used {}/{})\n", ev.mean_ot, ev.max_ot, ev.ot,
              ev.vehicles_used, inst.num_vehicles());
+  if (ev.weights.deviation > 0)  // SPEC §8: the OT above includes w_dev * these minutes
+    fmt::print(out, "Deviation from the requested {} times: {:.1f} min in all (weight {})\n",
+               inst.is_dropoff() ? "drop-off" : "pickup", ev.deviation, ev.weights.deviation);
   if (!ev.violations.empty()) {
     fmt::print(out, "{} violation{}:\n", ev.violations.size(), ev.violations.size() == 1 ? "" : "s");
     for (const Violation& v : ev.violations) fmt::print(out, "  {:<20} {}\n", to_string(v.kind), v.detail);

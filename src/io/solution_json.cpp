@@ -17,7 +17,7 @@ Route read_route(const json& j, const std::string& path, const Instance& inst) {
   // A day's stop times are its pickups, or on a drop-off day its drop-offs; the other key is unknown there.
   const char* times_key = inst.is_dropoff() ? "dropoffs" : "pickups";
   ObjectReader obj(j, path,
-                   {"vehicle", "users", times_key, "rides", "depart", "return", "travel", "stay", "ot", "locked"});
+                   {"vehicle", "users", times_key, "rides", "depart", "return", "travel", "stay", "ot", "locked", "deviation"});
   Route r;
   const json& vehicle = obj.require("vehicle");
   if (!vehicle.is_null()) {
@@ -82,6 +82,9 @@ json route_json(const Instance& inst, const RouteResult& r) {
           {"ot", number_value(r.ot)}};
 }
 
+// SPEC §8: minutes between each user's time and its requested one, written when the objective prices them.
+void add_deviation(json& j, const RouteResult& r) { j["deviation"] = number_value(r.schedule.deviation); }
+
 json violation_json(const Instance& inst, const Violation& v) {
   return {{"kind", to_string(v.kind)},
           {"vehicle", id_or_null(v.vehicle != kNoVehicle, v.vehicle != kNoVehicle ? inst.vehicle_id(v.vehicle) : "")},
@@ -138,6 +141,7 @@ json solution_to_json(const Instance& inst, const Solution& sol, const Evaluatio
   json routes = json::array();
   for (size_t r = 0; r < ev.routes.size(); ++r) {
     routes.push_back(route_json(inst, ev.routes[r]));
+    if (ev.weights.deviation > 0) add_deviation(routes.back(), ev.routes[r]);
     if (sol.routes[r].locked) routes.back()["locked"] = true;
     if (sol.routes[r].locked_to_vehicle) routes.back()["locked"] = "vehicle";
   }
@@ -161,6 +165,10 @@ json solution_to_json(const Instance& inst, const Solution& sol, const Evaluatio
             {"method", sol.method},
             {"seed", sol.seed ? json(*sol.seed) : json(nullptr)},
             {"runtime_ms", number_value(sol.runtime_ms)}};
+  if (ev.weights.deviation > 0) {
+    j["objective"]["weights"]["deviation"] = number_value(ev.weights.deviation);
+    j["objective"]["deviation"] = number_value(ev.deviation);
+  }
   if (sol.status) j["status"] = to_string(*sol.status);
   if (!sol.stats.empty()) {
     json stats = json::object();

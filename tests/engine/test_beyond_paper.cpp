@@ -12,6 +12,7 @@
 #include "core/evaluator.h"
 #include "core/route_segment.h"
 #include "core/tolerance.h"
+#include "engine/registry.h"
 #include "engine/solve.h"
 #include "io/build_instance.h"
 #include "io/instance_json.h"
@@ -398,6 +399,74 @@ TEST(FixedVehicle, LockingARouteToItsVehicleKeepsItsUsersThere) {
     for (int u : route.users) c_in_v1 = c_in_v1 || (u == 3 && route.vehicle == 0);
   EXPECT_TRUE(c_in_v1);
   EXPECT_GT(rep.evaluation->ot, 31.933333 + 1e-6);  // the optimum moves c, so the lock costs something
+}
+
+
+// SPEC §8 deviation weight (docs/DEVIATION.md): the search and the MILP reach
+// the exhaustive optimum of the priced objective on random tiny days, pick-up
+// and drop-off, with and without ride limits; every other method runs and is
+// scored by the evaluator, except the exact method, which refuses.
+TEST(Deviation, SearchAndMilpReachTheExhaustiveOptimum) {
+  int feasible = 0, moved = 0;
+  for (uint64_t seed = 1; feasible < 12 && seed <= 60; ++seed) {
+    testing::RandomInstanceOptions ro;
+    ro.users = 4 + static_cast<int>(seed % 2);
+    ro.vehicles = 2;
+    InstanceSpec spec = testing::random_instance_spec(seed, ro);
+    spec.params.w_dev = seed % 2 ? 0.3 : 0.05;
+    if (seed % 3 == 0) spec.params.max_ride = 50;
+    const Instance day = io::build_instance(spec);
+    const auto best = testing::solve_exhaustive(day);
+    if (!best.best) continue;
+    ++feasible;
+    expect_search_and_milp_reach(day, best, seed);
+    // The priced schedule is not the min-waiting one somewhere: the weight is doing something.
+    const Evaluation ev = evaluate(day, *best.best);
+    for (size_t r = 0; r < ev.routes.size(); ++r)
+      moved += ev.routes[r].schedule.pickups != min_wait_schedule(day, ev.routes[r].users).pickups;
+  }
+  EXPECT_GE(feasible, 10);
+  EXPECT_GE(moved, 5);
+}
+
+TEST(Deviation, DropoffDaysPriceTheDeviationOfTheHomeArrival) {
+  InstanceSpec spec = dropoff_example_spec();
+  spec.params.w_dev = 0.2;
+  const Instance day = io::build_instance(spec);
+  const auto best = testing::solve_exhaustive(day);
+  ASSERT_TRUE(best.best);
+  expect_search_and_milp_reach(day, best, 0, [&](const Evaluation& ev) {
+    double deviation = 0;
+    for (const RouteResult& rr : ev.routes)
+      for (size_t p = 0; p < rr.users.size(); ++p)
+        deviation += std::fabs(rr.schedule.pickups[p] - *day.user(rr.users[p]).pickup);  // drop-off times
+    EXPECT_NEAR(ev.deviation, deviation, 1e-9);
+  });
+}
+
+TEST(Deviation, EveryMethodRunsOrRefusesNamingTheWeight) {
+  InstanceSpec spec = testing::worked_example_spec();
+  spec.params.w_dev = 0.1;
+  const Instance day = io::build_instance(spec);
+  for (const engine::MethodInfo& m : engine::methods()) {
+    engine::SolveRequest r;
+    r.method = m.name;
+    if (m.reads("max-iterations")) r.options.set("max-iterations", int64_t{50});
+    if (m.reads("time-limit")) r.options.set("time-limit", 5.0);
+    if (!m.prices_deviation) {
+      try {
+        engine::solve(day, r);
+        ADD_FAILURE() << m.name << " accepted a deviation weight it cannot price";
+      } catch (const InputError& e) {
+        EXPECT_EQ(e.path(), "params.w_dev") << m.name;
+      }
+      continue;
+    }
+    const engine::SolveReport rep = engine::solve(day, r);
+    ASSERT_TRUE(rep.evaluation) << m.name;
+    EXPECT_EQ(rep.weights.deviation, 0.1) << m.name;
+    EXPECT_EQ(rep.evaluation->objective, evaluate(day, *rep.solution).objective) << m.name;
+  }
 }
 
 }  // namespace
