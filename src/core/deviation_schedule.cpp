@@ -89,23 +89,26 @@ struct Convex {
     }
     return {left, at};
   }
-  // t -> min over u <= t - shift of this(u): the cost of the users so far
-  // when the next one is fetched at t, the vehicle waiting as needed.
-  Convex prefix_min_shifted(double shift) const {
-    Convex h;
-    h.lo = lo + shift;
-    h.at_lo = at_lo;
+  // Becomes t -> min over u <= t - shift of this(u): the cost of the users
+  // so far when the next one is fetched at t, the vehicle waiting as needed.
+  // In place (the search calls this for every scored move).
+  void prefix_min_shift(double shift) {
     const double left = argmin().first;
-    if (left <= lo) return h;  // non-decreasing: flat from the start
-    h.slope = slope;
-    double before = slope;
-    for (const auto& [k, rise] : kinks) {
-      if (k >= left) break;
-      h.kinks.push_back({k + shift, rise});
-      before += rise;
+    if (left <= lo) {  // non-decreasing: flat from the start
+      slope = 0;
+      kinks.clear();
+    } else {
+      double before = slope;
+      size_t keep = 0;
+      for (; keep < kinks.size() && kinks[keep].first < left; ++keep) {
+        before += kinks[keep].second;
+        kinks[keep].first += shift;
+      }
+      kinks.resize(keep);
+      kinks.push_back({left + shift, -before});  // flat from the minimiser on
     }
-    h.kinks.push_back({left + shift, -before});  // flat from the minimiser on
-    return h;
+    lo += shift;
+    hi = kInf;
   }
 };
 
@@ -119,10 +122,25 @@ struct Chain {
 // Minimises w_stay * (t_m - t_1) + w_dev * sum |t_j - TS_j| over the chain
 // by the forward dynamic program; the last pickup takes its earliest
 // optimum and each earlier one the latest optimum that reaches the next.
+// Scratch reused across calls (no allocation per scored move), one per thread.
+struct Scratch {
+  Chain chain, fixed;
+  Convex g;
+  std::vector<double> latest_best, t, tt, offset, reach, candidates;
+};
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
 bool solve_chain(const Chain& c, std::vector<double>& t, double& value) {
   const size_t m = c.lo.size();
-  std::vector<double> latest_best(m);
-  Convex g;
+  Scratch& s = scratch();
+  std::vector<double>& latest_best = s.latest_best;
+  latest_best.resize(m);
+  Convex& g = s.g;
+  g.kinks.clear();
+  g.at_lo = g.slope = 0;
   g.lo = c.lo[0];
   g.hi = c.hi[0];
   if (g.lo > g.hi) {
@@ -133,7 +151,7 @@ bool solve_chain(const Chain& c, std::vector<double>& t, double& value) {
   g.add_abs(c.w_dev, c.requested[0]);
   for (size_t j = 1; j < m; ++j) {
     latest_best[j - 1] = g.argmin().second;
-    g = g.prefix_min_shifted(c.gap[j - 1]);
+    g.prefix_min_shift(c.gap[j - 1]);
     g.add_abs(c.w_dev, c.requested[j]);
     if (!g.restrict(c.lo[j], c.hi[j])) return false;
   }
@@ -162,7 +180,12 @@ DeviationChoice deviation_schedule(const Instance& inst, double w_stay, double w
     if (pickups) pickups->clear();
     return out;
   }
-  Chain c;
+  Scratch& s = scratch();
+  Chain& c = s.chain;
+  c.lo.clear();
+  c.hi.clear();
+  c.requested.clear();
+  c.gap.clear();
   c.w_stay = w_stay;
   c.w_dev = w_dev;
   double min_arrive_by = kInf;
@@ -178,23 +201,26 @@ DeviationChoice deviation_schedule(const Instance& inst, double w_stay, double w
   const double tail = inst.task(last) + inst.travel(last, 0);  // last pickup to the return
   c.hi[m - 1] = std::min(c.hi[m - 1], min_arrive_by - inst.params().beta - tail);
   // Ride limits as t_j >= T - reach_j (T: the last pickup); the last user's own ride is fixed by the sequence.
-  std::vector<double> reach(m, kInf);
+  std::vector<double>& reach = s.reach;
+  reach.assign(m, kInf);
   bool rides = false;
   for (size_t p = 0; p + 1 < m; ++p) {
     reach[p] = inst.max_ride(users[p]) - tail;
     rides = rides || std::isfinite(reach[p]);
   }
 
-  std::vector<double> t;
+  std::vector<double>& t = s.t;
   double value = 0;
   bool found = false;
   if (!rides) {
     found = solve_chain(c, t, value);
   } else {
     // The last pickup at each value an optimal vertex can give it (see the header).
-    std::vector<double> offset(m, 0);  // tasks and travel from pickup 0 to pickup p, without waiting
+    std::vector<double>& offset = s.offset;  // tasks and travel from pickup 0 to pickup p, without waiting
+    offset.assign(m, 0);
     for (size_t p = 1; p < m; ++p) offset[p] = offset[p - 1] + c.gap[p - 1];
-    std::vector<double> candidates{c.hi[m - 1]};
+    std::vector<double>& candidates = s.candidates;
+    candidates.assign(1, c.hi[m - 1]);
     for (size_t k = 0; k < m; ++k)
       for (double anchor : {c.lo[k], c.hi[k], c.requested[k]}) {
         candidates.push_back(anchor + offset[m - 1] - offset[k]);
@@ -202,8 +228,9 @@ DeviationChoice deviation_schedule(const Instance& inst, double w_stay, double w
           if (std::isfinite(reach[j])) candidates.push_back(anchor + offset[j] - offset[k] + reach[j]);
       }
     std::sort(candidates.begin(), candidates.end());
-    Chain fixed = c;
-    std::vector<double> tt;
+    Chain& fixed = s.fixed;
+    fixed = c;
+    std::vector<double>& tt = s.tt;
     double best = kInf;
     for (double last_pickup : candidates) {
       if (last_pickup < c.lo[m - 1] - kTimeEps || last_pickup > c.hi[m - 1] + kTimeEps) continue;
@@ -226,7 +253,7 @@ DeviationChoice deviation_schedule(const Instance& inst, double w_stay, double w
   for (double g : c.gap) inner += g;
   out.waiting = std::max(0.0, t[m - 1] - t[0] - inner);
   out.deviation = deviation_of(inst, users, t);
-  if (pickups) *pickups = std::move(t);
+  if (pickups) pickups->assign(t.begin(), t.end());
   return out;
 }
 

@@ -39,7 +39,8 @@ Objective Objective::of(const Instance& inst) { return Objective(weights_of(inst
 
 Weights parse_weights(std::string_view text, const Weights& base, const std::string& option) {
   Weights w = base;
-  if (text.empty()) throw InputError(option, "expected name=value pairs (travel, stay, mean, max, deviation), got nothing");
+  if (text.empty())
+    throw InputError(option, "expected name=value pairs (travel, stay, mean, max, deviation), got nothing");
   size_t start = 0;
   std::string seen;  // names given so far: a repeated one is an error, not "last wins"
   while (start <= text.size()) {
@@ -49,12 +50,12 @@ Weights parse_weights(std::string_view text, const Weights& base, const std::str
     if (eq == std::string_view::npos)
       throw InputError(option, "expected name=value, got \"" + std::string(item) + "\"");
     const std::string name(item.substr(0, eq)), value(item.substr(eq + 1));
-    double* slot = name == "travel" ? &w.travel
-                   : name == "stay" ? &w.stay
-                   : name == "mean" ? &w.mean
-                   : name == "max"  ? &w.max
+    double* slot = name == "travel"      ? &w.travel
+                   : name == "stay"      ? &w.stay
+                   : name == "mean"      ? &w.mean
+                   : name == "max"       ? &w.max
                    : name == "deviation" ? &w.deviation
-                                    : nullptr;
+                                         : nullptr;
     if (!slot) throw InputError(option, "unknown weight \"" + name + "\" (travel, stay, mean, max, deviation)");
     if (seen.find("," + name + ",") != std::string::npos)
       throw InputError(option, "weight " + name + " is given twice");

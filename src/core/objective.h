@@ -21,11 +21,11 @@ class Instance;
 struct Params;
 
 struct Weights {
-  double travel = 0.9;  // w_t: on travel minutes
-  double stay = 0.1;    // w_s: on stay minutes (waiting + tasks)
-  double mean = 1;      // w_mean: on MeanOT = (1/NV) sum OT_k
-  double max = 1;       // w_max: on MaxOT
-  double deviation = 0; // w_dev: on sum |t_j - TS_j| per route (SPEC §8, docs/DEVIATION.md); 0: the paper's
+  double travel = 0.9;   // w_t: on travel minutes
+  double stay = 0.1;     // w_s: on stay minutes (waiting + tasks)
+  double mean = 1;       // w_mean: on MeanOT = (1/NV) sum OT_k
+  double max = 1;        // w_max: on MaxOT
+  double deviation = 0;  // w_dev: on sum |t_j - TS_j| per route (SPEC §8, docs/DEVIATION.md); 0: the paper's
   bool operator==(const Weights&) const = default;
 };
 

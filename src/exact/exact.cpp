@@ -51,7 +51,8 @@ double arc_bound_total_ot(const Instance& inst, const Objective& objective) {
     out += best_out;
     tasks += inst.task(i);
   }
-  return objective.route_cost(std::max(in, out), tasks, 0);  // a lower bound; the exact method refuses a deviation weight
+  return objective.route_cost(std::max(in, out), tasks,
+                              0);  // a lower bound; the exact method refuses a deviation weight
 }
 
 double route_ot_cap(const Instance& inst, const Objective& objective, double upper_bound, double total_ot_bound) {

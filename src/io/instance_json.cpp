@@ -104,8 +104,9 @@ constexpr ParamField kParamFields[] = {
 };
 
 Params read_params(const json& j) {
-  ObjectReader obj(j, "params",
-                   {"alpha", "beta", "gamma", "speed_kmh", "w_travel", "w_stay", "w_mean", "w_max", "w_dev", "max_ride"});
+  ObjectReader obj(
+      j, "params",
+      {"alpha", "beta", "gamma", "speed_kmh", "w_travel", "w_stay", "w_mean", "w_max", "w_dev", "max_ride"});
   Params p;  // keys left out keep the SPEC §1 defaults
   for (const ParamField& f : kParamFields)
     if (auto* v = obj.find(f.key)) p.*f.field = read_number(*v, obj.path_of(f.key));

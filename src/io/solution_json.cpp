@@ -16,8 +16,9 @@ namespace {
 Route read_route(const json& j, const std::string& path, const Instance& inst) {
   // A day's stop times are its pickups, or on a drop-off day its drop-offs; the other key is unknown there.
   const char* times_key = inst.is_dropoff() ? "dropoffs" : "pickups";
-  ObjectReader obj(j, path,
-                   {"vehicle", "users", times_key, "rides", "depart", "return", "travel", "stay", "ot", "locked", "deviation"});
+  ObjectReader obj(
+      j, path,
+      {"vehicle", "users", times_key, "rides", "depart", "return", "travel", "stay", "ot", "locked", "deviation"});
   Route r;
   const json& vehicle = obj.require("vehicle");
   if (!vehicle.is_null()) {

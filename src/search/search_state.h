@@ -192,7 +192,7 @@ class SearchState {
     bool empty() const { return size == 0; }
   };
   void add_load(const RoutePlan& r, Load& l) const;
-  bool junctions_allowed(const RoutePlan& r) const;  // may_follow at every junction of its parts
+  bool junctions_allowed(const RoutePlan& r) const;                      // may_follow at every junction of its parts
   double cost_of(const RoutePlan& r, const RouteFigures& timing) const;  // OT of new contents that keep their rules
   bool fits(const Load& l, int slot) const { return l.empty() || seats_fit(l.seats, capacity_[slot]); }
   int best_free_slot(const Load& l, int exclude) const;

@@ -145,7 +145,8 @@ bool SearchState::choose_vehicles(int from_a, const Load& a, int from_b, const L
 
 double SearchState::cost_of(const RoutePlan& r, const RouteFigures& timing) const {
   if (!model_->prices_deviation()) return model_->cost(timing, {});
-  std::vector<int> users;  // the sequence itself: a deviation-priced cost depends on all of it
+  thread_local std::vector<int> users;  // the sequence itself: a deviation-priced cost depends on all of it
+  users.clear();
   for (int p = 0; p < r.count; ++p) {
     const Part& part = r.parts[p];
     if (part.user > 0) {

@@ -88,9 +88,9 @@ Weights read_weights(const Envelope& env, const Instance& day) {
   Weights weights = Objective::weights_of(day.params());
   if (const json* w = env.find("weights")) {
     io::ObjectReader wr(*w, "weights", {"travel", "stay", "mean", "max", "deviation"});
-    for (auto [key, field] : {std::pair{"travel", &Weights::travel}, std::pair{"stay", &Weights::stay},
-                              std::pair{"mean", &Weights::mean}, std::pair{"max", &Weights::max},
-                              std::pair{"deviation", &Weights::deviation}})
+    for (auto [key, field] :
+         {std::pair{"travel", &Weights::travel}, std::pair{"stay", &Weights::stay}, std::pair{"mean", &Weights::mean},
+          std::pair{"max", &Weights::max}, std::pair{"deviation", &Weights::deviation}})
       if (const json* v = wr.find(key)) weights.*field = io::read_number(*v, wr.path_of(key));
   }
   return weights;

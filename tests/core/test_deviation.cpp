@@ -184,7 +184,8 @@ TEST(Deviation, WeightsAreChecked) {
   EXPECT_EQ(parse_weights("deviation=0.5", Weights{}).deviation, 0.5);
   EXPECT_THROW(parse_weights("deviation=x", Weights{}), InputError);
   EXPECT_EQ(format_weights(Weights{}), "travel=0.9,stay=0.1,mean=1,max=1");
-  EXPECT_EQ(format_weights(parse_weights("deviation=0.25", Weights{})), "travel=0.9,stay=0.1,mean=1,max=1,deviation=0.25");
+  EXPECT_EQ(format_weights(parse_weights("deviation=0.25", Weights{})),
+            "travel=0.9,stay=0.1,mean=1,max=1,deviation=0.25");
   InstanceSpec spec = testing::worked_example_spec();
   spec.params.w_dev = -0.1;
   try {

@@ -401,7 +401,6 @@ TEST(FixedVehicle, LockingARouteToItsVehicleKeepsItsUsersThere) {
   EXPECT_GT(rep.evaluation->ot, 31.933333 + 1e-6);  // the optimum moves c, so the lock costs something
 }
 
-
 // SPEC §8 deviation weight (docs/DEVIATION.md): the search and the MILP reach
 // the exhaustive optimum of the priced objective on random tiny days, pick-up
 // and drop-off, with and without ride limits; every other method runs and is
