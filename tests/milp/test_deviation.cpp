@@ -64,7 +64,9 @@ double schedule_value(const Instance& inst, double w_stay, double w_dev, const s
     const int u = users[p];
     EXPECT_GE(t[p], inst.earliest(u) - 1e-6);
     EXPECT_LE(t[p], inst.latest(u) + 1e-6);
-    if (p > 0) EXPECT_GE(t[p] - t[p - 1], inst.task(users[p - 1]) + inst.travel(users[p - 1], u) - 1e-6);
+    if (p > 0) {
+      EXPECT_GE(t[p] - t[p - 1], inst.task(users[p - 1]) + inst.travel(users[p - 1], u) - 1e-6);
+    }
     min_arrive_by = std::min(min_arrive_by, inst.arrive_by(u));
   }
   const double back = t[m - 1] + inst.task(users.back()) + inst.travel(users.back(), 0);
