@@ -12,12 +12,15 @@
 #include "core/errors.h"
 #include "io/instance_json.h"
 #include "io/roster.h"
+#include "io/vrptw.h"
 
 namespace nctd::cli {
 
 Action add_import_command(CLI::App& app) {
   struct Args {
     io::RosterRequest request;
+    std::string format = "roster";
+    io::VrptwRequest vrptw;
     std::string output;
   };
   auto args = std::make_shared<Args>();
@@ -31,17 +34,58 @@ Action add_import_command(CLI::App& app) {
       "with dropoff and depart_after in place of pickup and arrive_by (docs/DROPOFF.md).\n"
       "Times HH:MM or HH:MM:SS. Fleet: id, wheelchair_seats, normal_seats. Pairs (users who must not ride\n"
       "together): a, b. Every problem of every file is reported at once, by file, line and column, and nothing\n"
-      "is written then (exit 2). docs/IMPORT.md");
-  cmd->add_option("roster", r.roster, "the users, one row each (CSV)")->required();
-  cmd->add_option("--fleet", r.fleet, "the vehicles (CSV: id, wheelchair_seats, normal_seats)")->required();
-  cmd->add_option("--pairs", r.pairs, "incompatible pairs (CSV: a, b)");
-  cmd->add_option("--facility", r.facility, "the facility's location: LAT,LNG (or X,Y for a roster in km)")->required();
+      "is written then (exit 2). docs/IMPORT.md\n"
+      "--format solomon|vrplib: a VRPTW benchmark file instead (Solomon / Gehring-Homberger text, or CVRPTW in\n"
+      "VRPLIB form): customers become users c<number> with explicit windows, service times as tasks, demands as\n"
+      "seats; the file's fleet; the total distance as objective. docs/VRPTW.md");
+  cmd->add_option("file", r.roster, "the roster (CSV, one row per user), or the VRPTW file with --format")->required();
+  cmd->add_option("--format", args->format, "roster (default), solomon or vrplib")
+      ->check(CLI::IsMember({"roster", "solomon", "vrplib"}));
+  cmd->add_option("--fleet", r.fleet, "roster: the vehicles (CSV: id, wheelchair_seats, normal_seats); required");
+  cmd->add_option("--pairs", r.pairs, "roster: incompatible pairs (CSV: a, b)");
+  cmd->add_option("--facility", r.facility, "roster: the facility's location: LAT,LNG (or X,Y in km); required");
+  io::VrptwRequest& v = args->vrptw;
+  cmd->add_option("--distances", v.distances,
+                  "VRPTW: file (default: Solomon exact, VRPLIB its EDGE_WEIGHT_TYPE), exact, or dimacs (truncated "
+                  "to one decimal)")
+      ->transform(
+          CLI::CheckedTransformer(std::map<std::string, io::VrptwDistances>{{"file", io::VrptwDistances::File},
+                                                                            {"exact", io::VrptwDistances::Exact},
+                                                                            {"dimacs", io::VrptwDistances::Dimacs}}));
+  cmd->add_option("--objective", v.objective,
+                  "VRPTW: distance (default: total distance) or vehicles-distance (fewer vehicles first)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, io::VrptwObjective>{{"distance", io::VrptwObjective::Distance},
+                                                    {"vehicles-distance", io::VrptwObjective::VehiclesThenDistance}}));
+  cmd->add_option("--vehicles", v.vehicles, "VRPTW: the fleet size (default: the file's vehicle number)")
+      ->check(CLI::Range(1, 5000));
   cmd->add_option("--name", r.name, "the day's name (default: the roster file's name)");
   cmd->add_option("--direction", r.direction, "pickup (morning, default) or dropoff (afternoon)")
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, Direction>{{"pickup", Direction::Pickup}, {"dropoff", Direction::Dropoff}}));
   CLI::Option* output = cmd->add_option("-o,--output", args->output, "write the day here ('-' for stdout)")->required();
   return [args, output] {
+    if (args->format != "roster") {
+      for (const auto& [given, flag] :
+           {std::pair{!args->request.fleet.empty(), "--fleet"}, std::pair{!args->request.pairs.empty(), "--pairs"},
+            std::pair{!args->request.facility.empty(), "--facility"}})
+        if (given) throw InputError(flag, std::string(flag) + " is for a roster; a VRPTW file gives its own");
+      io::VrptwRequest v = args->vrptw;
+      v.path = args->request.roster;
+      v.format = args->format == "solomon" ? io::VrptwFormat::Solomon : io::VrptwFormat::Vrplib;
+      v.name = args->request.name;
+      auto target = given_output(*output, "-o", args->output, {v.path});
+      const InstanceSpec spec = io::import_vrptw(v);
+      target->write(io::instance_to_json(spec).dump(2) + "\n");
+      if (!target->is_stdout())
+        fmt::print(stderr, "wrote {} ({} customers, {} vehicles of {} seats{})\n", target->path(), spec.users.size(),
+                   spec.vehicles.size(), spec.vehicles.front().normal_seats,
+                   spec.travel_minutes ? ", rounded distances as a matrix" : "");
+      return int(kExitOk);
+    }
+    for (const auto& [missing, flag] :
+         {std::pair{args->request.fleet.empty(), "--fleet"}, std::pair{args->request.facility.empty(), "--facility"}})
+      if (missing) throw InputError(flag, std::string(flag) + " is required for a roster");
     std::vector<std::string> inputs = {args->request.roster, args->request.fleet};
     if (!args->request.pairs.empty()) inputs.push_back(args->request.pairs);
     auto target = given_output(*output, "-o", args->output, inputs);  // checked before reading anything

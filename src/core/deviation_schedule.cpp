@@ -14,7 +14,8 @@ namespace nctd {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Slopes are sums of +-w_stay and +-2 w_dev: one that rounds to a few ulps is zero.
+// Slopes are sums of +-w_stay and +-2 w_dev: one within a few ulps of them is
+// zero (so the tolerances scale with the weights, which may reach 1e6).
 constexpr double kSlopeEps = 1e-12;
 
 // A convex piecewise-linear function on [lo, hi] (hi may be +inf): its value
@@ -24,6 +25,7 @@ struct Convex {
   double at_lo = 0;
   double slope = 0;
   std::vector<std::pair<double, double>> kinks;  // (x, rise > 0), lo < x < hi, ascending
+  double slope_eps = kSlopeEps;                  // a slope within it is flat
 
   void add_linear(double a) {
     at_lo += a * lo;
@@ -76,13 +78,13 @@ struct Convex {
   std::pair<double, double> argmin() const {
     double s = slope, at = lo;
     size_t i = 0;
-    while (s < -kSlopeEps) {
+    while (s < -slope_eps) {
       if (i == kinks.size()) return {hi, hi};
       at = kinks[i].first;
       s += kinks[i++].second;
     }
     const double left = at;
-    while (s <= kSlopeEps) {
+    while (s <= slope_eps) {
       if (i == kinks.size()) return {left, hi};
       at = kinks[i].first;
       s += kinks[i++].second;
@@ -141,6 +143,7 @@ bool solve_chain(const Chain& c, std::vector<double>& t, double& value) {
   Convex& g = s.g;
   g.kinks.clear();
   g.at_lo = g.slope = 0;
+  g.slope_eps = kSlopeEps * std::max(1.0, c.w_stay + 2 * c.w_dev);
   g.lo = c.lo[0];
   g.hi = c.hi[0];
   if (g.lo > g.hi) {
@@ -211,10 +214,12 @@ DeviationChoice deviation_schedule(const Instance& inst, double w_stay, double w
 
   std::vector<double>& t = s.t;
   double value = 0;
-  bool found = false;
-  if (!rides) {
-    found = solve_chain(c, t, value);
-  } else {
+  bool found = solve_chain(c, t, value);
+  // The limits' optimum is the one without them whenever that keeps them (and then the same tie choice).
+  bool kept = found;
+  for (size_t p = 0; kept && rides && p + 1 < m; ++p) kept = t[m - 1] - t[p] <= reach[p] + kTimeEps;
+  if (!kept && rides) {
+    found = false;
     // The last pickup at each value an optimal vertex can give it (see the header).
     std::vector<double>& offset = s.offset;  // tasks and travel from pickup 0 to pickup p, without waiting
     offset.assign(m, 0);
@@ -232,13 +237,14 @@ DeviationChoice deviation_schedule(const Instance& inst, double w_stay, double w
     fixed = c;
     std::vector<double>& tt = s.tt;
     double best = kInf;
+    const double tie = Objective::kCostEps * std::max(1.0, w_stay + w_dev);  // costs scale with the weights
     for (double last_pickup : candidates) {
       if (last_pickup < c.lo[m - 1] - kTimeEps || last_pickup > c.hi[m - 1] + kTimeEps) continue;
       last_pickup = std::clamp(last_pickup, c.lo[m - 1], std::max(c.lo[m - 1], c.hi[m - 1]));
       for (size_t p = 0; p + 1 < m; ++p) fixed.lo[p] = std::max(c.lo[p], last_pickup - reach[p]);
       fixed.lo[m - 1] = fixed.hi[m - 1] = last_pickup;
       double v = 0;
-      if (solve_chain(fixed, tt, v) && v < best - Objective::kCostEps) {
+      if (solve_chain(fixed, tt, v) && v < best - tie) {
         best = v;
         t = tt;
         value = v;

@@ -16,7 +16,8 @@
 // That is a small linear program on a chain; it is solved exactly by a
 // dynamic program over convex piecewise-linear functions of each pickup
 // time (the cost of the users up to j with j fetched at t). Ride limits
-// couple every pickup with the last one; then the last pickup T is fixed in
+// couple every pickup with the last one. When the schedule without them keeps
+// them it is the answer; otherwise the last pickup T is fixed in
 // turn at each of the finitely many values an optimal vertex can take (an
 // anchor -- a window bound, a requested time or the deadline -- plus the
 // tasks and travel along a chain of tight rules, docs/DEVIATION.md), and the

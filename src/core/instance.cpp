@@ -76,6 +76,7 @@ void validate_params(const Params& p) {
   require_weight(p.w_mean, "params.w_mean");
   require_weight(p.w_max, "params.w_max");
   require_weight(p.w_dev, "params.w_dev");
+  require_weight(p.vehicle_cost, "params.vehicle_cost");
   if (p.max_ride) require_minutes(*p.max_ride, "params.max_ride");
 }
 

@@ -31,16 +31,20 @@ Objective::Objective(const Weights& w) : w_(w) {
   require_weight(w.mean, "mean");
   require_weight(w.max, "max");
   require_weight(w.deviation, "deviation");
+  require_weight(w.vehicle, "vehicle");
 }
 
-Weights Objective::weights_of(const Params& p) { return {p.w_travel, p.w_stay, p.w_mean, p.w_max, p.w_dev}; }
+Weights Objective::weights_of(const Params& p) {
+  return {p.w_travel, p.w_stay, p.w_mean, p.w_max, p.w_dev, p.aggregate, p.vehicle_cost};
+}
 
 Objective Objective::of(const Instance& inst) { return Objective(weights_of(inst.params())); }
 
 Weights parse_weights(std::string_view text, const Weights& base, const std::string& option) {
   Weights w = base;
   if (text.empty())
-    throw InputError(option, "expected name=value pairs (travel, stay, mean, max, deviation), got nothing");
+    throw InputError(option,
+                     "expected name=value pairs (travel, stay, mean, max, deviation, vehicle, objective), got nothing");
   size_t start = 0;
   std::string seen;  // names given so far: a repeated one is an error, not "last wins"
   while (start <= text.size()) {
@@ -50,13 +54,25 @@ Weights parse_weights(std::string_view text, const Weights& base, const std::str
     if (eq == std::string_view::npos)
       throw InputError(option, "expected name=value, got \"" + std::string(item) + "\"");
     const std::string name(item.substr(0, eq)), value(item.substr(eq + 1));
+    if (name == "objective") {  // the aggregate, by name
+      if (seen.find(",objective,") != std::string::npos) throw InputError(option, "objective is given twice");
+      seen += ",objective,";
+      if (value != "mean-max" && value != "total")
+        throw InputError(option, "objective must be mean-max or total, got \"" + value + "\"");
+      w.aggregate = value == "total" ? Aggregate::Total : Aggregate::MeanMax;
+      start = comma + 1;
+      continue;
+    }
     double* slot = name == "travel"      ? &w.travel
                    : name == "stay"      ? &w.stay
                    : name == "mean"      ? &w.mean
                    : name == "max"       ? &w.max
                    : name == "deviation" ? &w.deviation
+                   : name == "vehicle"   ? &w.vehicle
                                          : nullptr;
-    if (!slot) throw InputError(option, "unknown weight \"" + name + "\" (travel, stay, mean, max, deviation)");
+    if (!slot)
+      throw InputError(option,
+                       "unknown weight \"" + name + "\" (travel, stay, mean, max, deviation, vehicle, objective)");
     if (seen.find("," + name + ",") != std::string::npos)
       throw InputError(option, "weight " + name + " is given twice");
     seen += "," + name + ",";
@@ -70,7 +86,7 @@ Weights parse_weights(std::string_view text, const Weights& base, const std::str
     start = comma + 1;
   }
   // Nothing to minimise otherwise: every plan would cost 0.
-  if ((w.travel == 0 && w.stay == 0) || (w.mean == 0 && w.max == 0))
+  if ((w.travel == 0 && w.stay == 0) || (w.aggregate == Aggregate::MeanMax && w.mean == 0 && w.max == 0))
     throw InputError(option, "travel or stay, and mean or max, need a positive weight (got " + format_weights(w) + ")");
   return w;
 }
@@ -84,7 +100,9 @@ std::string format_weights(const Weights& w) {
   };
   // deviation only when priced: the paper's weights print as they always did.
   return "travel=" + text(w.travel) + ",stay=" + text(w.stay) + ",mean=" + text(w.mean) + ",max=" + text(w.max) +
-         (w.deviation > 0 ? ",deviation=" + text(w.deviation) : "");
+         (w.deviation > 0 ? ",deviation=" + text(w.deviation) : "") +
+         (w.vehicle > 0 ? ",vehicle=" + text(w.vehicle) : "") +
+         (w.aggregate == Aggregate::Total ? ",objective=total" : "");
 }
 
 }  // namespace nctd

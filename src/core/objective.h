@@ -15,10 +15,11 @@
 #include <string>
 #include <string_view>
 
+#include "core/params.h"
+
 namespace nctd {
 
 class Instance;
-struct Params;
 
 struct Weights {
   double travel = 0.9;   // w_t: on travel minutes
@@ -26,6 +27,9 @@ struct Weights {
   double mean = 1;       // w_mean: on MeanOT = (1/NV) sum OT_k
   double max = 1;        // w_max: on MaxOT
   double deviation = 0;  // w_dev: on sum |t_j - TS_j| per route (SPEC §8, docs/DEVIATION.md); 0: the paper's
+  // docs/VRPTW.md: the plan's cost as the sum of route costs (w_mean, w_max unused), and a cost per used vehicle.
+  Aggregate aggregate = Aggregate::MeanMax;
+  double vehicle = 0;
   bool operator==(const Weights&) const = default;
 };
 
@@ -65,19 +69,35 @@ class Objective {
   // route's schedule trades waiting against deviation and its cost is not a
   // segment figure (core/deviation_schedule.h, route_cost() in route_segment.h).
   bool prices_deviation() const { return w_.deviation > 0; }
-  // OT_k = w_t * travel + w_s * stay + w_dev * deviation (deviation: sum over
-  // the route's users of |pickup - requested|; the term is 0 when w_dev is).
+  // Whether the objective is the paper's form (mean and max, no vehicle
+  // cost): what the exact method's route caps assume.
+  bool is_mean_max() const { return w_.aggregate == Aggregate::MeanMax && w_.vehicle == 0; }
+  // OT_k of a used vehicle = w_t * travel + w_s * stay + w_dev * deviation
+  // (deviation: sum over the route's users of |pickup - requested|) + the
+  // vehicle cost; each extra term is 0 when its weight is. An unused
+  // vehicle's OT is 0.
   double route_cost(double travel, double stay, double deviation) const {
-    const double ot = w_.travel * travel + w_.stay * stay;
-    return w_.deviation > 0 ? ot + w_.deviation * deviation : ot;
+    double ot = w_.travel * travel + w_.stay * stay;
+    if (w_.deviation > 0) ot += w_.deviation * deviation;
+    if (w_.vehicle > 0) ot += w_.vehicle;
+    return ot;
   }
-  // f = w_mean * sum_ot / NV + w_max * max_ot (NV: vehicles available), with the fixed part's routes.
+  // f = sum_weight * sum_ot + max_weight * max_ot: the paper's w_mean / NV
+  // (NV: vehicles available, the fixed part's included) and w_max, or 1 and
+  // 0 for the total. What model builders write as coefficients.
+  double sum_weight(int num_vehicles) const {
+    return w_.aggregate == Aggregate::Total ? 1.0 : w_.mean / (num_vehicles + fixed_.vehicles);
+  }
+  double max_weight() const { return w_.aggregate == Aggregate::Total ? 0.0 : w_.max; }
+  // f, with the fixed part's routes.
   double plan_cost(double sum_ot, double max_ot, int num_vehicles) const {
+    if (w_.aggregate == Aggregate::Total) return sum_ot + fixed_.sum_ot;
     return w_.mean * (sum_ot + fixed_.sum_ot) / (num_vehicles + fixed_.vehicles) +
            w_.max * std::max(max_ot, fixed_.max_ot);
   }
   // Change of f when (sum, max) of route costs go from before to after.
   double delta(double sum_before, double max_before, double sum_after, double max_after, int num_vehicles) const {
+    if (w_.aggregate == Aggregate::Total) return sum_after - sum_before;
     return w_.mean * (sum_after - sum_before) / (num_vehicles + fixed_.vehicles) +
            w_.max * (std::max(max_after, fixed_.max_ot) - std::max(max_before, fixed_.max_ot));
   }
@@ -92,7 +112,8 @@ class Objective {
   Fixed fixed_;
 };
 
-// Parses "travel=0.9,stay=0.1,mean=1,max=1,deviation=0" (any subset, any order) on top of
+// Parses "travel=0.9,stay=0.1,mean=1,max=1,deviation=0,vehicle=0,objective=mean-max"
+// (any subset, any order) on top of
 // base. Throws InputError(option, ...) naming the bad key or value.
 Weights parse_weights(std::string_view text, const Weights& base, const std::string& option = "--weights");
 std::string format_weights(const Weights& w);

@@ -15,7 +15,7 @@ MethodInfo exact_method() {
   m.name = "exact";
   m.plans_under_locks = false;
   m.plans_fixed_vehicles = false;
-  m.prices_deviation = false;
+  m.general_objective = false;
   m.summary = "proves the optimum: every feasible route under a valid OT cap, set partitioning on CBC; bound and gap";
   m.default_time_limit_s = 300;
   m.options = {"time-limit", "seed", "warm-start", "threads", "max-routes", "search-time", "bound-only"};

@@ -57,10 +57,11 @@ struct MethodInfo {
   // Keeps users with a fixed vehicle (SPEC §8) in it; the exact method's
   // master prices vehicles by seat kinds alone, so it refuses such days.
   bool plans_fixed_vehicles = true;
-  // Honours a deviation weight (SPEC §8) in its own scoring; the exact
-  // method's route enumeration and pricing bound routes by segment figures
-  // alone, so it refuses such an objective.
-  bool prices_deviation = true;
+  // Honours every objective in its own scoring: a deviation weight (SPEC §8),
+  // the total aggregate and a vehicle cost (docs/VRPTW.md). The exact
+  // method's route enumeration caps and prices routes by the paper's
+  // mean-max form and segment figures alone, so it refuses the others.
+  bool general_objective = true;
 
   bool reads(const std::string& option) const;
 };

@@ -73,7 +73,10 @@ Instance build_new_day(const Instance& old_day, const InstanceSpec& spec, const 
 
 ReplanResult replan(const Instance& old_day, const Solution& old_plan, const ReplanRequest& request) {
   const auto start = std::chrono::steady_clock::now();
-  const Evaluation old_ev = evaluate(old_day, old_plan);
+  // The plan as driven: the request's weights choose its times (a deviation weight moves them).
+  const Evaluation old_ev =
+      evaluate(old_day, old_plan,
+               Objective(request.solve.weights ? *request.solve.weights : Objective::weights_of(old_day.params())));
   if (!old_ev.feasible)
     throw InputError("plan", "the plan breaks a rule on its day (" + std::string(to_string(old_ev.violations[0].kind)) +
                                  ": " + old_ev.violations[0].detail + "); replan starts from a feasible plan");

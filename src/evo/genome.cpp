@@ -123,15 +123,15 @@ Solution decode_genome(const Instance& inst, const Objective& objective, const G
   // a split with max m' < m has sum >= S (it was allowed), so only m' < (f_best - w_mean S / NV) / w_max can win.
   Split chosen = split(std::numeric_limits<double>::infinity());
   double chosen_f = objective.plan_cost(chosen.cost.ot, chosen.max_ot, nv);
-  const Weights& w = objective.weights();
-  if (w.max > 0) {
+  if (objective.max_weight() > 0) {
     std::vector<double> costs;  // every piece's OT, the caps worth trying
     for (const std::vector<Piece>& from : pieces)
       for (const Piece& p : from) costs.push_back(p.ot);
     std::sort(costs.begin(), costs.end());
     double last_max = chosen.max_ot, last_sum = chosen.cost.ot;
     for (;;) {
-      const double limit = std::min(last_max, (chosen_f - w.mean * last_sum / nv) / w.max);
+      const double limit =
+          std::min(last_max, (chosen_f - objective.sum_weight(nv) * last_sum) / objective.max_weight());
       auto below = std::lower_bound(costs.begin(), costs.end(), limit - Objective::kCostEps);
       if (below == costs.begin()) break;
       Split s = split(*std::prev(below));

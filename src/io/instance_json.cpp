@@ -104,14 +104,21 @@ constexpr ParamField kParamFields[] = {
 };
 
 Params read_params(const json& j) {
-  ObjectReader obj(
-      j, "params",
-      {"alpha", "beta", "gamma", "speed_kmh", "w_travel", "w_stay", "w_mean", "w_max", "w_dev", "max_ride"});
+  ObjectReader obj(j, "params",
+                   {"alpha", "beta", "gamma", "speed_kmh", "w_travel", "w_stay", "w_mean", "w_max", "w_dev", "max_ride",
+                    "objective", "vehicle_cost"});
   Params p;  // keys left out keep the SPEC §1 defaults
   for (const ParamField& f : kParamFields)
     if (auto* v = obj.find(f.key)) p.*f.field = read_number(*v, obj.path_of(f.key));
   if (auto* v = obj.find("max_ride")) p.max_ride = read_number(*v, obj.path_of("max_ride"));
   if (auto* v = obj.find("w_dev")) p.w_dev = read_number(*v, obj.path_of("w_dev"));
+  if (auto* v = obj.find("vehicle_cost")) p.vehicle_cost = read_number(*v, obj.path_of("vehicle_cost"));
+  if (auto* v = obj.find("objective")) {  // docs/VRPTW.md
+    const std::string name = read_string(*v, obj.path_of("objective"));
+    if (name != "mean-max" && name != "total")
+      throw InputError(obj.path_of("objective"), "must be \"mean-max\" (SPEC §3) or \"total\", got \"" + name + "\"");
+    p.aggregate = name == "total" ? Aggregate::Total : Aggregate::MeanMax;
+  }
   return p;
 }
 
@@ -256,7 +263,10 @@ json instance_to_json(const InstanceSpec& s) {
   json params = json::object();
   for (const ParamField& f : kParamFields) params[f.key] = number_value(s.params.*f.field);
   if (s.params.max_ride) params["max_ride"] = number_value(*s.params.max_ride);
-  if (s.params.w_dev > 0) params["w_dev"] = number_value(s.params.w_dev);  // SPEC §8; absent: the paper's objective
+  // SPEC §8 and docs/VRPTW.md, written only when set: absent, the paper's objective.
+  if (s.params.w_dev > 0) params["w_dev"] = number_value(s.params.w_dev);
+  if (s.params.aggregate == Aggregate::Total) params["objective"] = "total";
+  if (s.params.vehicle_cost > 0) params["vehicle_cost"] = number_value(s.params.vehicle_cost);
   j["params"] = std::move(params);
   if (s.travel_minutes) {
     json m = json::array();

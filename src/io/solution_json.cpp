@@ -166,6 +166,9 @@ json solution_to_json(const Instance& inst, const Solution& sol, const Evaluatio
             {"method", sol.method},
             {"seed", sol.seed ? json(*sol.seed) : json(nullptr)},
             {"runtime_ms", number_value(sol.runtime_ms)}};
+  // docs/VRPTW.md: the total objective and a vehicle cost, recorded when set.
+  if (ev.weights.aggregate == Aggregate::Total) j["objective"]["weights"]["objective"] = "total";
+  if (ev.weights.vehicle > 0) j["objective"]["weights"]["vehicle"] = number_value(ev.weights.vehicle);
   if (ev.weights.deviation > 0) {
     j["objective"]["weights"]["deviation"] = number_value(ev.weights.deviation);
     j["objective"]["deviation"] = number_value(ev.deviation);

@@ -83,13 +83,15 @@ void Model::build(double global_m) {
   for (int j = 1; j <= n; ++j) return_ub = std::max(return_ub, G(j));
 
   // --- columns ---
-  const double mean_w = w.mean / K;
-  // OT_k's coefficient on x^k_ij: travel plus the arc's constant part of stay.
+  // The objective's weights on the sum and the max of the OT_k (w_mean / K and w_max, or 1 and 0 for the total).
+  const double mean_w = objective_.sum_weight(K);
+  // OT_k's coefficient on x^k_ij: travel plus the arc's constant part of stay, and the vehicle's cost on the
+  // arc that leaves the facility (docs/VRPTW.md).
   auto arc_ot = [&](int i, int j) {
     double stay = 0;
     if (i == 0 && j != 0) stay = in.task(j);
     if (i != 0 && j != 0) stay = in.task(j) - in.task(i) - in.travel(i, j);
-    return w.travel * in.travel(i, j) + w.stay * stay;
+    return w.travel * in.travel(i, j) + w.stay * stay + (i == 0 && j != 0 ? w.vehicle : 0.0);
   };
   for (int k = 0; k < K; ++k)
     for (int i = 0; i < nodes_; ++i)
@@ -109,7 +111,7 @@ void Model::build(double global_m) {
       sm_[static_cast<size_t>(k) * nodes_ + j] =
           lp_.add_col("sm_" + node_name(j) + "_k" + std::to_string(k), -L(j), 0, mean_w * w.stay, false);
     }
-  z_ = lp_.add_col("z", 0, kInf, w.max, false);
+  z_ = lp_.add_col("z", 0, kInf, objective_.max_weight(), false);
   // Deviation (SPEC §8): dev_i is at most the farther window bound from TS_i; each user is on one route, so the
   // mean term takes sum_i dev_i, the MaxOT row of k only those k serves (dev_ik).
   auto TS = [&](int i) { return in.requested(i) - shift_; };
@@ -118,7 +120,7 @@ void Model::build(double global_m) {
     dev_.assign(nodes_, -1);
     for (int i = 1; i <= n; ++i)
       dev_[i] = lp_.add_col("dev_" + node_name(i), 0, max_dev(i), mean_w * w.deviation, false);
-    if (w.max > 0) {
+    if (objective_.max_weight() > 0) {
       dev_on_.assign(static_cast<size_t>(K) * nodes_, -1);
       for (int k = 0; k < K; ++k)
         for (int i = 1; i <= n; ++i)

@@ -196,5 +196,26 @@ TEST(Deviation, WeightsAreChecked) {
   }
 }
 
+// docs/VRPTW.md's objective parameters through --weights and the day file.
+TEST(TotalObjective, WeightsAndParamsRoundTrip) {
+  const Weights w = parse_weights("objective=total,vehicle=100,travel=1,stay=0", Weights{});
+  EXPECT_EQ(w.aggregate, Aggregate::Total);
+  EXPECT_EQ(w.vehicle, 100);
+  EXPECT_EQ(parse_weights(format_weights(w), Weights{}), w);
+  EXPECT_THROW(parse_weights("objective=sum", Weights{}), InputError);
+  EXPECT_THROW(parse_weights("objective=total,objective=total", Weights{}), InputError);
+  // With the total, mean and max may both be 0 (they are unused).
+  EXPECT_NO_THROW(parse_weights("objective=total,mean=0,max=0", Weights{}));
+  const Objective o(w);
+  EXPECT_DOUBLE_EQ(o.plan_cost(30, 20, 5), 30);
+  EXPECT_DOUBLE_EQ(o.route_cost(10, 4, 0), 110);  // travel, no stay weight, the vehicle
+  EXPECT_FALSE(o.is_mean_max());
+  const Instance inst = testing::worked_example();
+  // SPEC's plan as a total with stay 0.1: 15.8 + 20.0, and a vehicle cost of 100 each.
+  const Evaluation ev =
+      evaluate(inst, worked_plan(), Objective(parse_weights("objective=total,vehicle=100", Weights{})));
+  EXPECT_NEAR(ev.objective, 15.8 + 20.0 + 200, 1e-9);
+}
+
 }  // namespace
 }  // namespace nctd

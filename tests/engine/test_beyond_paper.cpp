@@ -452,7 +452,7 @@ TEST(Deviation, EveryMethodRunsOrRefusesNamingTheWeight) {
     r.method = m.name;
     if (m.reads("max-iterations")) r.options.set("max-iterations", int64_t{50});
     if (m.reads("time-limit")) r.options.set("time-limit", 5.0);
-    if (!m.prices_deviation) {
+    if (!m.general_objective) {
       try {
         engine::solve(day, r);
         ADD_FAILURE() << m.name << " accepted a deviation weight it cannot price";
@@ -465,6 +465,64 @@ TEST(Deviation, EveryMethodRunsOrRefusesNamingTheWeight) {
     ASSERT_TRUE(rep.evaluation) << m.name;
     EXPECT_EQ(rep.weights.deviation, 0.1) << m.name;
     EXPECT_EQ(rep.evaluation->objective, evaluate(day, *rep.solution).objective) << m.name;
+  }
+}
+
+// docs/VRPTW.md: the total objective and a cost per used vehicle, as the VRPTW benchmarks price plans. The
+// search and the MILP reach the exhaustive optimum; the exact method refuses, naming the parameter.
+TEST(TotalObjective, SearchAndMilpReachTheExhaustiveOptimum) {
+  int feasible = 0, fewer = 0;
+  for (uint64_t seed = 1; feasible < 12 && seed <= 60; ++seed) {
+    testing::RandomInstanceOptions ro;
+    ro.users = 4 + static_cast<int>(seed % 2);
+    ro.vehicles = 3;
+    InstanceSpec spec = testing::random_instance_spec(seed, ro);
+    spec.params.aggregate = Aggregate::Total;
+    spec.params.w_travel = 1;
+    spec.params.w_stay = seed % 2 ? 0 : 0.1;
+    if (seed % 3 == 0) spec.params.vehicle_cost = 1000;  // vehicles first
+    const Instance day = io::build_instance(spec);
+    const auto best = testing::solve_exhaustive(day);
+    if (!best.best) continue;
+    ++feasible;
+    expect_search_and_milp_reach(day, best, seed);
+    // The total: the sum of the route costs, each used vehicle's with its cost.
+    const Evaluation ev = evaluate(day, *best.best);
+    double sum = 0;
+    for (const RouteResult& rr : ev.routes)
+      if (!rr.users.empty())
+        sum += rr.schedule.travel + spec.params.w_stay * rr.schedule.stay + spec.params.vehicle_cost;
+    EXPECT_NEAR(ev.objective, sum, 1e-9) << "seed " << seed;
+    if (spec.params.vehicle_cost > 0) {
+      InstanceSpec plain = spec;
+      plain.params.vehicle_cost = 0;
+      const auto distance_only = testing::solve_exhaustive(io::build_instance(plain));
+      fewer += ev.vehicles_used < evaluate(io::build_instance(plain), *distance_only.best).vehicles_used;
+      EXPECT_LE(ev.vehicles_used, evaluate(io::build_instance(plain), *distance_only.best).vehicles_used);
+    }
+  }
+  EXPECT_GE(feasible, 10);
+  RecordProperty("vehicles_first_used_fewer", fewer);
+}
+
+TEST(TotalObjective, TheExactMethodRefusesNamingTheParameter) {
+  InstanceSpec spec = testing::worked_example_spec();
+  spec.params.aggregate = Aggregate::Total;
+  engine::SolveRequest r;
+  r.method = "exact";
+  try {
+    engine::solve(io::build_instance(spec), r);
+    ADD_FAILURE() << "exact accepted the total objective";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "params.objective");
+    EXPECT_NE(std::string(e.what()).find("search"), std::string::npos) << e.what();
+  }
+  r.weights = parse_weights("vehicle=50", Objective::weights_of(testing::worked_example_spec().params));
+  try {
+    engine::solve(testing::worked_example(), r);
+    ADD_FAILURE() << "exact accepted a vehicle cost";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "weights.vehicle");
   }
 }
 
