@@ -68,7 +68,8 @@ Action add_import_command(CLI::App& app) {
     if (args->format != "roster") {
       for (const auto& [given, flag] :
            {std::pair{!args->request.fleet.empty(), "--fleet"}, std::pair{!args->request.pairs.empty(), "--pairs"},
-            std::pair{!args->request.facility.empty(), "--facility"}})
+            std::pair{!args->request.facility.empty(), "--facility"},
+            std::pair{args->request.direction != Direction::Pickup, "--direction"}})
         if (given) throw InputError(flag, std::string(flag) + " is for a roster; a VRPTW file gives its own");
       io::VrptwRequest v = args->vrptw;
       v.path = args->request.roster;

@@ -809,6 +809,26 @@ TEST_F(Cli, ImportTheBundledRosterThenSolveIt) {
   EXPECT_FALSE(fs::exists(path("bad.json")));
 }
 
+// docs/VRPTW.md: a Solomon file imports and solves with the total distance; flags of a roster are refused.
+TEST_F(Cli, ImportASolomonFileThenSolveItForDistance) {
+  const std::string c101 = std::string(NCTD_TEST_DATA) + "/vrptw/C101.txt";
+  CliRun r = run("import --format solomon --distances dimacs " + c101 + " -o " + path("c101.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("100 customers, 10 vehicles of 200 seats, rounded distances as a matrix"), std::string::npos)
+      << r.out;
+  r = run("solve " + path("c101.json") + " --max-iterations 100 -q -o " + path("plan.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string plan = nctd::testing::read_file(path("plan.json"));
+  EXPECT_NE(plan.find("\"objective\": \"total\""), std::string::npos) << plan.substr(0, 400);
+  r = run("solve " + path("c101.json") + " --method exact");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("params.objective"), std::string::npos) << r.out;
+  r = run("import --format solomon " + c101 + " --facility 0,0 -o " + path("x.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--facility is for a roster"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("x.json")));
+}
+
 TEST_F(Cli, ReplanKeepsTheRoutesUnderWayAndWritesTheNewDayAndPlan) {
   const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/maebashi-sim-20-0001.json";
   CliRun r = run("solve " + ex + " --max-iterations 300 -q -o " + path("plan.json"));
