@@ -25,7 +25,7 @@ import json, sys
 day, plan, t, best, name = json.load(open(sys.argv[1])), json.load(open(sys.argv[2])), sys.argv[3], sys.argv[4], sys.argv[5]
 used = [r for r in plan["routes"] if r["users"]]
 distance = sum(r["travel"] for r in used)
-gap = f"{100 * (distance - float(best)) / float(best):.3f}" if best else ""
+gap = f"{100 * (distance - float(best)) / float(best) + 0.0:.3f}".replace("-0.000", "0.000") if best else ""
 print(f"{name},{len(day['users'])},{len(day['vehicles'])},{t},{distance:.1f},{len(used)},{best},{gap},{str(plan['feasible']).lower()}")
 PY
   done
