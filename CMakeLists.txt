@@ -75,7 +75,7 @@ nctd_layer(io nctd_core nlohmann_json::nlohmann_json ${GeographicLib_LIBRARIES})
 target_include_directories(nctd_io PRIVATE ${GeographicLib_INCLUDE_DIRS})
 nctd_layer(search nctd_core)
 nctd_layer(gen nctd_core nctd_io nctd_search)
-nctd_layer(milp nctd_core nctd_search PkgConfig::CBC)
+nctd_layer(milp nctd_core nctd_io nctd_search PkgConfig::CBC)
 nctd_layer(evo nctd_core)
 # What a dispatcher prints and other tools read (issue 14): the HTML report, GeoJSON and the CSV schedule.
 nctd_layer(report nctd_core nctd_io fmt::fmt nlohmann_json::nlohmann_json)

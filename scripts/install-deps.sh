@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   coinor-libcbc-dev       # MILP (COIN-OR CBC)
+  coinor-cbc              # the cbc program: tests of `nctd import-solution` solve an exported MPS with it
   libgeographiclib-dev    # Karney geodesics
   nlohmann-json3-dev libcli11-dev libfmt-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev

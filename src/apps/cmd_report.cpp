@@ -1,12 +1,15 @@
 // nctd report DAY PLAN -o report.html, and nctd export DAY PLAN --format geojson|csv -o FILE: a plan as a
 // dispatcher prints it and as other tools read it (report/html.h, report/exports.h). Both score the plan with
 // the shared evaluator first, so what they show is what `evaluate` reports.
+#include <fmt/core.h>
+
 #include <functional>
 
 #include "apps/commands.h"
 #include "apps/output_options.h"
 #include "apps/travel_options.h"
 #include "core/evaluator.h"
+#include "io/exchange.h"
 #include "io/instance_json.h"
 #include "io/solution_json.h"
 #include "report/exports.h"
@@ -21,9 +24,12 @@ struct PlanArgs {
   io::LoadOptions travel;
 };
 
-void add_plan_arguments(CLI::App& cmd, PlanArgs& args) {
+void add_plan_arguments(CLI::App& cmd, PlanArgs& args, bool plan_required = true) {
   cmd.add_option("instance", args.instance, "day file (nctd-instance/1 JSON)")->required();
-  cmd.add_option("solution", args.solution, "plan file (nctd-solution/1 JSON, minimal or full)")->required();
+  cmd.add_option("solution", args.solution,
+                 std::string("plan file (nctd-solution/1 JSON, minimal or full)") +
+                     (plan_required ? "" : "; not with --format vroom or vrplib, which export the day"))
+      ->required(plan_required);
   cmd.add_option("--weights", args.weights,
                  "score with these objective weights over the day's params, e.g. travel=1,stay=0 (as the plan was "
                  "solved with; default: the day's)");
@@ -62,6 +68,7 @@ Action add_report_command(CLI::App& app) {
 Action add_export_command(CLI::App& app) {
   struct Args : PlanArgs {
     std::string format;
+    bool lossy = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -71,12 +78,39 @@ Action add_export_command(CLI::App& app) {
       "row per stop: " +
           std::string(report::kScheduleCsvHeader) +
           ";\n"
-          "unassigned users as rows without a vehicle). Exit 0 feasible, 1 infeasible (still written), 2 bad input.");
-  add_plan_arguments(*cmd, *args);
-  cmd->add_option("--format", args->format, "geojson or csv")->required()->check(CLI::IsMember({"geojson", "csv"}));
+          "unassigned users as rows without a vehicle). Exit 0 feasible, 1 infeasible (still written), 2 bad input.\n"
+          "Or the day itself, without a plan, for other routing tools: --format vroom (VROOM's input JSON: jobs,\n"
+          "vehicles, the travel matrix in seconds) or --format vrplib (CVRPTW as LKH-3 and `nctd import --format\n"
+          "vrplib` read it, with the travel minutes as an explicit matrix). A day with rules the format cannot hold\n"
+          "(incompatible pairs, the visiting restriction, different arrive_by, ride limits; VRPLIB also\n"
+          "wheelchairs, a mixed fleet) is refused, naming them, unless --lossy. Neither holds nctd's objective:\n"
+          "score their plans with `nctd import-solution --vroom` or `nctd evaluate`. docs/VRPTW.md (Exchange)");
+  add_plan_arguments(*cmd, *args, /*plan_required=*/false);
+  cmd->add_option("--format", args->format, "geojson, csv (a plan), vroom or vrplib (the day)")
+      ->required()
+      ->check(CLI::IsMember({"geojson", "csv", "vroom", "vrplib"}));
+  cmd->add_flag("--lossy", args->lossy,
+                "vroom, vrplib: write the day without the rules the format cannot hold (listed on stderr)");
   CLI::Option* output = cmd->add_option("-o,--output", args->output, "the file to write ('-' for stdout)");
   output->required();
   return [args, output] {
+    const bool day_format = args->format == "vroom" || args->format == "vrplib";
+    if (day_format) {
+      if (!args->solution.empty())
+        throw InputError("solution", "--format " + args->format + " exports the day; give no plan file");
+      if (!args->weights.empty()) throw InputError("--weights", "does not apply to --format " + args->format);
+      const auto out = given_output(*output, "-o", args->output, {args->instance, args->travel.travel_table});
+      const Instance inst = io::load_instance(args->instance, args->travel);
+      const io::ExchangeFormat f = args->format == "vroom" ? io::ExchangeFormat::Vroom : io::ExchangeFormat::Vrplib;
+      const std::string text =
+          f == io::ExchangeFormat::Vroom ? io::vroom_input_json(inst, args->lossy) : io::vrplib_text(inst, args->lossy);
+      out->write(text);
+      for (const std::string& left : io::export_limits(inst, f))
+        fmt::print(stderr, "nctd: note: left out of the {} file: {}\n", args->format, left);
+      return int(kExitOk);
+    }
+    if (args->lossy) throw InputError("--lossy", "applies to --format vroom or vrplib");
+    if (args->solution.empty()) throw InputError("solution", "--format " + args->format + " needs a plan file");
     return write_scored(*args, *output, [&](const Instance& inst, const Solution&, const Evaluation& ev) {
       return args->format == "geojson" ? report::geojson_export(inst, ev) : report::schedule_csv(inst, ev);
     });

@@ -18,6 +18,7 @@ Action add_label_command(CLI::App& app);
 Action add_train_command(CLI::App& app);
 Action add_experiment_command(CLI::App& app);
 Action add_import_command(CLI::App& app);
+Action add_import_solution_command(CLI::App& app);
 Action add_report_command(CLI::App& app);
 Action add_export_command(CLI::App& app);
 Action add_replan_command(CLI::App& app);

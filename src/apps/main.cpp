@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   };
   add(nctd::cli::add_generate_command);
   add(nctd::cli::add_import_command);
+  add(nctd::cli::add_import_solution_command);
   add(nctd::cli::add_check_command);
   add(nctd::cli::add_evaluate_command);
   add(nctd::cli::add_report_command);

@@ -53,19 +53,27 @@ void place_planar(Rng& rng, const GenerateOptions& opt, InstanceSpec& spec) {
   }
 }
 
-// Locations and times of a region preset: N distinct homes of the pool.
+// Locations and times of a region preset: N distinct homes of the pool, or,
+// for a day larger than the pool, N fresh homes drawn with replacement from the
+// pool's towns (draw_home: the distribution the pool itself was drawn from).
 void place_region(Rng& rng, const RegionPool& pool, InstanceSpec& spec) {
   spec.coords = CoordKind::LatLng;
   spec.facility = pool.preset->facility;
+  auto place = [&](UserSpec& u, const Home& h) {
+    u.location = h.location;
+    u.pickup = h.habitual_pickup;
+    u.arrive_by = h.arrival_slot;
+  };
+  if (spec.users.size() > pool.homes.size()) {
+    for (UserSpec& u : spec.users) place(u, draw_home(pool, rng));
+    return;
+  }
   std::vector<int> homes(pool.homes.size());
   std::iota(homes.begin(), homes.end(), 0);
   for (size_t i = 0; i < spec.users.size(); ++i) {  // partial Fisher-Yates
     std::swap(homes[i],
               homes[static_cast<size_t>(rng.uniform_int(static_cast<int>(i), static_cast<int>(homes.size()) - 1))]);
-    const Home& h = pool.homes[homes[i]];
-    spec.users[i].location = h.location;
-    spec.users[i].pickup = h.habitual_pickup;
-    spec.users[i].arrive_by = h.arrival_slot;
+    place(spec.users[i], pool.homes[homes[i]]);
   }
 }
 
@@ -80,11 +88,6 @@ void check_options(const GenerateOptions& opt) {
     if (!(opt.side_km > 0 && opt.side_km <= limits::kMaxPlanarKm))
       throw InputError("side_km", "must be positive and at most " + detail::fmtnum(limits::kMaxPlanarKm) + " km");
     if (!(opt.horizon > 0)) throw InputError("horizon", "must be positive");
-  } else {
-    const size_t pool = pool_of(opt.family).homes.size();
-    if (static_cast<size_t>(opt.users) > pool)
-      throw InputError("users", std::string(family_name(opt.family)) + " has a pool of " + std::to_string(pool) +
-                                    " homes; asked for " + std::to_string(opt.users) + " users");
   }
 }
 

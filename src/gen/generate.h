@@ -14,7 +14,9 @@
 //                 distribution, Bi et al. 2022); the facility is uniform.
 //   maebashi-sim  lat/lng; N homes sampled without replacement from the fixed
 //   sakai-sim     pool of the region (gen/region.h); TS and arrive_by are the
-//                 home's habitual pickup time and arrival slot.
+//                 home's habitual pickup time and arrival slot. Beyond the
+//                 pool's size, N fresh homes drawn like the pool's
+//                 (gen::draw_home: towns with replacement, jittered).
 // Names: "<family>-<N>-<seed, 4 digits>", e.g. maebashi-sim-20-0001 (the
 // requested seed, also when a derived seed produced the instance).
 #include <cstdint>
@@ -48,7 +50,7 @@ struct GenerateOptions {
 // Deterministic by options. Attempt a uses the seed itself (a = 0) or
 // derived_seed(seed, a); the first instance whose cheapest-insertion plan is
 // feasible is returned. Throws InputError for bad options (users < 1 or above
-// limits::kMaxUsers, more users than a region's pool, vehicles < 1, side_km
+// limits::kMaxUsers, vehicles < 1, side_km
 // <= 0 or above limits::kMaxPlanarKm, horizon <= 0) and when
 // max_attempts instances in a row are infeasible (too few vehicles).
 InstanceSpec generate(const GenerateOptions& options);

@@ -52,8 +52,7 @@ double maebashi_density(double x, double y) {
 // Sakai: concentric around the facility.
 double sakai_density(double x, double y) { return std::exp(-std::hypot(x, y) / 9.0); }
 
-Home make_home(const RegionPreset& p, const LocalFrame& frame, const TownCentroid& town, Rng& rng) {
-  const Point centroid{town.lat, town.lng};
+Home make_home(const RegionPreset& p, const LocalFrame& frame, Point centroid, const std::string& town, Rng& rng) {
   double x = frame.x(centroid), y = frame.y(centroid);
   for (int tries = 0; tries < 20; ++tries) {  // jitter, but stay habitable
     const double jx = x + rng.normal(0, p.jitter_km), jy = y + rng.normal(0, p.jitter_km);
@@ -67,7 +66,7 @@ Home make_home(const RegionPreset& p, const LocalFrame& frame, const TownCentroi
   h.location = frame.at(x, y);
   h.x_km = x;
   h.y_km = y;
-  h.town = town.town;
+  h.town = town;
   // Arrival slot, then the pickup time that lets a run reach it (header).
   std::vector<double> weights;
   for (const ArrivalSlot& s : p.slots) weights.push_back(s.weight);
@@ -146,11 +145,20 @@ RegionPool build_pool(const RegionPreset& preset) {
     weights.push_back(preset.density(x, y) * std::exp(rng.normal(0, 0.5)));
     towns.push_back(std::move(t));
   }
-  RegionPool pool{&preset, {}};
+  RegionPool pool{&preset, {}, {}, {}, std::move(weights)};
+  for (const TownCentroid& t : towns) {
+    pool.towns.push_back(Point{t.lat, t.lng});
+    pool.town_names.push_back(t.town);
+  }
   pool.homes.reserve(static_cast<size_t>(preset.pool_size));
-  for (int i = 0; i < preset.pool_size; ++i)
-    pool.homes.push_back(make_home(preset, frame, towns[rng.weighted_index(weights)], rng));
+  for (int i = 0; i < preset.pool_size; ++i) pool.homes.push_back(draw_home(pool, rng));
   return pool;
+}
+
+Home draw_home(const RegionPool& pool, Rng& rng) {
+  const LocalFrame frame(pool.preset->facility);
+  const size_t t = rng.weighted_index(pool.weights);
+  return make_home(*pool.preset, frame, pool.towns[t], pool.town_names[t], rng);
 }
 
 const RegionPool& maebashi_pool() {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/instance.h"
+#include "core/rng.h"
 
 namespace nctd::gen {
 
@@ -58,6 +59,11 @@ struct Home {
 struct RegionPool {
   const RegionPreset* preset = nullptr;
   std::vector<Home> homes;
+  // The habitable towns and their drawing weights (density times the town
+  // factor) the homes were drawn from: draw_home draws more of the same.
+  std::vector<Point> towns;  // centroids, lat/lng
+  std::vector<std::string> town_names;
+  std::vector<double> weights;
 };
 
 const RegionPreset& maebashi_preset();
@@ -66,6 +72,13 @@ const RegionPreset& sakai_preset();
 // Builds the pool of a preset (deterministic: preset.pool_seed). Reads the
 // centroid CSV; throws InputError when it cannot.
 RegionPool build_pool(const RegionPreset& preset);
+
+// One more home from the pool's distribution: a town drawn with replacement by
+// its weight, its centroid jittered (normal, preset.jitter_km each way,
+// redrawn while outside the box or in a gap), an arrival slot and a pickup
+// time as in the header. The pool's own homes are draws of this kind, so days
+// larger than the pool (generate() beyond pool_size) are distributed alike.
+Home draw_home(const RegionPool& pool, Rng& rng);
 
 // The pool of each preset, built once per process on first use.
 const RegionPool& maebashi_pool();

@@ -22,6 +22,8 @@ struct Node {
   double x = 0, y = 0;
   double demand = 0, ready = 0, due = 0, service = 0;
   int line = 0;
+  int file_id = 0;      // the node's number in a VRPLIB file (its row of an explicit matrix)
+  bool has_xy = false;  // listed in NODE_COORD_SECTION (Solomon: always)
 };
 
 enum class Metric { Exact, Dimacs, Rounded, Floored };
@@ -33,6 +35,9 @@ struct Parsed {
   Metric metric = Metric::Exact;
   double scale = 1;         // FLOOR_2D / EUC_2D: distances are computed on coordinates times this, then divided
   std::vector<Node> nodes;  // depot first
+  // EDGE_WEIGHT_TYPE EXPLICIT, FULL_MATRIX: row-major by file node number (1-based), dimension x dimension.
+  std::vector<double> matrix;
+  int dimension = 0;
 };
 
 std::vector<std::string> split_words(const std::string& line) {
@@ -115,6 +120,7 @@ Parsed parse_solomon(const std::string& text, const Reader& r) {
       n.number = r.integer(w[0], line, "CUST NO.");
       n.x = r.number(w[1], line, "XCOORD.");
       n.y = r.number(w[2], line, "YCOORD.");
+      n.has_xy = true;
       n.demand = r.number(w[3], line, "DEMAND");
       n.ready = r.number(w[4], line, "READY TIME");
       n.due = r.number(w[5], line, "DUE DATE");
@@ -140,7 +146,8 @@ Parsed parse_vrplib(const std::string& text, const Reader& r) {
   std::vector<int> depots;
   bool have_service_section = false, have_windows = false, have_demands = false;
   double global_service = 0;
-  std::string edge_type = "EXACT_2D";
+  std::string edge_type = "EXACT_2D", edge_format;
+  int matrix_line = 0;
   auto node = [&](int id, int line) -> Node& {
     Node& n = nodes[id];
     if (n.line == 0) n.line = line;
@@ -175,13 +182,18 @@ Parsed parse_vrplib(const std::string& text, const Reader& r) {
         if (p.scale <= 0) r.fail(line, "SCALE must be positive");
       } else if (key == "EDGE_WEIGHT_TYPE") {
         edge_type = value;
-        if (value != "EUC_2D" && value != "FLOOR_2D" && value != "EXACT_2D")
-          r.fail(line, "EDGE_WEIGHT_TYPE " + value + " is not supported (EUC_2D, FLOOR_2D, EXACT_2D)");
+        if (value != "EUC_2D" && value != "FLOOR_2D" && value != "EXACT_2D" && value != "EXPLICIT")
+          r.fail(line, "EDGE_WEIGHT_TYPE " + value + " is not supported (EUC_2D, FLOOR_2D, EXACT_2D, EXPLICIT)");
+      } else if (key == "EDGE_WEIGHT_FORMAT") {
+        edge_format = value;
+        if (value != "FULL_MATRIX") r.fail(line, "EDGE_WEIGHT_FORMAT " + value + " is not supported (FULL_MATRIX)");
       } else if (key == "TYPE") {
         if (value != "CVRPTW" && value != "VRPTW")
           r.fail(line, "TYPE " + value + ": only CVRPTW files are read (--format vrplib)");
-      } else if (key == "DIMENSION" || key == "COMMENT") {
-        // DIMENSION is checked against the sections below
+      } else if (key == "DIMENSION") {
+        p.dimension = r.integer(value, line, "DIMENSION");
+        if (p.dimension < 2) r.fail(line, "DIMENSION must be at least 2 (the depot and a customer)");
+      } else if (key == "COMMENT") {
       } else {
         r.fail(line, "unknown key " + key + " (a rule nctd would ignore is an error, not a guess)");
       }
@@ -190,11 +202,23 @@ Parsed parse_vrplib(const std::string& text, const Reader& r) {
     if (w[0].size() > 8 && w[0].compare(w[0].size() - 8, 8, "_SECTION") == 0) {
       section = w[0];
       if (section != "NODE_COORD_SECTION" && section != "DEMAND_SECTION" && section != "TIME_WINDOW_SECTION" &&
-          section != "SERVICE_TIME_SECTION" && section != "DEPOT_SECTION")
+          section != "SERVICE_TIME_SECTION" && section != "DEPOT_SECTION" && section != "EDGE_WEIGHT_SECTION")
         r.fail(line, section + " is not supported");
+      if (section == "EDGE_WEIGHT_SECTION") matrix_line = line;
       continue;
     }
     if (section.empty()) r.fail(line, "expected KEY : VALUE or a section, got \"" + raw + "\"");
+    if (section == "EDGE_WEIGHT_SECTION") {  // numbers, row by row, wrapped anyhow
+      if (p.dimension < 2) r.fail(line, "EDGE_WEIGHT_SECTION before DIMENSION");
+      for (const std::string& word : w) {
+        if (p.matrix.size() == static_cast<size_t>(p.dimension) * p.dimension)
+          r.fail(line, "EDGE_WEIGHT_SECTION has more than DIMENSION x DIMENSION numbers");
+        const double d = r.number(word, line, "edge weight");
+        if (d < 0) r.fail(line, "edge weight: must be >= 0, got " + word);
+        p.matrix.push_back(d);
+      }
+      continue;
+    }
     const int id = r.integer(w[0], line, "node");
     if (section == "DEPOT_SECTION") {
       if (id == -1) {
@@ -214,6 +238,7 @@ Parsed parse_vrplib(const std::string& text, const Reader& r) {
       Node& n = node(id, line);
       n.x = r.number(w[1], line, "x");
       n.y = r.number(w[2], line, "y");
+      n.has_xy = true;
     } else if (section == "DEMAND_SECTION") {
       need(1, "its demand");
       node(id, line).demand = r.number(w[1], line, "demand");
@@ -235,15 +260,38 @@ Parsed parse_vrplib(const std::string& text, const Reader& r) {
   if (!have_windows) r.fail(0, "no TIME_WINDOW_SECTION (a CVRP without windows is not a VRPTW)");
   if (!have_demands) r.fail(0, "no DEMAND_SECTION");
   const int depot = depots.front();
-  if (!nodes.count(depot)) r.fail(0, "the depot, node " + std::to_string(depot) + ", has no coordinates");
+  if (!nodes.count(depot)) r.fail(0, "the depot, node " + std::to_string(depot) + ", is not listed in any section");
+  if (p.dimension > 0 && static_cast<int>(nodes.size()) != p.dimension)
+    r.fail(0, "DIMENSION is " + std::to_string(p.dimension) + " but the sections list " + std::to_string(nodes.size()) +
+                  " nodes");
+  const bool explicit_matrix = edge_type == "EXPLICIT";
+  if (explicit_matrix) {
+    if (edge_format.empty()) r.fail(0, "EDGE_WEIGHT_TYPE EXPLICIT needs EDGE_WEIGHT_FORMAT : FULL_MATRIX");
+    if (p.dimension == 0) r.fail(0, "EDGE_WEIGHT_TYPE EXPLICIT needs DIMENSION");
+    if (p.matrix.size() != static_cast<size_t>(p.dimension) * p.dimension)
+      r.fail(matrix_line, "EDGE_WEIGHT_SECTION has " + std::to_string(p.matrix.size()) +
+                              " numbers, DIMENSION x DIMENSION is " + std::to_string(p.dimension * p.dimension));
+    for (const auto& [id, n] : nodes)
+      if (id > p.dimension) r.fail(n.line, "node " + std::to_string(id) + " is beyond DIMENSION");
+  } else if (!p.matrix.empty()) {
+    r.fail(matrix_line, "EDGE_WEIGHT_SECTION with EDGE_WEIGHT_TYPE " + edge_type + " (only EXPLICIT reads it)");
+  }
+  // Coordinates: every node's, or (with an explicit matrix) none.
+  const bool any_xy = std::any_of(nodes.begin(), nodes.end(), [](const auto& e) { return e.second.has_xy; });
+  for (const auto& [id, n] : nodes)
+    if (!n.has_xy && (!explicit_matrix || any_xy))
+      r.fail(n.line, "node " + std::to_string(id) + " has no NODE_COORD_SECTION row" +
+                         (explicit_matrix ? " (list every node there, or none)" : ""));
   p.metric = edge_type == "EUC_2D" ? Metric::Rounded : edge_type == "FLOOR_2D" ? Metric::Floored : Metric::Exact;
   // The depot first; customers numbered from the depot's number (node 1 depot: node 18 is c17).
   Node d = nodes[depot];
   d.number = 0;
   d.service = 0;
   p.nodes.push_back(d);
+  p.nodes.front().file_id = depot;
   for (auto& [id, n] : nodes) {
     if (id == depot) continue;
+    n.file_id = id;
     n.number = id - depot;
     if (!have_service_section) n.service = global_service;
     p.nodes.push_back(n);
@@ -252,6 +300,7 @@ Parsed parse_vrplib(const std::string& text, const Reader& r) {
 }
 
 double distance(const Parsed& p, Metric metric, const Node& a, const Node& b) {
+  if (!p.matrix.empty()) return p.matrix[static_cast<size_t>(a.file_id - 1) * p.dimension + (b.file_id - 1)];
   const double e = std::hypot(a.x - b.x, a.y - b.y);
   switch (metric) {
     case Metric::Exact:
@@ -281,6 +330,11 @@ InstanceSpec import_vrptw_text(const std::string& text, const std::string& where
                                                                       : p.metric;
   if (p.nodes.size() < 2) r.fail(0, "no customers");
   const Node& depot = p.nodes.front();
+  const bool explicit_matrix = !p.matrix.empty();
+  if (explicit_matrix && request.distances != VrptwDistances::File)
+    r.fail(0,
+           "the file gives its distances (EDGE_WEIGHT_TYPE EXPLICIT); --distances exact or dimacs needs coordinates");
+  const bool planar = p.nodes.front().has_xy;
 
   InstanceSpec s;
   s.name = !request.name.empty() ? request.name : p.name;
@@ -291,8 +345,8 @@ InstanceSpec import_vrptw_text(const std::string& text, const std::string& where
   s.params.w_travel = 1;
   s.params.w_stay = 0;
   s.params.aggregate = Aggregate::Total;
-  s.coords = CoordKind::Planar;
-  s.facility = Point{depot.x, depot.y};
+  s.coords = planar ? CoordKind::Planar : CoordKind::None;
+  if (planar) s.facility = Point{depot.x, depot.y};
   std::vector<int> seen;
   for (size_t i = 1; i < p.nodes.size(); ++i) {
     const Node& n = p.nodes[i];
@@ -305,7 +359,7 @@ InstanceSpec import_vrptw_text(const std::string& text, const std::string& where
     if (n.due < n.ready) r.fail(n.line, "customer " + std::to_string(n.number) + ": due date before ready time");
     UserSpec u;
     u.id = "c" + std::to_string(n.number);
-    u.location = Point{n.x, n.y};
+    if (planar) u.location = Point{n.x, n.y};
     // Service cannot start before the vehicle, leaving the depot when it opens, can be there.
     const double reach = depot.ready + distance(p, metric, depot, n);
     u.window = std::make_pair(std::max(n.ready, reach), n.due);
@@ -319,7 +373,7 @@ InstanceSpec import_vrptw_text(const std::string& text, const std::string& where
   }
   for (int k = 0; k < p.vehicles; ++k)
     s.vehicles.push_back({"v" + std::to_string(k + 1), 0, static_cast<int>(p.capacity)});
-  if (metric != Metric::Exact) {
+  if (metric != Metric::Exact || explicit_matrix) {
     std::vector<std::vector<double>> m(p.nodes.size(), std::vector<double>(p.nodes.size(), 0));
     for (size_t a = 0; a < p.nodes.size(); ++a)
       for (size_t b = 0; b < p.nodes.size(); ++b)

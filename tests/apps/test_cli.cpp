@@ -829,6 +829,69 @@ TEST_F(Cli, ImportASolomonFileThenSolveItForDistance) {
   EXPECT_FALSE(fs::exists(path("x.json")));
 }
 
+// The exchange path a researcher takes: nctd's MILP solved by the cbc program and read back; the day written for
+// VROOM and VRPLIB, read back; a VROOM solution scored by the evaluator.
+TEST_F(Cli, ExportTheMilpSolveItWithCbcAndImportTheSolution) {
+  const std::string day = worked_example();
+  CliRun r = run("solve " + day + " --method milp -t 20 --no-progress -q --export " + path("m.mps"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run_command("cbc " + path("m.mps") + " solve solu " + path("m.sol"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("import-solution " + day + " --mps " + path("m.mps") + " --sol " + path("m.sol") + " -q -o " +
+          path("plan.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("CBC solution (Optimal): objective 31.933"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the evaluator's: 31.933"), std::string::npos) << r.out;
+  auto j = nlohmann::json::parse(nctd::testing::read_file(path("plan.json")));
+  EXPECT_NEAR(j["objective"]["weighted"].get<double>(), 31.9333, 1e-3) << j.dump();
+  // Other weights than the model's are refused, naming --weights, and nothing is written.
+  r = run("import-solution " + day + " --mps " + path("m.mps") + " --sol " + path("m.sol") + " --weights stay=0.5 -o " +
+          path("other.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--weights"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("other.json")));
+  r = run("import-solution " + day + " --mps " + path("m.mps") + " -o " + path("other.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--sol"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, ExportADayForVroomAndVrplib) {
+  const std::string c101 = std::string(NCTD_TEST_DATA) + "/vrptw/C101.txt";
+  CliRun r = run("import --format solomon --distances dimacs " + c101 + " -o " + path("c101.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("export " + path("c101.json") + " --format vrplib -o " + path("c101.vrptw"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("import --format vrplib " + path("c101.vrptw") + " -o " + path("back.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("export " + path("c101.json") + " --format vroom -o " + path("c101-vroom.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(nctd::testing::read_file(path("c101-vroom.json")));
+  EXPECT_EQ(j["jobs"].size(), 100u);
+  // A VROOM answer: every customer on its own vehicle would need 100 vehicles; two routes, the rest unassigned.
+  const std::string vroom = write("vroom-out.json", R"({"code": 0, "summary": {"cost": 1932},
+    "unassigned": [], "routes": [{"vehicle": 1, "steps": [{"type": "start"}, {"type": "job", "id": 5},
+    {"type": "job", "id": 3}, {"type": "end"}]}]})");
+  r = run("import-solution " + path("c101.json") + " --vroom " + vroom + " -q -o " + path("vplan.json"));
+  EXPECT_EQ(r.code, 1) << r.out;  // 98 customers unserved: infeasible, and scored
+  EXPECT_NE(r.out.find("VROOM solution: 1 routes"), std::string::npos) << r.out;
+  auto p = nlohmann::json::parse(nctd::testing::read_file(path("vplan.json")));
+  EXPECT_NEAR(p["routes"][0]["travel"].get<double>(), 32.2, 1e-9) << p["routes"][0].dump();
+  // The worked example: a wheelchair user and a mixed fleet do not fit VRPLIB.
+  const std::string day = worked_example();
+  r = run("export " + day + " --format vrplib -o " + path("w.vrptw"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("wheelchair users"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("w.vrptw")));
+  r = run("export " + day + " --format vrplib --lossy -o " + path("w.vrptw"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("left out of the vrplib file: wheelchair users"), std::string::npos) << r.out;
+  r = run("export " + day + " " + path("plan.json") + " --format vroom -o " + path("w.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  r = run("export " + day + " --format csv -o " + path("w.csv"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("needs a plan file"), std::string::npos) << r.out;
+}
+
 TEST_F(Cli, ReplanKeepsTheRoutesUnderWayAndWritesTheNewDayAndPlan) {
   const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/maebashi-sim-20-0001.json";
   CliRun r = run("solve " + ex + " --max-iterations 300 -q -o " + path("plan.json"));

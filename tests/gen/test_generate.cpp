@@ -167,7 +167,6 @@ TEST(Generate, OtherSizesUseTheGeneralRuleAndAVehicleOverride) {
 
 TEST(Generate, RejectsBadOptionsAndGivesUpClearlyWhenNothingIsFeasible) {
   EXPECT_THROW(generate(options(Family::Uniform, 0, 1)), InputError);
-  EXPECT_THROW(generate(options(Family::MaebashiSim, 154, 1)), InputError);  // pool holds 153
   GenerateOptions o = options(Family::Uniform, 40, 1);
   o.vehicles = 1;  // 40 users cannot share one 5-seat vehicle
   o.max_attempts = 3;
@@ -190,6 +189,43 @@ TEST(Generate, AFleetWithTooFewSeatsFailsWithoutInsertion) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   RecordProperty("seconds", std::to_string(seconds));
   EXPECT_LT(seconds, 30.0);  // 100 attempts of O(N) each; an insertion alone takes about 1 s at this N
+}
+
+// Beyond its pool (153 homes) a region draws every home afresh, with
+// replacement from the pool's towns: the homes are new, distinct points in the
+// preset's box, timed as the pool's, and distributed like the pool's.
+TEST(RegionPool, DaysLargerThanThePoolDrawFreshHomesFromTheSameTowns) {
+  const RegionPool& pool = maebashi_pool();
+  std::set<std::pair<double, double>> pool_homes;
+  double pool_mean_km = 0;
+  for (const Home& h : pool.homes) {
+    pool_homes.insert({h.location.a, h.location.b});
+    pool_mean_km += std::hypot(h.x_km, h.y_km) / static_cast<double>(pool.homes.size());
+  }
+  const InstanceSpec spec = generate_unchecked(options(Family::MaebashiSim, 600, 1), 1);
+  ASSERT_EQ(spec.users.size(), 600u);
+  std::set<std::pair<double, double>> homes;
+  double mean_km = 0;
+  const Point f = *spec.facility;
+  for (const UserSpec& u : spec.users) {
+    homes.insert({u.location->a, u.location->b});
+    EXPECT_FALSE(pool_homes.count({u.location->a, u.location->b})) << u.id;
+    // The preset's box (maebashi: 4.6 km west, 7.7 east, 7.2 south, 4.9 north), with a little slack for the frame.
+    const double x = (u.location->b - f.b) * 111.32 * std::cos(f.a * M_PI / 180), y = (u.location->a - f.a) * 110.99;
+    EXPECT_GE(x, -4.7);
+    EXPECT_LE(x, 7.8);
+    EXPECT_GE(y, -7.3);
+    EXPECT_LE(y, 5.0);
+    mean_km += std::hypot(x, y) / 600.0;
+    EXPECT_TRUE(u.arrive_by == 540 || u.arrive_by == 570) << u.arrive_by;
+    EXPECT_EQ(std::fmod(*u.pickup, 5.0), 0.0) << *u.pickup;
+    EXPECT_LT(*u.pickup, u.arrive_by);
+  }
+  EXPECT_EQ(homes.size(), 600u);  // jittered: no two users share a point
+  EXPECT_NEAR(mean_km, pool_mean_km, 0.15 * pool_mean_km);
+  // Deterministic by seed, and a different seed gives other homes.
+  EXPECT_EQ(generate_unchecked(options(Family::MaebashiSim, 600, 1), 1).users, spec.users);
+  EXPECT_NE(generate_unchecked(options(Family::MaebashiSim, 600, 2), 2).users, spec.users);
 }
 
 // Instances of a region share homes: the pool is fixed.
