@@ -14,6 +14,7 @@
 #include "core/clock.h"
 #include "core/errors.h"
 #include "experiment/plots.h"
+#include "experiment/best_known.h"
 #include "experiment/report.h"
 #include "experiment/runner.h"
 #include "experiment/store.h"
@@ -24,7 +25,7 @@ namespace nctd::cli {
 Action add_experiment_command(CLI::App& app) {
   struct Args {
     std::vector<std::string> inputs;
-    std::string db, shard, merge, csv, svg, report_db;
+    std::string db, shard, merge, csv, svg, report_db, bks, gap_csv;
     int jobs = 1;
     bool force = false, quiet = false;
   };
@@ -52,6 +53,10 @@ Action add_experiment_command(CLI::App& app) {
   report->add_option("--svg", args->svg,
                      "write the figures into this directory: anytime-SET.svg (objective / best known vs seconds, "
                      "per method) and viol.svg");
+  report->add_option("--bks", args->bks,
+                     "a best-known CSV (set,instance,vehicles,bks,convention): print each plan's total distance and "
+                     "vehicles against it (default: the config's \"bks\", if it names one; docs/VRPTW.md)");
+  report->add_option("--gap-csv", args->gap_csv, "also write the best-known table as CSV to this file");
 
   return [args, report] {
     if (report->parsed()) {
@@ -65,6 +70,15 @@ Action add_experiment_command(CLI::App& app) {
       if (!widths.empty())
         fmt::print("\nThe learned dispatcher by embedding width:\n\n{}", experiment::embedding_markdown(widths));
       if (!args->csv.empty()) io::write_text_file_atomic(args->csv, experiment::report_csv(rows));
+      std::string bks = args->bks;
+      if (bks.empty() && store.config().contains("bks")) bks = store.config()["bks"].get<std::string>();
+      if (!args->gap_csv.empty() && bks.empty())
+        throw InputError("--gap-csv", "needs a best-known CSV (--bks, or the config's \"bks\")");
+      if (!bks.empty()) {
+        const experiment::GapTable gaps = experiment::gap_table(store.rows(), experiment::read_best_known(bks));
+        fmt::print("\nAgainst the best-known values of {}:\n\n{}", bks, experiment::gap_markdown(gaps));
+        if (!args->gap_csv.empty()) io::write_text_file_atomic(args->gap_csv, experiment::gap_csv(gaps));
+      }
       if (!args->svg.empty()) {
         std::error_code ec;
         std::filesystem::create_directories(args->svg, ec);

@@ -13,6 +13,7 @@
 #include "io/instance_json.h"
 #include "io/json_fields.h"
 #include "io/json_text.h"
+#include "io/vrptw.h"
 
 namespace nctd::experiment {
 
@@ -89,8 +90,26 @@ MethodEntry parse_method(const json& j, const std::string& path) {
 }
 
 SetEntry parse_set(const json& j, const std::string& path) {
-  io::ObjectReader r(j, path, {"family", "users", "count", "first_seed", "vehicles", "dir", "label"});
+  io::ObjectReader r(j, path,
+                     {"family", "users", "count", "first_seed", "vehicles", "dir", "label", "format", "distances",
+                      "objective"});
   SetEntry s;
+  auto choice = [&](const char* key, std::initializer_list<const char*> allowed, std::string& into) {
+    if (!r.has(key)) return;
+    into = io::read_string(r.require(key), r.path_of(key));
+    std::string list;
+    for (const char* a : allowed) {
+      if (into == a) return;
+      list += (list.empty() ? "" : ", ") + std::string(a);
+    }
+    throw InputError(r.path_of(key), "\"" + into + "\" is not one of " + list);
+  };
+  choice("format", {"nctd", "solomon", "vrplib"}, s.format);
+  choice("distances", {"file", "exact", "dimacs"}, s.distances);
+  choice("objective", {"distance", "vehicles-distance"}, s.objective);
+  if (s.format == "nctd")
+    for (const char* k : {"distances", "objective"})
+      if (r.has(k)) throw InputError(r.path_of(k), "applies to a dir of VRPTW files (\"format\": solomon or vrplib)");
   if (r.has("dir")) {
     for (const char* k : {"family", "users", "count", "first_seed", "vehicles"})
       if (r.has(k)) throw InputError(r.path_of(k), "a set is generated (family, users, ...) or a dir, not both");
@@ -100,6 +119,7 @@ SetEntry parse_set(const json& j, const std::string& path) {
     s.label = std::filesystem::path(s.dir).filename().string();
     if (s.label.empty()) s.label = s.dir;
   } else {
+    if (r.has("format")) throw InputError(r.path_of("format"), "applies to a dir of files");
     s.family = io::read_string(r.require("family"), r.path_of("family"));
     if (!gen::parse_family(s.family))
       throw InputError(r.path_of("family"), "unknown family (uniform, clustered, maebashi-sim, sakai-sim)");
@@ -127,8 +147,14 @@ json canonical_of(const Config& c) {
   for (const MethodEntry& m : c.methods)
     methods.push_back({{"label", m.label}, {"method", m.method}, {"options", m.options_json}, {"runs", m.runs}});
   for (const SetEntry& s : c.sets) {
-    if (!s.dir.empty())
+    if (!s.dir.empty() && s.format == "nctd")
       sets.push_back({{"dir", s.dir}, {"label", s.label}});
+    else if (!s.dir.empty())  // the import's settings decide the days, so a rerun must keep them
+      sets.push_back({{"dir", s.dir},
+                      {"label", s.label},
+                      {"format", s.format},
+                      {"distances", s.distances},
+                      {"objective", s.objective}});
     else
       sets.push_back({{"family", s.family},
                       {"users", s.users},
@@ -137,13 +163,22 @@ json canonical_of(const Config& c) {
                       {"vehicles", s.vehicles ? json(*s.vehicles) : json(nullptr)},
                       {"label", s.label}});
   }
-  return {{"format", kConfigFormat}, {"name", c.name}, {"methods", methods}, {"sets", sets}};
+  json out = {{"format", kConfigFormat}, {"name", c.name}, {"methods", methods}, {"sets", sets}};
+  if (!c.bks.empty()) out["bks"] = c.bks;  // absent when not given: older campaigns' databases still match
+  return out;
 }
 
-std::vector<std::string> instance_files(const std::string& dir) {
+// The set's files: *.json days, Solomon's *.txt (any case: Gehring-Homberger's are .TXT), VRPLIB's *.vrptw / *.vrp.
+std::vector<std::string> instance_files(const std::string& dir, const std::string& format) {
   std::vector<std::string> files;
-  for (const auto& e : std::filesystem::directory_iterator(dir))
-    if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path().string());
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    std::string ext = e.path().extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const bool wanted = format == "nctd"      ? ext == ".json"
+                        : format == "solomon" ? ext == ".txt"
+                                              : ext == ".vrptw" || ext == ".vrp";
+    if (e.is_regular_file() && wanted) files.push_back(e.path().string());
+  }
   std::sort(files.begin(), files.end());
   return files;
 }
@@ -152,7 +187,7 @@ std::vector<std::string> instance_files(const std::string& dir) {
 
 Config parse_config(const json& j) {
   io::check_format(j, kConfigFormat);
-  io::ObjectReader r(j, "", {"format", "name", "methods", "sets"});
+  io::ObjectReader r(j, "", {"format", "name", "methods", "sets", "bks"});
   Config c;
   c.name = io::read_string(r.require("name"), "name");
   const json& methods = io::expect_array(r.require("methods"), "methods");
@@ -167,6 +202,11 @@ Config parse_config(const json& j) {
                        "\"" + c.methods.back().label + "\" names two methods; give each its own label");
   }
   for (size_t i = 0; i < sets.size(); ++i) c.sets.push_back(parse_set(sets[i], io::path_index("sets", i)));
+  if (r.has("bks")) {
+    c.bks = io::read_string(r.require("bks"), "bks");
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(c.bks, ec)) throw InputError("bks", c.bks + " is not a file");
+  }
   c.canonical = canonical_of(c);
   return c;
 }
@@ -198,9 +238,26 @@ std::vector<CampaignInstance> load_instances(const Config& config) {
   for (size_t s = 0; s < config.sets.size(); ++s) {
     const SetEntry& e = config.sets[s];
     if (!e.dir.empty()) {
-      const std::vector<std::string> files = instance_files(e.dir);
-      if (files.empty()) throw InputError(io::path_index("sets", s) + ".dir", e.dir + " holds no *.json instance");
-      for (const std::string& f : files) add(static_cast<int>(s), io::load_instance(f));
+      const std::vector<std::string> files = instance_files(e.dir, e.format);
+      if (files.empty())
+        throw InputError(io::path_index("sets", s) + ".dir",
+                         e.dir + " holds no " +
+                             (e.format == "nctd" ? "*.json day" : e.format == "solomon" ? "*.txt file" : "*.vrptw file"));
+      for (const std::string& f : files) {
+        if (e.format == "nctd") {
+          add(static_cast<int>(s), io::load_instance(f));
+          continue;
+        }
+        io::VrptwRequest v;
+        v.path = f;
+        v.format = e.format == "solomon" ? io::VrptwFormat::Solomon : io::VrptwFormat::Vrplib;
+        v.distances = e.distances == "exact"    ? io::VrptwDistances::Exact
+                      : e.distances == "dimacs" ? io::VrptwDistances::Dimacs
+                                                : io::VrptwDistances::File;
+        v.objective = e.objective == "vehicles-distance" ? io::VrptwObjective::VehiclesThenDistance
+                                                         : io::VrptwObjective::Distance;
+        add(static_cast<int>(s), io::build_instance(io::import_vrptw(v)));
+      }
     } else {
       for (int i = 0; i < e.count; ++i) {
         gen::GenerateOptions g;

@@ -10,7 +10,9 @@
 //                {"label": "model", "method": "model", "runs": 5,
 //                 "options": {"model": "models/maebashi-sim-20-d128"}}],
 //    "sets": [{"family": "maebashi-sim", "users": 20, "count": 10, "first_seed": 1},
-//             {"dir": "data/some-days"}]}
+//             {"dir": "data/some-days"},
+//             {"dir": "data/vrptw/solomon", "format": "solomon", "distances": "dimacs"}],
+//    "bks": "data/vrptw/solomon/bks.csv"}
 //
 // Options are the registry's (engine/registry.cpp) and are checked exactly as
 // `nctd solve` checks them; a value may be a JSON number, string or boolean.
@@ -44,6 +46,12 @@ struct SetEntry {
   std::optional<int> vehicles;
   // Or a directory of instance files (*.json, in name order), relative to the working directory.
   std::string dir;
+  // The files' format (issue 16, docs/VRPTW.md): "nctd" (*.json days), "solomon" (*.txt, any case) or
+  // "vrplib" (*.vrptw, *.vrp), imported as `nctd import --format` does with these distances ("file",
+  // "exact", "dimacs") and objective ("distance", "vehicles-distance").
+  std::string format = "nctd";
+  std::string distances = "file";
+  std::string objective = "distance";
   std::string label;  // "maebashi-sim-20" or the directory's name, unless given
 };
 
@@ -51,6 +59,9 @@ struct Config {
   std::string name;
   std::vector<MethodEntry> methods;
   std::vector<SetEntry> sets;
+  // Optional: a best-known CSV (set,instance,vehicles,bks,convention), relative to the working directory; the
+  // report then prints each plan's distance against it (experiment/report.h, bks_rows).
+  std::string bks;
   nlohmann::json canonical;  // the parsed configuration, normalised: what resuming and merging compare
 };
 

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "core/errors.h"
+#include "experiment/best_known.h"
 #include "experiment/config.h"
 #include "experiment/plots.h"
 #include "experiment/report.h"
@@ -263,6 +264,110 @@ TEST(ExperimentPlots, TheAnytimeCurveIsTheMeanRatioOfTheBestSoFar) {
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
   EXPECT_EQ(std::count(svg.begin(), svg.end(), '\n') > 5, true);
   EXPECT_NE(viol_svg(report_rows(cells)).find(">A</text>"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace nctd::experiment
+
+namespace nctd::experiment {
+namespace {
+
+// issue 16: a dir of VRPTW files as a set, and the best-known table.
+TEST(ExperimentVrptw, ASetOfSolomonOrVrplibFilesIsImportedWithItsSettings) {
+  const std::string dir = std::string(NCTD_TEST_DATA) + "/vrptw";
+  auto config = [&](const std::string& set) {
+    return parse_config(nlohmann::json::parse(
+        R"({"format": "nctd-experiment/1", "name": "v", "methods": [{"method": "insertion"}], "sets": [)" + set +
+        "]}"));
+  };
+  const Config solomon = config(R"({"dir": ")" + dir + R"(", "format": "solomon", "distances": "dimacs"})");
+  const std::vector<CampaignInstance> days = load_instances(solomon);
+  ASSERT_EQ(days.size(), 2u);  // C101.txt, R101.txt: the .vrptw copies are not Solomon's layout
+  EXPECT_EQ(days[0].name, "C101");
+  EXPECT_EQ(days[1].name, "R101");
+  EXPECT_EQ(days[0].instance.num_users(), 100);
+  EXPECT_NEAR(days[0].instance.travel(0, 5), 15.1, 1e-12);  // truncated
+  EXPECT_EQ(solomon.canonical["sets"][0]["distances"], "dimacs");
+  const Config vrplib = config(R"({"dir": ")" + dir + R"(", "format": "vrplib"})");
+  const std::vector<CampaignInstance> same = load_instances(vrplib);
+  ASSERT_EQ(same.size(), 2u);
+  EXPECT_NEAR(same[0].instance.travel(0, 5), 15.1, 1e-12);  // the file's FLOOR_2D with SCALE 10
+  // A plain dir keeps its old canonical form, so databases of earlier campaigns still match.
+  const Config plain = config(R"({"dir": ")" + dir + R"("})");
+  EXPECT_FALSE(plain.canonical["sets"][0].contains("format"));
+  EXPECT_FALSE(plain.canonical.contains("bks"));
+  expect_refused(R"({"format": "nctd-experiment/1", "name": "v", "methods": [{"method": "insertion"}],
+                     "sets": [{"dir": ")" + dir + R"(", "distances": "dimacs"}]})",
+                 "sets[0].distances");
+  expect_refused(R"({"format": "nctd-experiment/1", "name": "v", "methods": [{"method": "insertion"}],
+                     "sets": [{"dir": ")" + dir + R"(", "format": "tsplib"}]})",
+                 "sets[0].format");
+  expect_refused(R"({"format": "nctd-experiment/1", "name": "v", "methods": [{"method": "insertion"}],
+                     "sets": [{"dir": ")" + dir + R"(", "format": "solomon"}], "bks": "/nonexistent.csv"})",
+                 "bks");
+}
+
+CellRow vrptw_cell(const std::string& method, const std::string& instance, int run, bool feasible,
+                   const std::vector<double>& route_travel) {
+  CellRow r;
+  r.method = method;
+  r.instance = instance;
+  r.run = run;
+  r.set = "solomon";
+  r.feasible = feasible;
+  nlohmann::json routes = nlohmann::json::array();
+  for (double t : route_travel) routes.push_back({{"users", {"c1"}}, {"travel", t}});
+  routes.push_back({{"users", nlohmann::json::array()}, {"travel", 0}});  // an unused vehicle
+  if (feasible) r.plan = nlohmann::json{{"routes", routes}}.dump();
+  return r;
+}
+
+TEST(ExperimentVrptw, TheGapTableEqualsAHandComputation) {
+  const std::vector<BestKnown> best = parse_best_known(
+      "set,instance,vehicles,bks,convention\nS,A,2,100,dimacs\nS,B,3,200,dimacs\n", "bks.csv");
+  ASSERT_EQ(best.size(), 2u);
+  const std::vector<CellRow> cells = {
+      vrptw_cell("m", "A", 0, true, {60, 45}),       // 105
+      vrptw_cell("m", "A", 1, true, {50, 50.0}),     // 100: the best run, at the best-known value
+      vrptw_cell("m", "B", 0, true, {100, 80, 30}),  // 210: +5 %
+      vrptw_cell("m", "C", 0, true, {1}),            // no best-known row
+      vrptw_cell("n", "A", 0, false, {}),
+  };
+  const GapTable t = gap_table(cells, best);
+  ASSERT_EQ(t.rows.size(), 3u);
+  EXPECT_EQ(t.rows[0].instance, "A");
+  EXPECT_EQ(t.rows[0].runs, 2);
+  EXPECT_DOUBLE_EQ(t.rows[0].distance, 100);
+  EXPECT_EQ(t.rows[0].vehicles, 2);
+  EXPECT_DOUBLE_EQ(t.rows[0].gap_pct, 0);
+  EXPECT_DOUBLE_EQ(t.rows[1].distance, 210);
+  EXPECT_EQ(t.rows[1].vehicles, 3);
+  EXPECT_DOUBLE_EQ(t.rows[1].gap_pct, 5);
+  EXPECT_FALSE(t.rows[2].feasible);
+  EXPECT_EQ(t.missing, std::vector<std::string>{"C"});
+  const std::string md = gap_markdown(t);
+  // m: 2 instances, both solved, mean gap 2.5 %, max 5 %, one at the best-known value, 5 vehicles for 5.
+  EXPECT_NE(md.find("| solomon | m | 2 | 2 | +2.500 | +5.000 | 1 | 1.000 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| solomon | n | 1 | 0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("no best-known value for: C"), std::string::npos) << md;
+  EXPECT_NE(gap_csv(t).find("solomon,m,B,1,true,210.000000,3,200,3,5.000000"), std::string::npos) << gap_csv(t);
+}
+
+TEST(ExperimentVrptw, ABrokenBestKnownFileIsNamedByLine) {
+  auto error_of = [](const std::string& text) {
+    try {
+      parse_best_known(text, "bks.csv");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_of("a,b\n").find("line 1: expected the header"), std::string::npos);
+  const std::string h = "set,instance,vehicles,bks,convention\n";
+  EXPECT_NE(error_of(h + "S,A,2,-3,x\n").find("line 2: bks"), std::string::npos);
+  EXPECT_NE(error_of(h + "S,A,2.5,3,x\n").find("line 2: vehicles"), std::string::npos);
+  EXPECT_NE(error_of(h + "S,A,2,3\n").find("line 2: expected 5 fields"), std::string::npos);
+  EXPECT_NE(error_of(h + "S,A,2,3,x\nS,A,2,4,x\n").find("line 3: instance A is listed twice"), std::string::npos);
 }
 
 }  // namespace
