@@ -71,7 +71,7 @@ endfunction()
 nctd_layer(core)
 # Geodesic travel times are an io provider (io/travel_providers.h); core only
 # stores finished matrices, so only io sees GeographicLib.
-nctd_layer(io nctd_core nlohmann_json::nlohmann_json ${GeographicLib_LIBRARIES})
+nctd_layer(io nctd_core nlohmann_json::nlohmann_json ${GeographicLib_LIBRARIES} Threads::Threads)
 target_include_directories(nctd_io PRIVATE ${GeographicLib_INCLUDE_DIRS})
 nctd_layer(search nctd_core)
 nctd_layer(gen nctd_core nctd_io nctd_search)

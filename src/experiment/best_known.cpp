@@ -126,7 +126,8 @@ std::string gap_markdown(const GapTable& t) {
   };
   std::vector<Sum> sums;
   for (const GapRow& r : t.rows) {
-    auto it = std::find_if(sums.begin(), sums.end(), [&](const Sum& x) { return x.set == r.set && x.method == r.method; });
+    auto it =
+        std::find_if(sums.begin(), sums.end(), [&](const Sum& x) { return x.set == r.set && x.method == r.method; });
     if (it == sums.end()) it = sums.insert(sums.end(), Sum{r.set, r.method});
     ++it->instances;
     if (!r.feasible) continue;
@@ -140,10 +141,10 @@ std::string gap_markdown(const GapTable& t) {
   s += "\n| set | method | instances | solved | mean gap % | max gap % | at best known | vehicles / best known's |\n"
        "|---|---|---|---|---|---|---|---|\n";
   for (const Sum& x : sums)
-    s += x.solved ? fmt::format("| {} | {} | {} | {} | {:+.3f} | {:+.3f} | {} | {:.3f} |\n", x.set, x.method,
-                                x.instances, x.solved, x.gap / x.solved, x.max_gap, x.at_best,
-                                x.vehicles / x.bks_vehicles)
-                  : fmt::format("| {} | {} | {} | 0 | - | - | 0 | - |\n", x.set, x.method, x.instances);
+    s += x.solved
+             ? fmt::format("| {} | {} | {} | {} | {:+.3f} | {:+.3f} | {} | {:.3f} |\n", x.set, x.method, x.instances,
+                           x.solved, x.gap / x.solved, x.max_gap, x.at_best, x.vehicles / x.bks_vehicles)
+             : fmt::format("| {} | {} | {} | 0 | - | - | 0 | - |\n", x.set, x.method, x.instances);
   std::vector<std::string> conventions;
   for (const GapRow& r : t.rows)
     if (std::find(conventions.begin(), conventions.end(), r.convention) == conventions.end())

@@ -90,9 +90,9 @@ MethodEntry parse_method(const json& j, const std::string& path) {
 }
 
 SetEntry parse_set(const json& j, const std::string& path) {
-  io::ObjectReader r(j, path,
-                     {"family", "users", "count", "first_seed", "vehicles", "dir", "label", "format", "distances",
-                      "objective"});
+  io::ObjectReader r(
+      j, path,
+      {"family", "users", "count", "first_seed", "vehicles", "dir", "label", "format", "distances", "objective"});
   SetEntry s;
   auto choice = [&](const char* key, std::initializer_list<const char*> allowed, std::string& into) {
     if (!r.has(key)) return;
@@ -240,9 +240,10 @@ std::vector<CampaignInstance> load_instances(const Config& config) {
     if (!e.dir.empty()) {
       const std::vector<std::string> files = instance_files(e.dir, e.format);
       if (files.empty())
-        throw InputError(io::path_index("sets", s) + ".dir",
-                         e.dir + " holds no " +
-                             (e.format == "nctd" ? "*.json day" : e.format == "solomon" ? "*.txt file" : "*.vrptw file"));
+        throw InputError(io::path_index("sets", s) + ".dir", e.dir + " holds no " +
+                                                                 (e.format == "nctd"      ? "*.json day"
+                                                                  : e.format == "solomon" ? "*.txt file"
+                                                                                          : "*.vrptw file"));
       for (const std::string& f : files) {
         if (e.format == "nctd") {
           add(static_cast<int>(s), io::load_instance(f));

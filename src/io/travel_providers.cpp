@@ -1,8 +1,11 @@
 #include "io/travel_providers.h"
 
 #include <GeographicLib/Geodesic.hpp>
+#include <algorithm>
 #include <cmath>
+#include <exception>
 #include <sstream>
+#include <thread>
 
 #include "core/errors.h"
 #include "core/fmt_detail.h"
@@ -55,9 +58,31 @@ TravelMatrix crow_flies_matrix(const InstanceSpec& spec, CoordKind kind, double 
   std::vector<Point> points;
   for (size_t node = 0; node < nodes; ++node) points.push_back(location(node));
   std::vector<double> minutes(nodes * nodes, 0.0);
-  for (size_t r = 0; r < nodes; ++r)
-    for (size_t c = r + 1; c < nodes; ++c)
-      minutes[r * nodes + c] = minutes[c * nodes + r] = checked_crow_flies_minutes(spec, kind, points, r, c, detour);
+  // Rows are dealt to threads in turn (row r has nodes - r - 1 pairs, so dealing balances the triangle); each
+  // cell is one independent computation, so the matrix is the same on any number of threads. Karney's
+  // geodesics cost about 0.7 us a pair: 8 s for the 12.5 million pairs of a 5000-user day on one core.
+  const size_t pairs = nodes * (nodes - 1) / 2;
+  const unsigned threads =
+      pairs < 200000 ? 1u : std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+  std::vector<std::exception_ptr> failed(nodes);  // the first failing pair of each row
+  auto fill = [&](unsigned t) {
+    for (size_t r = t; r < nodes; r += threads) try {
+        for (size_t c = r + 1; c < nodes; ++c)
+          minutes[r * nodes + c] = minutes[c * nodes + r] =
+              checked_crow_flies_minutes(spec, kind, points, r, c, detour);
+      } catch (...) {
+        failed[r] = std::current_exception();
+      }
+  };
+  if (threads == 1) {
+    fill(0);
+  } else {
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(fill, t);
+    for (std::thread& th : pool) th.join();
+  }
+  for (const std::exception_ptr& e : failed)  // the same error as one thread meets first, whatever the threads
+    if (e) std::rethrow_exception(e);
   return TravelMatrix(nodes, std::move(minutes));
 }
 

@@ -297,13 +297,16 @@ TEST(ExperimentVrptw, ASetOfSolomonOrVrplibFilesIsImportedWithItsSettings) {
   EXPECT_FALSE(plain.canonical["sets"][0].contains("format"));
   EXPECT_FALSE(plain.canonical.contains("bks"));
   expect_refused(R"({"format": "nctd-experiment/1", "name": "v", "methods": [{"method": "insertion"}],
-                     "sets": [{"dir": ")" + dir + R"(", "distances": "dimacs"}]})",
+                     "sets": [{"dir": ")" +
+                     dir + R"(", "distances": "dimacs"}]})",
                  "sets[0].distances");
   expect_refused(R"({"format": "nctd-experiment/1", "name": "v", "methods": [{"method": "insertion"}],
-                     "sets": [{"dir": ")" + dir + R"(", "format": "tsplib"}]})",
+                     "sets": [{"dir": ")" +
+                     dir + R"(", "format": "tsplib"}]})",
                  "sets[0].format");
   expect_refused(R"({"format": "nctd-experiment/1", "name": "v", "methods": [{"method": "insertion"}],
-                     "sets": [{"dir": ")" + dir + R"(", "format": "solomon"}], "bks": "/nonexistent.csv"})",
+                     "sets": [{"dir": ")" +
+                     dir + R"(", "format": "solomon"}], "bks": "/nonexistent.csv"})",
                  "bks");
 }
 
@@ -323,8 +326,8 @@ CellRow vrptw_cell(const std::string& method, const std::string& instance, int r
 }
 
 TEST(ExperimentVrptw, TheGapTableEqualsAHandComputation) {
-  const std::vector<BestKnown> best = parse_best_known(
-      "set,instance,vehicles,bks,convention\nS,A,2,100,dimacs\nS,B,3,200,dimacs\n", "bks.csv");
+  const std::vector<BestKnown> best =
+      parse_best_known("set,instance,vehicles,bks,convention\nS,A,2,100,dimacs\nS,B,3,200,dimacs\n", "bks.csv");
   ASSERT_EQ(best.size(), 2u);
   const std::vector<CellRow> cells = {
       vrptw_cell("m", "A", 0, true, {60, 45}),       // 105

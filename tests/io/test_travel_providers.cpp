@@ -209,6 +209,34 @@ TEST(BuildInstance, ADerivedTravelTimeAboveTheLimitNamesBothNodes) {
   expect_error([&] { build_instance(geo); }, "facility -> users[0] (\"u1\")", "exceeds nctd's limit");
 }
 
+// Large days compute their matrix on several threads (over 200,000 pairs): each cell is still the one
+// computation of its pair, and a failure is the one a single thread meets first (the lowest row, then column).
+TEST(TravelProviders, ALargeMatrixOnThreadsIsEveryPairsOwnTimeAndFailsAtTheFirstPair) {
+  InstanceSpec s;
+  s.coords = CoordKind::LatLng;
+  s.facility = Point{36.39, 139.06};
+  Rng rng(7);
+  for (int i = 0; i < 700; ++i) {  // 245,350 pairs
+    UserSpec u;
+    u.id = "u" + std::to_string(i);
+    u.location = Point{36.39 + rng.uniform_real(-0.1, 0.1), 139.06 + rng.uniform_real(-0.1, 0.1)};
+    s.users.push_back(u);
+  }
+  const TravelMatrix m = geodesic_travel_matrix(s, 1.0);
+  auto at = [&](size_t node) { return node == 0 ? *s.facility : *s.users[node - 1].location; };
+  for (size_t r = 0; r < m.nodes(); r += 37)
+    for (size_t c = 0; c < m.nodes(); c += 1) {
+      const size_t lo = std::min(r, c), hi = std::max(r, c);
+      const double want = r == c ? 0 : point_travel_minutes(CoordKind::LatLng, at(lo), at(hi), s.params.speed_kmh);
+      ASSERT_EQ(m(r, c), want) << r << " -> " << c;
+    }
+  // Two far-away users: the first failing pair in row order is named, as on one thread.
+  s.users[500].location = Point{-36.39, -40.94};
+  s.users[100].location = Point{-36.39, -40.94};
+  s.params.speed_kmh = 0.5;
+  expect_error([&] { geodesic_travel_matrix(s, 1.0); }, "facility -> users[100] (\"u100\")", "exceeds nctd's limit");
+}
+
 TEST(LoadInstance, TableAndDetourOptions) {
   const std::string day = data("worked_example.json");
   LoadOptions csv;
