@@ -62,8 +62,7 @@ TravelMatrix crow_flies_matrix(const InstanceSpec& spec, CoordKind kind, double 
   // cell is one independent computation, so the matrix is the same on any number of threads. Karney's
   // geodesics cost about 0.7 us a pair: 8 s for the 12.5 million pairs of a 5000-user day on one core.
   const size_t pairs = nodes * (nodes - 1) / 2;
-  const unsigned threads =
-      pairs < 200000 ? 1u : std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+  const unsigned threads = pairs < 200000 ? 1u : std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
   std::vector<std::exception_ptr> failed(nodes);  // the first failing pair of each row
   auto fill = [&](unsigned t) {
     for (size_t r = t; r < nodes; r += threads) try {
