@@ -78,7 +78,7 @@ std::string vroom_input_json(const Instance& inst, bool lossy) {
   require_representable(inst, ExchangeFormat::Vroom, lossy);
   using nlohmann::json;
   const int n = inst.num_users();
-  json jobs = json::array(), vehicles = json::array(), durations = json::array();
+  json jobs = json::array(), vehicles = json::array();
   for (int i = 1; i <= n; ++i) {
     json job = {{"id", i},
                 {"description", inst.user_id(i)},
@@ -101,15 +101,26 @@ std::string vroom_input_json(const Instance& inst, bool lossy) {
     if (inst.params().vehicle_cost > 0) v["costs"] = {{"fixed", seconds(inst.params().vehicle_cost)}};
     vehicles.push_back(std::move(v));
   }
+  // The matrix is written as text, row by row: as a JSON tree its (N + 1)^2 numbers took 3.7 times the memory
+  // of the text at N = 5000 (0.9 GB).
+  json doc = {{"vehicles", std::move(vehicles)}, {"jobs", std::move(jobs)}};
+  std::string text = doc.dump(1);
+  text.pop_back();  // the closing brace
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  text += ",\n \"matrices\": {\"car\": {\"durations\": [\n";
+  text.reserve(text.size() + static_cast<size_t>(n + 1) * (n + 1) * 6);
+  char buf[24];
   for (int a = 0; a <= n; ++a) {
-    json row = json::array();
-    for (int b = 0; b <= n; ++b) row.push_back(a == b ? 0 : seconds(inst.travel(a, b)));
-    durations.push_back(std::move(row));
+    text += a ? ",\n  [" : "  [";
+    for (int b = 0; b <= n; ++b) {
+      if (b) text += ',';
+      const auto r = std::to_chars(buf, buf + sizeof buf, a == b ? 0LL : seconds(inst.travel(a, b)));
+      text.append(buf, r.ptr);
+    }
+    text += ']';
   }
-  json doc = {{"vehicles", std::move(vehicles)},
-              {"jobs", std::move(jobs)},
-              {"matrices", {{"car", {{"durations", std::move(durations)}}}}}};
-  return doc.dump(1) + "\n";
+  text += "\n ]}}\n}\n";
+  return text;
 }
 
 std::string vrplib_text(const Instance& inst, bool lossy) {
