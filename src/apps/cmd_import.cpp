@@ -81,7 +81,7 @@ Action add_import_command(CLI::App& app) {
       if (!target->is_stdout())
         fmt::print(stderr, "wrote {} ({} customers, {} vehicles of {} seats{})\n", target->path(), spec.users.size(),
                    spec.vehicles.size(), spec.vehicles.front().normal_seats,
-                   spec.travel_minutes ? ", rounded distances as a matrix" : "");
+                   spec.travel_minutes ? ", distances as a matrix" : "");
       return int(kExitOk);
     }
     for (const auto& [missing, flag] :

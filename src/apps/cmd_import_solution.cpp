@@ -57,9 +57,13 @@ Action add_import_solution_command(CLI::App& app) {
       const io::VroomSolution v = io::parse_vroom_solution(io::read_text_file(args->vroom), args->vroom, inst);
       const Evaluation ev = evaluate(inst, v.plan, objective);
       emit_plan(inst, v.plan, ev, json_out, args->quiet);
-      fmt::print(stderr, "VROOM solution: {} routes, {} jobs unassigned, cost {}; the evaluator's objective: {}\n",
-                 v.plan.routes.size(), v.unassigned, v.cost ? detail::fmtnum(*v.cost) + " s" : "not given",
-                 detail::fmtnum(ev.objective));
+      size_t routed = 0;
+      for (const Route& r : v.plan.routes) routed += r.users.size();
+      fmt::print(stderr,
+                 "VROOM solution: {} routes, {} users in no route ({} listed unassigned), cost {}; the evaluator's "
+                 "objective: {}\n",
+                 v.plan.routes.size(), static_cast<size_t>(inst.num_users()) - routed, v.unassigned,
+                 v.cost ? detail::fmtnum(*v.cost) + " s" : "not given", detail::fmtnum(ev.objective));
       return plan_exit_code(ev);
     }
     const milp::ImportedSolution imported = milp::import_solver_solution(inst, objective, args->mps, args->sol);

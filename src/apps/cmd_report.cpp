@@ -107,6 +107,7 @@ Action add_export_command(CLI::App& app) {
       out->write(text);
       for (const std::string& left : io::export_limits(inst, f))
         fmt::print(stderr, "nctd: note: left out of the {} file: {}\n", args->format, left);
+      for (const std::string& note : io::export_notes(inst, f)) fmt::print(stderr, "nctd: note: {}\n", note);
       return int(kExitOk);
     }
     if (args->lossy) throw InputError("--lossy", "applies to --format vroom or vrplib");

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "core/errors.h"
 #include "io/csv.h"
@@ -69,14 +70,14 @@ GapTable gap_table(const std::vector<CellRow>& cells, const std::vector<BestKnow
   std::map<std::string, const BestKnown*> by_instance;
   for (const BestKnown& b : best) by_instance[b.instance] = &b;
   GapTable t;
-  std::map<std::pair<std::string, std::string>, size_t> at;  // (method, instance) -> row
+  std::map<std::tuple<std::string, std::string, std::string>, size_t> at;  // (set, method, instance) -> row
   for (const CellRow& c : cells) {
     const auto known = by_instance.find(c.instance);
     if (known == by_instance.end()) {
       if (std::find(t.missing.begin(), t.missing.end(), c.instance) == t.missing.end()) t.missing.push_back(c.instance);
       continue;
     }
-    auto [it, fresh] = at.emplace(std::pair{c.method, c.instance}, t.rows.size());
+    auto [it, fresh] = at.emplace(std::tuple{c.set, c.method, c.instance}, t.rows.size());
     if (fresh) {
       GapRow g;
       g.set = c.set;

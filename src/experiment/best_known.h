@@ -21,7 +21,8 @@ struct BestKnown {
 std::vector<BestKnown> parse_best_known(const std::string& text, const std::string& path);
 std::vector<BestKnown> read_best_known(const std::string& path);
 
-// Per method and instance with a best-known row: the best feasible run (least distance); distance = the sum
+// Per set, method and instance with a best-known row (matched by the instance's name; the CSV's set column
+// is the file's own label and is only printed): the best feasible run (least distance); distance = the sum
 // of the plan's route travel (what the literature reports, whatever the objective's vehicle cost), vehicles =
 // its non-empty routes, gap = 100 (distance - bks) / bks. An instance the method never solved has
 // feasible = false. Instances without a row are left out (missing counts them).

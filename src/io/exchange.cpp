@@ -19,12 +19,20 @@ bool equal_arrive_by(const Instance& inst) {
   return true;
 }
 
-// The facility's closing time in the exported files: every vehicle back by then.
-double facility_due(const Instance& inst) { return inst.arrive_by(1) - inst.params().beta; }
+// The facility's closing time in the exported files: every vehicle back by then. With different arrive_by
+// (written only with --lossy) the earliest: a plan that keeps it keeps every user's.
+double facility_due(const Instance& inst) {
+  double due = inst.arrive_by(1);
+  for (int i = 2; i <= inst.num_users(); ++i) due = std::min(due, inst.arrive_by(i));
+  return due - inst.params().beta;
+}
 
 std::string format_name(ExchangeFormat f) { return f == ExchangeFormat::Vroom ? "VROOM" : "VRPLIB CVRPTW"; }
 
 void require_representable(const Instance& inst, ExchangeFormat format, bool lossy) {
+  // Not a rule to leave out but another problem: the vehicles would start full at the facility.
+  if (inst.is_dropoff())
+    throw InputError("--format", format_name(format) + " export takes pick-up days only; this is a drop-off day");
   const std::vector<std::string> limits = export_limits(inst, format);
   if (limits.empty() || lossy) return;
   std::string what;
@@ -33,8 +41,11 @@ void require_representable(const Instance& inst, ExchangeFormat format, bool los
                    format_name(format) + " cannot hold this day's " + what + " (--lossy writes the file without them)");
 }
 
-// Whole seconds, VROOM's unit.
-long long seconds(double minutes) { return std::llround(minutes * 60); }
+// Whole seconds, VROOM's unit, rounded so that a plan VROOM keeps is one nctd keeps: durations, tasks and window
+// openings up, window closings and the facility's closing down. The tolerance keeps times that are whole seconds
+// (a DIMACS tenth of a minute is 6 s) from moving a second for the rounding of minutes * 60.
+long long seconds_up(double minutes) { return static_cast<long long>(std::ceil(minutes * 60 - 1e-6)); }
+long long seconds_down(double minutes) { return static_cast<long long>(std::floor(minutes * 60 + 1e-6)); }
 
 // The shortest text that reads back as the same double.
 std::string exact(double v) {
@@ -47,7 +58,6 @@ std::string exact(double v) {
 
 std::vector<std::string> export_limits(const Instance& inst, ExchangeFormat format) {
   std::vector<std::string> out;
-  if (inst.is_dropoff()) out.push_back("drop-off direction (only pick-up days are exported)");
   int pairs = 0;
   for (int i = 1; i <= inst.num_users(); ++i)
     for (int j : inst.incompatible_with(i))
@@ -74,6 +84,28 @@ std::vector<std::string> export_limits(const Instance& inst, ExchangeFormat form
   return out;
 }
 
+std::vector<std::string> export_notes(const Instance& inst, ExchangeFormat format) {
+  bool fractional = false, asymmetric = false;
+  for (int a = 0; a <= inst.num_users(); ++a)
+    for (int b = 0; b <= inst.num_users(); ++b) {
+      const double t = inst.travel(a, b);
+      const double unit = format == ExchangeFormat::Vroom ? t * 60 : t;
+      fractional = fractional || std::fabs(unit - std::round(unit)) > 1e-6;
+      asymmetric = asymmetric || t != inst.travel(b, a);
+    }
+  std::vector<std::string> out;
+  if (format == ExchangeFormat::Vroom) {
+    if (fractional) out.push_back("travel times are not whole seconds: rounded up (VROOM counts seconds)");
+    return out;
+  }
+  if (fractional)
+    out.push_back(
+        "travel minutes are not whole numbers: tools that read integer weights (LKH-3 rounds them) solve a "
+        "rounded day");
+  if (asymmetric) out.push_back("the travel matrix is asymmetric: some CVRPTW readers assume a symmetric one");
+  return out;
+}
+
 std::string vroom_input_json(const Instance& inst, bool lossy) {
   require_representable(inst, ExchangeFormat::Vroom, lossy);
   using nlohmann::json;
@@ -83,9 +115,13 @@ std::string vroom_input_json(const Instance& inst, bool lossy) {
     json job = {{"id", i},
                 {"description", inst.user_id(i)},
                 {"location_index", i},
-                {"service", seconds(inst.task(i))},
+                {"service", seconds_up(inst.task(i))},
                 {"pickup", inst.wheelchair(i) ? json{0, inst.seats(i)} : json{inst.seats(i), 0}},
-                {"time_windows", json::array({json{seconds(inst.earliest(i)), seconds(inst.latest(i))}})}};
+                {"time_windows",
+                 json::array({json{std::max(0LL, seconds_up(inst.earliest(i))), seconds_down(inst.latest(i))}})}};
+    if (seconds_down(inst.latest(i)) < 0)  // VROOM's times are non-negative
+      throw InputError("users[" + std::to_string(i - 1) + "]",
+                       "a window that closes before midnight cannot be exported");
     if (inst.fixed_vehicle(i) >= 0) job["skills"] = json{inst.fixed_vehicle(i) + 1};
     jobs.push_back(std::move(job));
   }
@@ -96,9 +132,9 @@ std::string vroom_input_json(const Instance& inst, bool lossy) {
               {"start_index", 0},
               {"end_index", 0},
               {"capacity", json{inst.normal_seats(k), inst.wheelchair_seats(k)}},
-              {"time_window", json{0, std::max(0LL, seconds(due))}}};
+              {"time_window", json{0, std::max(0LL, seconds_down(due))}}};
     if (inst.has_fixed_vehicles()) v["skills"] = json{k + 1};
-    if (inst.params().vehicle_cost > 0) v["costs"] = {{"fixed", seconds(inst.params().vehicle_cost)}};
+    if (inst.params().vehicle_cost > 0) v["costs"] = {{"fixed", std::llround(inst.params().vehicle_cost * 60)}};
     vehicles.push_back(std::move(v));
   }
   // The matrix is written as text, row by row: as a JSON tree its (N + 1)^2 numbers took 3.7 times the memory
@@ -114,7 +150,7 @@ std::string vroom_input_json(const Instance& inst, bool lossy) {
     text += a ? ",\n  [" : "  [";
     for (int b = 0; b <= n; ++b) {
       if (b) text += ',';
-      const auto r = std::to_chars(buf, buf + sizeof buf, a == b ? 0LL : seconds(inst.travel(a, b)));
+      const auto r = std::to_chars(buf, buf + sizeof buf, a == b ? 0LL : seconds_up(inst.travel(a, b)));
       text.append(buf, r.ptr);
     }
     text += ']';
@@ -171,9 +207,10 @@ VroomSolution parse_vroom_solution(const std::string& text, const std::string& w
   auto fail = [&](const std::string& path, const std::string& why) -> void {
     throw InputError(where, (path.empty() ? "" : path + ": ") + why);
   };
+  if (j.is_object() && j.contains("code") && j["code"] != 0)  // VROOM's error output: {"code": 2, "error": "..."}
+    fail("code", "VROOM reported an error (code " + j["code"].dump() +
+                     "): " + (j.contains("error") ? j["error"].dump() : std::string("no message")));
   if (!j.is_object() || !j.contains("routes")) fail("", "not a VROOM solution (no \"routes\")");
-  if (j.contains("code") && j["code"].is_number() && j["code"] != 0)
-    fail("code", "VROOM reported an error (code " + j["code"].dump() + ")");
   VroomSolution out;
   out.plan.method = "vroom-import";
   try {
@@ -197,7 +234,8 @@ VroomSolution parse_vroom_solution(const std::string& text, const std::string& w
       for (size_t s = 0; s < steps.size(); ++s) {
         const std::string sp = path_index(rp + ".steps", s);
         if (!steps[s].is_object()) fail(sp, "a step must be an object");
-        const std::string type = steps[s].value("type", std::string());
+        if (!steps[s].contains("type")) fail(sp, "a step without \"type\"");
+        const std::string type = read_string(steps[s]["type"], sp + ".type");
         if (type == "start" || type == "end" || type == "break") continue;
         if (type != "job") fail(sp + ".type", "\"" + type + "\": only jobs are exported");
         const int id =

@@ -7,9 +7,10 @@
 // [normal seats, wheelchair seats], time_windows = [[earliest, latest]], skills = [k + 1] for a user fixed to
 // vehicle k), a vehicle per vehicle (start and end at the facility, capacity [normal, wheelchair], time_window
 // [0, arrive_by - beta], skills [k + 1], costs.fixed = the vehicle cost). Times are whole seconds (VROOM's unit):
-// minutes times 60, rounded to the nearest second.
+// minutes times 60, rounded so that a plan VROOM keeps is one nctd keeps (travel, tasks and openings up,
+// closings down).
 //
-// VRPLIB CVRPTW (as LKH-3 reads it, and `nctd import --format vrplib` reads it back): node 1 the facility, node
+// VRPLIB CVRPTW (the layout LKH-3 reads, and `nctd import --format vrplib` reads it back): node 1 the facility, node
 // i + 1 user i, EDGE_WEIGHT_TYPE EXPLICIT / FULL_MATRIX with the day's travel minutes written exactly, DEMAND
 // the seats, TIME_WINDOW [earliest, latest], SERVICE_TIME the task, the depot's window [0, arrive_by - beta],
 // CAPACITY the one seat count of the fleet.
@@ -32,8 +33,13 @@ enum class ExchangeFormat { Vroom, Vrplib };
 // day's whole problem but for the objective.
 std::vector<std::string> export_limits(const Instance& inst, ExchangeFormat format);
 
+// What the file holds but another tool may read differently, one line each (nothing is left out): times that
+// are not whole seconds (VROOM: rounded the safe way), fractional or asymmetric VRPLIB weights (tools that
+// read integer weights, LKH-3 among them, round them; some assume a symmetric matrix).
+std::vector<std::string> export_notes(const Instance& inst, ExchangeFormat format);
+
 // The file's text. InputError("--format", ...) listing export_limits unless lossy is set; with lossy those
-// rules are left out (the lines are what the caller tells its user).
+// rules are left out (the lines are what the caller tells its user). A drop-off day is refused either way.
 std::string vroom_input_json(const Instance& inst, bool lossy = false);
 std::string vrplib_text(const Instance& inst, bool lossy = false);
 

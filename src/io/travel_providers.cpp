@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 #include <sstream>
+#include <system_error>
 #include <thread>
 
 #include "core/errors.h"
@@ -44,7 +45,7 @@ double checked_crow_flies_minutes(const InstanceSpec& spec, CoordKind kind, cons
 // Symmetric crow-flies matrix: each pair is computed once, from the lower
 // node index to the higher (the order the Instance used before providers, so
 // the times stay bit for bit the same).
-TravelMatrix crow_flies_matrix(const InstanceSpec& spec, CoordKind kind, double detour) {
+TravelMatrix crow_flies_matrix(const InstanceSpec& spec, CoordKind kind, double detour, unsigned threads) {
   if (spec.coords != kind)
     throw InputError("facility", std::string("needs ") + (kind == CoordKind::LatLng ? "lat/lng" : "x/y") +
                                      " locations for this travel-time provider");
@@ -62,7 +63,7 @@ TravelMatrix crow_flies_matrix(const InstanceSpec& spec, CoordKind kind, double 
   // cell is one independent computation, so the matrix is the same on any number of threads. Karney's
   // geodesics cost about 0.7 us a pair: 8 s for the 12.5 million pairs of a 5000-user day on one core.
   const size_t pairs = nodes * (nodes - 1) / 2;
-  const unsigned threads = pairs < 200000 ? 1u : std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+  if (threads == 0) threads = pairs < 200000 ? 1u : std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
   std::vector<std::exception_ptr> failed(nodes);  // the first failing pair of each row
   auto fill = [&](unsigned t) {
     for (size_t r = t; r < nodes; r += threads) try {
@@ -77,7 +78,12 @@ TravelMatrix crow_flies_matrix(const InstanceSpec& spec, CoordKind kind, double 
     fill(0);
   } else {
     std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(fill, t);
+    unsigned started = 0;
+    try {
+      for (; started + 1 < threads; ++started) pool.emplace_back(fill, started);
+    } catch (const std::system_error&) {  // no more threads: this one deals the rest of the rows
+    }
+    for (unsigned t = started; t < threads; ++t) fill(t);
     for (std::thread& th : pool) th.join();
   }
   for (const std::exception_ptr& e : failed)  // the same error as one thread meets first, whatever the threads
@@ -110,12 +116,12 @@ TravelMatrix explicit_travel_matrix(const InstanceSpec& spec) {
   return TravelMatrix::from_rows(*spec.travel_minutes, spec.users.size() + 1, "travel_minutes");
 }
 
-TravelMatrix geodesic_travel_matrix(const InstanceSpec& spec, double detour) {
-  return crow_flies_matrix(spec, CoordKind::LatLng, detour);
+TravelMatrix geodesic_travel_matrix(const InstanceSpec& spec, double detour, unsigned threads) {
+  return crow_flies_matrix(spec, CoordKind::LatLng, detour, threads);
 }
 
-TravelMatrix planar_travel_matrix(const InstanceSpec& spec, double detour) {
-  return crow_flies_matrix(spec, CoordKind::Planar, detour);
+TravelMatrix planar_travel_matrix(const InstanceSpec& spec, double detour, unsigned threads) {
+  return crow_flies_matrix(spec, CoordKind::Planar, detour, threads);
 }
 
 TravelMatrix default_travel_matrix(const InstanceSpec& spec, double detour) {

@@ -30,9 +30,11 @@ double point_travel_minutes(CoordKind kind, const Point& p, const Point& q, doub
 // Errors name "travel_minutes[r][c]".
 TravelMatrix explicit_travel_matrix(const InstanceSpec& spec);
 // Geodesic minutes at params.speed_kmh between lat/lng locations, times detour.
-TravelMatrix geodesic_travel_matrix(const InstanceSpec& spec, double detour = 1);
+TravelMatrix geodesic_travel_matrix(const InstanceSpec& spec, double detour = 1, unsigned threads = 0);
 // Euclidean minutes at params.speed_kmh between x/y locations (km), times detour.
-TravelMatrix planar_travel_matrix(const InstanceSpec& spec, double detour = 1);
+// Both compute each pair once; threads 0 = one for small days, else the machine's (at most 8): the matrix is
+// the same on any number of threads.
+TravelMatrix planar_travel_matrix(const InstanceSpec& spec, double detour = 1, unsigned threads = 0);
 
 // The SPEC §1 default for the spec (precedence above). InputError "detour"
 // for a factor that is not finite and >= 1, or != 1 with travel_minutes.

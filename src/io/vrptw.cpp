@@ -275,6 +275,8 @@ Parsed parse_vrplib(const std::string& text, const Reader& r) {
       if (id > p.dimension) r.fail(n.line, "node " + std::to_string(id) + " is beyond DIMENSION");
   } else if (!p.matrix.empty()) {
     r.fail(matrix_line, "EDGE_WEIGHT_SECTION with EDGE_WEIGHT_TYPE " + edge_type + " (only EXPLICIT reads it)");
+  } else if (!edge_format.empty()) {
+    r.fail(0, "EDGE_WEIGHT_FORMAT applies to EDGE_WEIGHT_TYPE EXPLICIT, not " + edge_type);
   }
   // Coordinates: every node's, or (with an explicit matrix) none.
   const bool any_xy = std::any_of(nodes.begin(), nodes.end(), [](const auto& e) { return e.second.has_xy; });
@@ -283,7 +285,8 @@ Parsed parse_vrplib(const std::string& text, const Reader& r) {
       r.fail(n.line, "node " + std::to_string(id) + " has no NODE_COORD_SECTION row" +
                          (explicit_matrix ? " (list every node there, or none)" : ""));
   p.metric = edge_type == "EUC_2D" ? Metric::Rounded : edge_type == "FLOOR_2D" ? Metric::Floored : Metric::Exact;
-  // The depot first; customers numbered from the depot's number (node 1 depot: node 18 is c17).
+  // The depot first; customers numbered in node order without the depot (depot node 1: node 18 is c17, as in
+  // LKH-3's copies of Solomon's files; a depot elsewhere leaves the nodes before it their own numbers).
   Node d = nodes[depot];
   d.number = 0;
   d.service = 0;
@@ -292,7 +295,7 @@ Parsed parse_vrplib(const std::string& text, const Reader& r) {
   for (auto& [id, n] : nodes) {
     if (id == depot) continue;
     n.file_id = id;
-    n.number = id - depot;
+    n.number = id < depot ? id : id - 1;
     if (!have_service_section) n.service = global_service;
     p.nodes.push_back(n);
   }

@@ -5,8 +5,9 @@
 // SERVICE_TIME sections).
 //
 // A customer becomes a user `c<number>` (Solomon's customer number; in a
-// VRPLIB file the node number minus one, so node 1 is the depot and node 18
-// customer c17, as in LKH-3's copies of Solomon's files) with an explicit
+// VRPLIB file the customers numbered in node order without the depot, so with
+// the depot at node 1 node 18 is customer c17, as in LKH-3's copies of
+// Solomon's files) with an explicit
 // window [ready, due] for the start of service, the service time as its
 // task and the demand as seats; the fleet is the file's vehicle number, each
 // vehicle with the capacity as normal seats. The depot's due date is every

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <unordered_set>
 
 #include "core/errors.h"
 #include "core/fmt_detail.h"
@@ -55,8 +56,9 @@ class Reader {
     if (std::optional<double> v = number(field)) return *v;
     fail(i, "'" + field + "' is not a number");
   }
-  void put(SolverSolution& s, size_t i, const std::string& name, const std::string& value) const {
-    if (!s.values.emplace(name, number_at(i, value)).second) fail(i, "column " + name + " appears twice");
+  void put(SolverSolution& s, size_t i, const std::string& name, const std::string& value) {
+    if (!seen_.insert(name).second) fail(i, "column " + name + " appears twice");
+    s.values.push_back({name, number_at(i, value), static_cast<int>(i) + 1});
   }
   // The first non-empty line at or after i.
   size_t next(size_t i) const {
@@ -67,21 +69,25 @@ class Reader {
  private:
   std::string where_;
   std::vector<std::string> lines_;
+  std::unordered_set<std::string> seen_;
 };
 
 // "Optimal - objective value 31.93333333", "Stopped on time - objective value 35", "Infeasible - objective value ...".
-void parse_cbc(const Reader& r, size_t first, SolverSolution& s) {
+// "Stopped on time (no integer solution - continuous used) - objective value -78.8": the LP relaxation's values.
+void parse_cbc(Reader& r, size_t first, SolverSolution& s) {
   s.solver = "CBC";
   const std::string& head = r.line(first);
-  const size_t at = head.find("objective value");
-  s.status = trim(head.substr(0, head.find(" - ") == std::string::npos ? at : head.find(" - ")));
+  const size_t at = head.rfind("objective value");
+  const size_t dash = at == std::string::npos ? std::string::npos : head.rfind(" - ", at);
+  s.status = trim(head.substr(0, dash != std::string::npos ? dash : at));
   if (at != std::string::npos) s.objective = number(trim(head.substr(at + 15)));
   const std::string lower = [&] {
     std::string l = s.status;
     for (char& c : l) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     return l;
   }();
-  if (lower.find("infeasible") != std::string::npos || lower.find("unbounded") != std::string::npos)
+  if (lower.find("infeasible") != std::string::npos || lower.find("unbounded") != std::string::npos ||
+      lower.find("no integer solution") != std::string::npos)
     r.fail(first, "CBC found no solution (\"" + s.status + "\")");
   for (size_t i = first + 1; i < r.size(); ++i) {
     if (r.line(i).empty()) continue;
@@ -93,7 +99,7 @@ void parse_cbc(const Reader& r, size_t first, SolverSolution& s) {
   }
 }
 
-void parse_highs(const Reader& r, size_t first, SolverSolution& s) {
+void parse_highs(Reader& r, size_t first, SolverSolution& s) {
   s.solver = "HiGHS";
   size_t i = r.next(first + 1);
   if (i < r.size()) s.status = r.line(i);
@@ -102,7 +108,9 @@ void parse_highs(const Reader& r, size_t first, SolverSolution& s) {
   if (i == r.size()) r.fail("HiGHS file without '# Primal solution values'");
   i = r.next(i + 1);
   if (i == r.size() || r.line(i) == "None") r.fail(i, "HiGHS found no solution (model status \"" + s.status + "\")");
-  if (r.line(i) == "Feasible" || r.line(i) == "Infeasible") ++i;  // the primal solution's own status
+  if (r.line(i) == "Infeasible")  // the primal solution's own status
+    r.fail(i, "HiGHS's primal solution is infeasible (model status \"" + s.status + "\")");
+  if (r.line(i) == "Feasible") ++i;
   for (; i < r.size() && !starts_with(r.line(i), "# Columns"); ++i) {
     const std::vector<std::string> f = fields(r.line(i));
     if (f.size() == 2 && f[0] == "Objective") s.objective = r.number_at(i, f[1]);
@@ -123,7 +131,7 @@ void parse_highs(const Reader& r, size_t first, SolverSolution& s) {
 
 // Gurobi's .sol: comment lines (# Objective value = v) and "name value" rows. SCIP's: two head lines, then
 // "name value (obj:c)".
-void parse_name_value(const Reader& r, size_t first, SolverSolution& s, bool scip) {
+void parse_name_value(Reader& r, size_t first, SolverSolution& s, bool scip) {
   s.solver = scip ? "SCIP" : "Gurobi";
   for (size_t i = first; i < r.size(); ++i) {
     const std::string& l = r.line(i);
@@ -134,6 +142,7 @@ void parse_name_value(const Reader& r, size_t first, SolverSolution& s, bool sci
         r.fail(i, "SCIP found no solution (\"" + s.status + "\")");
       continue;
     }
+    if (scip && starts_with(l, "no solution available")) r.fail(i, "SCIP found no solution (\"" + s.status + "\")");
     if (scip && starts_with(l, "objective value:")) {
       s.objective = r.number_at(i, trim(l.substr(16)));
       continue;
@@ -152,7 +161,7 @@ void parse_name_value(const Reader& r, size_t first, SolverSolution& s, bool sci
 }  // namespace
 
 SolverSolution parse_solver_solution(const std::string& text, const std::string& where) {
-  const Reader r(text, where);
+  Reader r(text, where);
   SolverSolution s;
   const size_t first = r.next(0);
   if (first == r.size()) r.fail("empty solution file");
@@ -179,7 +188,7 @@ namespace {
 
 struct MpsColumns {
   std::vector<std::string> names;
-  std::vector<double> objective;
+  std::vector<double> objective, lower, upper;
 };
 
 // Keeps CoinMpsIO's first complaint for our message instead of printing it.
@@ -203,6 +212,8 @@ MpsColumns read_mps_columns(const std::string& path) {
   for (int c = 0; c < mps.getNumCols(); ++c) {
     out.names.emplace_back(mps.columnName(c));
     out.objective.push_back(mps.getObjCoefficients()[c]);
+    out.lower.push_back(mps.getColLower()[c]);
+    out.upper.push_back(mps.getColUpper()[c]);
   }
   return out;
 }
@@ -219,28 +230,44 @@ ImportedSolution import_solver_solution(const Instance& inst, const Objective& o
                      "has " + std::to_string(mps.names.size()) + " columns, this day's MILP has " +
                          std::to_string(lp.num_cols()) +
                          ": it was exported from another day (or with a deviation weight, which adds columns)");
+  auto close = [](double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0, std::fabs(b)); };
+  // A bound beyond CoinMpsIO's infinity reads back as its infinity (1e30); nctd's own are infinite.
+  auto bound = [](double v) { return std::fabs(v) >= 1e30 ? std::copysign(kInf, v) : v; };
   for (int c = 0; c < lp.num_cols(); ++c) {
     if (mps.names[c] != lp.col_names[c])
       throw InputError(mps_path, "column " + std::to_string(c + 1) + " is " + mps.names[c] + ", this day's MILP has " +
                                      lp.col_names[c] + " there: it was exported from another day");
-    const double a = mps.objective[c], b = lp.obj[c];
-    if (std::fabs(a - b) > 1e-9 * std::max(1.0, std::fabs(b)))
-      throw InputError(mps_path, "the objective coefficient of " + lp.col_names[c] + " is " + detail::fmtnum(a) +
-                                     ", this day's MILP has " + detail::fmtnum(b) +
-                                     ": give the weights it was exported with (--weights)");
+    if (!close(mps.objective[c], lp.obj[c]))
+      throw InputError(mps_path, "the objective coefficient of " + lp.col_names[c] + " is " +
+                                     detail::fmtnum(mps.objective[c]) + ", this day's MILP has " +
+                                     detail::fmtnum(lp.obj[c]) +
+                                     ": it was exported with other weights (give them with --weights) or from another "
+                                     "version of the day (other travel times or tasks)");
+    const double lo = bound(mps.lower[c]), hi = bound(mps.upper[c]);
+    if (!(lo == lp.col_lb[c] || close(lo, lp.col_lb[c])) || !(hi == lp.col_ub[c] || close(hi, lp.col_ub[c])))
+      throw InputError(mps_path, "the bounds of " + lp.col_names[c] + " are [" + detail::fmtnum(lo) + ", " +
+                                     detail::fmtnum(hi) + "], this day's MILP has [" + detail::fmtnum(lp.col_lb[c]) +
+                                     ", " + detail::fmtnum(lp.col_ub[c]) +
+                                     "]: it was exported from another version of the day (other windows or arrive_by)");
   }
   ImportedSolution out;
   out.file = read_solver_solution(solution_path);
   std::unordered_map<std::string, int> index;
   for (int c = 0; c < lp.num_cols(); ++c) index.emplace(lp.col_names[c], c);
   std::vector<double> values(static_cast<size_t>(lp.num_cols()), 0.0);
-  for (const auto& [name, value] : out.file.values) {
-    const auto it = index.find(name);
-    if (it == index.end()) throw InputError(solution_path, "column " + name + " is not in the MPS file's model");
+  for (const SolverSolution::Value& v : out.file.values) {
+    const std::string at = solution_path + ":" + std::to_string(v.line);
+    const auto it = index.find(v.name);
+    if (it == index.end()) throw InputError(at, "column " + v.name + " is not in the MPS file's model");
     const int c = it->second;
-    if (lp.integer[c] && std::fabs(value - std::round(value)) > 1e-4)
-      throw InputError(solution_path, "binary " + name + " is " + detail::fmtnum(value) + ", not 0 or 1");
-    values[static_cast<size_t>(c)] = value;
+    // The solvers' own feasibility tolerances are about 1e-6; a value further out is not a solution of this model.
+    const double tol = 1e-5 * std::max(1.0, std::fabs(v.value));
+    if (v.value < lp.col_lb[c] - tol || v.value > lp.col_ub[c] + tol)
+      throw InputError(at, v.name + " is " + detail::fmtnum(v.value) + ", outside its bounds [" +
+                               detail::fmtnum(lp.col_lb[c]) + ", " + detail::fmtnum(lp.col_ub[c]) + "]");
+    if (lp.integer[c] && std::fabs(v.value - std::round(v.value)) > 1e-4)
+      throw InputError(at, "binary " + v.name + " is " + detail::fmtnum(v.value) + ", not 0 or 1");
+    values[static_cast<size_t>(c)] = v.value;
   }
   std::string why;
   std::optional<Solution> plan = decode_solution(model, values, &why);

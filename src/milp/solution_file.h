@@ -12,7 +12,9 @@
 //           rows;
 //   SCIP    `write solution FILE`: "solution status: ...", "objective
 //           value: v", and "name value (obj:c)" rows.
-// Columns a file leaves out are 0 (CBC and SCIP write only the nonzero ones).
+// Columns a file leaves out are 0 (CBC and SCIP write only the nonzero ones). CBC's layout is tested against
+// the cbc program (Debian coinor-cbc); the others follow their solvers' documented layouts (no HiGHS, Gurobi
+// or SCIP program is in Debian 12).
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -28,11 +30,17 @@ struct SolverSolution {
   std::string solver;  // "CBC", "HiGHS", "Gurobi", "SCIP"
   std::string status;  // as the file says it ("Optimal", "Stopped on time", ...); empty when it says none
   std::optional<double> objective;
-  std::unordered_map<std::string, double> values;  // column name -> value
+  struct Value {
+    std::string name;
+    double value = 0;
+    int line = 0;  // in the file, 1-based
+  };
+  std::vector<Value> values;  // in file order
 };
 
 // InputError naming the file (and line) when it is none of these layouts,
-// says the solver found no solution, or repeats a column.
+// says the solver found no solution (CBC "Infeasible" or "no integer solution", HiGHS "None" or an infeasible
+// primal solution, SCIP "no solution available"), or repeats a column.
 SolverSolution read_solver_solution(const std::string& path);
 SolverSolution parse_solver_solution(const std::string& text, const std::string& where);
 
@@ -42,11 +50,13 @@ struct ImportedSolution {
 };
 
 // The plan in `solution` of the MILP in `mps_path`, checked to be this day's
-// MILP under `objective`: the same columns in the same order and the same
-// objective coefficients (else InputError naming the first difference: a file
-// of another day, or other weights). A value for a column the model does not
-// have, a fractional binary, or arcs that do not form routes from the
-// facility covering every user once are InputErrors too.
+// MILP under `objective`: the same columns in the same order, the same
+// objective coefficients and the same column bounds (else InputError naming
+// the first difference: a file of another day, or other weights). Rows are
+// not compared (big-M and --strengthen change them). A value for a column the
+// model does not have, a value outside its column's bounds, a binary that is
+// not 0 or 1, or arcs that do not form routes from the facility covering
+// every user once are InputErrors naming the file and line.
 ImportedSolution import_solver_solution(const Instance& inst, const Objective& objective, const std::string& mps_path,
                                         const std::string& solution_path);
 

@@ -814,8 +814,7 @@ TEST_F(Cli, ImportASolomonFileThenSolveItForDistance) {
   const std::string c101 = std::string(NCTD_TEST_DATA) + "/vrptw/C101.txt";
   CliRun r = run("import --format solomon --distances dimacs " + c101 + " -o " + path("c101.json"));
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("100 customers, 10 vehicles of 200 seats, rounded distances as a matrix"), std::string::npos)
-      << r.out;
+  EXPECT_NE(r.out.find("100 customers, 10 vehicles of 200 seats, distances as a matrix"), std::string::npos) << r.out;
   r = run("solve " + path("c101.json") + " --max-iterations 100 -q -o " + path("plan.json"));
   ASSERT_EQ(r.code, 0) << r.out;
   const std::string plan = nctd::testing::read_file(path("plan.json"));
@@ -867,7 +866,7 @@ TEST_F(Cli, ExportADayForVroomAndVrplib) {
   ASSERT_EQ(r.code, 0) << r.out;
   auto j = nlohmann::json::parse(nctd::testing::read_file(path("c101-vroom.json")));
   EXPECT_EQ(j["jobs"].size(), 100u);
-  // A VROOM answer: every customer on its own vehicle would need 100 vehicles; two routes, the rest unassigned.
+  // A VROOM answer with one route (as if VROOM had been given one vehicle): 98 customers in no route.
   const std::string vroom = write("vroom-out.json", R"({"code": 0, "summary": {"cost": 1932},
     "unassigned": [], "routes": [{"vehicle": 1, "steps": [{"type": "start"}, {"type": "job", "id": 5},
     {"type": "job", "id": 3}, {"type": "end"}]}]})");

@@ -3,6 +3,7 @@
 // by one), days with rules a format cannot hold are refused by name, and a VROOM solution reads back as the plan.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -156,6 +157,45 @@ TEST(ExportVroom, EveryJobVehicleAndDurationIsTheDaysInSeconds) {
     }
 }
 
+// Times that are not whole seconds are rounded so that VROOM's plans keep nctd's rules: travel, tasks and
+// openings up, closings down; with different arrive_by (--lossy) the facility closes at the earliest.
+TEST(ExportVroom, RoundsTheSafeWayAndClosesAtTheEarliestArrival) {
+  InstanceSpec spec = testing::worked_example_spec();
+  (*spec.travel_minutes)[1][2] = 4.0001;        // 240.006 s: 241
+  spec.users[0].window = {480.0001, 489.9999};  // 28800.006 s .. 29399.994 s
+  spec.users[0].task = 2.5;                     // 150 s exactly
+  spec.users[3].arrive_by = 530;
+  const Instance day = build_instance(spec);
+  const std::vector<std::string> limits = export_limits(day, ExchangeFormat::Vroom);
+  EXPECT_NE(std::find(limits.begin(), limits.end(), "different arrive_by times (only one facility closing time)"),
+            limits.end());
+  const nlohmann::json j = nlohmann::json::parse(vroom_input_json(day, /*lossy=*/true));
+  EXPECT_EQ(j["matrices"]["car"]["durations"][1][2], 241);
+  EXPECT_EQ(j["matrices"]["car"]["durations"][2][1], 240);
+  EXPECT_EQ(j["jobs"][0]["time_windows"][0][0], 28801);
+  EXPECT_EQ(j["jobs"][0]["time_windows"][0][1], 29399);
+  EXPECT_EQ(j["jobs"][0]["service"], 150);
+  EXPECT_EQ(j["vehicles"][0]["time_window"][1], (530 - 5) * 60);  // the earliest arrive_by, less beta
+  EXPECT_FALSE(export_notes(day, ExchangeFormat::Vroom).empty());
+  const std::vector<std::string> vrplib = export_notes(day, ExchangeFormat::Vrplib);
+  ASSERT_EQ(vrplib.size(), 2u);  // fractional and asymmetric
+}
+
+TEST(ExportVroom, ADropoffDayIsRefusedEvenWhenLossy) {
+  InstanceSpec spec = testing::worked_example_spec();
+  spec.direction = Direction::Dropoff;
+  for (UserSpec& u : spec.users) {
+    u.depart_after = 600;
+    u.pickup = 660;
+    u.arrive_by = 0;
+  }
+  const Instance day = build_instance(spec);
+  for (bool lossy : {false, true}) {
+    EXPECT_THROW(vroom_input_json(day, lossy), InputError);
+    EXPECT_THROW(vrplib_text(day, lossy), InputError);
+  }
+}
+
 TEST(ExportVroom, ASolomonDayHasNothingLeftOut) {
   const Instance day = solomon_day("C101.txt", VrptwDistances::Dimacs);
   EXPECT_TRUE(export_limits(day, ExchangeFormat::Vroom).empty());
@@ -215,7 +255,16 @@ TEST(ImportVroomSolution, RefusesUnknownJobsAndVehiclesAndRepeats) {
   EXPECT_NE(error_of(s).find("two routes"), std::string::npos) << error_of(s);
   s.routes = {{7, {2}}};
   EXPECT_NE(error_of(s).find("no vehicle 8"), std::string::npos) << error_of(s);
-  EXPECT_THROW(parse_vroom_solution("{\"code\": 2, \"error\": \"x\", \"routes\": []}", "v", day), InputError);
+  // VROOM's own error output has no routes: its message is passed on.
+  try {
+    parse_vroom_solution(R"({"code": 2, "error": "Invalid vehicles."})", "v.json", day);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("VROOM reported an error (code 2): \"Invalid vehicles.\""), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(parse_vroom_solution(R"({"routes": [{"vehicle": 1, "steps": [{"type": 3}]}]})", "v", day),
+               InputError);  // not an internal error
   EXPECT_THROW(parse_vroom_solution("{\"jobs\": []}", "v", day), InputError);
   EXPECT_THROW(parse_vroom_solution("not json", "v", day), InputError);
 }

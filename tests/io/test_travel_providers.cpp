@@ -222,7 +222,8 @@ TEST(TravelProviders, ALargeMatrixOnThreadsIsEveryPairsOwnTimeAndFailsAtTheFirst
     u.location = Point{36.39 + rng.uniform_real(-0.1, 0.1), 139.06 + rng.uniform_real(-0.1, 0.1)};
     s.users.push_back(u);
   }
-  const TravelMatrix m = geodesic_travel_matrix(s, 1.0);
+  const TravelMatrix m = geodesic_travel_matrix(s, 1.0, /*threads=*/3);  // threads also on a one-core host
+  EXPECT_EQ(m, geodesic_travel_matrix(s, 1.0, 1));
   auto at = [&](size_t node) { return node == 0 ? *s.facility : *s.users[node - 1].location; };
   for (size_t r = 0; r < m.nodes(); r += 37)
     for (size_t c = 0; c < m.nodes(); c += 1) {
@@ -234,7 +235,10 @@ TEST(TravelProviders, ALargeMatrixOnThreadsIsEveryPairsOwnTimeAndFailsAtTheFirst
   s.users[500].location = Point{-36.39, -40.94};
   s.users[100].location = Point{-36.39, -40.94};
   s.params.speed_kmh = 0.5;
-  expect_error([&] { geodesic_travel_matrix(s, 1.0); }, "facility -> users[100] (\"u100\")", "exceeds nctd's limit");
+  for (unsigned threads : {1u, 3u}) {
+    expect_error([&] { geodesic_travel_matrix(s, 1.0, threads); }, "facility -> users[100] (\"u100\")",
+                 "exceeds nctd's limit");
+  }
 }
 
 TEST(LoadInstance, TableAndDetourOptions) {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <sstream>
 
 #include "core/errors.h"
@@ -106,9 +107,10 @@ TEST(ImportSolution, HighsGurobiAndScipFilesGiveTheSamePlan) {
   gurobi << "# Solution for model nctd\n# Objective value = " << *cbc.file.objective << "\n";
   scip << "solution status: optimal solution found\nobjective value:                    " << *cbc.file.objective
        << "\n";
+  std::map<std::string, double> cbc_values;
+  for (const SolverSolution::Value& v : cbc.file.values) cbc_values[v.name] = v.value;
   for (const std::string& name : model.lp().col_names) {
-    const auto it = cbc.file.values.find(name);
-    const double v = it == cbc.file.values.end() ? 0.0 : it->second;
+    const double v = cbc_values.count(name) ? cbc_values[name] : 0.0;
     highs << name << " " << v << "\n";
     gurobi << name << " " << v << "\n";
     if (v != 0) scip << name << "   " << v << " \t(obj:0)\n";
@@ -150,6 +152,11 @@ TEST(ImportSolution, RefusesAnotherDaysModelOtherWeightsAndBrokenFiles) {
   ro.users = 4;
   const Instance other = io::build_instance(testing::random_instance_spec(3, ro));
   expect_error(error_of(other, Objective::of(other), mps, sol), "exported from another day");
+  // Another version of the day: a window moved changes a time column's bounds.
+  InstanceSpec moved = testing::worked_example_spec();
+  moved.users[2].pickup = 486;
+  const Instance moved_day = io::build_instance(moved);
+  expect_error(error_of(moved_day, Objective::of(moved_day), mps, sol), "the bounds of t_3 are");
   // Other weights: the coefficient that differs is named, and so is --weights.
   Weights w = Objective::weights_of(inst.params());
   w.stay = 0.25;
@@ -164,6 +171,22 @@ TEST(ImportSolution, RefusesAnotherDaysModelOtherWeightsAndBrokenFiles) {
   expect_error(error_of(inst, objective, mps, sol), "y_unknown is not in the MPS");
   write(sol, "Infeasible - objective value 0.00000000\n");
   expect_error(error_of(inst, objective, mps, sol), "CBC found no solution");
+  // What cbc 2.10 writes when its time ran out before any integer solution: the LP relaxation's values.
+  write(sol, "Stopped on time (no integer solution - continuous used) - objective value -78.79939045\n" +
+                 good.substr(good.find('\n') + 1));
+  expect_error(error_of(inst, objective, mps, sol), "CBC found no solution (\"Stopped on time (no integer solution");
+  // A binary at 7: integral, but outside its bounds; the line is named.
+  const size_t line2 = good.find('\n') + 1;
+  std::string seven = good;
+  const size_t value_at = seven.find(" 1 ", seven.find("x_k", line2));
+  seven.replace(value_at, 3, " 7 ");
+  write(sol, seven);
+  expect_error(error_of(inst, objective, mps, sol), "w.sol:2: ");
+  expect_error(error_of(inst, objective, mps, sol), "is 7, outside its bounds [0, 1]");
+  write(sol, "Model status\nOptimal\n\n# Primal solution values\nInfeasible\nObjective 3\n# Columns 0\n");
+  expect_error(error_of(inst, objective, mps, sol), "HiGHS's primal solution is infeasible");
+  write(sol, "solution status: time limit reached\nno solution available\n");
+  expect_error(error_of(inst, objective, mps, sol), "SCIP found no solution (\"time limit reached\")");
   write(sol, "Model status\nInfeasible\n\n# Primal solution values\nNone\n");
   expect_error(error_of(inst, objective, mps, sol), "HiGHS found no solution");
   write(sol, "hello\n");
