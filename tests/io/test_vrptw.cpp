@@ -130,3 +130,29 @@ TEST(Vrptw, BrokenFilesAreNamedByLine) {
 
 }  // namespace
 }  // namespace nctd::io
+
+namespace nctd::io {
+namespace {
+
+// Gehring and Homberger's files keep Solomon's layout, with their own spacing and a header row split
+// differently ("SERVICE   TIME"), a line holding one space, and trailing blanks.
+TEST(Vrptw, AGehringHombergerFileReadsAsSolomons) {
+  const std::string text =
+      "C1_2_1\n\nVEHICLE\nNUMBER     CAPACITY\n  50          200\n\nCUSTOMER\n"
+      "CUST NO.  XCOORD.   YCOORD.    DEMAND   READY TIME  DUE DATE   SERVICE   TIME\n \n"
+      "    0      70         70          0          0       1351          0   \n"
+      "    1      33         78         20        750        809         90   \r\n"
+      "    2      59         52         20        261        320         90   \n";
+  VrptwRequest r;
+  const InstanceSpec s = import_vrptw_text(text, "C1_2_1.TXT", r);
+  EXPECT_EQ(s.name, "C1_2_1");
+  ASSERT_EQ(s.users.size(), 2u);
+  EXPECT_EQ(s.vehicles.size(), 50u);
+  EXPECT_EQ(s.users[1].id, "c2");
+  EXPECT_EQ(s.users[1].window->first, 261);
+  EXPECT_EQ(s.users[1].window->second, 320);
+  EXPECT_EQ(s.users[1].arrive_by, 1351);
+}
+
+}  // namespace
+}  // namespace nctd::io
