@@ -3,6 +3,7 @@
 #include "apps/output_options.h"
 #include "apps/plan_output.h"
 #include "apps/travel_options.h"
+#include "apps/weights_option.h"
 #include "core/evaluator.h"
 #include "io/instance_json.h"
 #include "io/solution_json.h"
@@ -42,8 +43,7 @@ Action add_evaluate_command(CLI::App& app) {
     Solution sol = io::load_solution(args->solution, inst);
     if (args->recompute)
       for (Route& r : sol.routes) r.pickups.clear();
-    const Weights day = Objective::weights_of(inst.params());
-    const Objective objective(args->weights.empty() ? day : parse_weights(args->weights, day));
+    const Objective objective = objective_for(inst, args->weights);
     const Evaluation ev = evaluate(inst, sol, objective);
     emit_plan(inst, sol, ev, json_out, args->quiet);
     return plan_exit_code(ev);

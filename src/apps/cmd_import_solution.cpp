@@ -8,6 +8,7 @@
 #include "apps/output_options.h"
 #include "apps/plan_output.h"
 #include "apps/travel_options.h"
+#include "apps/weights_option.h"
 #include "core/evaluator.h"
 #include "core/fmt_detail.h"
 #include "io/exchange.h"
@@ -51,8 +52,7 @@ Action add_import_solution_command(CLI::App& app) {
     const auto json_out = given_output(*output, "-o", args->output,
                                        {args->instance, args->mps, args->sol, args->vroom, args->travel.travel_table});
     const Instance inst = io::load_instance(args->instance, args->travel);
-    const Weights day = Objective::weights_of(inst.params());
-    const Objective objective(args->weights.empty() ? day : parse_weights(args->weights, day));
+    const Objective objective = objective_for(inst, args->weights);
     if (!args->vroom.empty()) {
       const io::VroomSolution v = io::parse_vroom_solution(io::read_text_file(args->vroom), args->vroom, inst);
       const Evaluation ev = evaluate(inst, v.plan, objective);

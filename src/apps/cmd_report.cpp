@@ -8,6 +8,7 @@
 #include "apps/commands.h"
 #include "apps/output_options.h"
 #include "apps/travel_options.h"
+#include "apps/weights_option.h"
 #include "core/evaluator.h"
 #include "io/exchange.h"
 #include "io/instance_json.h"
@@ -42,8 +43,7 @@ int write_scored(const PlanArgs& args, const CLI::Option& output,
   const auto out = given_output(output, "-o", args.output, {args.instance, args.solution, args.travel.travel_table});
   const Instance inst = io::load_instance(args.instance, args.travel);
   const Solution sol = io::load_solution(args.solution, inst);
-  const Weights day = Objective::weights_of(inst.params());
-  const Evaluation ev = evaluate(inst, sol, Objective(args.weights.empty() ? day : parse_weights(args.weights, day)));
+  const Evaluation ev = evaluate(inst, sol, objective_for(inst, args.weights));
   out->write(render(inst, sol, ev));
   return ev.feasible ? int(kExitOk) : int(kExitInfeasible);
 }
