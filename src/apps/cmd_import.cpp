@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "apps/choice_option.h"
 #include "apps/commands.h"
 #include "apps/output_options.h"
 #include "core/errors.h"
@@ -45,24 +46,21 @@ Action add_import_command(CLI::App& app) {
   cmd->add_option("--pairs", r.pairs, "roster: incompatible pairs (CSV: a, b)");
   cmd->add_option("--facility", r.facility, "roster: the facility's location: LAT,LNG (or X,Y in km); required");
   io::VrptwRequest& v = args->vrptw;
-  cmd->add_option("--distances", v.distances,
-                  "VRPTW: file (default: Solomon exact, VRPLIB its EDGE_WEIGHT_TYPE), exact, or dimacs (truncated "
-                  "to one decimal)")
-      ->transform(
-          CLI::CheckedTransformer(std::map<std::string, io::VrptwDistances>{{"file", io::VrptwDistances::File},
-                                                                            {"exact", io::VrptwDistances::Exact},
-                                                                            {"dimacs", io::VrptwDistances::Dimacs}}));
-  cmd->add_option("--objective", v.objective,
-                  "VRPTW: distance (default: total distance) or vehicles-distance (fewer vehicles first)")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, io::VrptwObjective>{{"distance", io::VrptwObjective::Distance},
-                                                    {"vehicles-distance", io::VrptwObjective::VehiclesThenDistance}}));
+  add_choice(*cmd, "--distances", v.distances,
+             {{"file", io::VrptwDistances::File},
+              {"exact", io::VrptwDistances::Exact},
+              {"dimacs", io::VrptwDistances::Dimacs}},
+             "VRPTW: file (default: Solomon exact, VRPLIB its EDGE_WEIGHT_TYPE), exact, or dimacs (truncated to one "
+             "decimal)");
+  add_choice(
+      *cmd, "--objective", v.objective,
+      {{"distance", io::VrptwObjective::Distance}, {"vehicles-distance", io::VrptwObjective::VehiclesThenDistance}},
+      "VRPTW: distance (default: total distance) or vehicles-distance (fewer vehicles first)");
   cmd->add_option("--vehicles", v.vehicles, "VRPTW: the fleet size (default: the file's vehicle number)")
       ->check(CLI::Range(1, 5000));
   cmd->add_option("--name", r.name, "the day's name (default: the roster file's name)");
-  cmd->add_option("--direction", r.direction, "pickup (morning, default) or dropoff (afternoon)")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, Direction>{{"pickup", Direction::Pickup}, {"dropoff", Direction::Dropoff}}));
+  add_choice(*cmd, "--direction", r.direction, {{"pickup", Direction::Pickup}, {"dropoff", Direction::Dropoff}},
+             "pickup (morning, default) or dropoff (afternoon)");
   CLI::Option* output = cmd->add_option("-o,--output", args->output, "write the day here ('-' for stdout)")->required();
   return [args, output] {
     if (args->format != "roster") {
