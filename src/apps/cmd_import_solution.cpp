@@ -30,8 +30,8 @@ Action add_import_solution_command(CLI::App& app) {
       "Read another solver's solution of the MILP that `nctd solve --method milp --export model.mps` wrote for\n"
       "this day, and score the plan it describes with the evaluator (SPEC §3). The solution file may be CBC's\n"
       "(`cbc model.mps solve solu FILE`), HiGHS's (`--solution_file`), Gurobi's (.sol) or SCIP's (`write\n"
-      "solution`); the layout is recognised. The MPS file must be this day's MILP: the same columns and\n"
-      "objective coefficients (give --weights when it was exported with other weights). The plan's routes are\n"
+      "solution`); the layout is recognised. The MPS file must be this day's MILP: the same columns, objective\n"
+      "coefficients and bounds (give --weights when it was exported with other weights). The plan's routes are\n"
       "the arcs set to 1; the pickup times are the evaluator's.\n"
       "Or --vroom FILE: VROOM's output for the day `nctd export --format vroom` wrote (job i is user i; jobs it\n"
       "left unassigned are violations). Exit 0 feasible, 1 infeasible, 2 bad input. docs/VRPTW.md (Exchange)");

@@ -80,8 +80,9 @@ Action add_export_command(CLI::App& app) {
           ";\n"
           "unassigned users as rows without a vehicle). Exit 0 feasible, 1 infeasible (still written), 2 bad input.\n"
           "Or the day itself, without a plan, for other routing tools: --format vroom (VROOM's input JSON: jobs,\n"
-          "vehicles, the travel matrix in seconds) or --format vrplib (CVRPTW as LKH-3 and `nctd import --format\n"
-          "vrplib` read it, with the travel minutes as an explicit matrix). A day with rules the format cannot hold\n"
+          "vehicles, the travel matrix in seconds) or --format vrplib (CVRPTW in LKH-3's layout, which `nctd import\n"
+          "--format vrplib` reads back, with the travel minutes as an explicit matrix). A day with rules the format "
+          "cannot hold\n"
           "(incompatible pairs, the visiting restriction, different arrive_by, ride limits; VRPLIB also\n"
           "wheelchairs, a mixed fleet) is refused, naming them, unless --lossy. Neither holds nctd's objective:\n"
           "score their plans with `nctd import-solution --vroom` or `nctd evaluate`. docs/VRPTW.md (Exchange)");
