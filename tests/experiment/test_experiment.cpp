@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -371,6 +372,31 @@ TEST(ExperimentVrptw, ABrokenBestKnownFileIsNamedByLine) {
   EXPECT_NE(error_of(h + "S,A,2.5,3,x\n").find("line 2: vehicles"), std::string::npos);
   EXPECT_NE(error_of(h + "S,A,2,3\n").find("line 2: expected 5 fields"), std::string::npos);
   EXPECT_NE(error_of(h + "S,A,2,3,x\nS,A,2,4,x\n").find("line 3: instance A is listed twice"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace nctd::experiment
+
+namespace nctd::experiment {
+namespace {
+
+// The shipped campaign runs from a fresh clone: its folder, files and best-known CSV are in the repository, and
+// every instance has a best-known row.
+TEST(ExperimentVrptw, TheShippedVrptwCampaignLoadsItsSixDaysAndTheirBestKnownValues) {
+  const fs::path was = fs::current_path();
+  fs::current_path(NCTD_SOURCE_DIR);  // the config's paths are relative to the repository root
+  const Config c = read_config("experiments/vrptw.json");
+  const std::vector<CampaignInstance> days = load_instances(c);
+  const std::vector<BestKnown> best = read_best_known(c.bks);
+  fs::current_path(was);
+  ASSERT_EQ(days.size(), 6u);
+  for (const CampaignInstance& d : days) {
+    EXPECT_EQ(d.instance.num_users(), 100) << d.name;
+    EXPECT_TRUE(std::any_of(best.begin(), best.end(), [&](const BestKnown& b) { return b.instance == d.name; }))
+        << d.name;
+    EXPECT_EQ(d.instance.params().aggregate, Aggregate::Total) << d.name;
+  }
+  EXPECT_EQ(c.methods.size(), 2u);
 }
 
 }  // namespace
