@@ -52,6 +52,40 @@ struct SeatCount {
   bool operator==(const SeatCount&) const = default;
 };
 
+// The two seat kinds of a SeatCount in one word, wheelchair seats in the
+// high 32 bits and normal seats in the low 32, for the search's hot loops:
+// adding or removing users is one integer add or subtract, and the kind test
+// of seats_fit one subtract and mask. Exact while both kinds stay in
+// [0, 2^31): any load of at most 214,748 users (kMaxSeats each) or of a few
+// routes, each within one vehicle's seats. It leaves out the fixed vehicles
+// (SPEC §8 Locks), which callers check apart.
+struct SeatKinds {
+  uint64_t bits = 0;
+  static SeatKinds of(const SeatCount& s) {
+    return {(static_cast<uint64_t>(s.wheelchair) << 32) | static_cast<uint64_t>(s.normal)};
+  }
+  int64_t wheelchair() const { return static_cast<int64_t>(bits >> 32); }
+  int64_t normal() const { return static_cast<int64_t>(bits & 0xffffffffu); }
+  SeatKinds& operator+=(SeatKinds o) {
+    bits += o.bits;
+    return *this;
+  }
+  SeatKinds& operator-=(SeatKinds o) {  // o must be part of this load: no kind goes negative
+    bits -= o.bits;
+    return *this;
+  }
+  friend SeatKinds operator+(SeatKinds a, SeatKinds b) { return a += b; }
+  friend SeatKinds operator-(SeatKinds a, SeatKinds b) { return a -= b; }
+  bool operator==(const SeatKinds&) const = default;
+  // Each kind of this load fits the same kind of `capacity` (seats_fit's
+  // kind test): with a guard bit above each kind, capacity - need borrows
+  // from a kind's guard exactly when that kind does not fit.
+  bool fits(SeatKinds capacity) const {
+    constexpr uint64_t kGuards = 0x8000000080000000u;
+    return (((capacity.bits | kGuards) - bits) & kGuards) == kGuards;
+  }
+};
+
 // Seats user i takes: `seats` of its kind.
 inline SeatCount seats_of(const Instance& inst, int user) {
   SeatCount s;

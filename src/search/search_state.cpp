@@ -21,6 +21,11 @@ SearchState::SearchState(const SegmentModel& model)
   const int nv = inst.num_vehicles();
   capacity_.resize(nv);
   for (int k = 0; k < nv; ++k) capacity_[k] = capacity_of(inst, k);
+  capacity_kinds_.resize(nv);
+  for (int k = 0; k < nv; ++k) capacity_kinds_[k] = SeatKinds::of(capacity_[k]);
+  user_kinds_.resize(inst.num_nodes());
+  for (int u = 1; u <= inst.num_users(); ++u) user_kinds_[u] = SeatKinds::of(seats_of(inst, u));
+  pins_ = inst.has_fixed_vehicles();
   kind_of_slot_.resize(nv);
   std::vector<SeatCount> kinds;
   for (int k = 0; k < nv; ++k) {
@@ -147,13 +152,15 @@ void SearchState::set_slot(int slot, std::vector<int> users) {
   s.prefix.resize(m);
   s.suffix.resize(m);
   s.seats.resize(m);
+  s.pinned.resize(pins_ ? m : 0);
   s.edges.resize(m > 0 ? m - 1 : 0);
   for (size_t p = 0; p < m; ++p) {
     const int u = s.users[p];
     slot_of_[u] = slot;
     pos_of_[u] = static_cast<int>(p);
     s.prefix[p] = p == 0 ? model_->node(u) : model_->merge(s.prefix[p - 1], model_->node(u));
-    s.seats[p] = s.prefix[p].seats;
+    s.seats[p] = p == 0 ? user_kinds_[u] : s.seats[p - 1] + user_kinds_[u];
+    if (pins_) s.pinned[p] = (p == 0 ? 0 : s.pinned[p - 1]) + (instance().fixed_vehicle(u) >= 0 ? 1 : 0);
     if (p > 0) s.edges[p - 1] = instance().travel(s.users[p - 1], u);
   }
   for (size_t p = m; p-- > 0;)
@@ -202,7 +209,7 @@ void SearchState::group_free_slots() {
     auto g = std::find_if(free_groups_.begin(), free_groups_.end(),
                           [&](const FreeGroup& x) { return x.capacity == f.capacity; });
     if (g == free_groups_.end()) {
-      free_groups_.push_back({f.capacity, f.slot, -1});
+      free_groups_.push_back({f.capacity, SeatKinds::of(f.capacity), f.slot, -1});
     } else if (g->second < 0) {
       g->second = f.slot;
     }
@@ -353,10 +360,11 @@ void SearchState::check_consistency() const {
   }
   for (int64_t w = 0; w <= most_wheel + 1; ++w)
     for (int64_t n = 0; n <= most_normal + 1; ++n) {
-      const Load l{1, {w, n}};
+      const SeatCount need{w, n};
+      const Load l{1, SeatKinds::of(need)};
       for (int exclude = -1; exclude < num_slots(); ++exclude) {
         const int rule =
-            pick_free_vehicle(instance(), l.seats, [&](int k) { return k != exclude && slots_[k].users.empty(); });
+            pick_free_vehicle(instance(), need, [&](int k) { return k != exclude && slots_[k].users.empty(); });
         const int scan = rule == kNoVehicle ? -1 : rule;
         if (best_free_slot(l, exclude) != scan) fail("free vehicle for a load");
       }

@@ -186,15 +186,31 @@ class SearchState {
   // best, or a route of its own on a free vehicle when allowed and better.
   Move consider_new_route(int user, bool allow_new_route, Move best) const;
   // Seats and size of new contents: all that choosing vehicles looks at.
+  // core's seat rule in two parts: the seat kinds (packed, see SeatKinds)
+  // and the fixed vehicles (SPEC §8 Locks). A slot's route holds only users
+  // fixed to its own vehicle (its route fits that vehicle), so the users of
+  // new contents that are fixed to a vehicle are all fixed to one exactly
+  // when every part holding such a user names the same vehicle: `pin`.
+  static constexpr int kNoPin = -1, kPinConflict = -2;
   struct Load {
     int size = 0;
-    SeatCount seats;
+    SeatKinds seats;
+    int pin = kNoPin;  // the vehicle its fixed users need, or kNoPin, or kPinConflict (no vehicle)
     bool empty() const { return size == 0; }
   };
+  static void add_pin(Load& l, int vehicle) {
+    if (l.pin == kNoPin || l.pin == vehicle) {
+      l.pin = vehicle;
+    } else {
+      l.pin = kPinConflict;
+    }
+  }
   void add_load(const RoutePlan& r, Load& l) const;
   bool junctions_allowed(const RoutePlan& r) const;                      // may_follow at every junction of its parts
   double cost_of(const RoutePlan& r, const RouteFigures& timing) const;  // OT of new contents that keep their rules
-  bool fits(const Load& l, int slot) const { return l.empty() || seats_fit(l.seats, capacity_[slot]); }
+  bool fits(const Load& l, int slot) const {
+    return l.empty() || (l.seats.fits(capacity_kinds_[slot]) && (l.pin == kNoPin || l.pin == slot));
+  }
   int best_free_slot(const Load& l, int exclude) const;
   bool choose_vehicles(int from_a, const Load& a, int from_b, const Load& b, int& to_a, int& to_b) const;
   // A stored segment for users[i..j) of a slot (a prefix or a suffix), or
@@ -218,13 +234,15 @@ class SearchState {
   // of free vehicles.
   struct FreeGroup {
     SeatCount capacity;
+    SeatKinds kinds;              // of capacity
     int first = -1, second = -1;  // the group's two lowest free slots
   };
   struct Slot {
     std::vector<int> users;
     std::vector<Segment> prefix, suffix;  // prefix[p] = users[0..p], suffix[p] = users[p..]
-    std::vector<SeatCount> seats;         // seats[p]: taken by users[0..p] (compact: the first check of a move)
-    std::vector<double> edges;            // edges[p]: travel from users[p] to users[p + 1]
+    std::vector<SeatKinds> seats;         // seats[p]: taken by users[0..p] (compact: the first check of a move)
+    std::vector<int> pinned;    // pinned[p]: users[0..p] fixed to a vehicle (only on days with fixed vehicles)
+    std::vector<double> edges;  // edges[p]: travel from users[p] to users[p + 1]
     double ot = 0;
     bool operator==(const Slot&) const = default;
   };
@@ -256,7 +274,10 @@ class SearchState {
   // as a rank per slot, for its two cases: a load without wheelchair users
   // ([0]) and with some ([1]). Smaller is preferred.
   std::array<std::vector<int>, 2> free_rank_;
-  std::vector<SeatCount> capacity_;  // per slot: the vehicle's seats (core's seats_fit compares them)
+  std::vector<SeatCount> capacity_;        // per slot: the vehicle's seats (core's seats_fit compares them)
+  std::vector<SeatKinds> capacity_kinds_;  // the same, packed: what fits() compares
+  std::vector<SeatKinds> user_kinds_;      // per user: its seats, packed
+  bool pins_ = false;                      // the day has users fixed to vehicles
   double sum_ot_ = 0;
   std::array<Top, 3> top_{};  // the three largest OTs (enough for moves touching two slots)
 

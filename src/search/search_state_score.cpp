@@ -25,12 +25,14 @@ double SearchState::max_excluding(int s1, int s2) const {
 int SearchState::best_free_slot(const Load& l, int exclude) const {
   // Core's pick_free_vehicle over the free slots but exclude, one group at a
   // time (see FreeGroup), with the rule's precomputed ranks.
-  const std::vector<int>& rank = free_rank_[l.seats.wheelchair > 0 ? 1 : 0];
+  // A load with fixed users fits only their vehicle (each such vehicle is a
+  // group of its own: capacities with fixed vehicles carry their tag).
+  const std::vector<int>& rank = free_rank_[l.seats.wheelchair() > 0 ? 1 : 0];
   int best = -1;
   for (const FreeGroup& g : free_groups_) {
-    if (!seats_fit(l.seats, g.capacity)) continue;
+    if (!l.seats.fits(g.kinds)) continue;
     const int slot = g.first == exclude ? g.second : g.first;
-    if (slot >= 0 && (best < 0 || rank[slot] < rank[best])) best = slot;
+    if (slot >= 0 && (l.pin == kNoPin || l.pin == slot) && (best < 0 || rank[slot] < rank[best])) best = slot;
   }
   return best;
 }
@@ -65,11 +67,13 @@ void SearchState::add_load(const RoutePlan& r, Load& l) const {
     const Part& part = r.parts[p];
     if (part.user > 0) {
       l.size += 1;
-      l.seats += node(part.user).seats;
+      l.seats += user_kinds_[part.user];
+      if (pins_ && instance().fixed_vehicle(part.user) >= 0) add_pin(l, instance().fixed_vehicle(part.user));
     } else {
-      const std::vector<SeatCount>& seats = slots_[part.slot].seats;
+      const Slot& s = slots_[part.slot];
       l.size += part.j - part.i;
-      l.seats += part.i > 0 ? seats[part.j - 1] - seats[part.i - 1] : seats[part.j - 1];
+      l.seats += part.i > 0 ? s.seats[part.j - 1] - s.seats[part.i - 1] : s.seats[part.j - 1];
+      if (pins_ && s.pinned[part.j - 1] > (part.i > 0 ? s.pinned[part.i - 1] : 0)) add_pin(l, part.slot);
     }
   }
 }
