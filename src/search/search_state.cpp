@@ -151,16 +151,17 @@ void SearchState::set_slot(int slot, std::vector<int> users) {
   const size_t m = s.users.size();
   s.prefix.resize(m);
   s.suffix.resize(m);
-  s.seats.resize(m);
-  s.pinned.resize(pins_ ? m : 0);
+  // An empty slot keeps no arrays, as a fresh Slot{} (no piece of it is read).
+  s.seats.assign(m > 0 ? m + 1 : 0, SeatKinds{});
+  s.pinned.assign(pins_ && m > 0 ? m + 1 : 0, 0);
   s.edges.resize(m > 0 ? m - 1 : 0);
   for (size_t p = 0; p < m; ++p) {
     const int u = s.users[p];
     slot_of_[u] = slot;
     pos_of_[u] = static_cast<int>(p);
     s.prefix[p] = p == 0 ? model_->node(u) : model_->merge(s.prefix[p - 1], model_->node(u));
-    s.seats[p] = p == 0 ? user_kinds_[u] : s.seats[p - 1] + user_kinds_[u];
-    if (pins_) s.pinned[p] = (p == 0 ? 0 : s.pinned[p - 1]) + (instance().fixed_vehicle(u) >= 0 ? 1 : 0);
+    s.seats[p + 1] = s.seats[p] + user_kinds_[u];
+    if (pins_) s.pinned[p + 1] = s.pinned[p] + (instance().fixed_vehicle(u) >= 0 ? 1 : 0);
     if (p > 0) s.edges[p - 1] = instance().travel(s.users[p - 1], u);
   }
   for (size_t p = m; p-- > 0;)

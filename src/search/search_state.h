@@ -198,12 +198,30 @@ class SearchState {
     int pin = kNoPin;  // the vehicle its fixed users need, or kNoPin, or kPinConflict (no vehicle)
     bool empty() const { return size == 0; }
   };
+  friend Load operator+(Load x, const Load& y) {
+    x.size += y.size;
+    x.seats += y.seats;
+    if (y.pin != kNoPin) add_pin(x, y.pin);
+    return x;
+  }
   static void add_pin(Load& l, int vehicle) {
-    if (l.pin == kNoPin || l.pin == vehicle) {
-      l.pin = vehicle;
-    } else {
+    if (vehicle == kPinConflict || (l.pin != kNoPin && l.pin != vehicle)) {
       l.pin = kPinConflict;
+    } else {
+      l.pin = vehicle;
     }
+  }
+  // The load of users[i..j) of a slot, and of one user.
+  Load piece_load(int slot, int i, int j) const {
+    const Slot& s = slots_[slot];
+    Load l{j - i, s.seats[j] - s.seats[i]};
+    if (pins_ && s.pinned[j] > s.pinned[i]) l.pin = slot;
+    return l;
+  }
+  Load user_load(int user) const {
+    Load l{1, user_kinds_[user]};
+    if (pins_ && instance().fixed_vehicle(user) >= 0) l.pin = instance().fixed_vehicle(user);
+    return l;
   }
   void add_load(const RoutePlan& r, Load& l) const;
   bool junctions_allowed(const RoutePlan& r) const;                      // may_follow at every junction of its parts
@@ -240,8 +258,9 @@ class SearchState {
   struct Slot {
     std::vector<int> users;
     std::vector<Segment> prefix, suffix;  // prefix[p] = users[0..p], suffix[p] = users[p..]
-    std::vector<SeatKinds> seats;         // seats[p]: taken by users[0..p] (compact: the first check of a move)
-    std::vector<int> pinned;    // pinned[p]: users[0..p] fixed to a vehicle (only on days with fixed vehicles)
+    // seats[p]: taken by users[0..p) (so a piece is one subtraction: the first check of a move)
+    std::vector<SeatKinds> seats;
+    std::vector<int> pinned;    // pinned[p]: users[0..p) fixed to a vehicle (only on days with fixed vehicles)
     std::vector<double> edges;  // edges[p]: travel from users[p] to users[p + 1]
     double ot = 0;
     bool operator==(const Slot&) const = default;

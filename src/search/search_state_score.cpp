@@ -65,16 +65,7 @@ bool SearchState::junctions_allowed(const RoutePlan& r) const {
 void SearchState::add_load(const RoutePlan& r, Load& l) const {
   for (int p = 0; p < r.count; ++p) {
     const Part& part = r.parts[p];
-    if (part.user > 0) {
-      l.size += 1;
-      l.seats += user_kinds_[part.user];
-      if (pins_ && instance().fixed_vehicle(part.user) >= 0) add_pin(l, instance().fixed_vehicle(part.user));
-    } else {
-      const Slot& s = slots_[part.slot];
-      l.size += part.j - part.i;
-      l.seats += part.i > 0 ? s.seats[part.j - 1] - s.seats[part.i - 1] : s.seats[part.j - 1];
-      if (pins_ && s.pinned[part.j - 1] > (part.i > 0 ? s.pinned[part.i - 1] : 0)) add_pin(l, part.slot);
-    }
+    l = l + (part.user > 0 ? user_load(part.user) : piece_load(part.slot, part.i, part.j));
   }
 }
 
