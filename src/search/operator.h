@@ -64,7 +64,7 @@ class PlanOperator : public Operator {
       plan_buf.from_a = plan_buf.from_b = -1;
       if (!op.plan(s, u, v, variant, plan_buf)) continue;
       ++counters.evaluated;
-      Move m = s.score(plan_buf);
+      Move m = s.score(plan_buf, true);  // the local search takes improving moves only
       m.u = u;
       m.v = v;
       m.variant = variant;

@@ -26,6 +26,7 @@ SearchState::SearchState(const SegmentModel& model)
   user_kinds_.resize(inst.num_nodes());
   for (int u = 1; u <= inst.num_users(); ++u) user_kinds_[u] = SeatKinds::of(seats_of(inst, u));
   pins_ = inst.has_fixed_vehicles();
+  prune_weight_ = model.objective().sum_weight(nv) + model.objective().max_weight();
   kind_of_slot_.resize(nv);
   std::vector<SeatCount> kinds;
   for (int k = 0; k < nv; ++k) {

@@ -87,7 +87,12 @@ class SearchState {
   // free vehicle). Picks vehicles among the two slots and the free ones
   // (vehicle swap), see search_state_score.cpp. Invalid when a new route is
   // infeasible or no vehicle seats it.
-  Move score(const Plan& plan) const;
+  // improving_only: the caller takes the move only if it improves (the local
+  // search). A move that a lower bound of its delta proves worse by more than
+  // kPruneMargin is then returned invalid without its time fold (after
+  // HGS-CVRP, which prices a move's distance before its penalties).
+  Move score(const Plan& plan, bool improving_only = false) const;
+  static constexpr double kPruneMargin = 3 * Objective::kCostEps;
   // Puts the sequences of a scored move in place (A into m.to_a, B into m.to_b).
   void apply(const Move& m, std::vector<int> a, std::vector<int> b);
 
@@ -226,6 +231,8 @@ class SearchState {
   void add_load(const RoutePlan& r, Load& l) const;
   bool junctions_allowed(const RoutePlan& r) const;                      // may_follow at every junction of its parts
   double cost_of(const RoutePlan& r, const RouteFigures& timing) const;  // OT of new contents that keep their rules
+  double cost_lower_bound(const RoutePlan& r) const;
+  bool provably_not_improving(const Plan& plan) const;
   bool fits(const Load& l, int slot) const {
     return l.empty() || (l.seats.fits(capacity_kinds_[slot]) && (l.pin == kNoPin || l.pin == slot));
   }
@@ -297,6 +304,7 @@ class SearchState {
   std::vector<SeatKinds> capacity_kinds_;  // the same, packed: what fits() compares
   std::vector<SeatKinds> user_kinds_;      // per user: its seats, packed
   bool pins_ = false;                      // the day has users fixed to vehicles
+  double prune_weight_ = 0;                // how much the objective weighs a cost: scales the rounding allowance
   double sum_ot_ = 0;
   std::array<Top, 3> top_{};  // the three largest OTs (enough for moves touching two slots)
 

@@ -154,14 +154,66 @@ double SearchState::cost_of(const RoutePlan& r, const RouteFigures& timing) cons
   return model_->cost(timing, users);
 }
 
+// A lower bound of the cost of new contents from their parts alone. Its
+// travel is exactly the route's (inside the parts, across the junctions, and
+// the legs to and from the facility), and merging never shortens a part's
+// stay (RouteSegment::append adds only waiting), so route_cost(travel, sum of
+// the parts' stays) cannot exceed the route's cost, whose weights are not
+// negative. A piece in the middle of a route counts its users' own stays.
+// Only without a deviation weight (its cost is not a segment figure).
+double SearchState::cost_lower_bound(const RoutePlan& r) const {
+  if (r.count == 0) return 0;
+  double travel = 0, stay = 0;
+  int first = 0, last = 0;
+  for (int p = 0; p < r.count; ++p) {
+    const Part& part = r.parts[p];
+    const int head = part.user > 0 ? part.user : slots_[part.slot].users[part.i];
+    if (p == 0) {
+      first = head;
+    } else {
+      travel += instance().travel(last, head);
+    }
+    if (part.user > 0) {
+      stay += node(part.user).duration;  // a user alone: its task
+    } else if (const Segment* stored = stored_piece(part.slot, part.i, part.j)) {
+      travel += stored->travel;
+      stay += stored->duration - stored->travel;
+    } else {
+      const Slot& s = slots_[part.slot];
+      for (int q = part.i; q < part.j; ++q) stay += node(s.users[q]).duration;
+      for (int q = part.i; q + 1 < part.j; ++q) travel += s.edges[q];
+    }
+    last = part.user > 0 ? part.user : slots_[part.slot].users[part.j - 1];
+  }
+  travel += model_->leg_out(first) + model_->leg_back(last);
+  return model_->objective().route_cost(travel, stay, 0);
+}
+
+// The delta from the lower bounds of both new routes bounds the move's delta
+// from below (the delta grows with the sum and the max). The margin absorbs
+// the rounding of the bound's other order of sums (some 1e-15 of the costs,
+// here allowed 1e-12).
+bool SearchState::provably_not_improving(const Plan& plan) const {
+  if (model_->prices_deviation()) return false;
+  const double old_a = plan.from_a >= 0 ? slots_[plan.from_a].ot : 0;
+  const double old_b = plan.from_b >= 0 ? slots_[plan.from_b].ot : 0;
+  const double low_a = cost_lower_bound(plan.a), low_b = cost_lower_bound(plan.b);
+  const double low_max = std::max({max_excluding(plan.from_a, plan.from_b), low_a, low_b});
+  const double low_delta =
+      model_->objective().delta(0, max_ot(), (low_a + low_b) - (old_a + old_b), low_max, num_slots());
+  const double rounding = 1e-12 * prune_weight_ * (old_a + old_b + low_a + low_b + max_ot());
+  return low_delta > kPruneMargin + rounding;
+}
+
 // flatten: the checks above are inlined into their one caller on the hot path.
-[[gnu::flatten]] Move SearchState::score(const Plan& plan) const {
+[[gnu::flatten]] Move SearchState::score(const Plan& plan, bool improving_only) const {
   Move m;
   Load load_a, load_b;
   add_load(plan.a, load_a);
   add_load(plan.b, load_b);
   int to_a = -1, to_b = -1;
   if (!choose_vehicles(plan.from_a, load_a, plan.from_b, load_b, to_a, to_b)) return m;
+  if (improving_only && provably_not_improving(plan)) return m;
   if (!junctions_allowed(plan.a) || !junctions_allowed(plan.b)) return m;
   RouteSegment a, b;
   if (!fold_core(plan.a, a) || !fold_core(plan.b, b)) return m;

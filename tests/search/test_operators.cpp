@@ -86,5 +86,74 @@ TEST(Operators, DeltaEqualsEvaluatorDifference) {
     EXPECT_GT(applied[name], 20) << name;
 }
 
+// The local search's pruning (SearchState::score with improving_only) refuses
+// a move only when its exact score is worse by more than kPruneMargin, and
+// passes every other move with the same score: every variant of every plan
+// operator on random states, under random weights (the total objective and a
+// cost per vehicle included).
+TEST(Operators, PruningRefusesOnlyMovesProvablyWorse) {
+  Rng rng(23);
+  long pruned = 0, passed = 0, improving = 0;
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    testing::RandomInstanceOptions opt;
+    opt.users = 12;
+    opt.vehicles = 6;
+    opt.incompatible_pairs = 2;
+    opt.horizon = 90;
+    const Instance inst = io::build_instance(testing::random_instance_spec(seed, opt));
+    Weights w;
+    w.travel = rng.uniform01() * 2;
+    w.stay = rng.uniform01() * 2;
+    w.mean = rng.uniform01() * 3;
+    w.max = rng.uniform01() * 3;
+    if (seed % 4 == 0) w.aggregate = Aggregate::Total;
+    if (seed % 5 == 0) w.vehicle = rng.uniform01() * 30;
+    if (w.travel + w.stay == 0 || w.mean + w.max == 0) w.travel = w.max = 1;
+    const SegmentModel model(inst, Objective(w));
+    const Neighbours nb(inst, 6);
+    SearchState s(model);
+    load_random_plan(inst, s, rng);
+    std::vector<std::unique_ptr<Operator>> ops;
+    ops.push_back(make_relocate());
+    ops.push_back(make_swap());
+    ops.push_back(make_two_opt_star());
+    ops.push_back(make_or_opt());
+    ops.push_back(make_cross());
+    for (int trial = 0; trial < 400; ++trial) {
+      auto& op = static_cast<PlanOperator&>(*ops[trial % ops.size()]);
+      const int u = rng.uniform_int(1, inst.num_users());
+      const int v = rng.uniform_int(0, inst.num_users());
+      for (int variant = 0; variant < op.variants(); ++variant) {
+        Plan plan;
+        if (!op.plan(s, u, v, variant, plan)) continue;
+        const Move full = s.score(plan), local = s.score(plan, true);
+        if (local.valid) {
+          ++passed;
+          ASSERT_TRUE(full.valid);
+          ASSERT_EQ(local.delta, full.delta);
+          ASSERT_EQ(local.balance, full.balance);
+          ASSERT_EQ(local.to_a, full.to_a);
+          ASSERT_EQ(local.to_b, full.to_b);
+        } else if (full.valid) {
+          ++pruned;
+          ASSERT_GT(full.delta, SearchState::kPruneMargin) << op.name() << " seed " << seed << " trial " << trial;
+        }
+        improving += improves(full);
+        if (improves(full)) {
+          ASSERT_TRUE(local.valid) << op.name() << " seed " << seed;
+        }
+      }
+      // Move on now and then, so that later trials see other plans.
+      if (rng.bernoulli(0.2)) {
+        const Move m = op.evaluate(s, u, v);
+        if (m.valid) op.apply(s, m);
+      }
+    }
+  }
+  EXPECT_GT(pruned, 1000);
+  EXPECT_GT(passed, 100);
+  EXPECT_GT(improving, 20);
+}
+
 }  // namespace
 }  // namespace nctd
