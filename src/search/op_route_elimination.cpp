@@ -38,12 +38,12 @@ class RouteElimination final : public Operator {
     // comes from the routes touched alone (not through the total, whose
     // rounding would make the score depend on every route: see the skipping
     // of unchanged moves in local_search.h).
-    double sum_change = -s.ot(a), max = 0, balance = -s.ot(a) * s.ot(a);
+    double sum_change = -s.ot(a), max = 0, balance = square_change(s.ot(a), 0);
     for (const Entry& e : entries_) {
       if (!e.changed) continue;
       const double was = s.ot(e.slot);
       sum_change += e.ot - was;
-      balance += e.ot * e.ot - was * was;
+      balance += square_change(was, e.ot);
     }
     for (int k = 0; k < s.num_slots(); ++k) {
       const int e = entry_of_[k];

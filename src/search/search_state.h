@@ -33,6 +33,13 @@ struct Move {
   int to_a = -1, to_b = -1;      // slots receiving the new contents A and B (-1: content empty)
 };
 
+// The change of the tie-breaker's x^2 when a cost x becomes y, as
+// (y - x)(y + x): exactly 0 when y == x, and exactly the negative of the
+// change back. y*y - x*x rounds two large squares instead: with costs near
+// 1e4 (a cost per vehicle) that is 1e-8, above kCostEps, and the local search
+// cycled on moves whose balance was that rounding alone.
+inline double square_change(double from, double to) { return (to - from) * (to + from); }
+
 // Lexicographic improvement (objective first, then balance).
 inline bool improves(const Move& m) {
   constexpr double kEps = Objective::kCostEps;

@@ -8,6 +8,7 @@
 // scores are bit for bit those of figures(merge(...)); the order of the
 // checks only saves work.
 #include <algorithm>
+#include <cmath>
 
 #include "core/tolerance.h"
 #include "search/search_state.h"
@@ -233,7 +234,14 @@ bool SearchState::provably_not_improving(const Plan& plan) const {
 
   m.valid = true;
   m.delta = model_->objective().delta(0, max_ot(), sum_change, new_max, num_slots());
-  m.balance = new_a * new_a + new_b * new_b - old_a * old_a - old_b * old_b;
+  m.balance = square_change(old_a, new_a) + square_change(old_b, new_b);
+  // A change within the rounding of the costs involved is no change: costs
+  // far above 1 (a cost per vehicle, large weights) round by more than
+  // kCostEps, and two orders of merging one route may differ by that much.
+  // (At the paper's scale these allowances are below 1e-9 and change nothing.)
+  const double scale = old_a + old_b + new_a + new_b + max_ot();
+  if (std::fabs(m.delta) <= 1e-13 * prune_weight_ * scale) m.delta = 0;
+  if (std::fabs(m.balance) <= 1e-14 * scale * scale) m.balance = 0;
   m.from_a = plan.from_a;
   m.from_b = plan.from_b;
   m.to_a = to_a;

@@ -7,6 +7,7 @@
 
 #include "core/evaluator.h"
 #include "io/build_instance.h"
+#include "io/vrptw.h"
 #include "search/search.h"
 #include "support/exhaustive.h"
 #include "support/test_support.h"
@@ -159,6 +160,32 @@ TEST(Search, MatchesExhaustiveOptimumOnTinyInstances) {
   }
   EXPECT_GE(feasible, 10);
   EXPECT_GE(infeasible, 1);
+}
+
+// A regression: with a cost per used vehicle (Solomon days imported with
+// --objective vehicles-distance, route costs near 1e4) the tie-breaker's
+// change of the squares was the rounding of two squares (1e-8, above
+// kCostEps), equal moves looked improving both ways, and the local search
+// cycled: `--max-iterations 2` never returned. An iteration budget must now
+// run out well before the guarding time limit.
+TEST(Search, ACostPerVehicleDoesNotMakeTheLocalSearchCycle) {
+  for (const char* file : {"C101.txt", "R101.txt"}) {
+    io::VrptwRequest request;
+    request.path = std::string(NCTD_TEST_DATA) + "/vrptw/" + file;
+    request.objective = io::VrptwObjective::VehiclesThenDistance;
+    const Instance inst = io::build_instance(io::import_vrptw(request));
+    for (uint64_t seed : {1, 2}) {
+      SearchOptions opt;
+      opt.seed = seed;
+      const auto t0 = std::chrono::steady_clock::now();
+      const SearchResult r = run_search(inst, opt, 100, 30);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      EXPECT_EQ(r.iterations, 100) << file << " seed " << seed;
+      EXPECT_LT(wall, 15) << file << " seed " << seed;
+      ASSERT_TRUE(r.best) << file;
+      EXPECT_TRUE(evaluate(inst, *r.best).feasible) << file;
+    }
+  }
 }
 
 }  // namespace
