@@ -1,12 +1,14 @@
 // Scoring moves on the search state: the hot path of the local search and of
 // recreate. A move is judged cheapest check first: seats and vehicles
-// (integers; most moves fail here), the junctions between its parts (a
+// (integers; most moves fail here), for the local search a lower bound of its
+// delta (nearly all the others fail here), the junctions between its parts (a
 // precomputed necessary condition, SegmentModel::may_follow), the time fold
 // of each new route (stops as soon as it is late), incompatible pairs
 // (bitsets), and only then the objective. Every figure is computed with the
 // same merges in the same order as folding whole segments would, so the
 // scores are bit for bit those of figures(merge(...)); the order of the
-// checks only saves work.
+// checks only saves work (a move the bound refuses is returned invalid, not
+// priced: the local search takes improving moves only).
 #include <algorithm>
 #include <cmath>
 
