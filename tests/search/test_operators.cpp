@@ -113,14 +113,13 @@ TEST(Operators, PruningRefusesOnlyMovesProvablyWorse) {
     const Neighbours nb(inst, 6);
     SearchState s(model);
     load_random_plan(inst, s, rng);
-    std::vector<std::unique_ptr<Operator>> ops;
-    ops.push_back(make_relocate());
-    ops.push_back(make_swap());
-    ops.push_back(make_two_opt_star());
-    ops.push_back(make_or_opt());
-    ops.push_back(make_cross());
+    const auto all = make_operators(nb);
+    std::vector<PlanOperator*> ops;  // those whose moves are plans (not route elimination)
+    for (const auto& op : all)
+      if (auto* plans = dynamic_cast<PlanOperator*>(op.get())) ops.push_back(plans);
+    ASSERT_EQ(ops.size(), 5u);
     for (int trial = 0; trial < 400; ++trial) {
-      auto& op = static_cast<PlanOperator&>(*ops[trial % ops.size()]);
+      PlanOperator& op = *ops[trial % ops.size()];
       const int u = rng.uniform_int(1, inst.num_users());
       const int v = rng.uniform_int(0, inst.num_users());
       for (int variant = 0; variant < op.variants(); ++variant) {
