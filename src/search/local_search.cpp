@@ -46,6 +46,7 @@ void LocalSearch::run(SearchState& s, const std::vector<int>& start, const std::
         work.push_back(u);
       }
   }
+  moves_left_ = move_budget_ >= 0 ? move_budget_ : kMovesPerUser * (s.instance().num_users() + 1);
   constexpr int kMaxRounds = 1000;  // guards against cycles of near-zero deltas
   for (int round = 0; round < kMaxRounds; ++round) {
     if (!node_phase(s, work, should_stop)) return;  // stopped
@@ -83,6 +84,7 @@ bool LocalSearch::node_phase(SearchState& s, std::vector<int>& work, const std::
         if (better(m, best)) best = m;
       }
       if (!improves(best)) continue;
+      if (moves_left_-- <= 0) return false;  // the backstop (see set_move_budget)
       applied = true;
       op->apply(s, best);
       push_move_users(s, best, work, queued_);
@@ -112,6 +114,7 @@ bool LocalSearch::route_phase(SearchState& s, std::vector<int>& work) {
         s.mark_route_tested(k);
         continue;
       }
+      if (moves_left_-- <= 0) return false;  // the backstop (see set_move_budget)
       const std::vector<int> moved = s.users(k);
       op->apply(s, m);
       for (int u : moved)

@@ -67,6 +67,14 @@ class LocalSearch {
   const std::vector<std::unique_ptr<Operator>>& operators() const { return ops_; }
   long skipped() const { return skipped_; }  // (u, v) evaluations skipped as unchanged
 
+  // A backstop against cycles: one run applies at most this many moves
+  // (default kMovesPerUser per user; a descent needs a few per user). Every
+  // applied move improves the objective or its tie-breaker by more than the
+  // costs' rounding, so a descent cannot cycle; this bounds the run should
+  // rounding ever defeat that (a cost per vehicle once did).
+  static constexpr long kMovesPerUser = 1000;
+  void set_move_budget(long moves) { move_budget_ = moves; }
+
  private:
   bool node_phase(SearchState& s, std::vector<int>& work, const std::function<bool()>& should_stop);
   bool route_phase(SearchState& s, std::vector<int>& work);
@@ -77,6 +85,8 @@ class LocalSearch {
   std::vector<int> partners_;  // the neighbours of the user at hand whose moves are scored
   uint64_t id_;                // owner of the tested marks in the states it runs on
   long skipped_ = 0;
+  long move_budget_ = -1;  // -1: kMovesPerUser per user
+  long moves_left_ = 0;    // in the current run
 };
 
 }  // namespace nctd::search

@@ -29,7 +29,9 @@ class Operator {
   virtual const char* name() const = 0;
   // The best variant of the move defined by user u and its neighbour v (v = 0:
   // "onto a free vehicle", where opens_routes()); invalid when no variant is
-  // feasible. Route operators (per_route()) act on u's route and ignore v.
+  // feasible or, for plan operators, none can improve (SearchState::score's
+  // bound: the local search takes improving moves only). Route operators
+  // (per_route()) act on u's route and ignore v.
   virtual Move evaluate(const SearchState& s, int u, int v) = 0;
   // Applies a move that evaluate returned on the unchanged state.
   virtual void apply(SearchState& s, const Move& m) = 0;

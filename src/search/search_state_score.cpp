@@ -240,10 +240,11 @@ bool SearchState::provably_not_improving(const Plan& plan) const {
   // A change within the rounding of the costs involved is no change: costs
   // far above 1 (a cost per vehicle, large weights) round by more than
   // kCostEps, and two orders of merging one route may differ by that much.
-  // (At the paper's scale these allowances are below 1e-9 and change nothing.)
+  // Both allowances stay below 1e-9 while the costs involved sum to under
+  // some 1000 (the paper's days: 50-300), so there they change nothing.
   const double scale = old_a + old_b + new_a + new_b + max_ot();
   if (std::fabs(m.delta) <= 1e-13 * prune_weight_ * scale) m.delta = 0;
-  if (std::fabs(m.balance) <= 1e-14 * scale * scale) m.balance = 0;
+  if (std::fabs(m.balance) <= 1e-15 * scale * scale) m.balance = 0;
   m.from_a = plan.from_a;
   m.from_b = plan.from_b;
   m.to_a = to_a;

@@ -103,9 +103,9 @@ class SegmentModel {
   }
   // Feasible apart from seats: timing and no incompatible pair on board.
   bool feasible(const Segment& s) const { return s.conflicts == 0 && timing(s).timing_feasible; }
-  bool has_pairs() const { return has_pairs_; }
+  bool has_pairs() const { return has_pairs_; }              // the instance has incompatible pairs
   double leg_out(int u) const { return from_facility_[u]; }  // travel(0, u)
-  double leg_back(int u) const { return to_facility_[u]; }   // travel(u, 0)  // the instance has incompatible pairs
+  double leg_back(int u) const { return to_facility_[u]; }   // travel(u, 0)
 
   // A necessary condition, precomputed for every ordered pair: false when no
   // feasible route can have y right after x (the arc breaks the visiting

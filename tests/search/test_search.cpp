@@ -8,7 +8,9 @@
 #include "core/evaluator.h"
 #include "io/build_instance.h"
 #include "io/vrptw.h"
+#include "search/local_search.h"
 #include "search/search.h"
+#include "search/search_state.h"
 #include "support/exhaustive.h"
 #include "support/test_support.h"
 
@@ -186,6 +188,35 @@ TEST(Search, ACostPerVehicleDoesNotMakeTheLocalSearchCycle) {
       EXPECT_TRUE(evaluate(inst, *r.best).feasible) << file;
     }
   }
+}
+
+// The local search's backstop against cycles: a run applies at most its move
+// budget, where the same descent without it applies more.
+TEST(Search, LocalSearchStopsAtItsMoveBudget) {
+  testing::RandomInstanceOptions ro;
+  ro.users = 30;
+  ro.vehicles = 30;
+  ro.horizon = 120;
+  const Instance inst = io::build_instance(testing::random_instance_spec(4, ro));
+  const SegmentModel model(inst);
+  const Neighbours nb(inst, 8);
+  auto applied = [](const LocalSearch& ls) {
+    long n = 0;
+    for (const auto& op : ls.operators()) n += op->counters.applied;
+    return n;
+  };
+  std::vector<Route> alone;  // every user on a vehicle of its own: much to merge
+  for (int u = 1; u <= inst.num_users(); ++u) alone.push_back({u - 1, {u}});
+  SearchState free_run(model), capped(model);
+  free_run.load(alone);
+  capped.load(alone);
+  LocalSearch unlimited(nb), limited(nb);
+  unlimited.run(free_run, {}, [] { return false; });
+  ASSERT_GT(applied(unlimited), 5);
+  limited.set_move_budget(5);
+  limited.run(capped, {}, [] { return false; });
+  EXPECT_EQ(applied(limited), 5);
+  EXPECT_NO_THROW(capped.check_consistency());
 }
 
 }  // namespace
