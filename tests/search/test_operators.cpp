@@ -8,6 +8,7 @@
 #include "search/insertion.h"
 #include "search/operators.h"
 #include "search/search_state.h"
+#include "support/full_scoring.h"
 #include "support/test_support.h"
 
 namespace nctd {
@@ -57,7 +58,7 @@ TEST(Operators, DeltaEqualsEvaluatorDifference) {
       const int u = user();
       int v = user();
       if (op.opens_routes() && coin() == 0) v = 0;
-      const Move m = op.evaluate(s, u, v);
+      const Move m = testing::best_in_full(op, s, u, v);  // improving or not
       if (!m.valid) continue;
       const double before = objective_of(inst, s);
       op.apply(s, m);

@@ -11,6 +11,7 @@
 #include "search/local_search.h"
 #include "search/operators.h"
 #include "search/search_state.h"
+#include "support/full_scoring.h"
 #include "support/test_support.h"
 
 namespace nctd {
@@ -25,26 +26,6 @@ struct Tally {
   long routes_valid = 0;    // of those, valid ones
 };
 
-// The best variant of (u, v) scored in full, as the local search scored it
-// before its pruning (SearchState::score with improving_only, tested in
-// test_operators.cpp), so that every valid move is seen here, not only those
-// the pruning lets through.
-Move best_in_full(Operator& op, const SearchState& s, int u, int v) {
-  auto* plans = dynamic_cast<PlanOperator*>(&op);
-  if (!plans) return op.evaluate(s, u, v);
-  Move best;
-  for (int variant = 0; variant < plans->variants(); ++variant) {
-    Plan plan;
-    if (!plans->plan(s, u, v, variant, plan)) continue;
-    Move m = s.score(plan);
-    m.u = u;
-    m.v = v;
-    m.variant = variant;
-    if (better(m, best)) best = m;
-  }
-  return best;
-}
-
 // Scores every move that moves_unchanged / partner_unchanged /
 // route_unchanged would let the local search skip; none may be improving.
 // (Fatal failures return from here; callers check HasFatalFailure.)
@@ -56,14 +37,14 @@ void expect_skipped_moves_not_improving(SearchState& s, LocalSearch& ls, const N
       if (op->per_route()) continue;
       for (int v : nb.of(u)) {
         if (!s.partner_unchanged(u, v)) continue;
-        const Move m = best_in_full(*op, s, u, v);
+        const Move m = testing::best_in_full(*op, s, u, v);
         ASSERT_FALSE(improves(op->evaluate(s, u, v)));
         ++tally.skipped_scored;
         tally.skipped_valid += m.valid;
         ASSERT_FALSE(improves(m)) << op->name() << " u " << u << " v " << v << " delta " << m.delta;
       }
       if (op->opens_routes() && s.has_free_slot()) {
-        const Move m = best_in_full(*op, s, u, 0);
+        const Move m = testing::best_in_full(*op, s, u, 0);
         ASSERT_FALSE(improves(op->evaluate(s, u, 0)));
         ++tally.skipped_scored;
         tally.skipped_valid += m.valid;
@@ -104,7 +85,7 @@ bool random_change(SearchState& s, LocalSearch& ls, Rng& rng) {
   const auto& ops = ls.operators();
   Operator& op = *ops[rng.below(ops.size() - 1)];  // the last one is route elimination
   const int v = rng.uniform_int(0, inst.num_users());
-  const Move m = best_in_full(op, s, u, v);
+  const Move m = testing::best_in_full(op, s, u, v);
   if (!m.valid) return false;
   op.apply(s, m);
   return true;

@@ -10,6 +10,7 @@
 #include "search/insertion.h"
 #include "search/operators.h"
 #include "search/search_state.h"
+#include "support/full_scoring.h"
 #include "support/test_support.h"
 
 namespace nctd {
@@ -51,7 +52,7 @@ bool apply_change(SearchState& s, const std::vector<std::unique_ptr<Operator>>& 
   }
   Operator& op = *ops[c.kind - 2];
   const int u = op.per_route() && s.slot_of(c.u) >= 0 ? s.users(s.slot_of(c.u)).front() : c.u;
-  const Move m = op.evaluate(s, u, c.v);
+  const Move m = testing::best_in_full(op, s, u, c.v);
   if (!m.valid) return false;  // any valid move, improving or not
   op.apply(s, m);
   return true;
