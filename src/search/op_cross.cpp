@@ -20,6 +20,7 @@ class Cross final : public PlanOperator {
     if (a < 0 || b < 0 || a == b) return false;
     const int i = s.pos_of(u), j = s.pos_of(v), ma = s.size(a), mb = s.size(b);
     if (i + la > ma || j + lb > mb) return false;
+    if (!s.exchange_may_seat(a, i, i + la, b, j, j + lb)) return false;
     p.from_a = a;
     p.from_b = b;
     p.a.piece(a, 0, i);

@@ -32,6 +32,7 @@ class OrOpt final : public PlanOperator {
     if (b < 0) return false;
     const int t = s.pos_of(v) + (after ? 1 : 0);  // insert before this index of b
     if (b != a) {
+      if (!s.exchange_may_seat(a, i, i + len, b, 0, 0)) return false;
       p.from_b = b;
       p.a.piece(a, 0, i);
       p.a.piece(a, i + len, ma);

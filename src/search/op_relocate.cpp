@@ -30,6 +30,7 @@ class Relocate final : public PlanOperator {
     const int t = s.pos_of(v) + (variant == 0 ? 1 : 0);  // insert before this index of b
     p.from_a = a;
     if (b != a) {
+      if (!s.exchange_may_seat(a, i, i + 1, b, 0, 0)) return false;
       p.from_b = b;
       p.a.piece(a, 0, i);
       p.a.piece(a, i + 1, ma);

@@ -17,6 +17,7 @@ class Swap final : public PlanOperator {
     const int i = s.pos_of(u), j = s.pos_of(v);
     p.from_a = a;
     if (a != b) {
+      if (!s.exchange_may_seat(a, i, i + 1, b, j, j + 1)) return false;
       p.from_b = b;
       p.a.piece(a, 0, i);
       p.a.user(v);

@@ -17,6 +17,10 @@ class TwoOptStar final : public PlanOperator {
     const int a = s.slot_of(u), b = v > 0 ? s.slot_of(v) : -1;
     if (a < 0 || b < 0 || a == b) return false;
     const int i = s.pos_of(u), j = s.pos_of(v), ma = s.size(a), mb = s.size(b);
+    // The seats each route gives up: its tail (variant 0) or its head (1).
+    const bool seated =
+        variant == 0 ? s.exchange_may_seat(a, i + 1, ma, b, j, mb) : s.exchange_may_seat(a, 0, i, b, 0, j + 1);
+    if (!seated) return false;
     p.from_a = a;
     p.from_b = b;
     if (variant == 0) {

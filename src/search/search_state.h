@@ -75,6 +75,16 @@ class SearchState {
   const std::vector<int>& unassigned() const { return unassigned_; }
   bool has_free_slot() const { return !free_slots_.empty(); }
 
+  // Whether score() could find vehicles for the exchange of users[ia..ja)
+  // of slot a with users[ib..jb) of slot b (a != b; an empty piece gives
+  // nothing), in whatever order the pieces end up: seats do not depend on
+  // it. False means every Plan of that exchange scores invalid, so operators
+  // skip it before building it; most exchanges between two full routes end
+  // here. A necessary condition of score()'s choice of vehicles
+  // (choose_vehicles) on the seat kinds alone, cheap enough for every
+  // variant; score() still decides.
+  bool exchange_may_seat(int a, int ia, int ja, int b, int ib, int jb) const;
+
   // Segment of users[i..j) of a slot: O(1) when it is a prefix or suffix,
   // otherwise merged node by node (routes are short: bounded by seats).
   Segment piece(int slot, int i, int j) const;
@@ -302,6 +312,7 @@ class SearchState {
   std::vector<int> unassigned_;
   std::vector<FreeSlot> free_slots_;    // empty slots, in index order
   std::vector<FreeGroup> free_groups_;  // free_slots_ by seats (see FreeGroup)
+  SeatKinds free_max_kinds_;            // the most seats of each kind on one free vehicle (0 when none is free)
   void group_free_slots();
   // Core's free-vehicle rule (free_vehicle_preference, core/route_rules.h)
   // as a rank per slot, for its two cases: a load without wheelchair users
@@ -346,5 +357,19 @@ class SearchState {
   uint64_t tests_owner_ = 0;
   std::vector<FreeSlot> new_free_slots_;  // refresh_totals' scratch (no allocation per change)
 };
+
+inline bool SearchState::exchange_may_seat(int a, int ia, int ja, int b, int ib, int jb) const {
+  const Slot &sa = slots_[a], &sb = slots_[b];
+  const SeatKinds out_a = sa.seats[ja] - sa.seats[ia], out_b = sb.seats[jb] - sb.seats[ib];
+  const SeatKinds new_a = sa.seats.back() - out_a + out_b, new_b = sb.seats.back() - out_b + out_a;
+  const SeatKinds cap_a = capacity_kinds_[a], cap_b = capacity_kinds_[b];
+  // choose_vehicles' three cases on the seat kinds alone (fixed vehicles
+  // only take more away; an empty content takes no seats, so it fits
+  // anything), a free vehicle's seats bounded by the most free seats of each
+  // kind: keep both vehicles, swap them, or move a content that does not fit
+  // its own vehicle to a free one.
+  return (new_a.fits(cap_a) && new_b.fits(cap_b)) || (new_a.fits(cap_b) && new_b.fits(cap_a)) ||
+         ((new_a.fits(cap_a) || new_a.fits(free_max_kinds_)) && (new_b.fits(cap_b) || new_b.fits(free_max_kinds_)));
+}
 
 }  // namespace nctd::search

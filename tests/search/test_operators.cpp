@@ -155,5 +155,60 @@ TEST(Operators, PruningRefusesOnlyMovesProvablyWorse) {
   EXPECT_GT(improving, 20);
 }
 
+// SearchState::exchange_may_seat may refuse an exchange only when score()
+// finds no vehicles for it: every plan exchanging those pieces (in either
+// order inside the routes) then scores invalid. Random mixed fleets, some
+// days with users fixed to vehicles, pieces of every length (empty ones
+// included, so that routes empty or merge).
+TEST(Operators, SeatFilterRefusesOnlyExchangesThatScoreInvalid) {
+  Rng rng(31);
+  long refused = 0, passed = 0, valid = 0;
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    testing::RandomInstanceOptions opt;
+    opt.users = 14;
+    opt.vehicles = 6;
+    opt.incompatible_pairs = 1;
+    opt.horizon = 120;
+    InstanceSpec spec = testing::random_instance_spec(seed, opt);
+    if (seed % 3 == 0)  // SPEC §8 Locks: some users need one vehicle
+      for (int k = 0; k < 3; ++k) spec.users[rng.uniform_int(0, opt.users - 1)].vehicle = spec.vehicles[k % 2].id;
+    const Instance inst = io::build_instance(spec);
+    const SegmentModel model(inst);
+    SearchState s(model);
+    load_random_plan(inst, s, rng);
+    for (int trial = 0; trial < 300; ++trial) {
+      const int a = rng.uniform_int(0, s.num_slots() - 1), b = rng.uniform_int(0, s.num_slots() - 1);
+      if (a == b || s.size(a) == 0 || s.size(b) == 0) continue;
+      const int ia = rng.uniform_int(0, s.size(a)), ja = rng.uniform_int(ia, s.size(a));
+      const int ib = rng.uniform_int(0, s.size(b)), jb = rng.uniform_int(ib, s.size(b));
+      const bool may = s.exchange_may_seat(a, ia, ja, b, ib, jb);
+      for (int order = 0; order < 2; ++order) {  // b's piece where a's was, or at a's end
+        Plan p;
+        p.from_a = a;
+        p.from_b = b;
+        if (order == 0) {
+          p.a.piece(a, 0, ia), p.a.piece(b, ib, jb), p.a.piece(a, ja, s.size(a));
+          p.b.piece(b, 0, ib), p.b.piece(a, ia, ja), p.b.piece(b, jb, s.size(b));
+        } else {
+          p.a.piece(a, 0, ia), p.a.piece(a, ja, s.size(a)), p.a.piece(b, ib, jb);
+          p.b.piece(b, 0, ib), p.b.piece(b, jb, s.size(b)), p.b.piece(a, ia, ja);
+        }
+        const Move m = s.score(p);
+        if (!may) {
+          ++refused;
+          ASSERT_FALSE(m.valid) << "seed " << seed << " trial " << trial;
+        } else {
+          ++passed;
+          valid += m.valid;
+        }
+      }
+      if (rng.bernoulli(0.1)) load_random_plan(inst, s, rng);
+    }
+  }
+  EXPECT_GT(refused, 500);
+  EXPECT_GT(passed, 500);
+  EXPECT_GT(valid, 100);
+}
+
 }  // namespace
 }  // namespace nctd
