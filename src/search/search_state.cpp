@@ -207,12 +207,7 @@ void SearchState::note_free_kinds() {
 
 void SearchState::group_free_slots() {
   free_groups_.clear();
-  int64_t wheelchair = 0, normal = 0;
-  for (const FreeSlot& f : free_slots_) {
-    wheelchair = std::max(wheelchair, f.capacity.wheelchair);
-    normal = std::max(normal, f.capacity.normal);
-  }
-  free_max_kinds_ = SeatKinds::of(SeatCount{wheelchair, normal});
+
   for (const FreeSlot& f : free_slots_) {  // in index order: the first two per group are the lowest
     auto g = std::find_if(free_groups_.begin(), free_groups_.end(),
                           [&](const FreeGroup& x) { return x.capacity == f.capacity; });

@@ -254,6 +254,11 @@ class SearchState {
     return l.empty() || (l.seats.fits(capacity_kinds_[slot]) && (l.pin == kNoPin || l.pin == slot));
   }
   int best_free_slot(const Load& l, int exclude) const;
+  bool fits_some_free(SeatKinds k) const {  // one loop step per kind of vehicle
+    for (const FreeGroup& g : free_groups_)
+      if (k.fits(g.kinds)) return true;
+    return false;
+  }
   bool choose_vehicles(int from_a, const Load& a, int from_b, const Load& b, int& to_a, int& to_b) const;
   // A stored segment for users[i..j) of a slot (a prefix or a suffix), or
   // nullptr for a piece in the middle, which callers fold node by node.
@@ -312,7 +317,6 @@ class SearchState {
   std::vector<int> unassigned_;
   std::vector<FreeSlot> free_slots_;    // empty slots, in index order
   std::vector<FreeGroup> free_groups_;  // free_slots_ by seats (see FreeGroup)
-  SeatKinds free_max_kinds_;            // the most seats of each kind on one free vehicle (0 when none is free)
   void group_free_slots();
   // Core's free-vehicle rule (free_vehicle_preference, core/route_rules.h)
   // as a rank per slot, for its two cases: a load without wheelchair users
@@ -365,11 +369,10 @@ inline bool SearchState::exchange_may_seat(int a, int ia, int ja, int b, int ib,
   const SeatKinds cap_a = capacity_kinds_[a], cap_b = capacity_kinds_[b];
   // choose_vehicles' three cases on the seat kinds alone (fixed vehicles
   // only take more away; an empty content takes no seats, so it fits
-  // anything), a free vehicle's seats bounded by the most free seats of each
-  // kind: keep both vehicles, swap them, or move a content that does not fit
-  // its own vehicle to a free one.
-  return (new_a.fits(cap_a) && new_b.fits(cap_b)) || (new_a.fits(cap_b) && new_b.fits(cap_a)) ||
-         ((new_a.fits(cap_a) || new_a.fits(free_max_kinds_)) && (new_b.fits(cap_b) || new_b.fits(free_max_kinds_)));
+  // anything): keep both vehicles, swap them, or move a content that does
+  // not fit its own vehicle to a free one (any free one here).
+  if ((new_a.fits(cap_a) && new_b.fits(cap_b)) || (new_a.fits(cap_b) && new_b.fits(cap_a))) return true;
+  return (new_a.fits(cap_a) || fits_some_free(new_a)) && (new_b.fits(cap_b) || fits_some_free(new_b));
 }
 
 }  // namespace nctd::search
