@@ -211,12 +211,15 @@ bool SearchState::provably_not_improving(const Plan& plan) const {
 // flatten: the checks above are inlined into their one caller on the hot path.
 [[gnu::flatten]] Move SearchState::score(const Plan& plan, bool improving_only) const {
   Move m;
+  // The bound first: the operators' seat filter (exchange_may_seat) has
+  // already put aside nearly every move without vehicles, and the bound
+  // refuses nearly all the others.
+  if (improving_only && provably_not_improving(plan)) return m;
   Load load_a, load_b;
   add_load(plan.a, load_a);
   add_load(plan.b, load_b);
   int to_a = -1, to_b = -1;
   if (!choose_vehicles(plan.from_a, load_a, plan.from_b, load_b, to_a, to_b)) return m;
-  if (improving_only && provably_not_improving(plan)) return m;
   if (!junctions_allowed(plan.a) || !junctions_allowed(plan.b)) return m;
   RouteSegment a, b;
   if (!fold_core(plan.a, a) || !fold_core(plan.b, b)) return m;
