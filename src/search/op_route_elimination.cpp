@@ -13,6 +13,7 @@
 // figures are the same to the bit; the two new junctions (may_follow), seats
 // and pairs are checked without merging. Routes only looked at are not copied.
 #include <algorithm>
+#include <span>
 #include <utility>
 
 #include "core/tolerance.h"
@@ -39,7 +40,7 @@ class RouteElimination final : public Operator {
     // rounding would make the score depend on every route: see the skipping
     // of unchanged moves in local_search.h).
     double sum_change = -s.ot(a), max = 0, balance = square_change(s.ot(a), 0);
-    for (const Entry& e : entries_) {
+    for (const Entry& e : looked_at()) {
       if (!e.changed) continue;
       const double was = s.ot(e.slot);
       sum_change += e.ot - was;
@@ -61,8 +62,8 @@ class RouteElimination final : public Operator {
     const int a = s.slot_of(m.u);
     if (a < 0 || !simulate(s, a)) return;
     std::vector<std::pair<int, std::vector<int>>> changes;
-    for (Entry& e : entries_)
-      if (e.changed) changes.emplace_back(e.slot, std::move(e.users));
+    for (Entry& e : looked_at())
+      if (e.changed) changes.emplace_back(e.slot, e.users);
     changes.emplace_back(a, std::vector<int>{});
     s.set_routes(changes);
     ++counters.applied;
@@ -76,21 +77,25 @@ class RouteElimination final : public Operator {
     bool changed = false;
     std::vector<int> users;  // only when changed
     double ot = 0;
-    SeatCount seats;
-    PairBits pairs;
+    SeatCount seats;  // only when changed (else the slot's own)
+    PairBits pairs;   // only when changed
   };
+  std::span<Entry> looked_at() { return {entries_.data(), used_}; }
 
+  // The entries are kept from one simulation to the next (their buffers
+  // too): a simulation looks at some tens of routes, and building each
+  // afresh cost more than the trial insertions into it.
   Entry& entry(const SearchState& s, int slot) {
     if (entry_of_[slot] >= 0) return entries_[entry_of_[slot]];
-    entry_of_[slot] = static_cast<int>(entries_.size());
-    Entry& e = entries_.emplace_back();
-    const Segment& whole = s.prefix(slot, s.size(slot) - 1);
+    entry_of_[slot] = static_cast<int>(used_);
+    if (used_ == entries_.size()) entries_.emplace_back();
+    Entry& e = entries_[used_++];
     e.slot = slot;
+    e.changed = false;
     e.ot = s.ot(slot);
-    e.seats = whole.seats;
-    e.pairs = whole.pairs;
     return e;
   }
+  static const Segment& whole(const SearchState& s, const Entry& e) { return s.prefix(e.slot, s.size(e.slot) - 1); }
 
   // OT of e's route with x inserted before position pos; false when that is
   // infeasible on the route's vehicle.
@@ -98,11 +103,13 @@ class RouteElimination final : public Operator {
     const SegmentModel& model = s.model();
     const Instance& inst = s.instance();
     const std::vector<int>& users = e.changed ? e.users : s.users(e.slot);
+    const Segment& node = s.node(x);
+    // Seats first: most routes are full, and their counts are at hand.
+    if (!seats_fit(inst, (e.changed ? e.seats : whole(s, e).seats) + node.seats, e.slot) ||
+        (model.has_pairs() && (e.changed ? e.pairs : whole(s, e).pairs).any_cross(node.pairs)))
+      return false;
     if ((pos > 0 && !model.may_follow(users[pos - 1], x)) ||
         (pos < static_cast<int>(users.size()) && !model.may_follow(x, users[pos])))
-      return false;
-    const Segment& node = s.node(x);
-    if (!seats_fit(inst, e.seats + node.seats, e.slot) || (model.has_pairs() && e.pairs.any_cross(node.pairs)))
       return false;
     // Every arc merged over is allowed (the route is feasible, the two new
     // ones passed may_follow), so append(..., true) gives merge_core's bits; the
@@ -136,8 +143,9 @@ class RouteElimination final : public Operator {
   // Plans the insertions into entries_; false when some user has no
   // feasible position.
   bool simulate(const SearchState& s, int a) {
-    entry_of_.assign(s.num_slots(), -1);
-    entries_.clear();
+    for (const Entry& e : looked_at()) entry_of_[e.slot] = -1;
+    entry_of_.resize(s.num_slots(), -1);
+    used_ = 0;
     for (int x : s.users(a)) {
       int best_entry = -1, best_pos = 0;
       double best_increase = 0;
@@ -160,7 +168,11 @@ class RouteElimination final : public Operator {
       }
       if (best_entry < 0) return false;
       Entry& e = entries_[best_entry];
-      if (!e.changed) e.users = s.users(e.slot);
+      if (!e.changed) {
+        e.users = s.users(e.slot);
+        e.seats = whole(s, e).seats;
+        e.pairs = whole(s, e).pairs;
+      }
       e.changed = true;
       e.users.insert(e.users.begin() + best_pos, x);
       e.ot = s.model().figures(s.model().of(e.users), e.users).ot;
@@ -171,8 +183,9 @@ class RouteElimination final : public Operator {
   }
 
   const Neighbours& neighbours_;
-  std::vector<Entry> entries_;  // in the order first looked at
-  std::vector<int> entry_of_;   // per slot: index into entries_, -1 if not looked at
+  std::vector<Entry> entries_;  // [0, used_): in the order first looked at
+  size_t used_ = 0;
+  std::vector<int> entry_of_;  // per slot: index into entries_, -1 if not looked at
 };
 
 }  // namespace
