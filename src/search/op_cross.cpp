@@ -13,12 +13,11 @@ class Cross final : public PlanOperator {
   Move evaluate(const SearchState& s, int u, int v) override { return evaluate_variants(*this, s, u, v); }
 
   int variants() const override { return 9; }
-  bool plan(const SearchState& s, int u, int v, int variant, Plan& p) const override {
+  bool plan(const SearchState& s, const PairView& pair, int variant, Plan& p) const override {
     const int la = 1 + variant / 3, lb = 1 + variant % 3;
     if (la == 1 && lb == 1) return false;
-    const int a = s.slot_of(u), b = v > 0 ? s.slot_of(v) : -1;
+    const int a = pair.a, b = pair.b, i = pair.i, j = pair.j, ma = pair.ma, mb = pair.mb;
     if (a < 0 || b < 0 || a == b) return false;
-    const int i = s.pos_of(u), j = s.pos_of(v), ma = s.size(a), mb = s.size(b);
     if (i + la > ma || j + lb > mb) return false;
     if (!s.exchange_may_seat(a, i, i + la, b, j, j + lb)) return false;
     p.from_a = a;

@@ -14,11 +14,10 @@ class OrOpt final : public PlanOperator {
   Move evaluate(const SearchState& s, int u, int v) override { return evaluate_variants(*this, s, u, v); }
 
   int variants() const override { return 4; }
-  bool plan(const SearchState& s, int u, int v, int variant, Plan& p) const override {
-    const int a = s.slot_of(u);
+  bool plan(const SearchState& s, const PairView& pair, int variant, Plan& p) const override {
+    const int v = pair.v, a = pair.a, i = pair.i, ma = pair.ma, b = pair.b;
     if (a < 0) return false;
     const int len = 2 + variant / 2, after = variant % 2 == 0;
-    const int i = s.pos_of(u), ma = s.size(a);
     if (i + len > ma) return false;
     p.from_a = a;
     if (v == 0) {
@@ -28,9 +27,8 @@ class OrOpt final : public PlanOperator {
       p.b.piece(a, i, i + len);
       return true;
     }
-    const int b = s.slot_of(v);
     if (b < 0) return false;
-    const int t = s.pos_of(v) + (after ? 1 : 0);  // insert before this index of b
+    const int t = pair.j + (after ? 1 : 0);  // insert before this index of b
     if (b != a) {
       if (!s.exchange_may_seat(a, i, i + len, b, 0, 0)) return false;
       p.from_b = b;
@@ -38,7 +36,7 @@ class OrOpt final : public PlanOperator {
       p.a.piece(a, i + len, ma);
       p.b.piece(b, 0, t);
       p.b.piece(a, i, i + len);
-      p.b.piece(b, t, s.size(b));
+      p.b.piece(b, t, pair.mb);
       return true;
     }
     if (t >= i && t <= i + len) return false;  // v inside the string, or no change

@@ -13,10 +13,9 @@ class Relocate final : public PlanOperator {
   Move evaluate(const SearchState& s, int u, int v) override { return evaluate_variants(*this, s, u, v); }
 
   int variants() const override { return 2; }
-  bool plan(const SearchState& s, int u, int v, int variant, Plan& p) const override {
-    const int a = s.slot_of(u);
+  bool plan(const SearchState& s, const PairView& pair, int variant, Plan& p) const override {
+    const int u = pair.u, v = pair.v, a = pair.a, i = pair.i, ma = pair.ma, b = pair.b;
     if (a < 0) return false;
-    const int i = s.pos_of(u), ma = s.size(a);
     if (v == 0) {  // a route of its own
       if (variant != 0 || !s.has_free_slot()) return false;
       p.from_a = a;
@@ -25,9 +24,8 @@ class Relocate final : public PlanOperator {
       p.b.user(u);
       return true;
     }
-    const int b = s.slot_of(v);
     if (b < 0 || v == u) return false;
-    const int t = s.pos_of(v) + (variant == 0 ? 1 : 0);  // insert before this index of b
+    const int t = pair.j + (variant == 0 ? 1 : 0);  // insert before this index of b
     p.from_a = a;
     if (b != a) {
       if (!s.exchange_may_seat(a, i, i + 1, b, 0, 0)) return false;
@@ -36,7 +34,7 @@ class Relocate final : public PlanOperator {
       p.a.piece(a, i + 1, ma);
       p.b.piece(b, 0, t);
       p.b.user(u);
-      p.b.piece(b, t, s.size(b));
+      p.b.piece(b, t, pair.mb);
       return true;
     }
     if (t == i || t == i + 1) return false;  // u stays where it is

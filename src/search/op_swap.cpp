@@ -11,20 +11,19 @@ class Swap final : public PlanOperator {
   Move evaluate(const SearchState& s, int u, int v) override { return evaluate_variants(*this, s, u, v); }
 
   int variants() const override { return 1; }
-  bool plan(const SearchState& s, int u, int v, int, Plan& p) const override {
-    const int a = s.slot_of(u), b = v > 0 ? s.slot_of(v) : -1;
+  bool plan(const SearchState& s, const PairView& pair, int, Plan& p) const override {
+    const int u = pair.u, v = pair.v, a = pair.a, b = pair.b, i = pair.i, j = pair.j;
     if (a < 0 || b < 0 || u == v) return false;
-    const int i = s.pos_of(u), j = s.pos_of(v);
     p.from_a = a;
     if (a != b) {
       if (!s.exchange_may_seat(a, i, i + 1, b, j, j + 1)) return false;
       p.from_b = b;
       p.a.piece(a, 0, i);
       p.a.user(v);
-      p.a.piece(a, i + 1, s.size(a));
+      p.a.piece(a, i + 1, pair.ma);
       p.b.piece(b, 0, j);
       p.b.user(u);
-      p.b.piece(b, j + 1, s.size(b));
+      p.b.piece(b, j + 1, pair.mb);
       return true;
     }
     const int lo = std::min(i, j), hi = std::max(i, j);
@@ -33,7 +32,7 @@ class Swap final : public PlanOperator {
     p.a.user(users[hi]);
     p.a.piece(a, lo + 1, hi);
     p.a.user(users[lo]);
-    p.a.piece(a, hi + 1, s.size(a));
+    p.a.piece(a, hi + 1, pair.ma);
     return true;
   }
 };

@@ -13,10 +13,9 @@ class TwoOptStar final : public PlanOperator {
   Move evaluate(const SearchState& s, int u, int v) override { return evaluate_variants(*this, s, u, v); }
 
   int variants() const override { return 2; }
-  bool plan(const SearchState& s, int u, int v, int variant, Plan& p) const override {
-    const int a = s.slot_of(u), b = v > 0 ? s.slot_of(v) : -1;
+  bool plan(const SearchState& s, const PairView& pair, int variant, Plan& p) const override {
+    const int a = pair.a, b = pair.b, i = pair.i, j = pair.j, ma = pair.ma, mb = pair.mb;
     if (a < 0 || b < 0 || a == b) return false;
-    const int i = s.pos_of(u), j = s.pos_of(v), ma = s.size(a), mb = s.size(b);
     // The seats each route gives up: its tail (variant 0) or its head (1).
     const bool seated =
         variant == 0 ? s.exchange_may_seat(a, i + 1, ma, b, j, mb) : s.exchange_may_seat(a, 0, i, b, 0, j + 1);

@@ -41,6 +41,24 @@ class Operator {
   Counters counters;
 };
 
+// What every variant of the move (u, v) reads of where u and v are, read
+// once per pair rather than once per variant.
+struct PairView {
+  int u = 0, v = 0;
+  int a = -1, i = -1, ma = 0;  // u's slot (-1: unassigned), its position there, the route's size
+  int b = -1, j = -1, mb = 0;  // the same for v (b = -1 also for v = 0)
+  static PairView of(const SearchState& s, int u, int v) {
+    PairView p;
+    p.u = u;
+    p.v = v;
+    p.a = s.slot_of(u);
+    if (p.a >= 0) p.i = s.pos_of(u), p.ma = s.size(p.a);
+    p.b = v > 0 ? s.slot_of(v) : -1;
+    if (p.b >= 0) p.j = s.pos_of(v), p.mb = s.size(p.b);
+    return p;
+  }
+};
+
 // Operators whose moves are Plans: variants 0..variants()-1 of each (u, v).
 class PlanOperator : public Operator {
  public:
@@ -48,8 +66,11 @@ class PlanOperator : public Operator {
   void apply(SearchState& s, const Move& m) override;
 
   virtual int variants() const = 0;
-  // Fills plan for the variant; false when the variant does not apply.
-  virtual bool plan(const SearchState& s, int u, int v, int variant, Plan& out) const = 0;
+  // Fills plan for the variant of the pair; false when the variant does not apply.
+  virtual bool plan(const SearchState& s, const PairView& pair, int variant, Plan& out) const = 0;
+  bool plan(const SearchState& s, int u, int v, int variant, Plan& out) const {
+    return plan(s, PairView::of(s, u, v), variant, out);
+  }
 
  protected:
   // The best variant of (u, v). Op is the operator's final class, so that
@@ -60,11 +81,12 @@ class PlanOperator : public Operator {
   Move evaluate_variants(const Op& op, const SearchState& s, int u, int v) {
     Move best;
     Plan plan_buf;
+    const PairView pair = PairView::of(s, u, v);
     const int variant_count = op.variants();
     for (int variant = 0; variant < variant_count; ++variant) {
       plan_buf.a.count = plan_buf.b.count = 0;  // parts past count are never read
       plan_buf.from_a = plan_buf.from_b = -1;
-      if (!op.plan(s, u, v, variant, plan_buf)) continue;
+      if (!op.plan(s, pair, variant, plan_buf)) continue;
       ++counters.evaluated;
       Move m = s.score(plan_buf, true);  // the local search takes improving moves only
       m.u = u;
