@@ -71,12 +71,14 @@ bool LocalSearch::node_phase(SearchState& s, std::vector<int>& work, const std::
     for (int v : neighbours_.of(u))
       if (all || !s.partner_unchanged(u, v)) partners_.push_back(v);
     skipped_ += static_cast<long>(neighbours_.of(u).size() - partners_.size());
+    pairs_.clear();
+    for (int v : partners_) pairs_.push_back(PairView::of(s, u, v));  // valid until a move is applied
     bool applied = false;
     for (auto& op : ops_) {
       if (op->per_route()) continue;
       Move best;
-      for (int v : partners_) {
-        const Move m = op->evaluate(s, u, v);
+      for (const PairView& pair : pairs_) {
+        const Move m = op->evaluate(s, pair);
         if (better(m, best)) best = m;
       }
       if (op->opens_routes() && s.has_free_slot() && all) {

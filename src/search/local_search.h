@@ -82,8 +82,9 @@ class LocalSearch {
   const Neighbours& neighbours_;
   std::vector<std::unique_ptr<Operator>> ops_;
   std::vector<char> queued_;
-  std::vector<int> partners_;  // the neighbours of the user at hand whose moves are scored
-  uint64_t id_;                // owner of the tested marks in the states it runs on
+  std::vector<int> partners_;    // the neighbours of the user at hand whose moves are scored
+  std::vector<PairView> pairs_;  // where the user and each of those partners are
+  uint64_t id_;                  // owner of the tested marks in the states it runs on
   long skipped_ = 0;
   long move_budget_ = -1;  // -1: kMovesPerUser per user
   long moves_left_ = 0;    // in the current run

@@ -10,7 +10,8 @@ namespace {
 class Cross final : public PlanOperator {
  public:
   const char* name() const override { return "cross"; }
-  Move evaluate(const SearchState& s, int u, int v) override { return evaluate_variants(*this, s, u, v); }
+  using Operator::evaluate;
+  Move evaluate(const SearchState& s, const PairView& pair) override { return evaluate_variants(*this, s, pair); }
 
   int variants() const override { return 9; }
   bool plan(const SearchState& s, const PairView& pair, int variant, Plan& p) const override {

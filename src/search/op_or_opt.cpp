@@ -11,7 +11,8 @@ class OrOpt final : public PlanOperator {
  public:
   const char* name() const override { return "or-opt"; }
   bool opens_routes() const override { return true; }
-  Move evaluate(const SearchState& s, int u, int v) override { return evaluate_variants(*this, s, u, v); }
+  using Operator::evaluate;
+  Move evaluate(const SearchState& s, const PairView& pair) override { return evaluate_variants(*this, s, pair); }
 
   int variants() const override { return 4; }
   bool plan(const SearchState& s, const PairView& pair, int variant, Plan& p) const override {

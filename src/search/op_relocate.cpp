@@ -10,7 +10,8 @@ class Relocate final : public PlanOperator {
  public:
   const char* name() const override { return "relocate"; }
   bool opens_routes() const override { return true; }
-  Move evaluate(const SearchState& s, int u, int v) override { return evaluate_variants(*this, s, u, v); }
+  using Operator::evaluate;
+  Move evaluate(const SearchState& s, const PairView& pair) override { return evaluate_variants(*this, s, pair); }
 
   int variants() const override { return 2; }
   bool plan(const SearchState& s, const PairView& pair, int variant, Plan& p) const override {

@@ -29,7 +29,9 @@ class RouteElimination final : public Operator {
   const char* name() const override { return "route-elimination"; }
   bool per_route() const override { return true; }
 
-  Move evaluate(const SearchState& s, int u, int) override {
+  using Operator::evaluate;
+  Move evaluate(const SearchState& s, const PairView& pair) override {
+    const int u = pair.u;
     ++counters.evaluated;
     Move m;
     const int a = s.slot_of(u);

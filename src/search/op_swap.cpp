@@ -8,7 +8,8 @@ namespace {
 class Swap final : public PlanOperator {
  public:
   const char* name() const override { return "swap"; }
-  Move evaluate(const SearchState& s, int u, int v) override { return evaluate_variants(*this, s, u, v); }
+  using Operator::evaluate;
+  Move evaluate(const SearchState& s, const PairView& pair) override { return evaluate_variants(*this, s, pair); }
 
   int variants() const override { return 1; }
   bool plan(const SearchState& s, const PairView& pair, int, Plan& p) const override {

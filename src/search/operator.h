@@ -18,31 +18,9 @@
 
 namespace nctd::search {
 
-class Operator {
- public:
-  struct Counters {
-    long evaluated = 0;  // moves scored
-    long applied = 0;    // moves applied
-  };
-
-  virtual ~Operator() = default;
-  virtual const char* name() const = 0;
-  // The best variant of the move defined by user u and its neighbour v (v = 0:
-  // "onto a free vehicle", where opens_routes()); invalid when no variant is
-  // feasible or, for plan operators, none can improve (SearchState::score's
-  // bound: the local search takes improving moves only). Route operators
-  // (per_route()) act on u's route and ignore v.
-  virtual Move evaluate(const SearchState& s, int u, int v) = 0;
-  // Applies a move that evaluate returned on the unchanged state.
-  virtual void apply(SearchState& s, const Move& m) = 0;
-  virtual bool opens_routes() const { return false; }
-  virtual bool per_route() const { return false; }
-
-  Counters counters;
-};
-
-// What every variant of the move (u, v) reads of where u and v are, read
-// once per pair rather than once per variant.
+// Where u and v are: what every operator and every variant of the move
+// (u, v) reads first, read once per pair (the local search builds it once
+// for all operators).
 struct PairView {
   int u = 0, v = 0;
   int a = -1, i = -1, ma = 0;  // u's slot (-1: unassigned), its position there, the route's size
@@ -59,10 +37,35 @@ struct PairView {
   }
 };
 
+class Operator {
+ public:
+  struct Counters {
+    long evaluated = 0;  // moves scored
+    long applied = 0;    // moves applied
+  };
+
+  virtual ~Operator() = default;
+  virtual const char* name() const = 0;
+  // The best variant of the move defined by user u and its neighbour v (v = 0:
+  // "onto a free vehicle", where opens_routes()); invalid when no variant is
+  // feasible or, for plan operators, none can improve (SearchState::score's
+  // bound: the local search takes improving moves only). Route operators
+  // (per_route()) act on u's route and ignore v.
+  virtual Move evaluate(const SearchState& s, const PairView& pair) = 0;
+  Move evaluate(const SearchState& s, int u, int v) { return evaluate(s, PairView::of(s, u, v)); }
+  // Applies a move that evaluate returned on the unchanged state.
+  virtual void apply(SearchState& s, const Move& m) = 0;
+  virtual bool opens_routes() const { return false; }
+  virtual bool per_route() const { return false; }
+
+  Counters counters;
+};
+
 // Operators whose moves are Plans: variants 0..variants()-1 of each (u, v).
 class PlanOperator : public Operator {
  public:
-  Move evaluate(const SearchState& s, int u, int v) override { return evaluate_variants(*this, s, u, v); }
+  using Operator::evaluate;
+  Move evaluate(const SearchState& s, const PairView& pair) override { return evaluate_variants(*this, s, pair); }
   void apply(SearchState& s, const Move& m) override;
 
   virtual int variants() const = 0;
@@ -78,10 +81,9 @@ class PlanOperator : public Operator {
   // plan(), the innermost loop of the local search, are direct (and inlined)
   // rather than virtual.
   template <class Op>
-  Move evaluate_variants(const Op& op, const SearchState& s, int u, int v) {
+  Move evaluate_variants(const Op& op, const SearchState& s, const PairView& pair) {
     Move best;
     Plan plan_buf;
-    const PairView pair = PairView::of(s, u, v);
     const int variant_count = op.variants();
     for (int variant = 0; variant < variant_count; ++variant) {
       plan_buf.a.count = plan_buf.b.count = 0;  // parts past count are never read
@@ -89,8 +91,8 @@ class PlanOperator : public Operator {
       if (!op.plan(s, pair, variant, plan_buf)) continue;
       ++counters.evaluated;
       Move m = s.score(plan_buf, true);  // the local search takes improving moves only
-      m.u = u;
-      m.v = v;
+      m.u = pair.u;
+      m.v = pair.v;
       m.variant = variant;
       if (better(m, best)) best = m;
     }
