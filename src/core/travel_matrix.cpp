@@ -26,6 +26,10 @@ void require_travel_time(double v, const std::string& path) {
   if (v > limits::kMaxMinutes) throw InputError(path, limits::above_max_minutes(num(v)));
 }
 
+// The same test without building the cell's name, which a day of N = 1000
+// would otherwise do a million times: the name only when the value fails.
+bool valid_travel_time(double v) { return std::isfinite(v) && v >= 0 && v <= limits::kMaxMinutes; }
+
 }  // namespace
 
 TravelMatrix::TravelMatrix(size_t nodes, std::vector<double> minutes) : nodes_(nodes), minutes_(std::move(minutes)) {
@@ -37,7 +41,7 @@ TravelMatrix::TravelMatrix(size_t nodes, std::vector<double> minutes) : nodes_(n
   for (size_t r = 0; r < nodes_; ++r)
     for (size_t c = 0; c < nodes_; ++c) {
       const double v = (*this)(r, c);
-      require_travel_time(v, cell(path, r, c));
+      if (!valid_travel_time(v)) require_travel_time(v, cell(path, r, c));
       if (r == c && v != 0) throw InputError(cell(path, r, c), "the diagonal must be 0, got " + num(v));
     }
 }
@@ -54,7 +58,7 @@ TravelMatrix TravelMatrix::from_rows(const std::vector<std::vector<double>>& row
       throw InputError(path + "[" + std::to_string(r) + "]",
                        "has " + std::to_string(rows[r].size()) + " columns, expected " + std::to_string(nodes));
     for (size_t c = 0; c < nodes; ++c) {
-      require_travel_time(rows[r][c], cell(path, r, c));
+      if (!valid_travel_time(rows[r][c])) require_travel_time(rows[r][c], cell(path, r, c));
       if (r != c) minutes[r * nodes + c] = rows[r][c];
     }
   }
