@@ -12,6 +12,7 @@ namespace nctd::search {
 struct Part {
   int slot = -1, i = 0, j = 0;
   int user = 0;
+  bool operator==(const Part&) const = default;
 };
 struct RoutePlan {
   std::array<Part, 5> parts{};

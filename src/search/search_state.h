@@ -84,6 +84,9 @@ class SearchState {
   // (choose_vehicles) on the seat kinds alone, cheap enough for every
   // variant; score() still decides.
   bool exchange_may_seat(int a, int ia, int ja, int b, int ib, int jb) const;
+  // Tests compare each operator's plans with the filter and without it
+  // (off: exchange_may_seat lets everything through).
+  void set_seat_filter(bool on) { seat_filter_ = on; }
 
   // Segment of users[i..j) of a slot: O(1) when it is a prefix or suffix,
   // otherwise merged node by node (routes are short: bounded by seats).
@@ -317,6 +320,7 @@ class SearchState {
   std::vector<int> unassigned_;
   std::vector<FreeSlot> free_slots_;    // empty slots, in index order
   std::vector<FreeGroup> free_groups_;  // free_slots_ by seats (see FreeGroup)
+  bool seat_filter_ = true;
   void group_free_slots();
   // Core's free-vehicle rule (free_vehicle_preference, core/route_rules.h)
   // as a rank per slot, for its two cases: a load without wheelchair users
@@ -363,6 +367,7 @@ class SearchState {
 };
 
 inline bool SearchState::exchange_may_seat(int a, int ia, int ja, int b, int ib, int jb) const {
+  if (!seat_filter_) return true;
   const Slot &sa = slots_[a], &sb = slots_[b];
   const SeatKinds out_a = sa.seats[ja] - sa.seats[ia], out_b = sb.seats[jb] - sb.seats[ib];
   const SeatKinds new_a = sa.seats.back() - out_a + out_b, new_b = sb.seats.back() - out_b + out_a;

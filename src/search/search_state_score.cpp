@@ -1,7 +1,8 @@
 // Scoring moves on the search state: the hot path of the local search and of
-// recreate. A move is judged cheapest check first: seats and vehicles
-// (integers; most moves fail here), for the local search a lower bound of its
-// delta (nearly all the others fail here), the junctions between its parts (a
+// recreate. A move is judged cheapest check first: for the local search a
+// lower bound of its delta (nearly all its moves fail here; the operators'
+// seat filter, exchange_may_seat, has put aside most unseatable ones before
+// they were built), seats and vehicles (integers), the junctions between its parts (a
 // precomputed necessary condition, SegmentModel::may_follow), the time fold
 // of each new route (stops as soon as it is late), incompatible pairs
 // (bitsets), and only then the objective. Every figure is computed with the

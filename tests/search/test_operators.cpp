@@ -3,6 +3,9 @@
 // test over random instances and random (u, v) pairs).
 #include <gtest/gtest.h>
 
+#include <map>
+#include <string>
+
 #include "core/evaluator.h"
 #include "io/build_instance.h"
 #include "search/insertion.h"
@@ -208,6 +211,66 @@ TEST(Operators, SeatFilterRefusesOnlyExchangesThatScoreInvalid) {
   EXPECT_GT(refused, 500);
   EXPECT_GT(passed, 500);
   EXPECT_GT(valid, 100);
+}
+
+// Each operator passes the seat filter the pieces its own variants exchange:
+// every (u, v, variant) planned with the filter on and off. A variant the
+// filter refuses must score invalid (else the operator gave the filter the
+// wrong pieces and good moves were lost); a variant it lets through must be
+// planned exactly as without it.
+TEST(Operators, EachOperatorsSeatFilterRefusesOnlyItsInvalidVariants) {
+  Rng rng(37);
+  long refused = 0, kept = 0;
+  std::map<std::string, long> refused_by;
+  for (uint64_t seed = 1; seed <= 30; ++seed) {
+    testing::RandomInstanceOptions opt;
+    opt.users = 14;
+    opt.vehicles = 6;
+    opt.incompatible_pairs = 1;
+    opt.horizon = 120;
+    InstanceSpec spec = testing::random_instance_spec(seed, opt);
+    if (seed % 3 == 0)
+      for (int k = 0; k < 3; ++k) spec.users[rng.uniform_int(0, opt.users - 1)].vehicle = spec.vehicles[k % 2].id;
+    const Instance inst = io::build_instance(spec);
+    const SegmentModel model(inst);
+    const Neighbours nb(inst, 6);
+    SearchState s(model);
+    load_random_plan(inst, s, rng);
+    const auto all = make_operators(nb);
+    for (int trial = 0; trial < 200; ++trial) {
+      const int u = rng.uniform_int(1, inst.num_users()), v = rng.uniform_int(0, inst.num_users());
+      for (const auto& op : all) {
+        auto* plans = dynamic_cast<PlanOperator*>(op.get());
+        if (!plans) continue;
+        for (int variant = 0; variant < plans->variants(); ++variant) {
+          Plan with, without;
+          s.set_seat_filter(false);
+          const bool planned_without = plans->plan(s, u, v, variant, without);
+          s.set_seat_filter(true);
+          const bool planned_with = plans->plan(s, u, v, variant, with);
+          if (planned_with) {
+            ASSERT_TRUE(planned_without);
+            ASSERT_EQ(with.from_a, without.from_a);
+            ASSERT_EQ(with.from_b, without.from_b);
+            ASSERT_EQ(with.a.count, without.a.count);
+            ASSERT_EQ(with.b.count, without.b.count);
+            for (int p = 0; p < with.a.count; ++p) ASSERT_TRUE(with.a.parts[p] == without.a.parts[p]);
+            for (int p = 0; p < with.b.count; ++p) ASSERT_TRUE(with.b.parts[p] == without.b.parts[p]);
+            ++kept;
+          } else if (planned_without) {
+            ++refused;
+            ++refused_by[plans->name()];
+            ASSERT_FALSE(s.score(without).valid) << plans->name() << " variant " << variant << " seed " << seed;
+          }
+        }
+      }
+      if (rng.bernoulli(0.1)) load_random_plan(inst, s, rng);
+    }
+  }
+  EXPECT_GT(refused, 500);
+  EXPECT_GT(kept, 500);
+  for (const char* name : {"relocate", "swap", "2-opt*", "or-opt", "cross"})
+    EXPECT_GT(refused_by[name], 10) << name;  // every operator's filter was exercised
 }
 
 }  // namespace
