@@ -23,6 +23,7 @@ SearchState::SearchState(const SegmentModel& model)
   for (int k = 0; k < nv; ++k) capacity_[k] = capacity_of(inst, k);
   capacity_kinds_.resize(nv);
   for (int k = 0; k < nv; ++k) capacity_kinds_[k] = SeatKinds::of(capacity_[k]);
+  filter_capacity_kinds_ = capacity_kinds_;
   user_kinds_.resize(inst.num_nodes());
   for (int u = 1; u <= inst.num_users(); ++u) user_kinds_[u] = SeatKinds::of(seats_of(inst, u));
   pins_ = inst.has_fixed_vehicles();

@@ -85,8 +85,13 @@ class SearchState {
   // variant; score() still decides.
   bool exchange_may_seat(int a, int ia, int ja, int b, int ib, int jb) const;
   // Tests compare each operator's plans with the filter and without it
-  // (off: exchange_may_seat lets everything through).
-  void set_seat_filter(bool on) { seat_filter_ = on; }
+  // (off: exchange_may_seat lets everything through). The filter reads its
+  // own copy of the vehicles' seats, which off makes unbounded, so that the
+  // switch costs the hot path nothing.
+  void set_seat_filter(bool on) {
+    for (int k = 0; k < num_slots(); ++k)
+      filter_capacity_kinds_[k] = on ? capacity_kinds_[k] : SeatKinds::of(SeatCount{kMaxKind, kMaxKind});
+  }
 
   // Segment of users[i..j) of a slot: O(1) when it is a prefix or suffix,
   // otherwise merged node by node (routes are short: bounded by seats).
@@ -318,9 +323,10 @@ class SearchState {
   std::vector<Slot> slots_;
   std::vector<int> slot_of_, pos_of_;
   std::vector<int> unassigned_;
-  std::vector<FreeSlot> free_slots_;    // empty slots, in index order
-  std::vector<FreeGroup> free_groups_;  // free_slots_ by seats (see FreeGroup)
-  bool seat_filter_ = true;
+  std::vector<FreeSlot> free_slots_;              // empty slots, in index order
+  std::vector<FreeGroup> free_groups_;            // free_slots_ by seats (see FreeGroup)
+  std::vector<SeatKinds> filter_capacity_kinds_;  // exchange_may_seat's copy of capacity_kinds_ (set_seat_filter)
+  static constexpr int64_t kMaxKind = (int64_t{1} << 31) - 1;  // the most seats of a kind SeatKinds holds
   void group_free_slots();
   // Core's free-vehicle rule (free_vehicle_preference, core/route_rules.h)
   // as a rank per slot, for its two cases: a load without wheelchair users
@@ -367,11 +373,10 @@ class SearchState {
 };
 
 inline bool SearchState::exchange_may_seat(int a, int ia, int ja, int b, int ib, int jb) const {
-  if (!seat_filter_) return true;
   const Slot &sa = slots_[a], &sb = slots_[b];
   const SeatKinds out_a = sa.seats[ja] - sa.seats[ia], out_b = sb.seats[jb] - sb.seats[ib];
   const SeatKinds new_a = sa.seats.back() - out_a + out_b, new_b = sb.seats.back() - out_b + out_a;
-  const SeatKinds cap_a = capacity_kinds_[a], cap_b = capacity_kinds_[b];
+  const SeatKinds cap_a = filter_capacity_kinds_[a], cap_b = filter_capacity_kinds_[b];
   // choose_vehicles' three cases on the seat kinds alone (fixed vehicles
   // only take more away; an empty content takes no seats, so it fits
   // anything): keep both vehicles, swap them, or move a content that does
