@@ -218,6 +218,17 @@ void SearchState::group_free_slots() {
       g->second = f.slot;
     }
   }
+  // fits_some_free's table: per wheelchair seats w, the most normal seats
+  // of a free vehicle with at least w wheelchair seats (-1: none), and a
+  // last entry -1 for more wheelchair seats than any free vehicle has.
+  int64_t most_wheelchair = -1;
+  for (const FreeGroup& g : free_groups_) most_wheelchair = std::max(most_wheelchair, g.kinds.wheelchair());
+  free_fit_table_ = most_wheelchair < kMaxFreeFitTable;
+  if (!free_fit_table_) return;
+  most_normal_free_.assign(static_cast<size_t>(most_wheelchair + 2), -1);
+  for (const FreeGroup& g : free_groups_)
+    for (int64_t w = 0; w <= g.kinds.wheelchair(); ++w)
+      most_normal_free_[w] = std::max(most_normal_free_[w], g.kinds.normal());
 }
 
 void SearchState::checkpoint() {

@@ -7,6 +7,7 @@
 // arrival, visiting, capacity, incompatibility): the search never penalises,
 // it leaves users unassigned instead. load()/to_routes() convert from and to
 // the checked core types; nctd::evaluate judges everything that leaves.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -84,6 +85,12 @@ class SearchState {
   // (choose_vehicles) on the seat kinds alone, cheap enough for every
   // variant; score() still decides.
   bool exchange_may_seat(int a, int ia, int ja, int b, int ib, int jb) const;
+  // exchange_may_seat for the strings users[i..i+la) of slot a and
+  // users[j..j+lb) of slot b, la and lb in 1..3, that lie within their
+  // routes, at once: bit 3 * (la - 1) + (lb - 1) is set when that exchange
+  // may seat. Without a branch per string: which strings fit is hard to
+  // predict, and cross tests all nine.
+  unsigned string_exchanges_may_seat(int a, int i, int b, int j) const;
   // Tests compare each operator's plans with the filter and without it
   // (off: exchange_may_seat lets everything through). The filter reads its
   // own copy of the vehicles' seats, which off makes unbounded, so that the
@@ -262,10 +269,27 @@ class SearchState {
     return l.empty() || (l.seats.fits(capacity_kinds_[slot]) && (l.pin == kNoPin || l.pin == slot));
   }
   int best_free_slot(const Load& l, int exclude) const;
-  bool fits_some_free(SeatKinds k) const {  // one loop step per kind of vehicle
-    for (const FreeGroup& g : free_groups_)
-      if (k.fits(g.kinds)) return true;
-    return false;
+  // Some free vehicle has the seats: one table lookup, without a branch on
+  // the seats (see group_free_slots); a loop over the kinds of free vehicle
+  // when one has more wheelchair seats than the table holds.
+  bool fits_some_free(SeatKinds k) const {
+    if (!free_fit_table_) [[unlikely]] {
+      bool fits = false;
+      for (const FreeGroup& g : free_groups_) fits |= k.fits(g.kinds);
+      return fits;
+    }
+    const size_t past = most_normal_free_.size() - 1;  // its entry is -1
+    return k.normal() <= most_normal_free_[std::min(static_cast<size_t>(k.wheelchair()), past)];
+  }
+  // choose_vehicles' three cases on the seat kinds alone (fixed vehicles
+  // only take more away; an empty content takes no seats, so it fits
+  // anything): keep both vehicles, swap them, or move a content that does
+  // not fit its own vehicle to a free one (any free one here). Bitwise
+  // rather than short-circuit: which of these hold is hard to predict.
+  bool may_seat(SeatKinds new_a, SeatKinds cap_a, SeatKinds new_b, SeatKinds cap_b) const {
+    const bool a_own = new_a.fits(cap_a), b_own = new_b.fits(cap_b);
+    const bool swapped = new_a.fits(cap_b) & new_b.fits(cap_a);
+    return (a_own & b_own) | swapped | ((a_own | fits_some_free(new_a)) & (b_own | fits_some_free(new_b)));
   }
   bool choose_vehicles(int from_a, const Load& a, int from_b, const Load& b, int& to_a, int& to_b) const;
   // A stored segment for users[i..j) of a slot (a prefix or a suffix), or
@@ -323,8 +347,11 @@ class SearchState {
   std::vector<Slot> slots_;
   std::vector<int> slot_of_, pos_of_;
   std::vector<int> unassigned_;
-  std::vector<FreeSlot> free_slots_;              // empty slots, in index order
-  std::vector<FreeGroup> free_groups_;            // free_slots_ by seats (see FreeGroup)
+  std::vector<FreeSlot> free_slots_;               // empty slots, in index order
+  std::vector<FreeGroup> free_groups_;             // free_slots_ by seats (see FreeGroup)
+  static constexpr int64_t kMaxFreeFitTable = 64;  // wheelchair seats that fits_some_free's table covers
+  bool free_fit_table_ = true;
+  std::vector<int64_t> most_normal_free_{-1};     // fits_some_free's table (group_free_slots)
   std::vector<SeatKinds> filter_capacity_kinds_;  // exchange_may_seat's copy of capacity_kinds_ (set_seat_filter)
   static constexpr int64_t kMaxKind = (int64_t{1} << 31) - 1;  // the most seats of a kind SeatKinds holds
   void group_free_slots();
@@ -375,14 +402,32 @@ class SearchState {
 inline bool SearchState::exchange_may_seat(int a, int ia, int ja, int b, int ib, int jb) const {
   const Slot &sa = slots_[a], &sb = slots_[b];
   const SeatKinds out_a = sa.seats[ja] - sa.seats[ia], out_b = sb.seats[jb] - sb.seats[ib];
-  const SeatKinds new_a = sa.seats.back() - out_a + out_b, new_b = sb.seats.back() - out_b + out_a;
+  return may_seat(sa.seats.back() - out_a + out_b, filter_capacity_kinds_[a], sb.seats.back() - out_b + out_a,
+                  filter_capacity_kinds_[b]);
+}
+
+inline unsigned SearchState::string_exchanges_may_seat(int a, int i, int b, int j) const {
+  const Slot &sa = slots_[a], &sb = slots_[b];
+  const int ma = static_cast<int>(sa.users.size()), mb = static_cast<int>(sb.users.size());
   const SeatKinds cap_a = filter_capacity_kinds_[a], cap_b = filter_capacity_kinds_[b];
-  // choose_vehicles' three cases on the seat kinds alone (fixed vehicles
-  // only take more away; an empty content takes no seats, so it fits
-  // anything): keep both vehicles, swap them, or move a content that does
-  // not fit its own vehicle to a free one (any free one here).
-  if ((new_a.fits(cap_a) && new_b.fits(cap_b)) || (new_a.fits(cap_b) && new_b.fits(cap_a))) return true;
-  return (new_a.fits(cap_a) || fits_some_free(new_a)) && (new_b.fits(cap_b) || fits_some_free(new_b));
+  const SeatKinds total_a = sa.seats.back(), total_b = sb.seats.back();
+  std::array<SeatKinds, 3> out_a, out_b;  // the strings' seats (past the route's end: clamped, and masked below)
+#pragma GCC unroll 3
+  for (int len = 1; len <= 3; ++len) {
+    out_a[len - 1] = sa.seats[std::min(i + len, ma)] - sa.seats[i];
+    out_b[len - 1] = sb.seats[std::min(j + len, mb)] - sb.seats[j];
+  }
+  unsigned mask = 0;
+#pragma GCC unroll 3
+  for (int la = 1; la <= 3; ++la)
+#pragma GCC unroll 3
+    for (int lb = 1; lb <= 3; ++lb) {
+      const bool fits =
+          (i + la <= ma) & (j + lb <= mb) &
+          may_seat(total_a - out_a[la - 1] + out_b[lb - 1], cap_a, total_b - out_b[lb - 1] + out_a[la - 1], cap_b);
+      mask |= static_cast<unsigned>(fits) << (3 * (la - 1) + (lb - 1));
+    }
+  return mask;
 }
 
 }  // namespace nctd::search

@@ -162,7 +162,8 @@ TEST(Operators, PruningRefusesOnlyMovesProvablyWorse) {
 // finds no vehicles for it: every plan exchanging those pieces (in either
 // order inside the routes) then scores invalid. Random mixed fleets, some
 // days with users fixed to vehicles, pieces of every length (empty ones
-// included, so that routes empty or merge).
+// included, so that routes empty or merge), a vehicle with many wheelchair
+// seats on some days.
 TEST(Operators, SeatFilterRefusesOnlyExchangesThatScoreInvalid) {
   Rng rng(31);
   long refused = 0, passed = 0, valid = 0;
@@ -173,6 +174,7 @@ TEST(Operators, SeatFilterRefusesOnlyExchangesThatScoreInvalid) {
     opt.incompatible_pairs = 1;
     opt.horizon = 120;
     InstanceSpec spec = testing::random_instance_spec(seed, opt);
+    if (seed % 4 == 0) spec.vehicles[seed % opt.vehicles].wheelchair_seats = 70;  // past fits_some_free's table
     if (seed % 3 == 0)  // SPEC §8 Locks: some users need one vehicle
       for (int k = 0; k < 3; ++k) spec.users[rng.uniform_int(0, opt.users - 1)].vehicle = spec.vehicles[k % 2].id;
     const Instance inst = io::build_instance(spec);
@@ -271,6 +273,102 @@ TEST(Operators, EachOperatorsSeatFilterRefusesOnlyItsInvalidVariants) {
   EXPECT_GT(kept, 500);
   for (const char* name : {"relocate", "swap", "2-opt*", "or-opt", "cross"})
     EXPECT_GT(refused_by[name], 10) << name;  // every operator's filter was exercised
+}
+
+// The seat filter of cross's nine string exchanges at once
+// (string_exchanges_may_seat) is exchange_may_seat of each, and says no for
+// strings past a route's end. Some days have a vehicle with more wheelchair
+// seats than fits_some_free's table holds (its loop), all have free
+// vehicles now and then (its table).
+TEST(Operators, StringExchangeSeatMaskIsTheSeatFilterOfEachExchange) {
+  Rng rng(41);
+  long seated = 0, refused = 0;
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    testing::RandomInstanceOptions opt;
+    opt.users = 14;
+    opt.vehicles = 7;
+    opt.horizon = 120;
+    InstanceSpec spec = testing::random_instance_spec(seed, opt);
+    if (seed % 4 == 0) spec.vehicles[seed % opt.vehicles].wheelchair_seats = 70;
+    if (seed % 3 == 0)
+      for (int k = 0; k < 3; ++k) spec.users[rng.uniform_int(0, opt.users - 1)].vehicle = spec.vehicles[k % 2].id;
+    const Instance inst = io::build_instance(spec);
+    const SegmentModel model(inst);
+    SearchState s(model);
+    load_random_plan(inst, s, rng);
+    for (int trial = 0; trial < 300; ++trial) {
+      const int a = rng.uniform_int(0, s.num_slots() - 1), b = rng.uniform_int(0, s.num_slots() - 1);
+      if (a == b || s.size(a) == 0 || s.size(b) == 0) continue;
+      const int i = rng.uniform_int(0, s.size(a) - 1), j = rng.uniform_int(0, s.size(b) - 1);
+      const unsigned mask = s.string_exchanges_may_seat(a, i, b, j);
+      for (int la = 1; la <= 3; ++la)
+        for (int lb = 1; lb <= 3; ++lb) {
+          const bool bit = (mask >> (3 * (la - 1) + (lb - 1))) & 1u;
+          const bool within = i + la <= s.size(a) && j + lb <= s.size(b);
+          const bool expected = within && s.exchange_may_seat(a, i, i + la, b, j, j + lb);
+          ASSERT_EQ(bit, expected) << "seed " << seed << " trial " << trial << " la " << la << " lb " << lb;
+          (bit ? seated : refused) += within;
+        }
+      if (rng.bernoulli(0.1)) load_random_plan(inst, s, rng);
+    }
+  }
+  EXPECT_GT(seated, 500);
+  EXPECT_GT(refused, 500);
+}
+
+// An operator's evaluate is the best of its variants as plan() builds them
+// and score() prices them for the local search: cross's own evaluate (the
+// seat filter of all variants at once) included, with the filter on and off.
+TEST(Operators, EvaluateIsTheBestPlannedVariant) {
+  Rng rng(43);
+  long valid = 0;
+  std::map<std::string, long> valid_by;
+  for (uint64_t seed = 1; seed <= 30; ++seed) {
+    testing::RandomInstanceOptions opt;
+    opt.users = 14;
+    opt.vehicles = 6;
+    opt.incompatible_pairs = 1;
+    opt.horizon = 120;
+    InstanceSpec spec = testing::random_instance_spec(seed, opt);
+    if (seed % 3 == 0)
+      for (int k = 0; k < 3; ++k) spec.users[rng.uniform_int(0, opt.users - 1)].vehicle = spec.vehicles[k % 2].id;
+    const Instance inst = io::build_instance(spec);
+    const SegmentModel model(inst);
+    const Neighbours nb(inst, 6);
+    SearchState s(model);
+    load_random_plan(inst, s, rng);
+    const auto all = make_operators(nb);
+    for (int trial = 0; trial < 300; ++trial) {
+      const int u = rng.uniform_int(1, inst.num_users()), v = rng.uniform_int(0, inst.num_users());
+      s.set_seat_filter(trial % 5 != 0);
+      for (const auto& op : all) {
+        auto* plans = dynamic_cast<PlanOperator*>(op.get());
+        if (!plans) continue;
+        Move best;
+        for (int variant = 0; variant < plans->variants(); ++variant) {
+          Plan p;
+          if (!plans->plan(s, u, v, variant, p)) continue;
+          Move m = s.score(p, true);
+          m.u = u, m.v = v, m.variant = variant;
+          if (better(m, best)) best = m;
+        }
+        const Move got = plans->evaluate(s, u, v);
+        ASSERT_EQ(got.valid, best.valid) << plans->name() << " seed " << seed << " trial " << trial;
+        if (!best.valid) continue;
+        ++valid;
+        ++valid_by[plans->name()];
+        ASSERT_EQ(got.variant, best.variant) << plans->name();
+        ASSERT_EQ(got.delta, best.delta) << plans->name();
+        ASSERT_EQ(got.balance, best.balance) << plans->name();
+        ASSERT_EQ(got.to_a, best.to_a) << plans->name();
+        ASSERT_EQ(got.to_b, best.to_b) << plans->name();
+      }
+      if (rng.bernoulli(0.1)) load_random_plan(inst, s, rng);
+    }
+    s.set_seat_filter(true);
+  }
+  EXPECT_GT(valid, 500);
+  for (const char* name : {"relocate", "swap", "2-opt*", "or-opt", "cross"}) EXPECT_GT(valid_by[name], 20) << name;
 }
 
 }  // namespace
