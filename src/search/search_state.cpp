@@ -20,6 +20,7 @@ SearchState::SearchState(const SegmentModel& model)
   const Instance& inst = instance();
   const int nv = inst.num_vehicles();
   capacity_.resize(nv);
+  is_free_.assign(nv, 0);
   for (int k = 0; k < nv; ++k) capacity_[k] = capacity_of(inst, k);
   capacity_kinds_.resize(nv);
   for (int k = 0; k < nv; ++k) capacity_kinds_[k] = SeatKinds::of(capacity_[k]);
@@ -55,6 +56,7 @@ void SearchState::load(const std::vector<Route>& routes) {
   end_trial();
   const Instance& inst = instance();
   for (Slot& s : slots_) s = Slot{};
+  free_known_ = false;  // the slots were emptied without set_slot
   std::fill(slot_of_.begin(), slot_of_.end(), -1);
   std::fill(pos_of_.begin(), pos_of_.end(), -1);
   for (const Route& r : routes) {
@@ -95,7 +97,7 @@ Segment SearchState::piece(int slot, int i, int j) const {
   return seg;
 }
 
-double SearchState::objective() const { return model_->objective().plan_cost(sum_ot_, max_ot(), num_slots()); }
+double SearchState::objective() const { return model_->objective().plan_cost(sum_ot(), max_ot(), num_slots()); }
 
 double SearchState::balance() const {
   double b = 0;
@@ -148,6 +150,7 @@ void SearchState::set_slot(int slot, std::vector<int> users) {
   for (int u : s.users)
     if (slot_of_[u] == slot) slot_of_[u] = pos_of_[u] = -1;
   remember(slot);
+  touched_.push_back(slot);
   slot_changed_[slot] = ++clock_;
   s.users = std::move(users);
   const size_t m = s.users.size();
@@ -172,26 +175,44 @@ void SearchState::set_slot(int slot, std::vector<int> users) {
 }
 
 void SearchState::refresh_totals() {
-  // Recomputed from scratch (O(NV)) after every change: no drift, and applies
-  // are rare next to evaluations.
-  sum_ot_ = 0;
+  // Recomputed from scratch (O(NV)) after every change, not updated: no
+  // drift. The sum only when it is read (sum_ot()), and the free slots only
+  // when a slot set since the last refresh became free or used: recreate
+  // and the local search change a slot or two at a time, some hundred times
+  // per iteration.
+  sum_stale_ = true;
   top_.fill(Top{});
   for (int k = 0; k < num_slots(); ++k) {
     const double ot = slots_[k].ot;
-    sum_ot_ += ot;
     if (top_[2].slot >= 0 && ot <= top_[2].ot) continue;  // cannot enter the top three
     Top t{ot, k};
     for (Top& slot : top_)
       if (slot.slot < 0 || t.ot > slot.ot) std::swap(slot, t);
   }
+  bool free_changed = !free_known_;
+  for (int k : touched_) free_changed |= slots_[k].users.empty() != static_cast<bool>(is_free_[k]);
+  touched_.clear();
+  if (!free_changed) return;
   new_free_slots_.clear();
-  for (int k = 0; k < num_slots(); ++k)
-    if (slots_[k].users.empty()) new_free_slots_.push_back({k, capacity_[k]});
+  for (int k = 0; k < num_slots(); ++k) {
+    is_free_[k] = slots_[k].users.empty();
+    if (is_free_[k]) new_free_slots_.push_back({k, capacity_[k]});
+  }
+  free_known_ = true;
   if (new_free_slots_ != free_slots_) {
     std::swap(free_slots_, new_free_slots_);
     group_free_slots();
     note_free_kinds();
   }
+}
+
+double SearchState::sum_ot() const {
+  if (sum_stale_) {
+    sum_ot_ = 0;
+    for (const Slot& s : slots_) sum_ot_ += s.ot;  // in slot order, as always: the same sum for the same slots
+    sum_stale_ = false;
+  }
+  return sum_ot_;
 }
 
 void SearchState::note_free_kinds() {
@@ -237,6 +258,7 @@ void SearchState::checkpoint() {
   saved_unassigned_ = unassigned_;
   saved_free_slots_ = free_slots_;
   saved_sum_ot_ = sum_ot_;
+  saved_sum_stale_ = sum_stale_;
   saved_top_ = top_;
 }
 
@@ -275,7 +297,15 @@ void SearchState::rollback() {
   group_free_slots();
   note_free_kinds();
   sum_ot_ = saved_sum_ot_;
+  sum_stale_ = saved_sum_stale_;
   top_ = saved_top_;
+  // The restored free slots are those of the checkpoint, when each slot was
+  // free exactly when is_free_ said; the slots that changed since are back.
+  for (size_t e = 0; e < saved_count_; ++e) {
+    const int k = saved_slots_[e].slot;
+    is_free_[k] = slots_[k].users.empty();
+  }
+  touched_.clear();
   end_trial();
 }
 
@@ -326,7 +356,7 @@ void SearchState::restore(const Snapshot& snap) {
 
 bool SearchState::identical_to(const SearchState& o) const {
   return model_ == o.model_ && slots_ == o.slots_ && slot_of_ == o.slot_of_ && pos_of_ == o.pos_of_ &&
-         unassigned_ == o.unassigned_ && free_slots_ == o.free_slots_ && sum_ot_ == o.sum_ot_ && top_ == o.top_;
+         unassigned_ == o.unassigned_ && free_slots_ == o.free_slots_ && sum_ot() == o.sum_ot() && top_ == o.top_;
 }
 
 void SearchState::check_consistency() const {
@@ -354,7 +384,7 @@ void SearchState::check_consistency() const {
     sum += slots_[k].ot;
     if (slots_[k].users.empty()) free.push_back(k);
   }
-  if (std::fabs(sum - sum_ot_) > 1e-9) fail("sum of OT");
+  if (std::fabs(sum - sum_ot()) > 1e-9) fail("sum of OT");
   std::vector<double> ots;
   for (const Slot& s : slots_) ots.push_back(s.ot);
   std::sort(ots.rbegin(), ots.rend());
@@ -365,6 +395,8 @@ void SearchState::check_consistency() const {
       fail("top OT " + std::to_string(t));
   }
   if (free.size() != free_slots_.size()) fail("free slots");
+  for (int k = 0; k < num_slots() && free_known_; ++k)  // what refresh_totals trusts for the slots not set since
+    if (static_cast<bool>(is_free_[k]) != slots_[k].users.empty()) fail("free mark of slot " + std::to_string(k));
   for (size_t f = 0; f < free.size(); ++f)
     if (free[f] != free_slots_[f].slot || !(free_slots_[f].capacity == capacity_[free[f]])) fail("free slots");
   // The grouped search for a free vehicle answers as core's rule does.

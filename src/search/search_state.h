@@ -109,7 +109,7 @@ class SearchState {
   Segment merge(const Segment& a, const Segment& b) const { return model_->merge(a, b); }
 
   double ot(int slot) const { return slots_[slot].ot; }
-  double sum_ot() const { return sum_ot_; }
+  double sum_ot() const;
   double max_ot() const { return top_[0].ot; }
   double objective() const;
   double balance() const;  // sum of OT^2
@@ -364,7 +364,11 @@ class SearchState {
   std::vector<SeatKinds> user_kinds_;      // per user: its seats, packed
   bool pins_ = false;                      // the day has users fixed to vehicles
   double prune_weight_ = 0;                // how much the objective weighs a cost: scales the rounding allowance
-  double sum_ot_ = 0;
+  mutable double sum_ot_ = 0;              // when not sum_stale_ (sum_ot() computes it when read)
+  mutable bool sum_stale_ = true;
+  std::vector<int> touched_;   // slots set since the last refresh_totals
+  std::vector<char> is_free_;  // per slot: in free_slots_ (when free_known_)
+  bool free_known_ = false;
   std::array<Top, 3> top_{};  // the three largest OTs (enough for moves touching two slots)
 
   // Undo log (see checkpoint()). Entries [0, saved_count_) of saved_slots_
@@ -376,6 +380,7 @@ class SearchState {
   std::vector<int> saved_unassigned_;
   std::vector<FreeSlot> saved_free_slots_;
   double saved_sum_ot_ = 0;
+  bool saved_sum_stale_ = true;
   std::array<Top, 3> saved_top_{};
 
   // Stamps (see now()); the clock starts at 1 so that 0 means "never
