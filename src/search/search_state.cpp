@@ -181,13 +181,24 @@ void SearchState::refresh_totals() {
   // and the local search change a slot or two at a time, some hundred times
   // per iteration.
   sum_stale_ = true;
-  top_.fill(Top{});
-  for (int k = 0; k < num_slots(); ++k) {
-    const double ot = slots_[k].ot;
-    if (top_[2].slot >= 0 && ot <= top_[2].ot) continue;  // cannot enter the top three
-    Top t{ot, k};
+  // The top three by OT, ties to the lower slot. When no slot set since was
+  // among them, the others are as they were, below them: the new top three
+  // are the best of the old three and the slots set.
+  const auto enter = [this](int k) {
+    Top t{slots_[k].ot, k};
     for (Top& slot : top_)
-      if (slot.slot < 0 || t.ot > slot.ot) std::swap(slot, t);
+      if (slot.slot < 0 || t.ot > slot.ot || (t.ot == slot.ot && t.slot < slot.slot)) std::swap(slot, t);
+  };
+  const auto in_top = [this](int k) { return k == top_[0].slot || k == top_[1].slot || k == top_[2].slot; };
+  bool rescan = !free_known_ || top_[2].slot < 0;
+  for (int k : touched_) rescan |= in_top(k);
+  if (rescan) {
+    top_.fill(Top{});
+    for (int k = 0; k < num_slots(); ++k)
+      if (top_[2].slot < 0 || slots_[k].ot > top_[2].ot) enter(k);  // else it cannot enter (ties: a lower slot is in)
+  } else {
+    for (int k : touched_)
+      if (!in_top(k)) enter(k);
   }
   bool free_changed = !free_known_;
   for (int k : touched_) free_changed |= slots_[k].users.empty() != static_cast<bool>(is_free_[k]);
@@ -385,14 +396,14 @@ void SearchState::check_consistency() const {
     if (slots_[k].users.empty()) free.push_back(k);
   }
   if (std::fabs(sum - sum_ot()) > 1e-9) fail("sum of OT");
-  std::vector<double> ots;
-  for (const Slot& s : slots_) ots.push_back(s.ot);
-  std::sort(ots.rbegin(), ots.rend());
+  // The top three by OT, ties to the lower slot (refresh_totals' order,
+  // which the skip marks read through the max's slot).
+  std::vector<std::pair<double, int>> ranked;
+  for (int k = 0; k < num_slots(); ++k) ranked.push_back({-slots_[k].ot, k});
+  std::sort(ranked.begin(), ranked.end());
   for (size_t t = 0; t < top_.size(); ++t) {
-    const double expected = t < ots.size() ? ots[t] : 0;
-    const int slot = top_[t].slot;
-    if (std::fabs(top_[t].ot - expected) > 1e-9 || (t < ots.size() && (slot < 0 || slots_[slot].ot != top_[t].ot)))
-      fail("top OT " + std::to_string(t));
+    const Top expected = t < ranked.size() ? Top{-ranked[t].first, ranked[t].second} : Top{};
+    if (top_[t].ot != expected.ot || top_[t].slot != expected.slot) fail("top OT " + std::to_string(t));
   }
   if (free.size() != free_slots_.size()) fail("free slots");
   for (int k = 0; k < num_slots() && free_known_; ++k)  // what refresh_totals trusts for the slots not set since
