@@ -22,12 +22,7 @@ class Cross final : public PlanOperator {
       seated &= seated - 1;
       p.a.count = p.b.count = 0;
       build(pair, 1 + variant / 3, 1 + variant % 3, p);
-      ++counters.evaluated;
-      Move m = s.score(p, true);  // the local search takes improving moves only
-      m.u = pair.u;
-      m.v = pair.v;
-      m.variant = variant;
-      if (better(m, best)) best = m;
+      consider(s, pair, variant, p, best);
     }
     return best;
   }

@@ -88,15 +88,18 @@ class PlanOperator : public Operator {
     for (int variant = 0; variant < variant_count; ++variant) {
       plan_buf.a.count = plan_buf.b.count = 0;  // parts past count are never read
       plan_buf.from_a = plan_buf.from_b = -1;
-      if (!op.plan(s, pair, variant, plan_buf)) continue;
-      ++counters.evaluated;
-      Move m = s.score(plan_buf, true);  // the local search takes improving moves only
-      m.u = pair.u;
-      m.v = pair.v;
-      m.variant = variant;
-      if (better(m, best)) best = m;
+      if (op.plan(s, pair, variant, plan_buf)) consider(s, pair, variant, plan_buf, best);
     }
     return best;
+  }
+  // Scores a planned variant of the pair and keeps it in best when better.
+  void consider(const SearchState& s, const PairView& pair, int variant, const Plan& plan, Move& best) {
+    ++counters.evaluated;
+    Move m = s.score(plan, true);  // the local search takes improving moves only
+    m.u = pair.u;
+    m.v = pair.v;
+    m.variant = variant;
+    if (better(m, best)) best = m;
   }
 };
 

@@ -25,6 +25,23 @@ double objective_of(const Instance& inst, const SearchState& s) {
   return evaluate(inst, sol).objective;
 }
 
+// A random day of 14 users and 6 vehicles of mixed seats, one incompatible
+// pair; every third day has users fixed to vehicles (SPEC §8 Locks), and
+// big_wheelchair_vehicle gives one vehicle more wheelchair seats than
+// SearchState::fits_some_free's table holds.
+InstanceSpec mixed_fleet_day(uint64_t seed, Rng& rng, bool big_wheelchair_vehicle = false) {
+  testing::RandomInstanceOptions opt;
+  opt.users = 14;
+  opt.vehicles = 6;
+  opt.incompatible_pairs = 1;
+  opt.horizon = 120;
+  InstanceSpec spec = testing::random_instance_spec(seed, opt);
+  if (big_wheelchair_vehicle) spec.vehicles[seed % opt.vehicles].wheelchair_seats = 70;
+  if (seed % 3 == 0)
+    for (int k = 0; k < 3; ++k) spec.users[rng.uniform_int(0, opt.users - 1)].vehicle = spec.vehicles[k % 2].id;
+  return spec;
+}
+
 // Loads a random plan: cheapest insertion when it covers everybody, else the
 // routes of a random split that happen to be feasible.
 void load_random_plan(const Instance& inst, SearchState& s, Rng& rng) {
@@ -168,16 +185,7 @@ TEST(Operators, SeatFilterRefusesOnlyExchangesThatScoreInvalid) {
   Rng rng(31);
   long refused = 0, passed = 0, valid = 0;
   for (uint64_t seed = 1; seed <= 40; ++seed) {
-    testing::RandomInstanceOptions opt;
-    opt.users = 14;
-    opt.vehicles = 6;
-    opt.incompatible_pairs = 1;
-    opt.horizon = 120;
-    InstanceSpec spec = testing::random_instance_spec(seed, opt);
-    if (seed % 4 == 0) spec.vehicles[seed % opt.vehicles].wheelchair_seats = 70;  // past fits_some_free's table
-    if (seed % 3 == 0)  // SPEC §8 Locks: some users need one vehicle
-      for (int k = 0; k < 3; ++k) spec.users[rng.uniform_int(0, opt.users - 1)].vehicle = spec.vehicles[k % 2].id;
-    const Instance inst = io::build_instance(spec);
+    const Instance inst = io::build_instance(mixed_fleet_day(seed, rng, seed % 4 == 0));
     const SegmentModel model(inst);
     SearchState s(model);
     load_random_plan(inst, s, rng);
@@ -225,15 +233,7 @@ TEST(Operators, EachOperatorsSeatFilterRefusesOnlyItsInvalidVariants) {
   long refused = 0, kept = 0;
   std::map<std::string, long> refused_by;
   for (uint64_t seed = 1; seed <= 30; ++seed) {
-    testing::RandomInstanceOptions opt;
-    opt.users = 14;
-    opt.vehicles = 6;
-    opt.incompatible_pairs = 1;
-    opt.horizon = 120;
-    InstanceSpec spec = testing::random_instance_spec(seed, opt);
-    if (seed % 3 == 0)
-      for (int k = 0; k < 3; ++k) spec.users[rng.uniform_int(0, opt.users - 1)].vehicle = spec.vehicles[k % 2].id;
-    const Instance inst = io::build_instance(spec);
+    const Instance inst = io::build_instance(mixed_fleet_day(seed, rng));
     const SegmentModel model(inst);
     const Neighbours nb(inst, 6);
     SearchState s(model);
@@ -284,15 +284,7 @@ TEST(Operators, StringExchangeSeatMaskIsTheSeatFilterOfEachExchange) {
   Rng rng(41);
   long seated = 0, refused = 0;
   for (uint64_t seed = 1; seed <= 40; ++seed) {
-    testing::RandomInstanceOptions opt;
-    opt.users = 14;
-    opt.vehicles = 7;
-    opt.horizon = 120;
-    InstanceSpec spec = testing::random_instance_spec(seed, opt);
-    if (seed % 4 == 0) spec.vehicles[seed % opt.vehicles].wheelchair_seats = 70;
-    if (seed % 3 == 0)
-      for (int k = 0; k < 3; ++k) spec.users[rng.uniform_int(0, opt.users - 1)].vehicle = spec.vehicles[k % 2].id;
-    const Instance inst = io::build_instance(spec);
+    const Instance inst = io::build_instance(mixed_fleet_day(seed, rng, seed % 4 == 0));
     const SegmentModel model(inst);
     SearchState s(model);
     load_random_plan(inst, s, rng);
@@ -324,15 +316,7 @@ TEST(Operators, EvaluateIsTheBestPlannedVariant) {
   long valid = 0;
   std::map<std::string, long> valid_by;
   for (uint64_t seed = 1; seed <= 30; ++seed) {
-    testing::RandomInstanceOptions opt;
-    opt.users = 14;
-    opt.vehicles = 6;
-    opt.incompatible_pairs = 1;
-    opt.horizon = 120;
-    InstanceSpec spec = testing::random_instance_spec(seed, opt);
-    if (seed % 3 == 0)
-      for (int k = 0; k < 3; ++k) spec.users[rng.uniform_int(0, opt.users - 1)].vehicle = spec.vehicles[k % 2].id;
-    const Instance inst = io::build_instance(spec);
+    const Instance inst = io::build_instance(mixed_fleet_day(seed, rng));
     const SegmentModel model(inst);
     const Neighbours nb(inst, 6);
     SearchState s(model);
