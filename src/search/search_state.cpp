@@ -175,15 +175,18 @@ void SearchState::set_slot(int slot, std::vector<int> users) {
 }
 
 void SearchState::refresh_totals() {
-  // Recomputed from scratch (O(NV)) after every change, not updated: no
-  // drift. The sum only when it is read (sum_ot()), and the free slots only
-  // when a slot set since the last refresh became free or used: recreate
-  // and the local search change a slot or two at a time, some hundred times
-  // per iteration.
+  // After every change; recreate and the local search change a slot or two
+  // at a time, some hundred times per iteration, so only what may have
+  // changed is redone. The sum of OT is summed afresh when read (sum_ot():
+  // no drift). The free slots are rebuilt only when a slot set since the
+  // last refresh became free or used.
   sum_stale_ = true;
   // The top three by OT, ties to the lower slot. When no slot set since was
   // among them, the others are as they were, below them: the new top three
-  // are the best of the old three and the slots set.
+  // are the best of the old three and the slots set. (The first place is
+  // the lowest slot of the max, as it always was; the skip marks read it.
+  // Below it, equal OTs may stand in another order than before 66749f0,
+  // which max_excluding cannot see: it returns values.)
   const auto enter = [this](int k) {
     Top t{slots_[k].ot, k};
     for (Top& slot : top_)
@@ -217,6 +220,7 @@ void SearchState::refresh_totals() {
   }
 }
 
+// A cache written by a const function: a SearchState is used by one thread at a time.
 double SearchState::sum_ot() const {
   if (sum_stale_) {
     sum_ot_ = 0;
@@ -425,6 +429,8 @@ void SearchState::check_consistency() const {
             pick_free_vehicle(instance(), need, [&](int k) { return k != exclude && slots_[k].users.empty(); });
         const int scan = rule == kNoVehicle ? -1 : rule;
         if (best_free_slot(l, exclude) != scan) fail("free vehicle for a load");
+        // The seat filter's test (a table, or a loop for big vehicles) agrees with the rule on whether one exists.
+        if (exclude == -1 && fits_some_free(l.seats) != (scan >= 0)) fail("some free vehicle fits a load");
       }
     }
 }

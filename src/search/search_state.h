@@ -89,10 +89,12 @@ class SearchState {
   // users[j..j+lb) of slot b, la and lb in 1..3, that lie within their
   // routes, at once: bit 3 * (la - 1) + (lb - 1) is set when that exchange
   // may seat. Without a branch per string: which strings fit is hard to
-  // predict, and cross tests all nine.
+  // predict, and cross tests all nine. Needs a != b, both routes non-empty,
+  // 0 <= i < size(a) and 0 <= j < size(b).
   unsigned string_exchanges_may_seat(int a, int i, int b, int j) const;
   // Tests compare each operator's plans with the filter and without it
-  // (off: exchange_may_seat lets everything through). The filter reads its
+  // (off: exchange_may_seat and string_exchanges_may_seat let everything
+  // within the routes through). The filter reads its
   // own copy of the vehicles' seats, which off makes unbounded, so that the
   // switch costs the hot path nothing.
   void set_seat_filter(bool on) {
@@ -366,8 +368,10 @@ class SearchState {
   double prune_weight_ = 0;                // how much the objective weighs a cost: scales the rounding allowance
   mutable double sum_ot_ = 0;              // when not sum_stale_ (sum_ot() computes it when read)
   mutable bool sum_stale_ = true;
-  std::vector<int> touched_;   // slots set since the last refresh_totals
+  std::vector<int> touched_;   // slots set since the last refresh_totals (one may be there twice)
   std::vector<char> is_free_;  // per slot: in free_slots_ (when free_known_)
+  // is_free_ and top_ hold for every slot not in touched_; false after load(),
+  // which empties slots without set_slot: refresh_totals then rebuilds both.
   bool free_known_ = false;
   std::array<Top, 3> top_{};  // the three largest OTs (enough for moves touching two slots)
 

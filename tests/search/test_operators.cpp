@@ -277,9 +277,9 @@ TEST(Operators, EachOperatorsSeatFilterRefusesOnlyItsInvalidVariants) {
 
 // The seat filter of cross's nine string exchanges at once
 // (string_exchanges_may_seat) is exchange_may_seat of each, and says no for
-// strings past a route's end. Some days have a vehicle with more wheelchair
-// seats than fits_some_free's table holds (its loop), all have free
-// vehicles now and then (its table).
+// strings past a route's end: the mask's bits, clamping and lengths. (Both
+// share may_seat and fits_some_free; the tests above check the rule against
+// score(), and check_consistency fits_some_free against core's rule.)
 TEST(Operators, StringExchangeSeatMaskIsTheSeatFilterOfEachExchange) {
   Rng rng(41);
   long seated = 0, refused = 0;
@@ -309,8 +309,10 @@ TEST(Operators, StringExchangeSeatMaskIsTheSeatFilterOfEachExchange) {
 }
 
 // An operator's evaluate is the best of its variants as plan() builds them
-// and score() prices them for the local search: cross's own evaluate (the
-// seat filter of all variants at once) included, with the filter on and off.
+// and score() prices them for the local search, with the filter on and off.
+// It guards the operators with an evaluate of their own (cross: the seat
+// filter of all variants at once); for the others it repeats
+// evaluate_variants' loop.
 TEST(Operators, EvaluateIsTheBestPlannedVariant) {
   Rng rng(43);
   long valid = 0;
