@@ -11,13 +11,22 @@
 #   most distance-only values), exact or file; OBJECTIVE: distance (default)
 #   or vehicles-distance (fewer vehicles first: SINTEF's hierarchical values).
 #   NCTD_METHODS: the methods (default "search"), e.g. NCTD_METHODS="search hgs hgs+threads=2"
-#   (a method's options after +, name=value).
+#   (a method's options after +, name=value). The method "peer" runs another solver, side by side
+#   on the same file and budget: NCTD_PEER is its command, called as
+#   `$NCTD_PEER $NCTD_PEER_DIR/<instance>.vrp <time limit s> <seed>` (NCTD_PEER_DIR: the same
+#   instances in the peer's format; default DIR, with .txt), printing one CSV line
+#   instance,time_limit_s,seed,cost,routes,feasible,wall_s. Its cost must be in the file's
+#   distance convention (docs/VRPTW.md says how PyVRP was built and run for this).
 set -euo pipefail
 nctd=$1 dir=$2 bks=$3 limits=$4 distances=${5:-dimacs} objective=${6:-distance}
 methods=${NCTD_METHODS:-${NCTD_METHOD:-search}}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 echo "# bench/vrptw_gap.sh $nctd $dir $bks \"$limits\" $distances $objective (methods: $methods)"
+if [[ " $methods " == *" peer "* ]]; then
+  : "${NCTD_PEER:?method peer needs NCTD_PEER, the command of the peer solver}"
+  echo "# peer: $NCTD_PEER, instances from ${NCTD_PEER_DIR:-$dir}"
+fi
 echo "# $(date -u +%FT%TZ) $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "instance,customers,vehicles,time_limit_s,method,distance,vehicles_used,bks_vehicles,bks,gap_pct,feasible" | tee "$work/rows.csv"
 for file in "$dir"/*.txt; do
@@ -28,6 +37,24 @@ for file in "$dir"/*.txt; do
   for t in $limits; do
     for m in $methods; do
       rm -f "$work/$name.plan.json"
+      if [ "$m" = peer ]; then
+        peer_file=${NCTD_PEER_DIR:+$NCTD_PEER_DIR/$name.vrp}
+        line=$($NCTD_PEER "${peer_file:-$file}" "$t" 1 2>/dev/null | tail -1) || line=
+        python3 - "$line" "$t" "$best" "$name" "$best_vehicles" "$work/$name.json" <<'PY'
+import json, sys
+line, t, best, name, bv, day = sys.argv[1:7]
+day = json.load(open(day))
+n, k = len(day["users"]), len(day["vehicles"])
+f = line.split(",") if line else []
+if len(f) < 6 or f[5] not in ("1", "true", "True"):
+    print(f"{name},{n},{k},{t},peer,,,{bv},{best},,false", flush=True)
+    sys.exit(0)
+cost, routes = float(f[3]), int(f[4])
+gap = f"{100 * (cost - float(best)) / float(best) + 0.0:.3f}".replace("-0.000", "0.000") if best else ""
+print(f"{name},{n},{k},{t},peer,{cost:.4f},{routes},{bv},{best},{gap},true", flush=True)
+PY
+        continue
+      fi
       # hgs+threads=2: --method hgs --threads 2
       IFS=+ read -r method extra <<< "$m"
       opts=()

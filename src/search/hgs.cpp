@@ -79,7 +79,10 @@ class Island {
         pop_(opt.population),
         given_(std::move(given)) {
     random_left_ = initial_size();
+    ls_.set_on_feasible([this] { found_in_descent_ |= consider_best(); });
   }
+  Island(const Island&) = delete;  // the descent's hook holds `this`
+  Island& operator=(const Island&) = delete;
 
   // One iteration: the next plan of the first population (the given ones,
   // then random ones) or a child, educated and added; true on a new best.
@@ -147,17 +150,21 @@ class Island {
     p.pairs = std::max({1.0, mean_leg, vehicle});
     return p;
   }
-  // Adds the state's plan; true when it is a new best (checked by the evaluator).
-  bool keep() {
+  // The state's plan becomes the best when it breaks nothing, beats the best
+  // and the evaluator finds it feasible; true then.
+  bool consider_best() {
+    if (!state_.feasible() ||
+        (best_ && state_.objective() >= best_->objective - kImproveEps * (1 + std::fabs(best_->objective))))
+      return false;
     Individual ind = Individual::of(state_);
-    bool improved = false;
-    if (ind.feasible &&
-        (!best_ || ind.objective < best_->objective - kImproveEps * (1 + std::fabs(best_->objective))) &&
-        evaluate(inst_, to_solution(ind), objective_).feasible) {
-      best_ = ind;
-      improved = true;
-    }
-    pop_.add(ind);
+    if (!evaluate(inst_, to_solution(ind), objective_).feasible) return false;
+    best_ = std::move(ind);
+    return true;
+  }
+  // Adds the state's plan; true when it is a new best.
+  bool keep() {
+    const bool improved = consider_best();
+    pop_.add(Individual::of(state_));
     return improved;
   }
   void add_with_neighbours(const std::vector<int>& users) {
@@ -169,6 +176,7 @@ class Island {
   // Educates the state's plan (testing `start` first, all users when null),
   // adds it, repairs it when it breaks a rule.
   bool educate(const std::vector<int>* start) {
+    found_in_descent_ = false;
     ls_.run(state_, rng_, should_stop_, start);
     if (control_.record(state_.violations())) {
       pop_.reprice(control_.penalties());
@@ -187,7 +195,7 @@ class Island {
       state_.set_penalties(control_.penalties());
       if (state_.feasible()) improved |= keep();
     }
-    return improved;
+    return improved || found_in_descent_;
   }
   void random_plan() {
     const int n = inst_.num_users();
@@ -233,6 +241,7 @@ class Island {
   std::vector<int> missing_;
   std::vector<int> start_;  // users the next descent tests first
   bool improved_start_ = false;
+  bool found_in_descent_ = false;  // a descent passed a new best (set_on_feasible)
   std::optional<Individual> best_;
   long iterations_ = 0, last_improvement_ = 0;
 };
@@ -256,7 +265,7 @@ SearchResult solve_population_search(const Instance& inst, const PopulationSearc
     result.seconds = stop.elapsed_s();
     return result;
   }
-  const Neighbours nb(inst, opt.neighbours);
+  const Neighbours nb(inst, opt.neighbours, opt.proximity);
   auto out_of_time = [&stop] { return stop.stop_requested(); };
   // The first population's given plans, the same for every island: the warm
   // start, then the construction (small days) or a short trajectory search.

@@ -54,6 +54,7 @@
 #include "core/progress.h"
 #include "core/solution.h"
 #include "core/stop.h"
+#include "search/neighbours.h"
 #include "search/population.h"
 #include "search/search.h"
 
@@ -65,6 +66,7 @@ struct PopulationSearchOptions {
   std::optional<Solution> initial;     // a plan to start from (joins the first population)
   ProgressFn on_progress;
   int neighbours = 20;  // granular neighbourhood size
+  Proximity proximity = Proximity::TimeWindows;
   PopulationParams population;
   int initial_size = 0;          // random plans of the first population; 0: 4 * mu
   int max_exchanged_routes = 5;  // the crossover's k at most (0: any)

@@ -149,6 +149,7 @@ bool PenalisedLocalSearch::vehicle_swaps(PenalisedState& s, const std::function<
       p.b.piece(a, 0, s.size(a));
       if (improves(s.evaluate(p, true))) {
         s.apply(p);
+        notify(s);
         changed(a);
         changed(b);
         any = true;
@@ -176,6 +177,7 @@ long PenalisedLocalSearch::run(PenalisedState& s, Rng& rng, const std::function<
     for (int u = 1; u <= n; ++u) push(u);
   }
   rng.shuffle(work_);
+  notify(s);
   long applied = 0;
   const long budget = kMovesPerUser * std::max(n, 1);
   Plan plans[kMaxPairMoves];
@@ -223,6 +225,7 @@ long PenalisedLocalSearch::run(PenalisedState& s, Rng& rng, const std::function<
       for (int m = 0; m < count; ++m)
         if (improves(s.evaluate(plans[m], true))) {
           s.apply(plans[m]);
+          notify(s);
           changed(plans[m].from_a);
           changed(plans[m].from_b);
           ++applied;
@@ -231,6 +234,7 @@ long PenalisedLocalSearch::run(PenalisedState& s, Rng& rng, const std::function<
     }
     const int from = s.slot_of(u);
     if (const int into = try_empty_routes(s, u); into >= 0) {
+      notify(s);
       changed(into);
       changed(from);
       ++applied;

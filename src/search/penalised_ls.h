@@ -47,6 +47,12 @@ class PenalisedLocalSearch {
   long run(PenalisedState& s, Rng& rng, const std::function<bool()>& should_stop,
            const std::vector<int>* start = nullptr);
 
+  // Called after every applied move that leaves s breaking no rule (and at
+  // the start when s breaks none): the descent passes feasible plans that
+  // are not its end, since at low penalties the end is often an infeasible
+  // neighbour of a better feasible plan. Empty: not called.
+  void set_on_feasible(std::function<void()> f) { on_feasible_ = std::move(f); }
+
   // The moves of the pair (u, v) as Plans, in scoring order (tests).
   static int pair_moves(const PenalisedState& s, int u, int v, Plan* out);
   static constexpr int kMaxPairMoves = 10;
@@ -62,7 +68,12 @@ class PenalisedLocalSearch {
     if (!queued_[u]) queued_[u] = 1, work_.push_back(u);
   }
 
+  void notify(const PenalisedState& s) const {
+    if (on_feasible_ && s.feasible()) on_feasible_();
+  }
+
   const Neighbours& neighbours_;
+  std::function<void()> on_feasible_;
   std::vector<int> work_;  // users to test, from head_ on
   size_t head_ = 0;
   std::vector<char> queued_;                    // per user: in work_ past head_

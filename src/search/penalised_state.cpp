@@ -67,10 +67,6 @@ Violations PenalisedState::violations() const {
   return v;
 }
 
-bool PenalisedState::feasible() const {
-  return std::all_of(routes_.begin(), routes_.end(), [](const Route& r) { return r.viol.none(); });
-}
-
 Segment PenalisedState::piece(int slot, int i, int j) const {
   Segment s;
   append_piece(s, slot, i, j);
@@ -225,6 +221,7 @@ void PenalisedState::apply(const Plan& plan) {
 
 void PenalisedState::set_route(int slot, std::vector<int> users) {
   Route& r = routes_[slot];
+  if (!r.viol.none()) --broken_routes_;
   r.users = std::move(users);
   const int m = static_cast<int>(r.users.size());
   r.prefix.resize(m);
@@ -249,6 +246,7 @@ void PenalisedState::set_route(int slot, std::vector<int> users) {
   r.ot = pr.ot;
   r.viol = pr.viol;
   r.penalty = r.viol.price(penalties_);
+  if (!r.viol.none()) ++broken_routes_;
   r.changed = ++clock_;
 }
 
@@ -268,8 +266,10 @@ void PenalisedState::refresh_totals() {
 void PenalisedState::check_consistency() const {
   const Instance& inst = instance();
   double sum = 0, max = 0;
+  int broken = 0;
   for (int k = 0; k < num_slots(); ++k) {
     const Route& r = routes_[k];
+    broken += r.viol.none() ? 0 : 1;
     const Segment whole = model_->of(r.users);
     if (whole != (r.users.empty() ? Segment{} : r.prefix.back()))
       throw InternalError("PenalisedState: slot " + std::to_string(k) + " prefix differs from its fold");
@@ -282,7 +282,7 @@ void PenalisedState::check_consistency() const {
     sum += r.ot;
     max = std::max(max, r.ot);
   }
-  if (std::fabs(sum - sum_ot_) > 1e-9 * std::max(1.0, sum) || max != max_ot())
+  if (std::fabs(sum - sum_ot_) > 1e-9 * std::max(1.0, sum) || max != max_ot() || broken != broken_routes_)
     throw InternalError("PenalisedState: totals out of date");
   (void)inst;
 }

@@ -106,7 +106,7 @@ class PenalisedState {
   double objective() const;  // the objective part of the cost (SPEC §3 when feasible)
   double cost() const;       // objective + penalties
   Violations violations() const;
-  bool feasible() const;  // no route breaks a rule
+  bool feasible() const { return broken_routes_ == 0; }  // no route breaks a rule (O(1))
   double sum_ot() const { return sum_ot_; }
   double max_ot() const { return top_[0].ot; }
   int max_slot() const { return top_[0].slot; }  // a slot with the max OT (-1: no vehicle)
@@ -166,6 +166,7 @@ class PenalisedState {
   std::vector<SeatCount> capacity_;
   std::vector<int> slot_of_, pos_of_;
   double sum_ot_ = 0, sum_penalty_ = 0;
+  int broken_routes_ = 0;  // routes with a violation
   std::array<Top, 3> top_{};
   uint64_t clock_ = 1;
 };
