@@ -39,7 +39,10 @@ std::string default_limits() {
 void add_method_flags(CLI::App& cmd, MethodFlags& f) {
   std::string names;
   for (const MethodInfo& m : methods()) names += (names.empty() ? "" : " | ") + m.name;
-  cmd.add_option("-m,--method", f.method, names)->capture_default_str();
+  cmd.add_option("-m,--method", f.method,
+                 names + " [default: " + kDefaultMethod +
+                     "; search on a day that prices deviation from the requested pickups, or with "
+                     "--allow-unassigned]");
   for (const OptionSpec& spec : option_table()) {
     std::string flag = spec.short_name ? fmt::format("-{},--{}", spec.short_name, spec.name) : "--" + spec.name;
     std::string help = spec.help + " (" + readers_of(spec.name) + ")";
@@ -54,7 +57,7 @@ void add_method_flags(CLI::App& cmd, MethodFlags& f) {
 SolveRequest method_request(const CLI::App& cmd, MethodFlags& f) {
   SolveRequest request;
   request.method = f.method;
-  find_method(request.method);  // unknown method: exit 2 before reading anything
+  if (!request.method.empty()) find_method(request.method);  // unknown method: exit 2 before reading anything
   for (const OptionSpec& spec : option_table()) {
     if (cmd.count("--" + spec.name) == 0 || spec.name == "warm-start") continue;
     request.options.set(spec.name, parse_option(spec, spec.type == OptionType::Flag ? "" : f.texts[spec.name]));

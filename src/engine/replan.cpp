@@ -233,6 +233,9 @@ ReplanResult replan(const Instance& old_day, const Solution& old_plan, const Rep
   // The re-optimised plan: the method on the planning day, the routes under way locked, warm-started. A method
   // that cannot plan under locks (milp, exact) re-plans only a day with nothing under way.
   SolveRequest solve_request = request.solve;
+  std::string why;
+  solve_request.method = resolved_method(planning_day, request.solve, &why);  // none named: the default
+  if (!why.empty()) result.notes.push_back(why);
   solve_request.lock.reset();
   if (!lock.routes.empty()) solve_request.lock = lock;
   solve_request.initial.reset();
@@ -266,7 +269,7 @@ ReplanResult replan(const Instance& old_day, const Solution& old_plan, const Rep
   } else {
     throw InputError("replan", "no plan serves every user from " + now_text +
                                    " on: neither the current routes with the added users inserted nor the method (" +
-                                   request.solve.method + ", " + to_string(report->status) + ") found one");
+                                   solve_request.method + ", " + to_string(report->status) + ") found one");
   }
 
   // Every route carries its times (the planning day's schedule), so the new day holds them as promised.
@@ -277,7 +280,7 @@ ReplanResult replan(const Instance& old_day, const Solution& old_plan, const Rep
     chosen.routes[r].locked = chosen.routes[r].vehicle != kNoVehicle && !chosen.routes[r].users.empty() &&
                               vehicle_under_way[static_cast<size_t>(chosen.routes[r].vehicle)];
   }
-  chosen.method = "replan+" + request.solve.method;
+  chosen.method = "replan+" + solve_request.method;
   chosen.status = Status::Feasible;
   result.evaluation = evaluate(new_day, chosen, objective);
   if (!result.evaluation.feasible)

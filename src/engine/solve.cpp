@@ -125,8 +125,33 @@ std::optional<Instance> with_vehicle_locks(const Instance& inst, const Solution&
 
 }  // namespace
 
+namespace {
+
+// The default for these options alone (the day's weights unknown).
+std::string default_for(const OptionValues& options) {
+  return options.flag("allow-unassigned") ? "search" : kDefaultMethod;
+}
+
+}  // namespace
+
+std::string resolved_method(const Instance& inst, const SolveRequest& request, std::string* why) {
+  if (why) why->clear();
+  if (!request.method.empty()) return request.method;
+  if (request.options.flag("allow-unassigned")) {
+    if (why) *why = "method search: the default, hgs, returns no partial plans (--allow-unassigned)";
+    return "search";
+  }
+  const Objective objective(request.weights ? *request.weights : Objective::weights_of(inst.params()));
+  if (objective.prices_deviation() && !find_method(kDefaultMethod).prices_deviation) {
+    if (why) *why = std::string("method search: the default, ") + kDefaultMethod +
+                    ", cannot price deviation from the requested pickups (a deviation weight > 0)";
+    return "search";
+  }
+  return kDefaultMethod;
+}
+
 void validate_request(const SolveRequest& r) {
-  const MethodInfo& m = find_method(r.method);
+  const MethodInfo& m = find_method(r.method.empty() ? default_for(r.options) : r.method);
   auto methods_reading = [](const std::string& option) {
     std::string list;
     for (const MethodInfo& other : methods())
@@ -146,10 +171,18 @@ double effective_time_limit(const std::string& method, const OptionValues& optio
   if (options.given("time-limit")) return options.number("time-limit", 0);
   if (options.given("max-iterations") || options.given("max-no-improvement"))
     return std::numeric_limits<double>::infinity();
-  return find_method(method).default_time_limit_s;
+  return find_method(method.empty() ? default_for(options) : method).default_time_limit_s;
 }
 
 SolveReport solve(const Instance& inst, const SolveRequest& request) {
+  if (request.method.empty()) {  // the default, named once here: every path below reads a method by name
+    SolveRequest named = request;
+    std::string why;
+    named.method = resolved_method(inst, request, &why);
+    SolveReport report = solve(inst, named);
+    if (!why.empty()) report.notes.insert(report.notes.begin(), why);
+    return report;
+  }
   if (inst.is_dropoff()) return solve_dropoff(inst, request);
   if (request.lock) {
     if (std::optional<Instance> pinned = with_vehicle_locks(inst, *request.lock)) {

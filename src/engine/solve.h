@@ -23,7 +23,7 @@
 namespace nctd::engine {
 
 struct SolveRequest {
-  std::string method = "search";
+  std::string method;                            // empty: the default (resolved_method)
   OptionValues options;                          // parsed values, names from option_table()
   std::optional<Weights> weights;                // default: the instance's params weights
   std::optional<Solution> initial;               // starting plan; only for methods that read "warm-start"
@@ -56,6 +56,14 @@ struct SolveReport {
 // the evaluator.
 SolveReport solve(const Instance& inst, const SolveRequest& request);
 
+// The method a request runs: the one it names, else the default, hgs (the
+// population search, docs/SEARCH.md), except where only search can go: a
+// day whose objective prices deviation from the requested pickups, or
+// --allow-unassigned (partial plans of an over-full day). Then search, and
+// *why (when given) says so; it is left empty otherwise.
+std::string resolved_method(const Instance& inst, const SolveRequest& request, std::string* why = nullptr);
+inline constexpr const char* kDefaultMethod = "hgs";
+
 // The request checks solve() starts with (unknown method, an option the
 // method does not read, a warm start it does not take), for callers that
 // run many solves and must refuse a bad request before the first one.
@@ -63,7 +71,8 @@ void validate_request(const SolveRequest& request);
 
 // The time limit solve() applies: --time-limit when given; none when an
 // iteration or no-improvement limit is given without it (no hidden default
-// cuts an explicit budget); else the method's default.
+// cuts an explicit budget); else the method's default (method empty: the
+// default method's).
 double effective_time_limit(const std::string& method, const OptionValues& options);
 
 }  // namespace nctd::engine

@@ -306,7 +306,10 @@ SearchResult solve_population_search(const Instance& inst, const PopulationSearc
   };
   if (threads == 1) {
     Island& island = *islands[0];
-    while (!stop.stop_requested()) {
+    // The first iteration runs whatever the stop says: it educates the first
+    // given plan (the construction), whose feasible start the descent keeps,
+    // so that a run stopped at once (SIGTERM on a queued request) still answers.
+    for (bool first = true; first || !stop.stop_requested(); first = false) {
       const bool improved = island.step();
       ++iteration;
       best = island.best() ? &*island.best() : nullptr;
@@ -319,7 +322,7 @@ SearchResult solve_population_search(const Instance& inst, const PopulationSearc
     if (budget >= 0)
       for (int t = 0; t < threads; ++t) share[t] = budget / threads + (t < budget % threads ? 1 : 0);
     const long epoch = std::max<long>(1, opt.epoch);
-    while (!stop.stop_requested()) {
+    for (bool first = true; first || !stop.stop_requested(); first = false) {  // the first epoch's first step: as above
       std::vector<long> before(threads);
       std::vector<std::thread> workers;
       std::vector<std::exception_ptr> failures(threads);  // an error in an island ends the run, as with one
@@ -328,7 +331,8 @@ SearchResult solve_population_search(const Instance& inst, const PopulationSearc
         workers.emplace_back([&, t] {
           try {
             Island& island = *islands[t];
-            for (long k = 0; k < epoch && (share[t] < 0 || island.iterations() < share[t]) && !stop.stop_requested();
+            for (long k = 0; k < epoch && (share[t] < 0 || island.iterations() < share[t]) &&
+                             (island.iterations() == 0 || !stop.stop_requested());
                  ++k)
               island.step();
           } catch (...) {

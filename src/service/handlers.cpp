@@ -106,8 +106,10 @@ Weights read_weights(const Envelope& env, const Instance& day) {
 engine::SolveRequest read_method(const Envelope& env, const Limits& limits, const Instance& day,
                                  std::vector<std::string>& notes) {
   engine::SolveRequest req;
-  if (const json* m = env.find("method")) req.method = io::read_string(*m, "method");
-  engine::find_method(req.method);
+  if (const json* m = env.find("method")) {
+    req.method = io::read_string(*m, "method");
+    engine::find_method(req.method);  // an unknown method before its options
+  }
   if (const json* opts = env.find("options")) {
     if (!opts->is_object()) throw InputError("options", "expected an object of option values");
     for (const auto& [name, value] : opts->items()) {
@@ -129,6 +131,9 @@ engine::SolveRequest read_method(const Envelope& env, const Limits& limits, cons
     }
   }
   if (env.find("weights")) req.weights = read_weights(env, day);
+  std::string why;
+  req.method = engine::resolved_method(day, req, &why);  // none named: the default, as the CLI's
+  if (!why.empty()) notes.push_back(why);
   // The service's cap: no request runs longer than max_time_limit_s, nor without a limit. A method that reads
   // no time limit (insertion) runs to its end, which is quick.
   if (engine::find_method(req.method).reads("time-limit")) {

@@ -43,6 +43,47 @@ TEST(Registry, EveryMethodSolvesTheWorkedExampleWithItsDefaults) {
   EXPECT_EQ(names, (std::set<std::string>{"search", "hgs", "milp", "exact", "insertion", "nsga2", "moead"}));
 }
 
+// A request that names no method runs the default, hgs, except where only
+// search can go (partial plans, deviation pricing), and then says why.
+TEST(Registry, TheDefaultMethodIsHgsWhereItCanGo) {
+  const Instance inst = testing::worked_example();
+  SolveRequest r;
+  std::string why = "stale";
+  EXPECT_EQ(resolved_method(inst, r, &why), "hgs");
+  EXPECT_EQ(why, "");
+  r.options.set("time-limit", 0.2);
+  const SolveReport plain = solve(inst, r);
+  EXPECT_EQ(plain.method, "hgs");
+  ASSERT_TRUE(plain.solution);
+  EXPECT_EQ(plain.solution->method, "hgs");
+
+  SolveRequest partial;
+  partial.options.set("allow-unassigned", true);
+  partial.options.set("time-limit", 0.2);
+  EXPECT_EQ(resolved_method(inst, partial, &why), "search");
+  EXPECT_NE(why.find("--allow-unassigned"), std::string::npos) << why;
+  EXPECT_NO_THROW(validate_request(partial));  // the option is search's, and search is what runs
+  const SolveReport rep = solve(inst, partial);
+  EXPECT_EQ(rep.method, "search");
+  ASSERT_FALSE(rep.notes.empty());
+  EXPECT_EQ(rep.notes.front(), why);
+
+  SolveRequest deviation;
+  Weights w = Objective::weights_of(inst.params());
+  w.deviation = 0.2;
+  deviation.weights = w;
+  deviation.options.set("time-limit", 0.2);
+  EXPECT_EQ(resolved_method(inst, deviation, &why), "search");
+  EXPECT_NE(why.find("deviation"), std::string::npos) << why;
+  EXPECT_EQ(solve(inst, deviation).method, "search");
+
+  SolveRequest named;  // a named method is never replaced
+  named.method = "insertion";
+  EXPECT_EQ(resolved_method(inst, named, &why), "insertion");
+  EXPECT_EQ(why, "");
+  EXPECT_EQ(effective_time_limit("", {}), find_method("hgs").default_time_limit_s);
+}
+
 TEST(Registry, OptionsAreDeclaredOnceAndEveryMethodOptionExists) {
   std::set<std::string> seen;
   for (const OptionSpec& s : option_table()) EXPECT_TRUE(seen.insert(s.name).second) << "declared twice: " << s.name;

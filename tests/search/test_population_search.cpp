@@ -5,6 +5,7 @@
 // and the method end to end (optimum by enumeration, determinism, time limit).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 
 #include "core/evaluator.h"
@@ -294,6 +295,56 @@ TEST(PopulationSearch, IslandsReportEveryNewBestAsAnImprovement) {
       }
   }
   EXPECT_GT(drops, 0);
+}
+
+// A queued request that SIGTERM reaches before it starts: the stop is set
+// before the first iteration, and the run still answers with the plan its
+// first descent starts from (the construction), for one island and two.
+TEST(PopulationSearch, AStopBeforeTheFirstIterationStillAnswers) {
+  const Instance inst = io::load_instance(std::string(NCTD_SOURCE_DIR) + "/examples/maebashi-sim-20-0001.json");
+  for (int threads : {1, 2}) {
+    PopulationSearchOptions opt;
+    opt.threads = threads;
+    const std::atomic<bool> interrupted{true};
+    StopToken stop({.time_limit_s = 60}, &interrupted);
+    const SearchResult r = solve_population_search(inst, opt, stop);
+    ASSERT_TRUE(r.best) << threads << " threads";
+    EXPECT_TRUE(evaluate(inst, *r.best).feasible);
+    EXPECT_LE(r.iterations, threads);
+  }
+}
+
+// The descent reports every feasible plan it passes (set_on_feasible): from
+// a feasible start, the hook fires before the first move, and after a move
+// only when the plan then breaks nothing.
+TEST(PenalisedLocalSearch, ReportsTheFeasiblePlansItPasses) {
+  const Instance inst = io::load_instance(std::string(NCTD_SOURCE_DIR) + "/examples/maebashi-sim-20-0001.json");
+  const SegmentModel model(inst);
+  const Neighbours nb(inst, 8);
+  int feasible_start = 0, feasible_ends = 0, calls_when_infeasible = 0, calls = 0;
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    Rng rng(seed);
+    std::vector<std::vector<int>> slots(inst.num_vehicles());
+    for (int u = 1; u <= inst.num_users(); ++u)  // round robin: windows and seats broken at will
+      slots[static_cast<size_t>(rng.below(static_cast<uint64_t>(inst.num_vehicles())))].push_back(u);
+    PenalisedState s(model, Penalties{1000, 1000, 1000});  // high: most descents end feasible
+    s.load(slots);
+    feasible_start += s.feasible() ? 1 : 0;
+    PenalisedLocalSearch ls(nb);
+    ls.set_on_feasible([&] {
+      ++calls;
+      if (!s.feasible()) ++calls_when_infeasible;
+    });
+    ls.run(s, rng, [] { return false; });
+    s.check_consistency();
+    if (s.feasible()) {
+      ++feasible_ends;
+      EXPECT_GT(calls, 0) << "seed " << seed;  // its end at least, which it passed
+    }
+  }
+  EXPECT_EQ(calls_when_infeasible, 0);
+  EXPECT_GT(feasible_ends, 0);
+  EXPECT_EQ(feasible_start, 0);  // random plans break rules: every call came from a move
 }
 
 TEST(PopulationSearch, HonoursTimeLimit) {
