@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <mutex>
@@ -13,10 +14,38 @@
 #include "apps/commands.h"
 #include "apps/stop_signals.h"
 #include "core/errors.h"
+#include "core/fmt_detail.h"
+#include "core/utf8.h"
 #include "io/files.h"
 #include "service/server.h"
 
 namespace nctd::cli {
+
+namespace {
+
+// Checked here rather than by CLI11's Range, which lets NaN through (`--max-body-mb nan` removed the limit).
+void check_finite_range(double value, double lo, double hi, const char* option) {
+  if (!(std::isfinite(value) && value >= lo && value <= hi))
+    throw InputError(option, "must be a number in [" + detail::fmtnum(lo) + ", " + detail::fmtnum(hi) + "], got " +
+                                 detail::fmtnum(value));
+}
+
+// The token is the file's first line without surrounding blanks (a second line, a blank first line or a
+// trailing tab locked every client out); an empty or non-UTF-8 first line is refused at start.
+std::string read_token(const std::string& path) {
+  const std::string text = io::read_text_file(path);
+  std::string line = text.substr(0, text.find_first_of("\r\n"));
+  const char* blanks = " \t\v\f";
+  const size_t first = line.find_first_not_of(blanks);
+  line = first == std::string::npos ? "" : line.substr(first, line.find_last_not_of(blanks) - first + 1);
+  if (line.empty())
+    throw InputError("--token-file", path + ": the first line holds no token (the token is the first line, trimmed)");
+  if (invalid_utf8_offset(line) || line.find_first_of(std::string("\0", 1)) != std::string::npos)
+    throw InputError("--token-file", path + ": the token must be UTF-8 text");
+  return line;
+}
+
+}  // namespace
 
 Action add_serve_command(CLI::App& app) {
   struct Args {
@@ -44,26 +73,22 @@ Action add_serve_command(CLI::App& app) {
   cmd->add_option("--queue", args->options.queue, "POST requests that may wait for a worker (more: 503)")
       ->capture_default_str()
       ->check(CLI::Range(0, 4096));
-  cmd->add_option("--max-body-mb", args->max_body_mb, "largest request body in MB (more: 413)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.001, 1024.0));
+  cmd->add_option("--max-body-mb", args->max_body_mb, "largest request body in MB, decoded (more: 413); [0.001, 1024]")
+      ->capture_default_str();
   cmd->add_option("--max-time-limit", args->options.limits.max_time_limit_s,
-                  "seconds: every solve's time limit is capped here (and set to it when a request gives none)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.01, 86400.0));
+                  "seconds: every solve's time limit is capped here (and set to it when a request gives none); "
+                  "[0.01, 86400]")
+      ->capture_default_str();
   cmd->add_option("--token-file", args->token_file,
                   "require 'Authorization: Bearer <token>' with the token in this file (GET /health stays open)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--log", args->log_file, "access log file, one JSON line per request ('-': stderr)");
   return [args] {
     service::ServeOptions opt = args->options;
+    check_finite_range(args->max_body_mb, 0.001, 1024, "--max-body-mb");
+    check_finite_range(opt.limits.max_time_limit_s, 0.01, 86400, "--max-time-limit");
     opt.max_body_bytes = static_cast<size_t>(args->max_body_mb * 1024 * 1024);
-    if (!args->token_file.empty()) {
-      std::string token = io::read_text_file(args->token_file);
-      while (!token.empty() && (token.back() == '\n' || token.back() == '\r' || token.back() == ' ')) token.pop_back();
-      if (token.empty()) throw InputError("--token-file", args->token_file + " holds no token");
-      opt.token = token;
-    }
+    if (!args->token_file.empty()) opt.token = read_token(args->token_file);
     auto log_mutex = std::make_shared<std::mutex>();
     std::shared_ptr<std::FILE> log_file;
     if (args->log_file == "-") {

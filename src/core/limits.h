@@ -39,6 +39,12 @@ inline constexpr double kMaxWeight = 1e6;
 // measured in docs/RELIABILITY.md).
 inline constexpr int kMaxUsers = 5000;
 
+// Nesting of JSON arrays and objects in any document nctd reads (a day, a
+// plan, a service request): the deepest the formats use is 5, an envelope
+// adds 1. Refused while parsing, before anything recurses over the tree
+// (issue 31: 100 000 nested objects crashed `nctd serve` by stack overflow).
+inline constexpr int kMaxJsonDepth = 64;
+
 // Bytes nctd reads from one input file, unless the environment variable
 // kMaxInputBytesVariable says otherwise (a positive integer).
 inline constexpr uint64_t kDefaultMaxInputBytes = uint64_t{256} << 20;  // 256 MiB

@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/limits.h"
+#include "core/utf8.h"
 #include "io/json_fields.h"
 
 namespace nctd::io {
@@ -123,6 +125,11 @@ class StrictDomBuilder : public nlohmann::json_sax<json> {
     return true;
   }
   bool open(json&& empty) {
+    if (stack_.size() >= static_cast<size_t>(limits::kMaxJsonDepth)) {  // before the tree is any deeper
+      error_.emplace(current_path(true), "nested deeper than " + std::to_string(limits::kMaxJsonDepth) +
+                                             " levels of arrays and objects (nctd's limit)");
+      return false;
+    }
     // Pointers stay valid: a parent grows only after this child is closed.
     stack_.push_back({insert(std::move(empty)), {}});
     return true;
@@ -141,11 +148,19 @@ class StrictDomBuilder : public nlohmann::json_sax<json> {
 }  // namespace
 
 json parse_json_text(const std::string& text) {
+  // UTF-16 (as Windows tools save "Unicode" text) starts with its byte-order mark, or has a zero byte beside ASCII.
+  if (text.rfind("\xFF\xFE", 0) == 0 || text.rfind("\xFE\xFF", 0) == 0 ||
+      (text.size() >= 2 && (text[0] == '\0' || text[1] == '\0')))
+    throw SyntaxError("", "malformed JSON: the text is UTF-16; JSON must be UTF-8");
+  if (const std::string problem = utf8_problem(text); !problem.empty())
+    throw SyntaxError("", "malformed JSON: " + problem + "; JSON must be UTF-8");
   StrictDomBuilder builder(text);
   const bool ok = json::sax_parse(text, &builder);
   if (builder.error()) throw *builder.error();
   if (!ok) throw SyntaxError("", "malformed JSON");  // defensive: every failure reports above
   return std::move(builder.result());
 }
+
+std::string dump_json(const json& j, int indent) { return j.dump(indent, ' ', false, json::error_handler_t::replace); }
 
 }  // namespace nctd::io

@@ -1,5 +1,6 @@
 #include "service/handlers.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -48,7 +49,7 @@ class Pass {
 Reply json_reply(const json& j, int status = 200) {
   Reply r;
   r.status = status;
-  r.body = j.dump(2) + "\n";
+  r.body = io::dump_json(j, 2) + "\n";  // (messages may echo bytes of the request)
   return r;
 }
 
@@ -191,7 +192,12 @@ Reply do_solve(const json& body, const Limits& limits, const std::atomic<bool>* 
   const Instance day = read_day(env.require("instance"), bare ? "" : "instance", log);
   std::vector<std::string> notes;
   engine::SolveRequest req = read_method(env, limits, day, notes);
-  if (const json* lock = env.find("lock")) req.lock = read_plan(*lock, day, "lock");
+  if (const json* lock = env.find("lock")) {
+    req.lock = read_plan(*lock, day, "lock");
+    if (std::none_of(req.lock->routes.begin(), req.lock->routes.end(),
+                     [](const Route& r) { return r.locked || r.locked_to_vehicle; }))  // as solve --lock
+      throw InputError("lock", "the plan marks no route \"locked\": true or \"vehicle\"");
+  }
   if (const json* warm = env.find("warm_start")) req.initial = read_plan(*warm, day, "warm_start");
   req.interrupt = cancel;
   engine::validate_request(req);  // a bad request is refused before it waits for a worker

@@ -27,9 +27,14 @@ struct ServeOptions {
   int queue = 8;    // POST requests waiting for a worker; one more is refused (503)
   size_t max_body_bytes = 8 << 20;
   Limits limits;
-  std::string token;  // "": no auth
-  int connection_threads = 16;
-  int read_timeout_s = 10;  // a request (or its body) that stops arriving this long is answered 408
+  std::string token;            // "": no auth
+  int connection_threads = 64;  // connections served at once (each a thread); more wait in the backlog
+  int backlog = 512;            // connections the kernel queues for accept() (capped by net.core.somaxconn)
+  int read_timeout_s = 10;      // a request (or its body) that stops arriving this long is answered 408
+  // A request's line and headers must all arrive within this of the connection's start (or of its last
+  // reply), else the connection is closed; its body must arrive within this of the headers (else 408).
+  // A client sending one byte at a time cannot extend either.
+  double request_timeout_s = 10;
   // Where the access log goes, one JSON object per line (default: none).
   std::function<void(const std::string&)> log;
 };

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/errors.h"
+#include "core/limits.h"
 #include "io/json_text.h"
 
 namespace nctd::io {
@@ -51,6 +52,36 @@ TEST(JsonText, AHugeTokenGivesAShortMessage) {
   const std::string text = "{\"x\": 1" + std::string(100000, '7') + "e99999}";
   const InputError e = error_of(text);
   EXPECT_LT(std::string(e.what()).size(), 400u) << std::string(e.what()).substr(0, 400);
+}
+
+// Issue 31: nesting is bounded while parsing (a service request of 100 000 nested objects overflowed the
+// stack of whatever recursed over the tree next), with the CLI and the service sharing the one limit.
+TEST(JsonText, NestingDeeperThanTheLimitIsRefusedWhileParsing) {
+  std::string at_limit = std::string(limits::kMaxJsonDepth, '[') + std::string(limits::kMaxJsonDepth, ']');
+  EXPECT_NO_THROW(parse_json_text(at_limit));
+  const std::string over = std::string(limits::kMaxJsonDepth + 1, '[') + std::string(limits::kMaxJsonDepth + 1, ']');
+  EXPECT_NE(std::string(error_of(over).what()).find("nested deeper than 64 levels"), std::string::npos);
+  std::string objects;
+  for (int i = 0; i < 100000; ++i) objects += "{\"a\":";
+  objects += "1" + std::string(100000, '}');
+  const InputError e = error_of(objects);
+  EXPECT_EQ(e.path().rfind("a.a.a", 0), 0u) << e.what();
+  EXPECT_NE(std::string(e.what()).find("nested deeper than"), std::string::npos);
+}
+
+TEST(JsonText, TextThatIsNotUtf8IsRefusedWithItsPosition) {
+  EXPECT_STREQ(error_of("{\n  \"name\": \"caf\xe9\"\n}").what(),
+               "malformed JSON: not UTF-8 at line 2, column 15 (byte 0xE9); JSON must be UTF-8");
+  EXPECT_NE(std::string(error_of(std::string("\xff\xfe{\0}\0", 6)).what()).find("UTF-16"), std::string::npos);
+  EXPECT_NE(std::string(error_of(std::string("{\0}\0", 4)).what()).find("UTF-16"), std::string::npos);
+  EXPECT_NE(std::string(error_of("\"\xed\xa0\x80\"").what()).find("not UTF-8"), std::string::npos);  // a surrogate
+  EXPECT_EQ(parse_json_text("\xEF\xBB\xBF\"\xe3\x81\x82\""), json("\xe3\x81\x82"));  // a BOM, then UTF-8 text
+}
+
+TEST(JsonText, DumpReplacesBytesThatAreNotUtf8) {
+  const json j = {{"message", "no endpoint GET /\xff"}};
+  EXPECT_THROW((void)j.dump(), json::type_error);  // what crashed `nctd serve`
+  EXPECT_EQ(dump_json(j), "{\"message\":\"no endpoint GET /\xef\xbf\xbd\"}");
 }
 
 }  // namespace

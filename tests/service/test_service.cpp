@@ -16,8 +16,10 @@
 #include <fstream>
 #include <future>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
+#include "core/errors.h"
 #include "io/instance_json.h"
 #include "service/server.h"
 #include "support/test_support.h"
@@ -346,7 +348,7 @@ TEST(Service, SigtermDuringLoadAnswersEveryAcceptedRequest) {
     const auto [status, body] = f.get();
     ASSERT_EQ(status, 200) << body;  // none lost
     const json j = json::parse(body);
-    EXPECT_TRUE(j["status"] == "interrupted" || j["status"] == "feasible") << j["status"];
+    EXPECT_TRUE(j["status"] == "interrupted" || j["status"] == "feasible") << body.substr(0, 400);
     EXPECT_EQ(j["feasible"], true);
   }
   int wstatus = 0;
@@ -363,6 +365,326 @@ TEST(Service, SigtermDuringLoadAnswersEveryAcceptedRequest) {
   }
   EXPECT_EQ(solves, 6);
   EXPECT_GE(lines, 8);
+}
+
+// Issue 31: what one client sends must never end or starve the service.
+
+// A raw connection to the server: sends bytes as given (no client library fixes them) and reads the reply.
+class Raw {
+ public:
+  explicit Raw(int port) : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(port));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+  }
+  ~Raw() { close(fd_); }
+  bool connected() const { return connected_; }
+  bool send_text(const std::string& text) {
+    return ::send(fd_, text.data(), text.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(text.size());
+  }
+  // Everything until the server closes or `seconds` pass.
+  std::string read_all(double seconds = 5) {
+    timeval wait{0, 100000};
+    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &wait, sizeof wait);
+    std::string reply;
+    char chunk[4096];
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < until) {
+      const ssize_t n = recv(fd_, chunk, sizeof chunk, 0);
+      if (n == 0) {
+        closed_ = true;
+        break;
+      }
+      if (n > 0) reply.append(chunk, static_cast<size_t>(n));
+    }
+    return reply;
+  }
+  bool closed() const { return closed_; }
+
+ private:
+  int fd_;
+  bool connected_ = false, closed_ = false;
+};
+
+// The status of a raw reply, and its JSON body's error message.
+int status_of(const std::string& reply) {
+  return reply.rfind("HTTP/1.1 ", 0) == 0 ? std::stoi(reply.substr(9, 3)) : -1;
+}
+std::string message_of(const std::string& reply) {
+  const size_t body = reply.find("\r\n\r\n");
+  if (body == std::string::npos) return "";
+  return json::parse(reply.substr(body + 4))["error"]["message"].get<std::string>();
+}
+
+// /health answers, and fast: the server is up and not starved.
+void expect_healthy(const Live& live) {
+  httplib::Client c("127.0.0.1", live.port());
+  c.set_read_timeout(5, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = c.Get("/health");
+  ASSERT_TRUE(r) << "the server no longer answers";
+  EXPECT_EQ(r->status, 200);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.5);
+}
+
+TEST(ServiceReliability, BytesThatAreNotUtf8InThePathOrMethodGetAJsonReply) {
+  service::ServeOptions opt;
+  opt.token = "t";
+  Live live(opt);  // with the access log on, as the method is logged too
+  for (const std::string& line : {std::string("GET /\xff HTTP/1.1"), std::string("GET /%ff HTTP/1.1"),
+                                  std::string("G\xffT / HTTP/1.1"), std::string("POST /\xc3\x28 HTTP/1.1")}) {
+    Raw raw(live.port());
+    ASSERT_TRUE(raw.connected());
+    ASSERT_TRUE(raw.send_text(line + "\r\nHost: x\r\nContent-Length: 0\r\n\r\n"));
+    const std::string reply = raw.read_all(2);
+    const int status = status_of(reply);
+    EXPECT_TRUE(status == 404 || status == 400) << reply;
+    // The body is JSON, with the bad bytes replaced (U+FFFD), never raw.
+    const size_t body = reply.find("\r\n\r\n");
+    ASSERT_NE(body, std::string::npos) << reply;
+    EXPECT_NO_THROW((void)json::parse(reply.substr(body + 4))) << reply;
+    expect_healthy(live);
+  }
+  for (int i = 0; i < 100 && live.log().size() < 8; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (const std::string& line : live.log()) EXPECT_NO_THROW((void)json::parse(line)) << line;
+}
+
+TEST(ServiceReliability, BodiesThatAreNotUtf8AreRefusedWithTheirPosition) {
+  Live live;
+  auto c = live.client();
+  auto r = c.Post("/check", std::string("{\"name\": \"caf\xe9\"}"), "application/json");  // Latin-1 é
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400) << r->body;
+  EXPECT_NE(body_of(r)["error"]["message"].get<std::string>().find("not UTF-8 at line 1, column 14 (byte 0xE9)"),
+            std::string::npos)
+      << r->body;
+  r = c.Post("/solve", std::string("\xff\xfe{\0}\0", 6), "application/json");  // UTF-16 with its byte-order mark
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400) << r->body;
+  EXPECT_NE(r->body.find("UTF-16"), std::string::npos) << r->body;
+}
+
+TEST(ServiceReliability, NestingBeyondTheLimitIsRefusedBeforeAnythingRecurses) {
+  Live live;
+  auto c = live.client();
+  std::string deep;
+  for (int i = 0; i < 100000; ++i) deep += "{\"a\": ";
+  deep += "1" + std::string(100000, '}');
+  for (const char* path : {"/solve", "/check", "/evaluate"}) {
+    const auto r = c.Post(path, deep, "application/json");
+    ASSERT_TRUE(r) << path << ": the server died";
+    EXPECT_EQ(r->status, 400) << path;
+    EXPECT_NE(r->body.find("nested deeper than 64 levels"), std::string::npos) << r->body.substr(0, 300);
+  }
+  std::string arrays = std::string(500000, '[') + std::string(500000, ']');
+  EXPECT_EQ(c.Post("/solve", arrays, "application/json")->status, 400);
+  // A deep warm start inside a valid envelope: the same answer, not a crash.
+  std::string warm;
+  for (int i = 0; i < 70; ++i) warm += "[";
+  warm += std::string(70, ']');
+  const auto r =
+      c.Post("/solve", "{\"instance\": " + example("worked-example.json") + ", \"warm_start\": " + warm + "}",
+             "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400);
+  EXPECT_NE(r->body.find("warm_start"), std::string::npos) << r->body.substr(0, 300);
+  expect_healthy(live);
+}
+
+TEST(ServiceReliability, ChunkedAndCompressedBodiesAreBoundedByTheirDecodedSize) {
+  service::ServeOptions opt;
+  opt.max_body_bytes = 64 << 10;
+  Live live(opt);
+  // 20 MB of blanks, gzip-compressed by the client to some 20 kB: under the limit as sent, far over it decoded.
+  httplib::Client gz("127.0.0.1", live.port());
+  gz.set_compress(true);
+  auto r = gz.Post("/check", std::string(20 << 20, ' '), "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 413) << r->body.substr(0, 300);
+  EXPECT_NE(r->body.find("limit of 65536 bytes (decoded)"), std::string::npos) << r->body.substr(0, 300);
+  // 64 MB in 64 kB chunks (no Content-Length at all).
+  httplib::Client chunked("127.0.0.1", live.port());
+  int sent = 0;
+  r = chunked.Post(
+      "/solve",
+      [&](size_t, httplib::DataSink& sink) {
+        const std::string chunk(64 << 10, ' ');
+        if (sent++ < 1024) return sink.write(chunk.data(), chunk.size());
+        sink.done();
+        return true;
+      },
+      "application/json");
+  if (r) {  // the server may close before the client has sent everything: then there is no reply to read
+    EXPECT_EQ(r->status, 413) << r->body.substr(0, 300);
+  }
+  EXPECT_LT(sent, 1024) << "the server read the whole chunked body";
+  // Within the limit, chunked and compressed bodies are read as any other.
+  const std::string day = example("worked-example.json");
+  r = gz.Post("/check", day, "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200) << r->body;
+  expect_healthy(live);
+}
+
+TEST(ServiceReliability, JsonIsReadWhateverTheContentTypeButAMultipartFormIs415) {
+  Live live;
+  auto c = live.client();
+  // 11 kB or more: curl's default (a form type) hit httplib's 8 kB form limit and was answered 413.
+  const std::string day = example("maebashi-sim-20-0001.json") + std::string(8192, ' ');
+  for (const char* type : {"application/x-www-form-urlencoded", "text/plain", "application/json; charset=utf-8"}) {
+    const auto r = c.Post("/check", day, type);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200) << type << ": " << r->body.substr(0, 300);
+  }
+  httplib::MultipartFormDataItems items = {{"day", day, "day.json", "application/json"}};
+  auto r = c.Post("/check", items);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 415) << r->body;
+  EXPECT_NE(r->body.find("application/json"), std::string::npos);
+  // TRACE and CONNECT with a body: 405 at once (was 408 after the read timeout).
+  for (const std::string method : {"TRACE", "CONNECT", "PUT", "DELETE"}) {
+    Raw raw(live.port());
+    const auto t0 = std::chrono::steady_clock::now();
+    ASSERT_TRUE(raw.send_text(method + " /check HTTP/1.1\r\nHost: x\r\nContent-Length: " + std::to_string(day.size()) +
+                              "\r\n\r\n" + day));
+    const std::string reply = raw.read_all(3);
+    EXPECT_EQ(status_of(reply), 405) << reply;
+    EXPECT_NE(reply.find("Allow: GET, HEAD, POST"), std::string::npos) << reply;
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  }
+  expect_healthy(live);
+}
+
+TEST(ServiceReliability, ClientsThatTrickleCannotExtendTheirDeadline) {
+  service::ServeOptions opt;
+  opt.request_timeout_s = 1;
+  opt.read_timeout_s = 1;
+  opt.connection_threads = 4;  // fewer threads than trickling clients
+  Live live(opt);
+  // Headers, one byte every 0.3 s (each read well within the read timeout): closed after about 1 s.
+  std::vector<std::unique_ptr<Raw>> slow;
+  for (int i = 0; i < 6; ++i) slow.push_back(std::make_unique<Raw>(live.port()));
+  const std::string request = "POST /check HTTP/1.1\r\nHost: x\r\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  size_t at = 0;
+  bool all_closed = false;
+  while (!all_closed && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(6)) {
+    all_closed = true;
+    for (auto& raw : slow) all_closed = !raw->send_text(request.substr(at % request.size(), 1)) && all_closed;
+    ++at;
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_TRUE(all_closed);
+  EXPECT_LT(s, 4.0);
+  expect_healthy(live);
+  // A body, one byte every 0.3 s: 408 once its deadline has passed.
+  Raw body(live.port());
+  ASSERT_TRUE(body.send_text("POST /check HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n\r\n"));
+  const auto t1 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 20 && body.send_text(" "); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::string reply = body.read_all(3);
+  EXPECT_EQ(status_of(reply), 408) << reply;
+  EXPECT_NE(message_of(reply).find("did not arrive in 1 s"), std::string::npos) << reply;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 5.0);
+}
+
+TEST(ServiceReliability, ASecondServerCannotTakeTheSamePort) {
+  Live first;
+  service::ServeOptions opt;
+  opt.port = first.port();
+  service::Server second(opt);
+  EXPECT_THROW(second.bind(), InputError);  // SO_REUSEPORT let it start and take half the connections
+  expect_healthy(first);
+}
+
+TEST(ServiceReliability, TheListenBacklogIsWide) {
+  Live live;
+  // ss(8) shows a listening socket's backlog as its Send-Q; httplib's own is 5.
+  FILE* p = popen(("ss -ltnH 'sport = :" + std::to_string(live.port()) + "' 2>/dev/null").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char line[512] = {0};
+  const bool got = std::fgets(line, sizeof line, p) != nullptr;
+  pclose(p);
+  if (!got) GTEST_SKIP() << "ss(8) is not available";
+  std::istringstream in(line);
+  std::string state;
+  int recv_q = 0, send_q = 0;
+  in >> state >> recv_q >> send_q;
+  EXPECT_GE(send_q, 128) << line;
+}
+
+TEST(ServiceReliability, ALockPlanWithoutALockedRouteIsRefusedAsTheCliDoes) {
+  Live live;
+  auto c = live.client();
+  const json day = json::parse(example("worked-example.json"));
+  auto r = c.Post("/solve", json{{"instance", day}, {"method", "insertion"}}.dump(), "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  json plan = body_of(r);
+  r = c.Post("/solve", json{{"instance", day}, {"lock", plan}}.dump(), "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 422) << r->body.substr(0, 300);
+  EXPECT_EQ(body_of(r)["error"]["path"], "lock");
+  EXPECT_NE(r->body.find("marks no route"), std::string::npos);
+  plan["routes"][0]["locked"] = true;
+  r = c.Post("/solve", json{{"instance", day}, {"lock", plan}, {"method", "insertion"}}.dump(), "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200) << r->body.substr(0, 300);
+}
+
+// The binary's start-up checks: what runs `nctd serve ARGS` prints and its exit status (it must exit at once).
+std::pair<int, std::string> serve_startup(const std::string& args) {
+  const std::string command = "timeout 10 " + std::string(NCTD_BINARY) + " serve " + args + " 2>&1";
+  FILE* p = popen(command.c_str(), "r");
+  std::string out;
+  char buf[512];
+  while (p && std::fgets(buf, sizeof buf, p)) out += buf;
+  const int status = p ? pclose(p) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(ServiceReliability, NanLimitsAndEmptyTokensAreRefusedAtStart) {
+  for (const std::string& args :
+       {"--max-body-mb nan", "--max-time-limit nan", "--max-body-mb inf", "--max-time-limit -1", "--max-body-mb 0"}) {
+    const auto [code, out] = serve_startup("--port 0 " + args);
+    EXPECT_EQ(code, 2) << args << ": " << out;
+    EXPECT_NE(out.find(args.substr(0, args.find(' '))), std::string::npos) << out;
+  }
+  const std::string dir = ::testing::TempDir();
+  for (const std::string& text :
+       {std::string(""), std::string("\n"), std::string("\nsecret\n"), std::string(" \t\n")}) {
+    const std::string file = dir + "/nctd-empty-token";
+    { std::ofstream(file) << text; }
+    const auto [code, out] = serve_startup("--port 0 --token-file " + file);
+    EXPECT_EQ(code, 2) << out;
+    EXPECT_NE(out.find("--token-file"), std::string::npos) << out;
+  }
+}
+
+TEST(ServiceReliability, TheTokenIsTheFirstLineOfItsFileTrimmed) {
+  const int port = 26000 + static_cast<int>(getpid() % 5000);
+  const std::string file = ::testing::TempDir() + "/nctd-token-lines-" + std::to_string(port);
+  { std::ofstream(file) << " tok-" << port << "\t\r\nsecond line\n"; }
+  std::vector<std::string> args = {NCTD_BINARY, "serve", "--port", std::to_string(port), "--token-file", file};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, NCTD_BINARY, nullptr, nullptr, argv.data(), environ), 0);
+  httplib::Client c("127.0.0.1", port);
+  for (int i = 0; i < 100 && !c.Get("/health"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(c.Get("/methods")->status, 401);
+  c.set_bearer_token_auth("tok-" + std::to_string(port));
+  const auto r = c.Get("/methods");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  kill(pid, SIGTERM);
+  int wstatus = 0;
+  ASSERT_EQ(waitpid(pid, &wstatus, 0), pid);
+  EXPECT_EQ(WEXITSTATUS(wstatus), 0);
 }
 
 }  // namespace
