@@ -13,6 +13,8 @@
 #include "apps/travel_options.h"
 #include "core/clock.h"
 #include "core/errors.h"
+#include "core/fmt_detail.h"
+#include "core/limits.h"
 #include "engine/plan_json.h"
 #include "engine/replan.h"
 #include "io/files.h"
@@ -86,7 +88,11 @@ Action add_replan_command(CLI::App& app) {
       } catch (const std::logic_error&) {
         throw InputError("--now", "expected HH:MM or minutes, got \"" + args->now + "\"");
       }
+      if (!(request.now <= limits::kMaxMinutes)) throw InputError("--now", limits::above_max_minutes(args->now));
     }
+    // (CLI11's Range lets NaN through.)
+    if (!(args->min_gain_pct >= 0 && args->min_gain_pct <= 100))
+      throw InputError("--min-gain", "must be a percent in [0, 100], got " + detail::fmtnum(args->min_gain_pct));
     request.min_gain = args->min_gain_pct / 100;
     request.cancel = args->cancel;
     const std::vector<std::string> inputs = {args->instance, args->plan, args->travel.travel_table};

@@ -10,6 +10,7 @@
 #include "core/limits.h"
 #include "core/route_rules.h"
 #include "core/tolerance.h"
+#include "core/utf8.h"
 
 namespace nctd {
 
@@ -90,6 +91,28 @@ void validate_spec(const InstanceSpec& s) {
                                   " per day (nctd's limit: the day's travel matrix has (N+1)^2 entries)");
   if (s.vehicles.empty()) throw InputError("vehicles", "must list at least one vehicle");
   validate_params(s.params);
+  // Text from other sources than JSON (CSV, VRPTW files, options) must be UTF-8 too: every output is JSON,
+  // whose writer throws on other bytes. (The importers check first, naming file and line; this is the net.)
+  const auto require_utf8 = [](const std::string& text, const std::string& path) {
+    if (const std::string problem = utf8_problem(text); !problem.empty())
+      throw InputError(path, "\"" + printable_utf8(text) + "\" is " + problem.substr(0, problem.find(" at ")) +
+                                 " (nctd reads and writes UTF-8 text only)");
+  };
+  require_utf8(s.name, "name");
+  for (size_t i = 0; i < n; ++i) {
+    const UserSpec& u = s.users[i];
+    const std::string at = "users[" + std::to_string(i) + "]";
+    require_utf8(u.id, at + ".id");
+    require_utf8(u.name, at + ".name");
+    require_utf8(u.notes, at + ".notes");
+    require_utf8(u.vehicle, at + ".vehicle");
+  }
+  for (size_t k = 0; k < s.vehicles.size(); ++k)
+    require_utf8(s.vehicles[k].id, "vehicles[" + std::to_string(k) + "].id");
+  for (size_t k = 0; k < s.incompatible.size(); ++k) {
+    require_utf8(s.incompatible[k].first, "incompatible[" + std::to_string(k) + "][0]");
+    require_utf8(s.incompatible[k].second, "incompatible[" + std::to_string(k) + "][1]");
+  }
 
   // Locations are needed unless an explicit matrix gives every travel time.
   const bool need_locations = !s.travel_minutes.has_value();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <set>
 
 #include "core/errors.h"
@@ -131,6 +132,13 @@ SetEntry parse_set(const json& j, const std::string& path) {
       const json& v = r.require("first_seed");
       if (!v.is_number_unsigned()) throw InputError(r.path_of("first_seed"), "a non-negative integer");
       s.first_seed = v.get<uint64_t>();
+      // The last seed, first_seed + count - 1, must not wrap past 2^64 - 1 (to 0, 1, ...), as generate and label
+      // refuse it.
+      if (s.first_seed > std::numeric_limits<uint64_t>::max() - static_cast<uint64_t>(s.count - 1))
+        throw InputError(r.path_of("first_seed"),
+                         "first_seed + count - 1 must be at most 18446744073709551615 (seeds "
+                         "do not wrap), got first_seed " +
+                             std::to_string(s.first_seed) + " with count " + std::to_string(s.count));
     }
     if (r.has("vehicles")) {
       s.vehicles = io::read_int(r.require("vehicles"), r.path_of("vehicles"));

@@ -1,6 +1,7 @@
 #include "io/build_instance.h"
 
 #include "core/errors.h"
+#include "core/utf8.h"
 #include "io/travel_providers.h"
 
 namespace nctd::io {
@@ -22,6 +23,12 @@ TravelMatrix chosen_matrix(const InstanceSpec& spec, TravelOptions& options) {
 }
 
 }  // namespace
+
+void require_utf8_name(const std::string& name, const std::string& given, const std::string& file) {
+  if (!invalid_utf8_offset(name)) return;
+  if (!given.empty()) throw InputError("--name", "\"" + printable_utf8(given) + "\" is not UTF-8");
+  throw InputError(printable_utf8(file), "the file's name is not UTF-8, and the day is named after it; give --name");
+}
 
 Instance build_instance(InstanceSpec spec, TravelOptions options) {
   TravelMatrix travel = chosen_matrix(spec, options);

@@ -4,6 +4,7 @@
 // matrix once, and build the Instance around it. Copies of the Instance share
 // nothing with the provider afterwards; they copy the finished numbers.
 #include <optional>
+#include <string>
 
 #include "core/instance.h"
 #include "core/travel_matrix.h"
@@ -25,5 +26,9 @@ struct TravelOptions {
 // table's size does not fit the spec, "detour" for a factor that is bad or
 // does not apply.
 Instance build_instance(InstanceSpec spec, TravelOptions options = {});
+
+// An importer's day name, from --name (`given`) or else the file's name: InputError naming --name or the
+// file when it is not UTF-8 (a Shift-JIS file name from a Japanese Windows share, for instance).
+void require_utf8_name(const std::string& name, const std::string& given, const std::string& file);
 
 }  // namespace nctd::io

@@ -1,12 +1,16 @@
 #include "io/csv.h"
 
 #include "core/errors.h"
+#include "core/utf8.h"
 
 namespace nctd::io {
 
 std::vector<CsvRow> parse_csv(const std::string& input, const std::string& path) {
   std::string_view text(input);
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 BOM
+  // Checked first: a Shift-JIS roster (Excel in Japan saves "CSV" so) reached the JSON writer, which threw.
+  if (const std::string problem = utf8_problem(text); !problem.empty())
+    throw InputError(path, problem + ": the file must be UTF-8 (Shift-JIS? save it as \"CSV UTF-8\")");
   std::vector<CsvRow> rows;
   CsvRow row;
   std::string field;
@@ -38,7 +42,7 @@ std::vector<CsvRow> parse_csv(const std::string& input, const std::string& path)
           after_quote = true;
         }
       } else {
-        if (c == '\n') ++line;
+        if (c == '\n' || (c == '\r' && (i + 1 >= text.size() || text[i + 1] != '\n'))) ++line;
         field += c;
       }
       continue;
@@ -47,8 +51,8 @@ std::vector<CsvRow> parse_csv(const std::string& input, const std::string& path)
       end_field();
       any = true;
     } else if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') {
-      continue;  // the \n ends the row
-    } else if (c == '\n') {
+      continue;                           // the \n ends the row
+    } else if (c == '\n' || c == '\r') {  // LF, CRLF (above) or a lone CR (Excel for Mac's "CSV (Macintosh)")
       ++line;
       end_row();
     } else if (c == '"' && field.empty() && !after_quote) {
@@ -72,6 +76,11 @@ std::string csv_field(const std::string& text) {
   std::string out = "\"";
   for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
+}
+
+std::string csv_text_cell(const std::string& text) {
+  const bool formula = !text.empty() && std::string_view("=+-@\t\r").find(text[0]) != std::string_view::npos;
+  return csv_field(formula ? "'" + text : text);
 }
 
 }  // namespace nctd::io

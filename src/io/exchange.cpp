@@ -166,8 +166,12 @@ std::string vrplib_text(const Instance& inst, bool lossy) {
   for (int k = 0; k < inst.num_vehicles(); ++k) capacity = std::max(capacity, inst.normal_seats(k));
   std::string out;
   auto line = [&](const std::string& s) { out += s + "\n"; };
-  line("NAME : " + inst.name());
-  line("COMMENT : nctd export of " + inst.name() + "; node i+1 is user i; times and distances in minutes");
+  // The name on one line: a line break (or any control character) in it would start header lines of its own.
+  std::string name = inst.name();
+  for (char& c : name)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  line("NAME : " + name);
+  line("COMMENT : nctd export of " + name + "; node i+1 is user i; times and distances in minutes");
   line("TYPE : CVRPTW");
   line("DIMENSION : " + std::to_string(n + 1));
   line("VEHICLES : " + std::to_string(inst.num_vehicles()));

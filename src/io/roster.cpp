@@ -146,6 +146,7 @@ InstanceSpec import_roster(const RosterRequest& r) {
   Problems p;
   InstanceSpec spec;
   spec.name = r.name.empty() ? std::filesystem::path(r.roster).stem().string() : r.name;
+  require_utf8_name(spec.name, r.name, r.roster);
   // A drop-off roster has the requested home arrival and the time each user is ready to leave instead.
   spec.direction = r.direction;
   const bool dropoff = r.direction == Direction::Dropoff;

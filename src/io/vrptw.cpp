@@ -10,6 +10,7 @@
 #include "core/fmt_detail.h"
 #include "core/limits.h"
 #include "core/route_rules.h"
+#include "core/utf8.h"
 #include "io/build_instance.h"
 #include "io/files.h"
 
@@ -322,6 +323,9 @@ double distance(const Parsed& p, Metric metric, const Node& a, const Node& b) {
 
 InstanceSpec import_vrptw_text(const std::string& text, const std::string& where, const VrptwRequest& request) {
   const Reader r(where);
+  // Checked first: the name line is copied into the day, whose JSON writer throws on such bytes.
+  if (const std::string problem = utf8_problem(text); !problem.empty())
+    throw InputError(where, problem + ": the file must be UTF-8");
   Parsed p = request.format == VrptwFormat::Solomon ? parse_solomon(text, r) : parse_vrplib(text, r);
   if (request.vehicles) p.vehicles = *request.vehicles;
   if (p.vehicles <= 0) r.fail(0, "the fleet must have at least one vehicle, got " + std::to_string(p.vehicles));
@@ -342,6 +346,7 @@ InstanceSpec import_vrptw_text(const std::string& text, const std::string& where
   InstanceSpec s;
   s.name = !request.name.empty() ? request.name : p.name;
   if (s.name.empty()) s.name = std::filesystem::path(where).stem().string();
+  require_utf8_name(s.name, request.name, where);
   s.params.beta = 0;                     // the depot's due date is the deadline itself
   s.params.gamma = limits::kMaxMinutes;  // no visiting restriction
   s.params.speed_kmh = 60;               // one minute per unit of distance

@@ -81,18 +81,18 @@ std::string schedule_csv(const Instance& inst, const Evaluation& ev) {
   std::string s = std::string(inst.is_dropoff() ? kDropoffScheduleCsvHeader : kScheduleCsvHeader) + "\n";
   for (const StopRow& st : v.stops)
     s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{:.2f},{},{}\n",
-                     io::csv_field(v.routes[static_cast<size_t>(st.route)].vehicle), st.order, io::csv_field(st.user),
-                     io::csv_field(st.name), format_clock(st.pickup), format_clock(st.window_open),
-                     format_clock(st.window_close), format_clock(st.requested), format_clock(st.arrive_by),
-                     st.wheelchair ? "yes" : "no", st.seats, st.ride,
-                     format_clock(v.routes[static_cast<size_t>(st.route)].returns), io::csv_field(st.notes));
+                     io::csv_text_cell(v.routes[static_cast<size_t>(st.route)].vehicle), st.order,
+                     io::csv_text_cell(st.user), io::csv_text_cell(st.name), format_clock(st.pickup),
+                     format_clock(st.window_open), format_clock(st.window_close), format_clock(st.requested),
+                     format_clock(st.arrive_by), st.wheelchair ? "yes" : "no", st.seats, st.ride,
+                     format_clock(v.routes[static_cast<size_t>(st.route)].returns), io::csv_text_cell(st.notes));
   // Users no route serves: a row without a vehicle, so the sheet still lists everyone.
   for (int u : v.unassigned)
-    s += fmt::format(",,{},{},,{},{},{},{},{},{},,,{}\n", io::csv_field(inst.user_id(u)),
-                     io::csv_field(inst.user(u).name), format_clock(inst.earliest(u)), format_clock(inst.latest(u)),
+    s += fmt::format(",,{},{},,{},{},{},{},{},{},,,{}\n", io::csv_text_cell(inst.user_id(u)),
+                     io::csv_text_cell(inst.user(u).name), format_clock(inst.earliest(u)), format_clock(inst.latest(u)),
                      format_clock(inst.requested(u)),
                      format_clock(inst.is_dropoff() ? inst.depart_after(u) : inst.arrive_by(u)),
-                     inst.wheelchair(u) ? "yes" : "no", inst.seats(u), io::csv_field(inst.user(u).notes));
+                     inst.wheelchair(u) ? "yes" : "no", inst.seats(u), io::csv_text_cell(inst.user(u).notes));
   return s;
 }
 

@@ -962,3 +962,111 @@ TEST_F(Cli, ImportAnAfternoonRosterWithRideLimitsAndFixedVehicles) {
   EXPECT_NE(r.out.find("column pickup"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("line 2, column vehicle"), std::string::npos) << r.out;
 }
+
+// Issue 31: bytes that are not UTF-8 in what `nctd import` reads get a named error (exit 2, file and line),
+// never an internal error from the JSON writer; CR-only line ends are read as line ends.
+TEST_F(Cli, ImportRefusesTextThatIsNotUtf8NamingFileAndLine) {
+  const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/roster/";
+  // "Sato" in Shift-JIS (as Excel in Japan saves "CSV"): 0x8D 0xB2 0x93 0xA1.
+  const std::string sjis = write("sjis.csv",
+                                 "id,name,lat,lng,pickup,arrive_by,task\nu1,ok,36.4,139.0,08:30,09:30,3\n"
+                                 "u2,\x8d\xb2\x93\xa1,36.4,139.0,08:30,09:30,3\n");
+  CliRun r = run("import " + sjis + " --fleet " + ex + "fleet.csv --facility 36.3,139.0 -o " + path("day.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("sjis.csv: not UTF-8 at line 3, column 4 (byte 0x8D)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Shift-JIS?"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("internal error"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("day.json")));
+  const std::string fleet = write("fleet.csv", "id,wheelchair_seats,normal_seats\nv\xff,1,3\n");
+  r = run("import " + ex + "roster.csv --fleet " + fleet + " --facility 36.3,139.0 -o " + path("day.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("fleet.csv: not UTF-8 at line 2, column 2 (byte 0xFF)"), std::string::npos) << r.out;
+  r = run("import " + ex + "roster.csv --fleet " + ex +
+          "fleet.csv --facility 36.3,139.0 --name \"$(printf 'caf\\351')\" -o " + path("day.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--name: \"caf\\xE9\" is not UTF-8"), std::string::npos) << r.out;
+  const std::string odd = write("r\xe9sum\xe9.csv", nctd::testing::read_file(ex + "roster.csv"));
+  r = run("import '" + odd + "' --fleet " + ex + "fleet.csv --facility 36.3,139.0 -o " + path("day.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("the file's name is not UTF-8"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("give --name"), std::string::npos) << r.out;
+  const std::string solomon = write("c.txt",
+                                    "C\xe9\n\nVEHICLE\nNUMBER     CAPACITY\n  2         200\n\nCUSTOMER\n"
+                                    "CUST NO.  XCOORD.   YCOORD.    DEMAND   READY TIME  DUE DATE   SERVICE   TIME\n\n"
+                                    "    0      40         50          0          0       1236          0\n"
+                                    "    1      45         68         10        912        967         90\n");
+  r = run("import --format solomon " + solomon + " -o " + path("day.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("c.txt: not UTF-8 at line 1, column 2 (byte 0xE9)"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("day.json")));
+}
+
+TEST_F(Cli, ImportReadsCrOnlyLineEnds) {
+  const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/roster/";
+  // Excel for Mac's "CSV (Macintosh)": CR alone ends each line.
+  std::string roster = nctd::testing::read_file(ex + "roster.csv"), fleet = nctd::testing::read_file(ex + "fleet.csv");
+  for (std::string* text : {&roster, &fleet})
+    for (char& c : *text)
+      if (c == '\n') c = '\r';
+  ASSERT_EQ(roster.find('\n'), std::string::npos);
+  CliRun r = run("import " + write("mac.csv", roster) + " --fleet " + write("macfleet.csv", fleet) +
+                 " --facility 36.3895,139.0634 -o " + path("day.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("20 users, 5 vehicles"), std::string::npos) << r.out;
+  // A broken row is still named by its line.
+  r = run(
+      "import " +
+      write("bad.csv", "id,lat,lng,pickup,arrive_by,task\ru1,36.4,139.0,08:30,09:30,3\ru2,36.4,139.0,8am,09:30,3\r") +
+      " --fleet " + ex + "fleet.csv --facility 36.3,139.0 -o " + path("bad.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("bad.csv line 3, column pickup"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find('\r'), std::string::npos) << r.out;
+}
+
+// Issue 31: cells a spreadsheet would run as formulas are neutralised as OWASP advises (a leading ').
+TEST_F(Cli, ExportCsvNeutralisesFormulaCells) {
+  const std::string day = write("day.json", R"j({"format": "nctd-instance/1", "name": "inject",
+      "users": [
+        {"id": "=HYPERLINK(\"http://x\",\"y\")", "name": "+1 555", "notes": "@SUM(A1)", "pickup": "08:00", "arrive_by": "09:00", "task": 2, "wheelchair": false, "x": 1, "y": 0},
+        {"id": "-2", "name": "\tTab", "notes": "fine, really", "pickup": "08:10", "arrive_by": "09:00", "task": 3, "wheelchair": false, "x": 2, "y": 0}],
+      "vehicles": [{"id": "=cmd|' /C calc'!A0", "wheelchair_seats": 0, "normal_seats": 3}],
+      "facility": {"x": 0, "y": 0}})j");
+  CliRun r = run("solve " + day + " --method insertion -q -o " + path("plan.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("export " + day + " " + path("plan.json") + " --format csv -o " + path("plan.csv"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string csv = nctd::testing::read_file(path("plan.csv"));
+  for (const char* cell : {"\"'=HYPERLINK(\"\"http://x\"\",\"\"y\"\")\"", ",'+1 555,", ",'@SUM(A1)", ",'-2,",
+                           ",'\tTab,", "'=cmd|' /C calc'!A0,", "\"fine, really\""})
+    EXPECT_NE(csv.find(cell), std::string::npos) << cell << " in\n" << csv;
+  for (const char* raw : {",=", ",+", ",@", ",-2", ",\t"}) EXPECT_EQ(csv.find(raw), std::string::npos) << raw;
+}
+
+// Issue 31: the day's name cannot inject header lines into VRPLIB.
+TEST_F(Cli, VrplibExportKeepsTheNameOnOneLine) {
+  const std::string day = write("day.json", R"({"format": "nctd-instance/1", "name": "a\nCAPACITY : 1\rTYPE : TSP",
+      "users": [{"id": "c1", "window": [0, 100], "arrive_by": 200, "task": 1, "x": 1, "y": 0}],
+      "vehicles": [{"id": "v1", "wheelchair_seats": 0, "normal_seats": 3}],
+      "facility": {"x": 0, "y": 0}, "params": {"beta": 0, "w_stay": 0, "objective": "total"}})");
+  CliRun r = run("export " + day + " --format vrplib --lossy -o " + path("d.vrp"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string text = nctd::testing::read_file(path("d.vrp"));
+  EXPECT_NE(text.find("NAME : a CAPACITY : 1 TYPE : TSP\n"), std::string::npos) << text.substr(0, 300);
+  EXPECT_EQ(text.find("\nCAPACITY : 1\n"), std::string::npos) << text.substr(0, 300);
+  EXPECT_EQ(text.find("\nTYPE : TSP"), std::string::npos) << text.substr(0, 300);
+}
+
+// Issue 31: replan's numbers are bounded like every other.
+TEST_F(Cli, ReplanRefusesNanGainAndUnboundedNow) {
+  const std::string day = worked_example();
+  CliRun r = run("solve " + day + " --method insertion -q -o " + path("plan.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const std::string& args :
+       {"--now 08:00 --min-gain nan", "--now 1e9", "--now inf", "--now 08:00 --min-gain -1"}) {
+    r = run("replan " + day + " " + path("plan.json") + " " + args + " -o " + path("plan2.json"));
+    EXPECT_EQ(r.code, 2) << args << ": " << r.out;
+    EXPECT_NE(r.out.find(args.find("min-gain") != std::string::npos ? "--min-gain" : "--now"), std::string::npos)
+        << r.out;
+    EXPECT_FALSE(fs::exists(path("plan2.json")));
+  }
+}

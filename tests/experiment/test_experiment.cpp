@@ -77,6 +77,15 @@ TEST(ExperimentConfig, RefusesMistakesNamingTheirPath) {
                  "sets[0].family");
 }
 
+// Issue 31: seeds first_seed .. first_seed + count - 1 never wrap past 2^64 - 1 (to 0, 1, ...).
+TEST(ExperimentConfig, SeedsThatWouldWrapAreRefused) {
+  const std::string head = R"({"format": "nctd-experiment/1", "name": "t",
+    "methods": [{"label": "insertion", "method": "insertion"}], "sets": [{"family": "uniform", "users": 8, )";
+  expect_refused(head + R"("count": 6, "first_seed": 18446744073709551615}]})", "sets[0].first_seed");
+  expect_refused(head + R"("count": 6, "first_seed": 18446744073709551611}]})", "do not wrap");
+  EXPECT_NO_THROW(parse_config(nlohmann::json::parse(head + R"("count": 5, "first_seed": 18446744073709551611}]})")));
+}
+
 TEST(ExperimentConfig, CellsAreInstanceMethodRunInOrderAndRunsGetSeedPlusR) {
   const Config c = parse_config(nlohmann::json::parse(kConfig));
   const std::vector<Cell> cells = enumerate_cells(c, 3);

@@ -52,6 +52,27 @@ TEST(Csv, QuotesCommasLineBreaksBomAndCrlf) {
   EXPECT_THROW(parse_csv("a,\"x\"y\n", "t.csv"), InputError);
 }
 
+// Issue 31: CR-only line ends (Excel for Mac), bytes that are not UTF-8, and formula cells on the way out.
+TEST(Csv, CrOnlyLineEndsUtf8AndFormulaCells) {
+  const std::vector<CsvRow> rows = parse_csv("a,b\r1,\"x\ry\"\r2,3\r", "t.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1].fields, (std::vector<std::string>{"1", "x\ry"}));
+  EXPECT_EQ(rows[2].line, 4);  // the quoted CR counts as a line
+  try {
+    parse_csv("a,b\n1,\x82\xa0\n", "t.csv");
+    FAIL() << "accepted Shift-JIS";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "t.csv");
+    EXPECT_NE(std::string(e.what()).find("not UTF-8 at line 2, column 3 (byte 0x82)"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(csv_text_cell("=1+2"), "'=1+2");
+  EXPECT_EQ(csv_text_cell("=HYPERLINK(\"a\",\"b\")"), "\"'=HYPERLINK(\"\"a\"\",\"\"b\"\")\"");
+  for (const std::string& s : {"+1", "-1", "@x", "\tx", "\rx"})
+    EXPECT_EQ(csv_text_cell(s).find('\''), s[0] == '\r' ? 1u : 0u) << s;
+  EXPECT_EQ(csv_text_cell("Sato"), "Sato");
+  EXPECT_EQ(csv_text_cell(""), "");
+}
+
 TEST(Clock, SecondsOnlyWhenAsked) {
   EXPECT_EQ(parse_clock("08:30:30", true), 8 * 60 + 30.5);
   EXPECT_EQ(parse_clock("8:05", true), 8 * 60 + 5.0);
