@@ -11,7 +11,7 @@
 namespace nctd::cli {
 
 struct MethodFlags {
-  std::string method;  // empty: the default (engine::resolved_method)
+  std::string method;                        // empty: the default (engine::resolved_method)
   std::map<std::string, std::string> texts;  // option name -> text given
   std::map<std::string, bool> flags;         // flag option name -> given
 };

@@ -143,8 +143,9 @@ std::string resolved_method(const Instance& inst, const SolveRequest& request, s
   }
   const Objective objective(request.weights ? *request.weights : Objective::weights_of(inst.params()));
   if (objective.prices_deviation() && !find_method(kDefaultMethod).prices_deviation) {
-    if (why) *why = std::string("method search: the default, ") + kDefaultMethod +
-                    ", cannot price deviation from the requested pickups (a deviation weight > 0)";
+    if (why)
+      *why = std::string("method search: the default, ") + kDefaultMethod +
+             ", cannot price deviation from the requested pickups (a deviation weight > 0)";
     return "search";
   }
   return kDefaultMethod;
