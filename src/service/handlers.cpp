@@ -280,11 +280,17 @@ Reply handle_post(const std::string& path, const std::string& body, const Limits
   Reply log;
   try {
     const json j = io::parse_json_text(body);
-    if (path == "/check") return do_check(j, log);
-    if (path == "/evaluate") return do_evaluate(j, log);
+    if (path == "/check" || path == "/evaluate" || path == "/report") {
+      // These build the whole day (a 5000-user day's tables are 250 MB) and are the work themselves, so they
+      // share the solves' workers (issue 31: six concurrent checks peaked at 1.57 GB); text that is not JSON
+      // is still refused at once.
+      const Pass pass(gate);
+      if (path == "/check") return do_check(j, log);
+      if (path == "/evaluate") return do_evaluate(j, log);
+      return do_report(j, log);
+    }
     if (path == "/solve") return do_solve(j, limits, cancel, gate, log);
     if (path == "/replan") return do_replan(j, limits, cancel, gate, log);
-    if (path == "/report") return do_report(j, log);
     return error_reply(404, "not_found", "no endpoint POST " + path);
   } catch (const Busy&) {
     Reply r = error_reply(503, "busy", "every worker is busy and the queue is full; retry later");

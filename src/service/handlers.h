@@ -36,9 +36,11 @@ struct Limits {
   double max_time_limit_s = 30;  // a solve's --time-limit is capped here (and set to it when absent)
 };
 
-// The server's bound on solving requests: /solve and /replan call enter()
-// once their request is read and valid, right before they solve (so a bad
-// request never waits for a worker), and leave() after. enter() false: busy.
+// The server's bound on the POST work: /solve and /replan call enter() once
+// their request is read and valid, right before they solve (so a bad request
+// never waits for a worker); /check, /evaluate and /report, whose work is
+// reading the day, once the body parsed as JSON. leave() after; enter()
+// false: busy.
 struct Gate {
   std::function<bool()> enter;
   std::function<void()> leave;

@@ -3,7 +3,8 @@
 // (Debian's cpp-httplib), with what a service facing other software needs:
 //   - bound to 127.0.0.1 unless told otherwise;
 //   - a body size limit (413), a cap on every solve's time limit;
-//   - at most `workers` solving requests (POST) at once and `queue` waiting,
+//   - at most `workers` POST requests (solves, and checks, evaluations and
+//     reports, which build the whole day) at once and `queue` waiting,
 //     beyond which a request is refused at once with 503 and Retry-After;
 //   - a solve whose client hangs up is stopped through its stop token;
 //   - optional bearer-token auth (401; GET /health stays open);

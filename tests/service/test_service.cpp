@@ -285,14 +285,80 @@ TEST(Service, AFullQueueIsRefusedAtOnceWithRetryAfter) {
   EXPECT_EQ(r->status, 503);
   EXPECT_EQ(r->get_header_value("Retry-After"), "1");
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
-  // A bad request is told so at once, busy or not; a check needs no worker.
+  // A bad request is told so at once, busy or not; a check needs a worker too (issue 31, item 5).
   EXPECT_EQ(c.Post("/solve", "{\"instance\": 1}", "application/json")->status, 422);
-  EXPECT_EQ(c.Post("/check", quick, "application/json")->status, 200);
+  EXPECT_EQ(c.Post("/check", quick, "application/json")->status, 503);
   EXPECT_EQ(first.get(), 200);
   EXPECT_EQ(c.Post("/evaluate", "{}", "application/json")->status, 422);
   r = c.Post("/solve", json{{"instance", json::parse(quick)}, {"options", {{"max-iterations", 50}}}}.dump(),
              "application/json");
   EXPECT_EQ(r->status, 200);  // free again
+}
+
+// Issue 31, item 5: /check, /evaluate and /report had no worker limit (six concurrent checks of a 5000-user
+// day peaked at 1.57 GB). They take a place in the solves' pool: beyond it they wait or get 503 as /solve does.
+TEST(ServiceReliability, ChecksEvaluationsAndReportsShareTheSolvesWorkerPool) {
+  const std::string day = example("worked-example.json");
+  const json scored = [&] {
+    Live free_server;
+    auto c = free_server.client();
+    return body_of(c.Post("/solve", json{{"instance", json::parse(day)}, {"options", {{"max-iterations", 20}}}}.dump(),
+                          "application/json"));
+  }();
+  const std::string pair = json{{"instance", json::parse(day)}, {"solution", scored}}.dump();
+  auto wait_for = [](Live& live, int n) {
+    const auto t0 = std::chrono::steady_clock::now();
+    while (live.server().in_flight() < n && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5))
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  };
+  {  // One worker, no queue: with a solve running, each is refused at once.
+    service::ServeOptions opt;
+    opt.workers = 1;
+    opt.queue = 0;
+    Live live(opt);
+    auto first = std::async(std::launch::async, [&] {
+      auto c = live.client();
+      return c.Post("/solve", slow_solve(1.5).dump(), "application/json")->status;
+    });
+    wait_for(live, 1);
+    auto c = live.client();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const auto& [path, body] :
+         std::vector<std::pair<std::string, std::string>>{{"/check", day}, {"/evaluate", pair}, {"/report", pair}}) {
+      const auto r = c.Post(path, body, "application/json");
+      ASSERT_TRUE(r) << path;
+      EXPECT_EQ(r->status, 503) << path;
+      EXPECT_EQ(r->get_header_value("Retry-After"), "1") << path;
+    }
+    EXPECT_EQ(c.Post("/check", "{", "application/json")->status, 400);  // not JSON: told at once
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+    EXPECT_EQ(first.get(), 200);
+    EXPECT_EQ(c.Post("/check", day, "application/json")->status, 200);  // free again
+    EXPECT_EQ(c.Post("/report", pair, "application/json")->status, 200);
+  }
+  {  // One worker, a queue of one: a check waits for the running solve, then is answered.
+    service::ServeOptions opt;
+    opt.workers = 1;
+    opt.queue = 1;
+    Live live(opt);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto first = std::async(std::launch::async, [&] {
+      auto c = live.client();
+      return c.Post("/solve", slow_solve(1.0).dump(), "application/json")->status;
+    });
+    wait_for(live, 1);
+    auto check = std::async(std::launch::async, [&] {
+      auto c = live.client();
+      return c.Post("/check", day, "application/json")->status;
+    });
+    wait_for(live, 2);
+    EXPECT_EQ(live.server().in_flight(), 2);  // the check is waiting, counted in /health's in_flight
+    auto c = live.client();
+    EXPECT_EQ(c.Post("/evaluate", pair, "application/json")->status, 503);  // the queue is full
+    EXPECT_EQ(check.get(), 200);
+    EXPECT_GE(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.9);
+    EXPECT_EQ(first.get(), 200);
+  }
 }
 
 TEST(Service, AClientThatHangsUpCancelsItsSolve) {
