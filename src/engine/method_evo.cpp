@@ -8,11 +8,13 @@
 // run found a feasible plan.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/errors.h"
 #include "core/evaluator.h"
 #include "engine/registry.h"
 #include "evo/evolution.h"
@@ -22,6 +24,11 @@
 namespace nctd::engine {
 
 namespace {
+
+// Every member holds a tour of all users, and NSGA-II up to four populations at once (the population, parents
+// and children, the next one): 2e7 genes are 80 MB per population, about the size of the largest day's own
+// tables. With --population's own range [2, 100000] this allows the whole range up to 200 users (issue 31).
+constexpr long long kMaxGenes = 20'000'000;
 
 std::string plan_text(const Instance& inst, const Solution& plan) {
   std::string s;
@@ -73,6 +80,12 @@ MethodInfo evolution_method(const std::string& name, bool nsga2) {
   m.run = [nsga2, name](const MethodContext& c) {
     evo::EvolutionOptions o;
     o.population = static_cast<int>(c.options.integer("population", o.population));
+    const long long users = std::max(1, c.instance.num_users());
+    if (static_cast<long long>(o.population) * users > kMaxGenes)
+      throw InputError("--population", "population x users must be at most " + std::to_string(kMaxGenes) +
+                                           " (each member holds a tour of all users): got " +
+                                           std::to_string(o.population) + " x " + std::to_string(users) + "; at most " +
+                                           std::to_string(kMaxGenes / users) + " for this day");
     o.generations = c.options.integer("generations", o.generations);
     o.evaluations = c.options.integer("evaluations", o.evaluations);
     o.objective = c.objective;
@@ -80,7 +93,7 @@ MethodInfo evolution_method(const std::string& name, bool nsga2) {
     const long runs = c.options.integer("runs", 1);
     MethodOutcome out;
     std::optional<evo::Member> best;
-    std::vector<evo::Member> final_members;  // of every run, for the front
+    std::vector<evo::Member> front;  // of every run so far, for --front
     long generations = 0, runs_done = 0;
     for (long run = 0; run < runs && !c.stop.stop_requested(); ++run, ++runs_done) {
       o.seed = c.seed + static_cast<uint64_t>(run);
@@ -88,18 +101,21 @@ MethodInfo evolution_method(const std::string& name, bool nsga2) {
       generations += r.generations;
       const std::optional<evo::Member> b = evo::best_feasible(r.population);
       if (b && (!best || b->fitness.objective < best->fitness.objective)) best = b;
-      if (c.options.given("front"))
-        final_members.insert(final_members.end(), std::make_move_iterator(r.population.begin()),
-                             std::make_move_iterator(r.population.end()));
+      if (c.options.given("front")) {
+        // The front of all runs is the front of (the front so far + this run): memory stays one population
+        // (all final populations were kept: --runs 1000 x a large population).
+        front.insert(front.end(), std::make_move_iterator(r.population.begin()),
+                     std::make_move_iterator(r.population.end()));
+        front = evo::feasible_front(front);
+      }
     }
     out.iterations = generations;
     if (runs_done < runs)
       out.notes.push_back("stopped after " + std::to_string(runs_done) + " of " + std::to_string(runs) +
                           " runs (the time limit covers all runs)");
     if (c.options.given("front"))
-      io::write_text_file_atomic(c.options.path("front"),
-                                 front_text(c.instance, c.objective, name, evo::feasible_front(final_members),
-                                            is_json_name(c.options.path("front"))));
+      io::write_text_file_atomic(c.options.path("front"), front_text(c.instance, c.objective, name, front,
+                                                                     is_json_name(c.options.path("front"))));
     if (best) {
       out.plan = evo::decode_genome(c.instance, c.objective, best->genome);
       out.status = Status::Feasible;

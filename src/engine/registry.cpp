@@ -49,7 +49,7 @@ const std::vector<OptionSpec>& option_table() {
        kMaxSeconds},
       {"samples", OptionType::Integer, "am, amdkd: sampled decodings per run (0: greedy)", "0", 0, 100000},
       {"repair", OptionType::Flag, "am, pomo, amdkd: apply Algorithm 3 (vehicle-number repair) to each decoding", ""},
-      {"population", OptionType::Integer, "population size", "200", 2, 100000},
+      {"population", OptionType::Integer, "population size (and population x users at most 2e7)", "200", 2, 100000},
       {"generations", OptionType::Integer, "generations", "400", 1, kMaxCount},
       {"evaluations", OptionType::Integer, "plan evaluations in all (the initial population counts)", "80000", 1,
        kMaxCount},

@@ -50,12 +50,15 @@ struct EvolutionResult {
   long generations = 0;
 };
 
-// Indices of each front, best first, by constrained dominance.
-std::vector<std::vector<int>> non_dominated_fronts(const std::vector<Fitness>& fitness);
+// Indices of each front, best first, by constrained dominance. O(n^2); polls stop (when given) per member
+// and returns no fronts once it trips.
+std::vector<std::vector<int>> non_dominated_fronts(const std::vector<Fitness>& fitness, StopToken* stop = nullptr);
 // Crowding distance of each member of one front (same order); boundary members +inf.
 std::vector<double> crowding_distance(const std::vector<Fitness>& fitness, const std::vector<int>& front);
 
-// Each generation counts as one iteration of the stop token.
+// Each generation counts as one iteration of the stop token. The token is polled throughout, the set-up
+// too (the initial population, MOEA/D's neighbourhoods): a stop there returns the members scored so far
+// (possibly fewer than the population, possibly none).
 EvolutionResult run_nsga2(const Instance& inst, const EvolutionOptions& options, StopToken& stop);
 EvolutionResult run_moead(const Instance& inst, const EvolutionOptions& options, StopToken& stop);
 

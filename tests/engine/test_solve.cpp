@@ -67,6 +67,14 @@ TEST(Registry, TheDefaultMethodIsHgsWhereItCanGo) {
   EXPECT_EQ(rep.method, "search");
   ASSERT_FALSE(rep.notes.empty());
   EXPECT_EQ(rep.notes.front(), why);
+  partial.options.set("threads", int64_t{2});  // hgs's, not search's: the error says why search ran
+  try {
+    solve(inst, partial);
+    ADD_FAILURE() << "--threads with --allow-unassigned was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "--threads");
+    EXPECT_NE(std::string(e.what()).find("--allow-unassigned"), std::string::npos) << e.what();
+  }
 
   SolveRequest deviation;
   Weights w = Objective::weights_of(inst.params());
@@ -104,6 +112,30 @@ TEST(Registry, UnknownMethodAndForeignOptionsAreInputErrors) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.path(), "--seed");
     EXPECT_NE(std::string(e.what()).find("search or hgs or milp"), std::string::npos) << e.what();
+  }
+}
+
+// Issue 31, item 13: population sizes are bounded, by the option's range and by population x users (each
+// member holds a tour of all users), and the refusal names the option.
+TEST(Registry, EvolutionaryPopulationsAreBoundedNamingTheOption) {
+  EXPECT_THROW(parse_option(*find_option("population"), "100001"), InputError);
+  testing::RandomInstanceOptions ro;
+  ro.users = 300;
+  ro.vehicles = 60;
+  const Instance inst = io::build_instance(testing::random_instance_spec(1, ro));
+  for (const std::string method : {"nsga2", "moead"}) {
+    SolveRequest r;
+    r.method = method;
+    r.options.set("population", int64_t{100000});  // 3e7 genes > 2e7
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      solve(inst, r);
+      FAIL() << method << " took a population of 100000 x 300 users";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), "--population");
+      EXPECT_NE(std::string(e.what()).find("at most 66666 for this day"), std::string::npos) << e.what();
+    }
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);  // refused at once
   }
 }
 

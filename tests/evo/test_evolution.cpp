@@ -5,10 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <thread>
 
 #include "core/evaluator.h"
 #include "core/rng.h"
@@ -246,6 +249,37 @@ TEST(Genome, ScoreIsTheEvaluatorsOnRandomPermutations) {
   }
 }
 
+// feasible_front sorts and sweeps (issue 31: the pairwise test was quadratic in population x runs); it must
+// keep exactly the members the definition keeps, the first of equal points, ordered by MeanOT.
+TEST(Front, TheSweepKeepsWhatThePairwiseDefinitionKeeps) {
+  Rng rng(11);
+  for (int round = 0; round < 50; ++round) {
+    std::vector<evo::Member> pop;
+    for (int i = 0; i < 60; ++i) {
+      evo::Member m;
+      m.genome = {i};
+      m.fitness = fit(static_cast<double>(rng.below(8)), static_cast<double>(rng.below(8)), rng.bernoulli(0.2) ? 1 : 0);
+      pop.push_back(m);
+    }
+    std::vector<int> expected;  // genome ids, by the definition, then by MeanOT
+    for (const evo::Member& m : pop) {
+      if (!m.fitness.feasible()) continue;
+      bool dominated = false, duplicate = false;
+      for (const evo::Member& o : pop)
+        dominated = dominated || (o.fitness.feasible() && evo::dominates(o.fitness, m.fitness));
+      for (int id : expected)
+        duplicate =
+            duplicate || (pop[id].fitness.mean_ot == m.fitness.mean_ot && pop[id].fitness.max_ot == m.fitness.max_ot);
+      if (!dominated && !duplicate) expected.push_back(m.genome[0]);
+    }
+    std::sort(expected.begin(), expected.end(),
+              [&](int a, int b) { return pop[a].fitness.mean_ot < pop[b].fitness.mean_ot; });
+    std::vector<int> got;
+    for (const evo::Member& m : evo::feasible_front(pop)) got.push_back(m.genome[0]);
+    EXPECT_EQ(got, expected) << "round " << round;
+  }
+}
+
 class Evolution : public ::testing::TestWithParam<bool> {};  // true: NSGA-II, false: MOEA/D
 
 TEST_P(Evolution, DeterministicBySeedWithinBudgetAndTheReportedPlanIsFeasible) {
@@ -318,6 +352,51 @@ TEST_P(Evolution, StopsWhenTheTokenTrips) {
   StopToken stop(limits);
   const evo::EvolutionResult r = nsga2 ? evo::run_nsga2(day, o, stop) : evo::run_moead(day, o, stop);
   EXPECT_EQ(r.generations, 3);
+}
+
+// Issue 31, item 13: the set-up was not stopped (MOEA/D's neighbourhoods were O(P^2 log P): population
+// 20,000 took 32 s under a 1 s limit; NSGA-II sorted a generation of 2P without polling).
+TEST_P(Evolution, ALargePopulationReturnsWithinItsTimeLimit) {
+  const bool nsga2 = GetParam();
+  const Instance day = small_day(3, 20, 5);
+  evo::EvolutionOptions o;
+  o.population = 20'000;
+  o.objective = Objective(Objective::weights_of(day.params()));
+  StopLimits limits;
+  limits.time_limit_s = 0.3;
+  StopToken stop(limits);
+  const auto t0 = std::chrono::steady_clock::now();
+  const evo::EvolutionResult r = nsga2 ? evo::run_nsga2(day, o, stop) : evo::run_moead(day, o, stop);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.5);
+  EXPECT_LE(r.population.size(), 20'000u);
+}
+
+// An interrupt (SIGTERM's flag) while the initial population of 100,000 is being scored ends the run at once
+// with the members scored so far (population 100,000 ignored SIGTERM for 633 s).
+TEST_P(Evolution, AnInterruptDuringTheSetUpIsHonoured) {
+  const bool nsga2 = GetParam();
+  const Instance day = small_day(3, 20, 5);
+  evo::EvolutionOptions o;
+  o.population = 100'000;
+  o.generations = 1'000'000;
+  o.evaluations = 1'000'000'000;
+  o.objective = Objective(Objective::weights_of(day.params()));
+  std::atomic<bool> interrupt{false};
+  StopToken stop({}, &interrupt);
+  std::chrono::steady_clock::time_point raised;
+  std::thread signal([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    raised = std::chrono::steady_clock::now();
+    interrupt.store(true);
+  });
+  const evo::EvolutionResult r = nsga2 ? evo::run_nsga2(day, o, stop) : evo::run_moead(day, o, stop);
+  const auto done = std::chrono::steady_clock::now();
+  signal.join();
+  EXPECT_LT(std::chrono::duration<double>(done - raised).count(), 0.5);
+  EXPECT_EQ(stop.reason(), StopReason::Interrupted);
+  EXPECT_LT(r.population.size(), 100'000u);  // stopped within the set-up
+  EXPECT_EQ(r.generations, 0);
+  EXPECT_EQ(r.evaluations, static_cast<long>(r.population.size()));
 }
 
 INSTANTIATE_TEST_SUITE_P(BothMethods, Evolution, ::testing::Values(true, false),
