@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/errors.h"
 #include "engine/registry.h"
 
 namespace nctd::cli {
@@ -57,6 +58,8 @@ void add_method_flags(CLI::App& cmd, MethodFlags& f) {
 SolveRequest method_request(const CLI::App& cmd, MethodFlags& f) {
   SolveRequest request;
   request.method = f.method;
+  if (cmd.count("--method") > 0 && f.method.empty())
+    throw InputError("--method", "empty; leave --method out for the default");
   if (!request.method.empty()) find_method(request.method);  // unknown method: exit 2 before reading anything
   for (const OptionSpec& spec : option_table()) {
     if (cmd.count("--" + spec.name) == 0 || spec.name == "warm-start") continue;

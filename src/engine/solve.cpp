@@ -180,7 +180,16 @@ SolveReport solve(const Instance& inst, const SolveRequest& request) {
     SolveRequest named = request;
     std::string why;
     named.method = resolved_method(inst, request, &why);
-    SolveReport report = solve(inst, named);
+    SolveReport report;
+    try {
+      report = solve(inst, named);
+    } catch (const InputError& e) {
+      if (why.empty()) throw;
+      // "--threads applies to hgs, not search": say why search ran, which the caller did not name.
+      const std::string what = e.what();
+      const std::string rule = e.path().empty() ? what : what.substr(e.path().size() + 2);
+      throw InputError(e.path(), rule + " (" + why + ")");
+    }
     if (!why.empty()) report.notes.insert(report.notes.begin(), why);
     return report;
   }

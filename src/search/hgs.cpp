@@ -79,7 +79,7 @@ class Island {
         pop_(opt.population),
         given_(std::move(given)) {
     random_left_ = initial_size();
-    ls_.set_on_feasible([this] { found_in_descent_ |= consider_best(); });
+    ls_.set_on_feasible([this] { note_passed(); });
   }
   Island(const Island&) = delete;  // the descent's hook holds `this`
   Island& operator=(const Island&) = delete;
@@ -150,21 +150,33 @@ class Island {
     p.pairs = std::max({1.0, mean_leg, vehicle});
     return p;
   }
-  // The state's plan becomes the best when it breaks nothing, beats the best
-  // and the evaluator finds it feasible; true then.
-  bool consider_best() {
-    if (!state_.feasible() ||
-        (best_ && state_.objective() >= best_->objective - kImproveEps * (1 + std::fabs(best_->objective))))
-      return false;
-    Individual ind = Individual::of(state_);
+  static bool beats(double objective, const std::optional<Individual>& than) {
+    return !than || objective < than->objective - kImproveEps * (1 + std::fabs(than->objective));
+  }
+  // The plan becomes the best when it breaks nothing, beats the best and the
+  // evaluator finds it feasible; true then.
+  bool consider_best(Individual ind) {
+    if (!ind.feasible || !beats(ind.objective, best_)) return false;
     if (!evaluate(inst_, to_solution(ind), objective_).feasible) return false;
     best_ = std::move(ind);
     return true;
   }
+  // A feasible plan the descent passes (set_on_feasible): the best of them is
+  // kept aside, O(N), and judged by the evaluator once the descent ends
+  // (flush_passed), not at every move: on a first descent from a feasible
+  // construction nearly every move would be a new best.
+  void note_passed() {
+    if (beats(state_.objective(), best_) && beats(state_.objective(), passed_)) passed_ = Individual::of(state_);
+  }
+  void flush_passed() {
+    if (passed_) found_in_descent_ |= consider_best(std::move(*passed_));
+    passed_.reset();
+  }
   // Adds the state's plan; true when it is a new best.
   bool keep() {
-    const bool improved = consider_best();
-    pop_.add(Individual::of(state_));
+    Individual ind = Individual::of(state_);
+    const bool improved = consider_best(ind);
+    pop_.add(ind);
     return improved;
   }
   void add_with_neighbours(const std::vector<int>& users) {
@@ -178,6 +190,7 @@ class Island {
   bool educate(const std::vector<int>* start) {
     found_in_descent_ = false;
     ls_.run(state_, rng_, should_stop_, start);
+    flush_passed();
     if (control_.record(state_.violations())) {
       pop_.reprice(control_.penalties());
       state_.set_penalties(control_.penalties());
@@ -192,6 +205,7 @@ class Island {
       for (int k = 0; k < state_.num_slots(); ++k)
         if (!state_.violations(k).none()) add_with_neighbours(state_.users(k));
       ls_.run(state_, rng_, should_stop_, &start_);
+      flush_passed();
       state_.set_penalties(control_.penalties());
       if (state_.feasible()) improved |= keep();
     }
@@ -241,7 +255,8 @@ class Island {
   std::vector<int> missing_;
   std::vector<int> start_;  // users the next descent tests first
   bool improved_start_ = false;
-  bool found_in_descent_ = false;  // a descent passed a new best (set_on_feasible)
+  bool found_in_descent_ = false;     // a descent passed a new best (set_on_feasible)
+  std::optional<Individual> passed_;  // the best feasible plan the running descent passed, unjudged
   std::optional<Individual> best_;
   long iterations_ = 0, last_improvement_ = 0;
 };
@@ -321,6 +336,7 @@ SearchResult solve_population_search(const Instance& inst, const PopulationSearc
     std::vector<long> share(threads, -1);  // iterations each island may run (-1: no budget)
     if (budget >= 0)
       for (int t = 0; t < threads; ++t) share[t] = budget / threads + (t < budget % threads ? 1 : 0);
+    if (budget >= 0) share[0] = std::max<long>(share[0], 1);  // as one thread: the first iteration always runs
     const long epoch = std::max<long>(1, opt.epoch);
     for (bool first = true; first || !stop.stop_requested(); first = false) {  // the first epoch's first step: as above
       std::vector<long> before(threads);

@@ -114,6 +114,24 @@ TEST_F(Cli, BadInputExitsTwoNamesThePathAndWritesNothing) {
   EXPECT_EQ(r.code, 2) << r.out;
 }
 
+// Without --method the default runs (hgs), named in the plan; an empty
+// --method is refused rather than taken for the default; a fallback to
+// search that then refuses an option says why search ran.
+TEST_F(Cli, TheDefaultMethodIsNamedAndAnEmptyMethodIsRefused) {
+  const std::string day = worked_example();
+  CliRun r = run("solve " + day + " --time-limit 0.2 -q -o " + path("plan.json"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(nctd::testing::read_file(path("plan.json")))["method"], "hgs");
+  r = run("solve " + day + " --method '' -o " + path("empty.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--method"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("empty.json")));
+  r = run("solve " + day + " --allow-unassigned --threads 2 --time-limit 0.2 -o " + path("partial.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--threads"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--allow-unassigned"), std::string::npos) << r.out;  // why search ran
+}
+
 TEST_F(Cli, SolveInsertionPrintsScheduleAndWritesPlan) {
   const std::string day = worked_example();
   CliRun r = run("solve " + day + " --method insertion -o " + path("plan.json"));
@@ -1061,8 +1079,7 @@ TEST_F(Cli, ReplanRefusesNanGainAndUnboundedNow) {
   const std::string day = worked_example();
   CliRun r = run("solve " + day + " --method insertion -q -o " + path("plan.json"));
   ASSERT_EQ(r.code, 0) << r.out;
-  for (const std::string& args :
-       {"--now 08:00 --min-gain nan", "--now 1e9", "--now inf", "--now 08:00 --min-gain -1"}) {
+  for (const std::string args : {"--now 08:00 --min-gain nan", "--now 1e9", "--now inf", "--now 08:00 --min-gain -1"}) {
     r = run("replan " + day + " " + path("plan.json") + " " + args + " -o " + path("plan2.json"));
     EXPECT_EQ(r.code, 2) << args << ": " << r.out;
     EXPECT_NE(r.out.find(args.find("min-gain") != std::string::npos ? "--min-gain" : "--now"), std::string::npos)

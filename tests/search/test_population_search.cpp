@@ -314,6 +314,20 @@ TEST(PopulationSearch, AStopBeforeTheFirstIterationStillAnswers) {
   }
 }
 
+// --max-iterations 0 means the same with one island and two: the first
+// iteration runs (a review found two islands ran none and answered nothing).
+TEST(PopulationSearch, AZeroIterationBudgetRunsTheFirstIterationWithAnyThreads) {
+  const Instance inst = io::load_instance(std::string(NCTD_SOURCE_DIR) + "/examples/maebashi-sim-20-0001.json");
+  for (int threads : {1, 2}) {
+    PopulationSearchOptions opt;
+    opt.threads = threads;
+    StopToken stop({.time_limit_s = 60, .max_iterations = 0});
+    const SearchResult r = solve_population_search(inst, opt, stop);
+    EXPECT_EQ(r.iterations, 1) << threads << " threads";
+    EXPECT_TRUE(r.best) << threads << " threads";
+  }
+}
+
 // The descent reports every feasible plan it passes (set_on_feasible): from
 // a feasible start, the hook fires before the first move, and after a move
 // only when the plan then breaks nothing.
