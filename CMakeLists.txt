@@ -100,6 +100,7 @@ add_dependencies(nctd_experiment nctd_commit_header)
 # slowly.
 nctd_layer(learn nctd_core nctd_io nctd_search nctd_gen nctd_engine Threads::Threads ${CMAKE_DL_LIBS})
 find_package(Torch REQUIRED)
+find_package(ZLIB REQUIRED)  # the model files' CRC-32 of their weights (learn/torch/checkpoint.h)
 file(GLOB learn_torch_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/learn/torch/*.cpp)
 list(FILTER learn_torch_srcs EXCLUDE REGEX "/plugin\\.cpp$")
 # Compiled once, position-independent, for both of its uses: the static
@@ -109,7 +110,8 @@ list(FILTER learn_torch_srcs EXCLUDE REGEX "/plugin\\.cpp$")
 add_library(nctd_learn_torch_objects OBJECT ${learn_torch_srcs})
 set_target_properties(nctd_learn_torch_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(nctd_learn_torch_objects PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(nctd_learn_torch_objects PUBLIC ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(nctd_learn_torch_objects PUBLIC ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json fmt::fmt
+                      ZLIB::ZLIB)
 add_library(nctd_learn_torch STATIC $<TARGET_OBJECTS:nctd_learn_torch_objects>)
 target_include_directories(nctd_learn_torch PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(nctd_learn_torch PUBLIC nctd_learn ${TORCH_LIBRARIES} fmt::fmt)
@@ -117,7 +119,7 @@ target_link_libraries(nctd_learn_torch PUBLIC nctd_learn ${TORCH_LIBRARIES} fmt:
 # masks, repair, search) come from the executable, which exports them.
 add_library(nctd_torch MODULE $<TARGET_OBJECTS:nctd_learn_torch_objects> ${CMAKE_SOURCE_DIR}/src/learn/torch/plugin.cpp)
 target_include_directories(nctd_torch PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(nctd_torch PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(nctd_torch PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json fmt::fmt ZLIB::ZLIB)
 set_target_properties(nctd_torch PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} PREFIX "lib")
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/apps/*.cpp)

@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "core/errors.h"
 #include "core/evaluator.h"
@@ -119,6 +120,52 @@ TEST(Policy, CheckpointRoundTripGivesIdenticalOutputs) {
             learn::teacher_forcing_loss(b, batch, {label}).item<double>());
   const torch::Tensor in = learn::node_inputs(batch, 12);
   EXPECT_TRUE(torch::equal(a->encode(in).nodes, b->encode(in).nodes));
+}
+
+// Issue 31, item 21: a model file with bytes flipped inside a weight tensor loaded (LibTorch checks no sum)
+// and the policy decoded nonsense. The meta's CRC-32 of the weights refuses it, naming the file; a file
+// from before the checksum (none recorded) still loads.
+TEST(Policy, AModelFileWithFlippedWeightBytesIsRefusedNamingTheFile) {
+  torch::manual_seed(6);
+  Policy a(small_config(12));
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("nctd-policy-flipped-" + std::to_string(::getpid()) + ".pt")).string();
+  learn::save_model(path, a, {{"note", "flipped"}});
+  EXPECT_NO_THROW(learn::load_model(path));
+  std::string bytes = testing::read_file(path);
+  // The largest weight tensor's bytes, found in the (uncompressed) archive by its first 64 bytes.
+  torch::Tensor largest;
+  for (const auto& p : a->named_parameters())
+    if (!largest.defined() || p.value().nbytes() > largest.nbytes()) largest = p.value().detach().contiguous();
+  ASSERT_GE(largest.nbytes(), 64u);
+  const size_t at = bytes.find(std::string(static_cast<const char*>(largest.data_ptr()), 64));
+  ASSERT_NE(at, std::string::npos);
+  const size_t n = std::min<size_t>(4096, largest.nbytes());
+  for (size_t i = at; i < at + n; ++i) bytes[i] = static_cast<char>(bytes[i] ^ 0x5A);
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << bytes;
+  }
+  try {
+    learn::load_model(path);
+    FAIL() << "a model with " << n << " flipped weight bytes loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
+  }
+  // An old file: the same archive without the checksum in its meta, as save_model wrote it before.
+  {
+    nlohmann::json meta = {{"policy", learn::policy_config_json(a->config())}};
+    torch::serialize::OutputArchive archive, weights;
+    archive.write("format", c10::IValue(std::string(learn::kModelFormat)));
+    archive.write("meta", c10::IValue(meta.dump()));
+    a->save(weights);
+    archive.write("policy", weights);
+    archive.save_to(path);
+  }
+  const learn::LoadedModel old = learn::load_model(path);
+  EXPECT_FALSE(old.meta.contains(learn::kWeightsChecksumKey));
+  std::remove(path.c_str());
 }
 
 TEST(Policy, ALabelTheMasksRefuseIsRefusedByName) {

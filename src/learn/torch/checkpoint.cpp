@@ -1,5 +1,9 @@
 #include "learn/torch/checkpoint.h"
 
+#include <zlib.h>
+
+#include <cstdio>
+
 #include "core/errors.h"
 #include "io/files.h"
 #include "learn/features.h"
@@ -35,9 +39,28 @@ PolicyConfig policy_config_from_json(const nlohmann::json& j) {
   return c;
 }
 
+uint32_t weights_crc32(Policy& policy) {
+  // zlib's CRC-32 (zlib is loaded with LibTorch anyway): it catches any burst of flipped bytes up to 32 bits
+  // and all but 2^-32 of the others; damage, not tampering, is the threat (a signature would need a key).
+  uLong crc = crc32(0L, Z_NULL, 0);
+  auto add = [&](const void* data, size_t n) { crc = crc32_z(crc, static_cast<const Bytef*>(data), n); };
+  auto tensor = [&](const std::string& name, const torch::Tensor& t) {
+    const torch::Tensor c = t.detach().to(torch::kCPU).contiguous();
+    const std::string type = c10::toString(c.scalar_type());
+    add(name.data(), name.size());
+    add(type.data(), type.size());
+    for (const int64_t d : c.sizes()) add(&d, sizeof d);
+    add(c.data_ptr(), c.nbytes());
+  };
+  for (const auto& p : policy->named_parameters(true)) tensor(p.key(), p.value());
+  for (const auto& b : policy->named_buffers(true)) tensor(b.key(), b.value());
+  return static_cast<uint32_t>(crc);
+}
+
 void save_model(const std::string& path, Policy& policy, nlohmann::json meta,
                 const torch::optim::Optimizer* optimizer) {
   meta["policy"] = policy_config_json(policy->config());
+  meta[kWeightsChecksumKey] = weights_crc32(policy);
   torch::serialize::OutputArchive archive;
   archive.write("format", c10::IValue(std::string(kModelFormat)));
   archive.write("meta", c10::IValue(meta.dump()));
@@ -99,6 +122,20 @@ LoadedModel load_model(const std::string& path, torch::Device device) {
     m.policy->load(weights);
   } catch (const c10::Error& e) {
     throw InputError(path, "weights do not match the configuration (" + std::string(e.what_without_backtrace()) + ")");
+  }
+  // Bytes flipped inside a tensor still load (LibTorch checks no sum): the policy then decodes nonsense
+  // (issue 31: exit 4 no_solution). Files from before the checksum have none and load unchecked.
+  if (m.meta.contains(kWeightsChecksumKey)) {
+    const nlohmann::json& want = m.meta[kWeightsChecksumKey];
+    if (!want.is_number_unsigned() || want.get<uint64_t>() > 0xFFFFFFFFu)
+      throw InputError(path, std::string("meta.") + kWeightsChecksumKey + ": a CRC-32 (0 .. 4294967295) expected");
+    const uint32_t got = weights_crc32(m.policy);
+    if (got != want.get<uint64_t>()) {
+      char text[96];
+      std::snprintf(text, sizeof text, "CRC-32 %08x, recorded %08x", got, static_cast<unsigned>(want.get<uint64_t>()));
+      throw InputError(path, std::string("the weights do not match their checksum (") + text +
+                                 "): the file is damaged; use another copy or retrain");
+    }
   }
   m.policy->to(device);
   return m;

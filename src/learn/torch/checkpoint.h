@@ -3,7 +3,9 @@
 // a JSON text (the policy's configuration under "policy", and whatever the
 // writer adds: training settings, epoch, figures) and the weights; a
 // training checkpoint also holds the optimiser's state. Written to a
-// temporary file and renamed, so a reader never sees half a file.
+// temporary file and renamed, so a reader never sees half a file. The meta
+// records a CRC-32 of the weights (kWeightsChecksumKey), checked on load
+// (issue 31); files written before it have none and load unchecked.
 #include <torch/torch.h>
 
 #include <nlohmann/json.hpp>
@@ -14,6 +16,11 @@
 namespace nctd::learn {
 
 inline constexpr const char* kModelFormat = "nctd-model/1";
+
+inline constexpr const char* kWeightsChecksumKey = "weights_crc32";
+
+// CRC-32 over every parameter and buffer of the policy, in order: name, dtype, shape and bytes.
+uint32_t weights_crc32(Policy& policy);
 
 nlohmann::json policy_config_json(const PolicyConfig& config);
 // InputError naming "policy.<field>" for a missing or bad value.
@@ -28,7 +35,8 @@ struct LoadedModel {
   nlohmann::json meta;
 };
 // The model on device. InputError naming the file when it is not a model
-// file of this format (or its configuration is bad).
+// file of this format (or its configuration is bad, or its weights do not
+// match their recorded checksum).
 LoadedModel load_model(const std::string& path, torch::Device device = torch::kCPU);
 // The optimiser's state from a training checkpoint (its parameters must be
 // the loaded policy's). InputError when the file holds none.
