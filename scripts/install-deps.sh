@@ -17,6 +17,7 @@ packages=(
   slurm-wlm munge         # cluster runs: scripts/slurm-experiment.sh, scripts/slurm-selftest.sh
   chromium                # the report page test (tests/apps/test_cli.cpp, Cli.TheReportPage...: headless)
   libcpp-httplib-dev      # nctd serve (src/service/)
+  zlib1g-dev              # the model files' CRC-32 (src/learn/torch/checkpoint.h)
 )
 
 missing=()
