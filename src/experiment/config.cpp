@@ -79,6 +79,11 @@ MethodEntry parse_method(const json& j, const std::string& path) {
   m.seed = m.options.seed("seed", 1);
   if (m.runs > 1 && !info->reads("seed"))
     throw InputError(r.path_of("runs"), "method " + m.method + " takes no seed: its runs would all be the same");
+  // Run r solves with seed + r: the last, seed + runs - 1, must not wrap past 2^64 - 1 (review of issue 31).
+  if (m.runs > 1 && m.seed > std::numeric_limits<uint64_t>::max() - static_cast<uint64_t>(m.runs - 1))
+    throw InputError(io::path_key(r.path_of("options"), "seed"),
+                     "seed + runs - 1 must be at most 18446744073709551615 (seeds do not wrap), got seed " +
+                         std::to_string(m.seed) + " with runs " + std::to_string(m.runs));
   engine::SolveRequest probe;
   probe.method = m.method;
   probe.options = m.options;

@@ -86,6 +86,19 @@ TEST(ExperimentConfig, SeedsThatWouldWrapAreRefused) {
   EXPECT_NO_THROW(parse_config(nlohmann::json::parse(head + R"("count": 5, "first_seed": 18446744073709551611}]})")));
 }
 
+// Review of issue 31: a method's runs use seed + r, which wrapped for an options seed near 2^64 - 1.
+TEST(ExperimentConfig, MethodSeedsThatWouldWrapOverTheRunsAreRefused) {
+  auto config = [](const std::string& seed, int runs) {
+    return R"({"format": "nctd-experiment/1", "name": "t", "methods": [{"method": "search", "runs": )" +
+           std::to_string(runs) + R"(, "options": {"seed": )" + seed +
+           R"(}}], "sets": [{"family": "uniform", "users": 8, "count": 1}]})";
+  };
+  expect_refused(config("18446744073709551615", 2), "methods[0].options.seed");
+  expect_refused(config("18446744073709551611", 6), "seeds do not wrap");
+  EXPECT_NO_THROW(parse_config(nlohmann::json::parse(config("18446744073709551611", 5))));
+  EXPECT_NO_THROW(parse_config(nlohmann::json::parse(config("18446744073709551615", 1))));
+}
+
 TEST(ExperimentConfig, CellsAreInstanceMethodRunInOrderAndRunsGetSeedPlusR) {
   const Config c = parse_config(nlohmann::json::parse(kConfig));
   const std::vector<Cell> cells = enumerate_cells(c, 3);
