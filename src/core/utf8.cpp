@@ -83,4 +83,9 @@ std::string printable_utf8(std::string_view text) {
   return out;
 }
 
+bool looks_utf16(std::string_view text) {
+  return text.substr(0, 2) == "\xFF\xFE" || text.substr(0, 2) == "\xFE\xFF" ||
+         (text.size() >= 2 && (text[0] == '\0' || text[1] == '\0'));
+}
+
 }  // namespace nctd

@@ -24,6 +24,10 @@ std::string line_column_at(std::string_view text, size_t offset);
 // "not UTF-8 at line L, column C (byte 0x82)", or "" when the text is UTF-8.
 std::string utf8_problem(std::string_view text);
 
+// Whether the text is UTF-16 (as Windows tools save "Unicode" text): it starts with a byte-order mark (FF FE or
+// FE FF), or one of its first two bytes is zero (ASCII in UTF-16 without a mark).
+bool looks_utf16(std::string_view text);
+
 // The text with every invalid byte shown as \xNN, for messages that quote
 // input (so that a message is always UTF-8).
 std::string printable_utf8(std::string_view text);

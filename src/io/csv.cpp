@@ -8,6 +8,9 @@ namespace nctd::io {
 std::vector<CsvRow> parse_csv(const std::string& input, const std::string& path) {
   std::string_view text(input);
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 BOM
+  // UTF-16 (Excel's "Unicode Text", or a BOM FF FE / FE FF) is not Shift-JIS: say which, and what to save instead.
+  if (looks_utf16(text))
+    throw InputError(path, "the file is UTF-16 (Excel's \"Unicode Text\"), not UTF-8: save it as \"CSV UTF-8\"");
   // Checked first: a Shift-JIS roster (Excel in Japan saves "CSV" so) reached the JSON writer, which threw.
   if (const std::string problem = utf8_problem(text); !problem.empty())
     throw InputError(path, problem + ": the file must be UTF-8 (Shift-JIS? save it as \"CSV UTF-8\")");

@@ -149,9 +149,7 @@ class StrictDomBuilder : public nlohmann::json_sax<json> {
 
 json parse_json_text(const std::string& text) {
   // UTF-16 (as Windows tools save "Unicode" text) starts with its byte-order mark, or has a zero byte beside ASCII.
-  if (text.rfind("\xFF\xFE", 0) == 0 || text.rfind("\xFE\xFF", 0) == 0 ||
-      (text.size() >= 2 && (text[0] == '\0' || text[1] == '\0')))
-    throw SyntaxError("", "malformed JSON: the text is UTF-16; JSON must be UTF-8");
+  if (looks_utf16(text)) throw SyntaxError("", "malformed JSON: the text is UTF-16; JSON must be UTF-8");
   if (const std::string problem = utf8_problem(text); !problem.empty())
     throw SyntaxError("", "malformed JSON: " + problem + "; JSON must be UTF-8");
   StrictDomBuilder builder(text);

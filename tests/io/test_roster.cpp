@@ -73,6 +73,28 @@ TEST(Csv, CrOnlyLineEndsUtf8AndFormulaCells) {
   EXPECT_EQ(csv_text_cell(""), "");
 }
 
+// Review of issue 31: a UTF-16 roster (with either byte-order mark, or none) was told "Shift-JIS?".
+TEST(Csv, Utf16RostersAreNamedUtf16) {
+  for (const std::string& text : {std::string("\xFF\xFE"
+                                              "a\0,\0b\0\n\0",
+                                              10),
+                                  std::string("\xFE\xFF"
+                                              "\0a\0,\0b\0\n",
+                                              10),
+                                  std::string("a\0,\0b\0\n\0", 8)}) {
+    try {
+      parse_csv(text, "u16.csv");
+      FAIL() << "accepted UTF-16";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), "u16.csv");
+      const std::string what = e.what();
+      EXPECT_NE(what.find("UTF-16"), std::string::npos) << what;
+      EXPECT_NE(what.find("save it as \"CSV UTF-8\""), std::string::npos) << what;
+      EXPECT_EQ(what.find("Shift-JIS"), std::string::npos) << what;
+    }
+  }
+}
+
 TEST(Clock, SecondsOnlyWhenAsked) {
   EXPECT_EQ(parse_clock("08:30:30", true), 8 * 60 + 30.5);
   EXPECT_EQ(parse_clock("8:05", true), 8 * 60 + 5.0);
