@@ -67,7 +67,7 @@ TEST(Csv, CrOnlyLineEndsUtf8AndFormulaCells) {
   }
   EXPECT_EQ(csv_text_cell("=1+2"), "'=1+2");
   EXPECT_EQ(csv_text_cell("=HYPERLINK(\"a\",\"b\")"), "\"'=HYPERLINK(\"\"a\"\",\"\"b\"\")\"");
-  for (const std::string& s : {"+1", "-1", "@x", "\tx", "\rx"})
+  for (const std::string s : {"+1", "-1", "@x", "\tx", "\rx"})
     EXPECT_EQ(csv_text_cell(s).find('\''), s[0] == '\r' ? 1u : 0u) << s;
   EXPECT_EQ(csv_text_cell("Sato"), "Sato");
   EXPECT_EQ(csv_text_cell(""), "");
