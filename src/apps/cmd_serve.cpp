@@ -79,6 +79,11 @@ Action add_serve_command(CLI::App& app) {
                   "seconds: every solve's time limit is capped here (and set to it when a request gives none); "
                   "[0.01, 86400]")
       ->capture_default_str();
+  cmd->add_option("--request-timeout", args->options.request_timeout_s,
+                  "seconds: a request's line and headers must arrive within this of the connection's start or its "
+                  "last reply (else it is closed), its body within this of the headers plus 1 s per 64 KiB (else "
+                  "408); (0, 3600]")
+      ->capture_default_str();
   cmd->add_option("--token-file", args->token_file,
                   "require 'Authorization: Bearer <token>' with the token in this file (GET /health stays open)")
       ->check(CLI::ExistingFile);
@@ -87,6 +92,9 @@ Action add_serve_command(CLI::App& app) {
     service::ServeOptions opt = args->options;
     check_finite_range(args->max_body_mb, 0.001, 1024, "--max-body-mb");
     check_finite_range(opt.limits.max_time_limit_s, 0.01, 86400, "--max-time-limit");
+    if (!(std::isfinite(opt.request_timeout_s) && opt.request_timeout_s > 0 && opt.request_timeout_s <= 3600))
+      throw InputError("--request-timeout",
+                       "must be a number of seconds in (0, 3600], got " + detail::fmtnum(opt.request_timeout_s));
     opt.max_body_bytes = static_cast<size_t>(args->max_body_mb * 1024 * 1024);
     if (!args->token_file.empty()) opt.token = read_token(args->token_file);
     auto log_mutex = std::make_shared<std::mutex>();

@@ -1,9 +1,12 @@
 #include "service/server.h"
 
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <httplib.h>
+#include <netdb.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -17,13 +20,14 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <thread>
-#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "core/errors.h"
 #include "core/fmt_detail.h"
 #include "core/timestamp.h"
 #include "io/json_text.h"
+#include "service/tcp_bytes.h"
 
 namespace nctd::service {
 
@@ -32,51 +36,79 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // What the access log needs of the request being handled on this thread
-// (httplib calls the logger on the handler's thread, after it).
+// (httplib calls the logger on the handler's thread, after it). Reset after each reply, so that a request
+// httplib answers without our pre-routing hook (a bad request line) sees none of the last one's.
 struct RequestLog {
   Clock::time_point start;
   std::string instance;
   int users = -1;
-  // The request was answered before its body was read (415, 405, 413, 408): the connection is closed after
-  // the reply, since what is left of the body cannot be parsed as the next request.
+  // The request was answered before its body was read (415, 405, 413, 408, POST 404): the connection is
+  // closed after the reply, since what is left of the body cannot be parsed as the next request.
   bool close_after = false;
+  std::string error;    // an error reply's message, for the log line (a client that hung up reads no reply)
+  int fd = -1;          // the connection's socket, found by the pre-routing hook (-1: not found)
+  uint64_t cookie = 0;  // its SO_COOKIE, unique among the sockets since boot (0: none)
 };
 thread_local RequestLog current_log;
 
-std::string address_of(const sockaddr_storage& a, int& port) {
-  char text[INET6_ADDRSTRLEN] = {0};
-  if (a.ss_family == AF_INET) {
-    const auto* v4 = reinterpret_cast<const sockaddr_in*>(&a);
-    inet_ntop(AF_INET, &v4->sin_addr, text, sizeof text);
-    port = ntohs(v4->sin_port);
-  } else if (a.ss_family == AF_INET6) {
-    const auto* v6 = reinterpret_cast<const sockaddr_in6*>(&a);
-    inet_ntop(AF_INET6, &v6->sin6_addr, text, sizeof text);
-    port = ntohs(v6->sin6_port);
-  }
-  return text;
+// An address as httplib writes a request's remote_addr: getnameinfo with NI_NUMERICHOST, which gives an IPv6
+// link-local address its scope ("fe80::1%eth0"). (inet_ntop does not: the two never matched, and such a
+// connection was never found; review of issue 31.)
+std::string address_of(const sockaddr_storage& a, socklen_t len, int& port) {
+  port = -1;
+  if (a.ss_family == AF_INET)
+    port = ntohs(reinterpret_cast<const sockaddr_in*>(&a)->sin_port);
+  else if (a.ss_family == AF_INET6)
+    port = ntohs(reinterpret_cast<const sockaddr_in6*>(&a)->sin6_port);
+  else
+    return "";
+  char host[NI_MAXHOST] = {0};
+  if (getnameinfo(reinterpret_cast<const sockaddr*>(&a), len, host, sizeof host, nullptr, 0, NI_NUMERICHOST) != 0)
+    return "";
+  return host;
 }
 
-// The connection's socket, found by its two ends: httplib hands handlers the
-// addresses, not the descriptor, and a hang-up is only seen on the socket.
-int socket_of(const httplib::Request& req) {
-  // Only the open descriptors (a container's limit can be 2^20; the open ones are a few dozen).
+// The two ends of a connected socket and its cookie; false for anything else.
+struct Ends {
+  std::string peer;
+  int peer_port = -1, local_port = -1;
+  uint64_t cookie = 0;
+};
+bool ends_of(int fd, Ends& e) {
+  sockaddr_storage peer{}, local{};
+  socklen_t pl = sizeof peer, ll = sizeof local;
+  if (getpeername(fd, reinterpret_cast<sockaddr*>(&peer), &pl) != 0) return false;
+  if (getsockname(fd, reinterpret_cast<sockaddr*>(&local), &ll) != 0) return false;
+  e.peer = address_of(peer, pl, e.peer_port);
+  address_of(local, ll, e.local_port);
+  socklen_t cl = sizeof e.cookie;
+  if (getsockopt(fd, SOL_SOCKET, SO_COOKIE, &e.cookie, &cl) != 0) e.cookie = 0;
+  return true;
+}
+
+// The descriptors open in this process (only those: a container's limit can be 2^20).
+std::vector<int> open_descriptors() {
+  std::vector<int> out;
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd", ec)) {
-    int fd = -1;
     try {
-      fd = std::stoi(entry.path().filename().string());
+      out.push_back(std::stoi(entry.path().filename().string()));
     } catch (const std::exception&) {
-      continue;
     }
-    sockaddr_storage peer{}, local{};
-    socklen_t pl = sizeof peer, ll = sizeof local;
-    if (getpeername(fd, reinterpret_cast<sockaddr*>(&peer), &pl) != 0) continue;
-    if (getsockname(fd, reinterpret_cast<sockaddr*>(&local), &ll) != 0) continue;
-    int peer_port = -1, local_port = -1;
-    const std::string peer_addr = address_of(peer, peer_port);
-    address_of(local, local_port);
-    if (peer_port == req.remote_port && local_port == req.local_port && peer_addr == req.remote_addr) return fd;
+  }
+  return out;
+}
+
+// The connection's socket, found by its two ends: httplib hands handlers the addresses, not the descriptor,
+// and a hang-up is only seen on the socket. Called on the connection's own thread, which holds it open.
+int socket_of(const httplib::Request& req, uint64_t* cookie = nullptr) {
+  for (const int fd : open_descriptors()) {
+    Ends e;
+    if (!ends_of(fd, e)) continue;
+    if (e.peer_port == req.remote_port && e.local_port == req.local_port && e.peer == req.remote_addr) {
+      if (cookie) *cookie = e.cookie;
+      return fd;
+    }
   }
   return -1;
 }
@@ -109,36 +141,38 @@ void close_after_reply(int fd) {
   shutdown(fd, SHUT_RDWR);
 }
 
-// The connections of the listening port as the kernel has them: descriptor, peer address and port.
+// The connections of the listening port as the kernel has them, each through a duplicate of its descriptor
+// taken before its ends are read: the watcher acts on the socket it looked at even if httplib has closed
+// the original meanwhile and the number now belongs to a new connection (review of issue 31: a shutdown()
+// by number could cut that new, healthy one). The duplicates are closed with the listing.
 struct Connection {
-  int fd;
-  std::string peer;
-  int peer_port;
-  bool operator<(const Connection& o) const {
-    return std::tie(fd, peer, peer_port) < std::tie(o.fd, o.peer, o.peer_port);
-  }
+  int dup;
+  Ends ends;
 };
-std::vector<Connection> connections_on(int local_port) {
-  std::vector<Connection> out;
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd", ec)) {
-    int fd = -1;
-    try {
-      fd = std::stoi(entry.path().filename().string());
-    } catch (const std::exception&) {
-      continue;
+class Listing {
+ public:
+  explicit Listing(int local_port) {
+    std::set<uint64_t> seen;
+    for (const int fd : open_descriptors()) {
+      const int d = fcntl(fd, F_DUPFD_CLOEXEC, 0);
+      if (d < 0) continue;
+      Ends e;
+      if (ends_of(d, e) && e.local_port == local_port && e.cookie != 0 && seen.insert(e.cookie).second)
+        list_.push_back({d, std::move(e)});
+      else
+        close(d);
     }
-    sockaddr_storage peer{}, local{};
-    socklen_t pl = sizeof peer, ll = sizeof local;
-    if (getpeername(fd, reinterpret_cast<sockaddr*>(&peer), &pl) != 0) continue;
-    if (getsockname(fd, reinterpret_cast<sockaddr*>(&local), &ll) != 0) continue;
-    int peer_port = -1, port = -1;
-    const std::string addr = address_of(peer, peer_port);
-    address_of(local, port);
-    if (port == local_port) out.push_back({fd, addr, peer_port});
   }
-  return out;
-}
+  ~Listing() {
+    for (const Connection& c : list_) close(c.dup);
+  }
+  Listing(const Listing&) = delete;
+  Listing& operator=(const Listing&) = delete;
+  const std::vector<Connection>& connections() const { return list_; }
+
+ private:
+  std::vector<Connection> list_;
+};
 
 }  // namespace
 
@@ -167,10 +201,17 @@ struct Server::Impl {
   // Request deadlines (issue 31): httplib's read timeout restarts with every byte, so a client sending one
   // byte every few seconds held a connection thread for ever. The watcher ends a connection whose request
   // line and headers have not all arrived within request_timeout_s of its start (or of its last reply);
-  // the body has its own deadline in read_body. "Busy": the headers are in, the request is being handled.
+  // the body has its own deadline in read_body. Connections are known by their socket's cookie, which no
+  // later socket reuses (neither its descriptor number nor its peer's address and port are unique in time).
+  struct Tracked {
+    bool busy = false;            // the headers are in and the request is being handled
+    bool answered = false;        // a reply was sent (and busy is off since)
+    uint64_t bytes_at_reply = 0;  // the socket's bytes received when it was
+    Clock::time_point since;      // the connection's start or its last reply: the header deadline counts from here
+    Clock::time_point touched;    // the last change by a request's hook
+  };
   std::mutex connections_mutex;
-  std::map<std::pair<std::string, int>, bool> busy;  // by peer address and port
-  std::map<Connection, Clock::time_point> waiting_since;
+  std::map<uint64_t, Tracked> tracked;  // by SO_COOKIE
 
   explicit Impl(ServeOptions o) : opt(std::move(o)) {}
 
@@ -200,20 +241,32 @@ struct Server::Impl {
     gate_free.notify_all();
   }
 
-  void set_busy(const httplib::Request& req, bool on) {
+  // The pre-routing hook: the request's headers are in.
+  void request_started() {
+    if (current_log.cookie == 0) return;
+    const Clock::time_point now = Clock::now();
     std::lock_guard<std::mutex> lock(connections_mutex);
-    const auto key = std::make_pair(req.remote_addr, req.remote_port);
-    if (on) {
-      busy[key] = true;
-      return;
-    }
-    busy.erase(key);
-    for (auto& [c, since] : waiting_since)  // a new request starts now on this kept-alive connection
-      if (c.peer == req.remote_addr && c.peer_port == req.remote_port) since = Clock::now();
+    auto [it, fresh] = tracked.try_emplace(current_log.cookie);
+    if (fresh) it->second.since = now;
+    it->second.busy = true;
+    it->second.answered = false;
+    it->second.touched = now;
+  }
+  // The after-reply hook: the connection is between requests, and a new one's headers are due from now.
+  void request_answered(const RequestLog& log) {
+    if (log.cookie == 0) return;
+    const Clock::time_point now = Clock::now();
+    const uint64_t bytes = tcp_bytes_received(log.fd);
+    std::lock_guard<std::mutex> lock(connections_mutex);
+    Tracked& t = tracked[log.cookie];
+    t.busy = false;
+    t.answered = true;
+    t.bytes_at_reply = bytes;
+    t.since = t.touched = now;
   }
 
   // Every 0.1 s: hang-ups of solves under way. Every 0.5 s: connections whose headers are overdue (and,
-  // once stopping, every connection between requests, so that a stop does not wait for idle clients).
+  // once stopping, every 0.1 s, the connections idle after a reply, so that a stop does not wait for them).
   void watch_loop() {
     for (int tick = 0; !listening_done.load(); ++tick) {
       {
@@ -226,21 +279,33 @@ struct Server::Impl {
     }
   }
   void reap_overdue() {
-    const std::vector<Connection> now_open = connections_on(opt.port);
+    const Clock::time_point listed_at = Clock::now();
+    const Listing open(opt.port);
+    if (opt.test.after_listing) opt.test.after_listing();
     const Clock::time_point now = Clock::now();
+    const bool stop = stopping.load();
     std::lock_guard<std::mutex> lock(connections_mutex);
-    std::map<Connection, Clock::time_point> next;
-    for (const Connection& c : now_open) {
-      auto it = waiting_since.find(c);
-      const Clock::time_point since = it == waiting_since.end() ? now : it->second;
-      const bool handling = busy.count({c.peer, c.peer_port}) > 0;
-      if (!handling && (stopping.load() || now - since > std::chrono::duration<double>(opt.request_timeout_s))) {
-        shutdown(c.fd, SHUT_RDWR);  // httplib's read fails at once and the thread closes the socket
-        continue;
+    std::map<uint64_t, Tracked> next;
+    for (const Connection& c : open.connections()) {
+      auto it = tracked.find(c.ends.cookie);
+      Tracked t = it != tracked.end() ? it->second : Tracked{false, false, 0, now, now};
+      if (!t.busy) {
+        const bool overdue = now - t.since > std::chrono::duration<double>(opt.request_timeout_s);
+        // While stopping, only a connection idle since its reply goes at once: one whose request is on its
+        // way, queued or being parsed is answered (review of issue 31: it got EOF).
+        const bool idle = t.answered && tcp_bytes_received(c.dup) == t.bytes_at_reply;
+        if (overdue || (stop && idle)) {
+          shutdown(c.dup, SHUT_RDWR);  // httplib's read fails at once and its thread closes the socket
+          continue;
+        }
       }
-      next[c] = since;
+      next[c.ends.cookie] = t;
     }
-    waiting_since = std::move(next);
+    // What is not listed has closed (an after-reply hook that never ran leaves nothing behind: review of
+    // issue 31), unless a hook touched it after the listing (accepted since).
+    for (const auto& [cookie, t] : tracked)
+      if (!next.count(cookie) && t.touched >= listed_at) next[cookie] = t;
+    tracked = std::move(next);
   }
 
   void send(httplib::Response& res, const Reply& r) {
@@ -248,6 +313,11 @@ struct Server::Impl {
     res.set_content(r.body, r.content_type.c_str());
     current_log.instance = r.instance;
     current_log.users = r.users;
+    if (r.status >= 400) {
+      const nlohmann::json j = nlohmann::json::parse(r.body, nullptr, false);
+      if (j.is_object() && j.contains("error") && j["error"].contains("message") && j["error"]["message"].is_string())
+        current_log.error = j["error"]["message"].get<std::string>().substr(0, 300);
+    }
   }
 
   // The bearer token, when one is set; false after answering 401.
@@ -259,19 +329,21 @@ struct Server::Impl {
   }
 
   // The body, read through httplib's content reader (which undoes chunked and gzip/deflate encodings) so
-  // that its decoded size is counted as it arrives: httplib bounds only a declared Content-Length. False
-  // after answering 413 (decoded size over the limit), 408 (the body's deadline passed, or it stopped
-  // arriving) or 400 (a broken encoding).
+  // that its decoded size is counted as it arrives: httplib bounds only a declared Content-Length. It must
+  // arrive within request_timeout_s of the headers plus 1 s per min_body_bytes_per_s bytes so far (a flat
+  // deadline refused a 150 kB body sent steadily at 12 kB/s: review of issue 31). False after answering 413
+  // (decoded size over the limit), 408 (the deadline passed, or the body stopped arriving) or 400 (cut
+  // short, or a broken encoding).
   bool read_body(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
                  std::string& body) {
     const Clock::time_point start = Clock::now();
     Clock::time_point last = start;
-    const auto deadline = std::chrono::duration<double>(opt.request_timeout_s);
     bool too_large = false, overdue = false;
     const bool ok = reader([&](const char* data, size_t n) {
       last = Clock::now();
       if (body.size() + n > opt.max_body_bytes) return !(too_large = true);
-      if (last - start > deadline) return !(overdue = true);
+      const double allowed = opt.request_timeout_s + static_cast<double>(body.size() + n) / opt.min_body_bytes_per_s;
+      if (last - start > std::chrono::duration<double>(allowed)) return !(overdue = true);
       body.append(data, n);
       return true;
     });
@@ -279,21 +351,32 @@ struct Server::Impl {
     current_log.close_after = true;
     const std::string declared = req.get_header_value("Content-Length");
     const bool stalled = Clock::now() - last >= std::chrono::duration<double>(opt.read_timeout_s * 0.9);
+    const bool encoded = req.has_header("Content-Encoding") || req.get_header_value("Transfer-Encoding") == "chunked";
     if (too_large || res.status == 413)  // counted here, or a Content-Length over the limit (httplib's check)
       send(res, error_reply(413, "too_large",
                             "the body is larger than the service's limit of " + std::to_string(opt.max_body_bytes) +
                                 " bytes (decoded)"));
-    else if (overdue || stalled)
+    else if (overdue)
       send(res, error_reply(408, "timeout",
                             "the body" + (declared.empty() ? std::string() : " (" + declared + " bytes declared)") +
-                                " did not arrive in " +
-                                detail::fmtnum(overdue ? opt.request_timeout_s : opt.read_timeout_s) + " s"));
+                                " did not arrive in " + detail::fmtnum(opt.request_timeout_s) + " s plus 1 s per " +
+                                detail::fmtnum(opt.min_body_bytes_per_s / 1024) + " KiB (" +
+                                std::to_string(body.size()) + " bytes had arrived)"));
+    else if (stalled)
+      send(res, error_reply(408, "timeout",
+                            "the body" + (declared.empty() ? std::string() : " (" + declared + " bytes declared)") +
+                                " stopped arriving: nothing came for " + detail::fmtnum(opt.read_timeout_s) + " s"));
     else if (res.status == 415)
       send(res, error_reply(415, "unsupported_media_type",
                             "Content-Encoding \"" + req.get_header_value("Content-Encoding") +
                                 "\" is not supported (gzip and deflate are)"));
+    else if (!encoded && !declared.empty())  // the client closed its end before the declared length had arrived
+      send(res, error_reply(400, "syntax",
+                            "the body was cut short: " + std::to_string(body.size()) + " of the " + declared +
+                                " bytes declared by Content-Length arrived before the client closed the connection"));
     else
-      send(res, error_reply(400, "syntax", "the body could not be read (broken chunked or gzip encoding)"));
+      send(res,
+           error_reply(400, "syntax", "the body could not be read: cut short, or a broken chunked or gzip encoding"));
     return false;
   }
 
@@ -342,7 +425,7 @@ struct Server::Impl {
     // Only a request that passed its checks takes a place at the gate and is watched for a hang-up.
     Gate gate{[&] {
                 if (!enter()) return false;
-                const int fd = socket_of(req);
+                const int fd = current_log.fd;
                 std::lock_guard<std::mutex> lock(watch_mutex);
                 entry = watched.insert(watched.end(), {fd, &cancel});
                 cancel.store(stopping.load());  // under the lock stop() cancels with: no stop is missed
@@ -391,8 +474,10 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
   // Methods other than GET, HEAD and POST are refused here, before httplib would wait for a body it has no
   // handler for (TRACE or CONNECT with a body were answered 408 after 10 s).
   m.http.set_pre_routing_handler([&m](const httplib::Request& req, httplib::Response& res) {
-    current_log = RequestLog{Clock::now(), "", -1, false};
-    m.set_busy(req, true);
+    current_log = RequestLog{};
+    current_log.start = Clock::now();
+    current_log.fd = socket_of(req, &current_log.cookie);
+    m.request_started();
     if (req.method == "GET" || req.method == "HEAD" || req.method == "POST")
       return httplib::Server::HandlerResponse::Unhandled;
     current_log.close_after = true;
@@ -431,22 +516,32 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
     m.send(res, error_reply(status, kind, message));
     res.status = status;
   });
+  // A refusal that closes the connection says so (review of issue 31: it sent Keep-Alive). httplib calls this
+  // after adding its own Connection or Keep-Alive header and before writing them.
+  m.http.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
+    if (!current_log.close_after) return;
+    res.headers.erase("Keep-Alive");
+    res.headers.erase("Connection");
+    res.set_header("Connection", "close");
+  });
   // Called on the connection's thread once the reply is sent.
   m.http.set_logger([&m](const httplib::Request& req, const httplib::Response& res) {
-    m.set_busy(req, false);
-    if (current_log.close_after) {
-      current_log.close_after = false;
-      close_after_reply(socket_of(req));
-    }
+    const RequestLog log = std::exchange(current_log, RequestLog{});  // the next request starts afresh
+    if (m.opt.test.skip_after_reply && m.opt.test.skip_after_reply(req.path)) return;
+    m.request_answered(log);
+    if (log.close_after) close_after_reply(log.fd);
     if (!m.opt.log) return;
-    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - current_log.start).count();
+    const double ms = log.start == Clock::time_point{}  // httplib answered before our hook ran (a bad request line)
+                          ? 0.0
+                          : std::chrono::duration<double, std::milli>(Clock::now() - log.start).count();
     nlohmann::json line = {{"time", utc_now()},
                            {"method", req.method},
                            {"path", req.path},
                            {"status", res.status},
                            {"ms", std::round(ms * 10) / 10}};
-    if (!current_log.instance.empty()) line["instance"] = current_log.instance;
-    if (current_log.users >= 0) line["n"] = current_log.users;
+    if (!log.instance.empty()) line["instance"] = log.instance;
+    if (log.users >= 0) line["n"] = log.users;
+    if (!log.error.empty()) line["error"] = log.error;
     m.opt.log(io::dump_json(line));
   });
 }

@@ -33,11 +33,21 @@ struct ServeOptions {
   int backlog = 512;            // connections the kernel queues for accept() (capped by net.core.somaxconn)
   int read_timeout_s = 10;      // a request (or its body) that stops arriving this long is answered 408
   // A request's line and headers must all arrive within this of the connection's start (or of its last
-  // reply), else the connection is closed; its body must arrive within this of the headers (else 408).
-  // A client sending one byte at a time cannot extend either.
+  // reply), else the connection is closed; its body must arrive within this of the headers plus 1 s per
+  // min_body_bytes_per_s bytes received so far (else 408), so that a large body sent steadily is read
+  // whole. A client sending one byte at a time cannot extend either. (`nctd serve --request-timeout`.)
   double request_timeout_s = 10;
+  double min_body_bytes_per_s = 64 * 1024;
   // Where the access log goes, one JSON object per line (default: none).
   std::function<void(const std::string&)> log;
+  // For tests only, to reach states that the library reaches rarely or by chance.
+  struct TestHooks {
+    // Called by the watcher after it has listed the port's connections and before it acts on them.
+    std::function<void()> after_listing;
+    // When it returns true for a request's path, the server's after-reply hook (busy flag, access log) does
+    // not run for it, as if httplib had skipped it.
+    std::function<bool(const std::string& path)> skip_after_reply;
+  } test;
 };
 
 class Server {

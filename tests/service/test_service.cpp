@@ -2,8 +2,10 @@
 // error class, the limits (body size, busy workers), auth on and off, a
 // client hang-up cancelling its solve, and SIGTERM during load (the binary).
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <net/if.h>
 #include <netinet/in.h>
 #include <signal.h>
 #include <spawn.h>
@@ -11,8 +13,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <future>
 #include <nlohmann/json.hpp>
@@ -241,7 +245,7 @@ TEST(Service, ABodyThatStopsArrivingIsAnsweredWith408) {
   }
   close(fd);
   EXPECT_EQ(reply.rfind("HTTP/1.1 408", 0), 0u) << reply;
-  EXPECT_NE(reply.find("did not arrive in 1 s"), std::string::npos) << reply;
+  EXPECT_NE(reply.find("stopped arriving: nothing came for 1 s"), std::string::npos) << reply;
 }
 
 TEST(Service, ABearerTokenGuardsEverythingButHealth) {
@@ -407,7 +411,14 @@ TEST(Service, SigtermDuringLoadAnswersEveryAcceptedRequest) {
       const auto r = c.Post("/solve", slow_solve(20).dump(), "application/json");
       return r ? std::make_pair(r->status, r->body) : std::make_pair(-1, std::string());
     }));
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  // SIGTERM once all six are accepted and read (in /health's in_flight): a client that had not connected yet
+  // would be refused, which says nothing about the server.
+  for (int i = 0; i < 200; ++i) {
+    const auto h = probe.Get("/health");
+    if (h && json::parse(h->body)["in_flight"] == 6) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const auto t0 = std::chrono::steady_clock::now();
   kill(pid, SIGTERM);
   for (auto& f : replies) {
@@ -444,8 +455,44 @@ class Raw {
     addr.sin_port = htons(static_cast<uint16_t>(port));
     addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+    port_ = port;
   }
-  ~Raw() { close(fd_); }
+  // From a given local port (0: any), with SO_REUSEADDR; connect() separately.
+  Raw(int port, int local_port) : fd_(socket(AF_INET, SOCK_STREAM, 0)), port_(port) {
+    const int yes = 1;
+    setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    sockaddr_in local{};
+    local.sin_family = AF_INET;
+    local.sin_port = htons(static_cast<uint16_t>(local_port));
+    local.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    bound_ = ::bind(fd_, reinterpret_cast<sockaddr*>(&local), sizeof local) == 0;
+  }
+  bool connect_now() {
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(port_));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    return connected_ = bound_ && connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+  }
+  // This end's port.
+  int local_port() const {
+    sockaddr_in a{};
+    socklen_t len = sizeof a;
+    getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
+    return ntohs(a.sin_port);
+  }
+  // Closes with a reset (no TIME_WAIT: the port can be bound again at once).
+  void reset() {
+    const linger l{1, 0};
+    setsockopt(fd_, SOL_SOCKET, SO_LINGER, &l, sizeof l);
+    close(fd_);
+    fd_ = -1;
+  }
+  void shutdown_write() { shutdown(fd_, SHUT_WR); }
+  void shutdown_both() { shutdown(fd_, SHUT_RDWR); }
+  ~Raw() {
+    if (fd_ >= 0) close(fd_);
+  }
   bool connected() const { return connected_; }
   bool send_text(const std::string& text) {
     return ::send(fd_, text.data(), text.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(text.size());
@@ -471,7 +518,8 @@ class Raw {
 
  private:
   int fd_;
-  bool connected_ = false, closed_ = false;
+  int port_ = 0;
+  bool connected_ = false, closed_ = false, bound_ = false;
 };
 
 // The status of a raw reply, and its JSON body's error message.
@@ -510,11 +558,11 @@ TEST(ServiceReliability, BytesThatAreNotUtf8InThePathOrMethodGetAJsonReply) {
     // The body is JSON, with the bad bytes replaced (U+FFFD), never raw.
     const size_t body = reply.find("\r\n\r\n");
     ASSERT_NE(body, std::string::npos) << reply;
-    EXPECT_NO_THROW((void)json::parse(reply.substr(body + 4))) << reply;
+    EXPECT_TRUE(json::accept(reply.substr(body + 4))) << reply;
     expect_healthy(live);
   }
   for (int i = 0; i < 100 && live.log().size() < 8; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  for (const std::string& line : live.log()) EXPECT_NO_THROW((void)json::parse(line)) << line;
+  for (const std::string& line : live.log()) EXPECT_TRUE(json::accept(line)) << line;
 }
 
 TEST(ServiceReliability, BodiesThatAreNotUtf8AreRefusedWithTheirPosition) {
@@ -713,11 +761,16 @@ std::pair<int, std::string> serve_startup(const std::string& args) {
 }
 
 TEST(ServiceReliability, NanLimitsAndEmptyTokensAreRefusedAtStart) {
-  for (const std::string& args :
-       {"--max-body-mb nan", "--max-time-limit nan", "--max-body-mb inf", "--max-time-limit -1", "--max-body-mb 0"}) {
+  for (const std::string args :
+       {"--max-body-mb nan", "--max-time-limit nan", "--max-body-mb inf", "--max-time-limit -1", "--max-body-mb 0",
+        "--request-timeout nan", "--request-timeout 0", "--request-timeout -1", "--request-timeout inf",
+        "--request-timeout 1e9"}) {
     const auto [code, out] = serve_startup("--port 0 " + args);
     EXPECT_EQ(code, 2) << args << ": " << out;
     EXPECT_NE(out.find(args.substr(0, args.find(' '))), std::string::npos) << out;
+    if (args.rfind("--request-timeout", 0) == 0) {
+      EXPECT_NE(out.find("seconds in (0, 3600]"), std::string::npos) << out;
+    }
   }
   const std::string dir = ::testing::TempDir();
   for (const std::string& text :
@@ -734,7 +787,8 @@ TEST(ServiceReliability, TheTokenIsTheFirstLineOfItsFileTrimmed) {
   const int port = 26000 + static_cast<int>(getpid() % 5000);
   const std::string file = ::testing::TempDir() + "/nctd-token-lines-" + std::to_string(port);
   { std::ofstream(file) << " tok-" << port << "\t\r\nsecond line\n"; }
-  std::vector<std::string> args = {NCTD_BINARY, "serve", "--port", std::to_string(port), "--token-file", file};
+  std::vector<std::string> args = {NCTD_BINARY,         "serve", "--port", std::to_string(port), "--token-file", file,
+                                   "--request-timeout", "2.5"};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -751,6 +805,238 @@ TEST(ServiceReliability, TheTokenIsTheFirstLineOfItsFileTrimmed) {
   int wstatus = 0;
   ASSERT_EQ(waitpid(pid, &wstatus, 0), pid);
   EXPECT_EQ(WEXITSTATUS(wstatus), 0);
+}
+
+// Review of issue 31's fixes.
+
+// The header part of a raw reply.
+std::string head_of(const std::string& reply) { return reply.substr(0, reply.find("\r\n\r\n")); }
+
+// The server's own descriptor of the connection whose client end has this local port, as the in-process
+// server holds it; -1 when there is none or more than one (the watcher's duplicates, for a moment).
+int server_fd_of(int client_port) {
+  int found = -1, count = 0;
+  for (int fd = 0; fd < 4096; ++fd) {
+    sockaddr_in peer{};
+    socklen_t len = sizeof peer;
+    if (getpeername(fd, reinterpret_cast<sockaddr*>(&peer), &len) == 0 && peer.sin_family == AF_INET &&
+        ntohs(peer.sin_port) == client_port) {
+      found = fd;
+      ++count;
+    }
+  }
+  return count == 1 ? found : -1;
+}
+
+// Item 1: a body had a flat 10 s after its headers however steadily it came (150 kB at 12 kB/s: 408). It has
+// request_timeout_s plus 1 s per 64 KiB received.
+TEST(ServiceReliability, ALargeBodySentSteadilyIsReadWhole) {
+  service::ServeOptions opt;
+  opt.request_timeout_s = 1;
+  Live live(opt);
+  const std::string day = example("worked-example.json") + std::string(150000, ' ');
+  Raw raw(live.port());
+  ASSERT_TRUE(raw.send_text("POST /check HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: " +
+                            std::to_string(day.size()) + "\r\n\r\n"));
+  const auto t0 = std::chrono::steady_clock::now();
+  for (size_t at = 0; at < day.size(); at += 10000) {  // 100 kB/s: 1.5 s in all, beyond the flat 1 s
+    ASSERT_TRUE(raw.send_text(day.substr(at, 10000)));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  const std::string reply = raw.read_all(5);
+  EXPECT_GT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.2);
+  EXPECT_EQ(status_of(reply), 200) << reply.substr(0, 400);
+  // A trickle still gets 408 (ServiceReliability.ClientsThatTrickleCannotExtendTheirDeadline): 1 s per 64 KiB.
+}
+
+// Item 2: the busy mark set before a request was cleared only by the after-reply hook; where that did not run,
+// the mark stayed for ever, and a later connection from the same address and port was never reaped.
+TEST(ServiceReliability, AConnectionWhoseAfterReplyHookDidNotRunLeavesNoMarkBehind) {
+  service::ServeOptions opt;
+  opt.request_timeout_s = 1;
+  opt.test.skip_after_reply = [](const std::string& path) { return path == "/skip"; };
+  Live live(opt);
+  Raw first(live.port(), 0);
+  ASSERT_TRUE(first.connect_now());
+  const int port = first.local_port();
+  ASSERT_TRUE(first.send_text("GET /skip HTTP/1.1\r\nHost: x\r\n\r\n"));
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string reply;
+  while (reply.find("\n}\n") == std::string::npos && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(3))
+    reply += first.read_all(0.2);
+  EXPECT_EQ(status_of(reply), 404) << reply;
+  first.reset();
+  // The same address and port again, trickling its headers: closed once they are overdue.
+  Raw second(live.port(), port);
+  ASSERT_TRUE(second.connect_now()) << "port " << port << " could not be used again";
+  const std::string request = "GET /health HTTP/1.1\r\nX-Slow: ";
+  const auto t1 = std::chrono::steady_clock::now();
+  bool closed = false;
+  for (size_t i = 0; !closed && std::chrono::steady_clock::now() - t1 < std::chrono::seconds(5); ++i) {
+    closed = !second.send_text(i < request.size() ? request.substr(i, 1) : "a");
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  }
+  EXPECT_TRUE(closed) << "a connection from a marked address and port was never reaped";
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 3.5);
+  expect_healthy(live);
+}
+
+// Item 3: the watcher listed descriptors, then shut them down by number; a connection closed meanwhile
+// whose number a new connection took had that new one cut.
+TEST(ServiceReliability, TheWatcherCutsOnlyTheConnectionItListed) {
+  service::ServeOptions opt;
+  opt.request_timeout_s = 0.05;  // overdue at the second listing that sees it (every 0.5 s)
+  std::atomic<int> stage{0}, old_fd{-1}, reused{-1};
+  std::unique_ptr<Raw> overdue, fresh[2];
+  opt.test.after_listing = [&] {
+    const int at = stage.load();
+    if (at == 0) stage = 1;  // a listing is done: the overdue connection starts now, to be first seen by the next
+    if (at == 2) stage = 3;  // listed once: due from now
+    if (at != 3) return;
+    // Listed overdue: before the watcher acts, its client hangs up, the server closes it, and new connections
+    // come, one of which gets its descriptor's number. (Two: Linux reserves the lowest free number when
+    // accept() starts waiting, so the first new connection gets the number reserved before the close.)
+    overdue->shutdown_both();
+    for (int i = 0; i < 100 && fcntl(old_fd.load(), F_GETFD) != -1; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    for (int k = 0; k < 2; ++k) {
+      if (!fresh[k]->connect_now()) continue;
+      int fd = -1;
+      for (int i = 0; i < 100 && (fd = server_fd_of(fresh[k]->local_port())) < 0; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      if (fd == old_fd.load()) reused = k;
+    }
+    stage = 4;
+  };
+  Live live(opt);
+  for (int i = 0; i < 300 && stage.load() != 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  overdue = std::make_unique<Raw>(live.port());
+  for (auto& f : fresh) f = std::make_unique<Raw>(live.port(), 0);
+  ASSERT_TRUE(overdue->send_text("G"));  // a request line begun (a silent connection is closed by httplib)
+  for (int i = 0; i < 100 && old_fd.load() < 0; ++i) {
+    old_fd = server_fd_of(overdue->local_port());
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_GE(old_fd.load(), 0);
+  stage = 2;
+  for (int i = 0; i < 300 && stage.load() != 4; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(stage.load(), 4);
+  if (reused.load() < 0) GTEST_SKIP() << "no new connection got the closed one's descriptor";
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the watcher has acted on its listing
+  Raw& healthy = *fresh[reused.load()];
+  ASSERT_TRUE(healthy.send_text("GET /health HTTP/1.1\r\nHost: x\r\n\r\n")) << "the new connection was cut";
+  const std::string reply = healthy.read_all(1);
+  EXPECT_EQ(status_of(reply), 200) << "the new connection was cut: " << reply;
+}
+
+// Item 4: while stopping, every connection between requests was shut each 0.1 s, also one whose request was
+// still arriving or being parsed: it got EOF, not a reply. Only connections idle after a reply are.
+TEST(ServiceReliability, AStopAnswersARequestWhoseHeadersAreStillArriving) {
+  Live live;
+  Raw raw(live.port());
+  ASSERT_TRUE(raw.send_text("GET /health HTTP/1.1\r\nHo"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  live.server().stop();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // five of the watcher's rounds while stopping
+  ASSERT_TRUE(raw.send_text("st: x\r\n\r\n")) << "closed during the stop";
+  const std::string reply = raw.read_all(2);
+  EXPECT_EQ(status_of(reply), 200) << reply;
+}
+
+// Item 5: the refusals that close the connection said Keep-Alive.
+TEST(ServiceReliability, RefusalsThatCloseTheConnectionSayConnectionClose) {
+  service::ServeOptions opt;
+  opt.max_body_bytes = 64 << 10;
+  opt.read_timeout_s = 1;
+  Live live(opt);
+  const std::string body = "{\"instance\": 1}";
+  const std::string length = "Content-Length: " + std::to_string(body.size()) + "\r\n";
+  const std::vector<std::pair<int, std::string>> cases = {
+      {405, "PUT /check HTTP/1.1\r\nHost: x\r\n" + length + "\r\n" + body},
+      {413, "POST /check HTTP/1.1\r\nHost: x\r\nContent-Length: 1000000\r\n\r\n" + body},
+      {415,
+       "POST /check HTTP/1.1\r\nHost: x\r\nContent-Type: multipart/form-data; boundary=b\r\n" + length + "\r\n" + body},
+      {404, "POST /nowhere HTTP/1.1\r\nHost: x\r\n" + length + "\r\n" + body},
+      {408, "POST /check HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n\r\n" + body},  // stops arriving
+  };
+  for (const auto& [status, request] : cases) {
+    Raw raw(live.port());
+    ASSERT_TRUE(raw.send_text(request));
+    const std::string reply = raw.read_all(4);
+    EXPECT_EQ(status_of(reply), status) << reply;
+    EXPECT_NE(head_of(reply).find("Connection: close"), std::string::npos) << head_of(reply);
+    EXPECT_EQ(head_of(reply).find("Keep-Alive"), std::string::npos) << head_of(reply);
+    EXPECT_TRUE(raw.closed()) << status;
+  }
+  // A request answered in full keeps its connection.
+  Raw raw(live.port());
+  ASSERT_TRUE(raw.send_text("GET /health HTTP/1.1\r\nHost: x\r\n\r\n"));
+  EXPECT_EQ(head_of(raw.read_all(0.5)).find("Connection: close"), std::string::npos);
+}
+
+// Item 6: an IPv6 link-local connection: httplib writes its address with the scope (fe80::1%eth0), the
+// server's own lookup did not, so it was never found: its solve was cut as "overdue" by the watcher.
+TEST(ServiceReliability, ALinkLocalConnectionIsFoundByItsAddress) {
+  std::ifstream in("/proc/net/if_inet6");
+  std::string hex, index, prefix, scope, flags, name, address;
+  while (in >> hex >> index >> prefix >> scope >> flags >> name)
+    if (scope == "20" && hex.size() == 32) {
+      for (size_t i = 0; i < 32; i += 4) address += (i ? ":" : "") + hex.substr(i, 4);
+      break;
+    }
+  if (address.empty()) GTEST_SKIP() << "no IPv6 link-local address here";
+  service::ServeOptions opt;
+  opt.host = address + "%" + name;
+  opt.request_timeout_s = 0.5;
+  std::unique_ptr<Live> live;
+  try {
+    live = std::make_unique<Live>(opt);
+  } catch (const InputError& e) {
+    GTEST_SKIP() << "cannot listen on " << opt.host << ": " << e.what();
+  }
+  const int fd = socket(AF_INET6, SOCK_STREAM, 0);
+  sockaddr_in6 addr{};
+  addr.sin6_family = AF_INET6;
+  addr.sin6_port = htons(static_cast<uint16_t>(live->port()));
+  inet_pton(AF_INET6, address.c_str(), &addr.sin6_addr);
+  addr.sin6_scope_id = if_nametoindex(name.c_str());
+  ASSERT_EQ(connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0) << std::strerror(errno);
+  const std::string body = slow_solve(1.5).dump();  // longer than the header deadline
+  const std::string request =
+      "POST /solve HTTP/1.1\r\nHost: x\r\nContent-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
+  ASSERT_EQ(send(fd, request.data(), request.size(), MSG_NOSIGNAL), static_cast<ssize_t>(request.size()));
+  timeval wait{0, 200000};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &wait, sizeof wait);
+  std::string reply;
+  char chunk[4096];
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (std::chrono::steady_clock::now() < until && reply.find("\n}\n") == std::string::npos) {
+    const ssize_t n = recv(fd, chunk, sizeof chunk, 0);
+    if (n == 0) break;
+    if (n > 0) reply.append(chunk, static_cast<size_t>(n));
+  }
+  close(fd);
+  EXPECT_EQ(status_of(reply), 200) << "the solve's connection was cut: " << reply.substr(0, 300);
+}
+
+// Item 7: a client that closed its end before the declared Content-Length had arrived was told "broken chunked
+// or gzip encoding".
+TEST(ServiceReliability, ABodyCutShortIsSaidToBeCutShort) {
+  Live live;
+  {
+    Raw raw(live.port());
+    ASSERT_TRUE(raw.send_text("POST /check HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n\r\n{\"a\""));
+    raw.shutdown_write();  // (httplib writes nothing to a connection its client has closed: the log says why)
+    raw.read_all(1);
+  }
+  for (int i = 0; i < 100 && live.log().empty(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(live.log().size(), 1u);
+  const json line = json::parse(live.log()[0]);
+  EXPECT_EQ(line["status"], 400) << line.dump();
+  EXPECT_NE(line.value("error", "").find("cut short: 4 of the 100 bytes declared by Content-Length"), std::string::npos)
+      << line.dump();
+  EXPECT_EQ(line.value("error", "").find("chunked"), std::string::npos) << line.dump();
+  expect_healthy(live);
 }
 
 }  // namespace
