@@ -28,7 +28,8 @@ Action add_import_command(CLI::App& app) {
   io::RosterRequest& r = args->request;
   CLI::App* cmd = app.add_subcommand(
       "import",
-      "Make a day (nctd-instance/1 JSON) from spreadsheets saved as CSV (UTF-8, with or without BOM; a header\n"
+      "Make a day (nctd-instance/1 JSON) from spreadsheets saved as CSV (UTF-8, with or without BOM, or with\n"
+      "--encoding cp932 the Shift-JIS that Excel in Japan saves as plain \"CSV\"; a header\n"
       "row; columns in any order). Roster: id, pickup, arrive_by, task (minutes) required; lat + lng (or x + y\n"
       "in km); optional name, wheelchair (yes/no), seats (default 1), notes (free text, kept in every output),\n"
       "max_ride (minutes), vehicle (a fleet id the user must ride in). --direction dropoff: an afternoon roster\n"
@@ -59,6 +60,15 @@ Action add_import_command(CLI::App& app) {
   cmd->add_option("--vehicles", v.vehicles, "VRPTW: the fleet size (default: the file's vehicle number)")
       ->check(CLI::Range(1, 5000));
   cmd->add_option("--name", r.name, "the day's name (default: the roster file's name)");
+  add_choice(
+      *cmd, "--encoding", r.encoding,
+      {{"utf-8", io::TextEncoding::Utf8},
+       {"utf8", io::TextEncoding::Utf8},
+       {"cp932", io::TextEncoding::Cp932},
+       {"shift_jis", io::TextEncoding::Cp932},
+       {"sjis", io::TextEncoding::Cp932}},
+      "roster: the CSV files' encoding: utf-8 (default) or cp932 (also shift_jis, sjis: Windows-31J, Excel's plain "
+      "\"CSV\" in Japan), converted by iconv; a file with a UTF-8 byte-order mark is read as UTF-8");
   add_choice(*cmd, "--direction", r.direction, {{"pickup", Direction::Pickup}, {"dropoff", Direction::Dropoff}},
              "pickup (morning, default) or dropoff (afternoon)");
   CLI::Option* output = cmd->add_option("-o,--output", args->output, "write the day here ('-' for stdout)")->required();
@@ -67,7 +77,8 @@ Action add_import_command(CLI::App& app) {
       for (const auto& [given, flag] :
            {std::pair{!args->request.fleet.empty(), "--fleet"}, std::pair{!args->request.pairs.empty(), "--pairs"},
             std::pair{!args->request.facility.empty(), "--facility"},
-            std::pair{args->request.direction != Direction::Pickup, "--direction"}})
+            std::pair{args->request.direction != Direction::Pickup, "--direction"},
+            std::pair{args->request.encoding != io::TextEncoding::Utf8, "--encoding"}})
         if (given) throw InputError(flag, std::string(flag) + " is for a roster; a VRPTW file gives its own");
       io::VrptwRequest v = args->vrptw;
       v.path = args->request.roster;

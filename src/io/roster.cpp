@@ -11,6 +11,7 @@
 
 #include "core/clock.h"
 #include "core/errors.h"
+#include "core/utf8.h"
 #include "io/build_instance.h"
 #include "io/csv.h"
 #include "io/files.h"
@@ -53,13 +54,27 @@ std::optional<double> number(const std::string& s) {
   return v;
 }
 
+// A roster file's text as UTF-8: converted from CP932 when asked (issue 31, item 14); in UTF-8, a file that is
+// not (Excel in Japan saves plain "CSV" as Shift-JIS) is refused with its line and what to do.
+std::string read_roster_text(const std::string& path, TextEncoding encoding) {
+  const std::string text = read_text_file(path);
+  if (encoding != TextEncoding::Utf8) return to_utf8(text, encoding, path);
+  const std::string_view body = std::string_view(text).substr(text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0);
+  if (!looks_utf16(body))  // UTF-16: the CSV reader says so
+    if (const std::string problem = utf8_problem(body); !problem.empty())
+      throw InputError(path, problem +
+                                 ": the file must be UTF-8 (Shift-JIS? save it as \"CSV UTF-8\", or give --encoding "
+                                 "cp932)");
+  return text;
+}
+
 // One CSV file with a header: the known columns, which are required, and each row's cells by column name.
 class Table {
  public:
-  Table(const std::string& path, const std::vector<std::string>& known, const std::vector<std::string>& required,
-        Problems& problems)
+  Table(const std::string& path, TextEncoding encoding, const std::vector<std::string>& known,
+        const std::vector<std::string>& required, Problems& problems)
       : file_(std::filesystem::path(path).filename().string()) {
-    const std::vector<CsvRow> rows = parse_csv(read_text_file(path), path);
+    const std::vector<CsvRow> rows = parse_csv(read_roster_text(path, encoding), path);
     if (rows.empty()) {
       problems.add(file_, 1, "", "empty: a header row is needed (" + join(known) + ")");
       return;
@@ -151,7 +166,7 @@ InstanceSpec import_roster(const RosterRequest& r) {
   spec.direction = r.direction;
   const bool dropoff = r.direction == Direction::Dropoff;
   const std::string time_col = dropoff ? "dropoff" : "pickup", bound_col = dropoff ? "depart_after" : "arrive_by";
-  const Table roster(r.roster,
+  const Table roster(r.roster, r.encoding,
                      {"id", "name", "lat", "lng", "x", "y", time_col, bound_col, "task", "wheelchair", "seats", "notes",
                       "max_ride", "vehicle"},
                      {"id", time_col, bound_col, "task"}, p);
@@ -212,7 +227,8 @@ InstanceSpec import_roster(const RosterRequest& r) {
   }
   if (roster.rows().empty()) p.add(roster.file(), 1, "", "no users: the roster has a header only");
 
-  const Table fleet(r.fleet, {"id", "wheelchair_seats", "normal_seats"}, {"id", "wheelchair_seats", "normal_seats"}, p);
+  const Table fleet(r.fleet, r.encoding, {"id", "wheelchair_seats", "normal_seats"},
+                    {"id", "wheelchair_seats", "normal_seats"}, p);
   std::set<std::string> vehicle_ids;
   for (const CsvRow& row : fleet.rows()) {
     VehicleSpec v;
@@ -231,7 +247,7 @@ InstanceSpec import_roster(const RosterRequest& r) {
       p.add(roster.file(), user_lines[i], "vehicle", "\"" + spec.users[i].vehicle + "\" is no vehicle of the fleet");
 
   if (!r.pairs.empty()) {
-    const Table pairs(r.pairs, {"a", "b"}, {"a", "b"}, p);
+    const Table pairs(r.pairs, r.encoding, {"a", "b"}, {"a", "b"}, p);
     for (const CsvRow& row : pairs.rows()) {
       const std::string a = pairs.cell(row, "a"), b = pairs.cell(row, "b");
       bool ok = true;

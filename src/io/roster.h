@@ -18,6 +18,7 @@
 #include <string>
 
 #include "core/instance.h"
+#include "io/text_encoding.h"
 
 namespace nctd::io {
 
@@ -26,6 +27,8 @@ struct RosterRequest {
   std::string facility;              // "LAT,LNG" (or "X,Y" for a planar roster)
   std::string name;                  // the day's name; default: the roster file's stem
   Direction direction = Direction::Pickup;
+  // Of all three files (io/text_encoding.h): UTF-8, or CP932 (Shift-JIS as Excel in Japan saves "CSV").
+  TextEncoding encoding = TextEncoding::Utf8;
 };
 
 // The day, checked as every instance is (io::build_instance). InputError

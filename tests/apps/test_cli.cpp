@@ -1019,6 +1019,39 @@ TEST_F(Cli, ImportRefusesTextThatIsNotUtf8NamingFileAndLine) {
   EXPECT_FALSE(fs::exists(path("day.json")));
 }
 
+// Issue 31, item 14: --encoding cp932 reads the Shift-JIS rosters Excel in Japan saves as plain "CSV"
+// (tests/data/roster-cp932/, Python's 'cp932' codec); without it such a roster is refused pointing at the option.
+TEST_F(Cli, ImportReadsCp932RostersWithEncodingCp932) {
+  const std::string dir = std::string(NCTD_TEST_DATA) + "/roster-cp932/";
+  const std::string files = dir + "roster.csv --fleet " + dir + "fleet.csv --pairs " + dir + "pairs.csv";
+  CliRun r = run("import " + files + " --facility 36.3895,139.0634 --encoding cp932 -o " + path("day.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("4 users, 2 vehicles, 1 incompatible pairs"), std::string::npos) << r.out;
+  const nlohmann::json day = nlohmann::json::parse(nctd::testing::read_file(path("day.json")));
+  EXPECT_EQ(day["users"][2]["name"], "髙橋 結衣");
+  EXPECT_EQ(day["vehicles"][0]["id"], "送迎1号");
+  r = run("check " + path("day.json"));  // a valid day (its four users need three vehicles: a diagnosis, exit 1)
+  EXPECT_NE(r.out.find("valid; 4 users (1 wheelchair), 2 vehicles"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("利用者03"), std::string::npos) << r.out;
+  r = run("import " + files + " --facility 36.3895,139.0634 -o " + path("day2.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("roster.csv: not UTF-8 at line 2, column 1 (byte 0x97)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--encoding cp932"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("day2.json")));
+  r = run("import " + dir + "utf8-roster.csv --fleet " + dir +
+          "utf8-fleet.csv --facility 36.3895,139.0634 --encoding cp932 -o " + path("day2.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("utf8-roster.csv: the file is UTF-8 already"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("day2.json")));
+  r = run("import --format solomon " + std::string(NCTD_TEST_DATA) + "/vrptw/C101.txt --encoding cp932 -o " +
+          path("day2.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--encoding"), std::string::npos) << r.out;
+  r = run("import --help");
+  EXPECT_NE(r.out.find("--encoding"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cp932"), std::string::npos) << r.out;
+}
+
 TEST_F(Cli, ImportReadsCrOnlyLineEnds) {
   const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/roster/";
   // Excel for Mac's "CSV (Macintosh)": CR alone ends each line.

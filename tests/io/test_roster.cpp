@@ -13,6 +13,7 @@
 #include "io/csv.h"
 #include "io/instance_json.h"
 #include "io/roster.h"
+#include "io/text_encoding.h"
 
 namespace nctd::io {
 namespace {
@@ -92,6 +93,101 @@ TEST(Csv, Utf16RostersAreNamedUtf16) {
       EXPECT_NE(what.find("save it as \"CSV UTF-8\""), std::string::npos) << what;
       EXPECT_EQ(what.find("Shift-JIS"), std::string::npos) << what;
     }
+  }
+}
+
+// Issue 31, item 14: `nctd import --encoding cp932` converts Shift-JIS (Microsoft's CP932, as Excel in Japan saves
+// plain "CSV") with glibc's iconv; what is not CP932 is named by line, column and byte.
+TEST(TextEncoding, Cp932IsConvertedAndWhatIsNotIsNamedByLineAndByte) {
+  // "佐藤" (JIS X 0208), "①" (NEC's row 13), "～" (0x8160: U+FF5E in CP932, U+301C in plain Shift_JIS), "髙" (IBM's
+  // extension, 0xFBFC), half-width "ｻﾄｳ".
+  EXPECT_EQ(
+      to_utf8("id,name\r\nu1,\x8d\xb2\x93\xa1\x87\x40\x81\x60\xfb\xfc\xbb\xc4\xb3\r\n", TextEncoding::Cp932, "s.csv"),
+      "id,name\r\nu1,佐藤①～髙ｻﾄｳ\r\n");
+  EXPECT_EQ(to_utf8("\x8d\xb2", TextEncoding::Utf8, "s.csv"), "\x8d\xb2");       // UTF-8: left to the CSV reader
+  EXPECT_EQ(to_utf8("a,b\n1,2\n", TextEncoding::Cp932, "s.csv"), "a,b\n1,2\n");  // ASCII reads the same
+  EXPECT_EQ(to_utf8("\xEF\xBB\xBF"
+                    "a\n佐藤\n",
+                    TextEncoding::Cp932, "s.csv"),
+            "\xEF\xBB\xBF"
+            "a\n佐藤\n");  // "CSV UTF-8"
+  auto refused = [](const std::string& text) -> std::string {
+    try {
+      to_utf8(text, TextEncoding::Cp932, "s.csv");
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), "s.csv");
+      return e.what();
+    }
+    ADD_FAILURE() << "accepted as CP932: " << text;
+    return "";
+  };
+  std::string what = refused("a,b\r\n1,\x8d\xb2\r\n2,\x82\x20\r\n");  // a lead byte without its trail byte
+  EXPECT_NE(what.find("not CP932 (Shift-JIS) at line 3, column 3 (byte 0x82)"), std::string::npos) << what;
+  what = refused("a\n\x80\n");  // no CP932 character
+  EXPECT_NE(what.find("at line 2, column 1 (byte 0x80)"), std::string::npos) << what;
+  what = refused("a,b\n1,\x8d");  // cut inside a character
+  EXPECT_NE(what.find("ends inside a CP932 (Shift-JIS) character at line 2, column 3 (byte 0x8D)"), std::string::npos)
+      << what;
+  what = refused("id,name\nu1,ok\nu2,佐藤\n");  // UTF-8 without a mark: converting it would garble every character
+  EXPECT_NE(what.find("UTF-8 already"), std::string::npos) << what;
+  EXPECT_NE(what.find("line 3, column 4"), std::string::npos) << what;
+  what =
+      refused(std::string("\xFF\xFE"
+                          "a\0\n\0",
+                          6));
+  EXPECT_NE(what.find("UTF-16"), std::string::npos) << what;
+}
+
+// The three files of a CP932 roster (tests/data/roster-cp932/, written by Python's 'cp932' codec, CRLF as Excel
+// writes them) give exactly the day their UTF-8 twins give; without --encoding the roster is refused, pointing at
+// --encoding cp932; an error in a CP932 file is named by file and line, with the cell converted.
+TEST(Roster, ACp932RosterGivesTheDayItsUtf8TwinGives) {
+  const std::string dir = std::string(NCTD_TEST_DATA) + "/roster-cp932/";
+  RosterRequest r;
+  r.roster = dir + "roster.csv";
+  r.fleet = dir + "fleet.csv";
+  r.pairs = dir + "pairs.csv";
+  r.facility = "36.3895,139.0634";
+  r.name = "cp932";
+  r.encoding = TextEncoding::Cp932;
+  const InstanceSpec cp932 = import_roster(r);
+  RosterRequest u = r;
+  u.roster = dir + "utf8-roster.csv";
+  u.fleet = dir + "utf8-fleet.csv";
+  u.pairs = dir + "utf8-pairs.csv";
+  u.encoding = TextEncoding::Utf8;
+  const InstanceSpec utf8 = import_roster(u);
+  EXPECT_EQ(instance_to_json(cp932).dump(), instance_to_json(utf8).dump());
+  ASSERT_EQ(cp932.users.size(), 4u);
+  EXPECT_EQ(cp932.users[0].id, "利用者01");
+  EXPECT_EQ(cp932.users[2].name, "髙橋 結衣");
+  EXPECT_EQ(cp932.users[2].vehicle, "送迎1号");
+  EXPECT_EQ(cp932.users[2].notes, "車椅子～玄関まで①");
+  EXPECT_EQ(cp932.users[3].name, "ｻﾄｳ ｼﾞﾛｳ");
+  ASSERT_EQ(cp932.incompatible.size(), 1u);
+  r.encoding = TextEncoding::Utf8;
+  try {
+    import_roster(r);
+    FAIL() << "a CP932 roster read as UTF-8";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("roster.csv"), std::string::npos) << what;
+    EXPECT_NE(what.find("not UTF-8 at line 2, column 1 (byte 0x97)"), std::string::npos) << what;
+    EXPECT_NE(what.find("--encoding cp932"), std::string::npos) << what;
+  }
+  TempDir tmp("roster-cp932-bad");
+  r.encoding = TextEncoding::Cp932;
+  // "はい" (yes) in CP932 as a wheelchair value: named by line and column, and shown converted.
+  r.roster = tmp.write("bad.csv",
+                       "id,lat,lng,pickup,arrive_by,task,wheelchair\r\nu1,36.4,139.0,08:30,09:30,3,no\r\n"
+                       "u2,36.4,139.0,08:30,09:30,3,\x82\xcd\x82\xa2\r\n");
+  r.pairs.clear();
+  try {
+    import_roster(r);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bad.csv line 3, column wheelchair: \"はい\" is not yes/no"), std::string::npos) << what;
   }
 }
 
