@@ -16,6 +16,7 @@ Action add_evaluate_command(CLI::App& app);
 Action add_solve_command(CLI::App& app);
 Action add_label_command(CLI::App& app);
 Action add_train_command(CLI::App& app);
+Action add_model_checksum_command(CLI::App& app);
 Action add_experiment_command(CLI::App& app);
 Action add_import_command(CLI::App& app);
 Action add_import_solution_command(CLI::App& app);

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   add(nctd::cli::add_replan_command);
   add(nctd::cli::add_label_command);
   add(nctd::cli::add_train_command);
+  add(nctd::cli::add_model_checksum_command);
   add(nctd::cli::add_experiment_command);
   add(nctd::cli::add_serve_command);
 

@@ -18,7 +18,7 @@ namespace nctd::learn {
 // The plugin's one entry point returns this table. kTorchPluginAbi changes
 // whenever the table, MethodContext, MethodOutcome or TrainRequest change, so
 // a stale plugin is refused rather than called with the wrong layout.
-inline constexpr int kTorchPluginAbi = 3;
+inline constexpr int kTorchPluginAbi = 4;
 struct TorchPlugin {
   int abi = kTorchPluginAbi;
   // The layouts the plugin was compiled with: a second guard, for a change
@@ -34,6 +34,8 @@ struct TorchPlugin {
   // The RL baselines (learn/rl_method.h): algo is "am", "pomo" or "amdkd".
   engine::MethodOutcome (*run_rl_model)(const engine::MethodContext&, const char* algo) = nullptr;
   RlTrainSummary (*train_rl)(const RlTrainRequest&) = nullptr;
+  // nctd model-checksum (learn/torch/model_checksum.h): one line saying what was done to the file.
+  std::string (*add_model_checksum)(const std::string& path) = nullptr;
 };
 // The C symbol the plugin exports: const TorchPlugin* nctd_torch_plugin().
 inline constexpr const char* kTorchPluginEntry = "nctd_torch_plugin";

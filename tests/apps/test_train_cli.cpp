@@ -7,10 +7,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <utility>
+#include <vector>
 
 #include "support/test_support.h"
 
@@ -151,6 +155,63 @@ TEST_F(TrainCli, RlAlgorithmsTrainAndTheirMethodsPlan) {
   r = nctd("solve " + path("day.json") + " --method pomo --model " + path("rl-pomo") + " --samples 3");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--samples"), std::string::npos) << r.out;
+}
+
+// The largest tensor record (".../data/N") of a model file, a zip archive whose records LibTorch stores
+// uncompressed (with sizes in data descriptors): {offset, size} of its bytes in the file, from the central
+// directory's entries and the local headers they point to.
+std::pair<size_t, size_t> largest_tensor_record(const std::string& zip) {
+  auto u16 = [&](size_t at) { return size_t(uint8_t(zip[at])) | size_t(uint8_t(zip[at + 1])) << 8; };
+  auto u32 = [&](size_t at) { return u16(at) | u16(at + 2) << 16; };
+  std::pair<size_t, size_t> best{0, 0};
+  for (size_t at = zip.find("PK\x01\x02"); at != std::string::npos && at + 46 <= zip.size();
+       at = zip.find("PK\x01\x02", at + 46)) {
+    const size_t method = u16(at + 10), size = u32(at + 20), name_length = u16(at + 28), local = u32(at + 42);
+    const std::string name = zip.substr(at + 46, name_length);
+    if (method != 0 || name.find("/data/") == std::string::npos || size <= best.second) continue;
+    if (local + 30 > zip.size() || zip.compare(local, 4, "PK\x03\x04") != 0) continue;
+    best = {local + 30 + u16(local + 26) + u16(local + 28), size};
+  }
+  return best;
+}
+
+// Issue 31, item 21: the shipped models were written before model files carried a CRC-32 of their tensors, and
+// loaded unchecked. They now carry it (`nctd model-checksum`, which says "verified" for a file that has one), and
+// a copy with 4 KB flipped inside its largest tensor is refused by its method, exit 2 naming the file, nothing
+// written.
+TEST_F(TrainCli, EveryShippedModelCarriesAChecksumAndAFlippedTensorIsRefused) {
+  const std::string models = std::string(NCTD_SOURCE_DIR) + "/models/";
+  const std::string day = std::string(NCTD_SOURCE_DIR) + "/examples/maebashi-sim-20-0001.json";
+  std::string copies;
+  for (const char* name :
+       {"maebashi-sim-20-d128", "am-maebashi-sim-20", "pomo-maebashi-sim-20", "amdkd-maebashi-sim-20"}) {
+    fs::copy_file(models + name + "/best.pt", path(std::string(name) + ".pt"), fs::copy_options::overwrite_existing);
+    copies += " " + path(std::string(name) + ".pt");
+  }
+  CliResult r = nctd("model-checksum" + copies);  // one plugin start for the four
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 4) << r.out;
+  for (size_t at = 0; (at = r.out.find(".pt: ", at)) != std::string::npos; ++at)
+    EXPECT_EQ(r.out.compare(at + 5, 17, "checksum verified"), 0) << "a shipped model carries no checksum: " << r.out;
+  // The learned dispatcher and an RL baseline (two loaders of one model file), each with 4 KB flipped in its
+  // largest tensor.
+  for (const auto& [name, method] :
+       {std::pair<std::string, std::string>{"maebashi-sim-20-d128", "model"}, {"am-maebashi-sim-20", "am"}}) {
+    const std::string copy = path(name + ".pt");
+    std::string bytes = nctd::testing::read_file(copy);
+    const auto [at, size] = largest_tensor_record(bytes);
+    ASSERT_GE(size, 4096u) << name;
+    for (size_t i = at + size / 2 - 2048; i < at + size / 2 + 2048; ++i) bytes[i] = static_cast<char>(bytes[i] ^ 0x5A);
+    std::ofstream(copy, std::ios::binary | std::ios::trunc) << bytes;
+    r = nctd("solve " + day + " --method " + method + " --model " + copy + " -o " + path(name + ".json"));
+    EXPECT_EQ(r.code, 2) << name << ": " << r.out;
+    EXPECT_NE(r.out.find(copy + ": the weights do not match their checksum"), std::string::npos)
+        << name << ": " << r.out;
+    EXPECT_FALSE(fs::exists(path(name + ".json"))) << name;
+  }
+  r = nctd("model-checksum " + path("am-maebashi-sim-20.pt"));  // never sealed over the damage
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("do not match their checksum"), std::string::npos) << r.out;
 }
 
 TEST_F(TrainCli, OnlyTheCommandsThatNeedTorchLoadIt) {

@@ -21,6 +21,7 @@
 #include "learn/model_method.h"
 #include "learn/torch/checkpoint.h"
 #include "learn/torch/inference.h"
+#include "learn/torch/model_checksum.h"
 #include "learn/torch/training.h"
 
 namespace nctd {
@@ -147,6 +148,80 @@ TEST_F(Training, AResumedRunContinuesExactlyTheUninterruptedCurve) {
   EXPECT_EQ(curve_without_seconds(run / "parts/curve.csv"), curve_without_seconds(run / "whole/curve.csv"));
   expect_same_weights(run / "parts/last.pt", run / "whole/last.pt");
   expect_same_weights(run / "parts/best.pt", run / "whole/best.pt");
+}
+
+// Issue 31, item 21: last.pt resumes a run with Adam's state, which the weights' checksum does not cover. Its
+// CRC-32 (meta.optimizer_crc32) refuses bytes flipped inside Adam's moments, naming the file, also when train
+// resumes; a checkpoint from before has none, resumes unchecked, and `nctd model-checksum` gives it both.
+TEST_F(Training, DamagedOptimiserStateInLastPtIsRefusedAndAnOldCheckpointGetsItsChecksums) {
+  TempDir run("training-optimizer-crc");
+  learn::TrainRequest r = tiny_request(train_, valid_, run / "r");
+  r.epochs = 1;
+  learn::train(r);
+  const std::string last = run / "r/last.pt";
+  learn::LoadedModel m = learn::load_model(last);
+  ASSERT_TRUE(m.meta.contains("optimizer_crc32"));
+  torch::optim::Adam adam(m.policy->parameters());
+  learn::load_optimizer(last, adam);
+  // The largest first moment's bytes, found in the (uncompressed) archive by its first 64 bytes, xor 0x5A.
+  torch::Tensor largest;
+  for (const auto& [key, state] : adam.state()) {
+    const torch::Tensor t = static_cast<const torch::optim::AdamParamState&>(*state).exp_avg().contiguous();
+    if (!largest.defined() || t.nbytes() > largest.nbytes()) largest = t;
+  }
+  ASSERT_TRUE(largest.defined());
+  ASSERT_GE(largest.nbytes(), 64u);
+  std::string bytes = read(last);
+  const size_t at = bytes.find(std::string(static_cast<const char*>(largest.data_ptr()), 64));
+  ASSERT_NE(at, std::string::npos);
+  for (size_t i = at; i < at + std::min<size_t>(4096, largest.nbytes()); ++i)
+    bytes[i] = static_cast<char>(bytes[i] ^ 0x5A);
+  std::ofstream(last, std::ios::binary | std::ios::trunc) << bytes;
+  EXPECT_NO_THROW(learn::load_model(last));  // the weights are intact
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    try {
+      if (attempt == 0) {
+        torch::optim::Adam other(m.policy->parameters());
+        learn::load_optimizer(last, other);
+      } else {
+        r.epochs = 2;  // resuming the run reads the same state
+        learn::train(r);
+      }
+      FAIL() << "damaged optimiser state accepted (" << attempt << ")";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(last), std::string::npos) << what;
+      EXPECT_NE(what.find("optimiser state"), std::string::npos) << what;
+      EXPECT_NE(what.find("checksum"), std::string::npos) << what;
+    }
+  }
+  // A checkpoint as save_model wrote it before the checksums: no CRC in its meta.
+  const std::string old = run / "old.pt";
+  {
+    nlohmann::json meta = m.meta;
+    meta.erase(learn::kWeightsChecksumKey);
+    meta.erase("optimizer_crc32");
+    torch::serialize::OutputArchive archive, weights, state;
+    archive.write("format", c10::IValue(std::string(learn::kModelFormat)));
+    archive.write("meta", c10::IValue(meta.dump()));
+    m.policy->save(weights);
+    archive.write("policy", weights);
+    adam.save(state);
+    archive.write("optimizer", state);
+    archive.save_to(old);
+  }
+  torch::optim::Adam unchecked(m.policy->parameters());
+  EXPECT_NO_THROW(learn::load_optimizer(old, unchecked));
+  const std::string said = learn::add_model_checksum(old);
+  EXPECT_NE(said.find("checksum added"), std::string::npos) << said;
+  EXPECT_NE(said.find("optimiser state"), std::string::npos) << said;
+  const learn::LoadedModel sealed = learn::load_model(old);
+  EXPECT_TRUE(sealed.meta.contains(learn::kWeightsChecksumKey));
+  EXPECT_TRUE(sealed.meta.contains("optimizer_crc32"));
+  expect_same_weights(old, last);
+  torch::optim::Adam resealed(sealed.policy->parameters());
+  learn::load_optimizer(old, resealed);
+  EXPECT_NE(learn::add_model_checksum(old).find("checksum verified"), std::string::npos);
 }
 
 TEST_F(Training, ARunWithOtherSettingsIsRefusedByName) {

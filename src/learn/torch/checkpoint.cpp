@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <cstdio>
+#include <optional>
 
 #include "core/errors.h"
 #include "io/files.h"
@@ -57,10 +58,68 @@ uint32_t weights_crc32(Policy& policy) {
   return static_cast<uint32_t>(crc);
 }
 
+namespace {
+
+// The meta key of a training checkpoint's optimiser-state checksum (issue 31, item 21: last.pt resumes a run).
+constexpr const char* kOptimizerChecksumKey = "optimizer_crc32";
+
+// CRC-32 over the optimiser's state, parameter by parameter in the order of its groups: the parameter's index,
+// then for Adam (the one optimiser nctd trains with) its step count and moment tensors (dtype, shape, bytes);
+// nullopt for another optimiser's state, which is then not checked.
+std::optional<uint32_t> optimizer_crc32(const torch::optim::Optimizer& optimizer) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  auto add = [&](const void* data, size_t n) { crc = crc32_z(crc, static_cast<const Bytef*>(data), n); };
+  auto tensor = [&](const torch::Tensor& t) {
+    const bool defined = t.defined();
+    add(&defined, sizeof defined);
+    if (!defined) return;
+    const torch::Tensor c = t.detach().to(torch::kCPU).contiguous();
+    const std::string type = c10::toString(c.scalar_type());
+    add(type.data(), type.size());
+    for (const int64_t d : c.sizes()) add(&d, sizeof d);
+    add(c.data_ptr(), c.nbytes());
+  };
+  int64_t index = 0;
+  for (const auto& group : optimizer.param_groups())
+    for (const torch::Tensor& p : group.params()) {
+      add(&index, sizeof index);
+      ++index;
+      const auto it = optimizer.state().find(c10::guts::to_string(p.unsafeGetTensorImpl()));
+      if (it == optimizer.state().end()) continue;  // no step taken yet for this parameter
+      const auto* adam = dynamic_cast<const torch::optim::AdamParamState*>(it->second.get());
+      if (!adam) return std::nullopt;
+      const int64_t step = adam->step();
+      add(&step, sizeof step);
+      tensor(adam->exp_avg());
+      tensor(adam->exp_avg_sq());
+      tensor(adam->max_exp_avg_sq());
+    }
+  return static_cast<uint32_t>(crc);
+}
+
+// InputError naming the file when meta[key] is present and is not `got`.
+void check_crc32(const nlohmann::json& meta, const char* key, uint32_t got, const std::string& path, const char* what) {
+  if (!meta.contains(key)) return;
+  const nlohmann::json& want = meta[key];
+  if (!want.is_number_unsigned() || want.get<uint64_t>() > 0xFFFFFFFFu)
+    throw InputError(path, std::string("meta.") + key + ": a CRC-32 (0 .. 4294967295) expected");
+  if (got != want.get<uint64_t>()) {
+    char text[96];
+    std::snprintf(text, sizeof text, "CRC-32 %08x, recorded %08x", got, static_cast<unsigned>(want.get<uint64_t>()));
+    throw InputError(path, std::string(what) + " do not match their checksum (" + text +
+                               "): the file is damaged; use another copy or retrain");
+  }
+}
+
+}  // namespace
+
 void save_model(const std::string& path, Policy& policy, nlohmann::json meta,
                 const torch::optim::Optimizer* optimizer) {
   meta["policy"] = policy_config_json(policy->config());
   meta[kWeightsChecksumKey] = weights_crc32(policy);
+  meta.erase(kOptimizerChecksumKey);
+  if (optimizer)
+    if (const std::optional<uint32_t> crc = optimizer_crc32(*optimizer)) meta[kOptimizerChecksumKey] = *crc;
   torch::serialize::OutputArchive archive;
   archive.write("format", c10::IValue(std::string(kModelFormat)));
   archive.write("meta", c10::IValue(meta.dump()));
@@ -125,18 +184,8 @@ LoadedModel load_model(const std::string& path, torch::Device device) {
   }
   // Bytes flipped inside a tensor still load (LibTorch checks no sum): the policy then decodes nonsense
   // (issue 31: exit 4 no_solution). Files from before the checksum have none and load unchecked.
-  if (m.meta.contains(kWeightsChecksumKey)) {
-    const nlohmann::json& want = m.meta[kWeightsChecksumKey];
-    if (!want.is_number_unsigned() || want.get<uint64_t>() > 0xFFFFFFFFu)
-      throw InputError(path, std::string("meta.") + kWeightsChecksumKey + ": a CRC-32 (0 .. 4294967295) expected");
-    const uint32_t got = weights_crc32(m.policy);
-    if (got != want.get<uint64_t>()) {
-      char text[96];
-      std::snprintf(text, sizeof text, "CRC-32 %08x, recorded %08x", got, static_cast<unsigned>(want.get<uint64_t>()));
-      throw InputError(path, std::string("the weights do not match their checksum (") + text +
-                                 "): the file is damaged; use another copy or retrain");
-    }
-  }
+  if (m.meta.contains(kWeightsChecksumKey))
+    check_crc32(m.meta, kWeightsChecksumKey, weights_crc32(m.policy), path, "the weights");
   m.policy->to(device);
   return m;
 }
@@ -145,7 +194,28 @@ void load_optimizer(const std::string& path, torch::optim::Optimizer& optimizer,
   torch::serialize::InputArchive archive = open_archive(path, device);
   torch::serialize::InputArchive state;
   if (!archive.try_read("optimizer", state)) throw InputError(path, "holds no optimiser state (not a checkpoint)");
-  optimizer.load(state);
+  try {
+    optimizer.load(state);
+  } catch (const c10::Error& e) {
+    throw InputError(path,
+                     "the optimiser state does not fit the model (" + std::string(e.what_without_backtrace()) + ")");
+  }
+  // Issue 31, item 21: flipped bytes in Adam's moments would resume a run from damaged state, unseen. Checkpoints
+  // from before the checksum have none and resume unchecked.
+  c10::IValue meta;
+  if (archive.try_read("meta", meta) && meta.isString()) {
+    nlohmann::json m;
+    try {
+      m = nlohmann::json::parse(meta.toStringRef());
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(path, std::string("meta: ") + e.what());
+    }
+    if (m.contains(kOptimizerChecksumKey)) {
+      const std::optional<uint32_t> got = optimizer_crc32(optimizer);
+      if (!got) throw InputError(path, "records an optimiser-state checksum, but the optimiser is not Adam");
+      check_crc32(m, kOptimizerChecksumKey, *got, path, "the optimiser state (Adam's moments)");
+    }
+  }
 }
 
 void check_model_features(const nlohmann::json& meta, const std::string& path) {

@@ -1,6 +1,7 @@
 // The torch plugin's entry point (learn/torch_plugin.h): only in
 // libnctd_torch.so, which the nctd binary loads on demand.
 #include "learn/torch/inference.h"
+#include "learn/torch/model_checksum.h"
 #include "learn/torch/rl_inference.h"
 #include "learn/torch/rl_training.h"
 #include "learn/torch/training.h"
@@ -13,6 +14,7 @@ extern "C" __attribute__((visibility("default"))) const nctd::learn::TorchPlugin
     p.train = &nctd::learn::train;
     p.run_rl_model = &nctd::learn::run_rl_model;
     p.train_rl = &nctd::learn::train_rl;
+    p.add_model_checksum = &nctd::learn::add_model_checksum;
     return p;
   }();
   return &plugin;
