@@ -289,6 +289,45 @@ TEST(Stop, InterruptReturnsTheBestPlanPromptly) {
   }
 }
 
+// Issue 31, item 13: every method's set-up polls the stop token or is bounded. A stop requested before the solve
+// starts (SIGTERM on a queued request, a service hang-up) on a day as large as each method takes: the method
+// answers within a bound measured at a few times its set-up (this 2-core machine: search 0.1 s and hgs 0.2 s at
+// N = 1000, milp 0.3 s at N = 100, exact 0.05 s at N = 64), with its first plan marked interrupted.
+TEST(Stop, AStopAtOnceOnALargeDayIsHonouredByEachMethodsSetUp) {
+  struct Case {
+    const char* method;
+    int users;
+    double bound_s;
+  };
+  for (const Case& c : {Case{"search", 1000, 2.0}, Case{"hgs", 1000, 2.0}, Case{"milp", 100, 3.0},
+                        Case{"exact", 64, 2.0}, Case{"insertion", 1000, 2.0}}) {
+    testing::RandomInstanceOptions ro;
+    ro.users = c.users;
+    ro.vehicles = c.users / 2;
+    ro.side_km = 20;
+    ro.horizon = 300;
+    ro.incompatible_pairs = c.users / 10;
+    const Instance inst = io::build_instance(testing::random_instance_spec(31, ro));
+    const std::atomic<bool> interrupted{true};
+    SolveRequest r;
+    r.method = c.method;
+    r.interrupt = &interrupted;
+    if (std::string(c.method) != "insertion") r.options.set("time-limit", 600.0);
+    const auto t0 = std::chrono::steady_clock::now();
+    const SolveReport rep = solve(inst, r);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LT(s, c.bound_s) << c.method << " at N = " << c.users;
+    std::string notes;
+    for (const std::string& n : rep.notes) notes += n + "; ";
+    ASSERT_TRUE(rep.solution) << c.method << ": no plan (" << to_string(rep.status) << "): " << notes;
+    EXPECT_TRUE(rep.evaluation->feasible) << c.method;
+    if (std::string(c.method) != "insertion") {
+      EXPECT_EQ(rep.stop_reason, StopReason::Interrupted) << c.method;
+      EXPECT_EQ(rep.status, Status::Interrupted) << c.method;
+    }
+  }
+}
+
 TEST(Progress, ArrivesAtASteadyRate) {
   const Instance inst = testing::worked_example();
   SolveRequest r;

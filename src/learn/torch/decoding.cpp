@@ -182,8 +182,9 @@ torch::Tensor distillation_kl(Policy& student, Policy& teacher, const DayBatch& 
 }
 
 Rollout rollout(Policy& policy, const DayBatch& batch, bool greedy, torch::Generator* generator,
-                const std::vector<int>* first) {
+                const std::vector<int>* first, const StopCheck& stop) {
   TORCH_CHECK(!first || first->size() == batch.days.size(), "one first node per day");
+  if (stop && stop()) return {};
   const int inc_width = policy->config().inc_width;
   const torch::Device device = device_of(policy);
   const Encoded enc = policy->encode(node_inputs(batch, inc_width).to(device));
@@ -191,6 +192,7 @@ Rollout rollout(Policy& policy, const DayBatch& batch, bool greedy, torch::Gener
   const int64_t days = static_cast<int64_t>(states.size());
   torch::Tensor total = torch::zeros({days}, torch::TensorOptions().device(device));
   for (int64_t t = 0; !all_finished(states); ++t) {
+    if (stop && stop()) return {};
     const StepInputs in = on_device(step_inputs(batch, states, inc_width), device);
     const torch::Tensor logp = policy->log_probs(enc, in.last, in.state, in.inc_board, in.allowed);
     torch::Tensor choice;
@@ -223,9 +225,23 @@ Rollout rollout(Policy& policy, const DayBatch& batch, bool greedy, torch::Gener
   return r;
 }
 
-std::vector<Solution> decode(Policy& policy, const DayBatch& batch, bool greedy, torch::Generator* generator) {
+StopCheck any_stop(StopToken& stop) {
+  return [&stop] { return stop.stop_requested(); };
+}
+
+StopCheck interrupt_only(StopToken& stop) {
+  return [&stop] {
+    const std::atomic<bool>* flag = stop.interrupt();
+    if (stop.reason() != StopReason::Interrupted && !(flag && flag->load())) return false;
+    stop.stop_requested();  // records the interrupt (unless a time limit tripped first)
+    return true;
+  };
+}
+
+std::vector<Solution> decode(Policy& policy, const DayBatch& batch, bool greedy, torch::Generator* generator,
+                             const StopCheck& stop) {
   torch::NoGradGuard no_grad;
-  return rollout(policy, batch, greedy, generator).plans;
+  return rollout(policy, batch, greedy, generator, nullptr, stop).plans;
 }
 
 DayBatch augmented_batch(const DayBatch& batch, int k) {

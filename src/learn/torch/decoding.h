@@ -7,10 +7,12 @@
 // (search::repair_vehicle_number).
 #include <torch/torch.h>
 
+#include <functional>
 #include <vector>
 
 #include "core/instance.h"
 #include "core/solution.h"
+#include "core/stop.h"
 #include "learn/decode_state.h"
 #include "learn/features.h"
 #include "learn/torch/policy.h"
@@ -47,10 +49,23 @@ torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
 torch::Tensor distillation_kl(Policy& student, Policy& teacher, const DayBatch& batch,
                               const std::vector<std::vector<int>>& sequences);
 
+// Polled before the encoder and before every decoding step; true abandons
+// the decoding, which then returns no plans (issue 31, item 13: one greedy
+// decoding of a 5000-user day took 43 s, deaf to SIGTERM). Empty: never.
+using StopCheck = std::function<bool()>;
+// Every stop of the token: its time limit, an interrupt, a request.
+StopCheck any_stop(StopToken& stop);
+// Only an interrupt (SIGINT/SIGTERM, a service client's hang-up: the token's
+// flag) or a programmatic request, not the time limit: for a method's first
+// decoding, which completes under any time limit so that the method answers.
+StopCheck interrupt_only(StopToken& stop);
+
 // Decodes every day: greedy (the most probable allowed node) or sampling
 // with the generator. The plans are what the decoding produced (routes
-// beyond the fleet have no vehicle), not yet repaired.
-std::vector<Solution> decode(Policy& policy, const DayBatch& batch, bool greedy, torch::Generator* generator = nullptr);
+// beyond the fleet have no vehicle), not yet repaired; none when `stop`
+// stopped it.
+std::vector<Solution> decode(Policy& policy, const DayBatch& batch, bool greedy, torch::Generator* generator = nullptr,
+                             const StopCheck& stop = {});
 
 // The same decoding, keeping what REINFORCE needs: log_prob[b] = the sum of
 // log p of day b's choices (a B tensor on the policy's device, with its
@@ -61,8 +76,9 @@ struct Rollout {
   std::vector<std::vector<int>> sequences;  // the nodes chosen (DecodeState::sequence)
   torch::Tensor log_prob;
 };
+// stop: as decode's (no plans, and no log_prob, when it stopped the rollout).
 Rollout rollout(Policy& policy, const DayBatch& batch, bool greedy, torch::Generator* generator = nullptr,
-                const std::vector<int>* first = nullptr);
+                const std::vector<int>* first = nullptr, const StopCheck& stop = {});
 
 // The batch with augmentation k (learn/rl_support.h) applied to every day's features.
 DayBatch augmented_batch(const DayBatch& batch, int k);

@@ -42,11 +42,17 @@ Algorithm1Result algorithm1(Policy& policy, const Instance& day, const Objective
   const DayBatch batch = make_batch({&day});
   auto generator = torch::make_generator<torch::CPUGeneratorImpl>(seed);
   Algorithm1Result r;
-  // The greedy iteration always runs (a plan at once, whatever the budget); the samples only as the budget allows.
+  // The greedy iteration completes under any time limit (a plan at once, whatever the budget), but an interrupt stops
+  // it between two steps (issue 31, item 13: 43 s at N = 5000); the samples only as the budget allows, each polled.
   while (r.iterations == 0 || (r.iterations < max_iterations && !stop.stop_requested())) {
     const bool greedy = r.iterations == 0;
-    const Solution decoded = decode(policy, batch, greedy, greedy ? nullptr : &generator).front();
-    const PostProcessed pp = post_process(day, decoded, objective);
+    const std::vector<Solution> decoded =
+        decode(policy, batch, greedy, greedy ? nullptr : &generator, greedy ? interrupt_only(stop) : any_stop(stop));
+    if (decoded.empty()) {  // stopped mid-decoding: nothing to post-process
+      r.cut_short = true;
+      break;
+    }
+    const PostProcessed pp = post_process(day, decoded.front(), objective);
     ++r.iterations;
     if (greedy) {
       r.greedy_feasible = pp.feasible() && !pp.repaired;
@@ -85,7 +91,10 @@ engine::MethodOutcome run_model(const engine::MethodContext& c) {
   const long iterations = a1.iterations;
   const bool greedy_feasible = a1.greedy_feasible;
   out.iterations = iterations;
-  out.notes.push_back("iteration 1 (greedy): " + a1.greedy_outcome);
+  if (a1.iterations == 0)
+    out.notes.push_back("interrupted during the greedy decoding (iteration 1): no plan");
+  else
+    out.notes.push_back("iteration 1 (greedy): " + a1.greedy_outcome);
   if (!found)
     out.notes.push_back(
         fmt::format("no feasible plan after {} iteration{} of Algorithm 1", iterations, iterations == 1 ? "" : "s"));

@@ -23,11 +23,14 @@ struct Algorithm1Result {
   long iterations = 0;           // decodings made (1: greedy only)
   bool greedy_feasible = false;  // the greedy decoding was feasible as decoded, without repair
   std::string greedy_outcome;    // learn::describe of iteration 1
+  bool cut_short = false;        // a decoding was stopped mid-way (iterations counts the finished ones)
 };
 // Algorithm 1 on one day with a loaded policy: iteration 1 greedy, the
 // others sampled from a generator seeded with `seed`; each post-processed
 // and scored. Stops at the first feasible plan, after max_iterations, or
-// when stop trips (its iteration count advances once per decoding).
+// when stop trips (its iteration count advances once per decoding). The
+// greedy decoding completes under a time limit; an interrupt stops it (then
+// iterations is 0 and no plan is given), and any stop stops a sample.
 Algorithm1Result algorithm1(Policy& policy, const Instance& day, const Objective& objective, long max_iterations,
                             uint64_t seed, StopToken& stop);
 
