@@ -6,6 +6,7 @@
 #include <torch/torch.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -165,6 +166,44 @@ TEST(Policy, AModelFileWithFlippedWeightBytesIsRefusedNamingTheFile) {
   }
   const learn::LoadedModel old = learn::load_model(path);
   EXPECT_FALSE(old.meta.contains(learn::kWeightsChecksumKey));
+  std::remove(path.c_str());
+}
+
+// Issue 31, item 13 (the model method's loading): the configuration in a model file's meta is read before the
+// weights, each field within its bound, but their product unbounded: a meta saying d_h 4096, 64 layers,
+// ff_hidden 65536 made load_model build a policy of 154 GB before reading a weight. Weights the file cannot hold
+// are now refused at once, naming the file; the file's own configuration still loads.
+TEST(Policy, AConfigurationLargerThanItsFileIsRefusedBeforeAnyAllocation) {
+  torch::manual_seed(8);
+  Policy a(small_config(12));
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("nctd-policy-huge-" + std::to_string(::getpid()) + ".pt")).string();
+  learn::save_model(path, a, {});
+  EXPECT_NO_THROW(learn::load_model(path));
+  {
+    nlohmann::json policy = learn::policy_config_json(a->config());
+    policy["d_h"] = 4096;
+    policy["heads"] = 8;
+    policy["layers"] = 64;
+    policy["ff_hidden"] = 65536;
+    torch::serialize::OutputArchive archive, weights;
+    archive.write("format", c10::IValue(std::string(learn::kModelFormat)));
+    archive.write("meta", c10::IValue(nlohmann::json{{"policy", policy}}.dump()));
+    a->save(weights);
+    archive.write("policy", weights);
+    archive.save_to(path);
+  }
+  const auto t = std::chrono::steady_clock::now();
+  try {
+    learn::load_model(path);
+    FAIL() << "a configuration of 154 GB of weights loaded from a small file";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find("policy.d_h 4096, layers 64, ff_hidden 65536"), std::string::npos) << what;
+    EXPECT_NE(what.find("MB of weights"), std::string::npos) << what;
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count(), 1.0);
   std::remove(path.c_str());
 }
 

@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 
 #include "core/errors.h"
@@ -173,6 +174,24 @@ LoadedModel load_model(const std::string& path, torch::Device device) {
     config = policy_config_from_json(m.meta.contains("policy") ? m.meta["policy"] : nlohmann::json());
   } catch (const InputError& e) {
     throw InputError(path, e.what());
+  }
+  // The configuration is read before any weight: each field is bounded, their product is not (d_h 4096, 64
+  // layers, ff_hidden 65536 would be 154 GB of weights to allocate). Weights the file cannot hold are refused
+  // before the policy is built (issue 31, item 13: the model method's loading).
+  {
+    const double d = config.d_h, ff = config.ff_hidden;
+    const double floats = config.layers * (4 * d * d + 2 * d * ff) + 6 * d * d +
+                          (static_cast<double>(config.input_width()) + config.context_width()) * d;
+    std::error_code ec;
+    const double bytes = static_cast<double>(std::filesystem::file_size(path, ec));
+    if (!ec && 4 * floats > bytes) {
+      char text[160];
+      std::snprintf(text, sizeof text,
+                    "the configuration (policy.d_h %d, layers %d, ff_hidden %d) has at least %.0f MB of weights, the "
+                    "file holds %.1f MB",
+                    config.d_h, config.layers, config.ff_hidden, 4 * floats / 1e6, bytes / 1e6);
+      throw InputError(path, std::string(text) + ": not the file's own configuration (damaged?)");
+    }
   }
   m.policy = Policy(config);
   torch::serialize::InputArchive weights;
