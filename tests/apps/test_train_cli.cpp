@@ -214,15 +214,15 @@ TEST_F(TrainCli, EveryShippedModelCarriesAChecksumAndAFlippedTensorIsRefused) {
   EXPECT_NE(r.out.find("do not match their checksum"), std::string::npos) << r.out;
 }
 
-// Issue 31, item 13 for the RL methods: on a 100-user day with the shipped models, pomo (100 starts x 8) and am
-// --samples 1000 decoded one batch each, unpolled: 39 s and 94 s at --time-limit 0.01. Now in chunks, stopped
-// between them: the best of the first chunk (exit 0 with a plan, 4 without), a note saying where it stopped.
+// Issue 31, item 13 for the RL methods: on a 100-user day with the shipped model, pomo (100 starts x 8) decoded
+// one batch, unpolled: 39 s at --time-limit 0.01. Now in chunks, stopped between them: the best of the first
+// chunk (exit 0 with a plan, 4 without), a note saying where it stopped.
 TEST_F(TrainCli, RlMethodsOnALargerDayStopWithinTheirTimeLimit) {
   const std::string models = std::string(NCTD_SOURCE_DIR) + "/models/";
   CliResult r = nctd("generate --family uniform -n 100 --seed 1 -o " + path("d100.json"));
   ASSERT_EQ(r.code, 0) << r.out;
-  for (const std::string& method : {std::string("pomo --model ") + models + "pomo-maebashi-sim-20",
-                                    std::string("am --samples 1000 --model ") + models + "am-maebashi-sim-20"}) {
+  // (am --samples 1000, 94 s before, decodes in the same chunks: DecodeStop.PomoAndSamplesDecodeInChunks...)
+  for (const std::string& method : {std::string("pomo --model ") + models + "pomo-maebashi-sim-20"}) {
     const auto t = std::chrono::steady_clock::now();
     r = nctd("solve " + path("d100.json") + " --method " + method + " --repair --time-limit 0.05 -o " +
              path("p100.json"));

@@ -51,6 +51,29 @@ TEST(DecodeStop, AnInterruptStopsTheGreedyDecodingATimeLimitDoesNot) {
   EXPECT_LT(seconds_since(t), 0.5 * greedy_s) << "greedy " << greedy_s << " s";
 }
 
+// One encoder pass is the longest step a decoding takes (about 30 s at N = 5000): the stop is polled before each
+// of its layers, and a decoding stopped there returns no plans.
+TEST(DecodeStop, TheEncoderPollsBeforeEachLayer) {
+  torch::manual_seed(5);
+  learn::PolicyConfig config = testing::small_policy_config(20);
+  config.layers = 3;
+  Policy policy(config);
+  policy->eval();
+  torch::NoGradGuard no_grad;
+  const Instance day = testing::random_policy_day(11, 30);
+  const learn::DayBatch batch = learn::make_batch({&day});
+  const torch::Tensor in = learn::node_inputs(batch, config.inc_width);
+  int polls = 0;
+  EXPECT_TRUE(policy->encode(in, [&] { return ++polls > 4; }).nodes.defined());  // 3 layers + the end: 4 polls
+  EXPECT_EQ(polls, 4);
+  polls = 0;
+  EXPECT_FALSE(policy->encode(in, [&] { return ++polls > 2; }).nodes.defined());  // stopped before layer 3
+  EXPECT_EQ(polls, 3);
+  EXPECT_TRUE(torch::equal(policy->encode(in).nodes, policy->encode(in, [] { return false; }).nodes));
+  polls = 0;
+  EXPECT_TRUE(learn::decode(policy, batch, true, nullptr, [&] { return ++polls > 2; }).empty());
+}
+
 TEST(DecodeStop, PomoAndSamplesDecodeInChunksStoppedBetweenThem) {
   torch::manual_seed(4);
   Policy policy(testing::small_policy_config(20));

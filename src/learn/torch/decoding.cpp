@@ -187,7 +187,8 @@ Rollout rollout(Policy& policy, const DayBatch& batch, bool greedy, torch::Gener
   if (stop && stop()) return {};
   const int inc_width = policy->config().inc_width;
   const torch::Device device = device_of(policy);
-  const Encoded enc = policy->encode(node_inputs(batch, inc_width).to(device));
+  const Encoded enc = policy->encode(node_inputs(batch, inc_width).to(device), stop);
+  if (!enc.nodes.defined()) return {};  // stopped between two encoder layers
   std::vector<DecodeState> states = start_states(batch);
   const int64_t days = static_cast<int64_t>(states.size());
   torch::Tensor total = torch::zeros({days}, torch::TensorOptions().device(device));

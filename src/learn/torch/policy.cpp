@@ -54,11 +54,15 @@ PolicyImpl::PolicyImpl(const PolicyConfig& config) : config_(config) {
   logit_k_ = register_module("logit_k", torch::nn::Linear(torch::nn::LinearOptions(d, d).bias(false)));
 }
 
-Encoded PolicyImpl::encode(const torch::Tensor& inputs) {
+Encoded PolicyImpl::encode(const torch::Tensor& inputs, const std::function<bool()>& stop) {
   TORCH_CHECK(inputs.dim() == 3 && inputs.size(2) == config_.input_width(), "policy inputs: B x (N+1) x ",
               config_.input_width(), " expected");
   torch::Tensor h = embed_(inputs);
-  for (const auto& layer : *layers_) h = layer->as<EncoderLayer>()->forward(h);
+  for (const auto& layer : *layers_) {
+    if (stop && stop()) return {};
+    h = layer->as<EncoderLayer>()->forward(h);
+  }
+  if (stop && stop()) return {};
   Encoded e;
   e.nodes = h;
   e.graph = h.mean(1);

@@ -15,6 +15,7 @@
 // computed once per day (encode()) and reused at every step.
 #include <torch/torch.h>
 
+#include <functional>
 #include <string>
 
 namespace nctd::learn {
@@ -59,7 +60,9 @@ class PolicyImpl : public torch::nn::Module {
   const PolicyConfig& config() const { return config_; }
 
   // inputs: B x (N+1) x input_width.
-  Encoded encode(const torch::Tensor& inputs);
+  // stop (optional) is polled before each layer (issue 31, item 13: one pass takes about 30 s at N = 5000); when
+  // it says stop, the result's tensors are undefined.
+  Encoded encode(const torch::Tensor& inputs, const std::function<bool()>& stop = {});
   // Log-probabilities B x (N+1) of the next node. last: B (int64, node index);
   // state: B x 5 (DecodeContext); inc_board: B x inc_width; allowed: B x
   // (N+1) bool (DecodeState::allowed). A row with nothing allowed is an error
