@@ -2,6 +2,7 @@
 // (search/search.h) and the population search (search/hgs.h). They read the
 // same options the same way and report through one outcome.
 #include "engine/registry.h"
+#include "exact/route_recombination.h"
 #include "search/hgs.h"
 #include "search/search.h"
 
@@ -60,6 +61,9 @@ MethodInfo hgs_method() {
   m.run = [](const MethodContext& c) {
     auto opt = search_options<search::PopulationSearchOptions>(c);
     opt.threads = static_cast<int>(c.options.integer("threads", opt.threads));
+    const Objective objective = opt.objective ? *opt.objective : Objective::of(c.instance);
+    if (exact::recombination_applies(c.instance, objective))
+      opt.route_pool = std::make_shared<exact::RouteRecombination>(c.instance, objective, c.seed);
     return outcome_of(search::solve_population_search(c.instance, opt, c.stop), c);
   };
   return m;

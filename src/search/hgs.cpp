@@ -66,7 +66,7 @@ class Island {
  public:
   Island(const Instance& inst, const Objective& objective, const SegmentModel& model, const Neighbours& nb,
          const PopulationSearchOptions& opt, uint64_t seed, std::function<bool()> should_stop,
-         std::vector<Solution> given)
+         std::vector<Solution> given, RoutePoolSolver* route_pool = nullptr, StopToken* stop = nullptr)
       : inst_(inst),
         objective_(objective),
         nb_(nb),
@@ -77,7 +77,9 @@ class Island {
         state_(model, control_.penalties()),
         ls_(nb),
         pop_(opt.population),
-        given_(std::move(given)) {
+        given_(std::move(given)),
+        route_pool_(route_pool),
+        stop_(stop) {
     random_left_ = initial_size();
     ls_.set_on_feasible([this] { note_passed(); });
   }
@@ -115,6 +117,9 @@ class Island {
       random_left_ = initial_size();
       last_improvement_ = iterations_;
     }
+    if (route_pool_ && best_ && iterations_ - last_improvement_ >= opt_.recombine_after &&
+        iterations_ - last_recombined_ >= opt_.recombine_after && route_pool_->size() > pooled_at_last_)
+      recombine();
     return improved;
   }
 
@@ -158,8 +163,21 @@ class Island {
   bool consider_best(Individual ind) {
     if (!ind.feasible || !beats(ind.objective, best_)) return false;
     if (!evaluate(inst_, to_solution(ind), objective_).feasible) return false;
+    if (route_pool_)  // the pool's warm start is the best plan: its routes must be pooled
+      for (const std::vector<int>& r : ind.routes) route_pool_->add(r);
     best_ = std::move(ind);
     return true;
+  }
+  // The pool's best plan, educated at the next step (as a given plan). The
+  // time is the run's: the share of what is left, at most recombine_max_s.
+  void recombine() {
+    last_recombined_ = iterations_;
+    pooled_at_last_ = route_pool_->size();
+    StopLimits limits;
+    limits.time_limit_s = std::min(opt_.recombine_max_s, opt_.recombine_share * stop_->remaining_s());
+    StopToken inner(limits, stop_->interrupt());
+    if (std::optional<Solution> plan = route_pool_->solve(to_solution(*best_), inner))
+      given_.push_back(std::move(*plan));
   }
   // A feasible plan the descent passes (set_on_feasible): the best of them is
   // kept aside, O(N), and judged by the evaluator once the descent ends
@@ -174,6 +192,9 @@ class Island {
   }
   // Adds the state's plan; true when it is a new best.
   bool keep() {
+    if (route_pool_)
+      for (int k = 0; k < state_.num_slots(); ++k)
+        if (state_.size(k) > 0 && state_.violations(k).none()) route_pool_->add(state_.users(k));
     Individual ind = Individual::of(state_);
     const bool improved = consider_best(ind);
     pop_.add(ind);
@@ -259,6 +280,10 @@ class Island {
   std::optional<Individual> passed_;  // the best feasible plan the running descent passed, unjudged
   std::optional<Individual> best_;
   long iterations_ = 0, last_improvement_ = 0;
+  RoutePoolSolver* route_pool_;  // null: no recombination
+  StopToken* stop_;              // the run's (with route_pool_)
+  long last_recombined_ = 0;
+  size_t pooled_at_last_ = 0;
 };
 
 }  // namespace
@@ -305,7 +330,8 @@ SearchResult solve_population_search(const Instance& inst, const PopulationSearc
   std::vector<std::unique_ptr<Island>> islands;
   for (int t = 0; t < threads; ++t)
     islands.push_back(std::make_unique<Island>(inst, objective, model, nb, opt,
-                                               t == 0 ? opt.seed : derived_seed(opt.seed, t), out_of_time, given));
+                                               t == 0 ? opt.seed : derived_seed(opt.seed, t), out_of_time, given,
+                                               t == 0 ? opt.route_pool.get() : nullptr, &stop));
   long iteration = 0;
   const Individual* best = nullptr;
   double best_objective = std::numeric_limits<double>::infinity();  // of the best after the last epoch

@@ -47,6 +47,7 @@
 // ends when the limit does, as with one thread. --max-no-improvement is
 // checked at the ends of epochs. With one thread no epochs are drawn.
 #include <cstdint>
+#include <memory>
 #include <optional>
 
 #include "core/instance.h"
@@ -59,6 +60,18 @@
 #include "search/search.h"
 
 namespace nctd::search {
+
+// What combines the routes a search has seen into a plan: the engine gives
+// the population search one where it can (set partitioning,
+// exact/route_recombination.h); the search itself knows none.
+class RoutePoolSolver {
+ public:
+  virtual ~RoutePoolSolver() = default;
+  virtual void add(const std::vector<int>& route) = 0;  // a route (users in order) of a plan
+  virtual size_t size() const = 0;                      // routes pooled
+  // A plan of pooled routes better than `best`, within the token's time.
+  virtual std::optional<Solution> solve(const Solution& best, StopToken& stop) = 0;
+};
 
 struct PopulationSearchOptions {
   uint64_t seed = 1;
@@ -79,6 +92,15 @@ struct PopulationSearchOptions {
   int trajectory_start_above = 300;
   double trajectory_share = 0.3;
   long trajectory_iterations_per_user = 5;
+  // Route recombination (RoutePoolSolver, island 0 only): every route that
+  // keeps every rule in an educated plan is pooled; after recombine_after
+  // iterations without a new best, and again after as many more while the
+  // pool grows, the pool's best plan (at most recombine_share of the time
+  // left, and recombine_max_s) is educated and joins the population.
+  std::shared_ptr<RoutePoolSolver> route_pool;
+  long recombine_after = 1000;
+  double recombine_share = 0.1;
+  double recombine_max_s = 2;
   int threads = 1;
   long epoch = 200;  // iterations per island between exchanges (threads > 1)
 };

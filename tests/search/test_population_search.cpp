@@ -5,6 +5,7 @@
 // and the method end to end (optimum by enumeration, determinism, time limit).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 
@@ -243,6 +244,80 @@ TEST(PopulationSearch, FindsTheOptimumOfSmallDaysByEnumeration) {
     ++compared;
   }
   EXPECT_GE(compared, 4);
+}
+
+// A route pool that records what the search offers and answers with a set plan.
+class RecordingPool : public RoutePoolSolver {
+ public:
+  RecordingPool(const Instance& inst, std::optional<Solution> answer) : inst_(inst), answer_(std::move(answer)) {}
+  // Every offered route must keep every rule on some vehicle: its one-route plan misses the others' users, no more.
+  void add(const std::vector<int>& route) override {
+    bool keeps = false;
+    for (int k = 0; k < inst_.num_vehicles() && !keeps; ++k) {
+      Solution one;
+      one.routes.emplace_back(k, route);
+      const Evaluation ev = evaluate(inst_, one);
+      keeps = std::all_of(ev.violations.begin(), ev.violations.end(),
+                          [](const Violation& v) { return v.kind == ViolationKind::Uncovered; });
+    }
+    if (!keeps) ++broken;
+    ++added;
+  }
+  size_t size() const override { return static_cast<size_t>(added); }
+  std::optional<Solution> solve(const Solution& best, StopToken&) override {
+    ++calls;
+    last_best = best;
+    return answer_;
+  }
+  long added = 0, broken = 0, calls = 0;
+  std::optional<Solution> last_best;
+
+ private:
+  const Instance& inst_;
+  std::optional<Solution> answer_;
+};
+
+TEST(PopulationSearch, PoolsTheRoutesItSeesAndEducatesThePoolsPlan) {
+  // The pool knows the optimum: whether the search finds it or takes the pool's plan, the answer is optimal.
+  int asked = 0;
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    const Instance inst = random_day(seed, 6, 3);
+    const testing::ExhaustiveResult ex = testing::solve_exhaustive(inst);
+    if (!ex.best) continue;
+    auto pool = std::make_shared<RecordingPool>(inst, ex.best);
+    PopulationSearchOptions opt;
+    opt.seed = seed;
+    opt.route_pool = pool;
+    opt.recombine_after = 1;
+    StopToken stop({.max_iterations = 40});
+    const SearchResult r = solve_population_search(inst, opt, stop);
+    ASSERT_TRUE(r.best);
+    EXPECT_GT(pool->added, 0) << "seed " << seed;
+    EXPECT_EQ(pool->broken, 0) << "seed " << seed;
+    EXPECT_NEAR(evaluate(inst, *r.best).objective, ex.objective, 1e-9) << "seed " << seed;
+    if (pool->calls > 0) {
+      ++asked;
+      ASSERT_TRUE(pool->last_best);
+      EXPECT_TRUE(evaluate(inst, *pool->last_best).feasible);  // the warm start is a plan that keeps every rule
+    }
+  }
+  EXPECT_GE(asked, 2);
+}
+
+TEST(PopulationSearch, APoolThatFindsNothingChangesNoDecision) {
+  // The pool is only asked; a search whose pool answers nothing follows the same trajectory as one without.
+  const Instance inst = io::load_instance(std::string(NCTD_SOURCE_DIR) + "/examples/maebashi-sim-20-0001.json");
+  auto pool = std::make_shared<RecordingPool>(inst, std::nullopt);
+  PopulationSearchOptions with;
+  with.seed = 3;
+  with.route_pool = pool;
+  with.recombine_after = 5;
+  StopToken a({.max_iterations = 120});
+  const SearchResult ra = solve_population_search(inst, with, a);
+  const SearchResult rb = run_hgs(inst, 3, 120);
+  ASSERT_TRUE(ra.best && rb.best);
+  EXPECT_GT(pool->calls, 0);
+  EXPECT_EQ(ra.best->routes, rb.best->routes);
 }
 
 TEST(PopulationSearch, SameSeedSameBudgetSamePlan) {

@@ -1,0 +1,105 @@
+#include "exact/route_recombination.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/errors.h"
+#include "core/evaluator.h"
+#include "core/route_segment.h"
+#include "core/tolerance.h"
+#include "exact/set_partition.h"
+#include "milp/cbc_solve.h"
+
+namespace nctd::exact {
+
+bool recombination_applies(const Instance& inst, const Objective& objective) {
+  if (inst.num_users() < 1 || inst.num_users() > kMaxUsers || objective.prices_deviation()) return false;
+  for (int u = 1; u <= inst.num_users(); ++u)
+    if (inst.fixed_vehicle(u) >= 0) return false;
+  return true;
+}
+
+RouteRecombination::RouteRecombination(const Instance& inst, const Objective& objective, uint64_t seed)
+    : inst_(inst), objective_(objective), seed_(seed) {
+  for (int v = 0; v < inst.num_vehicles(); ++v) capacities_.push_back(capacity_of(inst, v));
+}
+
+void RouteRecombination::add(const std::vector<int>& route) {
+  if (route.empty()) return;
+  UserMask users = 0;
+  for (int u : route) {
+    if (u < 1 || u > inst_.num_users() || (users & user_bit(u))) return;
+    users |= user_bit(u);
+  }
+  const auto it = index_.find(users);
+  if (it != index_.end() && pool_.routes[it->second].order == route) return;  // the common case: seen as it is
+  const RouteSegment seg = segment_of(inst_, route);
+  const RouteFigures f = route_figures(inst_, objective_, seg);
+  if (!f.timing_feasible || seg.time_warp > kTimeEps) return;
+  if (std::none_of(capacities_.begin(), capacities_.end(), [&](const SeatCount& c) { return seats_fit(seg.seats, c); }))
+    return;
+  for (size_t a = 0; a < route.size(); ++a)
+    for (size_t b = a + 1; b < route.size(); ++b)
+      if (inst_.incompatible(route[a], route[b])) return;
+  if (it == index_.end()) {
+    index_.emplace(users, pool_.routes.size());
+    pool_.routes.push_back({users, route, f.ot, seg.seats});
+  } else if (f.ot < pool_.routes[it->second].ot) {
+    pool_.routes[it->second].ot = f.ot;
+    pool_.routes[it->second].order = route;
+  }
+}
+
+std::optional<Solution> RouteRecombination::solve(const Solution& best, StopToken& stop) {
+  if (broken_ || pool_.routes.empty()) return std::nullopt;
+  const Evaluation incumbent = evaluate(inst_, best, objective_);
+  if (!incumbent.feasible) return std::nullopt;
+  // The pool's routes within the best plan's max OT, least total OT: every
+  // plan of them has a max no higher, so the least total is the best plan
+  // of the pool at that max. The max term's rows (exact/set_partition.h)
+  // would find plans of a higher max too, but their LP is weak and CBC does
+  // not close the root of a 2,000-route pool in a second; this model's is
+  // nearly integral.
+  RoutePool capped;
+  for (const PoolRoute& r : pool_.routes)
+    if (r.ot <= incumbent.max_ot + kTimeEps) capped.routes.push_back(r);
+  milp::LinearProgram lp;
+  try {
+    lp = build_total_ot_lp(inst_, capped);
+  } catch (const InputError&) {  // more seat kinds than Hall's rows allow: not for this day
+    broken_ = true;
+    return std::nullopt;
+  }
+  std::fill(lp.integer.begin(), lp.integer.end(), true);
+  std::unordered_map<UserMask, size_t> index;
+  for (size_t r = 0; r < capped.routes.size(); ++r) index.emplace(capped.routes[r].users, r);
+  std::vector<double> warm(lp.num_cols(), 0.0);
+  bool warm_ok = true;
+  for (const Route& route : best.routes) {
+    if (route.users.empty()) continue;
+    UserMask users = 0;
+    for (int u : route.users) users |= user_bit(u);
+    const auto it = index.find(users);
+    if (it == index.end()) {
+      warm_ok = false;
+      break;
+    }
+    warm[it->second] = 1;
+  }
+  warm_ok = warm_ok && lp.max_violation(warm) <= 1e-6;
+  milp::CbcSettings cs;
+  cs.stop = &stop;
+  cs.seed = static_cast<int>(seed_ % 1000000);
+  cs.warm_start = warm_ok ? &warm : nullptr;
+  cs.warm_start_verified = warm_ok;
+  cs.dual_simplex = true;
+  const milp::CbcOutcome mip = milp::run_cbc(lp, cs);
+  if (!mip.error.empty() || mip.values.empty()) return std::nullopt;
+  std::optional<Solution> plan = plan_from_columns(inst_, capped, mip.values);
+  if (!plan) return std::nullopt;
+  const Evaluation after = evaluate(inst_, *plan, objective_);
+  if (!after.feasible || after.objective >= incumbent.objective - Objective::kCostEps) return std::nullopt;
+  return plan;
+}
+
+}  // namespace nctd::exact
