@@ -8,6 +8,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -50,6 +51,49 @@ struct RequestLog {
   uint64_t cookie = 0;  // its SO_COOKIE, unique among the sockets since boot (0: none)
 };
 thread_local RequestLog current_log;
+// Whether the last reply on this thread closed its connection (close_after), for handle_bytes.
+thread_local bool last_reply_closed = false;
+
+// httplib's server, with its one-request step (protected there) reachable for handle_bytes.
+class HttpServer : public httplib::Server {
+ public:
+  using httplib::Server::process_request;
+};
+
+// A connection without a socket for handle_bytes: reads the given bytes, then end of stream; keeps what is
+// written. Its ends are 127.0.0.1 port 0, which no socket of the process has, so no socket is found for it.
+class BytesStream : public httplib::Stream {
+ public:
+  explicit BytesStream(const std::string& in) : in_(in) {}
+  bool is_readable() const override { return true; }
+  bool is_writable() const override { return true; }
+  ssize_t read(char* ptr, size_t size) override {
+    const size_t n = std::min(size, in_.size() - pos_);
+    in_.copy(ptr, n, pos_);
+    pos_ += n;
+    return static_cast<ssize_t>(n);
+  }
+  ssize_t write(const char* ptr, size_t size) override {
+    out_.append(ptr, size);
+    return static_cast<ssize_t>(size);
+  }
+  void get_remote_ip_and_port(std::string& ip, int& port) const override {
+    ip = "127.0.0.1";
+    port = 0;
+  }
+  void get_local_ip_and_port(std::string& ip, int& port) const override {
+    ip = "127.0.0.1";
+    port = 0;
+  }
+  socket_t socket() const override { return INVALID_SOCKET; }
+  bool exhausted() const { return pos_ >= in_.size(); }
+  const std::string& written() const { return out_; }
+
+ private:
+  const std::string& in_;
+  size_t pos_ = 0;
+  std::string out_;
+};
 
 // An address as httplib writes a request's remote_addr: getnameinfo with NI_NUMERICHOST, which gives an IPv6
 // link-local address its scope ("fe80::1%eth0"). (inet_ntop does not: the two never matched, and such a
@@ -178,7 +222,7 @@ class Listing {
 
 struct Server::Impl {
   ServeOptions opt;
-  httplib::Server http;
+  HttpServer http;
   std::atomic<bool> stopping{false};
 
   // The gate of POST requests: running <= workers, waiting <= queue.
@@ -369,7 +413,7 @@ struct Server::Impl {
     else if (res.status == 415)
       send(res, error_reply(415, "unsupported_media_type",
                             "Content-Encoding \"" + req.get_header_value("Content-Encoding") +
-                                "\" is not supported (gzip and deflate are)"));
+                                "\" is not supported (gzip, deflate and br are)"));
     else if (!encoded && !declared.empty())  // the client closed its end before the declared length had arrived
       send(res, error_reply(400, "syntax",
                             "the body was cut short: " + std::to_string(body.size()) + " of the " + declared +
@@ -394,6 +438,16 @@ struct Server::Impl {
       send(res, error_reply(415, "unsupported_media_type",
                             "a multipart form is not read; send the JSON document itself as the body "
                             "(Content-Type: application/json)"));
+      return;
+    }
+    // A Content-Encoding that httplib does not undo: it decodes exactly "gzip" and "deflate" and any value
+    // holding "br", and passes every other through as it came, so a "zstd" body was read as JSON text (and a
+    // "GZIP" one answered "malformed JSON"). Found by the fuzz target's seeds.
+    const std::string coding = req.get_header_value("Content-Encoding");
+    if (!coding.empty() && coding != "identity" && coding != "gzip" && coding != "deflate" && coding != "br") {
+      current_log.close_after = true;
+      send(res, error_reply(415, "unsupported_media_type",
+                            "Content-Encoding \"" + coding + "\" is not supported (gzip, deflate and br are)"));
       return;
     }
     // A declared length over the limit is refused before reading (httplib would read and drop it all, its
@@ -478,6 +532,11 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
     current_log.start = Clock::now();
     current_log.fd = socket_of(req, &current_log.cookie);
     m.request_started();
+    // A Range header is ignored, as RFC 9110 allows: every reply is whole. httplib cut a body to the range and
+    // kept the status the handler set (200 with 11 bytes of a JSON document; a multipart/byteranges body for
+    // two ranges; found by fuzz_request). The request is httplib's own, not const: clearing its ranges is
+    // what ignoring the header takes.
+    const_cast<httplib::Request&>(req).ranges.clear();
     if (req.method == "GET" || req.method == "HEAD" || req.method == "POST")
       return httplib::Server::HandlerResponse::Unhandled;
     current_log.close_after = true;
@@ -527,6 +586,7 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
   // Called on the connection's thread once the reply is sent.
   m.http.set_logger([&m](const httplib::Request& req, const httplib::Response& res) {
     const RequestLog log = std::exchange(current_log, RequestLog{});  // the next request starts afresh
+    last_reply_closed = log.close_after;
     if (m.opt.test.skip_after_reply && m.opt.test.skip_after_reply(req.path)) return;
     m.request_answered(log);
     if (log.close_after) close_after_reply(log.fd);
@@ -583,6 +643,20 @@ void Server::stop() {
     for (Impl::Watched& w : m.watched) w.cancel->store(true);  // solves end now, with their best plan
   }
   m.http.stop();
+}
+
+std::vector<std::string> Server::handle_bytes(const std::string& bytes) {
+  BytesStream strm(bytes);
+  std::vector<std::string> replies;
+  bool closed = false;
+  for (int i = 0; i < 8 && !closed && !strm.exhausted(); ++i) {
+    const size_t before = strm.written().size();
+    last_reply_closed = false;
+    const bool ok = impl_->http.process_request(strm, i == 7, closed, [](httplib::Request&) {});
+    if (strm.written().size() > before) replies.push_back(strm.written().substr(before));
+    if (!ok || last_reply_closed) break;
+  }
+  return replies;
 }
 
 int Server::in_flight() const {

@@ -16,6 +16,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "service/handlers.h"
 
@@ -64,6 +65,13 @@ class Server {
   // Thread-safe, also from a signal-watching thread: stops the solves under way and ends run().
   void stop();
   int in_flight() const;
+
+  // The bytes of one connection handled as a connection's thread handles them, without a socket: request
+  // line and headers, the hooks (methods, deadlines, auth), the body with its limits and encodings, the
+  // endpoints, the access log; up to 8 requests one after the other while the connection stays open. Returns
+  // what was written back, one string per reply. Needs no bind(); for the fuzz target
+  // (fuzz/fuzz_request.cpp) and tests. A connection that sends nothing more reads as closed.
+  std::vector<std::string> handle_bytes(const std::string& bytes);
 
  private:
   struct Impl;

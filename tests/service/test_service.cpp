@@ -671,6 +671,53 @@ TEST(ServiceReliability, JsonIsReadWhateverTheContentTypeButAMultipartFormIs415)
   expect_healthy(live);
 }
 
+// httplib undoes gzip, deflate and br and passed any other coding through as it came: a "zstd" body was read as
+// the JSON text, a "GZIP" one (httplib compares case-sensitively) answered "malformed JSON".
+TEST(ServiceReliability, AContentEncodingThatIsNotUndoneIs415) {
+  Live live;
+  const std::string day = example("worked-example.json");
+  for (const std::string coding : {"zstd", "GZIP", "compress", "gzip, zstd"}) {
+    Raw raw(live.port());
+    ASSERT_TRUE(raw.send_text("POST /check HTTP/1.1\r\nHost: x\r\nContent-Encoding: " + coding +
+                              "\r\nContent-Length: " + std::to_string(day.size()) + "\r\n\r\n" + day));
+    const std::string reply = raw.read_all(3);
+    EXPECT_EQ(status_of(reply), 415) << coding << ": " << reply;
+    EXPECT_NE(message_of(reply).find("Content-Encoding \"" + coding + "\" is not supported"), std::string::npos)
+        << reply;
+    EXPECT_NE(reply.find("Connection: close"), std::string::npos) << reply;
+  }
+  Raw raw(live.port());  // "identity" is no coding at all
+  ASSERT_TRUE(raw.send_text("POST /check HTTP/1.1\r\nHost: x\r\nContent-Encoding: identity\r\nContent-Length: " +
+                            std::to_string(day.size()) + "\r\n\r\n" + day));
+  EXPECT_EQ(status_of(raw.read_all(2)), 200);
+  expect_healthy(live);
+}
+
+// A Range header is ignored: httplib cut the reply's body to the range and kept the handler's 200 (found by
+// fuzz_request: 11 bytes of the /methods document, "200 OK", Content-Range), also for error replies.
+TEST(ServiceReliability, ARangeHeaderIsIgnoredAndEveryReplyIsWhole) {
+  Live live;
+  const std::string day = example("worked-example.json");
+  const std::vector<std::string> requests = {"GET /methods HTTP/1.1\r\nHost: x\r\nRange: bytes=0-10\r\n\r\n",
+                                             "GET /health HTTP/1.1\r\nHost: x\r\nRange: bytes=0-1,5-6\r\n\r\n",
+                                             "GET /nowhere HTTP/1.1\r\nHost: x\r\nRange: bytes=3-\r\n\r\n",
+                                             "POST /check HTTP/1.1\r\nHost: x\r\nRange: bytes=-5\r\nContent-Length: " +
+                                                 std::to_string(day.size()) + "\r\n\r\n" + day,
+                                             "GET /methods HTTP/1.1\r\nHost: x\r\nRange: bytes=100000000-\r\n\r\n"};
+  const std::vector<int> statuses = {200, 200, 404, 200, 200};
+  for (size_t i = 0; i < requests.size(); ++i) {
+    Raw raw(live.port());
+    ASSERT_TRUE(raw.send_text(requests[i]));
+    const std::string reply = raw.read_all(1.5);
+    EXPECT_EQ(status_of(reply), statuses[i]) << reply.substr(0, 300);
+    EXPECT_EQ(reply.find("Content-Range"), std::string::npos) << reply.substr(0, 300);
+    EXPECT_NE(reply.find("Content-Type: application/json"), std::string::npos) << reply.substr(0, 300);
+    const size_t body = reply.find("\r\n\r\n");
+    ASSERT_NE(body, std::string::npos);
+    EXPECT_TRUE(json::accept(reply.substr(body + 4))) << reply.substr(0, 300);
+  }
+}
+
 TEST(ServiceReliability, ClientsThatTrickleCannotExtendTheirDeadline) {
   service::ServeOptions opt;
   opt.request_timeout_s = 1;
@@ -1037,6 +1084,58 @@ TEST(ServiceReliability, ABodyCutShortIsSaidToBeCutShort) {
       << line.dump();
   EXPECT_EQ(line.value("error", "").find("chunked"), std::string::npos) << line.dump();
   expect_healthy(live);
+}
+
+// The socketless path that the fuzz target drives (fuzz/fuzz_request.cpp): bytes in, the replies a connection
+// would get out, through the same hooks, limits and endpoints as a socket's.
+TEST(ServiceBytes, HandleBytesAnswersAsAConnectionWould) {
+  service::ServeOptions opt;
+  opt.max_body_bytes = 64 << 10;
+  std::vector<std::string> log;
+  opt.log = [&log](const std::string& line) { log.push_back(line); };
+  service::Server server(opt);  // never bound: no socket at all
+  const auto body = [](const std::string& reply) { return reply.substr(reply.find("\r\n\r\n") + 4); };
+  // Two requests on one connection, answered in order.
+  auto r = server.handle_bytes("GET /health HTTP/1.1\r\nHost: x\r\n\r\nGET /nowhere HTTP/1.1\r\nHost: x\r\n\r\n");
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(status_of(r[0]), 200) << r[0];
+  EXPECT_EQ(json::parse(body(r[0]))["status"], "ok");
+  EXPECT_EQ(status_of(r[1]), 404) << r[1];
+  // A day checked: the endpoint's own reply.
+  const std::string day = example("worked-example.json");
+  r = server.handle_bytes("POST /check HTTP/1.1\r\nHost: x\r\nContent-Length: " + std::to_string(day.size()) +
+                          "\r\n\r\n" + day);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(status_of(r[0]), 200) << r[0];
+  EXPECT_TRUE(json::parse(body(r[0]))["valid"].get<bool>()) << r[0];
+  // A body cut short by the end of the bytes.
+  r = server.handle_bytes("POST /check HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n\r\n{\"a\"");
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(status_of(r[0]), 400) << r[0];
+  EXPECT_NE(message_of(r[0]).find("cut short: 4 of the 100 bytes"), std::string::npos) << r[0];
+  // A chunked body over the limit as decoded: 413, and the connection closes after the reply, so the request
+  // after it is not read.
+  std::string chunked = "POST /solve HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n";
+  for (int i = 0; i < 20; ++i) chunked += "1000\r\n" + std::string(4096, ' ') + "\r\n";  // 80 KiB
+  chunked += "0\r\n\r\nGET /health HTTP/1.1\r\nHost: x\r\n\r\n";
+  r = server.handle_bytes(chunked);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(status_of(r[0]), 413) << r[0];
+  EXPECT_NE(r[0].find("Connection: close"), std::string::npos) << r[0];
+  // A method and a path that are not UTF-8: JSON replies, and every access-log line is JSON. (httplib answers a
+  // bad request line 400 and reads the next line as the next request, as on a socket: a reply per line.)
+  for (const std::string& line : {std::string("G\xffT / HTTP/1.1"), std::string("GET /\xff HTTP/1.1")}) {
+    r = server.handle_bytes(line + "\r\nHost: x\r\n\r\n");
+    ASSERT_FALSE(r.empty()) << line;
+    for (const std::string& reply : r) {
+      EXPECT_GE(status_of(reply), 400) << reply;
+      EXPECT_TRUE(json::accept(body(reply))) << reply;
+    }
+  }
+  EXPECT_GE(log.size(), 6u);
+  for (const std::string& line : log) EXPECT_TRUE(json::accept(line)) << line;
+  // No bytes at all: no reply.
+  EXPECT_TRUE(server.handle_bytes("").empty());
 }
 
 }  // namespace
