@@ -8,12 +8,12 @@
 #include <cmath>
 
 #include "core/evaluator.h"
-#include "io/instance_json.h"
-#include "search/hgs.h"
 #include "exact/route_pool.h"
 #include "exact/route_recombination.h"
 #include "exact_fixtures.h"
 #include "io/build_instance.h"
+#include "io/instance_json.h"
+#include "search/hgs.h"
 #include "search/insertion.h"
 #include "support/exhaustive.h"
 #include "support/test_support.h"
