@@ -54,15 +54,18 @@ std::optional<Solution> RouteRecombination::solve(const Solution& best, StopToke
   if (broken_ || pool_.routes.empty()) return std::nullopt;
   const Evaluation incumbent = evaluate(inst_, best, objective_);
   if (!incumbent.feasible) return std::nullopt;
-  // The pool's routes within the best plan's max OT, least total OT: every
-  // plan of them has a max no higher, so the least total is the best plan
-  // of the pool at that max. The max term's rows (exact/set_partition.h)
-  // would find plans of a higher max too, but their LP is weak and CBC does
-  // not close the root of a 2,000-route pool in a second; this model's is
-  // nearly integral.
+  // Least total OT over the pool's routes within the best plan's max OT:
+  // every plan of them has a max no higher and so scores at most the best's.
+  // This minimises a bound of the objective, not the objective: a plan of a
+  // lower max and a slightly higher total can be missed. The max term's own
+  // rows (exact/set_partition.h) would not miss it, but their LP is weak:
+  // CBC did not close the root of a 1,700-route pool in 0.9 s, where this
+  // model's, nearly integral, solves in 0.1-0.5 s. Without a max term the
+  // cap would only remove routes: the least total is then over all of them.
+  const double cap = objective_.max_weight() > 0 ? incumbent.max_ot + kTimeEps : milp::kInf;
   RoutePool capped;
   for (const PoolRoute& r : pool_.routes)
-    if (r.ot <= incumbent.max_ot + kTimeEps) capped.routes.push_back(r);
+    if (r.ot <= cap) capped.routes.push_back(r);
   milp::LinearProgram lp;
   try {
     lp = build_total_ot_lp(inst_, capped);
@@ -71,21 +74,11 @@ std::optional<Solution> RouteRecombination::solve(const Solution& best, StopToke
     return std::nullopt;
   }
   std::fill(lp.integer.begin(), lp.integer.end(), true);
-  std::unordered_map<UserMask, size_t> index;
-  for (size_t r = 0; r < capped.routes.size(); ++r) index.emplace(capped.routes[r].users, r);
   std::vector<double> warm(lp.num_cols(), 0.0);
-  bool warm_ok = true;
-  for (const Route& route : best.routes) {
-    if (route.users.empty()) continue;
-    UserMask users = 0;
-    for (int u : route.users) users |= user_bit(u);
-    const auto it = index.find(users);
-    if (it == index.end()) {
-      warm_ok = false;
-      break;
-    }
-    warm[it->second] = 1;
-  }
+  const std::optional<std::vector<size_t>> chosen = pool_routes_of_plan(capped, best);
+  bool warm_ok = chosen.has_value();
+  if (chosen)
+    for (size_t r : *chosen) warm[r] = 1;
   warm_ok = warm_ok && lp.max_violation(warm) <= 1e-6;
   milp::CbcSettings cs;
   cs.stop = &stop;

@@ -152,20 +152,30 @@ std::optional<Solution> plan_from_columns(const Instance& inst, const RoutePool&
   return plan;
 }
 
-std::optional<std::vector<double>> columns_of_plan(const SetPartitionModel& model, const RoutePool& pool,
-                                                   const Solution& plan) {
+std::optional<std::vector<size_t>> pool_routes_of_plan(const RoutePool& pool, const Solution& plan) {
   std::unordered_map<UserMask, size_t> index;
   for (size_t r = 0; r < pool.routes.size(); ++r) index.emplace(pool.routes[r].users, r);
-  std::vector<double> x(model.lp.num_cols(), 0.0);
-  double max_ot = 0;
+  std::vector<size_t> chosen;
   for (const Route& route : plan.routes) {
     if (route.users.empty()) continue;
     UserMask users = 0;
-    for (int u : route.users) users |= UserMask{1} << (u - 1);
+    for (int u : route.users) users |= user_bit(u);
     const auto it = index.find(users);
     if (it == index.end()) return std::nullopt;
-    x[it->second] = 1;
-    max_ot = std::max(max_ot, pool.routes[it->second].ot);
+    chosen.push_back(it->second);
+  }
+  return chosen;
+}
+
+std::optional<std::vector<double>> columns_of_plan(const SetPartitionModel& model, const RoutePool& pool,
+                                                   const Solution& plan) {
+  const std::optional<std::vector<size_t>> chosen = pool_routes_of_plan(pool, plan);
+  if (!chosen) return std::nullopt;
+  std::vector<double> x(model.lp.num_cols(), 0.0);
+  double max_ot = 0;
+  for (size_t r : *chosen) {
+    x[r] = 1;
+    max_ot = std::max(max_ot, pool.routes[r].ot);
   }
   x[model.z_column] = max_ot;
   return x;

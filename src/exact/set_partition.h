@@ -75,6 +75,10 @@ std::optional<std::vector<int>> assign_vehicles(const Instance& inst, const std:
 std::optional<Solution> plan_from_columns(const Instance& inst, const RoutePool& pool,
                                           const std::vector<double>& values);
 
+// The pool's route of each of the plan's non-empty routes (by user set);
+// nullopt when one is not in the pool.
+std::optional<std::vector<size_t>> pool_routes_of_plan(const RoutePool& pool, const Solution& plan);
+
 // The columns of a plan whose every route's user set is in the pool (the
 // pool's order of it, at most the plan's OT); nullopt otherwise.
 std::optional<std::vector<double>> columns_of_plan(const SetPartitionModel& model, const RoutePool& pool,

@@ -127,6 +127,8 @@ class Island {
   long iterations() const { return iterations_; }
   // Another island's best: joins the population, and becomes this island's best.
   void receive(const Individual& ind) {
+    if (route_pool_)  // the pool's warm start is the best plan (consider_best)
+      for (const std::vector<int>& r : ind.routes) route_pool_->add(r);
     Individual copy = ind;
     copy.reprice(control_.penalties());
     pop_.add(copy);

@@ -63,7 +63,8 @@ namespace nctd::search {
 
 // What combines the routes a search has seen into a plan: the engine gives
 // the population search one where it can (set partitioning,
-// exact/route_recombination.h); the search itself knows none.
+// exact/route_recombination.h); the search itself knows none. A pool
+// belongs to one run: it keeps the routes it was given.
 class RoutePoolSolver {
  public:
   virtual ~RoutePoolSolver() = default;

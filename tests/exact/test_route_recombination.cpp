@@ -6,10 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
 
 #include "core/evaluator.h"
 #include "exact/route_pool.h"
 #include "exact/route_recombination.h"
+#include "exact/set_partition.h"
 #include "exact_fixtures.h"
 #include "io/build_instance.h"
 #include "io/instance_json.h"
@@ -64,6 +67,55 @@ TEST(RouteRecombination, TheLeastTotalOtOfTheCompletePoolWithinTheIncumbentsMax)
   }
   EXPECT_GE(compared, 8);
   EXPECT_GE(improved, 2);  // the insertion plan is not optimal on most of these days
+}
+
+// The least total OT of a plan of the pool's routes that the fleet can seat: every partition of the users
+// into pooled routes, by brute force (the user of lowest index first).
+double least_total_by_brute_force(const Instance& day, const exact::RoutePool& pool) {
+  const exact::UserMask all = (exact::UserMask{1} << day.num_users()) - 1;
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<SeatCount> needs;
+  std::function<void(exact::UserMask, double)> extend = [&](exact::UserMask covered, double total) {
+    if (covered == all) {
+      if (exact::assign_vehicles(day, needs)) best = std::min(best, total);
+      return;
+    }
+    if (static_cast<int>(needs.size()) == day.num_vehicles()) return;
+    const exact::UserMask first = ~covered & (covered + 1);  // the lowest user not covered
+    for (const exact::PoolRoute& r : pool.routes)
+      if ((r.users & first) && !(r.users & covered)) {
+        needs.push_back(r.seats);
+        extend(covered | r.users, total + r.ot);
+        needs.pop_back();
+      }
+  };
+  extend(0, 0);
+  return best;
+}
+
+TEST(RouteRecombination, WithoutAMaxTermTheLeastTotalOfTheWholePool) {
+  // max = 0: the objective is the total alone, so no cap applies: started from the min-max optimum (whose
+  // routes are balanced), the answer has the least total of every plan, longer routes included.
+  Weights w;
+  w.max = 0;
+  const Objective total_only(w);
+  int answered = 0;
+  for (uint64_t seed = 1; seed <= 16; ++seed) {
+    const Instance day = random_day(seed, 6, 3);
+    const testing::ExhaustiveResult ex = testing::solve_exhaustive(day);
+    if (!ex.best) continue;
+    StopToken none;
+    const exact::RoutePool all = exact::enumerate_routes(day, total_only, {}, none);
+    exact::RouteRecombination rr(day, total_only, 1);
+    for (const exact::PoolRoute& r : all.routes) rr.add(r.order);
+    StopToken stop({.time_limit_s = 30});
+    const std::optional<Solution> plan = rr.solve(*ex.best, stop);
+    const Evaluation got = evaluate(day, plan ? *plan : *ex.best, total_only);
+    EXPECT_TRUE(got.feasible) << "seed " << seed;
+    EXPECT_NEAR(total_ot(got), least_total_by_brute_force(day, all), 1e-6) << "seed " << seed;
+    answered += plan.has_value();
+  }
+  EXPECT_GE(answered, 1);
 }
 
 TEST(RouteRecombination, PoolsEachUserSetOnceAndNoRouteThatBreaksARule) {
