@@ -1,6 +1,6 @@
-// nctd solve DAY --method M: plans the day through solve() (solve/solve.h)
+// nctd solve DAY --method M: plans the day through solve() (engine/solve.h)
 // and reports the plan the shared evaluator scored. The method options are
-// the registry's (solve/registry.h), declared once; this file only turns
+// the registry's (engine/registry.h), declared once; this file only turns
 // them into flags.
 #include <fmt/core.h>
 

@@ -3,7 +3,7 @@
 // method is a name, a summary, the options it reads (declared once in
 // option_table()), its default time limit and a function. A new method plugs
 // in here (registry.cpp's list), not into the CLI, the benchmarks or the
-// service, which all go through solve() (solve/solve.h).
+// service, which all go through solve() (engine/solve.h).
 #include <functional>
 #include <optional>
 #include <string>

@@ -31,7 +31,7 @@ struct TorchPlugin {
   size_t rl_summary_size = sizeof(RlTrainSummary);
   engine::MethodOutcome (*run_model)(const engine::MethodContext&) = nullptr;
   TrainSummary (*train)(const TrainRequest&) = nullptr;
-  // The RL baselines (learn/rl_method.h): algo is "am", "pomo" or "amdkd".
+  // The RL baselines (learn/model_method.h, rl_method): algo is "am", "pomo" or "amdkd".
   engine::MethodOutcome (*run_rl_model)(const engine::MethodContext&, const char* algo) = nullptr;
   RlTrainSummary (*train_rl)(const RlTrainRequest&) = nullptr;
   // nctd model-checksum (learn/torch/model_checksum.h): one line saying what was done to the file.

@@ -1,6 +1,6 @@
 #pragma once
 // The RL baselines' inference (issue 12) as the engine's "am", "pomo" and
-// "amdkd" methods (learn/rl_method.h):
+// "amdkd" methods (learn/model_method.h, rl_method):
 //   am, amdkd  greedy decoding, or --samples K sampled decodings (seeded);
 //   pomo       greedy from every possible first user on each of the 8
 //              symmetries of the coordinates (Kwon et al. 2020).
