@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "service/connection_front.h"
 #include "service/server.h"
 
 namespace {
@@ -80,6 +81,13 @@ nctd::service::Server& server() {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);
+  // The connection front's readings of a request's start (it runs them on every socket's bytes).
+  const size_t end = nctd::service::header_block_end(bytes);
+  if (end != std::string::npos) {
+    if (end > bytes.size()) finding("a header block that ends past the bytes", bytes);
+    const nctd::service::BodyAnnounced body = nctd::service::body_announced(bytes.substr(0, end));
+    if (body.none && body.has_length && body.length > 0) finding("no body and a body announced", bytes);
+  }
   const std::vector<std::string> replies = server().handle_bytes(bytes);  // an escaping exception is a finding
   for (const std::string& reply : replies) check_reply(reply);
   return 0;

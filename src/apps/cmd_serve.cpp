@@ -84,6 +84,11 @@ Action add_serve_command(CLI::App& app) {
                   "last reply (else it is closed), its body within this of the headers plus 1 s per 64 KiB (else "
                   "408); (0, 3600]")
       ->capture_default_str();
+  cmd->add_option("--max-connections", args->options.max_connections,
+                  "connections held at once, most of them waiting for their request to arrive (beyond it, the one "
+                  "idle longest, else the one arriving longest, is closed); at most the descriptor limit less 64")
+      ->capture_default_str()
+      ->check(CLI::Range(16, 65536));
   cmd->add_option("--token-file", args->token_file,
                   "require 'Authorization: Bearer <token>' with the token in this file (GET /health stays open)")
       ->check(CLI::ExistingFile);

@@ -5,6 +5,8 @@
 #include <httplib.h>
 #include <netdb.h>
 #include <netinet/in.h>
+#include <poll.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -14,9 +16,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <ctime>
-#include <filesystem>
 #include <list>
-#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -28,7 +28,7 @@
 #include "core/fmt_detail.h"
 #include "core/timestamp.h"
 #include "io/json_text.h"
-#include "service/tcp_bytes.h"
+#include "service/connection_front.h"
 
 namespace nctd::service {
 
@@ -46,18 +46,48 @@ struct RequestLog {
   // The request was answered before its body was read (415, 405, 413, 408, POST 404): the connection is
   // closed after the reply, since what is left of the body cannot be parsed as the next request.
   bool close_after = false;
-  std::string error;    // an error reply's message, for the log line (a client that hung up reads no reply)
-  int fd = -1;          // the connection's socket, found by the pre-routing hook (-1: not found)
-  uint64_t cookie = 0;  // its SO_COOKIE, unique among the sockets since boot (0: none)
+  std::string error;  // an error reply's message, for the log line (a client that hung up reads no reply)
+  int fd = -1;        // the connection's socket (-1: none, as in handle_bytes)
 };
 thread_local RequestLog current_log;
+// The socket of the connection this lane thread serves (-1: none).
+thread_local int current_fd = -1;
+// When its request's headers were all in (the epoch: unknown, as in handle_bytes): a body's deadline counts
+// from here.
+thread_local Clock::time_point current_headers_at;
+// Whether the front has read its whole body (it kept the deadline then; here the body comes from memory).
+thread_local bool current_body_read = false;
+thread_local size_t current_body_in_front = 0;
+// Requests served on one kept-alive connection before it is closed.
+constexpr int kKeepAliveRequests = 100;
 // Whether the last reply on this thread closed its connection (close_after), for handle_bytes.
 thread_local bool last_reply_closed = false;
 
-// httplib's server, with its one-request step (protected there) reachable for handle_bytes.
+// httplib's server, with its one-request step (protected there) reachable for the lanes and handle_bytes, and
+// every accepted socket handed to the connection front instead of a thread of httplib's pool.
 class HttpServer : public httplib::Server {
  public:
   using httplib::Server::process_request;
+  std::function<void(int)> accepted;
+
+ private:
+  // (Private and virtual in httplib: its accept loop calls it, through its task queue, for each connection.)
+  bool process_and_close_socket(socket_t sock) override {
+    accepted(sock);
+    return true;
+  }
+};
+
+// httplib's task queue, run at once on its accept thread: the task hands the socket to the front (above).
+// httplib calls shutdown() once its accept loop has ended: the front drains then.
+class InlineQueue : public httplib::TaskQueue {
+ public:
+  explicit InlineQueue(std::function<void()> on_shutdown) : on_shutdown_(std::move(on_shutdown)) {}
+  void enqueue(std::function<void()> fn) override { fn(); }
+  void shutdown() override { on_shutdown_(); }
+
+ private:
+  std::function<void()> on_shutdown_;
 };
 
 // A connection without a socket for handle_bytes: reads the given bytes, then end of stream; keeps what is
@@ -112,49 +142,88 @@ std::string address_of(const sockaddr_storage& a, socklen_t len, int& port) {
   return host;
 }
 
-// The two ends of a connected socket and its cookie; false for anything else.
-struct Ends {
-  std::string peer;
-  int peer_port = -1, local_port = -1;
-  uint64_t cookie = 0;
+// Waits until the socket can be read (POLLIN) or written (POLLOUT), at most `seconds`.
+bool wait_for(int fd, short events, double seconds) {
+  pollfd p{fd, events, 0};
+  const auto until = Clock::now() + std::chrono::duration<double>(seconds);
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count();
+    const int n = poll(&p, 1, static_cast<int>(std::max<int64_t>(0, left)));
+    if (n > 0) return true;
+    if (n == 0 || errno != EINTR) return false;
+  }
+}
+
+// A connection's socket as httplib reads and writes it, reading first what the connection has buffered (the
+// front hands over a connection whose headers may already be read ahead) and leaving there what it read
+// ahead of the request it served.
+class SocketStream : public httplib::Stream {
+ public:
+  SocketStream(ClientConnection& c, double read_timeout_s, double write_timeout_s)
+      : c_(c), read_timeout_s_(read_timeout_s), write_timeout_s_(write_timeout_s) {}
+  ~SocketStream() override { c_.buffered.erase(0, offset_); }
+  bool is_readable() const override { return offset_ < c_.buffered.size() || wait_for(c_.fd, POLLIN, read_timeout_s_); }
+  bool is_writable() const override { return wait_for(c_.fd, POLLOUT, write_timeout_s_); }
+  ssize_t read(char* ptr, size_t size) override {
+    if (offset_ >= c_.buffered.size()) {
+      c_.buffered.clear();
+      offset_ = 0;
+      if (!wait_for(c_.fd, POLLIN, read_timeout_s_)) return -1;
+      char chunk[16384];
+      ssize_t n;
+      do {
+        n = recv(c_.fd, chunk, sizeof chunk, 0);
+      } while (n < 0 && errno == EINTR);
+      if (n <= 0) return n;
+      c_.buffered.assign(chunk, static_cast<size_t>(n));
+    }
+    const size_t n = std::min(size, c_.buffered.size() - offset_);
+    c_.buffered.copy(ptr, n, offset_);
+    offset_ += n;
+    return static_cast<ssize_t>(n);
+  }
+  ssize_t write(const char* ptr, size_t size) override {
+    if (!wait_for(c_.fd, POLLOUT, write_timeout_s_)) return -1;
+    ssize_t n;
+    do {
+      n = send(c_.fd, ptr, size, MSG_NOSIGNAL);
+    } while (n < 0 && errno == EINTR);
+    return n;
+  }
+  void get_remote_ip_and_port(std::string& ip, int& port) const override {
+    sockaddr_storage a{};
+    socklen_t len = sizeof a;
+    ip.clear();
+    port = -1;
+    if (getpeername(c_.fd, reinterpret_cast<sockaddr*>(&a), &len) == 0) ip = address_of(a, len, port);
+  }
+  void get_local_ip_and_port(std::string& ip, int& port) const override {
+    sockaddr_storage a{};
+    socklen_t len = sizeof a;
+    ip.clear();
+    port = -1;
+    if (getsockname(c_.fd, reinterpret_cast<sockaddr*>(&a), &len) == 0) ip = address_of(a, len, port);
+  }
+  socket_t socket() const override { return c_.fd; }
+
+ private:
+  ClientConnection& c_;
+  double read_timeout_s_, write_timeout_s_;
+  size_t offset_ = 0;
 };
-bool ends_of(int fd, Ends& e) {
-  sockaddr_storage peer{}, local{};
-  socklen_t pl = sizeof peer, ll = sizeof local;
-  if (getpeername(fd, reinterpret_cast<sockaddr*>(&peer), &pl) != 0) return false;
-  if (getsockname(fd, reinterpret_cast<sockaddr*>(&local), &ll) != 0) return false;
-  e.peer = address_of(peer, pl, e.peer_port);
-  address_of(local, ll, e.local_port);
-  socklen_t cl = sizeof e.cookie;
-  if (getsockopt(fd, SOL_SOCKET, SO_COOKIE, &e.cookie, &cl) != 0) e.cookie = 0;
-  return true;
-}
 
-// The descriptors open in this process (only those: a container's limit can be 2^20).
-std::vector<int> open_descriptors() {
-  std::vector<int> out;
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd", ec)) {
-    try {
-      out.push_back(std::stoi(entry.path().filename().string()));
-    } catch (const std::exception&) {
-    }
+// The soft limit of open descriptors raised to the hard one (at most 65 536): Debian's soft default is 1 024,
+// which a few hundred trickling clients and their lanes' files would reach. Returns the soft limit now.
+size_t raise_descriptor_limit() {
+  rlimit r{};
+  if (getrlimit(RLIMIT_NOFILE, &r) != 0) return 1024;
+  const rlim_t wanted = std::min<rlim_t>(r.rlim_max, 65536);
+  if (r.rlim_cur < wanted) {
+    rlimit raised = r;
+    raised.rlim_cur = wanted;
+    if (setrlimit(RLIMIT_NOFILE, &raised) == 0) r = raised;
   }
-  return out;
-}
-
-// The connection's socket, found by its two ends: httplib hands handlers the addresses, not the descriptor,
-// and a hang-up is only seen on the socket. Called on the connection's own thread, which holds it open.
-int socket_of(const httplib::Request& req, uint64_t* cookie = nullptr) {
-  for (const int fd : open_descriptors()) {
-    Ends e;
-    if (!ends_of(fd, e)) continue;
-    if (e.peer_port == req.remote_port && e.local_port == req.local_port && e.peer == req.remote_addr) {
-      if (cookie) *cookie = e.cookie;
-      return fd;
-    }
-  }
-  return -1;
+  return static_cast<size_t>(r.rlim_cur);
 }
 
 // Whether the peer has closed its end (an orderly shutdown reads as 0 bytes).
@@ -185,39 +254,6 @@ void close_after_reply(int fd) {
   shutdown(fd, SHUT_RDWR);
 }
 
-// The connections of the listening port as the kernel has them, each through a duplicate of its descriptor
-// taken before its ends are read: the watcher acts on the socket it looked at even if httplib has closed
-// the original meanwhile and the number now belongs to a new connection (review of issue 31: a shutdown()
-// by number could cut that new, healthy one). The duplicates are closed with the listing.
-struct Connection {
-  int dup;
-  Ends ends;
-};
-class Listing {
- public:
-  explicit Listing(int local_port) {
-    std::set<uint64_t> seen;
-    for (const int fd : open_descriptors()) {
-      const int d = fcntl(fd, F_DUPFD_CLOEXEC, 0);
-      if (d < 0) continue;
-      Ends e;
-      if (ends_of(d, e) && e.local_port == local_port && e.cookie != 0 && seen.insert(e.cookie).second)
-        list_.push_back({d, std::move(e)});
-      else
-        close(d);
-    }
-  }
-  ~Listing() {
-    for (const Connection& c : list_) close(c.dup);
-  }
-  Listing(const Listing&) = delete;
-  Listing& operator=(const Listing&) = delete;
-  const std::vector<Connection>& connections() const { return list_; }
-
- private:
-  std::vector<Connection> list_;
-};
-
 }  // namespace
 
 struct Server::Impl {
@@ -242,20 +278,8 @@ struct Server::Impl {
   std::atomic<bool> listening_done{false};
   int listen_fd = -1;
 
-  // Request deadlines (issue 31): httplib's read timeout restarts with every byte, so a client sending one
-  // byte every few seconds held a connection thread for ever. The watcher ends a connection whose request
-  // line and headers have not all arrived within request_timeout_s of its start (or of its last reply);
-  // the body has its own deadline in read_body. Connections are known by their socket's cookie, which no
-  // later socket reuses (neither its descriptor number nor its peer's address and port are unique in time).
-  struct Tracked {
-    bool busy = false;            // the headers are in and the request is being handled
-    bool answered = false;        // a reply was sent (and busy is off since)
-    uint64_t bytes_at_reply = 0;  // the socket's bytes received when it was
-    Clock::time_point since;      // the connection's start or its last reply: the header deadline counts from here
-    Clock::time_point touched;    // the last change by a request's hook
-  };
-  std::mutex connections_mutex;
-  std::map<uint64_t, Tracked> tracked;  // by SO_COOKIE
+  // Last, so that it is destroyed first: its lanes' threads use everything above.
+  std::unique_ptr<ConnectionFront> front;
 
   explicit Impl(ServeOptions o) : opt(std::move(o)) {}
 
@@ -285,71 +309,68 @@ struct Server::Impl {
     gate_free.notify_all();
   }
 
-  // The pre-routing hook: the request's headers are in.
-  void request_started() {
-    if (current_log.cookie == 0) return;
-    const Clock::time_point now = Clock::now();
-    std::lock_guard<std::mutex> lock(connections_mutex);
-    auto [it, fresh] = tracked.try_emplace(current_log.cookie);
-    if (fresh) it->second.since = now;
-    it->second.busy = true;
-    it->second.answered = false;
-    it->second.touched = now;
-  }
-  // The after-reply hook: the connection is between requests, and a new one's headers are due from now.
-  void request_answered(const RequestLog& log) {
-    if (log.cookie == 0) return;
-    const Clock::time_point now = Clock::now();
-    const uint64_t bytes = tcp_bytes_received(log.fd);
-    std::lock_guard<std::mutex> lock(connections_mutex);
-    Tracked& t = tracked[log.cookie];
-    t.busy = false;
-    t.answered = true;
-    t.bytes_at_reply = bytes;
-    t.since = t.touched = now;
+  // Serves one request of a connection whose headers are in, on a lane's thread; true: keep it open.
+  bool serve_connection(ClientConnection& c) {
+    SocketStream strm(c, opt.read_timeout_s, 10);
+    current_fd = c.fd;
+    current_headers_at = c.headers_at;
+    current_body_read = c.body_read;
+    current_body_in_front = c.body_in_front;
+    last_reply_closed = false;
+    bool closed = false;
+    // The reply says Connection: close when stopping or at the connection's last request.
+    const bool last = stopping.load() || ++c.requests >= kKeepAliveRequests;
+    const bool ok = http.process_request(strm, last, closed, [](httplib::Request&) {});
+    current_fd = -1;
+    current_headers_at = Clock::time_point{};
+    current_body_read = false;
+    current_body_in_front = 0;
+    return ok && !closed && !last && !last_reply_closed && !stopping.load();
   }
 
-  // Every 0.1 s: hang-ups of solves under way. Every 0.5 s: connections whose headers are overdue (and,
-  // once stopping, every 0.1 s, the connections idle after a reply, so that a stop does not wait for them).
+  // Every 0.1 s: hang-ups of solves under way.
   void watch_loop() {
-    for (int tick = 0; !listening_done.load(); ++tick) {
+    while (!listening_done.load()) {
       {
         std::lock_guard<std::mutex> lock(watch_mutex);
         for (Watched& w : watched)
           if (w.fd >= 0 && hung_up(w.fd)) w.cancel->store(true);
       }
-      if (tick % 5 == 0 || stopping.load()) reap_overdue();
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
   }
-  void reap_overdue() {
-    const Clock::time_point listed_at = Clock::now();
-    const Listing open(opt.port);
-    if (opt.test.after_listing) opt.test.after_listing();
-    const Clock::time_point now = Clock::now();
-    const bool stop = stopping.load();
-    std::lock_guard<std::mutex> lock(connections_mutex);
-    std::map<uint64_t, Tracked> next;
-    for (const Connection& c : open.connections()) {
-      auto it = tracked.find(c.ends.cookie);
-      Tracked t = it != tracked.end() ? it->second : Tracked{false, false, 0, now, now};
-      if (!t.busy) {
-        const bool overdue = now - t.since > std::chrono::duration<double>(opt.request_timeout_s);
-        // While stopping, only a connection idle since its reply goes at once: one whose request is on its
-        // way, queued or being parsed is answered (review of issue 31: it got EOF).
-        const bool idle = t.answered && tcp_bytes_received(c.dup) == t.bytes_at_reply;
-        if (overdue || (stop && idle)) {
-          shutdown(c.dup, SHUT_RDWR);  // httplib's read fails at once and its thread closes the socket
-          continue;
-        }
-      }
-      next[c.ends.cookie] = t;
-    }
-    // What is not listed has closed (an after-reply hook that never ran leaves nothing behind: review of
-    // issue 31), unless a hook touched it after the listing (accepted since).
-    for (const auto& [cookie, t] : tracked)
-      if (!next.count(cookie) && t.touched >= listed_at) next[cookie] = t;
-    tracked = std::move(next);
+
+  // A body that did not arrive in time (408), as read_body and the front answer it.
+  Reply body_timeout_reply(bool stalled, const std::string& declared, size_t received) const {
+    const std::string what = "the body" + (declared.empty() ? std::string() : " (" + declared + " bytes declared)");
+    if (stalled)
+      return error_reply(408, "timeout",
+                         what + " stopped arriving: nothing came for " + detail::fmtnum(opt.read_timeout_s) + " s");
+    return error_reply(408, "timeout",
+                       what + " did not arrive in " + detail::fmtnum(opt.request_timeout_s) + " s plus 1 s per " +
+                           detail::fmtnum(opt.min_body_bytes_per_s / 1024) + " KiB (" + std::to_string(received) +
+                           " bytes had arrived)");
+  }
+  // A refusal the front makes before httplib has read the request (431, 408): written by hand, and logged.
+  void refuse_early(int fd, int status, const char* reason, const Reply& r) {
+    const std::string head = "HTTP/1.1 " + std::to_string(status) + " " + reason +
+                             "\r\nContent-Type: " + r.content_type +
+                             "\r\nContent-Length: " + std::to_string(r.body.size()) + "\r\nConnection: close\r\n\r\n";
+    const std::string bytes = head + r.body;
+    [[maybe_unused]] const ssize_t sent = ::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (!opt.log) return;
+    const nlohmann::json j = nlohmann::json::parse(r.body, nullptr, false);
+    nlohmann::json line = {{"time", utc_now()}, {"method", ""}, {"path", ""}, {"status", status}, {"ms", 0.0}};
+    if (j.is_object() && j.contains("error") && j["error"].contains("message")) line["error"] = j["error"]["message"];
+    opt.log(io::dump_json(line));
+  }
+
+  // A header block longer than max_header_bytes: 431 (the front closes the connection).
+  void refuse_headers(int fd) {
+    refuse_early(
+        fd, 431, "Request Header Fields Too Large",
+        error_reply(431, "too_large",
+                    "the request line and headers are longer than " + std::to_string(opt.max_header_bytes) + " bytes"));
   }
 
   void send(httplib::Response& res, const Reply& r) {
@@ -380,14 +401,18 @@ struct Server::Impl {
   // short, or a broken encoding).
   bool read_body(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader,
                  std::string& body) {
-    const Clock::time_point start = Clock::now();
-    Clock::time_point last = start;
+    // From the headers' arrival at the front (the front may have read some of the body already).
+    const Clock::time_point start = current_headers_at == Clock::time_point{} ? Clock::now() : current_headers_at;
+    Clock::time_point last = Clock::now();
     bool too_large = false, overdue = false;
     const bool ok = reader([&](const char* data, size_t n) {
       last = Clock::now();
       if (body.size() + n > opt.max_body_bytes) return !(too_large = true);
-      const double allowed = opt.request_timeout_s + static_cast<double>(body.size() + n) / opt.min_body_bytes_per_s;
-      if (last - start > std::chrono::duration<double>(allowed)) return !(overdue = true);
+      // (What the front had read counts as arrived then: it comes first, from memory.)
+      const double allowed =
+          opt.request_timeout_s +
+          static_cast<double>(std::max(body.size() + n, current_body_in_front)) / opt.min_body_bytes_per_s;
+      if (!current_body_read && last - start > std::chrono::duration<double>(allowed)) return !(overdue = true);
       body.append(data, n);
       return true;
     });
@@ -400,16 +425,8 @@ struct Server::Impl {
       send(res, error_reply(413, "too_large",
                             "the body is larger than the service's limit of " + std::to_string(opt.max_body_bytes) +
                                 " bytes (decoded)"));
-    else if (overdue)
-      send(res, error_reply(408, "timeout",
-                            "the body" + (declared.empty() ? std::string() : " (" + declared + " bytes declared)") +
-                                " did not arrive in " + detail::fmtnum(opt.request_timeout_s) + " s plus 1 s per " +
-                                detail::fmtnum(opt.min_body_bytes_per_s / 1024) + " KiB (" +
-                                std::to_string(body.size()) + " bytes had arrived)"));
-    else if (stalled)
-      send(res, error_reply(408, "timeout",
-                            "the body" + (declared.empty() ? std::string() : " (" + declared + " bytes declared)") +
-                                " stopped arriving: nothing came for " + detail::fmtnum(opt.read_timeout_s) + " s"));
+    else if (overdue || stalled)
+      send(res, body_timeout_reply(stalled && !overdue, declared, body.size()));
     else if (res.status == 415)
       send(res, error_reply(415, "unsupported_media_type",
                             "Content-Encoding \"" + req.get_header_value("Content-Encoding") +
@@ -508,12 +525,30 @@ struct Server::Impl {
 
 Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
   Impl& m = *impl_;
-  const int threads = std::max(m.opt.connection_threads, m.opt.workers + m.opt.queue + 2);
-  m.http.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  // Connections go to the front (service/connection_front.h), which holds them until their headers are in.
+  FrontOptions front;
+  front.header_timeout_s = m.opt.request_timeout_s;
+  front.read_timeout_s = m.opt.read_timeout_s;
+  front.min_body_bytes_per_s = m.opt.min_body_bytes_per_s;
+  front.idle_timeout_s = 1;
+  front.threads = std::max(m.opt.connection_threads, m.opt.workers + m.opt.queue + 2);
+  front.max_connections = std::max<size_t>(16, std::min(m.opt.max_connections, raise_descriptor_limit() - 64));
+  front.max_header_bytes = m.opt.max_header_bytes;
+  front.max_front_body_bytes = std::min<size_t>(1 << 20, m.opt.max_body_bytes);  // a larger one is 413 at once
+  front.on_headers_too_large = [&m](int fd) { m.refuse_headers(fd); };
+  front.on_body_refused = [&m](int fd, const BodyRefusal& r) {
+    m.refuse_early(fd, 408, "Request Timeout", m.body_timeout_reply(r.stalled, r.declared, r.received));
+  };
+  m.front = std::make_unique<ConnectionFront>(front, [&m](ClientConnection& c) { return m.serve_connection(c); });
+  m.http.accepted = [&m](int sock) {
+    const int yes = 1;
+    setsockopt(sock, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);  // a reply's head and body go out at once
+    m.front->add(sock);
+  };
+  m.http.new_task_queue = [&m] { return new InlineQueue([&m] { m.front->drain(); }); };
   m.http.set_payload_max_length(m.opt.max_body_bytes);
-  m.http.set_read_timeout(m.opt.read_timeout_s, 0);
-  m.http.set_write_timeout(10, 0);
-  m.http.set_keep_alive_timeout(1);
+  m.http.set_keep_alive_max_count(kKeepAliveRequests);  // what its Keep-Alive header says; serve_connection counts
+  m.http.set_keep_alive_timeout(1);                     // likewise: the front closes a connection idle 1 s
   // SO_REUSEADDR only: httplib's default adds SO_REUSEPORT, with which a second server on the same port
   // starts too and takes half the connections. The listening socket is kept to widen its backlog in bind().
   m.http.set_socket_options([&m](int sock) {
@@ -521,8 +556,7 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
     m.listen_fd = sock;
   });
-  m.http.set_tcp_nodelay(true);  // a reply's header and body go out at once (Nagle + delayed ACK cost 40 ms)  // an
-                                 // idle kept-alive connection does not hold up a shutdown for long
+  m.http.set_tcp_nodelay(true);  // a reply's header and body go out at once (Nagle + delayed ACK cost 40 ms)
   // Only the log's clock here: auth is checked in the handlers, once httplib has read the body, so that a
   // refused request leaves nothing unread on a kept-alive connection.
   // Methods other than GET, HEAD and POST are refused here, before httplib would wait for a body it has no
@@ -530,8 +564,7 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
   m.http.set_pre_routing_handler([&m](const httplib::Request& req, httplib::Response& res) {
     current_log = RequestLog{};
     current_log.start = Clock::now();
-    current_log.fd = socket_of(req, &current_log.cookie);
-    m.request_started();
+    current_log.fd = current_fd;
     // A Range header is ignored, as RFC 9110 allows: every reply is whole. httplib cut a body to the range and
     // kept the status the handler set (200 with 11 bytes of a JSON document; a multipart/byteranges body for
     // two ranges; found by fuzz_request). The request is httplib's own, not const: clearing its ranges is
@@ -571,7 +604,9 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
                                 : status == 404 ? "no endpoint " + req.method + " " + req.path
                                                 : "request refused (HTTP " + std::to_string(status) + ")";
     const char* kind = status == 413 ? "too_large" : status == 404 ? "not_found" : "http";
-    if (status == 413) current_log.close_after = true;
+    // After a 413, or a 400 or 414 for a request line or headers that could not be read, what follows on the
+    // connection cannot be told apart from the rest of this request.
+    if (status == 413 || status == 400 || status == 414) current_log.close_after = true;
     m.send(res, error_reply(status, kind, message));
     res.status = status;
   });
@@ -587,9 +622,7 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
   m.http.set_logger([&m](const httplib::Request& req, const httplib::Response& res) {
     const RequestLog log = std::exchange(current_log, RequestLog{});  // the next request starts afresh
     last_reply_closed = log.close_after;
-    if (m.opt.test.skip_after_reply && m.opt.test.skip_after_reply(req.path)) return;
-    m.request_answered(log);
-    if (log.close_after) close_after_reply(log.fd);
+    if (log.close_after) close_after_reply(log.fd >= 0 ? log.fd : current_fd);
     if (!m.opt.log) return;
     const double ms = log.start == Clock::time_point{}  // httplib answered before our hook ran (a bad request line)
                           ? 0.0

@@ -29,26 +29,27 @@ struct ServeOptions {
   int queue = 8;    // POST requests waiting for a worker; one more is refused (503)
   size_t max_body_bytes = 8 << 20;
   Limits limits;
-  std::string token;            // "": no auth
-  int connection_threads = 64;  // connections served at once (each a thread); more wait in the backlog
-  int backlog = 512;            // connections the kernel queues for accept() (capped by net.core.somaxconn)
-  int read_timeout_s = 10;      // a request (or its body) that stops arriving this long is answered 408
+  std::string token;  // "": no auth
+  // Connections are held by a front thread (epoll) while their request line and headers arrive, and only
+  // then served on a thread: requests without a body (GET /health, /methods) on a lane of 2 threads of their
+  // own, the rest on `connection_threads` (bodies are read there, up to their deadline). A trickling client
+  // costs a descriptor, not a thread (service/connection_front.h).
+  int connection_threads = 64;
+  // Connections held at once; beyond, the one idle longest, else the one sending its headers longest, is
+  // closed (capped by the descriptor limit, which start-up raises to its hard limit, at most 65 536).
+  size_t max_connections = 4096;
+  size_t max_header_bytes = 64 << 10;  // a longer request line and headers: 431
+  int backlog = 512;                   // connections the kernel queues for accept() (capped by net.core.somaxconn)
+  int read_timeout_s = 10;             // a body that stops arriving this long is answered 408
   // A request's line and headers must all arrive within this of the connection's start (or of its last
   // reply), else the connection is closed; its body must arrive within this of the headers plus 1 s per
   // min_body_bytes_per_s bytes received so far (else 408), so that a large body sent steadily is read
   // whole. A client sending one byte at a time cannot extend either. (`nctd serve --request-timeout`.)
+  // A connection that sends nothing for 1 s after its start or its last reply is closed.
   double request_timeout_s = 10;
   double min_body_bytes_per_s = 64 * 1024;
   // Where the access log goes, one JSON object per line (default: none).
   std::function<void(const std::string&)> log;
-  // For tests only, to reach states that the library reaches rarely or by chance.
-  struct TestHooks {
-    // Called by the watcher after it has listed the port's connections and before it acts on them.
-    std::function<void()> after_listing;
-    // When it returns true for a request's path, the server's after-reply hook (busy flag, access log) does
-    // not run for it, as if httplib had skipped it.
-    std::function<bool(const std::string& path)> skip_after_reply;
-  } test;
 };
 
 class Server {

@@ -74,6 +74,34 @@ TEST(DecodeStop, TheEncoderPollsBeforeEachLayer) {
   EXPECT_TRUE(learn::decode(policy, batch, true, nullptr, [&] { return ++polls > 2; }).empty());
 }
 
+// Issue 31, 13b: a large day's attention is computed in blocks of query rows, the stop polled between them; the
+// blocks give what one block gives.
+TEST(DecodeStop, ALargeLayersAttentionIsComputedInBlocksPolledBetween) {
+  torch::manual_seed(6);
+  torch::NoGradGuard no_grad;
+  learn::EncoderLayer layer(16, 4, 32);
+  layer->eval();
+  const torch::Tensor h = torch::randn({2, 41, 16});
+  const torch::Tensor whole = layer->forward(h);
+  int polls = 0;
+  const auto counted = [&] { return ++polls > 1000; };
+  // 2 x 4 x 41 rows of 41 entries; 2 000 entries: 6 rows a block, 7 blocks.
+  const torch::Tensor blocked = layer->forward(h, counted, 2000);
+  EXPECT_EQ(polls, 7);
+  ASSERT_TRUE(blocked.defined());
+  EXPECT_TRUE(torch::allclose(whole, blocked, 1e-5, 1e-6));
+  polls = 0;
+  EXPECT_FALSE(layer
+                   ->forward(
+                       h, [&] { return ++polls > 3; }, 2000)
+                   .defined());  // stopped before block 4
+  EXPECT_EQ(polls, 4);
+  polls = 0;
+  EXPECT_TRUE(layer->forward(h, counted).defined());  // one block: no poll, exactly as before
+  EXPECT_EQ(polls, 0);
+  EXPECT_TRUE(torch::equal(layer->forward(h), whole));
+}
+
 TEST(DecodeStop, PomoAndSamplesDecodeInChunksStoppedBetweenThem) {
   torch::manual_seed(4);
   Policy policy(testing::small_policy_config(20));

@@ -859,20 +859,138 @@ TEST(ServiceReliability, TheTokenIsTheFirstLineOfItsFileTrimmed) {
 // The header part of a raw reply.
 std::string head_of(const std::string& reply) { return reply.substr(0, reply.find("\r\n\r\n")); }
 
-// The server's own descriptor of the connection whose client end has this local port, as the in-process
-// server holds it; -1 when there is none or more than one (the watcher's duplicates, for a moment).
-int server_fd_of(int client_port) {
-  int found = -1, count = 0;
-  for (int fd = 0; fd < 4096; ++fd) {
-    sockaddr_in peer{};
-    socklen_t len = sizeof peer;
-    if (getpeername(fd, reinterpret_cast<sockaddr*>(&peer), &len) == 0 && peer.sin_family == AF_INET &&
-        ntohs(peer.sin_port) == client_port) {
-      found = fd;
-      ++count;
-    }
+// The connection front (service/connection_front.h): more trickling clients than connection threads held every
+// thread until their header deadline, and /health waited for one (the soak test's --slow 70: up to 5 s).
+TEST(ServiceReliability, MoreTricklingClientsThanThreadsDoNotStarveHealth) {
+  service::ServeOptions opt;
+  opt.request_timeout_s = 3;
+  opt.read_timeout_s = 1;
+  opt.connection_threads = 4;
+  opt.workers = 1;
+  opt.queue = 1;
+  Live live(opt);
+  // 12 clients trickling their headers and 8 trickling a declared body, against 4 threads (of which the body
+  // tricklers hold all).
+  std::vector<std::unique_ptr<Raw>> headers, bodies;
+  for (int i = 0; i < 12; ++i) headers.push_back(std::make_unique<Raw>(live.port()));
+  for (int i = 0; i < 8; ++i) {
+    bodies.push_back(std::make_unique<Raw>(live.port()));
+    ASSERT_TRUE(bodies.back()->send_text("POST /check HTTP/1.1\r\nHost: x\r\nContent-Length: 100000\r\n\r\n"));
   }
-  return count == 1 ? found : -1;
+  const std::string request = "GET /health HTTP/1.1\r\nX-Slow: ";
+  double worst = 0;
+  int answered = 0;
+  for (int round = 0; round < 12; ++round) {
+    for (auto& raw : headers) raw->send_text(round < 6 ? request.substr(static_cast<size_t>(round), 1) : "a");
+    for (auto& raw : bodies) raw->send_text(" ");
+    httplib::Client c("127.0.0.1", live.port());
+    c.set_read_timeout(3, 0);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = c.Get("/health");
+    worst = std::max(worst, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (r && r->status == 200) ++answered;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  EXPECT_EQ(answered, 12);
+  EXPECT_LT(worst, 0.25) << "the slowest /health took " << worst << " s";
+  // The bodies (declared, up to 1 MiB) are read by the front too: a POST finds a thread at once.
+  httplib::Client c("127.0.0.1", live.port());
+  c.set_read_timeout(15, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = c.Post("/check", example("worked-example.json"), "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200) << r->body;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  // Each trickled body is refused at its deadline, by the front.
+  const std::string reply = bodies.front()->read_all(5);
+  EXPECT_EQ(status_of(reply), 408) << reply;
+}
+
+// A body over the front's 1 MiB (or chunked) is read on the lane's thread, as before the front.
+TEST(ServiceReliability, BodiesTheFrontDoesNotReadAreReadByTheLane) {
+  Live live;
+  const std::string day = example("worked-example.json") + std::string(3 << 20, ' ');
+  auto c = live.client();
+  const auto big = c.Post("/check", day, "application/json");
+  ASSERT_TRUE(big);
+  EXPECT_EQ(big->status, 200) << big->body.substr(0, 300);
+  Raw raw(live.port());
+  const std::string small = example("worked-example.json");
+  std::ostringstream chunked;
+  chunked << std::hex << small.size() << "\r\n" << small << "\r\n0\r\n\r\n";
+  ASSERT_TRUE(raw.send_text("POST /check HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n" + chunked.str()));
+  EXPECT_EQ(status_of(raw.read_all(1)), 200);
+}
+
+// A request sent before the last reply was read (pipelining) is kept by the front and answered in turn.
+TEST(ServiceReliability, PipelinedRequestsAreAnsweredInTurn) {
+  Live live;
+  const std::string day = example("worked-example.json");
+  Raw raw(live.port());
+  ASSERT_TRUE(raw.send_text(
+      "GET /health HTTP/1.1\r\nHost: x\r\n\r\nPOST /check HTTP/1.1\r\nHost: x\r\nContent-Length: " +
+      std::to_string(day.size()) + "\r\n\r\n" + day + "GET /methods HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"));
+  const std::string replies = raw.read_all(5);
+  std::vector<size_t> at;
+  for (size_t p = replies.find("HTTP/1.1 "); p != std::string::npos; p = replies.find("HTTP/1.1 ", p + 1))
+    at.push_back(p);
+  ASSERT_EQ(at.size(), 3u) << replies.substr(0, 600);
+  for (const size_t p : at) EXPECT_EQ(replies.substr(p, 12), "HTTP/1.1 200") << replies.substr(p, 200);
+  EXPECT_NE(replies.find("\"methods\""), std::string::npos);
+  EXPECT_TRUE(raw.closed());
+}
+
+TEST(ServiceReliability, HeadersLongerThanTheLimitAre431) {
+  service::ServeOptions opt;
+  opt.max_header_bytes = 1024;
+  Live live(opt);
+  Raw raw(live.port());
+  ASSERT_TRUE(raw.send_text("GET /health HTTP/1.1\r\nX-Long: " + std::string(2000, 'a')));
+  const std::string reply = raw.read_all(3);
+  EXPECT_EQ(status_of(reply), 431) << reply;
+  EXPECT_NE(message_of(reply).find("longer than 1024 bytes"), std::string::npos) << reply;
+  EXPECT_TRUE(raw.closed());
+  // Headers of 1000 bytes are read.
+  Raw fits(live.port());
+  ASSERT_TRUE(fits.send_text("GET /health HTTP/1.1\r\nX-Long: " + std::string(950, 'a') + "\r\n\r\n"));
+  EXPECT_EQ(status_of(fits.read_all(0.5)), 200);
+}
+
+// Over max_connections the front sheds the connection whose headers have been arriving longest, not the new one.
+TEST(ServiceReliability, OverTheConnectionLimitTheOldestWaitingIsShed) {
+  service::ServeOptions opt;
+  opt.max_connections = 16;
+  Live live(opt);
+  std::vector<std::unique_ptr<Raw>> slow;
+  for (int i = 0; i < 16; ++i) {
+    slow.push_back(std::make_unique<Raw>(live.port()));
+    ASSERT_TRUE(slow.back()->send_text("GET /health HTTP/1.1\r\n"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  Raw fresh(live.port());
+  ASSERT_TRUE(fresh.send_text("GET /health HTTP/1.1\r\nHost: x\r\n\r\n"));
+  EXPECT_EQ(status_of(fresh.read_all(0.5)), 200);
+  slow.front()->read_all(0.3);
+  EXPECT_TRUE(slow.front()->closed()) << "the oldest waiting connection was kept";
+  // The second oldest is still waiting and answered once its headers end.
+  ASSERT_TRUE(slow[1]->send_text("Host: x\r\n\r\n"));
+  EXPECT_EQ(status_of(slow[1]->read_all(0.5)), 200);
+}
+
+// A connection that sends nothing is closed after 1 s; one whose headers have begun waits for its deadline.
+TEST(ServiceReliability, ASilentConnectionIsClosedAfterASecond) {
+  Live live;
+  Raw silent(live.port()), begun(live.port());
+  ASSERT_TRUE(begun.send_text("GET /health HTTP/1.1\r\n"));
+  const auto t0 = std::chrono::steady_clock::now();
+  silent.read_all(3);
+  EXPECT_TRUE(silent.closed());
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GT(s, 0.8);
+  EXPECT_LT(s, 1.6);
+  ASSERT_TRUE(begun.send_text("Host: x\r\n\r\n"));
+  EXPECT_EQ(status_of(begun.read_all(0.5)), 200);
 }
 
 // Item 1: a body had a flat 10 s after its headers however steadily it came (150 kB at 12 kB/s: 408). It has
@@ -894,86 +1012,6 @@ TEST(ServiceReliability, ALargeBodySentSteadilyIsReadWhole) {
   EXPECT_GT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.2);
   EXPECT_EQ(status_of(reply), 200) << reply.substr(0, 400);
   // A trickle still gets 408 (ServiceReliability.ClientsThatTrickleCannotExtendTheirDeadline): 1 s per 64 KiB.
-}
-
-// Item 2: the busy mark set before a request was cleared only by the after-reply hook; where that did not run,
-// the mark stayed for ever, and a later connection from the same address and port was never reaped.
-TEST(ServiceReliability, AConnectionWhoseAfterReplyHookDidNotRunLeavesNoMarkBehind) {
-  service::ServeOptions opt;
-  opt.request_timeout_s = 1;
-  opt.test.skip_after_reply = [](const std::string& path) { return path == "/skip"; };
-  Live live(opt);
-  Raw first(live.port(), 0);
-  ASSERT_TRUE(first.connect_now());
-  const int port = first.local_port();
-  ASSERT_TRUE(first.send_text("GET /skip HTTP/1.1\r\nHost: x\r\n\r\n"));
-  const auto t0 = std::chrono::steady_clock::now();
-  std::string reply;
-  while (reply.find("\n}\n") == std::string::npos && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(3))
-    reply += first.read_all(0.2);
-  EXPECT_EQ(status_of(reply), 404) << reply;
-  first.reset();
-  // The same address and port again, trickling its headers: closed once they are overdue.
-  Raw second(live.port(), port);
-  ASSERT_TRUE(second.connect_now()) << "port " << port << " could not be used again";
-  const std::string request = "GET /health HTTP/1.1\r\nX-Slow: ";
-  const auto t1 = std::chrono::steady_clock::now();
-  bool closed = false;
-  for (size_t i = 0; !closed && std::chrono::steady_clock::now() - t1 < std::chrono::seconds(5); ++i) {
-    closed = !second.send_text(i < request.size() ? request.substr(i, 1) : "a");
-    std::this_thread::sleep_for(std::chrono::milliseconds(250));
-  }
-  EXPECT_TRUE(closed) << "a connection from a marked address and port was never reaped";
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 3.5);
-  expect_healthy(live);
-}
-
-// Item 3: the watcher listed descriptors, then shut them down by number; a connection closed meanwhile
-// whose number a new connection took had that new one cut.
-TEST(ServiceReliability, TheWatcherCutsOnlyTheConnectionItListed) {
-  service::ServeOptions opt;
-  opt.request_timeout_s = 0.05;  // overdue at the second listing that sees it (every 0.5 s)
-  std::atomic<int> stage{0}, old_fd{-1}, reused{-1};
-  std::unique_ptr<Raw> overdue, fresh[2];
-  opt.test.after_listing = [&] {
-    const int at = stage.load();
-    if (at == 0) stage = 1;  // a listing is done: the overdue connection starts now, to be first seen by the next
-    if (at == 2) stage = 3;  // listed once: due from now
-    if (at != 3) return;
-    // Listed overdue: before the watcher acts, its client hangs up, the server closes it, and new connections
-    // come, one of which gets its descriptor's number. (Two: Linux reserves the lowest free number when
-    // accept() starts waiting, so the first new connection gets the number reserved before the close.)
-    overdue->shutdown_both();
-    for (int i = 0; i < 100 && fcntl(old_fd.load(), F_GETFD) != -1; ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    for (int k = 0; k < 2; ++k) {
-      if (!fresh[k]->connect_now()) continue;
-      int fd = -1;
-      for (int i = 0; i < 100 && (fd = server_fd_of(fresh[k]->local_port())) < 0; ++i)
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      if (fd == old_fd.load()) reused = k;
-    }
-    stage = 4;
-  };
-  Live live(opt);
-  for (int i = 0; i < 300 && stage.load() != 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  overdue = std::make_unique<Raw>(live.port());
-  for (auto& f : fresh) f = std::make_unique<Raw>(live.port(), 0);
-  ASSERT_TRUE(overdue->send_text("G"));  // a request line begun (a silent connection is closed by httplib)
-  for (int i = 0; i < 100 && old_fd.load() < 0; ++i) {
-    old_fd = server_fd_of(overdue->local_port());
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  ASSERT_GE(old_fd.load(), 0);
-  stage = 2;
-  for (int i = 0; i < 300 && stage.load() != 4; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_EQ(stage.load(), 4);
-  if (reused.load() < 0) GTEST_SKIP() << "no new connection got the closed one's descriptor";
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the watcher has acted on its listing
-  Raw& healthy = *fresh[reused.load()];
-  ASSERT_TRUE(healthy.send_text("GET /health HTTP/1.1\r\nHost: x\r\n\r\n")) << "the new connection was cut";
-  const std::string reply = healthy.read_all(1);
-  EXPECT_EQ(status_of(reply), 200) << "the new connection was cut: " << reply;
 }
 
 // Item 4: while stopping, every connection between requests was shut each 0.1 s, also one whose request was

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace nctd::learn {
 
@@ -31,11 +32,27 @@ EncoderLayerImpl::EncoderLayerImpl(int d_h, int heads, int ff_hidden) : heads_(h
   norm2_ = register_module("norm2", torch::nn::LayerNorm(torch::nn::LayerNormOptions({d_h})));
 }
 
-torch::Tensor EncoderLayerImpl::forward(const torch::Tensor& h) {
+torch::Tensor EncoderLayerImpl::forward(const torch::Tensor& h, const std::function<bool()>& stop,
+                                        int64_t block_entries) {
   const auto q = split_heads(q_(h), heads_), k = split_heads(k_(h), heads_), v = split_heads(v_(h), heads_);
   const double scale = 1.0 / std::sqrt(static_cast<double>(q.size(3)));
-  const auto attention = torch::softmax(torch::matmul(q, k.transpose(2, 3)) * scale, -1);
-  const auto mixed = norm1_(h + out_(merge_heads(torch::matmul(attention, v))));
+  const auto attend = [&](const torch::Tensor& rows) {  // each query row's softmax is its own: blocks are exact
+    return torch::matmul(torch::softmax(torch::matmul(rows, k.transpose(2, 3)) * scale, -1), v);
+  };
+  const int64_t n = q.size(2);
+  const int64_t rows = std::max<int64_t>(1, block_entries / std::max<int64_t>(1, q.size(0) * q.size(1) * n));
+  torch::Tensor heads;
+  if (rows >= n) {
+    heads = attend(q);
+  } else {
+    std::vector<torch::Tensor> blocks;
+    for (int64_t r = 0; r < n; r += rows) {
+      if (stop && stop()) return {};
+      blocks.push_back(attend(q.narrow(2, r, std::min(rows, n - r))));
+    }
+    heads = torch::cat(blocks, 2);
+  }
+  const auto mixed = norm1_(h + out_(merge_heads(heads)));
   return norm2_(mixed + ff2_(torch::relu(ff1_(mixed))));
 }
 
@@ -60,7 +77,8 @@ Encoded PolicyImpl::encode(const torch::Tensor& inputs, const std::function<bool
   torch::Tensor h = embed_(inputs);
   for (const auto& layer : *layers_) {
     if (stop && stop()) return {};
-    h = layer->as<EncoderLayer>()->forward(h);
+    h = layer->as<EncoderLayer>()->forward(h, stop);
+    if (!h.defined()) return {};
   }
   if (stop && stop()) return {};
   Encoded e;

@@ -44,7 +44,13 @@ struct Encoded {
 class EncoderLayerImpl : public torch::nn::Module {
  public:
   EncoderLayerImpl(int d_h, int heads, int ff_hidden);
-  torch::Tensor forward(const torch::Tensor& h);  // B x n x d_h
+  // B x n x d_h. Attention is computed for a block of query rows at a time once the whole B x heads x n x n
+  // matrix would pass `block_entries` (one block, exactly as before, below that): memory is bounded by a block
+  // and `stop` (optional) is polled between blocks (issue 31, 13b: one layer took 10 s at N = 5000, unpolled);
+  // when it says stop, the result is undefined.
+  static constexpr int64_t kAttentionBlockEntries = int64_t{1} << 24;  // 64 MB of floats
+  torch::Tensor forward(const torch::Tensor& h, const std::function<bool()>& stop = {},
+                        int64_t block_entries = kAttentionBlockEntries);
 
  private:
   int heads_;
