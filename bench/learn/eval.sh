@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The held-out evaluation of a trained model (docs/RESULTS.md, "Learned dispatcher"): bench_model_eval on the
+# The held-out evaluation of a trained model (docs/results/search.md, "Learned dispatcher"): bench_model_eval on the
 # test days of bench/learn/labels.sh (their labels: a 10 s search each), Algorithm 1 best of 5 runs, and
 # model + POLISH s of search against the search alone for the same wall clock. Writes the report and a per-day
 # CSV next to the model's name under OUT.

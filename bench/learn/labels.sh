@@ -3,7 +3,7 @@
 # Table "data_table" counts of training days (uniform "synthetic" days + region days: 2592 + 5760 at N = 20,
 # 2784 + 5728 at N = 30, 1792 + 2528 at N = 50; maebashi-sim stands in for the paper's Gunma records),
 # 100 validation days for the per-epoch pass, and the 100 held-out test days (maebashi-sim seeds 1..100, the
-# test set of docs/RESULTS.md) and 100 sakai-sim test days (the paper's second facility), labelled with a 10 s
+# test set of docs/results/search.md) and 100 sakai-sim test days (the paper's second facility), labelled with a 10 s
 # search. Training seeds start at 100001 and validation
 # seeds at 900001, so no training or validation day is a test day. Training labels: 1000 search iterations
 # (deterministic; on 20 N = 20 test days within 0.09% of a 5 s search). Resumable: rerun to continue.

@@ -5,7 +5,7 @@
 // probability 0.9 (else the first parent is copied), then one swap,
 // inversion or move mutation on every child (the paper names neither; swap
 // and inversion are pymoo's permutation defaults, the move lowered the mean
-// N = 20 OT by 2% over 10 days, docs/RESULTS.md). Initial population: uniform random
+// N = 20 OT by 2% over 10 days, docs/results/evolutionary.md). Initial population: uniform random
 // permutations. Deterministic by seed.
 //
 // NSGA-II: fast non-dominated sorting by constrained dominance, crowding

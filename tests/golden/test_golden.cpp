@@ -3,7 +3,7 @@
 // fixed seed and iteration budget, through solve() and the method registry,
 // and the plan each run produced when it was recorded. A change to the search
 // or the objective that alters any plan fails here, and must be explained
-// plan by plan (docs/RESULTS.md) before the expected plans are re-recorded
+// plan by plan (docs/results/search.md, docs/results/hgs.md) before the expected plans are re-recorded
 // with tests/data/golden/record.sh.
 #include <gtest/gtest.h>
 

@@ -278,7 +278,7 @@ namespace nctd {
 namespace {
 
 // The shipped RL baselines (models/*-maebashi-sim-20, READMEs there): each loads, says how it was trained,
-// and plans the bundled N = 20 day feasibly the way docs/RESULTS.md measures it (AM: 64 samples + Algorithm
+// and plans the bundled N = 20 day feasibly the way docs/results/search.md measures it (AM: 64 samples + Algorithm
 // 3; POMO: every start x 8 augmentations + Algorithm 3; AMDKD: as AM), the plan accepted by the evaluator.
 TEST(ShippedRlModels, PlanTheBundledExampleFeasibly) {
   static bool registered = false;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Re-records the golden plans (tests/golden/test_golden.cpp) with build/nctd.
-# Only after the change in every plan has been explained in docs/RESULTS.md.
+# Only after the change in every plan has been explained in docs/results/search.md or docs/results/hgs.md.
 set -euo pipefail
 cd "$(dirname "$0")"
 nctd=../../../build/nctd
