@@ -11,11 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "core/evaluator.h"
+#include "engine/solve.h"
 #include "gen/generate.h"
 #include "io/build_instance.h"
 #include "milp/cbc_solve.h"
-#include "milp/milp.h"
 
 namespace {
 
@@ -109,45 +108,56 @@ int main(int argc, char** argv) {
     const nctd::Instance inst = nctd::io::build_instance(nctd::gen::generate(g));
     for (bool strengthen : a.strengthen)
       for (bool warm : a.warm) {
-        nctd::milp::MilpOptions o;
-        o.strengthen = strengthen;
-        o.threads = a.threads;
-        o.warm_start_heuristic = warm;
-        o.tight_big_m = a.tight_big_m;
+        // Through engine::solve (the one entry point); every progress event is kept (no throttling).
+        nctd::engine::SolveRequest req;
+        req.method = "milp";
+        req.options.set("time-limit", a.checkpoints.back());
+        req.options.set("threads", int64_t{a.threads});
+        if (strengthen) req.options.set("strengthen", true);
+        if (!warm) req.options.set("no-warm-start", true);
+        if (a.tight_big_m) req.options.set("tight-big-m", true);
+        req.progress_interval_s = 0;
         std::vector<nctd::ProgressEvent> trace;
-        o.on_progress = [&](const nctd::ProgressEvent& p) {
+        req.on_progress = [&](const nctd::ProgressEvent& p) {
           trace.push_back(p);
           if (p.improved)
             std::fprintf(stderr, "  %s strengthen=%d warm=%d t=%.1fs incumbent %.4f bound %.4f gap %.2f%%\n",
                          inst.name().c_str(), int(strengthen), int(warm), p.seconds, p.objective, p.bound,
                          100 * nctd::milp::relative_gap(p.objective, p.bound));
         };
-        nctd::StopToken stop({.time_limit_s = a.checkpoints.back()});
-        const nctd::milp::MilpResult r = nctd::milp::solve_milp(inst, o, stop);
+        const nctd::engine::SolveReport r = nctd::engine::solve(inst, req);
+        const auto figure = [&](const char* key) {
+          const auto it = r.run_stats.find(key);
+          return it == r.run_stats.end() ? NAN : it->second;
+        };
+        const double objective = r.solution ? r.solution->stats.at("milp_objective") : INFINITY;
+        const double best_bound = figure("best_bound"), lp_bound = figure("lp_bound"), seconds = figure("seconds");
         for (double cp : a.checkpoints) {
           // Finished before the checkpoint: the final result; else the last
           // progress report up to it.
           std::string status = nctd::to_string(r.status);
-          double sec = r.seconds, obj = r.objective, bound = r.best_bound, gap = r.gap, nodes = double(r.nodes);
-          double evaluated = r.evaluated_objective;
-          if (r.seconds > cp + 0.5 && cp < a.checkpoints.back()) {
+          double sec = seconds, obj = objective, bound = best_bound,
+                 gap = nctd::milp::relative_gap(objective, best_bound), nodes = figure("nodes");
+          double evaluated = r.evaluation ? r.evaluation->objective : INFINITY;
+          if (seconds > cp + 0.5 && cp < a.checkpoints.back()) {
             const nctd::ProgressEvent* last = nullptr;
             for (const auto& p : trace)
               if (p.seconds <= cp) last = &p;
             status = last && std::isfinite(last->objective) ? "feasible" : "no_solution";
             sec = cp;
             obj = last ? last->objective : INFINITY;
-            bound = last ? last->bound : r.lp_bound;
+            bound = last ? last->bound : lp_bound;
             gap = last ? nctd::milp::relative_gap(last->objective, last->bound) : INFINITY;
             nodes = last ? double(last->iteration) : 0;
             evaluated = NAN;
           }
           std::cout << inst.name() << ',' << inst.num_users() << ',' << inst.num_vehicles() << ',' << (warm ? 1 : 0)
                     << ',' << cp << ',' << status << ',' << num(sec) << ',' << num(obj) << ',' << num(bound) << ','
-                    << num(gap) << ',' << num(r.lp_bound) << ',' << nodes << ',' << (r.warm_start_used ? 1 : 0) << ','
-                    << (r.warm_start_given ? num(r.warm_start_objective) : "") << ',' << num(evaluated) << ','
-                    << r.num_columns << ',' << r.num_rows << ',' << r.big_m_used << ',' << (strengthen ? 1 : 0)
-                    << std::endl;
+                    << num(gap) << ',' << num(lp_bound) << ',' << nodes << ','
+                    << (figure("warm_start_used") > 0 ? 1 : 0) << ','
+                    << (figure("warm_start_given") > 0 ? num(figure("warm_start_objective")) : "") << ','
+                    << num(evaluated) << ',' << figure("columns") << ',' << figure("rows") << ',' << figure("big_m")
+                    << ',' << (strengthen ? 1 : 0) << std::endl;
         }
         for (const std::string& note : r.notes) std::fprintf(stderr, "  note: %s\n", note.c_str());
       }

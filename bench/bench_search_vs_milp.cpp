@@ -15,11 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "core/evaluator.h"
+#include "engine/solve.h"
 #include "gen/generate.h"
 #include "io/build_instance.h"
-#include "milp/milp.h"
-#include "search/search.h"
 
 int main(int argc, char** argv) {
   using namespace nctd;
@@ -61,29 +59,39 @@ int main(int argc, char** argv) {
       g.users = std::stoi(n);
       g.seed = first_seed + i;
       const Instance inst = io::build_instance(gen::generate(g));
-      search::SearchOptions so;
-      StopToken search_stop({.time_limit_s = search_s});
-      const search::SearchResult sr = search::solve_search(inst, so, search_stop);
-      if (!sr.best) {
+      // Both through engine::solve (the one entry point): the search, then CBC on the paper's MILP.
+      engine::SolveRequest sreq;
+      sreq.method = "search";
+      sreq.options.set("time-limit", search_s);
+      sreq.options.set("seed", uint64_t{1});
+      const engine::SolveReport sr = engine::solve(inst, sreq);
+      if (!sr.solution) {
         std::fprintf(stderr, "%s: search found no plan\n", inst.name().c_str());
         continue;
       }
-      const double search_ot = evaluate(inst, *sr.best).objective;
-      milp::MilpOptions mo;
-      mo.threads = 1;
-      mo.warm_start_heuristic = false;
-      if (mode == "warm") mo.warm_start = *sr.best;
-      StopToken milp_stop({.time_limit_s = milp_s});
-      const milp::MilpResult mr = milp::solve_milp(inst, mo, milp_stop);
-      const double milp_ot = mr.solution ? evaluate(inst, *mr.solution).objective : NAN;
+      const double search_ot = sr.evaluation->objective;
+      engine::SolveRequest mreq;
+      mreq.method = "milp";
+      mreq.options.set("time-limit", milp_s);
+      mreq.options.set("threads", int64_t{1});
+      mreq.options.set("no-warm-start", true);  // no heuristic: warm means the search's plan, cold nothing
+      if (mode == "warm") mreq.initial = *sr.solution;
+      const engine::SolveReport mr = engine::solve(inst, mreq);
+      const auto figure = [&](const char* key) {
+        const auto it = mr.run_stats.find(key);
+        return it == mr.run_stats.end() ? NAN : it->second;
+      };
+      const double milp_ot = mr.solution ? mr.evaluation->objective : NAN;
+      const double best_bound = figure("best_bound");
       const double improvement = std::isfinite(milp_ot) ? 100 * (search_ot - milp_ot) / search_ot : NAN;
-      const double gap = 100 * (search_ot - mr.best_bound) / search_ot;
+      const double gap = 100 * (search_ot - best_bound) / search_ot;
       std::printf("%s,%s,%d,%s,%.6f,%ld,%s,%.1f,%.6f,%.6f,%.6f,%ld,%d,%.4f,%.2f\n", inst.name().c_str(), n.c_str(),
-                  inst.num_vehicles(), mode.c_str(), search_ot, sr.iterations, to_string(mr.status), mr.seconds,
-                  milp_ot, mr.best_bound, mr.lp_bound, mr.nodes, mr.warm_start_used, improvement, gap);
+                  inst.num_vehicles(), mode.c_str(), search_ot, sr.iterations, to_string(mr.status), figure("seconds"),
+                  milp_ot, best_bound, figure("lp_bound"), static_cast<long>(figure("nodes")),
+                  figure("warm_start_used") > 0 ? 1 : 0, improvement, gap);
       std::fflush(stdout);
       std::fprintf(stderr, "%s %s: search %.4f, cbc %s %.4f (bound %.4f) after %.0f s\n", inst.name().c_str(),
-                   mode.c_str(), search_ot, to_string(mr.status), milp_ot, mr.best_bound, mr.seconds);
+                   mode.c_str(), search_ot, to_string(mr.status), milp_ot, best_bound, figure("seconds"));
     }
   }
   return 0;

@@ -14,6 +14,9 @@ MethodInfo exact_method() {
   MethodInfo m;
   m.name = "exact";
   m.plans_under_locks = false;
+  m.cbc_exclusive = true;
+  m.labeller = true;
+  m.bound_stats = {"best_bound", "gap", "cg_bound"};
   m.plans_fixed_vehicles = false;
   m.general_objective = false;
   m.summary = "proves the optimum: every feasible route under a valid OT cap, set partitioning on CBC; bound and gap";

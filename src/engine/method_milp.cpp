@@ -15,6 +15,9 @@ MethodInfo milp_method() {
   MethodInfo m;
   m.name = "milp";
   m.plans_under_locks = false;
+  m.cbc_exclusive = true;
+  m.labeller = true;
+  m.bound_stats = {"best_bound", "gap", "lp_bound", "milp_objective"};
   m.summary = "the paper's MILP (sec. 3) on COIN-OR CBC, warm-started from the insertion heuristic; bound and gap";
   m.default_time_limit_s = 60;
   m.options = {"time-limit", "seed",      "warm-start",       "no-warm-start", "threads", "log-level",
@@ -61,6 +64,16 @@ MethodInfo milp_method() {
                         "; built in " + fmtnum_or_dash(r.build_seconds) + " s, warm start in " +
                         fmtnum_or_dash(r.warm_start_seconds) + " s");
     out.status = r.status;
+    out.run_stats = {{"lp_bound", r.lp_bound},
+                     {"best_bound", r.best_bound},
+                     {"nodes", static_cast<double>(r.nodes)},
+                     {"seconds", r.seconds},
+                     {"columns", static_cast<double>(r.num_columns)},
+                     {"rows", static_cast<double>(r.num_rows)},
+                     {"big_m", r.big_m_used},
+                     {"warm_start_given", r.warm_start_given ? 1.0 : 0.0},
+                     {"warm_start_used", r.warm_start_used ? 1.0 : 0.0},
+                     {"warm_start_objective", r.warm_start_objective}};
     if (r.solution) {
       r.solution->stats["best_bound"] = r.best_bound;
       r.solution->stats["gap"] = r.gap;

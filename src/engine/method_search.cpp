@@ -40,6 +40,7 @@ MethodOutcome outcome_of(search::SearchResult r, const MethodContext& c) {
 MethodInfo search_method() {
   MethodInfo m;
   m.name = "search";
+  m.labeller = true;
   m.summary = "iterated local search with ruin-and-recreate over exact O(1) segment moves";
   m.default_time_limit_s = 2;
   m.options = {"time-limit", "max-iterations", "max-no-improvement", "seed",

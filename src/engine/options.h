@@ -21,6 +21,9 @@ enum class OptionType {
   Path,     // non-empty file path
 };
 
+// The largest number of seconds an option takes: about 31 years, "no limit" without infinities.
+inline constexpr double kMaxOptionSeconds = 1e9;
+
 struct OptionSpec {
   std::string name;  // "time-limit" (the CLI flag is "--time-limit")
   OptionType type = OptionType::Flag;

@@ -10,10 +10,12 @@ bool MethodInfo::reads(const std::string& option) const {
   return std::find(options.begin(), options.end(), option) != options.end();
 }
 
-const std::vector<OptionSpec>& option_table() {
-  constexpr double kMaxSeconds = 1e9;  // about 31 years: "no limit" without infinities
-  constexpr double kMaxCount = 4.0e18;
-  static const std::vector<OptionSpec> table{
+namespace {
+constexpr double kMaxSeconds = kMaxOptionSeconds;
+constexpr double kMaxCount = 4.0e18;
+
+std::deque<OptionSpec>& table() {
+  static std::deque<OptionSpec> table{
       {"time-limit", OptionType::Number, "wall-clock limit in seconds (default: the method's)", "", 0, kMaxSeconds,
        't'},
       {"max-iterations", OptionType::Integer,
@@ -43,12 +45,6 @@ const std::vector<OptionSpec>& option_table() {
       // Above 1e5 minutes CBC's tolerances times M exceed the time tolerance and
       // its optimality and infeasibility claims become wrong (measured: 1e10
       // called a feasible day infeasible); milp::kMaxBigM.
-      {"model", OptionType::Path, "the trained policy: a model file from nctd train (best.pt) or its run directory",
-       ""},
-      {"polish", OptionType::Number, "then this many seconds of search started from the model's plan", "0", 0,
-       kMaxSeconds},
-      {"samples", OptionType::Integer, "am, amdkd: sampled decodings per run (0: greedy)", "0", 0, 100000},
-      {"repair", OptionType::Flag, "am, pomo, amdkd: apply Algorithm 3 (vehicle-number repair) to each decoding", ""},
       {"population", OptionType::Integer, "population size (and population x users at most 2e7)", "200", 2, 100000},
       {"generations", OptionType::Integer, "generations", "400", 1, kMaxCount},
       {"evaluations", OptionType::Integer, "plan evaluations in all (the initial population counts)", "80000", 1,
@@ -67,6 +63,14 @@ const std::vector<OptionSpec>& option_table() {
   };
   return table;
 }
+
+bool same_declaration(const OptionSpec& a, const OptionSpec& b) {
+  return a.name == b.name && a.type == b.type && a.help == b.help && a.default_text == b.default_text &&
+         a.min == b.min && a.max == b.max && a.short_name == b.short_name;
+}
+}  // namespace
+
+const std::deque<OptionSpec>& option_table() { return table(); }
 
 const OptionSpec* find_option(const std::string& name) {
   for (const OptionSpec& s : option_table())
@@ -87,6 +91,13 @@ const std::vector<MethodInfo>& methods() { return method_list(); }
 void register_method(MethodInfo method) {
   for (const MethodInfo& m : method_list())
     if (m.name == method.name) throw InternalError("method \"" + method.name + "\" registered twice");
+  for (const OptionSpec& spec : method.declares) {  // all checked before any is added
+    const OptionSpec* known = find_option(spec.name);
+    if (known && !same_declaration(*known, spec))
+      throw InternalError("option \"" + spec.name + "\" of method " + method.name + " is declared otherwise already");
+  }
+  for (const OptionSpec& spec : method.declares)
+    if (!find_option(spec.name)) table().push_back(spec);
   method_list().push_back(std::move(method));
 }
 

@@ -4,7 +4,9 @@
 // option_table()), its default time limit and a function. A new method plugs
 // in here (registry.cpp's list), not into the CLI, the benchmarks or the
 // service, which all go through solve() (engine/solve.h).
+#include <deque>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +43,9 @@ struct MethodOutcome {
   std::vector<std::string> notes;  // human-readable remarks for the log
   // When plan is none and the method reads "allow-unassigned": the plan serving the most users it found.
   std::optional<Solution> partial;
+  // Figures of the run that stand without a plan (the MILP's size, root LP bound, nodes, warm start), for
+  // benchmarks and logs; SolveReport::run_stats.
+  std::map<std::string, double> run_stats;
 };
 
 struct MethodInfo {
@@ -67,20 +72,40 @@ struct MethodInfo {
   // Prices a deviation weight (SPEC §8), whose route cost depends on the
   // whole schedule; the population search's segments price the others only.
   bool prices_deviation = true;
+  // Its run is one long CBC solve (milp, exact): COIN-OR keeps process-wide
+  // state, so the experiment runner gives such cells the process's one CBC
+  // turn and the labeller refuses --jobs > 1 for them. (hgs's short route
+  // recombination calls on small days do not take the turn: nctd blocks
+  // SIGINT in every thread, so Clp's handler, the state in question, never
+  // runs; docs/SEARCH.md.)
+  bool cbc_exclusive = false;
+  // Its plans are labels for the learned dispatcher (nctd label --method):
+  // the best plans a method finds, not a policy's own.
+  bool labeller = false;
+  // Stats of its plans that bound the model it solved (bound, gap, LP
+  // bound): solve() drops them when the plan is joined to locked routes,
+  // since they bound nothing of the whole day.
+  std::vector<std::string> bound_stats;
+  // Options that only this method (or its family) reads, declared with it
+  // rather than in the engine's table: register_method adds them to
+  // option_table() (the learned methods' --model, --samples ...).
+  std::vector<OptionSpec> declares;
 
   bool reads(const std::string& option) const;
 };
 
-// Every option any method reads, each declared once.
-const std::vector<OptionSpec>& option_table();
+// Every option any method reads, each declared once: the engine's, then those
+// the registered methods declare (a deque: references stay valid as it grows).
+const std::deque<OptionSpec>& option_table();
 const OptionSpec* find_option(const std::string& name);
 
 // The built-in methods, then the registered ones, in that order.
 const std::vector<MethodInfo>& methods();
 // Adds a method that lives outside the engine (the learned dispatcher, whose
-// LibTorch half the engine must not depend on). Call before the first solve,
-// from one thread (the CLI does it at start-up). InternalError when a method
-// of that name exists.
+// LibTorch half the engine must not depend on), and the options it declares.
+// Call before the first solve, from one thread (the CLI does it at start-up).
+// InternalError when a method of that name exists, or an option it declares
+// exists with another declaration.
 void register_method(MethodInfo method);
 // InputError("method", ...) listing the known methods when name is unknown.
 const MethodInfo& find_method(const std::string& name);

@@ -57,8 +57,10 @@ SolveReport solve_with_locks(const Instance& inst, const SolveRequest& request) 
                          " users");
   if (!report.solution) return report;
   Solution whole = join_locked(day, *report.solution);
-  for (const char* bound : {"best_bound", "gap", "lp_bound", "milp_objective", "cg_bound"})
-    whole.stats.erase(bound);  // figures of the rest's own model bound nothing of the whole plan
+  for (const MethodInfo& m : methods())  // (no method ran when the locks serve everybody)
+    if (m.name == report.method)
+      for (const std::string& bound : m.bound_stats)
+        whole.stats.erase(bound);  // figures of the rest's own model bound nothing of the whole plan
   Evaluation ev = evaluate(inst, whole, objective);
   for (const Violation& v : ev.violations)
     if (v.kind != ViolationKind::Uncovered || report.status != Status::Partial)
@@ -255,6 +257,7 @@ SolveReport solve(const Instance& inst, const SolveRequest& request) {
   report.iterations = out.iterations;
   report.weights = objective.weights();
   report.notes = std::move(out.notes);
+  report.run_stats = std::move(out.run_stats);
   report.status = out.status;
   if (out.plan) {
     Solution sol = std::move(*out.plan);

@@ -6,6 +6,7 @@
 // throttles progress to a steady rate, runs the method, re-scores its plan
 // with the evaluator and stamps provenance once.
 #include <atomic>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,6 +50,7 @@ struct SolveReport {
   Weights weights;
   std::vector<std::string> notes;
   std::vector<search::UnassignedUser> unassigned;  // status partial: who is left out and what would admit them
+  std::map<std::string, double> run_stats;         // the method's figures of the run (MethodOutcome::run_stats)
 };
 
 // Throws InputError for a bad request (unknown method, an option the method

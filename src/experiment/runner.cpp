@@ -35,8 +35,6 @@ json option_json(const engine::OptionValue& v) {
       v);
 }
 
-bool uses_cbc(const std::string& method) { return method == "milp" || method == "exact"; }
-
 }  // namespace
 
 std::string machine_description() {
@@ -126,7 +124,7 @@ RunSummary run_experiment(const RunRequest& req) {
       };
       try {
         std::unique_lock<std::mutex> cbc_lock(cbc, std::defer_lock);
-        if (uses_cbc(m.method)) cbc_lock.lock();
+        if (info.cbc_exclusive) cbc_lock.lock();
         const engine::SolveReport r = engine::solve(inst.instance, sr);
         if (r.status == Status::Interrupted || interrupted()) return;  // not the method's result: not stored
         row.method = m.label;

@@ -103,7 +103,7 @@ int resolve_jobs(const LabellingRequest& r) {
   // own source asks whether that is thread-safe). Two MILP solves must not
   // run at once in one process; CBC's own threads (--threads) are its
   // business, and shards are separate processes.
-  if ((r.method == "milp" || r.method == "exact") && jobs > 1)
+  if (engine::find_method(r.method).cbc_exclusive && jobs > 1)
     throw InputError("--jobs", "the " + r.method +
                                    " labeller runs one CBC solve at a time per process (CBC keeps "
                                    "process-wide state), so --jobs must be 1; use --threads for CBC's own threads, "
@@ -288,16 +288,20 @@ class Workers {
 
 }  // namespace
 
-const std::vector<std::string>& labeller_methods() {
-  static const std::vector<std::string> names{"search", "milp", "exact"};
+std::vector<std::string> labeller_methods() {
+  std::vector<std::string> names;
+  for (const engine::MethodInfo& m : engine::methods())
+    if (m.labeller) names.push_back(m.name);
   return names;
 }
 
 LabellerSettings labeller_settings(const std::string& method_name, const engine::OptionValues& options) {
-  if (std::find(labeller_methods().begin(), labeller_methods().end(), method_name) == labeller_methods().end()) {
+  const std::vector<std::string> labellers = labeller_methods();
+  if (std::find(labellers.begin(), labellers.end(), method_name) == labellers.end()) {
     engine::find_method(method_name);  // unknown: the engine's message, listing the methods
-    throw InputError("--method",
-                     method_name + " is not a labeller (search, milp, exact): labels are the best plans found");
+    std::string list;
+    for (const std::string& name : labellers) list += (list.empty() ? "" : ", ") + name;
+    throw InputError("--method", method_name + " is not a labeller (" + list + "): labels are the best plans found");
   }
   for (const auto& [name, value] : options.all())
     if (!labelling_option(name))

@@ -31,8 +31,8 @@
 
 namespace nctd::learn {
 
-// The methods that may label (the engine's search and milp).
-const std::vector<std::string>& labeller_methods();
+// The methods that may label: those whose MethodInfo says labeller (search, milp, exact).
+std::vector<std::string> labeller_methods();
 // Options that cannot apply to a whole set: a file per instance, a solver log
 // that would interleave across jobs and hide the progress, or a partial plan
 // (a label serves everybody).

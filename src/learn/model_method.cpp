@@ -8,6 +8,21 @@
 
 namespace nctd::learn {
 
+namespace {
+// The options only the learned methods read, declared with them (engine/registry.h, MethodInfo::declares).
+const engine::OptionSpec kModelOption{"model", engine::OptionType::Path,
+                                      "the trained policy: a model file from nctd train (best.pt) or its run directory",
+                                      ""};
+const engine::OptionSpec kPolishOption{
+    "polish", engine::OptionType::Number, "then this many seconds of search started from the model's plan", "0",
+    0,        engine::kMaxOptionSeconds};
+const engine::OptionSpec kSamplesOption{
+    "samples", engine::OptionType::Integer, "am, amdkd: sampled decodings per run (0: greedy)", "0", 0, 100000};
+const engine::OptionSpec kRepairOption{"repair", engine::OptionType::Flag,
+                                       "am, pomo, amdkd: apply Algorithm 3 (vehicle-number repair) to each decoding",
+                                       ""};
+}  // namespace
+
 engine::MethodInfo model_method(std::function<engine::MethodOutcome(const engine::MethodContext&)> runner) {
   engine::MethodInfo m;
   m.name = "model";
@@ -17,6 +32,7 @@ engine::MethodInfo model_method(std::function<engine::MethodOutcome(const engine
       "default 100)";
   m.default_time_limit_s = 10;
   m.options = {"model", "time-limit", "max-iterations", "seed", "polish", "threads", "neighbours"};
+  m.declares = {kModelOption, kPolishOption};
   m.run = [runner = std::move(runner)](const engine::MethodContext& c) {
     if (!c.options.given("model")) throw InputError("--model", "--method model needs a trained model (nctd train)");
     if (c.options.integer("max-iterations", kDefaultModelIterations) < 1)
@@ -47,6 +63,7 @@ engine::MethodInfo rl_method(const std::string& algo, RlRunner runner) {
         "             --samples K, --runs, --repair)";
   m.default_time_limit_s = 60;
   m.options = {"model", "samples", "runs", "repair", "seed", "threads", "time-limit"};
+  m.declares = {kModelOption, kSamplesOption, kRepairOption};
   m.run = [algo, runner = std::move(runner)](const engine::MethodContext& c) {
     if (!c.options.given("model"))
       throw InputError("--model", "--method " + algo + " needs a trained model (nctd train --algo " + algo + ")");

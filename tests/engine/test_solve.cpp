@@ -99,6 +99,49 @@ TEST(Registry, OptionsAreDeclaredOnceAndEveryMethodOptionExists) {
     for (const std::string& o : m.options) EXPECT_NE(find_option(o), nullptr) << m.name << " reads unknown " << o;
 }
 
+// Issue 32, item 5: what the experiment runner, the labeller and solve() need to know of a method is on its entry.
+TEST(Registry, CapabilitiesAreOnTheMethodsEntries) {
+  std::vector<std::string> exclusive, labellers;
+  for (const MethodInfo& m : methods()) {
+    if (m.cbc_exclusive) exclusive.push_back(m.name);
+    if (m.labeller) labellers.push_back(m.name);
+  }
+  EXPECT_EQ(exclusive, (std::vector<std::string>{"milp", "exact"}));
+  EXPECT_EQ(labellers, (std::vector<std::string>{"search", "milp", "exact"}));
+  EXPECT_EQ(find_method("milp").bound_stats,
+            (std::vector<std::string>{"best_bound", "gap", "lp_bound", "milp_objective"}));
+  EXPECT_EQ(find_method("exact").bound_stats, (std::vector<std::string>{"best_bound", "gap", "cg_bound"}));
+  EXPECT_TRUE(find_method("hgs").bound_stats.empty());
+}
+
+// A registered method brings the options only it reads; a second declaration of a name must be the same one.
+TEST(Registry, ARegisteredMethodDeclaresItsOwnOptions) {
+  const OptionSpec dial{"test-dial", OptionType::Integer, "a dial only the test method reads", "3", 1, 9};
+  MethodInfo m = find_method("insertion");
+  m.name = "test-declaring";
+  m.options = {"test-dial"};
+  m.declares = {dial};
+  EXPECT_EQ(find_option("test-dial"), nullptr);
+  const OptionSpec* seed = find_option("seed");
+  register_method(m);
+  ASSERT_NE(find_option("test-dial"), nullptr);
+  EXPECT_EQ(find_option("test-dial")->max, 9);
+  EXPECT_EQ(find_option("seed"), seed);  // the table grew without moving what it held
+  MethodInfo twin = m;                   // the same declaration again: taken
+  twin.name = "test-declaring-twin";
+  EXPECT_NO_THROW(register_method(twin));
+  MethodInfo clash = m;  // another declaration of the name: refused
+  clash.name = "test-declaring-clash";
+  clash.declares[0].max = 10;
+  EXPECT_THROW(register_method(clash), InternalError);
+  MethodInfo builtin = m;  // nor may a method redeclare an engine option
+  builtin.name = "test-declaring-builtin";
+  builtin.declares = {OptionSpec{"seed", OptionType::Integer, "another seed", "1", 0, 5}};
+  EXPECT_THROW(register_method(builtin), InternalError);
+  std::set<std::string> seen;
+  for (const OptionSpec& s : option_table()) EXPECT_TRUE(seen.insert(s.name).second) << "declared twice: " << s.name;
+}
+
 TEST(Registry, UnknownMethodAndForeignOptionsAreInputErrors) {
   const Instance inst = testing::worked_example();
   SolveRequest r;
