@@ -56,7 +56,7 @@ BodyAnnounced body_announced(const std::string& header_block) {
     const std::string line = header_block.substr(at + 1, next == std::string::npos ? std::string::npos : next - at - 1);
     const size_t colon = line.find(':');
     if (colon != std::string::npos) {
-      const std::string name = lower(trimmed(line.substr(0, colon)));
+      const std::string name = lower(line.substr(0, colon));  // httplib does not trim a name
       const std::string value = trimmed(line.substr(colon + 1));
       if (name == "transfer-encoding") chunked = true;
       if (name == "expect") expect = true;
@@ -75,8 +75,10 @@ BodyAnnounced body_announced(const std::string& header_block) {
     }
     at = next;
   }
-  out.none = (method == "GET" || method == "HEAD") && !chunked && !nonzero;
-  out.has_length = !out.declared.empty() && !chunked && !expect;
+  const bool reads_body =
+      method == "POST" || method == "PUT" || method == "PATCH" || method == "PRI" || method == "DELETE";
+  out.none = !reads_body;
+  out.has_length = reads_body && !out.declared.empty() && !chunked && !expect;
   return out;
 }
 
@@ -92,9 +94,13 @@ class Lane {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       queue_.push_back(std::move(c));
+      count();
     }
     ready_.notify_one();
   }
+  // Requests waiting because every thread is busy (not those an idle thread is about to take: a burst of
+  // arrivals is faster than a thread's wake-up).
+  size_t backlog() const { return backlog_.load(); }
   // Serves what is queued, then ends the threads.
   void stop() {
     {
@@ -112,10 +118,17 @@ class Lane {
       Connection c;
       {
         std::unique_lock<std::mutex> lock(mutex_);
+        ++idle_;
+        count();
         ready_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
-        if (queue_.empty()) return;
+        --idle_;
+        if (queue_.empty()) {
+          count();
+          return;
+        }
         c = std::move(queue_.front());
         queue_.pop_front();
+        count();
       }
       work_(std::move(c));
     }
@@ -124,6 +137,9 @@ class Lane {
   std::mutex mutex_;
   std::condition_variable ready_;
   std::deque<Connection> queue_;
+  size_t idle_ = 0;  // threads waiting for work
+  std::atomic<size_t> backlog_{0};
+  void count() { backlog_.store(queue_.size() > idle_ ? queue_.size() - idle_ : 0); }  // under mutex_
   bool stopping_ = false;
   std::vector<std::thread> threads_;
 };
@@ -150,7 +166,17 @@ struct ConnectionFront::Impl {
   std::map<int, Waiting> waiting;
   size_t front_bytes = 0;  // bytes buffered by the connections in `waiting`
   // and the refused ones, their write side closed, dropping what still comes until their time is up.
-  std::map<int, Clock::time_point> closing;
+  struct Closing {
+    Clock::time_point until;
+    size_t dropped = 0;  // at most 8 MiB are dropped, then the connection is closed
+  };
+  std::map<int, Closing> closing;
+  // and those whose reply is still going out (ClientConnection::outgoing), with their deadline.
+  struct Flushing {
+    Connection c;
+    Clock::time_point until;
+  };
+  std::map<int, Flushing> flushing;
   std::vector<char> read_buffer = std::vector<char>(64 << 10);
 
   std::unique_ptr<Lane> fast, main;
@@ -198,21 +224,30 @@ struct ConnectionFront::Impl {
       keep = serve(*c);
     } catch (...) {
       keep = false;  // the server answers every error itself; a connection whose request threw is ended
+      c->after = ClientConnection::After::Close;
     }
-    if (keep && !draining.load()) {
+    if ((!keep || draining.load()) && c->after == ClientConnection::After::Read)
+      c->after = ClientConnection::After::Close;
+    if (c->after == ClientConnection::After::Read) {
       c->since = Clock::now();
       c->headers_at = Clock::time_point{};
       c->body_read = false;
       c->body_in_front = 0;
-      to_front(std::move(c));
-    } else {
-      close_connection(c->fd);
     }
+    // The front sends what the socket did not take, lingers or waits for the next request; a lane thread
+    // never waits for the client.
+    if (c->after == ClientConnection::After::Close && c->outgoing.empty())
+      close_connection(c->fd);
+    else
+      to_front(std::move(c));
   }
 
   // On the front thread from here on.
   void take(Connection c) {
     const int fd = c->fd;
+    if (!c->outgoing.empty()) return start_flush(std::move(c));
+    if (c->after == ClientConnection::After::Linger) return start_linger(fd);
+    if (c->after == ClientConnection::After::Close) return close_connection(fd);
     epoll_event ev{};
     ev.events = EPOLLIN | EPOLLRDHUP;  // level-triggered: each look() reads what it needs or hands it on
     ev.data.fd = fd;
@@ -242,6 +277,12 @@ struct ConnectionFront::Impl {
     if (w.header_end != 0 && w.c->headers_at == Clock::time_point{}) w.c->headers_at = Clock::now();
     w.c->body_in_front = w.header_end != 0 ? w.c->buffered.size() - w.header_end : 0;
     w.c->body_read = w.header_end != 0 && w.body.has_length && w.c->body_in_front >= w.body.length;
+    if (!none && main->backlog() >= opt.max_queued) {  // every thread busy and the queue full: 503
+      const std::string line = w.c->buffered.substr(0, w.c->buffered.find_first_of("\r\n"));
+      release(it);
+      if (opt.on_busy) opt.on_busy(fd, line);
+      return start_linger(fd);
+    }
     Connection c = release(it);
     (none ? *fast : *main).push(std::move(c));
   }
@@ -250,32 +291,74 @@ struct ConnectionFront::Impl {
     close_connection(fd);
   }
   // After a refusal: the write side closed (FIN after the reply), what the client still sends dropped for a
-  // moment so that closing with unread bytes (a reset, which may destroy the reply before it is read) is
-  // unlikely, then closed.
+  // moment (0.5 s, at most 8 MiB) so that closing with unread bytes (a reset, which may destroy the reply
+  // before it is read) is unlikely, then closed.
   void linger(int fd) {
     release(waiting.find(fd));
+    start_linger(fd);
+  }
+  void start_linger(int fd) {
     shutdown(fd, SHUT_WR);
     epoll_event ev{};
     ev.events = EPOLLIN | EPOLLRDHUP;
     ev.data.fd = fd;
     if (epoll_ctl(epoll_fd, EPOLL_CTL_ADD, fd, &ev) != 0) return close_connection(fd);
-    closing[fd] = Clock::now() + std::chrono::milliseconds(500);
+    closing[fd] = Closing{Clock::now() + std::chrono::milliseconds(500), 0};
   }
   void drop_what_comes(int fd) {
     ssize_t n;
     do {
       n = recv(fd, read_buffer.data(), read_buffer.size(), MSG_DONTWAIT);
     } while (n < 0 && errno == EINTR);
-    if (n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK)) {
+    if (n > 0) closing[fd].dropped += static_cast<size_t>(n);
+    if (n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK) || closing[fd].dropped > (size_t{8} << 20)) {
       closing.erase(fd);
+      shutdown(fd, SHUT_RDWR);
       close_connection(fd);
     }
+  }
+
+  // A reply the socket did not take at once: sent as the client reads it, within write_timeout_s; then what
+  // the server said follows (the next request, a linger, a close).
+  void start_flush(Connection c) {
+    const int fd = c->fd;
+    epoll_event ev{};
+    ev.events = EPOLLOUT | EPOLLRDHUP;
+    ev.data.fd = fd;
+    if (epoll_ctl(epoll_fd, EPOLL_CTL_ADD, fd, &ev) != 0) return close_connection(fd);
+    const auto until =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.write_timeout_s));
+    flushing[fd] = Flushing{std::move(c), until};
+    flush(fd);
+  }
+  void flush(int fd) {
+    auto it = flushing.find(fd);
+    std::string& out = it->second.c->outgoing;
+    size_t sent = 0;
+    while (sent < out.size()) {
+      const ssize_t n = send(fd, out.data() + sent, out.size() - sent, MSG_NOSIGNAL | MSG_DONTWAIT);
+      if (n > 0) {
+        sent += static_cast<size_t>(n);
+        continue;
+      }
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) break;
+      flushing.erase(it);  // the client has gone
+      return close_connection(fd);
+    }
+    out.erase(0, sent);
+    if (!out.empty()) return;
+    epoll_ctl(epoll_fd, EPOLL_CTL_DEL, fd, nullptr);
+    Connection c = std::move(it->second.c);
+    flushing.erase(it);
+    take(std::move(c));
   }
 
   // Reads what has arrived of the connection's request, as far as the front reads it; hands the connection
   // to a lane once that is in, refuses it (431), or drops it (closed by the client before a request ended).
   void look(int fd) {
     if (closing.count(fd)) return drop_what_comes(fd);
+    if (flushing.count(fd)) return flush(fd);
     auto it = waiting.find(fd);
     if (it == waiting.end()) return;
     Waiting& w = it->second;
@@ -356,6 +439,8 @@ struct ConnectionFront::Impl {
       BodyRefusal r;
       r.received = w.c->buffered.size() - w.header_end;
       r.declared = w.body.declared;
+      r.request_line = w.c->buffered.substr(0, w.c->buffered.find_first_of("\r\n"));
+      r.seconds = std::chrono::duration<double>(now - w.c->headers_at).count();
       const double allowed = opt.header_timeout_s + static_cast<double>(r.received) / opt.min_body_bytes_per_s;
       const bool overdue = now - w.c->headers_at > seconds(allowed);
       r.stalled = !overdue && now - w.last_byte >= seconds(opt.read_timeout_s);
@@ -367,10 +452,17 @@ struct ConnectionFront::Impl {
       linger(fd);
     }
     std::vector<int> done;
-    for (const auto& [fd, until] : closing)
-      if (now >= until) done.push_back(fd);
+    for (const auto& [fd, c] : closing)
+      if (now >= c.until) done.push_back(fd);
     for (const int fd : done) {
       closing.erase(fd);
+      close_connection(fd);
+    }
+    std::vector<int> unread;  // replies the client did not read in time
+    for (const auto& [fd, f] : flushing)
+      if (now >= f.until) unread.push_back(fd);
+    for (const int fd : unread) {
+      flushing.erase(fd);
       close_connection(fd);
     }
   }

@@ -35,13 +35,22 @@ struct ClientConnection {
   int requests = 0;              // served so far (counted by the server)
   bool body_read = false;        // the current request's whole body is in `buffered` (read by the front)
   size_t body_in_front = 0;      // bytes of it (or more: the next request's) the front had read
+  // Reply bytes the socket did not take at once: the front sends them (a lane thread never waits for a client
+  // to read), within write_timeout_s.
+  std::string outgoing;
+  // What follows the reply (set by the server): the next request, or a close after the refusal's linger
+  // (what the client still sends is dropped for 0.5 s), or a close.
+  enum class After { Read, Linger, Close };
+  After after = After::Read;
 };
 
 // Why the front refused a request's body itself.
 struct BodyRefusal {
-  bool stalled = false;  // nothing came for read_timeout_s (else: the deadline passed)
-  size_t received = 0;   // body bytes that had arrived
-  std::string declared;  // its Content-Length
+  bool stalled = false;      // nothing came for read_timeout_s (else: the deadline passed)
+  size_t received = 0;       // body bytes that had arrived
+  std::string declared;      // its Content-Length
+  std::string request_line;  // for the access log
+  double seconds = 0;        // since the headers were in
 };
 
 struct FrontOptions {
@@ -55,10 +64,12 @@ struct FrontOptions {
   double min_body_bytes_per_s = 64 * 1024;
   // A connection that has sent nothing at all this long since its start or its last reply is closed.
   double idle_timeout_s = 1;
-  int threads = 64;                               // the main lane: requests with a body
-  int fast_threads = 2;                           // the lane of requests without a body
-  size_t max_connections = 4096;                  // held at once (front and lanes); beyond, the front sheds
-  size_t max_header_bytes = 64 << 10;             // a header block this long without its end is refused
+  double write_timeout_s = 10;         // a reply the client does not read within this is dropped, with its connection
+  int threads = 64;                    // the main lane: requests with a body
+  size_t max_queued = 256;             // requests waiting for a main-lane thread; one more is answered 503 (on_busy)
+  int fast_threads = 2;                // the lane of requests without a body
+  size_t max_connections = 4096;       // held at once (front and lanes); beyond, the front sheds
+  size_t max_header_bytes = 64 << 10;  // a header block this long without its end is refused
   size_t max_front_body_bytes = 1 << 20;          // declared bodies up to this are read by the front
   size_t front_budget_bytes = size_t{256} << 20;  // bytes the front holds in all; beyond, a body goes to a lane
   // Called on the front's thread to write a refusal (best effort, without blocking): the header block passed
@@ -66,6 +77,7 @@ struct FrontOptions {
   // side is closed after it, what the client still sends is dropped for 0.5 s, and it is closed.
   std::function<void(int fd)> on_headers_too_large;
   std::function<void(int fd, const BodyRefusal&)> on_body_refused;
+  std::function<void(int fd, const std::string& request_line)> on_busy;
 };
 
 class ConnectionFront {
@@ -94,9 +106,11 @@ class ConnectionFront {
 
 // Where the header block of the request starting at `bytes` ends (one past its blank line), or npos.
 size_t header_block_end(const std::string& bytes);
-// What a complete header block announces of its body.
+// What a complete header block announces of its body, as httplib reads it: a body only for POST, PUT, PATCH,
+// PRI and DELETE (a GET's Content-Length is not read there: what follows is the next request), a header name
+// exactly as written before its colon.
 struct BodyAnnounced {
-  bool none = false;        // GET or HEAD without Content-Length (other than 0) or Transfer-Encoding
+  bool none = false;        // a method httplib reads no body for: served on the lane without bodies
   bool has_length = false;  // a Content-Length of digits, no Transfer-Encoding, no Expect
   size_t length = 0;
   std::string declared;  // the Content-Length as written

@@ -58,6 +58,8 @@ thread_local Clock::time_point current_headers_at;
 // Whether the front has read its whole body (it kept the deadline then; here the body comes from memory).
 thread_local bool current_body_read = false;
 thread_local size_t current_body_in_front = 0;
+// Whether the lane's stream stopped a read at the body's deadline (SocketStream::overdue).
+thread_local const bool* current_overdue = nullptr;
 // Requests served on one kept-alive connection before it is closed.
 constexpr int kKeepAliveRequests = 100;
 // Whether the last reply on this thread closed its connection (close_after), for handle_bytes.
@@ -154,21 +156,40 @@ bool wait_for(int fd, short events, double seconds) {
   }
 }
 
-// A connection's socket as httplib reads and writes it, reading first what the connection has buffered (the
-// front hands over a connection whose headers may already be read ahead) and leaving there what it read
-// ahead of the request it served.
+// A connection's socket as httplib reads and writes it on a lane's thread:
+//   - reads come first from what the connection has buffered (the front hands over a connection whose request
+//     may be read already) and leave there what was read ahead of the request served;
+//   - every wait for the socket is bounded by the body's deadline (request_timeout_s of the headers plus 1 s
+//     per min_body_bytes_per_s read; review of issue 31: a chunked body trickled inside its chunk-size line
+//     was read byte by byte for ever), which `overdue` then says was passed;
+//   - writes never wait: what the socket does not take at once goes to the connection's `outgoing`, which the
+//     front sends as the client reads it (a client that did not read its replies held a thread 10 s a reply).
 class SocketStream : public httplib::Stream {
  public:
-  SocketStream(ClientConnection& c, double read_timeout_s, double write_timeout_s)
-      : c_(c), read_timeout_s_(read_timeout_s), write_timeout_s_(write_timeout_s) {}
+  SocketStream(ClientConnection& c, double read_timeout_s, double deadline_base_s, double bytes_per_s)
+      : c_(c), read_timeout_s_(read_timeout_s), deadline_base_s_(deadline_base_s), bytes_per_s_(bytes_per_s) {}
   ~SocketStream() override { c_.buffered.erase(0, offset_); }
+  bool overdue = false;  // a read stopped at the body's deadline
   bool is_readable() const override { return offset_ < c_.buffered.size() || wait_for(c_.fd, POLLIN, read_timeout_s_); }
-  bool is_writable() const override { return wait_for(c_.fd, POLLOUT, write_timeout_s_); }
+  bool is_writable() const override { return true; }
   ssize_t read(char* ptr, size_t size) override {
     if (offset_ >= c_.buffered.size()) {
       c_.buffered.clear();
       offset_ = 0;
-      if (!wait_for(c_.fd, POLLIN, read_timeout_s_)) return -1;
+      double wait = read_timeout_s_;
+      if (c_.headers_at != Clock::time_point{} && bytes_per_s_ > 0) {
+        const double allowed = deadline_base_s_ + static_cast<double>(consumed_) / bytes_per_s_;
+        const double left = allowed - std::chrono::duration<double>(Clock::now() - c_.headers_at).count();
+        if (left <= 0) {
+          overdue = true;
+          return -1;
+        }
+        wait = std::min(wait, left);
+      }
+      if (!wait_for(c_.fd, POLLIN, wait)) {
+        overdue = wait < read_timeout_s_;
+        return -1;
+      }
       char chunk[16384];
       ssize_t n;
       do {
@@ -180,15 +201,23 @@ class SocketStream : public httplib::Stream {
     const size_t n = std::min(size, c_.buffered.size() - offset_);
     c_.buffered.copy(ptr, n, offset_);
     offset_ += n;
+    consumed_ += n;
     return static_cast<ssize_t>(n);
   }
   ssize_t write(const char* ptr, size_t size) override {
-    if (!wait_for(c_.fd, POLLOUT, write_timeout_s_)) return -1;
-    ssize_t n;
-    do {
-      n = send(c_.fd, ptr, size, MSG_NOSIGNAL);
-    } while (n < 0 && errno == EINTR);
-    return n;
+    size_t sent = 0;
+    while (c_.outgoing.empty() && sent < size) {
+      const ssize_t n = send(c_.fd, ptr + sent, size - sent, MSG_NOSIGNAL | MSG_DONTWAIT);
+      if (n > 0) {
+        sent += static_cast<size_t>(n);
+        continue;
+      }
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK) return -1;  // the client has gone
+      break;
+    }
+    c_.outgoing.append(ptr + sent, size - sent);
+    return static_cast<ssize_t>(size);
   }
   void get_remote_ip_and_port(std::string& ip, int& port) const override {
     sockaddr_storage a{};
@@ -208,8 +237,8 @@ class SocketStream : public httplib::Stream {
 
  private:
   ClientConnection& c_;
-  double read_timeout_s_, write_timeout_s_;
-  size_t offset_ = 0;
+  double read_timeout_s_, deadline_base_s_, bytes_per_s_;
+  size_t offset_ = 0, consumed_ = 0;
 };
 
 // The soft limit of open descriptors raised to the hard one (at most 65 536): Debian's soft default is 1 024,
@@ -231,27 +260,6 @@ bool hung_up(int fd) {
   char c;
   const ssize_t n = recv(fd, &c, 1, MSG_PEEK | MSG_DONTWAIT);
   return n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR);
-}
-
-// Ends a connection whose request was refused before its body was read: the reply is already sent; the
-// write side is closed (FIN after the reply), then what the client still sends is read and dropped for a
-// moment, so that closing with unread bytes (which sends a reset, and may destroy the reply at the
-// client before it is read) is unlikely; then both sides are shut and httplib closes the socket.
-void close_after_reply(int fd) {
-  if (fd < 0) return;
-  shutdown(fd, SHUT_WR);
-  const Clock::time_point until = Clock::now() + std::chrono::milliseconds(500);
-  char buf[16384];
-  size_t drained = 0;
-  while (Clock::now() < until && drained < (size_t{8} << 20)) {
-    timeval wait{0, 50000};
-    setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &wait, sizeof wait);
-    const ssize_t n = recv(fd, buf, sizeof buf, 0);
-    if (n == 0) break;
-    if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) break;
-    if (n > 0) drained += static_cast<size_t>(n);
-  }
-  shutdown(fd, SHUT_RDWR);
 }
 
 }  // namespace
@@ -311,7 +319,8 @@ struct Server::Impl {
 
   // Serves one request of a connection whose headers are in, on a lane's thread; true: keep it open.
   bool serve_connection(ClientConnection& c) {
-    SocketStream strm(c, opt.read_timeout_s, 10);
+    SocketStream strm(c, opt.read_timeout_s, opt.request_timeout_s, opt.min_body_bytes_per_s);
+    current_overdue = &strm.overdue;
     current_fd = c.fd;
     current_headers_at = c.headers_at;
     current_body_read = c.body_read;
@@ -325,7 +334,14 @@ struct Server::Impl {
     current_headers_at = Clock::time_point{};
     current_body_read = false;
     current_body_in_front = 0;
-    return ok && !closed && !last && !last_reply_closed && !stopping.load();
+    current_overdue = nullptr;
+    const bool keep = ok && !closed && !last && !last_reply_closed && !stopping.load();
+    // A refusal before the body was read lingers (on the front): what is left of the body cannot be read as
+    // the next request, and closing with it unread would reset the connection before the reply is read.
+    c.after = keep                ? ClientConnection::After::Read
+              : last_reply_closed ? ClientConnection::After::Linger
+                                  : ClientConnection::After::Close;
+    return keep;
   }
 
   // Every 0.1 s: hang-ups of solves under way.
@@ -352,15 +368,25 @@ struct Server::Impl {
                            " bytes had arrived)");
   }
   // A refusal the front makes before httplib has read the request (431, 408): written by hand, and logged.
-  void refuse_early(int fd, int status, const char* reason, const Reply& r) {
-    const std::string head = "HTTP/1.1 " + std::to_string(status) + " " + reason +
-                             "\r\nContent-Type: " + r.content_type +
-                             "\r\nContent-Length: " + std::to_string(r.body.size()) + "\r\nConnection: close\r\n\r\n";
+  // The request line (when the front has it) gives the log line its method and path.
+  void refuse_early(int fd, int status, const char* reason, const Reply& r, const std::string& request_line = "",
+                    double seconds = 0, const std::string& extra_header = "") {
+    const std::string head =
+        "HTTP/1.1 " + std::to_string(status) + " " + reason + "\r\nContent-Type: " + r.content_type +
+        "\r\nContent-Length: " + std::to_string(r.body.size()) + "\r\n" + extra_header + "Connection: close\r\n\r\n";
     const std::string bytes = head + r.body;
     [[maybe_unused]] const ssize_t sent = ::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
     if (!opt.log) return;
     const nlohmann::json j = nlohmann::json::parse(r.body, nullptr, false);
-    nlohmann::json line = {{"time", utc_now()}, {"method", ""}, {"path", ""}, {"status", status}, {"ms", 0.0}};
+    const size_t space = request_line.find(' ');
+    const std::string method = space == std::string::npos ? "" : request_line.substr(0, space);
+    const std::string path =
+        space == std::string::npos ? "" : request_line.substr(space + 1, request_line.find(' ', space + 1) - space - 1);
+    nlohmann::json line = {{"time", utc_now()},
+                           {"method", method},
+                           {"path", path},
+                           {"status", status},
+                           {"ms", std::round(seconds * 10000) / 10}};
     if (j.is_object() && j.contains("error") && j["error"].contains("message")) line["error"] = j["error"]["message"];
     opt.log(io::dump_json(line));
   }
@@ -417,6 +443,7 @@ struct Server::Impl {
       return true;
     });
     if (ok) return true;
+    if (current_overdue && *current_overdue) overdue = true;
     current_log.close_after = true;
     const std::string declared = req.get_header_value("Content-Length");
     const bool stalled = Clock::now() - last >= std::chrono::duration<double>(opt.read_timeout_s * 0.9);
@@ -537,8 +564,18 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
   front.max_front_body_bytes = std::min<size_t>(1 << 20, m.opt.max_body_bytes);  // a larger one is 413 at once
   front.on_headers_too_large = [&m](int fd) { m.refuse_headers(fd); };
   front.on_body_refused = [&m](int fd, const BodyRefusal& r) {
-    m.refuse_early(fd, 408, "Request Timeout", m.body_timeout_reply(r.stalled, r.declared, r.received));
+    m.refuse_early(fd, 408, "Request Timeout", m.body_timeout_reply(r.stalled, r.declared, r.received), r.request_line,
+                   r.seconds);
   };
+  front.on_busy = [&m](int fd, const std::string& request_line) {
+    m.refuse_early(fd, 503, "Service Unavailable",
+                   error_reply(503, "unavailable",
+                               "every connection thread is busy and " + std::to_string(m.opt.connection_queue) +
+                                   " requests are waiting for one; retry"),
+                   request_line, 0, "Retry-After: 1\r\n");
+  };
+  front.max_queued = m.opt.connection_queue;
+  front.write_timeout_s = 10;
   m.front = std::make_unique<ConnectionFront>(front, [&m](ClientConnection& c) { return m.serve_connection(c); });
   m.http.accepted = [&m](int sock) {
     const int yes = 1;
@@ -612,8 +649,9 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
   });
   // A refusal that closes the connection says so (review of issue 31: it sent Keep-Alive). httplib calls this
   // after adding its own Connection or Keep-Alive header and before writing them.
-  m.http.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
-    if (!current_log.close_after) return;
+  m.http.set_post_routing_handler([&m](const httplib::Request&, httplib::Response& res) {
+    // (While stopping, every reply closes its connection: review of issue 31, it said Keep-Alive.)
+    if (!current_log.close_after && !m.stopping.load()) return;
     res.headers.erase("Keep-Alive");
     res.headers.erase("Connection");
     res.set_header("Connection", "close");
@@ -622,7 +660,6 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
   m.http.set_logger([&m](const httplib::Request& req, const httplib::Response& res) {
     const RequestLog log = std::exchange(current_log, RequestLog{});  // the next request starts afresh
     last_reply_closed = log.close_after;
-    if (log.close_after) close_after_reply(log.fd >= 0 ? log.fd : current_fd);
     if (!m.opt.log) return;
     const double ms = log.start == Clock::time_point{}  // httplib answered before our hook ran (a bad request line)
                           ? 0.0

@@ -35,6 +35,9 @@ struct ServeOptions {
   // own, the rest on `connection_threads` (bodies are read there, up to their deadline). A trickling client
   // costs a descriptor, not a thread (service/connection_front.h).
   int connection_threads = 64;
+  // Requests with a body waiting for one of those threads; one more is answered 503 with Retry-After (the
+  // bytes they hold are bounded by this times 1 MiB, besides the front's own 256 MiB).
+  size_t connection_queue = 256;
   // Connections held at once; beyond, the one idle longest, else the one sending its headers longest, is
   // closed (capped by the descriptor limit, which start-up raises to its hard limit, at most 65 536).
   size_t max_connections = 4096;

@@ -25,19 +25,23 @@ TEST(ConnectionFront, TheHeaderBlockEndsAtTheFirstLineThatIsExactlyCrlf) {
   EXPECT_EQ(header_block_end("\nGET"), 1u);
 }
 
-TEST(ConnectionFront, OnlyGetAndHeadWithoutLengthOrChunksAnnounceNoBody) {
+// As httplib reads requests: a body only for POST, PUT, PATCH, PRI and DELETE (review of issue 31: a GET with a
+// Content-Length was held for its body, which httplib then read as the next request).
+TEST(ConnectionFront, OnlyTheMethodsHttplibReadsABodyForAnnounceOne) {
   const auto none = [](const std::string& block) { return body_announced(block).none; };
   EXPECT_TRUE(none("GET /health HTTP/1.1\r\nHost: x\r\n\r\n"));
   EXPECT_TRUE(none("HEAD /health HTTP/1.1\r\n\r\n"));
-  EXPECT_TRUE(none("GET /methods HTTP/1.1\r\nContent-Length: 0\r\n\r\n"));
-  EXPECT_TRUE(none("GET /methods HTTP/1.1\r\ncontent-length:  0 \r\n\r\n"));
-  EXPECT_FALSE(none("GET /health HTTP/1.1\r\nContent-Length: 5\r\n\r\n"));
-  EXPECT_FALSE(none("GET /health HTTP/1.1\r\nCONTENT-LENGTH: 5\r\n\r\n"));
-  EXPECT_FALSE(none("GET /health HTTP/1.1\r\nContent-Length: 0\r\nContent-Length: 5\r\n\r\n"));
-  EXPECT_FALSE(none("GET /health HTTP/1.1\r\nTransfer-Encoding: chunked\r\n\r\n"));
-  EXPECT_FALSE(none("POST /check HTTP/1.1\r\n\r\n"));
-  EXPECT_FALSE(none("get /health HTTP/1.1\r\n\r\n"));  // methods are case-sensitive
-  EXPECT_FALSE(none("\r\n"));
+  EXPECT_TRUE(none("GET /health HTTP/1.1\r\nContent-Length: 5\r\n\r\n"));
+  EXPECT_TRUE(none("GET /health HTTP/1.1\r\nTransfer-Encoding: chunked\r\n\r\n"));
+  EXPECT_TRUE(none("TRACE / HTTP/1.1\r\nContent-Length: 5\r\n\r\n"));
+  EXPECT_TRUE(none("get /health HTTP/1.1\r\n\r\n"));
+  EXPECT_TRUE(none("\r\n"));
+  for (const char* method : {"POST", "PUT", "PATCH", "PRI", "DELETE"})
+    EXPECT_FALSE(none(std::string(method) + " /check HTTP/1.1\r\n\r\n")) << method;
+  EXPECT_FALSE(body_announced("GET /health HTTP/1.1\r\nContent-Length: 5\r\n\r\n").has_length);
+  // A name is as written before its colon: httplib does not know "Content-Length " (a blank before the colon).
+  EXPECT_FALSE(body_announced("POST /check HTTP/1.1\r\nContent-Length : 7\r\n\r\n").has_length);
+  EXPECT_TRUE(body_announced("POST /check HTTP/1.1\r\ncontent-length:  7 \r\n\r\n").has_length);
 }
 
 TEST(ConnectionFront, ADeclaredLengthIsReadByTheFrontUnlessChunkedOrExpectingContinue) {

@@ -489,6 +489,11 @@ class Raw {
     fd_ = -1;
   }
   void shutdown_write() { shutdown(fd_, SHUT_WR); }
+  // A receive buffer of a few kB (before connect_now): a client that reads nothing soon fills the server's socket.
+  void small_receive_buffer() {
+    const int size = 4096;
+    setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &size, sizeof size);
+  }
   void shutdown_both() { shutdown(fd_, SHUT_RDWR); }
   ~Raw() {
     if (fd_ >= 0) close(fd_);
@@ -533,14 +538,14 @@ std::string message_of(const std::string& reply) {
 }
 
 // /health answers, and fast: the server is up and not starved.
-void expect_healthy(const Live& live) {
+void expect_healthy(const Live& live, double within_s = 0.5) {
   httplib::Client c("127.0.0.1", live.port());
   c.set_read_timeout(5, 0);
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = c.Get("/health");
   ASSERT_TRUE(r) << "the server no longer answers";
   EXPECT_EQ(r->status, 200);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.5);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), within_s);
 }
 
 TEST(ServiceReliability, BytesThatAreNotUtf8InThePathOrMethodGetAJsonReply) {
@@ -904,6 +909,84 @@ TEST(ServiceReliability, MoreTricklingClientsThanThreadsDoNotStarveHealth) {
   // Each trickled body is refused at its deadline, by the front.
   const std::string reply = bodies.front()->read_all(5);
   EXPECT_EQ(status_of(reply), 408) << reply;
+}
+
+// Review of the connection front, defect 1: the 0.5 s linger after a refusal ran on the lane's thread, so a few
+// bad requests a second held the 2 threads of requests without a body and /health waited behind them.
+TEST(ServiceReliability, RefusalsLingerOnTheFrontNotOnAThread) {
+  Live live;
+  std::vector<std::unique_ptr<Raw>> bad;
+  for (int i = 0; i < 20; ++i) {  // 400 for a request line without a path, the sockets kept open
+    bad.push_back(std::make_unique<Raw>(live.port()));
+    ASSERT_TRUE(bad.back()->send_text("GET  HTTP/1.1\r\n\r\n"));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  expect_healthy(live, 0.25);  // 20 lingers on 2 threads were 5 s
+  const std::string reply = bad.front()->read_all(1);
+  EXPECT_EQ(status_of(reply), 400) << reply;
+  EXPECT_TRUE(bad.front()->closed());
+}
+
+// Defect 2: a lane thread waited for a client that did not read its replies (10 s a reply), so two such clients
+// held both threads of requests without a body. Replies the socket does not take go out from the front.
+TEST(ServiceReliability, AClientThatDoesNotReadItsRepliesHoldsNoThread) {
+  Live live;
+  std::vector<std::unique_ptr<Raw>> deaf;
+  std::string pipelined;
+  for (int i = 0; i < 99; ++i) pipelined += "GET /methods HTTP/1.1\r\nHost: x\r\n\r\n";
+  for (int i = 0; i < 3; ++i) {
+    deaf.push_back(std::make_unique<Raw>(live.port(), 0));
+    deaf.back()->small_receive_buffer();
+    ASSERT_TRUE(deaf.back()->connect_now());
+    ASSERT_TRUE(deaf.back()->send_text(pipelined));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  expect_healthy(live, 0.25);
+}
+
+// Defect 3: a chunked body trickled inside its chunk-size line was read byte by byte with no deadline (and a stop
+// waited for it). Every read of a lane now stops at the body's deadline: 408.
+TEST(ServiceReliability, AChunkedBodyTrickledInsideItsSizeLineMeetsItsDeadline) {
+  service::ServeOptions opt;
+  opt.request_timeout_s = 1;
+  Live live(opt);
+  Raw raw(live.port());
+  ASSERT_TRUE(raw.send_text("POST /check HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n"));
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 12 && raw.send_text("0"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  const std::string reply = raw.read_all(3);
+  EXPECT_EQ(status_of(reply), 408) << reply;
+  EXPECT_NE(message_of(reply).find("did not arrive in 1 s"), std::string::npos) << reply;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 4.0);
+}
+
+// Defect 4: requests queued for a thread had no bound (and could not be shed). Beyond connection_queue: 503.
+TEST(ServiceReliability, BeyondTheConnectionQueueARequestIs503AtOnce) {
+  service::ServeOptions opt;
+  opt.workers = 1;
+  opt.queue = 0;
+  opt.connection_threads = 3;  // workers + queue + 2
+  opt.connection_queue = 2;
+  opt.request_timeout_s = 3;
+  Live live(opt);
+  std::vector<std::unique_ptr<Raw>> held;
+  for (int i = 0; i < 5; ++i) {  // 3 threads reading trickled chunked bodies, 2 queued behind them
+    held.push_back(std::make_unique<Raw>(live.port()));
+    ASSERT_TRUE(held.back()->send_text("POST /check HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // each taken by a thread, or queued, in turn
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  for (auto& h : held) EXPECT_EQ(h->read_all(0.01), "") << "a held request was answered";
+  Raw one_more(live.port());
+  const std::string day = example("worked-example.json");
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(one_more.send_text("POST /check HTTP/1.1\r\nHost: x\r\nContent-Length: " + std::to_string(day.size()) +
+                                 "\r\n\r\n" + day));
+  const std::string reply = one_more.read_all(1);
+  EXPECT_EQ(status_of(reply), 503) << reply;
+  EXPECT_NE(head_of(reply).find("Retry-After: 1"), std::string::npos) << head_of(reply);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.5);
+  expect_healthy(live);
 }
 
 // A body over the front's 1 MiB (or chunked) is read on the lane's thread, as before the front.
