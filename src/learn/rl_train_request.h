@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "learn/training_summary.h"
+
 namespace nctd::learn {
 
 // Where the generated days come from: the training days of step s of epoch e
@@ -70,12 +72,6 @@ struct RlEpochFigures {
   double seconds = 0;
 };
 
-struct RlTrainSummary {
-  std::vector<RlEpochFigures> history;
-  int best_epoch = 0;
-  bool interrupted = false;
-  bool resumed = false;
-  std::string device;
-};
+using RlTrainSummary = TrainingSummary<RlEpochFigures>;
 
 }  // namespace nctd::learn

@@ -34,9 +34,9 @@ void make_run_directory(const std::string& directory) {
   if (ec) throw InputError("--dir", "cannot create " + directory + ": " + ec.message());
 }
 
-void remove_run_files(const std::string& directory, std::initializer_list<const char*> run_files) {
+void remove_run_files(const std::string& directory, const std::vector<std::string>& run_files) {
   std::error_code ec;
-  for (const char* f : run_files) std::filesystem::remove(directory + "/" + f, ec);
+  for (const std::string& f : run_files) std::filesystem::remove(directory + "/" + f, ec);
 }
 
 void refuse_other_settings(const nlohmann::json& had, const nlohmann::json& now, const std::string& directory) {

@@ -3,9 +3,9 @@
 // (learn/train_request.h, learn/rl_train_request.h): made once and locked
 // for the run, emptied of an old run's files with --force, and a resumed
 // run refused when it was made with other settings.
-#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace nctd::learn {
 
@@ -27,7 +27,7 @@ class RunLock {
 // Creates the directory; InputError("--dir", ...) when it is a file or cannot be made.
 void make_run_directory(const std::string& directory);
 // --force: removes an old run's files (under the lock), so that none is mistaken for the new run's.
-void remove_run_files(const std::string& directory, std::initializer_list<const char*> run_files);
+void remove_run_files(const std::string& directory, const std::vector<std::string>& run_files);
 
 // InputError naming the first setting of `now` that `had` (a saved run's)
 // lacks or holds with another value.

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "learn/training_summary.h"
+
 namespace nctd::learn {
 
 struct TrainRequest {
@@ -47,12 +49,6 @@ struct EpochFigures {
   double seconds = 0;                    // training wall clock so far (all sessions)
 };
 
-struct TrainSummary {
-  std::vector<EpochFigures> history;  // every finished epoch
-  int best_epoch = 0;                 // 0: none yet
-  bool interrupted = false;           // stopped before the last epoch; rerun to continue
-  bool resumed = false;               // continued a run found in the directory
-  std::string device;                 // "cpu" or "cuda"
-};
+using TrainSummary = TrainingSummary<EpochFigures>;
 
 }  // namespace nctd::learn

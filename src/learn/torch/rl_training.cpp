@@ -2,33 +2,30 @@
 
 #include <fmt/core.h>
 
-#include <chrono>
 #include <cmath>
-#include <filesystem>
-#include <map>
 #include <optional>
-#include <thread>
 
-#include "core/clock.h"
 #include "core/errors.h"
 #include "core/objective.h"
 #include "core/rng.h"
 #include "gen/generate.h"
 #include "io/build_instance.h"
-#include "io/files.h"
 #include "learn/features.h"
 #include "learn/post_process.h"
 #include "learn/rl_support.h"
-#include "learn/run_directory.h"
 #include "learn/torch/checkpoint.h"
 #include "learn/torch/decoding.h"
 #include "learn/torch/reinforce.h"
+#include "learn/torch/training_loop.h"
 
 namespace nctd::learn {
 
+// The position's history in last.pt: the fields by their names.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RlEpochFigures, epoch, steps, train_cost, baseline_cost, valid_ot, valid_viol_pct,
+                                   valid_viol_repair_pct, valid_cost, baseline_replaced, t_test_p, teacher_mix, seconds)
+
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
 constexpr int kGapDays = 32;              // AMDKD: days per teacher family for the student's gap
@@ -128,107 +125,6 @@ Validation validate(Policy& policy, const Days& d, int batch, double penalty) {
   return v;
 }
 
-json figures_json(const RlEpochFigures& f) {
-  return {{"epoch", f.epoch},
-          {"steps", f.steps},
-          {"train_cost", f.train_cost},
-          {"baseline_cost", f.baseline_cost},
-          {"valid_ot", f.valid_ot},
-          {"valid_viol_pct", f.valid_viol_pct},
-          {"valid_viol_repair_pct", f.valid_viol_repair_pct},
-          {"valid_cost", f.valid_cost},
-          {"baseline_replaced", f.baseline_replaced},
-          {"t_test_p", f.t_test_p},
-          {"teacher_mix", f.teacher_mix},
-          {"seconds", f.seconds}};
-}
-
-RlEpochFigures figures_from_json(const json& j) {
-  RlEpochFigures f;
-  f.epoch = j.at("epoch").get<int>();
-  f.steps = j.at("steps").get<long>();
-  f.train_cost = j.at("train_cost").get<double>();
-  f.baseline_cost = j.at("baseline_cost").get<double>();
-  f.valid_ot = j.at("valid_ot").get<double>();
-  f.valid_viol_pct = j.at("valid_viol_pct").get<double>();
-  f.valid_viol_repair_pct = j.at("valid_viol_repair_pct").get<double>();
-  f.valid_cost = j.at("valid_cost").get<double>();
-  f.baseline_replaced = j.at("baseline_replaced").get<bool>();
-  f.t_test_p = j.at("t_test_p").get<double>();
-  f.teacher_mix = j.at("teacher_mix").get<std::string>();
-  f.seconds = j.at("seconds").get<double>();
-  return f;
-}
-
-std::string curve_csv(const std::vector<RlEpochFigures>& history) {
-  std::string s =
-      "epoch,steps,train_cost,baseline_cost,valid_cost,valid_ot,valid_viol_pct,valid_viol_repair_pct,"
-      "baseline_replaced,t_test_p,teacher_mix,seconds\n";
-  for (const RlEpochFigures& f : history)
-    s += fmt::format("{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.2f},{:.2f},{},{:.4g},{},{:.1f}\n", f.epoch, f.steps,
-                     f.train_cost, f.baseline_cost, f.valid_cost, f.valid_ot, f.valid_viol_pct, f.valid_viol_repair_pct,
-                     f.baseline_replaced ? 1 : 0, f.t_test_p, f.teacher_mix, f.seconds);
-  return s;
-}
-
-// Lower is better: Viol.% after repair, then mean OT, then Viol.% as decoded.
-bool better(const RlEpochFigures& a, const RlEpochFigures& b) {
-  if (a.valid_viol_repair_pct != b.valid_viol_repair_pct) return a.valid_viol_repair_pct < b.valid_viol_repair_pct;
-  if (a.valid_ot != b.valid_ot) return a.valid_ot < b.valid_ot;
-  return a.valid_viol_pct < b.valid_viol_pct;
-}
-
-struct Position {
-  int epochs_done = 0;
-  int steps_done = 0;  // of epoch epochs_done + 1
-  double cost_sum = 0, baseline_sum = 0;
-  long steps = 0;
-  double seconds = 0;
-  std::optional<double> ema;  // the warm-up baseline
-  int eval_generation = 0;    // which evaluation days the rollout baseline is tested on
-  bool has_baseline = false;  // baseline.pt holds the rollout baseline
-  std::vector<int> teacher_counts;
-  std::vector<double> teacher_p;  // this epoch's teacher probabilities (set at its start)
-  std::vector<RlEpochFigures> history;
-  int best_epoch = 0;
-};
-
-json position_json(const Position& p) {
-  json h = json::array();
-  for (const RlEpochFigures& f : p.history) h.push_back(figures_json(f));
-  return {{"epochs_done", p.epochs_done},
-          {"steps_done", p.steps_done},
-          {"cost_sum", p.cost_sum},
-          {"baseline_sum", p.baseline_sum},
-          {"steps", p.steps},
-          {"seconds", p.seconds},
-          {"ema", p.ema ? json(*p.ema) : json(nullptr)},
-          {"eval_generation", p.eval_generation},
-          {"has_baseline", p.has_baseline},
-          {"teacher_counts", p.teacher_counts},
-          {"teacher_p", p.teacher_p},
-          {"history", h},
-          {"best_epoch", p.best_epoch}};
-}
-
-Position position_from_json(const json& j) {
-  Position p;
-  p.epochs_done = j.at("epochs_done").get<int>();
-  p.steps_done = j.at("steps_done").get<int>();
-  p.cost_sum = j.at("cost_sum").get<double>();
-  p.baseline_sum = j.at("baseline_sum").get<double>();
-  p.steps = j.at("steps").get<long>();
-  p.seconds = j.at("seconds").get<double>();
-  if (!j.at("ema").is_null()) p.ema = j.at("ema").get<double>();
-  p.eval_generation = j.at("eval_generation").get<int>();
-  p.has_baseline = j.at("has_baseline").get<bool>();
-  p.teacher_counts = j.at("teacher_counts").get<std::vector<int>>();
-  p.teacher_p = j.at("teacher_p").get<std::vector<double>>();
-  for (const json& f : j.at("history")) p.history.push_back(figures_from_json(f));
-  p.best_epoch = j.at("best_epoch").get<int>();
-  return p;
-}
-
 struct Teacher {
   std::string path;
   gen::Family family;
@@ -293,13 +189,6 @@ json settings_json(const RlTrainRequest& r, const PolicyConfig& config, const st
   return s;
 }
 
-// Paths are information only: a resumed run may name its teachers by another path.
-json comparable(json settings) {
-  if (settings.contains("teachers"))
-    for (json& t : settings["teachers"]) t.erase("path");
-  return settings;
-}
-
 std::string mix_text(const std::vector<Teacher>& teachers, const std::vector<int>& counts) {
   std::string s;
   for (size_t i = 0; i < teachers.size(); ++i)
@@ -307,27 +196,8 @@ std::string mix_text(const std::vector<Teacher>& teachers, const std::vector<int
   return s;
 }
 
-}  // namespace
-
-RlTrainSummary train_rl(const RlTrainRequest& r) {
-  check_request(r);
-  auto say = [&](const std::string& line) {
-    if (r.on_message) r.on_message(line);
-  };
-  const bool am_like = r.algo != "pomo";
-  const double penalty = am_like ? r.vehicle_penalty : 0.0;
-  const gen::Family family = family_or_throw(r.family, "--family");
-
-  torch::set_num_threads(run_threads(r.threads));
-  const torch::Device device = default_device();
-
-  PolicyConfig config;
-  config.d_h = r.d_h;
-  config.layers = r.layers;
-  config.heads = r.heads;
-  config.ff_hidden = r.ff_hidden;
-  config.inc_width = r.inc_width > 0 ? r.inc_width : r.users;
-
+std::vector<Teacher> load_teachers(const RlTrainRequest& r, const PolicyConfig& config, torch::Device device,
+                                   double penalty) {
   std::vector<Teacher> teachers;
   for (const std::string& path : r.teachers) {
     LoadedModel m = load_model(path, device);
@@ -356,238 +226,256 @@ RlTrainSummary train_rl(const RlTrainRequest& r) {
     t.gap_costs = greedy_costs_of(t.policy, t.gap_days, r.batch, penalty);
     teachers.push_back(std::move(t));
   }
+  return teachers;
+}
 
-  const json settings = settings_json(r, config, teachers);
-  make_run_directory(r.directory);
-  const RunLock lock(r.directory);
-  const std::string last_path = r.directory + "/last.pt", best_path = r.directory + "/best.pt",
-                    baseline_path = r.directory + "/baseline.pt";
-  if (r.force) remove_run_files(r.directory, {"last.pt", "best.pt", "baseline.pt", "curve.csv", "config.json"});
-
-  torch::manual_seed(r.seed);
-  Policy policy(config);
-  policy->to(device);
-  Position pos;
-  pos.teacher_counts.assign(teachers.size(), 0);
-  RlTrainSummary summary;
-  summary.device = device_name(device);
-  std::optional<Policy> baseline;
-
-  if (std::filesystem::exists(last_path) && !r.force) {
-    LoadedModel saved = load_model(last_path, device);
-    const json had = comparable(saved.meta.value("settings", json::object())), now = comparable(settings);
-    refuse_other_settings(had, now, r.directory);
-    policy = saved.policy;
-    pos = position_from_json(saved.meta.at("position"));
-    if (pos.has_baseline) baseline = load_model(baseline_path, device).policy;
-    summary.resumed = true;
-    if (const std::string w = thread_change_warning(saved.meta, torch::get_num_threads()); !w.empty()) say(w);
-    say(fmt::format("train: resuming {} at epoch {} step {} ({} steps done)", r.directory, pos.epochs_done + 1,
-                    pos.steps_done, pos.steps));
+// The REINFORCE steps plugged into the training loop: AM (warm-up, then the
+// rollout baseline), POMO (the shared baseline) and AMDKD (AM's step
+// distilling a teacher drawn by the student's gaps).
+class Reinforce final : public TrainingAlgorithm<RlEpochFigures> {
+ public:
+  Reinforce(const RlTrainRequest& r, std::vector<Teacher>& teachers, torch::Device device)
+      : r_(r),
+        family_(family_or_throw(r.family, "--family")),
+        am_like_(r.algo != "pomo"),
+        penalty_(am_like_ ? r.vehicle_penalty : 0.0),
+        teachers_(teachers),
+        device_(device),
+        baseline_path_(r.directory + "/baseline.pt") {
+    teacher_counts_.assign(teachers.size(), 0);
   }
-  torch::optim::Adam optimizer(policy->parameters(), torch::optim::AdamOptions(r.learning_rate));
-  if (summary.resumed) load_optimizer(last_path, optimizer, device);
 
-  std::vector<uint64_t> valid_seeds;
-  for (int i = 0; i < r.valid_days; ++i) valid_seeds.push_back(kRlValidFirstSeed + static_cast<uint64_t>(i));
-  const Days valid = generate_days(family, r.users, r.vehicles, valid_seeds);
-  auto eval_days_of = [&](int generation) {
+  // Paths are information only: a resumed run may name its teachers by another path.
+  json comparable(json settings) const override {
+    if (settings.contains("teachers"))
+      for (json& t : settings["teachers"]) t.erase("path");
+    return settings;
+  }
+  void save_position(json& position) const override {
+    position["cost_sum"] = cost_sum_;
+    position["baseline_sum"] = baseline_sum_;
+    position["ema"] = ema_ ? json(*ema_) : json(nullptr);
+    position["eval_generation"] = eval_generation_;
+    position["has_baseline"] = has_baseline_;
+    position["teacher_counts"] = teacher_counts_;
+    position["teacher_p"] = teacher_p_;
+  }
+  void restore_position(const json& j) override {
+    cost_sum_ = j.at("cost_sum").get<double>();
+    baseline_sum_ = j.at("baseline_sum").get<double>();
+    if (!j.at("ema").is_null()) ema_ = j.at("ema").get<double>();
+    eval_generation_ = j.at("eval_generation").get<int>();
+    has_baseline_ = j.at("has_baseline").get<bool>();
+    teacher_counts_ = j.at("teacher_counts").get<std::vector<int>>();
+    teacher_p_ = j.at("teacher_p").get<std::vector<double>>();
+    if (has_baseline_) baseline_ = load_model(baseline_path_, device_).policy;
+  }
+  void start(Policy&) override {
+    std::vector<uint64_t> valid_seeds;
+    for (int i = 0; i < r_.valid_days; ++i) valid_seeds.push_back(kRlValidFirstSeed + static_cast<uint64_t>(i));
+    valid_ = generate_days(family_, r_.users, r_.vehicles, valid_seeds);
+    if (baseline_) draw_eval_days();
+    say(fmt::format(
+        "train: --algo {} on {} N = {} days generated on the fly, {} steps of {} days per epoch, {} epochs; d_h {}, "
+        "{} layers, {} heads, lr {}, vehicle penalty {}, device {}, {} threads",
+        r_.algo, r_.family, r_.users, r_.steps_per_epoch, r_.batch, r_.epochs, r_.d_h, r_.layers, r_.heads,
+        r_.learning_rate, penalty_, device_name(device_), torch::get_num_threads()));
+  }
+  int begin_epoch(Policy& policy, int epoch, int first_step) override {
+    // AMDKD: the epoch's teacher probabilities from the student's gaps at its
+    // start (kept in the position, so that a resumed epoch draws the same).
+    if (!teachers_.empty() && first_step == 0) set_teacher_probabilities(policy, epoch);
+    return r_.steps_per_epoch;
+  }
+  void step(Policy& policy, torch::optim::Optimizer& optimizer, int epoch, int index) override {
+    const uint64_t step_key = static_cast<uint64_t>(epoch) * 1000003ULL + static_cast<uint64_t>(index);
+    const int teacher = teachers_.empty() ? -1 : draw_teacher(step_key);
     std::vector<uint64_t> seeds;
-    for (int i = 0; i < r.eval_days; ++i)
-      seeds.push_back(stream_seed(r.seed, kEvalDays, static_cast<uint64_t>(generation), static_cast<uint64_t>(i)));
-    return generate_days(family, r.users, r.vehicles, seeds);
-  };
-  Days eval;
-  std::vector<double> baseline_eval_costs;
-  if (baseline) {
-    eval = eval_days_of(pos.eval_generation);
-    baseline_eval_costs = greedy_costs_of(*baseline, eval, r.batch, penalty);
+    for (int b = 0; b < r_.batch; ++b)
+      seeds.push_back(stream_seed(r_.seed, kTrainDays, step_key, static_cast<uint64_t>(b)));
+    const Days days = generate_days(teacher >= 0 ? teachers_[static_cast<size_t>(teacher)].family : family_, r_.users,
+                                    r_.vehicles, seeds);
+    const Objective objective = objective_of(days.days.front());
+    auto generator = torch::make_generator<torch::CPUGeneratorImpl>(stream_seed(r_.seed, kSampling, step_key, 0));
+    StepFigures f;
+    if (!am_like_) {
+      f = pomo_step(policy, optimizer, days.pointers(), objective, &generator, r_.clip_norm);
+    } else {
+      const DayBatch batch = make_batch(days.pointers());
+      const std::vector<double> base = baseline_costs(policy, batch, days.days.size(), objective);
+      if (teacher >= 0)
+        f = amdkd_step(policy, teachers_[static_cast<size_t>(teacher)].policy, optimizer, batch, base, objective,
+                       penalty_, r_.rl_weight, &generator, r_.clip_norm);
+      else
+        f = reinforce_step(policy, optimizer, batch, base, objective, penalty_, &generator, r_.clip_norm);
+      if (!baseline_) ema_ = ema_ ? r_.ema_beta * *ema_ + (1 - r_.ema_beta) * f.mean_cost : f.mean_cost;
+    }
+    cost_sum_ += f.mean_cost;
+    baseline_sum_ += f.mean_baseline;
   }
-
-  say(
-      fmt::format("train: --algo {} on {} N = {} days generated on the fly, {} steps of {} days per epoch, {} "
-                  "epochs; d_h {}, {} layers, {} heads, lr {}, vehicle penalty {}, device {}, {} threads",
-                  r.algo, r.family, r.users, r.steps_per_epoch, r.batch, r.epochs, config.d_h, config.layers,
-                  config.heads, r.learning_rate, penalty, summary.device, torch::get_num_threads()));
-
-  auto meta_of = [&](const Position& p) {
-    return json{{"settings", settings},
-                {"position", position_json(p)},
-                {"trained_users", std::vector<int>{r.users}},
-                {"features", kFeaturesVersion},
-                {"algo", r.algo},
-                {"threads", torch::get_num_threads()},
-                {"device", summary.device}};
-  };
-  auto save_last = [&] { save_model(last_path, policy, meta_of(pos), &optimizer); };
-  auto write_side_files = [&] {
-    io::write_text_file_atomic(r.directory + "/curve.csv", curve_csv(pos.history));
-    io::write_text_file_atomic(r.directory + "/config.json", meta_of(pos).dump(2) + "\n");
-  };
-
-  const auto session_start = Clock::now();
-  const double seconds_before = pos.seconds;
-  auto now_seconds = [&] {
-    return seconds_before + std::chrono::duration<double>(Clock::now() - session_start).count();
-  };
-  long steps_this_run = 0;
-  auto last_message = Clock::now() - std::chrono::hours(1);
-
-  for (int epoch = pos.epochs_done + 1; epoch <= r.epochs; ++epoch) {
-    // AMDKD: this epoch's teacher probabilities from the student's gaps at
-    // its start (kept in the position, so that a resumed epoch draws the same).
-    std::vector<double>& teacher_p = pos.teacher_p;
-    if (!teachers.empty() && pos.steps_done == 0) {
-      teacher_p.clear();
-      policy->eval();
-      std::vector<double> gaps;
-      for (Teacher& t : teachers) {
-        const double student = mean_of(greedy_costs_of(policy, t.gap_days, r.batch, penalty));
-        const double teacher = mean_of(t.gap_costs);
-        gaps.push_back(teacher > 0 ? student / teacher - 1 : 0);
-      }
-      const double top = *std::max_element(gaps.begin(), gaps.end());
-      double z = 0;
-      for (double g : gaps) z += std::exp((g - top) / kGapTemperature);
-      std::string text;
-      for (size_t i = 0; i < gaps.size(); ++i) {
-        teacher_p.push_back(std::exp((gaps[i] - top) / kGapTemperature) / z);
-        text += fmt::format("{}{} gap {:.2f}% p {:.2f}", i ? ", " : "", gen::family_name(teachers[i].family),
-                            100 * gaps[i], teacher_p.back());
-      }
-      say(fmt::format("train: epoch {}: student vs teachers: {}", epoch, text));
-    }
-    for (int step = pos.steps_done; step < r.steps_per_epoch; ++step) {
-      if ((r.interrupt && r.interrupt->load()) || (r.stop_after_steps >= 0 && steps_this_run >= r.stop_after_steps)) {
-        pos.seconds = now_seconds();
-        save_last();
-        write_side_files();
-        summary.history = pos.history;
-        summary.best_epoch = pos.best_epoch;
-        summary.interrupted = true;
-        say(fmt::format("train: stopped at epoch {} step {}; {} keeps everything done, rerun to continue", epoch, step,
-                        last_path));
-        return summary;
-      }
-      const uint64_t step_key = static_cast<uint64_t>(epoch) * 1000003ULL + static_cast<uint64_t>(step);
-      int teacher = -1;
-      gen::Family day_family = family;
-      if (!teachers.empty()) {
-        Rng draw(stream_seed(r.seed, kTeacherDraw, step_key, 0));
-        double u = draw.uniform01(), acc = 0;
-        teacher = static_cast<int>(teachers.size()) - 1;
-        for (size_t i = 0; i < teacher_p.size(); ++i)
-          if (u < (acc += teacher_p[i])) {
-            teacher = static_cast<int>(i);
-            break;
-          }
-        day_family = teachers[static_cast<size_t>(teacher)].family;
-        ++pos.teacher_counts[static_cast<size_t>(teacher)];
-      }
-      std::vector<uint64_t> seeds;
-      for (int b = 0; b < r.batch; ++b)
-        seeds.push_back(stream_seed(r.seed, kTrainDays, step_key, static_cast<uint64_t>(b)));
-      const Days days = generate_days(day_family, r.users, r.vehicles, seeds);
-      const Objective objective = objective_of(days.days.front());
-      auto generator = torch::make_generator<torch::CPUGeneratorImpl>(stream_seed(r.seed, kSampling, step_key, 0));
-      policy->train();
-      StepFigures f;
-      if (!am_like) {
-        f = pomo_step(policy, optimizer, days.pointers(), objective, &generator, r.clip_norm);
-      } else {
-        const DayBatch batch = make_batch(days.pointers());
-        std::vector<double> base;
-        if (baseline) {
-          base = greedy_costs(*baseline, batch, objective, penalty);
-        } else if (pos.ema) {
-          base.assign(days.days.size(), *pos.ema);
-        } else {  // the very first batch: its own greedy rollout
-          torch::NoGradGuard no_grad;
-          base = greedy_costs(policy, batch, objective, penalty);
-        }
-        if (teacher >= 0)
-          f = amdkd_step(policy, teachers[static_cast<size_t>(teacher)].policy, optimizer, batch, base, objective,
-                         penalty, r.rl_weight, &generator, r.clip_norm);
-        else
-          f = reinforce_step(policy, optimizer, batch, base, objective, penalty, &generator, r.clip_norm);
-        if (!baseline) pos.ema = pos.ema ? r.ema_beta * *pos.ema + (1 - r.ema_beta) * f.mean_cost : f.mean_cost;
-      }
-      pos.cost_sum += f.mean_cost;
-      pos.baseline_sum += f.mean_baseline;
-      pos.steps_done = step + 1;
-      ++pos.steps;
-      ++steps_this_run;
-      if (std::chrono::duration<double>(Clock::now() - last_message).count() >= r.progress_interval_s) {
-        last_message = Clock::now();
-        const double rate =
-            steps_this_run / std::max(1e-9, std::chrono::duration<double>(Clock::now() - session_start).count());
-        const double left = (static_cast<double>(r.steps_per_epoch - pos.steps_done) +
-                             static_cast<double>(r.epochs - epoch) * r.steps_per_epoch) /
-                            rate;
-        say(fmt::format(
-            "train: epoch {}/{}, step {}/{}, cost {:.4f} (baseline {:.4f}), {:.2f} steps/s, run ETA {} [{}]", epoch,
-            r.epochs, pos.steps_done, r.steps_per_epoch, pos.cost_sum / pos.steps_done,
-            pos.baseline_sum / pos.steps_done, rate, format_duration(left), format_duration(now_seconds())));
-      }
-    }
-
+  std::string running_figures(int done) const override {
+    return fmt::format("cost {:.4f} (baseline {:.4f})", cost_sum_ / done, baseline_sum_ / done);
+  }
+  RlEpochFigures end_epoch(Policy& policy, int, int done) override {
     RlEpochFigures f;
-    f.epoch = epoch;
-    f.steps = pos.steps;
-    f.train_cost = pos.cost_sum / std::max(1, pos.steps_done);
-    f.baseline_cost = pos.baseline_sum / std::max(1, pos.steps_done);
-    policy->eval();
-    if (am_like) {
-      if (!baseline) {  // the end of the warm-up: the rollout baseline starts as the policy now
-        baseline = clone_policy(policy);
-        eval = eval_days_of(pos.eval_generation);
-        baseline_eval_costs = greedy_costs_of(*baseline, eval, r.batch, penalty);
-      } else {
-        const std::vector<double> candidate = greedy_costs_of(policy, eval, r.batch, penalty);
-        const PairedTTest t = paired_t_test_lower(candidate, baseline_eval_costs);
-        f.t_test_p = t.p;
-        if (candidate_replaces_baseline(candidate, baseline_eval_costs)) {
-          f.baseline_replaced = true;
-          baseline = clone_policy(policy);
-          ++pos.eval_generation;  // fresh evaluation days, so that the test does not overfit them
-          eval = eval_days_of(pos.eval_generation);
-          baseline_eval_costs = greedy_costs_of(*baseline, eval, r.batch, penalty);
-        }
-      }
-      (*baseline)->eval();
-      save_model(baseline_path, *baseline, {{"algo", r.algo}, {"role", "rollout baseline"}});
-      pos.has_baseline = true;
-    }
-    const Validation v = validate(policy, valid, r.batch, penalty);
+    f.train_cost = cost_sum_ / std::max(1, done);
+    f.baseline_cost = baseline_sum_ / std::max(1, done);
+    if (am_like_) update_rollout_baseline(policy, f);
+    const Validation v = validate(policy, valid_, r_.batch, penalty_);
     f.valid_ot = v.ot;
     f.valid_viol_pct = v.viol;
     f.valid_viol_repair_pct = v.viol_repair;
     f.valid_cost = v.cost;
-    if (!teachers.empty()) f.teacher_mix = mix_text(teachers, pos.teacher_counts);
-    f.seconds = now_seconds();
-    pos.history.push_back(f);
-    pos.epochs_done = epoch;
-    pos.steps_done = 0;
-    pos.cost_sum = pos.baseline_sum = 0;
-    std::fill(pos.teacher_counts.begin(), pos.teacher_counts.end(), 0);
-    pos.seconds = f.seconds;
-    const bool is_best = pos.best_epoch == 0 || better(f, pos.history[static_cast<size_t>(pos.best_epoch - 1)]);
-    if (is_best) pos.best_epoch = epoch;
-    if (is_best) save_model(best_path, policy, meta_of(pos));
-    save_last();
-    write_side_files();
-    say(fmt::format(
-        "train: epoch {} done: cost {:.4f} (baseline {:.4f}); valid: cost {:.4f}, Viol. {:.1f}% as "
-        "decoded, {:.1f}% after repair, mean OT {:.4f}{}{} [{}]",
-        epoch, f.train_cost, f.baseline_cost, f.valid_cost, f.valid_viol_pct, f.valid_viol_repair_pct, f.valid_ot,
-        am_like && epoch > 1
-            ? fmt::format(", t-test p {:.3g}{}", f.t_test_p, f.baseline_replaced ? " (baseline replaced)" : "")
-            : "",
-        is_best ? " (best)" : "", format_duration(f.seconds)));
+    if (!teachers_.empty()) f.teacher_mix = mix_text(teachers_, teacher_counts_);
+    cost_sum_ = baseline_sum_ = 0;
+    std::fill(teacher_counts_.begin(), teacher_counts_.end(), 0);
+    return f;
   }
-  summary.history = pos.history;
-  summary.best_epoch = pos.best_epoch;
-  return summary;
+  std::string epoch_line(const RlEpochFigures& f) const override {
+    return fmt::format(
+        "train: epoch {} done: cost {:.4f} (baseline {:.4f}); valid: cost {:.4f}, Viol. {:.1f}% as decoded, {:.1f}% "
+        "after repair, mean OT {:.4f}{}",
+        f.epoch, f.train_cost, f.baseline_cost, f.valid_cost, f.valid_viol_pct, f.valid_viol_repair_pct, f.valid_ot,
+        am_like_ && f.epoch > 1
+            ? fmt::format(", t-test p {:.3g}{}", f.t_test_p, f.baseline_replaced ? " (baseline replaced)" : "")
+            : "");
+  }
+  // Lower is better: Viol.% after repair, then mean OT, then Viol.% as decoded.
+  bool better(const RlEpochFigures& a, const RlEpochFigures& b) const override {
+    if (a.valid_viol_repair_pct != b.valid_viol_repair_pct) return a.valid_viol_repair_pct < b.valid_viol_repair_pct;
+    if (a.valid_ot != b.valid_ot) return a.valid_ot < b.valid_ot;
+    return a.valid_viol_pct < b.valid_viol_pct;
+  }
+  std::string curve_csv(const std::vector<RlEpochFigures>& history) const override {
+    std::string s =
+        "epoch,steps,train_cost,baseline_cost,valid_cost,valid_ot,valid_viol_pct,valid_viol_repair_pct,"
+        "baseline_replaced,t_test_p,teacher_mix,seconds\n";
+    for (const RlEpochFigures& f : history)
+      s += fmt::format("{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.2f},{:.2f},{},{:.4g},{},{:.1f}\n", f.epoch, f.steps,
+                       f.train_cost, f.baseline_cost, f.valid_cost, f.valid_ot, f.valid_viol_pct,
+                       f.valid_viol_repair_pct, f.baseline_replaced ? 1 : 0, f.t_test_p, f.teacher_mix, f.seconds);
+    return s;
+  }
+
+ private:
+  void say(const std::string& line) const {
+    if (r_.on_message) r_.on_message(line);
+  }
+
+  void set_teacher_probabilities(Policy& policy, int epoch) {
+    teacher_p_.clear();
+    policy->eval();
+    std::vector<double> gaps;
+    for (Teacher& t : teachers_) {
+      const double student = mean_of(greedy_costs_of(policy, t.gap_days, r_.batch, penalty_));
+      const double teacher = mean_of(t.gap_costs);
+      gaps.push_back(teacher > 0 ? student / teacher - 1 : 0);
+    }
+    const double top = *std::max_element(gaps.begin(), gaps.end());
+    double z = 0;
+    for (double g : gaps) z += std::exp((g - top) / kGapTemperature);
+    std::string text;
+    for (size_t i = 0; i < gaps.size(); ++i) {
+      teacher_p_.push_back(std::exp((gaps[i] - top) / kGapTemperature) / z);
+      text += fmt::format("{}{} gap {:.2f}% p {:.2f}", i ? ", " : "", gen::family_name(teachers_[i].family),
+                          100 * gaps[i], teacher_p_.back());
+    }
+    say(fmt::format("train: epoch {}: student vs teachers: {}", epoch, text));
+  }
+
+  // AMDKD: the step's teacher, drawn by this epoch's probabilities (and counted).
+  int draw_teacher(uint64_t step_key) {
+    Rng draw(stream_seed(r_.seed, kTeacherDraw, step_key, 0));
+    double u = draw.uniform01(), acc = 0;
+    int teacher = static_cast<int>(teachers_.size()) - 1;
+    for (size_t i = 0; i < teacher_p_.size(); ++i)
+      if (u < (acc += teacher_p_[i])) {
+        teacher = static_cast<int>(i);
+        break;
+      }
+    ++teacher_counts_[static_cast<size_t>(teacher)];
+    return teacher;
+  }
+
+  // AM, AMDKD: the rollout baseline's greedy costs, or in the warm-up the
+  // moving average (the very first batch: its own greedy rollout).
+  std::vector<double> baseline_costs(Policy& policy, const DayBatch& batch, size_t days, const Objective& objective) {
+    if (baseline_) return greedy_costs(*baseline_, batch, objective, penalty_);
+    if (ema_) return std::vector<double>(days, *ema_);
+    torch::NoGradGuard no_grad;
+    return greedy_costs(policy, batch, objective, penalty_);
+  }
+
+  // The evaluation days of the rollout baseline's t-test, and its costs on them.
+  void draw_eval_days() {
+    std::vector<uint64_t> seeds;
+    for (int i = 0; i < r_.eval_days; ++i)
+      seeds.push_back(
+          stream_seed(r_.seed, kEvalDays, static_cast<uint64_t>(eval_generation_), static_cast<uint64_t>(i)));
+    eval_ = generate_days(family_, r_.users, r_.vehicles, seeds);
+    baseline_eval_costs_ = greedy_costs_of(*baseline_, eval_, r_.batch, penalty_);
+  }
+
+  // AM, AMDKD at an epoch's end: the warm-up's end makes the policy the
+  // rollout baseline; later the policy replaces it when the t-test says so.
+  void update_rollout_baseline(Policy& policy, RlEpochFigures& f) {
+    if (!baseline_) {
+      baseline_ = clone_policy(policy);
+      draw_eval_days();
+    } else {
+      const std::vector<double> candidate = greedy_costs_of(policy, eval_, r_.batch, penalty_);
+      f.t_test_p = paired_t_test_lower(candidate, baseline_eval_costs_).p;
+      if (candidate_replaces_baseline(candidate, baseline_eval_costs_)) {
+        f.baseline_replaced = true;
+        baseline_ = clone_policy(policy);
+        ++eval_generation_;  // fresh evaluation days, so that the test does not overfit them
+        draw_eval_days();
+      }
+    }
+    (*baseline_)->eval();
+    save_model(baseline_path_, *baseline_, {{"algo", r_.algo}, {"role", "rollout baseline"}});
+    has_baseline_ = true;
+  }
+
+  const RlTrainRequest& r_;
+  const gen::Family family_;
+  const bool am_like_;
+  const double penalty_;
+  std::vector<Teacher>& teachers_;
+  const torch::Device device_;
+  const std::string baseline_path_;
+  Days valid_, eval_;
+  std::optional<Policy> baseline_;
+  std::vector<double> baseline_eval_costs_;
+  // The position's part of the algorithm (last.pt's meta).
+  double cost_sum_ = 0, baseline_sum_ = 0;  // over this epoch's steps so far
+  std::optional<double> ema_;               // the warm-up baseline
+  int eval_generation_ = 0;                 // which evaluation days the rollout baseline is tested on
+  bool has_baseline_ = false;               // baseline.pt holds the rollout baseline
+  std::vector<int> teacher_counts_;         // this epoch's
+  std::vector<double> teacher_p_;           // this epoch's teacher probabilities (set at its start)
+};
+
+}  // namespace
+
+RlTrainSummary train_rl(const RlTrainRequest& r) {
+  check_request(r);
+  const double penalty = r.algo != "pomo" ? r.vehicle_penalty : 0.0;
+  LoopRequest loop = loop_request(r);
+  loop.run_files = {"last.pt", "best.pt", "baseline.pt", "curve.csv", "config.json"};
+  loop.device = training_device(r.threads);
+  loop.config.d_h = r.d_h;
+  loop.config.layers = r.layers;
+  loop.config.heads = r.heads;
+  loop.config.ff_hidden = r.ff_hidden;
+  loop.config.inc_width = r.inc_width > 0 ? r.inc_width : r.users;
+  std::vector<Teacher> teachers = load_teachers(r, loop.config, loop.device, penalty);
+  loop.meta = {{"settings", settings_json(r, loop.config, teachers)},
+               {"trained_users", std::vector<int>{r.users}},
+               {"features", kFeaturesVersion},
+               {"algo", r.algo}};
+  Reinforce reinforce(r, teachers, loop.device);
+  return run_training_loop(loop, reinforce);
 }
 
 }  // namespace nctd::learn

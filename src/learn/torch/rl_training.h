@@ -20,7 +20,8 @@
 // After every epoch: greedy decoding of the validation days (family
 // request.family, seeds kRlValidFirstSeed..), Viol.% as decoded and after
 // Algorithm 3, mean OT, mean rollout cost; checkpoints as the supervised
-// trainer (learn/rl_train_request.h). best.pt: fewest Viol.% after repair,
+// trainer, in the same loop (learn/torch/training_loop.h; the files:
+// learn/rl_train_request.h). best.pt: fewest Viol.% after repair,
 // then the lowest mean OT.
 //
 // Determinism: weights from torch::manual_seed(seed); the days of step s of

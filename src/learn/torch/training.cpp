@@ -3,13 +3,9 @@
 #include <fmt/core.h>
 #include <fmt/ranges.h>
 
-#include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <map>
-#include <thread>
 
-#include "core/clock.h"
 #include "core/errors.h"
 #include "core/objective.h"
 #include "core/rng.h"
@@ -20,15 +16,18 @@
 #include "learn/features.h"
 #include "learn/label_set.h"
 #include "learn/post_process.h"
-#include "learn/run_directory.h"
 #include "learn/torch/checkpoint.h"
 #include "learn/torch/decoding.h"
+#include "learn/torch/training_loop.h"
 
 namespace nctd::learn {
 
+// The position's history in last.pt: the fields by their names.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(EpochFigures, epoch, steps, train_loss, valid_loss, valid_viol_pct,
+                                   valid_feasible_greedy_pct, valid_ot_ratio, seconds)
+
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
 struct Day {
@@ -152,88 +151,6 @@ Validation validate(Policy& policy, const std::vector<Day>& days, int batch) {
   return v;
 }
 
-json figures_json(const EpochFigures& f) {
-  return {{"epoch", f.epoch},
-          {"steps", f.steps},
-          {"train_loss", f.train_loss},
-          {"valid_loss", f.valid_loss},
-          {"valid_viol_pct", f.valid_viol_pct},
-          {"valid_feasible_greedy_pct", f.valid_feasible_greedy_pct},
-          {"valid_ot_ratio", f.valid_ot_ratio},
-          {"seconds", f.seconds}};
-}
-
-EpochFigures figures_from_json(const json& j) {
-  EpochFigures f;
-  f.epoch = j.at("epoch").get<int>();
-  f.steps = j.at("steps").get<long>();
-  f.train_loss = j.at("train_loss").get<double>();
-  f.valid_loss = j.at("valid_loss").get<double>();
-  f.valid_viol_pct = j.at("valid_viol_pct").get<double>();
-  f.valid_feasible_greedy_pct = j.at("valid_feasible_greedy_pct").get<double>();
-  f.valid_ot_ratio = j.at("valid_ot_ratio").get<double>();
-  f.seconds = j.at("seconds").get<double>();
-  return f;
-}
-
-// Lower is better: Viol.% first (a plan the facility can drive), then OT.
-bool better(const EpochFigures& a, const EpochFigures& b) {
-  if (a.valid_viol_pct != b.valid_viol_pct) return a.valid_viol_pct < b.valid_viol_pct;
-  return a.valid_ot_ratio < b.valid_ot_ratio;
-}
-
-std::string curve_csv(const std::vector<EpochFigures>& history) {
-  std::string s = "epoch,steps,train_loss,valid_loss,valid_viol_pct,valid_feasible_greedy_pct,valid_ot_ratio,seconds\n";
-  for (const EpochFigures& f : history)
-    s += fmt::format("{},{},{:.6f},{:.6f},{:.2f},{:.2f},{:.6f},{:.1f}\n", f.epoch, f.steps, f.train_loss, f.valid_loss,
-                     f.valid_viol_pct, f.valid_feasible_greedy_pct, f.valid_ot_ratio, f.seconds);
-  return s;
-}
-
-// Where a run stands; saved in last.pt's meta.
-struct Position {
-  int epochs_done = 0;
-  int batches_done = 0;  // of epoch epochs_done + 1
-  double loss_sum = 0;   // over those batches
-  long steps = 0;
-  double seconds = 0;  // training wall clock of earlier sessions and this one up to now
-  std::vector<EpochFigures> history;
-  int best_epoch = 0;
-};
-
-json position_json(const Position& p) {
-  json h = json::array();
-  for (const EpochFigures& f : p.history) h.push_back(figures_json(f));
-  return {{"epochs_done", p.epochs_done}, {"batches_done", p.batches_done},
-          {"loss_sum", p.loss_sum},       {"steps", p.steps},
-          {"seconds", p.seconds},         {"history", h},
-          {"best_epoch", p.best_epoch}};
-}
-
-Position position_from_json(const json& j) {
-  Position p;
-  p.epochs_done = j.at("epochs_done").get<int>();
-  p.batches_done = j.at("batches_done").get<int>();
-  p.loss_sum = j.at("loss_sum").get<double>();
-  p.steps = j.at("steps").get<long>();
-  p.seconds = j.at("seconds").get<double>();
-  for (const json& f : j.at("history")) p.history.push_back(figures_from_json(f));
-  p.best_epoch = j.at("best_epoch").get<int>();
-  return p;
-}
-
-// Settings as resuming compares them: label sets by content (not by the path
-// they were named by), and the features of runs saved before the version was
-// recorded as the first definition.
-json comparable(json settings) {
-  for (const char* key : {"labels", "validation"})
-    if (settings.contains(key) && settings[key].is_array())
-      for (json& set : settings[key]) set.erase("path");
-  if (!settings.contains("features")) settings["features"] = "nctd-features/1";
-  settings.erase("label_paths");  // information only
-  return settings;
-}
-
 // The settings that shape the curve; a resumed run must have the same.
 json settings_json(const TrainRequest& r, const PolicyConfig& config, const LoadedSets& train,
                    const LoadedSets& valid) {
@@ -246,6 +163,83 @@ json settings_json(const TrainRequest& r, const PolicyConfig& config, const Load
           {"learning_rate", r.learning_rate},
           {"seed", std::to_string(r.seed)}};
 }
+
+// The supervised step plugged into the training loop: teacher forcing along
+// epoch e's batches (epoch_batches), Adam; after the epoch the validation.
+class Supervised final : public TrainingAlgorithm<EpochFigures> {
+ public:
+  Supervised(const TrainRequest& r, const std::vector<Day>& train_days, const std::vector<Day>& valid_days,
+             std::string intro)
+      : r_(r), train_days_(train_days), valid_days_(valid_days), intro_(std::move(intro)) {}
+
+  // Label sets by content (not by the path they were named by), and the
+  // features of runs saved before the version was recorded as the first definition.
+  json comparable(json settings) const override {
+    for (const char* key : {"labels", "validation"})
+      if (settings.contains(key) && settings[key].is_array())
+        for (json& set : settings[key]) set.erase("path");
+    if (!settings.contains("features")) settings["features"] = "nctd-features/1";
+    settings.erase("label_paths");  // information only
+    return settings;
+  }
+  void save_position(json& position) const override { position["loss_sum"] = loss_sum_; }
+  void restore_position(const json& position) override { loss_sum_ = position.at("loss_sum").get<double>(); }
+  void start(Policy&) override {
+    if (r_.on_message) r_.on_message(intro_);
+  }
+  int begin_epoch(Policy&, int epoch, int) override {
+    batches_ = epoch_batches(train_days_, r_.batch, r_.seed, epoch);
+    return static_cast<int>(batches_.size());
+  }
+  void step(Policy& policy, torch::optim::Optimizer& optimizer, int, int index) override {
+    const std::vector<int>& batch = batches_[static_cast<size_t>(index)];
+    const torch::Tensor loss =
+        teacher_forcing_loss(policy, batch_of(train_days_, batch), sequences_of(train_days_, batch));
+    optimizer.zero_grad();
+    loss.backward();
+    optimizer.step();
+    loss_sum_ += loss.item<double>();
+  }
+  std::string running_figures(int done) const override { return fmt::format("loss {:.4f}", loss_sum_ / done); }
+  EpochFigures end_epoch(Policy& policy, int, int done) override {
+    EpochFigures f;
+    f.train_loss = loss_sum_ / std::max(1, done);
+    loss_sum_ = 0;
+    const Validation v = validate(policy, valid_days_, r_.batch);
+    f.valid_loss = v.loss;
+    f.valid_viol_pct = v.viol_pct;
+    f.valid_feasible_greedy_pct = v.feasible_greedy_pct;
+    f.valid_ot_ratio = v.ot_ratio;
+    return f;
+  }
+  std::string epoch_line(const EpochFigures& f) const override {
+    return fmt::format(
+        "train: epoch {} done: loss {:.4f}, valid loss {:.4f}, Viol. {:.1f}%, greedy feasible {:.1f}%, OT ratio "
+        "{:.4f}",
+        f.epoch, f.train_loss, f.valid_loss, f.valid_viol_pct, f.valid_feasible_greedy_pct, f.valid_ot_ratio);
+  }
+  // Lower is better: Viol.% first (a plan the facility can drive), then OT.
+  bool better(const EpochFigures& a, const EpochFigures& b) const override {
+    if (a.valid_viol_pct != b.valid_viol_pct) return a.valid_viol_pct < b.valid_viol_pct;
+    return a.valid_ot_ratio < b.valid_ot_ratio;
+  }
+  std::string curve_csv(const std::vector<EpochFigures>& history) const override {
+    std::string s =
+        "epoch,steps,train_loss,valid_loss,valid_viol_pct,valid_feasible_greedy_pct,valid_ot_ratio,seconds\n";
+    for (const EpochFigures& f : history)
+      s += fmt::format("{},{},{:.6f},{:.6f},{:.2f},{:.2f},{:.6f},{:.1f}\n", f.epoch, f.steps, f.train_loss,
+                       f.valid_loss, f.valid_viol_pct, f.valid_feasible_greedy_pct, f.valid_ot_ratio, f.seconds);
+    return s;
+  }
+
+ private:
+  const TrainRequest& r_;
+  const std::vector<Day>& train_days_;
+  const std::vector<Day>& valid_days_;
+  std::string intro_;
+  std::vector<std::vector<int>> batches_;  // this epoch's
+  double loss_sum_ = 0;                    // over its steps so far
+};
 
 }  // namespace
 
@@ -309,143 +303,30 @@ TrainSummary train(const TrainRequest& r) {
     throw InputError("--d-h", "must be a positive multiple of --heads");
   if (config.layers < 0 || config.ff_hidden < 1) throw InputError("--layers", "layers >= 0 and --ff-hidden >= 1");
 
-  const json settings = settings_json(r, config, train_sets, valid_sets);
-  make_run_directory(r.directory);
-  const RunLock lock(r.directory);
-  const std::string last_path = r.directory + "/last.pt", best_path = r.directory + "/best.pt";
-  if (r.force) remove_run_files(r.directory, {"last.pt", "best.pt", "curve.csv", "config.json"});
-
-  torch::set_num_threads(run_threads(r.threads));
-  const torch::Device device = default_device();
-  torch::manual_seed(r.seed);
-  Policy policy(config);
-  policy->to(device);
-  Position pos;
-  TrainSummary summary;
-  summary.device = device_name(device);
-
-  if (std::filesystem::exists(last_path) && !r.force) {
-    LoadedModel saved = load_model(last_path, device);
-    const json had = comparable(saved.meta.at("settings")), now = comparable(settings);
-    refuse_other_settings(had, now, r.directory);
-    policy = saved.policy;
-    pos = position_from_json(saved.meta.at("position"));
-    summary.resumed = true;
-    if (const std::string w = thread_change_warning(saved.meta, torch::get_num_threads()); !w.empty()) say(w);
-    say(fmt::format("train: resuming {} at epoch {} batch {} ({} steps done)", r.directory, pos.epochs_done + 1,
-                    pos.batches_done, pos.steps));
-  }
-
-  torch::optim::Adam optimizer(policy->parameters(), torch::optim::AdamOptions(r.learning_rate));
-  if (summary.resumed) load_optimizer(last_path, optimizer, device);
-
-  say(
-      fmt::format("train: {} training days (N = {}), {} validation days, {} without a sequence skipped; d_h {}, {} "
-                  "layers, {} heads, batch {}, lr {}, device {}, {} threads",
-                  train_sets.days.size(), fmt::join(sizes, "/"), valid_days.size(),
-                  train_sets.skipped_without_sequence + valid_sets.skipped_without_sequence, config.d_h, config.layers,
-                  config.heads, r.batch, r.learning_rate, summary.device, torch::get_num_threads()));
-
-  auto meta_of = [&](const Position& p) {
-    return json{{"settings", settings},
-                {"position", position_json(p)},
-                {"trained_users", sizes},
-                {"features", kFeaturesVersion},
-                {"feature_scaling",
-                 "x, y: Karney east-west / north-south distance from the day's min corner / d_max (planar: coordinate "
-                 "differences); TS, TG: (t - day start) / horizon, task: minutes / horizon, day start = earliest "
-                 "window opening, horizon = latest arrive_by - day start; wheel 0/1; inc rows padded or cut to "
-                 "inc_width"},
-                {"training_days", train_sets.days.size()},
-                {"threads", torch::get_num_threads()},
-                {"device", summary.device}};
-  };
-  auto save_last = [&] { save_model(last_path, policy, meta_of(pos), &optimizer); };
-  auto write_side_files = [&] {
-    io::write_text_file_atomic(r.directory + "/curve.csv", curve_csv(pos.history));
-    json c = meta_of(pos);
-    c["policy"] = policy_config_json(config);
-    io::write_text_file_atomic(r.directory + "/config.json", c.dump(2) + "\n");
-  };
-
-  const auto session_start = Clock::now();
-  const double seconds_before = pos.seconds;
-  auto now_seconds = [&] {
-    return seconds_before + std::chrono::duration<double>(Clock::now() - session_start).count();
-  };
-  long steps_this_run = 0;
-  auto last_message = Clock::now() - std::chrono::hours(1);
-  const auto session_steps_start = Clock::now();
-
-  for (int epoch = pos.epochs_done + 1; epoch <= r.epochs; ++epoch) {
-    const std::vector<std::vector<int>> batches = epoch_batches(train_sets.days, r.batch, r.seed, epoch);
-    for (int b = pos.batches_done; b < static_cast<int>(batches.size()); ++b) {
-      const bool stop =
-          (r.interrupt && r.interrupt->load()) || (r.stop_after_steps >= 0 && steps_this_run >= r.stop_after_steps);
-      if (stop) {
-        pos.seconds = now_seconds();
-        save_last();
-        write_side_files();
-        summary.history = pos.history;
-        summary.best_epoch = pos.best_epoch;
-        summary.interrupted = true;
-        say(fmt::format("train: stopped at epoch {} batch {}; {} keeps everything done, rerun to continue", epoch, b,
-                        last_path));
-        return summary;
-      }
-      policy->train();
-      const torch::Tensor loss = teacher_forcing_loss(policy, batch_of(train_sets.days, batches[b]),
-                                                      sequences_of(train_sets.days, batches[b]));
-      optimizer.zero_grad();
-      loss.backward();
-      optimizer.step();
-      pos.loss_sum += loss.item<double>();
-      pos.batches_done = b + 1;
-      ++pos.steps;
-      ++steps_this_run;
-      if (std::chrono::duration<double>(Clock::now() - last_message).count() >= r.progress_interval_s) {
-        last_message = Clock::now();
-        const double rate =
-            steps_this_run / std::max(1e-9, std::chrono::duration<double>(Clock::now() - session_steps_start).count());
-        const double left_epoch = (static_cast<double>(batches.size()) - pos.batches_done) / rate;
-        const double left_run =
-            left_epoch + static_cast<double>(r.epochs - epoch) * static_cast<double>(batches.size()) / rate;
-        say(fmt::format("train: epoch {}/{}, batch {}/{}, loss {:.4f}, {:.2f} steps/s, epoch ETA {}, run ETA {} [{}]",
-                        epoch, r.epochs, pos.batches_done, batches.size(), pos.loss_sum / pos.batches_done, rate,
-                        format_duration(left_epoch), format_duration(left_run), format_duration(now_seconds())));
-      }
-    }
-    EpochFigures f;
-    f.epoch = epoch;
-    f.steps = pos.steps;
-    f.train_loss = pos.loss_sum / std::max(1, pos.batches_done);
-    policy->eval();
-    const Validation v = validate(policy, valid_days, r.batch);
-    f.valid_loss = v.loss;
-    f.valid_viol_pct = v.viol_pct;
-    f.valid_feasible_greedy_pct = v.feasible_greedy_pct;
-    f.valid_ot_ratio = v.ot_ratio;
-    f.seconds = now_seconds();
-    pos.history.push_back(f);
-    pos.epochs_done = epoch;
-    pos.batches_done = 0;
-    pos.loss_sum = 0;
-    pos.seconds = f.seconds;
-    const bool is_best = pos.best_epoch == 0 || better(f, pos.history[static_cast<size_t>(pos.best_epoch - 1)]);
-    if (is_best) pos.best_epoch = epoch;
-    // best.pt first: a crash between the two leaves last.pt one epoch behind, which reruns that epoch.
-    if (is_best) save_model(best_path, policy, meta_of(pos));
-    save_last();
-    write_side_files();
-    say(
-        fmt::format("train: epoch {} done: loss {:.4f}, valid loss {:.4f}, Viol. {:.1f}%, greedy feasible {:.1f}%, "
-                    "OT ratio {:.4f}{} [{}]",
-                    epoch, f.train_loss, f.valid_loss, f.valid_viol_pct, f.valid_feasible_greedy_pct, f.valid_ot_ratio,
-                    is_best ? " (best)" : "", format_duration(f.seconds)));
-  }
-  summary.history = pos.history;
-  summary.best_epoch = pos.best_epoch;
-  return summary;
+  LoopRequest loop = loop_request(r);
+  loop.run_files = {"last.pt", "best.pt", "curve.csv", "config.json"};
+  loop.config = config;
+  loop.device = training_device(r.threads);
+  loop.step_word = "batch";
+  loop.steps_done_key = "batches_done";
+  loop.meta = {{"settings", settings_json(r, config, train_sets, valid_sets)},
+               {"policy", policy_config_json(config)},  // save_model sets it too; config.json shows it
+               {"trained_users", sizes},
+               {"features", kFeaturesVersion},
+               {"feature_scaling",
+                "x, y: Karney east-west / north-south distance from the day's min corner / d_max (planar: coordinate "
+                "differences); TS, TG: (t - day start) / horizon, task: minutes / horizon, day start = earliest "
+                "window opening, horizon = latest arrive_by - day start; wheel 0/1; inc rows padded or cut to "
+                "inc_width"},
+               {"training_days", train_sets.days.size()}};
+  const std::string intro = fmt::format(
+      "train: {} training days (N = {}), {} validation days, {} without a sequence skipped; d_h {}, {} layers, {} "
+      "heads, batch {}, lr {}, device {}, {} threads",
+      train_sets.days.size(), fmt::join(sizes, "/"), valid_days.size(),
+      train_sets.skipped_without_sequence + valid_sets.skipped_without_sequence, config.d_h, config.layers,
+      config.heads, r.batch, r.learning_rate, device_name(loop.device), torch::get_num_threads());
+  Supervised supervised(r, train_sets.days, valid_days, intro);
+  return run_training_loop(loop, supervised);
 }
 
 }  // namespace nctd::learn

@@ -3,7 +3,8 @@
 // forcing along the labels, cross-entropy averaged over B x T, Adam; after
 // every epoch a validation pass (teacher-forcing loss, and greedy decoding +
 // Algorithm 3 on held-out days: Viol.% and OT against the labels') and
-// checkpoints. The request and the run directory's files: learn/train_request.h.
+// checkpoints. The request and the run directory's files: learn/train_request.h;
+// the loop (run directory, resuming, stop token): learn/torch/training_loop.h.
 //
 // Determinism: the weights start from torch::manual_seed(seed); epoch e's
 // batch order comes from the project's Rng seeded from (seed, e); batches
