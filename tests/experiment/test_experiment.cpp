@@ -3,7 +3,6 @@
 // duplicating a cell, shards merged equal one run, and the report's numbers
 // equal a hand computation.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -16,22 +15,14 @@
 #include "experiment/report.h"
 #include "experiment/runner.h"
 #include "experiment/store.h"
+#include "support/temp_dir.h"
 
 namespace nctd::experiment {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("nctd-" + name + "-" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string operator/(const std::string& f) const { return (path / f).string(); }
-};
+using nctd::testing::TempDir;
 
 // Iteration budgets only: the cells' results do not depend on the load, so runs can be compared exactly.
 const char* kConfig = R"({"format": "nctd-experiment/1", "name": "t",

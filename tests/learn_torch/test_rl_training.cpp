@@ -5,11 +5,8 @@
 // name, and the methods through the engine's one solve().
 #include <gtest/gtest.h>
 #include <torch/torch.h>
-#include <unistd.h>
 
-#include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <cstdio>
 
 #include "core/errors.h"
 #include "core/evaluator.h"
@@ -23,22 +20,12 @@
 #include "learn/torch/reinforce.h"
 #include "learn/torch/rl_inference.h"
 #include "learn/torch/rl_training.h"
+#include "training_fixtures.h"
 
 namespace nctd {
 namespace {
 
-namespace fs = std::filesystem;
-
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("nctd-" + name + "-" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string operator/(const std::string& f) const { return (path / f).string(); }
-};
+using testing::TempDir;
 
 learn::RlTrainRequest tiny(const std::string& algo, const std::string& dir) {
   learn::RlTrainRequest r;
@@ -46,48 +33,16 @@ learn::RlTrainRequest tiny(const std::string& algo, const std::string& dir) {
   r.family = "uniform";
   r.users = 6;
   r.directory = dir;
-  r.d_h = 16;
-  r.heads = 2;
-  r.layers = 1;
-  r.ff_hidden = 32;
-  r.epochs = 3;
+  testing::make_tiny(r);
   r.steps_per_epoch = 3;
   r.batch = algo == "pomo" ? 2 : 4;
   r.eval_days = 6;
   r.valid_days = 4;
-  r.learning_rate = 1e-3;
-  r.threads = 1;
   return r;
 }
 
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string curve_without_seconds(const std::string& path) {
-  std::istringstream in(read(path));
-  std::string line, out;
-  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
-
-void expect_same_weights(const std::string& a, const std::string& b) {
-  learn::LoadedModel ma = learn::load_model(a), mb = learn::load_model(b);
-  const auto pa = ma.policy->named_parameters(), pb = mb.policy->named_parameters();
-  ASSERT_EQ(pa.size(), pb.size());
-  for (const auto& item : pa) EXPECT_TRUE(torch::equal(item.value(), pb[item.key()])) << item.key();
-}
-
 void expect_refused(const learn::RlTrainRequest& r, const std::string& words) {
-  try {
-    learn::train_rl(r);
-    FAIL() << "accepted; expected a refusal mentioning " << words;
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
-  }
+  testing::expect_refused(&learn::train_rl, r, words);
 }
 
 // Two tiny AM teachers (uniform, clustered) shared by the AMDKD tests.
@@ -117,16 +72,13 @@ TEST_F(RlTraining, AmWarmsUpThenTestsItsRolloutBaselineEachEpoch) {
   TempDir run("rl-am-files");
   const learn::RlTrainSummary s = learn::train_rl(tiny("am", run / "r"));
   ASSERT_EQ(s.history.size(), 3u);
-  for (const char* f : {"last.pt", "best.pt", "baseline.pt", "curve.csv", "config.json"})
-    EXPECT_TRUE(fs::exists(run / ("r/" + std::string(f)))) << f;
+  testing::expect_run_files(run / "r", {"last.pt", "best.pt", "baseline.pt", "curve.csv", "config.json"}, 3);
   EXPECT_EQ(s.history[0].t_test_p, 1);  // the warm-up epoch has no rollout baseline to test
   for (size_t e = 1; e < 3; ++e) {
     EXPECT_GE(s.history[e].t_test_p, 0);
     EXPECT_LE(s.history[e].t_test_p, 1);
   }
   EXPECT_EQ(s.history.back().steps, 9);
-  const std::string curve = read(run / "r/curve.csv");
-  EXPECT_EQ(std::count(curve.begin(), curve.end(), '\n'), 4);
   const learn::LoadedModel m = learn::load_model(run / "r/best.pt");
   EXPECT_EQ(m.meta["algo"], "am");
   EXPECT_EQ(m.meta["settings"]["family"], "uniform");
@@ -140,18 +92,10 @@ TEST_F(RlTraining, AResumedRunContinuesExactlyForEachAlgorithm) {
     auto request = [&](const std::string& dir) {
       return std::string(algo) == "amdkd" ? student(dir) : tiny(algo, dir);
     };
-    learn::train_rl(request(run / "whole"));
-    learn::RlTrainRequest first = request(run / "parts");
-    first.stop_after_steps = 4;  // mid-epoch 2
-    const learn::RlTrainSummary a = learn::train_rl(first);
-    EXPECT_TRUE(a.interrupted);
-    EXPECT_EQ(a.history.size(), 1u);
-    const learn::RlTrainSummary b = learn::train_rl(request(run / "parts"));
-    EXPECT_TRUE(b.resumed);
-    EXPECT_FALSE(b.interrupted);
-    EXPECT_EQ(curve_without_seconds(run / "parts/curve.csv"), curve_without_seconds(run / "whole/curve.csv"));
-    expect_same_weights(run / "parts/last.pt", run / "whole/last.pt");
-    if (std::string(algo) != "pomo") expect_same_weights(run / "parts/baseline.pt", run / "whole/baseline.pt");
+    const bool keeps_baseline = std::string(algo) != "pomo";
+    testing::expect_resumed_run_continues_exactly(
+        &learn::train_rl, request, run,
+        keeps_baseline ? std::vector<std::string>{"last.pt", "baseline.pt"} : std::vector<std::string>{"last.pt"});
   }
 }
 
@@ -195,13 +139,9 @@ TEST_F(RlTraining, RefusesBadRequestsByName) {
   r.teachers = {run / "pomo/best.pt"};
   expect_refused(r, "not a teacher");
   // A run with other settings is refused by the setting's name.
-  learn::RlTrainRequest a = tiny("am", run / "a");
-  a.epochs = 1;
-  learn::train_rl(a);
-  a.vehicle_penalty = 5;
-  expect_refused(a, "vehicle_penalty");
-  a.force = true;
-  EXPECT_FALSE(learn::train_rl(a).resumed);
+  testing::expect_other_settings_refused(
+      &learn::train_rl, tiny("am", run / "a"), [](learn::RlTrainRequest& q) { q.vehicle_penalty = 5; },
+      "vehicle_penalty");
 }
 
 Instance day_of(gen::Family family, int users, uint64_t seed) {
@@ -239,12 +179,17 @@ TEST_F(RlTraining, DecodingCountsAndTheBestIsTheEvaluatorsBest) {
   EXPECT_EQ(learn::rl_decode(m.policy, day, objective, o).decodings, 1);
 }
 
-TEST_F(RlTraining, MethodsRunThroughSolveAndPomoRefusesSamples) {
+// am, pomo and amdkd in the engine's registry, once a process.
+void register_rl_methods() {
   static bool registered = false;
   if (!registered)
     for (const char* algo : {"am", "pomo", "amdkd"})
       engine::register_method(learn::rl_method(algo, &learn::run_rl_model));
   registered = true;
+}
+
+TEST_F(RlTraining, MethodsRunThroughSolveAndPomoRefusesSamples) {
+  register_rl_methods();
   const Instance day = day_of(gen::Family::Uniform, 6, 77);
   for (const char* algo : {"am", "pomo", "amdkd"}) {
     SCOPED_TRACE(algo);
@@ -281,11 +226,7 @@ namespace {
 // and plans the bundled N = 20 day feasibly the way docs/RESULTS.md measures it (AM: 64 samples + Algorithm
 // 3; POMO: every start x 8 augmentations + Algorithm 3; AMDKD: as AM), the plan accepted by the evaluator.
 TEST(ShippedRlModels, PlanTheBundledExampleFeasibly) {
-  static bool registered = false;
-  if (!registered)
-    for (const char* algo : {"am", "pomo", "amdkd"})
-      engine::register_method(learn::rl_method(algo, &learn::run_rl_model));
-  registered = true;
+  register_rl_methods();
   const Instance day = io::load_instance(std::string(NCTD_SOURCE_DIR) + "/examples/maebashi-sim-20-0001.json");
   for (const char* algo : {"am", "pomo", "amdkd"}) {
     SCOPED_TRACE(algo);

@@ -5,11 +5,9 @@
 // engine's one solve() giving plans the evaluator accepts.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "core/errors.h"
 #include "core/evaluator.h"
@@ -23,23 +21,14 @@
 #include "learn/torch/inference.h"
 #include "learn/torch/model_checksum.h"
 #include "learn/torch/training.h"
+#include "training_fixtures.h"
 
 namespace nctd {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path path;
-  // The process id keeps ctest's parallel test processes apart.
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("nctd-" + name + "-" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string operator/(const std::string& f) const { return (path / f).string(); }
-};
+using testing::TempDir;
 
 // A tiny finished label set: uniform days of `users` users, search labels at a fixed budget.
 std::string make_labels(const TempDir& dir, const std::string& name, int users, int count, uint64_t first_seed) {
@@ -61,37 +50,9 @@ learn::TrainRequest tiny_request(const std::string& labels, const std::string& v
   r.label_sets = {labels};
   r.valid_sets = {valid};
   r.directory = dir;
-  r.d_h = 16;
-  r.heads = 2;
-  r.layers = 1;
-  r.ff_hidden = 32;
-  r.epochs = 3;
+  testing::make_tiny(r);
   r.batch = 3;
-  r.learning_rate = 1e-3;
-  r.threads = 1;
   return r;
-}
-
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// The CSV without its last column (seconds: a measurement).
-std::string curve_without_seconds(const std::string& path) {
-  std::istringstream in(read(path));
-  std::string line, out;
-  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
-
-void expect_same_weights(const std::string& a, const std::string& b) {
-  learn::LoadedModel ma = learn::load_model(a), mb = learn::load_model(b);
-  const auto pa = ma.policy->named_parameters(), pb = mb.policy->named_parameters();
-  ASSERT_EQ(pa.size(), pb.size());
-  for (const auto& item : pa) EXPECT_TRUE(torch::equal(item.value(), pb[item.key()])) << item.key();
 }
 
 class Training : public ::testing::Test {
@@ -122,11 +83,7 @@ TEST_F(Training, WritesTheRunsFilesWithOneCurveRowPerEpoch) {
     EXPECT_GT(f.valid_loss, 0.01) << "epoch " << f.epoch;
     EXPECT_LT(f.valid_loss, 3 * f.train_loss + 1) << "epoch " << f.epoch;
   }
-  for (const char* f : {"last.pt", "best.pt", "curve.csv", "config.json"})
-    EXPECT_TRUE(fs::exists(run / ("r/" + std::string(f)))) << f;
-  const std::string curve = read(run / "r/curve.csv");
-  EXPECT_EQ(std::count(curve.begin(), curve.end(), '\n'), 4);
-  EXPECT_EQ(curve.substr(0, 6), "epoch,");
+  testing::expect_run_files(run / "r", {"last.pt", "best.pt", "curve.csv", "config.json"}, 3);
   // best.pt is a model the method can load, with the training sizes recorded.
   const learn::LoadedModel m = learn::load_model(run / "r/best.pt");
   EXPECT_EQ(m.policy->config().d_h, 16);
@@ -136,18 +93,9 @@ TEST_F(Training, WritesTheRunsFilesWithOneCurveRowPerEpoch) {
 
 TEST_F(Training, AResumedRunContinuesExactlyTheUninterruptedCurve) {
   TempDir run("training-resume");
-  learn::train(tiny_request(train_, valid_, run / "whole"));
-  learn::TrainRequest first = tiny_request(train_, valid_, run / "parts");
-  first.stop_after_steps = 4;  // mid-epoch 2
-  const learn::TrainSummary a = learn::train(first);
-  EXPECT_TRUE(a.interrupted);
-  EXPECT_EQ(a.history.size(), 1u);
-  const learn::TrainSummary b = learn::train(tiny_request(train_, valid_, run / "parts"));
-  EXPECT_TRUE(b.resumed);
-  EXPECT_FALSE(b.interrupted);
-  EXPECT_EQ(curve_without_seconds(run / "parts/curve.csv"), curve_without_seconds(run / "whole/curve.csv"));
-  expect_same_weights(run / "parts/last.pt", run / "whole/last.pt");
-  expect_same_weights(run / "parts/best.pt", run / "whole/best.pt");
+  testing::expect_resumed_run_continues_exactly(
+      &learn::train, [&](const std::string& dir) { return tiny_request(train_, valid_, dir); }, run,
+      {"last.pt", "best.pt"});
 }
 
 // Issue 31, item 21: last.pt resumes a run with Adam's state, which the weights' checksum does not cover. Its
@@ -171,7 +119,7 @@ TEST_F(Training, DamagedOptimiserStateInLastPtIsRefusedAndAnOldCheckpointGetsIts
   }
   ASSERT_TRUE(largest.defined());
   ASSERT_GE(largest.nbytes(), 64u);
-  std::string bytes = read(last);
+  std::string bytes = testing::read_file(last);
   const size_t at = bytes.find(std::string(static_cast<const char*>(largest.data_ptr()), 64));
   ASSERT_NE(at, std::string::npos);
   for (size_t i = at; i < at + std::min<size_t>(4096, largest.nbytes()); ++i)
@@ -218,7 +166,7 @@ TEST_F(Training, DamagedOptimiserStateInLastPtIsRefusedAndAnOldCheckpointGetsIts
   const learn::LoadedModel sealed = learn::load_model(old);
   EXPECT_TRUE(sealed.meta.contains(learn::kWeightsChecksumKey));
   EXPECT_TRUE(sealed.meta.contains("optimizer_crc32"));
-  expect_same_weights(old, last);
+  testing::expect_same_weights(old, last);
   torch::optim::Adam resealed(sealed.policy->parameters());
   learn::load_optimizer(old, resealed);
   EXPECT_NE(learn::add_model_checksum(old).find("checksum verified"), std::string::npos);
@@ -226,18 +174,9 @@ TEST_F(Training, DamagedOptimiserStateInLastPtIsRefusedAndAnOldCheckpointGetsIts
 
 TEST_F(Training, ARunWithOtherSettingsIsRefusedByName) {
   TempDir run("training-settings");
-  learn::TrainRequest r = tiny_request(train_, valid_, run / "r");
-  r.epochs = 1;
-  learn::train(r);
-  r.learning_rate = 5e-4;
-  try {
-    learn::train(r);
-    FAIL() << "accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("learning_rate"), std::string::npos) << e.what();
-  }
-  r.force = true;  // starts afresh
-  EXPECT_FALSE(learn::train(r).resumed);
+  testing::expect_other_settings_refused(
+      &learn::train, tiny_request(train_, valid_, run / "r"), [](learn::TrainRequest& r) { r.learning_rate = 5e-4; },
+      "learning_rate");
 }
 
 TEST_F(Training, ForceStartsAfreshAndLeavesNothingOfTheOldRun) {
@@ -268,13 +207,7 @@ TEST_F(Training, ResumesWhateverPathNamesTheSameLabels) {
 
 TEST_F(Training, RefusesValidationDaysThatAreTrainingDays) {
   TempDir run("training-overlap");
-  learn::TrainRequest r = tiny_request(train_, train_, run / "r");
-  try {
-    learn::train(r);
-    FAIL() << "accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("also training days"), std::string::npos) << e.what();
-  }
+  testing::expect_refused(&learn::train, tiny_request(train_, train_, run / "r"), "also training days");
 }
 
 TEST_F(Training, RefusesAFileThatIsNotAModel) {

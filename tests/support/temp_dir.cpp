@@ -1,0 +1,20 @@
+#include "support/temp_dir.h"
+
+#include <unistd.h>
+
+namespace nctd::testing {
+
+namespace fs = std::filesystem;
+
+TempDir::TempDir(const std::string& name)
+    : path(fs::temp_directory_path() / ("nctd-" + name + "-" + std::to_string(::getpid()))) {
+  fs::remove_all(path);
+  fs::create_directories(path);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;  // a destructor must not throw
+  fs::remove_all(path, ec);
+}
+
+}  // namespace nctd::testing
