@@ -7,11 +7,9 @@
 // torch::manual_seed(seed), Adam, resuming from last.pt (settings compared,
 // weights, optimiser state and position restored), the stop token (an
 // interrupt or stop_after_steps: last.pt keeps everything done), progress
-// lines with ETAs, and after every epoch the history, best.pt (best first: a
-// crash between the two leaves last.pt an epoch behind, which reruns that
-// epoch), last.pt, curve.csv and config.json. The algorithm
-// (TrainingAlgorithm) does its steps, its running figures, its validation
-// and its own part of the position.
+// lines with ETAs, and after every epoch the history, best.pt, last.pt,
+// curve.csv and config.json. The algorithm (TrainingAlgorithm) does its
+// steps, its running figures, its validation and its part of the position.
 #include <fmt/core.h>
 #include <torch/torch.h>
 
@@ -224,6 +222,7 @@ TrainingSummary<Figures> run_training_loop(const LoopRequest& r, TrainingAlgorit
     const bool is_best =
         pos.best_epoch == 0 || algorithm.better(f, summary.history[static_cast<size_t>(pos.best_epoch - 1)]);
     if (is_best) pos.best_epoch = epoch;
+    // best.pt first: a crash between the two leaves last.pt an epoch behind, which reruns that epoch.
     if (is_best) save_model(best_path, policy, meta());
     save_last_and_side_files();
     r.say(fmt::format("{}{} [{}]", algorithm.epoch_line(f), is_best ? " (best)" : "", format_duration(f.seconds)));
