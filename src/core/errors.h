@@ -1,5 +1,5 @@
 #pragma once
-// The project's small error taxonomy (ARCHITECTURE.md point 6, after VROOM's
+// The project's small error taxonomy (docs/ARCHITECTURE.md point 6, after VROOM's
 // utils/exception.h). Each error carries its process exit code and its HTTP
 // status, so the CLI and the service map them the same way, in one place.
 #include <stdexcept>

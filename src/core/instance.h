@@ -1,6 +1,6 @@
 #pragma once
 // The day's problem (SPEC §1), immutable and validated on construction
-// (ARCHITECTURE.md point 1). Node 0 is the facility, nodes 1..N the users in
+// (docs/ARCHITECTURE.md point 1). Node 0 is the facility, nodes 1..N the users in
 // listed order; vehicles are 0..K-1 in listed order.
 //
 // An Instance is built from (InstanceSpec, TravelMatrix): the spec is the day

@@ -1,5 +1,5 @@
 #pragma once
-// The one objective of SPEC §3, apart from the data (ARCHITECTURE.md, after
+// The one objective of SPEC §3, apart from the data (docs/ARCHITECTURE.md, after
 // PyVRP's CostEvaluator): its weights, the cost of a route from its figures,
 // the cost of a plan from the sum and max of route costs, deltas, the
 // (MeanOT, MaxOT) vector for multi-objective methods, and the tolerance that

@@ -1,6 +1,6 @@
 #pragma once
 // The timed route rules of SPEC §2-3 as segments that merge in O(1)
-// (ARCHITECTURE.md point 2, after PyVRP's DurationSegment). One fold for the
+// (docs/ARCHITECTURE.md point 2, after PyVRP's DurationSegment). One fold for the
 // whole project: the evaluator computes every route's figures with it, and
 // the search's SegmentModel (search/segment.h) merges the same segments when
 // it scores moves, so the two cannot disagree on cost or timing.

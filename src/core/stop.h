@@ -1,5 +1,5 @@
 #pragma once
-// When a method must stop (ARCHITECTURE.md, after PyVRP's pyvrp/stop): one
+// When a method must stop (docs/ARCHITECTURE.md, after PyVRP's pyvrp/stop): one
 // token per run that a time limit, an iteration limit, a no-improvement limit,
 // a programmatic request and a user's interrupt (SIGINT/SIGTERM, through an
 // atomic flag the signal handler sets) all trip. Methods poll it often

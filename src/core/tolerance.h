@@ -1,5 +1,5 @@
 #pragma once
-// One tolerance for every comparison of times and costs (ARCHITECTURE.md
+// One tolerance for every comparison of times and costs (docs/ARCHITECTURE.md
 // point 12). Times are minutes as doubles (geodesic travel times are not
 // integral); a constraint holds when it is violated by at most kTimeEps.
 namespace nctd {

@@ -1,5 +1,5 @@
 #pragma once
-// Method options declared once (ARCHITECTURE.md point 7, after HiGHS's
+// Method options declared once (docs/ARCHITECTURE.md point 7, after HiGHS's
 // HighsOptions): name, type, bounds, default and help. The CLI builds its
 // flags from these declarations, the service will read the same names from
 // JSON, and every value is parsed and range-checked here, so "--threads 0",

@@ -1,5 +1,5 @@
 #pragma once
-// The method registry (ARCHITECTURE.md, after VROOM's Input::solve): each
+// The method registry (docs/ARCHITECTURE.md, after VROOM's Input::solve): each
 // method is a name, a summary, the options it reads (declared once in
 // option_table()), its default time limit and a function. A new method plugs
 // in here (registry.cpp's list), not into the CLI, the benchmarks or the

@@ -1,6 +1,6 @@
 #pragma once
 // One CBC branch-and-cut run on a LinearProgram, with CBC's codes mapped
-// once to our Status (ARCHITECTURE.md point 8).
+// once to our Status (docs/ARCHITECTURE.md point 8).
 #include <functional>
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The small interface every local-search operator implements (ARCHITECTURE.md
+// The small interface every local-search operator implements (docs/ARCHITECTURE.md
 // point 3, after PyVRP's LocalSearchOperator): evaluate, apply, name,
 // counters. One operator per file (op_*.cpp).
 //

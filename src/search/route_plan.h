@@ -1,6 +1,6 @@
 #pragma once
 // A move described as new contents for up to two slots, each a concatenation
-// of pieces of the current routes and single users (ARCHITECTURE.md point 3).
+// of pieces of the current routes and single users (docs/ARCHITECTURE.md point 3).
 // SearchState scores a Plan with segments (O(1) per prefix/suffix piece) and
 // operators apply it from the same description, so the scored and the
 // applied sequences cannot differ.

@@ -1,5 +1,5 @@
 #pragma once
-// The fast, unguarded plan the search works on (ARCHITECTURE.md point 4): one
+// The fast, unguarded plan the search works on (docs/ARCHITECTURE.md point 4): one
 // slot per vehicle (slot k is vehicle k; an empty slot is an unused vehicle),
 // with prefix/suffix segments per route so that moves are scored in O(1), the
 // objective's parts (sum and max of OT over all NV vehicles), and the users

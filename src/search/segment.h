@@ -1,5 +1,5 @@
 #pragma once
-// Route segments that merge in O(1) (ARCHITECTURE.md point 2, after PyVRP's
+// Route segments that merge in O(1) (docs/ARCHITECTURE.md point 2, after PyVRP's
 // DurationSegment / LoadSegment). A Segment summarises a run of consecutive
 // users so that any insertion, removal or exchange is scored by merging
 // before(i) + [new nodes] + after(j) without touching the route.

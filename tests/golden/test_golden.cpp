@@ -1,4 +1,4 @@
-// Golden runs (ARCHITECTURE.md point 10, after HGS-CVRP's TestExecutable):
+// Golden runs (docs/ARCHITECTURE.md point 10, after HGS-CVRP's TestExecutable):
 // fixed days (committed files, so a generator change cannot move them), a
 // fixed seed and iteration budget, through solve() and the method registry,
 // and the plan each run produced when it was recorded. A change to the search
