@@ -11,6 +11,7 @@ file(GLOB support_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.c
 add_library(nctd_test_support STATIC ${support_srcs})
 target_include_directories(nctd_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nctd_test_support PUBLIC nctd_core nctd_io GTest::gtest GTest::gmock)
+target_compile_definitions(nctd_test_support PRIVATE NCTD_BINARY="$<TARGET_FILE:nctd>")  # support/cli_run.h
 
 set(deps_core nctd_core)
 set(deps_io nctd_io)

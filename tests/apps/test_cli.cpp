@@ -16,29 +16,15 @@
 #include <utility>
 #include <vector>
 
+#include "support/cli_run.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;  // stdout and stderr together
-};
-
-// Runs a shell command line; stdout and stderr together.
-CliRun run_command(const std::string& command) {
-  const std::string cmd = command + " 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  if (!p) throw std::runtime_error("popen failed");
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using nctd::testing::CliRun;
+using nctd::testing::run_command;
 
 CliRun run(const std::string& args) { return run_command(std::string(NCTD_BINARY) + " " + args); }
 
@@ -46,7 +32,7 @@ CliRun run(const std::string& args) { return run_command(std::string(NCTD_BINARY
 // command that hangs (reading a FIFO) fails the test (exit 124) instead of
 // stalling it.
 CliRun run_bounded(const std::string& args, const std::string& env = "") {
-  return run_command(env + " timeout 20 " + std::string(NCTD_BINARY) + " " + args);
+  return nctd::testing::run_nctd(args, 20, env);
 }
 
 class Cli : public ::testing::Test {

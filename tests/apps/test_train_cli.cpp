@@ -16,27 +16,16 @@
 #include <utility>
 #include <vector>
 
+#include "support/cli_run.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliResult {
-  int code;
-  std::string out;  // stdout and stderr together
-};
+using CliResult = nctd::testing::CliRun;
 
-CliResult nctd(const std::string& args) {
-  const std::string cmd = "timeout 120 " + std::string(NCTD_BINARY) + " " + args + " 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  if (!p) throw std::runtime_error("popen failed");
-  std::string out;
-  std::array<char, 4096> buf;
-  for (size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) out.append(buf.data(), n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+CliResult nctd(const std::string& args) { return nctd::testing::run_nctd(args, 120); }
 
 class TrainCli : public ::testing::Test {
  protected:

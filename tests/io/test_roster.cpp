@@ -14,25 +14,14 @@
 #include "io/instance_json.h"
 #include "io/roster.h"
 #include "io/text_encoding.h"
+#include "support/temp_dir.h"
 
 namespace nctd::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("nctd-" + name + "-" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name, std::ios::binary) << text;
-    return (path / name).string();
-  }
-};
+using nctd::testing::TempDir;
 
 TEST(Csv, QuotesCommasLineBreaksBomAndCrlf) {
   const std::string text =

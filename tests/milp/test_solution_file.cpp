@@ -16,6 +16,7 @@
 #include "milp/milp.h"
 #include "milp/solution_file.h"
 #include "milp_fixtures.h"
+#include "support/temp_dir.h"
 #include "support/test_support.h"
 
 namespace nctd {
@@ -24,13 +25,6 @@ namespace {
 using namespace nctd::milp;  // the layer under test
 
 namespace fs = std::filesystem;
-
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("nctd_solfile_" + std::to_string(::getpid()));
-  TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
@@ -47,8 +41,8 @@ double cbc_objective(const std::string& text) {
   return std::stod(text.substr(at + 15));
 }
 
-void expect_scored_as_cbc(const Instance& inst, const std::string& tag, const TempDir& dir) {
-  const std::string mps = dir.file(tag + ".mps"), sol = dir.file(tag + ".sol");
+void expect_scored_as_cbc(const Instance& inst, const std::string& tag, const testing::TempDir& dir) {
+  const std::string mps = (dir / tag + ".mps"), sol = (dir / tag + ".sol");
   export_milp(inst, testing::exact_options(), mps, "");
   const std::string text = solve_with_cbc_program(mps, sol);
   ASSERT_EQ(text.rfind("Optimal", 0), 0u) << tag << ":\n" << text.substr(0, 200);
@@ -68,17 +62,16 @@ void expect_scored_as_cbc(const Instance& inst, const std::string& tag, const Te
 }
 
 TEST(ImportSolution, TheWorkedExampleSolvedByTheCbcProgramScoresAsCbcSays) {
-  TempDir dir;
+  testing::TempDir dir("solfile");
   expect_scored_as_cbc(testing::worked_example(), "worked", dir);
-  const ImportedSolution imported =
-      import_solver_solution(testing::worked_example(), Objective::of(testing::worked_example()),
-                             dir.file("worked.mps"), dir.file("worked.sol"));
+  const ImportedSolution imported = import_solver_solution(
+      testing::worked_example(), Objective::of(testing::worked_example()), (dir / "worked.mps"), (dir / "worked.sol"));
   EXPECT_NEAR(evaluate(testing::worked_example(), imported.plan).objective, 31.933333, 1e-5);  // SPEC §3's optimum
   EXPECT_EQ(imported.plan.method, "milp-import");
 }
 
 TEST(ImportSolution, RandomDaysSolvedByTheCbcProgramScoreAsCbcSays) {
-  TempDir dir;
+  testing::TempDir dir("solfile");
   int solved = 0;
   for (uint64_t seed = 410; seed < 418; ++seed) {
     testing::RandomInstanceOptions ro;
@@ -93,9 +86,9 @@ TEST(ImportSolution, RandomDaysSolvedByTheCbcProgramScoreAsCbcSays) {
 
 // The same values in the other solvers' layouts give the same plan.
 TEST(ImportSolution, HighsGurobiAndScipFilesGiveTheSamePlan) {
-  TempDir dir;
+  testing::TempDir dir("solfile");
   const Instance inst = testing::worked_example();
-  const std::string mps = dir.file("w.mps"), sol = dir.file("w.sol");
+  const std::string mps = (dir / "w.mps"), sol = (dir / "w.sol");
   export_milp(inst, testing::exact_options(), mps, "");
   solve_with_cbc_program(mps, sol);
   const ImportedSolution cbc = import_solver_solution(inst, Objective::of(inst), mps, sol);
@@ -140,10 +133,10 @@ void expect_error(const std::string& what, const std::string& part) {
 }
 
 TEST(ImportSolution, RefusesAnotherDaysModelOtherWeightsAndBrokenFiles) {
-  TempDir dir;
+  testing::TempDir dir("solfile");
   const Instance inst = testing::worked_example();
   const Objective objective = Objective::of(inst);
-  const std::string mps = dir.file("w.mps"), sol = dir.file("w.sol");
+  const std::string mps = (dir / "w.mps"), sol = (dir / "w.sol");
   export_milp(inst, testing::exact_options(), mps, "");
   const std::string good = solve_with_cbc_program(mps, sol);
 
@@ -196,9 +189,9 @@ TEST(ImportSolution, RefusesAnotherDaysModelOtherWeightsAndBrokenFiles) {
   // Every arc 0: no routes cover the users.
   write(sol, "Optimal - objective value 0\n");
   expect_error(error_of(inst, objective, mps, sol), "do not form a plan");
-  write(dir.file("bad.mps"), "NAME x\nROWS\n garbage\n");
-  expect_error(error_of(inst, objective, dir.file("bad.mps"), sol), "not a readable MPS file");
-  expect_error(error_of(inst, objective, dir.file("missing.mps"), sol), "missing.mps");
+  write((dir / "bad.mps"), "NAME x\nROWS\n garbage\n");
+  expect_error(error_of(inst, objective, (dir / "bad.mps"), sol), "not a readable MPS file");
+  expect_error(error_of(inst, objective, (dir / "missing.mps"), sol), "missing.mps");
 }
 
 }  // namespace

@@ -15,6 +15,8 @@ struct TempDir {
   TempDir& operator=(const TempDir&) = delete;
   // The path of a file (or directory) inside it.
   std::string operator/(const std::string& file) const { return (path / file).string(); }
+  // Writes text (bytes as given) to a file inside it; returns its path.
+  std::string write(const std::string& file, const std::string& text) const;
 };
 
 }  // namespace nctd::testing
