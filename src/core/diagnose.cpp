@@ -8,6 +8,7 @@
 #include "core/clock.h"
 #include "core/evaluator.h"
 #include "core/fmt_detail.h"
+#include "core/pairs.h"
 #include "core/tolerance.h"
 
 namespace nctd {
@@ -134,7 +135,7 @@ std::vector<std::vector<bool>> sharing_conflicts(const Instance& inst) {
       for (int k = 0; k < inst.num_vehicles() && !seats; ++k)
         seats = inst.wheelchair_seats(k) >= need(i, true) + need(j, true) &&
                 inst.normal_seats(k) >= need(i, false) + need(j, false);
-      conflict[i][j] = conflict[j][i] = inst.incompatible(i, j) || !seats;
+      conflict[i][j] = conflict[j][i] = conflicts(inst, i, j) || !seats;
     }
   if (n > kConflictTimeUsers) return conflict;
   // Least time from leaving i (its task done) to arriving at j, through any chain of homes (their tasks

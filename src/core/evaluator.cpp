@@ -9,6 +9,7 @@
 #include "core/dropoff.h"
 #include "core/errors.h"
 #include "core/fmt_detail.h"
+#include "core/pairs.h"
 #include "core/route_rules.h"
 #include "core/route_segment.h"
 #include "core/tolerance.h"
@@ -204,13 +205,12 @@ bool check_route(const Instance& inst, int vehicle, std::span<const int> users, 
                     std::to_string(inst.normal_seats(vehicle))}))
       return false;
   }
-  // Incompatibility, once per pair.
-  for (size_t p = 0; p < m; ++p)
-    for (size_t q = p + 1; q < m; ++q)
-      if (inst.incompatible(users[p], users[q]) &&
-          report({ViolationKind::Incompatible, vehicle, users[q], 1,
-                  inst.user_id(users[p]) + " and " + inst.user_id(users[q]) + " must not ride together"}))
-        return false;
+  // Incompatibility (core/pairs.h), once per pair.
+  if (for_each_conflict(inst, users, [&](size_t p, size_t q) {
+        return report({ViolationKind::Incompatible, vehicle, users[q], 1,
+                       inst.user_id(users[p]) + " and " + inst.user_id(users[q]) + " must not ride together"});
+      }))
+    return false;
   return ok;
 }
 
@@ -250,12 +250,7 @@ bool route_feasible(const Instance& inst, int vehicle, std::span<const int> user
   // The segment fold decides timing exactly as the search does; seats and
   // pairs are order-free.
   const RouteSegment seg = segment_of(inst, users);
-  if (!route_timing(inst, seg).timing_feasible || !seats_fit(inst, seg.seats, vehicle)) return false;
-  for (size_t p = 0; p < users.size(); ++p)
-    for (int other : inst.incompatible_with(users[p]))
-      if (std::find(users.begin() + static_cast<std::ptrdiff_t>(p) + 1, users.end(), other) != users.end())
-        return false;
-  return true;
+  return route_timing(inst, seg).timing_feasible && seats_fit(inst, seg.seats, vehicle) && !has_conflict(inst, users);
 }
 
 Evaluation evaluate(const Instance& inst, const Solution& sol) { return evaluate(inst, sol, Objective::of(inst)); }

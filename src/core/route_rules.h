@@ -4,7 +4,8 @@
 // sum of validated seats can overflow) and the one rule for which unused
 // vehicle takes a new route. The evaluator, the segments, insertion, repair
 // and diagnosis all use these; the timed rules (window, arrival, visiting)
-// live in the schedule and the segments.
+// live in the schedule and the segments, the incompatible pairs in
+// core/pairs.h.
 #include <cstdint>
 #include <span>
 #include <tuple>

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "core/pairs.h"
 #include "core/route_rules.h"
 #include "core/route_segment.h"
 
@@ -50,16 +51,14 @@ Solution decode_genome(const Instance& inst, const Objective& objective, const G
     SeatCount seats;
   };
   std::vector<std::vector<Piece>> pieces(n);  // pieces[j][len - 1]: the piece tour[j .. j+len-1]
-  std::vector<char> on_board(inst.num_nodes(), 0);
+  PairBoard on_board(inst);
   for (int j = 0; j < n; ++j) {
     RouteSegment seg;
-    std::fill(on_board.begin(), on_board.end(), 0);
+    on_board.clear();
     for (int i = j; i < n; ++i) {
       const int u = tour[i];
-      bool pairs_ok = true;
-      for (int other : inst.incompatible_with(u)) pairs_ok = pairs_ok && !on_board[other];
-      if (!pairs_ok) break;
-      on_board[u] = 1;
+      if (on_board.blocked(u)) break;
+      on_board.add(u);
       append_user(inst, seg, u);
       if (!seats_fit(seg.seats, most)) break;
       const RouteFigures f = route_timing(inst, seg);

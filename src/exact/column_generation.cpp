@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "core/errors.h"
+#include "core/pairs.h"
 #include "core/route_segment.h"
 #include "exact/route_pool.h"
 #include "exact/set_partition.h"
@@ -192,10 +193,9 @@ class Pricer : public SequenceVisitor {
       max_seats_.wheelchair = std::max(max_seats_.wheelchair, int64_t{inst.wheelchair_seats(v)});
       max_seats_.normal = std::max(max_seats_.normal, int64_t{inst.normal_seats(v)});
     }
-    pair_mask_.assign(n + 1, 0);
+    pair_mask_ = partner_masks<UserMask>(inst, user_bit);
     seats_.assign(n + 1, SeatCount{});
     for (int u = 1; u <= n; ++u) {
-      for (int other : inst.incompatible_with(u)) pair_mask_[u] |= user_bit(other);
       seats_[u] = segment_of(inst, u).seats;
       if (seats_[u].wheelchair + seats_[u].normal < 1) every_user_takes_a_seat_ = false;
       if (duals.pi[u] > 0) by_pi_.push_back(u);

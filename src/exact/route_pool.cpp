@@ -4,6 +4,7 @@
 #include <unordered_map>
 
 #include "core/errors.h"
+#include "core/pairs.h"
 #include "core/route_segment.h"
 #include "core/tolerance.h"
 
@@ -26,9 +27,7 @@ class SequenceTree {
                long& sequences)
       : inst_(inst), objective_(objective), visitor_(visitor), stop_(stop), sequences_(sequences) {
     for (int v = 0; v < inst.num_vehicles(); ++v) capacities_.push_back(capacity_of(inst, v));
-    pair_mask_.assign(inst.num_users() + 1, 0);
-    for (int u = 1; u <= inst.num_users(); ++u)
-      for (int other : inst.incompatible_with(u)) pair_mask_[u] |= user_bit(other);
+    pair_mask_ = partner_masks<UserMask>(inst, user_bit);
   }
 
   bool run(int first_user) {

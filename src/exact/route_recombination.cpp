@@ -5,6 +5,7 @@
 
 #include "core/errors.h"
 #include "core/evaluator.h"
+#include "core/pairs.h"
 #include "core/route_segment.h"
 #include "core/tolerance.h"
 #include "exact/set_partition.h"
@@ -38,9 +39,7 @@ void RouteRecombination::add(const std::vector<int>& route) {
   if (!f.timing_feasible || seg.time_warp > kTimeEps) return;
   if (std::none_of(capacities_.begin(), capacities_.end(), [&](const SeatCount& c) { return seats_fit(seg.seats, c); }))
     return;
-  for (size_t a = 0; a < route.size(); ++a)
-    for (size_t b = a + 1; b < route.size(); ++b)
-      if (inst_.incompatible(route[a], route[b])) return;
+  if (has_conflict(inst_, route)) return;
   if (it == index_.end()) {
     index_.emplace(users, pool_.routes.size());
     pool_.routes.push_back({users, route, f.ot, seg.seats});

@@ -13,8 +13,8 @@ namespace nctd::learn {
 DecodeState::DecodeState(const Instance& inst)
     : inst_(&inst),
       visited_(inst.num_nodes(), 0),
-      conflict_(inst.num_nodes(), 0),
       allowed_(inst.num_nodes(), 0),
+      on_board_(inst),
       users_left_(inst.num_users()) {
   if (inst.num_vehicles() < 1) throw InputError("vehicles", "decoding needs at least one vehicle");
   finished_ = users_left_ == 0;
@@ -27,12 +27,12 @@ void DecodeState::open_route() {
   open_ = RouteSegment{};
   open_users_.clear();
   last_ = 0;
-  std::fill(conflict_.begin(), conflict_.end(), 0);
+  on_board_.clear();
   refresh_mask();
 }
 
 bool DecodeState::fits_open_route(int user) const {
-  if (visited_[user] || conflict_[user]) return false;
+  if (visited_[user] || on_board_.blocked(user)) return false;
   RouteSegment next = open_;
   append_user(*inst_, next, user);
   return seats_fit(*inst_, next.seats, vehicle()) && route_timing(*inst_, next).timing_feasible;
@@ -72,7 +72,7 @@ void DecodeState::step(int node) {
   open_users_.push_back(node);
   visited_[node] = 1;
   --users_left_;
-  for (int other : inst_->incompatible_with(node)) conflict_[other] = 1;
+  on_board_.add(node);
   last_ = node;
   refresh_mask();
 }

@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "core/instance.h"
+#include "core/pairs.h"
 #include "core/route_segment.h"
 #include "core/solution.h"
 
@@ -84,7 +85,7 @@ class DecodeState {
   double vehicle_sufficiency() const;
   int users_left() const { return users_left_; }
   // inc^board: 1 for every user incompatible with someone on board.
-  const std::vector<char>& incompatible_on_board() const { return conflict_; }
+  const std::vector<char>& incompatible_on_board() const { return on_board_.blocked_marks(); }
 
  private:
   void refresh_mask();
@@ -92,7 +93,8 @@ class DecodeState {
   void open_route();
 
   const Instance* inst_;
-  std::vector<char> visited_, conflict_, allowed_;
+  std::vector<char> visited_, allowed_;
+  PairBoard on_board_;  // the open route's users, for the pairs rule
   bool any_user_allowed_ = false, finished_ = false;
   int users_left_ = 0;
   int route_index_ = 0, last_ = 0, empty_routes_in_a_row_ = 0;

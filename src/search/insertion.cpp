@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "core/evaluator.h"
+#include "core/pairs.h"
 #include "core/rng.h"
 #include "core/route_rules.h"
 #include "core/route_segment.h"
@@ -39,8 +40,7 @@ double insertion_cost(const Instance& inst, const std::vector<int>& users, size_
 // pre-filter that spares m+1 schedule computations for a route that can never
 // take u; the segment fold decides each position.
 bool could_take(const Instance& inst, int vehicle, const std::vector<int>& users, int u) {
-  for (int v : users)
-    if (inst.incompatible(u, v)) return false;
+  if (conflicts(inst, u, users)) return false;
   return seats_fit(inst, seats_of(inst, users) + seats_of(inst, u), vehicle);
 }
 
@@ -74,15 +74,6 @@ struct Placement {
   int pos;
 };
 
-// Whether the route's own users include an incompatible pair (then no
-// insertion can make it feasible).
-bool has_conflict(const Instance& inst, const std::vector<int>& users) {
-  for (size_t p = 0; p < users.size(); ++p)
-    for (size_t q = p + 1; q < users.size(); ++q)
-      if (inst.incompatible(users[p], users[q])) return true;
-  return false;
-}
-
 // The cheapest feasible position of u in route, among those cheaper than
 // bound by more than kTimeEps (so ties keep the earlier position); nullopt if
 // none. Each position is decided in O(1) by the segment fold
@@ -91,7 +82,8 @@ bool has_conflict(const Instance& inst, const std::vector<int>& users) {
 std::optional<Placement> cheapest_in_route(const Instance& inst, const Route& route, int u, double bound,
                                            std::vector<RouteSegment>& suffix) {
   if (route.vehicle == kNoVehicle || route.users.empty()) return std::nullopt;
-  if (!could_take(inst, route.vehicle, route.users, u) || has_conflict(inst, route.users)) return std::nullopt;
+  if (!could_take(inst, route.vehicle, route.users, u) || has_conflict(inst, route.users))
+    return std::nullopt;  // a route already breaking the pairs rule: no insertion repairs it
   const std::vector<int>& users = route.users;
   const size_t m = users.size();
   suffix.assign(m + 1, RouteSegment{});  // suffix[p] = users[p..m)
@@ -176,7 +168,7 @@ Order sorted_by(const Instance& inst, Key key) {
 
 // The insertion orders of construct_cheapest_insertion, in the order tried.
 std::vector<Order> insertion_orders(const Instance& inst) {
-  auto hard = [&](int u) { return inst.wheelchair(u) || !inst.incompatible_with(u).empty(); };
+  auto hard = [&](int u) { return inst.wheelchair(u) || has_partners(inst, u); };
   std::vector<Order> orders;
   orders.push_back(sorted_by(inst, [&](int u) { return inst.requested(u); }));
   orders.push_back(sorted_by(inst, [&](int u) { return std::make_pair(!hard(u), inst.requested(u)); }));

@@ -6,7 +6,7 @@
 // is the travel increase c(a,u) + c(u,b) - c(a,b); opening a new route [u]
 // costs c(0,u) + c(u,0). Feasibility of every candidate route is decided by
 // the one segment fold (core/route_segment.h: window, arrival, visiting) and
-// the order-free rules (core/route_rules.h: seats; incompatible pairs), so
+// the order-free rules (core/route_rules.h: seats; core/pairs.h: pairs), so
 // this module holds no constraint logic of its own.
 #include <optional>
 #include <vector>

@@ -9,6 +9,7 @@
 #include "core/clock.h"
 #include "core/diagnose.h"
 #include "core/errors.h"
+#include "core/pairs.h"
 #include "search/insertion.h"
 #include "search/search.h"
 
@@ -150,7 +151,7 @@ HintOutcome relaxation_hints(const Instance& inst, const std::vector<Route>& rou
   };
   auto pair_hints = [&](UnassignedUser& entry, bool with_search) {
     const int u = entry.user;
-    for (int partner : inst.incompatible_with(u)) {
+    for (int partner : partners(inst, u)) {
       RelaxationHint h{"pair", 0, partner, -1, ""};
       if (has(entry, "pair", partner) || !tried(u, h, with_search)) continue;
       h.detail = "let " + inst.user_id(u) + " and " + inst.user_id(partner) + " ride together";

@@ -2,6 +2,7 @@
 
 #include <bit>
 
+#include "core/pairs.h"
 #include "core/tolerance.h"
 
 namespace nctd::search {
@@ -28,13 +29,11 @@ SegmentModel::SegmentModel(const Instance& inst, const Objective& objective)
   beta_ = inst.params().beta;
   // Number each incompatible pair {i < j} once; i sets side_a, j sets side_b.
   int pair = 0;
-  for (int i = 1; i <= inst.num_users(); ++i)
-    for (int j : inst.incompatible_with(i)) {
-      if (j <= i) continue;
-      const int bit = pair++ % kPairBits;
-      nodes_[i].pairs.side_a[bit / 64] |= uint64_t{1} << (bit % 64);
-      nodes_[j].pairs.side_b[bit / 64] |= uint64_t{1} << (bit % 64);
-    }
+  for (const auto& [i, j] : numbered_pairs(inst)) {
+    const int bit = pair++ % kPairBits;
+    nodes_[i].pairs.side_a[bit / 64] |= uint64_t{1} << (bit % 64);
+    nodes_[j].pairs.side_b[bit / 64] |= uint64_t{1} << (bit % 64);
+  }
   has_pairs_ = pair > 0;
   // The margin keeps the filter a necessary condition whatever the rounding
   // of longer merges (their errors are some 1e-12 minutes).
@@ -54,7 +53,7 @@ SegmentModel::SegmentModel(const Instance& inst, const Objective& objective)
   follow_.assign((nodes * nodes + 63) / 64, 0);
   for (int x = 1; x <= inst.num_users(); ++x)
     for (int y = 1; y <= inst.num_users(); ++y) {
-      if (x == y || !inst.arc_allowed(x, y) || inst.incompatible(x, y)) continue;
+      if (x == y || !inst.arc_allowed(x, y) || conflicts(inst, x, y)) continue;
       if (merge_core(nodes_[x], nodes_[y]).time_warp > kTimeEps + kMargin) continue;
       const size_t bit = static_cast<size_t>(x) * nodes + y;
       follow_[bit / 64] |= uint64_t{1} << (bit % 64);
