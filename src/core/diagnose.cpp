@@ -5,57 +5,14 @@
 #include <cstdint>
 #include <limits>
 
-#include "core/clock.h"
 #include "core/evaluator.h"
-#include "core/fmt_detail.h"
 #include "core/pairs.h"
+#include "core/route_check.h"
 #include "core/tolerance.h"
 
 namespace nctd {
 
 namespace {
-
-using detail::fmtnum;
-
-// "08:25", or "08:24:50" when the time is not a whole minute (so that two
-// different times never print alike).
-std::string clock_text(double minutes) {
-  const bool whole = std::fabs(minutes - std::round(minutes)) < kTimeEps;
-  return format_clock(minutes, !whole);
-}
-
-// Seats of one kind (wheelchair or normal): the users needing them, and the
-// vehicles offering them.
-struct SeatKind {
-  const char* user_kind;
-  const char* fleet_kind;
-  const char* words;  // for messages
-  bool wheelchair;
-  int (Instance::*seats_of_vehicle)(int) const;
-};
-
-void diagnose_seats(const Instance& inst, const SeatKind& sk, std::vector<Diagnosis>& out) {
-  int largest = 0;
-  int64_t fleet = 0;  // 64 bits: sums of validated seat counts cannot overflow
-  for (int k = 0; k < inst.num_vehicles(); ++k) {
-    const int s = (inst.*sk.seats_of_vehicle)(k);
-    largest = std::max(largest, s);
-    fleet += s;
-  }
-  int64_t needed = 0;
-  for (int i = 1; i <= inst.num_users(); ++i) {
-    if (inst.wheelchair(i) != sk.wheelchair) continue;
-    needed += inst.seats(i);
-    if (inst.seats(i) > largest)
-      out.push_back({sk.user_kind, i,
-                     "user " + inst.user_id(i) + " needs " + std::to_string(inst.seats(i)) + " " + sk.words +
-                         " seat(s), but no vehicle has more than " + std::to_string(largest)});
-  }
-  if (needed > fleet)
-    out.push_back({sk.fleet_kind, 0,
-                   "the users need " + std::to_string(needed) + " " + sk.words + " seats in all, but the fleet has " +
-                       std::to_string(fleet) + " (each vehicle makes one trip)"});
-}
 
 // Least time from each node back to the facility over allowed arcs, with the
 // task times of homes passed on the way (Dijkstra towards node 0, dense). An
@@ -77,32 +34,6 @@ std::vector<double> least_time_home(const Instance& inst) {
       if (!done[j] && j != k && inst.arc_allowed(j, k)) d[j] = std::min(d[j], inst.travel(j, k) + via);
   }
   return d;
-}
-
-void diagnose_distance(const Instance& inst, std::vector<Diagnosis>& out) {
-  const double beta = inst.params().beta;
-  const std::vector<double> home = least_time_home(inst);
-  for (int i = 1; i <= inst.num_users(); ++i) {
-    // No plan picks i up before the window opens or gets back faster than the
-    // least time home; sharing a vehicle only tightens the deadline.
-    const double pickup = inst.earliest(i);
-    const double back = home[i];
-    const double arrival = pickup + inst.task(i) + back;
-    const double deadline = inst.arrive_by(i) - beta;
-    if (arrival > deadline + kTimeEps)
-      out.push_back({"too_far", i,
-                     "user " + inst.user_id(i) + ": even alone, picked up at the window opening " + clock_text(pickup) +
-                         ", task " + fmtnum(inst.task(i)) + " min and " + fmtnum(back) +
-                         " min back reach the facility at " + clock_text(arrival) + ", after " + clock_text(deadline) +
-                         " (arrive_by " + clock_text(inst.arrive_by(i)) + " - beta " + fmtnum(beta) + ")"});
-    // SPEC §8 max_ride: the ride includes the user's own task and the way to the facility at the least.
-    const double shortest_ride = inst.task(i) + back;
-    if (shortest_ride > inst.max_ride(i) + kTimeEps)
-      out.push_back({"ride_limit", i,
-                     "user " + inst.user_id(i) + ": even alone, the ride (task " + fmtnum(inst.task(i)) + " min and " +
-                         fmtnum(back) + " min to the facility) takes " + fmtnum(shortest_ride) +
-                         " min, over its max_ride of " + fmtnum(inst.max_ride(i)) + " min"});
-  }
 }
 
 // Fewest vehicles (largest first) whose seats of one kind cover the users' demand of that kind.
@@ -224,26 +155,19 @@ VehicleBound vehicle_lower_bound(const Instance& inst) {
   return b;
 }
 
-std::vector<Diagnosis> diagnose(const Instance& inst) {
-  if (inst.is_dropoff()) {  // diagnosed on the pick-up form; the one finding with times retold (docs/DROPOFF.md)
-    std::vector<Diagnosis> found = diagnose(inst.pickup_form());
-    for (Diagnosis& d : found)
-      if (d.kind == "too_far")
-        d.message = "user " + inst.user_id(d.user) + ": even alone, leaving the facility at its depart_after " +
-                    format_clock(inst.depart_after(d.user), true) + " and driving at least " +
-                    fmtnum(least_time_home(inst.pickup_form())[static_cast<size_t>(d.user)]) +
-                    " min, it is home after its window closes at " + format_clock(inst.latest(d.user), true);
-      else if (d.kind == "ride_limit")  // the mirror's way to the facility is the drive out to the home
-        d.message = "user " + inst.user_id(d.user) + ": even driven straight home, the ride takes at least " +
-                    fmtnum(least_time_home(inst.pickup_form())[static_cast<size_t>(d.user)]) +
-                    " min, over its max_ride of " + fmtnum(inst.max_ride(d.user)) + " min";
-    return found;
-  }
+std::vector<Diagnosis> diagnose(const Instance& day) {
+  // A drop-off day is diagnosed on its pick-up form, the findings with times told in drop-off words by their
+  // rules (docs/DROPOFF.md).
+  const Instance& inst = day.is_dropoff() ? day.pickup_form() : day;
+  const std::vector<double> home = least_time_home(inst);
+  const DiagnosisView view{day, inst, home};
   std::vector<Diagnosis> out;
-  diagnose_seats(inst, {"wheelchair_seats", "fleet_wheelchair_seats", "wheelchair", true, &Instance::wheelchair_seats},
-                 out);
-  diagnose_seats(inst, {"normal_seats", "fleet_normal_seats", "normal", false, &Instance::normal_seats}, out);
-  diagnose_distance(inst, out);
+  // Each route rule's findings no plan can avoid (core/route_check.h): over the fleet, then user by user.
+  for (const RouteRule& rule : route_rules())
+    if (rule.diagnose_fleet) rule.diagnose_fleet(view, out);
+  for (int i = 1; i <= inst.num_users(); ++i)
+    for (const RouteRule& rule : route_rules())
+      if (rule.diagnose_user) rule.diagnose_user(view, i, out);
   const VehicleBound bound = vehicle_lower_bound(inst);
   if (static_cast<int>(bound.clique.size()) > inst.num_vehicles())
     out.push_back(

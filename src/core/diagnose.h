@@ -25,8 +25,10 @@ struct Diagnosis {
   std::string message;  // human-readable, with the numbers
 };
 
-// A drop-off day is diagnosed on its pick-up form (docs/DROPOFF.md), its one
-// finding with times ("too_far") told in drop-off words.
+// A drop-off day is diagnosed on its pick-up form (docs/DROPOFF.md), its
+// findings with times ("too_far", "ride_limit") told in drop-off words. The
+// per-rule findings (seats, too_far, ride_limit) come from the route rules'
+// table (core/route_check.h); the conflict clique is found here.
 std::vector<Diagnosis> diagnose(const Instance& inst);
 
 // A lower bound on the vehicles any feasible plan uses: the larger of the seat

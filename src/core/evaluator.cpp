@@ -2,14 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
-#include "core/clock.h"
 #include "core/deviation_schedule.h"
 #include "core/dropoff.h"
 #include "core/errors.h"
-#include "core/fmt_detail.h"
 #include "core/pairs.h"
+#include "core/route_check.h"
 #include "core/route_rules.h"
 #include "core/route_segment.h"
 #include "core/tolerance.h"
@@ -95,127 +93,6 @@ const char* to_string(ViolationKind kind) {
   return "unknown";
 }
 
-namespace {
-
-using detail::fmtnum;
-
-// Route-level checks (SPEC §2). Appends to out when given; returns whether the
-// route is feasible. With out == nullptr it stops at the first violation.
-bool check_route(const Instance& inst, int vehicle, std::span<const int> users, const RouteSchedule& s,
-                 bool given_times, std::vector<Violation>* out) {
-  bool ok = true;
-  auto report = [&](Violation v) {
-    ok = false;
-    if (out) out->push_back(std::move(v));
-    return out == nullptr;  // stop early when nobody listens
-  };
-  const size_t m = users.size();
-  if (m == 0) return true;
-  const std::string vname = vehicle == kNoVehicle ? "(no vehicle)" : inst.vehicle_id(vehicle);
-
-  // Given times: none before its window opens, each reachable from the stop before.
-  if (given_times)
-    for (size_t p = 0; p < m; ++p) {
-      const int u = users[p];
-      const double early = inst.earliest(u) - s.pickups[p];
-      if (early > kTimeEps &&
-          report({ViolationKind::GivenTime, vehicle, u, early,
-                  "given pickup of " + inst.user_id(u) + " at " + format_clock(s.pickups[p], true) + " is " +
-                      fmtnum(early) + " min before the window opens at " + format_clock(inst.earliest(u), true)}))
-        return false;
-      if (p == 0) continue;
-      const int prev = users[p - 1];
-      const double reach = s.pickups[p - 1] + inst.task(prev) + inst.travel(prev, u);
-      if (reach - s.pickups[p] > kTimeEps &&
-          report({ViolationKind::GivenTime, vehicle, u, reach - s.pickups[p],
-                  "given pickup of " + inst.user_id(u) + " at " + format_clock(s.pickups[p], true) +
-                      " cannot be kept: leaving " + inst.user_id(prev) + " (given " +
-                      format_clock(s.pickups[p - 1], true) + ", task " + fmtnum(inst.task(prev)) + " min) and " +
-                      fmtnum(inst.travel(prev, u)) + " min of travel reach it at " + format_clock(reach, true)}))
-        return false;
-    }
-  // Window (reported per user, from the forward pass or the given times).
-  for (size_t p = 0; p < m; ++p) {
-    const double late = s.pickups[p] - inst.latest(users[p]);
-    if (late > kTimeEps && report({ViolationKind::Window, vehicle, users[p], late,
-                                   std::string(given_times ? "given" : "earliest possible") + " pickup " +
-                                       format_clock(s.pickups[p], true) + " is " + fmtnum(late) +
-                                       " min after the window closes at " + format_clock(inst.latest(users[p]), true)}))
-      return false;
-  }
-  // Arrival.
-  double deadline = std::numeric_limits<double>::infinity();
-  int tightest = 0;
-  for (int u : users)
-    if (inst.arrive_by(u) - inst.params().beta < deadline) {
-      deadline = inst.arrive_by(u) - inst.params().beta;
-      tightest = u;
-    }
-  if (s.return_time > deadline + kTimeEps &&
-      report({ViolationKind::Arrival, vehicle, tightest, s.return_time - deadline,
-              "returns at " + format_clock(s.return_time, true) + ", " + fmtnum(s.return_time - deadline) +
-                  " min after " + format_clock(deadline, true) + " (arrive_by of " + inst.user_id(tightest) +
-                  " minus beta)"}))
-    return false;
-  // Ride limits (SPEC §8), from the schedule: the min-waiting one gives every user its shortest ride.
-  if (inst.has_ride_limits())
-    for (size_t p = 0; p < m; ++p) {
-      const int u = users[p];
-      const double ride = s.return_time - s.pickups[p];
-      if (ride > inst.max_ride(u) + kTimeEps &&
-          report({ViolationKind::MaxRide, vehicle, u, ride - inst.max_ride(u),
-                  "ride of " + inst.user_id(u) + " is " + fmtnum(ride) + " min (picked up " +
-                      format_clock(s.pickups[p], true) + ", at the facility " + format_clock(s.return_time, true) +
-                      "), over its limit of " + fmtnum(inst.max_ride(u)) + " min"}))
-        return false;
-    }
-  // Fixed vehicles (SPEC §8 Locks).
-  if (inst.has_fixed_vehicles())
-    for (int u : users) {
-      const int fixed = inst.fixed_vehicle(u);
-      if (fixed >= 0 && fixed != vehicle &&
-          report({ViolationKind::FixedVehicle, vehicle, u, 1,
-                  inst.user_id(u) + " must ride in " + inst.vehicle_id(fixed) + " (its fixed vehicle), not " + vname}))
-        return false;
-    }
-  // Visiting restriction.
-  for (size_t p = 1; p < m; ++p) {
-    const int a = users[p - 1], b = users[p];
-    if (!inst.arc_allowed(a, b)) {
-      const double gap = std::fabs(inst.requested(b) - inst.requested(a));
-      const double limit = inst.task(a) + inst.travel(a, b) + inst.params().gamma;
-      if (report({ViolationKind::Visiting, vehicle, b, gap - limit,
-                  inst.user_id(a) + " -> " + inst.user_id(b) + ": requested times " + fmtnum(gap) +
-                      " min apart, more than task + travel + gamma = " + fmtnum(limit)}))
-        return false;
-    }
-  }
-  // Capacity (a route without vehicle has no seats to check against).
-  if (vehicle != kNoVehicle) {
-    const SeatCount need = seats_of(inst, users);
-    const int64_t wheel = need.wheelchair, normal = need.normal;
-    if (wheel > inst.wheelchair_seats(vehicle) &&
-        report({ViolationKind::CapacityWheelchair, vehicle, 0, double(wheel - inst.wheelchair_seats(vehicle)),
-                std::to_string(wheel) + " wheelchair seats needed, " + vname + " has " +
-                    std::to_string(inst.wheelchair_seats(vehicle))}))
-      return false;
-    if (normal > inst.normal_seats(vehicle) &&
-        report({ViolationKind::CapacityNormal, vehicle, 0, double(normal - inst.normal_seats(vehicle)),
-                std::to_string(normal) + " normal seats needed, " + vname + " has " +
-                    std::to_string(inst.normal_seats(vehicle))}))
-      return false;
-  }
-  // Incompatibility (core/pairs.h), once per pair.
-  if (for_each_conflict(inst, users, [&](size_t p, size_t q) {
-        return report({ViolationKind::Incompatible, vehicle, users[q], 1,
-                       inst.user_id(users[p]) + " and " + inst.user_id(users[q]) + " must not ride together"});
-      }))
-    return false;
-  return ok;
-}
-
-}  // namespace
-
 RouteSchedule fixed_schedule(const Instance& inst, std::span<const int> users, std::span<const double> pickups) {
   RouteSchedule s;
   s.pickups.assign(pickups.begin(), pickups.end());
@@ -284,7 +161,7 @@ Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& 
     rr.ot = r.users.empty() ? 0.0 : operating_time(objective, rr.schedule);
     if (!r.users.empty()) rr.schedule.depart = rr.schedule.pickups.front() - inst.travel(0, r.users.front());
     for (double t : rr.schedule.pickups) rr.schedule.rides.push_back(rr.schedule.return_time - t);
-    check_route(inst, r.vehicle, r.users, rr.schedule, given_times, &ev.violations);
+    check_route(inst, r.vehicle, r.users, rr.schedule, given_times, &ev.violations);  // core/route_check.h
     if (!r.users.empty()) {
       ++ev.vehicles_used;
       if (r.vehicle == kNoVehicle)

@@ -56,6 +56,9 @@ RouteSchedule fixed_schedule(const Instance& inst, std::span<const int> users, s
 // OT_k = w_t * travel + w_s * stay (+ w_dev * deviation, SPEC §8).
 double operating_time(const Objective& objective, const RouteSchedule& s);
 
+// A route's kinds are checked by the table of route rules
+// (core/route_check.h), in its order; the plan-level ones (cover,
+// duplicates, vehicle number) by evaluate() itself.
 enum class ViolationKind {
   Window,              // pickup cannot be inside the window
   Arrival,             // return later than min TG - beta on board
