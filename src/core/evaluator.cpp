@@ -64,33 +64,17 @@ double operating_time(const Objective& objective, const RouteSchedule& s) {
 }
 
 const char* to_string(ViolationKind kind) {
+  if (const RouteRule* rule = route_rule(kind)) return rule->name;  // a route kind: named by its rule
   switch (kind) {
-    case ViolationKind::Window:
-      return "window";
-    case ViolationKind::Arrival:
-      return "arrival";
-    case ViolationKind::Visiting:
-      return "visiting";
-    case ViolationKind::CapacityWheelchair:
-      return "capacity_wheelchair";
-    case ViolationKind::CapacityNormal:
-      return "capacity_normal";
-    case ViolationKind::Incompatible:
-      return "incompatible";
     case ViolationKind::Uncovered:
       return "uncovered";
     case ViolationKind::Duplicate:
       return "duplicate";
     case ViolationKind::VehicleNumber:
       return "vehicle_number";
-    case ViolationKind::GivenTime:
-      return "given_time";
-    case ViolationKind::MaxRide:
-      return "max_ride";
-    case ViolationKind::FixedVehicle:
-      return "fixed_vehicle";
+    default:
+      return "unknown";
   }
-  return "unknown";
 }
 
 RouteSchedule fixed_schedule(const Instance& inst, std::span<const int> users, std::span<const double> pickups) {

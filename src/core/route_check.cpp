@@ -306,23 +306,32 @@ bool check_pairs(const RouteUnderCheck& r, ViolationSink& sink) {
 // The table. Its order is the order of the evaluator's violations within a
 // route (plans and tests compare them).
 const RouteRule kRouteRules[] = {
-    {.kind = ViolationKind::GivenTime, .check = check_given_times, .dropoff_detail = dropoff_given_times},
-    {.kind = ViolationKind::Window, .check = check_window, .dropoff_detail = dropoff_window},
+    {.kind = ViolationKind::GivenTime,
+     .name = "given_time",
+     .check = check_given_times,
+     .dropoff_detail = dropoff_given_times},
+    {.kind = ViolationKind::Window, .name = "window", .check = check_window, .dropoff_detail = dropoff_window},
     {.kind = ViolationKind::Arrival,
+     .name = "arrival",
      .check = check_arrival,
      .dropoff_detail = dropoff_arrival,
      .diagnose_user = diagnose_too_far},
     {.kind = ViolationKind::MaxRide,
+     .name = "max_ride",
      .check = check_max_ride,
      .dropoff_detail = dropoff_max_ride,
      .diagnose_user = diagnose_ride_limit},
-    {.kind = ViolationKind::FixedVehicle, .check = check_fixed_vehicle},
-    {.kind = ViolationKind::Visiting, .check = check_visiting, .dropoff_detail = dropoff_visiting},
+    {.kind = ViolationKind::FixedVehicle, .name = "fixed_vehicle", .check = check_fixed_vehicle},
+    {.kind = ViolationKind::Visiting, .name = "visiting", .check = check_visiting, .dropoff_detail = dropoff_visiting},
     {.kind = ViolationKind::CapacityWheelchair,
+     .name = "capacity_wheelchair",
      .check = check_wheelchair_seats,
      .diagnose_fleet = diagnose_wheelchair_seats},
-    {.kind = ViolationKind::CapacityNormal, .check = check_normal_seats, .diagnose_fleet = diagnose_normal_seats},
-    {.kind = ViolationKind::Incompatible, .check = check_pairs},
+    {.kind = ViolationKind::CapacityNormal,
+     .name = "capacity_normal",
+     .check = check_normal_seats,
+     .diagnose_fleet = diagnose_normal_seats},
+    {.kind = ViolationKind::Incompatible, .name = "incompatible", .check = check_pairs},
 };
 
 }  // namespace

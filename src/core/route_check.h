@@ -62,7 +62,8 @@ struct DiagnosisView {
 };
 
 struct RouteRule {
-  ViolationKind kind;  // the kind it reports (to_string names it)
+  ViolationKind kind;  // the kind it reports
+  const char* name;    // the kind's name in plans and messages (to_string)
   // Reports the route's violations to sink; true when the sink asked to stop.
   bool (*check)(const RouteUnderCheck& route, ViolationSink& sink);
   // Optional. The violation, found on the pick-up form, told in drop-off

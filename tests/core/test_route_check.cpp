@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/evaluator.h"
@@ -40,6 +41,27 @@ TEST(RouteCheck, TableOrderAndLookup) {
   EXPECT_EQ(route_rule(ViolationKind::Uncovered), nullptr);
   EXPECT_EQ(route_rule(ViolationKind::Duplicate), nullptr);
   EXPECT_EQ(route_rule(ViolationKind::VehicleNumber), nullptr);
+}
+
+// The names plans and messages carry (docs/PROBLEM.md lists them): route
+// kinds from their table entry, plan-level kinds from to_string itself.
+TEST(RouteCheck, EveryKindKeepsItsName) {
+  const std::vector<std::pair<ViolationKind, std::string>> names = {
+      {ViolationKind::Window, "window"},
+      {ViolationKind::Arrival, "arrival"},
+      {ViolationKind::Visiting, "visiting"},
+      {ViolationKind::CapacityWheelchair, "capacity_wheelchair"},
+      {ViolationKind::CapacityNormal, "capacity_normal"},
+      {ViolationKind::Incompatible, "incompatible"},
+      {ViolationKind::Uncovered, "uncovered"},
+      {ViolationKind::Duplicate, "duplicate"},
+      {ViolationKind::VehicleNumber, "vehicle_number"},
+      {ViolationKind::GivenTime, "given_time"},
+      {ViolationKind::MaxRide, "max_ride"},
+      {ViolationKind::FixedVehicle, "fixed_vehicle"},
+  };
+  for (const auto& [kind, name] : names) EXPECT_EQ(to_string(kind), name);
+  EXPECT_EQ(route_rules().size() + 3, names.size());  // every route kind has its entry
 }
 
 // a b c d on v3 (0 wheelchair and 2 normal seats), c and d incompatible:
