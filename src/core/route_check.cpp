@@ -237,20 +237,22 @@ std::string dropoff_visiting(const Instance& day, const Violation& v, const Rout
 
 // --- Seats, one rule per kind (a route without vehicle has no seats to check against).
 
-bool check_wheelchair_seats(const RouteUnderCheck& r, ViolationSink& sink) {
-  if (r.vehicle == kNoVehicle) return false;
-  const int64_t need = r.segment.seats.wheelchair, has = r.inst.wheelchair_seats(r.vehicle);
-  return need > has && sink.report({ViolationKind::CapacityWheelchair, r.vehicle, 0, double(need - has),
-                                    std::to_string(need) + " wheelchair seats needed, " + r.vehicle_name + " has " +
+bool check_seats_of_kind(const RouteUnderCheck& r, ViolationSink& sink, ViolationKind kind, int64_t need, int64_t has,
+                         const char* seats) {
+  return need > has && sink.report({kind, r.vehicle, 0, double(need - has),
+                                    std::to_string(need) + " " + seats + " needed, " + r.vehicle_name + " has " +
                                         std::to_string(has)});
 }
 
+bool check_wheelchair_seats(const RouteUnderCheck& r, ViolationSink& sink) {
+  return r.vehicle != kNoVehicle &&
+         check_seats_of_kind(r, sink, ViolationKind::CapacityWheelchair, r.segment.seats.wheelchair,
+                             r.inst.wheelchair_seats(r.vehicle), "wheelchair seats");
+}
+
 bool check_normal_seats(const RouteUnderCheck& r, ViolationSink& sink) {
-  if (r.vehicle == kNoVehicle) return false;
-  const int64_t need = r.segment.seats.normal, has = r.inst.normal_seats(r.vehicle);
-  return need > has && sink.report({ViolationKind::CapacityNormal, r.vehicle, 0, double(need - has),
-                                    std::to_string(need) + " normal seats needed, " + r.vehicle_name + " has " +
-                                        std::to_string(has)});
+  return r.vehicle != kNoVehicle && check_seats_of_kind(r, sink, ViolationKind::CapacityNormal, r.segment.seats.normal,
+                                                        r.inst.normal_seats(r.vehicle), "normal seats");
 }
 
 // Seats of one kind (wheelchair or normal): the users needing them, and the

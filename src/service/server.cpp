@@ -219,23 +219,20 @@ class SocketStream : public httplib::Stream {
     c_.outgoing.append(ptr + sent, size - sent);
     return static_cast<ssize_t>(size);
   }
-  void get_remote_ip_and_port(std::string& ip, int& port) const override {
-    sockaddr_storage a{};
-    socklen_t len = sizeof a;
-    ip.clear();
-    port = -1;
-    if (getpeername(c_.fd, reinterpret_cast<sockaddr*>(&a), &len) == 0) ip = address_of(a, len, port);
-  }
-  void get_local_ip_and_port(std::string& ip, int& port) const override {
-    sockaddr_storage a{};
-    socklen_t len = sizeof a;
-    ip.clear();
-    port = -1;
-    if (getsockname(c_.fd, reinterpret_cast<sockaddr*>(&a), &len) == 0) ip = address_of(a, len, port);
-  }
+  void get_remote_ip_and_port(std::string& ip, int& port) const override { end_of(getpeername, ip, port); }
+  void get_local_ip_and_port(std::string& ip, int& port) const override { end_of(getsockname, ip, port); }
   socket_t socket() const override { return c_.fd; }
 
  private:
+  // One end of the socket (getpeername or getsockname) as httplib writes addresses; "" and -1 when unknown.
+  void end_of(int (*name_of)(int, sockaddr*, socklen_t*), std::string& ip, int& port) const {
+    sockaddr_storage a{};
+    socklen_t len = sizeof a;
+    ip.clear();
+    port = -1;
+    if (name_of(c_.fd, reinterpret_cast<sockaddr*>(&a), &len) == 0) ip = address_of(a, len, port);
+  }
+
   ClientConnection& c_;
   double read_timeout_s_, deadline_base_s_, bytes_per_s_;
   size_t offset_ = 0, consumed_ = 0;
