@@ -150,6 +150,7 @@ struct ConnectionFront::Impl {
   int epoll_fd = -1, wake_fd = -1;
   std::atomic<size_t> held{0};
   std::atomic<bool> draining{false};
+  Clock::time_point drain_started;  // written before draining is set, read after it is seen
 
   // Connections arriving at the front: new ones, and kept-alive ones back from a lane.
   std::mutex inbox_mutex;
@@ -427,12 +428,14 @@ struct ConnectionFront::Impl {
   void sweep(Clock::time_point now) {
     const auto seconds = [](double s) { return std::chrono::duration<double>(s); };
     const bool stop = draining.load();
+    const bool past_grace = stop && now - drain_started > seconds(opt.stop_grace_s);
     std::vector<int> late;
     std::vector<std::pair<int, BodyRefusal>> refused;
     for (const auto& [fd, w] : waiting) {
       if (w.header_end == 0) {
         const auto age = now - w.c->since;
-        if (age > seconds(opt.header_timeout_s) || (!w.got_bytes && (stop || age > seconds(opt.idle_timeout_s))))
+        if (age > seconds(opt.header_timeout_s) || past_grace ||
+            (!w.got_bytes && (stop || age > seconds(opt.idle_timeout_s))))
           late.push_back(fd);
         continue;
       }
@@ -444,7 +447,8 @@ struct ConnectionFront::Impl {
       const double allowed = opt.header_timeout_s + static_cast<double>(r.received) / opt.min_body_bytes_per_s;
       const bool overdue = now - w.c->headers_at > seconds(allowed);
       r.stalled = !overdue && now - w.last_byte >= seconds(opt.read_timeout_s);
-      if (overdue || r.stalled) refused.emplace_back(fd, r);
+      r.stopping = past_grace && !overdue && !r.stalled;
+      if (overdue || r.stalled || r.stopping) refused.emplace_back(fd, r);
     }
     for (const int fd : late) drop(fd);
     for (const auto& [fd, r] : refused) {
@@ -519,6 +523,7 @@ void ConnectionFront::drain() {
   Impl& m = *impl_;
   std::lock_guard<std::mutex> lock(m.drain_mutex);
   if (m.drained) return;
+  m.drain_started = Clock::now();
   m.draining.store(true);
   m.wake();
   if (m.front.joinable()) m.front.join();  // returns once no connection is held anywhere

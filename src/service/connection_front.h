@@ -51,6 +51,7 @@ struct BodyRefusal {
   std::string declared;      // its Content-Length
   std::string request_line;  // for the access log
   double seconds = 0;        // since the headers were in
+  bool stopping = false;     // the stop's grace passed (then: not the deadline, nor a stall)
 };
 
 struct FrontOptions {
@@ -64,6 +65,9 @@ struct FrontOptions {
   double min_body_bytes_per_s = 64 * 1024;
   // A connection that has sent nothing at all this long since its start or its last reply is closed.
   double idle_timeout_s = 1;
+  // Once drain() has begun, a request still arriving at the front has this long more (or its own deadline,
+  // when sooner): its headers, else the connection is closed; its body, else on_body_refused (stopping).
+  double stop_grace_s = 2;
   double write_timeout_s = 10;         // a reply the client does not read within this is dropped, with its connection
   int threads = 64;                    // the main lane: requests with a body
   size_t max_queued = 256;             // requests waiting for a main-lane thread; one more is answered 503 (on_busy)

@@ -561,8 +561,13 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
   front.max_front_body_bytes = std::min<size_t>(1 << 20, m.opt.max_body_bytes);  // a larger one is 413 at once
   front.on_headers_too_large = [&m](int fd) { m.refuse_headers(fd); };
   front.on_body_refused = [&m](int fd, const BodyRefusal& r) {
-    m.refuse_early(fd, 408, "Request Timeout", m.body_timeout_reply(r.stalled, r.declared, r.received), r.request_line,
-                   r.seconds);
+    if (r.stopping)
+      m.refuse_early(fd, 503, "Service Unavailable",
+                     error_reply(503, "unavailable", "the service is shutting down (the body was still arriving)"),
+                     r.request_line, r.seconds, "Retry-After: 5\r\n");
+    else
+      m.refuse_early(fd, 408, "Request Timeout", m.body_timeout_reply(r.stalled, r.declared, r.received),
+                     r.request_line, r.seconds);
   };
   front.on_busy = [&m](int fd, const std::string& request_line) {
     m.refuse_early(fd, 503, "Service Unavailable",

@@ -1111,6 +1111,26 @@ TEST(ServiceReliability, AStopAnswersARequestWhoseHeadersAreStillArriving) {
   EXPECT_EQ(status_of(reply), 200) << reply;
 }
 
+// A stop gives a request still arriving 2 s more, not its whole deadline (a trickler held a stop 10 s): its
+// headers, else the connection is closed; its body, else 503.
+TEST(ServiceReliability, AStopGivesARequestStillArrivingTwoSecondsMore) {
+  auto live = std::make_unique<Live>();
+  Raw headers(live->port()), body(live->port());
+  ASSERT_TRUE(headers.send_text("GET /health HTTP/1.1\r\n"));
+  ASSERT_TRUE(body.send_text("POST /check HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n\r\n{"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto t0 = std::chrono::steady_clock::now();
+  live.reset();  // stop, and wait until every connection is answered or closed
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GT(s, 1.5);
+  EXPECT_LT(s, 4.0);
+  const std::string reply = body.read_all(0.5);
+  EXPECT_EQ(status_of(reply), 503) << reply;
+  EXPECT_NE(message_of(reply).find("shutting down"), std::string::npos) << reply;
+  headers.read_all(0.5);
+  EXPECT_TRUE(headers.closed());
+}
+
 // Item 5: the refusals that close the connection said Keep-Alive.
 TEST(ServiceReliability, RefusalsThatCloseTheConnectionSayConnectionClose) {
   service::ServeOptions opt;
