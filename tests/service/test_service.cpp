@@ -723,6 +723,20 @@ TEST(ServiceReliability, ARangeHeaderIsIgnoredAndEveryReplyIsWhole) {
   }
 }
 
+// A POST /check whose body (announced by `header`) comes as `byte` every `every_ms`, against a server with a 1 s
+// request timeout: 408 "did not arrive in 1 s" within `within_s`.
+void expect_trickled_body_refused(int port, const std::string& header, const std::string& byte, int every_ms,
+                                  double within_s) {
+  Raw raw(port);
+  ASSERT_TRUE(raw.send_text("POST /check HTTP/1.1\r\nHost: x\r\n" + header + "\r\n\r\n"));
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 20 && raw.send_text(byte); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(every_ms));
+  const std::string reply = raw.read_all(3);
+  EXPECT_EQ(status_of(reply), 408) << reply;
+  EXPECT_NE(message_of(reply).find("did not arrive in 1 s"), std::string::npos) << reply;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), within_s);
+}
+
 TEST(ServiceReliability, ClientsThatTrickleCannotExtendTheirDeadline) {
   service::ServeOptions opt;
   opt.request_timeout_s = 1;
@@ -747,14 +761,7 @@ TEST(ServiceReliability, ClientsThatTrickleCannotExtendTheirDeadline) {
   EXPECT_LT(s, 4.0);
   expect_healthy(live);
   // A body, one byte every 0.3 s: 408 once its deadline has passed.
-  Raw body(live.port());
-  ASSERT_TRUE(body.send_text("POST /check HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n\r\n"));
-  const auto t1 = std::chrono::steady_clock::now();
-  for (int i = 0; i < 20 && body.send_text(" "); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const std::string reply = body.read_all(3);
-  EXPECT_EQ(status_of(reply), 408) << reply;
-  EXPECT_NE(message_of(reply).find("did not arrive in 1 s"), std::string::npos) << reply;
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 5.0);
+  expect_trickled_body_refused(live.port(), "Content-Length: 100", " ", 300, 5.0);
 }
 
 TEST(ServiceReliability, ASecondServerCannotTakeTheSamePort) {
@@ -950,14 +957,7 @@ TEST(ServiceReliability, AChunkedBodyTrickledInsideItsSizeLineMeetsItsDeadline) 
   service::ServeOptions opt;
   opt.request_timeout_s = 1;
   Live live(opt);
-  Raw raw(live.port());
-  ASSERT_TRUE(raw.send_text("POST /check HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n"));
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < 12 && raw.send_text("0"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(250));
-  const std::string reply = raw.read_all(3);
-  EXPECT_EQ(status_of(reply), 408) << reply;
-  EXPECT_NE(message_of(reply).find("did not arrive in 1 s"), std::string::npos) << reply;
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 4.0);
+  expect_trickled_body_refused(live.port(), "Transfer-Encoding: chunked", "0", 250, 4.0);
 }
 
 // Defect 4: requests queued for a thread had no bound (and could not be shed). Beyond connection_queue: 503.
