@@ -132,6 +132,22 @@ std::optional<std::vector<double>> warm_start_values(const Model& model, const S
   return v;
 }
 
+// The run's time, and the plan's method, seed, status and figures.
+MilpResult finish_result(MilpResult& r, const MilpOptions& options, std::chrono::steady_clock::time_point start) {
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (r.solution) {
+    Solution& s = *r.solution;
+    s.method = "milp";
+    s.seed = options.seed;
+    s.runtime_ms = r.seconds * 1000.0;
+    s.status = r.status;
+    s.stats = {{"best_bound", r.best_bound}, {"gap", r.gap},
+               {"lp_bound", r.lp_bound},     {"nodes", static_cast<double>(r.nodes)},
+               {"big_m", r.big_m_used},      {"warm_start_used", r.warm_start_used ? 1.0 : 0.0}};
+  }
+  return std::move(r);
+}
+
 }  // namespace
 
 void export_milp(const Instance& inst, const MilpOptions& options, const std::string& mps_path,
@@ -143,7 +159,31 @@ void export_milp(const Instance& inst, const MilpOptions& options, const std::st
 
 MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToken& stop) {
   const auto start = std::chrono::steady_clock::now();
+  auto since_start = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   MilpResult r;
+  // The warm start before the model: building the model polls nothing (a column per vehicle and arc, 0.3 s at
+  // N = 100 and 4 s under the sanitizers), so a stop that comes first (SIGTERM on a queued request, a service
+  // hang-up) gets the warm start at once, with the trivial bound.
+  std::optional<Solution> plan = pick_warm_start(inst, options, r);
+  r.warm_start_seconds = since_start();
+  if (stop.stop_requested()) {
+    r.status = Status::NoSolution;
+    r.objective = r.evaluated_objective = kInf;
+    r.lp_bound = -kInf;  // no LP was solved
+    if (plan) {
+      const Evaluation ev = evaluate(inst, *plan, objective_of(inst, options));
+      r.warm_start_given = r.warm_start_used = ev.feasible;
+      r.warm_start_objective = ev.objective;
+      if (ev.feasible) {
+        r.status = Status::Feasible;
+        r.objective = r.evaluated_objective = ev.objective;
+        r.solution = std::move(plan);
+      }
+    }
+    r.gap = relative_gap(r.objective, r.best_bound);
+    r.notes.push_back("stopped before the model was built: the warm start as it is");
+    return finish_result(r, options, start);
+  }
   const Model model(inst, model_options(options), objective_of(inst, options));
   r.big_m_used = model.big_m_used();
   r.big_m_required = model.big_m_required();
@@ -151,8 +191,7 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToke
   if (r.big_m_raised)
     r.notes.push_back("big-M " + fmt(options.big_m) + " is too small for this instance (needs " +
                       fmt(model.big_m_required()) + "); raised to " + fmt(model.big_m_used()));
-  auto since_start = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  r.build_seconds = since_start();
+  r.build_seconds = since_start() - r.warm_start_seconds;
   r.num_columns = model.lp().num_cols();
   r.num_rows = model.lp().num_rows();
   for (bool b : model.lp().integer) r.num_integer += b;
@@ -161,10 +200,10 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToke
 
   std::optional<std::vector<double>> warm;
   bool warm_verified = false;
-  if (std::optional<Solution> plan = pick_warm_start(inst, options, r))
-    warm = warm_start_values(model, *plan, r, warm_verified);
+  const double encoding_started = since_start();
+  if (plan) warm = warm_start_values(model, *plan, r, warm_verified);
   r.warm_start_given = warm.has_value();
-  r.warm_start_seconds = since_start() - r.build_seconds;
+  r.warm_start_seconds += since_start() - encoding_started;
 
   CbcSettings cs;
   cs.stop = &stop;
@@ -219,18 +258,7 @@ MilpResult solve_milp(const Instance& inst, const MilpOptions& options, StopToke
     r.status = Status::NoSolution;
     r.solution.reset();
   }
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (r.solution) {
-    Solution& s = *r.solution;
-    s.method = "milp";
-    s.seed = options.seed;
-    s.runtime_ms = r.seconds * 1000.0;
-    s.status = r.status;
-    s.stats = {{"best_bound", r.best_bound}, {"gap", r.gap},
-               {"lp_bound", r.lp_bound},     {"nodes", static_cast<double>(r.nodes)},
-               {"big_m", r.big_m_used},      {"warm_start_used", r.warm_start_used ? 1.0 : 0.0}};
-  }
-  return r;
+  return finish_result(r, options, start);
 }
 
 }  // namespace nctd::milp
