@@ -33,8 +33,7 @@ Action add_evaluate_command(CLI::App& app) {
   cmd->add_flag("--recompute-pickups", args->recompute,
                 "ignore the plan's pickup times and compute the objective's schedule instead (SPEC §3's min-waiting "
                 "one; with a deviation weight the one docs/DEVIATION.md defines)");
-  cmd->add_option("--weights", args->weights,
-                  "score with these objective weights over the day's params, e.g. travel=1,stay=0 (SPEC §8)");
+  add_weights_option(*cmd, args->weights, "score with these objective weights, e.g. travel=1,stay=0");
   add_travel_options(*cmd, args->travel);
   return [args, output] {
     const auto json_out =

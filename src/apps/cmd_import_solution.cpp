@@ -42,7 +42,7 @@ Action add_import_solution_command(CLI::App& app) {
   CLI::Option* output =
       cmd->add_option("-o,--output", args->output, "write the scored plan JSON here ('-' for stdout)");
   cmd->add_flag("-q,--quiet", args->quiet, "do not print the schedule");
-  cmd->add_option("--weights", args->weights, "the objective weights the model was exported with, e.g. stay=0.5");
+  add_weights_option(*cmd, args->weights, "the objective weights the model was exported with, e.g. stay=0.5");
   add_travel_options(*cmd, args->travel);
   return [args, output] {
     if (args->vroom.empty() && (args->mps.empty() || args->sol.empty()))

@@ -31,9 +31,9 @@ void add_plan_arguments(CLI::App& cmd, PlanArgs& args, bool plan_required = true
                  std::string("plan file (nctd-solution/1 JSON, minimal or full)") +
                      (plan_required ? "" : "; not with --format vroom or vrplib, which export the day"))
       ->required(plan_required);
-  cmd.add_option("--weights", args.weights,
-                 "score with these objective weights over the day's params, e.g. travel=1,stay=0 (as the plan was "
-                 "solved with; default: the day's)");
+  add_weights_option(cmd, args.weights,
+                     "score with these objective weights, e.g. travel=1,stay=0 (as the plan was solved with; default: "
+                     "the day's)");
   add_travel_options(cmd, args.travel);
 }
 

@@ -17,6 +17,7 @@
 #include "apps/plan_output.h"
 #include "apps/stop_signals.h"
 #include "apps/travel_options.h"
+#include "apps/weights_option.h"
 #include "core/errors.h"
 #include "engine/registry.h"
 #include "engine/solve.h"
@@ -99,9 +100,8 @@ Action add_solve_command(CLI::App& app) {
   cmd->add_option("instance", args->instance, "day file (nctd-instance/1 JSON)")->required();
   CLI::Option* output =
       cmd->add_option("-o,--output", args->output, "write the full solution JSON here ('-' for stdout)");
-  cmd->add_option("--weights", args->weights,
-                  "objective weights over the day's params, e.g. travel=1,stay=0,mean=1,max=0 (SPEC §8); "
-                  "deviation=W prices each minute between a pickup and its requested time (docs/DEVIATION.md)");
+  add_weights_option(*cmd, args->weights,
+                     "the objective's weights, e.g. travel=1,stay=0,mean=1,max=0 (deviation: docs/DEVIATION.md)");
   cmd->add_option("--lock", args->lock,
                   "a plan (solution JSON) whose routes marked \"locked\": true are kept as they are (vehicle, users, "
                   "order, given pickups) while the method plans the other users on the other vehicles, and whose "
@@ -126,7 +126,7 @@ Action add_solve_command(CLI::App& app) {
     io::require_distinct(all_outputs);
 
     const Instance inst = io::load_instance(args->instance, args->travel);
-    if (!args->weights.empty()) request.weights = parse_weights(args->weights, Objective::weights_of(inst.params()));
+    if (!args->weights.empty()) request.weights = objective_for(inst, args->weights).weights();
     if (cmd->count("--warm-start")) {
       const std::string path =
           std::get<std::string>(parse_option(*find_option("warm-start"), args->method.texts["warm-start"]));

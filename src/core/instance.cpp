@@ -8,6 +8,7 @@
 #include "core/errors.h"
 #include "core/fmt_detail.h"
 #include "core/limits.h"
+#include "core/param_fields.h"
 #include "core/route_rules.h"
 #include "core/tolerance.h"
 #include "core/utf8.h"
@@ -28,16 +29,8 @@ std::string num(double v) {
   return os.str();
 }
 
-void require_finite_nonneg(double v, const std::string& path) {
-  if (!std::isfinite(v)) throw InputError(path, "must be a finite number, got " + num(v));
-  if (v < 0) throw InputError(path, "must be >= 0, got " + num(v));
-}
-
 // A time or duration in minutes: finite, >= 0 and within limits::kMaxMinutes.
-void require_minutes(double v, const std::string& path) {
-  require_finite_nonneg(v, path);
-  if (v > limits::kMaxMinutes) throw InputError(path, limits::above_max_minutes(num(v)));
-}
+void require_minutes(double v, const std::string& path) { require_within(v, Bound::Minutes, path); }
 
 void require_planar_km(double v, const std::string& path) {
   if (!std::isfinite(v) || std::fabs(v) > limits::kMaxPlanarKm)
@@ -56,29 +49,6 @@ void validate_point(CoordKind kind, const Point& p, const std::string& path) {
     require_planar_km(p.a, path + ".x");
     require_planar_km(p.b, path + ".y");
   }
-}
-
-void require_weight(double v, const std::string& path) {
-  require_finite_nonneg(v, path);
-  if (v > limits::kMaxWeight)
-    throw InputError(path, "must be at most " + detail::fmtnum(limits::kMaxWeight) + ", got " + num(v));
-}
-
-void validate_params(const Params& p) {
-  require_minutes(p.alpha, "params.alpha");
-  require_minutes(p.beta, "params.beta");
-  require_minutes(p.gamma, "params.gamma");
-  if (!std::isfinite(p.speed_kmh) || p.speed_kmh < limits::kMinSpeedKmh || p.speed_kmh > limits::kMaxSpeedKmh)
-    throw InputError("params.speed_kmh", "must be a speed in " +
-                                             limits::range_text(limits::kMinSpeedKmh, limits::kMaxSpeedKmh, "km/h") +
-                                             ", got " + num(p.speed_kmh));
-  require_weight(p.w_travel, "params.w_travel");
-  require_weight(p.w_stay, "params.w_stay");
-  require_weight(p.w_mean, "params.w_mean");
-  require_weight(p.w_max, "params.w_max");
-  require_weight(p.w_dev, "params.w_dev");
-  require_weight(p.vehicle_cost, "params.vehicle_cost");
-  if (p.max_ride) require_minutes(*p.max_ride, "params.max_ride");
 }
 
 }  // namespace

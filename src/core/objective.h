@@ -12,6 +12,8 @@
 // was scored with.
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <string_view>
 
@@ -21,26 +23,14 @@ namespace nctd {
 
 class Instance;
 
-struct Weights {
-  double travel = 0.9;   // w_t: on travel minutes
-  double stay = 0.1;     // w_s: on stay minutes (waiting + tasks)
-  double mean = 1;       // w_mean: on MeanOT = (1/NV) sum OT_k
-  double max = 1;        // w_max: on MaxOT
-  double deviation = 0;  // w_dev: on sum |t_j - TS_j| per route (SPEC §8, docs/DEVIATION.md); 0: the paper's
-  // docs/VRPTW.md: the plan's cost as the sum of route costs (w_mean, w_max unused), and a cost per used vehicle.
-  Aggregate aggregate = Aggregate::MeanMax;
-  double vehicle = 0;
-  bool operator==(const Weights&) const = default;
-};
-
 class Objective {
  public:
   // Two plan costs closer than this are equal (search moves, tie-breaks).
   // Times keep their own tolerance, kTimeEps (core/tolerance.h).
   static constexpr double kCostEps = 1e-9;
 
-  // Throws InputError("weights.<name>", ...) for a weight that is not a
-  // finite number in [0, limits::kMaxWeight].
+  // Throws InputError("weights.<name>", ...) for a weight out of its bound
+  // (core/param_fields.h).
   explicit Objective(const Weights& w = {});
   // The instance's own weights (its params).
   static Objective of(const Instance& inst);
@@ -100,6 +90,24 @@ class Objective {
     if (w_.aggregate == Aggregate::Total) return sum_after - sum_before;
     return w_.mean * (sum_after - sum_before) / (num_vehicles + fixed_.vehicles) +
            w_.max * (std::max(max_after, fixed_.max_ot) - std::max(max_before, fixed_.max_ot));
+  }
+  // The largest cost one route may have in a plan of cost at most `budget`
+  // whose route costs sum to at least `sum_lower` (the exact method's route
+  // cap, docs/EXACT.md): MaxOT is at least each route's cost, so
+  // w_max * OT <= budget - w_mean (sum_lower + fixed) / NV; without a max
+  // term OT <= sum <= budget NV / w_mean - fixed; for the total, OT <= budget
+  // - fixed. Infinite when nothing bounds it.
+  double route_cost_cap(double budget, double sum_lower, int num_vehicles) const {
+    if (!std::isfinite(budget)) return std::numeric_limits<double>::infinity();
+    const double sw = sum_weight(num_vehicles), mw = max_weight();
+    if (mw > 0) return (budget - sw * (sum_lower + fixed_.sum_ot)) / mw;
+    if (sw > 0) return budget / sw - fixed_.sum_ot;
+    return std::numeric_limits<double>::infinity();
+  }
+  // An upper bound on the cost of a used route whose travel + stay minutes are
+  // at most `minutes`, deviation aside (each minute weighted at most max(w_t, w_s)).
+  double route_cost_bound(double minutes) const {
+    return std::max(w_.travel, w_.stay) * minutes + (w_.vehicle > 0 ? w_.vehicle : 0.0);
   }
   // (MeanOT, MaxOT): the two objectives of NSGA-II / MOEA/D, unweighted by
   // w_mean / w_max (the route weights w_t, w_s are inside OT).

@@ -8,6 +8,7 @@
 
 #include "core/dropoff.h"
 #include "core/errors.h"
+#include "core/param_fields.h"
 #include "engine/locks.h"
 #include "engine/registry.h"
 
@@ -226,17 +227,20 @@ SolveReport solve(const Instance& inst, const SolveRequest& request) {
     for (const MethodInfo& m : methods())
       if (m.general_objective && (m.prices_deviation || !objective.prices_deviation()))
         others += (others.empty() ? "" : ", ") + m.name;
-    auto refuse = [&](bool from_request, const char* weight, const char* param, const std::string& what) {
-      throw InputError(from_request ? std::string("weights.") + weight : std::string("params.") + param,
+    auto refuse = [&](bool from_request, std::string_view weight, std::string_view param, const std::string& what) {
+      throw InputError(std::string(from_request ? "weights." : "params.") + std::string(from_request ? weight : param),
                        "--method " + method.name + " cannot price " + what + "; use one of " + others);
     };
+    auto refuse_weight = [&](double Weights::*member, const std::string& what) {
+      const WeightField& f = weight_field(member);
+      refuse(w.*member != day.*member, f.name, f.param_key, what);
+    };
     if (objective.prices_deviation())
-      refuse(w.deviation != day.deviation, "deviation", "w_dev",
-             "deviation from the requested pickups (a deviation weight > 0)");
+      refuse_weight(&Weights::deviation, "deviation from the requested pickups (a deviation weight > 0)");
     if (!method.general_objective) {
       if (w.aggregate != Aggregate::MeanMax)
-        refuse(w.aggregate != day.aggregate, "objective", "objective", "the total objective (objective total)");
-      if (w.vehicle > 0) refuse(w.vehicle != day.vehicle, "vehicle", "vehicle_cost", "a cost per used vehicle");
+        refuse(w.aggregate != day.aggregate, kAggregateKey, kAggregateKey, "the total objective (objective total)");
+      if (w.vehicle > 0) refuse_weight(&Weights::vehicle, "a cost per used vehicle");
     }
   }
 

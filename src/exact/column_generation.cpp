@@ -37,13 +37,12 @@ class Master {
  public:
   // Plans of interest have their max OT z in [z_lower, z_upper] (z_upper: the cap).
   Master(const Instance& inst, const Objective& objective, const VehicleRows& rows, double z_lower, double z_upper)
-      : rows_(rows), n_(inst.num_users()), z_lower_(z_lower), z_upper_(z_upper), w_max_(objective.weights().max) {
-    const Weights& w = objective.weights();
-    mean_factor_ = w.mean / inst.num_vehicles();
+      : rows_(rows), n_(inst.num_users()), z_lower_(z_lower), z_upper_(z_upper), w_max_(objective.max_weight()) {
+    mean_factor_ = objective.sum_weight(inst.num_vehicles());
     milp::LinearProgram lp;
     // Artificial columns: each user covered at a cost no plan reaches; only
     // there to keep the master feasible (a column more can only lower the LP).
-    const double artificial = 1e4 * (1 + w.mean + w.max);
+    const double artificial = 1e4 * (1 + mean_factor_ * inst.num_vehicles() + w_max_);
     for (int u = 1; u <= n_; ++u) lp.add_col("artificial_" + inst.user_id(u), 0, milp::kInf, artificial, false);
     z_ = lp.add_col("z", z_lower, z_upper, w.max, false);
     for (int u = 1; u <= n_; ++u) lp.add_row("cover_" + inst.user_id(u), {{u - 1, 1.0}}, 1, 1);
@@ -332,9 +331,8 @@ std::vector<UserMask> violated_cuts(Master& m, int n, int limit) {
 double largest_route_ot(const Instance& inst, const Objective& objective) {
   double leg = 0;
   for (int u = 1; u <= inst.num_users(); ++u) leg = std::max(leg, inst.travel(0, u));
-  const Weights& w = objective.weights();
   const double span = inst.day_end() - inst.day_start() + leg;
-  return std::max(w.travel, w.stay) * span * (1 + 1e-9) + 1e-9;
+  return objective.route_cost_bound(span) * (1 + 1e-9) + 1e-9;
 }
 
 std::optional<Column> column_of(const Instance& inst, const Objective& objective, const std::vector<int>& order,
@@ -454,7 +452,7 @@ MaxTermSplit max_term_split_bound(const Instance& inst, const ColumnGenerationOp
                                   double upper_bound, int solves, StopToken& stop) {
   MaxTermSplit r;
   r.bound = root_bound;
-  if (!(o.objective.weights().max > 0) || !std::isfinite(o.ot_cap) || !std::isfinite(upper_bound)) return r;
+  if (!(o.objective.max_weight() > 0) || !std::isfinite(o.ot_cap) || !std::isfinite(upper_bound)) return r;
   struct Leaf {
     double lo, hi, bound;
   };

@@ -57,13 +57,8 @@ double arc_bound_total_ot(const Instance& inst, const Objective& objective) {
 
 double route_ot_cap(const Instance& inst, const Objective& objective, double upper_bound, double total_ot_bound) {
   if (!std::isfinite(upper_bound)) return kInf;
-  const Weights& w = objective.weights();
-  const int nv = inst.num_vehicles();
-  double cap = kInf;
-  if (w.max > 0)
-    cap = (upper_bound - w.mean * total_ot_bound / nv) / w.max;
-  else if (w.mean > 0)
-    cap = upper_bound * nv / w.mean;
+  const double cap = objective.route_cost_cap(upper_bound, total_ot_bound, inst.num_vehicles());
+  if (!std::isfinite(cap)) return kInf;
   // Rounding: the cap must never cut a route whose OT equals it.
   return cap + 1e-7 * std::max(1.0, std::abs(cap));
 }
@@ -76,7 +71,6 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
   ExactResult r;
   const Objective& objective = o.objective;
   const int nv = inst.num_vehicles();
-  const Weights& w = objective.weights();
 
   // 1. Upper bound.
   std::optional<Solution> best;
@@ -106,7 +100,8 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
   // 2-3. Bounds and the cap.
   double total_ot_bound = arc_bound_total_ot(inst, objective);
   double cap = o.use_cap ? route_ot_cap(inst, objective, best_f, total_ot_bound) : kInf;
-  auto simple_bound = [&] { return (w.mean + w.max) * total_ot_bound / nv; };
+  // MaxOT is at least MeanOT.
+  auto simple_bound = [&] { return objective.plan_cost(total_ot_bound, total_ot_bound / nv, nv); };
   // A progress event after each step (CBC's own come during step 6), so a long enumeration or LP is not silent.
   auto report = [&](long step) {
     if (!o.on_progress) return;
@@ -184,7 +179,7 @@ ExactResult solve_exact(const Instance& inst, const ExactOptions& o, StopToken& 
     // Step 5 without a pool: the LP of the total OT by column generation (the same master with weights mean =
     // NV, max = 0 prices exactly sum OT_r), a larger L, a lower cap, while the cap falls.
     for (int round = 0; round < 5 && o.use_cap && std::isfinite(best_f) && !stop.stop_requested(); ++round) {
-      Weights total = w;
+      Weights total = objective.weights();
       total.mean = nv;
       total.max = 0;
       ColumnGenerationOptions co;

@@ -90,11 +90,10 @@ void add_cover_and_vehicle_rows(const Instance& inst, const RoutePool& pool, mil
 SetPartitionModel build_set_partition(const Instance& inst, const Objective& objective, const RoutePool& pool,
                                       bool integer) {
   SetPartitionModel m;
-  const Weights& w = objective.weights();
-  const int nv = inst.num_vehicles();
+  const double sum_weight = objective.sum_weight(inst.num_vehicles());
   for (size_t r = 0; r < pool.routes.size(); ++r)
-    m.lp.add_col("y_" + std::to_string(r), 0, 1, w.mean * pool.routes[r].ot / nv, integer);
-  m.z_column = m.lp.add_col("z", 0, milp::kInf, w.max, false);
+    m.lp.add_col("y_" + std::to_string(r), 0, 1, sum_weight * pool.routes[r].ot, integer);
+  m.z_column = m.lp.add_col("z", 0, milp::kInf, objective.max_weight(), false);
   add_cover_and_vehicle_rows(inst, pool, m.lp, &m.vehicle_rows);
   const int n = inst.num_users();
   std::vector<std::vector<milp::Term>> max_rows(n + 1);

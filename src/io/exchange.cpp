@@ -134,7 +134,7 @@ std::string vroom_input_json(const Instance& inst, bool lossy) {
               {"capacity", json{inst.normal_seats(k), inst.wheelchair_seats(k)}},
               {"time_window", json{0, std::max(0LL, seconds_down(due))}}};
     if (inst.has_fixed_vehicles()) v["skills"] = json{k + 1};
-    if (inst.params().vehicle_cost > 0) v["costs"] = {{"fixed", std::llround(inst.params().vehicle_cost * 60)}};
+    if (inst.params().weights.vehicle > 0) v["costs"] = {{"fixed", std::llround(inst.params().weights.vehicle * 60)}};
     vehicles.push_back(std::move(v));
   }
   // The matrix is written as text, row by row: as a JSON tree its (N + 1)^2 numbers took 3.7 times the memory

@@ -1,11 +1,13 @@
 #include "io/instance_json.h"
 
 #include "core/errors.h"
+#include "core/param_fields.h"
 #include "io/build_instance.h"
 #include "io/files.h"
 #include "io/json_fields.h"
 #include "io/json_text.h"
 #include "io/travel_table.h"
+#include "io/weights_json.h"
 
 namespace nctd::io {
 
@@ -92,33 +94,17 @@ VehicleSpec read_vehicle(const json& j, const std::string& path) {
   return v;
 }
 
-// Each parameter by name, so reading and writing share one list.
-struct ParamField {
-  const char* key;
-  double Params::*field;
-};
-constexpr ParamField kParamFields[] = {
-    {"alpha", &Params::alpha},         {"beta", &Params::beta},         {"gamma", &Params::gamma},
-    {"speed_kmh", &Params::speed_kmh}, {"w_travel", &Params::w_travel}, {"w_stay", &Params::w_stay},
-    {"w_mean", &Params::w_mean},       {"w_max", &Params::w_max},
-};
-
 Params read_params(const json& j) {
-  ObjectReader obj(j, "params",
-                   {"alpha", "beta", "gamma", "speed_kmh", "w_travel", "w_stay", "w_mean", "w_max", "w_dev", "max_ride",
-                    "objective", "vehicle_cost"});
-  Params p;  // keys left out keep the SPEC §1 defaults
+  std::vector<std::string_view> keys;
+  for (const ParamField& f : kParamFields) keys.push_back(f.key);
+  for (std::string_view k : weight_keys(WeightKeys::Params)) keys.push_back(k);
+  keys.push_back("max_ride");
+  ObjectReader obj(j, "params", keys);
+  Params p;  // keys left out keep the defaults (core/params.h)
   for (const ParamField& f : kParamFields)
-    if (auto* v = obj.find(f.key)) p.*f.field = read_number(*v, obj.path_of(f.key));
+    if (auto* v = obj.find(f.key)) p.*f.member = read_number(*v, obj.path_of(f.key));
+  p.weights = read_weights(obj, WeightKeys::Params, p.weights);
   if (auto* v = obj.find("max_ride")) p.max_ride = read_number(*v, obj.path_of("max_ride"));
-  if (auto* v = obj.find("w_dev")) p.w_dev = read_number(*v, obj.path_of("w_dev"));
-  if (auto* v = obj.find("vehicle_cost")) p.vehicle_cost = read_number(*v, obj.path_of("vehicle_cost"));
-  if (auto* v = obj.find("objective")) {  // docs/VRPTW.md
-    const std::string name = read_string(*v, obj.path_of("objective"));
-    if (name != "mean-max" && name != "total")
-      throw InputError(obj.path_of("objective"), "must be \"mean-max\" (SPEC §3) or \"total\", got \"" + name + "\"");
-    p.aggregate = name == "total" ? Aggregate::Total : Aggregate::MeanMax;
-  }
   return p;
 }
 
@@ -261,12 +247,9 @@ json instance_to_json(const InstanceSpec& s) {
   for (const auto& [a, b] : s.incompatible) inc.push_back({a, b});
   j["incompatible"] = std::move(inc);
   json params = json::object();
-  for (const ParamField& f : kParamFields) params[f.key] = number_value(s.params.*f.field);
+  for (const ParamField& f : kParamFields) params[std::string(f.key)] = number_value(s.params.*f.member);
+  write_weights(s.params.weights, WeightKeys::Params, params);
   if (s.params.max_ride) params["max_ride"] = number_value(*s.params.max_ride);
-  // SPEC §8 and docs/VRPTW.md, written only when set: absent, the paper's objective.
-  if (s.params.w_dev > 0) params["w_dev"] = number_value(s.params.w_dev);
-  if (s.params.aggregate == Aggregate::Total) params["objective"] = "total";
-  if (s.params.vehicle_cost > 0) params["vehicle_cost"] = number_value(s.params.vehicle_cost);
   j["params"] = std::move(params);
   if (s.travel_minutes) {
     json m = json::array();

@@ -36,7 +36,7 @@ void check_format(const json& root, std::string_view expected) {
     throw InputError("format", "expected " + want + ", got " + describe(*it));
 }
 
-ObjectReader::ObjectReader(const json& value, std::string path, std::initializer_list<std::string_view> known)
+ObjectReader::ObjectReader(const json& value, std::string path, const std::vector<std::string_view>& known)
     : object_(value), path_(std::move(path)) {
   if (!object_.is_object()) throw InputError(path_, "expected an object, got " + describe(object_));
   for (const auto& [key, unused] : object_.items()) {

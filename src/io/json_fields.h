@@ -26,7 +26,9 @@ void check_format(const nlohmann::json& root, std::string_view expected);
 // SPEC §7: a typo must not silently fall back to a default).
 class ObjectReader {
  public:
-  ObjectReader(const nlohmann::json& value, std::string path, std::initializer_list<std::string_view> known);
+  ObjectReader(const nlohmann::json& value, std::string path, std::initializer_list<std::string_view> known)
+      : ObjectReader(value, std::move(path), std::vector<std::string_view>(known)) {}
+  ObjectReader(const nlohmann::json& value, std::string path, const std::vector<std::string_view>& known);
 
   const std::string& path() const { return path_; }
   std::string path_of(std::string_view key) const { return path_key(path_, key); }

@@ -6,6 +6,7 @@
 #include "io/files.h"
 #include "io/json_fields.h"
 #include "io/json_text.h"
+#include "io/weights_json.h"
 
 namespace nctd::io {
 
@@ -156,23 +157,15 @@ json solution_to_json(const Instance& inst, const Solution& sol, const Evaluatio
               {"max_ot", number_value(ev.max_ot)},
               {"ot", number_value(ev.ot)},
               {"weighted", number_value(ev.objective)},
-              {"weights",
-               {{"travel", number_value(ev.weights.travel)},
-                {"stay", number_value(ev.weights.stay)},
-                {"mean", number_value(ev.weights.mean)},
-                {"max", number_value(ev.weights.max)}}}}},
+              {"weights", json::object()}}},
             {"feasible", ev.feasible},
             {"violations", std::move(violations)},
             {"method", sol.method},
             {"seed", sol.seed ? json(*sol.seed) : json(nullptr)},
             {"runtime_ms", number_value(sol.runtime_ms)}};
-  // docs/VRPTW.md: the total objective and a vehicle cost, recorded when set.
-  if (ev.weights.aggregate == Aggregate::Total) j["objective"]["weights"]["objective"] = "total";
-  if (ev.weights.vehicle > 0) j["objective"]["weights"]["vehicle"] = number_value(ev.weights.vehicle);
-  if (ev.weights.deviation > 0) {
-    j["objective"]["weights"]["deviation"] = number_value(ev.weights.deviation);
-    j["objective"]["deviation"] = number_value(ev.deviation);
-  }
+  // The total objective, a vehicle cost and a deviation weight are recorded when set (docs/VRPTW.md).
+  write_weights(ev.weights, WeightKeys::Names, j["objective"]["weights"]);
+  if (ev.weights.deviation > 0) j["objective"]["deviation"] = number_value(ev.deviation);
   if (sol.status) j["status"] = to_string(*sol.status);
   if (!sol.stats.empty()) {
     json stats = json::object();

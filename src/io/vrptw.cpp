@@ -350,9 +350,9 @@ InstanceSpec import_vrptw_text(const std::string& text, const std::string& where
   s.params.beta = 0;                     // the depot's due date is the deadline itself
   s.params.gamma = limits::kMaxMinutes;  // no visiting restriction
   s.params.speed_kmh = 60;               // one minute per unit of distance
-  s.params.w_travel = 1;
-  s.params.w_stay = 0;
-  s.params.aggregate = Aggregate::Total;
+  s.params.weights.travel = 1;
+  s.params.weights.stay = 0;
+  s.params.weights.aggregate = Aggregate::Total;
   s.coords = planar ? CoordKind::Planar : CoordKind::None;
   if (planar) s.facility = Point{depot.x, depot.y};
   std::vector<int> seen;
@@ -394,7 +394,7 @@ InstanceSpec import_vrptw_text(const std::string& text, const std::string& where
     double bound = 1;
     for (size_t i = 1; i < p.nodes.size(); ++i)
       bound += 2 * (distance(p, metric, depot, p.nodes[i]) + distance(p, metric, p.nodes[i], depot));
-    s.params.vehicle_cost = std::ceil(bound);
+    s.params.weights.vehicle = std::ceil(bound);
   }
   try {
     build_instance(s);  // every rule of SPEC §7

@@ -19,6 +19,7 @@
 #include "io/json_fields.h"
 #include "io/json_text.h"
 #include "io/solution_json.h"
+#include "io/weights_json.h"
 #include "report/html.h"
 
 namespace nctd::service {
@@ -88,17 +89,8 @@ Solution read_plan(const json& doc, const Instance& day, const std::string& wher
 Weights read_weights(const Envelope& env, const Instance& day) {
   Weights weights = Objective::weights_of(day.params());
   if (const json* w = env.find("weights")) {
-    io::ObjectReader wr(*w, "weights", {"travel", "stay", "mean", "max", "deviation", "vehicle", "objective"});
-    for (auto [key, field] : {std::pair{"travel", &Weights::travel}, std::pair{"stay", &Weights::stay},
-                              std::pair{"mean", &Weights::mean}, std::pair{"max", &Weights::max},
-                              std::pair{"deviation", &Weights::deviation}, std::pair{"vehicle", &Weights::vehicle}})
-      if (const json* v = wr.find(key)) weights.*field = io::read_number(*v, wr.path_of(key));
-    if (const json* v = wr.find("objective")) {  // the aggregate, by name (docs/VRPTW.md)
-      const std::string name = io::read_string(*v, wr.path_of("objective"));
-      if (name != "mean-max" && name != "total")
-        throw InputError(wr.path_of("objective"), "must be \"mean-max\" or \"total\", got \"" + name + "\"");
-      weights.aggregate = name == "total" ? Aggregate::Total : Aggregate::MeanMax;
-    }
+    weights = io::read_weights(io::ObjectReader(*w, "weights", io::weight_keys(io::WeightKeys::Names)),
+                               io::WeightKeys::Names, weights);
   }
   return weights;
 }

@@ -187,7 +187,7 @@ TEST(Deviation, WeightsAreChecked) {
   EXPECT_EQ(format_weights(parse_weights("deviation=0.25", Weights{})),
             "travel=0.9,stay=0.1,mean=1,max=1,deviation=0.25");
   InstanceSpec spec = testing::worked_example_spec();
-  spec.params.w_dev = -0.1;
+  spec.params.weights.deviation = -0.1;
   try {
     io::build_instance(spec);
     ADD_FAILURE() << "a negative w_dev was accepted";

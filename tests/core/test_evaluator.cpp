@@ -241,7 +241,7 @@ TEST(EvaluatorProperty, ReportedPickupsSatisfyWhatIsClaimed) {
       if (!violated(ViolationKind::Window)) {
         EXPECT_NEAR(ret, rr.schedule.return_time, 1e-9);
         EXPECT_NEAR(stay, rr.schedule.stay, 1e-6);
-        EXPECT_NEAR(rr.ot, p.w_travel * travel + p.w_stay * stay, 1e-9);
+        EXPECT_NEAR(rr.ot, p.weights.travel * travel + p.weights.stay * stay, 1e-9);
       }
       if (!violated(ViolationKind::Arrival)) {
         EXPECT_LE(ret, min_tg - p.beta + kTimeEps);

@@ -160,7 +160,7 @@ TEST(Instance, TimesAreBoundedByTheDocumentedLimit) {
 TEST(Instance, SpeedWeightsAndCoordinatesAreBounded) {
   InstanceSpec s = planar({{limits::kMaxPlanarKm, -limits::kMaxPlanarKm}});
   s.params.speed_kmh = limits::kMaxSpeedKmh;
-  s.params.w_max = limits::kMaxWeight;
+  s.params.weights.max = limits::kMaxWeight;
   EXPECT_NO_THROW(validate_spec(s));
   s.params.speed_kmh = limits::kMinSpeedKmh;
   EXPECT_NO_THROW(validate_spec(s));
@@ -169,7 +169,7 @@ TEST(Instance, SpeedWeightsAndCoordinatesAreBounded) {
     expect_rejected(s, "params.speed_kmh", "must be a speed in [0.001, 10000] km/h");
   }
   s = planar({{1, 1}});
-  s.params.w_travel = 2e6;
+  s.params.weights.travel = 2e6;
   expect_rejected(s, "params.w_travel", "must be at most 1000000, got 2e+06");
   s = planar({{1, 1}, {1e308, 0}});
   expect_rejected(s, "users[1].x", "must be a finite number in [-100000, 100000] km, got 1e+308");

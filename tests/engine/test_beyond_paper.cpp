@@ -412,7 +412,7 @@ TEST(Deviation, SearchAndMilpReachTheExhaustiveOptimum) {
     ro.users = 4 + static_cast<int>(seed % 2);
     ro.vehicles = 2;
     InstanceSpec spec = testing::random_instance_spec(seed, ro);
-    spec.params.w_dev = seed % 2 ? 0.3 : 0.05;
+    spec.params.weights.deviation = seed % 2 ? 0.3 : 0.05;
     if (seed % 3 == 0) spec.params.max_ride = 50;
     const Instance day = io::build_instance(spec);
     const auto best = testing::solve_exhaustive(day);
@@ -430,7 +430,7 @@ TEST(Deviation, SearchAndMilpReachTheExhaustiveOptimum) {
 
 TEST(Deviation, DropoffDaysPriceTheDeviationOfTheHomeArrival) {
   InstanceSpec spec = dropoff_example_spec();
-  spec.params.w_dev = 0.2;
+  spec.params.weights.deviation = 0.2;
   const Instance day = io::build_instance(spec);
   const auto best = testing::solve_exhaustive(day);
   ASSERT_TRUE(best.best);
@@ -445,7 +445,7 @@ TEST(Deviation, DropoffDaysPriceTheDeviationOfTheHomeArrival) {
 
 TEST(Deviation, EveryMethodRunsOrRefusesNamingTheWeight) {
   InstanceSpec spec = testing::worked_example_spec();
-  spec.params.w_dev = 0.1;
+  spec.params.weights.deviation = 0.1;
   const Instance day = io::build_instance(spec);
   for (const engine::MethodInfo& m : engine::methods()) {
     engine::SolveRequest r;
@@ -477,10 +477,10 @@ TEST(TotalObjective, SearchAndMilpReachTheExhaustiveOptimum) {
     ro.users = 4 + static_cast<int>(seed % 2);
     ro.vehicles = 3;
     InstanceSpec spec = testing::random_instance_spec(seed, ro);
-    spec.params.aggregate = Aggregate::Total;
-    spec.params.w_travel = 1;
-    spec.params.w_stay = seed % 2 ? 0 : 0.1;
-    if (seed % 3 == 0) spec.params.vehicle_cost = 1000;  // vehicles first
+    spec.params.weights.aggregate = Aggregate::Total;
+    spec.params.weights.travel = 1;
+    spec.params.weights.stay = seed % 2 ? 0 : 0.1;
+    if (seed % 3 == 0) spec.params.weights.vehicle = 1000;  // vehicles first
     const Instance day = io::build_instance(spec);
     const auto best = testing::solve_exhaustive(day);
     if (!best.best) continue;
@@ -491,11 +491,11 @@ TEST(TotalObjective, SearchAndMilpReachTheExhaustiveOptimum) {
     double sum = 0;
     for (const RouteResult& rr : ev.routes)
       if (!rr.users.empty())
-        sum += rr.schedule.travel + spec.params.w_stay * rr.schedule.stay + spec.params.vehicle_cost;
+        sum += rr.schedule.travel + spec.params.weights.stay * rr.schedule.stay + spec.params.weights.vehicle;
     EXPECT_NEAR(ev.objective, sum, 1e-9) << "seed " << seed;
-    if (spec.params.vehicle_cost > 0) {
+    if (spec.params.weights.vehicle > 0) {
       InstanceSpec plain = spec;
-      plain.params.vehicle_cost = 0;
+      plain.params.weights.vehicle = 0;
       const auto distance_only = testing::solve_exhaustive(io::build_instance(plain));
       fewer += ev.vehicles_used < evaluate(io::build_instance(plain), *distance_only.best).vehicles_used;
       EXPECT_LE(ev.vehicles_used, evaluate(io::build_instance(plain), *distance_only.best).vehicles_used);
@@ -507,7 +507,7 @@ TEST(TotalObjective, SearchAndMilpReachTheExhaustiveOptimum) {
 
 TEST(TotalObjective, TheExactMethodRefusesNamingTheParameter) {
   InstanceSpec spec = testing::worked_example_spec();
-  spec.params.aggregate = Aggregate::Total;
+  spec.params.weights.aggregate = Aggregate::Total;
   engine::SolveRequest r;
   r.method = "exact";
   try {

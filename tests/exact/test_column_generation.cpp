@@ -137,8 +137,8 @@ TEST(ColumnGeneration, SplittingTheMaxOtRangeStaysBelowTheOptimumAndAboveTheRoot
       ro.users = 4 + static_cast<int>(seed % 3);
       ro.vehicles = 2 + static_cast<int>(seed % 2);
       InstanceSpec spec = testing::random_instance_spec(seed, ro);
-      spec.params.w_mean = w_mean;
-      spec.params.w_max = w_max;
+      spec.params.weights.mean = w_mean;
+      spec.params.weights.max = w_max;
       const Instance day = io::build_instance(spec);
       const testing::ExhaustiveResult ex = testing::solve_exhaustive(day);
       if (!ex.best) continue;

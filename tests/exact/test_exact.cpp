@@ -171,9 +171,9 @@ Instance reweighted_day(uint64_t seed, int users, int vehicles, double w_mean, d
   ro.users = users;
   ro.vehicles = vehicles;
   InstanceSpec s = testing::random_instance_spec(seed, ro);
-  s.params.w_mean = w_mean;
-  s.params.w_max = w_max;
-  s.params.w_travel = w_travel;
+  s.params.weights.mean = w_mean;
+  s.params.weights.max = w_max;
+  s.params.weights.travel = w_travel;
   return io::build_instance(s);
 }
 

@@ -407,7 +407,7 @@ TEST(ExperimentVrptw, TheShippedVrptwCampaignLoadsItsSixDaysAndTheirBestKnownVal
     EXPECT_EQ(d.instance.num_users(), 100) << d.name;
     EXPECT_TRUE(std::any_of(best.begin(), best.end(), [&](const BestKnown& b) { return b.instance == d.name; }))
         << d.name;
-    EXPECT_EQ(d.instance.params().aggregate, Aggregate::Total) << d.name;
+    EXPECT_EQ(d.instance.params().weights.aggregate, Aggregate::Total) << d.name;
   }
   EXPECT_EQ(c.methods.size(), 2u);
 }

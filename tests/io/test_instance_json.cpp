@@ -262,7 +262,7 @@ InstanceSpec varied_random_spec(uint64_t seed) {
     for (UserSpec& u : s.users) u.location.reset();
   }
   s.params.beta = 5 + std::floor(unit(rng) * 5);
-  s.params.w_travel = unit(rng);
+  s.params.weights.travel = unit(rng);
   return s;
 }
 

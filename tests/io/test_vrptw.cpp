@@ -42,9 +42,9 @@ TEST(Vrptw, SolomonFileGivesItsCustomersWindowsAndFleet) {
   EXPECT_EQ(c1.arrive_by, 1236);  // the depot's due date
   // c5 opens at 15 but is 15.13 from the depot: service cannot start before the vehicle gets there.
   EXPECT_NEAR(s.users[4].window->first, std::sqrt(229.0), 1e-12);
-  EXPECT_EQ(s.params.aggregate, Aggregate::Total);
-  EXPECT_EQ(s.params.w_travel, 1);
-  EXPECT_EQ(s.params.w_stay, 0);
+  EXPECT_EQ(s.params.weights.aggregate, Aggregate::Total);
+  EXPECT_EQ(s.params.weights.travel, 1);
+  EXPECT_EQ(s.params.weights.stay, 0);
   EXPECT_FALSE(s.travel_minutes);  // exact distances: from the coordinates
 }
 
@@ -86,13 +86,13 @@ TEST(Vrptw, VehiclesFirstCostsAVehicleMoreThanAnyDistance) {
   const Instance inst = build_instance(s);
   double longest = 0;
   for (int u = 1; u <= inst.num_users(); ++u) longest += inst.travel(0, u) + inst.travel(u, 0);
-  EXPECT_GT(s.params.vehicle_cost, longest);
+  EXPECT_GT(s.params.weights.vehicle, longest);
   Solution one, two;
   one.routes = {{0, {5, 3}}};
   two.routes = {{0, {5}}, {1, {3}}};
   const double d1 = std::sqrt(229.0) + 1 + std::sqrt(260.0), d2 = 2 * std::sqrt(229.0) + 2 * std::sqrt(260.0);
-  EXPECT_NEAR(evaluate(inst, one).objective, s.params.vehicle_cost + d1, 1e-6);
-  EXPECT_NEAR(evaluate(inst, two).objective, 2 * s.params.vehicle_cost + d2, 1e-6);
+  EXPECT_NEAR(evaluate(inst, one).objective, s.params.weights.vehicle + d1, 1e-6);
+  EXPECT_NEAR(evaluate(inst, two).objective, 2 * s.params.weights.vehicle + d2, 1e-6);
 }
 
 std::string solomon_text(const std::string& customers) {

@@ -121,7 +121,7 @@ TEST(DeviationMilp, RandomTinyDaysMatchTheExhaustiveOptimum) {
     ro.users = 3 + static_cast<int>(seed % 3);
     ro.vehicles = 2 + static_cast<int>(seed % 2);
     InstanceSpec spec = testing::random_instance_spec(seed, ro);
-    spec.params.w_dev = seed % 3 == 0 ? 0.05 : seed % 3 == 1 ? 0.3 : 2.0;
+    spec.params.weights.deviation = seed % 3 == 0 ? 0.05 : seed % 3 == 1 ? 0.3 : 2.0;
     if (seed % 4 == 0) spec.params.max_ride = 45;
     const Instance inst = io::build_instance(spec);
     const auto ex = testing::solve_exhaustive(inst);

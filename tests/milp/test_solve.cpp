@@ -197,9 +197,9 @@ TEST(MilpSolve, WaitingDecidesTheOptimum) {
   // Counting travel only, {a,c} wins; with waiting (w_stay 0.5) {a,b} does.
   InstanceSpec s = matrix_instance({{0, 10, 10, 10}, {10, 0, 2, 1}, {10, 2, 0, 12}, {10, 1, 12, 0}},
                                    {{480}, {480}, {510}}, {{"v1", 0, 2}, {"v2", 0, 2}});  // 2 seats: no 3-user route
-  s.params.w_stay = 0.5;
+  s.params.weights.stay = 0.5;
   InstanceSpec travel_only = s;
-  travel_only.params.w_stay = 0;
+  travel_only.params.weights.stay = 0;
   const Instance inst = io::build_instance(s), blind = io::build_instance(travel_only);
   const auto best = solve_exhaustive(inst), best_blind = solve_exhaustive(blind);
   ASSERT_TRUE(best.best && best_blind.best);
