@@ -44,7 +44,7 @@ class Master {
     // there to keep the master feasible (a column more can only lower the LP).
     const double artificial = 1e4 * (1 + mean_factor_ * inst.num_vehicles() + w_max_);
     for (int u = 1; u <= n_; ++u) lp.add_col("artificial_" + inst.user_id(u), 0, milp::kInf, artificial, false);
-    z_ = lp.add_col("z", z_lower, z_upper, w.max, false);
+    z_ = lp.add_col("z", z_lower, z_upper, w_max_, false);
     for (int u = 1; u <= n_; ++u) lp.add_row("cover_" + inst.user_id(u), {{u - 1, 1.0}}, 1, 1);
     for (int u = 1; u <= n_; ++u) lp.add_row("max_" + inst.user_id(u), {{z_, -1.0}}, -milp::kInf, 0);
     for (int t = 0; t < rows.size(); ++t)

@@ -170,7 +170,7 @@ TEST(Instance, SpeedWeightsAndCoordinatesAreBounded) {
   }
   s = planar({{1, 1}});
   s.params.weights.travel = 2e6;
-  expect_rejected(s, "params.w_travel", "must be at most 1000000, got 2e+06");
+  expect_rejected(s, "params.w_travel", "must be a finite number in [0, 1000000], got 2e+06");
   s = planar({{1, 1}, {1e308, 0}});
   expect_rejected(s, "users[1].x", "must be a finite number in [-100000, 100000] km, got 1e+308");
   s = planar({{1, 1}});

@@ -84,7 +84,7 @@ const Broken kBroken[] = {
     // numbers within nctd's limits (core/limits.h): finite is not enough
     {"speed_denormal", "params.speed_kmh: must be a speed in [0.001, 10000] km/h, got 9.99989e-321"},
     {"param_time_too_large", "params.gamma: must be at most 1000000 minutes (nctd's limit), got 1e+30"},
-    {"param_weight_too_large", "params.w_max: must be at most 1000000, got 1e+300"},
+    {"param_weight_too_large", "params.w_max: must be a finite number in [0, 1000000], got 1e+300"},
     {"pickup_too_large", "users[0].pickup: must be at most 1000000 minutes (nctd's limit), got 1e+50"},
     {"arrive_by_too_large", "users[2].arrive_by: must be at most 1000000 minutes (nctd's limit), got 1e+07"},
     {"task_too_large", "users[1].task: must be at most 1000000 minutes (nctd's limit), got 2e+06"},
