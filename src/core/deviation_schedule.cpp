@@ -175,7 +175,7 @@ double deviation_of(const Instance& inst, std::span<const int> users, std::span<
 }
 
 DeviationChoice deviation_schedule(const Instance& inst, double w_stay, double w_dev, std::span<const int> users,
-                                   std::vector<double>* pickups) {
+                                   std::vector<double>* pickups, const VehicleShift& shift) {
   inst.require_pickup_form("the deviation schedule");
   DeviationChoice out;
   const size_t m = users.size();
@@ -202,7 +202,8 @@ DeviationChoice deviation_schedule(const Instance& inst, double w_stay, double w
   }
   const int last = users.back();
   const double tail = inst.task(last) + inst.travel(last, 0);  // last pickup to the return
-  c.hi[m - 1] = std::min(c.hi[m - 1], min_arrive_by - inst.params().beta - tail);
+  c.hi[m - 1] = std::min({c.hi[m - 1], min_arrive_by - inst.params().beta - tail, shift.end - tail});
+  c.lo[0] = std::max(c.lo[0], shift.start + inst.travel(0, users.front()));
   // Ride limits as t_j >= T - reach_j (T: the last pickup); the last user's own ride is fixed by the sequence.
   std::vector<double>& reach = s.reach;
   reach.assign(m, kInf);

@@ -41,10 +41,12 @@ struct DeviationChoice {
 };
 
 // The pickups minimising w_stay * waiting + w_dev * deviation (w_dev > 0,
-// w_stay >= 0), written to *pickups when given. Throws InternalError when
+// w_stay >= 0), written to *pickups when given; within the vehicle's shift
+// (the first pickup no earlier than its start plus the way out, the return
+// by its end). Throws InternalError when
 // the sequence has no schedule at all (callers check timing first).
 DeviationChoice deviation_schedule(const Instance& inst, double w_stay, double w_dev, std::span<const int> users,
-                                   std::vector<double>* pickups = nullptr);
+                                   std::vector<double>* pickups = nullptr, const VehicleShift& shift = {});
 
 // sum_j |t_j - TS_j| of given pickups.
 double deviation_of(const Instance& inst, std::span<const int> users, std::span<const double> pickups);

@@ -14,13 +14,19 @@
 
 namespace nctd {
 
-RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users) {
+RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users, const VehicleShift& shift) {
   RouteSchedule s;
   const size_t m = users.size();
   if (m == 0) return s;
+  // A shift that begins late delays the first pickup, unless that makes a user late: then the day's earliest
+  // times, whose departure before the shift is the violation to report (check_shift), not a window.
+  const RouteSegment segment = segment_of(inst, users);
+  const double shift_first = shift.start + inst.travel(0, users[0]);
+  const bool within_shift = shift_first <= inst.earliest(users[0]) ||
+                            (segment.time_warp <= kTimeEps && shift_first <= segment.latest_start + kTimeEps);
   s.pickups.resize(m);
   // Forward pass: earliest possible pickups.
-  double t = inst.earliest(users[0]);
+  double t = within_shift ? std::max(inst.earliest(users[0]), shift_first) : inst.earliest(users[0]);
   for (size_t p = 0; p < m; ++p) {
     const int u = users[p];
     if (p > 0) t = std::max(inst.earliest(u), t + inst.task(users[p - 1]) + inst.travel(users[p - 1], u));
@@ -34,7 +40,9 @@ RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users
       s.pickups[p] = std::min(inst.latest(u), s.pickups[p + 1] - inst.task(u) - inst.travel(u, users[p + 1]));
     }
   }
-  const RouteFigures f = route_timing(inst, segment_of(inst, users));
+  const RouteFigures f =
+      route_timing(segment, inst.travel(0, users[0]), inst.travel(users.back(), 0), inst.params().beta,
+                   within_shift ? VehicleShift{shift.start, VehicleShift{}.end} : VehicleShift{});
   s.travel = f.travel;
   s.stay = f.stay;
   s.return_time = f.return_time;
@@ -45,13 +53,16 @@ RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users
   return s;
 }
 
-RouteSchedule route_schedule(const Instance& inst, const Objective& objective, std::span<const int> users) {
-  RouteSchedule s = min_wait_schedule(inst, users);
+RouteSchedule route_schedule(const Instance& inst, const Objective& objective, std::span<const int> users,
+                             const VehicleShift& shift) {
+  RouteSchedule s = min_wait_schedule(inst, users, shift);
   if (!objective.prices_deviation() || users.empty()) return s;
-  const RouteFigures timing = route_timing(inst, segment_of(inst, users));
+  const RouteSegment segment = segment_of(inst, users);
+  const RouteFigures timing =
+      route_timing(segment, inst.travel(0, users[0]), inst.travel(users.back(), 0), inst.params().beta, shift);
   if (!timing.timing_feasible) return s;
   const DeviationChoice d =
-      deviation_schedule(inst, objective.weights().stay, objective.weights().deviation, users, &s.pickups);
+      deviation_schedule(inst, objective.weights().stay, objective.weights().deviation, users, &s.pickups, shift);
   s.waiting = d.waiting;
   s.stay = route_tasks(inst, users) + d.waiting;
   s.deviation = d.deviation;
@@ -111,7 +122,8 @@ bool route_feasible(const Instance& inst, int vehicle, std::span<const int> user
   // The segment fold decides timing exactly as the search does; seats and
   // pairs are order-free.
   const RouteSegment seg = segment_of(inst, users);
-  return route_timing(inst, seg).timing_feasible && seats_fit(inst, seg.seats, vehicle) && !has_conflict(inst, users);
+  return route_timing(inst, seg, vehicle).timing_feasible && seats_fit(inst, seg.seats, vehicle) &&
+         !has_conflict(inst, users);
 }
 
 Evaluation evaluate(const Instance& inst, const Solution& sol) { return evaluate(inst, sol, Objective::of(inst)); }
@@ -135,7 +147,7 @@ Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& 
     if (!r.pickups.empty() && r.pickups.size() != r.users.size())
       throw InternalError("route gives " + std::to_string(r.pickups.size()) + " pickup times for " +
                           std::to_string(r.users.size()) + " users");
-    rr.schedule = route_schedule(inst, objective, r.users);
+    rr.schedule = route_schedule(inst, objective, r.users, inst.shift(r.vehicle));
     // Given times that are the objective's own schedule (what nctd writes) score as computed, so a written
     // plan reads back to the same figures; any other given times are held fixed.
     bool given_times = false;

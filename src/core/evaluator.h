@@ -35,14 +35,18 @@ struct RouteSchedule {
   double depart = 0;
   std::vector<double> rides;
 };
-RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users);
+// Within the vehicle's shift when the route's windows can be kept that way
+// (the first pickup no earlier than shift.start + the way out); else the
+// day's own earliest times, and the route check reports the shift.
+RouteSchedule min_wait_schedule(const Instance& inst, std::span<const int> users, const VehicleShift& shift = {});
 
 // The schedule the objective chooses: the min-waiting one, or, when it prices
 // deviation from the requested pickups (SPEC §8, docs/DEVIATION.md) and the
 // route keeps its rules, the one minimising w_s * stay + w_dev * deviation
 // (core/deviation_schedule.h); the return is then its last pickup's. A route
 // that breaks a rule keeps the min-waiting pickups for its violations.
-RouteSchedule route_schedule(const Instance& inst, const Objective& objective, std::span<const int> users);
+RouteSchedule route_schedule(const Instance& inst, const Objective& objective, std::span<const int> users,
+                             const VehicleShift& shift = {});
 
 // The schedule of a route whose pickup times are given (Route::pickups): the
 // vehicle arrives at each home at its given time, waiting there when early;
@@ -72,6 +76,7 @@ enum class ViolationKind {
   GivenTime,           // a given pickup time is before the window opens or cannot be reached in time
   MaxRide,             // a user's ride is longer than its max_ride (SPEC §8)
   FixedVehicle,        // a user fixed to one vehicle rides in another (SPEC §8 Locks)
+  Shift,               // the vehicle leaves before its shift starts or returns after it ends (docs/PROBLEM.md)
 };
 const char* to_string(ViolationKind kind);
 
@@ -111,8 +116,9 @@ struct Evaluation {
 Evaluation evaluate(const Instance& inst, const Solution& sol);
 Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& objective);
 
-// True when the route alone satisfies window, arrival, visiting, capacity and
-// incompatibility (cover and vehicle number are plan-level). For heuristics.
+// True when the route alone satisfies window, arrival, visiting, capacity,
+// incompatibility and the vehicle's shift (cover and vehicle number are
+// plan-level). For heuristics.
 bool route_feasible(const Instance& inst, int vehicle, std::span<const int> users);
 
 }  // namespace nctd

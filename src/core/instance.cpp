@@ -166,6 +166,12 @@ void validate_spec(const InstanceSpec& s) {
       if (seats < 0 || seats > kMaxSeats)
         throw InputError(at("vehicles", k, field),
                          "must be an integer in [0, " + std::to_string(kMaxSeats) + "], got " + std::to_string(seats));
+    if (v.available_from) require_minutes(*v.available_from, at("vehicles", k, "available_from"));
+    if (v.available_until) require_minutes(*v.available_until, at("vehicles", k, "available_until"));
+    if (v.available_from && v.available_until && *v.available_until < *v.available_from)
+      throw InputError(
+          at("vehicles", k, "available_until"),
+          format_clock(*v.available_until) + " is before available_from " + format_clock(*v.available_from));
   }
 
   for (size_t p = 0; p < s.incompatible.size(); ++p) {
@@ -202,6 +208,13 @@ std::pair<InstanceSpec, TravelMatrix> mirrored(const InstanceSpec& s, const Trav
     u.arrive_by = origin - u.depart_after + beta;
     u.depart_after = 0;
     if (u.max_ride) u.max_ride = *u.max_ride + u.task;
+  }
+  // A facility time t is origin - t: leaving the facility mirrors returning to it.
+  for (VehicleSpec& v : m.vehicles) {
+    const std::optional<double> from = v.available_from, until = v.available_until;
+    // Clamped at 0, where no pick-up-form route leaves (its windows start at the origin's day_start or later).
+    v.available_from = until ? std::optional<double>(std::max(0.0, origin - *until)) : std::nullopt;
+    v.available_until = from ? std::optional<double>(std::max(0.0, origin - *from)) : std::nullopt;
   }
   if (s.params.max_ride) {  // the global limit, per user: each grows by its own task
     m.params.max_ride.reset();
@@ -259,6 +272,13 @@ Instance::Instance(InstanceSpec spec, TravelMatrix travel_times)
     has_ride_limits_ = has_ride_limits_ || std::isfinite(max_ride_[i]);
   }
   for (size_t k = 0; k < s.vehicles.size(); ++k) vehicle_index_.emplace(s.vehicles[k].id, static_cast<int>(k));
+  shift_.assign(s.vehicles.size(), VehicleShift{});
+  for (size_t k = 0; k < s.vehicles.size(); ++k) {
+    const VehicleSpec& v = s.vehicles[k];
+    if (v.available_from) shift_[k].start = *v.available_from;
+    if (v.available_until) shift_[k].end = *v.available_until;
+    has_shifts_ = has_shifts_ || shift_[k] != VehicleShift{};
+  }
   for (int i = 1; i <= n_; ++i)
     if (!user(i).vehicle.empty()) {
       fixed_vehicle_[i] = *find_vehicle(user(i).vehicle);

@@ -12,6 +12,7 @@
 // never becomes part of a written day file, and a table can replace the
 // file's times without editing the spec.
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -63,7 +64,18 @@ struct VehicleSpec {
   std::string id;
   int wheelchair_seats = 0;
   int normal_seats = 0;
+  // docs/PROBLEM.md, shifts: the vehicle leaves the facility no earlier than available_from and is back by
+  // available_until (minutes; absent: no bound).
+  std::optional<double> available_from, available_until;
   bool operator==(const VehicleSpec&) const = default;
+};
+
+// A vehicle's shift on the pick-up form (docs/PROBLEM.md): leave the facility at `start` or later, be back by
+// `end`. Without one, the whole day.
+struct VehicleShift {
+  double start = -std::numeric_limits<double>::infinity();
+  double end = std::numeric_limits<double>::infinity();
+  bool operator==(const VehicleShift&) const = default;
 };
 
 struct InstanceSpec {
@@ -143,6 +155,9 @@ class Instance {
   const std::string& vehicle_id(int k) const { return spec_.vehicles[k].id; }
   int wheelchair_seats(int k) const { return spec_.vehicles[k].wheelchair_seats; }
   int normal_seats(int k) const { return spec_.vehicles[k].normal_seats; }
+  // Vehicle k's shift (the whole day without one; kNoVehicle: none), and whether any vehicle has one.
+  const VehicleShift& shift(int k) const { return k >= 0 ? shift_[static_cast<size_t>(k)] : kWholeDay; }
+  bool has_shifts() const { return has_shifts_; }
 
   std::optional<int> find_user(const std::string& id) const;     // node index
   std::optional<int> find_vehicle(const std::string& id) const;  // vehicle index
@@ -172,7 +187,9 @@ class Instance {
   TravelMatrix travel_;
   std::vector<double> earliest_, latest_, requested_, task_, max_ride_;
   std::vector<int> fixed_vehicle_;
-  bool has_ride_limits_ = false, has_fixed_vehicles_ = false;
+  std::vector<VehicleShift> shift_;
+  static constexpr VehicleShift kWholeDay{};
+  bool has_ride_limits_ = false, has_fixed_vehicles_ = false, has_shifts_ = false;
   std::shared_ptr<const Instance> pickup_form_;  // drop-off days only
   double mirror_origin_ = 0;
   std::vector<uint8_t> arc_allowed_, incompatible_;

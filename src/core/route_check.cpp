@@ -209,6 +209,42 @@ bool check_fixed_vehicle(const RouteUnderCheck& r, ViolationSink& sink) {
   return false;
 }
 
+// --- Vehicle shifts (docs/PROBLEM.md): leave the facility no earlier than the shift's start, be back by its end.
+
+bool check_shift(const RouteUnderCheck& r, ViolationSink& sink) {
+  const Instance& inst = r.inst;
+  if (!inst.has_shifts() || r.vehicle == kNoVehicle || r.users.empty()) return false;
+  const VehicleShift& shift = inst.shift(r.vehicle);
+  const double depart = r.schedule.pickups.front() - inst.travel(0, r.users.front());
+  const double early = shift.start - depart;
+  if (early > kTimeEps &&
+      sink.report({ViolationKind::Shift, r.vehicle, r.users.front(), early,
+                   r.vehicle_name + " would leave at " + clock(depart) + " to pick up " +
+                       inst.user_id(r.users.front()) + " at " + clock(r.schedule.pickups.front()) + ", " +
+                       fmtnum(early) + " min before its shift starts at " + clock(shift.start)}))
+    return true;
+  const double late = r.schedule.return_time - shift.end;
+  return late > kTimeEps && sink.report({ViolationKind::Shift, r.vehicle, r.users.back(), late,
+                                         r.vehicle_name + " returns at " + clock(r.schedule.return_time) + ", " +
+                                             fmtnum(late) + " min after its shift ends at " + clock(shift.end)});
+}
+
+// On the mirror, leaving early is returning late and the other way round: told from the day's own shift and
+// times, the end whose excess is the violation's amount.
+std::string dropoff_shift(const Instance& day, const Violation& v, const RouteResult& route) {
+  const VehicleSpec& vehicle = day.vehicle(route.vehicle);
+  const auto& s = route.schedule;
+  const double early =
+      vehicle.available_from ? *vehicle.available_from - s.depart : -std::numeric_limits<double>::infinity();
+  const double late =
+      vehicle.available_until ? s.return_time - *vehicle.available_until : -std::numeric_limits<double>::infinity();
+  if (std::fabs(early - v.amount) <= std::fabs(late - v.amount))
+    return vehicle.id + " would leave at " + clock(s.depart) + ", " + fmtnum(v.amount) +
+           " min before its shift starts at " + clock(*vehicle.available_from);
+  return vehicle.id + " returns at " + clock(s.return_time) + ", " + fmtnum(v.amount) +
+         " min after its shift ends at " + clock(*vehicle.available_until);
+}
+
 // --- Visiting restriction (SPEC §2): consecutive users' requested times close enough.
 
 bool check_visiting(const RouteUnderCheck& r, ViolationSink& sink) {
@@ -324,6 +360,7 @@ const RouteRule kRouteRules[] = {
      .dropoff_detail = dropoff_max_ride,
      .diagnose_user = diagnose_ride_limit},
     {.kind = ViolationKind::FixedVehicle, .name = "fixed_vehicle", .check = check_fixed_vehicle},
+    {.kind = ViolationKind::Shift, .name = "shift", .check = check_shift, .dropoff_detail = dropoff_shift},
     {.kind = ViolationKind::Visiting, .name = "visiting", .check = check_visiting, .dropoff_detail = dropoff_visiting},
     {.kind = ViolationKind::CapacityWheelchair,
      .name = "capacity_wheelchair",

@@ -17,11 +17,11 @@ double route_tasks(const Instance& inst, std::span<const int> users) {
 }
 
 double route_cost(const Instance& inst, const Objective& objective, std::span<const int> users,
-                  const RouteFigures& timing) {
+                  const RouteFigures& timing, const VehicleShift& shift) {
   if (users.empty()) return 0;
   if (!objective.prices_deviation()) return objective.route_cost(timing.travel, timing.stay, 0);
   const Weights& w = objective.weights();
-  const DeviationChoice d = deviation_schedule(inst, w.stay, w.deviation, users);
+  const DeviationChoice d = deviation_schedule(inst, w.stay, w.deviation, users, nullptr, shift);
   return objective.route_cost(timing.travel, route_tasks(inst, users) + d.waiting, d.deviation);
 }
 
@@ -57,8 +57,8 @@ RouteFigures route_figures(const Instance& inst, const Objective& objective, con
   return route_figures(objective, s, inst.travel(0, s.first), inst.travel(s.last, 0), inst.params().beta);
 }
 
-RouteFigures route_timing(const Instance& inst, const RouteSegment& s) {
-  return route_timing(s, inst.travel(0, s.first), inst.travel(s.last, 0), inst.params().beta);
+RouteFigures route_timing(const Instance& inst, const RouteSegment& s, int vehicle) {
+  return route_timing(s, inst.travel(0, s.first), inst.travel(s.last, 0), inst.params().beta, inst.shift(vehicle));
 }
 
 }  // namespace nctd

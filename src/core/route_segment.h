@@ -123,30 +123,40 @@ struct RouteFigures {
 // route_figures refuses such an objective (InternalError) and callers take
 // route_cost below.
 RouteFigures route_figures(const Instance& inst, const Objective& objective, const RouteSegment& s);
-// The same without the cost (ot stays 0): times and travel only.
-RouteFigures route_timing(const Instance& inst, const RouteSegment& s);
+// The same without the cost (ot stays 0): times and travel only; with a vehicle, within its shift.
+RouteFigures route_timing(const Instance& inst, const RouteSegment& s, int vehicle = -1);
 
 // The cost OT_k of a route that keeps its timing rules, given its timing
 // figures (route_timing of its segment): w_t * travel + w_s * stay, and with
 // a deviation weight that of the schedule core/deviation_schedule.h chooses.
 // The evaluator's operating_time of the same route gives the same bits.
 double route_cost(const Instance& inst, const Objective& objective, std::span<const int> users,
-                  const RouteFigures& timing);
+                  const RouteFigures& timing, const VehicleShift& shift = {});
 // Sum of the users' tasks, in route order.
 double route_tasks(const Instance& inst, std::span<const int> users);
 
 // The formula behind both, given the facility legs leg_out = travel(0,
 // s.first) and leg_back = travel(s.last, 0) (ignored for an empty segment):
 // callers that keep their own copies of the legs pass them.
-inline RouteFigures route_timing(const RouteSegment& s, double leg_out, double leg_back, double beta) {
+//
+// With the vehicle's shift (docs/PROBLEM.md): the first pickup is at the
+// earliest start or, when the shift begins later, shift.start + leg_out (the
+// vehicle leaves when its shift begins; no cost counts time at the
+// facility). Any first pickup up to latest_start keeps the segment's
+// duration, so the return moves by as much; it must also be back by
+// shift.end. Without a shift the figures are the bits they always were.
+inline RouteFigures route_timing(const RouteSegment& s, double leg_out, double leg_back, double beta,
+                                 const VehicleShift& shift = {}) {
   RouteFigures f;
   if (s.empty()) return f;
   f.travel = leg_out + s.travel + leg_back;
   f.stay = s.duration - s.travel;
-  f.return_time = s.earliest_start + s.duration + leg_back;
-  f.deadline = s.min_arrive_by - beta;
+  const double first = std::max(s.earliest_start, shift.start + leg_out);
+  f.return_time = first + s.duration + leg_back;
+  f.deadline = std::min(s.min_arrive_by - beta, shift.end);
   f.timing_feasible = s.time_warp <= kTimeEps && f.return_time <= f.deadline + kTimeEps && s.forbidden_arcs == 0 &&
-                      s.ride_to_last + s.last_task + leg_back <= kTimeEps && f.return_time + s.ride_pairs <= kTimeEps;
+                      s.ride_to_last + s.last_task + leg_back <= kTimeEps && f.return_time + s.ride_pairs <= kTimeEps &&
+                      (first <= s.earliest_start || first <= s.latest_start + kTimeEps);
   return f;
 }
 [[noreturn]] void refuse_priced_deviation(const char* who);

@@ -7,6 +7,7 @@ namespace nctd::engine {
 MethodInfo insertion_method() {
   MethodInfo m;
   m.name = "insertion";
+  m.plans_shifts = true;
   m.summary = "cheapest feasible insertion (the constructive heuristic the generators use; instant)";
   m.run = [](const MethodContext& c) {
     MethodOutcome out;

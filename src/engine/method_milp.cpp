@@ -14,6 +14,7 @@ using detail::fmtnum_or_dash;
 MethodInfo milp_method() {
   MethodInfo m;
   m.name = "milp";
+  m.plans_shifts = true;
   m.plans_under_locks = false;
   m.cbc_exclusive = true;
   m.labeller = true;

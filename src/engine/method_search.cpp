@@ -41,6 +41,7 @@ MethodInfo search_method() {
   MethodInfo m;
   m.name = "search";
   m.labeller = true;
+  m.plans_shifts = true;
   m.summary = "iterated local search with ruin-and-recreate over exact O(1) segment moves";
   m.default_time_limit_s = 2;
   m.options = {"time-limit", "max-iterations", "max-no-improvement", "seed",
@@ -58,6 +59,7 @@ MethodInfo hgs_method() {
   m.summary = "hybrid genetic search: penalised infeasible plans, a population with route-exchange crossover";
   m.default_time_limit_s = 2;
   m.prices_deviation = false;  // segment figures only (search/penalised_state.h)
+  m.plans_shifts = true;
   m.options = {"time-limit", "max-iterations", "max-no-improvement", "seed", "warm-start", "neighbours", "threads"};
   m.run = [](const MethodContext& c) {
     auto opt = search_options<search::PopulationSearchOptions>(c);

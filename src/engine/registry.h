@@ -62,6 +62,10 @@ struct MethodInfo {
   // Keeps users with a fixed vehicle (SPEC §8) in it; the exact method's
   // master prices vehicles by seat kinds alone, so it refuses such days.
   bool plans_fixed_vehicles = true;
+  // Keeps each vehicle within its shift (docs/PROBLEM.md): set by the methods whose every route check knows its
+  // vehicle (search, hgs, insertion, milp). The exact method's and the evolutionary split's routes are vehicle-free,
+  // and the learned dispatcher sees no shift in its features, so they refuse such days by name.
+  bool plans_shifts = false;
   // Honours every objective in its own scoring: a deviation weight (SPEC §8),
   // the total aggregate and a vehicle cost (docs/VRPTW.md). The exact
   // method's route enumeration caps and prices routes by the paper's

@@ -213,6 +213,15 @@ SolveReport solve(const Instance& inst, const SolveRequest& request) {
   const auto start = std::chrono::steady_clock::now();
   validate_request(request);
   const MethodInfo& method = find_method(request.method);
+  if (inst.has_shifts() && !method.plans_shifts) {
+    std::string others;
+    for (const MethodInfo& m : methods())
+      if (m.plans_shifts) others += (others.empty() ? "" : ", ") + m.name;
+    throw InputError("method", "--method " + method.name +
+                                   " cannot keep vehicles within their shifts (vehicles[].available_from / "
+                                   "available_until); use one of " +
+                                   others);
+  }
   if (inst.has_fixed_vehicles() && !method.plans_fixed_vehicles)
     throw InputError("method", "--method " + method.name +
                                    " cannot keep users in a fixed vehicle (users[].vehicle, or --lock routes marked "

@@ -14,7 +14,9 @@
 namespace nctd::exact {
 
 bool recombination_applies(const Instance& inst, const Objective& objective) {
-  if (inst.num_users() < 1 || inst.num_users() > kMaxUsers || objective.prices_deviation()) return false;
+  // Its routes are vehicle-free (one per seat kind): a shift would make a route's feasibility the vehicle's.
+  if (inst.num_users() < 1 || inst.num_users() > kMaxUsers || objective.prices_deviation() || inst.has_shifts())
+    return false;
   for (int u = 1; u <= inst.num_users(); ++u)
     if (inst.fixed_vehicle(u) >= 0) return false;
   return true;

@@ -86,11 +86,13 @@ UserSpec read_user(const json& j, const std::string& path, CoordKindCheck& coord
 }
 
 VehicleSpec read_vehicle(const json& j, const std::string& path) {
-  ObjectReader obj(j, path, {"id", "wheelchair_seats", "normal_seats"});
+  ObjectReader obj(j, path, {"id", "wheelchair_seats", "normal_seats", "available_from", "available_until"});
   VehicleSpec v;
   v.id = read_string(obj.require("id"), obj.path_of("id"));
   v.wheelchair_seats = read_int(obj.require("wheelchair_seats"), obj.path_of("wheelchair_seats"));
   v.normal_seats = read_int(obj.require("normal_seats"), obj.path_of("normal_seats"));
+  if (auto* t = obj.find("available_from")) v.available_from = read_time(*t, obj.path_of("available_from"));
+  if (auto* t = obj.find("available_until")) v.available_until = read_time(*t, obj.path_of("available_until"));
   return v;
 }
 
@@ -240,8 +242,12 @@ json instance_to_json(const InstanceSpec& s) {
   }
   j["users"] = std::move(users);
   json vehicles = json::array();
-  for (const VehicleSpec& v : s.vehicles)
-    vehicles.push_back({{"id", v.id}, {"wheelchair_seats", v.wheelchair_seats}, {"normal_seats", v.normal_seats}});
+  for (const VehicleSpec& v : s.vehicles) {
+    json jv = {{"id", v.id}, {"wheelchair_seats", v.wheelchair_seats}, {"normal_seats", v.normal_seats}};
+    if (v.available_from) jv["available_from"] = time_value(*v.available_from);
+    if (v.available_until) jv["available_until"] = time_value(*v.available_until);
+    vehicles.push_back(std::move(jv));
+  }
   j["vehicles"] = std::move(vehicles);
   json inc = json::array();
   for (const auto& [a, b] : s.incompatible) inc.push_back({a, b});

@@ -252,6 +252,20 @@ void Model::build(double global_m) {
       // --- fixed vehicle (SPEC §8 Locks): no other vehicle visits i ---
       if (in.fixed_vehicle(i) >= 0 && in.fixed_vehicle(i) != k)
         lp_.add_row("fixed_" + node_name(i) + kk, arcs_into(k, i, false), -kInf, 0);
+      // --- shift start (docs/PROBLEM.md): a first pickup no earlier than start + c_0i: t_i >= start + c_0i -
+      // M(1 - x^k_0i) ---
+      const VehicleShift& shift = in.shift(k);
+      if (std::isfinite(shift.start) && x(k, 0, i) >= 0) {
+        const double earliest = shift.start - shift_ + in.travel(0, i);
+        const double m4 = big_m(earliest - E(i));
+        if (earliest > E(i))
+          lp_.add_row("shift_start_" + node_name(i) + kk, {{t(i), -1.0}, {x(k, 0, i), m4}}, -kInf, m4 - earliest);
+      }
+    }
+    // --- shift end: back by it when k leaves at all: t0_k <= end + M(1 - sum_j x^k_0j) ---
+    if (const double end = in.shift(k).end - shift_; end < return_ub) {
+      const double m5 = big_m(return_ub - end);
+      lp_.add_row("shift_end" + kk, join({{t0(k), 1.0}}, scaled(arcs_out_of(k, 0, false), m5)), -kInf, end + m5);
     }
     // --- stay linearisation (sp1)-(sm3); y = sum_i x^k_ij over users i ---
     for (int j = 1; j <= n; ++j) {

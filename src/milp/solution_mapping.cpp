@@ -25,7 +25,7 @@ std::vector<double> encode_solution(const Model& model, const Solution& sol) {
   for (const Route& r : sol.routes) {
     if (r.users.empty() || r.vehicle == kNoVehicle) continue;
     const int k = r.vehicle;
-    const RouteSchedule s = route_schedule(in, model.objective(), r.users);
+    const RouteSchedule s = route_schedule(in, model.objective(), r.users, in.shift(k));
     const size_t m = r.users.size();
     set(model.x(k, 0, r.users.front()), 1);
     set(model.x(k, r.users.back(), 0), 1);

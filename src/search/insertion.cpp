@@ -62,8 +62,11 @@ int pick_new_vehicle(const Instance& inst, const std::vector<Route>& routes, int
   const std::vector<int> unused = unused_vehicles(inst, routes);
   std::vector<bool> free(inst.num_vehicles(), false);
   for (int k : unused) free[k] = true;
-  const int k = pick_free_vehicle(inst, seats_of(inst, u), [&](int v) { return free[v]; });
   const int single[] = {u};
+  // On a day with shifts the preferred vehicle is the one whose shift can take u (the rule's order otherwise).
+  const int k = pick_free_vehicle(inst, seats_of(inst, u), [&](int v) {
+    return free[v] && (!inst.has_shifts() || route_feasible(inst, v, single));
+  });
   return k != kNoVehicle && route_feasible(inst, k, single) ? k : kNoVehicle;
 }
 
@@ -107,7 +110,7 @@ std::optional<Placement> cheapest_in_route(const Instance& inst, const Route& ro
     RouteSegment trial = prefix;
     trial.append(node, pos > 0 ? inst.travel(users[pos - 1], u) : 0.0, pos == 0 || inst.arc_allowed(users[pos - 1], u));
     if (pos < m) trial.append(suffix[pos], inst.travel(u, users[pos]), inst.arc_allowed(u, users[pos]));
-    if (!route_timing(inst, trial).timing_feasible) continue;
+    if (!route_timing(inst, trial, route.vehicle).timing_feasible) continue;
     best = Placement{cost, static_cast<int>(pos)};
     bound = cost;
   }

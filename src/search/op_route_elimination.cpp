@@ -130,12 +130,12 @@ class RouteElimination final : public Operator {
       if (acc.time_warp > kTimeEps) return false;  // only grows: stop early
       acc.append(s.node(users[q]), q == static_cast<size_t>(pos) ? inst.travel(x, users[q]) : edge(q), true);
     }
-    const RouteFigures f = model.timing(acc);
+    const RouteFigures f = model.timing(acc, e.slot);
     if (!f.timing_feasible) return false;
     if (model.prices_deviation()) {
       std::vector<int> with_x = users;
       with_x.insert(with_x.begin() + pos, x);
-      ot = model.cost(f, with_x);
+      ot = model.cost(f, with_x, e.slot);
     } else {
       ot = model.cost(f, {});
     }
@@ -177,7 +177,7 @@ class RouteElimination final : public Operator {
       }
       e.changed = true;
       e.users.insert(e.users.begin() + best_pos, x);
-      e.ot = s.model().figures(s.model().of(e.users), e.users).ot;
+      e.ot = s.model().figures(s.model().of(e.users), e.users, e.slot).ot;
       e.seats += s.node(x).seats;
       e.pairs.add(s.node(x).pairs);
     }

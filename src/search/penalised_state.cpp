@@ -84,14 +84,17 @@ void PenalisedState::append_piece(Segment& acc, int slot, int i, int j) const {
 PenalisedState::Priced PenalisedState::price(const Segment& s, int slot) const {
   Priced p;
   if (s.empty()) return p;
-  const RouteFigures f = model_->timing(s);
+  const RouteFigures f = model_->timing(s, slot);
   p.ot = model_->objective().route_cost(f.travel, f.stay, 0);
   // Each excess counts only past the tolerance timing_feasible allows, so
   // that no violation is exactly timing_feasible && seats && no pair.
   auto over = [](double x) { return x > kTimeEps ? x : 0.0; };
+  // A shift that begins after the route's latest start makes it late by the difference (route_timing).
+  const double shift_first = instance().shift(slot).start + model_->leg_out(s.first);
   p.viol.time = over(s.time_warp) + over(f.return_time - f.deadline) +
                 over(s.ride_to_last + s.last_task + model_->leg_back(s.last)) + over(f.return_time + s.ride_pairs) +
-                Violations::kArcMinutes * s.forbidden_arcs;
+                Violations::kArcMinutes * s.forbidden_arcs +
+                over(shift_first - std::max(s.latest_start, s.earliest_start));
   const SeatCount& cap = capacity_[slot];
   p.viol.seats = static_cast<double>(std::max<int64_t>(0, s.seats.wheelchair - cap.wheelchair) +
                                      std::max<int64_t>(0, s.seats.normal - cap.normal));

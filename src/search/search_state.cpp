@@ -69,7 +69,7 @@ void SearchState::load(const std::vector<Route>& routes) {
     }
     if (!fresh) continue;
     const Segment seg = model_->of(r.users);
-    if (!model_->feasible(seg) || !model_->fits(seg, r.vehicle)) continue;
+    if (!model_->feasible(seg, r.vehicle) || !model_->fits(seg, r.vehicle)) continue;
     set_slot(r.vehicle, r.users);
   }
   unassigned_.clear();
@@ -127,7 +127,7 @@ void SearchState::unassign(int user) {
   // restriction, the rest of a feasible route need not be feasible: then the
   // whole route is taken out.
   const Segment seg = model_->of(rest);
-  if (!model_->feasible(seg)) {
+  if (!model_->feasible(seg, slot)) {
     unassigned_.insert(unassigned_.end(), slots_[slot].users.begin(), slots_[slot].users.end());
     set_slot(slot, {});
   } else {
@@ -171,7 +171,7 @@ void SearchState::set_slot(int slot, std::vector<int> users) {
   }
   for (size_t p = m; p-- > 0;)
     s.suffix[p] = p + 1 == m ? model_->node(s.users[p]) : model_->merge(model_->node(s.users[p]), s.suffix[p + 1]);
-  s.ot = m == 0 ? 0 : model_->figures(s.prefix[m - 1], s.users).ot;
+  s.ot = m == 0 ? 0 : model_->figures(s.prefix[m - 1], s.users, slot).ot;
 }
 
 void SearchState::refresh_totals() {
@@ -385,8 +385,8 @@ void SearchState::check_consistency() const {
       ++seen[u];
     }
     const Segment seg = model_->of(s.users);
-    if (std::fabs(model_->figures(seg, s.users).ot - s.ot) > 1e-9) fail("OT of slot " + std::to_string(k));
-    if (!s.users.empty() && (!model_->feasible(seg) || !model_->fits(seg, k)))
+    if (std::fabs(model_->figures(seg, s.users, k).ot - s.ot) > 1e-9) fail("OT of slot " + std::to_string(k));
+    if (!s.users.empty() && (!model_->feasible(seg, k) || !model_->fits(seg, k)))
       fail("slot " + std::to_string(k) + " infeasible");
   }
   for (int u : unassigned_) ++seen[u];

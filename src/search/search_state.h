@@ -263,8 +263,12 @@ class SearchState {
     return l;
   }
   void add_load(const RoutePlan& r, Load& l) const;
-  bool junctions_allowed(const RoutePlan& r) const;                      // may_follow at every junction of its parts
-  double cost_of(const RoutePlan& r, const RouteFigures& timing) const;  // OT of new contents that keep their rules
+  bool junctions_allowed(const RoutePlan& r) const;  // may_follow at every junction of its parts
+  // OT of new contents that keep their rules, on `vehicle` (its shift bounds a deviation-priced schedule).
+  double cost_of(const RoutePlan& r, const RouteFigures& timing, int vehicle) const;
+  // A day with shifts: the free vehicle (not `taken`) best by core's free-vehicle rule whose seats fit l and whose
+  // shift keeps seg's timing; then `to` and `f` become its. Unchanged when there is none.
+  void refit_to_shift(const Load& l, const RouteSegment& seg, int taken, int& to, RouteFigures& f) const;
   double cost_lower_bound(const RoutePlan& r) const;
   bool provably_not_improving(const Plan& plan) const;
   bool fits(const Load& l, int slot) const {

@@ -142,13 +142,26 @@ bool SearchState::choose_vehicles(int from_a, const Load& a, int from_b, const L
   return true;
 }
 
-double SearchState::cost_of(const RoutePlan& r, const RouteFigures& timing) const {
+void SearchState::refit_to_shift(const Load& l, const RouteSegment& seg, int taken, int& to, RouteFigures& f) const {
+  const std::vector<int>& rank = free_rank_[l.seats.wheelchair() > 0 ? 1 : 0];
+  int best = -1;
+  for (const FreeSlot& free : free_slots_) {
+    if (free.slot == taken || !fits(l, free.slot) || (best >= 0 && rank[free.slot] >= rank[best])) continue;
+    const RouteFigures g = model_->timing(seg, free.slot);
+    if (!g.timing_feasible) continue;
+    best = free.slot;
+    f = g;
+  }
+  if (best >= 0) to = best;
+}
+
+double SearchState::cost_of(const RoutePlan& r, const RouteFigures& timing, int vehicle) const {
   if (!model_->prices_deviation()) return model_->cost(timing, {});
   thread_local std::vector<int> users;  // the sequence itself: a deviation-priced cost depends on all of it
   users.clear();
   append_plan_users(
       r, [&](int slot) -> const std::vector<int>& { return slots_[slot].users; }, users);
-  return model_->cost(timing, users);
+  return model_->cost(timing, users, vehicle);
 }
 
 // A lower bound of the cost of new contents from their parts alone. Its
@@ -217,12 +230,16 @@ bool SearchState::provably_not_improving(const Plan& plan) const {
   if (!junctions_allowed(plan.a) || !junctions_allowed(plan.b)) return m;
   RouteSegment a, b;
   if (!fold_core(plan.a, a) || !fold_core(plan.b, b)) return m;
-  const RouteFigures fa = model_->timing(a), fb = model_->timing(b);
+  RouteFigures fa = model_->timing(a, to_a), fb = model_->timing(b, to_b);
+  if (model_->has_shifts()) {  // the vehicles were chosen by seats: a route outside its shift may fit a free one
+    if (!a.empty() && !fa.timing_feasible) refit_to_shift(load_a, a, to_b, to_a, fa);
+    if (!b.empty() && !fb.timing_feasible) refit_to_shift(load_b, b, to_a, to_b, fb);
+  }
   if (!fa.timing_feasible || !fb.timing_feasible || !pairs_free(plan.a) || !pairs_free(plan.b)) return m;
 
   const bool real_a = plan.from_a >= 0, real_b = plan.from_b >= 0;
   const double old_a = real_a ? slots_[plan.from_a].ot : 0, old_b = real_b ? slots_[plan.from_b].ot : 0;
-  const double new_a = a.empty() ? 0 : cost_of(plan.a, fa), new_b = b.empty() ? 0 : cost_of(plan.b, fb);
+  const double new_a = a.empty() ? 0 : cost_of(plan.a, fa, to_a), new_b = b.empty() ? 0 : cost_of(plan.b, fb, to_b);
   const double new_max = std::max({max_excluding(plan.from_a, plan.from_b), new_a, new_b});
   // The sum changes by what the two slots change, computed from them alone:
   // through the total (sum - old + new) its rounding would make the score of

@@ -91,16 +91,18 @@ class SegmentModel {
   }
 
   // core's route_timing, with the compact facility legs (timing_feasible:
-  // window, arrival, visiting; pairs and seats are checked apart; ot unset).
-  RouteFigures timing(const RouteSegment& s) const {
-    return route_timing(s, from_facility_[s.first], to_facility_[s.last], beta_);
+  // window, arrival, visiting, and the shift of `vehicle` when given; pairs
+  // and seats are checked apart; ot unset).
+  RouteFigures timing(const RouteSegment& s, int vehicle = -1) const {
+    return route_timing(s, from_facility_[s.first], to_facility_[s.last], beta_, inst_.shift(vehicle));
   }
+  bool has_shifts() const { return inst_.has_shifts(); }
   // The OT of a route that keeps its timing rules: from its timing figures,
   // bit for bit core's route_figures; with a deviation weight (SPEC §8) the
   // route's users are needed too (core's route_cost).
   bool prices_deviation() const { return objective_.prices_deviation(); }
-  double cost(const RouteFigures& timing, std::span<const int> users) const {
-    return objective_.prices_deviation() ? route_cost(inst_, objective_, users, timing)
+  double cost(const RouteFigures& timing, std::span<const int> users, int vehicle = -1) const {
+    return objective_.prices_deviation() ? route_cost(inst_, objective_, users, timing, inst_.shift(vehicle))
                                          : objective_.route_cost(timing.travel, timing.stay, 0);
   }
   // core's route_figures (an objective that prices deviation is refused:
@@ -109,13 +111,15 @@ class SegmentModel {
     return route_figures(objective_, s, from_facility_[s.first], to_facility_[s.last], beta_);
   }
   // Timing figures and cost of a route given by its segment and users.
-  RouteFigures figures(const RouteSegment& s, std::span<const int> users) const {
-    RouteFigures f = timing(s);
-    if (!s.empty()) f.ot = cost(f, users);
+  RouteFigures figures(const RouteSegment& s, std::span<const int> users, int vehicle = -1) const {
+    RouteFigures f = timing(s, vehicle);
+    if (!s.empty()) f.ot = cost(f, users, vehicle);
     return f;
   }
-  // Feasible apart from seats: timing and no incompatible pair on board.
-  bool feasible(const Segment& s) const { return s.conflicts == 0 && timing(s).timing_feasible; }
+  // Feasible apart from seats: timing (within the vehicle's shift when given) and no incompatible pair on board.
+  bool feasible(const Segment& s, int vehicle = -1) const {
+    return s.conflicts == 0 && timing(s, vehicle).timing_feasible;
+  }
   bool has_pairs() const { return has_pairs_; }              // the instance has incompatible pairs
   double leg_out(int u) const { return from_facility_[u]; }  // travel(0, u)
   double leg_back(int u) const { return to_facility_[u]; }   // travel(u, 0)

@@ -29,10 +29,10 @@ size_t table_index(ViolationKind kind) {
 TEST(RouteCheck, TableOrderAndLookup) {
   std::vector<ViolationKind> kinds;
   for (const RouteRule& rule : route_rules()) kinds.push_back(rule.kind);
-  EXPECT_EQ(kinds, (std::vector<ViolationKind>{ViolationKind::GivenTime, ViolationKind::Window, ViolationKind::Arrival,
-                                               ViolationKind::MaxRide, ViolationKind::FixedVehicle,
-                                               ViolationKind::Visiting, ViolationKind::CapacityWheelchair,
-                                               ViolationKind::CapacityNormal, ViolationKind::Incompatible}));
+  EXPECT_EQ(kinds, (std::vector<ViolationKind>{
+                       ViolationKind::GivenTime, ViolationKind::Window, ViolationKind::Arrival, ViolationKind::MaxRide,
+                       ViolationKind::FixedVehicle, ViolationKind::Shift, ViolationKind::Visiting,
+                       ViolationKind::CapacityWheelchair, ViolationKind::CapacityNormal, ViolationKind::Incompatible}));
   ASSERT_NE(route_rule(ViolationKind::Visiting), nullptr);
   EXPECT_EQ(route_rule(ViolationKind::Visiting)->kind, ViolationKind::Visiting);
   EXPECT_NE(route_rule(ViolationKind::Window)->dropoff_detail, nullptr);        // times: told in drop-off words
@@ -59,6 +59,7 @@ TEST(RouteCheck, EveryKindKeepsItsName) {
       {ViolationKind::GivenTime, "given_time"},
       {ViolationKind::MaxRide, "max_ride"},
       {ViolationKind::FixedVehicle, "fixed_vehicle"},
+      {ViolationKind::Shift, "shift"},
   };
   for (const auto& [kind, name] : names) EXPECT_EQ(to_string(kind), name);
   EXPECT_EQ(route_rules().size() + 3, names.size());  // every route kind has its entry
