@@ -16,6 +16,8 @@ struct Diagnosis {
   //   reach the facility by arrive_by - beta;
   // "ride_limit": even alone, the user's ride (its task and the least time to
   //   the facility; on a drop-off day the least drive out) exceeds max_ride;
+  // "shift": no vehicle with the user's seats can serve it alone within its
+  //   shift, though a vehicle without one could;
   // "fleet_wheelchair_seats" / "fleet_normal_seats": the users of that kind
   //   need more seats than the whole fleet has (each vehicle makes one trip);
   // "conflict_clique": more users than vehicles that pairwise cannot share a

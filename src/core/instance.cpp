@@ -209,13 +209,9 @@ std::pair<InstanceSpec, TravelMatrix> mirrored(const InstanceSpec& s, const Trav
     u.depart_after = 0;
     if (u.max_ride) u.max_ride = *u.max_ride + u.task;
   }
-  // A facility time t is origin - t: leaving the facility mirrors returning to it.
-  for (VehicleSpec& v : m.vehicles) {
-    const std::optional<double> from = v.available_from, until = v.available_until;
-    // Clamped at 0, where no pick-up-form route leaves (its windows start at the origin's day_start or later).
-    v.available_from = until ? std::optional<double>(std::max(0.0, origin - *until)) : std::nullopt;
-    v.available_until = from ? std::optional<double>(std::max(0.0, origin - *from)) : std::nullopt;
-  }
+  // Shifts are mirrored by the day's Instance itself (mirrored_shifts): on the mirror's clock they may fall
+  // before 0, which no day file may write.
+  for (VehicleSpec& v : m.vehicles) v.available_from = v.available_until = std::nullopt;
   if (s.params.max_ride) {  // the global limit, per user: each grows by its own task
     m.params.max_ride.reset();
     for (UserSpec& u : m.users)
@@ -315,7 +311,12 @@ Instance::Instance(InstanceSpec spec, TravelMatrix travel_times)
     // The reflection point keeps the mirror on the same clock: the last stop's end maps to the earliest opening.
     mirror_origin_ = day_end_ + day_start_;
     auto [spec_m, travel_m] = mirrored(spec_, travel_, mirror_origin_);
-    pickup_form_ = std::make_shared<const Instance>(std::move(spec_m), std::move(travel_m));
+    auto form = std::make_shared<Instance>(std::move(spec_m), std::move(travel_m));
+    // A facility time t is origin - t: leaving the facility mirrors returning to it (docs/DROPOFF.md).
+    for (size_t k = 0; k < shift_.size(); ++k)
+      form->shift_[k] = {mirror_origin_ - shift_[k].end, mirror_origin_ - shift_[k].start};
+    form->has_shifts_ = has_shifts_;
+    pickup_form_ = std::move(form);
   }
 }
 

@@ -229,20 +229,42 @@ bool check_shift(const RouteUnderCheck& r, ViolationSink& sink) {
                                              fmtnum(late) + " min after its shift ends at " + clock(shift.end)});
 }
 
-// On the mirror, leaving early is returning late and the other way round: told from the day's own shift and
-// times, the end whose excess is the violation's amount.
+// No vehicle whose seats take i can serve it even alone within its shift, though a vehicle without a shift could.
+void diagnose_shift(const DiagnosisView& view, int i, std::vector<Diagnosis>& out) {
+  const Instance& inst = view.inst;
+  if (!inst.has_shifts()) return;
+  const int alone[] = {i};
+  const RouteSegment seg = segment_of(inst, alone);
+  if (!route_timing(inst, seg).timing_feasible) return;  // not the shifts: the arrival rule tells why
+  std::string shifts;
+  for (int k = 0; k < inst.num_vehicles(); ++k) {
+    if (!seats_fit(inst, seg.seats, k)) continue;
+    if (route_timing(inst, seg, k).timing_feasible) return;
+    const VehicleSpec& v = view.day.vehicle(k);
+    shifts += (shifts.empty() ? "" : ", ") + v.id + " " + (v.available_from ? clock(*v.available_from) : "") + "-" +
+              (v.available_until ? clock(*v.available_until) : "");
+  }
+  if (shifts.empty()) return;  // no vehicle has its seats: the seat rule tells it
+  out.push_back({"shift", i,
+                 "user " + view.day.user_id(i) +
+                     ": no vehicle with the seats it needs can serve it, even alone, within its shift (" + shifts +
+                     "); without shifts one could"});
+}
+
+// On the mirror, leaving early is returning late and the other way round (a facility time t is origin - t).
+// Which end the mirror's violation is about, its words say (check_shift wrote them): amounts alone cannot tell
+// a route that breaks both ends by as much.
 std::string dropoff_shift(const Instance& day, const Violation& v, const RouteResult& route) {
   const VehicleSpec& vehicle = day.vehicle(route.vehicle);
   const auto& s = route.schedule;
-  const double early =
-      vehicle.available_from ? *vehicle.available_from - s.depart : -std::numeric_limits<double>::infinity();
-  const double late =
-      vehicle.available_until ? s.return_time - *vehicle.available_until : -std::numeric_limits<double>::infinity();
-  if (std::fabs(early - v.amount) <= std::fabs(late - v.amount))
+  const bool mirror_left_early = v.detail.find(" would leave at ") != std::string::npos;
+  if (!mirror_left_early && vehicle.available_from)
     return vehicle.id + " would leave at " + clock(s.depart) + ", " + fmtnum(v.amount) +
            " min before its shift starts at " + clock(*vehicle.available_from);
-  return vehicle.id + " returns at " + clock(s.return_time) + ", " + fmtnum(v.amount) +
-         " min after its shift ends at " + clock(*vehicle.available_until);
+  if (mirror_left_early && vehicle.available_until)
+    return vehicle.id + " returns at " + clock(s.return_time) + ", " + fmtnum(v.amount) +
+           " min after its shift ends at " + clock(*vehicle.available_until);
+  return v.detail;  // not reached: the mirror's shift ends are the day's, swapped
 }
 
 // --- Visiting restriction (SPEC §2): consecutive users' requested times close enough.
@@ -360,7 +382,11 @@ const RouteRule kRouteRules[] = {
      .dropoff_detail = dropoff_max_ride,
      .diagnose_user = diagnose_ride_limit},
     {.kind = ViolationKind::FixedVehicle, .name = "fixed_vehicle", .check = check_fixed_vehicle},
-    {.kind = ViolationKind::Shift, .name = "shift", .check = check_shift, .dropoff_detail = dropoff_shift},
+    {.kind = ViolationKind::Shift,
+     .name = "shift",
+     .check = check_shift,
+     .dropoff_detail = dropoff_shift,
+     .diagnose_user = diagnose_shift},
     {.kind = ViolationKind::Visiting, .name = "visiting", .check = check_visiting, .dropoff_detail = dropoff_visiting},
     {.kind = ViolationKind::CapacityWheelchair,
      .name = "capacity_wheelchair",

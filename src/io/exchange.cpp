@@ -54,6 +54,13 @@ std::string exact(double v) {
   return std::string(buf, r.ptr);
 }
 
+// A vehicle's time window: from its shift's start (or 0) to the facility's closing or its shift's end, the earlier.
+nlohmann::json vroom_vehicle_window(const VehicleShift& shift, double due) {
+  const long long start = std::isfinite(shift.start) ? std::max(0LL, seconds_up(shift.start)) : 0;
+  const long long end = std::max(start, seconds_down(std::min(due, shift.end)));
+  return nlohmann::json{start, std::max(0LL, end)};
+}
+
 }  // namespace
 
 std::vector<std::string> export_limits(const Instance& inst, ExchangeFormat format) {
@@ -80,6 +87,7 @@ std::vector<std::string> export_limits(const Instance& inst, ExchangeFormat form
       mixed = mixed || inst.wheelchair_seats(k) > 0 || inst.normal_seats(k) != inst.normal_seats(0);
     if (mixed) out.push_back("mixed fleet (one capacity for every vehicle, no wheelchair seats)");
     if (inst.has_fixed_vehicles()) out.push_back("users fixed to a vehicle");
+    if (inst.has_shifts()) out.push_back("vehicle shifts (available_from / available_until; one depot window for all)");
   }
   return out;
 }
@@ -132,7 +140,7 @@ std::string vroom_input_json(const Instance& inst, bool lossy) {
               {"start_index", 0},
               {"end_index", 0},
               {"capacity", json{inst.normal_seats(k), inst.wheelchair_seats(k)}},
-              {"time_window", json{0, std::max(0LL, seconds_down(due))}}};
+              {"time_window", vroom_vehicle_window(inst.shift(k), due)}};
     if (inst.has_fixed_vehicles()) v["skills"] = json{k + 1};
     if (inst.params().weights.vehicle > 0) v["costs"] = {{"fixed", std::llround(inst.params().weights.vehicle * 60)}};
     vehicles.push_back(std::move(v));

@@ -227,7 +227,8 @@ InstanceSpec import_roster(const RosterRequest& r) {
   }
   if (roster.rows().empty()) p.add(roster.file(), 1, "", "no users: the roster has a header only");
 
-  const Table fleet(r.fleet, r.encoding, {"id", "wheelchair_seats", "normal_seats"},
+  const Table fleet(r.fleet, r.encoding,
+                    {"id", "wheelchair_seats", "normal_seats", "available_from", "available_until"},
                     {"id", "wheelchair_seats", "normal_seats"}, p);
   std::set<std::string> vehicle_ids;
   for (const CsvRow& row : fleet.rows()) {
@@ -239,6 +240,9 @@ InstanceSpec import_roster(const RosterRequest& r) {
       p.add(fleet.file(), row.line, "id", "\"" + v.id + "\" names two vehicles");
     if (auto s = count_cell(fleet, row, "wheelchair_seats", p, 0)) v.wheelchair_seats = *s;
     if (auto s = count_cell(fleet, row, "normal_seats", p, 0)) v.normal_seats = *s;
+    // The vehicle's shift (docs/PROBLEM.md), each end optional: an empty cell is no bound.
+    v.available_from = time_cell(fleet, row, "available_from", p, false);
+    v.available_until = time_cell(fleet, row, "available_until", p, false);
     spec.vehicles.push_back(v);
   }
   if (fleet.rows().empty()) p.add(fleet.file(), 1, "", "no vehicles: the fleet has a header only");

@@ -45,23 +45,7 @@ void expect_rejected(const InstanceSpec& s, const std::string& path, const std::
   if (!s.users.empty()) expect_error([&] { Instance(s, zero_matrix(s)); }, path, rule);
 }
 
-// A planar spec: facility at the origin, users at the given points.
-InstanceSpec planar(std::vector<Point> homes) {
-  InstanceSpec s;
-  s.name = "planar";
-  s.coords = CoordKind::Planar;
-  s.facility = Point{0, 0};
-  for (size_t i = 0; i < homes.size(); ++i) {
-    UserSpec u;
-    u.id = "u" + std::to_string(i + 1);
-    u.location = homes[i];
-    u.pickup = 480;
-    u.arrive_by = 560;
-    s.users.push_back(u);
-  }
-  s.vehicles = {{"car", 1, 4}};
-  return s;
-}
+InstanceSpec planar(std::vector<Point> homes) { return testing::planar_spec(std::move(homes)); }
 
 TEST(Instance, WorkedExampleIsValid) {
   const Instance inst = testing::worked_example();

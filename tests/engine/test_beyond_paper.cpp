@@ -35,27 +35,7 @@ bool has(const Evaluation& ev, ViolationKind k) {
   return false;
 }
 
-// docs/DROPOFF.md's worked example: a (drop-off 14:10, task 2, depart_after
-// 13:50), b (14:40, task 3, wheelchair, 13:55), c (14:05, task 2, 13:40);
-// vehicles v1 (1 wheelchair, 2 normal seats), v2 (0, 3).
-InstanceSpec dropoff_example_spec() {
-  InstanceSpec s;
-  s.name = "dropoff-example";
-  s.direction = Direction::Dropoff;
-  auto user = [](std::string id, double dropoff, double task, bool wheel, double depart_after) {
-    UserSpec u;
-    u.id = std::move(id);
-    u.pickup = dropoff;
-    u.task = task;
-    u.wheelchair = wheel;
-    u.depart_after = depart_after;
-    return u;
-  };
-  s.users = {user("a", 850, 2, false, 830), user("b", 880, 3, true, 835), user("c", 845, 2, false, 820)};
-  s.vehicles = {{"v1", 1, 2}, {"v2", 0, 3}};
-  s.travel_minutes = std::vector<std::vector<double>>{{0, 5, 8, 6}, {5, 0, 4, 9}, {8, 4, 0, 7}, {6, 9, 7, 0}};
-  return s;
-}
+using testing::dropoff_example_spec;
 constexpr int A = 1, B = 2, C = 3;
 
 TEST(Dropoff, WorkedExampleByHand) {

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
+#include "core/diagnose.h"
 #include "core/errors.h"
 #include "core/evaluator.h"
 #include "core/rng.h"
@@ -12,7 +14,10 @@
 #include "engine/registry.h"
 #include "engine/solve.h"
 #include "io/build_instance.h"
+#include "io/exchange.h"
+#include "io/roster.h"
 #include "support/exhaustive.h"
+#include "support/temp_dir.h"
 #include "support/test_support.h"
 
 namespace nctd {
@@ -123,25 +128,8 @@ TEST(ShiftsProperty, SearchHgsAndMilpReachTheExhaustiveOptimumWithinTheShifts) {
   EXPECT_GE(binding, 3);  // days where the shifts change the optimum: the rule is exercised
 }
 
-// docs/DROPOFF.md's example: v1 (a then b) leaves 14:15 and is back 14:41.
-InstanceSpec dropoff_example_spec() {
-  InstanceSpec s;
-  s.name = "dropoff-example";
-  s.direction = Direction::Dropoff;
-  auto user = [](std::string id, double dropoff, double task, bool wheel, double depart_after) {
-    UserSpec u;
-    u.id = std::move(id);
-    u.pickup = dropoff;
-    u.task = task;
-    u.wheelchair = wheel;
-    u.depart_after = depart_after;
-    return u;
-  };
-  s.users = {user("a", 850, 2, false, 830), user("b", 880, 3, true, 835), user("c", 845, 2, false, 820)};
-  s.vehicles = {{"v1", 1, 2}, {"v2", 0, 3}};
-  s.travel_minutes = std::vector<std::vector<double>>{{0, 5, 8, 6}, {5, 0, 4, 9}, {8, 4, 0, 7}, {6, 9, 7, 0}};
-  return s;
-}
+// docs/DROPOFF.md's example (tests/support): v1 (a then b) leaves 14:15 and is back 14:41.
+using testing::dropoff_example_spec;
 
 TEST(Shifts, OnADropoffDayAreToldInDropoffWordsAndPlannedAround) {
   InstanceSpec s = dropoff_example_spec();
@@ -174,6 +162,106 @@ TEST(Shifts, OnADropoffDayAreToldInDropoffWordsAndPlannedAround) {
   EXPECT_NE(ev.violations[0].detail.find("v1 returns at 14:41:00, 1 min after its shift ends at 14:40:00"),
             std::string::npos)
       << ev.violations[0].detail;
+}
+
+// Review of 81e2b67: a route that breaks both ends of its shift by as much is told both ends, in drop-off words.
+TEST(Shifts, ADropoffRouteBreakingBothEndsByAsMuchIsToldBoth) {
+  InstanceSpec s = dropoff_example_spec();
+  s.vehicles[0].available_from = 860;   // leaves 14:15: 5 min early
+  s.vehicles[0].available_until = 876;  // back 14:41: 5 min late
+  const Evaluation ev = evaluate(io::build_instance(s), plan({{0, {1, 2}}, {1, {3}}}));
+  ASSERT_EQ(ev.violations.size(), 2u);
+  std::string both = ev.violations[0].detail + " | " + ev.violations[1].detail;
+  EXPECT_NE(both.find("v1 would leave at 14:15:00, 5 min before its shift starts at 14:20:00"), std::string::npos)
+      << both;
+  EXPECT_NE(both.find("v1 returns at 14:41:00, 5 min after its shift ends at 14:36:00"), std::string::npos) << both;
+}
+
+// Review of 81e2b67: near midnight the mirror's clock runs below 0; a shift that cannot bind changes nothing.
+TEST(Shifts, ADropoffShiftThatCannotBindChangesNothingNearMidnight) {
+  InstanceSpec s;
+  s.name = "midnight";
+  s.direction = Direction::Dropoff;
+  UserSpec u;
+  u.id = "a";
+  u.pickup = 10;  // home at 00:10, window 00:00-00:20
+  u.task = 2;
+  u.depart_after = 0;
+  s.users = {u};
+  s.vehicles = {{"v1", 0, 2}};
+  s.travel_minutes = std::vector<std::vector<double>>{{0, 8}, {8, 0}};
+  engine::SolveRequest r;
+  r.method = "search";
+  r.options.set("max-iterations", int64_t{50});
+  const engine::SolveReport free_day = engine::solve(io::build_instance(s), r);
+  ASSERT_TRUE(free_day.solution);
+  s.vehicles[0].available_until = 120;  // 02:00, long after any return
+  const Instance day = io::build_instance(s);
+  const engine::SolveReport shifted = engine::solve(day, r);
+  ASSERT_TRUE(shifted.solution);
+  EXPECT_NEAR(shifted.evaluation->routes[0].schedule.pickups[0], free_day.evaluation->routes[0].schedule.pickups[0],
+              kTimeEps);
+  const Evaluation again = evaluate(day, *free_day.solution);
+  EXPECT_TRUE(again.feasible) << (again.violations.empty() ? "" : again.violations[0].detail);
+}
+
+// Review of 81e2b67: nctd check names a user whom no vehicle's shift can serve.
+TEST(Shifts, TheDiagnosisNamesAUserNoShiftCanServe) {
+  InstanceSpec s = testing::worked_example_spec();
+  for (VehicleSpec& v : s.vehicles) v.available_until = 360;  // 06:00, before any pickup
+  const std::vector<Diagnosis> found = diagnose(io::build_instance(s));
+  int shift_findings = 0;
+  for (const Diagnosis& d : found)
+    if (d.kind == "shift") {
+      ++shift_findings;
+      EXPECT_NE(d.message.find("v1 -06:00:00"), std::string::npos) << d.message;
+    }
+  EXPECT_EQ(shift_findings, 4);           // every user
+  s.vehicles[1].available_until.reset();  // v2 takes everyone but b (wheelchair): b alone is named
+  const std::vector<Diagnosis> some = diagnose(io::build_instance(s));
+  ASSERT_EQ(some.size(), 1u);
+  EXPECT_EQ(some[0].kind, "shift");
+  EXPECT_EQ(some[0].user, 2);
+}
+
+// Review of 81e2b67: VROOM holds a vehicle's shift as its time window; VRPLIB cannot, and says so.
+TEST(Shifts, ExportsKeepOrRefuseThem) {
+  InstanceSpec s = testing::worked_example_spec();
+  s.vehicles[1].available_from = 470;
+  s.vehicles[1].available_until = 520;
+  const Instance day = io::build_instance(s);
+  const nlohmann::json vroom = nlohmann::json::parse(io::vroom_input_json(day));
+  EXPECT_EQ(vroom["vehicles"][1]["time_window"], (nlohmann::json{470 * 60, 520 * 60}));
+  EXPECT_EQ(vroom["vehicles"][0]["time_window"][0], 0);
+  try {
+    io::vrplib_text(day);
+    ADD_FAILURE() << "VRPLIB wrote a day with shifts";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("vehicle shifts"), std::string::npos) << e.what();
+  }
+}
+
+// Review of 81e2b67: the fleet file of nctd import takes the shift's two columns.
+TEST(Shifts, TheFleetFileTakesThem) {
+  const testing::TempDir dir("nctd-shift-import");
+  io::RosterRequest r;
+  r.roster = dir.write("roster.csv", "id,x,y,pickup,arrive_by,task\nu1,1,1,08:00,09:00,2\nu2,2,1,08:10,09:00,2\n");
+  r.fleet =
+      dir.write("fleet.csv",
+                "id,wheelchair_seats,normal_seats,available_from,available_until\ncar1,0,3,07:30,\ncar2,1,2,,10:15\n");
+  r.facility = "0,0";
+  const InstanceSpec day = io::import_roster(r);
+  EXPECT_EQ(day.vehicles[0].available_from, 450);
+  EXPECT_FALSE(day.vehicles[0].available_until);
+  EXPECT_FALSE(day.vehicles[1].available_from);
+  EXPECT_EQ(day.vehicles[1].available_until, 615);
+  r.fleet = dir.write("bad.csv", "id,wheelchair_seats,normal_seats,available_from\ncar1,0,3,soon\n");
+  try {
+    io::import_roster(r);
+    ADD_FAILURE() << "a shift that is no time was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("available_from"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -37,23 +37,7 @@ void expect_error(const std::function<void()>& build, const std::string& path, c
   }
 }
 
-// A planar spec: facility at the origin, users at the given points (km).
-InstanceSpec planar(std::vector<Point> homes) {
-  InstanceSpec s;
-  s.name = "planar";
-  s.coords = CoordKind::Planar;
-  s.facility = Point{0, 0};
-  for (size_t i = 0; i < homes.size(); ++i) {
-    UserSpec u;
-    u.id = "u" + std::to_string(i + 1);
-    u.location = homes[i];
-    u.pickup = 480;
-    u.arrive_by = 560;
-    s.users.push_back(u);
-  }
-  s.vehicles = {{"car", 1, 4}};
-  return s;
-}
+InstanceSpec planar(std::vector<Point> homes) { return testing::planar_spec(std::move(homes)); }
 
 // GeographicLib's own test GeodSolve0 (tests/geodtest.c): JFK to Paris CDG on
 // WGS84 is 5853226 m, to 0.5 m.

@@ -32,6 +32,42 @@ InstanceSpec worked_example_spec() {
 
 Instance worked_example() { return io::build_instance(worked_example_spec()); }
 
+InstanceSpec dropoff_example_spec() {
+  InstanceSpec s;
+  s.name = "dropoff-example";
+  s.direction = Direction::Dropoff;
+  auto user = [](std::string id, double dropoff, double task, bool wheel, double depart_after) {
+    UserSpec u;
+    u.id = std::move(id);
+    u.pickup = dropoff;
+    u.task = task;
+    u.wheelchair = wheel;
+    u.depart_after = depart_after;
+    return u;
+  };
+  s.users = {user("a", 850, 2, false, 830), user("b", 880, 3, true, 835), user("c", 845, 2, false, 820)};
+  s.vehicles = {{"v1", 1, 2}, {"v2", 0, 3}};
+  s.travel_minutes = std::vector<std::vector<double>>{{0, 5, 8, 6}, {5, 0, 4, 9}, {8, 4, 0, 7}, {6, 9, 7, 0}};
+  return s;
+}
+
+InstanceSpec planar_spec(std::vector<Point> homes) {
+  InstanceSpec s;
+  s.name = "planar";
+  s.coords = CoordKind::Planar;
+  s.facility = Point{0, 0};
+  for (size_t i = 0; i < homes.size(); ++i) {
+    UserSpec u;
+    u.id = "u" + std::to_string(i + 1);
+    u.location = homes[i];
+    u.pickup = 480;
+    u.arrive_by = 560;
+    s.users.push_back(u);
+  }
+  s.vehicles = {{"car", 1, 4}};
+  return s;
+}
+
 InstanceSpec random_instance_spec(uint64_t seed, const RandomInstanceOptions& opt) {
   Rng rng(seed);
   auto coord = [&] { return rng.uniform_real(0, opt.side_km); };

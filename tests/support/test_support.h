@@ -17,6 +17,13 @@ namespace nctd::testing {
 InstanceSpec worked_example_spec();
 Instance worked_example();  // built with io::build_instance
 
+// docs/DROPOFF.md's worked example: a (drop-off 14:10, task 2, depart_after 13:50), b (14:40, task 3, wheelchair,
+// 13:55), c (14:05, task 2, 13:40); vehicles v1 (1 wheelchair, 2 normal seats), v2 (0, 3).
+InstanceSpec dropoff_example_spec();
+
+// A planar day: the facility at the origin, users at the given points (km), pickup 08:00, arrive_by 09:20, one car.
+InstanceSpec planar_spec(std::vector<Point> homes);
+
 // A random planar instance: n users in a side_km square, requested times over
 // [480, 480 + horizon], tasks 0..5, some wheelchairs and incompatible pairs,
 // k vehicles with random seats. Not guaranteed feasible.
