@@ -66,7 +66,7 @@ struct VehicleSpec {
   int normal_seats = 0;
   // docs/PROBLEM.md, shifts: the vehicle leaves the facility no earlier than available_from and is back by
   // available_until (minutes; absent: no bound).
-  std::optional<double> available_from, available_until;
+  std::optional<double> available_from = std::nullopt, available_until = std::nullopt;
   bool operator==(const VehicleSpec&) const = default;
 };
 

@@ -11,12 +11,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <utility>
 #include <vector>
 
 #include "support/cli_run.h"
+#include "support/temp_dir.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -38,17 +40,12 @@ CliRun run_bounded(const std::string& args, const std::string& env = "") {
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("nctd-cli-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    tmp_ = std::make_unique<nctd::testing::TempDir>(std::string("cli-") +
+                                                    ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = tmp_->path;
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
+  void TearDown() override { tmp_.reset(); }
+  std::string write(const std::string& name, const std::string& text) { return tmp_->write(name, text); }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
   std::string worked_example() {
     return write("day.json", R"({"format": "nctd-instance/1", "name": "worked-example",
@@ -62,6 +59,7 @@ class Cli : public ::testing::Test {
                    {"id": "v3", "wheelchair_seats": 0, "normal_seats": 2}],
       "travel_minutes": [[0,5,8,6,10],[5,0,4,9,12],[8,4,0,7,6],[6,9,7,0,5],[10,12,6,5,0]]})");
   }
+  std::unique_ptr<nctd::testing::TempDir> tmp_;
   fs::path dir_;
 };
 

@@ -10,6 +10,7 @@
 #include "core/errors.h"
 #include "core/instance.h"
 #include "core/limits.h"
+#include "support/expect_error.h"
 #include "support/test_support.h"
 
 namespace nctd {
@@ -28,15 +29,7 @@ Instance with_file_matrix(const InstanceSpec& s) {
   return Instance(s, TravelMatrix::from_rows(*s.travel_minutes, s.users.size() + 1, "travel_minutes"));
 }
 
-void expect_error(const std::function<void()>& build, const std::string& path, const std::string& rule) {
-  try {
-    build();
-    ADD_FAILURE() << "accepted; expected " << path << ": " << rule;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.path(), path) << e.what();
-    EXPECT_NE(std::string(e.what()).find(rule), std::string::npos) << e.what();
-  }
-}
+constexpr auto expect_error = &testing::expect_input_error;
 
 // Expects validate_spec(s), and so the Instance constructor, to throw an
 // InputError at `path` whose message contains `rule`.

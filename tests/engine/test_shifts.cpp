@@ -43,8 +43,12 @@ void expect_within_shifts(const Instance& day, const Evaluation& ev) {
   for (const RouteResult& rr : ev.routes) {
     if (rr.users.empty()) continue;
     const VehicleSpec& v = day.vehicle(rr.vehicle);
-    if (v.available_from) EXPECT_GE(rr.schedule.depart, *v.available_from - kTimeEps) << v.id;
-    if (v.available_until) EXPECT_LE(rr.schedule.return_time, *v.available_until + kTimeEps) << v.id;
+    if (v.available_from) {
+      EXPECT_GE(rr.schedule.depart, *v.available_from - kTimeEps) << v.id;
+    }
+    if (v.available_until) {
+      EXPECT_LE(rr.schedule.return_time, *v.available_until + kTimeEps) << v.id;
+    }
   }
 }
 
@@ -152,7 +156,9 @@ TEST(Shifts, OnADropoffDayAreToldInDropoffWordsAndPlannedAround) {
     ASSERT_TRUE(rep.solution) << method;
     ASSERT_TRUE(rep.evaluation->feasible) << method;
     for (const RouteResult& rr : rep.evaluation->routes)
-      if (rr.vehicle == 0 && !rr.users.empty()) EXPECT_GE(rr.schedule.depart, 860 - kTimeEps) << method;
+      if (rr.vehicle == 0 && !rr.users.empty()) {
+        EXPECT_GE(rr.schedule.depart, 860 - kTimeEps) << method;
+      }
   }
   s.vehicles[0].available_from.reset();
   s.vehicles[0].available_until = 880;  // 14:40: v1 is back at 14:41

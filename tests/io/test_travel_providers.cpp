@@ -15,6 +15,7 @@
 #include "io/instance_json.h"
 #include "io/json_text.h"
 #include "io/travel_providers.h"
+#include "support/expect_error.h"
 #include "support/test_support.h"
 
 namespace nctd::io {
@@ -27,15 +28,7 @@ std::string data(const std::string& name) { return std::string(NCTD_TEST_DATA) +
 
 InstanceSpec read_spec(const std::string& path) { return parse_instance(parse_json_text(testing::read_file(path))); }
 
-void expect_error(const std::function<void()>& build, const std::string& path, const std::string& rule) {
-  try {
-    build();
-    ADD_FAILURE() << "accepted; expected " << path << ": " << rule;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.path(), path) << e.what();
-    EXPECT_NE(std::string(e.what()).find(rule), std::string::npos) << e.what();
-  }
-}
+constexpr auto expect_error = &testing::expect_input_error;
 
 InstanceSpec planar(std::vector<Point> homes) { return testing::planar_spec(std::move(homes)); }
 

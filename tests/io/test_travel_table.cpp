@@ -7,24 +7,19 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <memory>
 
 #include "core/errors.h"
 #include "io/travel_table.h"
+#include "support/expect_error.h"
+#include "support/temp_dir.h"
 
 namespace nctd::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-void expect_error(const std::function<void()>& parse, const std::string& path, const std::string& rule) {
-  try {
-    parse();
-    ADD_FAILURE() << "accepted; expected " << path << ": " << rule;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.path(), path) << e.what();
-    EXPECT_NE(std::string(e.what()).find(rule), std::string::npos) << e.what();
-  }
-}
+constexpr auto expect_error = &testing::expect_input_error;
 
 void osrm_rejects(const std::string& text, const std::string& path, const std::string& rule) {
   expect_error([&] { parse_osrm_table(text); }, path, rule);
@@ -106,16 +101,13 @@ TEST(CsvTable, RaggedAndNonSquareTablesAreRejected) {
 class TravelTableFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("nctd_table_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
+    tmp_ = std::make_unique<testing::TempDir>(std::string("table-") +
+                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = tmp_->path;
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
+  void TearDown() override { tmp_.reset(); }
+  std::string write(const std::string& name, const std::string& text) { return tmp_->write(name, text); }
+  std::unique_ptr<testing::TempDir> tmp_;
   fs::path dir_;
 };
 
