@@ -171,7 +171,7 @@ HintOutcome relaxation_hints(const Instance& inst, const std::vector<Route>& rou
       const VehicleSpec& extra = spec.vehicles.back();
       h.detail = "one more vehicle" + (like >= 0 ? " like " + inst.vehicle_id(like) : std::string()) + " (" +
                  std::to_string(extra.wheelchair_seats) + " wheelchair + " + std::to_string(extra.normal_seats) +
-                 " normal seats) for " + inst.user_id(u);
+                 " normal seats" + (inst.has_shifts() ? ", available all day" : "") + ") for " + inst.user_id(u);
       entry.hints.push_back(std::move(h));
       return;
     }
@@ -191,7 +191,8 @@ HintOutcome relaxation_hints(const Instance& inst, const std::vector<Route>& rou
     settled.push_back(!entry.reason.empty());
     out.users.push_back(std::move(entry));
   }
-  const std::string no_room = "fits in no route of this plan (seats, windows, the return deadline or a pair) and " +
+  const std::string no_room = std::string("fits in no route of this plan (seats, windows, the return deadline") +
+                              (inst.has_shifts() ? ", a vehicle's shift" : "") + " or a pair) and " +
                               (free_vehicles > 0 ? std::string("on no free vehicle with the others kept")
                                                  : std::string("every vehicle is in use"));
   // Cheapest insertion for everybody first (fast); then, while the budget lasts, the short search: the day

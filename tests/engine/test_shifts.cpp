@@ -270,5 +270,23 @@ TEST(Shifts, TheFleetFileTakesThem) {
   }
 }
 
+// Review of 81e2b67: a partial plan says when a shift is what leaves a user out, and its extra vehicle has none.
+TEST(Shifts, APartialPlanNamesTheShiftAndOffersAVehicleAvailableAllDay) {
+  InstanceSpec s = testing::worked_example_spec();
+  s.vehicles[0].available_until = 360;  // v1, the only wheelchair seat, is gone by 06:00: b cannot be served
+  engine::SolveRequest r;
+  r.method = "search";
+  r.options.set("allow-unassigned", true);
+  r.options.set("max-iterations", int64_t{200});
+  const engine::SolveReport rep = engine::solve(io::build_instance(s), r);
+  ASSERT_EQ(rep.unassigned.size(), 1u);
+  EXPECT_EQ(rep.unassigned[0].user, 2);
+  EXPECT_NE(rep.unassigned[0].reason.find("within its shift"), std::string::npos) << rep.unassigned[0].reason;
+  bool all_day = false;
+  for (const search::RelaxationHint& h : rep.unassigned[0].hints)
+    all_day = all_day || h.detail.find("available all day") != std::string::npos;
+  EXPECT_TRUE(all_day);
+}
+
 }  // namespace
 }  // namespace nctd
