@@ -53,12 +53,14 @@ void print_progress(const learn::LabelProgress& p) {
     line += fmt::format(", {:.1f} labels/min, ETA {}", p.labels_per_minute, format_duration(p.eta_s));
   if (p.without_plan > 0) line += fmt::format(", {} without a feasible plan", p.without_plan);
   if (p.without_sequence > 0) line += fmt::format(", {} without a sequence", p.without_sequence);
+  if (p.proven > 0) line += fmt::format(", {} proven optimal", p.proven);
   fmt::print(stderr, "{} [{}]\n", line, format_duration(p.seconds));
 }
 
-std::string set_counts(int records, int without_plan, int without_sequence) {
-  return fmt::format("{} records, {} without a feasible plan, {} with a plan but no sequence", records, without_plan,
-                     without_sequence);
+std::string set_counts(int records, int without_plan, int without_sequence, int proven) {
+  return fmt::format("{} records, {} without a feasible plan, {} with a plan but no sequence, {} proven optimal ({})",
+                     records, without_plan, without_sequence, proven,
+                     records > 0 ? fmt::format("{:.1f}%", 100.0 * proven / records) : std::string("-"));
 }
 
 }  // namespace
@@ -66,7 +68,7 @@ std::string set_counts(int records, int without_plan, int without_sequence) {
 Action add_label_command(CLI::App& app) {
   struct Args {
     std::vector<std::string> files;
-    std::string family = "maebashi-sim", output, method = "search", shard;
+    std::string family = "maebashi-sim", output, method = "search", shard, route_order = "first-pickup";
     int users = 20, count = 0, vehicles = 0, jobs = 1;
     std::string seed = "1";  // read like solve's --seed (instance_options.h)
     double side_km = 12;
@@ -78,7 +80,8 @@ Action add_label_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "label",
       "Make a labelled set for supervised learning (SPEC §4): each instance solved by a labeller, its best plan\n"
-      "written as one visiting sequence (user indices 1..N, 0 closing each route, routes in vehicle order).\n"
+      "written as one visiting sequence (user indices 1..N, 0 closing each route; routes by their first pickup,\n"
+      "then matched to the vehicles in instance order: --route-order).\n"
       "Instances: --family F -n N --count C --seed S (instance i uses seed S+i, as `nctd generate --count`),\n"
       "or instance files (FILE...). Labellers (--method): search (default; --time-limit, default 2 s, or\n"
       "--max-iterations for labels that repeat exactly), milp (the paper's labeller, warm-started; small N) and\n"
@@ -111,6 +114,11 @@ Action add_label_command(CLI::App& app) {
     else
       cmd->add_option(names, args->texts[spec->name], help);
   }
+  cmd->add_option("--route-order", args->route_order,
+                  "how each sequence orders its routes: first-pickup (canonical: by the minute of each route's first "
+                  "pickup, so the first user of a route is learnable) | plan-vehicles (the labeller's own vehicle "
+                  "order); docs/LABELS.md")
+      ->capture_default_str();
   cmd->add_option("-j,--jobs", args->jobs, "instances labelled at a time (0: one per core; milp, exact: 1)")
       ->capture_default_str();
   cmd->add_option("--shard", args->shard, "k/n: label only the instances with index % n == k-1");
@@ -123,7 +131,8 @@ Action add_label_command(CLI::App& app) {
   return [args, cmd] {
     if (args->merge) {
       for (const char* flag :
-           {"--family", "--users", "--count", "--seed", "--vehicles", "--side-km", "--method", "--jobs", "--shard"})
+           {"--family", "--users", "--count", "--seed", "--vehicles", "--side-km", "--method", "--jobs", "--shard",
+            "--route-order"})
         if (cmd->count(flag)) throw InputError(flag, "does not apply to --merge (the inputs' headers say it)");
       for (const engine::OptionSpec* spec : labelling_options())
         if (cmd->count("--" + flag_of(spec->name)))
@@ -131,12 +140,16 @@ Action add_label_command(CLI::App& app) {
       const learn::MergeSummary s = learn::merge_label_sets(args->files, args->output, args->force);
       if (!args->quiet)
         fmt::print(stderr, "label: merged {} sets into {}: {}\n", args->files.size(), args->output,
-                   set_counts(s.records, s.without_plan, s.without_sequence));
+                   set_counts(s.records, s.without_plan, s.without_sequence, s.proven));
       return int(kExitOk);
     }
 
     learn::LabellingRequest request;
     request.method = args->method;
+    const auto order = learn::parse_route_order(args->route_order);
+    if (!order)
+      throw InputError("--route-order", "expected first-pickup or plan-vehicles, got \"" + args->route_order + "\"");
+    request.route_order = *order;
     for (const engine::OptionSpec* spec : labelling_options()) {
       const std::string flag = "--" + flag_of(spec->name);
       if (cmd->count(flag) == 0) continue;
@@ -195,7 +208,7 @@ Action add_label_command(CLI::App& app) {
     }
     if (!args->quiet)
       fmt::print(stderr, "label: wrote {}: {} ({} new, {} jobs, {})\n", s.output,
-                 set_counts(c.done, c.without_plan, c.without_sequence), c.done - c.kept, s.jobs,
+                 set_counts(c.done, c.without_plan, c.without_sequence, c.proven), c.done - c.kept, s.jobs,
                  format_duration(c.seconds));
     return int(kExitOk);
   };

@@ -46,6 +46,7 @@ ordered_json header_json(const LabelSetHeader& h) {
   return {{"format", kLabelSetFormat},
           {"source", source_json(h.source)},
           {"labeller", {{"method", h.labeller.method}, {"options", ordered_json(h.labeller.options)}}},
+          {"route_order", route_order_name(h.route_order)},
           {"nctd_version", h.nctd_version},
           {"shard", h.shard ? ordered_json(h.shard->text()) : ordered_json(nullptr)}};
 }
@@ -203,7 +204,7 @@ std::string record_line(const LabelRecord& r) {
 
 LabelSetHeader parse_header(const json& j) {
   io::check_format(j, kLabelSetFormat);
-  const io::ObjectReader top(j, "", {"format", "source", "labeller", "nctd_version", "shard"});
+  const io::ObjectReader top(j, "", {"format", "source", "labeller", "route_order", "nctd_version", "shard"});
   LabelSetHeader h;
   h.source = parse_source(top.require("source"));
   const io::ObjectReader labeller(top.require("labeller"), "labeller", {"method", "options"});
@@ -211,6 +212,14 @@ LabelSetHeader parse_header(const json& j) {
   const json& options = labeller.require("options");
   if (!options.is_object()) throw InputError("labeller.options", "expected an object, got " + io::describe(options));
   h.labeller.options = options;
+  h.route_order = RouteOrder::PlanVehicles;  // sets written before the canonical order
+  if (const json* order = top.find("route_order")) {
+    const std::string name = io::read_string(*order, "route_order");
+    const auto parsed = parse_route_order(name);
+    if (!parsed)
+      throw InputError("route_order", "expected \"first-pickup\" or \"plan-vehicles\", got \"" + name + "\"");
+    h.route_order = *parsed;
+  }
   h.nctd_version = io::read_string(top.require("nctd_version"), "nctd_version");
   if (const json& shard = top.require("shard"); !shard.is_null()) {
     h.shard = parse_shard(io::read_string(shard, "shard"), "shard");

@@ -24,6 +24,7 @@
 #include "core/shard.h"
 #include "core/solution.h"
 #include "core/status.h"
+#include "learn/sequence.h"
 
 namespace nctd::learn {
 
@@ -60,6 +61,9 @@ struct LabellerSettings {
 struct LabelSetHeader {
   LabelSource source;
   LabellerSettings labeller;
+  // How each record's routes are ordered in its sequence (learn/sequence.h).
+  // Sets written before the field existed read as PlanVehicles.
+  RouteOrder route_order = RouteOrder::FirstPickup;
   std::string nctd_version;
   std::optional<Shard> shard;  // nullopt: the whole set
   bool operator==(const LabelSetHeader&) const = default;

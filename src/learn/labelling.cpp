@@ -126,7 +126,7 @@ bool same_objective(const Evaluation& a, const Evaluation& b) {
 // One record from one solve: the plan re-scored by the evaluator, put on
 // vehicles 0..R-1 (same objective, checked) and written as a sequence.
 LabelRecord make_record(int index, const Instance& inst, const engine::SolveReport& report,
-                        std::optional<uint64_t> seed) {
+                        std::optional<uint64_t> seed, RouteOrder order) {
   LabelRecord r;
   r.index = index;
   r.name = inst.name();
@@ -142,7 +142,7 @@ LabelRecord make_record(int index, const Instance& inst, const engine::SolveRepo
   const Solution& plan = *report.solution;
   const Evaluation ev = evaluate(inst, plan);
   if (!ev.feasible) throw InternalError("labelling: the labeller's plan for " + inst.name() + " is infeasible");
-  if (const auto ordered = in_vehicle_order(inst, plan)) {
+  if (const auto ordered = in_vehicle_order(inst, plan, order)) {
     const Evaluation reordered = evaluate(inst, *ordered);
     if (!reordered.feasible || !same_objective(ev, reordered))
       throw InternalError("labelling: putting the plan of " + inst.name() + " in vehicle order changed it");
@@ -165,6 +165,7 @@ void count_record(LabelProgress& p, const LabelRecord& r) {
   ++p.done;
   if (!r.has_plan()) ++p.without_plan;
   if (r.has_plan() && !r.sequence) ++p.without_sequence;
+  if (r.status == Status::Optimal) ++p.proven;
 }
 
 bool exists(const std::string& path) {
@@ -250,7 +251,7 @@ class Workers {
         solve.interrupt = &stop_;
         const engine::SolveReport report = engine::solve(inst, solve);
         if (report.stop_reason == StopReason::Interrupted) break;  // unfinished: not a label
-        const LabelRecord record = make_record(index, inst, report, seed);
+        const LabelRecord record = make_record(index, inst, report, seed, request_.route_order);
         journal_.append(index, record_line(record));
         std::lock_guard<std::mutex> lock(counts_mutex_);
         count_record(progress_, record);
@@ -339,6 +340,7 @@ LabelSetHeader labelling_header(const LabellingRequest& request) {
   LabelSetHeader h;
   h.source = request.source;
   h.labeller = labeller_settings(request.method, request.options);
+  h.route_order = request.route_order;
   h.nctd_version = NCTD_VERSION;
   h.shard = request.shard;
   if (h.shard) {
@@ -456,6 +458,7 @@ MergeSummary merge_label_sets(const std::vector<std::string>& inputs, const std:
           ++summary.records;
           if (!r.has_plan()) ++summary.without_plan;
           if (r.has_plan() && !r.sequence) ++summary.without_sequence;
+          if (r.status == Status::Optimal) ++summary.proven;
           const auto [it, fresh] = by_index.emplace(r.index, Source{f, offset, static_cast<size_t>(length)});
           if (!fresh)
             throw InputError("index",

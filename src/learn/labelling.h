@@ -52,6 +52,7 @@ struct LabelProgress {
   int kept = 0;                  // records taken over from the journal
   int without_plan = 0;          // records whose labeller found no feasible plan
   int without_sequence = 0;      // records with a plan but no sequence (seats)
+  int proven = 0;                // records whose status is optimal (the labeller proved the plan optimal)
   double seconds = 0;            // since the run started
   double labels_per_minute = 0;  // this run's new records
   double eta_s = -1;             // seconds to go at that rate; < 0 while unknown
@@ -62,6 +63,7 @@ struct LabellingRequest {
   std::vector<std::string> files;  // Files: the instance files (source.count = their number)
   std::string method = "search";
   engine::OptionValues options;  // the labeller's options as given (registry names)
+  RouteOrder route_order = RouteOrder::FirstPickup;  // how each sequence orders its routes (learn/sequence.h)
   std::optional<Shard> shard;
   int jobs = 1;                                  // worker threads; 0: one per core
   std::string output;                            // the finished set; the journal is output + ".partial"
@@ -98,6 +100,7 @@ struct MergeSummary {
   int records = 0;
   int without_plan = 0;
   int without_sequence = 0;
+  int proven = 0;  // status optimal
 };
 
 // Joins finished shards (or any finished sets of the same source and

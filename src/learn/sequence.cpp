@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/errors.h"
+#include "core/evaluator.h"
 #include "core/route_rules.h"
 
 namespace nctd::learn {
@@ -40,7 +41,17 @@ std::string user_words(const Instance& inst, int user) {
 
 }  // namespace
 
-std::optional<Solution> in_vehicle_order(const Instance& inst, const Solution& plan) {
+const char* route_order_name(RouteOrder order) {
+  return order == RouteOrder::FirstPickup ? "first-pickup" : "plan-vehicles";
+}
+
+std::optional<RouteOrder> parse_route_order(std::string_view name) {
+  if (name == "first-pickup") return RouteOrder::FirstPickup;
+  if (name == "plan-vehicles") return RouteOrder::PlanVehicles;
+  return std::nullopt;
+}
+
+std::optional<Solution> in_vehicle_order(const Instance& inst, const Solution& plan, RouteOrder order) {
   std::vector<Route> routes;
   for (const Route& r : plan.routes)
     if (!r.users.empty()) routes.push_back(r);
@@ -49,6 +60,25 @@ std::optional<Solution> in_vehicle_order(const Instance& inst, const Solution& p
   std::stable_sort(routes.begin(), routes.end(), [](const Route& a, const Route& b) {
     return static_cast<unsigned>(a.vehicle) < static_cast<unsigned>(b.vehicle);  // kNoVehicle = -1 sorts last
   });
+  if (order == RouteOrder::FirstPickup) {
+    // The minute each route's first user is picked up, by the evaluator's own
+    // schedule of the plan (its vehicle's shift included), so the order is the
+    // one a dispatcher reads off the printed plan.
+    Solution nonempty = plan;
+    nonempty.routes = routes;
+    const Evaluation ev = evaluate(inst, nonempty);
+    std::vector<std::pair<double, int>> key(routes.size());
+    for (size_t r = 0; r < routes.size(); ++r) {
+      const auto& pickups = ev.routes[r].schedule.pickups;
+      key[r] = {pickups.empty() ? 0.0 : pickups.front(), routes[r].users.front()};
+    }
+    std::vector<size_t> rank(routes.size());
+    for (size_t r = 0; r < rank.size(); ++r) rank[r] = r;
+    std::stable_sort(rank.begin(), rank.end(), [&](size_t a, size_t b) { return key[a] < key[b]; });
+    std::vector<Route> ranked;
+    for (size_t r : rank) ranked.push_back(routes[r]);
+    routes = std::move(ranked);
+  }
   const int count = static_cast<int>(routes.size());
   if (count > inst.num_vehicles()) return std::nullopt;
   std::vector<std::vector<char>> fits(count, std::vector<char>(count, 0));

@@ -13,6 +13,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/instance.h"
@@ -20,14 +21,30 @@
 
 namespace nctd::learn {
 
+// The order in which a plan's routes are written (docs/LABELS.md, "The
+// sequence"). The decoder learns the first user of each route from this
+// order, so it matters for training:
+//   FirstPickup  routes by the minute of their first pickup (the evaluator's
+//                schedule), ties by the first user's index: the canonical
+//                order, independent of which vehicles the labeller happened
+//                to use; vehicles are matched afterwards (below).
+//   PlanVehicles the plan's own vehicle order (label sets made before the
+//                canonical order; a labeller's arbitrary order).
+enum class RouteOrder { FirstPickup, PlanVehicles };
+const char* route_order_name(RouteOrder order);  // "first-pickup", "plan-vehicles"
+std::optional<RouteOrder> parse_route_order(std::string_view name);
+
 // The plan's non-empty routes on vehicles 0..R-1, route r on vehicle r, or
 // nullopt when no assignment of the R routes to those R vehicles fits every
-// route's seats (or R exceeds the fleet). Deterministic: vehicle 0 takes the
-// first route (in the plan's vehicle order) that still leaves a complete
-// assignment for the others, then vehicle 1, and so on; so a plan already on
+// route's seats (or R exceeds the fleet). Deterministic: the routes are
+// ranked by `order`; vehicle 0 takes the first ranked route that fits its
+// seats and still leaves a complete assignment for the others, then vehicle
+// 1, and so on. So on a fleet whose vehicles all seat every route the
+// routes are exactly in rank order, and with PlanVehicles a plan already on
 // vehicles 0..R-1 keeps its assignment. Provenance is copied; the caller
 // re-evaluates (the objective is unchanged up to summation order).
-std::optional<Solution> in_vehicle_order(const Instance& inst, const Solution& plan);
+std::optional<Solution> in_vehicle_order(const Instance& inst, const Solution& plan,
+                                         RouteOrder order = RouteOrder::FirstPickup);
 
 // The sequence of a plan whose route r is on vehicle r (in_vehicle_order's
 // result): each route's users, then 0. InternalError for any other plan.

@@ -207,6 +207,25 @@ TEST(LabelSetHeader, ParsedBackEqual) {
   EXPECT_EQ(header_line(parse_header(io::parse_json_text(line))), line);
 }
 
+TEST(LabelSetHeader, RouteOrderIsWrittenAndOlderSetsReadAsPlanVehicles) {
+  LabelSetHeader h = test_header(3);
+  h.route_order = RouteOrder::PlanVehicles;
+  nlohmann::json j = io::parse_json_text(header_line(h));
+  EXPECT_EQ(j["route_order"], "plan-vehicles");
+  EXPECT_EQ(parse_header(j).route_order, RouteOrder::PlanVehicles);
+  j["route_order"] = "first-pickup";
+  EXPECT_EQ(parse_header(j).route_order, RouteOrder::FirstPickup);
+  j.erase("route_order");  // a set written before the field existed
+  EXPECT_EQ(parse_header(j).route_order, RouteOrder::PlanVehicles);
+  j["route_order"] = "by-vehicle";
+  try {
+    parse_header(j);
+    ADD_FAILURE() << "an unknown route order was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "route_order");
+  }
+}
+
 TEST(Shard, ParsesKOfNAndRefusesTheRest) {
   EXPECT_EQ(parse_shard("2/4"), (Shard{2, 4}));
   EXPECT_TRUE((Shard{2, 4}).holds(5));

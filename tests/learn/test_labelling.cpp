@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/errors.h"
+#include "core/evaluator.h"
+#include "io/build_instance.h"
 #include "io/instance_json.h"
 #include "learn/label_set.h"
 #include "learn/labelling.h"
@@ -85,6 +87,33 @@ TEST_F(Labelling, OneJobAndTwoJobsWriteTheSameSet) {
   EXPECT_EQ(set.records[0].name, "uniform-8-0011");
   EXPECT_EQ(set.header.labeller.options["max-iterations"], 300);
   EXPECT_TRUE(set.header.labeller.options["time-limit"].is_null());  // an iteration budget runs without one
+}
+
+TEST_F(Labelling, SequencesListRoutesByTheirFirstPickupUnlessAskedForThePlansOrder) {
+  // Same plans (same labeller, same seed), two orders: the canonical one has
+  // every day's routes by the minute of their first pickup, on vehicles
+  // 0..R-1 (the generated fleets are homogeneous); both keep the objective.
+  LabellingRequest canonical = request("canonical.jsonl"), planned = request("planned.jsonl");
+  planned.route_order = RouteOrder::PlanVehicles;
+  run_labelling(canonical);
+  run_labelling(planned);
+  const LabelSet a = read_label_set(path("canonical.jsonl")), b = read_label_set(path("planned.jsonl"));
+  EXPECT_EQ(a.header.route_order, RouteOrder::FirstPickup);
+  EXPECT_EQ(b.header.route_order, RouteOrder::PlanVehicles);
+  int reordered = 0;
+  for (size_t i = 0; i < a.records.size(); ++i) {
+    ASSERT_TRUE(a.records[i].sequence && b.records[i].sequence);
+    EXPECT_NEAR(a.records[i].objective->weighted, b.records[i].objective->weighted, 1e-9);
+    const Instance inst = io::build_instance(a.records[i].instance);
+    Solution plan;
+    plan.routes = *a.records[i].routes;
+    const Evaluation ev = evaluate(inst, plan);
+    for (size_t r = 1; r < ev.routes.size(); ++r)
+      EXPECT_LE(ev.routes[r - 1].schedule.pickups.front(), ev.routes[r].schedule.pickups.front())
+          << a.records[i].name << " route " << r;
+    reordered += *a.records[i].sequence != *b.records[i].sequence;
+  }
+  EXPECT_GT(reordered, 0) << "the search's own vehicle order happened to be canonical on every day";
 }
 
 TEST_F(Labelling, MergedShardsEqualTheUnshardedSetByteForByte) {

@@ -45,7 +45,7 @@ TEST(InVehicleOrder, MovesRoutesOntoTheFirstVehiclesAndKeepsTheObjective) {
   plan.routes = {{2, {3, 4}}, {0, {1, 2}}};
   const Evaluation before = evaluate(inst, plan);
   ASSERT_TRUE(before.feasible);
-  const auto ordered = in_vehicle_order(inst, plan);
+  const auto ordered = in_vehicle_order(inst, plan, RouteOrder::PlanVehicles);
   ASSERT_TRUE(ordered);
   EXPECT_EQ(ordered->routes, (std::vector<Route>{{0, {1, 2}}, {1, {3, 4}}}));
   const Evaluation after = evaluate(inst, *ordered);
@@ -62,28 +62,69 @@ TEST(InVehicleOrder, LooksAheadSoThatEveryRouteGetsASeatFittingVehicle) {
   Solution plan;
   plan.routes = {{1, {a, b, c}}, {2, {w}}};
   ASSERT_TRUE(evaluate(inst, plan).feasible);
-  const auto ordered = in_vehicle_order(inst, plan);
+  const auto ordered = in_vehicle_order(inst, plan, RouteOrder::PlanVehicles);
   ASSERT_TRUE(ordered);
   EXPECT_EQ(ordered->routes, (std::vector<Route>{{0, {w}}, {1, {a, b, c}}}));
   EXPECT_NEAR(evaluate(inst, *ordered).objective, evaluate(inst, plan).objective, 1e-12);
   EXPECT_EQ(plan_to_sequence(*ordered), (std::vector<int>{w, 0, a, b, c, 0}));
 }
 
-TEST(InVehicleOrder, KeepsTheAssignmentOfAPlanAlreadyOnTheFirstVehicles) {
+TEST(InVehicleOrder, PlanVehiclesKeepsTheAssignmentOfAPlanAlreadyOnTheFirstVehicles) {
   // Both vehicles could take either route; the plan's choice stands.
   const Instance inst = four_users({{"V0", 1, 3}, {"V1", 1, 3}, {"V2", 1, 1}});
   Solution plan;
-  plan.routes = {{1, {w}}, {0, {a, b, c}}};
+  plan.routes = {{1, {w}}, {0, {b, c}}};
+  const auto ordered = in_vehicle_order(inst, plan, RouteOrder::PlanVehicles);
+  ASSERT_TRUE(ordered);
+  EXPECT_EQ(ordered->routes, (std::vector<Route>{{0, {b, c}}, {1, {w}}}));
+  // The canonical order puts w (requested 08:05) before b (08:10).
+  const auto canonical = in_vehicle_order(inst, plan);
+  ASSERT_TRUE(canonical);
+  EXPECT_EQ(canonical->routes, (std::vector<Route>{{0, {w}}, {1, {b, c}}}));
+}
+
+TEST(InVehicleOrder, FirstPickupRanksRoutesByTheMinuteOfTheirFirstPickup) {
+  // Homogeneous fleet, so the rank alone decides. Each single-user route's
+  // pickup is its window's opening (SPEC §2: requested - alpha), so the order
+  // is a (08:00), w (08:05), b (08:10), c (08:20), whatever vehicles the plan
+  // used; ties would go to the smaller first user index.
+  const Instance inst = four_users({{"V0", 1, 3}, {"V1", 1, 3}, {"V2", 1, 3}, {"V3", 1, 3}});
+  Solution plan;
+  plan.routes = {{3, {c}}, {0, {b}}, {2, {w}}, {1, {a}}};
+  const Evaluation ev = evaluate(inst, plan);
+  ASSERT_TRUE(ev.feasible);
+  const auto ordered = in_vehicle_order(inst, plan, RouteOrder::FirstPickup);
+  ASSERT_TRUE(ordered);
+  EXPECT_EQ(ordered->routes, (std::vector<Route>{{0, {a}}, {1, {w}}, {2, {b}}, {3, {c}}}));
+  const Evaluation after = evaluate(inst, *ordered);
+  for (size_t r = 1; r < after.routes.size(); ++r)
+    EXPECT_LE(after.routes[r - 1].schedule.pickups.front(), after.routes[r].schedule.pickups.front());
+  EXPECT_NEAR(after.objective, ev.objective, 1e-12);
+}
+
+TEST(InVehicleOrder, FirstPickupBreaksTiesByTheFirstUserIndex) {
+  // b and c requested at the same minute: b (node 2) before c (node 3).
+  InstanceSpec s = four_users({{"V0", 1, 3}, {"V1", 1, 3}, {"V2", 1, 3}}).spec();
+  s.users[2].pickup = s.users[1].pickup;
+  const Instance inst = io::build_instance(s);
+  Solution plan;
+  plan.routes = {{0, {c}}, {1, {b}}, {2, {a, w}}};
   const auto ordered = in_vehicle_order(inst, plan);
   ASSERT_TRUE(ordered);
-  EXPECT_EQ(ordered->routes, (std::vector<Route>{{0, {a, b, c}}, {1, {w}}}));
+  EXPECT_EQ(ordered->routes, (std::vector<Route>{{0, {a, w}}, {1, {b}}, {2, {c}}}));
+}
+
+TEST(RouteOrder, NamesRoundTripAndUnknownNamesAreRefused) {
+  for (RouteOrder o : {RouteOrder::FirstPickup, RouteOrder::PlanVehicles})
+    EXPECT_EQ(parse_route_order(route_order_name(o)), o);
+  EXPECT_FALSE(parse_route_order("vehicle"));
 }
 
 TEST(InVehicleOrder, DropsEmptyRoutesAndMovesLaterRoutesUp) {
   const Instance inst = four_users({{"V0", 1, 3}, {"V1", 0, 3}, {"V2", 1, 3}});
   Solution plan;
   plan.routes = {{0, {w, a}}, {1, {}}, {2, {b, c}}};
-  const auto ordered = in_vehicle_order(inst, plan);
+  const auto ordered = in_vehicle_order(inst, plan, RouteOrder::PlanVehicles);
   ASSERT_TRUE(ordered);
   EXPECT_EQ(ordered->routes, (std::vector<Route>{{0, {w, a}}, {1, {b, c}}}));
 }
