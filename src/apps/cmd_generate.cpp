@@ -45,10 +45,12 @@ Action add_generate_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "generate",
       "Generate reproducible, feasible instances (SPEC §5): 'uniform' (planar square), 'clustered' (planar,\n"
-      "homes around a few centres), 'maebashi-sim' or 'sakai-sim' (simulated homes on real town centroids). One file "
+      "homes around a few centres), 'maebashi-sim' or 'sakai-sim' (simulated homes on real town centroids), "
+      "'valley-sim' (an invented\n"
+      "valley town, held out from every training set). One file "
       "with -o, or --count files into --dir\n"
       "(instance i uses seed + i). See docs/GENERATORS.md for the attribute choices.");
-  cmd->add_option("--family", args->family, "uniform | clustered | maebashi-sim | sakai-sim")->capture_default_str();
+  cmd->add_option("--family", args->family, gen::kFamilyNames)->capture_default_str();
   cmd->add_option("-n,--users", args->users, "users per instance (at most " + std::to_string(limits::kMaxUsers) + ")")
       ->capture_default_str();
   cmd->add_option("--vehicles", args->vehicles, "vehicles, at most -n (default: paper table, or ceil(N/4))");
@@ -61,9 +63,7 @@ Action add_generate_command(CLI::App& app) {
   CLI::Option* dir = cmd->add_option("--dir", args->dir, "write --count instances into this directory as <name>.json");
   return [args, cmd, output, dir] {
     const auto family = gen::parse_family(args->family);
-    if (!family)
-      throw InputError("--family",
-                       "unknown family \"" + args->family + "\" (uniform, clustered, maebashi-sim, sakai-sim)");
+    if (!family) throw InputError("--family", "unknown family \"" + args->family + "\" (" + gen::kFamilyNames + ")");
     if (cmd->count("--side-km") && *family != gen::Family::Uniform && *family != gen::Family::Clustered)
       throw InputError("--side-km",
                        "applies to --family uniform and clustered only (the region presets have fixed extents)");

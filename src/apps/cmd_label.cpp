@@ -18,6 +18,7 @@
 #include "core/errors.h"
 #include "core/limits.h"
 #include "engine/registry.h"
+#include "gen/generate.h"
 #include "learn/labelling.h"
 
 namespace nctd::cli {
@@ -94,7 +95,7 @@ Action add_label_command(CLI::App& app) {
       "index % n == k-1; `nctd label --merge A B ... -o FILE` joins finished shards into the file one run makes.\n"
       "Progress (done, labels/min, ETA) on stderr. Exit 0 done, 5 interrupted (rerun to continue), 2 bad input.");
   cmd->add_option("files", args->files, "instance files (nctd-instance/1), or with --merge the label sets to merge");
-  cmd->add_option("--family", args->family, "uniform | maebashi-sim | sakai-sim (generated instances)")
+  cmd->add_option("--family", args->family, std::string(gen::kFamilyNames) + " (generated instances)")
       ->capture_default_str();
   cmd->add_option("-n,--users", args->users, "users per generated instance")->capture_default_str();
   cmd->add_option("--count", args->count, "number of generated instances");
@@ -130,9 +131,8 @@ Action add_label_command(CLI::App& app) {
 
   return [args, cmd] {
     if (args->merge) {
-      for (const char* flag :
-           {"--family", "--users", "--count", "--seed", "--vehicles", "--side-km", "--method", "--jobs", "--shard",
-            "--route-order"})
+      for (const char* flag : {"--family", "--users", "--count", "--seed", "--vehicles", "--side-km", "--method",
+                               "--jobs", "--shard", "--route-order"})
         if (cmd->count(flag)) throw InputError(flag, "does not apply to --merge (the inputs' headers say it)");
       for (const engine::OptionSpec* spec : labelling_options())
         if (cmd->count("--" + flag_of(spec->name)))

@@ -15,6 +15,7 @@
 #include "core/errors.h"
 #include "engine/options.h"
 #include "engine/registry.h"
+#include "gen/generate.h"
 #include "learn/torch_plugin.h"
 
 namespace nctd::cli {
@@ -68,7 +69,7 @@ Action add_train_command(CLI::App& app) {
   cmd->add_option("--threads", r.threads, "LibTorch threads (0: one per core)")->capture_default_str();
   cmd->add_flag("--force", r.force, "start afresh even where --dir holds a run (its files are replaced)");
   // The RL baselines' own settings.
-  cmd->add_option("--family", rl.family, "rl: the generated days' family (uniform, clustered, maebashi-sim, sakai-sim)")
+  cmd->add_option("--family", rl.family, std::string("rl: the generated days' family (") + gen::kFamilyNames + ")")
       ->capture_default_str();
   cmd->add_option("-n,--users", rl.users, "rl: users per generated day")->capture_default_str();
   cmd->add_option("--vehicles", rl.vehicles, "rl: vehicles per day (0: the generator's, the paper's table)")

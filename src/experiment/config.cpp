@@ -128,7 +128,7 @@ SetEntry parse_set(const json& j, const std::string& path) {
     if (r.has("format")) throw InputError(r.path_of("format"), "applies to a dir of files");
     s.family = io::read_string(r.require("family"), r.path_of("family"));
     if (!gen::parse_family(s.family))
-      throw InputError(r.path_of("family"), "unknown family (uniform, clustered, maebashi-sim, sakai-sim)");
+      throw InputError(r.path_of("family"), std::string("unknown family (") + gen::kFamilyNames + ")");
     s.users = io::read_int(r.require("users"), r.path_of("users"));
     s.count = io::read_int(r.require("count"), r.path_of("count"));
     if (s.users < 1) throw InputError(r.path_of("users"), "at least 1");

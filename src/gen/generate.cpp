@@ -24,7 +24,16 @@ std::string user_id(int i, int n) {
   return buf;
 }
 
-const RegionPool& pool_of(Family family) { return family == Family::MaebashiSim ? maebashi_pool() : sakai_pool(); }
+const RegionPool& pool_of(Family family) {
+  switch (family) {
+    case Family::MaebashiSim:
+      return maebashi_pool();
+    case Family::ValleySim:
+      return valley_pool();
+    default:
+      return sakai_pool();
+  }
+}
 
 bool planar(Family f) { return f == Family::Uniform || f == Family::Clustered; }
 
@@ -104,6 +113,7 @@ std::optional<Family> parse_family(std::string_view name) {
   if (name == "maebashi-sim") return Family::MaebashiSim;
   if (name == "sakai-sim") return Family::SakaiSim;
   if (name == "clustered") return Family::Clustered;
+  if (name == "valley-sim") return Family::ValleySim;
   return std::nullopt;
 }
 
@@ -117,6 +127,8 @@ std::string_view family_name(Family family) {
       return "sakai-sim";
     case Family::Clustered:
       return "clustered";
+    case Family::ValleySim:
+      return "valley-sim";
   }
   return "unknown";
 }

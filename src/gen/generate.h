@@ -17,6 +17,10 @@
 //                 home's habitual pickup time and arrival slot. Beyond the
 //                 pool's size, N fresh homes drawn like the pool's
 //                 (gen::draw_home: towns with replacement, jittered).
+//   valley-sim    as the region presets, on an invented valley town (56
+//                 hamlets along a 22 km valley floor and a side valley, three
+//                 programmes): the held-out region of issue 33, in no
+//                 training set.
 // Names: "<family>-<N>-<seed, 4 digits>", e.g. maebashi-sim-20-0001 (the
 // requested seed, also when a derived seed produced the instance).
 #include <cstdint>
@@ -29,9 +33,11 @@
 
 namespace nctd::gen {
 
-enum class Family { Uniform, MaebashiSim, SakaiSim, Clustered };
+enum class Family { Uniform, MaebashiSim, SakaiSim, Clustered, ValleySim };
 
-// "uniform", "maebashi-sim", "sakai-sim", "clustered".
+// "uniform", "maebashi-sim", "sakai-sim", "clustered", "valley-sim".
+// kFamilyNames lists them for help texts and errors.
+inline constexpr const char* kFamilyNames = "uniform, clustered, maebashi-sim, sakai-sim, valley-sim";
 std::optional<Family> parse_family(std::string_view name);
 std::string_view family_name(Family family);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/params.h"
 #include "core/rng.h"
@@ -51,6 +52,46 @@ double maebashi_density(double x, double y) {
 
 // Sakai: concentric around the facility.
 double sakai_density(double x, double y) { return std::exp(-std::hypot(x, y) / 9.0); }
+
+// valley-sim: settlements strung along a valley floor.
+constexpr double kValleyAxisDeg = 35;  // the main valley runs towards the north-east
+Point valley_facility() { return {36.5520, 139.1880}; }
+
+// The valley's hamlets: 42 on the main floor (axis -6..16 km from the
+// facility, within 1.4 km of the river) and 14 up a side valley branching
+// north-north-west at 5 km, drawn once from a fixed seed. Invented, not
+// surveyed: a long, thin geometry that no bundled city has, so that a model
+// trained on the others meets it for the first time.
+std::vector<TownCentroid> valley_hamlets() {
+  const LocalFrame frame(valley_facility());
+  Rng rng(42001);
+  const double a = kValleyAxisDeg * M_PI / 180;
+  const double ux = std::cos(a), uy = std::sin(a);  // along the valley
+  std::vector<TownCentroid> towns;
+  auto add = [&](double x, double y) {
+    const Point p = frame.at(x, y);
+    char name[24];
+    std::snprintf(name, sizeof name, "hamlet-%02zu", towns.size() + 1);
+    towns.push_back({"valley-sim", "", name, p.a, p.b});
+  };
+  for (int i = 0; i < 42; ++i) {
+    const double t = rng.uniform_real(-6, 16), off = rng.uniform_real(-1.4, 1.4);
+    add(t * ux - off * uy, t * uy + off * ux);
+  }
+  const double bx = 5 * ux, by = 5 * uy, sx = -0.30, sy = 0.954;  // the side valley's direction
+  for (int i = 0; i < 14; ++i) {
+    const double t = rng.uniform_real(0.5, 6), off = rng.uniform_real(-0.6, 0.6);
+    add(bx + t * sx - off * sy, by + t * sy + off * sx);
+  }
+  return towns;
+}
+
+// More homes near the facility and the valley mouth, fewer up the valley.
+double valley_density(double x, double y) {
+  const double a = kValleyAxisDeg * M_PI / 180;
+  const double along = x * std::cos(a) + y * std::sin(a);
+  return std::exp(-std::fabs(along) / 8.0);
+}
 
 Home make_home(const RegionPreset& p, const LocalFrame& frame, Point centroid, const std::string& town, Rng& rng) {
   double x = frame.x(centroid), y = frame.y(centroid);
@@ -132,12 +173,37 @@ const RegionPreset& sakai_preset() {
   return preset;
 }
 
+const RegionPreset& valley_preset() {
+  // An invented valley town (issue 33's held-out region): the facility at the
+  // valley's lower third, homes along a 22 km floor and a side valley; three
+  // programmes half an hour apart (08:45, 09:15, 09:45), unlike both cities.
+  static const RegionPreset preset{
+      .name = "valley-sim",
+      .city = "",
+      .synthetic_towns = valley_hamlets,
+      .facility = valley_facility(),
+      .west_km = 6.5,
+      .east_km = 14.5,
+      .south_km = 5,
+      .north_km = 10.5,
+      .pool_size = 300,
+      .pool_seed = 300001,
+      .jitter_km = 0.25,
+      .density = valley_density,
+      .gaps = {},
+      .slots = {{525, 0.3}, {555, 0.4}, {585, 0.3}},
+      .ride_slack_min = 0,
+      .ride_slack_max = 40,
+  };
+  return preset;
+}
+
 RegionPool build_pool(const RegionPreset& preset) {
   const LocalFrame frame(preset.facility);
   Rng rng(preset.pool_seed);
   std::vector<TownCentroid> towns;
   std::vector<double> weights;
-  for (TownCentroid& t : load_town_centroids(preset.city)) {
+  for (TownCentroid& t : preset.synthetic_towns ? preset.synthetic_towns() : load_town_centroids(preset.city)) {
     const Point c{t.lat, t.lng};
     const double x = frame.x(c), y = frame.y(c);
     if (!habitable(preset, frame, x, y)) continue;
@@ -168,6 +234,11 @@ const RegionPool& maebashi_pool() {
 
 const RegionPool& sakai_pool() {
   static const RegionPool pool = build_pool(sakai_preset());
+  return pool;
+}
+
+const RegionPool& valley_pool() {
+  static const RegionPool pool = build_pool(valley_preset());
   return pool;
 }
 

@@ -32,10 +32,15 @@ struct Gap {
   double lat, lng, radius_km;
 };
 
+struct TownCentroid;
+
 struct RegionPreset {
   std::string name;  // instance name prefix, e.g. "maebashi-sim"
-  std::string city;  // rows of the centroid CSV
-  Point facility;    // lat, lng
+  std::string city;  // rows of the centroid CSV (unless synthetic_towns)
+  // An invented region's settlements, instead of the CSV's rows of `city`
+  // (valley-sim: a geometry no bundled city has, held out from training).
+  std::vector<TownCentroid> (*synthetic_towns)() = nullptr;
+  Point facility;  // lat, lng
   // Box of homes, km from the facility (east = +x, north = +y).
   double west_km, east_km, south_km, north_km;
   int pool_size;
@@ -68,6 +73,7 @@ struct RegionPool {
 
 const RegionPreset& maebashi_preset();
 const RegionPreset& sakai_preset();
+const RegionPreset& valley_preset();
 
 // Builds the pool of a preset (deterministic: preset.pool_seed). Reads the
 // centroid CSV; throws InputError when it cannot.
@@ -83,5 +89,6 @@ Home draw_home(const RegionPool& pool, Rng& rng);
 // The pool of each preset, built once per process on first use.
 const RegionPool& maebashi_pool();
 const RegionPool& sakai_pool();
+const RegionPool& valley_pool();
 
 }  // namespace nctd::gen

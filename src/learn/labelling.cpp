@@ -80,7 +80,7 @@ void check_source(const LabellingRequest& r) {
     return;
   }
   const auto family = gen::parse_family(s.family);
-  if (!family) throw InputError("--family", "unknown family \"" + s.family + "\" (uniform, maebashi-sim, sakai-sim)");
+  if (!family) throw InputError("--family", "unknown family \"" + s.family + "\" (" + gen::kFamilyNames + ")");
   if (s.side_km && *family != gen::Family::Uniform)
     throw InputError("--side-km", "applies to --family uniform only (the region presets have fixed extents)");
   if (s.first_seed > UINT64_MAX - static_cast<uint64_t>(s.count))

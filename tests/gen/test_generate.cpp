@@ -20,7 +20,8 @@
 namespace nctd::gen {
 namespace {
 
-constexpr Family kFamilies[] = {Family::Uniform, Family::MaebashiSim, Family::SakaiSim, Family::Clustered};
+constexpr Family kFamilies[] = {Family::Uniform, Family::MaebashiSim, Family::SakaiSim, Family::Clustered,
+                                Family::ValleySim};
 
 GenerateOptions options(Family f, int users, uint64_t seed) {
   GenerateOptions o;
@@ -298,6 +299,32 @@ TEST(RegionPool, SakaiHas730HomesWithinAbout18By20Km) {
   for (const Home& h : pool.homes)
     for (const Gap& g : p.gaps)
       EXPECT_GE(io::point_distance_km(CoordKind::LatLng, h.location, {g.lat, g.lng}), g.radius_km * 0.95);
+}
+
+TEST(RegionPool, ValleyHomesLieAlongAThinValleyWithThreeProgrammes) {
+  const RegionPool& pool = valley_pool();
+  ASSERT_EQ(pool.homes.size(), 300u);
+  EXPECT_EQ(pool.towns.size(), 56u);  // the invented hamlets, no CSV rows
+  const double a = 35 * M_PI / 180;
+  double along_lo = 1e9, along_hi = -1e9;
+  int off_floor = 0;
+  std::set<double> slots;
+  for (const Home& h : pool.homes) {
+    const double along = h.x_km * std::cos(a) + h.y_km * std::sin(a);
+    const double across = -h.x_km * std::sin(a) + h.y_km * std::cos(a);
+    along_lo = std::min(along_lo, along);
+    along_hi = std::max(along_hi, along);
+    // Off the main floor only up the side valley, which branches at 5 km along.
+    off_floor += std::fabs(across) > 2.5 && along < 3;
+    slots.insert(h.arrival_slot);
+    EXPECT_EQ(std::fmod(h.habitual_pickup, 5.0), 0.0);
+    EXPECT_LT(h.habitual_pickup, h.arrival_slot);
+  }
+  EXPECT_GT(along_hi - along_lo, 15.0);  // long ...
+  EXPECT_EQ(off_floor, 0);               // ... and thin
+  EXPECT_EQ(slots, (std::set<double>{525, 555, 585}));
+  EXPECT_EQ(generate(options(Family::ValleySim, 20, 7)).name, "valley-sim-20-0007");
+  EXPECT_EQ(parse_family("valley-sim"), Family::ValleySim);
 }
 
 TEST(RegionPool, SakaiPickupsSpreadWiderThanMaebashi) {

@@ -135,7 +135,7 @@ struct Teacher {
 
 gen::Family family_or_throw(const std::string& name, const std::string& field) {
   const auto f = gen::parse_family(name);
-  if (!f) throw InputError(field, "unknown family \"" + name + "\" (uniform, clustered, maebashi-sim, sakai-sim)");
+  if (!f) throw InputError(field, "unknown family \"" + name + "\" (" + gen::kFamilyNames + ")");
   return *f;
 }
 
