@@ -62,7 +62,7 @@ struct LabellingRequest {
   LabelSource source;              // Generated: family, users, count, first_seed, ...
   std::vector<std::string> files;  // Files: the instance files (source.count = their number)
   std::string method = "search";
-  engine::OptionValues options;  // the labeller's options as given (registry names)
+  engine::OptionValues options;                      // the labeller's options as given (registry names)
   RouteOrder route_order = RouteOrder::FirstPickup;  // how each sequence orders its routes (learn/sequence.h)
   std::optional<Shard> shard;
   int jobs = 1;                                  // worker threads; 0: one per core
