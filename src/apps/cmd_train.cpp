@@ -63,8 +63,16 @@ Action add_train_command(CLI::App& app) {
   cmd->add_option("--layers", r.layers, "encoder layers L")->capture_default_str();
   cmd->add_option("--heads", r.heads, "attention heads")->capture_default_str();
   cmd->add_option("--ff-hidden", r.ff_hidden, "feed-forward hidden width")->capture_default_str();
-  cmd->add_option("--inc-width", r.inc_width,
-                  "users whose incompatibility rows the model reads (default: the largest N of the labels)");
+  CLI::Option* inc_width = cmd->add_option(
+      "--inc-width", r.inc_width,
+      "the paper's form: users whose incompatibility rows the model reads (default: the largest N of the labels)");
+  cmd->add_flag("--inc-all", r.inc_all,
+                "every user's incompatible pairs, at any N: a learned attention bias on each pair in every encoder "
+                "layer and the blocked users' mean embedding in the decoder (instead of --inc-width rows)")
+      ->excludes(inc_width);
+  cmd->add_flag("--fleet-context", r.fleet_context,
+                "the fleet-aware decoder state: the paper's 5 values plus slack to the on-board deadline, the open "
+                "vehicle's seats and the seats left after it (docs/LEARNED_POLICY.md)");
   cmd->add_option("--seed", args->seed, "seed of the initial weights and the batch order")->capture_default_str();
   cmd->add_option("--threads", r.threads, "LibTorch threads (0: one per core)")->capture_default_str();
   cmd->add_flag("--force", r.force, "start afresh even where --dir holds a run (its files are replaced)");
@@ -105,6 +113,8 @@ Action add_train_command(CLI::App& app) {
       q.heads = req.heads;
       q.ff_hidden = req.ff_hidden;
       q.inc_width = req.inc_width;
+      q.inc_all = req.inc_all;
+      q.fleet_context = req.fleet_context;
       q.epochs = req.epochs;
       q.batch = cmd->count("--batch") ? req.batch : (q.algo == "pomo" ? 8 : 32);
       q.learning_rate = req.learning_rate;

@@ -1,6 +1,7 @@
 #include "learn/features.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/errors.h"
 #include "io/travel_providers.h"
@@ -69,6 +70,23 @@ DecodeContext decode_context(const Features& f, const DecodeState& s) {
   c.values[2] = static_cast<float>(f.scaled_time(s.current_time()));
   c.values[3] = static_cast<float>(s.vehicles_left_share());
   c.values[4] = static_cast<float>(s.vehicle_sufficiency());
+  const Instance& inst = s.instance();
+  const double slack = std::isfinite(s.deadline()) ? (s.deadline() - s.current_time()) / f.horizon : 1.0;
+  c.values[5] = static_cast<float>(std::clamp(slack, -1.0, 1.0));
+  int most_wheel = 0, most_normal = 0;
+  for (int k = 0; k < inst.num_vehicles(); ++k) {
+    most_wheel = std::max(most_wheel, inst.wheelchair_seats(k));
+    most_normal = std::max(most_normal, inst.normal_seats(k));
+  }
+  const bool within_fleet = s.route_index() < inst.num_vehicles();
+  if (within_fleet && most_wheel > 0) c.values[6] = static_cast<float>(double(inst.wheelchair_seats(s.vehicle())) / most_wheel);
+  if (within_fleet && most_normal > 0) c.values[7] = static_cast<float>(double(inst.normal_seats(s.vehicle())) / most_normal);
+  int seats_after = 0;
+  for (int k = s.route_index() + 1; k < inst.num_vehicles(); ++k)
+    seats_after += inst.wheelchair_seats(k) + inst.normal_seats(k);
+  c.values[8] = s.route_index() + 1 >= inst.num_vehicles()
+                    ? -1.0f
+                    : static_cast<float>(std::tanh(double(seats_after) / std::max(1, s.users_left()) - 1.0));
   return c;
 }
 

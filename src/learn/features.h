@@ -44,11 +44,20 @@ struct Features {
 
 Features node_features(const Instance& inst);
 
-// The decoder's state part of the context h_c (paper): user^W, user^N,
-// curtime (scaled like TS), vc^1, vc^2; inc^board is
+// The decoder's state part of the context h_c. The first kPaperSize are the
+// paper's: user^W, user^N, curtime (scaled like TS), vc^1, vc^2. The fleet-
+// aware rest (issue 33, for days of other fleets and tightness) adds:
+//   5 slack: (deadline on board - curtime) / horizon, clipped to [-1, 1]; 1
+//     with nobody on board (when the route must turn back)
+//   6, 7 the open vehicle's wheelchair / normal seats over the fleet's
+//     largest (0 beyond the fleet): what this route can still take
+//   8 seats after it: tanh(seats of the vehicles after the open one / users
+//     left - 1); -1 when none is left (whether closing now strands anyone)
+// A model reads the first PolicyConfig::state_width of them. inc^board is
 // DecodeState::incompatible_on_board().
 struct DecodeContext {
-  static constexpr int kSize = 5;
+  static constexpr int kPaperSize = 5;
+  static constexpr int kSize = 9;
   float values[kSize] = {};
 };
 DecodeContext decode_context(const Features& f, const DecodeState& s);

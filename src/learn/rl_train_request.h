@@ -34,6 +34,8 @@ struct RlTrainRequest {
   std::string directory;
   int d_h = 128, layers = 3, heads = 8, ff_hidden = 512;
   int inc_width = 0;  // 0: users
+  bool inc_all = false;        // as TrainRequest
+  bool fleet_context = false;  // as TrainRequest
   int epochs = 100;
   int steps_per_epoch = 100;  // optimiser steps per epoch
   int batch = 32;             // days per step (POMO: each day rolled out from every possible first user)

@@ -62,7 +62,7 @@ TEST(DecodeStop, TheEncoderPollsBeforeEachLayer) {
   torch::NoGradGuard no_grad;
   const Instance day = testing::random_policy_day(11, 30);
   const learn::DayBatch batch = learn::make_batch({&day});
-  const torch::Tensor in = learn::node_inputs(batch, config.inc_width);
+  const torch::Tensor in = learn::node_inputs(batch, config);
   int polls = 0;
   EXPECT_TRUE(policy->encode(in, [&] { return ++polls > 4; }).nodes.defined());  // 3 layers + the end: 4 polls
   EXPECT_EQ(polls, 4);

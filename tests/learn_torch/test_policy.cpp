@@ -119,13 +119,133 @@ TEST(Policy, CheckpointRoundTripGivesIdenticalOutputs) {
   torch::NoGradGuard no_grad;
   EXPECT_EQ(learn::teacher_forcing_loss(a, batch, {label}).item<double>(),
             learn::teacher_forcing_loss(b, batch, {label}).item<double>());
-  const torch::Tensor in = learn::node_inputs(batch, 12);
+  const torch::Tensor in = learn::node_inputs(batch, small_config(12));
   EXPECT_TRUE(torch::equal(a->encode(in).nodes, b->encode(in).nodes));
 }
 
 // Issue 31, item 21: a model file with bytes flipped inside a weight tensor loaded (LibTorch checks no sum)
 // and the policy decoded nonsense. The meta's CRC-32 of the weights refuses it, naming the file; a file
 // from before the checksum (none recorded) still loads.
+// Issue 33: the size-agnostic form (every user's pairs, the fleet-aware state).
+learn::PolicyConfig every_pair_config() {
+  learn::PolicyConfig c = small_config(1);
+  c.inc_all = true;
+  c.state_width = learn::DecodeContext::kSize;
+  return c;
+}
+
+TEST(PolicyEveryPair, SeesAPairBetweenUsersBeyondTheTwentiethWhereTheRowsFormCannot) {
+  // Users 25 and 27 of a 30-user day made incompatible (nothing else changes): the inc_all encoder's
+  // embeddings of both change, the rows form with inc_width 20 embeds user 25 exactly as before (its row
+  // is cut at column 20, and user 27's pairs lie beyond it too).
+  torch::manual_seed(8);
+  InstanceSpec spec = random_day(21, 30).spec();
+  spec.incompatible.clear();
+  const Instance plain = io::build_instance(spec);
+  spec.incompatible = {{spec.users[24].id, spec.users[26].id}};
+  const Instance paired = io::build_instance(spec);
+  torch::NoGradGuard no_grad;
+  Policy every(every_pair_config());
+  every->eval();
+  // A zero-initialised pair bias would hide the pair at the start; training moves it, as here.
+  for (auto& p : every->named_parameters())
+    if (p.key().find("pair_bias") != std::string::npos) p.value().fill_(-2.0);
+  const torch::Tensor a = learn::encode_batch(every, learn::make_batch({&plain})).nodes;
+  const torch::Tensor b = learn::encode_batch(every, learn::make_batch({&paired})).nodes;
+  EXPECT_GT((a[0][25] - b[0][25]).abs().max().item<double>(), 1e-4);
+  EXPECT_GT((a[0][27] - b[0][27]).abs().max().item<double>(), 1e-4);
+  Policy rows(small_config(20));
+  rows->eval();
+  const torch::Tensor c = learn::encode_batch(rows, learn::make_batch({&plain})).nodes;
+  const torch::Tensor d = learn::encode_batch(rows, learn::make_batch({&paired})).nodes;
+  EXPECT_TRUE(torch::equal(c, d));  // blind to the pair: no input it reads changed
+}
+
+TEST(PolicyEveryPair, BlockwiseAttentionWithThePairBiasIsExact) {
+  torch::manual_seed(9);
+  const Instance day = random_day(22, 40);
+  const DayBatch batch = learn::make_batch({&day});
+  learn::PolicyConfig c = every_pair_config();
+  learn::EncoderLayer layer(c.d_h, c.heads, c.ff_hidden, true);
+  torch::NoGradGuard no_grad;
+  for (auto& p : layer->named_parameters())
+    if (p.key().find("pair_bias") != std::string::npos) p.value().uniform_(-3, 3);
+  const torch::Tensor h = torch::randn({1, 41, c.d_h});
+  const torch::Tensor pairs = learn::incompatible_pairs(batch);
+  ASSERT_GT(pairs.sum().item<double>(), 0);
+  const torch::Tensor whole = layer->forward(h, {}, learn::EncoderLayerImpl::kAttentionBlockEntries, pairs);
+  const torch::Tensor blocks = layer->forward(h, {}, c.heads * 41 * 7, pairs);  // 7 query rows per block
+  EXPECT_TRUE(torch::allclose(whole, blocks, 1e-5, 1e-6));
+}
+
+TEST(PolicyEveryPair, DecodesEverySizeWithinTheRulesOverfitsAndRoundTrips) {
+  torch::manual_seed(10);
+  Policy policy(every_pair_config());
+  auto gen = torch::make_generator<torch::CPUGeneratorImpl>(3);
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    const Instance inst = random_day(seed, 5 + static_cast<int>((seed * 13) % 46));
+    for (bool greedy : {true, false}) {
+      const Solution plan = learn::decode(policy, learn::make_batch({&inst}), greedy, &gen).front();
+      for (const Route& r : plan.routes)
+        if (r.vehicle != kNoVehicle) {
+          EXPECT_TRUE(route_feasible(inst, r.vehicle, r.users)) << inst.name();
+        }
+    }
+  }
+  // Overfits eight tiny days, as the paper's form does.
+  std::vector<Instance> days;
+  for (uint64_t seed = 1; seed <= 8; ++seed) days.push_back(random_day(200 + seed, 6));
+  std::vector<const Instance*> ptrs;
+  std::vector<std::vector<int>> labels;
+  for (size_t i = 0; i < days.size(); ++i) {
+    ptrs.push_back(&days[i]);
+    labels.push_back(random_valid_sequence(days[i], i + 1));
+  }
+  const DayBatch batch = learn::make_batch(ptrs);
+  torch::optim::Adam adam(policy->parameters(), torch::optim::AdamOptions(3e-3));
+  for (int step = 0; step < 400; ++step) {
+    adam.zero_grad();
+    torch::Tensor l = learn::teacher_forcing_loss(policy, batch, labels);
+    l.backward();
+    adam.step();
+    if (l.item<double>() < 1e-3) break;
+  }
+  const std::vector<Solution> greedy = learn::decode(policy, batch, true);
+  for (size_t i = 0; i < days.size(); ++i)
+    EXPECT_EQ(greedy[i].routes, learn::decode_sequence(days[i], labels[i]).routes) << days[i].name();
+  // The file keeps the form; the loaded policy gives the same outputs.
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("nctd-policy-every-pair-" + std::to_string(::getpid()) + ".pt"))
+          .string();
+  learn::save_model(path, policy, {});
+  learn::LoadedModel loaded = learn::load_model(path);
+  std::remove(path.c_str());
+  EXPECT_TRUE(loaded.policy->config().inc_all);
+  EXPECT_EQ(loaded.policy->config().state_width, learn::DecodeContext::kSize);
+  torch::NoGradGuard no_grad;
+  EXPECT_EQ(learn::teacher_forcing_loss(policy, batch, labels).item<double>(),
+            learn::teacher_forcing_loss(loaded.policy, batch, labels).item<double>());
+}
+
+TEST(PolicyEveryPair, AModelFileFromBeforeReadsAsThePapersFormAndBadValuesAreNamed) {
+  nlohmann::json j = learn::policy_config_json(small_config(20));
+  j.erase("inc_all");
+  j.erase("state_width");
+  const PolicyConfig old = learn::policy_config_from_json(j);
+  EXPECT_FALSE(old.inc_all);
+  EXPECT_EQ(old.state_width, learn::DecodeContext::kPaperSize);
+  j["state_width"] = 7;
+  try {
+    learn::policy_config_from_json(j);
+    ADD_FAILURE() << "state_width 7 accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), "policy.state_width");
+  }
+  j["state_width"] = 9;
+  j["inc_all"] = "yes";
+  EXPECT_THROW(learn::policy_config_from_json(j), InputError);
+}
+
 TEST(Policy, AModelFileWithFlippedWeightBytesIsRefusedNamingTheFile) {
   torch::manual_seed(6);
   Policy a(small_config(12));

@@ -13,9 +13,14 @@
 namespace nctd::learn {
 
 nlohmann::json policy_config_json(const PolicyConfig& c) {
-  return {
-      {"d_h", c.d_h},  {"layers", c.layers}, {"heads", c.heads}, {"ff_hidden", c.ff_hidden}, {"inc_width", c.inc_width},
-      {"clip", c.clip}};
+  return {{"d_h", c.d_h},
+          {"layers", c.layers},
+          {"heads", c.heads},
+          {"ff_hidden", c.ff_hidden},
+          {"inc_width", c.inc_width},
+          {"inc_all", c.inc_all},
+          {"state_width", c.state_width},
+          {"clip", c.clip}};
 }
 
 PolicyConfig policy_config_from_json(const nlohmann::json& j) {
@@ -34,6 +39,15 @@ PolicyConfig policy_config_from_json(const nlohmann::json& j) {
   c.heads = integer("heads", 1, 256);
   c.ff_hidden = integer("ff_hidden", 1, 65536);
   c.inc_width = integer("inc_width", 1, 5000);
+  // Absent in models made before issue 33: the paper's rows and state.
+  if (j.contains("inc_all")) {
+    if (!j["inc_all"].is_boolean()) throw InputError("policy.inc_all", "true or false expected");
+    c.inc_all = j["inc_all"].get<bool>();
+  }
+  if (j.contains("state_width")) c.state_width = integer("state_width", DecodeContext::kPaperSize, DecodeContext::kSize);
+  if (c.state_width != DecodeContext::kPaperSize && c.state_width != DecodeContext::kSize)
+    throw InputError("policy.state_width", "must be " + std::to_string(DecodeContext::kPaperSize) + " (the paper's) or " +
+                                               std::to_string(DecodeContext::kSize) + " (fleet-aware)");
   if (!j.contains("clip") || !j["clip"].is_number() || !(j["clip"].get<double>() > 0))
     throw InputError("policy.clip", "a positive number expected");
   c.clip = j["clip"].get<double>();

@@ -20,21 +20,45 @@ DayBatch make_batch(const std::vector<const Instance*>& days) {
   return b;
 }
 
-torch::Tensor node_inputs(const DayBatch& batch, int inc_width) {
+torch::Tensor node_inputs(const DayBatch& batch, const PolicyConfig& config) {
   const int64_t days = static_cast<int64_t>(batch.days.size()), nodes = batch.users() + 1;
-  const int width = Features::kPerNode + inc_width;
+  const int width = config.input_width();
   torch::Tensor t = torch::zeros({days, nodes, width});
   auto a = t.accessor<float, 3>();
   for (int64_t b = 0; b < days; ++b) {
     const Features& f = batch.features[b];
     for (int64_t i = 0; i < nodes; ++i) {
       for (int k = 0; k < Features::kPerNode; ++k) a[b][i][k] = f.at(static_cast<int>(i), k);
+      if (config.inc_all) {  // deg_i / (1 + deg_i): how constrained i is; the pairs themselves bias attention
+        float degree = 0;
+        for (int64_t j = 1; j < nodes; ++j) degree += f.incompatible[static_cast<size_t>(i * nodes + j)];
+        a[b][i][Features::kPerNode] = degree / (1 + degree);
+        continue;
+      }
       // inc_i over users 1..min(N, inc_width); column 0 (the facility) is never set.
-      for (int64_t j = 1; j < nodes && j <= inc_width; ++j)
+      for (int64_t j = 1; j < nodes && j <= config.inc_width; ++j)
         a[b][i][Features::kPerNode + j - 1] = f.incompatible[static_cast<size_t>(i * nodes + j)];
     }
   }
   return t;
+}
+
+torch::Tensor incompatible_pairs(const DayBatch& batch) {
+  const int64_t days = static_cast<int64_t>(batch.days.size()), nodes = batch.users() + 1;
+  torch::Tensor t = torch::zeros({days, nodes, nodes});
+  auto a = t.accessor<float, 3>();
+  for (int64_t b = 0; b < days; ++b)
+    for (int64_t i = 0; i < nodes; ++i)
+      for (int64_t j = 0; j < nodes; ++j)
+        a[b][i][j] = batch.features[b].incompatible[static_cast<size_t>(i * nodes + j)];
+  return t;
+}
+
+Encoded encode_batch(Policy& policy, const DayBatch& batch, const StopCheck& stop) {
+  const torch::Device device = device_of(policy);
+  const PolicyConfig& config = policy->config();
+  const torch::Tensor pairs = config.inc_all ? incompatible_pairs(batch).to(device) : torch::Tensor();
+  return policy->encode(node_inputs(batch, config).to(device), stop, pairs);
 }
 
 namespace {
@@ -45,12 +69,15 @@ struct StepInputs {
   torch::Tensor last, state, inc_board, allowed;
 };
 
-StepInputs step_inputs(const DayBatch& batch, const std::vector<DecodeState>& states, int inc_width) {
+StepInputs step_inputs(const DayBatch& batch, const std::vector<DecodeState>& states, const PolicyConfig& config) {
   const int64_t days = static_cast<int64_t>(states.size()), nodes = batch.users() + 1;
+  const int64_t board_width = config.board_width(nodes);
+  // With inc_all the board covers every node (column j = node j); the rows form reads users 1..inc_width.
+  const int64_t first_column = config.inc_all ? 0 : 1;
   StepInputs in;
   in.last = torch::zeros({days}, torch::kInt64);
-  in.state = torch::zeros({days, DecodeContext::kSize});
-  in.inc_board = torch::zeros({days, inc_width});
+  in.state = torch::zeros({days, config.state_width});
+  in.inc_board = torch::zeros({days, board_width});
   in.allowed = torch::zeros({days, nodes}, torch::kBool);
   auto last = in.last.accessor<int64_t, 1>();
   auto state = in.state.accessor<float, 2>();
@@ -60,8 +87,9 @@ StepInputs step_inputs(const DayBatch& batch, const std::vector<DecodeState>& st
     const DecodeState& s = states[b];
     last[b] = s.last();
     const DecodeContext c = decode_context(batch.features[b], s);
-    for (int k = 0; k < DecodeContext::kSize; ++k) state[b][k] = c.values[k];
-    for (int64_t j = 1; j < nodes && j <= inc_width; ++j) inc[b][j - 1] = s.incompatible_on_board()[j] ? 1.0f : 0.0f;
+    for (int k = 0; k < config.state_width; ++k) state[b][k] = c.values[k];
+    for (int64_t j = 1; j < nodes && j - first_column < board_width; ++j)
+      inc[b][j - first_column] = s.incompatible_on_board()[j] ? 1.0f : 0.0f;
     if (s.finished()) {
       allowed[b][0] = true;
       continue;
@@ -100,8 +128,8 @@ namespace {
 // each step, on_step(inputs, rows, targets): the step's inputs for every day,
 // the days still decoding and the node each of them takes.
 template <class OnStep>
-void replay(const DayBatch& batch, const std::vector<std::vector<int>>& sequences, int inc_width, torch::Device device,
-            OnStep on_step) {
+void replay(const DayBatch& batch, const std::vector<std::vector<int>>& sequences, const PolicyConfig& config,
+            torch::Device device, OnStep on_step) {
   TORCH_CHECK(sequences.size() == batch.days.size(), "one sequence per day");
   auto refused = [&](size_t b, const InputError& e) {
     return InputError(batch.days[b]->name(), std::string("label: ") + e.what());
@@ -110,7 +138,7 @@ void replay(const DayBatch& batch, const std::vector<std::vector<int>>& sequence
   size_t longest = 0;
   for (const auto& s : sequences) longest = std::max(longest, s.size());
   for (size_t t = 0; t < longest; ++t) {
-    const StepInputs in = on_device(step_inputs(batch, states, inc_width), device);
+    const StepInputs in = on_device(step_inputs(batch, states, config), device);
     std::vector<int64_t> rows, targets;
     for (size_t b = 0; b < states.size(); ++b) {
       if (t >= sequences[b].size()) continue;
@@ -133,12 +161,11 @@ void replay(const DayBatch& batch, const std::vector<std::vector<int>>& sequence
 
 torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
                                    const std::vector<std::vector<int>>& sequences, int64_t* steps_out) {
-  const int inc_width = policy->config().inc_width;
   const torch::Device device = device_of(policy);
-  const Encoded enc = policy->encode(node_inputs(batch, inc_width).to(device));
+  const Encoded enc = encode_batch(policy, batch);
   torch::Tensor total = torch::zeros({}, torch::TensorOptions().device(device));
   int64_t steps = 0;
-  replay(batch, sequences, inc_width, device,
+  replay(batch, sequences, policy->config(), device,
          [&](const StepInputs& in, const torch::Tensor& rows, const torch::Tensor& targets) {
            const torch::Tensor logp = policy->log_probs(enc, in.last, in.state, in.inc_board, in.allowed);
            total = total - logp.index({rows, targets}).sum();
@@ -150,20 +177,24 @@ torch::Tensor teacher_forcing_loss(Policy& policy, const DayBatch& batch,
 
 torch::Tensor distillation_kl(Policy& student, Policy& teacher, const DayBatch& batch,
                               const std::vector<std::vector<int>>& sequences) {
-  const int inc_width = student->config().inc_width;
-  if (teacher->config().inc_width != inc_width)
-    throw InputError("teacher", "the teacher reads " + std::to_string(teacher->config().inc_width) +
-                                    " incompatibility columns, the student " + std::to_string(inc_width));
+  const PolicyConfig& sc = student->config();
+  const PolicyConfig& tc = teacher->config();
+  if (tc.inc_width != sc.inc_width || tc.inc_all != sc.inc_all || tc.state_width != sc.state_width)
+    throw InputError("teacher", "the teacher reads other inputs than the student (incompatibility " +
+                                    (tc.inc_all ? std::string("of every user") : std::to_string(tc.inc_width) + " columns") +
+                                    " and " + std::to_string(tc.state_width) + " state features, the student " +
+                                    (sc.inc_all ? std::string("of every user") : std::to_string(sc.inc_width) + " columns") +
+                                    " and " + std::to_string(sc.state_width) + ")");
   const torch::Device device = device_of(student);
-  const Encoded enc_s = student->encode(node_inputs(batch, inc_width).to(device));
+  const Encoded enc_s = encode_batch(student, batch);
   Encoded enc_t;
   {
     torch::NoGradGuard no_grad;  // the teacher is fixed
-    enc_t = teacher->encode(node_inputs(batch, inc_width).to(device));
+    enc_t = encode_batch(teacher, batch);
   }
   torch::Tensor total = torch::zeros({}, torch::TensorOptions().device(device));
   int64_t steps = 0;
-  replay(batch, sequences, inc_width, device,
+  replay(batch, sequences, sc, device,
          [&](const StepInputs& in, const torch::Tensor& rows, const torch::Tensor&) {
            const torch::Tensor lp_s = student->log_probs(enc_s, in.last, in.state, in.inc_board, in.allowed);
            torch::Tensor lp_t;
@@ -185,16 +216,15 @@ Rollout rollout(Policy& policy, const DayBatch& batch, bool greedy, torch::Gener
                 const std::vector<int>* first, const StopCheck& stop) {
   TORCH_CHECK(!first || first->size() == batch.days.size(), "one first node per day");
   if (stop && stop()) return {};
-  const int inc_width = policy->config().inc_width;
   const torch::Device device = device_of(policy);
-  const Encoded enc = policy->encode(node_inputs(batch, inc_width).to(device), stop);
+  const Encoded enc = encode_batch(policy, batch, stop);
   if (!enc.nodes.defined()) return {};  // stopped between two encoder layers
   std::vector<DecodeState> states = start_states(batch);
   const int64_t days = static_cast<int64_t>(states.size());
   torch::Tensor total = torch::zeros({days}, torch::TensorOptions().device(device));
   for (int64_t t = 0; !all_finished(states); ++t) {
     if (stop && stop()) return {};
-    const StepInputs in = on_device(step_inputs(batch, states, inc_width), device);
+    const StepInputs in = on_device(step_inputs(batch, states, policy->config()), device);
     const torch::Tensor logp = policy->log_probs(enc, in.last, in.state, in.inc_board, in.allowed);
     torch::Tensor choice;
     if (t == 0 && first) {

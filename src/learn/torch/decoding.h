@@ -27,11 +27,19 @@ struct DayBatch {
 };
 DayBatch make_batch(const std::vector<const Instance*>& days);  // throws InputError when the N differ
 
-// B x (N+1) x (6 + inc_width): features with inc rows padded or cut to inc_width.
-torch::Tensor node_inputs(const DayBatch& batch, int inc_width);
+// B x (N+1) x config.input_width(): the features with inc rows padded or
+// cut to inc_width, or with inc_all each node's incompatibility degree.
+torch::Tensor node_inputs(const DayBatch& batch, const PolicyConfig& config);
+// B x (N+1) x (N+1): 1 where two users may not ride together (inc_all's attention bias).
+torch::Tensor incompatible_pairs(const DayBatch& batch);
 
 // Where the policy's weights are; every input goes there.
 torch::Device device_of(Policy& policy);
+
+// The encoder's pass over a batch, with the inputs the policy's config asks
+// for (node_inputs, and incompatible_pairs with inc_all), on its device.
+// stop as for rollout (below): undefined tensors when it says stop.
+Encoded encode_batch(Policy& policy, const DayBatch& batch, const std::function<bool()>& stop = {});
 
 // Mean over every step of every day of -log p(label node), p by the policy
 // with the states stepped along the labels (teacher forcing). Each sequence

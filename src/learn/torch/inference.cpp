@@ -79,7 +79,7 @@ engine::MethodOutcome run_model(const engine::MethodContext& c) {
         fmt::format("warning: the model was trained on days of N = {}, this day has N = {}; it runs "
                     "(the attention model is size-agnostic) but was not validated at this size",
                     fmt::join(sizes, "/"), n));
-  if (n > model.policy->config().inc_width)
+  if (!model.policy->config().inc_all && n > model.policy->config().inc_width)
     out.notes.push_back(
         fmt::format("the model reads the incompatibility rows of {} users, this day has {}: the rest "
                     "are enforced by the masks but unseen by the network",

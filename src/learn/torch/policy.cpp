@@ -4,6 +4,8 @@
 #include <limits>
 #include <vector>
 
+#include "learn/features.h"
+
 namespace nctd::learn {
 
 namespace {
@@ -21,7 +23,8 @@ torch::Tensor merge_heads(const torch::Tensor& x) {
 
 }  // namespace
 
-EncoderLayerImpl::EncoderLayerImpl(int d_h, int heads, int ff_hidden) : heads_(heads) {
+EncoderLayerImpl::EncoderLayerImpl(int d_h, int heads, int ff_hidden, bool pair_bias) : heads_(heads) {
+  if (pair_bias) pair_bias_ = register_parameter("pair_bias", torch::zeros({heads}));
   q_ = register_module("q", torch::nn::Linear(torch::nn::LinearOptions(d_h, d_h).bias(false)));
   k_ = register_module("k", torch::nn::Linear(torch::nn::LinearOptions(d_h, d_h).bias(false)));
   v_ = register_module("v", torch::nn::Linear(torch::nn::LinearOptions(d_h, d_h).bias(false)));
@@ -33,22 +36,28 @@ EncoderLayerImpl::EncoderLayerImpl(int d_h, int heads, int ff_hidden) : heads_(h
 }
 
 torch::Tensor EncoderLayerImpl::forward(const torch::Tensor& h, const std::function<bool()>& stop,
-                                        int64_t block_entries) {
+                                        int64_t block_entries, const torch::Tensor& incompatible) {
   const auto q = split_heads(q_(h), heads_), k = split_heads(k_(h), heads_), v = split_heads(v_(h), heads_);
   const double scale = 1.0 / std::sqrt(static_cast<double>(q.size(3)));
-  const auto attend = [&](const torch::Tensor& rows) {  // each query row's softmax is its own: blocks are exact
-    return torch::matmul(torch::softmax(torch::matmul(rows, k.transpose(2, 3)) * scale, -1), v);
+  const bool biased = pair_bias_.defined();
+  TORCH_CHECK(!biased || (incompatible.defined() && incompatible.dim() == 3), "pair bias: B x n x n pairs needed");
+  // Query rows r .. r + count: each row's softmax is its own, so blocks are exact.
+  const auto attend = [&](const torch::Tensor& rows, int64_t r) {
+    torch::Tensor logits = torch::matmul(rows, k.transpose(2, 3)) * scale;  // B x heads x count x n
+    if (biased)
+      logits = logits + pair_bias_.view({1, -1, 1, 1}) * incompatible.narrow(1, r, rows.size(2)).unsqueeze(1);
+    return torch::matmul(torch::softmax(logits, -1), v);
   };
   const int64_t n = q.size(2);
   const int64_t rows = std::max<int64_t>(1, block_entries / std::max<int64_t>(1, q.size(0) * q.size(1) * n));
   torch::Tensor heads;
   if (rows >= n) {
-    heads = attend(q);
+    heads = attend(q, 0);
   } else {
     std::vector<torch::Tensor> blocks;
     for (int64_t r = 0; r < n; r += rows) {
       if (stop && stop()) return {};
-      blocks.push_back(attend(q.narrow(2, r, std::min(rows, n - r))));
+      blocks.push_back(attend(q.narrow(2, r, std::min(rows, n - r)), r));
     }
     heads = torch::cat(blocks, 2);
   }
@@ -61,7 +70,9 @@ PolicyImpl::PolicyImpl(const PolicyConfig& config) : config_(config) {
   const int d = config.d_h;
   embed_ = register_module("embed", torch::nn::Linear(config.input_width(), d));
   layers_ = register_module("layers", torch::nn::ModuleList());
-  for (int l = 0; l < config.layers; ++l) layers_->push_back(EncoderLayer(d, config.heads, config.ff_hidden));
+  TORCH_CHECK(config.state_width >= 1 && config.state_width <= DecodeContext::kSize, "state_width out of range");
+  for (int l = 0; l < config.layers; ++l)
+    layers_->push_back(EncoderLayer(d, config.heads, config.ff_hidden, config.inc_all));
   context1_ = register_module("context1", torch::nn::Linear(config.context_width(), d));
   context2_ = register_module("context2", torch::nn::Linear(d, d));
   glimpse_q_ = register_module("glimpse_q", torch::nn::Linear(torch::nn::LinearOptions(d, d).bias(false)));
@@ -71,13 +82,17 @@ PolicyImpl::PolicyImpl(const PolicyConfig& config) : config_(config) {
   logit_k_ = register_module("logit_k", torch::nn::Linear(torch::nn::LinearOptions(d, d).bias(false)));
 }
 
-Encoded PolicyImpl::encode(const torch::Tensor& inputs, const std::function<bool()>& stop) {
+Encoded PolicyImpl::encode(const torch::Tensor& inputs, const std::function<bool()>& stop,
+                           const torch::Tensor& incompatible) {
   TORCH_CHECK(inputs.dim() == 3 && inputs.size(2) == config_.input_width(), "policy inputs: B x (N+1) x ",
               config_.input_width(), " expected");
+  TORCH_CHECK(!config_.inc_all || (incompatible.defined() && incompatible.size(1) == inputs.size(1) &&
+                                   incompatible.size(2) == inputs.size(1)),
+              "a policy with inc_all needs the B x (N+1) x (N+1) incompatible pairs");
   torch::Tensor h = embed_(inputs);
   for (const auto& layer : *layers_) {
     if (stop && stop()) return {};
-    h = layer->as<EncoderLayer>()->forward(h, stop);
+    h = layer->as<EncoderLayer>()->forward(h, stop, EncoderLayerImpl::kAttentionBlockEntries, incompatible);
     if (!h.defined()) return {};
   }
   if (stop && stop()) return {};
@@ -94,7 +109,12 @@ torch::Tensor PolicyImpl::log_probs(const Encoded& e, const torch::Tensor& last,
                                     const torch::Tensor& inc_board, const torch::Tensor& allowed) {
   const auto b = e.nodes.size(0), d = e.nodes.size(2);
   const auto h_last = e.nodes.index({torch::arange(b), last});  // B x d_h
-  const auto context = torch::cat({e.graph, h_last, state, inc_board}, 1);
+  torch::Tensor board = inc_board;
+  if (config_.inc_all) {  // the mean embedding of the blocked users (B x d_h); zeros when none is
+    const auto count = inc_board.sum(1, true).clamp_min(1);
+    board = torch::bmm(inc_board.unsqueeze(1), e.nodes).squeeze(1) / count;
+  }
+  const auto context = torch::cat({e.graph, h_last, state, board}, 1);
   const auto query = context2_(torch::relu(context1_(context)));  // FF(h_c)
   // Glimpse: one query per day over the nodes it may choose.
   const auto q = glimpse_q_(query).view({b, config_.heads, 1, d / config_.heads});

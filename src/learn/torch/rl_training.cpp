@@ -213,10 +213,13 @@ std::vector<Teacher> load_teachers(const RlTrainRequest& r, const PolicyConfig& 
       if (other.family == t.family)
         throw InputError("--teacher", path + " and " + other.path + " are both teachers of " +
                                           std::string(gen::family_name(t.family)) + ": one per family");
-    if (m.policy->config().inc_width != config.inc_width)
-      throw InputError(path, fmt::format("reads incompatibility rows of {} users, the student {}: train both for "
-                                         "the same --users / --inc-width",
-                                         m.policy->config().inc_width, config.inc_width));
+    const PolicyConfig& tc = m.policy->config();
+    if (tc.inc_width != config.inc_width || tc.inc_all != config.inc_all || tc.state_width != config.state_width)
+      throw InputError(path, fmt::format("reads other inputs than the student (incompatibility rows of {} users{}, {} "
+                                         "state features; the student {}{}, {}): train both for the same --users / "
+                                         "--inc-width / --inc-all / --fleet-context",
+                                         tc.inc_width, tc.inc_all ? ", every user" : "", tc.state_width,
+                                         config.inc_width, config.inc_all ? ", every user" : "", config.state_width));
     t.policy = m.policy;
     t.policy->eval();
     std::vector<uint64_t> seeds;
@@ -469,6 +472,8 @@ RlTrainSummary train_rl(const RlTrainRequest& r) {
   loop.config.heads = r.heads;
   loop.config.ff_hidden = r.ff_hidden;
   loop.config.inc_width = r.inc_width > 0 ? r.inc_width : r.users;
+  loop.config.inc_all = r.inc_all;
+  loop.config.state_width = r.fleet_context ? DecodeContext::kSize : DecodeContext::kPaperSize;
   std::vector<Teacher> teachers = load_teachers(r, loop.config, loop.device, penalty);
   loop.meta = {{"settings", settings_json(r, loop.config, teachers)},
                {"trained_users", std::vector<int>{r.users}},

@@ -299,6 +299,8 @@ TrainSummary train(const TrainRequest& r) {
   config.heads = r.heads;
   config.ff_hidden = r.ff_hidden;
   config.inc_width = r.inc_width > 0 ? r.inc_width : largest_n;
+  config.inc_all = r.inc_all;
+  config.state_width = r.fleet_context ? DecodeContext::kSize : DecodeContext::kPaperSize;
   if (config.d_h < 1 || config.heads < 1 || config.d_h % config.heads != 0)
     throw InputError("--d-h", "must be a positive multiple of --heads");
   if (config.layers < 0 || config.ff_hidden < 1) throw InputError("--layers", "layers >= 0 and --ff-hidden >= 1");
@@ -317,14 +319,15 @@ TrainSummary train(const TrainRequest& r) {
                 "x, y: Karney east-west / north-south distance from the day's min corner / d_max (planar: coordinate "
                 "differences); TS, TG: (t - day start) / horizon, task: minutes / horizon, day start = earliest "
                 "window opening, horizon = latest arrive_by - day start; wheel 0/1; inc rows padded or cut to "
-                "inc_width"},
+                "inc_width, or with inc_all the degree deg / (1 + deg) and the pairs as an attention bias"},
                {"training_days", train_sets.days.size()}};
   const std::string intro = fmt::format(
       "train: {} training days (N = {}), {} validation days, {} without a sequence skipped; d_h {}, {} layers, {} "
-      "heads, batch {}, lr {}, device {}, {} threads",
+      "heads, incompatibility {}, {} state features, batch {}, lr {}, device {}, {} threads",
       train_sets.days.size(), fmt::join(sizes, "/"), valid_days.size(),
       train_sets.skipped_without_sequence + valid_sets.skipped_without_sequence, config.d_h, config.layers,
-      config.heads, r.batch, r.learning_rate, device_name(loop.device), torch::get_num_threads());
+      config.heads, config.inc_all ? std::string("of every user") : fmt::format("rows of {} users", config.inc_width),
+      config.state_width, r.batch, r.learning_rate, device_name(loop.device), torch::get_num_threads());
   Supervised supervised(r, train_sets.days, valid_days, intro);
   return run_training_loop(loop, supervised);
 }
