@@ -11,6 +11,7 @@ namespace nctd::experiment {
 
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
 constexpr double kWidth = 640, kHeight = 400, kLeft = 60, kRight = 170, kTop = 30, kBottom = 50;
 const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
                           "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
@@ -50,6 +51,14 @@ std::vector<std::string> methods_of(const std::vector<CellRow>& cells, const std
   return out;
 }
 
+// The legend's entry of the m-th of n methods: its marker and its name (closer together when many).
+std::string legend_entry(size_t m, size_t n, const std::string& method) {
+  const double step = std::min(18.0, (kHeight - kTop - 12) / static_cast<double>(std::max<size_t>(n, 1)));
+  const double y = kTop + step * static_cast<double>(m);
+  return marker_svg(series_style(m), kWidth - kRight + 16, y + 6, std::min(10.0, step - 2)) +
+         fmt::format("<text x=\"{}\" y=\"{:.1f}\">{}</text>\n", kWidth - kRight + 28, y + 10, escape(method));
+}
+
 std::string header(const std::string& title) {
   return fmt::format(
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" viewBox=\"0 0 {} {}\" "
@@ -59,6 +68,53 @@ std::string header(const std::string& title) {
 }
 
 }  // namespace
+
+SeriesStyle series_style(size_t index) {
+  return {kColours[index % std::size(kColours)], static_cast<Marker>(index % kMarkers)};
+}
+
+std::string marker_svg(const SeriesStyle& style, double x, double y, double size) {
+  const double r = size / 2;
+  const std::string& c = style.colour;
+  auto polygon = [&](const std::vector<std::pair<double, double>>& points) {
+    std::string p;
+    for (const auto& [dx, dy] : points) p += fmt::format("{:.1f},{:.1f} ", x + dx * r, y + dy * r);
+    p.pop_back();
+    return fmt::format("<polygon points=\"{}\" fill=\"{}\" stroke=\"{}\"/>\n", p, c, c);
+  };
+  auto strokes = [&](double x0, double y0, double x1, double y1, double x2, double y2, double x3, double y3) {
+    return fmt::format(
+        "<path d=\"M{:.1f},{:.1f}L{:.1f},{:.1f}M{:.1f},{:.1f}L{:.1f},{:.1f}\" stroke=\"{}\" "
+        "stroke-width=\"2\" fill=\"none\"/>\n",
+        x0, y0, x1, y1, x2, y2, x3, y3, c);
+  };
+  const double d = r * 0.8;  // the cross's half-width
+  switch (style.marker) {
+    case Marker::Circle:
+      return fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{:.1f}\" fill=\"{}\"/>\n", x, y, r, c);
+    case Marker::Square:
+      return fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\"/>\n", x - r,
+                         y - r, size, size, c);
+    case Marker::TriangleUp:
+      return polygon({{0, -1}, {1, 1}, {-1, 1}});
+    case Marker::Diamond:
+      return polygon({{0, -1}, {1, 0}, {0, 1}, {-1, 0}});
+    case Marker::Cross:
+      return strokes(x - d, y - d, x + d, y + d, x - d, y + d, x + d, y - d);
+    case Marker::Plus:
+      return strokes(x - r, y, x + r, y, x, y - r, x, y + r);
+    case Marker::TriangleDown:
+      return polygon({{-1, -1}, {1, -1}, {0, 1}});
+    case Marker::Star:
+      break;
+  }
+  std::vector<std::pair<double, double>> star;  // five points, outer radius 1, inner 0.45
+  for (int k = 0; k < 10; ++k) {
+    const double a = -kPi / 2 + k * kPi / 5, q = k % 2 == 0 ? 1 : 0.45;
+    star.push_back({q * std::cos(a), q * std::sin(a)});
+  }
+  return polygon(star);
+}
 
 std::vector<double> anytime_curve(const std::vector<CellRow>& cells, const std::string& set, const std::string& method,
                                   const std::vector<double>& grid) {
@@ -118,13 +174,14 @@ std::string anytime_svg(const std::vector<CellRow>& cells, const std::string& se
     std::string points;
     for (size_t g = 0; g < grid.size(); ++g)
       if (curves[m][g] > 0) points += fmt::format("{:.1f},{:.1f} ", x_of(grid[g]), y_of(curves[m][g]));
-    const char* colour = kColours[m % std::size(kColours)];
+    const SeriesStyle style = series_style(m);
     if (!points.empty())
-      s += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"2\" points=\"{}\"/>\n", colour, points);
-    s += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"12\" height=\"12\" fill=\"{}\"/>\n", kWidth - kRight + 10,
-                     kTop + 18 * m, colour);
-    s += fmt::format("<text x=\"{}\" y=\"{}\">{}</text>\n", kWidth - kRight + 28, kTop + 18 * m + 10,
-                     escape(methods[m]));
+      s += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"2\" points=\"{}\"/>\n", style.colour,
+                       points);
+    // Markers every 12 grid points, shifted per method so that curves lying on each other still show theirs.
+    for (size_t g = m % 12; g < grid.size(); g += 12)
+      if (curves[m][g] > 0) s += marker_svg(style, x_of(grid[g]), y_of(curves[m][g]));
+    s += legend_entry(m, methods.size(), methods[m]);
   }
   return s + "</svg>\n";
 }
@@ -150,17 +207,16 @@ std::string viol_svg(const std::vector<ReportRow>& rows) {
       if (r.set != sets[g]) continue;
       const size_t m = static_cast<size_t>(std::find(methods.begin(), methods.end(), r.method) - methods.begin());
       const double h = ph * r.viol_pct / 100;
-      s += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\"/>\n",
-                       kLeft + group * g + group * 0.1 + bar * m, kTop + ph - h, bar * 0.9, h,
-                       kColours[m % std::size(kColours)]);
+      const SeriesStyle style = series_style(m);
+      const double x = kLeft + group * g + group * 0.1 + bar * m;
+      s += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\"/>\n", x,
+                       kTop + ph - h, bar * 0.9, h, style.colour);
+      // The marker above the bar (at the axis for 0%), as wide as the bar allows.
+      const double size = std::clamp(bar * 0.9, 3.0, 8.0);
+      s += marker_svg(style, x + bar * 0.45, kTop + ph - h - size / 2 - 1, size);
     }
   }
-  for (size_t m = 0; m < methods.size(); ++m) {
-    s += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"12\" height=\"12\" fill=\"{}\"/>\n", kWidth - kRight + 10,
-                     kTop + 18 * m, kColours[m % std::size(kColours)]);
-    s += fmt::format("<text x=\"{}\" y=\"{}\">{}</text>\n", kWidth - kRight + 28, kTop + 18 * m + 10,
-                     escape(methods[m]));
-  }
+  for (size_t m = 0; m < methods.size(); ++m) s += legend_entry(m, methods.size(), methods[m]);
   return s + "</svg>\n";
 }
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "core/errors.h"
 #include "experiment/best_known.h"
@@ -287,6 +288,43 @@ namespace nctd::experiment {
 namespace {
 
 // issue 16: a dir of VRPTW files as a set, and the best-known table.
+TEST(ExperimentPlots, SixteenMethodsGetSixteenDistinctColourAndMarkerPairs) {
+  std::set<SeriesStyle> styles;
+  std::set<Marker> markers;
+  std::set<std::string> colours;
+  for (size_t m = 0; m < 16; ++m) {
+    styles.insert(series_style(m));
+    markers.insert(series_style(m).marker);
+    colours.insert(series_style(m).colour);
+  }
+  EXPECT_EQ(styles.size(), 16u);
+  EXPECT_EQ(markers.size(), kMarkers);
+  EXPECT_EQ(colours.size(), 10u);
+  EXPECT_EQ(series_style(3).colour, series_style(3).colour);  // deterministic
+  // The legend shows each method's marker: 16 methods' bars and legend entries carry their shapes.
+  std::vector<ReportRow> rows;
+  for (int m = 0; m < 16; ++m) {
+    ReportRow r;
+    r.set = "s";
+    r.method = "m" + std::to_string(m);
+    r.viol_pct = 10.0 * (m % 4);
+    rows.push_back(r);
+  }
+  const std::string svg = viol_svg(rows);
+  for (size_t m = 0; m < 16; ++m) {
+    EXPECT_NE(svg.find(">m" + std::to_string(m) + "</text>"), std::string::npos);
+    const std::string shape = marker_svg(series_style(m), 0, 0);
+    EXPECT_NE(svg.find(shape.substr(0, shape.find(' '))), std::string::npos) << shape;
+  }
+  for (const char* element : {"<circle", "<polygon", "<path"}) EXPECT_NE(svg.find(element), std::string::npos);
+  std::vector<CellRow> cells;
+  for (int m = 0; m < 16; ++m) cells.push_back(cell("m" + std::to_string(m), "i1", 0, true, 5 + m, 5, 0.5));
+  const std::string anytime = anytime_svg(cells, "s");
+  EXPECT_GE(static_cast<size_t>(std::count(anytime.begin(), anytime.end(), '\n')), 16u * 2);
+  for (const char* element : {"<circle", "<polygon", "<path", "<rect"})
+    EXPECT_NE(anytime.find(element), std::string::npos);
+}
+
 TEST(ExperimentVrptw, ASetOfSolomonOrVrplibFilesIsImportedWithItsSettings) {
   const std::string dir = std::string(NCTD_TEST_DATA) + "/vrptw";
   auto config = [&](const std::string& set) {
