@@ -14,6 +14,7 @@
 #include "core/clock.h"
 #include "core/errors.h"
 #include "experiment/best_known.h"
+#include "experiment/paper_tables.h"
 #include "experiment/plots.h"
 #include "experiment/report.h"
 #include "experiment/runner.h"
@@ -25,7 +26,7 @@ namespace nctd::cli {
 Action add_experiment_command(CLI::App& app) {
   struct Args {
     std::vector<std::string> inputs;
-    std::string db, shard, merge, csv, svg, report_db, bks, gap_csv;
+    std::string db, shard, merge, csv, svg, report_db, bks, gap_csv, layout = "sets", latex;
     int jobs = 1;
     bool force = false, quiet = false;
   };
@@ -37,7 +38,8 @@ Action add_experiment_command(CLI::App& app) {
       "SQLite file as it finishes (--db, default NAME.db), with the machine, the nctd commit and the full\n"
       "options. Rerun the same command to resume (finished cells are kept, none is duplicated); --shard k/n runs\n"
       "a disjoint share (a Slurm job array: scripts/slurm-experiment.sh), --merge OUT DB... joins shards.\n"
-      "`nctd experiment report DB` prints the paper's columns (markdown; --csv FILE). docs/EXPERIMENTS.md\n"
+      "`nctd experiment report DB` prints the paper's columns (markdown; --csv FILE; --layout paper:\n"
+      "the paper's tables, --latex FILE). docs/EXPERIMENTS.md\n"
       "Exit 0 done, 5 interrupted (rerun to continue), 2 bad input.");
   cmd->add_option("inputs", args->inputs, "the config (or, with --merge, the shard databases)");
   cmd->add_option("--db", args->db, "the campaign database (default: the config's name + .db)");
@@ -47,9 +49,19 @@ Action add_experiment_command(CLI::App& app) {
   cmd->add_option("--merge", args->merge, "write the union of the given shard databases to this file");
   cmd->add_flag("--force", args->force, "with --merge: replace an existing output");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
-  CLI::App* report = cmd->add_subcommand("report", "Print a campaign database's tables (markdown on stdout)");
+  CLI::App* report = cmd->add_subcommand(
+      "report", "Print a campaign database's tables (markdown on stdout; --layout sets, the default, or paper)");
   report->add_option("db", args->report_db, "the campaign database")->required();
-  report->add_option("--csv", args->csv, "also write the table as CSV to this file");
+  report->add_option("--csv", args->csv, "also write the per-set table (layout sets) as CSV to this file");
+  report
+      ->add_option("--layout", args->layout,
+                   "sets (default): a row per test set and method; paper: the paper's tables (Tables \"results\", "
+                   "\"iter_process\", \"difembed\"): a block of rows per N, a row per method in the config's order, "
+                   "a column group per region (Gunma = maebashi-sim, Osaka = sakai-sim, else the family or set label)")
+      ->capture_default_str();
+  report->add_option(
+      "--latex", args->latex,
+      "with --layout paper: also write its tables as LaTeX tabulars (\\usepackage{multirow}) to this file");
   report->add_option("--svg", args->svg,
                      "write the figures into this directory: anytime-SET.svg (objective / best known vs seconds, "
                      "per method) and viol.svg");
@@ -60,15 +72,24 @@ Action add_experiment_command(CLI::App& app) {
 
   return [args, report] {
     if (report->parsed()) {
+      const experiment::ReportLayout layout = experiment::parse_layout(args->layout);
+      if (!args->latex.empty() && layout != experiment::ReportLayout::Paper)
+        throw InputError("--latex", "writes the paper's tables: add --layout paper");
       const experiment::Store store(args->report_db);
       const std::vector<experiment::ReportRow> rows = experiment::report_rows(store.rows());
-      fmt::print("{}", experiment::report_markdown(rows));
       const std::vector<experiment::IterationRow> iterations = experiment::iteration_rows(store.rows());
-      if (!iterations.empty())
-        fmt::print("\nAlgorithm 1's iterations:\n\n{}", experiment::iteration_markdown(iterations));
       const std::vector<experiment::EmbeddingRow> widths = experiment::embedding_rows(store.rows());
-      if (!widths.empty())
-        fmt::print("\nThe learned dispatcher by embedding width:\n\n{}", experiment::embedding_markdown(widths));
+      if (layout == experiment::ReportLayout::Paper) {
+        const experiment::PaperTables tables = experiment::paper_tables(store.config(), rows, iterations, widths);
+        fmt::print("{}", experiment::paper_markdown(tables));
+        if (!args->latex.empty()) io::write_text_file_atomic(args->latex, experiment::paper_latex(tables));
+      } else {
+        fmt::print("{}", experiment::report_markdown(rows));
+        if (!iterations.empty())
+          fmt::print("\nAlgorithm 1's iterations:\n\n{}", experiment::iteration_markdown(iterations));
+        if (!widths.empty())
+          fmt::print("\nThe learned dispatcher by embedding width:\n\n{}", experiment::embedding_markdown(widths));
+      }
       if (!args->csv.empty()) io::write_text_file_atomic(args->csv, experiment::report_csv(rows));
       std::string bks = args->bks;
       if (bks.empty() && store.config().contains("bks")) bks = store.config()["bks"].get<std::string>();

@@ -4,10 +4,14 @@
 
 #include <algorithm>
 #include <array>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <optional>
 #include <set>
+#include <tuple>
+
+#include "io/files.h"
 
 namespace nctd::experiment {
 
@@ -119,10 +123,41 @@ std::vector<IterationRow> iteration_rows(const std::vector<CellRow>& cells) {
   return out;
 }
 
+namespace {
+
+// The policy.d_h of the config.json in the run directory a learned dispatcher's "model" option names
+// (learn/torch/training_loop.cpp writes the run's settings there); a model named by its file, a directory
+// without one or anything unreadable: unknown.
+std::optional<int> model_directory_width(const CellRow& c) {
+  if (c.method_name != "model" || !c.options.is_object() || !c.options.contains("model") ||
+      !c.options["model"].is_string())
+    return std::nullopt;
+  const std::string file = c.options["model"].get<std::string>() + "/config.json";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) return std::nullopt;
+  try {
+    const nlohmann::json meta = nlohmann::json::parse(io::read_text_file(file));
+    const nlohmann::json& d_h = meta.at("policy").at("d_h");
+    if (d_h.is_number_integer() && d_h.get<int>() > 0) return d_h.get<int>();
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<int> model_width(const CellRow& c) {
+  if (const std::optional<double> d_h = plan_stat(c, "model_d_h")) return static_cast<int>(*d_h);
+  return model_directory_width(c);
+}
+
 std::vector<EmbeddingRow> embedding_rows(const std::vector<CellRow>& cells) {
-  std::map<std::string, int> width;  // method label -> the model's d_h
+  std::map<std::string, int> width;  // method label -> the model's d_h (0: a learned dispatcher's, unknown)
   for (const CellRow& c : cells)
     if (const std::optional<double> d_h = plan_stat(c, "model_d_h")) width.emplace(c.method, static_cast<int>(*d_h));
+  // A learned dispatcher without a recorded width: its run directory's, read once per method.
+  for (const CellRow& c : cells)
+    if (c.method_name == "model" && !width.count(c.method)) width[c.method] = model_directory_width(c).value_or(0);
   std::vector<EmbeddingRow> out;
   std::vector<std::string> sets;  // in the order they first appear
   for (const ReportRow& r : report_rows(cells)) {
@@ -131,7 +166,8 @@ std::vector<EmbeddingRow> embedding_rows(const std::vector<CellRow>& cells) {
   }
   auto set_order = [&](const std::string& set) { return std::find(sets.begin(), sets.end(), set) - sets.begin(); };
   std::stable_sort(out.begin(), out.end(), [&](const EmbeddingRow& a, const EmbeddingRow& b) {
-    return std::make_pair(set_order(a.row.set), a.d_h) < std::make_pair(set_order(b.row.set), b.d_h);
+    return std::make_tuple(set_order(a.row.set), a.d_h <= 0, a.d_h) <
+           std::make_tuple(set_order(b.row.set), b.d_h <= 0, b.d_h);
   });
   return out;
 }
@@ -143,9 +179,10 @@ std::string embedding_markdown(const std::vector<EmbeddingRow>& rows) {
   for (const EmbeddingRow& e : rows) {
     const ReportRow& r = e.row;
     const bool any = r.solved > 0;
-    s += fmt::format("| {} | {} | {} | {} | {} | {:.1f} | {} | {} | {:.3f} |\n", r.set, r.users, e.d_h, r.method,
-                     r.instances, r.viol_pct, any ? fmt::format("{:.3f}", r.ot) : "-",
-                     any ? fmt::format("{:.4f}", r.ratio_to_best) : "-", r.seconds_per_run);
+    s += fmt::format("| {} | {} | {} | {} | {} | {:.1f} | {} | {} | {:.3f} |\n", r.set, r.users,
+                     e.d_h > 0 ? std::to_string(e.d_h) : "-", r.method, r.instances, r.viol_pct,
+                     any ? fmt::format("{:.3f}", r.ot) : "-", any ? fmt::format("{:.4f}", r.ratio_to_best) : "-",
+                     r.seconds_per_run);
   }
   return s;
 }

@@ -7,6 +7,7 @@
 // instance (the least OT any method's run found in the campaign), averaged
 // over the same instances: absolute OT is not comparable across data sets,
 // ratios are.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,12 +42,17 @@ struct IterationRow {
 std::vector<IterationRow> iteration_rows(const std::vector<CellRow>& cells);
 // The paper's Table "difembed": the report rows of the methods whose plans
 // record their model's embedding width (stats.model_d_h: the learned
-// dispatcher), per set in order of d_h. A method none of whose runs found a
-// plan has no recorded width and is left out.
+// dispatcher), per set in order of d_h. A learned dispatcher (engine method
+// "model") none of whose runs found a plan takes the width from the
+// config.json of the run directory its "model" option names (relative to
+// the working directory); where that is not found either, its d_h is 0
+// (unknown, printed "-") and it comes last.
 struct EmbeddingRow {
   ReportRow row;
   int d_h = 0;
 };
+// The width of one cell's model (nullopt: unknown), as above.
+std::optional<int> model_width(const CellRow& cell);
 std::vector<EmbeddingRow> embedding_rows(const std::vector<CellRow>& cells);
 std::string embedding_markdown(const std::vector<EmbeddingRow>& rows);
 
