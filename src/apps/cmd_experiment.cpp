@@ -14,6 +14,7 @@
 #include "core/clock.h"
 #include "core/errors.h"
 #include "experiment/best_known.h"
+#include "experiment/dry_run.h"
 #include "experiment/paper_tables.h"
 #include "experiment/plots.h"
 #include "experiment/report.h"
@@ -28,7 +29,7 @@ Action add_experiment_command(CLI::App& app) {
     std::vector<std::string> inputs;
     std::string db, shard, merge, csv, svg, report_db, bks, gap_csv, layout = "sets", latex;
     int jobs = 1;
-    bool force = false, quiet = false;
+    bool force = false, quiet = false, dry_run = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -38,7 +39,8 @@ Action add_experiment_command(CLI::App& app) {
       "SQLite file as it finishes (--db, default NAME.db), with the machine, the nctd commit and the full\n"
       "options. Rerun the same command to resume (finished cells are kept, none is duplicated); --shard k/n runs\n"
       "a disjoint share (a Slurm job array: scripts/slurm-experiment.sh), --merge OUT DB... joins shards.\n"
-      "`nctd experiment report DB` prints the paper's columns (markdown; --csv FILE; --layout paper:\n"
+      "--dry-run prints the cells (per method, and how many --db holds finished) and a time estimate, and writes\n"
+      "nothing. `nctd experiment report DB` prints the paper's columns (markdown; --csv FILE; --layout paper:\n"
       "the paper's tables, --latex FILE). docs/EXPERIMENTS.md\n"
       "Exit 0 done, 5 interrupted (rerun to continue), 2 bad input.");
   cmd->add_option("inputs", args->inputs, "the config (or, with --merge, the shard databases)");
@@ -49,6 +51,10 @@ Action add_experiment_command(CLI::App& app) {
   cmd->add_option("--merge", args->merge, "write the union of the given shard databases to this file");
   cmd->add_flag("--force", args->force, "with --merge: replace an existing output");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
+  cmd->add_flag("--dry-run", args->dry_run,
+                "print the cells per method and in all (and how many --db holds finished) and a time estimate "
+                "(time limits, else the database's finished cells, else unknown), with --jobs; solve and write "
+                "nothing");
   CLI::App* report = cmd->add_subcommand(
       "report", "Print a campaign database's tables (markdown on stdout; --layout sets, the default, or paper)");
   report->add_option("db", args->report_db, "the campaign database")->required();
@@ -116,6 +122,7 @@ Action add_experiment_command(CLI::App& app) {
     }
     if (!args->merge.empty()) {
       if (args->inputs.empty()) throw InputError("--merge", "give the shard databases to merge");
+      if (args->dry_run) throw InputError("--dry-run", "applies to running a config, not to --merge");
       const int cells = experiment::merge_stores(args->inputs, args->merge, args->force);
       if (!args->quiet) fmt::print(stderr, "experiment: merged {} cells into {}\n", cells, args->merge);
       return int(kExitOk);
@@ -127,6 +134,10 @@ Action add_experiment_command(CLI::App& app) {
     req.database = args->db;
     req.jobs = args->jobs;
     if (!args->shard.empty()) req.shard = parse_shard(args->shard);
+    if (args->dry_run) {
+      fmt::print("{}", experiment::dry_run_text(experiment::dry_run(req)));
+      return int(kExitOk);
+    }
     if (!args->quiet)
       req.on_progress = [](const experiment::RunProgress& p) {
         fmt::print(stderr, "experiment: {}/{} cells ({} kept from earlier runs), {}{}\n", p.done, p.total, p.kept,

@@ -50,13 +50,21 @@ std::string machine_description() {
 
 std::string build_commit() { return kNctdCommit; }
 
+int resolve_jobs(int jobs) {
+  if (jobs < 0 || jobs > kMaxJobs)
+    throw InputError("--jobs", "0 (one per core) or a number of threads up to " + std::to_string(kMaxJobs));
+  return jobs == 0 ? std::max(1, static_cast<int>(std::thread::hardware_concurrency())) : jobs;
+}
+
+std::string database_path(const RunRequest& request, const Config& config) {
+  return request.database.empty() ? config.name + ".db" : request.database;
+}
+
 RunSummary run_experiment(const RunRequest& req) {
   const Config config = read_config(req.config_path);
-  if (req.jobs < 0 || req.jobs > kMaxJobs)
-    throw InputError("--jobs", "0 (one per core) or a number of threads up to " + std::to_string(kMaxJobs));
-  const int jobs = req.jobs == 0 ? std::max(1, static_cast<int>(std::thread::hardware_concurrency())) : req.jobs;
+  const int jobs = resolve_jobs(req.jobs);
   RunSummary summary;
-  summary.database = req.database.empty() ? config.name + ".db" : req.database;
+  summary.database = database_path(req, config);
   std::vector<CampaignInstance> instances = load_instances(config);
   const std::vector<Cell> all = enumerate_cells(config, static_cast<int>(instances.size()));
   Store store(summary.database, config.canonical);

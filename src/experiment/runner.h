@@ -53,6 +53,11 @@ struct RunSummary {
 // failure) stops the workers and is rethrown; finished cells stay stored.
 RunSummary run_experiment(const RunRequest& request);
 
+// --jobs as the runner takes it: 0 is one per core; InputError("--jobs") outside 0..256.
+int resolve_jobs(int jobs);
+// The database a request writes: request.database, or the config's name + ".db".
+std::string database_path(const RunRequest& request, const Config& config);
+
 // The machine as the store records it: CPU model, cores.
 std::string machine_description();
 // The nctd commit this binary was built from (git, at build time), or "unknown".

@@ -1,5 +1,5 @@
-// `nctd experiment` from the shell: the report's --layout paper and --latex, and a bad layout name exits 2 naming
-// --layout.
+// `nctd experiment` from the shell: --dry-run writes nothing, the report's
+// --layout paper and --latex, and a bad layout name exits 2 naming --layout.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -21,6 +21,22 @@ const char* kCampaign = R"({"format": "nctd-experiment/1", "name": "cli",
               {"label": "search-20", "method": "search", "options": {"max-iterations": 20}}],
   "sets": [{"family": "maebashi-sim", "users": 6, "count": 2, "first_seed": 1},
            {"family": "sakai-sim", "users": 6, "count": 1, "first_seed": 1}]})";
+
+TEST(ExperimentCli, ADryRunCountsTheCellsAndCreatesNoDatabase) {
+  const nctd::testing::TempDir dir("cli-experiment-dry");
+  const std::string config = dir.write("cli.json", kCampaign), db = dir / "cli.db";
+  CliRun r = run_nctd("experiment " + config + " --dry-run --db " + db + " --jobs 2");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("| insertion | 3 | 0 | 3 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| total | 6 | 0 | 6 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("unknown"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(db));
+  r = run_nctd("experiment " + config + " --db " + db + " -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run_nctd("experiment " + config + " --dry-run --db " + db);
+  EXPECT_NE(r.out.find("| total | 6 | 6 | 0 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("nothing left to run"), std::string::npos) << r.out;
+}
 
 TEST(ExperimentCli, ThePaperLayoutPrintsRegionsAndWritesLatex) {
   const nctd::testing::TempDir dir("cli-experiment-paper");

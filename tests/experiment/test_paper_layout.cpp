@@ -1,7 +1,8 @@
 // The report's paper layout (experiment/paper_tables.h): a tiny campaign run
 // into a temporary database, its tables in the paper's layout checked for
 // their rows and column groups and for the default report's numbers; the
-// LaTeX checked structurally; a bad layout name.
+// LaTeX checked structurally; --dry-run's counts against the cells a run
+// makes; a bad layout name.
 #include <fmt/core.h>
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "experiment/dry_run.h"
 #include "experiment/grouped_table.h"
 #include "experiment/paper_tables.h"
 #include "experiment/report.h"
@@ -182,6 +184,83 @@ TEST(ExperimentPaperLayout, TheResultsTableHoldsTheDefaultReportsNumbersByNAndRe
   EXPECT_NE(tex.find("\\multirow{3}{*}{6} & insertion"), std::string::npos) << tex;
   EXPECT_NE(tex.find("search\\_30"), std::string::npos) << tex;  // escaped
   EXPECT_NE(tex.find("\\hline\\hline"), std::string::npos) << tex;
+}
+
+TEST(ExperimentPaperLayout, ADryRunCountsTheCellsARunMakesAndWritesNothing) {
+  TempDir dir("experiment-dry-run");
+  RunRequest r;
+  r.config_path = dir.write("tiny.json", kTinyCampaign);
+  r.database = dir / "tiny.db";
+  r.jobs = 2;
+  const DryRun before = dry_run(r);
+  EXPECT_FALSE(std::filesystem::exists(r.database));  // no database made
+  EXPECT_FALSE(before.database_exists);
+  ASSERT_EQ(before.methods.size(), 3u);
+  // 6 instances; search_30 runs twice.
+  EXPECT_EQ(before.methods[0].cells, 6);
+  EXPECT_EQ(before.methods[1].cells, 12);
+  EXPECT_EQ(before.methods[2].cells, 6);
+  EXPECT_EQ(before.cells, 24);
+  EXPECT_EQ(before.finished, 0);
+  // An iteration budget without a time limit, and no finished cell: unknown; a time limit: that per cell.
+  EXPECT_FALSE(before.methods[0].seconds_per_cell);
+  EXPECT_FALSE(before.methods[1].seconds_per_cell);
+  EXPECT_EQ(before.unknown, (std::vector<std::string>{"insertion", "search_30"}));
+  ASSERT_TRUE(before.methods[2].seconds_per_cell);
+  EXPECT_DOUBLE_EQ(*before.methods[2].seconds_per_cell, 0.5);
+  EXPECT_DOUBLE_EQ(before.known_seconds, 6 * 0.5 / 2);  // --jobs 2, no MILP
+  EXPECT_NE(dry_run_text(before).find("unknown"), std::string::npos);
+
+  // A run stopped after 5 cells: the dry run counts them finished and estimates from them.
+  r.stop_after_cells = 5;
+  const RunSummary partial = run_experiment(r);
+  const DryRun middle = dry_run(r);
+  EXPECT_EQ(middle.cells, partial.counts.total);
+  EXPECT_EQ(middle.finished, partial.counts.done);
+  EXPECT_EQ(middle.finished, static_cast<int>(Store(r.database).rows().size()));
+  r.stop_after_cells = -1;
+  const RunSummary whole = run_experiment(r);
+  const DryRun after = dry_run(r);
+  EXPECT_EQ(after.cells, whole.counts.total);
+  EXPECT_EQ(after.finished, after.cells);
+  EXPECT_EQ(after.finished, static_cast<int>(Store(r.database).rows().size()));
+  for (const DryRunMethod& m : after.methods) {
+    EXPECT_EQ(m.finished, m.cells);
+    EXPECT_TRUE(m.seconds_per_cell) << m.label;  // from the finished cells now
+  }
+  EXPECT_EQ(after.methods[0].basis, "mean of 6 finished cells");
+  // A time limit stays the figure (an upper bound); the finished cells' mean is shown beside it.
+  EXPECT_DOUBLE_EQ(*after.methods[2].seconds_per_cell, 0.5);
+  EXPECT_EQ(after.methods[2].basis.rfind("time limit (finished cells: ", 0), 0u) << after.methods[2].basis;
+  EXPECT_NE(dry_run_text(after).find("nothing left"), std::string::npos);
+
+  // A shard: the dry run's cells are the shard's.
+  r.shard = Shard{2, 3};
+  r.database = dir / "shard.db";
+  const DryRun shard = dry_run(r);
+  EXPECT_EQ(shard.cells, run_experiment(r).counts.total);
+  // A database of another campaign is refused as the run refuses it.
+  r.config_path =
+      dir.write("other.json", std::regex_replace(kTinyCampaign, std::regex("\"count\": 2"), "\"count\": 1"));
+  testing::expect_input_error([&] { dry_run(r); }, r.database, "another configuration");
+}
+
+TEST(ExperimentPaperLayout, MilpCellsRunOneAtATimeInTheEstimate) {
+  TempDir dir("experiment-dry-milp");
+  RunRequest r;
+  r.config_path = dir.write("m.json", R"({"format": "nctd-experiment/1", "name": "m",
+    "methods": [{"label": "milp-2s", "method": "milp", "options": {"time-limit": 2}},
+                {"label": "search-1s", "method": "search", "options": {"time-limit": 1}}],
+    "sets": [{"family": "uniform", "users": 5, "count": 4, "first_seed": 1}]})");
+  r.database = dir / "m.db";
+  r.jobs = 4;
+  const DryRun d = dry_run(r);
+  EXPECT_TRUE(d.methods[0].exclusive);
+  EXPECT_FALSE(d.methods[1].exclusive);
+  EXPECT_DOUBLE_EQ(d.known_seconds, 4 * 2.0);  // max(8, (8 + 4) / 4)
+  r.jobs = 1;
+  EXPECT_DOUBLE_EQ(dry_run(r).known_seconds, 4 * 2.0 + 4 * 1.0);
+  EXPECT_FALSE(std::filesystem::exists(r.database));
 }
 
 CellRow cell(const std::string& set, int users, const std::string& method, const std::string& instance, double ot,
