@@ -79,8 +79,10 @@ DecodeContext decode_context(const Features& f, const DecodeState& s) {
     most_normal = std::max(most_normal, inst.normal_seats(k));
   }
   const bool within_fleet = s.route_index() < inst.num_vehicles();
-  if (within_fleet && most_wheel > 0) c.values[6] = static_cast<float>(double(inst.wheelchair_seats(s.vehicle())) / most_wheel);
-  if (within_fleet && most_normal > 0) c.values[7] = static_cast<float>(double(inst.normal_seats(s.vehicle())) / most_normal);
+  if (within_fleet && most_wheel > 0)
+    c.values[6] = static_cast<float>(double(inst.wheelchair_seats(s.vehicle())) / most_wheel);
+  if (within_fleet && most_normal > 0)
+    c.values[7] = static_cast<float>(double(inst.normal_seats(s.vehicle())) / most_normal);
   int seats_after = 0;
   for (int k = s.route_index() + 1; k < inst.num_vehicles(); ++k)
     seats_after += inst.wheelchair_seats(k) + inst.normal_seats(k);

@@ -24,7 +24,7 @@ struct TrainRequest {
   std::vector<std::string> valid_sets;  // held-out label sets; empty: every 20th training day is held out
   std::string directory;                // the run's directory (created)
   int d_h = 128, layers = 3, heads = 8, ff_hidden = 512;
-  int inc_width = 0;  // users whose incompatibility rows the model reads; 0: the largest N of the labels
+  int inc_width = 0;           // users whose incompatibility rows the model reads; 0: the largest N of the labels
   bool inc_all = false;        // every user's pairs at any N (PolicyConfig::inc_all); inc_width unused
   bool fleet_context = false;  // the fleet-aware decoder state (features.h DecodeContext, 9 values)
   int epochs = 100;

@@ -180,11 +180,12 @@ torch::Tensor distillation_kl(Policy& student, Policy& teacher, const DayBatch& 
   const PolicyConfig& sc = student->config();
   const PolicyConfig& tc = teacher->config();
   if (tc.inc_width != sc.inc_width || tc.inc_all != sc.inc_all || tc.state_width != sc.state_width)
-    throw InputError("teacher", "the teacher reads other inputs than the student (incompatibility " +
-                                    (tc.inc_all ? std::string("of every user") : std::to_string(tc.inc_width) + " columns") +
-                                    " and " + std::to_string(tc.state_width) + " state features, the student " +
-                                    (sc.inc_all ? std::string("of every user") : std::to_string(sc.inc_width) + " columns") +
-                                    " and " + std::to_string(sc.state_width) + ")");
+    throw InputError("teacher",
+                     "the teacher reads other inputs than the student (incompatibility " +
+                         (tc.inc_all ? std::string("of every user") : std::to_string(tc.inc_width) + " columns") +
+                         " and " + std::to_string(tc.state_width) + " state features, the student " +
+                         (sc.inc_all ? std::string("of every user") : std::to_string(sc.inc_width) + " columns") +
+                         " and " + std::to_string(sc.state_width) + ")");
   const torch::Device device = device_of(student);
   const Encoded enc_s = encode_batch(student, batch);
   Encoded enc_t;
@@ -194,21 +195,20 @@ torch::Tensor distillation_kl(Policy& student, Policy& teacher, const DayBatch& 
   }
   torch::Tensor total = torch::zeros({}, torch::TensorOptions().device(device));
   int64_t steps = 0;
-  replay(batch, sequences, sc, device,
-         [&](const StepInputs& in, const torch::Tensor& rows, const torch::Tensor&) {
-           const torch::Tensor lp_s = student->log_probs(enc_s, in.last, in.state, in.inc_board, in.allowed);
-           torch::Tensor lp_t;
-           {
-             torch::NoGradGuard no_grad;
-             lp_t = teacher->log_probs(enc_t, in.last, in.state, in.inc_board, in.allowed);
-           }
-           // KL(teacher || student) over the allowed nodes (masked ones have p = 0 and log p = -inf).
-           const torch::Tensor allowed = in.allowed.index({rows});
-           const torch::Tensor t = lp_t.index({rows}), s = lp_s.index({rows});
-           const torch::Tensor terms = (t.exp() * (t - s)).masked_fill(allowed.logical_not(), 0.0);
-           total = total + terms.sum();
-           steps += rows.size(0);
-         });
+  replay(batch, sequences, sc, device, [&](const StepInputs& in, const torch::Tensor& rows, const torch::Tensor&) {
+    const torch::Tensor lp_s = student->log_probs(enc_s, in.last, in.state, in.inc_board, in.allowed);
+    torch::Tensor lp_t;
+    {
+      torch::NoGradGuard no_grad;
+      lp_t = teacher->log_probs(enc_t, in.last, in.state, in.inc_board, in.allowed);
+    }
+    // KL(teacher || student) over the allowed nodes (masked ones have p = 0 and log p = -inf).
+    const torch::Tensor allowed = in.allowed.index({rows});
+    const torch::Tensor t = lp_t.index({rows}), s = lp_s.index({rows});
+    const torch::Tensor terms = (t.exp() * (t - s)).masked_fill(allowed.logical_not(), 0.0);
+    total = total + terms.sum();
+    steps += rows.size(0);
+  });
   return total / static_cast<double>(std::max<int64_t>(steps, 1));
 }
 

@@ -44,8 +44,7 @@ torch::Tensor EncoderLayerImpl::forward(const torch::Tensor& h, const std::funct
   // Query rows r .. r + count: each row's softmax is its own, so blocks are exact.
   const auto attend = [&](const torch::Tensor& rows, int64_t r) {
     torch::Tensor logits = torch::matmul(rows, k.transpose(2, 3)) * scale;  // B x heads x count x n
-    if (biased)
-      logits = logits + pair_bias_.view({1, -1, 1, 1}) * incompatible.narrow(1, r, rows.size(2)).unsqueeze(1);
+    if (biased) logits = logits + pair_bias_.view({1, -1, 1, 1}) * incompatible.narrow(1, r, rows.size(2)).unsqueeze(1);
     return torch::matmul(torch::softmax(logits, -1), v);
   };
   const int64_t n = q.size(2);

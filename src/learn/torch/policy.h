@@ -28,11 +28,11 @@
 namespace nctd::learn {
 
 struct PolicyConfig {
-  int d_h = 128;        // embedding width: 64, 128 or 256 in the paper
-  int layers = 3;       // L
-  int heads = 8;        // eta
-  int ff_hidden = 512;  // the feed-forward layers' hidden width (Kool et al.)
-  int inc_width = 20;   // users whose incompatibility rows the model reads (its N); unused with inc_all
+  int d_h = 128;         // embedding width: 64, 128 or 256 in the paper
+  int layers = 3;        // L
+  int heads = 8;         // eta
+  int ff_hidden = 512;   // the feed-forward layers' hidden width (Kool et al.)
+  int inc_width = 20;    // users whose incompatibility rows the model reads (its N); unused with inc_all
   bool inc_all = false;  // every user's pairs: attention bias + blocked-users embedding (above)
   int state_width = 5;   // decoder state features read: 5 (the paper's) or 9 (fleet-aware, features.h)
   double clip = 10;      // C
