@@ -44,10 +44,12 @@ PolicyConfig policy_config_from_json(const nlohmann::json& j) {
     if (!j["inc_all"].is_boolean()) throw InputError("policy.inc_all", "true or false expected");
     c.inc_all = j["inc_all"].get<bool>();
   }
-  if (j.contains("state_width")) c.state_width = integer("state_width", DecodeContext::kPaperSize, DecodeContext::kSize);
+  if (j.contains("state_width"))
+    c.state_width = integer("state_width", DecodeContext::kPaperSize, DecodeContext::kSize);
   if (c.state_width != DecodeContext::kPaperSize && c.state_width != DecodeContext::kSize)
-    throw InputError("policy.state_width", "must be " + std::to_string(DecodeContext::kPaperSize) + " (the paper's) or " +
-                                               std::to_string(DecodeContext::kSize) + " (fleet-aware)");
+    throw InputError("policy.state_width", "must be " + std::to_string(DecodeContext::kPaperSize) +
+                                               " (the paper's) or " + std::to_string(DecodeContext::kSize) +
+                                               " (fleet-aware)");
   if (!j.contains("clip") || !j["clip"].is_number() || !(j["clip"].get<double>() > 0))
     throw InputError("policy.clip", "a positive number expected");
   c.clip = j["clip"].get<double>();
