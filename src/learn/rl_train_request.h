@@ -33,7 +33,7 @@ struct RlTrainRequest {
   int vehicles = 0;  // 0: the generator's (the paper's table)
   std::string directory;
   int d_h = 128, layers = 3, heads = 8, ff_hidden = 512;
-  int inc_width = 0;  // 0: users
+  int inc_width = 0;           // 0: users
   bool inc_all = false;        // as TrainRequest
   bool fleet_context = false;  // as TrainRequest
   int epochs = 100;
