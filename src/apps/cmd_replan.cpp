@@ -3,6 +3,7 @@
 // changes (engine/replan.h), list what changed.
 #include <fmt/core.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
@@ -40,7 +41,8 @@ Action add_replan_command(CLI::App& app) {
   struct Args {
     std::string instance, plan, output, day_out, now;
     std::vector<std::string> cancel, add;
-    double min_gain_pct = 2;
+    double min_gain_pct = 2, change_cost = 0.5, call_minutes = 5;
+    int max_changes = -1;
     bool quiet = false;
     io::LoadOptions travel;
     MethodFlags method;
@@ -52,10 +54,13 @@ Action add_replan_command(CLI::App& app) {
       "as they are (locked, their times held); --cancel takes a user off (one not reached yet, even on a route\n"
       "under way); --add brings new users (a JSON file: one user, an array, or {\"users\": [...]}, in the day's\n"
       "form). The other routes are kept as they were with the added users inserted where they cost least,\n"
-      "unless re-optimising them with --method (warm-started, the routes under way locked) saves at least\n"
-      "--min-gain percent of the objective. Every user not under way is reached no earlier than a vehicle\n"
-      "leaving at --now can. Prints what changed (cancelled, added, moved to another vehicle, retimed by\n"
-      "half a minute or more) and the plan; -o writes it (every route with its times, the changes listed),\n"
+      "unless re-optimising them with --method (warm-started, the routes under way locked) is worth its\n"
+      "changes: its routes first get back the vehicles their users had (a route moved whole to another car is\n"
+      "no change), then it must save at least --min-gain percent of the objective and --change-cost per extra\n"
+      "user to call, and call at most --max-changes users. Every user not under way is reached no earlier than\n"
+      "a vehicle leaving at --now can. Prints what changed (cancelled, added, moved to another vehicle, retimed\n"
+      "by half a minute or more), the call list (moved, added, or retimed by --call-minutes or more: who, old and\n"
+      "new time) and the plan; -o writes it (every route with its times, the changes and call list),\n"
       "--day-out the new day it is for. Exit 0 feasible, 2 bad input (a user no vehicle can still reach, one\n"
       "already picked up or on board, an unknown id, or no plan found that serves everybody from --now on).");
   cmd->add_option("instance", args->instance, "day file (nctd-instance/1 JSON)")->required();
@@ -67,6 +72,14 @@ Action add_replan_command(CLI::App& app) {
                   "percent the re-optimised plan must save over keeping the routes to replace them")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
+  cmd->add_option("--change-cost", args->change_cost,
+                  "objective units (minutes of OT) the re-optimised plan must save per extra user to call")
+      ->capture_default_str();
+  cmd->add_option("--max-changes", args->max_changes,
+                  "keep the routes unless the re-optimised plan calls at most this many users (default: no cap)");
+  cmd->add_option("--call-minutes", args->call_minutes,
+                  "a pickup moved by this many minutes or more is a call (and a change)")
+      ->capture_default_str();
   CLI::Option* output = cmd->add_option("-o,--output", args->output, "write the new plan's JSON here ('-': stdout)");
   CLI::Option* day_out =
       cmd->add_option("--day-out", args->day_out, "write the new day here (needed with --cancel or --add)");
@@ -94,6 +107,16 @@ Action add_replan_command(CLI::App& app) {
     if (!(args->min_gain_pct >= 0 && args->min_gain_pct <= 100))
       throw InputError("--min-gain", "must be a percent in [0, 100], got " + detail::fmtnum(args->min_gain_pct));
     request.min_gain = args->min_gain_pct / 100;
+    if (!(args->change_cost >= 0 && std::isfinite(args->change_cost)))
+      throw InputError("--change-cost", "must be 0 or more, got " + detail::fmtnum(args->change_cost));
+    request.change_cost = args->change_cost;
+    if (cmd->count("--max-changes")) {
+      if (args->max_changes < 0) throw InputError("--max-changes", "must be 0 or more");
+      request.max_changes = args->max_changes;
+    }
+    if (!(args->call_minutes >= 0 && std::isfinite(args->call_minutes)))
+      throw InputError("--call-minutes", "must be 0 or more, got " + detail::fmtnum(args->call_minutes));
+    request.call_minutes = args->call_minutes;
     request.cancel = args->cancel;
     const std::vector<std::string> inputs = {args->instance, args->plan, args->travel.travel_table};
     std::vector<std::string> all_inputs = inputs;
@@ -128,6 +151,10 @@ Action add_replan_command(CLI::App& app) {
     const Instance& new_day = *result.day;
     nlohmann::json j = io::solution_to_json(new_day, result.plan, result.evaluation);
     j["changes"] = engine::changes_json(result.changes);
+    std::vector<engine::PlanChange> calls;
+    for (const engine::PlanChange& c : result.changes)
+      if (c.call) calls.push_back(c);
+    j["call_list"] = engine::changes_json(calls);
     if (day_target) day_target->write(io::instance_to_json(new_day.spec()).dump(2) + "\n");
     if (json_out) json_out->write(j.dump(2) + "\n");
     if (!args->quiet) {
@@ -137,6 +164,8 @@ Action add_replan_command(CLI::App& app) {
                  result.users_kept, result.users_kept == 1 ? "" : "s", result.changes.size(),
                  result.changes.size() == 1 ? "" : "s", result.changes.empty() ? "" : ":");
       for (const engine::PlanChange& c : result.changes) fmt::print(out, "{}\n", change_line(c));
+      fmt::print(out, "calls to make: {}{}\n", calls.size(), calls.empty() ? "" : " (user: was -> now)");
+      for (const engine::PlanChange& c : calls) fmt::print(out, "{}\n", change_line(c));
       for (const std::string& note : result.notes) fmt::print(out, "note: {}\n", note);
       print_plan(out, new_day, result.plan, result.evaluation);
     }

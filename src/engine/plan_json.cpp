@@ -23,6 +23,7 @@ nlohmann::json changes_json(const std::vector<PlanChange>& changes) {
     nlohmann::json j = {{"kind", c.kind}, {"user", c.user}};
     if (c.has_from) j["from"] = {{"vehicle", c.from_vehicle}, {"time", c.from_time}};
     if (c.has_to) j["to"] = {{"vehicle", c.to_vehicle}, {"time", c.to_time}};
+    j["call"] = c.call;
     out.push_back(std::move(j));
   }
   return out;

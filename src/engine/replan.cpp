@@ -14,6 +14,7 @@
 #include "core/tolerance.h"
 #include "engine/locks.h"
 #include "engine/registry.h"
+#include "engine/stable_vehicles.h"
 #include "io/build_instance.h"
 #include "io/travel_providers.h"
 #include "search/insertion.h"
@@ -244,6 +245,17 @@ ReplanResult replan(const Instance& old_day, const Solution& old_plan, const Rep
     for (Route& r : warm.routes) r.pickups.clear();
     solve_request.initial = std::move(warm);
   }
+  const auto before = stops_of(old_day, old_ev);
+  // Users a candidate plan of the planning day would have to call: moved, or retimed by call_minutes or more.
+  auto calls_of = [&](const Solution& candidate) {
+    const Evaluation ev = evaluate(planning_day, candidate, objective);
+    int calls = 0;
+    for (const auto& [id, is] : stops_of(planning_day, ev))
+      if (const auto was = before.find(id); was != before.end())
+        calls += is.vehicle != was->second.vehicle || std::fabs(is.time - was->second.time) >= request.call_minutes;
+    return calls;
+  };
+  if (few) result.few_changes_calls = calls_of(*few);
   std::optional<SolveReport> report;
   if (solve_request.lock && !find_method(solve_request.method).plans_under_locks) {
     if (!few)
@@ -255,14 +267,35 @@ ReplanResult replan(const Instance& old_day, const Solution& old_plan, const Rep
   } else {
     report = solve(planning_day, solve_request);
     for (const std::string& note : report->notes) result.notes.push_back(note);
-    if (report->solution && report->status != Status::Partial)
+    if (report->solution && report->status != Status::Partial) {
+      std::map<std::string, std::string> old_vehicle;
+      for (const auto& [id, was] : before) old_vehicle[id] = was.vehicle;
+      report->solution = keep_vehicles(planning_day, *report->solution, old_vehicle, objective);
       result.reoptimised_objective = report->evaluation->objective;
+      result.reoptimised_calls = calls_of(*report->solution);
+    }
   }
 
+  // Which plan: the kept routes unless the re-optimised plan is worth its changes.
+  std::string kept_because;
+  if (few && result.reoptimised_objective) {
+    const double kept = *result.few_changes_objective, re = *result.reoptimised_objective;
+    const int extra_calls = *result.reoptimised_calls - *result.few_changes_calls;
+    if (re > kept * (1 - request.min_gain))
+      kept_because = fmt::format("it saves less than --min-gain {:g} %", request.min_gain * 100);
+    else if (re + request.change_cost * *result.reoptimised_calls >=
+             kept + request.change_cost * *result.few_changes_calls)
+      kept_because = fmt::format("it saves {:.3f}, less than --change-cost {:g} x {} more user{} to call", kept - re,
+                                 request.change_cost, extra_calls, extra_calls == 1 ? "" : "s");
+    else if (request.max_changes && *result.reoptimised_calls > *request.max_changes)
+      kept_because = fmt::format("it would call {} users, more than --max-changes {}", *result.reoptimised_calls,
+                                 *request.max_changes);
+  }
   Solution chosen;
-  if (few && (!result.reoptimised_objective ||
-              *result.reoptimised_objective > *result.few_changes_objective * (1 - request.min_gain))) {
+  if (few && (!result.reoptimised_objective || !kept_because.empty())) {
     chosen = *few;
+    if (!kept_because.empty())
+      result.notes.push_back("kept the routes rather than the re-optimised plan: " + kept_because);
   } else if (result.reoptimised_objective) {
     chosen = *report->solution;
     result.reoptimised = true;
@@ -289,7 +322,6 @@ ReplanResult replan(const Instance& old_day, const Solution& old_plan, const Rep
                         result.evaluation.violations[0].detail + ")");
 
   // What changed, user by user.
-  const auto before = stops_of(old_day, old_ev);
   const auto after = stops_of(new_day, result.evaluation);
   for (int u = 1; u <= old_day.num_users(); ++u) {
     const std::string& id = old_day.user_id(u);
@@ -300,23 +332,28 @@ ReplanResult replan(const Instance& old_day, const Solution& old_plan, const Rep
     }
     const Stop& is = after.at(id);
     if (is.vehicle != was.vehicle)
-      result.changes.push_back({"moved", id, was.vehicle, is.vehicle, was.time, is.time, true, true});
+      result.changes.push_back({"moved", id, was.vehicle, is.vehicle, was.time, is.time, true, true, true});
     else if (std::fabs(is.time - was.time) >= kRetimeMinutes)
-      result.changes.push_back({"retimed", id, was.vehicle, is.vehicle, was.time, is.time, true, true});
+      result.changes.push_back({"retimed", id, was.vehicle, is.vehicle, was.time, is.time, true, true,
+                                std::fabs(is.time - was.time) >= request.call_minutes});
     else
       ++result.users_kept;
   }
   for (const UserSpec& added : request.add) {
     const Stop& is = after.at(added.id);
-    result.changes.push_back({"added", added.id, "", is.vehicle, 0, is.time, false, true});
+    result.changes.push_back({"added", added.id, "", is.vehicle, 0, is.time, false, true, true});
   }
   result.day.emplace(new_day);
   result.plan = std::move(chosen);
   result.routes_under_way = under_way_routes;
   auto figure = [](const std::optional<double>& v) { return v ? fmt::format("{:.3f}", *v) : std::string("none"); };
-  result.notes.push_back(fmt::format("objective keeping the routes {}, re-optimised {}: {} (--min-gain {:g} %)",
-                                     figure(result.few_changes_objective), figure(result.reoptimised_objective),
-                                     result.reoptimised ? "re-optimised" : "kept the routes", request.min_gain * 100));
+  auto count = [](const std::optional<int>& v) { return v ? std::to_string(*v) : std::string("-"); };
+  result.notes.push_back(fmt::format(
+      "objective keeping the routes {} ({} to call), re-optimised {} ({} to call): {} (--min-gain {:g} %, "
+      "--change-cost {:g}{})",
+      figure(result.few_changes_objective), count(result.few_changes_calls), figure(result.reoptimised_objective),
+      count(result.reoptimised_calls), result.reoptimised ? "re-optimised" : "kept the routes", request.min_gain * 100,
+      request.change_cost, request.max_changes ? fmt::format(", --max-changes {}", *request.max_changes) : ""));
   result.plan.runtime_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -16,9 +16,14 @@
 // - Few changes: the plan that keeps every route not yet under way as it was
 //   (same vehicle, order and times), the cancelled users taken off and the
 //   added ones inserted where they cost least, is the default. A re-optimised
-//   plan (the method, warm-started from it) replaces it only when it lowers
-//   the objective by at least min_gain (a fraction); when the first plan
-//   cannot take every added user, the re-optimised one is taken.
+//   plan (the method, warm-started from it) first gets back, route by route,
+//   the vehicles its users had (engine/stable_vehicles.h: relabelling is no
+//   change); it replaces the kept plan only when it lowers the objective by
+//   at least min_gain (a fraction), when objective + change_cost x (users
+//   to call) is lower too, and when it calls at most max_changes users; when
+//   the first plan cannot take every added user, the re-optimised one is taken.
+// - A user is to be called when their vehicle changes or their time moves by
+//   call_minutes or more (added users too: they learn their time).
 // - The new day (the old one less the cancelled users, plus the added ones,
 //   its own windows) is what the plan is for; every route of the plan carries
 //   its times, so that the evaluator holds them on that day.
@@ -38,6 +43,9 @@ struct ReplanRequest {
   std::vector<UserSpec> add;        // new users, in the day's own form
   double now = 0;                   // minutes
   double min_gain = 0.02;           // the re-optimised plan must beat the few-changes one by this fraction
+  double change_cost = 0.5;         // objective units a re-optimised plan must save per extra user to call
+  std::optional<int> max_changes;   // at most this many users to call (added users aside), when set
+  double call_minutes = 5;          // a time moved by this much is told to the user
   SolveRequest solve;               // method and options of the re-optimisation (its lock and warm start are set here)
 };
 
@@ -48,6 +56,7 @@ struct PlanChange {
   std::string from_vehicle, to_vehicle;   // "" where none
   double from_time = 0, to_time = 0;      // stop times (pickup, or drop-off on a drop-off day)
   bool has_from = false, has_to = false;  // whether the times apply
+  bool call = false;                      // the user must be told: moved, added, or retimed by call_minutes or more
 };
 
 struct ReplanResult {
@@ -59,6 +68,8 @@ struct ReplanResult {
   int routes_under_way = 0, users_kept = 0;  // users_kept: served before and after at the same vehicle and minute
   bool reoptimised = false;                  // whether the re-optimised plan replaced the few-changes one
   std::optional<double> few_changes_objective, reoptimised_objective;
+  // Users each candidate would have to call (moved, or retimed by call_minutes or more; added users aside).
+  std::optional<int> few_changes_calls, reoptimised_calls;
   std::vector<std::string> notes;
 };
 

@@ -99,10 +99,10 @@ json violation_json(const Instance& inst, const Violation& v) {
 
 Solution parse_solution(const json& j, const Instance& inst) {
   check_format(j, kSolutionFormat);
-  ObjectReader top(
-      j, "",
-      {"format", "instance", "routes", "objective", "feasible", "violations", "method", "seed", "runtime_ms", "status",
-       "stats", "unassigned", "changes", "notes"});  // unassigned, changes (replan), notes (serve): informational
+  ObjectReader top(j, "",
+                   {"format", "instance", "routes", "objective", "feasible", "violations", "method", "seed",
+                    "runtime_ms", "status", "stats", "unassigned", "changes", "call_list",
+                    "notes"});  // unassigned, changes and call_list (replan), notes (serve): informational
   const std::string name = read_string(top.require("instance"), "instance");
   if (name != inst.name())
     throw InputError("instance", "the solution is for instance \"" + name + "\", not \"" + inst.name() + "\"");
