@@ -268,9 +268,9 @@ ReplanResult replan(const Instance& old_day, const Solution& old_plan, const Rep
     report = solve(planning_day, solve_request);
     for (const std::string& note : report->notes) result.notes.push_back(note);
     if (report->solution && report->status != Status::Partial) {
-      std::map<std::string, std::string> old_vehicle;
-      for (const auto& [id, was] : before) old_vehicle[id] = was.vehicle;
-      report->solution = keep_vehicles(planning_day, *report->solution, old_vehicle, objective);
+      std::map<std::string, EarlierStop> earlier;
+      for (const auto& [id, was] : before) earlier[id] = {was.vehicle, was.time};
+      report->solution = keep_vehicles(planning_day, *report->solution, earlier, objective, request.call_minutes);
       result.reoptimised_objective = report->evaluation->objective;
       result.reoptimised_calls = calls_of(*report->solution);
     }

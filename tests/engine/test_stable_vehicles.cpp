@@ -17,12 +17,16 @@
 namespace nctd {
 namespace {
 
-std::map<std::string, std::string> vehicles_of(const Instance& day, const Solution& plan) {
-  std::map<std::string, std::string> out;
-  for (const Route& r : plan.routes)
-    for (int u : r.users) out[day.user_id(u)] = day.vehicle_id(r.vehicle);
+// Where each user was, and when (by the evaluator's schedule).
+std::map<std::string, engine::EarlierStop> vehicles_of(const Instance& day, const Solution& plan) {
+  std::map<std::string, engine::EarlierStop> out;
+  const Evaluation ev = evaluate(day, plan);
+  for (const RouteResult& r : ev.routes)
+    for (size_t p = 0; p < r.users.size(); ++p)
+      out[day.user_id(r.users[p])] = {day.vehicle_id(r.vehicle), r.schedule.pickups[p]};
   return out;
 }
+constexpr double kCall = 5;
 
 // Six users, four vehicles: V0-V2 seat 1W+3N, V3 seats 0W+4N; u1 uses a wheelchair.
 Instance small_day(bool shifts = false) {
@@ -53,7 +57,7 @@ TEST(KeepVehicles, GivesRoutesBackTheVehiclesTheirUsersHad) {
   ASSERT_TRUE(evaluate(day, before).feasible);
   Solution relabelled;
   relabelled.routes = {{2, {1, 2}}, {3, {3, 4}}, {0, {5, 6}}};  // the same routes, other cars
-  const Solution kept = engine::keep_vehicles(day, relabelled, vehicles_of(day, before), obj);
+  const Solution kept = engine::keep_vehicles(day, relabelled, vehicles_of(day, before), obj, kCall);
   EXPECT_EQ(kept.routes[0].vehicle, 0);
   EXPECT_EQ(kept.routes[1].vehicle, 1);
   EXPECT_EQ(kept.routes[2].vehicle, 3);
@@ -71,13 +75,13 @@ TEST(KeepVehicles, MostUsersDecideAndSeatsLocksAndShiftsAreRespected) {
   Solution changed;
   changed.routes = {{1, {1, 2, 3, 6}}, {2, {4, 5}}};
   ASSERT_TRUE(evaluate(day, changed).feasible);
-  Solution kept = engine::keep_vehicles(day, changed, vehicles_of(day, before), obj);
+  Solution kept = engine::keep_vehicles(day, changed, vehicles_of(day, before), obj, kCall);
   EXPECT_EQ(kept.routes[0].vehicle, 0);
   EXPECT_EQ(kept.routes[1].vehicle, 3);
   // A locked route keeps its vehicle, and no other route may take it: the second route keeps one user on V0 or
   // on V3 (a tie), never on V1.
   changed.routes[0].locked = true;
-  kept = engine::keep_vehicles(day, changed, vehicles_of(day, before), obj);
+  kept = engine::keep_vehicles(day, changed, vehicles_of(day, before), obj, kCall);
   EXPECT_EQ(kept.routes[0].vehicle, 1);
   EXPECT_TRUE(kept.routes[1].vehicle == 0 || kept.routes[1].vehicle == 3) << kept.routes[1].vehicle;
   // With shifts, only a vehicle of the same shift: V2 starts at 06:40, the others have none.
@@ -87,7 +91,7 @@ TEST(KeepVehicles, MostUsersDecideAndSeatsLocksAndShiftsAreRespected) {
   Solution was;
   was.routes = {{0, {1, 2}}, {1, {3, 4}}};
   kept = engine::keep_vehicles(shifted, on_v2, vehicles_of(shifted, was),
-                               Objective(Objective::weights_of(shifted.params())));
+                               Objective(Objective::weights_of(shifted.params())), kCall);
   EXPECT_EQ(kept.routes[0].vehicle, 2);  // V0 has another shift
   EXPECT_EQ(kept.routes[1].vehicle, 1);
 }
@@ -118,7 +122,7 @@ TEST(KeepVehiclesProperty, APermutedPlanGetsEveryVehicleBack) {
       permuted = plan;
     }
     const Solution kept =
-        engine::keep_vehicles(day, permuted, vehicles_of(day, plan), Objective(rep.evaluation->weights));
+        engine::keep_vehicles(day, permuted, vehicles_of(day, plan), Objective(rep.evaluation->weights), kCall);
     for (size_t r = 0; r < plan.routes.size(); ++r)
       if (!plan.routes[r].users.empty()) {
         EXPECT_EQ(kept.routes[r].vehicle, plan.routes[r].vehicle) << "seed " << seed;
