@@ -22,6 +22,7 @@
 #include "io/instance_json.h"
 #include "io/json_text.h"
 #include "io/solution_json.h"
+#include "io/travel_table.h"
 
 namespace nctd::cli {
 
@@ -141,6 +142,12 @@ Action add_replan_command(CLI::App& app) {
       } catch (const InputError& e) {
         throw io::in_file(e, path);
       }
+    }
+    if (!args->travel.travel_table.empty() && !request.add.empty()) {
+      const std::string table = args->travel.travel_table;
+      request.new_day_travel = [table](const InstanceSpec& new_day) {
+        return io::load_travel_table(table, io::table_node_ids(new_day));
+      };
     }
     request.solve.interrupt = interrupt_flag();
     engine::ReplanResult result;

@@ -23,6 +23,7 @@ Action add_import_solution_command(CLI::App& app);
 Action add_report_command(CLI::App& app);
 Action add_export_command(CLI::App& app);
 Action add_replan_command(CLI::App& app);
+Action add_matrix_command(CLI::App& app);
 Action add_serve_command(CLI::App& app);
 
 }  // namespace nctd::cli

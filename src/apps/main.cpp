@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   add(nctd::cli::add_export_command);
   add(nctd::cli::add_solve_command);
   add(nctd::cli::add_replan_command);
+  add(nctd::cli::add_matrix_command);
   add(nctd::cli::add_label_command);
   add(nctd::cli::add_train_command);
   add(nctd::cli::add_model_checksum_command);

@@ -44,7 +44,7 @@ std::map<std::string, Stop> stops_of(const Instance& day, const Evaluation& ev) 
 // The new day's travel times: the old day's own where no user is added (whatever gave them); with added users
 // the SPEC §1 default provider, which must be what gave the old day its times (else the new users have none).
 Instance build_new_day(const Instance& old_day, const InstanceSpec& spec, const std::vector<int>& old_node_of,
-                       bool users_added) {
+                       bool users_added, const std::function<TravelMatrix(const InstanceSpec&)>& new_day_travel) {
   if (!users_added) {
     const size_t n = old_node_of.size();
     std::vector<double> minutes(n * n);
@@ -59,6 +59,11 @@ Instance build_new_day(const Instance& old_day, const InstanceSpec& spec, const 
     }
     return Instance(std::move(cut), TravelMatrix(n, std::move(minutes)));
   }
+  if (new_day_travel) {  // the road table, read again for the new day's ids
+    io::TravelOptions travel;
+    travel.table = new_day_travel(spec);
+    return io::build_instance(spec, std::move(travel));
+  }
   if (old_day.spec().travel_minutes)
     throw InputError("--add",
                      "the day gives its travel times as travel_minutes; an added user has no row in it "
@@ -66,7 +71,8 @@ Instance build_new_day(const Instance& old_day, const InstanceSpec& spec, const 
   if (!(io::default_travel_matrix(old_day.spec()) == old_day.travel_matrix()))
     throw InputError("--add",
                      "the day's travel times come from a road table or a detour factor, which have no "
-                     "times for an added user; replan on the coordinates alone, or add the user there");
+                     "times for an added user; give the --travel-table keyed by id with the added users' rows "
+                     "(docs/ROAD_TIMES.md), replan on the coordinates alone, or add the user there");
   return io::build_instance(spec);
 }
 
@@ -135,7 +141,7 @@ ReplanResult replan(const Instance& old_day, const Solution& old_plan, const Rep
       if (const auto u = old_day.find_user(id); u && cancelled.count(*u)) return true;
     return false;
   });
-  const Instance new_day = build_new_day(old_day, spec, old_node_of, !request.add.empty());
+  const Instance new_day = build_new_day(old_day, spec, old_node_of, !request.add.empty(), request.new_day_travel);
 
   // The routes under way, on the new day's nodes, with their times, a cancelled stop not reached taken off.
   Solution lock;

@@ -27,6 +27,7 @@
 // - The new day (the old one less the cancelled users, plus the added ones,
 //   its own windows) is what the plan is for; every route of the plan carries
 //   its times, so that the evaluator holds them on that day.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,10 @@ struct ReplanRequest {
   std::optional<int> max_changes;   // at most this many users to call (added users aside), when set
   double call_minutes = 5;          // a time moved by this much is told to the user
   SolveRequest solve;               // method and options of the re-optimisation (its lock and warm start are set here)
+  // With added users on a day whose times come from a road table: the new day's matrix (the CLI reads the
+  // id-keyed --travel-table again for the new day's ids, io/travel_table.h). Empty: only the default provider's
+  // times can cover added users.
+  std::function<TravelMatrix(const InstanceSpec& new_day)> new_day_travel;
 };
 
 struct PlanChange {

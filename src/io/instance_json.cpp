@@ -208,7 +208,7 @@ Instance load_instance(const std::string& path, const LoadOptions& options) {
   }
   TravelOptions travel;
   travel.detour = options.detour;
-  if (!options.travel_table.empty()) travel.table = load_travel_table(options.travel_table, spec.users.size() + 1);
+  if (!options.travel_table.empty()) travel.table = load_travel_table(options.travel_table, table_node_ids(spec));
   try {
     return build_instance(std::move(spec), std::move(travel));
   } catch (const InputError& e) {

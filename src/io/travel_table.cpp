@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string_view>
@@ -148,11 +151,119 @@ TravelMatrix parse_csv_table(const std::string& text) {
   return TravelMatrix::from_rows(minutes, width, "table");
 }
 
-TravelMatrix load_travel_table(const std::string& path, size_t nodes) {
+namespace {
+
+bool is_number(std::string_view field) { return csv_number(field, "").has_value(); }
+
+// Whether labels are the node indices 0, 1, ..., n-1 in order (",0,1,2": the day-file order, named).
+bool positional_labels(const std::vector<std::string>& labels) {
+  for (size_t i = 0; i < labels.size(); ++i)
+    if (labels[i] != std::to_string(i)) return false;
+  return true;
+}
+
+// label -> position among `labels`; a label given twice is an error naming both places.
+std::map<std::string, size_t> label_positions(const std::vector<std::string>& labels, const std::string& what,
+                                              const std::function<std::string(size_t)>& where) {
+  std::map<std::string, size_t> out;
+  for (size_t i = 0; i < labels.size(); ++i)
+    if (const auto [it, fresh] = out.emplace(labels[i], i); !fresh)
+      throw InputError(where(i), what + " \"" + labels[i] + "\" again (first at " + where(it->second) + ")");
+  return out;
+}
+
+}  // namespace
+
+TravelMatrix parse_csv_table_for(const std::string& text, const std::vector<std::string>& node_ids) {
+  std::vector<CsvLine> lines = csv_lines(text);
+  if (lines.empty() || is_number(lines.front().fields.front())) {  // no header: the day-file order
+    TravelMatrix table = parse_csv_table(text);
+    if (table.nodes() != node_ids.size())
+      throw InputError("", "CSV travel table is " + std::to_string(table.nodes()) + " x " +
+                               std::to_string(table.nodes()) + "; this day needs " + std::to_string(node_ids.size()) +
+                               " x " + std::to_string(node_ids.size()) + " (the facility, then its " +
+                               std::to_string(node_ids.size() - 1) +
+                               " users in the day file's order), or label the rows and columns by id");
+    return table;
+  }
+  const CsvLine header = lines.front();
+  lines.erase(lines.begin());
+  if (lines.empty()) throw InputError("", "no rows of travel times below the header");
+  const bool rows_labelled =
+      std::all_of(lines.begin(), lines.end(), [](const CsvLine& l) { return !is_number(l.fields.front()); });
+  const size_t values = lines.front().fields.size() - (rows_labelled ? 1 : 0);
+  std::vector<std::string> columns(header.fields.begin(), header.fields.end());
+  if (rows_labelled || columns.size() == values + 1) columns.erase(columns.begin());  // the corner cell
+  const std::string header_at = "line " + std::to_string(header.number);
+  if (columns.size() != values)
+    throw InputError(header_at, "names " + std::to_string(columns.size()) + " columns, the rows hold " +
+                                    std::to_string(values) + " values");
+  if (!rows_labelled && positional_labels(columns)) {  // ",0,1,2": the day-file order, named so
+    TravelMatrix table = parse_csv_table(text);
+    if (table.nodes() != node_ids.size())
+      throw InputError("", "CSV travel table is " + std::to_string(table.nodes()) + " x " +
+                               std::to_string(table.nodes()) + "; this day needs " + std::to_string(node_ids.size()) +
+                               " x " + std::to_string(node_ids.size()));
+    return table;
+  }
+  const size_t offset = columns.size() < header.fields.size() ? 1 : 0;
+  const auto col = label_positions(columns, "column",
+                                   [&](size_t i) { return header_at + ", column " + std::to_string(i + 1 + offset); });
+  std::vector<std::string> row_labels;
+  if (rows_labelled) {
+    for (const CsvLine& l : lines) row_labels.push_back(l.fields.front());
+  } else {
+    if (lines.size() != columns.size())
+      throw InputError("", "has " + std::to_string(lines.size()) + " rows under " + std::to_string(columns.size()) +
+                               " labelled columns; unlabelled rows follow the columns' order, so the table is square");
+    row_labels = columns;
+  }
+  const auto row = label_positions(row_labels, "row",
+                                   [&](size_t i) { return "line " + std::to_string(lines[i].number) + ", column 1"; });
+  // Every node of the day needs its row and column; labels the day does not have (a roster-wide table) are
+  // ignored.
+  std::vector<size_t> row_of(node_ids.size()), col_of(node_ids.size());
+  for (size_t n = 0; n < node_ids.size(); ++n) {
+    const std::string what = n == 0 ? "the facility (\"facility\")" : "user \"" + node_ids[n] + "\"";
+    const auto c = col.find(node_ids[n]);
+    if (c == col.end())
+      throw InputError(header_at, "no column for " + what +
+                                      ": the header names columns by id (\"facility\" and the day's user ids, any "
+                                      "order), or by 0, 1, 2 ... in the day file's order");
+    col_of[n] = c->second;
+    const auto r = row.find(node_ids[n]);
+    if (r == row.end()) throw InputError("", "no row for " + what);
+    row_of[n] = r->second;
+  }
+  const size_t nodes = node_ids.size();
+  std::vector<std::vector<double>> minutes(nodes, std::vector<double>(nodes));
+  for (size_t i = 0; i < nodes; ++i) {
+    const CsvLine& line = lines[row_of[i]];
+    if (line.fields.size() != values + (rows_labelled ? 1 : 0))
+      throw InputError("line " + std::to_string(line.number),
+                       "has " + std::to_string(line.fields.size()) + " values, the header names " +
+                           std::to_string(values) + " columns" + (rows_labelled ? " (and the row's label)" : ""));
+    for (size_t j = 0; j < nodes; ++j) {
+      const size_t field = col_of[j] + (rows_labelled ? 1 : 0);
+      const std::string where = "line " + std::to_string(line.number) + ", column " + std::to_string(field + 1);
+      const std::string_view text_value = line.fields[field];
+      const std::optional<double> v = csv_number(text_value, where);
+      if (!v) throw InputError(where, "not a number: \"" + std::string(text_value) + "\"");
+      if (!std::isfinite(*v) || *v < 0)
+        throw InputError(where, "must be a finite number >= 0 minutes, got " + std::string(text_value));
+      if (*v > limits::kMaxMinutes) throw InputError(where, limits::above_max_minutes(std::string(text_value)));
+      minutes[i][j] = *v;
+    }
+  }
+  return TravelMatrix::from_rows(minutes, nodes, "table");
+}
+
+TravelMatrix load_travel_table(const std::string& path, const std::vector<std::string>& node_ids) {
   const std::string text = read_text_file(path);
   const bool osrm = looks_like_json(without_bom(text));
+  const size_t nodes = node_ids.size();
   try {
-    TravelMatrix table = osrm ? parse_osrm_table(text) : parse_csv_table(text);
+    TravelMatrix table = osrm ? parse_osrm_table(text) : parse_csv_table_for(text, node_ids);
     if (table.nodes() != nodes)
       throw InputError("", std::string(osrm ? "OSRM" : "CSV") + " travel table is " + std::to_string(table.nodes()) +
                                " x " + std::to_string(table.nodes()) + "; this day needs " + std::to_string(nodes) +
@@ -162,6 +273,36 @@ TravelMatrix load_travel_table(const std::string& path, size_t nodes) {
   } catch (const InputError& e) {
     throw in_file(e, path);
   }
+}
+
+std::string travel_table_csv(const std::vector<std::string>& node_ids, const TravelMatrix& minutes) {
+  if (node_ids.size() != minutes.nodes()) throw InternalError("travel_table_csv: one id per node");
+  auto cell = [](const std::string& text) {  // CSV quoting where an id needs it
+    if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+    std::string q = "\"";
+    for (char c : text) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  };
+  std::string out = "from\\to";
+  for (const std::string& id : node_ids) out += "," + cell(id);
+  out += "\n";
+  char number[32];
+  for (size_t i = 0; i < node_ids.size(); ++i) {
+    out += cell(node_ids[i]);
+    for (size_t j = 0; j < node_ids.size(); ++j) {
+      std::snprintf(number, sizeof number, "%.17g", minutes(i, j));
+      out += ",";
+      out += number;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::vector<std::string> table_node_ids(const InstanceSpec& spec) {
+  std::vector<std::string> ids = {"facility"};
+  for (const UserSpec& u : spec.users) ids.push_back(u.id);
+  return ids;
 }
 
 }  // namespace nctd::io

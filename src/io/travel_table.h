@@ -18,14 +18,23 @@
 //
 // CSV: MINUTES, one row per line, values separated by commas; spaces and tabs
 // around a value, a UTF-8 byte-order mark, '\r\n' line ends and blank lines
-// are allowed. The first line is a header, and is skipped, when its first
-// value is not a number (e.g. "from,facility,u01,u02" or ",0,1,2"). Every
-// other value must be a finite number >= 0, every row equally long and the
-// table square; errors name the line and column (1-based, as an editor shows
-// them): "line 4, column 2: not a number: \"x\"".
+// are allowed. Every value must be a finite number >= 0; errors name the line
+// and column (1-based, as an editor shows them): "line 4, column 2: not a
+// number: \"x\"". Three layouts (docs/ROAD_TIMES.md):
+//   - no header (the first value is a number): the day file's order, square;
+//   - a header of node indices (",0,1,2"): the same, named so;
+//   - keyed by id (issue 34): a header naming the columns by "facility" and
+//     the day's user ids, in any order, after an optional corner cell; rows
+//     labelled by id in their first field (any order), or unlabelled in the
+//     columns' order. Every node of the day must have its row and column (an
+//     error names the one missing); a label given twice is an error; labels
+//     the day does not have are ignored, so one roster-wide table serves every
+//     day made from the roster (and `replan --add`).
 #include <cstddef>
 #include <string>
+#include <vector>
 
+#include "core/instance.h"
 #include "core/travel_matrix.h"
 
 namespace nctd::io {
@@ -34,9 +43,21 @@ namespace nctd::io {
 TravelMatrix parse_osrm_table(const std::string& text);
 TravelMatrix parse_csv_table(const std::string& text);
 
-// Reads the file, parses it in the format its content shows, and checks it has
-// `nodes` rows and columns. Every error names the file; a wrong size also says
-// the size the day needs.
-TravelMatrix load_travel_table(const std::string& path, size_t nodes);
+// A CSV table for the day whose nodes are `node_ids` (table_node_ids): any of
+// the layouts above, the result in the day's node order.
+TravelMatrix parse_csv_table_for(const std::string& text, const std::vector<std::string>& node_ids);
+
+// The names a table keys a day's nodes by: "facility", then the user ids.
+std::vector<std::string> table_node_ids(const InstanceSpec& spec);
+
+// The id-keyed CSV of a day's matrix (minutes, full precision): a corner cell
+// "from\\to", the columns "facility" and the user ids, one labelled row per
+// node; what `nctd matrix` writes and load_travel_table reads back exactly.
+std::string travel_table_csv(const std::vector<std::string>& node_ids, const TravelMatrix& minutes);
+
+// Reads the file, parses it in the format its content shows, and gives the
+// day's matrix (an OSRM response must be in the day's node order). Every error
+// names the file; a wrong size also says the size the day needs.
+TravelMatrix load_travel_table(const std::string& path, const std::vector<std::string>& node_ids);
 
 }  // namespace nctd::io

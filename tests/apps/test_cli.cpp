@@ -920,6 +920,52 @@ TEST_F(Cli, ReplanKeepsTheRoutesUnderWayAndWritesTheNewDayAndPlan) {
   EXPECT_NE(r.out.find("--now"), std::string::npos) << r.out;
 }
 
+// Issue 34: road times keyed by id. `nctd matrix` writes a roster-wide table (the day and an extra user),
+// --travel-table reads it for the day (ids, any order), and `replan --add` takes the added user's times from it.
+TEST_F(Cli, AnIdKeyedRoadTableServesTheDayAndAReplanThatAddsAUser) {
+  const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/maebashi-sim-20-0001.json";
+  nlohmann::json day = nlohmann::json::parse(nctd::testing::read_file(ex));
+  const nlohmann::json added = {{"id", "u21"},       {"lat", 36.395},        {"lng", 139.07},
+                                {"pickup", "09:05"}, {"arrive_by", "09:40"}, {"task", 3}};
+  nlohmann::json roster = day;
+  roster["users"].push_back(added);
+  const std::string roster_file = write("roster.json", roster.dump());
+  // Times 1.1 x the default's, so that the table is seen to be used (a replan at 07:30: later, this tight day
+  // has no room for the added user at these times).
+  CliRun r = run("matrix " + roster_file + " --detour 1.1 -o " + path("road.csv"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string table = nctd::testing::read_file(path("road.csv"));
+  EXPECT_EQ(table.rfind("from\\to,facility,u01,", 0), 0u) << table.substr(0, 80);
+  r = run("solve " + ex + " --travel-table " + path("road.csv") + " --max-iterations 300 -q -o " + path("plan.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string add = write("add.json", added.dump());
+  r = run("replan " + ex + " " + path("plan.json") + " --travel-table " + path("road.csv") + " --now 07:30 --add " +
+          add + " --max-iterations 300 --day-out " + path("d2.json") + " -o " + path("p2.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("added      u21"), std::string::npos) << r.out;
+  r = run("evaluate " + path("d2.json") + " " + path("p2.json") + " --travel-table " + path("road.csv"));
+  EXPECT_EQ(r.code, 0) << r.out;  // the new plan holds on the new day with the road times
+  const std::string with_table = r.out;
+  r = run("evaluate " + path("d2.json") + " " + path("p2.json"));
+  EXPECT_NE(r.out, with_table) << "the default times score the plan alike: the table was not used";
+  // A table without the added user's row: refused, naming the user.
+  r = run("matrix " + ex + " --detour 1.1 -o " + path("road20.csv"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("replan " + ex + " " + path("plan.json") + " --travel-table " + path("road20.csv") + " --now 07:30 --add " +
+          add + " --max-iterations 300 --day-out " + path("d3.json") + " -o " + path("p3.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("no column for user \"u21\""), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("p3.json")));
+  // --osrm needs lat/lng, and an http:// URL.
+  r = run("matrix " + std::string(NCTD_SOURCE_DIR) + "/examples/worked-example.json --osrm http://127.0.0.1:1 -o " +
+          path("w.csv"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("lat/lng"), std::string::npos) << r.out;
+  r = run("matrix " + ex + " --osrm https://example.org -o " + path("w.csv"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("http://host"), std::string::npos) << r.out;
+}
+
 TEST_F(Cli, ADropoffDaySolvesAndEvaluatesInDropoffTerms) {
   const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/dropoff-example.json";
   CliRun r = run("solve " + ex + " --method milp -o " + path("plan.json"));

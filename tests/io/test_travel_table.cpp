@@ -111,29 +111,73 @@ class TravelTableFile : public ::testing::Test {
   fs::path dir_;
 };
 
+// Day nodes named as a table keys them: "facility", then user ids.
+std::vector<std::string> ids(size_t nodes) {
+  std::vector<std::string> out = {"facility"};
+  for (size_t i = 1; i < nodes; ++i) out.push_back("u" + std::to_string(i));
+  return out;
+}
+
 TEST_F(TravelTableFile, FormatFollowsTheContentNotTheName) {
   const TravelMatrix want(2, {0, 2, 3, 0});
-  EXPECT_EQ(load_travel_table(write("table.txt", "  \n {\"code\": \"Ok\", \"durations\": [[0, 120], [180, 0]]}"), 2),
-            want);
-  EXPECT_EQ(load_travel_table(write("table.json", "0,2\n3,0\n"), 2), want);
+  EXPECT_EQ(
+      load_travel_table(write("table.txt", "  \n {\"code\": \"Ok\", \"durations\": [[0, 120], [180, 0]]}"), ids(2)),
+      want);
+  EXPECT_EQ(load_travel_table(write("table.json", "0,2\n3,0\n"), ids(2)), want);
 }
 
 TEST_F(TravelTableFile, ErrorsNameTheFileAndTheSizeTheDayNeeds) {
   const std::string osrm = write("t.json", R"({"code": "Ok", "durations": [[0, 60], [60, 0]]})");
-  expect_error([&] { load_travel_table(osrm, 5); }, osrm,
+  expect_error([&] { load_travel_table(osrm, ids(5)); }, osrm,
                "OSRM travel table is 2 x 2; this day needs 5 x 5 (the facility, then its 4 users in the day file's "
                "order)");
   const std::string csv = write("t.csv", "0,1,2\n1,0,2\n2,2,0\n");
-  expect_error([&] { load_travel_table(csv, 2); }, csv, "CSV travel table is 3 x 3; this day needs 2 x 2");
+  expect_error([&] { load_travel_table(csv, ids(2)); }, csv, "CSV travel table is 3 x 3; this day needs 2 x 2");
   const std::string bad = write("bad.csv", "0,1\n1,zero\n");
   try {
-    load_travel_table(bad, 2);
+    load_travel_table(bad, ids(2));
     ADD_FAILURE() << "accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "line 2, column 2: not a number: \"zero\" (in " + bad + ")");
   }
-  expect_error([&] { load_travel_table((dir_ / "missing.csv").string(), 2); }, (dir_ / "missing.csv").string(),
+  expect_error([&] { load_travel_table((dir_ / "missing.csv").string(), ids(2)); }, (dir_ / "missing.csv").string(),
                "cannot read");
+}
+
+// Issue 34: tables keyed by id, in any order; every id checked.
+TEST(IdKeyedTable, LabelledRowsAndColumnsInAnyOrderGiveTheDaysOrder) {
+  // The day: facility, a, b. Travel: facility->a 5, facility->b 8, a->facility 5.5, a->b 4, b->facility 8,
+  // b->a 4.25.
+  const TravelMatrix want(3, {0, 5, 8, 5.5, 0, 4, 8, 4.25, 0});
+  const std::vector<std::string> day = {"facility", "a", "b"};
+  // Columns b, facility, a; rows a, b, facility; a corner cell.
+  EXPECT_EQ(parse_csv_table_for("from\\to,b,facility,a\na,4,5.5,0\nb,0,8,4.25\nfacility,8,0,5\n", day), want);
+  // Labelled columns, unlabelled rows in the columns' order (no corner).
+  EXPECT_EQ(parse_csv_table_for("b,facility,a\n0,8,4.25\n8,0,5\n4,5.5,0\n", day), want);
+  // ... and with a corner cell over unlabelled rows.
+  EXPECT_EQ(parse_csv_table_for("from,b,facility,a\n0,8,4.25\n8,0,5\n4,5.5,0\n", day), want);
+  // The day-file order: no header, or a header of indices.
+  EXPECT_EQ(parse_csv_table_for("0,5,8\n5.5,0,4\n8,4.25,0\n", day), want);
+  EXPECT_EQ(parse_csv_table_for(",0,1,2\n0,5,8\n5.5,0,4\n8,4.25,0\n", day), want);
+  // A roster-wide table: ids the day does not have are ignored.
+  EXPECT_EQ(parse_csv_table_for(",facility,a,z,b\nfacility,0,5,1,8\nz,1,1,0,1\na,5.5,0,1,4\nb,8,4.25,1,0\n", day),
+            want);
+}
+
+TEST(IdKeyedTable, AHeaderWhoseIdsDoNotMatchTheDayIsRefusedNamingTheMissingOne) {
+  const std::vector<std::string> day = {"facility", "a", "b"};
+  // Two ids swapped used to be taken in day-file order; now the ids decide, so a typo is caught.
+  expect_error([&] { parse_csv_table_for("from,facility,a,c\n0,5,8\n5.5,0,4\n8,4.25,0\n", day); }, "line 1",
+               "no column for user \"b\"");
+  expect_error([&] { parse_csv_table_for(",facility,a,b\nfacility,0,5,8\nb,8,4.25,0\n", day); }, "",
+               "no row for user \"a\"");
+  expect_error([&] { parse_csv_table_for(",facility,a,a\nfacility,0,5,8\na,5.5,0,4\n", day); }, "line 1, column 4",
+               "column \"a\" again (first at line 1, column 3)");
+  expect_error([&] { parse_csv_table_for(",facility,a,b\nfacility,0,5,8\na,5.5,0,4\na,8,4.25,0\n", day); },
+               "line 4, column 1", "row \"a\" again");
+  expect_error([&] { parse_csv_table_for(",facility,a,b\nfacility,0,5,8\na,5.5,0,x\nb,8,4.25,0\n", day); },
+               "line 3, column 4", "not a number: \"x\"");
+  expect_error([&] { parse_csv_table_for("0,5\n5,0\n", day); }, "", "this day needs 3 x 3");
 }
 
 }  // namespace
