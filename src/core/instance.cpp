@@ -76,9 +76,22 @@ void validate_spec(const InstanceSpec& s) {
     require_utf8(u.name, at + ".name");
     require_utf8(u.notes, at + ".notes");
     require_utf8(u.vehicle, at + ".vehicle");
+    for (const auto& [key, value] : u.extra) {
+      require_utf8(key, at + ".extra");
+      require_utf8(value, at + ".extra." + key);
+    }
   }
-  for (size_t k = 0; k < s.vehicles.size(); ++k)
-    require_utf8(s.vehicles[k].id, "vehicles[" + std::to_string(k) + "].id");
+  for (size_t k = 0; k < s.vehicles.size(); ++k) {
+    const VehicleSpec& v = s.vehicles[k];
+    const std::string at = "vehicles[" + std::to_string(k) + "]";
+    require_utf8(v.id, at + ".id");
+    require_utf8(v.driver, at + ".driver");
+    for (const auto& [key, value] : v.extra) {
+      require_utf8(key, at + ".extra");
+      require_utf8(value, at + ".extra." + key);
+    }
+  }
+  require_utf8(s.date, "date");
   for (size_t k = 0; k < s.incompatible.size(); ++k) {
     require_utf8(s.incompatible[k].first, "incompatible[" + std::to_string(k) + "][0]");
     require_utf8(s.incompatible[k].second, "incompatible[" + std::to_string(k) + "][1]");

@@ -13,6 +13,7 @@
 // file's times without editing the spec.
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -57,6 +58,9 @@ struct UserSpec {
   std::string notes;               // free text for the dispatcher and drivers (nctd import); travels to every output
   std::optional<double> max_ride;  // SPEC §8: this user's ride limit (replaces params.max_ride)
   std::string vehicle;             // SPEC §8 Locks: the vehicle that must serve this user ("": any)
+  // docs/PROBLEM.md §7 "extra": text the day carries for people (a roster's columns nctd does not interpret:
+  // address, phone, ...), by column name; shown by the reports, ignored by the evaluator and every solver.
+  std::map<std::string, std::string> extra{};
   bool operator==(const UserSpec&) const = default;
 };
 
@@ -67,6 +71,8 @@ struct VehicleSpec {
   // docs/PROBLEM.md, shifts: the vehicle leaves the facility no earlier than available_from and is back by
   // available_until (minutes; absent: no bound).
   std::optional<double> available_from = std::nullopt, available_until = std::nullopt;
+  std::string driver{};                        // the driver's name, for the driver sheet ("": not given)
+  std::map<std::string, std::string> extra{};  // as UserSpec::extra: a fleet's columns nctd does not interpret
   bool operator==(const VehicleSpec&) const = default;
 };
 
@@ -80,6 +86,7 @@ struct VehicleShift {
 
 struct InstanceSpec {
   std::string name;
+  std::string date{};  // the calendar day as YYYY-MM-DD (nctd import --date), "" when not known; for people only
   Direction direction = Direction::Pickup;
   CoordKind coords = CoordKind::None;
   std::optional<Point> facility;

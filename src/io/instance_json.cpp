@@ -1,7 +1,10 @@
 #include "io/instance_json.h"
 
+#include <map>
+
 #include "core/errors.h"
 #include "core/param_fields.h"
+#include "io/attendance.h"
 #include "io/build_instance.h"
 #include "io/files.h"
 #include "io/json_fields.h"
@@ -35,6 +38,24 @@ std::optional<std::pair<CoordKind, Point>> read_location(const ObjectReader& obj
   return std::make_pair(kind, Point{va, vb});
 }
 
+// "extra": an object of text by name (docs/PROBLEM.md §7), for people; nctd reads nothing in it.
+std::map<std::string, std::string> read_extra(const json& j, const std::string& path) {
+  if (!j.is_object())
+    throw InputError(path, "expected an object of texts ({\"address\": \"...\"}), got " + describe(j));
+  std::map<std::string, std::string> extra;
+  for (const auto& [key, value] : j.items()) {
+    if (key.empty()) throw InputError(path, "a key is empty: every extra text needs a name");
+    extra.emplace(key, read_string(value, path_key(path, key)));
+  }
+  return extra;
+}
+
+json extra_json(const std::map<std::string, std::string>& extra) {
+  json j = json::object();
+  for (const auto& [key, value] : extra) j[key] = value;
+  return j;
+}
+
 // All locations must be of the kind the first one has (SPEC §7).
 class CoordKindCheck {
  public:
@@ -61,7 +82,7 @@ UserSpec read_user(const json& j, const std::string& path, CoordKindCheck& coord
   const char* bound_key = dropoff ? "depart_after" : "arrive_by";
   ObjectReader obj(j, path,
                    {"id", "name", "lat", "lng", "x", "y", time_key, bound_key, "task", "wheelchair", "window", "seats",
-                    "notes", "max_ride", "vehicle"});
+                    "notes", "max_ride", "vehicle", "extra"});
   UserSpec u;
   u.id = read_string(obj.require("id"), obj.path_of("id"));
   if (auto* v = obj.find("name")) u.name = read_string(*v, obj.path_of("name"));
@@ -82,17 +103,21 @@ UserSpec read_user(const json& j, const std::string& path, CoordKindCheck& coord
   if (auto* v = obj.find("notes")) u.notes = read_string(*v, obj.path_of("notes"));
   if (auto* v = obj.find("max_ride")) u.max_ride = read_number(*v, obj.path_of("max_ride"));
   if (auto* v = obj.find("vehicle")) u.vehicle = read_string(*v, obj.path_of("vehicle"));
+  if (auto* v = obj.find("extra")) u.extra = read_extra(*v, obj.path_of("extra"));
   return u;
 }
 
 VehicleSpec read_vehicle(const json& j, const std::string& path) {
-  ObjectReader obj(j, path, {"id", "wheelchair_seats", "normal_seats", "available_from", "available_until"});
+  ObjectReader obj(j, path,
+                   {"id", "wheelchair_seats", "normal_seats", "available_from", "available_until", "driver", "extra"});
   VehicleSpec v;
   v.id = read_string(obj.require("id"), obj.path_of("id"));
   v.wheelchair_seats = read_int(obj.require("wheelchair_seats"), obj.path_of("wheelchair_seats"));
   v.normal_seats = read_int(obj.require("normal_seats"), obj.path_of("normal_seats"));
   if (auto* t = obj.find("available_from")) v.available_from = read_time(*t, obj.path_of("available_from"));
   if (auto* t = obj.find("available_until")) v.available_until = read_time(*t, obj.path_of("available_until"));
+  if (auto* t = obj.find("driver")) v.driver = read_string(*t, obj.path_of("driver"));
+  if (auto* t = obj.find("extra")) v.extra = read_extra(*t, obj.path_of("extra"));
   return v;
 }
 
@@ -139,11 +164,17 @@ json location_json(CoordKind kind, const Point& p) {
 
 InstanceSpec parse_instance(const json& j) {
   check_format(j, kInstanceFormat);
-  ObjectReader top(
-      j, "",
-      {"format", "name", "direction", "facility", "users", "vehicles", "incompatible", "params", "travel_minutes"});
+  ObjectReader top(j, "",
+                   {"format", "name", "date", "direction", "facility", "users", "vehicles", "incompatible", "params",
+                    "travel_minutes"});
   InstanceSpec s;
   s.name = read_string(top.require("name"), "name");
+  if (auto* d = top.find("date")) {
+    s.date = read_string(*d, "date");
+    const auto day = parse_date(s.date);
+    if (!day || format_date(*day) != s.date)
+      throw InputError("date", "expected a date as YYYY-MM-DD, got \"" + s.date + "\"");
+  }
   if (auto* d = top.find("direction")) {
     const std::string text = read_string(*d, "direction");
     if (text == "dropoff")
@@ -218,6 +249,7 @@ Instance load_instance(const std::string& path, const LoadOptions& options) {
 
 json instance_to_json(const InstanceSpec& s) {
   json j = {{"format", kInstanceFormat}, {"name", s.name}};
+  if (!s.date.empty()) j["date"] = s.date;
   const bool dropoff = s.direction == Direction::Dropoff;
   if (dropoff) j["direction"] = "dropoff";
   if (s.facility && s.coords != CoordKind::None) j["facility"] = location_json(s.coords, *s.facility);
@@ -238,6 +270,7 @@ json instance_to_json(const InstanceSpec& s) {
     if (!u.notes.empty()) ju["notes"] = u.notes;
     if (u.max_ride) ju["max_ride"] = number_value(*u.max_ride);
     if (!u.vehicle.empty()) ju["vehicle"] = u.vehicle;
+    if (!u.extra.empty()) ju["extra"] = extra_json(u.extra);
     users.push_back(std::move(ju));
   }
   j["users"] = std::move(users);
@@ -246,6 +279,8 @@ json instance_to_json(const InstanceSpec& s) {
     json jv = {{"id", v.id}, {"wheelchair_seats", v.wheelchair_seats}, {"normal_seats", v.normal_seats}};
     if (v.available_from) jv["available_from"] = time_value(*v.available_from);
     if (v.available_until) jv["available_until"] = time_value(*v.available_until);
+    if (!v.driver.empty()) jv["driver"] = v.driver;
+    if (!v.extra.empty()) jv["extra"] = extra_json(v.extra);
     vehicles.push_back(std::move(jv));
   }
   j["vehicles"] = std::move(vehicles);
