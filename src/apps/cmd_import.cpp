@@ -23,6 +23,7 @@ Action add_import_command(CLI::App& app) {
     std::string format = "roster";
     io::VrptwRequest vrptw;
     std::string output;
+    bool quiet = false;
   };
   auto args = std::make_shared<Args>();
   io::RosterRequest& r = args->request;
@@ -31,12 +32,17 @@ Action add_import_command(CLI::App& app) {
       "Make a day (nctd-instance/1 JSON) from spreadsheets saved as CSV (UTF-8, with or without BOM, or with\n"
       "--encoding cp932 the Shift-JIS that Excel in Japan saves as plain \"CSV\"; a header\n"
       "row; columns in any order). Roster: id, pickup, arrive_by, task (minutes) required; lat + lng (or x + y\n"
-      "in km); optional name, wheelchair (yes/no), seats (default 1), notes (free text, kept in every output),\n"
-      "max_ride (minutes), vehicle (a fleet id the user must ride in). --direction dropoff: an afternoon roster\n"
-      "with dropoff and depart_after in place of pickup and arrive_by (docs/DROPOFF.md).\n"
-      "Times HH:MM or HH:MM:SS. Fleet: id, wheelchair_seats, normal_seats. Pairs (users who must not ride\n"
-      "together): a, b. Every problem of every file is reported at once, by file, line and column, and nothing\n"
-      "is written then (exit 2). docs/IMPORT.md\n"
+      "in km); optional name, wheelchair (yes/no, y/n, true/false, 1/0, はい/いいえ, ○/×), seats (default 1),\n"
+      "notes (free text, kept in every output), max_ride (minutes), vehicle (a fleet id the user must ride in),\n"
+      "days (the weekdays or dates the user comes: mon wed fri, 月水金, 2026-12-24;2026-12-28; empty: every\n"
+      "day; with --date only that day's users are kept). --direction dropoff: an afternoon roster with dropoff\n"
+      "and depart_after in place of pickup and arrive_by (docs/DROPOFF.md). Times HH:MM or HH:MM:SS.\n"
+      "Fleet: id, wheelchair_seats, normal_seats; optional available_from, available_until, driver (the name\n"
+      "on the driver sheet). Pairs (users who must not ride together): a, b. Any other column of the roster or\n"
+      "the fleet (address, phone, ...) is kept as text in the day (\"extra\") and shown on the driver sheets and\n"
+      "in the CSV export; the columns kept are listed on stderr; --strict refuses them instead.\n"
+      "Every problem of every file is reported at once, by file, line and column, and nothing is written then\n"
+      "(exit 2). docs/IMPORT.md\n"
       "--format solomon|vrplib: a VRPTW benchmark file instead (Solomon / Gehring-Homberger text, or CVRPTW in\n"
       "VRPLIB form): customers become users c<number> with explicit windows, service times as tasks, demands as\n"
       "seats; the file's fleet; the total distance as objective. docs/VRPTW.md");
@@ -69,6 +75,12 @@ Action add_import_command(CLI::App& app) {
        {"sjis", io::TextEncoding::Cp932}},
       "roster: the CSV files' encoding: utf-8 (default) or cp932 (also shift_jis, sjis: Windows-31J, Excel's plain "
       "\"CSV\" in Japan), converted by iconv; a file with a UTF-8 byte-order mark is read as UTF-8");
+  cmd->add_flag("--strict", r.strict,
+                "roster: an unknown column is an error naming it (default: kept as extra text, and listed)");
+  cmd->add_option("--date", r.date,
+                  "roster: the day, YYYY-MM-DD: keep only the users whose days column includes it (its weekday or "
+                  "the date; an empty cell: every day); recorded in the day file");
+  cmd->add_flag("-q,--quiet", args->quiet, "print nothing but errors");
   add_choice(*cmd, "--direction", r.direction, {{"pickup", Direction::Pickup}, {"dropoff", Direction::Dropoff}},
              "pickup (morning, default) or dropoff (afternoon)");
   CLI::Option* output = cmd->add_option("-o,--output", args->output, "write the day here ('-' for stdout)")->required();
@@ -78,6 +90,7 @@ Action add_import_command(CLI::App& app) {
            {std::pair{!args->request.fleet.empty(), "--fleet"}, std::pair{!args->request.pairs.empty(), "--pairs"},
             std::pair{!args->request.facility.empty(), "--facility"},
             std::pair{args->request.direction != Direction::Pickup, "--direction"},
+            std::pair{args->request.strict, "--strict"}, std::pair{!args->request.date.empty(), "--date"},
             std::pair{args->request.encoding != io::TextEncoding::Utf8, "--encoding"}})
         if (given) throw InputError(flag, std::string(flag) + " is for a roster; a VRPTW file gives its own");
       io::VrptwRequest v = args->vrptw;
@@ -87,7 +100,7 @@ Action add_import_command(CLI::App& app) {
       auto target = given_output(*output, "-o", args->output, {v.path});
       const InstanceSpec spec = io::import_vrptw(v);
       target->write(io::instance_to_json(spec).dump(2) + "\n");
-      if (!target->is_stdout())
+      if (!target->is_stdout() && !args->quiet)
         fmt::print(stderr, "wrote {} ({} customers, {} vehicles of {} seats{})\n", target->path(), spec.users.size(),
                    spec.vehicles.size(), spec.vehicles.front().normal_seats,
                    spec.travel_minutes ? ", distances as a matrix" : "");
@@ -99,9 +112,12 @@ Action add_import_command(CLI::App& app) {
     std::vector<std::string> inputs = {args->request.roster, args->request.fleet};
     if (!args->request.pairs.empty()) inputs.push_back(args->request.pairs);
     auto target = given_output(*output, "-o", args->output, inputs);  // checked before reading anything
-    const InstanceSpec spec = io::import_roster(args->request);
+    io::RosterImportNotes notes;
+    const InstanceSpec spec = io::import_roster(args->request, &notes);
     target->write(io::instance_to_json(spec).dump(2) + "\n");
-    if (!target->is_stdout())
+    if (!args->quiet)
+      for (const std::string& line : notes.lines) fmt::print(stderr, "import: {}\n", line);
+    if (!target->is_stdout() && !args->quiet)
       fmt::print(stderr, "wrote {} ({} users, {} vehicles, {} incompatible pairs)\n", target->path(), spec.users.size(),
                  spec.vehicles.size(), spec.incompatible.size());
     return int(kExitOk);

@@ -12,9 +12,11 @@
 #include "core/clock.h"
 #include "core/errors.h"
 #include "core/utf8.h"
+#include "io/attendance.h"
 #include "io/build_instance.h"
 #include "io/csv.h"
 #include "io/files.h"
+#include "io/yes_no.h"
 
 namespace nctd::io {
 
@@ -68,26 +70,72 @@ std::string read_roster_text(const std::string& path, TextEncoding encoding) {
   return text;
 }
 
+// The known column a kept one is likely a typo of ("wheelchiar": wheelchair), or "": edit distance at most a
+// quarter of the name's length (bytes), so that short names (x, y) hint at nothing.
+std::string near_known(const std::string& name, const std::vector<std::string>& known) {
+  std::string best;
+  size_t best_distance = (name.size() + 1) / 4 + 1;
+  for (const std::string& k : known) {
+    std::vector<size_t> row(k.size() + 1);
+    for (size_t j = 0; j <= k.size(); ++j) row[j] = j;
+    for (size_t i = 1; i <= name.size(); ++i) {
+      size_t diagonal = row[0];
+      row[0] = i;
+      for (size_t j = 1; j <= k.size(); ++j) {
+        const size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (name[i - 1] == k[j - 1] ? 0 : 1)});
+        diagonal = up;
+      }
+    }
+    if (row[k.size()] < best_distance) best_distance = row[k.size()], best = k;
+  }
+  return best;
+}
+
 // One CSV file with a header: the known columns, which are required, and each row's cells by column name.
+// The other columns are kept as extra text (issue 34) when `keep_unknown`, and are errors otherwise.
 class Table {
  public:
   Table(const std::string& path, TextEncoding encoding, const std::vector<std::string>& known,
-        const std::vector<std::string>& required, Problems& problems)
+        const std::vector<std::string>& required, Problems& problems, bool keep_unknown = false,
+        const std::vector<std::string>& other_direction = {})
       : file_(std::filesystem::path(path).filename().string()) {
     const std::vector<CsvRow> rows = parse_csv(read_roster_text(path, encoding), path);
     if (rows.empty()) {
       problems.add(file_, 1, "", "empty: a header row is needed (" + join(known) + ")");
       return;
     }
+    std::set<std::string> extra_names;  // lowered: "Phone" and "phone" are one column twice
     for (size_t c = 0; c < rows[0].fields.size(); ++c) {
-      const std::string name = lower(trim(rows[0].fields[c]));
-      if (std::find(known.begin(), known.end(), name) == known.end())
+      const std::string as_headed = trim(rows[0].fields[c]);
+      const std::string name = lower(as_headed);
+      const bool is_known = std::find(known.begin(), known.end(), name) != known.end();
+      // The other direction's times are never extra text: the roster is for the other --direction, or mixes both.
+      const bool other = std::find(other_direction.begin(), other_direction.end(), name) != other_direction.end();
+      if (other) {
+        problems.add(file_, 1, name, "unknown column: a time of the other --direction (known: " + join(known) + ")");
+      } else if (!is_known && keep_unknown && name.empty()) {
+        // A column without a header: nothing to call it by. Fine while empty (spreadsheets leave such columns).
+        for (size_t i = 1; i < rows.size(); ++i)
+          if (c < rows[i].fields.size() && !trim(rows[i].fields[c]).empty()) {
+            problems.add(file_, rows[i].line, "#" + std::to_string(c + 1),
+                         "\"" + trim(rows[i].fields[c]) +
+                             "\" is in a column without a header: give the column a name (kept as extra text then)");
+            break;
+          }
+      } else if (!is_known && keep_unknown) {
+        if (!extra_names.insert(name).second)
+          problems.add(file_, 1, as_headed, "appears twice in the header");
+        else
+          extra_.emplace_back(as_headed, c), hints_.push_back(near_known(name, known));
+      } else if (!is_known) {
         problems.add(file_, 1, name.empty() ? "#" + std::to_string(c + 1) : name,
                      "unknown column (known: " + join(known) + ")");
-      else if (index_.count(name))
+      } else if (index_.count(name)) {
         problems.add(file_, 1, name, "appears twice in the header");
-      else
+      } else {
         index_[name] = c;
+      }
     }
     for (const std::string& r : required)
       if (!index_.count(r)) problems.add(file_, 1, r, "required column missing");
@@ -108,6 +156,25 @@ class Table {
     const auto it = index_.find(column);
     return it == index_.end() ? "" : trim(row.fields[it->second]);
   }
+  // The columns kept as extra text, as headed, in file order; and a row's non-empty cells of them.
+  std::vector<std::string> extra_columns() const {
+    std::vector<std::string> names;
+    for (const auto& [name, c] : extra_) names.push_back(name);
+    return names;
+  }
+  // The same, each with the known column it may be a typo of: "wheelchiar (wheelchair?)".
+  std::vector<std::string> extra_columns_hinted() const {
+    std::vector<std::string> names = extra_columns();
+    for (size_t i = 0; i < names.size(); ++i)
+      if (!hints_[i].empty()) names[i] += " (" + hints_[i] + "?)";
+    return names;
+  }
+  std::map<std::string, std::string> extra(const CsvRow& row) const {
+    std::map<std::string, std::string> cells;
+    for (const auto& [name, c] : extra_)
+      if (std::string text = trim(row.fields[c]); !text.empty()) cells.emplace(name, std::move(text));
+    return cells;
+  }
 
  private:
   static std::string join(const std::vector<std::string>& v) {
@@ -117,6 +184,8 @@ class Table {
   }
   std::string file_;
   std::map<std::string, size_t> index_;
+  std::vector<std::pair<std::string, size_t>> extra_;
+  std::vector<std::string> hints_;  // per extra column: a known column it is close to, or ""
   std::vector<CsvRow> rows_;
 };
 
@@ -155,21 +224,60 @@ Point facility_of(const std::string& text, CoordKind kind, Problems& p) {
   return {*a, *b};
 }
 
+// The notes as lines for the dispatcher: the columns kept as extra text (a typo shows here), and the days.
+void describe(RosterImportNotes& n, const Table& roster_table, const Table& fleet_table, const std::string& day,
+              const std::optional<Date>& date) {
+  const std::string &roster = roster_table.file(), &fleet = fleet_table.file();
+  const auto list = [](const std::vector<std::string>& names) {
+    std::string s;
+    for (const std::string& x : names) s += (s.empty() ? "" : ", ") + x;
+    return s;
+  };
+  std::string kept;
+  if (!n.roster_extra.empty()) kept += roster + ": " + list(roster_table.extra_columns_hinted());
+  if (!n.fleet_extra.empty())
+    kept += (kept.empty() ? "" : "; ") + fleet + ": " + list(fleet_table.extra_columns_hinted());
+  if (!kept.empty())
+    n.lines.push_back("kept as extra text (not read by nctd; --strict refuses unknown columns): " + kept);
+  if (date && n.has_days)
+    n.lines.push_back("--date " + day + " (" + weekday_name(*date) + "): " + std::to_string(n.listed - n.absent) +
+                      " of " + std::to_string(n.listed) + " users come that day; " + std::to_string(n.absent) +
+                      " left out");
+  else if (date)
+    n.lines.push_back("--date " + day + ": " + roster + " has no days column; every user comes");
+  else if (n.has_days)
+    n.lines.push_back(roster + " has a days column: every user kept; --date YYYY-MM-DD keeps that day's users only");
+}
+
 }  // namespace
 
-InstanceSpec import_roster(const RosterRequest& r) {
+InstanceSpec import_roster(const RosterRequest& r, RosterImportNotes* notes_out) {
   Problems p;
+  RosterImportNotes notes;
   InstanceSpec spec;
-  spec.name = r.name.empty() ? std::filesystem::path(r.roster).stem().string() : r.name;
+  std::optional<Date> date;
+  if (!r.date.empty()) {
+    date = parse_date(trim(r.date));
+    if (!date)
+      p.lines.push_back("--date: \"" + r.date + "\" is not a date (YYYY-MM-DD)");
+    else
+      spec.date = format_date(*date);
+  }
+  // The day's name: the roster file's, and its date when one is given (two days of one roster differ).
+  spec.name = !r.name.empty()
+                  ? r.name
+                  : std::filesystem::path(r.roster).stem().string() + (spec.date.empty() ? "" : "-" + spec.date);
   require_utf8_name(spec.name, r.name, r.roster);
   // A drop-off roster has the requested home arrival and the time each user is ready to leave instead.
   spec.direction = r.direction;
   const bool dropoff = r.direction == Direction::Dropoff;
   const std::string time_col = dropoff ? "dropoff" : "pickup", bound_col = dropoff ? "depart_after" : "arrive_by";
-  const Table roster(r.roster, r.encoding,
-                     {"id", "name", "lat", "lng", "x", "y", time_col, bound_col, "task", "wheelchair", "seats", "notes",
-                      "max_ride", "vehicle"},
-                     {"id", time_col, bound_col, "task"}, p);
+  const Table roster(
+      r.roster, r.encoding,
+      {"id", "name", "lat", "lng", "x", "y", time_col, bound_col, "task", "wheelchair", "seats", "notes", "max_ride",
+       "vehicle", "days"},
+      {"id", time_col, bound_col, "task"}, p, !r.strict,
+      dropoff ? std::vector<std::string>{"pickup", "arrive_by"} : std::vector<std::string>{"dropoff", "depart_after"});
   const bool latlng = roster.has("lat") || roster.has("lng");
   const bool planar = roster.has("x") || roster.has("y");
   if (latlng && planar)
@@ -185,6 +293,8 @@ InstanceSpec import_roster(const RosterRequest& r) {
 
   std::map<std::string, int> line_of;  // user id -> roster line
   std::vector<int> user_lines;
+  std::set<std::string> absent;  // the users --date leaves out
+  notes.has_days = roster.has("days");
   for (const CsvRow& row : roster.rows()) {
     UserSpec u;
     u.id = roster.cell(row, "id");
@@ -215,21 +325,41 @@ InstanceSpec import_roster(const RosterRequest& r) {
       p.add(roster.file(), row.line, "task", "\"" + roster.cell(row, "task") + "\" is not minutes (a number >= 0)");
     else
       u.task = *task;
-    const std::string w = lower(roster.cell(row, "wheelchair"));
-    if (w == "yes" || w == "y" || w == "true" || w == "1")
-      u.wheelchair = true;
-    else if (!(w.empty() || w == "no" || w == "n" || w == "false" || w == "0"))
-      p.add(roster.file(), row.line, "wheelchair", "\"" + w + "\" is not yes/no (true/false, 1/0, y/n)");
+    if (const std::string w = roster.cell(row, "wheelchair"); !w.empty()) {
+      if (const auto yes = parse_yes_no(w))
+        u.wheelchair = *yes;
+      else
+        p.add(roster.file(), row.line, "wheelchair", "\"" + w + "\" is not yes/no (accepted: " + kYesNoForms + ")");
+    }
     if (!roster.cell(row, "seats").empty())
       if (auto s = count_cell(roster, row, "seats", p, 1)) u.seats = *s;
+    // The days the user comes (empty: every day); with --date, a user who does not come that day is left out.
+    bool comes = true;
+    if (const std::string days = roster.cell(row, "days"); !days.empty()) {
+      std::string why;
+      if (const auto attendance = parse_attendance(days, why); !attendance)
+        p.add(roster.file(), row.line, "days", "\"" + days + "\": " + why);
+      else
+        comes = !date || attendance->attends(*date);
+    }
+    u.extra = roster.extra(row);
+    ++notes.listed;
+    if (!comes) {
+      absent.insert(u.id);
+      ++notes.absent;
+      continue;
+    }
     spec.users.push_back(std::move(u));
     user_lines.push_back(row.line);
   }
   if (roster.rows().empty()) p.add(roster.file(), 1, "", "no users: the roster has a header only");
+  if (date && !roster.rows().empty() && spec.users.empty())
+    p.lines.push_back("--date " + spec.date + " (" + weekday_name(*date) + "): no user of " + roster.file() +
+                      " comes that day (column days)");
 
   const Table fleet(r.fleet, r.encoding,
-                    {"id", "wheelchair_seats", "normal_seats", "available_from", "available_until"},
-                    {"id", "wheelchair_seats", "normal_seats"}, p);
+                    {"id", "wheelchair_seats", "normal_seats", "available_from", "available_until", "driver"},
+                    {"id", "wheelchair_seats", "normal_seats"}, p, !r.strict);
   std::set<std::string> vehicle_ids;
   for (const CsvRow& row : fleet.rows()) {
     VehicleSpec v;
@@ -243,6 +373,8 @@ InstanceSpec import_roster(const RosterRequest& r) {
     // The vehicle's shift (docs/PROBLEM.md), each end optional: an empty cell is no bound.
     v.available_from = time_cell(fleet, row, "available_from", p, false);
     v.available_until = time_cell(fleet, row, "available_until", p, false);
+    v.driver = fleet.cell(row, "driver");
+    v.extra = fleet.extra(row);
     spec.vehicles.push_back(v);
   }
   if (fleet.rows().empty()) p.add(fleet.file(), 1, "", "no vehicles: the fleet has a header only");
@@ -261,7 +393,8 @@ InstanceSpec import_roster(const RosterRequest& r) {
           ok = false;
         }
       if (ok && a == b) p.add(pairs.file(), row.line, "b", "a user cannot be incompatible with itself");
-      if (ok && a != b) spec.incompatible.emplace_back(a, b);
+      // A pair with a user who does not come that day (--date) says nothing about the day.
+      if (ok && a != b && !absent.count(a) && !absent.count(b)) spec.incompatible.emplace_back(a, b);
     }
   }
   spec.facility = facility_of(r.facility, spec.coords, p);
@@ -285,6 +418,10 @@ InstanceSpec import_roster(const RosterRequest& r) {
     }
     throw InputError("import", what + where);
   }
+  notes.roster_extra = roster.extra_columns();
+  notes.fleet_extra = fleet.extra_columns();
+  describe(notes, roster, fleet, spec.date, date);
+  if (notes_out) *notes_out = std::move(notes);
   return spec;
 }
 

@@ -166,18 +166,22 @@ TEST(Roster, ACp932RosterGivesTheDayItsUtf8TwinGives) {
   }
   TempDir tmp("roster-cp932-bad");
   r.encoding = TextEncoding::Cp932;
-  // "はい" (yes) in CP932 as a wheelchair value: named by line and column, and shown converted.
+  // "多分" (maybe) in CP932 as a wheelchair value: named by line and column, and shown converted.
   r.roster = tmp.write("bad.csv",
                        "id,lat,lng,pickup,arrive_by,task,wheelchair\r\nu1,36.4,139.0,08:30,09:30,3,no\r\n"
-                       "u2,36.4,139.0,08:30,09:30,3,\x82\xcd\x82\xa2\r\n");
+                       "u2,36.4,139.0,08:30,09:30,3,\x91\xbd\x95\xaa\r\n");
   r.pairs.clear();
   try {
     import_roster(r);
     FAIL() << "accepted";
   } catch (const InputError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("bad.csv line 3, column wheelchair: \"はい\" is not yes/no"), std::string::npos) << what;
+    EXPECT_NE(what.find("bad.csv line 3, column wheelchair: \"多分\" is not yes/no"), std::string::npos) << what;
   }
+  // "はい" (yes) in CP932 reads as yes (issue 34).
+  r.roster = tmp.write(
+      "yes.csv", "id,lat,lng,pickup,arrive_by,task,wheelchair\r\nu1,36.4,139.0,08:30,09:30,3,\x82\xcd\x82\xa2\r\n");
+  EXPECT_TRUE(import_roster(r).users[0].wheelchair);
 }
 
 TEST(Clock, SecondsOnlyWhenAsked) {
@@ -233,6 +237,7 @@ TEST(Roster, EveryBrokenRowOfEveryFileIsReportedAtOnce) {
   r.fleet = dir.write("fleet.csv", "id,wheelchair_seats,normal_seats\ncar1,1,four\n");
   r.pairs = dir.write("pairs.csv", "a,b\nu1,u9\n");
   r.facility = "36.3895";
+  r.strict = true;  // without it, colour is kept as extra text (tests/io/test_import_columns.cpp)
   try {
     import_roster(r);
     FAIL() << "accepted";
