@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "core/clock.h"
 #include "report/plan_view.h"
@@ -52,6 +53,13 @@ std::string clock(double minutes) { return format_clock(minutes); }
 std::string route_name(const RouteRow& r) { return r.vehicle.empty() ? "(no vehicle)" : r.vehicle; }
 
 std::string who(const StopRow& s) { return s.name.empty() ? s.user : s.name + " (" + s.user + ")"; }
+
+// The day's extra texts (address, phone, ...: docs/PROBLEM.md §7) as "key: value · key: value", escaped.
+std::string extra_text(const std::map<std::string, std::string>& extra) {
+  std::string s;
+  for (const auto& [key, value] : extra) s += (s.empty() ? "" : " · ") + html_escape(key) + ": " + html_escape(value);
+  return s;
+}
 
 // The map: homes and the facility projected to the page (lat/lng: equirectangular about the facility,
 // which keeps distances true to a few per mille over a town), routes as closed polylines.
@@ -198,11 +206,16 @@ std::string sheets(const PlanView& v) {
   std::string s;
   for (size_t r = 0; r < v.routes.size(); ++r) {
     const RouteRow& route = v.routes[r];
+    // The driver's name and the vehicle's own extra texts (the fleet file's), then the day's date, if given.
+    std::string more;
+    if (!route.driver.empty()) more += " · driver: <span class=\"driver\">" + html_escape(route.driver) + "</span>";
+    if (!route.extra.empty()) more += " · " + extra_text(route.extra);
+    if (!v.date.empty()) more += " · " + html_escape(v.date);
     s += fmt::format(
         "<section class=\"sheet\" data-route=\"{}\">\n<h2><span class=\"swatch\" style=\"background:{}\"></span>"
-        "Driver sheet: {} <small>({} seats)</small></h2>\n<p>Leave the facility at <b>{}</b>; back by <b>{}</b> "
+        "Driver sheet: {} <small>({} seats){}</small></h2>\n<p>Leave the facility at <b>{}</b>; back by <b>{}</b> "
         "({} {}). {} user{}, OT {:.1f} min.</p>\n",
-        r, route_colour(static_cast<int>(r)), html_escape(route_name(route)), route.seats, clock(route.leaves),
+        r, route_colour(static_cast<int>(r)), html_escape(route_name(route)), route.seats, more, clock(route.leaves),
         clock(route.returns), v.dropoff ? "not before" : "latest", clock(route.due), route.users,
         route.users == 1 ? "" : "s", route.ot);
     s += v.dropoff ? "<table class=\"stops\">\n<tr><th>#</th><th>home at</th><th>user</th><th>wheelchair</th>"
@@ -214,7 +227,8 @@ std::string sheets(const PlanView& v) {
       s += fmt::format(
           "<tr class=\"user\" data-user=\"{}\"><td>{}</td><td><b>{}</b></td><td>{}</td><td>{}</td><td>{}</td>"
           "<td>{}-{}</td><td>{:.0f} min</td><td>{}</td></tr>\n",
-          html_escape(st.user), st.order, clock(st.pickup), html_escape(who(st)),
+          html_escape(st.user), st.order, clock(st.pickup),
+          html_escape(who(st)) + (st.extra.empty() ? "" : "<div class=\"extra\">" + extra_text(st.extra) + "</div>"),
           st.wheelchair ? (st.seats > 1 ? fmt::format("yes ({} seats)", st.seats) : std::string("yes"))
                         : (st.seats > 1 ? fmt::format("({} seats)", st.seats) : std::string()),
           clock(st.window_open), clock(st.window_open), clock(st.window_close), st.ride, html_escape(st.notes));
@@ -232,7 +246,7 @@ th,td{border:1px solid #ccc;padding:3px 8px;text-align:left;vertical-align:top}
 .kpi th{background:#f3f3f3}.ok{color:#080;font-weight:bold}.bad{color:#c00;font-weight:bold}
 .swatch{display:inline-block;width:.9em;height:.9em;margin-right:.4em;vertical-align:middle}
 .legend span{cursor:pointer;margin-right:1em;white-space:nowrap}.note{color:#666}
-.dim{opacity:.15}svg{max-width:100%;height:auto}.sheet{margin-top:2em}
+.dim{opacity:.15}svg{max-width:100%;height:auto}.sheet{margin-top:2em}.extra{font-size:.85em;color:#444}
 @media print{.screen{display:none}.sheet{break-before:page}body{margin:0}}
 )";
 
@@ -254,7 +268,8 @@ document.body.setAttribute('data-ready', '1');
 
 std::string html_report(const Instance& inst, const Solution& sol, const Evaluation& ev) {
   const PlanView v = plan_view(inst, ev);
-  const std::string title = "Transport plan: " + (v.day.empty() ? std::string("(unnamed day)") : v.day);
+  std::string title = "Transport plan: " + (v.day.empty() ? std::string("(unnamed day)") : v.day);
+  if (!v.date.empty() && v.day.find(v.date) == std::string::npos) title += " (" + v.date + ")";
   std::string s = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
                   html_escape(title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n";
   s += "<h1>" + html_escape(title) + "</h1>\n";
@@ -270,10 +285,11 @@ std::string html_report(const Instance& inst, const Solution& sol, const Evaluat
     for (int node : v.unassigned) {
       const UserSpec& spec = inst.user(node);
       const std::string& id = spec.id;
-      s += fmt::format("<li class=\"user\" data-user=\"{}\">{}{}{}</li>\n", html_escape(id),
-                       html_escape(spec.name.empty() ? id : spec.name + " (" + id + ")"),
-                       spec.wheelchair ? " · wheelchair" : "",
-                       spec.notes.empty() ? "" : " · " + html_escape(spec.notes));
+      s +=
+          fmt::format("<li class=\"user\" data-user=\"{}\">{}{}{}{}</li>\n", html_escape(id),
+                      html_escape(spec.name.empty() ? id : spec.name + " (" + id + ")"),
+                      spec.wheelchair ? " · wheelchair" : "", spec.notes.empty() ? "" : " · " + html_escape(spec.notes),
+                      spec.extra.empty() ? "" : " · " + extra_text(spec.extra));
     }
     s += "</ul>\n";
   }

@@ -17,6 +17,7 @@ double route_bound(const Instance& inst, const std::vector<int>& users) {
 PlanView plan_view(const Instance& inst, const Evaluation& ev) {
   PlanView v;
   v.day = inst.name();
+  v.date = inst.spec().date;
   v.dropoff = inst.is_dropoff();
   v.facility = inst.spec().facility;
   v.coords = inst.coords();
@@ -30,6 +31,8 @@ PlanView plan_view(const Instance& inst, const Evaluation& ev) {
     if (r.vehicle != kNoVehicle) {
       used[static_cast<size_t>(r.vehicle)] = true;
       row.vehicle = inst.vehicle_id(r.vehicle);
+      row.driver = inst.vehicle(r.vehicle).driver;
+      row.extra = inst.vehicle(r.vehicle).extra;
       row.seats = fmt::format("{}W+{}N", inst.wheelchair_seats(r.vehicle), inst.normal_seats(r.vehicle));
     } else {
       row.seats = "-";
@@ -54,6 +57,7 @@ PlanView plan_view(const Instance& inst, const Evaluation& ev) {
       stop.user = spec.id;
       stop.name = spec.name;
       stop.notes = spec.notes;
+      stop.extra = spec.extra;
       stop.wheelchair = spec.wheelchair;
       stop.seats = spec.seats;
       stop.pickup = s.pickups[p];

@@ -4,6 +4,7 @@
 // pickup, the window, and each user's ride. The HTML report, the CSV schedule
 // and the GeoJSON export are all written from this view, so they agree with
 // each other and with the evaluator (whose schedule they copy, never redo).
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@ struct StopRow {
   int order = 0;  // 1-based position in the route
   int node = 0;   // the user's node (1..N)
   std::string user, name, notes;
+  std::map<std::string, std::string> extra;  // the day's extra texts for the user (address, phone, ...)
   bool wheelchair = false;
   int seats = 1;
   double pickup = 0;  // the planned pickup (drop-off days: home arrival; the evaluator's schedule)
@@ -30,7 +32,9 @@ struct StopRow {
 struct RouteRow {
   std::string vehicle;  // the vehicle's id ("" when the route names none)
   int vehicle_index = -1;
-  std::string seats;  // "2W+4N", or "-" without a vehicle
+  std::string driver;                        // the vehicle's driver, if the day names one
+  std::map<std::string, std::string> extra;  // the vehicle's extra texts
+  std::string seats;                         // "2W+4N", or "-" without a vehicle
   int users = 0;
   double leaves = 0, returns = 0;  // departure from and return to the facility
   double due = 0;  // the latest allowed return (min TG - beta); drop-off days: the earliest allowed departure
@@ -39,6 +43,7 @@ struct RouteRow {
 
 struct PlanView {
   std::string day;               // the instance's name
+  std::string date;              // its calendar date (YYYY-MM-DD), "" when the day has none
   bool dropoff = false;          // a drop-off day: stops are drop-offs, `due` the earliest departure
   std::vector<RouteRow> routes;  // the non-empty routes, in the plan's order
   std::vector<StopRow> stops;    // route by route, in visiting order

@@ -183,6 +183,60 @@ TEST(ScheduleCsv, OneRowPerStopQuotedWhereNeededAndReadableBack) {
   EXPECT_EQ(rows[3].fields[13], "cane, needs a hand");
 }
 
+// Issue 34: the day's extra texts (a roster's address, phone, ...) and the vehicles' drivers reach the CSV
+// schedule and the driver sheets; a day without them keeps the columns above.
+Instance day_with_extras() {
+  InstanceSpec s = named_day().spec();
+  s.users[0].extra = {{"address", "前橋市大手町1-1"}, {"phone", "027-000-0001"}};
+  s.users[2].extra = {{"phone", "=1+1"}, {"order", "third"}};  // a formula is neutralised; order is a column
+  s.vehicles[0].driver = "田中 <次郎>";
+  s.vehicles[0].extra = {{"plate", "群馬 500"}};
+  s.date = "2026-12-24";
+  return io::build_instance(s);
+}
+
+TEST(ScheduleCsv, ExtraTextsAndTheDriverFollowTheNotes) {
+  const Instance inst = day_with_extras();
+  Solution sol;
+  sol.routes = {{0, {1, 2}}};  // c and d unassigned
+  const std::vector<io::CsvRow> rows = io::parse_csv(schedule_csv(inst, evaluate(inst, sol)), "schedule.csv");
+  ASSERT_EQ(rows.size(), 5u);
+  const std::vector<std::string> more = {"driver", "address", "extra.order", "phone"};
+  ASSERT_EQ(rows[0].fields.size(), 14u + more.size());
+  for (size_t c = 0; c < more.size(); ++c) EXPECT_EQ(rows[0].fields[14 + c], more[c]);
+  EXPECT_EQ(rows[1].fields[2], "a");
+  EXPECT_EQ(rows[1].fields[14], "田中 <次郎>");
+  EXPECT_EQ(rows[1].fields[15], "前橋市大手町1-1");
+  EXPECT_EQ(rows[1].fields[17], "027-000-0001");
+  EXPECT_EQ(rows[2].fields[15], "");  // b has none
+  EXPECT_EQ(rows[3].fields[2], "c");  // unassigned: no driver
+  EXPECT_EQ(rows[3].fields[14], "");
+  EXPECT_EQ(rows[3].fields[16], "third");
+  EXPECT_EQ(rows[3].fields[17], "'=1+1");
+  for (const io::CsvRow& row : rows) EXPECT_EQ(row.fields.size(), 18u);
+}
+
+TEST(HtmlReport, TheDriverSheetShowsTheDriverAndEachUsersExtraTexts) {
+  const Instance inst = day_with_extras();
+  const Solution sol = worked_plan();
+  const std::string page = html_report(inst, sol, evaluate(inst, sol));
+  EXPECT_NE(
+      page.find("Driver sheet: v1 <small>(1W+2N seats) · driver: <span class=\"driver\">田中 &lt;次郎&gt;</span> · "
+                "plate: 群馬 500 · 2026-12-24</small>"),
+      std::string::npos)
+      << page;
+  EXPECT_NE(page.find("Tanaka &lt;Hanako&gt; (a)<div class=\"extra\">address: 前橋市大手町1-1 · phone: "
+                      "027-000-0001</div>"),
+            std::string::npos);
+  EXPECT_NE(page.find("<title>Transport plan: worked-example (2026-12-24)</title>"), std::string::npos);
+  EXPECT_EQ(page.find("<次郎>"), std::string::npos);
+  // Without extras the sheet is as before.
+  const Instance plain = named_day();
+  const std::string before = html_report(plain, sol, evaluate(plain, sol));
+  EXPECT_EQ(before.find("class=\"extra\">"), std::string::npos);
+  EXPECT_EQ(before.find("driver:"), std::string::npos);
+}
+
 TEST(Csv, FieldsAreQuotedOnlyWhenTheyMustBe) {
   EXPECT_EQ(io::csv_field("plain"), "plain");
   EXPECT_EQ(io::csv_field("a,b"), "\"a,b\"");
