@@ -1036,6 +1036,70 @@ TEST_F(Cli, ImportReadsCp932RostersWithEncodingCp932) {
   EXPECT_NE(r.out.find("cp932"), std::string::npos) << r.out;
 }
 
+// Issue 34: a dispatcher's roster (examples/roster-extra/: Japanese yes/no and headers, a days column, an address
+// and a phone column, a fleet with drivers) imports for one date; the kept columns are listed (not with -q), reach
+// the day file, the CSV export and the driver sheet; --strict refuses them by name.
+TEST_F(Cli, ImportKeepsExtraColumnsFiltersByDateAndStrictRefuses) {
+  const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/roster-extra/";
+  const std::string files = ex + "roster.csv --fleet " + ex + "fleet.csv --facility 36.3895,139.0634";
+  CliRun r = run("import " + files + " --date 2026-12-24 -o " + path("day.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* expected :
+       {"import: kept as extra text (not read by nctd; --strict refuses unknown columns): roster.csv: 住所, phone\n",
+        "import: --date 2026-12-24 (Thu): 2 of 3 users come that day; 1 left out\n",
+        "(2 users, 1 vehicles, 0 incompatible pairs)"})
+    EXPECT_NE(r.out.find(expected), std::string::npos) << expected << " in " << r.out;
+  const nlohmann::json day = nlohmann::json::parse(nctd::testing::read_file(path("day.json")));
+  EXPECT_EQ(day["name"], "roster-2026-12-24");
+  EXPECT_EQ(day["date"], "2026-12-24");
+  ASSERT_EQ(day["users"].size(), 2u);
+  EXPECT_EQ(day["users"][0]["id"], "u2");
+  EXPECT_EQ(day["users"][0]["extra"], nlohmann::json({{"phone", "090-1111-2222"}}));
+  EXPECT_EQ(day["users"][1]["extra"], nlohmann::json({{"住所", "高崎市東町3"}}));
+  EXPECT_EQ(day["vehicles"][0]["driver"], "田中 次郎");
+  r = run("solve " + path("day.json") + " --method insertion -q -o " + path("plan.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("export " + path("day.json") + " " + path("plan.json") + " --format csv -o " + path("plan.csv"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string csv = nctd::testing::read_file(path("plan.csv"));
+  EXPECT_NE(csv.find(",facility_arrival,notes,driver,phone,住所\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",田中 次郎,090-1111-2222,\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",田中 次郎,,高崎市東町3\n"), std::string::npos) << csv;
+  r = run("report " + path("day.json") + " " + path("plan.json") + " -o " + path("report.html"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string page = nctd::testing::read_file(path("report.html"));
+  EXPECT_NE(page.find("driver: <span class=\"driver\">田中 次郎</span>"), std::string::npos);
+  EXPECT_NE(page.find("<div class=\"extra\">phone: 090-1111-2222</div>"), std::string::npos);
+  EXPECT_NE(page.find("<div class=\"extra\">住所: 高崎市東町3</div>"), std::string::npos);
+
+  // Without --date: all three, and the note that --date would filter; -q: nothing but the day.
+  r = run("import " + files + " -o " + path("all.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("roster.csv has a days column: every user kept; --date YYYY-MM-DD"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(3 users,"), std::string::npos) << r.out;
+  r = run("import " + files + " -q -o " + path("quiet.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(nctd::testing::read_file(path("quiet.json")), nctd::testing::read_file(path("all.json")));
+
+  r = run("import " + files + " --strict -o " + path("strict.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("roster.csv line 1, column 住所: unknown column"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("roster.csv line 1, column phone: unknown column"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("strict.json")));
+  r = run("import " + files + " --date 2026-12-32 -o " + path("bad.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--date: \"2026-12-32\" is not a date"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("bad.json")));
+  r = run("import --format solomon " + std::string(NCTD_TEST_DATA) + "/vrptw/C101.txt --date 2026-12-24 -o " +
+          path("c.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--date is for a roster"), std::string::npos) << r.out;
+  r = run("import --help");
+  for (const char* flag : {"--strict", "--date", "days", "はい/いいえ", "driver"})
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flag << " in " << r.out;
+}
+
 TEST_F(Cli, ImportReadsCrOnlyLineEnds) {
   const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/roster/";
   // Excel for Mac's "CSV (Macintosh)": CR alone ends each line.
