@@ -58,8 +58,11 @@ std::optional<double> number(const std::string& s) {
 
 // A roster file's text as UTF-8: converted from CP932 when asked (issue 31, item 14); in UTF-8, a file that is
 // not (Excel in Japan saves plain "CSV" as Shift-JIS) is refused with its line and what to do.
-std::string read_roster_text(const std::string& path, TextEncoding encoding) {
-  const std::string text = read_text_file(path);
+// A file the request carries as text (the service's POST /import) is not read from disk.
+std::string read_roster_text(const std::string& path, const RosterRequest& request) {
+  const TextEncoding encoding = request.encoding;
+  const auto given = request.texts.find(path);
+  const std::string text = given != request.texts.end() ? given->second : read_text_file(path);
   if (encoding != TextEncoding::Utf8) return to_utf8(text, encoding, path);
   const std::string_view body = std::string_view(text).substr(text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0);
   if (!looks_utf16(body))  // UTF-16: the CSV reader says so
@@ -96,11 +99,11 @@ std::string near_known(const std::string& name, const std::vector<std::string>& 
 // The other columns are kept as extra text (issue 34) when `keep_unknown`, and are errors otherwise.
 class Table {
  public:
-  Table(const std::string& path, TextEncoding encoding, const std::vector<std::string>& known,
+  Table(const std::string& path, const RosterRequest& request, const std::vector<std::string>& known,
         const std::vector<std::string>& required, Problems& problems, bool keep_unknown = false,
         const std::vector<std::string>& other_direction = {})
       : file_(std::filesystem::path(path).filename().string()) {
-    const std::vector<CsvRow> rows = parse_csv(read_roster_text(path, encoding), path);
+    const std::vector<CsvRow> rows = parse_csv(read_roster_text(path, request), path);
     if (rows.empty()) {
       problems.add(file_, 1, "", "empty: a header row is needed (" + join(known) + ")");
       return;
@@ -273,7 +276,7 @@ InstanceSpec import_roster(const RosterRequest& r, RosterImportNotes* notes_out)
   const bool dropoff = r.direction == Direction::Dropoff;
   const std::string time_col = dropoff ? "dropoff" : "pickup", bound_col = dropoff ? "depart_after" : "arrive_by";
   const Table roster(
-      r.roster, r.encoding,
+      r.roster, r,
       {"id", "name", "lat", "lng", "x", "y", time_col, bound_col, "task", "wheelchair", "seats", "notes", "max_ride",
        "vehicle", "days"},
       {"id", time_col, bound_col, "task"}, p, !r.strict,
@@ -357,7 +360,7 @@ InstanceSpec import_roster(const RosterRequest& r, RosterImportNotes* notes_out)
     p.lines.push_back("--date " + spec.date + " (" + weekday_name(*date) + "): no user of " + roster.file() +
                       " comes that day (column days)");
 
-  const Table fleet(r.fleet, r.encoding,
+  const Table fleet(r.fleet, r,
                     {"id", "wheelchair_seats", "normal_seats", "available_from", "available_until", "driver"},
                     {"id", "wheelchair_seats", "normal_seats"}, p, !r.strict);
   std::set<std::string> vehicle_ids;
@@ -383,7 +386,7 @@ InstanceSpec import_roster(const RosterRequest& r, RosterImportNotes* notes_out)
       p.add(roster.file(), user_lines[i], "vehicle", "\"" + spec.users[i].vehicle + "\" is no vehicle of the fleet");
 
   if (!r.pairs.empty()) {
-    const Table pairs(r.pairs, r.encoding, {"a", "b"}, {"a", "b"}, p);
+    const Table pairs(r.pairs, r, {"a", "b"}, {"a", "b"}, p);
     for (const CsvRow& row : pairs.rows()) {
       const std::string a = pairs.cell(row, "a"), b = pairs.cell(row, "b");
       bool ok = true;

@@ -20,6 +20,7 @@
 // Times are HH:MM or HH:MM:SS (or minutes since midnight as a number). Every
 // problem of every file is found in one pass and reported together, each
 // named by file, line and column; nothing is written when there is one.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,9 @@ struct RosterRequest {
   TextEncoding encoding = TextEncoding::Utf8;
   bool strict = false;  // an unknown column is an error (as before issue 34), not kept as extra text
   std::string date;     // YYYY-MM-DD: keep only the users whose `days` include it ("": everyone)
+  // Files given as text, by the path that names them above (and in the messages): read from here rather than
+  // from disk (the service's POST /import, which reads no file of its host).
+  std::map<std::string, std::string> texts;
 };
 
 // What the import did beyond the day itself, for the command to tell the dispatcher.
