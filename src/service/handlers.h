@@ -10,7 +10,11 @@
 //   POST /replan    {"instance", "plan", "now"[, "cancel", "add", "min_gain", "method", "options"]}
 //                   -> {"day": the new day, "plan": its plan with "changes"}
 //   POST /report    {"instance", "solution"}                               -> the HTML report
-//   GET  /methods   the registry: each method with its options, their types, defaults and help
+//   POST /import    {"roster", "fleet", "facility"[, "pairs", ...]} (CSV texts) -> the day (service/transfer.h)
+//   POST /export    {"instance"[, "plan"], "format"[, "weights", "lossy"]}  -> GeoJSON, CSV, VROOM or VRPLIB
+//   GET  /methods   the registry: each method with its options, their types, typed defaults and help, and
+//                   for the learned methods the server's models (or why they are unavailable)
+// The async jobs (POST /jobs, GET and DELETE /jobs/ID) run prepare_solve and run_solve (service/jobs.h).
 //
 // Errors are {"error": {"kind", "path", "message", "status"}}: the message
 // is the CLI's, the status the error's own (core/errors.h): 400 for text
@@ -18,7 +22,14 @@
 // a fault of nctd.
 #include <atomic>
 #include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
+
+#include "core/instance.h"
+#include "core/progress.h"
+#include "engine/solve.h"
 
 namespace nctd::service {
 
@@ -34,6 +45,9 @@ struct Reply {
 
 struct Limits {
   double max_time_limit_s = 30;  // a solve's --time-limit is capped here (and set to it when absent)
+  // --models-dir: where the learned methods' models are, by name (service/models_dir.h); "": none, and the
+  // learned methods are refused (422) and listed unavailable.
+  std::string models_dir;
 };
 
 // The server's bound on the POST work: /solve and /replan call enter() once
@@ -53,8 +67,28 @@ struct Gate {
 Reply handle_post(const std::string& path, const std::string& body, const Limits& limits,
                   const std::atomic<bool>* cancel, const Gate& gate = {});
 
-// GET /methods.
-Reply methods_reply();
+// GET /methods (models_dir: Limits::models_dir).
+Reply methods_reply(const std::string& models_dir = "");
+
+// A solve request (POST /solve's body, and POST /jobs') read and checked, ready to run: the day built, the
+// method resolved, its options read and capped at limits.max_time_limit_s, the named model resolved.
+struct PreparedSolve {
+  std::shared_ptr<const Instance> day;
+  engine::SolveRequest request;
+  std::vector<std::string> notes;  // what the service did to the request (a capped limit, the default method)
+  std::string instance;            // the day's name and size, for the access log
+  int users = -1;
+};
+// Throws the error a bad request is answered with (SyntaxError 400, InputError 422).
+PreparedSolve prepare_solve(const std::string& body, const Limits& limits);
+// Solves it: POST /solve's reply body. cancel as handle_post's; progress gets the engine's events (steady, at
+// most one per progress_interval_s).
+nlohmann::json run_solve(const PreparedSolve& prepared, const std::atomic<bool>* cancel,
+                         const ProgressFn& progress = {}, double progress_interval_s = 1);
+
+// The error reply for the exception being handled (call inside a catch block): its kind and status are the
+// error's own (core/errors.h), as handle_post's.
+Reply current_error_reply();
 
 // The error reply for a status and message (for the server's own errors: 401, 404, 413, 503).
 Reply error_reply(int status, const std::string& kind, const std::string& message, const std::string& path = "");
