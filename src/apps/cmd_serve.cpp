@@ -57,12 +57,18 @@ Action add_serve_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "serve",
       "Serve nctd over HTTP with JSON (docs/SERVICE.md): POST /check (a day), /solve, /evaluate, /replan,\n"
-      "/report; GET /health, /methods. Bodies and replies are the SPEC §7 documents; errors are JSON with the\n"
-      "CLI's messages (400 not JSON, 422 a rule broken, 401 no token, 413 too large, 503 busy, with\n"
-      "Retry-After). At most --workers POST requests run at once and --queue wait; every solve's time limit is\n"
-      "capped at --max-time-limit; a solve whose client hangs up is stopped. SIGINT/SIGTERM stops the solves\n"
-      "under way (each answers with its best plan, status interrupted) and exits once every accepted request\n"
-      "is answered. One JSON line per request goes to the access log (--log, '-' for stderr).");
+      "/report, /import (roster and fleet CSV texts -> a day), /export (geojson, csv, vroom, vrplib); async\n"
+      "jobs: POST /jobs (a /solve body -> 202 and its id), GET /jobs/ID (status, progress, result), DELETE\n"
+      "/jobs/ID (cancel); GET /health, /methods, /openapi.json (the OpenAPI 3.1 document of all of these).\n"
+      "Bodies and replies are the SPEC §7 documents; errors are JSON with the CLI's messages (400 not JSON,\n"
+      "422 a rule broken, 401 no token, 404 no such path or job, 405 a known path with another method (Allow),\n"
+      "413 too large, 503 busy, with Retry-After). At most --workers POST requests and jobs run at once and\n"
+      "--queue wait; every solve's time limit is capped at --max-time-limit, every job's at --job-time-limit;\n"
+      "a solve whose client hangs up is stopped. The learned methods (model, am, pomo, amdkd) need\n"
+      "--models-dir: a request names a model by its directory's name there (\"options\": {\"model\": NAME}).\n"
+      "SIGINT/SIGTERM stops the solves and jobs under way (each answers with its best plan, status interrupted)\n"
+      "and exits once every accepted request is answered. One JSON line per request goes to the access log\n"
+      "(--log, '-' for stderr).");
   cmd->add_option("--host", args->options.host, "address to listen on")->capture_default_str();
   cmd->add_option("--port", args->options.port, "port (0: any free one, printed)")
       ->capture_default_str()
@@ -79,6 +85,15 @@ Action add_serve_command(CLI::App& app) {
                   "seconds: every solve's time limit is capped here (and set to it when a request gives none); "
                   "[0.01, 86400]")
       ->capture_default_str();
+  cmd->add_option("--job-time-limit", args->options.job_time_limit_s,
+                  "seconds: every async job's time limit is capped here (and set to it when a request gives none); "
+                  "[0.01, 86400]")
+      ->capture_default_str();
+  cmd->add_option("--models-dir", args->options.limits.models_dir,
+                  "a directory of trained models (one directory each, holding best.pt; e.g. the repository's "
+                  "models/): requests name one by its directory's name; without it the learned methods are "
+                  "unavailable")
+      ->check(CLI::ExistingDirectory);
   cmd->add_option("--request-timeout", args->options.request_timeout_s,
                   "seconds: a request's line and headers must arrive within this of the connection's start or its "
                   "last reply (else it is closed), its body within this of the headers plus 1 s per 64 KiB (else "
@@ -97,6 +112,7 @@ Action add_serve_command(CLI::App& app) {
     service::ServeOptions opt = args->options;
     check_finite_range(args->max_body_mb, 0.001, 1024, "--max-body-mb");
     check_finite_range(opt.limits.max_time_limit_s, 0.01, 86400, "--max-time-limit");
+    check_finite_range(opt.job_time_limit_s, 0.01, 86400, "--job-time-limit");
     if (!(std::isfinite(opt.request_timeout_s) && opt.request_timeout_s > 0 && opt.request_timeout_s <= 3600))
       throw InputError("--request-timeout",
                        "must be a number of seconds in (0, 3600], got " + detail::fmtnum(opt.request_timeout_s));
@@ -122,8 +138,9 @@ Action add_serve_command(CLI::App& app) {
     StopSignals signals;  // before any thread starts, so that every thread inherits the mask
     service::Server server(opt);
     const int port = server.bind();
-    fmt::print("nctd serve: listening on http://{}:{} ({} workers, queue {}{})\n", opt.host, port, opt.workers,
-               opt.queue, opt.token.empty() ? "" : ", bearer token required");
+    fmt::print("nctd serve: listening on http://{}:{} ({} workers, queue {}{}{})\n", opt.host, port, opt.workers,
+               opt.queue, opt.token.empty() ? "" : ", bearer token required",
+               opt.limits.models_dir.empty() ? "" : ", models from " + opt.limits.models_dir);
     std::fflush(stdout);
     std::atomic<bool> done{false};
     std::thread stopper([&server, &done] {

@@ -29,6 +29,8 @@
 #include "core/timestamp.h"
 #include "io/json_text.h"
 #include "service/connection_front.h"
+#include "service/jobs.h"
+#include "service/openapi.h"
 
 namespace nctd::service {
 
@@ -252,6 +254,14 @@ size_t raise_descriptor_limit() {
   return static_cast<size_t>(r.rlim_cur);
 }
 
+// A reply of a JSON document.
+Reply json_body(int status, const nlohmann::json& j) {
+  Reply r;
+  r.status = status;
+  r.body = io::dump_json(j, 2) + "\n";
+  return r;
+}
+
 // Whether the peer has closed its end (an orderly shutdown reads as 0 bytes).
 bool hung_up(int fd) {
   char c;
@@ -271,6 +281,7 @@ struct Server::Impl {
   std::condition_variable gate_free;
   int running = 0, waiting = 0;
   uint64_t next_ticket = 0, now_serving = 0;
+  std::set<uint64_t> abandoned;  // tickets of jobs cancelled while they waited: skipped in turn
 
   // The solves under way: their sockets (-1: unknown) and cancel flags, polled by the watcher.
   struct Watched {
@@ -283,28 +294,102 @@ struct Server::Impl {
   std::atomic<bool> listening_done{false};
   int listen_fd = -1;
 
+  // The async jobs (service/jobs.h): their threads use the gate above.
+  std::unique_ptr<Jobs> jobs;
+
   // Last, so that it is destroyed first: its lanes' threads use everything above.
   std::unique_ptr<ConnectionFront> front;
 
-  explicit Impl(ServeOptions o) : opt(std::move(o)) {}
+  explicit Impl(ServeOptions o) : opt(std::move(o)) {
+    JobOptions j;
+    j.kept = opt.jobs_kept;
+    j.kept_s = opt.job_kept_s;
+    jobs = std::make_unique<Jobs>(j, [this] { wake_gate(); });
+  }
 
-  // First come, first served: a request that must wait takes a ticket, and the tickets enter in order.
-  bool enter() {
-    std::unique_lock<std::mutex> lock(gate_mutex);
+  // POST /jobs: the request checked at once (a bad one is answered 4xx, as POST /solve's), a place taken in
+  // the pool (503 when full) and the job started; 202 with its id and Location.
+  void submit_job(const std::string& body, httplib::Response& res) {
+    Reply r;
+    try {
+      Limits limits = opt.limits;
+      limits.max_time_limit_s = opt.job_time_limit_s;
+      PreparedSolve prepared = prepare_solve(body, limits);
+      const Place place = admit();
+      if (!place.ok) {
+        res.set_header("Retry-After", "1");
+        send(res, error_reply(503, "busy", "every worker is busy and the queue is full; retry later"));
+        return;
+      }
+      r.instance = prepared.instance;
+      r.users = prepared.users;
+      JobSlot slot{[this, place](const std::atomic<bool>& cancel) {
+                     return place.waiting ? wait_turn(place.ticket, &cancel) : true;
+                   },
+                   [this] { leave(); }};
+      const std::string id = jobs->submit(std::move(prepared), std::move(slot));
+      const Reply accepted = json_body(202, {{"id", id}, {"status", "queued"}});
+      r.status = accepted.status;
+      r.body = accepted.body;
+      res.set_header("Location", "/jobs/" + id);
+    } catch (...) {
+      r = current_error_reply();
+    }
+    send(res, r);
+  }
+
+  // A place in the pool: at once (running), or a ticket to wait with (waiting); ok false: the queue is full.
+  struct Place {
+    bool ok = false, waiting = false;
+    uint64_t ticket = 0;
+  };
+  Place admit() {
+    std::lock_guard<std::mutex> lock(gate_mutex);
     if (running < opt.workers && waiting == 0) {
       ++running;
-      return true;
+      return {true, false, 0};
     }
-    if (waiting >= opt.queue) return false;
-    const uint64_t ticket = next_ticket++;
+    if (waiting >= opt.queue) return {};
     ++waiting;
-    gate_free.wait(lock, [&] { return running < opt.workers && now_serving == ticket; });
+    return {true, true, next_ticket++};
+  }
+  // The next ticket in turn, past those given up (under gate_mutex).
+  void next_in_turn() {
     ++now_serving;
+    while (abandoned.erase(now_serving)) ++now_serving;
+  }
+  // First come, first served: the tickets enter in order. False when cancel (a job's) was set first: its place
+  // is given up and the tickets behind it move on.
+  bool wait_turn(uint64_t ticket, const std::atomic<bool>* cancel) {
+    std::unique_lock<std::mutex> lock(gate_mutex);
+    gate_free.wait(lock,
+                   [&] { return (running < opt.workers && now_serving == ticket) || (cancel && cancel->load()); });
     --waiting;
+    if (cancel && cancel->load()) {
+      if (now_serving == ticket)
+        next_in_turn();
+      else
+        abandoned.insert(ticket);
+      lock.unlock();
+      gate_free.notify_all();
+      return false;
+    }
+    next_in_turn();
     ++running;
     lock.unlock();
     gate_free.notify_all();  // the next ticket may fit too
     return true;
+  }
+  bool enter() {
+    const Place p = admit();
+    if (!p.ok) return false;
+    if (p.waiting) wait_turn(p.ticket, nullptr);
+    return true;
+  }
+  // After a job's cancel flag is set: a job waiting for its turn sees it.
+  void wake_gate() {
+    { std::lock_guard<std::mutex> lock(gate_mutex); }
+    gate_free.notify_all();
   }
   void leave() {
     {
@@ -466,7 +551,8 @@ struct Server::Impl {
   }
 
   void post(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& reader) {
-    static const std::set<std::string> endpoints = {"/check", "/solve", "/evaluate", "/replan", "/report"};
+    static const std::set<std::string> endpoints = {"/check",  "/solve",  "/evaluate", "/replan",
+                                                    "/report", "/import", "/export",   "/jobs"};
     if (!endpoints.count(req.path)) {
       current_log.close_after = true;
       send(res, error_reply(404, "not_found", "no endpoint POST " + req.path));
@@ -514,6 +600,7 @@ struct Server::Impl {
       send(res, error_reply(503, "unavailable", "the service is shutting down"));
       return;
     }
+    if (req.path == "/jobs") return submit_job(body, res);
     std::atomic<bool> cancel{false};
     std::list<Watched>::iterator entry;
     bool watching = false;
@@ -609,11 +696,29 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
     // two ranges; found by fuzz_request). The request is httplib's own, not const: clearing its ranges is
     // what ignoring the header takes.
     const_cast<httplib::Request&>(req).ranges.clear();
-    if (req.method == "GET" || req.method == "HEAD" || req.method == "POST")
-      return httplib::Server::HandlerResponse::Unhandled;
+    // The document's table of paths and methods (service/openapi.h): a known path with another method is 405
+    // with Allow, an unknown one 404; both before any body is read.
+    const std::string allow = allowed_methods(req.path);
+    const bool plain = req.method == "GET" || req.method == "HEAD" || req.method == "POST";
+    if (allow.empty() && plain) return httplib::Server::HandlerResponse::Unhandled;  // 404 by the routes
+    if (allow.empty()) {
+      current_log.close_after = true;
+      m.send(res, error_reply(404, "not_found", "no endpoint " + req.method + " " + req.path));
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    const bool allowed = (", " + allow + ",").find(", " + req.method + ",") != std::string::npos;
+    if (allowed && req.method == "DELETE" &&
+        ((req.has_header("Content-Length") && req.get_header_value("Content-Length") != "0") ||
+         req.has_header("Transfer-Encoding"))) {
+      current_log.close_after = true;
+      m.send(res, error_reply(400, "http", "DELETE " + req.path + " takes no body"));
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    if (allowed) return httplib::Server::HandlerResponse::Unhandled;
     current_log.close_after = true;
-    res.set_header("Allow", "GET, HEAD, POST");
-    m.send(res, error_reply(405, "method_not_allowed", "method " + req.method + " is not allowed (GET, HEAD, POST)"));
+    res.set_header("Allow", allow);
+    m.send(res, error_reply(405, "method_not_allowed",
+                            "method " + req.method + " is not allowed for " + req.path + " (" + allow + ")"));
     return httplib::Server::HandlerResponse::Handled;
   });
   m.http.Get("/health", [&m](const httplib::Request&, httplib::Response& res) {
@@ -625,7 +730,26 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
     res.set_content(io::dump_json(j) + "\n", "application/json");
   });
   m.http.Get("/methods", [&m](const httplib::Request& req, httplib::Response& res) {
-    if (m.authorized(req, res)) m.send(res, methods_reply());
+    if (m.authorized(req, res)) m.send(res, methods_reply(m.opt.limits.models_dir));
+  });
+  m.http.Get("/openapi.json", [&m](const httplib::Request& req, httplib::Response& res) {
+    if (m.authorized(req, res)) m.send(res, json_body(200, openapi_document()));
+  });
+  m.http.Get(R"(/jobs/([^/]+))", [&m](const httplib::Request& req, httplib::Response& res) {
+    if (!m.authorized(req, res)) return;
+    const std::string id = req.matches[1];
+    if (const auto view = m.jobs->view(id))
+      m.send(res, json_body(200, *view));
+    else
+      m.send(res, error_reply(404, "not_found", "no job " + id + " (unknown, or finished and forgotten)"));
+  });
+  m.http.Delete(R"(/jobs/([^/]+))", [&m](const httplib::Request& req, httplib::Response& res) {
+    if (!m.authorized(req, res)) return;
+    const std::string id = req.matches[1];
+    if (const auto done = m.jobs->cancel(id))
+      m.send(res, json_body(done->first, done->second));
+    else
+      m.send(res, error_reply(404, "not_found", "no job " + id + " (unknown, or finished and forgotten)"));
   });
   // Every POST path takes the content-reader route, so that no body (of an unknown path either) is read by
   // httplib itself, unbounded when chunked.
@@ -703,6 +827,8 @@ void Server::run() {
   m.watcher = std::thread([&m] { m.watch_loop(); });
   m.http.listen_after_bind();  // returns after stop(), once the pool has answered every accepted request
   m.stopping.store(true);
+  m.jobs->stop_all();
+  m.jobs->join_all();
   m.listening_done.store(true);
   if (m.watcher.joinable()) m.watcher.join();
 }
@@ -714,6 +840,7 @@ void Server::stop() {
     std::lock_guard<std::mutex> lock(m.watch_mutex);
     for (Impl::Watched& w : m.watched) w.cancel->store(true);  // solves end now, with their best plan
   }
+  m.jobs->stop_all();
   m.http.stop();
 }
 

@@ -10,7 +10,9 @@
 //   - optional bearer-token auth (401; GET /health stays open);
 //   - stop(): the solves under way are stopped with their best plan so far
 //     and every accepted request is answered before run() returns;
-//   - one JSON line per request in the access log.
+//   - one JSON line per request in the access log;
+//   - async jobs (POST /jobs, GET and DELETE /jobs/ID) on the same workers, and GET /openapi.json, whose
+//     table of paths gives a known path asked with another method 405 and Allow.
 #include <atomic>
 #include <cstddef>
 #include <functional>
@@ -28,7 +30,12 @@ struct ServeOptions {
   int workers = 2;  // POST requests handled at once
   int queue = 8;    // POST requests waiting for a worker; one more is refused (503)
   size_t max_body_bytes = 8 << 20;
-  Limits limits;
+  Limits limits;  // the sync solves' cap (--max-time-limit) and the models directory (--models-dir)
+  // Async jobs (service/jobs.h): their time limit is capped here instead (--job-time-limit); finished jobs
+  // are kept at most jobs_kept of them and job_kept_s seconds.
+  double job_time_limit_s = 600;
+  size_t jobs_kept = 100;
+  double job_kept_s = 3600;
   std::string token;  // "": no auth
   // Connections are held by a front thread (epoll) while their request line and headers arrive, and only
   // then served on a thread: requests without a body (GET /health, /methods) on a lane of 2 threads of their

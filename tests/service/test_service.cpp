@@ -662,7 +662,7 @@ TEST(ServiceReliability, JsonIsReadWhateverTheContentTypeButAMultipartFormIs415)
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 415) << r->body;
   EXPECT_NE(r->body.find("application/json"), std::string::npos);
-  // TRACE and CONNECT with a body: 405 at once (was 408 after the read timeout).
+  // TRACE and CONNECT with a body: 405 at once (was 408 after the read timeout), with the path's own methods.
   for (const std::string method : {"TRACE", "CONNECT", "PUT", "DELETE"}) {
     Raw raw(live.port());
     const auto t0 = std::chrono::steady_clock::now();
@@ -670,7 +670,7 @@ TEST(ServiceReliability, JsonIsReadWhateverTheContentTypeButAMultipartFormIs415)
                               "\r\n\r\n" + day));
     const std::string reply = raw.read_all(3);
     EXPECT_EQ(status_of(reply), 405) << reply;
-    EXPECT_NE(reply.find("Allow: GET, HEAD, POST"), std::string::npos) << reply;
+    EXPECT_NE(reply.find("Allow: POST\r\n"), std::string::npos) << reply;
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
   }
   expect_healthy(live);
