@@ -9,8 +9,8 @@
 #   train-clustered-N    clustered days (AMDKD's cluster distribution), paper fleet, seeds 100001..
 #   train-clustered-N-tight  clustered days with one vehicle fewer than the paper's table, seeds 200001..
 #   train-uniform-N      uniform days (the paper's "synthetic" row), seeds 100001..
-#   train-uniform-N-tight    uniform days with one vehicle fewer, seeds 200001..
-# (Region days with one vehicle fewer are mostly infeasible for the generator, so tight region days are not made.)
+# (Region and uniform days with one vehicle fewer are often infeasible: the generator gives up on some seeds, e.g.
+# uniform-20-200007 with 4 vehicles, and a set cannot skip a seed; so only clustered days are made tight.)
 # The multi-region model trains on all of them; the region row on train-maebashi-sim-N; the synthetic row on
 # train-uniform-N. Test days (seeds 1..) are never training days. Resumable: rerun the same command to continue
 # (finished sets are kept, a set's journal resumes).
@@ -40,5 +40,4 @@ label "train-sakai-sim-$n.jsonl" --family sakai-sim --count "$region" --seed 100
 label "train-clustered-$n.jsonl" --family clustered --count "$other" --seed 100001
 label "train-uniform-$n.jsonl" --family uniform --count "$other" --seed 100001
 label "train-clustered-$n-tight.jsonl" --family clustered --count "$tight" --seed 200001 --vehicles $((vehicles - 1))
-label "train-uniform-$n-tight.jsonl" --family uniform --count "$tight" --seed 200001 --vehicles $((vehicles - 1))
 echo "$(date -u +%FT%TZ) done"

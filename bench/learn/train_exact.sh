@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Training runs of issue 33 on the proven-optimal labels of bench/learn/labels_exact.sh N (canonical route order):
 #   multi      the multi-region model meant for a city it never saw: maebashi-sim + sakai-sim + clustered +
-#              uniform days, paper fleets and one vehicle fewer (clustered, uniform); validation on 50 days of each
+#              uniform days, paper fleets and one vehicle fewer (clustered); validation on 50 days of each
 #   region     the paper's "real" row: maebashi-sim days only (validated on maebashi-sim)
 #   synthetic  the paper's "synthetic" row: uniform days only (validated on uniform)
 # All with every user's incompatibilities (--inc-all) and the fleet-aware state (--fleet-context); d_h 128, L = 3,
@@ -19,7 +19,7 @@ epochs=${6:-100}
 case $kind in
   multi)
     train=("$labels/train-maebashi-sim-$n.jsonl" "$labels/train-sakai-sim-$n.jsonl" "$labels/train-clustered-$n.jsonl"
-           "$labels/train-uniform-$n.jsonl" "$labels/train-clustered-$n-tight.jsonl" "$labels/train-uniform-$n-tight.jsonl")
+           "$labels/train-uniform-$n.jsonl" "$labels/train-clustered-$n-tight.jsonl")
     valid=(--valid "$labels/valid-maebashi-sim-$n.jsonl" --valid "$labels/valid-sakai-sim-$n.jsonl"
            --valid "$labels/valid-clustered-$n.jsonl" --valid "$labels/valid-uniform-$n.jsonl") ;;
   region) train=("$labels/train-maebashi-sim-$n.jsonl") valid=(--valid "$labels/valid-maebashi-sim-$n.jsonl") ;;

@@ -3,7 +3,9 @@
 // the shared evaluator first, so what they show is what `evaluate` reports.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <functional>
+#include <nlohmann/json.hpp>
 
 #include "apps/commands.h"
 #include "apps/output_options.h"
@@ -11,10 +13,13 @@
 #include "apps/weights_option.h"
 #include "core/evaluator.h"
 #include "io/exchange.h"
+#include "io/files.h"
 #include "io/instance_json.h"
+#include "io/json_text.h"
 #include "io/solution_json.h"
 #include "report/exports.h"
 #include "report/html.h"
+#include "search/relaxation.h"
 
 namespace nctd::cli {
 
@@ -48,6 +53,38 @@ int write_scored(const PlanArgs& args, const CLI::Option& output,
   return ev.feasible ? int(kExitOk) : int(kExitInfeasible);
 }
 
+// Why users are left out: the plan file's own `unassigned` entries (solve --allow-unassigned writes them), else
+// worked out here (search/relaxation.h, its 5 s budget) for a plan that leaves users out without saying why.
+report::ReportNotes report_notes(const Instance& inst, const Solution& sol, const std::string& plan_file) {
+  report::ReportNotes notes;
+  const nlohmann::json plan = io::parse_json_text(io::read_text_file(plan_file));
+  if (plan.is_object() && plan.contains("unassigned") && plan["unassigned"].is_array()) {
+    for (const nlohmann::json& u : plan["unassigned"]) {
+      if (!u.is_object() || !u.contains("user") || !u["user"].is_string()) continue;
+      report::LeftOut l{u["user"].get<std::string>(), u.value("reason", std::string()), {}};
+      if (u.contains("hints") && u["hints"].is_array())
+        for (const nlohmann::json& h : u["hints"])
+          if (h.is_object() && h.contains("detail") && h["detail"].is_string()) l.hints.push_back(h["detail"]);
+      notes.left_out.push_back(std::move(l));
+    }
+    if (plan.contains("unassigned_set_hint") && plan["unassigned_set_hint"].is_string())
+      notes.set_hint = plan["unassigned_set_hint"].get<std::string>();
+    return notes;
+  }
+  std::vector<bool> served(static_cast<size_t>(inst.num_nodes()), false);
+  for (const Route& r : sol.routes)
+    for (int u : r.users) served[static_cast<size_t>(u)] = true;
+  if (std::all_of(served.begin() + 1, served.end(), [](bool b) { return b; }) || inst.is_dropoff()) return notes;
+  const search::HintOutcome hints = search::relaxation_hints(inst, sol.routes);
+  for (const search::UnassignedUser& u : hints.users) {
+    report::LeftOut l{inst.user_id(u.user), u.reason, {}};
+    for (const search::RelaxationHint& h : u.hints) l.hints.push_back(h.detail);
+    notes.left_out.push_back(std::move(l));
+  }
+  notes.set_hint = hints.set_hint;
+  return notes;
+}
+
 }  // namespace
 
 Action add_report_command(CLI::App& app) {
@@ -58,17 +95,24 @@ Action add_report_command(CLI::App& app) {
       "the routes (a colour per vehicle; squares mark wheelchair users), a timeline per vehicle, and a sheet per\n"
       "driver (time, user, wheelchair, ready by = the window's opening, ride, notes), one page each in print.\n"
       "The plan is scored by the shared evaluator first; an infeasible plan is reported with its violations\n"
-      "(exit 1). Exit 0 feasible, 1 infeasible, 2 bad input.");
+      "(exit 1). A partial plan (users left out, every route within the rules) is shown as PARTIAL, each user\n"
+      "left out with the reason and what one change would admit them (from the plan file's `unassigned`, as\n"
+      "solve --allow-unassigned writes it, else worked out here), one change for them all where one exists,\n"
+      "and on the map. Exit 0 feasible, 1 infeasible or partial, 2 bad input.");
   add_plan_arguments(*cmd, *args);
   CLI::Option* output = cmd->add_option("-o,--output", args->output, "the HTML file to write ('-' for stdout)");
   output->required();
-  return [args, output] { return write_scored(*args, *output, report::html_report); };
+  return [args, output] {
+    return write_scored(*args, *output, [&](const Instance& inst, const Solution& sol, const Evaluation& ev) {
+      return report::html_report(inst, sol, ev, report_notes(inst, sol, args->solution));
+    });
+  };
 }
 
 Action add_export_command(CLI::App& app) {
   struct Args : PlanArgs {
     std::string format;
-    bool lossy = false;
+    bool lossy = false, excel = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -90,6 +134,9 @@ Action add_export_command(CLI::App& app) {
   cmd->add_option("--format", args->format, "geojson, csv (a plan), vroom or vrplib (the day)")
       ->required()
       ->check(CLI::IsMember({"geojson", "csv", "vroom", "vrplib"}));
+  cmd->add_flag("--excel", args->excel,
+                "csv: begin with a UTF-8 byte-order mark and end lines with CR LF, so that Excel (a Japanese "
+                "Windows included) opens names and addresses correctly instead of guessing Shift_JIS");
   cmd->add_flag("--lossy", args->lossy,
                 "vroom, vrplib: write the day without the rules the format cannot hold (listed on stderr)");
   CLI::Option* output = cmd->add_option("-o,--output", args->output, "the file to write ('-' for stdout)");
@@ -112,9 +159,15 @@ Action add_export_command(CLI::App& app) {
       return int(kExitOk);
     }
     if (args->lossy) throw InputError("--lossy", "applies to --format vroom or vrplib");
+    if (args->excel && args->format != "csv") throw InputError("--excel", "applies to --format csv");
     if (args->solution.empty()) throw InputError("solution", "--format " + args->format + " needs a plan file");
     return write_scored(*args, *output, [&](const Instance& inst, const Solution&, const Evaluation& ev) {
-      return args->format == "geojson" ? report::geojson_export(inst, ev) : report::schedule_csv(inst, ev);
+      if (args->format == "geojson") return report::geojson_export(inst, ev);
+      const std::string csv = report::schedule_csv(inst, ev);
+      if (!args->excel) return csv;
+      std::string excel = "\xEF\xBB\xBF";  // UTF-8 byte-order mark
+      for (char c : csv) excel += c == '\n' ? std::string("\r\n") : std::string(1, c);
+      return excel;
     });
   };
 }

@@ -164,7 +164,8 @@ Action add_solve_command(CLI::App& app) {
                  report.stop_reason == StopReason::Interrupted ? " before it was interrupted" : "", args->instance);
       return int(kExitNoSolution);
     }
-    emit_plan(inst, *report.solution, *report.evaluation, json_out, args->quiet, report.unassigned);
+    emit_plan(inst, *report.solution, *report.evaluation, json_out, args->quiet, report.unassigned,
+              report.unassigned_set_hint);
     if (report.status == Status::Interrupted) return int(kExitInterrupted);
     return plan_exit_code(*report.evaluation);
   };

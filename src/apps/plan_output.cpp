@@ -80,10 +80,11 @@ void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const
 
 void emit_plan(const Instance& inst, const Solution& sol, const Evaluation& ev,
                const std::optional<io::OutputTarget>& json_out, bool quiet,
-               const std::vector<search::UnassignedUser>& unassigned) {
+               const std::vector<search::UnassignedUser>& unassigned, const std::string& set_hint) {
   if (json_out) {
     nlohmann::json j = io::solution_to_json(inst, sol, ev);
     if (!unassigned.empty()) j["unassigned"] = engine::unassigned_json(inst, unassigned);
+    if (!set_hint.empty()) j["unassigned_set_hint"] = set_hint;
     json_out->write(j.dump(2) + "\n");
   }
   if (quiet) return;
@@ -99,6 +100,7 @@ void emit_plan(const Instance& inst, const Solution& sol, const Evaluation& ev,
                  std::end(search::kWindowShifts)[-1]);
     for (size_t i = 0; i < u.hints.size(); ++i) fmt::print(out, "{}{}\n", i == 0 ? " " : "    or ", u.hints[i].detail);
   }
+  if (!set_hint.empty()) fmt::print(out, "for them all at once: {}\n", set_hint);
 }
 
 int plan_exit_code(const Evaluation& ev) { return ev.feasible ? kExitOk : kExitInfeasible; }

@@ -22,10 +22,11 @@ void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const
 // and prints the plan (to stderr when the JSON goes to stdout, or not at all
 // when quiet).
 // A partial plan's unassigned users (solve --allow-unassigned) go into the
-// JSON as "unassigned" and are printed after the schedule with their hints.
+// JSON as "unassigned" and are printed after the schedule with their hints;
+// set_hint (one change for them all) as "unassigned_set_hint".
 void emit_plan(const Instance& inst, const Solution& sol, const Evaluation& ev,
                const std::optional<io::OutputTarget>& json_out, bool quiet,
-               const std::vector<search::UnassignedUser>& unassigned = {});
+               const std::vector<search::UnassignedUser>& unassigned = {}, const std::string& set_hint = "");
 
 // Exit code for a scored plan: 0 feasible, 1 infeasible.
 int plan_exit_code(const Evaluation& ev);

@@ -301,6 +301,7 @@ SolveReport solve(const Instance& inst, const SolveRequest& request) {
     const search::HintOutcome hints =
         search::relaxation_hints(inst, sol.routes, request.interrupt, search::kHintTimeBudgetS);
     report.unassigned = hints.users;
+    report.unassigned_set_hint = hints.set_hint;
     if (hints.truncated)
       report.notes.push_back("the relaxation hints stopped after " + std::to_string(int(search::kHintTimeBudgetS)) +
                              " s (or an interrupt): not every kind of change was tried for every user left out");

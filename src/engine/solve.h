@@ -50,6 +50,7 @@ struct SolveReport {
   Weights weights;
   std::vector<std::string> notes;
   std::vector<search::UnassignedUser> unassigned;  // status partial: who is left out and what would admit them
+  std::string unassigned_set_hint;                 // status partial: one change that admits them all, if found
   std::map<std::string, double> run_stats;         // the method's figures of the run (MethodOutcome::run_stats)
 };
 

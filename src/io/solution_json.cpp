@@ -101,7 +101,7 @@ Solution parse_solution(const json& j, const Instance& inst) {
   check_format(j, kSolutionFormat);
   ObjectReader top(j, "",
                    {"format", "instance", "routes", "objective", "feasible", "violations", "method", "seed",
-                    "runtime_ms", "status", "stats", "unassigned", "changes", "call_list",
+                    "runtime_ms", "status", "stats", "unassigned", "unassigned_set_hint", "changes", "call_list",
                     "notes"});  // unassigned, changes and call_list (replan), notes (serve): informational
   const std::string name = read_string(top.require("instance"), "instance");
   if (name != inst.name())

@@ -8,6 +8,8 @@
 #include <map>
 
 #include "core/clock.h"
+#include "core/fmt_detail.h"
+#include "io/travel_providers.h"
 #include "report/plan_view.h"
 
 namespace nctd::report {
@@ -68,6 +70,8 @@ std::string map_svg(const PlanView& v) {
   if (v.facility) points.push_back(*v.facility);
   for (const StopRow& s : v.stops)
     if (s.location) points.push_back(*s.location);
+  for (const auto& home : v.unassigned_locations)
+    if (home) points.push_back(*home);
   if (v.coords == CoordKind::None || !v.facility || points.size() < 2)
     return "<p class=\"note\">No map: the day gives travel minutes, not coordinates.</p>\n";
   const bool latlng = v.coords == CoordKind::LatLng;
@@ -128,6 +132,17 @@ std::string map_svg(const PlanView& v) {
     s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\" fill=\"#333\">{}</text>\n", x + 7, y - 5,
                      st.order);
   }
+  for (size_t i = 0; i < v.unassigned.size(); ++i) {  // left out: a hollow red ring with a cross, named
+    if (!v.unassigned_locations[i]) continue;
+    const auto [x, y] = px(*v.unassigned_locations[i]);
+    const std::string& id = v.unassigned_ids[i];
+    s += fmt::format(
+        "<g class=\"stop unassigned\" data-user=\"{0}\"><circle cx=\"{1:.1f}\" cy=\"{2:.1f}\" r=\"6\" fill=\"#fff\" "
+        "stroke=\"#c00\" stroke-width=\"2\"/><line x1=\"{3:.1f}\" y1=\"{4:.1f}\" x2=\"{5:.1f}\" y2=\"{6:.1f}\" "
+        "stroke=\"#c00\" stroke-width=\"1.5\"/><title>{0}: not served</title></g>\n<text x=\"{7:.1f}\" y=\"{8:.1f}\" "
+        "font-size=\"10\" fill=\"#c00\">{0}</text>\n",
+        html_escape(id), x, y, x - 3.5, y - 3.5, x + 3.5, y + 3.5, x + 8, y - 6);
+  }
   s += fmt::format(
       "<g class=\"facility\"><polygon points=\"{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}\" fill=\"#c00\" "
       "stroke=\"#fff\"/><title>facility</title></g>\n</svg>\n",
@@ -180,26 +195,78 @@ std::string timeline_svg(const PlanView& v) {
   return s + "</svg>\n";
 }
 
+// Whether every violation is a user left out (a partial plan: the routes themselves keep every rule).
+bool only_left_out(const Evaluation& ev) {
+  return !ev.violations.empty() && std::all_of(ev.violations.begin(), ev.violations.end(),
+                                               [](const Violation& x) { return x.kind == ViolationKind::Uncovered; });
+}
+
+// Straight-line kilometres of a route (facility, homes, facility): what the coordinates say, not the roads.
+double route_km(const PlanView& v, int route) {
+  if (!v.facility || v.coords == CoordKind::None) return -1;
+  double km = 0;
+  Point at = *v.facility;
+  for (const StopRow& st : v.stops) {
+    if (st.route != route) continue;
+    if (!st.location) return -1;
+    km += io::point_distance_km(v.coords, at, *st.location);
+    at = *st.location;
+  }
+  return km + io::point_distance_km(v.coords, at, *v.facility);
+}
+
 std::string kpis(const Instance& inst, const Solution& sol, const Evaluation& ev, const PlanView& v) {
   const int served = inst.num_users() - static_cast<int>(v.unassigned.size());
   std::string s = "<table class=\"kpi\">\n";
   auto row = [&](const std::string& name, const std::string& value) {
     s += "<tr><th>" + name + "</th><td>" + value + "</td></tr>\n";
   };
-  row("plan", ev.feasible ? "<span class=\"ok\">feasible</span>"
-                          : fmt::format("<span class=\"bad\">INFEASIBLE</span> ({} violation{})", ev.violations.size(),
-                                        ev.violations.size() == 1 ? "" : "s"));
+  const bool partial = only_left_out(ev) || (sol.status && *sol.status == Status::Partial);
+  if (ev.feasible)
+    row("plan", "<span class=\"ok\">feasible</span>");
+  else if (partial && only_left_out(ev))
+    row("plan", fmt::format("<span class=\"warn\">PARTIAL</span>: {} user{} not served (below, with what would "
+                            "admit them); every route keeps its rules",
+                            v.unassigned.size(), v.unassigned.size() == 1 ? "" : "s"));
+  else
+    row("plan", fmt::format("<span class=\"bad\">INFEASIBLE</span> ({} violation{})", ev.violations.size(),
+                            ev.violations.size() == 1 ? "" : "s"));
   row("users served", fmt::format("{} of {}", served, inst.num_users()));
   row("vehicles used", fmt::format("{} of {}", ev.vehicles_used, inst.num_vehicles()));
-  row("MeanOT", fmt::format("{:.2f} min", ev.mean_ot));
-  row("MaxOT", fmt::format("{:.2f} min", ev.max_ot));
-  row("OT (MeanOT + MaxOT)", fmt::format("{:.2f} min", ev.ot));
-  double longest_ride = 0;
-  for (const StopRow& st : v.stops) longest_ride = std::max(longest_ride, st.ride);
-  if (!v.stops.empty()) row("longest ride", fmt::format("{:.1f} min", longest_ride));
+  // Plain figures first: what a dispatcher reads off a day.
+  double driven = 0, km = 0;
+  bool km_known = !v.routes.empty();
+  for (size_t r = 0; r < v.routes.size(); ++r) {
+    driven += v.routes[r].travel;
+    const double k = route_km(v, static_cast<int>(r));
+    km_known = km_known && k >= 0;
+    km += std::max(k, 0.0);
+  }
+  row("minutes driven", fmt::format("{:.0f} min in all", driven));
+  if (km_known) row("kilometres", fmt::format("{:.1f} km in all (straight lines between stops; roads are longer)", km));
+  if (!v.stops.empty()) {
+    double longest_ride = 0, rides = 0;
+    int on_time = 0;
+    for (const StopRow& st : v.stops) {
+      longest_ride = std::max(longest_ride, st.ride);
+      rides += st.ride;
+      on_time += st.pickup >= st.window_open - 1e-6 && st.pickup <= st.window_close + 1e-6;
+    }
+    row("ride times", fmt::format("{:.0f} min on average, {:.0f} min the longest",
+                                  rides / static_cast<double>(v.stops.size()), longest_ride));
+    row(v.dropoff ? "on time (within the drop-off window)" : "on time (picked up within the window)",
+        fmt::format("{} of {}", on_time, v.stops.size()));
+  }
+  row("OT: MeanOT / MaxOT / OT", fmt::format("{:.2f} / {:.2f} / {:.2f}", ev.mean_ot, ev.max_ot, ev.ot));
   if (!sol.method.empty()) row("method", html_escape(sol.method));
   if (sol.status) row("status", to_string(*sol.status));
-  return s + "</table>\n";
+  s += "</table>\n";
+  s += fmt::format(
+      "<p class=\"note\">OT (operating time) is the research score the plans are compared by, not a clock time: "
+      "per vehicle, {} &times; minutes driven + {} &times; minutes at stops (tasks and waiting); MeanOT averages "
+      "it over all {} vehicles, MaxOT is the largest, OT = MeanOT + MaxOT. Lower is better.</p>\n",
+      detail::fmtnum(ev.weights.travel), detail::fmtnum(ev.weights.stay), inst.num_vehicles());
+  return s;
 }
 
 std::string sheets(const PlanView& v) {
@@ -214,10 +281,13 @@ std::string sheets(const PlanView& v) {
     s += fmt::format(
         "<section class=\"sheet\" data-route=\"{}\">\n<h2><span class=\"swatch\" style=\"background:{}\"></span>"
         "Driver sheet: {} <small>({} seats){}</small></h2>\n<p>Leave the facility at <b>{}</b>; back by <b>{}</b> "
-        "({} {}). {} user{}, OT {:.1f} min.</p>\n",
+        "({}). {} user{}.</p>\n",
         r, route_colour(static_cast<int>(r)), html_escape(route_name(route)), route.seats, more, clock(route.leaves),
-        clock(route.returns), v.dropoff ? "not before" : "latest", clock(route.due), route.users,
-        route.users == 1 ? "" : "s", route.ot);
+        clock(route.returns),
+        v.dropoff ? "not before " + clock(route.due)
+                  : fmt::format("latest {}: the earliest arrival due on board is {}, less {} min to get everyone in",
+                                clock(route.due), clock(route.due + v.beta), detail::fmtnum(v.beta)),
+        route.users, route.users == 1 ? "" : "s");
     s += v.dropoff ? "<table class=\"stops\">\n<tr><th>#</th><th>home at</th><th>user</th><th>wheelchair</th>"
                      "<th>from</th><th>window</th><th>ride</th><th>notes</th></tr>\n"
                    : "<table class=\"stops\">\n<tr><th>#</th><th>time</th><th>user</th><th>wheelchair</th>"
@@ -244,6 +314,7 @@ const char* const kStyle = R"(body{font-family:system-ui,sans-serif;margin:1.5em
 h1{margin:0 0 .3em}table{border-collapse:collapse;margin:.5em 0}
 th,td{border:1px solid #ccc;padding:3px 8px;text-align:left;vertical-align:top}
 .kpi th{background:#f3f3f3}.ok{color:#080;font-weight:bold}.bad{color:#c00;font-weight:bold}
+.warn{color:#b60;font-weight:bold}.reason,.hints{font-size:.9em;color:#444}.set-hint{background:#fff6e0;padding:.4em}
 .swatch{display:inline-block;width:.9em;height:.9em;margin-right:.4em;vertical-align:middle}
 .legend span{cursor:pointer;margin-right:1em;white-space:nowrap}.note{color:#666}
 .dim{opacity:.15}svg{max-width:100%;height:auto}.sheet{margin-top:2em}.extra{font-size:.85em;color:#444}
@@ -266,7 +337,7 @@ document.body.setAttribute('data-ready', '1');
 
 }  // namespace
 
-std::string html_report(const Instance& inst, const Solution& sol, const Evaluation& ev) {
+std::string html_report(const Instance& inst, const Solution& sol, const Evaluation& ev, const ReportNotes& notes) {
   const PlanView v = plan_view(inst, ev);
   std::string title = "Transport plan: " + (v.day.empty() ? std::string("(unnamed day)") : v.day);
   if (!v.date.empty() && v.day.find(v.date) == std::string::npos) title += " (" + v.date + ")";
@@ -281,17 +352,30 @@ std::string html_report(const Instance& inst, const Solution& sol, const Evaluat
     s += "</ul>\n";
   }
   if (!v.unassigned.empty()) {
-    s += "<h2>Unassigned users</h2>\n<ul class=\"unassigned\">\n";
+    s += "<h2>Users not served</h2>\n<ul class=\"unassigned\">\n";
     for (int node : v.unassigned) {
       const UserSpec& spec = inst.user(node);
       const std::string& id = spec.id;
+      const auto note =
+          std::find_if(notes.left_out.begin(), notes.left_out.end(), [&](const LeftOut& l) { return l.user == id; });
+      std::string why;
+      if (note != notes.left_out.end()) {
+        why = "<div class=\"reason\">why: " + html_escape(note->reason) + "</div>";
+        if (!note->hints.empty()) {
+          why += "<div class=\"hints\">what would admit them (one change):<ul>";
+          for (const std::string& h : note->hints) why += "<li>" + html_escape(h) + "</li>";
+          why += "</ul></div>";
+        }
+      }
       s +=
-          fmt::format("<li class=\"user\" data-user=\"{}\">{}{}{}{}</li>\n", html_escape(id),
+          fmt::format("<li class=\"user\" data-user=\"{}\">{}{}{}{}{}</li>\n", html_escape(id),
                       html_escape(spec.name.empty() ? id : spec.name + " (" + id + ")"),
                       spec.wheelchair ? " · wheelchair" : "", spec.notes.empty() ? "" : " · " + html_escape(spec.notes),
-                      spec.extra.empty() ? "" : " · " + extra_text(spec.extra));
+                      spec.extra.empty() ? "" : " · " + extra_text(spec.extra), why);
     }
     s += "</ul>\n";
+    if (!notes.set_hint.empty())
+      s += "<p class=\"set-hint\"><b>One change for them all:</b> " + html_escape(notes.set_hint) + "</p>\n";
   }
   s += "<section class=\"screen\">\n<h2>Map</h2>\n<p class=\"legend\">";
   for (size_t r = 0; r < v.routes.size(); ++r)

@@ -5,6 +5,7 @@
 // printable sheet per driver (one page each when printed). Every user of the
 // day appears in it: served users in their route, the rest as unassigned.
 #include <string>
+#include <vector>
 
 #include "core/evaluator.h"
 #include "core/instance.h"
@@ -12,7 +13,19 @@
 
 namespace nctd::report {
 
-std::string html_report(const Instance& inst, const Solution& sol, const Evaluation& ev);
+// What a plan file says beyond its routes (nctd report reads it from the
+// plan, or works it out): why each unassigned user is left out and what one
+// change would admit them, and one change for them all.
+struct LeftOut {
+  std::string user, reason;
+  std::vector<std::string> hints;
+};
+struct ReportNotes {
+  std::vector<LeftOut> left_out;
+  std::string set_hint;
+};
+
+std::string html_report(const Instance& inst, const Solution& sol, const Evaluation& ev, const ReportNotes& notes = {});
 
 // Text made safe inside HTML and SVG elements and attribute values.
 std::string html_escape(const std::string& text);

@@ -73,7 +73,12 @@ PlanView plan_view(const Instance& inst, const Evaluation& ev) {
   for (int k = 0; k < inst.num_vehicles(); ++k)
     if (!used[static_cast<size_t>(k)]) v.unused_vehicles.push_back(inst.vehicle_id(k));
   for (int u = 1; u <= inst.num_users(); ++u)
-    if (!served[static_cast<size_t>(u)]) v.unassigned.push_back(u);
+    if (!served[static_cast<size_t>(u)]) {
+      v.unassigned.push_back(u);
+      v.unassigned_ids.push_back(inst.user_id(u));
+      v.unassigned_locations.push_back(inst.user(u).location);
+    }
+  v.beta = inst.params().beta;
   return v;
 }
 

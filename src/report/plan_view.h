@@ -48,7 +48,10 @@ struct PlanView {
   std::vector<RouteRow> routes;  // the non-empty routes, in the plan's order
   std::vector<StopRow> stops;    // route by route, in visiting order
   std::vector<std::string> unused_vehicles;
-  std::vector<int> unassigned;  // the nodes of the users in no route
+  std::vector<int> unassigned;                             // the nodes of the users in no route
+  std::vector<std::string> unassigned_ids;                 // their ids, aligned with unassigned
+  std::vector<std::optional<Point>> unassigned_locations;  // their homes, aligned with unassigned
+  double beta = 0;                                         // minutes to get users in: due = min arrive_by - beta
   std::optional<Point> facility;
   CoordKind coords = CoordKind::None;
 };

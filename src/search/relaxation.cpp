@@ -9,6 +9,7 @@
 #include "core/clock.h"
 #include "core/diagnose.h"
 #include "core/errors.h"
+#include "core/evaluator.h"
 #include "core/pairs.h"
 #include "search/insertion.h"
 #include "search/search.h"
@@ -228,6 +229,34 @@ HintOutcome relaxation_hints(const Instance& inst, const std::vector<Route>& rou
   for (UnassignedUser& entry : out.users)
     std::stable_sort(entry.hints.begin(), entry.hints.end(),
                      [&](const RelaxationHint& a, const RelaxationHint& b) { return rank(a) < rank(b); });
+  // One vehicle for everybody left out (the users a short search would place need no change).
+  std::vector<int> left_out;
+  for (const UnassignedUser& entry : out.users)
+    if (entry.reason != missed) left_out.push_back(entry.user);
+  if (left_out.size() >= 2 && !inst.is_dropoff()) {
+    for (int like : types) {
+      if (budget.spent()) {
+        out.truncated = true;
+        break;
+      }
+      const Instance relaxed(relaxed_spec(inst, left_out.front(), RelaxationHint{"vehicle", 0, 0, like, ""}),
+                             inst.travel_matrix());
+      std::vector<Route> trial = routes;
+      bool all = true;
+      for (int u : left_out) all = all && insert_cheapest(relaxed, trial, u);
+      Solution plan;
+      plan.routes = trial;
+      if (!all || !evaluate(relaxed, plan).feasible) continue;
+      std::string ids;
+      for (int u : left_out) ids += (ids.empty() ? "" : ", ") + inst.user_id(u);
+      out.set_hint = "one more vehicle like " + inst.vehicle_id(like) + " (" +
+                     std::to_string(inst.wheelchair_seats(like)) + " wheelchair + " +
+                     std::to_string(inst.normal_seats(like)) + " normal seats" +
+                     (inst.has_shifts() ? ", available all day" : "") + ") serves all " +
+                     std::to_string(left_out.size()) + " users left out: " + ids;
+      break;
+    }
+  }
   return out;
 }
 

@@ -54,6 +54,11 @@ inline constexpr double kHintTimeBudgetS = 5;
 struct HintOutcome {
   std::vector<UnassignedUser> users;
   bool truncated = false;
+  // One change that admits every user left out at once, when there are two or more (issue 34: "one more
+  // vehicle like car1" said per user, though one car takes all three): one more vehicle of a type the fleet
+  // has (fleet order), every user left out inserted by cheapest insertion into the plan's routes or onto it,
+  // checked by the evaluator. Empty when no single vehicle of a fleet type takes them all.
+  std::string set_hint;
 };
 HintOutcome relaxation_hints(const Instance& inst, const std::vector<Route>& routes,
                              const std::atomic<bool>* interrupt = nullptr, double budget_s = kHintTimeBudgetS);

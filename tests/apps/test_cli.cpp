@@ -725,7 +725,11 @@ TEST_F(Cli, AnInfeasibleDayIsExplainedByCheckAndPartlyPlannedWithAllowUnassigned
   EXPECT_NE(r.out.find("user " + left + " is in no route"), std::string::npos) << r.out;
   r = run("report " + day + " " + path("partial.json") + " -o " + path("partial.html"));
   EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(nctd::testing::read_file(path("partial.html")).find("Unassigned users"), std::string::npos);
+  const std::string page = nctd::testing::read_file(path("partial.html"));
+  EXPECT_NE(page.find("Users not served"), std::string::npos);
+  EXPECT_NE(page.find("PARTIAL"), std::string::npos);  // not a red INFEASIBLE: every route keeps its rules
+  EXPECT_EQ(page.find("INFEASIBLE"), std::string::npos);
+  EXPECT_NE(page.find("pairwise cannot share a vehicle"), std::string::npos);  // the reason, from the plan file
   // --allow-unassigned on a method that cannot give partial plans is refused by name.
   r = run("solve " + day + " --method insertion --allow-unassigned");
   EXPECT_EQ(r.code, 2) << r.out;
@@ -979,6 +983,16 @@ TEST_F(Cli, ADropoffDaySolvesAndEvaluatesInDropoffTerms) {
   r = run("export " + ex + " " + path("plan.json") + " --format csv -o " + path("s.csv"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(nctd::testing::read_file(path("s.csv")).find("dropoff,window_open"), std::string::npos);
+  // --excel: a byte-order mark and CR LF, the same rows.
+  r = run("export " + ex + " " + path("plan.json") + " --format csv --excel -o " + path("x.csv"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string plain = nctd::testing::read_file(path("s.csv")), excel = nctd::testing::read_file(path("x.csv"));
+  EXPECT_EQ(excel.rfind("\xEF\xBB\xBF", 0), 0u);
+  std::string back = excel.substr(3);
+  for (size_t at; (at = back.find("\r\n")) != std::string::npos;) back.replace(at, 2, "\n");
+  EXPECT_EQ(back, plain);
+  r = run("export " + ex + " " + path("plan.json") + " --format geojson --excel -o " + path("x.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
   r = run("solve " + ex + " --allow-unassigned");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("drop-off"), std::string::npos) << r.out;

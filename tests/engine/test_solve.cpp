@@ -464,6 +464,47 @@ TEST(AllowUnassigned, AWindowMoveIsTheHintWhenTimeIsTheObstacle) {
   EXPECT_NE(h.detail.find("min earlier"), std::string::npos) << h.detail;
 }
 
+// Issue 34: six walking users, one car with three seats: three are left out, each with "one more vehicle"; the
+// set-level hint says one more such car serves all three, and a day with that car is solved whole from scratch.
+TEST(AllowUnassigned, OneMoreCarForAllIsSaidOnceWhenItServesEveryUserLeftOut) {
+  InstanceSpec s;
+  s.name = "six-for-three-seats";
+  s.coords = CoordKind::Planar;
+  s.facility = Point{0, 0};
+  for (int i = 1; i <= 6; ++i) {
+    UserSpec u;
+    u.id = "u" + std::to_string(i);
+    u.location = Point{1.0 * i, 0.5};
+    u.pickup = 480 + 4 * i;
+    u.arrive_by = 570;
+    u.task = 1;
+    s.users.push_back(u);
+  }
+  s.vehicles = {{"car", 0, 3}};
+  const Instance inst = io::build_instance(s);
+  const SolveReport rep = solve_allowing_unassigned(inst);
+  ASSERT_EQ(rep.status, Status::Partial);
+  ASSERT_EQ(rep.unassigned.size(), 3u);
+  EXPECT_NE(rep.unassigned_set_hint.find("one more vehicle like car (0 wheelchair + 3 normal seats) serves all 3 "
+                                         "users left out"),
+            std::string::npos)
+      << rep.unassigned_set_hint;
+  for (const search::UnassignedUser& u : rep.unassigned)
+    EXPECT_NE(rep.unassigned_set_hint.find(inst.user_id(u.user)), std::string::npos) << inst.user_id(u.user);
+  InstanceSpec two = s;
+  two.vehicles.push_back({"extra-1", 0, 3});
+  SolveRequest r;
+  r.options.set("max-iterations", 300L);
+  const SolveReport whole = solve(io::build_instance(two), r);
+  ASSERT_TRUE(whole.solution);
+  EXPECT_TRUE(whole.evaluation->feasible);
+  // One user left out: no set-level hint (the per-user hint says it all).
+  InstanceSpec five = s;
+  five.users.pop_back();
+  five.users.pop_back();
+  EXPECT_TRUE(solve_allowing_unassigned(io::build_instance(five)).unassigned_set_hint.empty());
+}
+
 // Property: on random days the search cannot fully serve, every hint given admits its user into the partial plan.
 TEST(AllowUnassigned, EveryHintAdmitsItsUserOnRandomInfeasibleDays) {
   int partial = 0, hints = 0;

@@ -1,6 +1,7 @@
 // The dispatcher's outputs (issue 14 part 2): the plan view they are written from, the HTML page, GeoJSON and the
 // CSV schedule. Hand-computed on SPEC §3's worked example; the page's rendering in a browser is
 // tests/apps/test_cli.cpp, Cli.TheReportPageLoadsInChromium...
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -9,6 +10,7 @@
 #include "core/evaluator.h"
 #include "io/build_instance.h"
 #include "io/csv.h"
+#include "io/travel_providers.h"
 #include "report/exports.h"
 #include "report/html.h"
 #include "report/plan_view.h"
@@ -124,6 +126,43 @@ TEST(HtmlReport, AnInfeasiblePlanShowsItsViolationsAndUnassignedUsers) {
   for (const char* id : {"a", "c", "d"})
     EXPECT_NE(page.find(std::string("<li class=\"user\" data-user=\"") + id + "\""), std::string::npos) << id;
   EXPECT_NE(page.find("1 of 4"), std::string::npos);  // users served
+}
+
+// Issue 34: a plan that leaves users out but keeps every rule is PARTIAL, not a red INFEASIBLE; each user left
+// out shows the reason and hints given, the set-level hint once, and a marker on the map; plain KPIs.
+TEST(HtmlReport, APartialPlanIsShownAsPartialWithReasonsHintsAndMapMarkers) {
+  const Instance inst = named_day();
+  Solution sol;
+  sol.routes = {{0, {1}}};  // a only; b, c, d left out
+  const Evaluation ev = evaluate(inst, sol);
+  ASSERT_FALSE(ev.feasible);
+  ReportNotes notes;
+  notes.left_out = {{"c", "every vehicle is in use", {"one more vehicle like v1 for c"}}};
+  notes.set_hint = "one more vehicle like v1 serves all 3 users left out: b, c, d";
+  const std::string page = html_report(inst, sol, ev, notes);
+  EXPECT_NE(page.find("PARTIAL"), std::string::npos);
+  EXPECT_EQ(page.find("INFEASIBLE"), std::string::npos);
+  EXPECT_NE(page.find("why: every vehicle is in use"), std::string::npos);
+  EXPECT_NE(page.find("<li>one more vehicle like v1 for c</li>"), std::string::npos);
+  EXPECT_NE(page.find("One change for them all:</b> one more vehicle like v1 serves all 3"), std::string::npos);
+  for (const char* id : {"b", "c", "d"})
+    EXPECT_NE(page.find(std::string("class=\"stop unassigned\" data-user=\"") + id + "\""), std::string::npos) << id;
+  // Plain KPIs and OT explained once.
+  EXPECT_NE(page.find("minutes driven"), std::string::npos);
+  EXPECT_NE(page.find("kilometres"), std::string::npos);
+  EXPECT_NE(page.find("on time (picked up within the window)</th><td>1 of 1"), std::string::npos);
+  EXPECT_NE(page.find("OT (operating time) is the research score"), std::string::npos);
+  // The return deadline says where it comes from: the earliest arrival due on board, less beta.
+  EXPECT_NE(page.find("less 5 min to get everyone in"), std::string::npos);
+}
+
+TEST(HtmlReport, KilometresAreTheStraightLinesBetweenStops) {
+  const Instance inst = named_day();
+  Solution sol;
+  sol.routes = {{0, {1}}};
+  const std::string page = html_report(inst, sol, evaluate(inst, sol));
+  const double km = 2 * io::point_distance_km(inst.coords(), *inst.spec().facility, *inst.user(1).location);
+  EXPECT_NE(page.find(fmt::format("{:.1f} km in all", km)), std::string::npos) << km;
 }
 
 TEST(GeoJson, RoutesAreLineStringsAndStopsArePointsInLngLatOrder) {
