@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/clock.h"
 #include "core/errors.h"
 #include "io/files.h"
 #include "io/json_fields.h"
@@ -17,9 +18,9 @@ namespace {
 Route read_route(const json& j, const std::string& path, const Instance& inst) {
   // A day's stop times are its pickups, or on a drop-off day its drop-offs; the other key is unknown there.
   const char* times_key = inst.is_dropoff() ? "dropoffs" : "pickups";
-  ObjectReader obj(
-      j, path,
-      {"vehicle", "users", times_key, "rides", "depart", "return", "travel", "stay", "ot", "locked", "deviation"});
+  ObjectReader obj(j, path,
+                   {"vehicle", "users", times_key, "rides", "depart", "return", "travel", "stay", "ot", "locked",
+                    "deviation", "clock"});  // clock: the same times as HH:MM, written for people, not read
   Route r;
   const json& vehicle = obj.require("vehicle");
   if (!vehicle.is_null()) {
@@ -73,6 +74,15 @@ json route_json(const Instance& inst, const RouteResult& r) {
   for (double t : r.schedule.pickups) pickups.push_back(number_value(t));
   for (double t : r.schedule.rides) rides.push_back(number_value(t));  // minutes on board (SPEC §8)
   const bool used = !r.users.empty();
+  // The times again as HH:MM (issue 34: minutes like 551.9877 are for programs; a dispatcher reads clocks).
+  json clock = json::object();
+  json stops = json::array();
+  for (double t : r.schedule.pickups) stops.push_back(format_clock(t));
+  clock[inst.is_dropoff() ? "dropoffs" : "pickups"] = std::move(stops);
+  if (used) {
+    clock["depart"] = format_clock(r.schedule.depart);
+    clock["return"] = format_clock(r.schedule.return_time);
+  }
   return {{"vehicle", id_or_null(r.vehicle != kNoVehicle, r.vehicle != kNoVehicle ? inst.vehicle_id(r.vehicle) : "")},
           {"users", std::move(users)},
           {inst.is_dropoff() ? "dropoffs" : "pickups", std::move(pickups)},
@@ -81,7 +91,8 @@ json route_json(const Instance& inst, const RouteResult& r) {
           {"return", used ? number_value(r.schedule.return_time) : json(nullptr)},
           {"travel", number_value(r.schedule.travel)},
           {"stay", number_value(r.schedule.stay)},
-          {"ot", number_value(r.ot)}};
+          {"ot", number_value(r.ot)},
+          {"clock", std::move(clock)}};
 }
 
 // SPEC §8: minutes between each user's time and its requested one, written when the objective prices them.

@@ -155,6 +155,16 @@ namespace {
 
 bool is_number(std::string_view field) { return csv_number(field, "").has_value(); }
 
+// A table in the day file's order must have the day's size.
+TravelMatrix of_size(TravelMatrix table, size_t nodes, const std::string& kind) {
+  if (table.nodes() == nodes) return table;
+  throw InputError("", kind + " travel table is " + std::to_string(table.nodes()) + " x " +
+                           std::to_string(table.nodes()) + "; this day needs " + std::to_string(nodes) + " x " +
+                           std::to_string(nodes) + " (the facility, then its " + std::to_string(nodes - 1) +
+                           " users in the day file's order)" +
+                           (kind == "CSV" ? ", or label the rows and columns by id" : ""));
+}
+
 // Whether labels are the node indices 0, 1, ..., n-1 in order (",0,1,2": the day-file order, named).
 bool positional_labels(const std::vector<std::string>& labels) {
   for (size_t i = 0; i < labels.size(); ++i)
@@ -177,14 +187,7 @@ std::map<std::string, size_t> label_positions(const std::vector<std::string>& la
 TravelMatrix parse_csv_table_for(const std::string& text, const std::vector<std::string>& node_ids) {
   std::vector<CsvLine> lines = csv_lines(text);
   if (lines.empty() || is_number(lines.front().fields.front())) {  // no header: the day-file order
-    TravelMatrix table = parse_csv_table(text);
-    if (table.nodes() != node_ids.size())
-      throw InputError("", "CSV travel table is " + std::to_string(table.nodes()) + " x " +
-                               std::to_string(table.nodes()) + "; this day needs " + std::to_string(node_ids.size()) +
-                               " x " + std::to_string(node_ids.size()) + " (the facility, then its " +
-                               std::to_string(node_ids.size() - 1) +
-                               " users in the day file's order), or label the rows and columns by id");
-    return table;
+    return of_size(parse_csv_table(text), node_ids.size(), "CSV");
   }
   const CsvLine header = lines.front();
   lines.erase(lines.begin());
@@ -199,12 +202,7 @@ TravelMatrix parse_csv_table_for(const std::string& text, const std::vector<std:
     throw InputError(header_at, "names " + std::to_string(columns.size()) + " columns, the rows hold " +
                                     std::to_string(values) + " values");
   if (!rows_labelled && positional_labels(columns)) {  // ",0,1,2": the day-file order, named so
-    TravelMatrix table = parse_csv_table(text);
-    if (table.nodes() != node_ids.size())
-      throw InputError("", "CSV travel table is " + std::to_string(table.nodes()) + " x " +
-                               std::to_string(table.nodes()) + "; this day needs " + std::to_string(node_ids.size()) +
-                               " x " + std::to_string(node_ids.size()));
-    return table;
+    return of_size(parse_csv_table(text), node_ids.size(), "CSV");
   }
   const size_t offset = columns.size() < header.fields.size() ? 1 : 0;
   const auto col = label_positions(columns, "column",
@@ -263,13 +261,7 @@ TravelMatrix load_travel_table(const std::string& path, const std::vector<std::s
   const bool osrm = looks_like_json(without_bom(text));
   const size_t nodes = node_ids.size();
   try {
-    TravelMatrix table = osrm ? parse_osrm_table(text) : parse_csv_table_for(text, node_ids);
-    if (table.nodes() != nodes)
-      throw InputError("", std::string(osrm ? "OSRM" : "CSV") + " travel table is " + std::to_string(table.nodes()) +
-                               " x " + std::to_string(table.nodes()) + "; this day needs " + std::to_string(nodes) +
-                               " x " + std::to_string(nodes) + " (the facility, then its " + std::to_string(nodes - 1) +
-                               " users in the day file's order)");
-    return table;
+    return osrm ? of_size(parse_osrm_table(text), nodes, "OSRM") : parse_csv_table_for(text, node_ids);
   } catch (const InputError& e) {
     throw in_file(e, path);
   }

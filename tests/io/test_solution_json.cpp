@@ -52,6 +52,11 @@ TEST(SolutionJson, WorkedExampleOtThroughFiles) {
   EXPECT_EQ(full["routes"][0]["rides"], json::parse("[17, 11]"));      // back 08:11
   EXPECT_EQ(full["routes"][1]["rides"], json::parse("[26, 11]"));      // back 08:41
   EXPECT_EQ(full["routes"][1]["stay"], json(11));
+  // The same times as clocks, for people (issue 34); a plan carrying them reads back.
+  EXPECT_EQ(full["routes"][0]["clock"]["pickups"], json::parse(R"(["07:54", "08:00"])"));
+  EXPECT_EQ(full["routes"][0]["clock"]["return"], "08:11");
+  EXPECT_EQ(full["routes"][1]["clock"]["pickups"], json::parse(R"(["08:15", "08:30"])"));
+  EXPECT_EQ(parse_solution(full, inst).routes[0].users, sol.routes[0].users);
   EXPECT_NEAR(full["routes"][1]["ot"].get<double>(), 20.0, 1e-9);
   EXPECT_NEAR(full["objective"]["ot"].get<double>(), 31.9333, 1e-3);
   EXPECT_NEAR(full["objective"]["weighted"].get<double>(), 31.9333, 1e-3);

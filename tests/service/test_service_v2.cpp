@@ -544,7 +544,8 @@ TEST(ServiceV2, LearnedMethodsRunAsJobsWithModelsNamedFromTheModelsDir) {
   Binary without({});
   ASSERT_TRUE(without.started());
   auto w = without.client();
-  for (const json& entry : json::parse(w.Get("/methods")->body)["methods"])
+  const json listed = json::parse(w.Get("/methods")->body);  // kept: a range over a temporary's member dangles
+  for (const json& entry : listed["methods"])
     if (entry["name"] == "model") {
       EXPECT_EQ(entry["available"], false);
       EXPECT_NE(entry["unavailable_reason"].get<std::string>().find("--models-dir"), std::string::npos);
