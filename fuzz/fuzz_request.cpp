@@ -69,6 +69,7 @@ nctd::service::Server& server() {
     nctd::service::ServeOptions opt;
     opt.max_body_bytes = 64 << 10;
     opt.limits.max_time_limit_s = 0.01;
+    opt.job_time_limit_s = 0.01;  // POST /jobs too: a job's solve runs on the worker, capped like the rest
     opt.workers = 1;
     opt.queue = 0;
     opt.log = [](const std::string& line) { check_json(line, "an access-log line that is not JSON", line); };
