@@ -33,7 +33,11 @@ Action add_check_command(CLI::App& app) {
                inst.num_users(), wheel, inst.num_vehicles(), inst.spec().incompatible.size());
     if (inst.is_dropoff()) fmt::print("drop-off day: checked on its pick-up form (docs/DROPOFF.md)\n");
     const VehicleBound bound = vehicle_lower_bound(inst);
-    fmt::print("vehicles needed: at least {} of {} ({})\n", bound.vehicles, inst.num_vehicles(), bound.reason);
+    if (inst.multi_trip())  // docs/PROBLEM.md, Multi-trip: the bound is on routes, K x max_trips of them
+      fmt::print("routes needed: at least {} of {} ({} vehicles x {} trips; {})\n", bound.vehicles,
+                 inst.num_vehicles() * inst.max_trips(), inst.num_vehicles(), inst.max_trips(), bound.reason);
+    else
+      fmt::print("vehicles needed: at least {} of {} ({})\n", bound.vehicles, inst.num_vehicles(), bound.reason);
     const auto found = diagnose(inst);
     if (found.empty()) {
       fmt::print("no user is provably unservable (this does not prove a feasible plan exists; `nctd solve` does)\n");

@@ -28,7 +28,8 @@ void print_plan(std::FILE* out, const Instance& inst, const Solution& sol, const
   size_t width = 12;
   for (int u = 1; u <= inst.num_users(); ++u) width = std::max(width, who_of(u).size());
   for (const RouteResult& r : ev.routes) {
-    const std::string vname = r.vehicle == kNoVehicle ? "(no vehicle)" : inst.vehicle_id(r.vehicle);
+    std::string vname = r.vehicle == kNoVehicle ? "(no vehicle)" : inst.vehicle_id(r.vehicle);
+    if (inst.multi_trip() && r.trip > 0) vname += fmt::format(" trip {}", r.trip);  // docs/PROBLEM.md, Multi-trip
     if (r.vehicle != kNoVehicle) listed[r.vehicle] = true;
     if (r.users.empty()) continue;
     const std::string seats = r.vehicle == kNoVehicle ? std::string("-")

@@ -149,8 +149,9 @@ VehicleBound vehicle_lower_bound(const Instance& inst) {
     const int64_t demand = by_wheel ? wheel_demand : normal_demand;
     const int vehicles = by_wheel ? wheel : normal;
     b.reason = std::to_string(demand) + (by_wheel ? " wheelchair" : " normal") + " seats are needed, " +
-               (vehicles > inst.num_vehicles() ? std::string("more than the whole fleet has")
-                                               : "the largest vehicles first give them in " + std::to_string(vehicles));
+               (vehicles > inst.num_vehicles() * inst.max_trips()
+                    ? std::string("more than the whole fleet has")
+                    : "the largest vehicles first give them in " + std::to_string(vehicles));
   }
   return b;
 }
@@ -169,10 +170,13 @@ std::vector<Diagnosis> diagnose(const Instance& day) {
     for (const RouteRule& rule : route_rules())
       if (rule.diagnose_user) rule.diagnose_user(view, i, out);
   const VehicleBound bound = vehicle_lower_bound(inst);
-  if (static_cast<int>(bound.clique.size()) > inst.num_vehicles())
-    out.push_back(
-        {"conflict_clique", 0,
-         bound.reason + ": each needs a vehicle of its own, but the fleet has " + std::to_string(inst.num_vehicles())});
+  // Routes, not vehicles, are what such users cannot share: with second trips the fleet drives K x max_trips.
+  const int routes = inst.num_vehicles() * inst.max_trips();
+  if (static_cast<int>(bound.clique.size()) > routes)
+    out.push_back({"conflict_clique", 0,
+                   bound.reason + ": each needs a " + (inst.multi_trip() ? "trip" : "vehicle") +
+                       " of its own, but the fleet has " + std::to_string(inst.num_vehicles()) +
+                       (inst.multi_trip() ? " vehicles of " + std::to_string(inst.max_trips()) + " trips" : "")});
   return out;
 }
 

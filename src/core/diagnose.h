@@ -19,7 +19,7 @@ struct Diagnosis {
   // "shift": no vehicle with the user's seats can serve it alone within its
   //   shift, though a vehicle without one could;
   // "fleet_wheelchair_seats" / "fleet_normal_seats": the users of that kind
-  //   need more seats than the whole fleet has (each vehicle makes one trip);
+  //   need more seats than the whole fleet has (each vehicle makes one trip, or max_trips);
   // "conflict_clique": more users than vehicles that pairwise cannot share a
   //   vehicle (see vehicle_lower_bound), so each needs a vehicle of its own.
   std::string kind;
@@ -33,7 +33,8 @@ struct Diagnosis {
 // table (core/route_check.h); the conflict clique is found here.
 std::vector<Diagnosis> diagnose(const Instance& inst);
 
-// A lower bound on the vehicles any feasible plan uses: the larger of the seat
+// A lower bound on the vehicles any feasible plan uses (with second trips, docs/PROBLEM.md: on its routes, which
+// the fleet can give K x max_trips of): the larger of the seat
 // bound (the fewest vehicles whose wheelchair seats, and separately whose
 // normal seats, cover the users' demand) and the largest clique found of
 // users that pairwise cannot share a vehicle: an incompatible pair; no vehicle

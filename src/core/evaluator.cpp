@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/clock.h"
 #include "core/deviation_schedule.h"
 #include "core/dropoff.h"
 #include "core/errors.h"
+#include "core/fmt_detail.h"
 #include "core/pairs.h"
 #include "core/route_check.h"
 #include "core/route_rules.h"
@@ -83,6 +85,8 @@ const char* to_string(ViolationKind kind) {
       return "duplicate";
     case ViolationKind::VehicleNumber:
       return "vehicle_number";
+    case ViolationKind::Turnaround:
+      return "turnaround";
     default:
       return "unknown";
   }
@@ -128,6 +132,25 @@ bool route_feasible(const Instance& inst, int vehicle, std::span<const int> user
 
 Evaluation evaluate(const Instance& inst, const Solution& sol) { return evaluate(inst, sol, Objective::of(inst)); }
 
+namespace {
+
+using detail::fmtnum;
+std::string clock(double t) { return format_clock(t, true); }
+
+// docs/PROBLEM.md "Multi-trip": a vehicle's next trip leaves no earlier than its last return plus the turnaround.
+void check_turnaround(const Instance& inst, const RouteResult& trip, double last_return, std::vector<Violation>& out) {
+  const double ready = last_return + inst.turnaround();
+  const double early = ready - trip.schedule.depart;
+  if (early <= kTimeEps) return;
+  const std::string& id = inst.vehicle_id(trip.vehicle);
+  out.push_back({ViolationKind::Turnaround, trip.vehicle, trip.users.front(), early,
+                 id + "'s trip " + std::to_string(trip.trip) + " would leave at " + clock(trip.schedule.depart) + ", " +
+                     fmtnum(early) + " min before " + id + " is back from trip " + std::to_string(trip.trip - 1) +
+                     " (" + clock(last_return) + ") plus the turnaround of " + fmtnum(inst.turnaround()) + " min"});
+}
+
+}  // namespace
+
 Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& objective) {
   if (inst.is_dropoff()) return evaluate_dropoff(inst, sol, objective);
   Evaluation ev;
@@ -135,6 +158,8 @@ Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& 
   const int n = inst.num_users();
   std::vector<int> seen(n + 1, 0);
   std::vector<int> routes_of_vehicle(inst.num_vehicles(), 0);
+  // Multi-trip: per vehicle, the return of its last trip so far (plan order) and the sum of its trips' OT.
+  std::vector<double> last_return(inst.num_vehicles(), 0), vehicle_ot(inst.num_vehicles(), 0);
   double sum_ot = 0;
   for (const Route& r : sol.routes) {
     for (int u : r.users)
@@ -147,7 +172,21 @@ Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& 
     if (!r.pickups.empty() && r.pickups.size() != r.users.size())
       throw InternalError("route gives " + std::to_string(r.pickups.size()) + " pickup times for " +
                           std::to_string(r.users.size()) + " users");
-    rr.schedule = route_schedule(inst, objective, r.users, inst.shift(r.vehicle));
+    const bool has_vehicle = r.vehicle != kNoVehicle && !r.users.empty();
+    if (has_vehicle) rr.trip = ++routes_of_vehicle[r.vehicle];
+    // A later trip is delayed, like a late shift, to leave after the last return plus the turnaround when its
+    // rules allow (windows, arrival, ride limits); else it keeps the day's times and check_turnaround reports it.
+    VehicleShift shift = inst.shift(r.vehicle);
+    const bool later_trip = inst.multi_trip() && rr.trip > 1;
+    if (later_trip) {
+      VehicleShift chained = shift;
+      chained.start = std::max(shift.start, last_return[r.vehicle] + inst.turnaround());
+      if (route_timing(segment_of(inst, r.users), inst.travel(0, r.users.front()), inst.travel(r.users.back(), 0),
+                       inst.params().beta, chained)
+              .timing_feasible)
+        shift = chained;
+    }
+    rr.schedule = route_schedule(inst, objective, r.users, shift);
     // Given times that are the objective's own schedule (what nctd writes) score as computed, so a written
     // plan reads back to the same figures; any other given times are held fixed.
     bool given_times = false;
@@ -158,8 +197,9 @@ Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& 
     if (!r.users.empty()) rr.schedule.depart = rr.schedule.pickups.front() - inst.travel(0, r.users.front());
     for (double t : rr.schedule.pickups) rr.schedule.rides.push_back(rr.schedule.return_time - t);
     check_route(inst, r.vehicle, r.users, rr.schedule, given_times, &ev.violations);  // core/route_check.h
+    if (later_trip && rr.trip <= inst.max_trips()) check_turnaround(inst, rr, last_return[r.vehicle], ev.violations);
     if (!r.users.empty()) {
-      ++ev.vehicles_used;
+      if (rr.trip <= 1) ++ev.vehicles_used;  // a vehicle's second trip uses no other vehicle
       if (r.vehicle == kNoVehicle)
         ev.violations.push_back({ViolationKind::VehicleNumber, kNoVehicle, 0, 1,
                                  "a route with " + std::to_string(r.users.size()) +
@@ -167,16 +207,25 @@ Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& 
                                      ")"});
     }
     // An empty route is an unused vehicle (SPEC §2), so it never clashes.
-    if (r.vehicle != kNoVehicle && !r.users.empty() && ++routes_of_vehicle[r.vehicle] == 2)
+    if (has_vehicle && rr.trip == inst.max_trips() + 1)
       ev.violations.push_back({ViolationKind::VehicleNumber, r.vehicle, 0, 1,
-                               "vehicle " + inst.vehicle_id(r.vehicle) + " is given more than one route"});
+                               inst.multi_trip()
+                                   ? "vehicle " + inst.vehicle_id(r.vehicle) + " is given more than " +
+                                         std::to_string(inst.max_trips()) + " routes (params.max_trips)"
+                                   : "vehicle " + inst.vehicle_id(r.vehicle) + " is given more than one route"});
     for (int u : r.users)
       if (++seen[u] == 2)
         ev.violations.push_back(
             {ViolationKind::Duplicate, r.vehicle, u, 1, "user " + inst.user_id(u) + " is visited more than once"});
     sum_ot += rr.ot;
     ev.deviation += rr.schedule.deviation;
-    ev.max_ot = std::max(ev.max_ot, rr.ot);
+    if (has_vehicle) {
+      last_return[r.vehicle] = rr.schedule.return_time;
+      vehicle_ot[r.vehicle] += rr.ot;  // OT_k sums a vehicle's trips (SPEC §8); one trip: the route's own
+      ev.max_ot = std::max(ev.max_ot, vehicle_ot[r.vehicle]);
+    } else {
+      ev.max_ot = std::max(ev.max_ot, rr.ot);
+    }
     ev.routes.push_back(std::move(rr));
   }
   for (int u = 1; u <= n; ++u)

@@ -77,6 +77,7 @@ enum class ViolationKind {
   MaxRide,             // a user's ride is longer than its max_ride (SPEC §8)
   FixedVehicle,        // a user fixed to one vehicle rides in another (SPEC §8 Locks)
   Shift,               // the vehicle leaves before its shift starts or returns after it ends (docs/PROBLEM.md)
+  Turnaround,          // a vehicle's next trip leaves before its last one is back plus the turnaround (Multi-trip)
 };
 const char* to_string(ViolationKind kind);
 
@@ -90,6 +91,9 @@ struct Violation {
 
 struct RouteResult {
   int vehicle = kNoVehicle;
+  // docs/PROBLEM.md "Multi-trip": the route's place among its vehicle's routes with users, in plan order (1: its
+  // first trip; 0: an empty route or one without a vehicle).
+  int trip = 0;
   std::vector<int> users;
   RouteSchedule schedule;
   double ot = 0;
@@ -98,11 +102,11 @@ struct RouteResult {
 struct Evaluation {
   std::vector<RouteResult> routes;  // in the solution's order
   double mean_ot = 0;               // (1/NV) sum OT_k over all NV vehicles
-  double max_ot = 0;
-  double ot = 0;         // mean_ot + max_ot (the paper's reported OT)
-  double objective = 0;  // w_mean * mean_ot + w_max * max_ot (what solvers minimise)
-  double deviation = 0;  // sum over routed users of |pickup - requested| (minutes; SPEC §8)
-  Weights weights;       // the weights it was scored with
+  double max_ot = 0;                // max over vehicles of OT_k (a vehicle's trips summed, Multi-trip)
+  double ot = 0;                    // mean_ot + max_ot (the paper's reported OT)
+  double objective = 0;             // w_mean * mean_ot + w_max * max_ot (what solvers minimise)
+  double deviation = 0;             // sum over routed users of |pickup - requested| (minutes; SPEC §8)
+  Weights weights;                  // the weights it was scored with
   int vehicles_used = 0;
   bool feasible = true;
   std::vector<Violation> violations;

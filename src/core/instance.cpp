@@ -61,6 +61,10 @@ void validate_spec(const InstanceSpec& s) {
                                   " per day (nctd's limit: the day's travel matrix has (N+1)^2 entries)");
   if (s.vehicles.empty()) throw InputError("vehicles", "must list at least one vehicle");
   validate_params(s.params);
+  if (s.params.max_trips > 1 && s.direction == Direction::Dropoff)
+    throw InputError("params.max_trips",
+                     "second trips are planned on pick-up days only (docs/PROBLEM.md, "
+                     "\"Multi-trip\"); a drop-off day makes one trip per vehicle");
   // Text from other sources than JSON (CSV, VRPTW files, options) must be UTF-8 too: every output is JSON,
   // whose writer throws on other bytes. (The importers check first, naming file and line; this is the net.)
   const auto require_utf8 = [](const std::string& text, const std::string& path) {

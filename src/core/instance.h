@@ -165,6 +165,10 @@ class Instance {
   // Vehicle k's shift (the whole day without one; kNoVehicle: none), and whether any vehicle has one.
   const VehicleShift& shift(int k) const { return k >= 0 ? shift_[static_cast<size_t>(k)] : kWholeDay; }
   bool has_shifts() const { return has_shifts_; }
+  // docs/PROBLEM.md "Multi-trip": trips a vehicle may make (params.max_trips) and the turnaround between them.
+  int max_trips() const { return spec_.params.max_trips; }
+  bool multi_trip() const { return spec_.params.max_trips > 1; }
+  double turnaround() const { return spec_.params.turnaround; }
 
   std::optional<int> find_user(const std::string& id) const;     // node index
   std::optional<int> find_vehicle(const std::string& id) const;  // vehicle index

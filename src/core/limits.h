@@ -39,6 +39,10 @@ inline constexpr double kMaxWeight = 1e6;
 // measured in docs/RELIABILITY.md).
 inline constexpr int kMaxUsers = 5000;
 
+// Trips one vehicle may make in a morning (params.max_trips): the search keeps a slot per vehicle and trip, so
+// the fleet it works on is this many times the day's.
+inline constexpr int kMaxTrips = 8;
+
 // Nesting of JSON arrays and objects in any document nctd reads (a day, a
 // plan, a service request): the deepest the formats use is 5, an envelope
 // adds 1. Refused while parsing, before anything recurses over the tree

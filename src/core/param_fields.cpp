@@ -15,8 +15,9 @@ namespace {
 [[maybe_unused]] void every_member_has_a_row() {
   [[maybe_unused]] auto [travel, stay, mean, max, deviation, aggregate, vehicle] = Weights{};
   static_assert(std::size(kWeightFields) + 1 == 7, "a row per number of Weights, and the aggregate");
-  [[maybe_unused]] auto [alpha, beta, gamma, speed_kmh, weights, max_ride] = Params{};
-  static_assert(std::size(kParamFields) + 2 == 6, "a row per number of Params, besides weights and max_ride");
+  [[maybe_unused]] auto [alpha, beta, gamma, speed_kmh, weights, max_ride, max_trips, turnaround] = Params{};
+  static_assert(std::size(kParamFields) + 4 == 8,
+                "a row per number of Params, besides weights, max_ride and the trips (written only when used)");
 }
 
 }  // namespace
@@ -75,6 +76,10 @@ void validate_params(const Params& p) {
   for (const WeightField& f : kWeightFields)
     require_within(p.weights.*f.member, Bound::Weight, "params." + std::string(f.param_key));
   if (p.max_ride) require_within(*p.max_ride, Bound::Minutes, "params.max_ride");
+  if (p.max_trips < 1 || p.max_trips > limits::kMaxTrips)
+    throw InputError("params.max_trips", "must be a whole number of trips in 1.." + std::to_string(limits::kMaxTrips) +
+                                             ", got " + std::to_string(p.max_trips));
+  require_within(p.turnaround, Bound::Minutes, "params.turnaround");
 }
 
 }  // namespace nctd

@@ -35,6 +35,10 @@ struct Params {
   // docs/PROBLEM.md: the longest ride (minutes on board) any user may have; a
   // user's own max_ride replaces it. Absent: no limit (the paper's default).
   std::optional<double> max_ride;
+  // docs/PROBLEM.md "Multi-trip": how many trips one vehicle may make (1: the paper's one trip), and the least
+  // minutes at the facility between a vehicle's return and its next departure.
+  int max_trips = 1;
+  double turnaround = 5;
   bool operator==(const Params&) const = default;
 };
 

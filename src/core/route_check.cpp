@@ -340,10 +340,15 @@ void diagnose_seats(const Instance& inst, const SeatKind& sk, std::vector<Diagno
                      "user " + inst.user_id(i) + " needs " + std::to_string(inst.seats(i)) + " " + sk.words +
                          " seat(s), but no vehicle has more than " + std::to_string(largest)});
   }
-  if (needed > fleet)
+  // With second trips (docs/PROBLEM.md) each seat may be used once per trip.
+  const int trips = inst.max_trips();
+  if (needed > fleet * trips)
     out.push_back({sk.fleet_kind, 0,
                    "the users need " + std::to_string(needed) + " " + sk.words + " seats in all, but the fleet has " +
-                       std::to_string(fleet) + " (each vehicle makes one trip)"});
+                       std::to_string(fleet) +
+                       (trips == 1 ? std::string(" (each vehicle makes one trip)")
+                                   : " (" + std::to_string(fleet * trips) + " over its " + std::to_string(trips) +
+                                         " trips per vehicle)")});
 }
 
 void diagnose_wheelchair_seats(const DiagnosisView& view, std::vector<Diagnosis>& out) {

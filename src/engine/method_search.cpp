@@ -42,6 +42,7 @@ MethodInfo search_method() {
   m.name = "search";
   m.labeller = true;
   m.plans_shifts = true;
+  m.plans_trips = true;
   m.summary = "iterated local search with ruin-and-recreate over exact O(1) segment moves";
   m.default_time_limit_s = 2;
   m.options = {"time-limit", "max-iterations", "max-no-improvement", "seed",

@@ -66,6 +66,9 @@ struct MethodInfo {
   // vehicle (search, hgs, insertion, milp). The exact method's and the evolutionary split's routes are vehicle-free,
   // and the learned dispatcher sees no shift in its features, so they refuse such days by name.
   bool plans_shifts = false;
+  // Plans second and further trips (params.max_trips > 1, docs/PROBLEM.md "Multi-trip"): search only, whose
+  // slots are (vehicle, trip) pairs kept in turnaround order; every other method refuses such a day by name.
+  bool plans_trips = false;
   // Honours every objective in its own scoring: a deviation weight (SPEC §8),
   // the total aggregate and a vehicle cost (docs/VRPTW.md). The exact
   // method's route enumeration caps and prices routes by the paper's

@@ -80,6 +80,9 @@ Instance build_new_day(const Instance& old_day, const InstanceSpec& spec, const 
 
 ReplanResult replan(const Instance& old_day, const Solution& old_plan, const ReplanRequest& request) {
   const auto start = std::chrono::steady_clock::now();
+  if (old_day.multi_trip())  // routes under way are locked, and locks do not plan second trips yet
+    throw InputError("params.max_trips", "replan keeps one trip per vehicle for now; this day allows " +
+                                             std::to_string(old_day.max_trips()) + " (docs/PROBLEM.md, Multi-trip)");
   // The plan as driven: the request's weights choose its times (a deviation weight moves them).
   const Evaluation old_ev =
       evaluate(old_day, old_plan,

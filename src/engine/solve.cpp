@@ -144,6 +144,12 @@ std::string resolved_method(const Instance& inst, const SolveRequest& request, s
     if (why) *why = "method search: the default, hgs, returns no partial plans (--allow-unassigned)";
     return "search";
   }
+  if (inst.multi_trip() && !find_method(kDefaultMethod).plans_trips) {
+    if (why)
+      *why = std::string("method search: the default, ") + kDefaultMethod +
+             ", makes one trip per vehicle (params.max_trips > 1)";
+    return "search";
+  }
   const Objective objective(request.weights ? *request.weights : Objective::weights_of(inst.params()));
   if (objective.prices_deviation() && !find_method(kDefaultMethod).prices_deviation) {
     if (why)
@@ -197,6 +203,9 @@ SolveReport solve(const Instance& inst, const SolveRequest& request) {
     return report;
   }
   if (inst.is_dropoff()) return solve_dropoff(inst, request);
+  if (request.lock && inst.multi_trip())
+    throw InputError("--lock", "locked routes are not planned with second trips yet (params.max_trips " +
+                                   std::to_string(inst.max_trips()) + "); give params.max_trips 1 to lock routes");
   if (request.lock) {
     if (std::optional<Instance> pinned = with_vehicle_locks(inst, *request.lock)) {
       SolveRequest rest = request;
@@ -222,12 +231,29 @@ SolveReport solve(const Instance& inst, const SolveRequest& request) {
                                    "available_until); use one of " +
                                    others);
   }
+  if (inst.multi_trip() && !method.plans_trips) {
+    std::string others;
+    for (const MethodInfo& m : methods())
+      if (m.plans_trips) others += (others.empty() ? "" : ", ") + m.name;
+    throw InputError("params.max_trips",
+                     "--method " + method.name + " plans one trip per vehicle, and this day allows " +
+                         std::to_string(inst.max_trips()) + "; use " + others + " (or params.max_trips 1)");
+  }
+  if (inst.multi_trip() && inst.has_fixed_vehicles())
+    throw InputError("params.max_trips",
+                     "users fixed to a vehicle (users[].vehicle, or --lock) are not planned "
+                     "with second trips yet; give params.max_trips 1 or drop the fixed vehicles");
   if (inst.has_fixed_vehicles() && !method.plans_fixed_vehicles)
     throw InputError("method", "--method " + method.name +
                                    " cannot keep users in a fixed vehicle (users[].vehicle, or --lock routes marked "
                                    "\"vehicle\"); use search or milp");
   const Objective objective = Objective(request.weights ? *request.weights : Objective::weights_of(inst.params()))
                                   .with_fixed(request.fixed_part);
+  if (inst.multi_trip() && objective.prices_deviation())  // a later trip's times move with the trips before it
+    throw InputError("params.max_trips",
+                     "second trips are planned without a deviation weight for now (its "
+                     "times would move with the trips before it); give w_dev 0 or "
+                     "params.max_trips 1");
   if (!method.general_objective || (!method.prices_deviation && objective.prices_deviation())) {
     // Name the field the request or the day set it with.
     const Weights& w = objective.weights();

@@ -126,12 +126,16 @@ Params read_params(const json& j) {
   for (const ParamField& f : kParamFields) keys.push_back(f.key);
   for (std::string_view k : weight_keys(WeightKeys::Params)) keys.push_back(k);
   keys.push_back("max_ride");
+  keys.push_back("max_trips");
+  keys.push_back("turnaround");
   ObjectReader obj(j, "params", keys);
   Params p;  // keys left out keep the defaults (core/params.h)
   for (const ParamField& f : kParamFields)
     if (auto* v = obj.find(f.key)) p.*f.member = read_number(*v, obj.path_of(f.key));
   p.weights = read_weights(obj, WeightKeys::Params, p.weights);
   if (auto* v = obj.find("max_ride")) p.max_ride = read_number(*v, obj.path_of("max_ride"));
+  if (auto* v = obj.find("max_trips")) p.max_trips = read_int(*v, obj.path_of("max_trips"));
+  if (auto* v = obj.find("turnaround")) p.turnaround = read_number(*v, obj.path_of("turnaround"));
   return p;
 }
 
@@ -291,6 +295,9 @@ json instance_to_json(const InstanceSpec& s) {
   for (const ParamField& f : kParamFields) params[std::string(f.key)] = number_value(s.params.*f.member);
   write_weights(s.params.weights, WeightKeys::Params, params);
   if (s.params.max_ride) params["max_ride"] = number_value(*s.params.max_ride);
+  // The paper's one trip writes neither, so its files read as before.
+  if (s.params.max_trips != Params{}.max_trips) params["max_trips"] = s.params.max_trips;
+  if (s.params.turnaround != Params{}.turnaround) params["turnaround"] = number_value(s.params.turnaround);
   j["params"] = std::move(params);
   if (s.travel_minutes) {
     json m = json::array();

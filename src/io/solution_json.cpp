@@ -20,7 +20,7 @@ Route read_route(const json& j, const std::string& path, const Instance& inst) {
   const char* times_key = inst.is_dropoff() ? "dropoffs" : "pickups";
   ObjectReader obj(j, path,
                    {"vehicle", "users", times_key, "rides", "depart", "return", "travel", "stay", "ot", "locked",
-                    "deviation", "clock"});  // clock: the same times as HH:MM, written for people, not read
+                    "deviation", "clock", "trip"});  // clock: the same times as HH:MM, written for people, not read
   Route r;
   const json& vehicle = obj.require("vehicle");
   if (!vehicle.is_null()) {
@@ -95,6 +95,18 @@ json route_json(const Instance& inst, const RouteResult& r) {
           {"clock", std::move(clock)}};
 }
 
+// docs/PROBLEM.md "Multi-trip": a vehicle's trips are its routes in file order; `trip` says which one a route is.
+// Checked, not read: a file whose numbers disagree with its order would be planned differently than it says.
+void check_trip_number(const json& route, const std::string& path, int trip_in_file) {
+  if (!route.is_object() || !route.contains("trip")) return;
+  const int said = read_int(route["trip"], path_key(path, "trip"));
+  if (said != trip_in_file)
+    throw InputError(path_key(path, "trip"), "says " + std::to_string(said) + ", but this is trip " +
+                                                 std::to_string(trip_in_file) +
+                                                 " of its vehicle in the file (a vehicle's trips are its routes "
+                                                 "in the order the file lists them)");
+}
+
 // SPEC §8: minutes between each user's time and its requested one, written when the objective prices them.
 void add_deviation(json& j, const RouteResult& r) { j["deviation"] = number_value(r.schedule.deviation); }
 
@@ -119,7 +131,14 @@ Solution parse_solution(const json& j, const Instance& inst) {
     throw InputError("instance", "the solution is for instance \"" + name + "\", not \"" + inst.name() + "\"");
   Solution sol;
   const json& routes = expect_array(top.require("routes"), "routes");
-  for (size_t r = 0; r < routes.size(); ++r) sol.routes.push_back(read_route(routes[r], path_index("routes", r), inst));
+  std::vector<int> trips_of_vehicle(inst.num_vehicles(), 0);
+  for (size_t r = 0; r < routes.size(); ++r) {
+    const std::string path = path_index("routes", r);
+    sol.routes.push_back(read_route(routes[r], path, inst));
+    const Route& route = sol.routes.back();
+    const bool trip = route.vehicle != kNoVehicle && !route.users.empty();
+    check_trip_number(routes[r], path, trip ? ++trips_of_vehicle[route.vehicle] : 0);
+  }
   if (auto* v = top.find("method")) sol.method = read_string(*v, "method");
   if (auto* v = top.find("seed"); v && !v->is_null()) sol.seed = read_seed(*v);
   if (auto* v = top.find("runtime_ms")) sol.runtime_ms = read_number(*v, "runtime_ms");
@@ -154,6 +173,7 @@ json solution_to_json(const Instance& inst, const Solution& sol, const Evaluatio
   json routes = json::array();
   for (size_t r = 0; r < ev.routes.size(); ++r) {
     routes.push_back(route_json(inst, ev.routes[r]));
+    if (inst.multi_trip() && ev.routes[r].trip > 0) routes.back()["trip"] = ev.routes[r].trip;
     if (ev.weights.deviation > 0) add_deviation(routes.back(), ev.routes[r]);
     if (sol.routes[r].locked) routes.back()["locked"] = true;
     if (sol.routes[r].locked_to_vehicle) routes.back()["locked"] = "vehicle";

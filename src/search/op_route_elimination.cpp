@@ -35,7 +35,7 @@ class RouteElimination final : public Operator {
     ++counters.evaluated;
     Move m;
     const int a = s.slot_of(u);
-    if (a < 0 || !simulate(s, a)) return m;
+    if (a < 0 || !simulate(s, a) || !trips_hold(s, a)) return m;
     // In the order the routes were first looked at; a route looked at but not
     // changed would add exactly 0, so it is skipped. The change of the sum
     // comes from the routes touched alone (not through the total, whose
@@ -48,13 +48,20 @@ class RouteElimination final : public Operator {
       sum_change += e.ot - was;
       balance += square_change(was, e.ot);
     }
-    for (int k = 0; k < s.num_slots(); ++k) {
-      const int e = entry_of_[k];
-      max = std::max(max, k == a ? 0.0 : e >= 0 && entries_[e].changed ? entries_[e].ot : s.ot(k));
+    if (s.model().has_trips()) {  // the max over vehicles, each the sum of its trips
+      std::vector<std::pair<int, double>> replaced{{a, 0.0}};
+      for (const Entry& e : looked_at())
+        if (e.changed) replaced.emplace_back(e.slot, e.ot);
+      max = s.max_after(replaced);
+    } else {
+      for (int k = 0; k < s.num_slots(); ++k) {
+        const int e = entry_of_[k];
+        max = std::max(max, k == a ? 0.0 : e >= 0 && entries_[e].changed ? entries_[e].ot : s.ot(k));
+      }
     }
 
     m.valid = true;
-    m.delta = s.model().objective().delta(0, s.max_ot(), sum_change, max, s.num_slots());
+    m.delta = s.model().objective().delta(0, s.plan_max(), sum_change, max, s.num_slots());
     m.balance = balance;
     m.u = u;
     return m;
@@ -97,6 +104,23 @@ class RouteElimination final : public Operator {
     e.ot = s.ot(slot);
     return e;
   }
+  // Trip slots: each insertion kept its route's bounds, which assume the vehicle's other trips unchanged; when the
+  // move changes two trips of one vehicle (or one, and empties the eliminated route of the same vehicle), the
+  // whole chain decides.
+  bool trips_hold(const SearchState& s, int eliminated) const {
+    if (!s.model().has_trips()) return true;
+    std::vector<Segment> segments;
+    segments.reserve(used_);
+    std::vector<std::pair<int, const RouteSegment*>> changed;
+    for (size_t i = 0; i < used_; ++i)
+      if (entries_[i].changed) segments.push_back(s.model().of(entries_[i].users));
+    size_t next = 0;
+    for (size_t i = 0; i < used_; ++i)
+      if (entries_[i].changed) changed.emplace_back(entries_[i].slot, &segments[next++]);
+    static const RouteSegment kEmpty{};
+    changed.emplace_back(eliminated, &kEmpty);
+    return s.chain_holds(changed);
+  }
   static const Segment& whole(const SearchState& s, const Entry& e) { return s.prefix(e.slot, s.size(e.slot) - 1); }
 
   // OT of e's route with x inserted before position pos; false when that is
@@ -130,7 +154,7 @@ class RouteElimination final : public Operator {
       if (acc.time_warp > kTimeEps) return false;  // only grows: stop early
       acc.append(s.node(users[q]), q == static_cast<size_t>(pos) ? inst.travel(x, users[q]) : edge(q), true);
     }
-    const RouteFigures f = model.timing(acc, e.slot);
+    const RouteFigures f = s.slot_timing(acc, e.slot);
     if (!f.timing_feasible) return false;
     if (model.prices_deviation()) {
       std::vector<int> with_x = users;

@@ -10,6 +10,7 @@
 #include "search/repair.h"
 #include "search/ruin_recreate.h"
 #include "search/search_state.h"
+#include "search/trip_slots.h"
 
 namespace nctd::search {
 
@@ -54,13 +55,34 @@ void load_initial(const Instance& inst, const SearchOptions& opt, const Neighbou
 
 }  // namespace
 
-SearchResult solve_search(const Instance& inst, const SearchOptions& opt, StopToken& stop) {
+SearchResult solve_search(const Instance& day, const SearchOptions& day_opt, StopToken& stop) {
   auto out_of_time = [&] { return stop.stop_requested(); };
 
   SearchResult result;
-  const int n = inst.num_users();
-  Rng rng(opt.seed);
-  const SegmentModel model(inst, opt.objective ? *opt.objective : Objective::of(inst));
+  const int n = day.num_users();
+  Rng rng(day_opt.seed);
+  const Objective objective = day_opt.objective ? *day_opt.objective : Objective::of(day);
+  // Second trips (docs/PROBLEM.md "Multi-trip"): the search plans on a slot per vehicle and trip (trip_slots.h)
+  // and every plan it reports is mapped back to the day and judged there. The mean's weight is scaled so that
+  // the slots' mean (over T times the fleet) is the day's.
+  const std::optional<Instance> slots_day =
+      day.multi_trip() ? std::optional<Instance>(trip_slots_day(day)) : std::nullopt;
+  const Instance& inst = slots_day ? *slots_day : day;
+  const TripLayout layout = trip_layout(day);
+  SearchOptions opt = day_opt;
+  std::optional<SegmentModel> slot_model;
+  if (slots_day) {
+    Weights w = objective.weights();
+    w.mean *= layout.trips;
+    slot_model.emplace(inst, Objective(w), layout);
+    if (opt.initial) opt.initial->routes = slot_routes(layout, opt.initial->routes);
+  } else {
+    slot_model.emplace(inst, objective);
+  }
+  const SegmentModel& model = *slot_model;
+  const auto to_day = [&](std::vector<Route> routes) {
+    return slots_day ? day_routes(layout, std::move(routes)) : routes;
+  };
   const Neighbours nb(inst, opt.neighbours);
   LocalSearch ls(nb);
 
@@ -77,8 +99,8 @@ SearchResult solve_search(const Instance& inst, const SearchOptions& opt, StopTo
   auto record_best = [&] {
     if (best_score.unassigned == 0) {
       Solution sol;
-      sol.routes = current.to_routes();                                  // current is the best plan here
-      if (evaluate(inst, sol).feasible) best_feasible = std::move(sol);  // the evaluator has the last word
+      sol.routes = to_day(current.to_routes());                         // current is the best plan here
+      if (evaluate(day, sol).feasible) best_feasible = std::move(sol);  // the evaluator has the last word
     }
   };
   auto report = [&](long iteration, bool improved) {
@@ -155,13 +177,13 @@ SearchResult solve_search(const Instance& inst, const SearchOptions& opt, StopTo
     best_feasible->seed = opt.seed;
     best_feasible->status = Status::Feasible;
     best_feasible->stats["iterations"] = static_cast<double>(iteration);
-    result.objective = evaluate(inst, *best_feasible, model.objective()).objective;
+    result.objective = evaluate(day, *best_feasible, objective).objective;
     result.status = Status::Feasible;
   }
   if (!best_feasible && n > 0) {
     current.restore(best);
     Solution partial;
-    partial.routes = current.to_routes();
+    partial.routes = to_day(current.to_routes());
     partial.method = "search";
     partial.seed = opt.seed;
     partial.status = Status::Partial;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "core/limits.h"
 
 namespace nctd::search {
 
@@ -59,6 +60,10 @@ void SearchState::load(const std::vector<Route>& routes) {
   free_known_ = false;  // the slots were emptied without set_slot
   std::fill(slot_of_.begin(), slot_of_.end(), -1);
   std::fill(pos_of_.begin(), pos_of_.end(), -1);
+  if (model_->has_trips()) {
+    bounds_.assign(slots_.size(), VehicleShift{});
+    for (int k = 0; k < model_->trips().num_vehicles(); ++k) refresh_bounds(k);
+  }
   for (const Route& r : routes) {
     if (r.vehicle < 0 || r.vehicle >= inst.num_vehicles() || r.users.empty() || !slots_[r.vehicle].users.empty())
       continue;
@@ -69,7 +74,7 @@ void SearchState::load(const std::vector<Route>& routes) {
     }
     if (!fresh) continue;
     const Segment seg = model_->of(r.users);
-    if (!model_->feasible(seg, r.vehicle) || !model_->fits(seg, r.vehicle)) continue;
+    if (!slot_feasible(seg, r.vehicle) || !model_->fits(seg, r.vehicle)) continue;
     set_slot(r.vehicle, r.users);
   }
   unassigned_.clear();
@@ -97,7 +102,29 @@ Segment SearchState::piece(int slot, int i, int j) const {
   return seg;
 }
 
-double SearchState::objective() const { return model_->objective().plan_cost(sum_ot(), max_ot(), num_slots()); }
+// Trip slots: the max is over vehicles (the mean's weight was scaled to the slots by solve_search).
+double SearchState::objective() const { return model_->objective().plan_cost(sum_ot(), plan_max(), num_slots()); }
+
+double SearchState::max_after(std::span<const std::pair<int, double>> replaced) const {
+  if (!model_->has_trips()) throw InternalError("max_after: a day without trip slots");
+  const TripLayout& layout = model_->trips();
+  double best = 0;
+  for (int k = 0; k < layout.num_vehicles(); ++k) {
+    double ot = 0;
+    for (int t = 0; t < layout.trips; ++t) {
+      const int slot = layout.first_slot(k) + t;
+      bool listed = false;
+      for (const auto& [s, new_ot] : replaced)
+        if (s == slot) {
+          ot += new_ot;
+          listed = true;
+        }
+      if (!listed) ot += slots_[slot].ot;
+    }
+    best = std::max(best, ot);
+  }
+  return best;
+}
 
 double SearchState::balance() const {
   double b = 0;
@@ -127,7 +154,7 @@ void SearchState::unassign(int user) {
   // restriction, the rest of a feasible route need not be feasible: then the
   // whole route is taken out.
   const Segment seg = model_->of(rest);
-  if (!model_->feasible(seg, slot)) {
+  if (!slot_feasible(seg, slot)) {
     unassigned_.insert(unassigned_.end(), slots_[slot].users.begin(), slots_[slot].users.end());
     set_slot(slot, {});
   } else {
@@ -172,6 +199,76 @@ void SearchState::set_slot(int slot, std::vector<int> users) {
   for (size_t p = m; p-- > 0;)
     s.suffix[p] = p + 1 == m ? model_->node(s.users[p]) : model_->merge(model_->node(s.users[p]), s.suffix[p + 1]);
   s.ot = m == 0 ? 0 : model_->figures(s.prefix[m - 1], s.users, slot).ot;
+  if (model_->has_trips()) refresh_bounds(model_->trips().vehicle_of(slot));
+}
+
+const RouteSegment& SearchState::whole(int slot) const {
+  static const RouteSegment kEmpty{};
+  const Slot& s = slots_[slot];
+  return s.users.empty() ? kEmpty : s.prefix.back();
+}
+
+namespace {
+
+// The latest a route may leave the facility and still keep its windows, its ride limits and be back by
+// min(deadline, its own arrival rule): the first pickup at most latest_start, and the return (the first
+// pickup + duration + the leg back) by the due time, also for the ride pairs (route_segment.h).
+double latest_departure(const SegmentModel& model, const RouteSegment& seg, double deadline) {
+  const double back = model.leg_back(seg.last);
+  const double due = std::min(deadline, seg.min_arrive_by - model.beta());
+  const double latest_first =
+      std::min({seg.latest_start, due - seg.duration - back, -seg.ride_pairs - seg.duration - back});
+  return latest_first - model.leg_out(seg.first);
+}
+
+}  // namespace
+
+void SearchState::refresh_bounds(int vehicle) {
+  const TripLayout& layout = model_->trips();
+  const VehicleShift& shift = layout.shifts[static_cast<size_t>(vehicle)];
+  const int first = layout.first_slot(vehicle);
+  std::array<VehicleShift, limits::kMaxTrips> fresh{};
+  // Forward: a trip may leave once the trips before it are back, each as early as it can be, plus the turnaround.
+  double ready = shift.start;
+  for (int t = 0; t < layout.trips; ++t) {
+    fresh[t].start = ready;
+    const RouteSegment& seg = whole(first + t);
+    if (!seg.empty()) ready = model_->timing(seg, VehicleShift{ready, shift.end}).return_time + layout.turnaround;
+  }
+  // Backward: a trip must be back in time for the trips after it, each leaving as late as it can.
+  double deadline = shift.end;
+  for (int t = layout.trips; t-- > 0;) {
+    fresh[t].end = deadline;
+    const RouteSegment& seg = whole(first + t);
+    if (!seg.empty()) deadline = latest_departure(*model_, seg, deadline) - layout.turnaround;
+  }
+  for (int t = 0; t < layout.trips; ++t) {
+    const int slot = first + t;
+    if (bounds_[slot] == fresh[t]) continue;
+    bounds_[slot] = fresh[t];
+    slot_changed_[slot] = ++clock_;                                  // its moves score anew
+    if (slots_[slot].users.empty()) free_kinds_changed_ = ++clock_;  // and new routes on it
+  }
+}
+
+bool SearchState::chain_holds(std::span<const std::pair<int, const RouteSegment*>> changed) const {
+  if (!model_->has_trips()) return true;
+  const TripLayout& layout = model_->trips();
+  for (const auto& [slot, unused] : changed) {
+    const int vehicle = layout.vehicle_of(slot), first = layout.first_slot(vehicle);
+    const VehicleShift& shift = layout.shifts[static_cast<size_t>(vehicle)];
+    double ready = shift.start;
+    for (int t = 0; t < layout.trips; ++t) {
+      const RouteSegment* seg = &whole(first + t);
+      for (const auto& [s, replaced] : changed)
+        if (s == first + t) seg = replaced;
+      if (seg->empty()) continue;
+      const RouteFigures f = model_->timing(*seg, VehicleShift{ready, shift.end});
+      if (!f.timing_feasible) return false;
+      ready = f.return_time + layout.turnaround;
+    }
+  }
+  return true;
 }
 
 void SearchState::refresh_totals() {
@@ -307,6 +404,8 @@ void SearchState::rollback() {
       pos_of_[users[p]] = static_cast<int>(p);
     }
   }
+  if (model_->has_trips())  // the bounds are the contents' own: recomputed, not logged
+    for (size_t e = 0; e < saved_count_; ++e) refresh_bounds(model_->trips().vehicle_of(saved_slots_[e].slot));
   std::swap(unassigned_, saved_unassigned_);
   std::swap(free_slots_, saved_free_slots_);
   group_free_slots();
@@ -328,7 +427,7 @@ void SearchState::commit() { end_trial(); }
 
 bool SearchState::route_unchanged(int slot, const Neighbours& nb) const {
   const TestMark& t = route_tested_[slot];
-  if (!unchanged_since(t, slot)) return false;
+  if (model_->has_trips() || !unchanged_since(t, slot)) return false;  // trips: see moves_unchanged
   for (int x : slots_[slot].users)
     for (int w : nb.of(x)) {
       const int other = slot_of_[w];
@@ -370,8 +469,9 @@ void SearchState::restore(const Snapshot& snap) {
 }
 
 bool SearchState::identical_to(const SearchState& o) const {
-  return model_ == o.model_ && slots_ == o.slots_ && slot_of_ == o.slot_of_ && pos_of_ == o.pos_of_ &&
-         unassigned_ == o.unassigned_ && free_slots_ == o.free_slots_ && sum_ot() == o.sum_ot() && top_ == o.top_;
+  return model_ == o.model_ && slots_ == o.slots_ && bounds_ == o.bounds_ && slot_of_ == o.slot_of_ &&
+         pos_of_ == o.pos_of_ && unassigned_ == o.unassigned_ && free_slots_ == o.free_slots_ &&
+         sum_ot() == o.sum_ot() && top_ == o.top_;
 }
 
 void SearchState::check_consistency() const {
@@ -386,8 +486,17 @@ void SearchState::check_consistency() const {
     }
     const Segment seg = model_->of(s.users);
     if (std::fabs(model_->figures(seg, s.users, k).ot - s.ot) > 1e-9) fail("OT of slot " + std::to_string(k));
-    if (!s.users.empty() && (!model_->feasible(seg, k) || !model_->fits(seg, k)))
+    if (!s.users.empty() && (!slot_feasible(seg, k) || !model_->fits(seg, k)))
       fail("slot " + std::to_string(k) + " infeasible");
+  }
+  if (model_->has_trips()) {  // the bounds are those of the contents, and every vehicle's chain holds
+    SearchState fresh(*model_);
+    fresh.load(to_routes());
+    if (fresh.bounds_ != bounds_) fail("trip bounds");
+    for (int k = 0; k < num_slots(); ++k) {
+      const std::pair<int, const RouteSegment*> self{k, &whole(k)};
+      if (!chain_holds({&self, 1})) fail("turnaround chain of slot " + std::to_string(k));
+    }
   }
   for (int u : unassigned_) ++seen[u];
   for (int u = 1; u < instance().num_nodes(); ++u)

@@ -102,6 +102,24 @@ class SearchState {
       filter_capacity_kinds_[k] = on ? capacity_kinds_[k] : SeatKinds::of(SeatCount{kMaxKind, kMaxKind});
   }
 
+  // Trip slots (a day with params.max_trips > 1, search/trip_slots.h): the slots of one vehicle are its trips
+  // in order, trip t + 1 leaving no earlier than trip t's return plus the turnaround. Each slot keeps time
+  // bounds from its vehicle's other trips as they stand: it may leave from the earliest return of the trips
+  // before it (plus the turnaround), and must be back in time for the latest departures of the trips after it.
+  // A route within its slot's bounds keeps the whole chain, so a move that changes one trip of a vehicle is
+  // scored exactly by its bounds; a move that changes two trips of one vehicle is checked on the whole chain
+  // (chain_holds). A day without trips: each slot's bounds are its vehicle's shift.
+  const VehicleShift& bounds(int slot) const {
+    return model_->has_trips() ? bounds_[static_cast<size_t>(slot)] : instance().shift(slot);
+  }
+  RouteFigures slot_timing(const RouteSegment& seg, int slot) const { return model_->timing(seg, bounds(slot)); }
+  bool slot_feasible(const Segment& seg, int slot) const {
+    return seg.conflicts == 0 && slot_timing(seg, slot).timing_feasible;
+  }
+  // Whether the trips of every vehicle among `changed` keep the turnaround with those slots' contents replaced
+  // by the given segments (an empty segment: the slot emptied). Always true without trips.
+  bool chain_holds(std::span<const std::pair<int, const RouteSegment*>> changed) const;
+
   // Segment of users[i..j) of a slot: O(1) when it is a prefix or suffix,
   // otherwise merged node by node (routes are short: bounded by seats).
   Segment piece(int slot, int i, int j) const;
@@ -112,7 +130,12 @@ class SearchState {
 
   double ot(int slot) const { return slots_[slot].ot; }
   double sum_ot() const;
-  double max_ot() const { return top_[0].ot; }
+  double max_ot() const { return top_[0].ot; }  // over slots
+  // The max term of the objective: over slots, or on trip slots over vehicles, each the sum of its trips' OT
+  // (SPEC §8); and the same with the given slots' contents replaced by contents of the given OT (a slot not
+  // listed keeps its own; a slot listed twice, as emptied and as filled, adds up).
+  double plan_max() const { return model_->has_trips() ? max_after({}) : max_ot(); }
+  double max_after(std::span<const std::pair<int, double>> replaced) const;
   double objective() const;
   double balance() const;  // sum of OT^2
 
@@ -197,6 +220,7 @@ class SearchState {
   // slot now or then, the max OT has not risen, and the free kinds have not
   // changed (local_search.h says why that suffices).
   bool moves_unchanged(int user) const {
+    if (model_->has_trips()) return false;  // a move's score reads its vehicles' other trips too: never skipped
     const int slot = slot_of_[user];
     return slot >= 0 && unchanged_since(tested_[user], slot) && !free_kinds_changed_since(tested_[user].at);
   }
@@ -269,6 +293,8 @@ class SearchState {
   // A day with shifts: the free vehicle (not `taken`) best by core's free-vehicle rule whose seats fit l and whose
   // shift keeps seg's timing; then `to` and `f` become its. Unchanged when there is none.
   void refit_to_shift(const Load& l, const RouteSegment& seg, int taken, int& to, RouteFigures& f) const;
+  // Trip slots: whether a move's new contents keep their vehicles' chains when it writes two slots of one.
+  bool two_trips_chain(const Plan& plan, const RouteSegment& a, int to_a, const RouteSegment& b, int to_b) const;
   double cost_lower_bound(const RoutePlan& r) const;
   bool provably_not_improving(const Plan& plan) const;
   bool fits(const Load& l, int slot) const {
@@ -343,7 +369,11 @@ class SearchState {
   };
 
   void set_slot(int slot, std::vector<int> users);
-  void remember(int slot);  // saves the slot's content in the undo log before its first change
+  // Trip slots: recomputes the bounds of the vehicle's slots from their contents, stamping the slots whose
+  // bounds moved as changed (and the free kinds, when a free one's did: a new route there scores anew).
+  void refresh_bounds(int vehicle);
+  const RouteSegment& whole(int slot) const;  // the slot's route as one segment (empty: an empty segment)
+  void remember(int slot);                    // saves the slot's content in the undo log before its first change
   void end_trial();
   void refresh_totals();
   double max_excluding(int s1, int s2) const;
@@ -351,6 +381,7 @@ class SearchState {
 
   const SegmentModel* model_;
   std::vector<Slot> slots_;
+  std::vector<VehicleShift> bounds_;  // per slot, on a day of trip slots (bounds())
   std::vector<int> slot_of_, pos_of_;
   std::vector<int> unassigned_;
   std::vector<FreeSlot> free_slots_;               // empty slots, in index order

@@ -142,12 +142,31 @@ bool SearchState::choose_vehicles(int from_a, const Load& a, int from_b, const L
   return true;
 }
 
+// Each slot's bounds hold while the vehicle's other trips stay as they are; when the move writes two slots of
+// one vehicle (or writes one and empties another of it), the whole chain is checked with both.
+bool SearchState::two_trips_chain(const Plan& plan, const RouteSegment& a, int to_a, const RouteSegment& b,
+                                  int to_b) const {
+  static const RouteSegment kEmpty{};
+  std::array<std::pair<int, const RouteSegment*>, 4> changed{};
+  size_t count = 0;
+  if (to_a >= 0) changed[count++] = {to_a, &a};
+  if (to_b >= 0) changed[count++] = {to_b, &b};
+  for (int from : {plan.from_a, plan.from_b})
+    if (from >= 0 && from != to_a && from != to_b) changed[count++] = {from, &kEmpty};
+  const TripLayout& layout = model_->trips();
+  bool shared = false;
+  for (size_t i = 0; i < count; ++i)
+    for (size_t j = i + 1; j < count; ++j)
+      shared |= layout.vehicle_of(changed[i].first) == layout.vehicle_of(changed[j].first);
+  return !shared || chain_holds({changed.data(), count});
+}
+
 void SearchState::refit_to_shift(const Load& l, const RouteSegment& seg, int taken, int& to, RouteFigures& f) const {
   const std::vector<int>& rank = free_rank_[l.seats.wheelchair() > 0 ? 1 : 0];
   int best = -1;
   for (const FreeSlot& free : free_slots_) {
     if (free.slot == taken || !fits(l, free.slot) || (best >= 0 && rank[free.slot] >= rank[best])) continue;
-    const RouteFigures g = model_->timing(seg, free.slot);
+    const RouteFigures g = slot_timing(seg, free.slot);
     if (!g.timing_feasible) continue;
     best = free.slot;
     f = g;
@@ -204,7 +223,7 @@ double SearchState::cost_lower_bound(const RoutePlan& r) const {
 // the rounding of the bound's other order of sums (some 1e-15 of the costs,
 // here allowed 1e-12).
 bool SearchState::provably_not_improving(const Plan& plan) const {
-  if (model_->prices_deviation()) return false;
+  if (model_->prices_deviation() || model_->has_trips()) return false;  // trips: the max is a vehicle's sum
   const double old_a = plan.from_a >= 0 ? slots_[plan.from_a].ot : 0;
   const double old_b = plan.from_b >= 0 ? slots_[plan.from_b].ot : 0;
   const double low_a = cost_lower_bound(plan.a), low_b = cost_lower_bound(plan.b);
@@ -230,17 +249,26 @@ bool SearchState::provably_not_improving(const Plan& plan) const {
   if (!junctions_allowed(plan.a) || !junctions_allowed(plan.b)) return m;
   RouteSegment a, b;
   if (!fold_core(plan.a, a) || !fold_core(plan.b, b)) return m;
-  RouteFigures fa = model_->timing(a, to_a), fb = model_->timing(b, to_b);
+  RouteFigures fa = to_a >= 0 ? slot_timing(a, to_a) : model_->timing(a),
+               fb = to_b >= 0 ? slot_timing(b, to_b) : model_->timing(b);
   if (model_->has_shifts()) {  // the vehicles were chosen by seats: a route outside its shift may fit a free one
     if (!a.empty() && !fa.timing_feasible) refit_to_shift(load_a, a, to_b, to_a, fa);
     if (!b.empty() && !fb.timing_feasible) refit_to_shift(load_b, b, to_a, to_b, fb);
   }
   if (!fa.timing_feasible || !fb.timing_feasible || !pairs_free(plan.a) || !pairs_free(plan.b)) return m;
+  if (model_->has_trips() && !two_trips_chain(plan, a, to_a, b, to_b)) return m;
 
   const bool real_a = plan.from_a >= 0, real_b = plan.from_b >= 0;
   const double old_a = real_a ? slots_[plan.from_a].ot : 0, old_b = real_b ? slots_[plan.from_b].ot : 0;
   const double new_a = a.empty() ? 0 : cost_of(plan.a, fa, to_a), new_b = b.empty() ? 0 : cost_of(plan.b, fb, to_b);
-  const double new_max = std::max({max_excluding(plan.from_a, plan.from_b), new_a, new_b});
+  double new_max = 0;
+  if (model_->has_trips()) {  // the max over vehicles: the from slots emptied, the to slots filled
+    const std::array<std::pair<int, double>, 4> replaced{
+        {{plan.from_a, 0.0}, {plan.from_b, 0.0}, {to_a, new_a}, {to_b, new_b}}};
+    new_max = max_after(replaced);
+  } else {
+    new_max = std::max({max_excluding(plan.from_a, plan.from_b), new_a, new_b});
+  }
   // The sum changes by what the two slots change, computed from them alone:
   // through the total (sum - old + new) its rounding would make the score of
   // a move depend on every other route, and skipping unchanged moves
@@ -249,7 +277,7 @@ bool SearchState::provably_not_improving(const Plan& plan) const {
   const double sum_change = (new_a + new_b) - (old_a + old_b);
 
   m.valid = true;
-  m.delta = model_->objective().delta(0, max_ot(), sum_change, new_max, num_slots());
+  m.delta = model_->objective().delta(0, plan_max(), sum_change, new_max, num_slots());
   m.balance = square_change(old_a, new_a) + square_change(old_b, new_b);
   // A change within the rounding of the costs involved is no change: costs
   // far above 1 (a cost per vehicle, large weights) round by more than

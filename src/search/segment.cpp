@@ -2,6 +2,7 @@
 
 #include <bit>
 
+#include "core/errors.h"
 #include "core/pairs.h"
 #include "core/tolerance.h"
 
@@ -21,6 +22,14 @@ bool PairBits::any_cross(const PairBits& o) const {
 }
 
 SegmentModel::SegmentModel(const Instance& inst) : SegmentModel(inst, Objective::of(inst)) {}
+
+SegmentModel::SegmentModel(const Instance& inst, const Objective& objective, TripLayout trips)
+    : SegmentModel(inst, objective) {
+  if (trips.trips > 1 && static_cast<int>(trips.shifts.size()) * trips.trips != inst.num_vehicles())
+    throw InternalError("SegmentModel: " + std::to_string(inst.num_vehicles()) + " slots for " +
+                        std::to_string(trips.shifts.size()) + " vehicles of " + std::to_string(trips.trips) + " trips");
+  trips_ = std::move(trips);
+}
 
 SegmentModel::SegmentModel(const Instance& inst, const Objective& objective)
     : inst_(inst), objective_(objective), nodes_(inst.num_nodes()) {

@@ -21,6 +21,7 @@
 #include "core/objective.h"
 #include "core/route_rules.h"
 #include "core/route_segment.h"
+#include "search/trip_slots.h"
 
 namespace nctd::search {
 
@@ -59,6 +60,8 @@ class SegmentModel {
   // Route costs with the instance's own weights, or with the given objective.
   explicit SegmentModel(const Instance& inst);
   SegmentModel(const Instance& inst, const Objective& objective);
+  // inst: a day of trip slots (trip_slots_day); its vehicles are the slots of `trips`.
+  SegmentModel(const Instance& inst, const Objective& objective, TripLayout trips);
 
   const Instance& instance() const { return inst_; }
   const Objective& objective() const { return objective_; }
@@ -96,7 +99,16 @@ class SegmentModel {
   RouteFigures timing(const RouteSegment& s, int vehicle = -1) const {
     return route_timing(s, from_facility_[s.first], to_facility_[s.last], beta_, inst_.shift(vehicle));
   }
-  bool has_shifts() const { return inst_.has_shifts(); }
+  // The same within given bounds (a trip slot's, search_state.h).
+  RouteFigures timing(const RouteSegment& s, const VehicleShift& bounds) const {
+    return route_timing(s, from_facility_[s.first], to_facility_[s.last], beta_, bounds);
+  }
+  // Whether routes have time bounds beyond their windows: vehicle shifts, or trip slots.
+  bool has_shifts() const { return inst_.has_shifts() || trips_.trips > 1; }
+  // The trip slots' layout (trips == 1: one trip per vehicle, each slot a vehicle).
+  const TripLayout& trips() const { return trips_; }
+  bool has_trips() const { return trips_.trips > 1; }
+  double beta() const { return beta_; }
   // The OT of a route that keeps its timing rules: from its timing figures,
   // bit for bit core's route_figures; with a deviation weight (SPEC §8) the
   // route's users are needed too (core's route_cost).
@@ -144,6 +156,7 @@ class SegmentModel {
   double beta_ = 0;
   std::vector<double> from_facility_, to_facility_;  // travel(0, u) and travel(u, 0), compact
   std::vector<uint64_t> follow_;                     // may_follow bits, row x, column y
+  TripLayout trips_;
   std::vector<uint64_t> arcs_;  // Instance::arc_allowed as bits: 1/8 of the memory, mostly in cache
   bool arc_allowed(int x, int y) const {
     const size_t bit = static_cast<size_t>(x) * inst_.num_nodes() + y;

@@ -131,6 +131,30 @@ TEST_F(Cli, SolveInsertionPrintsScheduleAndWritesPlan) {
   EXPECT_NEAR(j["objective"]["ot"].get<double>(), k["objective"]["ot"].get<double>(), 1e-9);
 }
 
+// docs/PROBLEM.md "Multi-trip" on the bundled example: one vehicle, four users, three seats. check counts routes,
+// not vehicles; solve (search, the default there) prints and writes each trip; a method without trips is refused.
+TEST_F(Cli, ASecondTripDayIsCheckedSolvedAndWrittenTripByTrip) {
+  const std::string day = std::string(NCTD_SOURCE_DIR) + "/examples/second-trip.json";
+  const CliRun check = run("check " + day);
+  EXPECT_EQ(check.code, 0) << check.out;
+  EXPECT_NE(check.out.find("routes needed: at least 2 of 2 (1 vehicles x 2 trips;"), std::string::npos) << check.out;
+  const CliRun solved = run("solve " + day + " --max-iterations 300 -o " + path("plan.json"));
+  ASSERT_EQ(solved.code, 0) << solved.out;
+  EXPECT_NE(solved.out.find("v1 trip 2 (1W+2N)"), std::string::npos) << solved.out;
+  EXPECT_NE(solved.out.find("(vehicles used 1/1)"), std::string::npos) << solved.out;
+  const auto j = nlohmann::json::parse(nctd::testing::read_file(path("plan.json")));
+  ASSERT_EQ(j["routes"].size(), 2u);
+  EXPECT_EQ(j["routes"][0]["trip"], 1);
+  EXPECT_EQ(j["routes"][1]["trip"], 2);
+  EXPECT_EQ(j["method"], "search");
+  const CliRun again = run("evaluate " + day + " " + path("plan.json"));
+  EXPECT_EQ(again.code, 0) << again.out;
+  const CliRun hgs = run("solve " + day + " --method hgs -o " + path("hgs.json"));
+  EXPECT_EQ(hgs.code, 2) << hgs.out;
+  EXPECT_NE(hgs.out.find("params.max_trips: --method hgs plans one trip per vehicle"), std::string::npos) << hgs.out;
+  EXPECT_FALSE(fs::exists(path("hgs.json")));
+}
+
 TEST_F(Cli, EvolutionaryMethodsWriteTheirFrontAsJsonOrCsvAndEveryPlanEvaluates) {
   const std::string day = worked_example();
   for (const std::string method : {"nsga2 --generations 30", "moead --evaluations 2000"}) {

@@ -6,10 +6,12 @@
 // restore exactly the state they were taken from.
 #include <gtest/gtest.h>
 
+#include "core/evaluator.h"
 #include "io/build_instance.h"
 #include "search/insertion.h"
 #include "search/operators.h"
 #include "search/search_state.h"
+#include "search/trip_slots.h"
 #include "support/full_scoring.h"
 #include "support/test_support.h"
 
@@ -146,6 +148,55 @@ TEST(UndoLog, RollbackRestoresTheOrderOfTheUnassignedList) {
   s.rollback();
   EXPECT_EQ(s.unassigned(), order);
   EXPECT_NO_THROW(s.check_consistency());
+}
+
+// On a day of trip slots (docs/PROBLEM.md "Multi-trip") every change also keeps each vehicle's chain of trips
+// (check_consistency: the bounds are the contents' own, and every chain keeps the turnaround), and the log
+// restores the bounds with the contents; every plan read back on the day as given passes the evaluator.
+TEST(UndoLog, TripSlotsKeepTheirChainsThroughChangesAndRollbacks) {
+  Rng rng(11);
+  int changes = 0, second_trips = 0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    testing::RandomInstanceOptions opt;
+    opt.users = 8 + static_cast<int>(seed % 8);
+    opt.vehicles = 1 + static_cast<int>(seed % 3);
+    opt.max_normal_seats = 2;
+    opt.horizon = 150;
+    InstanceSpec spec = testing::random_instance_spec(seed, opt);
+    spec.params.max_trips = 2 + static_cast<int>(seed % 2);
+    spec.params.turnaround = 5;
+    const Instance day = io::build_instance(spec);
+    const Instance slots = trip_slots_day(day);
+    const SegmentModel model(slots, Objective::of(slots), trip_layout(day));
+    const Neighbours nb(slots, 6);
+    const auto ops = make_operators(nb);
+    SearchState s(model);
+    s.load({});
+    for (int trial = 0; trial < 30; ++trial) {
+      const SearchState at_checkpoint = s;
+      s.checkpoint();
+      const int steps = rng.uniform_int(1, 20);
+      for (int step = 0; step < steps; ++step) {
+        const Change c = draw_change(slots, static_cast<int>(ops.size()), rng);
+        changes += apply_change(s, ops, c);
+        ASSERT_NO_THROW(s.check_consistency()) << "seed " << seed << " trial " << trial << " step " << step;
+      }
+      if (rng.bernoulli(0.5)) {
+        s.rollback();
+        ASSERT_TRUE(s.identical_to(at_checkpoint)) << "rollback, seed " << seed << " trial " << trial;
+      } else {
+        s.commit();
+      }
+      Solution plan;
+      plan.routes = day_routes(trip_layout(day), s.to_routes());
+      const Evaluation ev = evaluate(day, plan);
+      for (const Violation& v : ev.violations)
+        ASSERT_EQ(v.kind, ViolationKind::Uncovered) << "seed " << seed << ": " << v.detail;
+      for (const RouteResult& r : ev.routes) second_trips += r.trip > 1;
+    }
+  }
+  EXPECT_GT(changes, 500);
+  EXPECT_GT(second_trips, 100);  // the chains were exercised, not only first trips
 }
 
 TEST(UndoLog, SnapshotRestoresExactly) {

@@ -107,4 +107,87 @@ ExhaustiveResult solve_exhaustive(const Instance& inst, bool use_all_vehicles) {
   return res;
 }
 
+ExhaustiveResult solve_exhaustive_trips(const Instance& inst) {
+  const int n = inst.num_users(), K = inst.num_vehicles(), T = inst.max_trips();
+  if (n > 5) throw std::invalid_argument("solve_exhaustive_trips handles at most 5 users");
+  ExhaustiveResult res;
+  res.objective = kNone;
+  std::vector<int> block(n + 1, 0);
+  std::vector<std::vector<int>> blocks;
+  std::vector<int> vehicle_of_block, trips_of_vehicle(K, 0);
+
+  // Every order of every block (feasible alone on its vehicle), then every order of each vehicle's trips.
+  auto score_orders = [&]() {
+    const size_t count = blocks.size();
+    std::vector<std::vector<std::vector<int>>> orders(count);
+    for (size_t b = 0; b < count; ++b) {
+      std::vector<int> users = blocks[b];
+      do
+        if (route_feasible(inst, vehicle_of_block[b], users)) orders[b].push_back(users);
+      while (std::next_permutation(users.begin(), users.end()));
+      if (orders[b].empty()) return;
+    }
+    std::vector<size_t> pick(count, 0);
+    std::function<void(size_t)> choose = [&](size_t b) {
+      if (b < count) {
+        for (pick[b] = 0; pick[b] < orders[b].size(); ++pick[b]) choose(b + 1);
+        return;
+      }
+      // Each vehicle's blocks in every trip order: permutations of the block indices, grouped by vehicle.
+      std::vector<int> idx(count);
+      for (size_t i = 0; i < count; ++i) idx[i] = static_cast<int>(i);
+      std::sort(idx.begin(), idx.end(), [&](int x, int y) {
+        return vehicle_of_block[x] != vehicle_of_block[y] ? vehicle_of_block[x] < vehicle_of_block[y] : x < y;
+      });
+      std::function<void(size_t)> permute_trips = [&](size_t from) {
+        if (from == count) {
+          Solution sol;
+          for (int b : idx) sol.routes.push_back({vehicle_of_block[b], orders[b][pick[b]]});
+          ++res.plans_scored;
+          const Evaluation ev = evaluate(inst, sol);
+          if (ev.feasible && ev.objective < res.objective - kTimeEps) {
+            res.objective = ev.objective;
+            res.best = std::move(sol);
+          }
+          return;
+        }
+        size_t to = from;  // [from, to): one vehicle's blocks
+        while (to < count && vehicle_of_block[idx[to]] == vehicle_of_block[idx[from]]) ++to;
+        std::sort(idx.begin() + from, idx.begin() + to);
+        do permute_trips(to);
+        while (std::next_permutation(idx.begin() + from, idx.begin() + to));
+      };
+      permute_trips(0);
+    };
+    choose(0);
+  };
+  std::function<void(size_t)> assign = [&](size_t b) {
+    if (b == blocks.size()) return score_orders();
+    for (int v = 0; v < K; ++v) {
+      if (trips_of_vehicle[v] == T) continue;
+      ++trips_of_vehicle[v];
+      vehicle_of_block[b] = v;
+      assign(b + 1);
+      --trips_of_vehicle[v];
+    }
+  };
+  std::function<void(int, int)> partition = [&](int u, int count) {
+    if (u > n) {
+      if (count > K * T) return;
+      blocks.assign(count, {});
+      for (int w = 1; w <= n; ++w) blocks[block[w]].push_back(w);
+      vehicle_of_block.assign(count, -1);
+      assign(0);
+      return;
+    }
+    for (int b = 0; b <= count && b < K * T; ++b) {
+      block[u] = b;
+      partition(u + 1, std::max(count, b + 1));
+    }
+  };
+  partition(1, 0);
+  if (!res.best) res.objective = 0;
+  return res;
+}
+
 }  // namespace nctd::testing

@@ -20,4 +20,10 @@ struct ExhaustiveResult {
 // paper's MILP form). Throws std::invalid_argument for more than 6 users.
 ExhaustiveResult solve_exhaustive(const Instance& inst, bool use_all_vehicles = false);
 
+// The same for a day with second trips (params.max_trips > 1, docs/PROBLEM.md "Multi-trip"), N <= 5: every
+// partition into at most K * max_trips routes, every assignment of routes to vehicles with at most max_trips
+// each, every order of each route and of each vehicle's trips (a route's cheapest order need not be the one
+// that lets the next trip leave in time), scored with nctd::evaluate. Throws std::invalid_argument beyond 5.
+ExhaustiveResult solve_exhaustive_trips(const Instance& inst);
+
 }  // namespace nctd::testing
