@@ -16,6 +16,9 @@ packages=(
   libsqlite3-dev sqlite3  # experiment campaigns (src/experiment/store.h; sqlite3: scripts/slurm-selftest.sh)
   slurm-wlm munge         # cluster runs: scripts/slurm-experiment.sh, scripts/slurm-selftest.sh
   chromium                # the report page test (tests/apps/test_cli.cpp, Cli.TheReportPage...: headless)
+  fonts-ipafont-gothic    # a Japanese font, so the printed report embeds one (Cli.TheReportPrints...); 12 MB, not
+                          # fonts-noto-cjk's 91 MB: one gothic face is all a driver sheet needs (docs/DISPATCH.md)
+  poppler-utils           # pdftotext, pdfinfo: that test reads each printed page; pdftoppm: scripts/report-figures.sh
   libcpp-httplib-dev      # nctd serve (src/service/)
   zlib1g-dev              # the model files' CRC-32 (src/learn/torch/checkpoint.h)
 )

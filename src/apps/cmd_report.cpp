@@ -11,7 +11,9 @@
 #include "apps/output_options.h"
 #include "apps/travel_options.h"
 #include "apps/weights_option.h"
+#include "core/errors.h"
 #include "core/evaluator.h"
+#include "core/fmt_detail.h"
 #include "io/exchange.h"
 #include "io/files.h"
 #include "io/instance_json.h"
@@ -93,7 +95,9 @@ Action add_report_command(CLI::App& app) {
       "report",
       "Write one self-contained HTML page of a plan (works offline; print it for the drivers): the KPIs, a map of\n"
       "the routes (a colour per vehicle; squares mark wheelchair users), a timeline per vehicle, and a sheet per\n"
-      "driver (time, user, wheelchair, ready by = the window's opening, ride, notes), one page each in print.\n"
+      "driver, one A4 page each in print: the date, vehicle and driver, a map of the route, and per stop the\n"
+      "user with the roster's address, phone and other columns, wheelchair, the requested time, the promised\n"
+      "pickup, when to be ready (--ready-margin), the notes and boxes to tick (picked up / absent).\n"
       "The plan is scored by the shared evaluator first; an infeasible plan is reported with its violations\n"
       "(exit 1). A partial plan (users left out, every route within the rules) is shown as PARTIAL, each user\n"
       "left out with the reason and what one change would admit them (from the plan file's `unassigned`, as\n"
@@ -102,9 +106,17 @@ Action add_report_command(CLI::App& app) {
   add_plan_arguments(*cmd, *args);
   CLI::Option* output = cmd->add_option("-o,--output", args->output, "the HTML file to write ('-' for stdout)");
   output->required();
-  return [args, output] {
+  auto sheet = std::make_shared<report::SheetOptions>();
+  cmd->add_option("--ready-margin", sheet->ready_margin,
+                  "minutes before the promised pickup that the sheets ask users to be ready at the door (never\n"
+                  "before their window opens; 0: the promised time itself)")
+      ->default_val(sheet->ready_margin);
+  return [args, output, sheet] {
+    // (CLI11's Range lets NaN through.)
+    if (!(sheet->ready_margin >= 0 && sheet->ready_margin <= 60))
+      throw InputError("--ready-margin", "must be minutes in [0, 60], got " + detail::fmtnum(sheet->ready_margin));
     return write_scored(*args, *output, [&](const Instance& inst, const Solution& sol, const Evaluation& ev) {
-      return report::html_report(inst, sol, ev, report_notes(inst, sol, args->solution));
+      return report::html_report(inst, sol, ev, report_notes(inst, sol, args->solution), *sheet);
     });
   };
 }

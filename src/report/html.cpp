@@ -10,7 +10,9 @@
 #include "core/clock.h"
 #include "core/fmt_detail.h"
 #include "io/travel_providers.h"
+#include "report/driver_sheet.h"
 #include "report/plan_view.h"
+#include "report/svg_map.h"
 
 namespace nctd::report {
 
@@ -52,101 +54,12 @@ namespace {
 
 std::string clock(double minutes) { return format_clock(minutes); }
 
-std::string route_name(const RouteRow& r) { return r.vehicle.empty() ? "(no vehicle)" : r.vehicle; }
-
-std::string who(const StopRow& s) { return s.name.empty() ? s.user : s.name + " (" + s.user + ")"; }
-
-// The day's extra texts (address, phone, ...: docs/PROBLEM.md §7) as "key: value · key: value", escaped.
+// The day's extra texts (address, phone, ...: docs/PROBLEM.md §7) as "key: value · key: value", escaped, in the
+// order a driver reads them (address, phone, the rest).
 std::string extra_text(const std::map<std::string, std::string>& extra) {
   std::string s;
-  for (const auto& [key, value] : extra) s += (s.empty() ? "" : " · ") + html_escape(key) + ": " + html_escape(value);
-  return s;
-}
-
-// The map: homes and the facility projected to the page (lat/lng: equirectangular about the facility,
-// which keeps distances true to a few per mille over a town), routes as closed polylines.
-std::string map_svg(const PlanView& v) {
-  std::vector<Point> points;
-  if (v.facility) points.push_back(*v.facility);
-  for (const StopRow& s : v.stops)
-    if (s.location) points.push_back(*s.location);
-  for (const auto& home : v.unassigned_locations)
-    if (home) points.push_back(*home);
-  if (v.coords == CoordKind::None || !v.facility || points.size() < 2)
-    return "<p class=\"note\">No map: the day gives travel minutes, not coordinates.</p>\n";
-  const bool latlng = v.coords == CoordKind::LatLng;
-  const double x_scale = latlng ? std::cos(v.facility->a * M_PI / 180) : 1;  // Point is (lat, lng) for LatLng
-  auto project = [&](const Point& p) {
-    return latlng ? std::make_pair(p.b * x_scale, -p.a) : std::make_pair(p.a, -p.b);
-  };
-  double min_x = std::numeric_limits<double>::infinity(), min_y = min_x, max_x = -min_x, max_y = -min_x;
-  for (const Point& p : points) {
-    const auto [x, y] = project(p);
-    min_x = std::min(min_x, x), max_x = std::max(max_x, x);
-    min_y = std::min(min_y, y), max_y = std::max(max_y, y);
-  }
-  const double width = 760, height = 560, margin = 20;
-  const double span = std::max({max_x - min_x, max_y - min_y, 1e-9});
-  const double scale = std::min((width - 2 * margin) / std::max(max_x - min_x, span * 1e-3),
-                                (height - 2 * margin) / std::max(max_y - min_y, span * 1e-3));
-  auto px = [&](const Point& p) {
-    const auto [x, y] = project(p);
-    return std::make_pair(margin + (x - min_x) * scale, margin + (y - min_y) * scale);
-  };
-  std::string s = fmt::format(
-      "<svg id=\"map\" viewBox=\"0 0 {} {}\" width=\"{}\" height=\"{}\" role=\"img\" aria-label=\"map of the "
-      "routes\">\n<rect width=\"100%\" height=\"100%\" fill=\"#fbfbf8\"/>\n",
-      width, height, width, height);
-  const auto [fx, fy] = px(*v.facility);
-  for (size_t r = 0; r < v.routes.size(); ++r) {
-    std::string path = fmt::format("{:.1f},{:.1f}", fx, fy);
-    for (const StopRow& st : v.stops)
-      if (st.route == static_cast<int>(r) && st.location) {
-        const auto [x, y] = px(*st.location);
-        path += fmt::format(" {:.1f},{:.1f}", x, y);
-      }
-    path += fmt::format(" {:.1f},{:.1f}", fx, fy);
-    s += fmt::format(
-        "<polyline class=\"route\" data-route=\"{}\" points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2.5\" "
-        "stroke-opacity=\"0.85\"><title>{}</title></polyline>\n",
-        r, path, route_colour(static_cast<int>(r)), html_escape(route_name(v.routes[r])));
-  }
-  for (const StopRow& st : v.stops) {
-    if (!st.location) continue;
-    const auto [x, y] = px(*st.location);
-    const std::string title = fmt::format("{} · {} · {}{}", html_escape(who(st)), clock(st.pickup),
-                                          html_escape(route_name(v.routes[static_cast<size_t>(st.route)])),
-                                          st.wheelchair ? " · wheelchair" : "");
-    const std::string colour = route_colour(st.route);
-    if (st.wheelchair)  // a square with a white centre: visible in greyscale print too
-      s += fmt::format(
-          "<g class=\"stop wheelchair\" data-user=\"{}\" data-route=\"{}\"><rect x=\"{:.1f}\" y=\"{:.1f}\" "
-          "width=\"11\" height=\"11\" fill=\"{}\"/><rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"5\" height=\"5\" "
-          "fill=\"#fff\"/><title>{}</title></g>\n",
-          html_escape(st.user), st.route, x - 5.5, y - 5.5, colour, x - 2.5, y - 2.5, title);
-    else
-      s += fmt::format(
-          "<g class=\"stop\" data-user=\"{}\" data-route=\"{}\"><circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"5\" "
-          "fill=\"{}\"/><title>{}</title></g>\n",
-          html_escape(st.user), st.route, x, y, colour, title);
-    s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\" fill=\"#333\">{}</text>\n", x + 7, y - 5,
-                     st.order);
-  }
-  for (size_t i = 0; i < v.unassigned.size(); ++i) {  // left out: a hollow red ring with a cross, named
-    if (!v.unassigned_locations[i]) continue;
-    const auto [x, y] = px(*v.unassigned_locations[i]);
-    const std::string& id = v.unassigned_ids[i];
-    s += fmt::format(
-        "<g class=\"stop unassigned\" data-user=\"{0}\"><circle cx=\"{1:.1f}\" cy=\"{2:.1f}\" r=\"6\" fill=\"#fff\" "
-        "stroke=\"#c00\" stroke-width=\"2\"/><line x1=\"{3:.1f}\" y1=\"{4:.1f}\" x2=\"{5:.1f}\" y2=\"{6:.1f}\" "
-        "stroke=\"#c00\" stroke-width=\"1.5\"/><title>{0}: not served</title></g>\n<text x=\"{7:.1f}\" y=\"{8:.1f}\" "
-        "font-size=\"10\" fill=\"#c00\">{0}</text>\n",
-        html_escape(id), x, y, x - 3.5, y - 3.5, x + 3.5, y + 3.5, x + 8, y - 6);
-  }
-  s += fmt::format(
-      "<g class=\"facility\"><polygon points=\"{:.1f},{:.1f} {:.1f},{:.1f} {:.1f},{:.1f}\" fill=\"#c00\" "
-      "stroke=\"#fff\"/><title>facility</title></g>\n</svg>\n",
-      fx, fy - 9, fx - 8, fy + 6, fx + 8, fy + 6);
+  for (const auto& [key, value] : extras_for_driver(extra))
+    s += (s.empty() ? "" : " · ") + html_escape(key) + ": " + html_escape(value);
   return s;
 }
 
@@ -174,13 +87,14 @@ std::string timeline_svg(const PlanView& v) {
     const RouteRow& route = v.routes[r];
     const double y = 24 + row_height * static_cast<double>(r);
     const std::string colour = route_colour(static_cast<int>(r));
-    s += fmt::format("<text x=\"4\" y=\"{:.1f}\" font-size=\"12\">{}</text>\n", y + 14, html_escape(route_name(route)));
+    s += fmt::format("<text x=\"4\" y=\"{:.1f}\" font-size=\"12\">{}</text>\n", y + 14,
+                     html_escape(vehicle_label(route)));
     s += fmt::format(
         "<rect class=\"bar\" data-route=\"{}\" x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"18\" "
         "fill=\"{}\" fill-opacity=\"0.25\" stroke=\"{}\"><title>{}: leaves {}, returns {}, OT {:.1f} "
         "min</title></rect>\n",
         r, x(route.leaves), y, std::max(x(route.returns) - x(route.leaves), 1.0), colour, colour,
-        html_escape(route_name(route)), clock(route.leaves), clock(route.returns), route.ot);
+        html_escape(vehicle_label(route)), clock(route.leaves), clock(route.returns), route.ot);
     s += fmt::format(
         "<line x1=\"{0:.1f}\" x2=\"{0:.1f}\" y1=\"{1:.1f}\" y2=\"{2:.1f}\" stroke=\"#c00\" "
         "stroke-dasharray=\"3,2\"><title>latest return {3}</title></line>\n",
@@ -190,7 +104,7 @@ std::string timeline_svg(const PlanView& v) {
         s += fmt::format(
             "<line x1=\"{0:.1f}\" x2=\"{0:.1f}\" y1=\"{1:.1f}\" y2=\"{2:.1f}\" stroke=\"{3}\" stroke-width=\"2\">"
             "<title>{4} {5}</title></line>\n",
-            x(st.pickup), y, y + 18, colour, clock(st.pickup), html_escape(who(st)));
+            x(st.pickup), y, y + 18, colour, clock(st.pickup), html_escape(user_label(st)));
   }
   return s + "</svg>\n";
 }
@@ -269,56 +183,33 @@ std::string kpis(const Instance& inst, const Solution& sol, const Evaluation& ev
   return s;
 }
 
-std::string sheets(const PlanView& v) {
-  std::string s;
-  for (size_t r = 0; r < v.routes.size(); ++r) {
-    const RouteRow& route = v.routes[r];
-    // The driver's name and the vehicle's own extra texts (the fleet file's), then the day's date, if given.
-    std::string more;
-    if (!route.driver.empty()) more += " · driver: <span class=\"driver\">" + html_escape(route.driver) + "</span>";
-    if (!route.extra.empty()) more += " · " + extra_text(route.extra);
-    if (!v.date.empty()) more += " · " + html_escape(v.date);
-    s += fmt::format(
-        "<section class=\"sheet\" data-route=\"{}\">\n<h2><span class=\"swatch\" style=\"background:{}\"></span>"
-        "Driver sheet: {} <small>({} seats){}</small></h2>\n<p>Leave the facility at <b>{}</b>; back by <b>{}</b> "
-        "({}). {} user{}.</p>\n",
-        r, route_colour(static_cast<int>(r)), html_escape(route_name(route)), route.seats, more, clock(route.leaves),
-        clock(route.returns),
-        v.dropoff ? "not before " + clock(route.due)
-                  : fmt::format("latest {}: the earliest arrival due on board is {}, less {} min to get everyone in",
-                                clock(route.due), clock(route.due + v.beta), detail::fmtnum(v.beta)),
-        route.users, route.users == 1 ? "" : "s");
-    s += v.dropoff ? "<table class=\"stops\">\n<tr><th>#</th><th>home at</th><th>user</th><th>wheelchair</th>"
-                     "<th>from</th><th>window</th><th>ride</th><th>notes</th></tr>\n"
-                   : "<table class=\"stops\">\n<tr><th>#</th><th>time</th><th>user</th><th>wheelchair</th>"
-                     "<th>ready by</th><th>window</th><th>ride</th><th>notes</th></tr>\n";
-    for (const StopRow& st : v.stops) {
-      if (st.route != static_cast<int>(r)) continue;
-      s += fmt::format(
-          "<tr class=\"user\" data-user=\"{}\"><td>{}</td><td><b>{}</b></td><td>{}</td><td>{}</td><td>{}</td>"
-          "<td>{}-{}</td><td>{:.0f} min</td><td>{}</td></tr>\n",
-          html_escape(st.user), st.order, clock(st.pickup),
-          html_escape(who(st)) + (st.extra.empty() ? "" : "<div class=\"extra\">" + extra_text(st.extra) + "</div>"),
-          st.wheelchair ? (st.seats > 1 ? fmt::format("yes ({} seats)", st.seats) : std::string("yes"))
-                        : (st.seats > 1 ? fmt::format("({} seats)", st.seats) : std::string()),
-          clock(st.window_open), clock(st.window_open), clock(st.window_close), st.ride, html_escape(st.notes));
-    }
-    s += fmt::format("<tr><td></td><td><b>{}</b></td><td colspan=\"6\">arrive at the facility</td></tr>\n",
-                     clock(route.returns));
-    s += "</table>\n</section>\n";
-  }
-  return s;
-}
-
-const char* const kStyle = R"(body{font-family:system-ui,sans-serif;margin:1.5em;color:#222}
+// The page's style. Fonts: the system's own first, then the CJK families of Linux (Noto, IPA), macOS
+// (Hiragino) and Windows (Yu Gothic, Meiryo), so that Japanese names and addresses draw with whichever is
+// installed instead of as boxes; the page ships no font (it stays one small offline file).
+// Print (A4): the KPIs, then the map and the timeline on a page of their own, then one page per vehicle;
+// colours are printed as they are (the swatches are backgrounds, which browsers drop by default).
+const char* const kStyle = R"(body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,"Noto Sans CJK JP",
+"Noto Sans JP","IPAGothic","IPAexGothic","Hiragino Sans","Hiragino Kaku Gothic ProN","Yu Gothic","Meiryo",
+sans-serif;margin:1.5em;color:#222}
 h1{margin:0 0 .3em}table{border-collapse:collapse;margin:.5em 0}
 th,td{border:1px solid #ccc;padding:3px 8px;text-align:left;vertical-align:top}
 .kpi th{background:#f3f3f3}.ok{color:#080;font-weight:bold}.bad{color:#c00;font-weight:bold}
 .warn{color:#b60;font-weight:bold}.reason,.hints{font-size:.9em;color:#444}.set-hint{background:#fff6e0;padding:.4em}
 .swatch{display:inline-block;width:.9em;height:.9em;margin-right:.4em;vertical-align:middle}
 .legend span{cursor:pointer;margin-right:1em;white-space:nowrap}.note{color:#666}
-.dim{opacity:.15}svg{max-width:100%;height:auto}.sheet{margin-top:2em}.extra{font-size:.85em;color:#444}
-@media print{.screen{display:none}.sheet{break-before:page}body{margin:0}}
+.dim{opacity:.15}svg{max-width:100%;height:auto}.extra{font-size:.85em;color:#444}
+.sheet{margin-top:2em}.sheet h2{margin-bottom:.2em}.sheet-facts{margin:.2em 0;font-size:1.05em}
+.sheet-top{display:flex;gap:1em;align-items:flex-start}.sheet-times{flex:1}.sheet-times p{margin:.3em 0}
+.route-map{flex:none}.stops{width:100%;table-layout:fixed}.stops thead{display:table-header-group}.stops th{background:#f3f3f3}
+.stops .order{font-weight:bold;text-align:right}.stops .small{font-size:.8em;color:#555}
+.stops td,.stops th{padding:3px 5px}.stops th{font-size:.8em}.stops .contact,.stops .notes{overflow-wrap:anywhere}
+.stops .extra{font-size:.9em;color:#222}.stops .requested,.stops .promised,.stops .ready{white-space:nowrap}
+.stops .ready b,.stops .promised b{font-size:1.1em}.tick{text-align:center;vertical-align:middle}
+.box{display:inline-block;width:1.3em;height:1.3em;border:1.5px solid #222;background:#fff}
+@page{size:A4;margin:12mm}
+@media print{body{margin:0;font-size:10pt}.screen-only{display:none}.dim{opacity:1}
+.overview{break-before:page}.overview svg{break-inside:avoid}.sheet{break-before:page;margin-top:0}
+.stops tr{break-inside:avoid}.swatch,.box{-webkit-print-color-adjust:exact;print-color-adjust:exact}}
 )";
 
 // Clicking a vehicle in the legend highlights its route everywhere; the page marks itself ready for the test.
@@ -337,7 +228,8 @@ document.body.setAttribute('data-ready', '1');
 
 }  // namespace
 
-std::string html_report(const Instance& inst, const Solution& sol, const Evaluation& ev, const ReportNotes& notes) {
+std::string html_report(const Instance& inst, const Solution& sol, const Evaluation& ev, const ReportNotes& notes,
+                        const SheetOptions& options) {
   const PlanView v = plan_view(inst, ev);
   std::string title = "Transport plan: " + (v.day.empty() ? std::string("(unnamed day)") : v.day);
   if (!v.date.empty() && v.day.find(v.date) == std::string::npos) title += " (" + v.date + ")";
@@ -377,15 +269,17 @@ std::string html_report(const Instance& inst, const Solution& sol, const Evaluat
     if (!notes.set_hint.empty())
       s += "<p class=\"set-hint\"><b>One change for them all:</b> " + html_escape(notes.set_hint) + "</p>\n";
   }
-  s += "<section class=\"screen\">\n<h2>Map</h2>\n<p class=\"legend\">";
+  // The map and the timeline print too (on a page of their own): a dispatcher's PDF is the whole plan.
+  s += "<section class=\"overview\">\n<h2>Map</h2>\n<p class=\"legend\">";
   for (size_t r = 0; r < v.routes.size(); ++r)
     s += fmt::format("<span data-route=\"{}\"><span class=\"swatch\" style=\"background:{}\"></span>{}</span>", r,
-                     route_colour(static_cast<int>(r)), html_escape(route_name(v.routes[r])));
+                     route_colour(static_cast<int>(r)), html_escape(vehicle_label(v.routes[r])));
   s += "</p>\n<p class=\"note\">Circles: users; squares with a white centre: wheelchair users; triangle: the "
-       "facility; numbers: the order of pickup. Click a vehicle to pick out its route.</p>\n";
-  s += map_svg(v);
+       "facility; numbers: the order of pickup.<span class=\"screen-only\"> Click a vehicle to pick out its "
+       "route.</span></p>\n";
+  s += day_map_svg(v);
   s += "<h2>Timeline</h2>\n" + timeline_svg(v) + "</section>\n";
-  s += sheets(v);
+  s += driver_sheets(v, options);
   if (!v.unused_vehicles.empty()) {
     std::string names;
     for (const std::string& id : v.unused_vehicles) names += (names.empty() ? "" : ", ") + html_escape(id);

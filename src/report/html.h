@@ -2,14 +2,17 @@
 // `nctd report`: one self-contained, offline HTML page of a scored plan (no
 // external file, font or script): the KPIs, an SVG map of the routes (a
 // colour per vehicle, wheelchair users marked), a timeline per vehicle, and a
-// printable sheet per driver (one page each when printed). Every user of the
-// day appears in it: served users in their route, the rest as unassigned.
+// printable sheet per driver (report/driver_sheet.h; one A4 page each when
+// printed, after the KPIs and a page with the map and the timeline). Every
+// user of the day appears in it: served users in their route, the rest as
+// unassigned.
 #include <string>
 #include <vector>
 
 #include "core/evaluator.h"
 #include "core/instance.h"
 #include "core/solution.h"
+#include "report/driver_sheet.h"
 
 namespace nctd::report {
 
@@ -25,7 +28,8 @@ struct ReportNotes {
   std::string set_hint;
 };
 
-std::string html_report(const Instance& inst, const Solution& sol, const Evaluation& ev, const ReportNotes& notes = {});
+std::string html_report(const Instance& inst, const Solution& sol, const Evaluation& ev, const ReportNotes& notes = {},
+                        const SheetOptions& options = {});
 
 // Text made safe inside HTML and SVG elements and attribute values.
 std::string html_escape(const std::string& text);

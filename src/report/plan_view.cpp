@@ -14,6 +14,16 @@ double route_bound(const Instance& inst, const std::vector<int>& users) {
   return inst.is_dropoff() ? bound : bound - inst.params().beta;
 }
 
+std::string vehicle_label(const RouteRow& route) { return route.vehicle.empty() ? "(no vehicle)" : route.vehicle; }
+
+std::string user_label(const StopRow& stop) {
+  return stop.name.empty() ? stop.user : stop.name + " (" + stop.user + ")";
+}
+
+double be_ready_at(const StopRow& stop, double margin) {
+  return std::max(stop.pickup - margin, std::min(stop.window_open, stop.pickup));
+}
+
 PlanView plan_view(const Instance& inst, const Evaluation& ev) {
   PlanView v;
   v.day = inst.name();
@@ -64,6 +74,7 @@ PlanView plan_view(const Instance& inst, const Evaluation& ev) {
       stop.window_open = inst.earliest(u);
       stop.window_close = inst.latest(u);
       stop.requested = inst.requested(u);
+      stop.requested_given = spec.pickup.has_value();
       stop.arrive_by = v.dropoff ? inst.depart_after(u) : inst.arrive_by(u);
       stop.ride = s.rides[p];
       stop.location = spec.location;

@@ -25,6 +25,7 @@ struct StopRow {
   double pickup = 0;  // the planned pickup (drop-off days: home arrival; the evaluator's schedule)
   double window_open = 0, window_close = 0;  // the allowed pickup window
   double requested = 0, arrive_by = 0;       // TS and TG (drop-off days: depart_after)
+  bool requested_given = true;               // false: the day gives a window, no time (requested = its middle)
   double ride = 0;                           // minutes on board (the evaluator's, SPEC §8)
   std::optional<Point> location;
 };
@@ -57,6 +58,14 @@ struct PlanView {
 };
 
 PlanView plan_view(const Instance& inst, const Evaluation& ev);
+
+// How the pages name a route's vehicle ("(no vehicle)" when it has none) and a stop's user ("name (id)", or the id).
+std::string vehicle_label(const RouteRow& route);
+std::string user_label(const StopRow& stop);
+
+// The driver sheet's "be ready at" for a pick-up (docs/DISPATCH.md, Driver sheets): the promised pickup less
+// `margin` minutes, never before the window opens, since no plan picks a user up before that.
+double be_ready_at(const StopRow& stop, double margin);
 
 // A route's time bound: the latest allowed return (min TG - beta), or on a
 // drop-off day the earliest allowed departure (max depart_after).

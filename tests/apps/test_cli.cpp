@@ -6,11 +6,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -661,6 +663,163 @@ TEST_F(Cli, TheReportPageLoadsInChromiumWithEveryUserAndNoConsoleError) {
   EXPECT_TRUE(page.screenshot) << "no screenshot";
 }
 
+// The printed page (issue 34, driver sheet v2) as headless Chromium prints it: --print-to-pdf, A4 from the
+// page's @page rule, no header or footer.
+bool print_to_pdf(const std::string& page, const std::string& pdf, const std::string& work_dir) {
+  const std::string chromium = std::getenv("NCTD_CHROMIUM") ? std::getenv("NCTD_CHROMIUM") : "/usr/bin/chromium";
+  run_command("timeout 60 " + chromium + " --headless --no-sandbox --disable-gpu --user-data-dir=" + work_dir +
+              "/profile --no-pdf-header-footer --print-to-pdf=" + pdf + " file://" + page);
+  return fs::exists(pdf) && nctd::testing::read_file(pdf).rfind("%PDF-", 0) == 0;
+}
+
+// What a PDF as Chromium writes it (Skia: PDF 1.4, no object streams, so every object's dictionary is plain
+// text) holds: its page objects ("/Type /Page", not the tree's "/Type /Pages"), and the fonts it embeds
+// ("/FontName /AAAAAA+IPAGothic": a subset prefix, then the font's PostScript name).
+int pdf_page_count(const std::string& pdf) {
+  int pages = 0;
+  for (size_t at = pdf.find("/Type /Page"); at != std::string::npos; at = pdf.find("/Type /Page", at + 1))
+    pages += at + 11 >= pdf.size() || pdf[at + 11] != 's';
+  return pages;
+}
+std::vector<std::string> pdf_font_names(const std::string& pdf) {
+  std::vector<std::string> names;
+  for (size_t at = pdf.find("/FontName /"); at != std::string::npos; at = pdf.find("/FontName /", at + 1)) {
+    const size_t from = pdf.find('+', at) == at + 17 ? at + 18 : at + 11;  // past "AAAAAA+"
+    names.push_back(pdf.substr(from, pdf.find_first_of(" /\n\r>", from) - from));
+  }
+  return names;
+}
+// The PostScript names of the installed fonts that cover Japanese (empty: none, or no fontconfig).
+std::vector<std::string> japanese_fonts() {
+  const CliRun r = run_command("fc-list :lang=ja postscriptname 2>/dev/null");
+  std::vector<std::string> names;
+  for (size_t at = r.out.find("postscriptname="); at != std::string::npos; at = r.out.find("postscriptname=", at + 1))
+    names.push_back(r.out.substr(at + 15, r.out.find('\n', at) - at - 15));
+  return names;
+}
+// The text of one page, where poppler's pdftotext is installed (scripts/install-deps.sh installs it); "" else.
+std::string pdf_page_text(const std::string& pdf, int page) {
+  if (!fs::exists("/usr/bin/pdftotext")) return "";
+  const std::string n = std::to_string(page);
+  return run_command("pdftotext -raw -f " + n + " -l " + n + " " + pdf + " -").out;  // -raw: in reading order
+}
+std::string fmt_pages(size_t n) { return "Pages:           " + std::to_string(n) + "\n"; }  // as pdfinfo says it
+// A PNG's width and height (its IHDR chunk, right after the 8-byte signature).
+std::pair<int, int> png_size(const std::string& png) {
+  if (png.size() < 24 || png.rfind("\x89PNG", 0) != 0) return {0, 0};
+  const auto be32 = [&](size_t at) {
+    int v = 0;
+    for (size_t i = 0; i < 4; ++i) v = v * 256 + static_cast<unsigned char>(png[at + i]);
+    return v;
+  };
+  return {be32(16), be32(20)};
+}
+
+// A day in Japanese (examples/roster-ja/: names, addresses, phones, drivers) printed: the KPIs on one page, the
+// map and the timeline on the next, then exactly one page per vehicle, each its own driver's, with a Japanese
+// font embedded; the screenshot is a real page, not a blank one.
+TEST_F(Cli, TheReportPrintsOnePagePerVehicleAfterTheOverviewWithAJapaneseFont) {
+  const std::string chromium = std::getenv("NCTD_CHROMIUM") ? std::getenv("NCTD_CHROMIUM") : "/usr/bin/chromium";
+  if (!fs::exists(chromium)) GTEST_SKIP() << chromium << " is not installed (scripts/install-deps.sh installs it)";
+  // The checkers themselves: three forced pages of Latin text are three pages and embed no Japanese font, and
+  // a blank page's screenshot is what the report's must be well above.
+  const std::string control = write("control.html",
+                                    "<!DOCTYPE html><html><body><p>one</p><p style=\"break-before:page\">two</p>"
+                                    "<p style=\"break-before:page\">three</p></body></html>");
+  ASSERT_TRUE(print_to_pdf(control, path("control.pdf"), path("")));
+  const std::string control_pdf = nctd::testing::read_file(path("control.pdf"));
+  ASSERT_EQ(pdf_page_count(control_pdf), 3);
+  const std::vector<std::string> ja = japanese_fonts();
+  const auto embeds_japanese = [&](const std::string& pdf) {
+    for (const std::string& name : pdf_font_names(pdf))
+      if (std::find(ja.begin(), ja.end(), name) != ja.end()) return true;
+    return false;
+  };
+  ASSERT_FALSE(embeds_japanese(control_pdf));
+  const std::string blank = write("blank.html", "<!DOCTYPE html><html><body></body></html>");
+  run_command("timeout 60 " + chromium + " --headless --no-sandbox --disable-gpu --user-data-dir=" + path("") +
+              "/profile --window-size=1200,2400 --screenshot=" + path("blank.png") + " file://" + blank);
+  const size_t blank_png = fs::exists(path("blank.png")) ? fs::file_size(path("blank.png")) : 0;
+  ASSERT_GT(blank_png, 0u);
+
+  const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/roster-ja/";
+  CliRun r = run("import " + ex + "roster.csv --fleet " + ex + "fleet.csv --pairs " + ex + "pairs.csv --facility " +
+                 "36.3895,139.0634 --date 2026-12-24 -q -o " + path("day.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("solve " + path("day.json") + " --max-iterations 200 -q -o " + path("plan.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("report " + path("day.json") + " " + path("plan.json") + " -o " + path("report.html"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string html = nctd::testing::read_file(path("report.html"));
+  std::vector<std::string> vehicles;  // in sheet order
+  for (size_t at = html.find("Driver sheet: "); at != std::string::npos; at = html.find("Driver sheet: ", at + 1))
+    vehicles.push_back(html.substr(at + 14, html.find("</h2>", at) - at - 14));
+  ASSERT_GE(vehicles.size(), 2u) << "the example day has several vehicles";
+
+  ASSERT_TRUE(print_to_pdf(path("report.html"), path("report.pdf"), path("")));
+  const std::string pdf = nctd::testing::read_file(path("report.pdf"));
+  EXPECT_EQ(pdf_page_count(pdf), 2 + static_cast<int>(vehicles.size())) << "KPIs, map and timeline, the sheets";
+  EXPECT_NE(pdf.find("/MediaBox [0 0 594.95996 841.91998]"), std::string::npos) << "not A4";
+  if (fs::exists("/usr/bin/pdfinfo")) {  // poppler agrees with the count above
+    EXPECT_NE(run_command("pdfinfo " + path("report.pdf")).out.find(fmt_pages(2 + vehicles.size())), std::string::npos);
+  }
+  if (fs::exists("/usr/bin/pdftotext")) {
+    EXPECT_NE(pdf_page_text(path("report.pdf"), 1).find("users served"), std::string::npos);
+    const std::string overview = pdf_page_text(path("report.pdf"), 2);
+    EXPECT_NE(overview.find("Map"), std::string::npos) << overview;
+    EXPECT_NE(overview.find("Timeline"), std::string::npos) << overview;
+    for (size_t k = 0; k < vehicles.size(); ++k) {
+      const std::string sheet = pdf_page_text(path("report.pdf"), 3 + static_cast<int>(k));
+      for (size_t other = 0; other < vehicles.size(); ++other)
+        EXPECT_EQ(sheet.find("Driver sheet: " + vehicles[other]) != std::string::npos, other == k)
+            << k << ": " << sheet;
+      EXPECT_NE(sheet.find("absent"), std::string::npos) << "the boxes' column: " << sheet;
+      EXPECT_NE(sheet.find("前橋市"), std::string::npos) << "the addresses, as text: " << sheet;
+    }
+  } else {
+    std::cout << "[   NOTE   ] pdftotext is not installed: the pages' text is not checked\n";
+  }
+  if (!ja.empty())
+    EXPECT_TRUE(embeds_japanese(pdf)) << "no Japanese font embedded; installed: " << ja.front();
+  else
+    std::cout << "[   NOTE   ] no Japanese font installed (scripts/install-deps.sh installs fonts-ipafont-gothic): "
+                 "the font check is skipped\n";
+
+  const Browser page = open_in_chromium(path("report.html"), path(""));
+  EXPECT_EQ(page.console, "") << "console messages of the report page";
+  EXPECT_NE(page.dom.find("佐藤 花子"), std::string::npos);
+  EXPECT_NE(page.dom.find("前橋市大手町3-4-1"), std::string::npos);
+  ASSERT_TRUE(page.screenshot);
+  const std::string png = nctd::testing::read_file(path("page.png"));
+  EXPECT_EQ(png_size(png), std::make_pair(1200, 2400));
+  EXPECT_GT(png.size(), 4 * blank_png) << "the screenshot is nearly blank";
+}
+
+// The worked example's c is picked up at 08:15, its window 07:55-08:15: be ready at 08:10 by default, 08:15 with
+// --ready-margin 0, 08:05 with 10; a margin that is no number of minutes in [0, 60] is refused, nothing written.
+TEST_F(Cli, ReportReadyMarginMovesBeReadyAtAndIsRangeChecked) {
+  const std::string day = worked_example();
+  const std::string plan = write("plan.json", R"({"format": "nctd-solution/1", "instance": "worked-example",
+    "routes": [{"vehicle": "v1", "users": ["a", "b"]}, {"vehicle": "v2", "users": ["c", "d"]}]})");
+  const auto ready_of_c = [&](const std::string& option) {
+    const CliRun r = run("report " + day + " " + plan + " " + option + " -o " + path("r.html"));
+    EXPECT_EQ(r.code, 0) << r.out;
+    const std::string page = nctd::testing::read_file(path("r.html"));
+    const size_t row = page.find("<tr class=\"user\" data-user=\"c\">");
+    const size_t cell = page.find("<td class=\"ready\"><b>", row);
+    return row == std::string::npos || cell == std::string::npos ? std::string("(none)") : page.substr(cell + 21, 5);
+  };
+  EXPECT_EQ(ready_of_c(""), "08:10");
+  EXPECT_EQ(ready_of_c("--ready-margin 0"), "08:15");
+  EXPECT_EQ(ready_of_c("--ready-margin 10"), "08:05");
+  for (const char* bad : {"-1", "61", "nan"}) {
+    const CliRun r = run("report " + day + " " + plan + " --ready-margin " + bad + " -o " + path("bad.html"));
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find("--ready-margin"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(path("bad.html")));
+  }
+}
+
 TEST_F(Cli, ReportAndExportScoreThePlanAndRefuseWhatTheyCannotWrite) {
   const std::string day = worked_example();
   const std::string plan = write("plan.json", R"({"format": "nctd-solution/1", "instance": "worked-example",
@@ -1128,9 +1287,9 @@ TEST_F(Cli, ImportKeepsExtraColumnsFiltersByDateAndStrictRefuses) {
   r = run("report " + path("day.json") + " " + path("plan.json") + " -o " + path("report.html"));
   ASSERT_EQ(r.code, 0) << r.out;
   const std::string page = nctd::testing::read_file(path("report.html"));
-  EXPECT_NE(page.find("driver: <span class=\"driver\">田中 次郎</span>"), std::string::npos);
-  EXPECT_NE(page.find("<div class=\"extra\">phone: 090-1111-2222</div>"), std::string::npos);
-  EXPECT_NE(page.find("<div class=\"extra\">住所: 高崎市東町3</div>"), std::string::npos);
+  EXPECT_NE(page.find("driver: <b class=\"driver\">田中 次郎</b>"), std::string::npos);
+  EXPECT_NE(page.find("<div class=\"extra phone\">phone: 090-1111-2222</div>"), std::string::npos);
+  EXPECT_NE(page.find("<div class=\"extra address\">住所: 高崎市東町3</div>"), std::string::npos);
 
   // Without --date: all three, and the note that --date would filter; -q: nothing but the day.
   r = run("import " + files + " -o " + path("all.json"));

@@ -6,11 +6,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/clock.h"
 #include "core/errors.h"
 #include "core/evaluator.h"
 #include "io/build_instance.h"
 #include "io/csv.h"
 #include "io/travel_providers.h"
+#include "report/driver_sheet.h"
 #include "report/exports.h"
 #include "report/html.h"
 #include "report/plan_view.h"
@@ -260,20 +262,173 @@ TEST(HtmlReport, TheDriverSheetShowsTheDriverAndEachUsersExtraTexts) {
   const Solution sol = worked_plan();
   const std::string page = html_report(inst, sol, evaluate(inst, sol));
   EXPECT_NE(
-      page.find("Driver sheet: v1 <small>(1W+2N seats) · driver: <span class=\"driver\">田中 &lt;次郎&gt;</span> · "
-                "plate: 群馬 500 · 2026-12-24</small>"),
+      page.find("Driver sheet: v1</h2>\n<p class=\"sheet-facts\">date: <b>2026-12-24 (Thu)</b> · vehicle: "
+                "<b>v1</b> (1W+2N seats) · driver: <b class=\"driver\">田中 &lt;次郎&gt;</b> · plate: 群馬 500</p>"),
       std::string::npos)
       << page;
-  EXPECT_NE(page.find("Tanaka &lt;Hanako&gt; (a)<div class=\"extra\">address: 前橋市大手町1-1 · phone: "
-                      "027-000-0001</div>"),
+  // Address and phone first (each in its own line), then the other columns by name: "order" sorts before "phone".
+  EXPECT_NE(
+      page.find("<td class=\"who\"><b>Tanaka &lt;Hanako&gt;</b><div class=\"small\">a</div></td><td "
+                "class=\"contact\"><div class=\"extra "
+                "address\">address: 前橋市大手町1-1</div><div class=\"extra phone\">phone: 027-000-0001</div></td>"),
+      std::string::npos);
+  EXPECT_NE(page.find("<div class=\"extra phone\">phone: =1+1</div><div class=\"extra\">order: third</div>"),
             std::string::npos);
+  EXPECT_NE(page.find("<th>address · phone</th>"), std::string::npos);
   EXPECT_NE(page.find("<title>Transport plan: worked-example (2026-12-24)</title>"), std::string::npos);
   EXPECT_EQ(page.find("<次郎>"), std::string::npos);
-  // Without extras the sheet is as before.
+  // Without extras the sheet has no contact column, no driver, and the day's name stands for the date.
   const Instance plain = named_day();
   const std::string before = html_report(plain, sol, evaluate(plain, sol));
-  EXPECT_EQ(before.find("class=\"extra\">"), std::string::npos);
+  EXPECT_EQ(before.find("class=\"extra"), std::string::npos);
+  EXPECT_EQ(before.find("<th>address · phone</th>"), std::string::npos);
   EXPECT_EQ(before.find("driver:"), std::string::npos);
+  EXPECT_NE(before.find("<p class=\"sheet-facts\">day: <b>worked-example</b> · vehicle: <b>v1</b>"), std::string::npos);
+}
+
+TEST(DriverSheet, AddressAndPhoneColumnsComeFirstWhateverTheRosterCallsThem) {
+  const std::map<std::string, std::string> extra = {{"zeta", "z"},   {"phone", "p"}, {"住所", "j"}, {"Address", "A"},
+                                                    {"mobile", "m"}, {"電話", "t"},  {"floor", "3"}};
+  std::vector<std::string> order;
+  for (const auto& [key, value] : extras_for_driver(extra)) order.push_back(key);
+  EXPECT_EQ(order, (std::vector<std::string>{"Address", "住所", "mobile", "phone", "電話", "floor", "zeta"}));
+}
+
+// Issue 34: the sheet said "ready by" the window's opening (08:43 for a 09:02 pickup). Be ready at is the promised
+// pickup less the margin, never before the window opens.
+TEST(DriverSheet, BeReadyAtIsThePromisedPickupLessTheMarginNeverBeforeTheWindow) {
+  StopRow stop;
+  stop.window_open = 8 * 60 + 43, stop.window_close = 9 * 60 + 23, stop.pickup = 9 * 60 + 2;
+  EXPECT_DOUBLE_EQ(be_ready_at(stop, 5), 8 * 60 + 57);
+  EXPECT_DOUBLE_EQ(be_ready_at(stop, 0), stop.pickup);
+  EXPECT_DOUBLE_EQ(be_ready_at(stop, 30), stop.window_open);  // not before the window
+  stop.pickup = 8 * 60 + 45;
+  EXPECT_DOUBLE_EQ(be_ready_at(stop, 5), 8 * 60 + 43);
+  stop.pickup = 8 * 60 + 40;  // an infeasible plan's pickup before the window: ready by the pickup itself
+  EXPECT_DOUBLE_EQ(be_ready_at(stop, 5), stop.pickup);
+}
+
+// The worked example with c's window widened: its pickup then lies well after the window opens, the case that
+// the old "ready by" got wrong.
+Instance day_with_a_wide_window() {
+  InstanceSpec s = day_with_extras().spec();
+  s.users[2].window = std::make_pair(*s.users[2].pickup - 40, *s.users[2].pickup + 10);
+  return io::build_instance(s);
+}
+
+std::string between(const std::string& page, const std::string& from, const std::string& to, size_t start = 0) {
+  const size_t a = page.find(from, start);
+  if (a == std::string::npos) return "";
+  const size_t b = page.find(to, a);
+  return page.substr(a, b == std::string::npos ? std::string::npos : b - a);
+}
+
+// The text after `prefix` up to the next tag.
+std::string text_after(const std::string& s, const std::string& prefix) {
+  const size_t a = s.find(prefix);
+  if (a == std::string::npos) return "(no " + prefix + ")";
+  const size_t from = a + prefix.size();
+  return s.substr(from, s.find('<', from) - from);
+}
+
+TEST(DriverSheet, EachStopShowsRequestedPromisedAndReadyTimesAndTwoBoxesToTick) {
+  const Instance inst = day_with_a_wide_window();
+  const Solution sol = worked_plan();
+  const Evaluation ev = evaluate(inst, sol);
+  const PlanView v = plan_view(inst, ev);
+  const std::string page = html_report(inst, sol, ev);
+  ASSERT_EQ(v.stops.size(), 4u);
+  bool a_pickup_well_inside_its_window = false;
+  for (const StopRow& st : v.stops) {
+    const std::string row =
+        between(page, "<tr class=\"user\" data-user=\"" + st.user + "\"><td class=\"order\">", "</tr>");
+    ASSERT_FALSE(row.empty()) << st.user;
+    EXPECT_NE(row.find("<td class=\"requested\">" + format_clock(st.requested) + "</td>"), std::string::npos) << row;
+    EXPECT_NE(row.find("<td class=\"promised\"><b>" + format_clock(st.pickup) + "</b>"), std::string::npos) << row;
+    const std::string ready = text_after(row, "<td class=\"ready\"><b>");
+    EXPECT_EQ(ready, format_clock(std::max(st.pickup - 5, st.window_open))) << row;
+    if (st.pickup > st.window_open + 5) {
+      a_pickup_well_inside_its_window = true;
+      EXPECT_NE(ready, format_clock(st.window_open)) << "be ready at must not be the window's opening: " << row;
+    }
+    EXPECT_NE(row.find("<span class=\"box\" title=\"picked up\"></span>"), std::string::npos) << row;
+    EXPECT_NE(row.find("<span class=\"box\" title=\"absent\"></span>"), std::string::npos) << row;
+  }
+  EXPECT_TRUE(a_pickup_well_inside_its_window) << "the day no longer tests the old bug";
+  EXPECT_EQ(page.find("ready by"), std::string::npos);
+  // A margin of 0: the promised time itself.
+  SheetOptions exact;
+  exact.ready_margin = 0;
+  const std::string at_the_minute = html_report(inst, sol, ev, {}, exact);
+  for (const StopRow& st : v.stops)
+    EXPECT_NE(at_the_minute.find("<td class=\"ready\"><b>" + format_clock(st.pickup) + "</b>"), std::string::npos);
+  // The facility arrival closes each table, the deadline is explained above it.
+  EXPECT_NE(page.find("<tr class=\"arrival\"><td></td><td colspan=\"4\">arrive at the facility</td><td><b>" +
+                      format_clock(v.routes[0].returns) + "</b>"),
+            std::string::npos);
+  EXPECT_NE(page.find("less 5 min to get everyone in"), std::string::npos);
+}
+
+TEST(DriverSheet, EachSheetHasAMapOfItsOwnRouteNumberedInOrderInTheRoutesColour) {
+  const Instance inst = day_with_extras();
+  const Solution sol = worked_plan();  // v1: a, b; v2: c, d
+  const std::string page = html_report(inst, sol, evaluate(inst, sol));
+  const char* const users[2][2] = {{"a", "b"}, {"c", "d"}};
+  for (int r = 0; r < 2; ++r) {
+    const std::string sheet =
+        between(page, fmt::format("<section class=\"sheet\" data-route=\"{}\">", r), "</section>");
+    const std::string map = between(sheet, fmt::format("<svg class=\"route-map\" data-route=\"{}\"", r), "</svg>");
+    ASSERT_FALSE(map.empty()) << sheet;
+    EXPECT_NE(map.find("stroke=\"" + route_colour(r) + "\""), std::string::npos) << map;
+    EXPECT_NE(map.find("class=\"facility\""), std::string::npos);
+    for (int k = 0; k < 2; ++k) {  // its own users, numbered 1 and 2; nobody else's
+      const std::string marker = between(map, std::string("data-user=\"") + users[r][k] + "\"", "</g>");
+      EXPECT_NE(marker.find(fmt::format(">{}</text>", k + 1)), std::string::npos) << marker;
+      EXPECT_EQ(map.find(std::string("data-user=\"") + users[1 - r][k] + "\""), std::string::npos) << map;
+    }
+  }
+  EXPECT_NE(page.find("class=\"stop wheelchair\" data-user=\"b\"><rect"), std::string::npos);  // b is square
+  // A day without coordinates has no map, on the sheets either.
+  const Instance matrix = testing::worked_example();
+  EXPECT_EQ(html_report(matrix, sol, evaluate(matrix, sol)).find("<svg class=\"route-map\""), std::string::npos);
+}
+
+TEST(DriverSheet, ADropoffDaysSheetAsksNobodyToBeReadyAndHasOneBoxPerStop) {
+  const Instance inst = io::build_instance(testing::dropoff_example_spec());
+  Solution sol;
+  sol.routes = {{0, {3, 1, 2}}};
+  const Evaluation ev = evaluate(inst, sol);
+  const std::string page = html_report(inst, sol, ev);
+  EXPECT_EQ(page.find("be ready at"), std::string::npos);
+  EXPECT_NE(page.find("<th>home at <small>(window, ride)</small></th>"), std::string::npos);
+  size_t boxes = 0;
+  for (size_t at = page.find("title=\"home\""); at != std::string::npos; at = page.find("title=\"home\"", at + 1))
+    ++boxes;
+  EXPECT_EQ(boxes, 3u);
+  EXPECT_EQ(page.find("title=\"absent\""), std::string::npos);
+}
+
+// Print: A4, one vehicle per page, the map and the timeline kept (issue 34: print used to hide them), and a font
+// stack that finds a Japanese font on Linux, macOS and Windows. What a browser makes of it: Cli.TheReportPrints...
+TEST(HtmlReport, PrintsOnA4KeepingTheMapAndTimelineWithACjkFontStack) {
+  const Instance inst = day_with_extras();
+  const std::string page = html_report(inst, worked_plan(), evaluate(inst, worked_plan()));
+  EXPECT_NE(page.find("@page{size:A4"), std::string::npos);
+  EXPECT_NE(page.find(".sheet{break-before:page"), std::string::npos);
+  const std::string overview = between(page, "<section class=\"overview\">", "</section>");
+  EXPECT_NE(overview.find("<svg id=\"map\""), std::string::npos);
+  EXPECT_NE(overview.find("<svg id=\"timeline\""), std::string::npos);
+  // Print hides only the hint to click the legend.
+  size_t hidden = 0;
+  for (size_t at = page.find("display:none"); at != std::string::npos; at = page.find("display:none", at + 1)) ++hidden;
+  EXPECT_EQ(hidden, 1u);
+  EXPECT_NE(page.find(".screen-only{display:none}"), std::string::npos);
+  const std::string fonts = between(page, "body{font-family:", ";");
+  for (const char* family :
+       {"\"Noto Sans CJK JP\"", "\"IPAGothic\"", "\"Hiragino Sans\"", "\"Yu Gothic\"", "\"Meiryo\""})
+    EXPECT_NE(fonts.find(family), std::string::npos) << family << " in " << fonts;
+  ASSERT_GE(fonts.size(), 10u);
+  EXPECT_EQ(fonts.substr(fonts.size() - 10), "sans-serif");
 }
 
 TEST(Csv, FieldsAreQuotedOnlyWhenTheyMustBe) {
