@@ -91,7 +91,7 @@ bool route_has_extras(const PlanView& v, int r) {
 
 std::string who_cell(const StopRow& st) {
   if (st.name.empty()) return "<td class=\"who\"><b>" + html_escape(st.user) + "</b></td>";
-  // The name kept on one line, the id under it: a driver reads the name, the office the id.
+  // The id under the name, small: a driver reads the name, the office the id.
   return "<td class=\"who\"><b>" + html_escape(st.name) + "</b><div class=\"small\">" + html_escape(st.user) +
          "</div></td>";
 }
@@ -111,9 +111,10 @@ std::string wheelchair_cell(const StopRow& st) {
 
 std::string window_text(const StopRow& st) { return clock(st.window_open) + "–" + clock(st.window_close); }
 
-// The time the user asked for; a day that gives only a window has no such time, so the window stands in.
+// The time the user asked for. A user given only a window asked for no time (Instance::requested is its
+// middle, which nobody said): the sheet says so, and the window is in the pickup's cell.
 std::string requested_cell(const StopRow& st) {
-  if (!st.requested_given) return "<td class=\"requested\">" + window_text(st) + " <small>(window)</small></td>";
+  if (!st.requested_given) return "<td class=\"requested\"><small>window only</small></td>";
   return "<td class=\"requested\">" + clock(st.requested) + "</td>";
 }
 

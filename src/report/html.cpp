@@ -203,7 +203,7 @@ th,td{border:1px solid #ccc;padding:3px 8px;text-align:left;vertical-align:top}
 .route-map{flex:none}.stops{width:100%;table-layout:fixed}.stops thead{display:table-header-group}.stops th{background:#f3f3f3}
 .stops .order{font-weight:bold;text-align:right}.stops .small{font-size:.8em;color:#555}
 .stops td,.stops th{padding:3px 5px}.stops th{font-size:.8em}.stops .contact,.stops .notes{overflow-wrap:anywhere}
-.stops .extra{font-size:.9em;color:#222}.stops .requested,.stops .promised,.stops .ready{white-space:nowrap}
+.stops .extra{font-size:.9em;color:#222}.stops .promised{white-space:nowrap}
 .stops .ready b,.stops .promised b{font-size:1.1em}.tick{text-align:center;vertical-align:middle}
 .box{display:inline-block;width:1.3em;height:1.3em;border:1.5px solid #222;background:#fff}
 @page{size:A4;margin:12mm}

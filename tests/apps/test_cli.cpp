@@ -717,7 +717,8 @@ std::pair<int, int> png_size(const std::string& png) {
 
 // A day in Japanese (examples/roster-ja/: names, addresses, phones, drivers) printed: the KPIs on one page, the
 // map and the timeline on the next, then exactly one page per vehicle, each its own driver's, with a Japanese
-// font embedded; the screenshot is a real page, not a blank one.
+// font embedded; the screenshot is a real page, not a blank one. Skipped without chromium; without a Japanese
+// font (fontconfig lists none) the checks that need one are skipped, saying so.
 TEST_F(Cli, TheReportPrintsOnePagePerVehicleAfterTheOverviewWithAJapaneseFont) {
   const std::string chromium = std::getenv("NCTD_CHROMIUM") ? std::getenv("NCTD_CHROMIUM") : "/usr/bin/chromium";
   if (!fs::exists(chromium)) GTEST_SKIP() << chromium << " is not installed (scripts/install-deps.sh installs it)";
@@ -763,6 +764,19 @@ TEST_F(Cli, TheReportPrintsOnePagePerVehicleAfterTheOverviewWithAJapaneseFont) {
   if (fs::exists("/usr/bin/pdfinfo")) {  // poppler agrees with the count above
     EXPECT_NE(run_command("pdfinfo " + path("report.pdf")).out.find(fmt_pages(2 + vehicles.size())), std::string::npos);
   }
+  const Browser page = open_in_chromium(path("report.html"), path(""));
+  EXPECT_EQ(page.console, "") << "console messages of the report page";
+  EXPECT_NE(page.dom.find("佐藤 花子"), std::string::npos);
+  EXPECT_NE(page.dom.find("前橋市大手町3-4-1"), std::string::npos);
+  ASSERT_TRUE(page.screenshot);
+  const std::string png = nctd::testing::read_file(path("page.png"));
+  EXPECT_EQ(png_size(png), std::make_pair(1200, 2400));
+  EXPECT_GT(png.size(), 4 * blank_png) << "the screenshot is nearly blank";
+  // Without a Japanese font the page prints its names as boxes: what follows needs one, as the browser needs
+  // chromium above.
+  if (ja.empty())
+    GTEST_SKIP() << "no Japanese font installed (scripts/install-deps.sh installs fonts-ipafont-gothic): the "
+                    "sheets' text and the embedded font are not checked";
   if (fs::exists("/usr/bin/pdftotext")) {
     EXPECT_NE(pdf_page_text(path("report.pdf"), 1).find("users served"), std::string::npos);
     const std::string overview = pdf_page_text(path("report.pdf"), 2);
@@ -779,20 +793,7 @@ TEST_F(Cli, TheReportPrintsOnePagePerVehicleAfterTheOverviewWithAJapaneseFont) {
   } else {
     std::cout << "[   NOTE   ] pdftotext is not installed: the pages' text is not checked\n";
   }
-  if (!ja.empty())
-    EXPECT_TRUE(embeds_japanese(pdf)) << "no Japanese font embedded; installed: " << ja.front();
-  else
-    std::cout << "[   NOTE   ] no Japanese font installed (scripts/install-deps.sh installs fonts-ipafont-gothic): "
-                 "the font check is skipped\n";
-
-  const Browser page = open_in_chromium(path("report.html"), path(""));
-  EXPECT_EQ(page.console, "") << "console messages of the report page";
-  EXPECT_NE(page.dom.find("佐藤 花子"), std::string::npos);
-  EXPECT_NE(page.dom.find("前橋市大手町3-4-1"), std::string::npos);
-  ASSERT_TRUE(page.screenshot);
-  const std::string png = nctd::testing::read_file(path("page.png"));
-  EXPECT_EQ(png_size(png), std::make_pair(1200, 2400));
-  EXPECT_GT(png.size(), 4 * blank_png) << "the screenshot is nearly blank";
+  EXPECT_TRUE(embeds_japanese(pdf)) << "no Japanese font embedded; installed: " << ja.front();
 }
 
 // The worked example's c is picked up at 08:15, its window 07:55-08:15: be ready at 08:10 by default, 08:15 with

@@ -369,6 +369,19 @@ TEST(DriverSheet, EachStopShowsRequestedPromisedAndReadyTimesAndTwoBoxesToTick) 
   EXPECT_NE(page.find("less 5 min to get everyone in"), std::string::npos);
 }
 
+// A user given a window and no time asked for none: the sheet does not make one up (the window's middle).
+TEST(DriverSheet, AUserGivenOnlyAWindowHasNoRequestedTime) {
+  InstanceSpec s = day_with_extras().spec();
+  s.users[0].window = std::make_pair(*s.users[0].pickup - 10, *s.users[0].pickup + 10);
+  s.users[0].pickup.reset();
+  const Instance inst = io::build_instance(s);
+  const std::string page = html_report(inst, worked_plan(), evaluate(inst, worked_plan()));
+  const std::string row = between(page, "<tr class=\"user\" data-user=\"a\">", "</tr>");
+  EXPECT_NE(row.find("<td class=\"requested\"><small>window only</small></td>"), std::string::npos) << row;
+  EXPECT_NE(page.find("<tr class=\"user\" data-user=\"b\">"), std::string::npos);
+  EXPECT_EQ(between(page, "<tr class=\"user\" data-user=\"b\">", "</tr>").find("window only"), std::string::npos);
+}
+
 TEST(DriverSheet, EachSheetHasAMapOfItsOwnRouteNumberedInOrderInTheRoutesColour) {
   const Instance inst = day_with_extras();
   const Solution sol = worked_plan();  // v1: a, b; v2: c, d
