@@ -5,12 +5,14 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "apps/choice_option.h"
 #include "apps/commands.h"
 #include "apps/output_options.h"
 #include "core/errors.h"
+#include "core/instance.h"
 #include "io/instance_json.h"
 #include "io/roster.h"
 #include "io/vrptw.h"
@@ -24,6 +26,8 @@ Action add_import_command(CLI::App& app) {
     io::VrptwRequest vrptw;
     std::string output;
     bool quiet = false;
+    std::optional<int> max_trips;  // docs/PROBLEM.md "Multi-trip": written to the day's params
+    std::optional<double> turnaround;
   };
   auto args = std::make_shared<Args>();
   io::RosterRequest& r = args->request;
@@ -80,6 +84,12 @@ Action add_import_command(CLI::App& app) {
   cmd->add_option("--date", r.date,
                   "roster: the day, YYYY-MM-DD: keep only the users whose days column includes it (its weekday or "
                   "the date; an empty cell: every day); recorded in the day file");
+  cmd->add_option("--max-trips", args->max_trips,
+                  "roster: trips one vehicle may make this morning (params.max_trips, 1-8; default 1, the paper's; "
+                  "docs/PROBLEM.md, Multi-trip)");
+  cmd->add_option("--turnaround", args->turnaround,
+                  "roster: minutes at the facility between a vehicle's return and its next trip (params.turnaround, "
+                  "default 5)");
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing but errors");
   add_choice(*cmd, "--direction", r.direction, {{"pickup", Direction::Pickup}, {"dropoff", Direction::Dropoff}},
              "pickup (morning, default) or dropoff (afternoon)");
@@ -91,7 +101,9 @@ Action add_import_command(CLI::App& app) {
             std::pair{!args->request.facility.empty(), "--facility"},
             std::pair{args->request.direction != Direction::Pickup, "--direction"},
             std::pair{args->request.strict, "--strict"}, std::pair{!args->request.date.empty(), "--date"},
-            std::pair{args->request.encoding != io::TextEncoding::Utf8, "--encoding"}})
+            std::pair{args->request.encoding != io::TextEncoding::Utf8, "--encoding"},
+            std::pair{args->max_trips.has_value(), "--max-trips"},
+            std::pair{args->turnaround.has_value(), "--turnaround"}})
         if (given) throw InputError(flag, std::string(flag) + " is for a roster; a VRPTW file gives its own");
       io::VrptwRequest v = args->vrptw;
       v.path = args->request.roster;
@@ -113,7 +125,18 @@ Action add_import_command(CLI::App& app) {
     if (!args->request.pairs.empty()) inputs.push_back(args->request.pairs);
     auto target = given_output(*output, "-o", args->output, inputs);  // checked before reading anything
     io::RosterImportNotes notes;
-    const InstanceSpec spec = io::import_roster(args->request, &notes);
+    InstanceSpec spec = io::import_roster(args->request, &notes);
+    if (args->max_trips || args->turnaround) {
+      if (args->max_trips) spec.params.max_trips = *args->max_trips;
+      if (args->turnaround) spec.params.turnaround = *args->turnaround;
+      try {
+        validate_spec(spec);
+      } catch (const InputError& e) {  // the day was valid before: the options are what broke it
+        const std::string what = e.what();
+        const std::string flag = e.path() == "params.turnaround" ? "--turnaround" : "--max-trips";
+        throw InputError(flag, e.path().empty() ? what : what.substr(e.path().size() + 2));
+      }
+    }
     target->write(io::instance_to_json(spec).dump(2) + "\n");
     if (!args->quiet)
       for (const std::string& line : notes.lines) fmt::print(stderr, "import: {}\n", line);

@@ -14,7 +14,10 @@ double route_bound(const Instance& inst, const std::vector<int>& users) {
   return inst.is_dropoff() ? bound : bound - inst.params().beta;
 }
 
-std::string vehicle_label(const RouteRow& route) { return route.vehicle.empty() ? "(no vehicle)" : route.vehicle; }
+std::string vehicle_label(const RouteRow& route) {
+  if (route.vehicle.empty()) return "(no vehicle)";
+  return route.trip > 0 ? route.vehicle + " trip " + std::to_string(route.trip) : route.vehicle;
+}
 
 std::string user_label(const StopRow& stop) {
   return stop.name.empty() ? stop.user : stop.name + " (" + stop.user + ")";
@@ -38,6 +41,7 @@ PlanView plan_view(const Instance& inst, const Evaluation& ev) {
     const RouteSchedule& s = r.schedule;
     RouteRow row;
     row.vehicle_index = r.vehicle;
+    if (inst.multi_trip()) row.trip = r.trip;
     if (r.vehicle != kNoVehicle) {
       used[static_cast<size_t>(r.vehicle)] = true;
       row.vehicle = inst.vehicle_id(r.vehicle);

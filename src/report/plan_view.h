@@ -33,7 +33,8 @@ struct StopRow {
 struct RouteRow {
   std::string vehicle;  // the vehicle's id ("" when the route names none)
   int vehicle_index = -1;
-  std::string driver;                        // the vehicle's driver, if the day names one
+  int trip = 0;        // on a day with second trips (docs/PROBLEM.md): which trip of its vehicle (1, 2, ...); else 0
+  std::string driver;  // the vehicle's driver, if the day names one
   std::map<std::string, std::string> extra;  // the vehicle's extra texts
   std::string seats;                         // "2W+4N", or "-" without a vehicle
   int users = 0;

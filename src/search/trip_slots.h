@@ -11,9 +11,9 @@
 namespace nctd::search {
 
 struct TripLayout {
-  int trips = 1;                      // slots per vehicle (params.max_trips)
-  double turnaround = 0;              // minutes at the facility between a return and the next departure
-  std::vector<VehicleShift> shifts;   // per vehicle of the day: its shift (the whole day without one)
+  int trips = 1;                     // slots per vehicle (params.max_trips)
+  double turnaround = 0;             // minutes at the facility between a return and the next departure
+  std::vector<VehicleShift> shifts;  // per vehicle of the day: its shift (the whole day without one)
   int vehicle_of(int slot) const { return slot / trips; }
   int trip_of(int slot) const { return slot % trips; }  // 0: the first trip
   int first_slot(int vehicle) const { return vehicle * trips; }

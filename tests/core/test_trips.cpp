@@ -147,7 +147,8 @@ TEST(Trips, PlanFilesNumberTheTripsAndCheckTheNumbers) {
   EXPECT_NEAR(evaluate(day, back).objective, 77.2, 1e-9);  // the delayed trip reads back as computed
   auto swapped = j;
   swapped["routes"][0]["trip"] = 2;
-  testing::expect_input_error([&] { io::parse_solution(swapped, day); }, "routes[0].trip", "says 2, but this is trip 1");
+  testing::expect_input_error([&] { io::parse_solution(swapped, day); }, "routes[0].trip",
+                              "says 2, but this is trip 1");
 }
 
 }  // namespace

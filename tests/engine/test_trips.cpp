@@ -78,8 +78,8 @@ TEST(TripDays, EveryOtherMethodRefusesByName) {
 TEST(TripDays, FeaturesNotPlannedWithTripsYetAreRefusedByName) {
   InstanceSpec fixed = one_vehicle_day(2);
   fixed.users[0].vehicle = "v1";
-  testing::expect_input_error([&] { engine::solve(io::build_instance(fixed), request("search")); },
-                              "params.max_trips", "users fixed to a vehicle");
+  testing::expect_input_error([&] { engine::solve(io::build_instance(fixed), request("search")); }, "params.max_trips",
+                              "users fixed to a vehicle");
   const Instance day = io::build_instance(one_vehicle_day(2));
   engine::SolveRequest locked = request("search");
   locked.lock = Solution{};

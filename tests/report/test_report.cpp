@@ -29,6 +29,24 @@ Solution worked_plan() {
   return sol;
 }
 
+// docs/PROBLEM.md "Multi-trip": each trip of a vehicle is a route of its own on the page, labelled with its trip
+// (a sheet per trip, the timeline and the map's legend), read from the evaluation; a one-trip day says nothing.
+TEST(PlanView, SecondTripsAreLabelledByTrip) {
+  InstanceSpec spec = testing::worked_example_spec();
+  spec.vehicles.resize(1);
+  spec.params.max_trips = 2;
+  const Instance inst = io::build_instance(spec);
+  Solution sol;
+  sol.routes = {{0, {1, 2, 3}}, {0, {4}}};
+  const PlanView v = plan_view(inst, evaluate(inst, sol));
+  ASSERT_EQ(v.routes.size(), 2u);
+  EXPECT_EQ(vehicle_label(v.routes[0]), "v1 trip 1");
+  EXPECT_EQ(vehicle_label(v.routes[1]), "v1 trip 2");
+  EXPECT_DOUBLE_EQ(v.routes[1].leaves, 503);  // 08:18 back + 5 min turnaround
+  const Instance plain = testing::worked_example();
+  EXPECT_EQ(vehicle_label(plan_view(plain, evaluate(plain, worked_plan())).routes[0]), "v1");
+}
+
 TEST(PlanView, TheWorkedExampleHasItsHandComputedPickupsAndRides) {
   const Instance inst = testing::worked_example();
   const PlanView v = plan_view(inst, evaluate(inst, worked_plan()));

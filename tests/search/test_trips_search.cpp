@@ -55,9 +55,10 @@ TEST(TripSearch, MatchesTheExhaustiveOptimumOnTinyDaysOneTripCannotServe) {
     worst_gap = std::max(worst_gap, gap);
     optimal += gap <= 1e-9;
   }
-  std::printf("trip days: %d feasible (%d need a second trip), %d without a plan; search optimal on %d, worst gap "
-              "%.2f %%\n",
-              feasible, needs_trips, none, optimal, 100 * worst_gap);
+  std::printf(
+      "trip days: %d feasible (%d need a second trip), %d without a plan; search optimal on %d, worst gap "
+      "%.2f %%\n",
+      feasible, needs_trips, none, optimal, 100 * worst_gap);
   EXPECT_GE(needs_trips, 10);
   EXPECT_GE(optimal, feasible * 9 / 10);
 }
