@@ -177,9 +177,10 @@ std::string kpis(const Instance& inst, const Solution& sol, const Evaluation& ev
   s += "</table>\n";
   s += fmt::format(
       "<p class=\"note\">OT (operating time) is the research score the plans are compared by, not a clock time: "
-      "per vehicle, {} &times; minutes driven + {} &times; minutes at stops (tasks and waiting); MeanOT averages "
+      "per vehicle{}, {} &times; minutes driven + {} &times; minutes at stops (tasks and waiting); MeanOT averages "
       "it over all {} vehicles, MaxOT is the largest, OT = MeanOT + MaxOT. Lower is better.</p>\n",
-      detail::fmtnum(ev.weights.travel), detail::fmtnum(ev.weights.stay), inst.num_vehicles());
+      inst.multi_trip() ? " (its trips added up)" : "", detail::fmtnum(ev.weights.travel),
+      detail::fmtnum(ev.weights.stay), inst.num_vehicles());
   return s;
 }
 

@@ -10,6 +10,7 @@
 #include "core/diagnose.h"
 #include "core/errors.h"
 #include "core/evaluator.h"
+#include "core/limits.h"
 #include "core/pairs.h"
 #include "search/insertion.h"
 #include "search/search.h"
@@ -255,6 +256,30 @@ HintOutcome relaxation_hints(const Instance& inst, const std::vector<Route>& rou
                      (inst.has_shifts() ? ", available all day" : "") + ") serves all " +
                      std::to_string(left_out.size()) + " users left out: " + ids;
       break;
+    }
+  }
+  // Or, without another vehicle, one more trip per vehicle (docs/PROBLEM.md "Multi-trip"), when a short search
+  // then serves everybody: the fleet already there fetches the users left out after its first round.
+  if (!left_out.empty() && !inst.is_dropoff() && inst.max_trips() < limits::kMaxTrips && !inst.has_fixed_vehicles() &&
+      !Objective::of(inst).prices_deviation() && !budget.spent()) {
+    InstanceSpec spec = inst.spec();
+    spec.params.max_trips = inst.max_trips() + 1;
+    const Instance more_trips(std::move(spec), inst.travel_matrix());
+    SearchOptions opt;
+    opt.initial = Solution{};
+    opt.initial->routes = routes;
+    StopLimits limits;
+    limits.max_iterations = 4 * kHintSearchIterations;
+    limits.time_limit_s = budget.seconds_left();
+    StopToken stop(limits, budget.interrupt);
+    if (solve_search(more_trips, opt, stop).best) {
+      const std::string trips = std::to_string(more_trips.max_trips());
+      const std::string hint = (inst.multi_trip() ? trips + " trips" : std::string("a second trip")) +
+                               " per vehicle (params.max_trips " + trips + "; nctd import --max-trips " + trips +
+                               ") serves every user";
+      out.set_hint = out.set_hint.empty() ? hint : out.set_hint + "; or, without another vehicle, " + hint;
+    } else if (stop.reason() == StopReason::TimeLimit || stop.reason() == StopReason::Interrupted) {
+      out.truncated = true;
     }
   }
   return out;

@@ -999,6 +999,22 @@ TEST_F(Cli, ImportTheBundledRosterThenSolveIt) {
   EXPECT_FALSE(fs::exists(path("bad.json")));
 }
 
+// docs/IMPORT.md "Second trips": --max-trips / --turnaround land in the day's params; a bad value is refused
+// naming the flag, and nothing is written.
+TEST_F(Cli, ImportWritesSecondTripsAndRefusesABadCountByItsFlag) {
+  const std::string ex = std::string(NCTD_SOURCE_DIR) + "/examples/roster/";
+  const std::string files = ex + "roster.csv --fleet " + ex + "fleet.csv --facility 36.3895,139.0634";
+  CliRun r = run("import " + files + " --max-trips 2 --turnaround 7 -o " + path("day.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto day = nlohmann::json::parse(nctd::testing::read_file(path("day.json")));
+  EXPECT_EQ(day["params"]["max_trips"], 2);
+  EXPECT_EQ(day["params"]["turnaround"], 7);
+  r = run("import " + files + " --max-trips 9 -o " + path("bad.json"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--max-trips: must be a whole number of trips in 1..8, got 9"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("bad.json")));
+}
+
 // docs/VRPTW.md: a Solomon file imports and solves with the total distance; flags of a roster are refused.
 TEST_F(Cli, ImportASolomonFileThenSolveItForDistance) {
   const std::string c101 = std::string(NCTD_TEST_DATA) + "/vrptw/C101.txt";

@@ -498,11 +498,31 @@ TEST(AllowUnassigned, OneMoreCarForAllIsSaidOnceWhenItServesEveryUserLeftOut) {
   const SolveReport whole = solve(io::build_instance(two), r);
   ASSERT_TRUE(whole.solution);
   EXPECT_TRUE(whole.evaluation->feasible);
-  // One user left out: no set-level hint (the per-user hint says it all).
+  // One user left out: no "one more vehicle" for the set (the per-user hint says it all).
   InstanceSpec five = s;
   five.users.pop_back();
   five.users.pop_back();
-  EXPECT_TRUE(solve_allowing_unassigned(io::build_instance(five)).unassigned_set_hint.empty());
+  EXPECT_EQ(solve_allowing_unassigned(io::build_instance(five)).unassigned_set_hint.find("one more vehicle"),
+            std::string::npos);
+}
+
+// docs/PROBLEM.md "Multi-trip": when a second trip per vehicle would serve everybody, the set-level hint says so
+// (no other car needed); the day with params.max_trips 2 is then planned whole.
+TEST(AllowUnassigned, ASecondTripThatServesEveryoneIsTheSetHint) {
+  InstanceSpec s = testing::worked_example_spec();
+  s.vehicles.resize(1);  // four users, three seats, one trip: one left out
+  const SolveReport rep = solve_allowing_unassigned(io::build_instance(s));
+  ASSERT_EQ(rep.status, Status::Partial);
+  EXPECT_NE(rep.unassigned_set_hint.find("a second trip per vehicle (params.max_trips 2; nctd import --max-trips 2) "
+                                         "serves every user"),
+            std::string::npos)
+      << rep.unassigned_set_hint;
+  s.params.max_trips = 2;
+  SolveRequest r;
+  r.options.set("max-iterations", 300L);
+  const SolveReport whole = solve(io::build_instance(s), r);
+  ASSERT_TRUE(whole.solution);
+  EXPECT_TRUE(whole.evaluation->feasible);
 }
 
 // Property: on random days the search cannot fully serve, every hint given admits its user into the partial plan.
