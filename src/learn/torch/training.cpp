@@ -218,8 +218,13 @@ class Supervised final : public TrainingAlgorithm<EpochFigures> {
         "{:.4f}",
         f.epoch, f.train_loss, f.valid_loss, f.valid_viol_pct, f.valid_feasible_greedy_pct, f.valid_ot_ratio);
   }
-  // Lower is better: Viol.% first (a plan the facility can drive), then OT.
+  // Lower is better: the validation loss (the cross-entropy on the labels, which the training lowers), then
+  // Viol.% and OT. Not Viol.% first (as before issue 33): one greedy decoding + Algorithm 3 per validation day is
+  // noisy (3-6 points between epochs on 196 tight days) and did not follow what Algorithm 1 then does: on the
+  // held-out valley-sim N = 20 days, the epoch best by that Viol.% (1, 50.5 %) gave Algorithm 1 Viol. 10 % and
+  // OT 1.162 x the optima, epoch 31 (55.1 %, lower loss) 6 % and 1.120 (docs/results/learned.md).
   bool better(const EpochFigures& a, const EpochFigures& b) const override {
+    if (a.valid_loss != b.valid_loss) return a.valid_loss < b.valid_loss;
     if (a.valid_viol_pct != b.valid_viol_pct) return a.valid_viol_pct < b.valid_viol_pct;
     return a.valid_ot_ratio < b.valid_ot_ratio;
   }
