@@ -49,6 +49,7 @@ json.dump(u, open(sys.argv[2], "w"), ensure_ascii=False)
 EOF
 step "$nctd" replan "$out/day.json" "$out/plan.json" --now 08:10 --cancel u12 --add "$out/new-user.json" \
   --max-iterations 2000 -o "$out/replan.json" --day-out "$out/day-replan.json"
+step "$nctd" report "$out/day-replan.json" "$out/replan.json" -o "$out/report-replan.html"  # with the call list
 
 # An over-full day: three of the five cars (one trip each cannot serve all twenty).
 head -4 "$ex/fleet.csv" > "$out/fleet-3.csv"

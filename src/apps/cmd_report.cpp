@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "apps/commands.h"
 #include "apps/output_options.h"
@@ -60,6 +61,20 @@ int write_scored(const PlanArgs& args, const CLI::Option& output,
 report::ReportNotes report_notes(const Instance& inst, const Solution& sol, const std::string& plan_file) {
   report::ReportNotes notes;
   const nlohmann::json plan = io::parse_json_text(io::read_text_file(plan_file));
+  // A replan's call list (cmd_replan.cpp writes it): informational, so an entry not of that form is skipped.
+  if (plan.is_object() && plan.contains("call_list") && plan["call_list"].is_array())
+    for (const nlohmann::json& c : plan["call_list"]) {
+      if (!c.is_object() || !c.contains("user") || !c["user"].is_string()) continue;
+      report::Call call{c["user"].get<std::string>(), c.value("kind", std::string()), "", "", -1, -1};
+      for (const auto& [key, vehicle, time] : {std::tuple{"from", &call.was_vehicle, &call.was_time},
+                                               std::tuple{"to", &call.now_vehicle, &call.now_time}}) {
+        if (!c.contains(key) || !c[key].is_object()) continue;
+        const nlohmann::json& end = c[key];
+        if (end.contains("vehicle") && end["vehicle"].is_string()) *vehicle = end["vehicle"].get<std::string>();
+        if (end.contains("time") && end["time"].is_number()) *time = end["time"].get<double>();
+      }
+      notes.calls.push_back(std::move(call));
+    }
   if (plan.is_object() && plan.contains("unassigned") && plan["unassigned"].is_array()) {
     for (const nlohmann::json& u : plan["unassigned"]) {
       if (!u.is_object() || !u.contains("user") || !u["user"].is_string()) continue;

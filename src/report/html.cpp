@@ -195,7 +195,7 @@ sans-serif;margin:1.5em;color:#222}
 h1{margin:0 0 .3em}table{border-collapse:collapse;margin:.5em 0}
 th,td{border:1px solid #ccc;padding:3px 8px;text-align:left;vertical-align:top}
 .kpi th{background:#f3f3f3}.ok{color:#080;font-weight:bold}.bad{color:#c00;font-weight:bold}
-.warn{color:#b60;font-weight:bold}.reason,.hints{font-size:.9em;color:#444}.set-hint{background:#fff6e0;padding:.4em}
+.warn{color:#b60;font-weight:bold}.reason,.hints{font-size:.9em;color:#444}.set-hint{background:#fff6e0;padding:.4em}.calls .sub{font-size:.85em;color:#555}
 .swatch{display:inline-block;width:.9em;height:.9em;margin-right:.4em;vertical-align:middle}
 .legend span{cursor:pointer;margin-right:1em;white-space:nowrap}.note{color:#666}
 .dim{opacity:.15}svg{max-width:100%;height:auto}.extra{font-size:.85em;color:#444}
@@ -269,6 +269,23 @@ std::string html_report(const Instance& inst, const Solution& sol, const Evaluat
     s += "</ul>\n";
     if (!notes.set_hint.empty())
       s += "<p class=\"set-hint\"><b>One change for them all:</b> " + html_escape(notes.set_hint) + "</p>\n";
+  }
+  if (!notes.calls.empty()) {  // nctd replan's call list: whom to phone, with what changed for them
+    s += "<h2>Calls to make</h2>\n<table class=\"calls\"><tr><th>user</th><th>change</th><th>was</th><th>now</th>"
+         "<th>called</th></tr>\n";
+    const auto when = [](const std::string& vehicle, double t) {
+      return t < 0 ? std::string("-") : html_escape(vehicle) + " " + clock(t);
+    };
+    for (const Call& c : notes.calls) {
+      const std::optional<int> node = inst.find_user(c.user);
+      const UserSpec* spec = node ? &inst.user(*node) : nullptr;
+      const std::string who = spec && !spec->name.empty() ? spec->name + " (" + c.user + ")" : c.user;
+      const std::string phone = spec ? extra_text(spec->extra) : "";
+      s += fmt::format("<tr><td>{}{}</td><td>{}</td><td>{}</td><td>{}</td><td><span class=\"box\"></span></td></tr>\n",
+                       html_escape(who), phone.empty() ? "" : "<div class=\"sub\">" + phone + "</div>",
+                       html_escape(c.kind), when(c.was_vehicle, c.was_time), when(c.now_vehicle, c.now_time));
+    }
+    s += "</table>\n";
   }
   // The map and the timeline print too (on a page of their own): a dispatcher's PDF is the whole plan.
   s += "<section class=\"overview\">\n<h2>Map</h2>\n<p class=\"legend\">";

@@ -23,9 +23,18 @@ struct LeftOut {
   std::string user, reason;
   std::vector<std::string> hints;
 };
+// One user to phone after a replan (the plan file's `call_list`, nctd replan): who, and the vehicle and time
+// before and after (empty / negative when there was none: an added user; a cancelled one has no "now").
+struct Call {
+  std::string user, kind;  // kind: moved, retimed, added, cancelled
+  std::string was_vehicle, now_vehicle;
+  double was_time = -1, now_time = -1;
+};
+
 struct ReportNotes {
   std::vector<LeftOut> left_out;
   std::string set_hint;
+  std::vector<Call> calls;  // from a replan's plan file: the dispatcher's phone list, with a box to tick
 };
 
 std::string html_report(const Instance& inst, const Solution& sol, const Evaluation& ev, const ReportNotes& notes = {},

@@ -148,6 +148,23 @@ TEST(HtmlReport, AnInfeasiblePlanShowsItsViolationsAndUnassignedUsers) {
   EXPECT_NE(page.find("1 of 4"), std::string::npos);  // users served
 }
 
+// Issue 34: a replan's call list (who, what changed, vehicle and time before and after) is on the page with a box
+// to tick per call; the user's name and phone come from the day; a page without one has no such section.
+TEST(HtmlReport, AReplansCallListIsOnThePageWithABoxPerCall) {
+  const Instance inst = named_day();
+  const Solution sol = worked_plan();
+  const Evaluation ev = evaluate(inst, sol);
+  ReportNotes notes;
+  notes.calls = {{"c", "moved", "v2", "v1", 495, 500}, {"d", "added", "", "v2", -1, 510}};
+  const std::string page = html_report(inst, sol, ev, notes);
+  EXPECT_NE(page.find("<h2>Calls to make</h2>"), std::string::npos);
+  EXPECT_NE(page.find("<td>moved</td><td>v2 08:15</td><td>v1 08:20</td><td><span class=\"box\"></span></td>"),
+            std::string::npos)
+      << page.substr(page.find("Calls to make"), 600);
+  EXPECT_NE(page.find("<td>added</td><td>-</td><td>v2 08:30</td>"), std::string::npos);
+  EXPECT_EQ(html_report(inst, sol, ev).find("Calls to make"), std::string::npos);
+}
+
 // Issue 34: a plan that leaves users out but keeps every rule is PARTIAL, not a red INFEASIBLE; each user left
 // out shows the reason and hints given, the set-level hint once, and a marker on the map; plain KPIs.
 TEST(HtmlReport, APartialPlanIsShownAsPartialWithReasonsHintsAndMapMarkers) {
