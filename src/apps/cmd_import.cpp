@@ -126,6 +126,8 @@ Action add_import_command(CLI::App& app) {
     auto target = given_output(*output, "-o", args->output, inputs);  // checked before reading anything
     io::RosterImportNotes notes;
     InstanceSpec spec = io::import_roster(args->request, &notes);
+    if (args->turnaround && args->max_trips.value_or(1) < 2)
+      throw InputError("--turnaround", "applies between trips: give --max-trips 2 or more with it");
     if (args->max_trips || args->turnaround) {
       if (args->max_trips) spec.params.max_trips = *args->max_trips;
       if (args->turnaround) spec.params.turnaround = *args->turnaround;

@@ -61,11 +61,14 @@ int write_scored(const PlanArgs& args, const CLI::Option& output,
 report::ReportNotes report_notes(const Instance& inst, const Solution& sol, const std::string& plan_file) {
   report::ReportNotes notes;
   const nlohmann::json plan = io::parse_json_text(io::read_text_file(plan_file));
-  // A replan's call list (cmd_replan.cpp writes it): informational, so an entry not of that form is skipped.
-  if (plan.is_object() && plan.contains("call_list") && plan["call_list"].is_array())
-    for (const nlohmann::json& c : plan["call_list"]) {
+  // A replan's changes, each marked whether it is a call (cmd_replan.cpp writes `changes` and the `call_list`):
+  // informational, so an entry not of that form is skipped.
+  const char* list = plan.is_object() && plan.contains("changes") ? "changes" : "call_list";
+  if (plan.is_object() && plan.contains(list) && plan[list].is_array())
+    for (const nlohmann::json& c : plan[list]) {
       if (!c.is_object() || !c.contains("user") || !c["user"].is_string()) continue;
-      report::Call call{c["user"].get<std::string>(), c.value("kind", std::string()), "", "", -1, -1};
+      report::Call call{c["user"].get<std::string>(), c.value("kind", std::string()), "", "", -1, -1, true};
+      if (c.contains("call") && c["call"].is_boolean()) call.call = c["call"].get<bool>();
       for (const auto& [key, vehicle, time] : {std::tuple{"from", &call.was_vehicle, &call.was_time},
                                                std::tuple{"to", &call.now_vehicle, &call.now_time}}) {
         if (!c.contains(key) || !c[key].is_object()) continue;

@@ -142,7 +142,8 @@ VehicleBound vehicle_lower_bound(const Instance& inst) {
   if (static_cast<int>(clique.size()) == b.vehicles) {
     std::string names;
     for (int u : clique) names += (names.empty() ? "" : ", ") + inst.user_id(u);
-    b.reason = std::to_string(clique.size()) + " users pairwise cannot share a vehicle (" + names + ")";
+    b.reason = std::to_string(clique.size()) + " users pairwise cannot share a " +
+               (inst.multi_trip() ? "trip" : "vehicle") + " (" + names + ")";
     b.clique = std::move(clique);
   } else {
     const bool by_wheel = wheel >= normal;

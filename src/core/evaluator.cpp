@@ -151,8 +151,24 @@ void check_turnaround(const Instance& inst, const RouteResult& trip, double last
 
 }  // namespace
 
+void refuse_unpriced_trip_weights(const Instance& inst, const Objective& objective) {
+  if (!inst.multi_trip()) return;
+  // A deviation-priced schedule may return later than the min-waiting one, which the chain of trips is defined
+  // on; a cost per used vehicle would be charged per trip. Neither is defined for second trips yet.
+  if (objective.prices_deviation())
+    throw InputError("params.max_trips",
+                     "a deviation weight (w_dev, --weights deviation=) is not priced with "
+                     "second trips yet; give w_dev 0 or params.max_trips 1");
+  if (objective.weights().vehicle > 0)
+    throw InputError("params.max_trips",
+                     "a cost per used vehicle (vehicle_cost) is not priced with second trips "
+                     "yet (it would be charged per trip); give vehicle_cost 0 or "
+                     "params.max_trips 1");
+}
+
 Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& objective) {
   if (inst.is_dropoff()) return evaluate_dropoff(inst, sol, objective);
+  refuse_unpriced_trip_weights(inst, objective);
   Evaluation ev;
   ev.weights = objective.weights();
   const int n = inst.num_users();

@@ -118,6 +118,9 @@ struct Evaluation {
 // the schedule holds drop-off times, depart the latest departure, and the
 // violations speak of drop-offs.
 Evaluation evaluate(const Instance& inst, const Solution& sol);
+// Throws InputError (params.max_trips) on a day with second trips for the weights not defined with them yet: a
+// deviation weight and a cost per used vehicle (docs/PROBLEM.md, Multi-trip). evaluate() and solve() call it.
+void refuse_unpriced_trip_weights(const Instance& inst, const Objective& objective);
 Evaluation evaluate(const Instance& inst, const Solution& sol, const Objective& objective);
 
 // True when the route alone satisfies window, arrival, visiting, capacity,

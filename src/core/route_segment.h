@@ -159,6 +159,16 @@ inline RouteFigures route_timing(const RouteSegment& s, double leg_out, double l
                       (first <= s.earliest_start || first <= s.latest_start + kTimeEps);
   return f;
 }
+// The latest the vehicle may leave the facility for this route and still keep its windows and ride limits and
+// be back by min(deadline, the route's own arrival rule): the first pickup at most latest_start, and the return
+// (first pickup + duration + leg back) in time, also for the ride pairs above. The chain of a vehicle's trips
+// (docs/PROBLEM.md, Multi-trip) is read backward with it.
+inline double latest_departure(const RouteSegment& s, double leg_out, double leg_back, double beta, double deadline) {
+  const double due = std::min(deadline, s.min_arrive_by - beta);
+  const double latest_first =
+      std::min({s.latest_start, due - s.duration - leg_back, -s.ride_pairs - s.duration - leg_back});
+  return latest_first - leg_out;
+}
 [[noreturn]] void refuse_priced_deviation(const char* who);
 inline RouteFigures route_figures(const Objective& objective, const RouteSegment& s, double leg_out, double leg_back,
                                   double beta) {

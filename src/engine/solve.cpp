@@ -249,11 +249,7 @@ SolveReport solve(const Instance& inst, const SolveRequest& request) {
                                    "\"vehicle\"); use search or milp");
   const Objective objective = Objective(request.weights ? *request.weights : Objective::weights_of(inst.params()))
                                   .with_fixed(request.fixed_part);
-  if (inst.multi_trip() && objective.prices_deviation())  // a later trip's times move with the trips before it
-    throw InputError("params.max_trips",
-                     "second trips are planned without a deviation weight for now (its "
-                     "times would move with the trips before it); give w_dev 0 or "
-                     "params.max_trips 1");
+  refuse_unpriced_trip_weights(inst, objective);  // deviation, a vehicle cost: not defined with trips yet
   if (!method.general_objective || (!method.prices_deviation && objective.prices_deviation())) {
     // Name the field the request or the day set it with.
     const Weights& w = objective.weights();

@@ -77,6 +77,8 @@ std::vector<std::string> export_limits(const Instance& inst, ExchangeFormat form
   if (forbidden > 0) out.push_back("the visiting restriction (gamma forbids " + std::to_string(forbidden) + " arcs)");
   if (!equal_arrive_by(inst)) out.push_back("different arrive_by times (only one facility closing time)");
   if (inst.has_ride_limits()) out.push_back("ride limits (max_ride)");
+  if (inst.multi_trip())  // neither format has a vehicle that goes out again (docs/PROBLEM.md, Multi-trip)
+    out.push_back("second trips (params.max_trips " + std::to_string(inst.max_trips()) + ")");
   if (format == ExchangeFormat::Vrplib) {
     int wheelchairs = 0;
     for (int i = 1; i <= inst.num_users(); ++i) wheelchairs += inst.wheelchair(i) ? 1 : 0;

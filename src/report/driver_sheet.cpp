@@ -66,6 +66,12 @@ std::string route_times(const PlanView& v, const RouteRow& route) {
         "<p class=\"times\">Leave the facility at <b>{}</b> (not before {}: the last user on board may leave then); "
         "back at <b>{}</b>. {}.</p>\n",
         clock(route.leaves), clock(route.due), clock(route.returns), users);
+  if (route.next_trip_latest >= 0)  // a second trip follows and binds: its latest departure, less the turnaround
+    return fmt::format(
+        "<p class=\"times\">Leave the facility at <b>{}</b>; back by <b>{}</b> (latest {}: trip {} must leave by {}, "
+        "less the {} min turnaround). {}.</p>\n",
+        clock(route.leaves), clock(route.returns), clock(route.due), route.trip + 1, clock(route.next_trip_latest),
+        detail::fmtnum(route.turnaround), users);
   return fmt::format(
       "<p class=\"times\">Leave the facility at <b>{}</b>; back by <b>{}</b> (latest {}: the earliest arrival due on "
       "board is {}, less {} min to get everyone in). {}.</p>\n",

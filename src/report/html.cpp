@@ -271,8 +271,9 @@ std::string html_report(const Instance& inst, const Solution& sol, const Evaluat
       s += "<p class=\"set-hint\"><b>One change for them all:</b> " + html_escape(notes.set_hint) + "</p>\n";
   }
   if (!notes.calls.empty()) {  // nctd replan's call list: whom to phone, with what changed for them
-    s += "<h2>Calls to make</h2>\n<table class=\"calls\"><tr><th>user</th><th>change</th><th>was</th><th>now</th>"
-         "<th>called</th></tr>\n";
+    s += "<h2>Calls to make</h2>\n<p class=\"note\">What the replan changed; a box for each user to phone (moved, "
+         "added, or retimed by the call threshold); the other changes are on the drivers' sheets.</p>\n"
+         "<table class=\"calls\"><tr><th>user</th><th>change</th><th>was</th><th>now</th><th>called</th></tr>\n";
     const auto when = [](const std::string& vehicle, double t) {
       return t < 0 ? std::string("-") : html_escape(vehicle) + " " + clock(t);
     };
@@ -281,9 +282,10 @@ std::string html_report(const Instance& inst, const Solution& sol, const Evaluat
       const UserSpec* spec = node ? &inst.user(*node) : nullptr;
       const std::string who = spec && !spec->name.empty() ? spec->name + " (" + c.user + ")" : c.user;
       const std::string phone = spec ? extra_text(spec->extra) : "";
-      s += fmt::format("<tr><td>{}{}</td><td>{}</td><td>{}</td><td>{}</td><td><span class=\"box\"></span></td></tr>\n",
-                       html_escape(who), phone.empty() ? "" : "<div class=\"sub\">" + phone + "</div>",
-                       html_escape(c.kind), when(c.was_vehicle, c.was_time), when(c.now_vehicle, c.now_time));
+      s += fmt::format("<tr><td>{}{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", html_escape(who),
+                       phone.empty() ? "" : "<div class=\"sub\">" + phone + "</div>", html_escape(c.kind),
+                       when(c.was_vehicle, c.was_time), when(c.now_vehicle, c.now_time),
+                       c.call ? "<span class=\"box\"></span>" : "no call");
     }
     s += "</table>\n";
   }

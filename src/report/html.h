@@ -29,12 +29,13 @@ struct Call {
   std::string user, kind;  // kind: moved, retimed, added, cancelled
   std::string was_vehicle, now_vehicle;
   double was_time = -1, now_time = -1;
+  bool call = true;  // on the call list; false: a change the drivers' sheets carry, no call needed
 };
 
 struct ReportNotes {
   std::vector<LeftOut> left_out;
   std::string set_hint;
-  std::vector<Call> calls;  // from a replan's plan file: the dispatcher's phone list, with a box to tick
+  std::vector<Call> calls;  // from a replan's plan file: its changes, the calls to make with a box to tick
 };
 
 std::string html_report(const Instance& inst, const Solution& sol, const Evaluation& ev, const ReportNotes& notes = {},

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "core/route_segment.h"
+
 namespace nctd::report {
 
 double route_bound(const Instance& inst, const std::vector<int>& users) {
@@ -27,6 +29,32 @@ double be_ready_at(const StopRow& stop, double margin) {
   return std::max(stop.pickup - margin, std::min(stop.window_open, stop.pickup));
 }
 
+namespace {
+
+// Second trips: read each vehicle's trips backward (docs/PROBLEM.md, Multi-trip): a trip must be back in time for
+// the next one to leave by its latest departure, less the turnaround. Where that is earlier than the trip's own
+// deadline, it is the deadline the sheet and the timeline show.
+void chain_due_times(const Instance& inst, const std::vector<std::vector<int>>& users, std::vector<RouteRow>& rows) {
+  for (int k = 0; k < inst.num_vehicles(); ++k) {
+    double deadline = inst.shift(k).end, next_latest = -1;
+    for (size_t r = rows.size(); r-- > 0;) {
+      if (rows[r].vehicle_index != k) continue;
+      const double chained = deadline;
+      if (next_latest >= 0 && chained < rows[r].due) {
+        rows[r].due = chained;
+        rows[r].next_trip_latest = next_latest;
+        rows[r].turnaround = inst.turnaround();
+      }
+      const RouteSegment seg = segment_of(inst, users[r]);
+      next_latest =
+          latest_departure(seg, inst.travel(0, seg.first), inst.travel(seg.last, 0), inst.params().beta, deadline);
+      deadline = next_latest - inst.turnaround();
+    }
+  }
+}
+
+}  // namespace
+
 PlanView plan_view(const Instance& inst, const Evaluation& ev) {
   PlanView v;
   v.day = inst.name();
@@ -36,6 +64,7 @@ PlanView plan_view(const Instance& inst, const Evaluation& ev) {
   v.coords = inst.coords();
   std::vector<bool> used(static_cast<size_t>(inst.num_vehicles()), false);
   std::vector<bool> served(static_cast<size_t>(inst.num_nodes()), false);
+  std::vector<std::vector<int>> route_users;  // per row of v.routes
   for (const RouteResult& r : ev.routes) {
     if (r.users.empty()) continue;
     const RouteSchedule& s = r.schedule;
@@ -60,6 +89,7 @@ PlanView plan_view(const Instance& inst, const Evaluation& ev) {
     row.stay = s.stay;
     const int route = static_cast<int>(v.routes.size());
     v.routes.push_back(row);
+    route_users.push_back(r.users);
     for (size_t p = 0; p < r.users.size(); ++p) {
       const int u = r.users[p];
       served[static_cast<size_t>(u)] = true;
@@ -85,6 +115,7 @@ PlanView plan_view(const Instance& inst, const Evaluation& ev) {
       v.stops.push_back(std::move(stop));
     }
   }
+  if (inst.multi_trip()) chain_due_times(inst, route_users, v.routes);
   for (int k = 0; k < inst.num_vehicles(); ++k)
     if (!used[static_cast<size_t>(k)]) v.unused_vehicles.push_back(inst.vehicle_id(k));
   for (int u = 1; u <= inst.num_users(); ++u)

@@ -40,6 +40,10 @@ struct RouteRow {
   int users = 0;
   double leaves = 0, returns = 0;  // departure from and return to the facility
   double due = 0;  // the latest allowed return (min TG - beta); drop-off days: the earliest allowed departure
+  // Second trips (docs/PROBLEM.md): when the vehicle's next trip must leave earlier than `due` allows, the latest
+  // that trip may leave (then due = it less the turnaround); else -1.
+  double next_trip_latest = -1;
+  double turnaround = 0;
   double ot = 0, travel = 0, stay = 0;
 };
 

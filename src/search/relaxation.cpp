@@ -261,7 +261,7 @@ HintOutcome relaxation_hints(const Instance& inst, const std::vector<Route>& rou
   // Or, without another vehicle, one more trip per vehicle (docs/PROBLEM.md "Multi-trip"), when a short search
   // then serves everybody: the fleet already there fetches the users left out after its first round.
   if (!left_out.empty() && !inst.is_dropoff() && inst.max_trips() < limits::kMaxTrips && !inst.has_fixed_vehicles() &&
-      !Objective::of(inst).prices_deviation() && !budget.spent()) {
+      !Objective::of(inst).prices_deviation() && Objective::of(inst).weights().vehicle == 0 && !budget.spent()) {
     InstanceSpec spec = inst.spec();
     spec.params.max_trips = inst.max_trips() + 1;
     const Instance more_trips(std::move(spec), inst.travel_matrix());

@@ -50,7 +50,15 @@ void load_initial(const Instance& inst, const SearchOptions& opt, const Neighbou
   recreate(s, nb, by_requested_time(inst, s.unassigned()));
   constexpr int kConstructUpTo = 300;  // construct_cheapest_insertion is O(N^2) route checks per order
   if (!s.unassigned().empty() && !opt.initial && inst.num_users() <= kConstructUpTo)
-    if (auto sol = construct_cheapest_insertion(inst)) s.load(sol->routes);
+    if (auto sol = construct_cheapest_insertion(inst)) {
+      // On trip slots the construction knows no turnaround: load() drops the routes that break a chain, so their
+      // users are recreated, and the construction is kept only when it then leaves fewer users out.
+      const SearchState::Snapshot recreated = s.snapshot();
+      const size_t before = s.unassigned().size();
+      s.load(sol->routes);
+      if (!s.unassigned().empty()) recreate(s, nb, by_requested_time(inst, s.unassigned()));
+      if (s.unassigned().size() > before) s.restore(recreated);
+    }
 }
 
 }  // namespace

@@ -208,21 +208,6 @@ const RouteSegment& SearchState::whole(int slot) const {
   return s.users.empty() ? kEmpty : s.prefix.back();
 }
 
-namespace {
-
-// The latest a route may leave the facility and still keep its windows, its ride limits and be back by
-// min(deadline, its own arrival rule): the first pickup at most latest_start, and the return (the first
-// pickup + duration + the leg back) by the due time, also for the ride pairs (route_segment.h).
-double latest_departure(const SegmentModel& model, const RouteSegment& seg, double deadline) {
-  const double back = model.leg_back(seg.last);
-  const double due = std::min(deadline, seg.min_arrive_by - model.beta());
-  const double latest_first =
-      std::min({seg.latest_start, due - seg.duration - back, -seg.ride_pairs - seg.duration - back});
-  return latest_first - model.leg_out(seg.first);
-}
-
-}  // namespace
-
 void SearchState::refresh_bounds(int vehicle) {
   const TripLayout& layout = model_->trips();
   const VehicleShift& shift = layout.shifts[static_cast<size_t>(vehicle)];
@@ -240,7 +225,10 @@ void SearchState::refresh_bounds(int vehicle) {
   for (int t = layout.trips; t-- > 0;) {
     fresh[t].end = deadline;
     const RouteSegment& seg = whole(first + t);
-    if (!seg.empty()) deadline = latest_departure(*model_, seg, deadline) - layout.turnaround;
+    if (!seg.empty())
+      deadline =
+          latest_departure(seg, model_->leg_out(seg.first), model_->leg_back(seg.last), model_->beta(), deadline) -
+          layout.turnaround;
   }
   for (int t = 0; t < layout.trips; ++t) {
     const int slot = first + t;

@@ -155,6 +155,12 @@ TEST_F(Cli, ASecondTripDayIsCheckedSolvedAndWrittenTripByTrip) {
   EXPECT_EQ(hgs.code, 2) << hgs.out;
   EXPECT_NE(hgs.out.find("params.max_trips: --method hgs plans one trip per vehicle"), std::string::npos) << hgs.out;
   EXPECT_FALSE(fs::exists(path("hgs.json")));
+  const CliRun vroom = run("export " + day + " --format vroom -o " + path("v.json"));
+  EXPECT_EQ(vroom.code, 2) << vroom.out;
+  EXPECT_NE(vroom.out.find("second trips (params.max_trips 2)"), std::string::npos) << vroom.out;
+  const CliRun sheet = run("report " + day + " " + path("plan.json") + " -o " + path("page.html"));
+  EXPECT_EQ(sheet.code, 0) << sheet.out;
+  EXPECT_NE(nctd::testing::read_file(path("page.html")).find("trip 2 must leave by"), std::string::npos);
 }
 
 TEST_F(Cli, EvolutionaryMethodsWriteTheirFrontAsJsonOrCsvAndEveryPlanEvaluates) {

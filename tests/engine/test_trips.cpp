@@ -88,7 +88,12 @@ TEST(TripDays, FeaturesNotPlannedWithTripsYetAreRefusedByName) {
   Weights w;
   w.deviation = 0.1;
   priced.weights = w;
-  testing::expect_input_error([&] { engine::solve(day, priced); }, "params.max_trips", "without a deviation weight");
+  testing::expect_input_error([&] { engine::solve(day, priced); }, "params.max_trips",
+                              "a deviation weight (w_dev, --weights deviation=) is not priced with second trips");
+  Weights per_vehicle;
+  per_vehicle.vehicle = 100;
+  testing::expect_input_error([&] { evaluate(day, Solution{}, Objective(per_vehicle)); }, "params.max_trips",
+                              "a cost per used vehicle (vehicle_cost) is not priced with second trips");
   engine::ReplanRequest replan;
   replan.now = 480;
   testing::expect_input_error([&] { engine::replan(day, Solution{}, replan); }, "params.max_trips",

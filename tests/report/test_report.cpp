@@ -43,6 +43,12 @@ TEST(PlanView, SecondTripsAreLabelledByTrip) {
   EXPECT_EQ(vehicle_label(v.routes[0]), "v1 trip 1");
   EXPECT_EQ(vehicle_label(v.routes[1]), "v1 trip 2");
   EXPECT_DOUBLE_EQ(v.routes[1].leaves, 503);  // 08:18 back + 5 min turnaround
+  // Trip 1's deadline is trip 2's: d may be picked up by 08:44 at the latest (back 08:55), so trip 2 leaves by
+  // 08:34 and trip 1 must be back by 08:29, not the day's 08:55.
+  EXPECT_DOUBLE_EQ(v.routes[0].next_trip_latest, 514);
+  EXPECT_DOUBLE_EQ(v.routes[0].due, 509);
+  EXPECT_DOUBLE_EQ(v.routes[1].due, 535);
+  EXPECT_EQ(v.routes[1].next_trip_latest, -1);
   const Instance plain = testing::worked_example();
   EXPECT_EQ(vehicle_label(plan_view(plain, evaluate(plain, worked_plan())).routes[0]), "v1");
 }
